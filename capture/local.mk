@@ -1,0 +1,1 @@
+# capture/: see DESIGN.md; sources are added here as they land.

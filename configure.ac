@@ -1,0 +1,77 @@
+# probeseq: spatially varying image based lighting from light probe sequences.
+AC_PREREQ([2.69])
+AC_INIT([probeseq], [0.1.0], [], [probeseq])
+AC_CONFIG_AUX_DIR([build-aux])
+AC_CONFIG_MACRO_DIR([m4])
+AC_CONFIG_SRCDIR([libformat/pseq.h])
+AC_CONFIG_HEADERS([config.h])
+AM_INIT_AUTOMAKE([1.16 foreign subdir-objects silent-rules color-tests parallel-tests tar-pax -Wall])
+AM_SILENT_RULES([yes])
+AM_PROG_AR
+LT_INIT
+AC_PROG_CC
+AC_PROG_CXX
+AC_C_BIGENDIAN([AC_MSG_ERROR([probeseq needs a little-endian host: records are mapped in place (spec/format.md, section 1)])])
+
+# libtool -version-info current:revision:age for libpseq; see libformat/local.mk.
+AC_SUBST([PSEQ_LT_VERSION], [1:0:0])
+
+m4_define([pseq_need_pkg], [PKG_CHECK_MODULES([$1], [$2], [],
+  [AC_MSG_ERROR([$2 not found: install the Debian package $3 (apt-get install $3)])])])
+
+pseq_need_pkg([ZSTD], [libzstd >= 1.4.0], [libzstd-dev])
+pseq_need_pkg([XXHASH], [libxxhash >= 0.8.0], [libxxhash-dev])
+pseq_need_pkg([OPENEXR], [OpenEXR >= 3.1], [libopenexr-dev])
+pseq_need_pkg([IMATH], [Imath >= 3.1], [libimath-dev])
+pseq_need_pkg([OIIO], [OpenImageIO >= 2.2], [libopenimageio-dev])
+pseq_need_pkg([JANSSON], [jansson >= 2.10], [libjansson-dev])
+pseq_need_pkg([CAIRO], [cairo >= 1.14], [libcairo2-dev])
+pseq_need_pkg([CMOCKA], [cmocka >= 1.1], [libcmocka-dev])
+pseq_need_pkg([TBB], [tbb], [libtbb-dev])
+
+AX_PTHREAD([], [AC_MSG_ERROR([POSIX threads are required (libc6-dev)])])
+AC_SEARCH_LIBS([sqrt], [m])
+
+# OpenVDB ships no pkg-config file on Debian: check by a link test.
+AC_LANG_PUSH([C++])
+AC_CHECK_HEADER([boost/version.hpp], [],
+  [AC_MSG_ERROR([Boost headers not found: install the Debian package libboost-dev])])
+pseq_save_LIBS=$LIBS
+pseq_save_CXXFLAGS=$CXXFLAGS
+LIBS="-lopenvdb $TBB_LIBS $IMATH_LIBS $LIBS"
+CXXFLAGS="$CXXFLAGS $IMATH_CFLAGS $TBB_CFLAGS"
+AC_MSG_CHECKING([for OpenVDB])
+AC_LINK_IFELSE([AC_LANG_PROGRAM([[#include <openvdb/openvdb.h>]], [[openvdb::initialize();]])],
+  [AC_MSG_RESULT([yes])],
+  [AC_MSG_RESULT([no])
+   AC_MSG_ERROR([OpenVDB not found: install the Debian packages libopenvdb-dev libboost-dev libtbb-dev])])
+LIBS=$pseq_save_LIBS
+CXXFLAGS=$pseq_save_CXXFLAGS
+AC_LANG_POP([C++])
+AC_SUBST([OPENVDB_LIBS], ["-lopenvdb $TBB_LIBS $IMATH_LIBS"])
+
+# Switches.
+AC_ARG_ENABLE([werror], [AS_HELP_STRING([--enable-werror], [treat compiler warnings as errors])])
+AC_ARG_ENABLE([sanitizers], [AS_HELP_STRING([--enable-sanitizers], [build with AddressSanitizer and UndefinedBehaviorSanitizer])])
+AC_ARG_ENABLE([fuzzing], [AS_HELP_STRING([--enable-fuzzing], [build libFuzzer targets (needs CC=clang CXX=clang++)])])
+
+PSEQ_WARN_CFLAGS="-Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Wno-unused-parameter"
+PSEQ_WARN_CXXFLAGS="-Wall -Wextra -Wno-unused-parameter"
+AS_IF([test "x$enable_werror" = xyes], [
+  PSEQ_WARN_CFLAGS="$PSEQ_WARN_CFLAGS -Werror"
+  PSEQ_WARN_CXXFLAGS="$PSEQ_WARN_CXXFLAGS -Werror"])
+AC_SUBST([PSEQ_WARN_CFLAGS])
+AC_SUBST([PSEQ_WARN_CXXFLAGS])
+
+PSEQ_SAN_FLAGS=""
+AS_IF([test "x$enable_sanitizers" = xyes],
+  [PSEQ_SAN_FLAGS="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"])
+AC_SUBST([PSEQ_SAN_FLAGS])
+
+AM_CONDITIONAL([FUZZING], [test "x$enable_fuzzing" = xyes])
+AS_IF([test "x$enable_fuzzing" = xyes], [
+  AS_CASE([$CC], [*clang*], [], [AC_MSG_ERROR([--enable-fuzzing needs clang: ./configure CC=clang CXX=clang++ --enable-fuzzing])])])
+
+AC_PATH_PROG([PYTHON3_SYSTEM], [python3], [], [/usr/bin])
+AC_CONFIG_FILES([Makefile pseq.pc])
+AC_OUTPUT

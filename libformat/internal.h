@@ -1,0 +1,227 @@
+/* internal.h — what the files of libpseq share and nothing outside sees:
+ * the byte layout constants of spec/format.md, little-endian access,
+ * the allocator and limits, and the one error-reporting helper. Never installed. */
+#ifndef PSEQ_INTERNAL_H
+#define PSEQ_INTERNAL_H
+
+#include <stdarg.h>
+#include <stdint.h>
+#include <string.h>
+
+#include "pseq.h"
+#include "pseq_records.h"
+
+/* ---- spec/format.md §2: file header ---- */
+#define FILE_HEADER_SIZE 64
+static const uint8_t FILE_MAGIC[8] = { 0x89, 'P', 'S', 'Q', 0x0D, 0x0A, 0x1A, 0x0A };
+#define FH_MAGIC 0
+#define FH_MAJOR 8
+#define FH_MINOR 10
+#define FH_HEADER_SIZE 12
+#define FH_FLAGS 16
+#define FH_FILE_ID 24
+#define FH_CREATED_US 40
+#define FH_RESERVED 48
+#define FH_HASH 56
+
+/* ---- §3: records ---- */
+#define ALIGN 64u
+#define RECORD_HEADER_SIZE 64
+static const uint8_t RECORD_MAGIC[4] = { 'P', 'R', 'E', 'C' };
+#define RH_MAGIC 0
+#define RH_KIND 4
+#define RH_FLAGS 6
+#define RH_CODEC 8
+#define RH_RESERVED 9 /* 3 bytes */
+#define RH_CAMERA 12
+#define RH_FRAME 16
+#define RH_TIME 24
+#define RH_STORED 32
+#define RH_RAW 40
+#define RH_PAYLOAD_HASH 48
+#define RH_HASH 56
+
+/* ---- §8: index entries ---- */
+#define INDEX_ENTRY_SIZE 64
+#define IE_OFFSET 0
+#define IE_KIND 8
+#define IE_FLAGS 10
+#define IE_CODEC 12
+#define IE_CAMERA 16
+#define IE_FRAME 24
+#define IE_TIME 32
+#define IE_STORED 40
+#define IE_RAW 48
+#define IE_PAYLOAD_HASH 56
+
+/* ---- §8: footer ---- */
+#define FOOTER_SIZE 64
+static const uint8_t FOOTER_MAGIC[8] = { 'P', 'S', 'E', 'Q', 'E', 'N', 'D', '\n' };
+#define FT_INDEX_OFFSET 0
+#define FT_RECORD_COUNT 8
+#define FT_FILE_SIZE 16
+#define FT_HEADER_HASH 24
+#define FT_RESERVED 32
+#define FT_HASH 48
+#define FT_MAGIC 56
+
+static inline uint64_t pad64(uint64_t n)
+{
+    return (n + (ALIGN - 1)) & ~(uint64_t)(ALIGN - 1);
+}
+
+/* Little-endian access (the host is little-endian, checked by configure,
+ * but unaligned access goes through memcpy). */
+static inline uint16_t rd16(const uint8_t *p)
+{
+    uint16_t v;
+    memcpy(&v, p, 2);
+    return v;
+}
+static inline uint32_t rd32(const uint8_t *p)
+{
+    uint32_t v;
+    memcpy(&v, p, 4);
+    return v;
+}
+static inline uint64_t rd64(const uint8_t *p)
+{
+    uint64_t v;
+    memcpy(&v, p, 8);
+    return v;
+}
+static inline int64_t rdi64(const uint8_t *p)
+{
+    int64_t v;
+    memcpy(&v, p, 8);
+    return v;
+}
+static inline double rdf64(const uint8_t *p)
+{
+    double v;
+    memcpy(&v, p, 8);
+    return v;
+}
+static inline void wr16(uint8_t *p, uint16_t v) { memcpy(p, &v, 2); }
+static inline void wr32(uint8_t *p, uint32_t v) { memcpy(p, &v, 4); }
+static inline void wr64(uint8_t *p, uint64_t v) { memcpy(p, &v, 8); }
+static inline void wri64(uint8_t *p, int64_t v) { memcpy(p, &v, 8); }
+static inline void wrf64(uint8_t *p, double v) { memcpy(p, &v, 8); }
+
+/* ---- the allocator and limits every handle carries ---- */
+typedef struct pseq_context {
+    void *(*alloc)(void *user, size_t n);
+    void (*free)(void *user, void *p);
+    void *user;
+    uint64_t max_record_bytes;
+    uint64_t max_records;
+    uint32_t max_image_side;
+    uint32_t max_items;
+} pseq_context_t;
+
+#define DEFAULT_MAX_RECORD_BYTES (64ull << 30)
+#define DEFAULT_MAX_RECORDS (1ull << 26)
+#define DEFAULT_MAX_IMAGE_SIDE 32768u
+#define DEFAULT_MAX_ITEMS (1u << 24)
+
+/* Fill ctx from init (NULL: defaults); PSEQ_ERR_INVALID_ARGUMENT if init's
+ * size field is wrong. */
+pseq_result_t context_init(pseq_context_t *ctx, const pseq_init_t *init);
+void *ctx_alloc(const pseq_context_t *ctx, size_t n);
+void *ctx_calloc(const pseq_context_t *ctx, size_t n);
+void ctx_free(const pseq_context_t *ctx, void *p);
+char *ctx_strdup(const pseq_context_t *ctx, const char *s);
+
+/* Format a message into buf (size MESSAGE_SIZE) and return code. */
+#define MESSAGE_SIZE 512
+pseq_result_t report(char *buf, pseq_result_t code, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
+/* ---- a decoded record header (§3) ---- */
+typedef struct record_header {
+    uint16_t kind, flags;
+    uint8_t codec;
+    uint32_t camera;
+    int64_t frame, time_us;
+    uint64_t stored_size, raw_size, payload_hash;
+} record_header_t;
+
+/* Decode and check the 64 bytes at p: magic, header hash, reserved bytes,
+ * codec, sizes against limits. On failure writes a message (without offset). */
+pseq_result_t record_header_decode(const uint8_t *p, const pseq_context_t *ctx, record_header_t *h,
+                                   char *msg);
+void record_header_encode(const record_header_t *h, uint8_t out[RECORD_HEADER_SIZE]);
+
+/* XXH3-64 of the stored payload and its zero padding, as in §3. */
+uint64_t payload_hash(const uint8_t *payload, uint64_t stored_size);
+
+/* Decompress a zstd payload into dst of exactly raw_size bytes. */
+pseq_result_t zstd_decode(const pseq_context_t *ctx, const void *src, size_t stored, void *dst,
+                          size_t raw_size, char *msg);
+
+/* ---- sequential walking (§10), shared by verify, recover and scan-open ---- */
+typedef struct walk_item {
+    uint64_t offset;        /* of the record header, or of the damaged region */
+    record_header_t header; /* valid when code == PSEQ_OK or code is a payload problem */
+    pseq_result_t code;     /* PSEQ_OK: intact record */
+    int header_ok;          /* the header itself was intact */
+    uint64_t skipped;       /* bytes passed over to reach the next record (damage) */
+    char message[MESSAGE_SIZE];
+} walk_item_t;
+
+/* Called for each record found (intact or damaged); return non-zero to stop. */
+typedef int (*walk_fn)(void *user, const walk_item_t *item, const uint8_t *payload);
+
+/* Walk records from FILE_HEADER_SIZE up to `end`. After a damaged header it
+ * resynchronises at the next 64-byte boundary holding a valid record header.
+ * Checks payload hashes when check_payloads. */
+void walk_records(const pseq_context_t *ctx, const uint8_t *map, uint64_t end, int check_payloads,
+                  walk_fn fn, void *user);
+
+/* Validate the file header at map[0..63]; returns code with message. */
+pseq_result_t file_header_check(const uint8_t *map, uint64_t size, uint16_t *major, uint16_t *minor,
+                                char *msg);
+
+/* Validate the footer and locate the index: on success *index_offset and
+ * *record_count are set. */
+pseq_result_t footer_check(const uint8_t *map, uint64_t size, uint64_t *index_offset,
+                           uint64_t *record_count, char *msg);
+
+/* Check the footer, the index record and every entry (§8), and return the
+ * entries in file order (allocated with ctx; *records NULL when *count is 0
+ * is not guaranteed: always free it). */
+pseq_result_t index_load(const pseq_context_t *ctx, const uint8_t *map, uint64_t size,
+                         pseq_record_info_t **records, size_t *count, uint64_t *index_offset, char *msg);
+
+/* Decode one 64-byte index entry into info; check reserved bytes. */
+pseq_result_t index_entry_decode(const uint8_t *p, pseq_record_info_t *info);
+void index_entry_encode(const pseq_record_info_t *info, uint8_t out[INDEX_ENTRY_SIZE]);
+
+/* Typed-layout helpers for rec_*.c. */
+pseq_result_t payload_check_fixed(const pseq_payload_t *p, uint32_t min_fixed, uint32_t *fixed);
+/* A region [off, off+len) of the payload: inside, 64-aligned when required. */
+int payload_region_ok(const pseq_payload_t *p, uint64_t off, uint64_t len, int aligned);
+
+/* Encode-and-append for typed writers: the fixed part plus up to 4 regions,
+ * each placed at its 64-aligned offset. */
+typedef struct layout_part {
+    const void *data;
+    uint64_t size;
+    uint64_t offset; /* filled by layout_place */
+} layout_part_t;
+/* Place parts after a fixed part of `fixed` bytes; returns the total payload size. */
+uint64_t layout_place(uint64_t fixed, layout_part_t *parts, size_t count, int aligned);
+pseq_result_t layout_append(pseq_writer_t *w, const pseq_record_header_t *h, const uint8_t *fixed,
+                            uint64_t fixed_size, const layout_part_t *parts, size_t count);
+
+/* Check a record's payload against its kind's typed layout, and the record
+ * header's camera/frame/time against the payload (rec_any.c). */
+pseq_result_t typed_check(uint16_t kind, const record_header_t *h, const pseq_payload_t *p,
+                          const pseq_context_t *ctx, char *msg);
+
+/* Writer internals used by recover and copy. */
+pseq_result_t writer_append_stored(pseq_writer_t *w, const record_header_t *h, const uint8_t *stored);
+const pseq_context_t *reader_context(const pseq_reader_t *r);
+const uint8_t *reader_map(const pseq_reader_t *r, uint64_t *size);
+
+#endif /* PSEQ_INTERNAL_H */

@@ -1,0 +1,37 @@
+# libformat/: libpseq, the container library (spec/format.md). Depends only
+# on zstd and xxhash. Symbols are hidden unless marked PSEQ_EXPORT.
+lib_LTLIBRARIES += libpseq.la
+libpseq_la_SOURCES = \
+	libformat/internal.h \
+	libformat/error.c \
+	libformat/context.c \
+	libformat/layout.c \
+	libformat/index.c \
+	libformat/writer.c \
+	libformat/reader.c \
+	libformat/walk.c \
+	libformat/verify.c \
+	libformat/recover.c \
+	libformat/rec_layout.c \
+	libformat/rec_kv.c \
+	libformat/rec_camera.c \
+	libformat/rec_calibration.c \
+	libformat/rec_raw_frame.c \
+	libformat/rec_tracking.c \
+	libformat/rec_probe.c \
+	libformat/rec_gap.c \
+	libformat/rec_any.c \
+	libformat/pixel.c \
+	libformat/mapping.c
+libpseq_la_CPPFLAGS = $(AM_CPPFLAGS) -DPSEQ_BUILDING_LIBRARY
+libpseq_la_CFLAGS = $(AM_CFLAGS) -fvisibility=hidden $(ZSTD_CFLAGS) $(XXHASH_CFLAGS)
+libpseq_la_LIBADD = $(ZSTD_LIBS) $(XXHASH_LIBS) -lm
+# current:revision:age — bump per libtool's rules when the ABI changes.
+libpseq_la_LDFLAGS = -version-info $(PSEQ_LT_VERSION) -no-undefined
+
+pkginclude_HEADERS += \
+	libformat/pseq.h \
+	libformat/pseq_records.h \
+	libformat/pseq_mapping.h \
+	libformat/pseq_pixel.h \
+	libformat/pseq_math.h

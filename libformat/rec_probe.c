@@ -1,0 +1,196 @@
+/* rec_probe.c — probe records and probe volumes (spec/format.md §6.7, §6.8). */
+#include <math.h>
+
+#include "internal.h"
+
+#define PROBE_FIXED 192
+#define VOLUME_FIXED 256
+#define ENTRY_BYTES 72
+
+size_t pseq_pixel_bytes(uint32_t pixel_type, uint32_t channels, uint64_t pixel_count)
+{
+    switch (pixel_type) {
+    case PSEQ_PIXEL_HALF: return (size_t)(pixel_count * channels * 2);
+    case PSEQ_PIXEL_FLOAT: return (size_t)(pixel_count * channels * 4);
+    case PSEQ_PIXEL_RGB9E5:
+    case PSEQ_PIXEL_RGBE: return channels == 3 ? (size_t)(pixel_count * 4) : 0;
+    }
+    return 0;
+}
+
+static int valid_mapping(uint32_t m)
+{
+    return m >= PSEQ_MAP_LATLONG && m <= PSEQ_MAP_MIRROR_BALL;
+}
+
+static int valid_pixels(uint32_t type, uint32_t channels)
+{
+    if (channels == 0 || channels > 4)
+        return 0;
+    return pseq_pixel_bytes(type, channels, 1) != 0;
+}
+
+pseq_result_t pseq_write_probe(pseq_writer_t *w, const pseq_probe_t *pr)
+{
+    if (!w || !pr || !pr->pixels || pr->width == 0 || pr->height == 0 || !valid_mapping(pr->mapping) ||
+        !valid_pixels(pr->pixel_type, pr->channels))
+        return PSEQ_ERR_INVALID_ARGUMENT;
+    layout_part_t part = { pr->pixels, pseq_pixel_bytes(pr->pixel_type, pr->channels, (uint64_t)pr->width * pr->height), 0 };
+    layout_place(PROBE_FIXED, &part, 1, 1);
+    uint8_t f[PROBE_FIXED] = { 0 };
+    wr32(f + 0, PROBE_FIXED);
+    wr32(f + 4, pr->camera);
+    wri64(f + 8, pr->frame);
+    wri64(f + 16, pr->time_us);
+    wr32(f + 24, pr->mapping);
+    wr32(f + 28, pr->width);
+    wr32(f + 32, pr->height);
+    wr32(f + 36, pr->channels);
+    wr32(f + 40, pr->pixel_type);
+    wr32(f + 44, pr->flags);
+    for (int k = 0; k < 3; k++)
+        wrf64(f + 48 + 8 * k, pr->position[k]);
+    for (int k = 0; k < 4; k++)
+        wrf64(f + 72 + 8 * k, pr->orientation[k]);
+    wrf64(f + 104, pr->axis_z);
+    wr64(f + 112, part.offset);
+    wr64(f + 120, part.size);
+    pseq_record_header_t h = PSEQ_RECORD_HEADER(PSEQ_KIND_PROBE);
+    h.camera = pr->camera;
+    h.frame = pr->frame;
+    h.time_us = pr->time_us;
+    h.flags = (pr->flags & PSEQ_PROBE_GROUND_TRUTH) ? PSEQ_RECORD_GROUND_TRUTH : 0;
+    return layout_append(w, &h, f, sizeof f, &part, 1);
+}
+
+pseq_result_t pseq_parse_probe(const pseq_payload_t *p, pseq_probe_t *pr)
+{
+    uint32_t fixed;
+    if (!pr)
+        return PSEQ_ERR_INVALID_ARGUMENT;
+    pseq_result_t rc = payload_check_fixed(p, PROBE_FIXED, &fixed);
+    if (rc)
+        return rc;
+    const uint8_t *d = p->data;
+    memset(pr, 0, sizeof *pr);
+    pr->camera = rd32(d + 4);
+    pr->frame = rdi64(d + 8);
+    pr->time_us = rdi64(d + 16);
+    pr->mapping = rd32(d + 24);
+    pr->width = rd32(d + 28);
+    pr->height = rd32(d + 32);
+    pr->channels = rd32(d + 36);
+    pr->pixel_type = rd32(d + 40);
+    pr->flags = rd32(d + 44);
+    for (int k = 0; k < 3; k++)
+        pr->position[k] = rdf64(d + 48 + 8 * k);
+    for (int k = 0; k < 4; k++)
+        pr->orientation[k] = rdf64(d + 72 + 8 * k);
+    pr->axis_z = rdf64(d + 104);
+    uint64_t off = rd64(d + 112), len = rd64(d + 120);
+    if (pr->width == 0 || pr->height == 0 || !valid_mapping(pr->mapping) ||
+        !valid_pixels(pr->pixel_type, pr->channels))
+        return PSEQ_ERR_CORRUPT;
+    uint64_t want = (uint64_t)pr->width * pr->height;
+    if (want > p->size || len != pseq_pixel_bytes(pr->pixel_type, pr->channels, want) || off < fixed ||
+        !payload_region_ok(p, off, len, 1))
+        return PSEQ_ERR_CORRUPT;
+    pr->pixels = d + off;
+    return PSEQ_OK;
+}
+
+size_t pseq_volume_slice_bytes(const pseq_volume_t *v)
+{
+    return pseq_pixel_bytes(v->pixel_type, v->channels, (uint64_t)v->width * v->height);
+}
+
+pseq_result_t pseq_write_volume(pseq_writer_t *w, const pseq_volume_t *v, int codec)
+{
+    if (!w || !v || !v->entries || !v->pixels || v->count == 0 || v->width == 0 || v->height == 0 ||
+        !valid_mapping(v->mapping) || !valid_pixels(v->pixel_type, v->channels))
+        return PSEQ_ERR_INVALID_ARGUMENT;
+    for (uint32_t k = 1; k < v->count; k++)
+        if (!(v->entries[k].z > v->entries[k - 1].z))
+            return PSEQ_ERR_INVALID_ARGUMENT;
+    layout_part_t parts[2] = {
+        { v->entries, (uint64_t)v->count * ENTRY_BYTES, 0 },
+        { v->pixels, (uint64_t)pseq_volume_slice_bytes(v) * v->count, 0 },
+    };
+    layout_place(VOLUME_FIXED, parts, 2, 1);
+    uint8_t f[VOLUME_FIXED] = { 0 };
+    wr32(f + 0, VOLUME_FIXED);
+    wr32(f + 4, v->mapping);
+    wr32(f + 8, v->width);
+    wr32(f + 12, v->height);
+    wr32(f + 16, v->channels);
+    wr32(f + 20, v->pixel_type);
+    wr32(f + 24, v->count);
+    wr32(f + 28, v->sphere.viewing);
+    for (int k = 0; k < 3; k++) {
+        wrf64(f + 32 + 8 * k, v->axis_origin[k]);
+        wrf64(f + 56 + 8 * k, v->axis_direction[k]);
+    }
+    wrf64(f + 80, v->sphere.center_px[0]);
+    wrf64(f + 88, v->sphere.center_px[1]);
+    wrf64(f + 96, v->sphere.radius_px);
+    wrf64(f + 104, v->sphere.radius_m);
+    wrf64(f + 112, v->sphere.distance_m);
+    wrf64(f + 120, v->sphere.rim_exclude);
+    wr64(f + 128, parts[0].offset);
+    wr64(f + 136, parts[1].offset);
+    wr64(f + 144, parts[1].size);
+    pseq_record_header_t h = PSEQ_RECORD_HEADER(PSEQ_KIND_VOLUME);
+    h.codec = codec < 0 ? PSEQ_CODEC_NONE : codec;
+    return layout_append(w, &h, f, sizeof f, parts, 2);
+}
+
+pseq_result_t pseq_parse_volume(const pseq_payload_t *p, pseq_volume_t *v)
+{
+    uint32_t fixed;
+    if (!v)
+        return PSEQ_ERR_INVALID_ARGUMENT;
+    pseq_result_t rc = payload_check_fixed(p, VOLUME_FIXED, &fixed);
+    if (rc)
+        return rc;
+    const uint8_t *d = p->data;
+    memset(v, 0, sizeof *v);
+    v->mapping = rd32(d + 4);
+    v->width = rd32(d + 8);
+    v->height = rd32(d + 12);
+    v->channels = rd32(d + 16);
+    v->pixel_type = rd32(d + 20);
+    v->count = rd32(d + 24);
+    v->sphere.viewing = rd32(d + 28);
+    for (int k = 0; k < 3; k++) {
+        v->axis_origin[k] = rdf64(d + 32 + 8 * k);
+        v->axis_direction[k] = rdf64(d + 56 + 8 * k);
+    }
+    v->sphere.center_px[0] = rdf64(d + 80);
+    v->sphere.center_px[1] = rdf64(d + 88);
+    v->sphere.radius_px = rdf64(d + 96);
+    v->sphere.radius_m = rdf64(d + 104);
+    v->sphere.distance_m = rdf64(d + 112);
+    v->sphere.rim_exclude = rdf64(d + 120);
+    uint64_t e_off = rd64(d + 128), px_off = rd64(d + 136), px_len = rd64(d + 144);
+    if (v->count == 0 || v->width == 0 || v->height == 0 || !valid_mapping(v->mapping) ||
+        !valid_pixels(v->pixel_type, v->channels) || v->sphere.viewing > PSEQ_VIEW_PERSPECTIVE)
+        return PSEQ_ERR_CORRUPT;
+    uint64_t pixels = (uint64_t)v->width * v->height;
+    if (pixels > p->size || v->count > p->size / ENTRY_BYTES)
+        return PSEQ_ERR_CORRUPT;
+    uint64_t slice = pseq_pixel_bytes(v->pixel_type, v->channels, pixels);
+    if (e_off < fixed || !payload_region_ok(p, e_off, (uint64_t)v->count * ENTRY_BYTES, 1) || px_off < fixed ||
+        slice > p->size || px_len != slice * v->count || !payload_region_ok(p, px_off, px_len, 1) ||
+        (px_off < e_off + (uint64_t)v->count * ENTRY_BYTES && e_off < px_off + px_len))
+        return PSEQ_ERR_CORRUPT;
+    v->entries = (const pseq_volume_entry_t *)(const void *)(d + e_off);
+    v->pixels = d + px_off;
+    double len = sqrt(v->axis_direction[0] * v->axis_direction[0] + v->axis_direction[1] * v->axis_direction[1] +
+                      v->axis_direction[2] * v->axis_direction[2]);
+    if (!(fabs(len - 1) < 1e-6))
+        return PSEQ_ERR_CORRUPT;
+    for (uint32_t k = 0; k < v->count; k++)
+        if (!isfinite(v->entries[k].z) || (k > 0 && !(v->entries[k].z > v->entries[k - 1].z)))
+            return PSEQ_ERR_CORRUPT;
+    return PSEQ_OK;
+}

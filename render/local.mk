@@ -1,0 +1,1 @@
+# render/: see DESIGN.md; sources are added here as they land.

@@ -1,0 +1,1 @@
+# tests/assemble.mk: tests of assemble (added as the work lands).

@@ -1,0 +1,1 @@
+# tests/capture.mk: tests of capture (added as the work lands).

@@ -1,0 +1,1 @@
+# tests/export.mk: tests of export (added as the work lands).

@@ -1,0 +1,1 @@
+# tests/render.mk: tests of render (added as the work lands).

@@ -1,0 +1,108 @@
+/* cli.c — the shared voice of the pseq subcommands (see cli.h). */
+#include "cli.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+const char *cli_command = "pseq";
+
+static void vreport(const char *fmt, va_list ap)
+{
+    fprintf(stderr, "pseq %s: ", cli_command);
+    vfprintf(stderr, fmt, ap);
+    fputc('\n', stderr);
+}
+
+void cli_error(const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vreport(fmt, ap);
+    va_end(ap);
+}
+
+void cli_warn(const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vreport(fmt, ap);
+    va_end(ap);
+}
+
+int cli_usage_error(const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vreport(fmt, ap);
+    va_end(ap);
+    fprintf(stderr, "try 'pseq %s --help'\n", cli_command);
+    return CLI_USAGE;
+}
+
+int cli_fail(const char *path, pseq_result_t code, const char *message)
+{
+    if (message && *message)
+        cli_error("%s: %s", path, message);
+    else
+        cli_error("%s: %s", path, pseq_strerror(code));
+    return CLI_FAILED;
+}
+
+int cli_parse_int(const char *text, const char *what, long long min, long long max, long long *out)
+{
+    char *end = NULL;
+    errno = 0;
+    long long v = strtoll(text, &end, 0);
+    if (errno || end == text || *end || v < min || v > max) {
+        cli_error("%s: '%s' is not a whole number from %lld to %lld", what, text, min, max);
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+int cli_parse_double(const char *text, const char *what, double min, double max, double *out)
+{
+    char *end = NULL;
+    errno = 0;
+    double v = strtod(text, &end);
+    if (errno || end == text || *end || !isfinite(v) || v < min || v > max) {
+        cli_error("%s: '%s' is not a number from %g to %g", what, text, min, max);
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+int cli_is_help(const char *arg)
+{
+    return strcmp(arg, "-h") == 0 || strcmp(arg, "--help") == 0;
+}
+
+static int progress_shown;
+
+void cli_progress(const char *label, uint64_t done, uint64_t total)
+{
+    if (!isatty(STDERR_FILENO) || getenv("PSEQ_QUIET"))
+        return;
+    int width = 30;
+    int filled = total ? (int)(width * (double)done / (double)total) : 0;
+    if (filled > width)
+        filled = width;
+    fprintf(stderr, "\r%s [%.*s%*s] %llu/%llu", label, filled, "##############################",
+            width - filled, "", (unsigned long long)done, (unsigned long long)total);
+    fflush(stderr);
+    progress_shown = 1;
+}
+
+void cli_progress_done(void)
+{
+    if (progress_shown) {
+        fputc('\n', stderr);
+        progress_shown = 0;
+    }
+}

@@ -1,0 +1,51 @@
+/* cli.h — what every pseq subcommand shares: one error voice, exit codes,
+ * and small parsing helpers. Errors are one line on stderr:
+ *   pseq <command>: <file>: <problem>
+ */
+#ifndef PSEQ_CLI_H
+#define PSEQ_CLI_H
+
+#include <stdarg.h>
+#include <stdint.h>
+
+#include "pseq.h"
+
+/* Exit codes of every subcommand. */
+enum {
+    CLI_OK = 0,      /* done */
+    CLI_FAILED = 1,  /* bad data, failed I/O, or a check that found problems */
+    CLI_USAGE = 2    /* wrong arguments */
+};
+
+/* Name of the running subcommand ("info"), set by the dispatcher. */
+extern const char *cli_command;
+
+/* Print "pseq <command>: <formatted>" and a newline on stderr. */
+void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+/* Print a note on stderr in the same voice (warnings, progress summaries). */
+void cli_warn(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+/* Usage error: the message, then "try 'pseq <command> --help'"; returns CLI_USAGE. */
+int cli_usage_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+
+/* Report a libpseq failure on `path`, preferring the handle's message. Returns CLI_FAILED. */
+int cli_fail(const char *path, pseq_result_t code, const char *message);
+
+/* Strict number parsing: the whole string must be a number in range.
+ * Return 0 on success, -1 (after cli_error naming `what`) otherwise. */
+int cli_parse_int(const char *text, const char *what, long long min, long long max, long long *out);
+int cli_parse_double(const char *text, const char *what, double min, double max, double *out);
+
+/* True when `arg` is "-h" or "--help". */
+int cli_is_help(const char *arg);
+
+/* Progress on a terminal (stderr is a tty and not quiet): a single line
+ * redrawn in place. cli_progress_done ends it. Silent otherwise. */
+void cli_progress(const char *label, uint64_t done, uint64_t total);
+void cli_progress_done(void);
+
+/* Every subcommand's entry point, from the table. */
+#define PSEQ_COMMAND(name, fn, summary) int fn(int argc, char **argv);
+#include "commands.h"
+#undef PSEQ_COMMAND
+
+#endif /* PSEQ_CLI_H */

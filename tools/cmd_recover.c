@@ -1,0 +1,62 @@
+/* cmd_recover.c — `pseq recover IN OUT`: write a valid container holding
+ * every intact record of IN, and report what was dropped. IN is only read. */
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+#include "pseq.h"
+
+static const char usage[] =
+    "usage: pseq recover [--force] IN OUT\n"
+    "\n"
+    "Rebuild a container whose writer died (a .partial file) or that is damaged:\n"
+    "every intact record of IN is copied to OUT, in order, with a new index and\n"
+    "footer; damaged and incomplete records are listed and left out. IN is never\n"
+    "modified; OUT appears only when complete.\n"
+    "\n"
+    "  --force   replace OUT if it exists\n";
+
+static void print_dropped(void *user, const pseq_problem_t *p)
+{
+    const char *path = user;
+    fprintf(stderr, "pseq recover: %s: offset %llu: %s\n", path, (unsigned long long)p->offset, p->message);
+}
+
+int cmd_recover(int argc, char **argv)
+{
+    const char *in = NULL, *out = NULL;
+    int force = 0;
+    for (int i = 1; i < argc; i++) {
+        if (cli_is_help(argv[i])) {
+            fputs(usage, stdout);
+            return CLI_OK;
+        } else if (strcmp(argv[i], "--force") == 0) {
+            force = 1;
+        } else if (argv[i][0] == '-' && argv[i][1]) {
+            return cli_usage_error("unknown option '%s'", argv[i]);
+        } else if (!in) {
+            in = argv[i];
+        } else if (!out) {
+            out = argv[i];
+        } else {
+            return cli_usage_error("too many arguments");
+        }
+    }
+    if (!in || !out)
+        return cli_usage_error("IN and OUT are both needed");
+    if (strcmp(in, out) == 0)
+        return cli_usage_error("OUT must differ from IN (IN is never modified)");
+    pseq_writer_options_t opt = PSEQ_WRITER_OPTIONS;
+    if (force)
+        opt.flags |= PSEQ_WRITE_OVERWRITE;
+    pseq_recover_report_t rep;
+    pseq_result_t rc = pseq_recover(in, out, NULL, &opt, print_dropped, (void *)in, &rep);
+    if (rc) {
+        cli_error("%s: nothing written to %s (%s)", in, out, pseq_strerror(rc));
+        return CLI_FAILED;
+    }
+    printf("%s: kept %llu records, dropped %llu (%llu of %llu bytes not carried over)\n", out,
+           (unsigned long long)rep.kept, (unsigned long long)rep.dropped, (unsigned long long)rep.dropped_bytes,
+           (unsigned long long)rep.input_bytes);
+    return CLI_OK;
+}

@@ -1,0 +1,14 @@
+# tools/: the pseq front end, one subcommand per file (commands.h lists them).
+bin_PROGRAMS += pseq
+pseq_SOURCES = \
+	tools/pseq.c \
+	tools/commands.h \
+	tools/cli.c \
+	tools/cli.h \
+	tools/cmd_info.c \
+	tools/cmd_verify.c \
+	tools/cmd_recover.c
+pseq_CFLAGS = $(AM_CFLAGS) $(JANSSON_CFLAGS)
+pseq_LDADD = libpseq.la $(JANSSON_LIBS) $(PTHREAD_LIBS) -lm
+# Link libpseq statically into the tool so the build tree needs no wrapper.
+pseq_LDFLAGS = $(AM_LDFLAGS) -static
