@@ -33,10 +33,16 @@ AM_TESTS_ENVIRONMENT = \
 TEST_EXTENSIONS = .sh
 SH_LOG_COMPILER = $(SHELL)
 
+# Libraries each area links into the pseq tool, in link order (an area's
+# library before the ones it uses); each area's local.mk sets its own.
+RENDER_LIBS =
+EXPORT_LIBS =
+CAPTURE_LIBS =
+
 include libformat/local.mk
+include tools/local.mk
 include capture/local.mk
 include render/local.mk
-include tools/local.mk
 include tests/local.mk
 
 EXTRA_DIST += README.md spec setup.sh .ci/run data

@@ -38,6 +38,11 @@ static int on_record(void *user, const walk_item_t *it, const uint8_t *payload)
 {
     struct recover *rv = user;
     const char *name = it->header_ok ? pseq_kind_name(it->header.kind) : NULL;
+    if (it->code && it->header_ok && it->header.kind == PSEQ_KIND_INDEX) {
+        /* An unfinished index is not data: it is rebuilt either way. */
+        rv->rep->dropped_bytes += it->skipped;
+        return 0;
+    }
     if (it->code) {
         rv->rep->dropped++;
         rv->rep->dropped_bytes += it->skipped ? it->skipped : RECORD_HEADER_SIZE + pad64(it->header.stored_size);

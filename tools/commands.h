@@ -1,6 +1,18 @@
 /* commands.h — the table of pseq subcommands, one line each:
  * PSEQ_COMMAND(name, function, one-line summary). The function lives in
  * tools/cmd_<name>.c and takes (argc, argv) with argv[0] the command name. */
+
+/* the container (libformat/) */
 PSEQ_COMMAND("info", cmd_info, "show what a container holds")
 PSEQ_COMMAND("verify", cmd_verify, "check every checksum and structural rule")
 PSEQ_COMMAND("recover", cmd_recover, "rebuild a damaged or unfinished container")
+
+/* capture: sensor model, simulator, recorder, importers (capture/) */
+
+/* assembly and calibration (capture/) */
+
+/* rendering (render/) */
+
+/* export and conversion */
+
+/* the end-to-end demo */

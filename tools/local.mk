@@ -1,5 +1,6 @@
 # tools/: the pseq front end, one subcommand per file (commands.h lists them).
 bin_PROGRAMS += pseq
+# Areas add their subcommands with `pseq_SOURCES += tools/cmd_....c` in their own local.mk.
 pseq_SOURCES = \
 	tools/pseq.c \
 	tools/commands.h \
@@ -9,6 +10,6 @@ pseq_SOURCES = \
 	tools/cmd_verify.c \
 	tools/cmd_recover.c
 pseq_CFLAGS = $(AM_CFLAGS) $(JANSSON_CFLAGS)
-pseq_LDADD = libpseq.la $(JANSSON_LIBS) $(PTHREAD_LIBS) -lm
+pseq_LDADD = $(RENDER_LIBS) $(EXPORT_LIBS) $(CAPTURE_LIBS) libpseq.la $(JANSSON_LIBS) $(PTHREAD_LIBS) -lm
 # Link libpseq statically into the tool so the build tree needs no wrapper.
 pseq_LDFLAGS = $(AM_LDFLAGS) -static
