@@ -1,15 +1,15 @@
 # tests/: unit tests (cmocka), CLI tests (sh), golden files, fuzz targets and
 # benchmarks. Each area keeps its own fragment.
-TEST_CFLAGS = $(AM_CFLAGS) $(CMOCKA_CFLAGS)
+TESTCFLAGS = $(AM_CFLAGS) $(CMOCKA_CFLAGS)
 TEST_LIBS = libpseq.la $(CMOCKA_LIBS) -lm
-TEST_LDFLAGS = $(AM_LDFLAGS) -static
+TESTLDFLAGS = $(AM_LDFLAGS) -static
 
 # Benchmarks: built and run by `make bench`, never by `make check`. An area
-# adds `BENCH_PROGRAMS += tests/bench/bench-x` and `EXTRA_PROGRAMS += ...`.
-BENCH_PROGRAMS =
+# adds `BENCHMARKS += tests/bench/bench-x` and `EXTRA_PROGRAMS += ...`.
+BENCHMARKS =
 EXTRA_PROGRAMS =
-bench: $(BENCH_PROGRAMS) pseq$(EXEEXT)
-	@for b in $(BENCH_PROGRAMS); do echo "== $$b"; ./$$b || exit 1; done
+bench: $(BENCHMARKS) pseq$(EXEEXT)
+	@for b in $(BENCHMARKS); do echo "== $$b"; ./$$b || exit 1; done
 .PHONY: bench
 
 # Fuzz targets: tests/fuzz/fuzz-NAME.c defines LLVMFuzzerTestOneInput. With
@@ -19,15 +19,15 @@ bench: $(BENCH_PROGRAMS) pseq$(EXEEXT)
 # its target to FUZZ_TARGETS and writes the _SOURCES/_LDADD lines.
 FUZZ_TARGETS =
 if FUZZING
-FUZZ_CFLAGS = $(AM_CFLAGS) -fsanitize=fuzzer,address,undefined
-FUZZ_LDFLAGS = $(AM_LDFLAGS) -static -fsanitize=fuzzer,address,undefined
+FUZZCFLAGS = $(AM_CFLAGS) -fsanitize=fuzzer,address,undefined
+FUZZLDFLAGS = $(AM_LDFLAGS) -static -fsanitize=fuzzer,address,undefined
 FUZZ_DRIVER =
 else
-FUZZ_CFLAGS = $(AM_CFLAGS)
-FUZZ_LDFLAGS = $(AM_LDFLAGS) -static
+FUZZCFLAGS = $(AM_CFLAGS)
+FUZZLDFLAGS = $(AM_LDFLAGS) -static
 FUZZ_DRIVER = tests/fuzz/replay.c
 endif
-EXTRA_DIST += tests/fuzz/corpus tests/fuzz/run-fuzzers tests/files tests/cli
+EXTRA_DIST += tests/fuzz/replay.c
 
 include tests/format.mk
 include tests/capture.mk
