@@ -33,11 +33,9 @@ AM_TESTS_ENVIRONMENT = \
 TEST_EXTENSIONS = .sh
 SH_LOG_COMPILER = $(SHELL)
 
-# Libraries each area links into the pseq tool, in link order (an area's
-# library before the ones it uses); each area's local.mk sets its own.
-RENDER_LIBS =
-EXPORT_LIBS =
-CAPTURE_LIBS =
+# Each area's local.mk sets the libraries it links into the pseq tool:
+# RENDER_LIBS, EXPORT_LIBS (libformat/local.mk), CAPTURE_LIBS; tools/local.mk
+# links them in that order, before libpseq.
 
 include libformat/local.mk
 include tools/local.mk

@@ -35,3 +35,6 @@ pkginclude_HEADERS += \
 	libformat/pseq_mapping.h \
 	libformat/pseq_pixel.h \
 	libformat/pseq_math.h
+
+# The exporters (OpenEXR, OpenVDB) will live in their own library beside libpseq.
+EXPORT_LIBS =

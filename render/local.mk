@@ -1,1 +1,2 @@
-# render/: see DESIGN.md; sources are added here as they land.
+# render/: light lookups (environment, environment1D), sampling, the renderer.
+RENDER_LIBS =

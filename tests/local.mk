@@ -30,6 +30,7 @@ endif
 EXTRA_DIST += tests/fuzz/replay.c
 
 include tests/format.mk
+include tests/geometry.mk
 include tests/capture.mk
 include tests/assemble.mk
 include tests/render.mk

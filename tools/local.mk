@@ -13,3 +13,5 @@ pseq_CFLAGS = $(AM_CFLAGS) $(JANSSON_CFLAGS)
 pseq_LDADD = $(RENDER_LIBS) $(EXPORT_LIBS) $(CAPTURE_LIBS) libpseq.la $(JANSSON_LIBS) $(PTHREAD_LIBS) -lm
 # Link libpseq statically into the tool so the build tree needs no wrapper.
 pseq_LDFLAGS = $(AM_LDFLAGS) -static
+# Area libraries hold C++ (OpenImageIO, OpenVDB shims): link with the C++ driver.
+nodist_EXTRA_pseq_SOURCES = tools/link-as-cxx.cc

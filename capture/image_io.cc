@@ -1,0 +1,137 @@
+// image_io.cc — OpenImageIO behind the C header image_io.h. Every entry
+// point catches all exceptions and returns a result code.
+#include "image_io.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+using namespace OIIO;
+
+static pseq_result_t say(char *message, pseq_result_t code, const std::string &text)
+{
+    if (message)
+        std::snprintf(message, 512, "%s", text.c_str());
+    return code;
+}
+
+static float srgb_encode(float v)
+{
+    if (!(v > 0))
+        return 0;
+    if (v >= 1)
+        return 1;
+    return v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1 / 2.4f) - 0.055f;
+}
+
+extern "C" pseq_result_t pseq_image_read(const char *path, uint32_t want_channels, uint32_t max_side,
+                                         pseq_image_t *image, char message[512])
+{
+    try {
+        std::memset(image, 0, sizeof *image);
+        auto in = ImageInput::open(path);
+        if (!in)
+            return say(message, PSEQ_ERR_IO, std::string(path) + ": " + OIIO::geterror());
+        const ImageSpec &spec = in->spec();
+        if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 || (uint32_t)spec.width > max_side ||
+            (uint32_t)spec.height > max_side)
+            return say(message, PSEQ_ERR_LIMIT,
+                       std::string(path) + ": image of " + std::to_string(spec.width) + "x" +
+                           std::to_string(spec.height) + " exceeds the limit of " + std::to_string(max_side));
+        uint32_t w = (uint32_t)spec.width, h = (uint32_t)spec.height, nc = (uint32_t)spec.nchannels;
+        std::vector<float> all((size_t)w * h * nc);
+        if (!in->read_image(0, 0, 0, nc, TypeDesc::FLOAT, all.data()))
+            return say(message, PSEQ_ERR_IO, std::string(path) + ": " + in->geterror());
+        in->close();
+        uint32_t out_c = want_channels ? want_channels : nc;
+        float *px = (float *)std::malloc((size_t)w * h * out_c * sizeof(float));
+        if (!px)
+            return say(message, PSEQ_ERR_OUT_OF_MEMORY, std::string(path) + ": out of memory");
+        for (size_t i = 0; i < (size_t)w * h; i++)
+            for (uint32_t c = 0; c < out_c; c++) {
+                // grey replicates into RGB; missing channels become 0; extra (alpha) are dropped
+                uint32_t src = nc == 1 && out_c >= 3 && c < 3 ? 0 : c;
+                px[i * out_c + c] = src < nc ? all[i * nc + src] : 0.0f;
+            }
+        image->width = w;
+        image->height = h;
+        image->channels = out_c;
+        image->pixels = px;
+        return PSEQ_OK;
+    } catch (const std::exception &e) {
+        return say(message, PSEQ_ERR_IO, std::string(path) + ": " + e.what());
+    } catch (...) {
+        return say(message, PSEQ_ERR_IO, std::string(path) + ": unknown error reading the image");
+    }
+}
+
+extern "C" pseq_result_t pseq_image_write(const char *path, const pseq_image_t *image, int encoding,
+                                          char message[512])
+{
+    std::string tmp;
+    try {
+        if (!image || !image->pixels || !image->width || !image->height || !image->channels)
+            return say(message, PSEQ_ERR_INVALID_ARGUMENT, std::string(path) + ": empty image");
+        // Keep the extension on the temporary name: OpenImageIO picks the format from it.
+        std::string p(path);
+        size_t dot = p.find_last_of('.');
+        size_t slash = p.find_last_of('/');
+        if (dot == std::string::npos || (slash != std::string::npos && dot < slash))
+            return say(message, PSEQ_ERR_INVALID_ARGUMENT, p + ": no extension to choose a format by");
+        tmp = p.substr(0, dot) + ".tmp-" + std::to_string(getpid()) + p.substr(dot);
+        auto out = ImageOutput::create(tmp);
+        if (!out)
+            return say(message, PSEQ_ERR_UNSUPPORTED, p + ": " + OIIO::geterror());
+        TypeDesc type = encoding == PSEQ_IMAGE_UINT8 ? TypeDesc::UINT8
+                        : encoding == PSEQ_IMAGE_HALF ? TypeDesc::HALF
+                                                      : TypeDesc::FLOAT;
+        ImageSpec spec((int)image->width, (int)image->height, (int)image->channels, type);
+        if (encoding == PSEQ_IMAGE_UINT8)
+            spec.attribute("oiio:ColorSpace", "sRGB");
+        if (!out->open(tmp, spec))
+            return say(message, PSEQ_ERR_IO, p + ": " + out->geterror());
+        bool ok;
+        if (encoding == PSEQ_IMAGE_UINT8) {
+            size_t n = (size_t)image->width * image->height * image->channels;
+            std::vector<float> enc(n);
+            for (size_t i = 0; i < n; i++)
+                enc[i] = srgb_encode(image->pixels[i]);
+            ok = out->write_image(TypeDesc::FLOAT, enc.data());
+        } else {
+            ok = out->write_image(TypeDesc::FLOAT, image->pixels);
+        }
+        if (!ok || !out->close()) {
+            std::string err = out->geterror();
+            std::remove(tmp.c_str());
+            return say(message, PSEQ_ERR_IO, p + ": " + err);
+        }
+        if (std::rename(tmp.c_str(), path) != 0) {
+            std::string err = std::strerror(errno);
+            std::remove(tmp.c_str());
+            return say(message, PSEQ_ERR_IO, p + ": rename: " + err);
+        }
+        return PSEQ_OK;
+    } catch (const std::exception &e) {
+        if (!tmp.empty())
+            std::remove(tmp.c_str());
+        return say(message, PSEQ_ERR_IO, std::string(path) + ": " + e.what());
+    } catch (...) {
+        if (!tmp.empty())
+            std::remove(tmp.c_str());
+        return say(message, PSEQ_ERR_IO, std::string(path) + ": unknown error writing the image");
+    }
+}
+
+extern "C" void pseq_image_free(pseq_image_t *image)
+{
+    if (image) {
+        std::free(image->pixels);
+        image->pixels = nullptr;
+    }
+}
