@@ -169,6 +169,7 @@ enum {
     PSEQ_PIXEL_RGBE = 4    /* Ward's RGBE, 4 bytes per RGB pixel */
 };
 #define PSEQ_PROBE_GROUND_TRUTH 0x1u /* noise-free radiance from the simulator */
+#define PSEQ_PROBE_ASSEMBLED 0x2u    /* derived by pseq assemble (world directions); replaced when re-assembled */
 
 typedef struct pseq_probe {
     int64_t frame;
@@ -215,6 +216,12 @@ PSEQ_EXPORT size_t pseq_volume_slice_bytes(const pseq_volume_t *v);
 /* Written with codec none unless the caller's header says otherwise, so that
  * renderers map it; pixels are 64-byte aligned in the file. */
 PSEQ_EXPORT pseq_result_t pseq_write_volume(pseq_writer_t *w, const pseq_volume_t *v, int codec);
+/* Streaming form, for volumes larger than memory: writes the fixed part and
+ * the entries (v->pixels is ignored) and leaves the record open. The caller
+ * then gives exactly count × pseq_volume_slice_bytes(v) pixel bytes, slice by
+ * slice in entry order, with pseq_writer_put, and closes it with
+ * pseq_writer_end. Same layout as pseq_write_volume. */
+PSEQ_EXPORT pseq_result_t pseq_write_volume_begin(pseq_writer_t *w, const pseq_volume_t *v, int codec);
 PSEQ_EXPORT pseq_result_t pseq_parse_volume(const pseq_payload_t *p, pseq_volume_t *v);
 
 /* ---- gap: frames a recorder did not receive as expected. ---- */

@@ -104,9 +104,11 @@ size_t pseq_volume_slice_bytes(const pseq_volume_t *v)
     return pseq_pixel_bytes(v->pixel_type, v->channels, (uint64_t)v->width * v->height);
 }
 
-pseq_result_t pseq_write_volume(pseq_writer_t *w, const pseq_volume_t *v, int codec)
+/* The fixed part and the entries of a volume, with the zero bytes up to its
+ * 64-aligned pixel region; the pixels follow (§6.8). */
+static pseq_result_t volume_begin(pseq_writer_t *w, const pseq_volume_t *v, int codec)
 {
-    if (!w || !v || !v->entries || !v->pixels || v->count == 0 || v->width == 0 || v->height == 0 ||
+    if (!w || !v || !v->entries || v->count == 0 || v->width == 0 || v->height == 0 ||
         !valid_mapping(v->mapping) || !valid_pixels(v->pixel_type, v->channels))
         return PSEQ_ERR_INVALID_ARGUMENT;
     for (uint32_t k = 1; k < v->count; k++)
@@ -114,7 +116,7 @@ pseq_result_t pseq_write_volume(pseq_writer_t *w, const pseq_volume_t *v, int co
             return PSEQ_ERR_INVALID_ARGUMENT;
     layout_part_t parts[2] = {
         { v->entries, (uint64_t)v->count * ENTRY_BYTES, 0 },
-        { v->pixels, (uint64_t)pseq_volume_slice_bytes(v) * v->count, 0 },
+        { NULL, (uint64_t)pseq_volume_slice_bytes(v) * v->count, 0 },
     };
     layout_place(VOLUME_FIXED, parts, 2, 1);
     uint8_t f[VOLUME_FIXED] = { 0 };
@@ -141,7 +143,33 @@ pseq_result_t pseq_write_volume(pseq_writer_t *w, const pseq_volume_t *v, int co
     wr64(f + 144, parts[1].size);
     pseq_record_header_t h = PSEQ_RECORD_HEADER(PSEQ_KIND_VOLUME);
     h.codec = codec < 0 ? PSEQ_CODEC_NONE : codec;
-    return layout_append(w, &h, f, sizeof f, parts, 2);
+    pseq_result_t rc = pseq_writer_begin(w, &h);
+    if (!rc)
+        rc = pseq_writer_put(w, f, sizeof f);
+    if (!rc && parts[0].offset > VOLUME_FIXED)
+        rc = pseq_writer_put(w, NULL, (size_t)(parts[0].offset - VOLUME_FIXED));
+    if (!rc)
+        rc = pseq_writer_put(w, v->entries, (size_t)parts[0].size);
+    if (!rc && parts[1].offset > parts[0].offset + parts[0].size)
+        rc = pseq_writer_put(w, NULL, (size_t)(parts[1].offset - parts[0].offset - parts[0].size));
+    return rc;
+}
+
+pseq_result_t pseq_write_volume(pseq_writer_t *w, const pseq_volume_t *v, int codec)
+{
+    if (!v || !v->pixels)
+        return PSEQ_ERR_INVALID_ARGUMENT;
+    pseq_result_t rc = volume_begin(w, v, codec);
+    if (!rc)
+        rc = pseq_writer_put(w, v->pixels, pseq_volume_slice_bytes(v) * v->count);
+    if (!rc)
+        rc = pseq_writer_end(w);
+    return rc;
+}
+
+pseq_result_t pseq_write_volume_begin(pseq_writer_t *w, const pseq_volume_t *v, int codec)
+{
+    return volume_begin(w, v, codec);
 }
 
 pseq_result_t pseq_parse_volume(const pseq_payload_t *p, pseq_volume_t *v)
