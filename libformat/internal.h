@@ -219,6 +219,17 @@ pseq_result_t layout_append(pseq_writer_t *w, const pseq_record_header_t *h, con
 pseq_result_t typed_check(uint16_t kind, const record_header_t *h, const pseq_payload_t *p,
                           const pseq_context_t *ctx, char *msg);
 
+/* Map a whole file read-only (size 0: *map NULL); message names the problem. */
+pseq_result_t map_file(const char *path, const uint8_t **map, uint64_t *size, char *msg);
+void unmap_file(const uint8_t *map, uint64_t size);
+
+/* verify and recover over bytes in memory (the public calls map the file first). */
+pseq_result_t verify_map(const pseq_context_t *ctx, const uint8_t *map, uint64_t size, pseq_problem_fn fn,
+                         void *user, pseq_verify_report_t *rep);
+pseq_result_t recover_map(const pseq_context_t *ctx, const uint8_t *map, uint64_t size, const char *out_path,
+                          const pseq_init_t *init, const pseq_writer_options_t *options, pseq_problem_fn fn,
+                          void *user, pseq_recover_report_t *rep);
+
 /* Writer internals used by recover and copy. */
 pseq_result_t writer_append_stored(pseq_writer_t *w, const record_header_t *h, const uint8_t *stored);
 const pseq_context_t *reader_context(const pseq_reader_t *r);

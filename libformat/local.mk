@@ -9,6 +9,7 @@ libpseq_la_SOURCES = \
 	libformat/index.c \
 	libformat/writer.c \
 	libformat/reader.c \
+	libformat/mapfile.c \
 	libformat/walk.c \
 	libformat/verify.c \
 	libformat/recover.c \

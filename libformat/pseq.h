@@ -224,6 +224,11 @@ typedef struct pseq_reader pseq_reader_t;
  * does not touch records. The file is mapped read-only. */
 PSEQ_EXPORT pseq_result_t pseq_reader_open(pseq_reader_t **r, const char *path,
                                            const pseq_init_t *init, uint32_t flags);
+/* The same over a container already in memory (e.g. received over a
+ * network, or a fuzzer's input). `data` is borrowed: it must stay valid and
+ * unchanged until pseq_reader_close. */
+PSEQ_EXPORT pseq_result_t pseq_reader_open_memory(pseq_reader_t **r, const void *data, size_t size,
+                                                  const pseq_init_t *init, uint32_t flags);
 PSEQ_EXPORT void pseq_reader_close(pseq_reader_t **r);
 PSEQ_EXPORT const char *pseq_reader_message(const pseq_reader_t *r);
 PSEQ_EXPORT const char *pseq_reader_path(const pseq_reader_t *r);

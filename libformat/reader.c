@@ -18,6 +18,7 @@ struct pseq_reader {
     char *path;
     const uint8_t *map;
     uint64_t size;
+    int borrowed;                /* map is the caller's memory, not an mmap */
     uint16_t major, minor;
     pseq_record_info_t *records; /* file order */
     size_t count;
@@ -141,6 +142,8 @@ static int scan_one(void *user, const walk_item_t *item, const uint8_t *payload)
     return 0;
 }
 
+static pseq_result_t open_mapped(pseq_reader_t *r);
+
 pseq_result_t pseq_reader_open(pseq_reader_t **out, const char *path, const pseq_init_t *init,
                                uint32_t flags)
 {
@@ -163,31 +166,43 @@ pseq_result_t pseq_reader_open(pseq_reader_t **out, const char *path, const pseq
     if (!r->path)
         return fail(r, PSEQ_ERR_OUT_OF_MEMORY, "out of memory");
 
-    int fd = open(path, O_RDONLY | O_CLOEXEC);
-    if (fd < 0)
-        return fail(r, PSEQ_ERR_IO, "%s", strerror(errno));
-    struct stat st;
-    if (fstat(fd, &st) != 0) {
-        rc = fail(r, PSEQ_ERR_IO, "%s", strerror(errno));
-        close(fd);
-        return rc;
-    }
-    if (!S_ISREG(st.st_mode)) {
-        close(fd);
-        return fail(r, PSEQ_ERR_IO, "not a regular file");
-    }
-    r->size = (uint64_t)st.st_size;
-    if (r->size > 0) {
-        void *m = mmap(NULL, (size_t)r->size, PROT_READ, MAP_SHARED, fd, 0);
-        if (m == MAP_FAILED) {
-            rc = fail(r, PSEQ_ERR_IO, "mmap: %s", strerror(errno));
-            close(fd);
-            return rc;
-        }
-        r->map = m;
-    }
-    close(fd);
+    char msg[MESSAGE_SIZE];
+    if ((rc = map_file(path, &r->map, &r->size, msg)))
+        return fail_msg(r, rc, msg);
+    return open_mapped(r);
+}
 
+pseq_result_t pseq_reader_open_memory(pseq_reader_t **out, const void *data, size_t size, const pseq_init_t *init,
+                                      uint32_t flags)
+{
+    if (!out)
+        return PSEQ_ERR_INVALID_ARGUMENT;
+    *out = NULL;
+    pseq_context_t ctx;
+    pseq_result_t rc = context_init(&ctx, init);
+    if (rc)
+        return rc;
+    pseq_reader_t *r = ctx_calloc(&ctx, sizeof *r);
+    if (!r)
+        return PSEQ_ERR_OUT_OF_MEMORY;
+    r->ctx = ctx;
+    r->flags = flags;
+    r->borrowed = 1;
+    *out = r;
+    r->path = ctx_strdup(&ctx, "(memory)");
+    if (!r->path)
+        return fail(r, PSEQ_ERR_OUT_OF_MEMORY, "out of memory");
+    if (!data && size)
+        return fail(r, PSEQ_ERR_INVALID_ARGUMENT, "no data");
+    r->map = data;
+    r->size = size;
+    return open_mapped(r);
+}
+
+static pseq_result_t open_mapped(pseq_reader_t *r)
+{
+    pseq_result_t rc;
+    uint32_t flags = r->flags;
     char msg[MESSAGE_SIZE];
     if ((rc = file_header_check(r->map, r->size, &r->major, &r->minor, msg)))
         return fail_msg(r, rc, msg);
@@ -213,8 +228,8 @@ void pseq_reader_close(pseq_reader_t **pr)
     pseq_reader_t *r = *pr;
     *pr = NULL;
     pseq_context_t ctx = r->ctx;
-    if (r->map)
-        munmap((void *)r->map, (size_t)r->size);
+    if (!r->borrowed)
+        unmap_file(r->map, r->size);
     ctx_free(&ctx, r->records);
     ctx_free(&ctx, r->sorted);
     ctx_free(&ctx, r->path);

@@ -63,6 +63,45 @@ static int on_record(void *user, const walk_item_t *it, const uint8_t *payload)
     return 0;
 }
 
+pseq_result_t recover_map(const pseq_context_t *ctx, const uint8_t *map, uint64_t size, const char *out_path,
+                          const pseq_init_t *init, const pseq_writer_options_t *options, pseq_problem_fn fn,
+                          void *user, pseq_recover_report_t *rep)
+{
+    memset(rep, 0, sizeof *rep);
+    rep->input_bytes = size;
+    struct recover rv = { NULL, fn, user, rep, PSEQ_OK };
+    char msg[MESSAGE_SIZE];
+    pseq_result_t rc = file_header_check(map, size, NULL, NULL, msg);
+    /* A damaged file header is rewritten; only a file that is not ours at all,
+     * or from another major version, is refused. */
+    if (rc == PSEQ_ERR_BAD_MAGIC || rc == PSEQ_ERR_VERSION || size < FILE_HEADER_SIZE) {
+        tell(&rv, 0, 0, rc, "%s", msg);
+        return rc;
+    }
+    if (rc)
+        tell(&rv, 0, 0, rc, "file header replaced: %s", msg);
+
+    pseq_writer_options_t opt = PSEQ_WRITER_OPTIONS;
+    if (options)
+        opt = *options;
+    rc = pseq_writer_open(&rv.w, out_path, init, &opt);
+    if (!rc) {
+        uint64_t index_offset, count, end = size & ~(uint64_t)(ALIGN - 1);
+        if (footer_check(map, size, &index_offset, &count, msg) == PSEQ_OK)
+            end = size - FOOTER_SIZE;
+        else
+            rep->dropped_bytes += size - end;
+        walk_records(ctx, map, end, 1, on_record, &rv);
+        rc = rv.rc;
+        if (!rc)
+            rc = pseq_writer_finish(rv.w);
+    }
+    if (rc)
+        tell(&rv, 0, 0, rc, "%s", pseq_writer_message(rv.w));
+    pseq_writer_close(&rv.w);
+    return rc;
+}
+
 pseq_result_t pseq_recover(const char *in_path, const char *out_path, const pseq_init_t *init,
                            const pseq_writer_options_t *options, pseq_problem_fn fn, void *user,
                            pseq_recover_report_t *report_out)
@@ -74,65 +113,17 @@ pseq_result_t pseq_recover(const char *in_path, const char *out_path, const pseq
     pseq_recover_report_t local;
     pseq_recover_report_t *rep = report_out ? report_out : &local;
     memset(rep, 0, sizeof *rep);
-    struct recover rv = { NULL, fn, user, rep, PSEQ_OK };
-
-    int fd = open(in_path, O_RDONLY | O_CLOEXEC);
-    struct stat st;
-    if (fd < 0 || fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-        tell(&rv, 0, 0, PSEQ_ERR_IO, "%s: %s", in_path, fd < 0 ? strerror(errno) : "not a regular file");
-        if (fd >= 0)
-            close(fd);
-        return PSEQ_ERR_IO;
-    }
-    uint64_t size = (uint64_t)st.st_size;
-    rep->input_bytes = size;
-    const uint8_t *map = NULL;
-    if (size > 0) {
-        void *m = mmap(NULL, (size_t)size, PROT_READ, MAP_SHARED, fd, 0);
-        if (m == MAP_FAILED) {
-            close(fd);
-            tell(&rv, 0, 0, PSEQ_ERR_IO, "%s: mmap: %s", in_path, strerror(errno));
-            return PSEQ_ERR_IO;
-        }
-        map = m;
-    }
-    close(fd);
-
+    const uint8_t *map;
+    uint64_t size;
     char msg[MESSAGE_SIZE];
-    rc = file_header_check(map, size, NULL, NULL, msg);
-    /* A damaged file header is rewritten; only a file that is not ours at all,
-     * or from another major version, is refused. */
-    if (rc == PSEQ_ERR_BAD_MAGIC || rc == PSEQ_ERR_VERSION || size < FILE_HEADER_SIZE) {
-        tell(&rv, 0, 0, rc, "%s: %s", in_path, msg);
-        if (map)
-            munmap((void *)map, (size_t)size);
+    if ((rc = map_file(in_path, &map, &size, msg))) {
+        if (fn) {
+            pseq_problem_t p = { 0, 0, rc, msg };
+            fn(user, &p);
+        }
         return rc;
     }
-    if (rc)
-        tell(&rv, 0, 0, rc, "file header replaced: %s", msg);
-
-    pseq_writer_options_t opt = PSEQ_WRITER_OPTIONS;
-    if (options)
-        opt = *options;
-    rc = pseq_writer_open(&rv.w, out_path, init, &opt);
-    if (rc) {
-        tell(&rv, 0, 0, rc, "%s", pseq_writer_message(rv.w));
-        goto out;
-    }
-    uint64_t index_offset, count, end = size & ~(uint64_t)(ALIGN - 1);
-    if (footer_check(map, size, &index_offset, &count, msg) == PSEQ_OK)
-        end = size - FOOTER_SIZE;
-    else
-        rep->dropped_bytes += size - end;
-    walk_records(&ctx, map, end, 1, on_record, &rv);
-    rc = rv.rc;
-    if (!rc)
-        rc = pseq_writer_finish(rv.w);
-    if (rc)
-        tell(&rv, 0, 0, rc, "%s", pseq_writer_message(rv.w));
-out:
-    pseq_writer_close(&rv.w);
-    if (map)
-        munmap((void *)map, (size_t)size);
+    rc = recover_map(&ctx, map, size, out_path, init, options, fn, user, rep);
+    unmap_file(map, size);
     return rc;
 }

@@ -127,63 +127,34 @@ static int same_entry(const pseq_record_info_t *a, const pseq_record_info_t *b)
            a->stored_size == b->stored_size && a->raw_size == b->raw_size && a->payload_hash == b->payload_hash;
 }
 
-pseq_result_t pseq_verify(const char *path, const pseq_init_t *init, pseq_problem_fn fn, void *user,
-                          pseq_verify_report_t *report_out)
+pseq_result_t verify_map(const pseq_context_t *ctx, const uint8_t *map, uint64_t size, pseq_problem_fn fn,
+                         void *user, pseq_verify_report_t *rep)
 {
-    pseq_context_t ctx;
-    pseq_result_t rc = context_init(&ctx, init);
-    if (rc || !path)
-        return rc ? rc : PSEQ_ERR_INVALID_ARGUMENT;
-    pseq_verify_report_t local;
-    pseq_verify_report_t *rep = report_out ? report_out : &local;
     memset(rep, 0, sizeof *rep);
-    struct verify v = { &ctx, fn, user, rep, PSEQ_OK, NULL, 0, 0, 0, UINT64_MAX };
-
-    int fd = open(path, O_RDONLY | O_CLOEXEC);
-    struct stat st;
-    if (fd < 0 || fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-        problem(&v, 0, 0, PSEQ_ERR_IO, "%s", fd < 0 ? strerror(errno) : "not a regular file");
-        if (fd >= 0)
-            close(fd);
-        return v.first;
-    }
-    uint64_t size = (uint64_t)st.st_size;
-    const uint8_t *map = NULL;
-    if (size > 0) {
-        void *m = mmap(NULL, (size_t)size, PROT_READ, MAP_SHARED, fd, 0);
-        if (m == MAP_FAILED) {
-            problem(&v, 0, 0, PSEQ_ERR_IO, "mmap: %s", strerror(errno));
-            close(fd);
-            return v.first;
-        }
-        map = m;
-    }
-    close(fd);
-
+    struct verify v = { ctx, fn, user, rep, PSEQ_OK, NULL, 0, 0, 0, UINT64_MAX };
     char msg[MESSAGE_SIZE];
-    rc = file_header_check(map, size, NULL, NULL, msg);
+    pseq_result_t rc = file_header_check(map, size, NULL, NULL, msg);
     if (rc) {
         problem(&v, 0, 0, rc, "file header: %s", msg);
         if (rc == PSEQ_ERR_BAD_MAGIC || rc == PSEQ_ERR_VERSION || size < FILE_HEADER_SIZE)
-            goto done; /* not ours to judge further */
+            return v.first; /* not ours to judge further */
     }
 
     /* The footer and index first, so the walk knows where records end. */
     pseq_record_info_t *listed = NULL;
     size_t listed_count = 0;
     uint64_t end = size & ~(uint64_t)(ALIGN - 1);
-    rc = index_load(&ctx, map, size, &listed, &listed_count, &v.index_offset, msg);
-    if (rc == PSEQ_OK || v.index_offset != UINT64_MAX)
-        end = size - FOOTER_SIZE; /* the footer itself was valid */
-    if (rc) {
-        v.index_offset = rc == PSEQ_OK ? v.index_offset : v.index_offset;
-        problem(&v, rc == PSEQ_ERR_NO_INDEX || v.index_offset == UINT64_MAX ? (size >= FOOTER_SIZE ? size - FOOTER_SIZE : 0)
-                                                                           : v.index_offset,
-                PSEQ_KIND_INDEX, rc, "index/footer: %s", msg);
-    }
+    uint64_t footer_index, footer_count;
+    int footer_ok = footer_check(map, size, &footer_index, &footer_count, msg) == PSEQ_OK;
+    if (footer_ok)
+        end = size - FOOTER_SIZE;
+    rc = index_load(ctx, map, size, &listed, &listed_count, &v.index_offset, msg);
+    if (rc)
+        problem(&v, footer_ok ? footer_index : (size >= FOOTER_SIZE ? size - FOOTER_SIZE : 0), PSEQ_KIND_INDEX, rc,
+                "%s: %s", footer_ok ? "index" : "footer", msg);
     rep->has_index = rc == PSEQ_OK;
 
-    walk_records(&ctx, map, end, 1, on_record, &v);
+    walk_records(ctx, map, end, 1, on_record, &v);
 
     if (rep->has_index && !v.seen_incomplete) {
         size_t n = listed_count < v.seen_len ? listed_count : v.seen_len;
@@ -198,10 +169,33 @@ pseq_result_t pseq_verify(const char *path, const pseq_init_t *init, pseq_proble
             problem(&v, v.index_offset, PSEQ_KIND_INDEX, PSEQ_ERR_CORRUPT,
                     "index lists %zu records, the file holds %zu intact ones", listed_count, v.seen_len);
     }
-    ctx_free(&ctx, listed);
-done:
-    ctx_free(&ctx, v.seen);
-    if (map)
-        munmap((void *)map, (size_t)size);
+    ctx_free(ctx, listed);
+    ctx_free(ctx, v.seen);
     return v.first;
+}
+
+pseq_result_t pseq_verify(const char *path, const pseq_init_t *init, pseq_problem_fn fn, void *user,
+                          pseq_verify_report_t *report_out)
+{
+    pseq_context_t ctx;
+    pseq_result_t rc = context_init(&ctx, init);
+    if (rc || !path)
+        return rc ? rc : PSEQ_ERR_INVALID_ARGUMENT;
+    pseq_verify_report_t local;
+    pseq_verify_report_t *rep = report_out ? report_out : &local;
+    memset(rep, 0, sizeof *rep);
+    const uint8_t *map;
+    uint64_t size;
+    char msg[MESSAGE_SIZE];
+    if ((rc = map_file(path, &map, &size, msg))) {
+        rep->problems = 1;
+        if (fn) {
+            pseq_problem_t p = { 0, 0, rc, msg };
+            fn(user, &p);
+        }
+        return rc;
+    }
+    rc = verify_map(&ctx, map, size, fn, user, rep);
+    unmap_file(map, size);
+    return rc;
 }

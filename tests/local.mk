@@ -1,7 +1,7 @@
 # tests/: unit tests (cmocka), CLI tests (sh), golden files, fuzz targets and
 # benchmarks. Each area keeps its own fragment.
 TESTCFLAGS = $(AM_CFLAGS) $(CMOCKA_CFLAGS)
-TEST_LIBS = libpseq.la $(CMOCKA_LIBS) -lm
+TESTLIBS = libpseq.la $(CMOCKA_LIBS) -lm
 TESTLDFLAGS = $(AM_LDFLAGS) -static
 
 # Benchmarks: built and run by `make bench`, never by `make check`. An area

@@ -1,0 +1,369 @@
+/* test-records.c — round trip of every record kind through the writer and
+ * the reader, random access, mapped access, streaming and copying. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "fixtures.h"
+#include "pseq.h"
+#include "pseq_records.h"
+
+static void test_hash_vector(void **state)
+{
+    (void)state;
+    /* spec/format.md §1 */
+    assert_int_equal(pseq_hash64("123456789", 9), 0x72dcb18b67a17dffull);
+    assert_int_equal(pseq_hash64("", 0), 0x2d06800538d394c2ull);
+}
+
+static void check_sample(const char *path, int codec)
+{
+    pseq_reader_t *r = NULL;
+    assert_int_equal(pseq_reader_open(&r, path, NULL, 0), PSEQ_OK);
+    assert_int_equal(pseq_reader_count(r), 23);
+    size_t i;
+    pseq_kv_list_t kv;
+
+    assert_int_equal(pseq_reader_find(r, PSEQ_KIND_SESSION, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME, 0, &i), PSEQ_OK);
+    assert_int_equal(pseq_read_kv(r, i, &kv), PSEQ_OK);
+    assert_int_equal(kv.count, 3);
+    assert_string_equal(pseq_kv_get(&kv, "rig"), "three cameras, mirror sphere");
+    assert_string_equal(pseq_kv_get(&kv, "notes"), "");
+    assert_null(pseq_kv_get(&kv, "absent"));
+    pseq_kv_list_free(r, &kv);
+
+    pseq_camera_t c;
+    assert_int_equal(pseq_reader_find(r, PSEQ_KIND_CAMERA, 2, PSEQ_NO_FRAME, 0, &i), PSEQ_OK);
+    assert_int_equal(pseq_read_camera(r, i, &c), PSEQ_OK);
+    assert_int_equal(c.id, 2);
+    assert_int_equal(c.band, PSEQ_BAND_BLUE);
+    assert_int_equal(c.width, FIX_W);
+    assert_string_equal(c.name, "cam2");
+    assert_int_equal(pseq_read_camera(r, 0, &c), PSEQ_ERR_WRONG_KIND);
+
+    pseq_payload_t p;
+    assert_int_equal(pseq_find_calibration(r, 0, 3, &i), PSEQ_OK);
+    assert_int_equal(pseq_reader_load(r, i, &p), PSEQ_OK);
+    assert_int_equal((uintptr_t)p.data % 64, 0);
+    pseq_calibration_t cal;
+    assert_int_equal(pseq_parse_calibration(&p, &cal), PSEQ_OK);
+    assert_int_equal(cal.exposure_count, FIX_N);
+    assert_true(cal.exposures[3].time_s == 2e-6 * 64);
+    assert_true(cal.exposures[3].gain == 4.0);
+    assert_non_null(cal.dark);
+    assert_non_null(cal.flat);
+    assert_true(cal.dark[FIX_W * FIX_H + 3] == (float)((FIX_W * FIX_H + 3) % 7) * 0.25f);
+    assert_true(cal.sphere.viewing == PSEQ_VIEW_PERSPECTIVE && cal.sphere.distance_m == 1.2);
+    assert_int_equal(cal.reference_camera, 1);
+    pseq_payload_release(r, &p);
+    assert_int_equal(pseq_find_calibration(r, 1, 3, &i), PSEQ_ERR_NOT_FOUND);
+
+    /* Random access by (kind, camera, frame). */
+    uint8_t mant[FIX_W * FIX_H];
+    for (int frame = 3; frame >= 0; frame--)
+        for (uint32_t cam = 0; cam < 3; cam++) {
+            assert_int_equal(pseq_reader_find(r, PSEQ_KIND_RAW_FRAME, cam, frame, 0, &i), PSEQ_OK);
+            assert_int_equal(pseq_reader_load(r, i, &p), PSEQ_OK);
+            pseq_raw_frame_t fr;
+            assert_int_equal(pseq_parse_raw_frame(&p, &fr), PSEQ_OK);
+            assert_int_equal(fr.camera, cam);
+            assert_int_equal(fr.frame, frame);
+            assert_int_equal(fr.time_us, 40000 * frame);
+            assert_true(fr.row_time_us == 78.125);
+            fixture_fill(mant, sizeof mant, (uint32_t)(frame * 3 + cam));
+            assert_memory_equal(fr.mantissa, mant, sizeof mant);
+            size_t stride = pseq_exponent_stride(FIX_W, 4);
+            for (int y = 0; y < FIX_H; y++)
+                for (int x = 0; x < FIX_W; x++)
+                    assert_int_equal(pseq_exponent_at(fr.exponent + y * stride, (uint32_t)x, 4), (x + y + frame) % FIX_N);
+            pseq_payload_release(r, &p);
+        }
+    assert_int_equal(pseq_reader_find(r, PSEQ_KIND_RAW_FRAME, 1, 9, 0, &i), PSEQ_ERR_NOT_FOUND);
+    assert_int_equal(pseq_reader_count_matching(r, PSEQ_KIND_RAW_FRAME, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME), 12);
+    assert_int_equal(pseq_reader_count_matching(r, PSEQ_KIND_RAW_FRAME, 1, PSEQ_ANY_FRAME), 4);
+    assert_int_equal(pseq_reader_count_matching(r, PSEQ_ANY_KIND, PSEQ_ANY_CAMERA, 2), 3 + 1);
+
+    /* Iteration with start. */
+    size_t seen = 0;
+    for (size_t at = 0; pseq_reader_find(r, PSEQ_KIND_RAW_FRAME, 0, PSEQ_ANY_FRAME, at, &i) == PSEQ_OK; at = i + 1)
+        seen++;
+    assert_int_equal(seen, 4);
+
+    assert_int_equal(pseq_reader_find(r, PSEQ_KIND_EXPOSURE_STACK, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME, 0, &i), PSEQ_OK);
+    assert_int_equal(pseq_reader_load(r, i, &p), PSEQ_OK);
+    pseq_exposure_stack_t st;
+    assert_int_equal(pseq_parse_exposure_stack(&p, &st), PSEQ_OK);
+    uint8_t stack[FIX_N * FIX_W * FIX_H];
+    fixture_fill(stack, sizeof stack, 77);
+    assert_memory_equal(st.samples, stack, sizeof stack);
+    pseq_payload_release(r, &p);
+
+    assert_int_equal(pseq_reader_find(r, PSEQ_KIND_TRACKING, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME, 0, &i), PSEQ_OK);
+    assert_int_equal(pseq_reader_load(r, i, &p), PSEQ_OK);
+    pseq_tracking_t t;
+    assert_int_equal(pseq_parse_tracking(&p, &t), PSEQ_OK);
+    assert_int_equal(t.count, 5);
+    assert_true(t.samples[4].position[0] == 0.04 && t.samples[4].time_us == 160000);
+    pseq_payload_release(r, &p);
+
+    assert_int_equal(pseq_reader_find(r, PSEQ_KIND_PROBE, PSEQ_NO_CAMERA, 1, 0, &i), PSEQ_OK);
+    pseq_record_info_t info;
+    assert_int_equal(pseq_reader_info(r, i, &info), PSEQ_OK);
+    assert_int_equal(info.flags & PSEQ_RECORD_GROUND_TRUTH, PSEQ_RECORD_GROUND_TRUTH);
+    assert_int_equal(pseq_reader_load(r, i, &p), PSEQ_OK);
+    pseq_probe_t pr;
+    assert_int_equal(pseq_parse_probe(&p, &pr), PSEQ_OK);
+    assert_int_equal(pr.mapping, PSEQ_MAP_LATLONG);
+    assert_int_equal((uintptr_t)pr.pixels % 64, 0);
+    assert_true(((const float *)pr.pixels)[100] == 50.0f);
+    pseq_payload_release(r, &p);
+
+    /* The volume is stored uncompressed whatever the writer's codec: it maps. */
+    assert_int_equal(pseq_reader_find(r, PSEQ_KIND_VOLUME, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME, 0, &i), PSEQ_OK);
+    const void *data;
+    size_t size;
+    assert_int_equal(pseq_reader_map(r, i, &data, &size), PSEQ_OK);
+    assert_int_equal((uintptr_t)data % 64, 0);
+    pseq_payload_t mp = { data, size, NULL };
+    pseq_volume_t v;
+    assert_int_equal(pseq_parse_volume(&mp, &v), PSEQ_OK);
+    assert_int_equal(v.count, 3);
+    assert_true(v.entries[2].z == 0.002 && v.entries[2].frame == 2);
+    assert_true(((const float *)v.pixels)[16 * 8 * 3 + 5] == (float)((16 * 8 * 3 + 5) % 97));
+    assert_int_equal((uintptr_t)v.pixels % 64, 0);
+
+    assert_int_equal(pseq_reader_find(r, PSEQ_KIND_GAP, 2, 4, 0, &i), PSEQ_OK);
+    assert_int_equal(pseq_reader_load(r, i, &p), PSEQ_OK);
+    pseq_gap_t g;
+    assert_int_equal(pseq_parse_gap(&p, &g), PSEQ_OK);
+    assert_true(g.reason == PSEQ_GAP_DROPPED && g.count == 2);
+    pseq_payload_release(r, &p);
+
+    /* Compressed records refuse mapping; read decodes into the caller's buffer. */
+    assert_int_equal(pseq_reader_find(r, PSEQ_KIND_RAW_FRAME, 0, 0, 0, &i), PSEQ_OK);
+    assert_int_equal(pseq_reader_info(r, i, &info), PSEQ_OK);
+    if (codec == PSEQ_CODEC_ZSTD) {
+        assert_int_equal(info.codec, PSEQ_CODEC_ZSTD);
+        assert_int_equal(pseq_reader_map(r, i, &data, &size), PSEQ_ERR_UNSUPPORTED);
+    }
+    uint8_t *buf = malloc(info.raw_size);
+    assert_int_equal(pseq_reader_read(r, i, buf, info.raw_size - 1), PSEQ_ERR_BUFFER_TOO_SMALL);
+    assert_int_equal(pseq_reader_read(r, i, buf, info.raw_size), PSEQ_OK);
+    free(buf);
+    assert_int_equal(pseq_reader_check(r, i), PSEQ_OK);
+    pseq_reader_close(&r);
+    assert_null(r);
+    pseq_reader_close(&r); /* NULL is fine */
+
+    pseq_verify_report_t rep;
+    assert_int_equal(pseq_verify(path, NULL, NULL, NULL, &rep), PSEQ_OK);
+    assert_int_equal(rep.records, 23);
+    assert_int_equal(rep.problems, 0);
+}
+
+static void test_round_trip_zstd(void **state)
+{
+    (void)state;
+    const char *path = fixture_path("zstd.pseq");
+    assert_int_equal(fixture_write_sample(path, PSEQ_CODEC_ZSTD, NULL), 23);
+    check_sample(path, PSEQ_CODEC_ZSTD);
+}
+
+static void test_round_trip_none(void **state)
+{
+    (void)state;
+    const char *path = fixture_path("none.pseq");
+    assert_int_equal(fixture_write_sample(path, PSEQ_CODEC_NONE, NULL), 23);
+    check_sample(path, PSEQ_CODEC_NONE);
+}
+
+static void test_scan_without_index(void **state)
+{
+    (void)state;
+    char path[1024];
+    snprintf(path, sizeof path, "%s", fixture_path("scan.pseq"));
+    fixture_write_sample(path, PSEQ_CODEC_ZSTD, NULL);
+    size_t n;
+    uint8_t *d = fixture_read(path, &n);
+    /* Cut off the footer: the index is gone; open refuses, scanning works. */
+    fixture_write(path, d, n - 64);
+    free(d);
+    pseq_reader_t *r = NULL;
+    assert_int_equal(pseq_reader_open(&r, path, NULL, 0), PSEQ_ERR_NO_INDEX);
+    assert_true(strlen(pseq_reader_message(r)) > 0);
+    pseq_reader_close(&r);
+    assert_int_equal(pseq_reader_open(&r, path, NULL, PSEQ_OPEN_SCAN), PSEQ_OK);
+    assert_int_equal(pseq_reader_count(r), 23);
+    size_t i;
+    assert_int_equal(pseq_reader_find(r, PSEQ_KIND_RAW_FRAME, 2, 3, 0, &i), PSEQ_OK);
+    assert_int_equal(pseq_reader_check(r, i), PSEQ_OK);
+    pseq_reader_close(&r);
+}
+
+static void test_streaming_and_copy(void **state)
+{
+    (void)state;
+    char src[1024], dst[1024];
+    snprintf(src, sizeof src, "%s", fixture_path("stream.pseq"));
+    snprintf(dst, sizeof dst, "%s", fixture_path("copy.pseq"));
+    pseq_writer_options_t o = PSEQ_WRITER_OPTIONS;
+    o.sync = PSEQ_SYNC_NEVER;
+    pseq_writer_t *w = NULL;
+    assert_int_equal(pseq_writer_open(&w, src, NULL, &o), PSEQ_OK);
+    pseq_record_header_t h = PSEQ_RECORD_HEADER(300); /* a kind this version does not know */
+    h.camera = 7;
+    h.frame = 11;
+    /* 5 MiB in odd-sized pieces: crosses the writer's buffer and the direct path. */
+    uint8_t *big = malloc(5u << 20);
+    fixture_fill(big, 5u << 20, 5);
+    assert_int_equal(pseq_writer_begin(w, &h), PSEQ_OK);
+    assert_int_equal(pseq_writer_append(w, &h, NULL, 0), PSEQ_ERR_STATE);
+    size_t at = 0, step = 1;
+    while (at < (5u << 20)) {
+        size_t n = step < (5u << 20) - at ? step : (5u << 20) - at;
+        assert_int_equal(pseq_writer_put(w, big + at, n), PSEQ_OK);
+        at += n;
+        step = step * 3 + 1;
+    }
+    assert_int_equal(pseq_writer_end(w), PSEQ_OK);
+    h.codec = PSEQ_CODEC_NONE;
+    h.frame = 12;
+    pseq_span_t parts[3] = { { big, 1000 }, { NULL, 24 }, { big + 1000, (2u << 20) } };
+    assert_int_equal(pseq_writer_append(w, &h, parts, 3), PSEQ_OK);
+    assert_int_equal(pseq_writer_count(w), 2);
+    assert_int_equal(pseq_writer_finish(w), PSEQ_OK);
+    assert_int_equal(pseq_writer_finish(w), PSEQ_ERR_STATE);
+    pseq_writer_close(&w);
+
+    pseq_reader_t *r = NULL;
+    assert_int_equal(pseq_reader_open(&r, src, NULL, 0), PSEQ_OK);
+    pseq_record_info_t info;
+    assert_int_equal(pseq_reader_info(r, 0, &info), PSEQ_OK);
+    assert_int_equal(info.kind, 300);
+    assert_int_equal(info.raw_size, 5u << 20);
+    uint8_t *back = malloc(5u << 20);
+    assert_int_equal(pseq_reader_read(r, 0, back, 5u << 20), PSEQ_OK);
+    assert_memory_equal(back, big, 5u << 20);
+    const void *data;
+    size_t size;
+    assert_int_equal(pseq_reader_map(r, 1, &data, &size), PSEQ_OK);
+    assert_int_equal(size, 1000 + 24 + (2u << 20));
+    assert_memory_equal(data, big, 1000);
+    assert_true(((const uint8_t *)data)[1010] == 0);
+    assert_memory_equal((const uint8_t *)data + 1024, big + 1000, 2u << 20);
+
+    /* Copy both records verbatim into another file. */
+    assert_int_equal(pseq_writer_open(&w, dst, NULL, &o), PSEQ_OK);
+    assert_int_equal(pseq_writer_copy(w, r, 1), PSEQ_OK);
+    assert_int_equal(pseq_writer_copy(w, r, 0), PSEQ_OK);
+    assert_int_equal(pseq_writer_finish(w), PSEQ_OK);
+    pseq_writer_close(&w);
+    pseq_reader_close(&r);
+    assert_int_equal(pseq_reader_open(&r, dst, NULL, 0), PSEQ_OK);
+    assert_int_equal(pseq_reader_info(r, 1, &info), PSEQ_OK);
+    assert_int_equal(info.frame, 11);
+    assert_int_equal(pseq_reader_read(r, 1, back, 5u << 20), PSEQ_OK);
+    assert_memory_equal(back, big, 5u << 20);
+    pseq_reader_close(&r);
+    pseq_verify_report_t rep;
+    assert_int_equal(pseq_verify(dst, NULL, NULL, NULL, &rep), PSEQ_OK);
+    assert_int_equal(rep.unknown_kinds, 2);
+    free(big);
+    free(back);
+}
+
+static void test_outputs_appear_only_when_complete(void **state)
+{
+    (void)state;
+    char path[1024], partial[1100];
+    snprintf(path, sizeof path, "%s", fixture_path("atomic.pseq"));
+    snprintf(partial, sizeof partial, "%s.partial", path);
+    pseq_writer_t *w = NULL;
+    assert_int_equal(pseq_writer_open(&w, path, NULL, NULL), PSEQ_OK);
+    pseq_kv_t kv = { "name", "x" };
+    assert_int_equal(pseq_write_session(w, &kv, 1), PSEQ_OK);
+    FILE *f = fopen(path, "rb");
+    assert_null(f);
+    f = fopen(partial, "rb");
+    assert_non_null(f);
+    fclose(f);
+    /* A second writer must not clobber the unfinished one. */
+    pseq_writer_t *w2 = NULL;
+    assert_int_equal(pseq_writer_open(&w2, path, NULL, NULL), PSEQ_ERR_EXISTS);
+    assert_non_null(strstr(pseq_writer_message(w2), "recover"));
+    pseq_writer_close(&w2);
+    assert_int_equal(pseq_writer_flush(w), PSEQ_OK);
+    pseq_writer_close(&w); /* abandoned: the partial file goes */
+    assert_null(fopen(partial, "rb"));
+    assert_null(fopen(path, "rb"));
+
+    assert_int_equal(pseq_writer_open(&w, path, NULL, NULL), PSEQ_OK);
+    assert_int_equal(pseq_write_session(w, &kv, 1), PSEQ_OK);
+    assert_int_equal(pseq_writer_finish(w), PSEQ_OK);
+    pseq_writer_close(&w);
+    f = fopen(path, "rb");
+    assert_non_null(f);
+    fclose(f);
+    /* An existing file is not replaced without PSEQ_WRITE_OVERWRITE. */
+    assert_int_equal(pseq_writer_open(&w, path, NULL, NULL), PSEQ_ERR_EXISTS);
+    pseq_writer_close(&w);
+}
+
+static void test_bad_arguments(void **state)
+{
+    (void)state;
+    pseq_writer_t *w = NULL;
+    pseq_writer_options_t o = PSEQ_WRITER_OPTIONS;
+    o.zstd_level = 99;
+    assert_int_equal(pseq_writer_open(&w, fixture_path("x.pseq"), NULL, &o), PSEQ_ERR_INVALID_ARGUMENT);
+    assert_non_null(strstr(pseq_writer_message(w), "level"));
+    pseq_writer_close(&w);
+    pseq_init_t bad = PSEQ_INIT;
+    bad.size = 3;
+    assert_int_equal(pseq_writer_open(&w, fixture_path("x.pseq"), &bad, NULL), PSEQ_ERR_INVALID_ARGUMENT);
+    pseq_writer_close(&w);
+    assert_int_equal(pseq_writer_open(&w, "/nonexistent-dir/x.pseq", NULL, NULL), PSEQ_ERR_IO);
+    assert_non_null(strstr(pseq_writer_message(w), "nonexistent-dir"));
+    pseq_writer_close(&w);
+
+    assert_int_equal(pseq_writer_open(&w, fixture_path("args.pseq"), NULL, NULL), PSEQ_OK);
+    pseq_raw_frame_t fr = { 0 };
+    assert_int_equal(pseq_write_raw_frame(w, &fr), PSEQ_ERR_INVALID_ARGUMENT);
+    pseq_volume_entry_t ent[2] = { { 0.1, 0, { 0 }, { 1, 0, 0, 0 } }, { 0.1, 1, { 0 }, { 1, 0, 0, 0 } } };
+    float px[2 * 3];
+    pseq_volume_t v = { .mapping = PSEQ_MAP_LATLONG, .width = 1, .height = 1, .channels = 3,
+                        .pixel_type = PSEQ_PIXEL_FLOAT, .count = 2, .axis_direction = { 0, 0, 1 },
+                        .entries = ent, .pixels = px };
+    assert_int_equal(pseq_write_volume(w, &v, -1), PSEQ_ERR_INVALID_ARGUMENT); /* z not increasing */
+    pseq_kv_t kv = { "", "v" };
+    assert_int_equal(pseq_write_session(w, &kv, 1), PSEQ_ERR_INVALID_ARGUMENT);
+    pseq_writer_close(&w);
+
+    pseq_reader_t *r = NULL;
+    assert_int_equal(pseq_reader_open(&r, "/nonexistent.pseq", NULL, 0), PSEQ_ERR_IO);
+    assert_non_null(strstr(pseq_reader_message(r), "No such file"));
+    pseq_reader_close(&r);
+    assert_string_equal(pseq_strerror(PSEQ_ERR_CHECKSUM), "checksum mismatch");
+    assert_non_null(pseq_strerror(12345));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_hash_vector),
+        cmocka_unit_test(test_round_trip_zstd),
+        cmocka_unit_test(test_round_trip_none),
+        cmocka_unit_test(test_scan_without_index),
+        cmocka_unit_test(test_streaming_and_copy),
+        cmocka_unit_test(test_outputs_appear_only_when_complete),
+        cmocka_unit_test(test_bad_arguments),
+    };
+    int failed = cmocka_run_group_tests(tests, NULL, NULL);
+    fixture_cleanup();
+    return failed;
+}
