@@ -52,6 +52,9 @@ static void remember(struct verify *v, uint64_t offset, const record_header_t *h
         size_t cap = v->seen_cap ? v->seen_cap * 2 : 256;
         pseq_record_info_t *g = ctx_alloc(v->ctx, cap * sizeof *g);
         if (!g) {
+            if (!v->seen_incomplete)
+                problem(v, offset, h->kind, PSEQ_ERR_OUT_OF_MEMORY,
+                        "out of memory listing records: the index is not compared");
             v->seen_incomplete = 1;
             return;
         }

@@ -85,7 +85,9 @@ static pseq_result_t write_all(pseq_writer_t *w, const uint8_t *p, size_t n)
             chunk = SPARSE_BLOCK - into;
             if (chunk > n)
                 chunk = n;
-            if (into == 0 && chunk == SPARSE_BLOCK && is_zero_block(p, chunk)) {
+            /* Zero bytes need not be written at all: seeking past them leaves
+             * a hole that reads back as zeros. */
+            if (is_zero_block(p, chunk)) {
                 if (lseek(w->fd, (off_t)chunk, SEEK_CUR) < 0)
                     return fail(w, PSEQ_ERR_IO, "%s: seek: %s", w->write_path, strerror(errno));
                 w->flushed += chunk;
