@@ -22,7 +22,10 @@ libpseq_la_SOURCES = \
 	libformat/rec_gap.c \
 	libformat/rec_any.c \
 	libformat/pixel.c \
-	libformat/mapping.c
+	libformat/geometry.h \
+	libformat/mapping.c \
+	libformat/solid_angle.c \
+	libformat/sphere_view.c
 libpseq_la_CPPFLAGS = $(AM_CPPFLAGS) -DPSEQ_BUILDING_LIBRARY
 libpseq_la_CFLAGS = $(AM_CFLAGS) -fvisibility=hidden $(ZSTD_CFLAGS) $(XXHASH_CFLAGS)
 libpseq_la_LIBADD = $(ZSTD_LIBS) $(XXHASH_LIBS) -lm

@@ -1,1 +1,18 @@
-# tests/geometry.mk: tests of the mappings and mirror-sphere geometry (libformat/mapping.c).
+# tests/geometry.mk: tests of the mappings and mirror-sphere geometry
+# (libformat/mapping.c, solid_angle.c, sphere_view.c, image.c).
+GEOMETRY_TESTS = \
+	tests/geometry/test-mapping \
+	tests/geometry/test-sphere-view
+check_PROGRAMS += $(GEOMETRY_TESTS)
+TESTS += $(GEOMETRY_TESTS)
+noinst_HEADERS += tests/geometry/geom_test.h
+
+tests_geometry_test_mapping_SOURCES = tests/geometry/test-mapping.c
+tests_geometry_test_mapping_CFLAGS = $(TESTCFLAGS)
+tests_geometry_test_mapping_LDADD = $(TEST_LIBS)
+tests_geometry_test_mapping_LDFLAGS = $(TESTLDFLAGS)
+
+tests_geometry_test_sphere_view_SOURCES = tests/geometry/test-sphere-view.c
+tests_geometry_test_sphere_view_CFLAGS = $(TESTCFLAGS)
+tests_geometry_test_sphere_view_LDADD = $(TEST_LIBS)
+tests_geometry_test_sphere_view_LDFLAGS = $(TESTLDFLAGS)
