@@ -32,6 +32,7 @@ EXTRA_DIST += tests/fuzz/replay.c
 include tests/format.mk
 include tests/geometry.mk
 include tests/capture.mk
+include tests/capture-io.mk
 include tests/assemble.mk
 include tests/render.mk
 include tests/export.mk

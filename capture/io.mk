@@ -1,0 +1,8 @@
+# capture/io.mk — the capture I/O part of capture/: tracking CSV and poses,
+# the raw camera stream, the recorder and the importers (included from
+# capture/local.mk; sources go into libpseq-capture).
+libpseq_capture_la_SOURCES += \
+	capture/pose.h \
+	capture/pose.c \
+	capture/tracking_csv.h \
+	capture/tracking_csv.c

@@ -1,0 +1,24 @@
+# tests/capture-io.mk: tests of the capture I/O part of capture/ (tracking
+# CSV and poses, the raw stream, the recorder, the importers).
+# Programs that link libpseq-capture (C++ inside) link with the C++ driver.
+CAPTURE_TEST_LIBS = $(CAPTURE_LIBS) $(TEST_LIBS)
+
+check_PROGRAMS += tests/capture-io/test-tracking
+TESTS += tests/capture-io/test-tracking
+tests_capture_io_test_tracking_SOURCES = tests/capture-io/test-tracking.c
+tests_capture_io_test_tracking_CFLAGS = $(TESTCFLAGS)
+tests_capture_io_test_tracking_LDADD = $(CAPTURE_TEST_LIBS)
+tests_capture_io_test_tracking_LDFLAGS = $(TESTLDFLAGS)
+nodist_EXTRA_tests_capture_io_test_tracking_SOURCES = tools/link-as-cxx.cc
+
+# Fuzz targets; tests/capture-io/fuzz-corpora.sh replays their corpora.
+FUZZ_TARGETS += tests/fuzz/fuzz-tracking-csv
+check_PROGRAMS += tests/fuzz/fuzz-tracking-csv
+tests_fuzz_fuzz_tracking_csv_SOURCES = tests/fuzz/fuzz-tracking-csv.c $(FUZZ_DRIVER)
+tests_fuzz_fuzz_tracking_csv_CFLAGS = $(FUZZCFLAGS)
+tests_fuzz_fuzz_tracking_csv_LDADD = $(CAPTURE_TEST_LIBS)
+tests_fuzz_fuzz_tracking_csv_LDFLAGS = $(FUZZLDFLAGS)
+nodist_EXTRA_tests_fuzz_fuzz_tracking_csv_SOURCES = tools/link-as-cxx.cc
+
+TESTS += tests/capture-io/fuzz-corpora.sh
+EXTRA_DIST += tests/capture-io/fuzz-corpora.sh tests/fuzz/corpus/tracking-csv
