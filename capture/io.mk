@@ -6,3 +6,7 @@ libpseq_capture_la_SOURCES += \
 	capture/pose.c \
 	capture/tracking_csv.h \
 	capture/tracking_csv.c
+libpseq_capture_la_SOURCES += \
+	capture/raw_stream.h \
+	capture/raw_stream.c
+libpseq_capture_la_CFLAGS += $(XXHASH_CFLAGS)

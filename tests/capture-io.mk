@@ -22,3 +22,20 @@ nodist_EXTRA_tests_fuzz_fuzz_tracking_csv_SOURCES = tools/link-as-cxx.cc
 
 TESTS += tests/capture-io/fuzz-corpora.sh
 EXTRA_DIST += tests/capture-io/fuzz-corpora.sh tests/fuzz/corpus/tracking-csv
+
+check_PROGRAMS += tests/capture-io/test-raw-stream
+TESTS += tests/capture-io/test-raw-stream
+tests_capture_io_test_raw_stream_SOURCES = tests/capture-io/test-raw-stream.c
+tests_capture_io_test_raw_stream_CFLAGS = $(TESTCFLAGS)
+tests_capture_io_test_raw_stream_LDADD = $(CAPTURE_TEST_LIBS)
+tests_capture_io_test_raw_stream_LDFLAGS = $(TESTLDFLAGS)
+nodist_EXTRA_tests_capture_io_test_raw_stream_SOURCES = tools/link-as-cxx.cc
+
+FUZZ_TARGETS += tests/fuzz/fuzz-raw-stream
+check_PROGRAMS += tests/fuzz/fuzz-raw-stream
+tests_fuzz_fuzz_raw_stream_SOURCES = tests/fuzz/fuzz-raw-stream.c $(FUZZ_DRIVER)
+tests_fuzz_fuzz_raw_stream_CFLAGS = $(FUZZCFLAGS)
+tests_fuzz_fuzz_raw_stream_LDADD = $(CAPTURE_TEST_LIBS)
+tests_fuzz_fuzz_raw_stream_LDFLAGS = $(FUZZLDFLAGS)
+nodist_EXTRA_tests_fuzz_fuzz_raw_stream_SOURCES = tools/link-as-cxx.cc
+EXTRA_DIST += tests/fuzz/corpus/raw-stream

@@ -4,7 +4,7 @@
 # report fails the test. Built with --enable-fuzzing the targets are libFuzzer
 # binaries, which run each file named once.
 set -e
-for name in tracking-csv; do
+for name in tracking-csv raw-stream; do
     bin="$top_builddir/tests/fuzz/fuzz-$name"
     dir="$top_srcdir/tests/fuzz/corpus/$name"
     [ -x "$bin" ] || { echo "missing $bin"; exit 1; }
