@@ -9,3 +9,4 @@ libpseq_capture_la_CXXFLAGS = $(AM_CXXFLAGS) $(OIIO_CFLAGS)
 libpseq_capture_la_LIBADD = $(OIIO_LIBS)
 CAPTURE_LIBS = libpseq-capture.la $(OIIO_LIBS)
 include capture/io.mk
+include capture/assemble.mk

@@ -1,1 +1,31 @@
-# tests/assemble.mk: tests of assemble (added as the work lands).
+# tests/assemble.mk: tests of assembly and calibration (capture/assemble*,
+# hdr, path, rig_cube, world_map, calibrate*; tools/cmd_assemble.c,
+# cmd_calibrate.c). Unit tests use synthetic captures from
+# tests/assemble/synth.c; end-to-end tests use the capture simulator.
+ASSEMBLE_TEST_COMMON = tests/assemble/synth.c tests/assemble/synth.h
+ASSEMBLE_TEST_LIBS = $(CAPTURE_LIBS) $(TESTLIBS) $(PTHREAD_LIBS)
+
+check_PROGRAMS += tests/assemble/test-hdr
+TESTS += tests/assemble/test-hdr
+tests_assemble_test_hdr_SOURCES = tests/assemble/test-hdr.c $(ASSEMBLE_TEST_COMMON)
+tests_assemble_test_hdr_CFLAGS = $(TESTCFLAGS)
+tests_assemble_test_hdr_LDADD = $(ASSEMBLE_TEST_LIBS)
+tests_assemble_test_hdr_LDFLAGS = $(TESTLDFLAGS)
+nodist_EXTRA_tests_assemble_test_hdr_SOURCES = tools/link-as-cxx.cc
+
+# Writes synthetic containers for the CLI tests.
+check_PROGRAMS += tests/assemble/make-synth
+tests_assemble_make_synth_SOURCES = tests/assemble/make-synth.c $(ASSEMBLE_TEST_COMMON)
+tests_assemble_make_synth_CFLAGS = $(TESTCFLAGS)
+tests_assemble_make_synth_LDADD = $(ASSEMBLE_TEST_LIBS)
+tests_assemble_make_synth_LDFLAGS = $(TESTLDFLAGS)
+nodist_EXTRA_tests_assemble_make_synth_SOURCES = tools/link-as-cxx.cc
+
+check_PROGRAMS += tests/assemble/test-assemble
+TESTS += tests/assemble/test-assemble
+tests_assemble_test_assemble_SOURCES = tests/assemble/test-assemble.c tests/assemble/check.c tests/assemble/check.h \
+	$(ASSEMBLE_TEST_COMMON)
+tests_assemble_test_assemble_CFLAGS = $(TESTCFLAGS)
+tests_assemble_test_assemble_LDADD = $(ASSEMBLE_TEST_LIBS)
+tests_assemble_test_assemble_LDFLAGS = $(TESTLDFLAGS)
+nodist_EXTRA_tests_assemble_test_assemble_SOURCES = tools/link-as-cxx.cc

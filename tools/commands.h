@@ -10,6 +10,7 @@ PSEQ_COMMAND("recover", cmd_recover, "rebuild a damaged or unfinished container"
 /* capture: sensor model, simulator, recorder, importers (capture/) */
 
 /* assembly and calibration (capture/) */
+PSEQ_COMMAND("assemble", cmd_assemble, "assemble raw frames into HDR probes and a probe volume")
 
 /* rendering (render/) */
 

@@ -1,0 +1,188 @@
+/* hdr.c — shading correction and HDR assembly (see hdr.h; the paper's
+ * section 4.1, Eqs. 2 and 3). */
+#include "hdr.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+pseq_result_t pseq_shading_init(pseq_shading_t *s, const pseq_calibration_t *cal)
+{
+    memset(s, 0, sizeof *s);
+    if (!cal || cal->exposure_count == 0 || cal->exposure_count > PSEQ_HDR_MAX_EXPOSURES || !cal->exposures ||
+        cal->width == 0 || cal->height == 0 || !(cal->saturation_level > cal->black_level))
+        return PSEQ_ERR_INVALID_ARGUMENT;
+    s->width = cal->width;
+    s->height = cal->height;
+    s->exposure_count = cal->exposure_count;
+    for (uint32_t j = 0; j < cal->exposure_count; j++) {
+        double k = cal->exposures[j].k;
+        if (!isfinite(k) || !(k > 0))
+            return PSEQ_ERR_INVALID_ARGUMENT;
+        s->k[j] = (float)k;
+    }
+    s->black = (float)cal->black_level;
+    s->saturation = (float)cal->saturation_level;
+    s->dark = cal->dark;
+    if (cal->flat) {
+        size_t n = (size_t)cal->width * cal->height;
+        s->inv_flat = malloc(n * sizeof *s->inv_flat);
+        if (!s->inv_flat)
+            return PSEQ_ERR_OUT_OF_MEMORY;
+        for (size_t i = 0; i < n; i++) {
+            if (!(cal->flat[i] > 0) || !isfinite(cal->flat[i])) {
+                pseq_shading_free(s);
+                return PSEQ_ERR_INVALID_ARGUMENT;
+            }
+            s->inv_flat[i] = 1.0f / cal->flat[i];
+        }
+    }
+    return PSEQ_OK;
+}
+
+void pseq_shading_free(pseq_shading_t *s)
+{
+    if (!s)
+        return;
+    free(s->inv_flat);
+    s->inv_flat = NULL;
+}
+
+pseq_result_t pseq_shading_check_frame(const pseq_shading_t *s, const pseq_raw_frame_t *f, char message[256])
+{
+    if (f->width != s->width || f->height != s->height) {
+        snprintf(message, 256, "frame is %ux%u, its calibration %ux%u", f->width, f->height, s->width, s->height);
+        return PSEQ_ERR_CORRUPT;
+    }
+    if (f->exposure_count > s->exposure_count) {
+        snprintf(message, 256, "frame has %u exposures, its calibration %u", f->exposure_count, s->exposure_count);
+        return PSEQ_ERR_CORRUPT;
+    }
+    return PSEQ_OK;
+}
+
+void pseq_hdr_eq3_rows(const pseq_shading_t *s, const pseq_raw_frame_t *f, uint32_t y0, uint32_t y1, float *out,
+                       pseq_hdr_stats_t *stats)
+{
+    const uint32_t w = f->width;
+    const size_t stride = pseq_exponent_stride(w, f->exponent_bits);
+    const size_t plane = (size_t)w * f->height;
+    /* Exponents are checked against N only by pseq verify (it is O(pixels)),
+     * so a hostile plane must not index past the table: such pixels are
+     * counted and read as the last exposure. */
+    const unsigned last = f->exposure_count - 1;
+    uint64_t sat = 0, neg = 0, bad = 0;
+    for (uint32_t y = y0; y < y1; y++) {
+        const uint8_t *m = f->mantissa + (size_t)y * w;
+        const uint8_t *erow = f->exponent + (size_t)y * stride;
+        const size_t base = (size_t)y * w;
+        float *o = out + base;
+        for (uint32_t x = 0; x < w; x++) {
+            unsigned e = pseq_exponent_at(erow, x, f->exponent_bits);
+            if (e > last) {
+                e = last;
+                bad++;
+            }
+            float raw = m[x];
+            /* Shading correction (section 4.1), then Eq. 3: E = m·k(e). */
+            float v = raw - s->black;
+            if (s->dark)
+                v -= s->dark[e * plane + base + x];
+            if (s->inv_flat)
+                v *= s->inv_flat[base + x];
+            if (v < 0) {
+                v = 0;
+                neg++;
+            }
+            sat += raw >= s->saturation;
+            o[x] = v * s->k[e];
+        }
+    }
+    if (stats) {
+        stats->pixels += (uint64_t)(y1 - y0) * w;
+        stats->saturated += sat;
+        stats->below_black += neg;
+        stats->bad_exponents += bad;
+    }
+}
+
+static inline float stack_sample(const pseq_exposure_stack_t *st, uint32_t j, size_t pixel)
+{
+    size_t at = (size_t)j * st->width * st->height + pixel;
+    return st->sample_bits == 16 ? (float)((const uint16_t *)st->samples)[at] : (float)((const uint8_t *)st->samples)[at];
+}
+
+/* The exposure Eq. 2 picks for one pixel: the highest readout below
+ * saturation; when all are saturated, the one with the largest k (the
+ * shortest), whose value is a lower bound. */
+static uint32_t eq2_choice(const pseq_shading_t *s, const pseq_exposure_stack_t *st, size_t pixel, int *saturated)
+{
+    uint32_t best = UINT32_MAX, shortest = 0;
+    float best_raw = -1;
+    for (uint32_t j = 0; j < st->exposure_count; j++) {
+        float raw = stack_sample(st, j, pixel);
+        if (s->k[j] > s->k[shortest])
+            shortest = j;
+        if (raw < s->saturation && raw > best_raw) {
+            best_raw = raw;
+            best = j;
+        }
+    }
+    *saturated = best == UINT32_MAX;
+    return *saturated ? shortest : best;
+}
+
+/* Eq. 2 for one pixel: E = X_ij / T_j, with k_j standing for 1/(T_j·gain). */
+static float eq2_value(const pseq_shading_t *s, const pseq_exposure_stack_t *st, size_t pixel, uint64_t *saturated)
+{
+    int sat;
+    uint32_t j = eq2_choice(s, st, pixel, &sat);
+    *saturated += (uint64_t)sat;
+    return pseq_shading_correct(s, stack_sample(st, j, pixel), j, pixel) * s->k[j];
+}
+
+void pseq_hdr_eq2_rows(const pseq_shading_t *s, const pseq_exposure_stack_t *st, uint32_t y0, uint32_t y1,
+                       float *out, pseq_hdr_stats_t *stats)
+{
+    uint64_t sat = 0;
+    for (uint32_t y = y0; y < y1; y++)
+        for (uint32_t x = 0; x < st->width; x++) {
+            size_t i = (size_t)y * st->width + x;
+            out[i] = eq2_value(s, st, i, &sat);
+        }
+    if (stats) {
+        stats->pixels += (uint64_t)(y1 - y0) * st->width;
+        stats->saturated += sat;
+    }
+}
+
+void pseq_hdr_debevec_rows(const pseq_shading_t *s, const pseq_exposure_stack_t *st, uint32_t y0, uint32_t y1,
+                           float *out, pseq_hdr_stats_t *stats)
+{
+    const float half_range = 0.5f * (s->saturation - s->black);
+    uint64_t sat = 0;
+    for (uint32_t y = y0; y < y1; y++)
+        for (uint32_t x = 0; x < st->width; x++) {
+            size_t i = (size_t)y * st->width + x;
+            double sum_w = 0, sum_wl = 0;
+            for (uint32_t j = 0; j < st->exposure_count; j++) {
+                float raw = stack_sample(st, j, i);
+                if (raw >= s->saturation)
+                    continue;
+                /* The hat weight of Debevec–Malik on the signal the readout
+                 * measured (a linear sensor's z − z_min after correction). */
+                float c = pseq_shading_correct(s, raw, j, i);
+                float wgt = fminf(c, s->saturation - s->black - c) / half_range;
+                if (wgt <= 0 || c <= 0)
+                    continue;
+                sum_w += wgt;
+                sum_wl += wgt * log((double)c * s->k[j]);
+            }
+            out[i] = sum_w > 0 ? (float)exp(sum_wl / sum_w) : eq2_value(s, st, i, &sat);
+        }
+    if (stats) {
+        stats->pixels += (uint64_t)(y1 - y0) * st->width;
+        stats->saturated += sat;
+    }
+}

@@ -1,0 +1,199 @@
+/* cmd_assemble.c — `pseq assemble IN [OUT]`: raw frames (or imported
+ * probes) into HDR probes in world directions and a probe volume
+ * (capture/assemble.h; the paper's section 4). */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "assemble.h"
+#include "cli.h"
+#include "pseq_mapping.h"
+#include "pseq_pixel.h"
+
+static const char usage[] =
+    "usage: pseq assemble [OPTIONS] IN [OUT]\n"
+    "\n"
+    "Assemble the raw frames of IN (or the probes imported into it) into HDR light\n"
+    "probes in world directions and one probe volume along the fitted capture axis.\n"
+    "OUT gets every record of IN plus a probe per frame, the volume and provenance;\n"
+    "without OUT, IN is replaced, but only once the whole result is complete.\n"
+    "Earlier assembly output (assembled probes, volumes) is replaced, not kept.\n"
+    "\n"
+    "  --mapping M         latlong (default) or octahedral (equal-area)\n"
+    "  --size WxH          output size (default: as many texels as the sphere has pixels)\n"
+    "  --pixel T           half (default) or float\n"
+    "  --method M          eq3 (default: mantissa·k(exponent), Eq. 3), eq2 (highest\n"
+    "                      unsaturated readout of full exposure stacks, Eq. 2) or\n"
+    "                      debevec (Debevec–Malik weighted merge of the stacks)\n"
+    "  --duplicates D      average (default) or best: what to do with probes that lie\n"
+    "                      within the merge distance of each other along the axis\n"
+    "  --merge-mm MM       merge distance in millimetres (default: a quarter of the\n"
+    "                      mean spacing)\n"
+    "  --warn-deviation F  warn when the path's RMS deviation from its axis exceeds\n"
+    "                      F times its length (default 0.05)\n"
+    "  --threads N         worker threads (default: every core)\n"
+    "  --no-fill           leave the blind spot behind the sphere black\n"
+    "  --no-rolling        no per-row rolling-shutter correction\n"
+    "  --no-probes         write only the volume, no per-frame probes\n"
+    "  --zstd              compress the probe records (the volume is never compressed)\n"
+    "  --force             replace OUT if it exists\n"
+    "  --no-sync           skip the fsync before the final rename\n"
+    "  -q, --quiet         no summary on stdout\n";
+
+static void on_progress(void *user, uint64_t done, uint64_t total)
+{
+    (void)user;
+    cli_progress("assembling", done, total);
+}
+
+static void on_warn(void *user, const char *message)
+{
+    (void)user;
+    cli_progress_done();
+    cli_warn("warning: %s", message);
+}
+
+static int parse_size(const char *text, uint32_t *w, uint32_t *h)
+{
+    char *end;
+    long a = strtol(text, &end, 10);
+    if (*end != 'x' || a < 1 || a > 32768)
+        return -1;
+    long b = strtol(end + 1, &end, 10);
+    if (*end || b < 1 || b > 32768)
+        return -1;
+    *w = (uint32_t)a;
+    *h = (uint32_t)b;
+    return 0;
+}
+
+static char *join_args(int argc, char **argv)
+{
+    size_t n = strlen("pseq ") + 1;
+    for (int i = 0; i < argc; i++)
+        n += strlen(argv[i]) + 1;
+    char *s = malloc(n);
+    if (!s)
+        return NULL;
+    strcpy(s, "pseq");
+    for (int i = 0; i < argc; i++) {
+        strcat(s, " ");
+        strcat(s, argv[i]);
+    }
+    return s;
+}
+
+int cmd_assemble(int argc, char **argv)
+{
+    pseq_assemble_options_t o;
+    memset(&o, 0, sizeof o);
+    const char *paths[2] = { NULL, NULL };
+    int npaths = 0, quiet = 0;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        const char *val = i + 1 < argc ? argv[i + 1] : NULL;
+        long long n;
+        double d;
+        if (cli_is_help(a)) {
+            fputs(usage, stdout);
+            return CLI_OK;
+        } else if (strcmp(a, "--mapping") == 0 && val) {
+            if (pseq_mapping_from_name(val, &o.mapping) ||
+                (o.mapping != PSEQ_MAP_LATLONG && o.mapping != PSEQ_MAP_OCTAHEDRAL))
+                return cli_usage_error("--mapping: '%s' is not latlong or octahedral", val);
+            i++;
+        } else if (strcmp(a, "--size") == 0 && val) {
+            if (parse_size(val, &o.width, &o.height))
+                return cli_usage_error("--size: '%s' is not WIDTHxHEIGHT", val);
+            i++;
+        } else if (strcmp(a, "--pixel") == 0 && val) {
+            if (pseq_pixel_type_from_name(val, &o.pixel_type) ||
+                (o.pixel_type != PSEQ_PIXEL_HALF && o.pixel_type != PSEQ_PIXEL_FLOAT))
+                return cli_usage_error("--pixel: '%s' is not half or float", val);
+            i++;
+        } else if (strcmp(a, "--method") == 0 && val) {
+            if (strcmp(val, "eq3") == 0)
+                o.method = PSEQ_HDR_EQ3;
+            else if (strcmp(val, "eq2") == 0)
+                o.method = PSEQ_HDR_EQ2;
+            else if (strcmp(val, "debevec") == 0)
+                o.method = PSEQ_HDR_DEBEVEC;
+            else
+                return cli_usage_error("--method: '%s' is not eq3, eq2 or debevec", val);
+            i++;
+        } else if (strcmp(a, "--duplicates") == 0 && val) {
+            if (strcmp(val, "average") == 0)
+                o.duplicates = PSEQ_DUPLICATES_AVERAGE;
+            else if (strcmp(val, "best") == 0)
+                o.duplicates = PSEQ_DUPLICATES_BEST;
+            else
+                return cli_usage_error("--duplicates: '%s' is not average or best", val);
+            i++;
+        } else if (strcmp(a, "--merge-mm") == 0 && val) {
+            if (cli_parse_double(val, "--merge-mm", 0, 1e6, &d))
+                return CLI_USAGE;
+            o.merge_m = d * 1e-3;
+            i++;
+        } else if (strcmp(a, "--warn-deviation") == 0 && val) {
+            if (cli_parse_double(val, "--warn-deviation", 1e-9, 1e9, &d))
+                return CLI_USAGE;
+            o.warn_deviation = d;
+            i++;
+        } else if (strcmp(a, "--threads") == 0 && val) {
+            if (cli_parse_int(val, "--threads", 1, 64, &n))
+                return CLI_USAGE;
+            o.threads = (int)n;
+            i++;
+        } else if (strcmp(a, "--no-fill") == 0) {
+            o.no_fill = 1;
+        } else if (strcmp(a, "--no-rolling") == 0) {
+            o.no_rolling = 1;
+        } else if (strcmp(a, "--no-probes") == 0) {
+            o.no_probes = 1;
+        } else if (strcmp(a, "--zstd") == 0) {
+            o.probe_codec = PSEQ_CODEC_ZSTD;
+        } else if (strcmp(a, "--force") == 0) {
+            o.overwrite = 1;
+        } else if (strcmp(a, "--no-sync") == 0) {
+            o.sync_never = 1;
+        } else if (strcmp(a, "-q") == 0 || strcmp(a, "--quiet") == 0) {
+            quiet = 1;
+        } else if (a[0] == '-' && a[1]) {
+            return cli_usage_error("unknown option '%s' (or it needs a value)", a);
+        } else if (npaths < 2) {
+            paths[npaths++] = a;
+        } else {
+            return cli_usage_error("at most IN and OUT");
+        }
+    }
+    if (npaths == 0)
+        return cli_usage_error("no IN given");
+    char *command = join_args(argc, argv);
+    o.command = command;
+    o.progress = on_progress;
+    o.warn = on_warn;
+    pseq_assemble_report_t rep;
+    char message[PSEQ_ASSEMBLE_MESSAGE_SIZE];
+    pseq_result_t rc = pseq_assemble(paths[0], paths[1], &o, &rep, message);
+    cli_progress_done();
+    free(command);
+    if (rc) {
+        cli_error("%s", message);
+        return CLI_FAILED;
+    }
+    if (!quiet) {
+        const char *out = paths[1] ? paths[1] : paths[0];
+        printf("%s: %llu probes, %llu volume slices, %s %ux%u %s\n", out, (unsigned long long)rep.frames,
+               (unsigned long long)rep.slices, pseq_mapping_name(rep.mapping), rep.width, rep.height,
+               pseq_pixel_type_name(rep.pixel_type));
+        printf("axis: origin (%.4f, %.4f, %.4f) m, direction (%.4f, %.4f, %.4f), length %.4f m\n",
+               rep.axis.origin[0], rep.axis.origin[1], rep.axis.origin[2], rep.axis.direction[0],
+               rep.axis.direction[1], rep.axis.direction[2], rep.axis.extent_m);
+        printf("deviation from the axis: RMS %.4f m, max %.4f m; merge distance %.4f mm\n", rep.axis.rms_deviation_m,
+               rep.axis.max_deviation_m, rep.merge_m * 1e3);
+        printf("%.1f frames/s (%.2f s for the frames, %.2f s in all); %llu frames rolling-corrected\n",
+               rep.frame_seconds > 0 ? rep.frames / rep.frame_seconds : 0.0, rep.frame_seconds, rep.seconds,
+               (unsigned long long)rep.rolling_frames);
+    }
+    return CLI_OK;
+}
