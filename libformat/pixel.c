@@ -161,6 +161,42 @@ static void rgbe_decode(const uint8_t in[4], float *rgb)
         rgb[i] = ((float)in[i] + 0.5f) * f;
 }
 
+/* Half encoding of finite values with the F16C instruction, 8 at a time: the
+ * same IEEE round-to-nearest-even as pseq_float_to_half, at a fraction of
+ * its cost. Blocks holding Inf or NaN go through the scalar code, which
+ * keeps its NaN payload rule. Returns how many values it converted. */
+#if defined(__GNUC__) && defined(__x86_64__)
+#include <immintrin.h>
+__attribute__((target("avx,f16c"))) static size_t halves_f16c(const float *src, size_t n, uint16_t *h)
+{
+    size_t i = 0;
+    const __m256i exponent = _mm256_set1_epi32(0x7F800000);
+    for (; i + 8 <= n; i += 8) {
+        __m256 v = _mm256_loadu_ps(src + i);
+        __m256i bits = _mm256_castps_si256(v);
+        __m256 e = _mm256_castsi256_ps(_mm256_castps_si256(_mm256_and_ps(_mm256_castsi256_ps(bits),
+                                                                        _mm256_castsi256_ps(exponent))));
+        if (_mm256_movemask_ps(_mm256_cmp_ps(e, _mm256_castsi256_ps(exponent), _CMP_EQ_OQ)))
+            for (size_t k = i; k < i + 8; k++)
+                h[k] = pseq_float_to_half(src[k]);
+        else
+            _mm_storeu_si128((__m128i *)(void *)(h + i), _mm256_cvtps_ph(v, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC));
+    }
+    return i;
+}
+
+static size_t halves_fast(const float *src, size_t n, uint16_t *h)
+{
+    return __builtin_cpu_supports("f16c") && __builtin_cpu_supports("avx") ? halves_f16c(src, n, h) : 0;
+}
+#else
+static size_t halves_fast(const float *src, size_t n, uint16_t *h)
+{
+    (void)src, (void)n, (void)h;
+    return 0;
+}
+#endif
+
 pseq_result_t pseq_pixels_encode(uint32_t type, uint32_t channels, const float *src, size_t count, void *dst)
 {
     if ((!src || !dst) && count)
@@ -172,7 +208,7 @@ pseq_result_t pseq_pixels_encode(uint32_t type, uint32_t channels, const float *
         return PSEQ_OK;
     case PSEQ_PIXEL_HALF: {
         uint16_t *h = dst;
-        for (size_t i = 0; i < n; i++)
+        for (size_t i = halves_fast(src, n, h); i < n; i++)
             h[i] = pseq_float_to_half(src[i]);
         return PSEQ_OK;
     }
