@@ -42,6 +42,7 @@ typedef struct slot {
     float *rgb;     /* [texels][3] */
     void *encoded;  /* pixel_type bytes */
     int rolling;
+    uint64_t clamped; /* values over the half-float range */
     pseq_hdr_stats_t stats;
 } slot_t;
 
@@ -57,6 +58,8 @@ typedef struct worker {
     float *interleaved;
     size_t interleaved_floats;
     float *cube_rgb;
+    void *decode;          /* reused buffer for compressed frames */
+    size_t decode_capacity;
 } worker_t;
 
 struct pipeline {
@@ -113,6 +116,33 @@ static float *grow(float **buf, size_t *cap, size_t want)
     return n;
 }
 
+/* Record `rec` as a payload: mapped in place when uncompressed, otherwise
+ * decoded into the worker's own buffer, reused frame after frame (no
+ * allocation, and no page faults, per frame). */
+static pseq_result_t load_reusing(worker_t *w, size_t rec, pseq_payload_t *pl)
+{
+    pseq_record_info_t info;
+    pseq_result_t rc = pseq_reader_info(w->reader, rec, &info);
+    if (rc || info.codec == PSEQ_CODEC_NONE)
+        return rc ? rc : pseq_reader_load(w->reader, rec, pl);
+    if (info.raw_size > SIZE_MAX / 2)
+        return PSEQ_ERR_LIMIT;
+    if (w->decode_capacity < info.raw_size) {
+        free(w->decode);
+        size_t cap = ((size_t)info.raw_size + 63) & ~(size_t)63;
+        w->decode = aligned_alloc(64, cap);
+        w->decode_capacity = w->decode ? cap : 0;
+        if (!w->decode)
+            return PSEQ_ERR_OUT_OF_MEMORY;
+    }
+    if ((rc = pseq_reader_read(w->reader, rec, w->decode, w->decode_capacity)))
+        return rc;
+    pl->data = w->decode;
+    pl->size = (size_t)info.raw_size;
+    pl->owned = NULL;
+    return PSEQ_OK;
+}
+
 /* Eq. 3 (or Eq. 2 / Debevec–Malik from stacks) for channel c of frame f. */
 static pseq_result_t radiance_plane(worker_t *w, const asm_frame_t *f, asm_epoch_t *e, int c, float *plane,
                                     pseq_hdr_stats_t *stats, char *msg)
@@ -122,7 +152,7 @@ static pseq_result_t radiance_plane(worker_t *w, const asm_frame_t *f, asm_epoch
     int method = p->opt->method;
     size_t rec = method == PSEQ_HDR_EQ3 ? f->raw[c] : f->stack[c];
     pseq_payload_t pl;
-    pseq_result_t rc = pseq_reader_load(w->reader, rec, &pl);
+    pseq_result_t rc = load_reusing(w, rec, &pl);
     if (rc) {
         snprintf(msg, PSEQ_ASSEMBLE_MESSAGE_SIZE, "frame %lld: %s camera: %s", (long long)f->frame,
                  asm_channel_name(c), reader_why(w->reader, rc));
@@ -184,6 +214,20 @@ static pseq_result_t probe_planes(worker_t *w, const asm_frame_t *f, const pseq_
     return PSEQ_OK;
 }
 
+/* Half floats end at 65504: larger radiance would become infinite. Clamp it
+ * and count, so the user learns to choose float (or other units). */
+static uint64_t clamp_to_half(float *v, size_t n)
+{
+    const float top = 65504.0f;
+    uint64_t clamped = 0;
+    for (size_t i = 0; i < n; i++)
+        if (v[i] > top) {
+            v[i] = top;
+            clamped++;
+        }
+    return clamped;
+}
+
 static pseq_result_t assemble_item(worker_t *w, size_t item, slot_t *slot, char *msg)
 {
     pipeline_t *p = w->p;
@@ -214,6 +258,7 @@ static pseq_result_t assemble_item(worker_t *w, size_t item, slot_t *slot, char 
         return rc;
     }
     memset(&slot->stats, 0, sizeof slot->stats);
+    slot->clamped = 0;
     if (imported) {
         rc = probe_planes(w, f, &probe, msg);
         pseq_payload_release(w->reader, &probe_payload);
@@ -248,6 +293,8 @@ static pseq_result_t assemble_item(worker_t *w, size_t item, slot_t *slot, char 
                                      p->opt->no_rolling ? INFINITY : p->rolling_threshold_rad, &motion);
         slot->rolling = motion.rolling && e->cube.row;
         pseq_world_map_render(p->map, &e->cube, w->cube_rgb, &motion, 0, p->out_texels, slot->rgb);
+        if (p->opt->pixel_type == PSEQ_PIXEL_HALF)
+            slot->clamped = clamp_to_half(slot->rgb, 3 * p->out_texels);
         rc = pseq_pixels_encode(p->opt->pixel_type, 3, slot->rgb, p->out_texels, slot->encoded);
         if (rc)
             snprintf(msg, PSEQ_ASSEMBLE_MESSAGE_SIZE, "frame %lld: encoding pixels: %s", (long long)f->frame,
@@ -495,6 +542,7 @@ static pseq_result_t write_items(pipeline_t *p, pseq_writer_t *w, int scratch, c
         rep->saturated += slot->stats.saturated;
         rep->bad_exponents += slot->stats.bad_exponents;
         rep->rolling_frames += slot->rolling != 0;
+        rep->clamped += slot->clamped;
         if (slot->stats.bad_exponents) {
             snprintf(msg, PSEQ_ASSEMBLE_MESSAGE_SIZE, "frame %lld: %llu exponents name no exposure (damaged frame; "
                                                       "pseq verify finds it)",
@@ -616,6 +664,7 @@ static void pipeline_free(pipeline_t *p)
             free(wk->planes[0]);
             free(wk->interleaved);
             free(wk->cube_rgb);
+            free(wk->decode);
         }
     if (p->slots)
         for (size_t k = 0; k < p->slot_count; k++) {
@@ -787,6 +836,7 @@ pseq_result_t pseq_assemble(const char *in_path, const char *out_path, const pse
         goto done;
     }
     rep->hole_texels = p.hole_texels;
+    rep->table_seconds = p.cache.build_seconds;
     for (int k = 0; k < ASM_EPOCH_CACHE; k++)
         if (p.cache.slots[k].valid && p.cache.slots[k].cube.taps > rep->taps)
             rep->taps = p.cache.slots[k].cube.taps;
@@ -800,6 +850,9 @@ pseq_result_t pseq_assemble(const char *in_path, const char *out_path, const pse
                  *pseq_writer_message(w) ? pseq_writer_message(w) : pseq_strerror(rc));
         goto done;
     }
+    if (rep->clamped)
+        warn(&o, "%s: %llu values exceeded the half-float range and were clamped to 65504; use --pixel float", in_path,
+             (unsigned long long)rep->clamped);
     if (rep->saturated)
         warn(&o, "%s: %llu pixels were saturated in every exposure; their radiance is a lower bound", in_path,
              (unsigned long long)rep->saturated);

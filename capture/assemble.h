@@ -65,12 +65,14 @@ typedef struct pseq_assemble_report {
     uint64_t taps;           /* weights in the resampling table */
     uint64_t saturated;      /* pixels with every exposure saturated (lower bounds) */
     uint64_t bad_exponents;
+    uint64_t clamped;        /* half output: values above 65504, clamped */
     uint64_t hole_texels;    /* cube texels filled (the blind spot), per channel, last table */
     uint64_t rolling_frames; /* frames with the rolling-shutter correction on */
     pseq_axis_t axis;
     double merge_m;
     double seconds;          /* wall time of the whole run */
     double frame_seconds;    /* wall time from the first frame to the last */
+    double table_seconds;    /* of that, building resampling tables (once per calibration) */
 } pseq_assemble_report_t;
 
 #define PSEQ_ASSEMBLE_MESSAGE_SIZE 512

@@ -4,6 +4,7 @@
 
 #include <stdio.h>
 #include <string.h>
+#include <time.h>
 
 #include "pseq_mapping.h"
 
@@ -168,6 +169,8 @@ pseq_result_t asm_epoch_acquire(asm_epoch_cache_t *c, const asm_frame_t *f, cons
         epoch_clear(c, e);
     memcpy(e->key, key, sizeof e->key);
     memcpy(e->probe_key, probe_key, sizeof e->probe_key);
+    struct timespec t0, t1;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
     pseq_result_t rc = PSEQ_OK;
     if (probe)
         build_import(c, e, f, probe);
@@ -179,6 +182,8 @@ pseq_result_t asm_epoch_acquire(asm_epoch_cache_t *c, const asm_frame_t *f, cons
         snprintf(message, 512, "frame %lld: %s", (long long)f->frame,
                  rc == PSEQ_ERR_INVALID_ARGUMENT ? "a channel sees no direction at all (sphere outside the image?)"
                                                  : "out of memory for the resampling table");
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    c->build_seconds += (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
     if (rc) {
         epoch_clear(c, e);
         pthread_mutex_unlock(&c->lock);

@@ -37,6 +37,7 @@ typedef struct asm_epoch_cache {
     uint32_t cube_size;
     int threads;
     uint64_t clock;
+    double build_seconds;    /* spent building tables (the other threads wait meanwhile) */
     asm_epoch_t slots[ASM_EPOCH_CACHE];
 } asm_epoch_cache_t;
 

@@ -2,6 +2,8 @@
  * section 4.1, Eqs. 2 and 3). */
 #include "hdr.h"
 
+#include "parallel.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -25,6 +27,17 @@ pseq_result_t pseq_shading_init(pseq_shading_t *s, const pseq_calibration_t *cal
     s->black = (float)cal->black_level;
     s->saturation = (float)cal->saturation_level;
     s->dark = cal->dark;
+    if (cal->dark) {
+        /* Each pixel reads the one offset its exponent names: laid out pixel
+         * by pixel, that is a gather within a few cache lines. */
+        size_t n = (size_t)cal->width * cal->height, N = cal->exposure_count;
+        s->dark_by_pixel = malloc(n * N * sizeof *s->dark_by_pixel);
+        if (!s->dark_by_pixel)
+            return PSEQ_ERR_OUT_OF_MEMORY;
+        for (size_t j = 0; j < N; j++)
+            for (size_t i = 0; i < n; i++)
+                s->dark_by_pixel[i * N + j] = cal->dark[j * n + i];
+    }
     if (cal->flat) {
         size_t n = (size_t)cal->width * cal->height;
         s->inv_flat = malloc(n * sizeof *s->inv_flat);
@@ -46,7 +59,9 @@ void pseq_shading_free(pseq_shading_t *s)
     if (!s)
         return;
     free(s->inv_flat);
+    free(s->dark_by_pixel);
     s->inv_flat = NULL;
+    s->dark_by_pixel = NULL;
 }
 
 pseq_result_t pseq_shading_check_frame(const pseq_shading_t *s, const pseq_raw_frame_t *f, char message[256])
@@ -62,48 +77,68 @@ pseq_result_t pseq_shading_check_frame(const pseq_shading_t *s, const pseq_raw_f
     return PSEQ_OK;
 }
 
+/* One run of Eq. 3 along a row, branch-free so that it vectorizes (gathers
+ * of k and of the dark offset each pixel's exponent names). */
+PSEQ_VECTOR_KERNEL
+static void eq3_run(const pseq_shading_t *s, const uint8_t *m, const uint8_t *e, int n, int last,
+                    const float *dark, const float *inv_flat, float *o, uint64_t counts[3])
+{
+    float k[PSEQ_HDR_MAX_EXPOSURES];
+    memcpy(k, s->k, sizeof k);
+    const int N = (int)s->exposure_count;
+    const float black = s->black, saturation = s->saturation;
+    int sat = 0, neg = 0, bad = 0;
+    for (int x = 0; x < n; x++) {
+        int ex = e[x];
+        bad += ex > last;
+        ex = ex > last ? last : ex;
+        float raw = m[x];
+        /* Shading correction (section 4.1), then Eq. 3: E = m·k(e). */
+        float d = dark ? dark[x * N + ex] : 0.0f;
+        float g = inv_flat ? inv_flat[x] : 1.0f;
+        float v = (raw - black - d) * g;
+        neg += v < 0;
+        v = v < 0 ? 0 : v;
+        sat += raw >= saturation;
+        o[x] = v * k[ex];
+    }
+    counts[0] += (uint64_t)sat;
+    counts[1] += (uint64_t)neg;
+    counts[2] += (uint64_t)bad;
+}
+
 void pseq_hdr_eq3_rows(const pseq_shading_t *s, const pseq_raw_frame_t *f, uint32_t y0, uint32_t y1, float *out,
                        pseq_hdr_stats_t *stats)
 {
     const uint32_t w = f->width;
     const size_t stride = pseq_exponent_stride(w, f->exponent_bits);
-    const size_t plane = (size_t)w * f->height;
     /* Exponents are checked against N only by pseq verify (it is O(pixels)),
      * so a hostile plane must not index past the table: such pixels are
      * counted and read as the last exposure. */
     const unsigned last = f->exposure_count - 1;
-    uint64_t sat = 0, neg = 0, bad = 0;
+    uint64_t counts[3] = { 0, 0, 0 };
+    uint8_t exps[4096];
     for (uint32_t y = y0; y < y1; y++) {
-        const uint8_t *m = f->mantissa + (size_t)y * w;
-        const uint8_t *erow = f->exponent + (size_t)y * stride;
         const size_t base = (size_t)y * w;
-        float *o = out + base;
-        for (uint32_t x = 0; x < w; x++) {
-            unsigned e = pseq_exponent_at(erow, x, f->exponent_bits);
-            if (e > last) {
-                e = last;
-                bad++;
+        for (uint32_t x0 = 0; x0 < w; x0 += sizeof exps) {
+            uint32_t n = w - x0 < sizeof exps ? w - x0 : (uint32_t)sizeof exps;
+            const uint8_t *erow = f->exponent + (size_t)y * stride;
+            if (f->exponent_bits == 8) {
+                memcpy(exps, erow + x0, n);
+            } else {
+                for (uint32_t x = 0; x < n; x++)
+                    exps[x] = (uint8_t)pseq_exponent_at(erow, x0 + x, 4);
             }
-            float raw = m[x];
-            /* Shading correction (section 4.1), then Eq. 3: E = m·k(e). */
-            float v = raw - s->black;
-            if (s->dark)
-                v -= s->dark[e * plane + base + x];
-            if (s->inv_flat)
-                v *= s->inv_flat[base + x];
-            if (v < 0) {
-                v = 0;
-                neg++;
-            }
-            sat += raw >= s->saturation;
-            o[x] = v * s->k[e];
+            eq3_run(s, f->mantissa + base + x0, exps, (int)n, (int)last,
+                    s->dark_by_pixel ? s->dark_by_pixel + (base + x0) * s->exposure_count : NULL,
+                    s->inv_flat ? s->inv_flat + base + x0 : NULL, out + base + x0, counts);
         }
     }
     if (stats) {
         stats->pixels += (uint64_t)(y1 - y0) * w;
-        stats->saturated += sat;
-        stats->below_black += neg;
-        stats->bad_exponents += bad;
+        stats->saturated += counts[0];
+        stats->below_black += counts[1];
+        stats->bad_exponents += counts[2];
     }
 }
 

@@ -28,6 +28,7 @@ typedef struct pseq_shading {
     float black;                     /* DN subtracted from every readout */
     float saturation;                /* raw DN at and above which a readout is saturated */
     const float *dark;               /* [N][H][W] DN, borrowed from the calibration; or NULL */
+    float *dark_by_pixel;            /* [H][W][N] the same offsets pixel by pixel, owned; or NULL */
     float *inv_flat;                 /* [H][W] 1/flat, owned; NULL when there is no flat field */
 } pseq_shading_t;
 

@@ -13,14 +13,20 @@
 #include "pseq_math.h"
 
 #define MAX_SUBSAMPLES 16     /* per texel axis */
+#define WEIGHT_ONE 65535u     /* table weights are 16-bit fixed point */
 #define MIN_COVERAGE 0.25     /* fraction of a texel's samples that must see data */
 #define FILL_SEGMENTS 64
+/* Cube texels no larger than the output's largest: the second stage is
+ * then an interpolation at about one cube texel per output texel. */
+#define MARGIN 1.0
+/* Bilinear samples are tents two source pixels wide, so one sample already
+ * averages a footprint of up to 1.5 pixels; more are taken beyond that. */
+#define SAMPLE_SLACK 0.5
 
 uint32_t pseq_rig_cube_size_for(double texel_rad)
 {
-    /* A face spans π/2 along its axes, its texels (π/2)/N; 1.25 of margin
-     * keeps the second stage from downsampling where texels are smaller. */
-    double n = ceil(1.25 * (PSEQ_PI / 2) / texel_rad);
+    /* A face spans π/2 along its axes, its texels (π/2)/N. */
+    double n = ceil(MARGIN * (PSEQ_PI / 2) / texel_rad);
     return n < 4 ? 4 : n > 4096 ? 4096 : (uint32_t)n;
 }
 
@@ -105,7 +111,7 @@ typedef struct tap {
 typedef struct piece {
     uint32_t *count;   /* [end - begin] */
     uint32_t *index;
-    float *weight;
+    uint16_t *weight;
     size_t len, cap;
     float *row;        /* [end - begin] when timing rows */
     int failed;
@@ -128,16 +134,35 @@ static int piece_push(piece_t *p, const tap_t *taps, size_t n)
         uint32_t *ni = realloc(p->index, cap * sizeof *ni);
         if (ni)
             p->index = ni;
-        float *nw = realloc(p->weight, cap * sizeof *nw);
+        uint16_t *nw = realloc(p->weight, cap * sizeof *nw);
         if (nw)
             p->weight = nw;
         if (!ni || !nw)
             return -1;
         p->cap = cap;
     }
+    /* Weights in units of 1/65535, rounded so that they sum to exactly
+     * 65535 (largest remainders get the spare units). */
+    uint32_t q[4 * MAX_SUBSAMPLES * MAX_SUBSAMPLES], sum = 0;
+    double rem[4 * MAX_SUBSAMPLES * MAX_SUBSAMPLES];
+    for (size_t k = 0; k < n; k++) {
+        double x = (double)taps[k].weight * WEIGHT_ONE;
+        q[k] = (uint32_t)floor(x);
+        rem[k] = x - q[k];
+        sum += q[k];
+    }
+    while (sum < WEIGHT_ONE && n > 0) {
+        size_t best = 0;
+        for (size_t k = 1; k < n; k++)
+            if (rem[k] > rem[best])
+                best = k;
+        q[best]++;
+        rem[best] = -1; /* one spare unit each */
+        sum++;
+    }
     for (size_t k = 0; k < n; k++) {
         p->index[p->len + k] = taps[k].index;
-        p->weight[p->len + k] = taps[k].weight;
+        p->weight[p->len + k] = (uint16_t)(q[k] > WEIGHT_ONE ? WEIGHT_ONE : q[k]);
     }
     p->len += n;
     return 0;
@@ -161,12 +186,13 @@ static double step_length(const build_t *b, uint32_t face, double xa, double ya,
     return hypot(pxb - pxa, pyb - pya);
 }
 
-/* Samples per texel axis: one per source pixel the texel spans along it. */
+/* Samples per texel axis: one per source pixel the texel spans along it
+ * (beyond what one tent-filtered sample covers). */
 static int samples_along(double len)
 {
     if (len < 0)
         return 2; /* the texel meets the edge of the data: look inside it */
-    double n = ceil(len - 1e-9);
+    double n = ceil(len - SAMPLE_SLACK);
     return n < 1 ? 1 : n > MAX_SUBSAMPLES ? MAX_SUBSAMPLES : (int)n;
 }
 
@@ -495,6 +521,7 @@ void pseq_rig_cube_free(pseq_rig_cube_t *cube)
     memset(cube, 0, sizeof *cube);
 }
 
+PSEQ_VECTOR_KERNEL
 void pseq_rig_cube_apply(const pseq_rig_cube_t *cube, const float *const planes[3], size_t t0, size_t t1, float *out)
 {
     for (int c = 0; c < 3; c++) {
@@ -502,16 +529,18 @@ void pseq_rig_cube_apply(const pseq_rig_cube_t *cube, const float *const planes[
         const float *src = planes[c];
         const uint32_t *start = ch->start;
         const uint32_t *index = ch->index;
-        const float *weight = ch->weight;
+        const uint16_t *weight = ch->weight;
+        const float unit = 1.0f / (float)WEIGHT_ONE;
         for (size_t t = t0; t < t1; t++) {
             float v = 0;
             for (uint32_t k = start[t]; k < start[t + 1]; k++)
-                v += weight[k] * src[index[k]];
-            out[3 * t + (size_t)c] = v;
+                v += (float)weight[k] * src[index[k]];
+            out[3 * t + (size_t)c] = v * unit;
         }
     }
 }
 
+PSEQ_VECTOR_KERNEL
 void pseq_rig_cube_fill(const pseq_rig_cube_t *cube, float *out)
 {
     for (int c = 0; c < 3; c++) {

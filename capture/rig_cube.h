@@ -6,9 +6,10 @@
  * in that channel's image: through the mirror sphere for camera frames
  * (orthographic or perspective, libformat's sphere view), or through a
  * mapping for imported probes. Filtering is area-correct: a texel whose
- * footprint covers more than one source pixel along a texel axis is
- * supersampled at one sample per source pixel along it, each sample
- * bilinear, so the texel holds the mean over its footprint. Pixels outside
+ * footprint spans more source pixels along a texel axis is supersampled at
+ * about one sample per source pixel along it, each sample
+ * bilinear (a tent two pixels wide, so one sample serves footprints up to
+ * 1.5 pixels), so the texel holds the mean over its footprint. Pixels outside
  * the sphere and inside its unreliable rim are never read.
  *
  * The geometry depends only on calibration, so the weights are computed
@@ -46,7 +47,7 @@ typedef struct pseq_probe_source {
 typedef struct pseq_cube_channel {
     uint32_t *start;         /* [texels + 1] into index/weight */
     uint32_t *index;         /* source pixel y·width + x */
-    float *weight;           /* sums to 1 per texel that has data */
+    uint16_t *weight;        /* units of 1/65535, summing to 65535 per texel that has data */
     size_t hole_count;       /* texels without data */
     uint32_t *holes;         /* [hole_count] texel indices */
     uint32_t segments;       /* border segments the holes are filled from (0: no holes) */
@@ -64,8 +65,9 @@ typedef struct pseq_rig_cube {
     size_t taps;             /* total over channels, for reports */
 } pseq_rig_cube_t;
 
-/* Face size for output texels of angular size `texel_rad`: the cube's
- * texels are no larger, with a margin, so the second stage only upsamples. */
+/* Face size for output texels of angular size at most `texel_rad`: the
+ * cube's texels are no larger, so the second stage interpolates at about
+ * one cube texel per output texel or finer. */
 uint32_t pseq_rig_cube_size_for(double texel_rad);
 
 /* Build the tables for three channels (R, G, B order) on `threads` threads.
@@ -98,23 +100,35 @@ static inline float pseq_fast_atan(float t)
                       t2 * (0.1935403613f + t2 * (-0.1164264419f + t2 * (0.05264730546f + t2 * -0.01171911690f)))));
 }
 
-/* Face and position (texel units, in [0, N]) of a non-zero direction. */
-static inline void pseq_rig_cube_locate(uint32_t n, const float d[3], uint32_t *face, float *x, float *y)
+/* Where a direction falls on the cube: its face, the face's axes, the
+ * gnomonic coordinates t = d_a/|d_m|, d_b/|d_m| and the position in texel
+ * units (x, y in [0, N]). */
+typedef struct pseq_cube_spot {
+    uint32_t face;
+    int m, a, b;     /* major axis and the face's two axes */
+    float inv_major; /* 1/|d_m| */
+    float ta, tb;
+    float x, y;
+} pseq_cube_spot_t;
+
+static inline void pseq_rig_cube_locate(uint32_t n, const float d[3], pseq_cube_spot_t *s)
 {
     float ax = fabsf(d[0]), ay = fabsf(d[1]), az = fabsf(d[2]);
-    int m, a, b;
     float major;
     if (ax >= ay && ax >= az) {
-        m = 0, a = 1, b = 2, major = ax;
+        s->m = 0, s->a = 1, s->b = 2, major = ax;
     } else if (ay >= az) {
-        m = 1, a = 2, b = 0, major = ay;
+        s->m = 1, s->a = 2, s->b = 0, major = ay;
     } else {
-        m = 2, a = 0, b = 1, major = az;
+        s->m = 2, s->a = 0, s->b = 1, major = az;
     }
-    *face = (uint32_t)(2 * m + (d[m] < 0));
-    const float scale = (float)n * 0.63661977236758134f; /* N·2/π */
-    *x = pseq_fast_atan(d[a] / major) * scale + 0.5f * (float)n;
-    *y = pseq_fast_atan(d[b] / major) * scale + 0.5f * (float)n;
+    s->face = (uint32_t)(2 * s->m + (d[s->m] < 0));
+    s->inv_major = 1.0f / major;
+    s->ta = d[s->a] * s->inv_major;
+    s->tb = d[s->b] * s->inv_major;
+    const float scale = (float)n * 0.63661977236758134f; /* N·2/π: equi-angular */
+    s->x = pseq_fast_atan(s->ta) * scale + 0.5f * (float)n;
+    s->y = pseq_fast_atan(s->tb) * scale + 0.5f * (float)n;
 }
 
 /* Index of face texel (i, j), i and j in [-1, N]. */
@@ -123,24 +137,20 @@ static inline size_t pseq_rig_cube_texel(const pseq_rig_cube_t *c, uint32_t face
     return (size_t)face * c->side * c->side + (size_t)(j + 1) * c->side + (size_t)(i + 1);
 }
 
-/* Bilinear RGB lookup of direction `d` in an RGB cube. */
-static inline void pseq_rig_cube_sample(const pseq_rig_cube_t *c, const float *rgb, const float d[3], float out[3])
+/* Bilinear RGB lookup at a face position (texel units; up to one texel of
+ * the border beyond [0, N] on either side). */
+static inline void pseq_rig_cube_sample_at(const pseq_rig_cube_t *c, const float *rgb, uint32_t face, float x, float y,
+                                           float out[3])
 {
-    uint32_t face;
-    float x, y;
-    pseq_rig_cube_locate(c->n, d, &face, &x, &y);
     float fx = x - 0.5f, fy = y - 0.5f;
-    int i = (int)floorf(fx), j = (int)floorf(fy);
-    /* Rounding may put a position on the far border line. */
-    if (i > (int)c->n - 1)
-        i = (int)c->n - 1;
-    if (j > (int)c->n - 1)
-        j = (int)c->n - 1;
-    if (i < -1)
-        i = -1;
-    if (j < -1)
-        j = -1;
+    /* floor for fx >= -1, without a libm call. */
+    int i = (int)(fx + 1.0f) - 1, j = (int)(fy + 1.0f) - 1;
+    const int hi = (int)c->n - 1;
+    i = i < -1 ? -1 : i > hi ? hi : i;
+    j = j < -1 ? -1 : j > hi ? hi : j;
     float wx = fx - (float)i, wy = fy - (float)j;
+    wx = wx < 0 ? 0 : wx > 1 ? 1 : wx;
+    wy = wy < 0 ? 0 : wy > 1 ? 1 : wy;
     const float *p00 = rgb + 3 * pseq_rig_cube_texel(c, face, i, j);
     const float *p10 = p00 + 3;
     const float *p01 = p00 + 3 * c->side;
@@ -148,6 +158,14 @@ static inline void pseq_rig_cube_sample(const pseq_rig_cube_t *c, const float *r
     float w00 = (1 - wx) * (1 - wy), w10 = wx * (1 - wy), w01 = (1 - wx) * wy, w11 = wx * wy;
     for (int k = 0; k < 3; k++)
         out[k] = w00 * p00[k] + w10 * p10[k] + w01 * p01[k] + w11 * p11[k];
+}
+
+/* Bilinear RGB lookup of direction `d` in an RGB cube. */
+static inline void pseq_rig_cube_sample(const pseq_rig_cube_t *c, const float *rgb, const float d[3], float out[3])
+{
+    pseq_cube_spot_t s;
+    pseq_rig_cube_locate(c->n, d, &s);
+    pseq_rig_cube_sample_at(c, rgb, s.face, s.x, s.y, out);
 }
 
 #ifdef __cplusplus

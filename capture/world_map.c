@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "parallel.h"
 #include "pseq_mapping.h"
 #include "pseq_math.h"
 
@@ -94,41 +95,99 @@ void pseq_frame_motion_from_poses(const double q_first[4], const double q_ref[4]
     }
 }
 
+/* One block of texels, written so that the compiler can vectorize the
+ * arithmetic (branch-free face selection); the lookups stay scalar. */
+#define BLOCK 64
+
+typedef struct render_ctx {
+    const pseq_world_map_t *m;
+    const pseq_rig_cube_t *cube;
+    const float *rgb;
+    float M[9];
+    float w[3];
+    float row_time, ref_row;
+    int rolling;
+} render_ctx_t;
+
+PSEQ_VECTOR_KERNEL
+static void render_block(const render_ctx_t *c, size_t t0, size_t n, float *out)
+{
+    float dx[BLOCK], dy[BLOCK], dz[BLOCK], px[BLOCK], py[BLOCK], ta[BLOCK], tb[BLOCK], inv[BLOCK], sm[BLOCK];
+    int face[BLOCK], axis[BLOCK];
+    const float *M = c->M;
+    const float *dirs = c->m->dirs + 3 * t0;
+    const float N = (float)c->cube->n, scale = N * 0.63661977236758134f; /* N·2/π: equi-angular */
+    for (size_t k = 0; k < n; k++) {
+        float a = dirs[3 * k], b = dirs[3 * k + 1], e = dirs[3 * k + 2];
+        dx[k] = M[0] * a + M[1] * b + M[2] * e;
+        dy[k] = M[3] * a + M[4] * b + M[5] * e;
+        dz[k] = M[6] * a + M[7] * b + M[8] * e;
+    }
+    for (size_t k = 0; k < n; k++) {
+        float ax = fabsf(dx[k]), ay = fabsf(dy[k]), az = fabsf(dz[k]);
+        int isx = ax >= ay && ax >= az, isy = !isx && ay >= az;
+        float major = isx ? ax : isy ? ay : az;
+        float dm = isx ? dx[k] : isy ? dy[k] : dz[k];
+        float da = isx ? dy[k] : isy ? dz[k] : dx[k];
+        float db = isx ? dz[k] : isy ? dx[k] : dy[k];
+        axis[k] = isx ? 0 : isy ? 1 : 2;
+        face[k] = 2 * axis[k] + (dm < 0);
+        sm[k] = dm < 0 ? -1.0f : 1.0f;
+        inv[k] = 1.0f / major;
+        ta[k] = da * inv[k];
+        tb[k] = db * inv[k];
+        px[k] = pseq_fast_atan(ta[k]) * scale + 0.5f * N;
+        py[k] = pseq_fast_atan(tb[k]) * scale + 0.5f * N;
+    }
+    const pseq_rig_cube_t *cube = c->cube;
+    if (c->rolling) {
+        float dt[BLOCK];
+        for (size_t k = 0; k < n; k++) {
+            int i = (int)px[k], j = (int)py[k];
+            i = i > (int)cube->n - 1 ? (int)cube->n - 1 : i;
+            j = j > (int)cube->n - 1 ? (int)cube->n - 1 : j;
+            float row = cube->row[pseq_rig_cube_texel(cube, (uint32_t)face[k], i, j)];
+            /* NaN: no row saw this direction (the filled blind spot). */
+            dt[k] = row == row ? (row - c->ref_row) * c->row_time : 0.0f;
+        }
+        /* δd = −dt·(ω × d), carried into face coordinates to first order:
+         * x = N/2 + (2N/π)·atan(t_a), t_a = d_a/|d_m|. */
+        for (size_t k = 0; k < n; k++) {
+            float ex = -dt[k] * (c->w[1] * dz[k] - c->w[2] * dy[k]);
+            float ey = -dt[k] * (c->w[2] * dx[k] - c->w[0] * dz[k]);
+            float ez = -dt[k] * (c->w[0] * dy[k] - c->w[1] * dx[k]);
+            int m = axis[k];
+            float em = sm[k] * (m == 0 ? ex : m == 1 ? ey : ez);
+            float ea = m == 0 ? ey : m == 1 ? ez : ex;
+            float eb = m == 0 ? ez : m == 1 ? ex : ey;
+            float dta = (ea - ta[k] * em) * inv[k];
+            float dtb = (eb - tb[k] * em) * inv[k];
+            px[k] += scale * dta / (1 + ta[k] * ta[k]);
+            py[k] += scale * dtb / (1 + tb[k] * tb[k]);
+        }
+    }
+    for (size_t k = 0; k < n; k++)
+        pseq_rig_cube_sample_at(cube, c->rgb, (uint32_t)face[k], px[k], py[k], out + 3 * (t0 + k));
+}
+
 void pseq_world_map_render(const pseq_world_map_t *m, const pseq_rig_cube_t *cube, const float *cube_rgb,
                            const pseq_frame_motion_t *mo, size_t t0, size_t t1, float *out)
 {
+    render_ctx_t c;
+    c.m = m;
+    c.cube = cube;
+    c.rgb = cube_rgb;
     /* World → rig at t_ref. */
     double inv[4], rot[9];
     pseq_quat_conjugate(mo->rig_to_world, inv);
     pseq_quat_to_matrix(inv, rot);
-    float M[9];
     for (int k = 0; k < 9; k++)
-        M[k] = (float)rot[k];
-    const int rolling = mo->rolling && cube->row;
-    const float w0 = (float)mo->omega_rig[0], w1 = (float)mo->omega_rig[1], w2 = (float)mo->omega_rig[2];
-    const float row_time = (float)mo->row_time_us, ref_row = (float)mo->ref_row;
-    for (size_t t = t0; t < t1; t++) {
-        const float *dw = m->dirs + 3 * t;
-        float d[3] = { M[0] * dw[0] + M[1] * dw[1] + M[2] * dw[2], M[3] * dw[0] + M[4] * dw[1] + M[5] * dw[2],
-                       M[6] * dw[0] + M[7] * dw[1] + M[8] * dw[2] };
-        if (rolling) {
-            uint32_t face;
-            float x, y;
-            pseq_rig_cube_locate(cube->n, d, &face, &x, &y);
-            int i = (int)x, j = (int)y;
-            if (i > (int)cube->n - 1)
-                i = (int)cube->n - 1;
-            if (j > (int)cube->n - 1)
-                j = (int)cube->n - 1;
-            float row = cube->row[pseq_rig_cube_texel(cube, face, i, j)];
-            if (row == row) { /* not NaN: the direction was seen by a row */
-                float dt = (row - ref_row) * row_time;
-                float c0 = w1 * d[2] - w2 * d[1], c1 = w2 * d[0] - w0 * d[2], c2 = w0 * d[1] - w1 * d[0];
-                d[0] -= dt * c0;
-                d[1] -= dt * c1;
-                d[2] -= dt * c2;
-            }
-        }
-        pseq_rig_cube_sample(cube, cube_rgb, d, out + 3 * t);
-    }
+        c.M[k] = (float)rot[k];
+    c.rolling = mo->rolling && cube->row;
+    for (int k = 0; k < 3; k++)
+        c.w[k] = (float)mo->omega_rig[k];
+    c.row_time = (float)mo->row_time_us;
+    c.ref_row = (float)mo->ref_row;
+    for (size_t t = t0; t < t1; t += BLOCK)
+        render_block(&c, t, t1 - t < BLOCK ? t1 - t : BLOCK, out);
 }

@@ -11,7 +11,7 @@
  * 1e-6 rad for probe rigs). The row is the reference channel's row stored in
  * the cube. The probe thus shows the world as at t_ref.
  *
- * The cube is at least as fine as the output everywhere
+ * The cube's texels are no larger than the output's largest
  * (pseq_rig_cube_size_for), so bilinear lookups are a proper resampling
  * here; area filtering happened in the first stage.
  */

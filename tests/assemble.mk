@@ -29,3 +29,19 @@ tests_assemble_test_assemble_CFLAGS = $(TESTCFLAGS)
 tests_assemble_test_assemble_LDADD = $(ASSEMBLE_TEST_LIBS)
 tests_assemble_test_assemble_LDFLAGS = $(TESTLDFLAGS)
 nodist_EXTRA_tests_assemble_test_assemble_SOURCES = tools/link-as-cxx.cc
+
+# Benchmark (make bench): frames per second against real time and memcpy.
+BENCHMARKS += tests/bench/bench-assemble
+EXTRA_PROGRAMS += tests/bench/bench-assemble
+tests_bench_bench_assemble_SOURCES = tests/bench/bench-assemble.c $(ASSEMBLE_TEST_COMMON)
+tests_bench_bench_assemble_CFLAGS = $(TESTCFLAGS) -I$(top_srcdir)/tests/assemble
+tests_bench_bench_assemble_LDADD = $(ASSEMBLE_TEST_LIBS)
+tests_bench_bench_assemble_LDFLAGS = $(TESTLDFLAGS)
+nodist_EXTRA_tests_bench_bench_assemble_SOURCES = tools/link-as-cxx.cc
+
+check_PROGRAMS += tests/assemble/test-half
+TESTS += tests/assemble/test-half
+tests_assemble_test_half_SOURCES = tests/assemble/test-half.c
+tests_assemble_test_half_CFLAGS = $(TESTCFLAGS)
+tests_assemble_test_half_LDADD = $(TESTLIBS)
+tests_assemble_test_half_LDFLAGS = $(TESTLDFLAGS)

@@ -191,8 +191,10 @@ int cmd_assemble(int argc, char **argv)
                rep.axis.direction[1], rep.axis.direction[2], rep.axis.extent_m);
         printf("deviation from the axis: RMS %.4f m, max %.4f m; merge distance %.4f mm\n", rep.axis.rms_deviation_m,
                rep.axis.max_deviation_m, rep.merge_m * 1e3);
-        printf("%.1f frames/s (%.2f s for the frames, %.2f s in all); %llu frames rolling-corrected\n",
-               rep.frame_seconds > 0 ? rep.frames / rep.frame_seconds : 0.0, rep.frame_seconds, rep.seconds,
+        double busy = rep.frame_seconds - rep.table_seconds;
+        printf("%.1f frames/s (%.2f s for the frames after %.2f s building tables, %.2f s in all); %llu frames "
+               "rolling-corrected\n",
+               busy > 0 ? rep.frames / busy : 0.0, busy, rep.table_seconds, rep.seconds,
                (unsigned long long)rep.rolling_frames);
     }
     return CLI_OK;

@@ -169,6 +169,8 @@ static void expose(const synth_options_t *o, int c, size_t i, double L, uint8_t 
 pseq_result_t synth_write(const char *path, const synth_options_t *o)
 {
     pseq_writer_options_t wo = PSEQ_WRITER_OPTIONS;
+    if (o->codec == 1 + PSEQ_CODEC_NONE)
+        wo.codec = PSEQ_CODEC_NONE;
     wo.sync = PSEQ_SYNC_NEVER;
     wo.flags = PSEQ_WRITE_OVERWRITE;
     pseq_writer_t *w = NULL;
@@ -181,6 +183,7 @@ pseq_result_t synth_write(const char *path, const synth_options_t *o)
     const uint32_t W = o->size, H = o->size;
     const size_t px = (size_t)W * H;
     const int cams = o->mono ? 1 : 3;
+    uint8_t *keep[3][2] = { { NULL, NULL }, { NULL, NULL }, { NULL, NULL } };
     pseq_exposure_t ex[SYNTH_EXPOSURES];
     synth_exposures(o, ex);
     float *dark = malloc(SYNTH_EXPOSURES * px * sizeof *dark);
@@ -263,6 +266,10 @@ pseq_result_t synth_write(const char *path, const synth_options_t *o)
                 continue;
             double align[4];
             synth_alignment(o, c, align);
+            if (o->repeat_pixels && keep[c][0]) {
+                memcpy(mant, keep[c][0], px);
+                memcpy(expo, keep[c][1], px);
+            } else
             for (uint32_t y = 0; y < H; y++) {
                 /* Rolling shutter: this row sees the world at its own instant. */
                 double pos[3], q[4];
@@ -283,6 +290,16 @@ pseq_result_t synth_write(const char *path, const synth_options_t *o)
                     for (int j = 0; j < SYNTH_EXPOSURES; j++)
                         stack[(size_t)j * px + i] = raw[j];
                 }
+            }
+            if (o->repeat_pixels && !keep[c][0]) {
+                keep[c][0] = malloc(px);
+                keep[c][1] = malloc(px);
+                if (!keep[c][0] || !keep[c][1]) {
+                    rc = PSEQ_ERR_OUT_OF_MEMORY;
+                    goto out;
+                }
+                memcpy(keep[c][0], mant, px);
+                memcpy(keep[c][1], expo, px);
             }
             for (uint32_t y = 0; y < H; y++)
                 pseq_exponent_pack_row(expo + (size_t)y * W, W, 4, packed + (size_t)y * pseq_exponent_stride(W, 4));
@@ -327,5 +344,9 @@ out:
     free(expo);
     free(packed);
     free(stack);
+    for (int c = 0; c < 3; c++) {
+        free(keep[c][0]);
+        free(keep[c][1]);
+    }
     return rc;
 }

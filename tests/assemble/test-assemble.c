@@ -34,7 +34,8 @@ static int setup(void **state)
 static int teardown(void **state)
 {
     (void)state;
-    if (getenv("KEEP")) return 0;
+    if (getenv("PSEQ_TEST_KEEP")) /* keep the files to look at */
+        return 0;
     char cmd[128];
     snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
     return system(cmd);
