@@ -35,3 +35,37 @@ tests_format_test_large_CFLAGS = $(TESTCFLAGS)
 tests_format_test_large_LDADD = $(TESTLIBS)
 tests_format_test_large_LDFLAGS = $(TESTLDFLAGS)
 TESTS += tests/format/test-large
+
+# The golden corpus: tests/files/*.pseq, regenerated on demand by `make golden`.
+check_PROGRAMS += tests/format/test-golden
+tests_format_test_golden_SOURCES = tests/format/test-golden.c
+tests_format_test_golden_CFLAGS = $(TESTCFLAGS)
+tests_format_test_golden_LDADD = $(TESTLIBS)
+tests_format_test_golden_LDFLAGS = $(TESTLDFLAGS)
+TESTS += tests/format/test-golden
+
+EXTRA_PROGRAMS += tests/format/make-golden
+tests_format_make_golden_SOURCES = tests/format/make-golden.c $(FORMAT_TEST_COMMON)
+tests_format_make_golden_CFLAGS = $(TESTCFLAGS) $(XXHASH_CFLAGS)
+tests_format_make_golden_LDADD = $(TESTLIBS) $(XXHASH_LIBS)
+tests_format_make_golden_LDFLAGS = $(TESTLDFLAGS)
+golden: tests/format/make-golden$(EXEEXT)
+	tests/format/make-golden $(srcdir)/tests/files
+.PHONY: golden
+
+# Fuzz targets of the reader and of recovery (tests/local.mk explains the build).
+FUZZ_TARGETS += tests/fuzz/fuzz-reader tests/fuzz/fuzz-recover
+check_PROGRAMS += tests/fuzz/fuzz-reader tests/fuzz/fuzz-recover
+tests_fuzz_fuzz_reader_SOURCES = tests/fuzz/fuzz-reader.c $(FUZZ_DRIVER)
+tests_fuzz_fuzz_reader_CPPFLAGS = $(AM_CPPFLAGS)
+tests_fuzz_fuzz_reader_CFLAGS = $(FUZZCFLAGS)
+tests_fuzz_fuzz_reader_LDADD = libpseq.la -lm
+tests_fuzz_fuzz_reader_LDFLAGS = $(FUZZLDFLAGS)
+tests_fuzz_fuzz_recover_SOURCES = tests/fuzz/fuzz-recover.c $(FUZZ_DRIVER)
+tests_fuzz_fuzz_recover_CFLAGS = $(FUZZCFLAGS)
+tests_fuzz_fuzz_recover_LDADD = libpseq.la -lm
+tests_fuzz_fuzz_recover_LDFLAGS = $(FUZZLDFLAGS)
+TESTS += tests/fuzz/replay-reader.sh tests/fuzz/replay-recover.sh
+EXTRA_DIST += tests/fuzz/replay-reader.sh tests/fuzz/replay-recover.sh tests/fuzz/run-fuzzers \
+	tests/fuzz/corpus/reader tests/fuzz/corpus/recover
+EXTRA_DIST += tests/files

@@ -66,7 +66,8 @@ int main(int argc, char **argv)
     unsigned count = 0;
     int bad = 0;
     for (int i = 1; i < argc; i++)
-        bad |= run_path(argv[i], &count);
+        if (argv[i][0] != '-') /* libFuzzer flags such as -runs=0 are for the real driver */
+            bad |= run_path(argv[i], &count);
     printf("replayed %u inputs\n", count);
     return bad;
 }
