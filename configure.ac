@@ -70,7 +70,10 @@ AC_SUBST([PSEQ_SAN_FLAGS])
 
 AM_CONDITIONAL([FUZZING], [test "x$enable_fuzzing" = xyes])
 AS_IF([test "x$enable_fuzzing" = xyes], [
-  AS_CASE([$CC], [*clang*], [], [AC_MSG_ERROR([--enable-fuzzing needs clang: ./configure CC=clang CXX=clang++ --enable-fuzzing])])])
+  AS_CASE([$CC], [*clang*], [], [AC_MSG_ERROR([--enable-fuzzing needs clang: ./configure CC=clang CXX=clang++ --enable-fuzzing])])
+  # Coverage instrumentation everywhere, so libFuzzer sees inside the libraries;
+  # only the fuzz targets link libFuzzer's main (tests/local.mk).
+  PSEQ_SAN_FLAGS="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"])
 
 AC_PATH_PROG([PYTHON3_SYSTEM], [python3], [], [/usr/bin])
 AC_CONFIG_FILES([Makefile pseq.pc])
