@@ -69,3 +69,11 @@ TESTS += tests/fuzz/replay-reader.sh tests/fuzz/replay-recover.sh
 EXTRA_DIST += tests/fuzz/replay-reader.sh tests/fuzz/replay-recover.sh tests/fuzz/run-fuzzers \
 	tests/fuzz/corpus/reader tests/fuzz/corpus/recover
 EXTRA_DIST += tests/files
+
+# Benchmark (make bench): container throughput against a plain copy.
+BENCHMARKS += tests/bench/bench-format
+EXTRA_PROGRAMS += tests/bench/bench-format
+tests_bench_bench_format_SOURCES = tests/bench/bench-format.c
+tests_bench_bench_format_CFLAGS = $(AM_CFLAGS)
+tests_bench_bench_format_LDADD = libpseq.la -lm
+tests_bench_bench_format_LDFLAGS = $(AM_LDFLAGS) -static
