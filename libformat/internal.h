@@ -233,6 +233,7 @@ pseq_result_t recover_map(const pseq_context_t *ctx, const uint8_t *map, uint64_
 /* Writer internals used by recover and copy. */
 pseq_result_t writer_append_stored(pseq_writer_t *w, const record_header_t *h, const uint8_t *stored);
 const pseq_context_t *reader_context(const pseq_reader_t *r);
+const pseq_context_t *writer_context(const pseq_writer_t *w);
 const uint8_t *reader_map(const pseq_reader_t *r, uint64_t *size);
 
 #endif /* PSEQ_INTERNAL_H */

@@ -6,27 +6,38 @@ static pseq_result_t write_kv(pseq_writer_t *w, uint16_t kind, const pseq_kv_t *
 {
     if (!w || (!items && count) || count > UINT32_MAX)
         return PSEQ_ERR_INVALID_ARGUMENT;
-    pseq_record_header_t h = PSEQ_RECORD_HEADER(kind);
-    pseq_result_t rc = pseq_writer_begin(w, &h);
-    if (rc)
-        return rc;
-    uint8_t head[8] = { 0 };
-    wr32(head, (uint32_t)count);
-    rc = pseq_writer_put(w, head, sizeof head);
-    for (size_t i = 0; !rc && i < count; i++) {
+    /* Encode into one buffer (§6.1), then append it as one record. */
+    size_t total = 8;
+    for (size_t i = 0; i < count; i++) {
         if (!items[i].key || !items[i].value || !*items[i].key)
             return PSEQ_ERR_INVALID_ARGUMENT;
         size_t kl = strlen(items[i].key), vl = strlen(items[i].value);
-        if (kl > UINT32_MAX - 1 || vl > UINT32_MAX - 1)
+        if (kl > UINT32_MAX - 1 || vl > UINT32_MAX - 1 || total > SIZE_MAX / 2)
             return PSEQ_ERR_INVALID_ARGUMENT;
-        uint8_t lens[8];
-        wr32(lens, (uint32_t)kl);
-        wr32(lens + 4, (uint32_t)vl);
-        if ((rc = pseq_writer_put(w, lens, 8)) || (rc = pseq_writer_put(w, items[i].key, kl + 1)))
-            break;
-        rc = pseq_writer_put(w, items[i].value, vl + 1);
+        total += 8 + kl + 1 + vl + 1;
     }
-    return rc ? rc : pseq_writer_end(w);
+    const pseq_context_t *ctx = writer_context(w);
+    uint8_t *buf = ctx_alloc(ctx, total);
+    if (!buf)
+        return PSEQ_ERR_OUT_OF_MEMORY;
+    memset(buf, 0, 8);
+    wr32(buf, (uint32_t)count);
+    size_t at = 8;
+    for (size_t i = 0; i < count; i++) {
+        size_t kl = strlen(items[i].key), vl = strlen(items[i].value);
+        wr32(buf + at, (uint32_t)kl);
+        wr32(buf + at + 4, (uint32_t)vl);
+        at += 8;
+        memcpy(buf + at, items[i].key, kl + 1);
+        at += kl + 1;
+        memcpy(buf + at, items[i].value, vl + 1);
+        at += vl + 1;
+    }
+    pseq_record_header_t h = PSEQ_RECORD_HEADER(kind);
+    pseq_span_t s = { buf, total };
+    pseq_result_t rc = pseq_writer_append(w, &h, &s, 1);
+    ctx_free(ctx, buf);
+    return rc;
 }
 
 pseq_result_t pseq_write_session(pseq_writer_t *w, const pseq_kv_t *items, size_t count)

@@ -468,18 +468,75 @@ pseq_result_t pseq_writer_end(pseq_writer_t *w)
     return maybe_auto_flush(w);
 }
 
+#define SMALL_RECORD (256u << 10)
+
+/* A small record is compressed in memory first and stored uncompressed when
+ * zstd does not make it smaller (short text, noise), so nothing grows. */
+static pseq_result_t append_small(pseq_writer_t *w, const pseq_record_header_t *h, const pseq_span_t *parts,
+                                  size_t part_count, size_t total)
+{
+    size_t bound = ZSTD_compressBound(total);
+    uint8_t *raw = ctx_alloc(&w->ctx, total + bound + 2 * ALIGN);
+    if (!raw)
+        return fail(w, PSEQ_ERR_OUT_OF_MEMORY, "out of memory for a record of %zu bytes", total);
+    uint8_t *packed = raw + pad64(total) + ALIGN;
+    size_t at = 0;
+    for (size_t i = 0; i < part_count; i++) {
+        if (parts[i].data)
+            memcpy(raw + at, parts[i].data, parts[i].size);
+        else
+            memset(raw + at, 0, parts[i].size);
+        at += parts[i].size;
+    }
+    pseq_result_t rc = PSEQ_OK;
+    if (!w->zstd) {
+        ZSTD_customMem mem = { zstd_alloc, zstd_free, &w->ctx };
+        w->zstd = ZSTD_createCCtx_advanced(mem);
+        if (!w->zstd)
+            rc = fail(w, PSEQ_ERR_OUT_OF_MEMORY, "out of memory for a zstd encoder");
+    }
+    size_t packed_size = 0;
+    if (!rc) {
+        ZSTD_CCtx_reset(w->zstd, ZSTD_reset_session_and_parameters);
+        ZSTD_CCtx_setParameter(w->zstd, ZSTD_c_compressionLevel, h->zstd_level ? h->zstd_level : w->opt.zstd_level);
+        packed_size = ZSTD_compress2(w->zstd, packed, bound, raw, total);
+        if (ZSTD_isError(packed_size))
+            rc = fail(w, PSEQ_ERR_COMPRESS, "zstd: %s", ZSTD_getErrorName(packed_size));
+    }
+    if (!rc) {
+        int keep_packed = packed_size < total;
+        const uint8_t *stored = keep_packed ? packed : raw;
+        size_t stored_size = keep_packed ? packed_size : total;
+        memset((uint8_t *)stored + stored_size, 0, (size_t)(pad64(stored_size) - stored_size));
+        record_header_t rh = {
+            .kind = h->kind, .flags = h->flags, .codec = keep_packed ? PSEQ_CODEC_ZSTD : PSEQ_CODEC_NONE,
+            .camera = h->camera, .frame = h->frame, .time_us = h->time_us, .stored_size = stored_size,
+            .raw_size = total, .payload_hash = payload_hash(stored, stored_size),
+        };
+        rc = writer_append_stored(w, &rh, stored);
+    }
+    ctx_free(&w->ctx, raw);
+    return rc;
+}
+
 pseq_result_t pseq_writer_append(pseq_writer_t *w, const pseq_record_header_t *h,
                                  const pseq_span_t *parts, size_t part_count)
 {
-    pseq_result_t rc = pseq_writer_begin(w, h);
+    pseq_result_t rc = check_usable(w);
     if (rc)
         return rc;
-    if (w->rec_zstd) {
-        uint64_t total = 0;
-        for (size_t i = 0; i < part_count; i++)
-            total += parts[i].size;
+    if (!h || (!parts && part_count))
+        return fail(w, PSEQ_ERR_INVALID_ARGUMENT, "no record header or parts");
+    uint64_t total = 0;
+    for (size_t i = 0; i < part_count; i++)
+        total += parts[i].size;
+    int codec = h->codec < 0 ? w->opt.codec : h->codec;
+    if (codec == PSEQ_CODEC_ZSTD && total <= SMALL_RECORD && !w->open && h->kind != 0)
+        return append_small(w, h, parts, part_count, (size_t)total);
+    if ((rc = pseq_writer_begin(w, h)))
+        return rc;
+    if (w->rec_zstd)
         ZSTD_CCtx_setPledgedSrcSize(w->zstd, total); /* lets zstd size its window and record the size */
-    }
     for (size_t i = 0; i < part_count; i++)
         if ((rc = pseq_writer_put(w, parts[i].data, parts[i].size)))
             return rc;
@@ -535,6 +592,11 @@ uint64_t pseq_writer_count(const pseq_writer_t *w)
 uint64_t pseq_writer_bytes(const pseq_writer_t *w)
 {
     return w ? position(w) : 0;
+}
+
+const pseq_context_t *writer_context(const pseq_writer_t *w)
+{
+    return &w->ctx;
 }
 
 const char *pseq_writer_message(const pseq_writer_t *w)

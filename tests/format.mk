@@ -77,3 +77,7 @@ tests_bench_bench_format_SOURCES = tests/bench/bench-format.c
 tests_bench_bench_format_CFLAGS = $(AM_CFLAGS)
 tests_bench_bench_format_LDADD = libpseq.la -lm
 tests_bench_bench_format_LDFLAGS = $(AM_LDFLAGS) -static
+
+# CLI tests of info, verify, recover.
+TESTS += tests/cli/format.sh
+EXTRA_DIST += tests/cli
