@@ -43,4 +43,4 @@ include capture/local.mk
 include render/local.mk
 include tests/local.mk
 
-EXTRA_DIST += README.md spec setup.sh .ci/run data
+EXTRA_DIST += README.md spec setup.sh .ci/run data tools/demo.sh

@@ -37,7 +37,7 @@ make -j"$jobs"
 
 case $job in
   build) ;;
-  demo) ./pseq demo ;;
+  demo) ./tools/demo.sh ;;
   check) make -j"$jobs" check ;;
   distcheck) make -j"$jobs" distcheck ;;
 esac
