@@ -25,6 +25,9 @@ typedef struct geom_radial {
 
 /* θ(ρ) for ρ in [0, 1]. */
 double geom_radial_theta(const geom_radial_t *rad, double rho);
+/* dω/dA at radius ρ (A in units of the disc radius squared):
+ * sin θ(ρ)·θ'(ρ)/ρ (sphere_view.c). */
+double geom_radial_jacobian(const geom_radial_t *rad, double rho);
 /* Exact solid angle of the rectangle [a0,a1]×[b0,b1] (a right, b up, in
  * units of the disc radius) clipped to the disc ρ ≤ rho_max, by Green's
  * theorem on the 1-form F(ρ) dψ (solid_angle.c). */

@@ -25,7 +25,8 @@ libpseq_la_SOURCES = \
 	libformat/geometry.h \
 	libformat/mapping.c \
 	libformat/solid_angle.c \
-	libformat/sphere_view.c
+	libformat/sphere_view.c \
+	libformat/image.c
 libpseq_la_CPPFLAGS = $(AM_CPPFLAGS) -DPSEQ_BUILDING_LIBRARY
 libpseq_la_CFLAGS = $(AM_CFLAGS) -fvisibility=hidden $(ZSTD_CFLAGS) $(XXHASH_CFLAGS)
 libpseq_la_LIBADD = $(ZSTD_LIBS) $(XXHASH_LIBS) -lm
@@ -36,6 +37,7 @@ pkginclude_HEADERS += \
 	libformat/pseq.h \
 	libformat/pseq_records.h \
 	libformat/pseq_mapping.h \
+	libformat/pseq_image.h \
 	libformat/pseq_pixel.h \
 	libformat/pseq_math.h
 

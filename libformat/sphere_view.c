@@ -53,6 +53,27 @@ double geom_radial_theta(const geom_radial_t *rad, double rho)
     }
 }
 
+double geom_radial_jacobian(const geom_radial_t *rad, double rho)
+{
+    switch (rad->kind) {
+    case GEOM_RADIAL_ANGULAR: /* θ = πρ */
+        return rho < 1e-9 ? PSEQ_PI * PSEQ_PI : PSEQ_PI * sin(PSEQ_PI * rho) / rho;
+    case GEOM_RADIAL_ORTHO: /* θ = 2·asin ρ: sin θ·θ' = 4ρ */
+        return 4.0;
+    default: {
+        /* θ = 2i − γ, γ = atan(ρT), sin i = k·sin γ:
+         * θ' = (2·k·cos γ/cos i − 1)·T/(1 + ρ²T²) */
+        const double T = rad->tan_limb, k = rad->d_over_r;
+        double g = atan(rho * T), si = fmin(1.0, k * sin(g));
+        double ci = fmax(1e-12, sqrt(1 - si * si));
+        double dth = (2 * k * cos(g) / ci - 1) * T / (1 + rho * rho * T * T);
+        if (rho < 1e-9)
+            return dth * dth; /* sin θ/ρ → θ'(0) */
+        return sin(2 * asin(si) - g) * dth / rho;
+    }
+    }
+}
+
 /* The angle of incidence i in [0, π/2] of the perspective ray that leaves in
  * direction θ, and that ray's angle γ off the axis; 0 if θ is hidden. */
 static int perspective_incidence(const geom_radial_t *rad, double theta, double *i_out,

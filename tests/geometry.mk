@@ -2,7 +2,8 @@
 # (libformat/mapping.c, solid_angle.c, sphere_view.c, image.c).
 GEOMETRY_TESTS = \
 	tests/geometry/test-mapping \
-	tests/geometry/test-sphere-view
+	tests/geometry/test-sphere-view \
+	tests/geometry/test-image
 check_PROGRAMS += $(GEOMETRY_TESTS)
 TESTS += $(GEOMETRY_TESTS)
 noinst_HEADERS += tests/geometry/geom_test.h
@@ -16,3 +17,8 @@ tests_geometry_test_sphere_view_SOURCES = tests/geometry/test-sphere-view.c
 tests_geometry_test_sphere_view_CFLAGS = $(TESTCFLAGS)
 tests_geometry_test_sphere_view_LDADD = $(TEST_LIBS)
 tests_geometry_test_sphere_view_LDFLAGS = $(TESTLDFLAGS)
+
+tests_geometry_test_image_SOURCES = tests/geometry/test-image.c
+tests_geometry_test_image_CFLAGS = $(TESTCFLAGS)
+tests_geometry_test_image_LDADD = $(TEST_LIBS)
+tests_geometry_test_image_LDFLAGS = $(TESTLDFLAGS)
