@@ -22,3 +22,11 @@ tests_geometry_test_image_SOURCES = tests/geometry/test-image.c
 tests_geometry_test_image_CFLAGS = $(TESTCFLAGS)
 tests_geometry_test_image_LDADD = $(TEST_LIBS)
 tests_geometry_test_image_LDFLAGS = $(TESTLDFLAGS)
+
+# make bench: lookups per second against a plain (u,v) bilinear baseline.
+BENCHMARKS += tests/bench/bench-sample
+EXTRA_PROGRAMS += tests/bench/bench-sample
+tests_bench_bench_sample_SOURCES = tests/bench/bench-sample.c
+tests_bench_bench_sample_CFLAGS = $(AM_CFLAGS)
+tests_bench_bench_sample_LDADD = libpseq.la -lm
+tests_bench_bench_sample_LDFLAGS = $(AM_LDFLAGS) -static
