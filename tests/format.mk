@@ -1,1 +1,79 @@
-# tests/format.mk
+# tests/format.mk: tests of the container library (libformat/, spec/format.md).
+FORMAT_TEST_COMMON = tests/format/fixtures.c tests/format/fixtures.h
+
+check_PROGRAMS += tests/format/test-records
+tests_format_test_records_SOURCES = tests/format/test-records.c $(FORMAT_TEST_COMMON)
+tests_format_test_records_CFLAGS = $(TESTCFLAGS)
+tests_format_test_records_LDADD = $(TESTLIBS)
+tests_format_test_records_LDFLAGS = $(TESTLDFLAGS)
+TESTS += tests/format/test-records
+
+check_PROGRAMS += tests/format/test-damage
+tests_format_test_damage_SOURCES = tests/format/test-damage.c $(FORMAT_TEST_COMMON)
+tests_format_test_damage_CFLAGS = $(TESTCFLAGS)
+tests_format_test_damage_LDADD = $(TESTLIBS)
+tests_format_test_damage_LDFLAGS = $(TESTLDFLAGS)
+TESTS += tests/format/test-damage
+
+check_PROGRAMS += tests/format/test-hostile
+tests_format_test_hostile_SOURCES = tests/format/test-hostile.c $(FORMAT_TEST_COMMON)
+tests_format_test_hostile_CFLAGS = $(TESTCFLAGS) $(XXHASH_CFLAGS)
+tests_format_test_hostile_LDADD = $(TESTLIBS) $(XXHASH_LIBS)
+tests_format_test_hostile_LDFLAGS = $(TESTLDFLAGS)
+TESTS += tests/format/test-hostile
+
+check_PROGRAMS += tests/format/test-alloc
+tests_format_test_alloc_SOURCES = tests/format/test-alloc.c $(FORMAT_TEST_COMMON)
+tests_format_test_alloc_CFLAGS = $(TESTCFLAGS)
+tests_format_test_alloc_LDADD = $(TESTLIBS)
+tests_format_test_alloc_LDFLAGS = $(TESTLDFLAGS)
+TESTS += tests/format/test-alloc
+
+check_PROGRAMS += tests/format/test-large
+tests_format_test_large_SOURCES = tests/format/test-large.c $(FORMAT_TEST_COMMON)
+tests_format_test_large_CFLAGS = $(TESTCFLAGS)
+tests_format_test_large_LDADD = $(TESTLIBS)
+tests_format_test_large_LDFLAGS = $(TESTLDFLAGS)
+TESTS += tests/format/test-large
+
+# The golden corpus: tests/files/*.pseq, regenerated on demand by `make golden`.
+check_PROGRAMS += tests/format/test-golden
+tests_format_test_golden_SOURCES = tests/format/test-golden.c
+tests_format_test_golden_CFLAGS = $(TESTCFLAGS)
+tests_format_test_golden_LDADD = $(TESTLIBS)
+tests_format_test_golden_LDFLAGS = $(TESTLDFLAGS)
+TESTS += tests/format/test-golden
+
+EXTRA_PROGRAMS += tests/format/make-golden
+tests_format_make_golden_SOURCES = tests/format/make-golden.c $(FORMAT_TEST_COMMON)
+tests_format_make_golden_CFLAGS = $(TESTCFLAGS) $(XXHASH_CFLAGS)
+tests_format_make_golden_LDADD = $(TESTLIBS) $(XXHASH_LIBS)
+tests_format_make_golden_LDFLAGS = $(TESTLDFLAGS)
+golden: tests/format/make-golden$(EXEEXT)
+	tests/format/make-golden $(srcdir)/tests/files
+.PHONY: golden
+
+# Fuzz targets of the reader and of recovery (tests/local.mk explains the build).
+FUZZ_TARGETS += tests/fuzz/fuzz-reader tests/fuzz/fuzz-recover
+check_PROGRAMS += tests/fuzz/fuzz-reader tests/fuzz/fuzz-recover
+tests_fuzz_fuzz_reader_SOURCES = tests/fuzz/fuzz-reader.c $(FUZZ_DRIVER)
+tests_fuzz_fuzz_reader_CPPFLAGS = $(AM_CPPFLAGS)
+tests_fuzz_fuzz_reader_CFLAGS = $(FUZZCFLAGS)
+tests_fuzz_fuzz_reader_LDADD = libpseq.la -lm
+tests_fuzz_fuzz_reader_LDFLAGS = $(FUZZLDFLAGS)
+tests_fuzz_fuzz_recover_SOURCES = tests/fuzz/fuzz-recover.c $(FUZZ_DRIVER)
+tests_fuzz_fuzz_recover_CFLAGS = $(FUZZCFLAGS)
+tests_fuzz_fuzz_recover_LDADD = libpseq.la -lm
+tests_fuzz_fuzz_recover_LDFLAGS = $(FUZZLDFLAGS)
+TESTS += tests/fuzz/replay-reader.sh tests/fuzz/replay-recover.sh
+EXTRA_DIST += tests/fuzz/replay-reader.sh tests/fuzz/replay-recover.sh tests/fuzz/run-fuzzers \
+	tests/fuzz/corpus/reader tests/fuzz/corpus/recover
+EXTRA_DIST += tests/files
+
+# Benchmark (make bench): container throughput against a plain copy.
+BENCHMARKS += tests/bench/bench-format
+EXTRA_PROGRAMS += tests/bench/bench-format
+tests_bench_bench_format_SOURCES = tests/bench/bench-format.c
+tests_bench_bench_format_CFLAGS = $(AM_CFLAGS)
+tests_bench_bench_format_LDADD = libpseq.la -lm
+tests_bench_bench_format_LDFLAGS = $(AM_LDFLAGS) -static
