@@ -10,17 +10,17 @@ noinst_HEADERS += tests/geometry/geom_test.h
 
 tests_geometry_test_mapping_SOURCES = tests/geometry/test-mapping.c
 tests_geometry_test_mapping_CFLAGS = $(TESTCFLAGS)
-tests_geometry_test_mapping_LDADD = $(TEST_LIBS)
+tests_geometry_test_mapping_LDADD = $(TESTLIBS)
 tests_geometry_test_mapping_LDFLAGS = $(TESTLDFLAGS)
 
 tests_geometry_test_sphere_view_SOURCES = tests/geometry/test-sphere-view.c
 tests_geometry_test_sphere_view_CFLAGS = $(TESTCFLAGS)
-tests_geometry_test_sphere_view_LDADD = $(TEST_LIBS)
+tests_geometry_test_sphere_view_LDADD = $(TESTLIBS)
 tests_geometry_test_sphere_view_LDFLAGS = $(TESTLDFLAGS)
 
 tests_geometry_test_image_SOURCES = tests/geometry/test-image.c
 tests_geometry_test_image_CFLAGS = $(TESTCFLAGS)
-tests_geometry_test_image_LDADD = $(TEST_LIBS)
+tests_geometry_test_image_LDADD = $(TESTLIBS)
 tests_geometry_test_image_LDFLAGS = $(TESTLDFLAGS)
 
 # make bench: lookups per second against a plain (u,v) bilinear baseline.
