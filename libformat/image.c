@@ -1,6 +1,7 @@
 /* image.c — bilinear lookups by direction and the area-correct resampler
  * shared by assembly, rendering and conversion (pseq_image.h;
  * spec/conventions.md §6). No allocation, no locks, no state. */
+#include <float.h>
 #include <math.h>
 
 #include "geometry.h"
@@ -226,6 +227,8 @@ int pseq_image_lookup_uv(const pseq_image_t *img, double u, double v, float *out
             out[c] = 0;
         return 0;
     }
+    u = u < 0 ? 0 : (u > 1 ? 1 : u);
+    v = v < 0 ? 0 : (v > 1 ? 1 : v);
     uv_to_pixel(img, u, v, &fx, &fy);
     return bilinear(img, fx, fy, out);
 }
@@ -242,7 +245,8 @@ int pseq_image_lookup(const pseq_image_t *img, const double dir[3], float *out)
         return bilinear(img, px - 0.5, py - 0.5, out);
     }
     double u, v, fx, fy;
-    if (img->mapping <= PSEQ_MAP_OCTAHEDRAL && dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2] > 0)
+    double n2 = dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2];
+    if (img->mapping <= PSEQ_MAP_OCTAHEDRAL && n2 > 0 && n2 <= DBL_MAX)
         fast_position(img->mapping, dir, &u, &v);
     else
         pseq_mapping_position(img->mapping, dir, &u, &v);

@@ -63,8 +63,10 @@ typedef struct pseq_image {
  * (or the direction is hidden from a sphere view, or lies in its rim). */
 PSEQ_EXPORT int pseq_image_lookup(const pseq_image_t *img, const double dir[3], float *out);
 
-/* The same at a continuous image position (u, v) in [0,1]² (pixel centres as
- * set by flags; for sphere views u = px/W, v = py/H), wrapping as above. */
+/* The same at a continuous image position (u, v), clamped to [0,1]² (pixel
+ * centres as set by flags; for sphere views u = px/W, v = py/H), wrapping as
+ * above. Non-finite u or v: 0 and zeros. A zero or non-finite direction in
+ * pseq_image_lookup looks along +z (as pseq_mapping_position). */
 PSEQ_EXPORT int pseq_image_lookup_uv(const pseq_image_t *img, double u, double v, float *out);
 
 /* Options of pseq_image_resample; set with PSEQ_RESAMPLE_OPTIONS_INIT. */

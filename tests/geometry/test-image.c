@@ -174,6 +174,49 @@ static void test_lookup_accuracy(void **state)
     }
 }
 
+/* The lookup's own positions (a polynomial atan, spec/conventions.md §6)
+ * against the exact pseq_mapping_position: on an image of random values the
+ * two lookups differ by at most the image's slope times the position error. */
+static void test_lookup_fast_positions(void **state)
+{
+    (void)state;
+    const uint32_t maps[2] = { PSEQ_MAP_LATLONG, PSEQ_MAP_OCTAHEDRAL };
+    const uint32_t W = 4096, H[2] = { 2048, 4096 };
+    uint64_t seed = 99;
+    for (int m = 0; m < 2; m++) {
+        float *px = alloc_image(W, H[m], 1);
+        for (size_t i = 0; i < (size_t)W * H[m]; i++)
+            px[i] = (float)gt_uniform(&seed);
+        pseq_image_t img = image_of(maps[m], W, H[m], 1, px);
+        double worst = 0;
+        for (int k = 0; k < 200000; k++) {
+            double d[3], u, v;
+            gt_direction(&seed, d);
+            double scale = k % 3 == 0 ? 1e-3 : (k % 3 == 1 ? 1.0 : 1e5); /* not unit length */
+            d[0] *= scale, d[1] *= scale, d[2] *= scale;
+            float a, b;
+            pseq_mapping_position(maps[m], d, &u, &v);
+            assert_int_equal(pseq_image_lookup(&img, d, &a), 1);
+            assert_int_equal(pseq_image_lookup_uv(&img, u, v, &b), 1);
+            worst = fmax(worst, fabs(a - b));
+        }
+        print_message("%-11s 4096 wide: direction lookup vs exact position within %.2g\n",
+                      pseq_mapping_name(maps[m]), worst);
+        assert_true(worst < 1e-4); /* 1e-4 of a pixel's step at most */
+        /* hostile directions: zero, infinite, NaN look along +z (or give zeros) */
+        double bad[3][3] = { { 0, 0, 0 }, { INFINITY, 1, 0 }, { NAN, 0, 1 } };
+        for (int k = 0; k < 3; k++) {
+            float a = -1;
+            pseq_image_lookup(&img, bad[k], &a);
+            assert_true(a >= 0 && a <= 1);
+        }
+        float a = -1;
+        assert_int_equal(pseq_image_lookup_uv(&img, 1e300, -1e300, &a), 1);
+        assert_int_equal(pseq_image_lookup_uv(&img, NAN, 0.5, &a), 0);
+        free(px);
+    }
+}
+
 static int odd_columns_invalid(void *ctx, uint32_t x, uint32_t y)
 {
     (void)ctx, (void)y;
@@ -492,6 +535,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_lookup_wrapping),    cmocka_unit_test(test_lookup_accuracy),
         cmocka_unit_test(test_lookup_exclusion),   cmocka_unit_test(test_lookup_sphere_view),
+        cmocka_unit_test(test_lookup_fast_positions),
         cmocka_unit_test(test_resample_energy),    cmocka_unit_test(test_resample_constant),
         cmocka_unit_test(test_resample_downsample), cmocka_unit_test(test_resample_options),
         cmocka_unit_test(test_resample_from_view),
