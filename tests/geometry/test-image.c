@@ -326,13 +326,16 @@ static void test_resample_energy(void **state)
     print_message("analytic ∫L dω = %.6f; latlong 512×256 source %.6f\n", truth, e_src);
     assert_true(fabs(e_src - truth) / truth < 1e-3);
 
-    /* latlong → octahedral → mirror ball → angular → latlong, each step
-     * and the whole chain within 1% */
-    const uint32_t chain[4][3] = { { PSEQ_MAP_OCTAHEDRAL, 192, 192 }, { PSEQ_MAP_MIRROR_BALL, 256, 256 },
-                                   { PSEQ_MAP_ANGULAR, 256, 256 }, { PSEQ_MAP_LATLONG, 256, 128 } };
+    /* latlong → octahedral → mirror ball → angular → latlong, and back the
+     * other way round (latlong → mirror ball → octahedral → latlong): each
+     * step within 1% of the source's energy */
+    const uint32_t chain[7][3] = { { PSEQ_MAP_OCTAHEDRAL, 192, 192 }, { PSEQ_MAP_MIRROR_BALL, 256, 256 },
+                                   { PSEQ_MAP_ANGULAR, 256, 256 },    { PSEQ_MAP_LATLONG, 256, 128 },
+                                   { PSEQ_MAP_MIRROR_BALL, 200, 200 }, { PSEQ_MAP_OCTAHEDRAL, 128, 128 },
+                                   { PSEQ_MAP_LATLONG, 512, 256 } };
     pseq_image_t prev = src;
     float *prev_px = sp;
-    for (int k = 0; k < 4; k++) {
+    for (int k = 0; k < 7; k++) {
         pseq_image_t dst = image_of(chain[k][0], chain[k][1], chain[k][2], 3, NULL);
         float *dp = alloc_image(dst.width, dst.height, 3);
         assert_int_equal(pseq_image_resample(&prev, &dst, dp, NULL, NULL), PSEQ_OK);
