@@ -320,6 +320,17 @@ static double source_texel_omega(const pseq_image_t *img, const double dir[3])
     return pseq_mapping_jacobian(img->mapping, u, v) / ((double)W * H);
 }
 
+/* Could texel (x, y) hold any of the destination's domain? (Only disc
+ * mappings and views have texels outside it.) */
+static int texel_touches_domain(const pseq_image_t *img, uint32_t x, uint32_t y)
+{
+    if (img->view)
+        return pseq_sphere_view_pixel_solid_angle(img->view, x, y) > 0;
+    if (img->mapping == PSEQ_MAP_ANGULAR || img->mapping == PSEQ_MAP_MIRROR_BALL)
+        return pseq_mapping_texel_solid_angle(img->mapping, img->width, img->height, x, y) > 0;
+    return 1;
+}
+
 static inline void to_source(const double *q, const double in[3], double out[3])
 {
     if (q)
@@ -381,19 +392,26 @@ pseq_result_t pseq_image_resample(const pseq_image_t *src, const pseq_image_t *d
             double acc[PSEQ_IMAGE_MAX_CHANNELS] = { 0 };
             double w_domain = 0, w_valid = 0;
             float val[PSEQ_IMAGE_MAX_CHANNELS];
-            for (uint32_t j = 0; j < n; j++)
-                for (uint32_t i = 0; i < n; i++) {
-                    double d[3], ds[3], jac;
-                    if (!texel_point(dst, x, y, (i + 0.5) / n, (j + 0.5) / n, d, &jac))
-                        continue;
-                    w_domain += jac;
-                    to_source(o.rotation, d, ds);
-                    if (!pseq_image_lookup(src, ds, val))
-                        continue;
-                    w_valid += jac;
-                    for (uint32_t c = 0; c < C; c++)
-                        acc[c] += jac * val[c];
-                }
+            for (;;) {
+                for (uint32_t j = 0; j < n; j++)
+                    for (uint32_t i = 0; i < n; i++) {
+                        double d[3], ds[3], jac;
+                        if (!texel_point(dst, x, y, (i + 0.5) / n, (j + 0.5) / n, d, &jac))
+                            continue;
+                        w_domain += jac;
+                        to_source(o.rotation, d, ds);
+                        if (!pseq_image_lookup(src, ds, val))
+                            continue;
+                        w_valid += jac;
+                        for (uint32_t c = 0; c < C; c++)
+                            acc[c] += jac * val[c];
+                    }
+                /* A sliver of a texel cut by a disc's rim can fall between
+                 * all the grid points: refine until one lands or the cap. */
+                if (w_domain > 0 || n >= o.max_samples || !texel_touches_domain(dst, x, y))
+                    break;
+                n = n * 4 < o.max_samples ? n * 4 : o.max_samples;
+            }
             float *out = dst_pixels + (size_t)y * stride + (size_t)x * C;
             for (uint32_t c = 0; c < C; c++)
                 out[c] = w_valid > 0 ? (float)(acc[c] / w_valid) : 0.0f;

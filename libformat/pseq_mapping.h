@@ -38,8 +38,9 @@ PSEQ_EXPORT int pseq_mapping_direction(uint32_t mapping, double u, double v, dou
 PSEQ_EXPORT void pseq_mapping_position(uint32_t mapping, const double dir[3], double *u, double *v);
 
 /* Solid angle (steradians) covered by pixel (x, y) of a W×H image in this
- * mapping; 0 for pixels wholly outside the domain. The sum over an image is 4π
- * (within the discretisation of disc edges). */
+ * mapping, exact also for pixels cut by the rim of a disc mapping
+ * (spec/conventions.md §5); 0 for pixels wholly outside the domain or the
+ * image. The sum over an image is 4π to rounding. */
 PSEQ_EXPORT double pseq_mapping_texel_solid_angle(uint32_t mapping, uint32_t width, uint32_t height,
                                                   uint32_t x, uint32_t y);
 

@@ -533,6 +533,55 @@ static void test_resample_from_view(void **state)
     free(cam);
 }
 
+/* An environment into a camera image (what a simulator renders): pixels
+ * hold the mean over their solid angle, the rim band and background get
+ * coverage 0, and the image's energy is the field's over the usable cone. */
+static void test_resample_to_view(void **state)
+{
+    (void)state;
+    pseq_image_t src = image_of(PSEQ_MAP_LATLONG, 512, 256, 1, NULL);
+    float *sp = alloc_image(512, 256, 1);
+    fill_mean(&src, sp, 4);
+    src.pixels = sp;
+    const uint32_t viewings[2] = { PSEQ_VIEW_ORTHOGRAPHIC, PSEQ_VIEW_PERSPECTIVE };
+    for (int k = 0; k < 2; k++) {
+        pseq_sphere_view_t v = { { 96.0, 95.5 }, 90.0, 0.025, viewings[k], 0.2, 0.03 };
+        pseq_image_t dst = image_of(0, 192, 192, 1, NULL);
+        dst.view = &v;
+        float *out = alloc_image(192, 192, 1), *cov = alloc_image(192, 192, 1);
+        assert_int_equal(pseq_image_resample(&src, &dst, out, cov, NULL), PSEQ_OK);
+        double worst = 0, e = 0, e_truth = 0;
+        for (uint32_t y = 0; y < 192; y++)
+            for (uint32_t x = 0; x < 192; x++) {
+                double d[3], om = pseq_sphere_view_pixel_solid_angle(&v, x, y);
+                e += out[y * 192 + x] * om;
+                if (om == 0) {
+                    assert_true(cov[y * 192 + x] == 0 && out[y * 192 + x] == 0);
+                    continue;
+                }
+                assert_float_equal(cov[y * 192 + x], 1.0f, 1e-6);
+                double a = (x + 0.5 - v.center_px[0]) / v.radius_px, b = (v.center_px[1] - y - 0.5) / v.radius_px;
+                if (a * a + b * b < 0.8 && pseq_sphere_view_direction(&v, x + 0.5, y + 0.5, d))
+                    worst = fmax(worst, fabs(out[y * 192 + x] - field(d)) / field(d));
+            }
+        /* the field's integral over the usable cone, by fine quadrature in θ, ψ */
+        double th_max = pseq_sphere_view_theta(&v, 1 - v.rim_exclude);
+        const int nt = 800, np = 800;
+        for (int i = 0; i < nt; i++)
+            for (int j = 0; j < np; j++) {
+                double th = th_max * (i + 0.5) / nt, ps = 2 * PSEQ_PI * (j + 0.5) / np;
+                double d[3] = { sin(th) * cos(ps), sin(th) * sin(ps), cos(th) };
+                e_truth += field(d) * sin(th) * (th_max / nt) * (2 * PSEQ_PI / np);
+            }
+        print_message("latlong → sphere view %u: pixels within %.3g of the field, energy %+.3f%%\n",
+                      viewings[k], worst, 100 * (e - e_truth) / e_truth);
+        assert_true(worst < 0.02);
+        assert_true(fabs(e - e_truth) / e_truth < 0.01);
+        free(out), free(cov);
+    }
+    free(sp);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -541,7 +590,7 @@ int main(void)
         cmocka_unit_test(test_lookup_fast_positions),
         cmocka_unit_test(test_resample_energy),    cmocka_unit_test(test_resample_constant),
         cmocka_unit_test(test_resample_downsample), cmocka_unit_test(test_resample_options),
-        cmocka_unit_test(test_resample_from_view),
+        cmocka_unit_test(test_resample_from_view), cmocka_unit_test(test_resample_to_view),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
