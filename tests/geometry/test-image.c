@@ -65,6 +65,16 @@ static void fill_mean(pseq_image_t *img, float *px, int sub)
         }
 }
 
+/* A new image in `mapping` holding the field's texel means; free *px. */
+static pseq_image_t field_image(uint32_t mapping, uint32_t w, uint32_t h, uint32_t c, int sub, float **px)
+{
+    pseq_image_t img = image_of(mapping, w, h, c, NULL);
+    *px = alloc_image(w, h, c);
+    fill_mean(&img, *px, sub);
+    img.pixels = *px;
+    return img;
+}
+
 static double energy(const pseq_image_t *img, const float *px, uint32_t channel)
 {
     double e = 0;
@@ -318,10 +328,8 @@ static void test_resample_energy(void **state)
 {
     (void)state;
     const double truth = field_integral();
-    pseq_image_t src = image_of(PSEQ_MAP_LATLONG, 512, 256, 3, NULL);
-    float *sp = alloc_image(512, 256, 3);
-    fill_mean(&src, sp, 4);
-    src.pixels = sp;
+    float *sp;
+    pseq_image_t src = field_image(PSEQ_MAP_LATLONG, 512, 256, 3, 4, &sp);
     double e_src = energy(&src, sp, 0);
     print_message("analytic ∫L dω = %.6f; latlong 512×256 source %.6f\n", truth, e_src);
     assert_true(fabs(e_src - truth) / truth < 1e-3);
@@ -389,10 +397,8 @@ static void test_resample_constant(void **state)
 static void test_resample_downsample(void **state)
 {
     (void)state;
-    pseq_image_t src = image_of(PSEQ_MAP_LATLONG, 1024, 512, 1, NULL);
-    float *sp = alloc_image(1024, 512, 1);
-    fill_mean(&src, sp, 2);
-    src.pixels = sp;
+    float *sp;
+    pseq_image_t src = field_image(PSEQ_MAP_LATLONG, 1024, 512, 1, 2, &sp);
     const uint32_t dsts[3][3] = { { PSEQ_MAP_OCTAHEDRAL, 16, 16 }, { PSEQ_MAP_LATLONG, 16, 8 },
                                   { PSEQ_MAP_MIRROR_BALL, 24, 24 } };
     for (int k = 0; k < 3; k++) {
@@ -427,10 +433,8 @@ static void test_resample_downsample(void **state)
 static void test_resample_options(void **state)
 {
     (void)state;
-    pseq_image_t src = image_of(PSEQ_MAP_OCTAHEDRAL, 256, 256, 1, NULL);
-    float *sp = alloc_image(256, 256, 1);
-    fill_mean(&src, sp, 2);
-    src.pixels = sp;
+    float *sp;
+    pseq_image_t src = field_image(PSEQ_MAP_OCTAHEDRAL, 256, 256, 1, 2, &sp);
     /* a destination in a frame rotated 30° about x: d_src = q·d_dst */
     double axis[3] = { 1, 0, 0 }, q[4];
     pseq_quat_from_axis_angle(axis, PSEQ_PI / 6, q);
@@ -539,10 +543,8 @@ static void test_resample_from_view(void **state)
 static void test_resample_to_view(void **state)
 {
     (void)state;
-    pseq_image_t src = image_of(PSEQ_MAP_LATLONG, 512, 256, 1, NULL);
-    float *sp = alloc_image(512, 256, 1);
-    fill_mean(&src, sp, 4);
-    src.pixels = sp;
+    float *sp;
+    pseq_image_t src = field_image(PSEQ_MAP_LATLONG, 512, 256, 1, 4, &sp);
     const uint32_t viewings[2] = { PSEQ_VIEW_ORTHOGRAPHIC, PSEQ_VIEW_PERSPECTIVE };
     for (int k = 0; k < 2; k++) {
         pseq_sphere_view_t v = { { 96.0, 95.5 }, 90.0, 0.025, viewings[k], 0.2, 0.03 };
