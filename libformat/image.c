@@ -343,11 +343,16 @@ static inline void to_source(const double *q, const double in[3], double out[3])
 }
 
 /* Samples per axis for texel (x, y): enough that the grid is `density`
- * times finer than the smallest source texel seen at five pilot points. */
+ * times finer than the smallest source texel seen at the pilot points — the
+ * centre and four points near the corners. Where the source's texel size
+ * varies slowly over one destination texel (octahedral: not at all; sphere
+ * views, whose inverse is the expensive part) the centre alone is used when
+ * it can be. */
 static uint32_t samples_for_texel(const pseq_image_t *src, const pseq_image_t *dst, uint32_t x,
                                   uint32_t y, const pseq_resample_options_t *o)
 {
     static const double pilot[5][2] = { { 0.5, 0.5 }, { 0.1, 0.1 }, { 0.9, 0.1 }, { 0.1, 0.9 }, { 0.9, 0.9 } };
+    const int centre_enough = src->view || src->mapping == PSEQ_MAP_OCTAHEDRAL;
     double ratio = 0;
     for (int k = 0; k < 5; k++) {
         double d[3], ds[3], jac;
@@ -355,8 +360,11 @@ static uint32_t samples_for_texel(const pseq_image_t *src, const pseq_image_t *d
             continue;
         to_source(o->rotation, d, ds);
         double os = source_texel_omega(src, ds);
-        if (os > 0 && jac > 0) /* (os = 0: the source does not see this direction) */
+        if (os > 0 && jac > 0) { /* (os = 0: the source does not see this direction) */
             ratio = fmax(ratio, jac / os);
+            if (centre_enough)
+                break;
+        }
     }
     double n = ceil(o->density * sqrt(ratio));
     if (!(n >= o->min_samples))

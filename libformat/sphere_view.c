@@ -84,25 +84,28 @@ static int perspective_incidence(const geom_radial_t *rad, double theta, double 
     if (!(theta >= 0) || theta > theta_max)
         return 0;
     double lo = 0, hi = 0.5 * PSEQ_PI;
-    double i = 0.5 * theta; /* the orthographic answer: close for d ≫ R */
-    if (i > hi)
-        i = hi;
-    for (int it = 0; it < 60; it++) {
+    /* Start from the first-order solution i ≈ (θ + asin(q·sin(θ/2)))/2 (the
+     * exact one for q → 0): Newton then needs two or three steps. */
+    double i = 0.5 * (theta + asin(q * sin(0.5 * theta)));
+    if (i > hi || theta == theta_max)
+        i = hi; /* the limb itself: bisection would only creep towards it */
+    for (int it = 0; it < 60 && theta < theta_max; it++) {
         double si = sin(i), ci = cos(i);
-        double f = 2 * i - asin(q * si) - theta;
+        double f = 2 * i - asin(fmin(1.0, q * si)) - theta;
+        if (f == 0)
+            break;
         if (f > 0)
             hi = i;
         else
             lo = i;
         double df = 2 - q * ci / sqrt(fmax(1e-300, 1 - q * q * si * si));
         double next = i - f / df;
-        if (!(next > lo && next < hi))
+        if (!(next >= lo && next <= hi))
             next = 0.5 * (lo + hi); /* Newton left the bracket: bisect */
-        if (fabs(next - i) < 1e-15) {
-            i = next;
-            break;
-        }
+        double step = fabs(next - i);
         i = next;
+        if (step <= 4e-16)
+            break;
     }
     *i_out = i;
     *g_out = asin(q * sin(i));
