@@ -20,6 +20,9 @@ noinst_HEADERS =
 dist_noinst_SCRIPTS =
 dist_noinst_DATA =
 
+# Public headers install as <pseq/pseq.h> (pseq.pc adds -I$(includedir)/pseq).
+pkgincludedir = $(includedir)/pseq
+
 pkgconfigdir = $(libdir)/pkgconfig
 pkgconfig_DATA = pseq.pc
 
