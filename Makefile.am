@@ -20,6 +20,9 @@ noinst_HEADERS =
 dist_noinst_SCRIPTS =
 dist_noinst_DATA =
 
+# Public headers install as <pseq/pseq.h> (pseq.pc adds -I$(includedir)/pseq).
+pkgincludedir = $(includedir)/pseq
+
 pkgconfigdir = $(libdir)/pkgconfig
 pkgconfig_DATA = pseq.pc
 
@@ -43,4 +46,4 @@ include capture/local.mk
 include render/local.mk
 include tests/local.mk
 
-EXTRA_DIST += README.md spec setup.sh .ci/run data
+EXTRA_DIST += README.md spec setup.sh .ci/run data tools/demo.sh
