@@ -4,7 +4,36 @@ noinst_LTLIBRARIES += libpseq-capture.la
 libpseq_capture_la_SOURCES = \
 	capture/image_io.h \
 	capture/image_io.cc
-libpseq_capture_la_CFLAGS = $(AM_CFLAGS)
+libpseq_capture_la_CFLAGS = $(AM_CFLAGS) $(JANSSON_CFLAGS)
 libpseq_capture_la_CXXFLAGS = $(AM_CXXFLAGS) $(OIIO_CFLAGS)
-libpseq_capture_la_LIBADD = $(OIIO_LIBS)
-CAPTURE_LIBS = libpseq-capture.la $(OIIO_LIBS)
+libpseq_capture_la_LIBADD = $(OIIO_LIBS) $(JANSSON_LIBS)
+CAPTURE_LIBS = libpseq-capture.la $(OIIO_LIBS) $(JANSSON_LIBS)
+
+# The simulator's scene (spec/sim-scene.md) and the JSON readers it shares
+# with the rig configuration.
+libpseq_capture_la_SOURCES += \
+	capture/json_fields.h \
+	capture/json_fields.c \
+	capture/scene.h \
+	capture/scene_internal.h \
+	capture/scene.c \
+	capture/scene_env.c \
+	capture/scene_load.c
+
+# The sensor and timing model (spec/rig.md), the rig, and Fig. 5.
+libpseq_capture_la_SOURCES += \
+	capture/rng.h \
+	capture/sensor_model.h \
+	capture/sensor_config.c \
+	capture/sensor_timing.c \
+	capture/sensor_readout.c \
+	capture/rig.h \
+	capture/rig_config.c \
+	capture/plot.h \
+	capture/plot.c \
+	capture/fig5.h \
+	capture/fig5.c
+libpseq_capture_la_CFLAGS += $(CAIRO_CFLAGS)
+libpseq_capture_la_LIBADD += $(CAIRO_LIBS)
+CAPTURE_LIBS += $(CAIRO_LIBS)
+pseq_SOURCES += tools/cmd_plan.c

@@ -1,0 +1,76 @@
+/* rng.h — counter-based random numbers for the simulator: every draw is a
+ * pure function of (seed, what, where), so results do not depend on how
+ * work is split between threads. splitmix64 (Steele, Lea & Flood 2014,
+ * "Fast splittable pseudorandom number generators") as the mixer. */
+#ifndef PSEQ_RNG_H
+#define PSEQ_RNG_H
+
+#include <math.h>
+#include <stdint.h>
+
+static inline uint64_t rng_mix(uint64_t z)
+{
+    z += 0x9e3779b97f4a7c15ull;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return z ^ (z >> 31);
+}
+
+/* A key for the stream of draws belonging to one (a, b, c, d) tuple. */
+static inline uint64_t rng_key(uint64_t seed, uint64_t a, uint64_t b, uint64_t c)
+{
+    return rng_mix(rng_mix(rng_mix(rng_mix(seed) ^ a) ^ b) ^ c);
+}
+
+typedef struct rng {
+    uint64_t state;
+} rng_t;
+
+static inline rng_t rng_stream(uint64_t key)
+{
+    rng_t r = { key };
+    return r;
+}
+
+static inline uint64_t rng_next(rng_t *r)
+{
+    r->state += 0x9e3779b97f4a7c15ull;
+    uint64_t z = r->state;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return z ^ (z >> 31);
+}
+
+/* Uniform in (0, 1): never 0, so logarithms are safe. */
+static inline double rng_uniform(rng_t *r)
+{
+    return ((double)(rng_next(r) >> 11) + 0.5) * (1.0 / 9007199254740992.0);
+}
+
+/* Standard normal (Box–Muller, one value per call for simplicity). */
+static inline double rng_normal(rng_t *r)
+{
+    double u1 = rng_uniform(r), u2 = rng_uniform(r);
+    return sqrt(-2.0 * log(u1)) * cos(6.283185307179586 * u2);
+}
+
+/* Poisson(λ): Knuth's product method below 30, else the normal
+ * approximation rounded (its error in mean and variance is O(1/λ)). */
+static inline double rng_poisson(rng_t *r, double lambda)
+{
+    if (!(lambda > 0))
+        return 0;
+    if (lambda < 30) {
+        double limit = exp(-lambda), p = 1;
+        int k = 0;
+        do {
+            k++;
+            p *= rng_uniform(r);
+        } while (p > limit);
+        return k - 1;
+    }
+    double x = floor(lambda + sqrt(lambda) * rng_normal(r) + 0.5);
+    return x > 0 ? x : 0;
+}
+
+#endif /* PSEQ_RNG_H */
