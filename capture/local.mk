@@ -37,3 +37,24 @@ libpseq_capture_la_CFLAGS += $(CAIRO_CFLAGS)
 libpseq_capture_la_LIBADD += $(CAIRO_LIBS)
 CAPTURE_LIBS += $(CAIRO_LIBS)
 pseq_SOURCES += tools/cmd_plan.c
+
+# The capture simulator (spec/simulator.md) and `pseq capture simulate`.
+libpseq_capture_la_SOURCES += \
+	capture/data_path.h \
+	capture/data_path.c \
+	capture/sphere_optics.h \
+	capture/sphere_optics.c \
+	capture/sim_motion.h \
+	capture/sim_motion.c \
+	capture/simulate.h \
+	capture/simulate.c \
+	capture/sim_container.h \
+	capture/sim_container.c
+libpseq_capture_la_CPPFLAGS = $(AM_CPPFLAGS) -DPSEQ_PKGDATADIR='"$(pkgdatadir)"' -DPSEQ_SRCDATADIR='"$(abs_top_srcdir)/data"'
+libpseq_capture_la_LIBADD += $(PTHREAD_LIBS)
+pseq_SOURCES += tools/cmd_capture.h tools/cmd_capture.c tools/cmd_capture_simulate.c
+
+# Data the simulator reads at run time: the default scene and its environment.
+dist_pkgdata_DATA = data/sim-scene.json
+hdridir = $(pkgdatadir)/hdri
+dist_hdri_DATA = data/hdri/studio.exr data/hdri/README.md

@@ -24,11 +24,13 @@ static inline uint64_t rng_key(uint64_t seed, uint64_t a, uint64_t b, uint64_t c
 
 typedef struct rng {
     uint64_t state;
+    double spare; /* the second value of the last Box–Muller pair */
+    int has_spare;
 } rng_t;
 
 static inline rng_t rng_stream(uint64_t key)
 {
-    rng_t r = { key };
+    rng_t r = { key, 0, 0 };
     return r;
 }
 
@@ -47,11 +49,24 @@ static inline double rng_uniform(rng_t *r)
     return ((double)(rng_next(r) >> 11) + 0.5) * (1.0 / 9007199254740992.0);
 }
 
-/* Standard normal (Box–Muller, one value per call for simplicity). */
+/* Standard normal: Marsaglia's polar method, both values of each pair used
+ * in turn (no trigonometry: it is on the simulator's hot path). */
 static inline double rng_normal(rng_t *r)
 {
-    double u1 = rng_uniform(r), u2 = rng_uniform(r);
-    return sqrt(-2.0 * log(u1)) * cos(6.283185307179586 * u2);
+    if (r->has_spare) {
+        r->has_spare = 0;
+        return r->spare;
+    }
+    double u, v, s;
+    do {
+        u = 2 * rng_uniform(r) - 1;
+        v = 2 * rng_uniform(r) - 1;
+        s = u * u + v * v;
+    } while (s >= 1 || s == 0);
+    double k = sqrt(-2.0 * log(s) / s);
+    r->spare = v * k;
+    r->has_spare = 1;
+    return u * k;
 }
 
 /* Poisson(λ): Knuth's product method below 30, else the normal

@@ -73,7 +73,7 @@ static int slab(const double lo[3], const double hi[3], const double o[3], const
         }
         double inv = 1.0 / d[k];
         double ta = (lo[k] - o[k]) * inv, tb = (hi[k] - o[k]) * inv;
-        double near = fmin(ta, tb), far = fmax(ta, tb);
+        double near = ta < tb ? ta : tb, far = ta < tb ? tb : ta;
         if (near > a) {
             a = near;
             ka = k;
@@ -412,4 +412,9 @@ void pseq_scene_bounds(const pseq_scene_t *s, double lo[3], double hi[3])
 {
     memcpy(lo, s->lo, sizeof s->lo);
     memcpy(hi, s->hi, sizeof s->hi);
+}
+
+const char *pseq_scene_name(const pseq_scene_t *s)
+{
+    return s->name;
 }

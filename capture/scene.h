@@ -99,6 +99,9 @@ pseq_result_t pseq_scene_get_emitter(const pseq_scene_t *scene, size_t i, pseq_s
  * simulator follows it unless told otherwise. */
 void pseq_scene_path(const pseq_scene_t *scene, double start[3], double end[3]);
 
+/* The file's "name", or "" (borrowed until pseq_scene_free). */
+const char *pseq_scene_name(const pseq_scene_t *scene);
+
 /* Axis-aligned bounds of the near-field geometry (for placing objects or
  * cameras); the environment is at infinity. */
 void pseq_scene_bounds(const pseq_scene_t *scene, double lo[3], double hi[3]);

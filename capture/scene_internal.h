@@ -50,6 +50,7 @@ typedef struct scene_environment {
 } scene_environment_t;
 
 struct pseq_scene {
+    char name[128];
     scene_environment_t env;
     double path_start[3], path_end[3];
     size_t count;

@@ -293,6 +293,7 @@ pseq_result_t pseq_scene_parse(const char *text, const char *base_dir, const cha
     rc = load_environment(&jf, json_object_get(root, "environment"), base_dir, &s->env);
     if (rc)
         goto fail;
+    snprintf(s->name, sizeof s->name, "%s", title ? title : "");
     if (s->count == 0)
         for (int k = 0; k < 3; k++)
             s->lo[k] = s->hi[k] = 0;

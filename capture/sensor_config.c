@@ -42,7 +42,7 @@ void pseq_sensor_paper(pseq_sensor_config_t *c)
     }
     /* "good pixel uniformity and low thermal noise ... our main source of
      * error is the 8 bit quantization" (§3.3). */
-    c->noise.electrons_per_dn = 100;
+    c->noise.electrons_per_dn = 250; /* a full well of about 60 000 electrons at gain 1 */
     c->noise.read_dn = 0.35;
     c->noise.dark_offset_dn = 0.5;
     c->noise.dark_current_dn_s = 5;
@@ -62,7 +62,7 @@ void pseq_sensor_dslr(pseq_sensor_config_t *c)
         c->readouts[j].time_s = t;
         c->readouts[j].gain = 1;
     }
-    c->noise.electrons_per_dn = 100;
+    c->noise.electrons_per_dn = 250;
     c->noise.read_dn = 0.35;
 }
 

@@ -132,13 +132,14 @@ void pseq_sensor_fixed_pattern(const pseq_sensor_config_t *c, uint64_t seed, uin
 void pseq_sensor_expose(const pseq_sensor_config_t *c, double signal, const float *dark, size_t dark_stride,
                         int noise, uint64_t key, uint16_t *values);
 
-/* The best of a set of readouts: the highest value below saturation (ties:
- * the longer exposure); if all saturate, the shortest. `mask` bit j marks
- * readout j as available. Returns its index. */
+/* The best of a set of readouts (`mask` bit j: readout j is available), by
+ * §3.2's "sequential conditional update" up the exposures: the longest
+ * exposure whose value is below saturation (without noise: the highest
+ * unsaturated value); if all saturate, the shortest. Returns its index. */
 int pseq_sensor_pick(const pseq_sensor_config_t *c, const uint16_t *values, uint32_t mask);
 
 /* The on-sensor stage: for each pair the better value (pseq_sensor_pick of
- * the two); *selectors gets bit p = 1 when pair p sent its second readout.
+ * the two; `selectors` may be NULL); *selectors gets bit p = 1 when pair p sent its second readout.
  * Returns the mask of readouts sent to the host (unpaired ones always). */
 uint32_t pseq_sensor_pair_select(const pseq_sensor_config_t *c, const uint16_t *values, uint32_t *selectors);
 

@@ -36,23 +36,37 @@ void pseq_sensor_expose(const pseq_sensor_config_t *c, double signal, const floa
 {
     rng_t r = rng_stream(key);
     const double full = ldexp(1.0, (int)c->bits) - 1;
+    const double epd = c->noise.electrons_per_dn;
     double charge[PSEQ_SENSOR_MAX_READOUTS]; /* DN at gain 1 of each readout's integration */
+    int drawn[PSEQ_SENSOR_MAX_READOUTS];
+    signal = signal > 0 ? signal : 0;
     for (uint32_t j = 0; j < c->readout_count; j++) {
         const pseq_readout_t *ro = &c->readouts[j];
+        const double mean = signal * ro->time_s;
+        const double base = dark[j * dark_stride] + c->black_level_dn;
+        /* A readout that clips for certain (8 sigma above full scale) needs
+         * no draws: it reads full scale whatever the noise. */
+        if (noise) {
+            double sigma = ro->gain * (epd > 0 ? sqrt(mean / epd) : 0) + c->noise.read_dn;
+            if (ro->gain * mean + base - 8 * sigma > full + 0.5) {
+                values[j] = (uint16_t)full;
+                drawn[j] = 0;
+                continue;
+            }
+        }
         int shared = -1;
         for (uint32_t i = 0; i < j; i++)
-            if (c->readouts[i].time_s == ro->time_s)
+            if (c->readouts[i].time_s == ro->time_s && drawn[i])
                 shared = (int)i;
         if (shared >= 0) {
             charge[j] = charge[shared]; /* dual gain: the same electrons, converted again */
+        } else if (noise && epd > 0) {
+            charge[j] = rng_poisson(&r, mean * epd) / epd;
         } else {
-            double mean = fmax(0.0, signal) * ro->time_s;
-            if (noise && c->noise.electrons_per_dn > 0)
-                charge[j] = rng_poisson(&r, mean * c->noise.electrons_per_dn) / c->noise.electrons_per_dn;
-            else
-                charge[j] = mean;
+            charge[j] = mean;
         }
-        double v = ro->gain * charge[j] + dark[j * dark_stride] + c->black_level_dn;
+        drawn[j] = 1;
+        double v = ro->gain * charge[j] + base;
         if (noise)
             v += c->noise.read_dn * rng_normal(&r);
         v = floor(v + 0.5);
@@ -62,17 +76,22 @@ void pseq_sensor_expose(const pseq_sensor_config_t *c, double signal, const floa
 
 int pseq_sensor_pick(const pseq_sensor_config_t *c, const uint16_t *values, uint32_t mask)
 {
-    int best = -1, shortest = -1;
+    /* §3.2: "a comparison against a saturation threshold and a sequential
+     * conditional update of a single value over the set of exposures": going
+     * up in exposure, every unsaturated value replaces the kept one, so the
+     * longest unsaturated exposure wins. Without noise that is the highest
+     * unsaturated value; with noise it never trades a dark pixel's long
+     * exposure for a short one that happens to read a DN more. */
+    int shortest = -1, kept = -1;
     for (uint32_t j = 0; j < c->readout_count; j++) {
         if (!(mask >> j & 1))
             continue;
         if (shortest < 0)
             shortest = (int)j;
-        /* >= : of equal values the later (longer) exposure is the more precise. */
-        if (values[j] < c->saturation_dn && (best < 0 || values[j] >= values[best]))
-            best = (int)j;
+        if (values[j] < c->saturation_dn)
+            kept = (int)j;
     }
-    return best >= 0 ? best : shortest;
+    return kept >= 0 ? kept : shortest; /* all saturated: the shortest, flagged by its value */
 }
 
 uint32_t pseq_sensor_pair_select(const pseq_sensor_config_t *c, const uint16_t *values, uint32_t *selectors)

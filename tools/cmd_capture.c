@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "cmd_capture.h"
 
 struct subcommand {
     const char *name;
@@ -14,6 +15,7 @@ struct subcommand {
 
 static const struct subcommand subcommands[] = {
     /* simulate (tools/cmd_capture_simulate.c) */
+    { "simulate", cmd_capture_simulate, "simulate the rig moving through a synthetic scene" },
 
     /* record (tools/cmd_capture_record.c) */
 

@@ -8,6 +8,7 @@ PSEQ_COMMAND("verify", cmd_verify, "check every checksum and structural rule")
 PSEQ_COMMAND("recover", cmd_recover, "rebuild a damaged or unfinished container")
 
 /* capture: sensor model, simulator, recorder, importers (capture/) */
+PSEQ_COMMAND("capture", cmd_capture, "simulate or record a capture (capture simulate, capture record)")
 PSEQ_COMMAND("plan", cmd_plan, "frame rate, bandwidth, dynamic range and Fig. 5 of a sensor configuration")
 
 /* assembly and calibration (capture/) */

@@ -1,0 +1,273 @@
+/* cmd_capture_simulate.c — `pseq capture simulate OUT`: what the real-time
+ * light probe records moving through a synthetic scene, as a container
+ * with the true calibration and noise-free ground truth
+ * (capture/simulate.h, spec/simulator.md). */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "cli.h"
+#include "cmd_capture.h"
+#include "data_path.h"
+#include "rig.h"
+#include "scene.h"
+#include "sim_container.h"
+#include "simulate.h"
+
+static const char usage[] =
+    "usage: pseq capture simulate [OPTIONS] OUT.pseq\n"
+    "\n"
+    "Simulate the real-time light probe (three cameras, a mirror sphere, the\n"
+    "paper's HDR sensor) moving along a path through a synthetic scene, and write\n"
+    "what it records -- raw mantissa/exponent frames, tracking, the true\n"
+    "calibration -- plus the noise-free radiance of every probe as ground truth.\n"
+    "The default scene is the paper's Fig. 9 setup (data/sim-scene.json).\n"
+    "\n"
+    "Scene and rig:\n"
+    "  --scene FILE          scene file (spec/sim-scene.md)\n"
+    "  --rig FILE            rig file (spec/rig.md); default the paper's rig\n"
+    "  --size N|WxH          sensor size (256; the paper's rig has 512)\n"
+    "  --view MODEL          orthographic (default) or perspective\n"
+    "  --distance M          perspective: camera to sphere centre, metres (0.6)\n"
+    "Motion and timing:\n"
+    "  --frames N            frames (60)\n"
+    "  --length M            path length, metres (the scene's path, 0.7)\n"
+    "  --speed M/S           speed instead of --frames (frames follow)\n"
+    "  --fps F               frame rate (the sensor's maximum)\n"
+    "  --global-shutter      expose all rows at the frame's mid time\n"
+    "  --speed-variation A   speed varies by a fraction A (0 <= A < 1) along the path\n"
+    "  --roll-deg D          roll about the path, amplitude in degrees\n"
+    "  --jitter-mm X         tracker position noise (rms per axis)\n"
+    "  --jitter-deg X        tracker orientation noise (rms)\n"
+    "  --tracking-rate HZ    tracker samples per second (one per frame)\n"
+    "Sensor and output:\n"
+    "  --supersample S       S x S rays per pixel and truth texel (2)\n"
+    "  --no-noise            an ideal sensor: no shot, read or fixed-pattern noise\n"
+    "  --seed N              random seed (1); output is the same for a seed\n"
+    "  --stacks              also write every readout (exposure stacks)\n"
+    "  --truth WHAT          latlong (default), sensor, both or none\n"
+    "  --truth-size WxH      latlong truth size (sensor width x width/2)\n"
+    "  --threads N           worker threads (all CPUs)\n"
+    "  --level N             zstd level of the records (1)\n"
+    "  --force               replace OUT if it exists\n"
+    "  -q, --quiet           no progress or summary\n";
+
+typedef struct cli_opts {
+    const char *out, *scene, *rig;
+    int quiet, force;
+    long long level;
+    uint32_t width, height;
+    int view; /* -1: the rig's */
+    double distance;
+} cli_opts_t;
+
+static int parse_size(const char *text, const char *what, uint32_t *w, uint32_t *h)
+{
+    unsigned a, b;
+    char extra;
+    if (sscanf(text, "%ux%u%c", &a, &b, &extra) == 2 && a >= 8 && b >= 8 && a <= 8192 && b <= 8192) {
+        *w = a;
+        *h = b;
+        return 0;
+    }
+    if (sscanf(text, "%u%c", &a, &extra) == 1 && a >= 8 && a <= 8192) {
+        *w = *h = a;
+        return 0;
+    }
+    cli_error("%s: '%s' is not N or WxH with sides 8 to 8192", what, text);
+    return -1;
+}
+
+static void progress(void *user, uint32_t done, uint32_t total)
+{
+    if (!*(const int *)user)
+        cli_progress("simulate", done, total);
+}
+
+/* The command line, for provenance. */
+static void join_args(int argc, char **argv, char *buf, size_t size)
+{
+    size_t used = (size_t)snprintf(buf, size, "pseq capture");
+    for (int i = 0; i < argc && used < size; i++)
+        used += (size_t)snprintf(buf + used, size - used, " %s", argv[i]);
+}
+
+static int parse(int argc, char **argv, cli_opts_t *c, pseq_sim_options_t *o)
+{
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        long long n;
+        double x;
+        if (cli_is_help(a)) {
+            fputs(usage, stdout);
+            return 1;
+        }
+        if (strcmp(a, "-q") == 0 || strcmp(a, "--quiet") == 0) {
+            c->quiet = 1;
+            continue;
+        }
+        if (strcmp(a, "--force") == 0) {
+            c->force = 1;
+            continue;
+        }
+        if (strcmp(a, "--no-noise") == 0) {
+            o->noise = 0;
+            continue;
+        }
+        if (strcmp(a, "--global-shutter") == 0) {
+            o->rolling_shutter = 0;
+            continue;
+        }
+        if (strcmp(a, "--stacks") == 0) {
+            o->stacks = 1;
+            continue;
+        }
+        if (a[0] != '-' || !a[1]) {
+            if (c->out)
+                return cli_usage_error("one OUT file only ('%s' and '%s')", c->out, a);
+            c->out = a;
+            continue;
+        }
+        static const char *const valued[] = { "--scene", "--rig", "--size", "--view", "--distance", "--frames",
+                                              "--length", "--speed", "--fps", "--speed-variation", "--roll-deg",
+                                              "--jitter-mm", "--jitter-deg", "--tracking-rate", "--supersample",
+                                              "--seed", "--truth", "--truth-size", "--threads", "--level", NULL };
+        int known = 0;
+        for (const char *const *k = valued; *k; k++)
+            known |= strcmp(*k, a) == 0;
+        if (!known)
+            return cli_usage_error("unknown option '%s'", a);
+        if (i + 1 >= argc)
+            return cli_usage_error("%s needs a value", a);
+        const char *v = argv[++i];
+        int bad = 0;
+        if (strcmp(a, "--scene") == 0)
+            c->scene = v;
+        else if (strcmp(a, "--rig") == 0)
+            c->rig = v;
+        else if (strcmp(a, "--size") == 0)
+            bad = parse_size(v, a, &c->width, &c->height);
+        else if (strcmp(a, "--truth-size") == 0)
+            bad = parse_size(v, a, &o->truth_width, &o->truth_height);
+        else if (strcmp(a, "--view") == 0) {
+            if (strcmp(v, "orthographic") == 0)
+                c->view = PSEQ_VIEW_ORTHOGRAPHIC;
+            else if (strcmp(v, "perspective") == 0)
+                c->view = PSEQ_VIEW_PERSPECTIVE;
+            else
+                return cli_usage_error("--view: '%s' is not orthographic or perspective", v);
+        } else if (strcmp(a, "--truth") == 0) {
+            int l = strcmp(v, "latlong") == 0, s = strcmp(v, "sensor") == 0, b = strcmp(v, "both") == 0;
+            if (!l && !s && !b && strcmp(v, "none") != 0)
+                return cli_usage_error("--truth: '%s' is not latlong, sensor, both or none", v);
+            o->truth_latlong = l || b;
+            o->truth_sensor = s || b;
+        } else if (strcmp(a, "--distance") == 0)
+            bad = cli_parse_double(v, a, 1e-3, 1e3, &c->distance);
+        else if (strcmp(a, "--frames") == 0)
+            bad = cli_parse_int(v, a, 1, 10000000, &n) || ((o->frames = (uint32_t)n), 0);
+        else if (strcmp(a, "--length") == 0)
+            bad = cli_parse_double(v, a, 1e-6, 1e6, &o->length_m);
+        else if (strcmp(a, "--speed") == 0)
+            bad = cli_parse_double(v, a, 1e-9, 1e6, &o->speed_m_s) || ((o->frames = 0), 0);
+        else if (strcmp(a, "--fps") == 0)
+            bad = cli_parse_double(v, a, 1e-3, 1e6, &o->fps);
+        else if (strcmp(a, "--speed-variation") == 0)
+            bad = cli_parse_double(v, a, 0, 0.99, &o->speed_variation);
+        else if (strcmp(a, "--roll-deg") == 0)
+            bad = cli_parse_double(v, a, -180, 180, &o->roll_deg);
+        else if (strcmp(a, "--jitter-mm") == 0)
+            bad = cli_parse_double(v, a, 0, 1e6, &x) || ((o->jitter_m = x * 1e-3), 0);
+        else if (strcmp(a, "--jitter-deg") == 0)
+            bad = cli_parse_double(v, a, 0, 180, &o->jitter_deg);
+        else if (strcmp(a, "--tracking-rate") == 0)
+            bad = cli_parse_double(v, a, 1e-3, 1e5, &o->tracking_rate_hz);
+        else if (strcmp(a, "--supersample") == 0)
+            bad = cli_parse_int(v, a, 1, 16, &n) || ((o->supersample = (uint32_t)n), 0);
+        else if (strcmp(a, "--seed") == 0)
+            bad = cli_parse_int(v, a, 0, INT64_MAX, &n) || ((o->seed = (uint64_t)n), 0);
+        else if (strcmp(a, "--threads") == 0)
+            bad = cli_parse_int(v, a, 1, 64, &n) || ((o->threads = (uint32_t)n), 0);
+        else if (strcmp(a, "--level") == 0)
+            bad = cli_parse_int(v, a, 1, 19, &c->level);
+        if (bad)
+            return CLI_USAGE;
+    }
+    if (!c->out)
+        return cli_usage_error("no OUT file given");
+    return 0;
+}
+
+int cmd_capture_simulate(int argc, char **argv)
+{
+    cli_opts_t c = { 0 };
+    c.view = -1;
+    c.width = c.height = 0;
+    pseq_sim_options_t o;
+    pseq_sim_options_default(&o);
+    int rc = parse(argc, argv, &c, &o);
+    if (rc)
+        return rc == 1 ? CLI_OK : rc;
+
+    char msg[512], scene_path[4096];
+    pseq_rig_t rig;
+    if (c.rig) {
+        if (pseq_rig_load(c.rig, &rig, msg)) {
+            cli_error("%s", msg);
+            return CLI_FAILED;
+        }
+    } else {
+        pseq_rig_paper(&rig);
+    }
+    if (c.width)
+        pseq_rig_set_size(&rig, c.width, c.height);
+    else if (!c.rig)
+        pseq_rig_set_size(&rig, 256, 256); /* the simulator's default: seconds, not minutes */
+    if (c.view >= 0)
+        rig.viewing = (uint32_t)c.view;
+    if (c.distance > 0)
+        rig.distance_m = c.distance;
+
+    if (c.scene) {
+        snprintf(scene_path, sizeof scene_path, "%s", c.scene);
+    } else if (!pseq_data_file("sim-scene.json", scene_path, sizeof scene_path)) {
+        cli_error("%s: the default scene is not there (set PSEQ_DATA_DIR or give --scene)", scene_path);
+        return CLI_FAILED;
+    }
+    pseq_scene_t *scene = NULL;
+    if (pseq_scene_load(scene_path, &scene, msg)) {
+        cli_error("%s", msg);
+        return CLI_FAILED;
+    }
+    pseq_sim_t *sim = NULL;
+    pseq_result_t res = pseq_sim_create(&rig, scene, &o, &sim, msg);
+    if (res) {
+        pseq_scene_free(&scene);
+        if (res == PSEQ_ERR_INVALID_ARGUMENT)
+            return cli_usage_error("%s", msg);
+        cli_error("%s", msg);
+        return CLI_FAILED;
+    }
+    char command[4096];
+    join_args(argc, argv, command, sizeof command);
+    pseq_sim_output_t out = { scene_path, c.rig, command, (int)c.level, c.force, progress, &c.quiet };
+    struct timespec t0, t1;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    res = pseq_sim_write_container(sim, c.out, &out, msg);
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    if (!c.quiet)
+        cli_progress_done();
+    if (res) {
+        cli_error("%s", msg);
+    } else if (!c.quiet) {
+        double secs = (t1.tv_sec - t0.tv_sec) + 1e-9 * (t1.tv_nsec - t0.tv_nsec);
+        uint32_t frames = pseq_sim_frame_count(sim);
+        fprintf(stderr, "%s: %u frames of %u x %ux%u in %.2f s (%.1f frames/s), %.4g fps capture, %.4g m\n", c.out,
+                frames, rig.camera_count, rig.sensor.width, rig.sensor.height, secs, frames / secs,
+                1.0 / pseq_sim_frame_time(sim), pseq_sim_motion(sim)->length_m);
+    }
+    pseq_sim_free(&sim);
+    pseq_scene_free(&scene);
+    return res ? CLI_FAILED : CLI_OK;
+}
