@@ -367,30 +367,22 @@ int cmd_plan(int argc, char **argv)
     pseq_sensor_range(c, &r);
     if (fps > t.fps * (1 + 1e-12))
         return cli_usage_error("--fps %g: this configuration runs at most %.4g frames per second", fps, t.fps);
+    /* The plot first: if it cannot be written, nothing is printed. */
+    char png[4200] = "", svg[4200] = "";
+    if (plot) {
+        snprintf(png, sizeof png, "%s.png", plot);
+        snprintf(svg, sizeof svg, "%s.svg", plot);
+        if (fig5_plot(c, &rig.compare, png, svg, msg)) {
+            cli_error("%s", msg);
+            return CLI_FAILED;
+        }
+    }
     int rc = CLI_OK;
     if (json)
         rc = print_json(&rig, &t, &r);
     else
         print_text(&rig, &t, &r, fps, cameras ? (uint32_t)cameras : rig.camera_count);
-    if (rc == CLI_OK && plot) {
-        size_t n = strlen(plot) + 8;
-        char *png = malloc(n), *svg = malloc(n);
-        if (!png || !svg) {
-            free(png);
-            free(svg);
-            cli_error("out of memory");
-            return CLI_FAILED;
-        }
-        snprintf(png, n, "%s.png", plot);
-        snprintf(svg, n, "%s.svg", plot);
-        if (fig5_plot(c, &rig.compare, png, svg, msg)) {
-            cli_error("%s", msg);
-            rc = CLI_FAILED;
-        } else if (!json) {
-            printf("\nFig. 5 written to %s and %s\n", png, svg);
-        }
-        free(png);
-        free(svg);
-    }
+    if (plot && !json)
+        printf("\nFig. 5 written to %s and %s\n", png, svg);
     return rc;
 }
