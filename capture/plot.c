@@ -77,6 +77,42 @@ static void value_label(char *buf, size_t size, const plot_axis_t *a, double v)
     }
 }
 
+/* One tick at `pos` along an axis: a grid line across the plot of width
+ * `grid` (0: none), a tick mark of `len` inwards, and an optional label. */
+static void tick(cairo_t *cr, const frame_t *f, double pos, int horizontal, double grid, double len)
+{
+    if (grid > 0) {
+        cairo_set_source_rgb(cr, 0.88, 0.88, 0.88);
+        cairo_set_line_width(cr, grid);
+        if (horizontal) {
+            cairo_move_to(cr, pos, f->y0);
+            cairo_line_to(cr, pos, f->y1);
+        } else {
+            cairo_move_to(cr, f->x0, pos);
+            cairo_line_to(cr, f->x1, pos);
+        }
+        cairo_stroke(cr);
+    }
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_set_line_width(cr, 0.8);
+    if (horizontal) {
+        cairo_move_to(cr, pos, f->y1);
+        cairo_line_to(cr, pos, f->y1 - len);
+    } else {
+        cairo_move_to(cr, f->x0, pos);
+        cairo_line_to(cr, f->x0 + len, pos);
+    }
+    cairo_stroke(cr);
+}
+
+static void tick_text(cairo_t *cr, const frame_t *f, double pos, int horizontal, const char *text)
+{
+    if (horizontal)
+        text_at(cr, text, pos, f->y1 + 6, 0.5, 0);
+    else
+        text_at(cr, text, f->x0 - 6, pos, 1, 0.5);
+}
+
 /* Ticks along one axis; `horizontal` for x. Draws grid, ticks and labels. */
 static void draw_ticks(cairo_t *cr, const frame_t *f, const plot_axis_t *a, int horizontal)
 {
@@ -91,35 +127,12 @@ static void draw_ticks(cairo_t *cr, const frame_t *f, const plot_axis_t *a, int 
                     continue;
                 double pos = horizontal ? map_x(f, v) : map_y(f, v);
                 int major = m == 1;
-                cairo_set_source_rgb(cr, 0.88, 0.88, 0.88);
-                cairo_set_line_width(cr, major ? 0.8 : 0.4);
-                if (horizontal) {
-                    cairo_move_to(cr, pos, f->y0);
-                    cairo_line_to(cr, pos, f->y1);
-                } else {
-                    cairo_move_to(cr, f->x0, pos);
-                    cairo_line_to(cr, f->x1, pos);
-                }
-                cairo_stroke(cr);
-                cairo_set_source_rgb(cr, 0, 0, 0);
-                cairo_set_line_width(cr, 0.8);
-                double len = major ? 6 : 3;
-                if (horizontal) {
-                    cairo_move_to(cr, pos, f->y1);
-                    cairo_line_to(cr, pos, f->y1 - len);
-                } else {
-                    cairo_move_to(cr, f->x0, pos);
-                    cairo_line_to(cr, f->x0 + len, pos);
-                }
-                cairo_stroke(cr);
+                tick(cr, f, pos, horizontal, major ? 0.8 : 0.4, major ? 6 : 3);
                 if (!major)
                     continue;
                 if (a->percent) {
                     value_label(buf, sizeof buf, a, v);
-                    if (horizontal)
-                        text_at(cr, buf, pos, f->y1 + 6, 0.5, 0);
-                    else
-                        text_at(cr, buf, f->x0 - 6, pos, 1, 0.5);
+                    tick_text(cr, f, pos, horizontal, buf);
                 } else if (horizontal) {
                     power_label(cr, k, pos, f->y1 + 6, 0.5, 0);
                 } else {
@@ -138,22 +151,9 @@ static void draw_ticks(cairo_t *cr, const frame_t *f, const plot_axis_t *a, int 
         step = 2 * mag;
     for (double v = ceil(lo / step) * step; v <= hi + step * 1e-9; v += step) {
         double pos = horizontal ? map_x(f, v) : map_y(f, v);
-        cairo_set_source_rgb(cr, 0.88, 0.88, 0.88);
-        cairo_set_line_width(cr, 0.6);
-        if (horizontal) {
-            cairo_move_to(cr, pos, f->y0);
-            cairo_line_to(cr, pos, f->y1);
-        } else {
-            cairo_move_to(cr, f->x0, pos);
-            cairo_line_to(cr, f->x1, pos);
-        }
-        cairo_stroke(cr);
-        cairo_set_source_rgb(cr, 0, 0, 0);
+        tick(cr, f, pos, horizontal, 0.6, 6);
         value_label(buf, sizeof buf, a, fabs(v) < step * 1e-9 ? 0 : v);
-        if (horizontal)
-            text_at(cr, buf, pos, f->y1 + 6, 0.5, 0);
-        else
-            text_at(cr, buf, f->x0 - 6, pos, 1, 0.5);
+        tick_text(cr, f, pos, horizontal, buf);
     }
 }
 

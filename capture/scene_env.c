@@ -3,6 +3,7 @@
  * (spec/sim-scene.md §3.1, §4). */
 #include <math.h>
 
+#include "pseq_image.h" /* not with image_io.h: both name a pseq_image_t */
 #include "pseq_mapping.h"
 #include "pseq_math.h"
 #include "scene_internal.h"
@@ -50,37 +51,13 @@ void scene_env_lookup(const scene_environment_t *env, const double d[3], float r
         rgb[2] = env->color[2];
         return;
     }
-    double m[3], u, v;
+    /* libformat's one bilinear lookup (spec/conventions.md §6): pixel
+     * centres at ((x+0.5)/W, (y+0.5)/H), wrapping round the sphere. */
+    const pseq_image_t img = { PSEQ_MAP_LATLONG, NULL, env->width, env->height, 3, 0, 0, env->pixels, NULL,
+                               NULL, NULL };
+    double m[3];
     to_map(env, d, m);
-    pseq_mapping_position(PSEQ_MAP_LATLONG, m, &u, &v);
-    /* Bilinear between pixel centres ((x+0.5)/W, (y+0.5)/H): wrap in
-     * longitude, clamp in latitude. */
-    const uint32_t w = env->width, h = env->height;
-    double x = u * w - 0.5, y = v * h - 0.5;
-    double fx0 = floor(x), fy0 = floor(y);
-    double tx = x - fx0, ty = y - fy0;
-    long x0 = (long)fx0 % (long)w;
-    if (x0 < 0)
-        x0 += w;
-    long x1 = (x0 + 1) % (long)w;
-    long y0 = (long)fy0, y1 = y0 + 1;
-    if (y0 < 0)
-        y0 = 0;
-    if (y1 < 0)
-        y1 = 0;
-    if (y0 > (long)h - 1)
-        y0 = h - 1;
-    if (y1 > (long)h - 1)
-        y1 = h - 1;
-    const float *p00 = env->pixels + 3 * ((size_t)y0 * w + x0);
-    const float *p01 = env->pixels + 3 * ((size_t)y0 * w + x1);
-    const float *p10 = env->pixels + 3 * ((size_t)y1 * w + x0);
-    const float *p11 = env->pixels + 3 * ((size_t)y1 * w + x1);
-    for (int c = 0; c < 3; c++) {
-        double top = p00[c] + (p01[c] - p00[c]) * tx;
-        double bot = p10[c] + (p11[c] - p10[c]) * tx;
-        rgb[c] = (float)(top + (bot - top) * ty);
-    }
+    pseq_image_lookup(&img, m, rgb);
 }
 
 void scene_env_irradiance(const scene_environment_t *env, const double n[3], float rgb[3])

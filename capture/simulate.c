@@ -205,6 +205,26 @@ static void tracking_for_frame(pseq_sim_t *s, uint32_t f)
     }
 }
 
+/* A ground-truth probe record of frame `o` (spec/simulator.md §4). */
+static void truth_probe(pseq_probe_t *pr, const pseq_sim_frame_t *o, int64_t time_us, uint32_t camera,
+                        uint32_t mapping, uint32_t width, uint32_t height, uint32_t channels, const float *pixels)
+{
+    memset(pr, 0, sizeof *pr);
+    pr->frame = o->frame;
+    pr->time_us = time_us;
+    pr->camera = camera;
+    pr->mapping = mapping;
+    pr->width = width;
+    pr->height = height;
+    pr->channels = channels;
+    pr->pixel_type = PSEQ_PIXEL_FLOAT;
+    pr->flags = PSEQ_PROBE_GROUND_TRUTH;
+    memcpy(pr->position, o->position, sizeof pr->position);
+    memcpy(pr->orientation, o->orientation, sizeof pr->orientation);
+    pr->axis_z = o->along_m;
+    pr->pixels = pixels;
+}
+
 pseq_result_t pseq_sim_frame(pseq_sim_t *s, uint32_t f, pseq_sim_frame_t **out)
 {
     if (!s || f >= s->frames)
@@ -235,40 +255,15 @@ pseq_result_t pseq_sim_frame(pseq_sim_t *s, uint32_t f, pseq_sim_frame_t **out)
         if (s->stack[c])
             o->stack[c] = (pseq_exposure_stack_t){ id, f, t_us, sc->width, sc->height, sc->readout_count, 8,
                                                    s->stack[c] };
-        if (s->truth[c]) {
-            pseq_probe_t *pr = &o->truth_sensor[c];
-            memset(pr, 0, sizeof *pr);
-            pr->frame = f;
-            pr->time_us = t_us;
-            pr->camera = id;
-            pr->mapping = PSEQ_MAP_MIRROR_BALL;
-            pr->width = sc->width;
-            pr->height = sc->height;
-            pr->channels = 1;
-            pr->pixel_type = PSEQ_PIXEL_FLOAT;
-            pr->flags = PSEQ_PROBE_GROUND_TRUTH;
-            memcpy(pr->position, o->position, sizeof pr->position);
-            memcpy(pr->orientation, o->orientation, sizeof pr->orientation);
-            pr->axis_z = o->along_m;
-            pr->pixels = s->truth[c];
-        }
+        if (s->truth[c])
+            truth_probe(&o->truth_sensor[c], o, t_us, id, PSEQ_MAP_MIRROR_BALL, sc->width, sc->height, 1,
+                        s->truth[c]);
     }
     if (s->latlong) {
-        pseq_probe_t *pr = &o->truth_latlong;
-        memset(pr, 0, sizeof *pr);
-        pr->frame = f;
-        pr->time_us = (int64_t)llround(mid * 1e6);
-        pr->camera = PSEQ_NO_CAMERA;
-        pr->mapping = PSEQ_MAP_LATLONG;
-        pr->width = s->truth_w;
-        pr->height = s->truth_h;
-        pr->channels = 3;
-        pr->pixel_type = PSEQ_PIXEL_FLOAT;
-        pr->flags = PSEQ_PROBE_GROUND_TRUTH;
-        memcpy(pr->position, o->position, sizeof pr->position);
-        pr->orientation[0] = 1; /* pixels are world directions */
-        pr->axis_z = o->along_m;
-        pr->pixels = s->latlong;
+        truth_probe(&o->truth_latlong, o, (int64_t)llround(mid * 1e6), PSEQ_NO_CAMERA, PSEQ_MAP_LATLONG,
+                    s->truth_w, s->truth_h, 3, s->latlong);
+        memset(o->truth_latlong.orientation, 0, sizeof o->truth_latlong.orientation);
+        o->truth_latlong.orientation[0] = 1; /* pixels are world directions */
     }
     tracking_for_frame(s, f);
     o->tracking = s->tracking;
