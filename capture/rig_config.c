@@ -160,6 +160,8 @@ static int load_sensor(json_fields_t *jf, const json_t *o, const char *where, ps
             s->readouts[j].gain = gain;
         }
         s->pair_count = 0; /* new readouts: pairs only if given anew */
+        if (!name)
+            snprintf(s->name, sizeof s->name, "%s", strcmp(where, "compare") == 0 ? "comparison" : "custom");
     }
     const json_t *pairs = json_object_get(o, "pairs");
     if (pairs) {

@@ -329,6 +329,7 @@ int cmd_plan(int argc, char **argv)
             if (n < 0)
                 return CLI_USAGE;
             set->readout_count = (uint32_t)n;
+            snprintf(set->name, sizeof set->name, "%s", s ? "comparison" : "custom");
             for (int j = 0; j < n; j++) {
                 set->readouts[j].time_s = list[j] * 1e-6;
                 set->readouts[j].gain = 1;
