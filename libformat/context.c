@@ -29,6 +29,8 @@ pseq_result_t context_init(pseq_context_t *ctx, const pseq_init_t *init)
     ctx->user = init->user;
     ctx->max_record_bytes = init->max_record_bytes ? init->max_record_bytes : DEFAULT_MAX_RECORD_BYTES;
     ctx->max_records = init->max_records ? init->max_records : DEFAULT_MAX_RECORDS;
+    if (ctx->max_records > UINT32_MAX) /* the reader's lookup table holds 32-bit positions */
+        ctx->max_records = UINT32_MAX;
     ctx->max_image_side = init->max_image_side ? init->max_image_side : DEFAULT_MAX_IMAGE_SIDE;
     ctx->max_items = init->max_items ? init->max_items : DEFAULT_MAX_ITEMS;
     return PSEQ_OK;

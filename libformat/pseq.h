@@ -247,6 +247,11 @@ PSEQ_EXPORT pseq_result_t pseq_reader_info(const pseq_reader_t *r, size_t i,
  * PSEQ_ERR_NOT_FOUND when none. */
 PSEQ_EXPORT pseq_result_t pseq_reader_find(const pseq_reader_t *r, uint16_t kind, uint32_t camera,
                                            int64_t frame, size_t start, size_t *i);
+/* The record of `kind` and `camera` with the greatest frame <= `frame` (the
+ * last in file order among equals), in O(log n): e.g. the calibration that
+ * holds at a frame. No wildcards. PSEQ_ERR_NOT_FOUND when none. */
+PSEQ_EXPORT pseq_result_t pseq_reader_find_before(const pseq_reader_t *r, uint16_t kind, uint32_t camera,
+                                                  int64_t frame, size_t *i);
 /* How many records match (same wildcards). */
 PSEQ_EXPORT size_t pseq_reader_count_matching(const pseq_reader_t *r, uint16_t kind,
                                               uint32_t camera, int64_t frame);

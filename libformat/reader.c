@@ -317,6 +317,24 @@ pseq_result_t pseq_reader_find(const pseq_reader_t *r, uint16_t kind, uint32_t c
     return PSEQ_ERR_NOT_FOUND;
 }
 
+pseq_result_t pseq_reader_find_before(const pseq_reader_t *r, uint16_t kind, uint32_t camera, int64_t frame,
+                                      size_t *out)
+{
+    if (!r || !out || kind == PSEQ_ANY_KIND || camera == PSEQ_ANY_CAMERA || frame == PSEQ_ANY_FRAME)
+        return PSEQ_ERR_INVALID_ARGUMENT;
+    /* The slot before the first key > (kind, camera, frame): a start position
+     * past every record makes lower_bound an upper bound. */
+    size_t s = lower_bound(r, kind, camera, frame, UINT32_MAX);
+    if (s == 0)
+        return PSEQ_ERR_NOT_FOUND;
+    const pseq_record_info_t *e = &r->records[r->sorted[s - 1]];
+    if (e->kind != kind || e->camera != camera || e->frame > frame)
+        return PSEQ_ERR_NOT_FOUND;
+    /* Several records may share the frame: take the last one in file order. */
+    *out = r->sorted[s - 1];
+    return PSEQ_OK;
+}
+
 size_t pseq_reader_count_matching(const pseq_reader_t *r, uint16_t kind, uint32_t camera, int64_t frame)
 {
     size_t n = 0;

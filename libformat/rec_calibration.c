@@ -108,23 +108,5 @@ pseq_result_t pseq_parse_calibration(const pseq_payload_t *p, pseq_calibration_t
 
 pseq_result_t pseq_find_calibration(const pseq_reader_t *r, uint32_t camera, int64_t frame, size_t *index)
 {
-    if (!r || !index)
-        return PSEQ_ERR_INVALID_ARGUMENT;
-    size_t best = SIZE_MAX;
-    int64_t best_from = INT64_MIN;
-    size_t n = pseq_reader_count(r);
-    for (size_t i = 0; i < n; i++) {
-        pseq_record_info_t info;
-        pseq_reader_info(r, i, &info);
-        if (info.kind != PSEQ_KIND_CALIBRATION || info.camera != camera)
-            continue;
-        if (info.frame <= frame && (best == SIZE_MAX || info.frame >= best_from)) {
-            best = i;
-            best_from = info.frame;
-        }
-    }
-    if (best == SIZE_MAX)
-        return PSEQ_ERR_NOT_FOUND;
-    *index = best;
-    return PSEQ_OK;
+    return pseq_reader_find_before(r, PSEQ_KIND_CALIBRATION, camera, frame, index);
 }

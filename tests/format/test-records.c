@@ -62,6 +62,17 @@ static void check_sample(const char *path, int codec)
     assert_int_equal(cal.reference_camera, 1);
     pseq_payload_release(r, &p);
     assert_int_equal(pseq_find_calibration(r, 1, 3, &i), PSEQ_ERR_NOT_FOUND);
+    assert_int_equal(pseq_find_calibration(r, 0, -1, &i), PSEQ_ERR_NOT_FOUND); /* before it holds */
+    assert_int_equal(pseq_find_calibration(r, 0, INT64_MAX, &i), PSEQ_OK);
+    /* the latest frame at or before: raw frames of camera 1 are 0..3 */
+    assert_int_equal(pseq_reader_find_before(r, PSEQ_KIND_RAW_FRAME, 1, 2, &i), PSEQ_OK);
+    pseq_record_info_t before;
+    pseq_reader_info(r, i, &before);
+    assert_true(before.camera == 1 && before.frame == 2);
+    assert_int_equal(pseq_reader_find_before(r, PSEQ_KIND_RAW_FRAME, 1, 1000, &i), PSEQ_OK);
+    pseq_reader_info(r, i, &before);
+    assert_true(before.frame == 3);
+    assert_int_equal(pseq_reader_find_before(r, PSEQ_KIND_RAW_FRAME, 1, -5, &i), PSEQ_ERR_NOT_FOUND);
 
     /* Random access by (kind, camera, frame). */
     uint8_t mant[FIX_W * FIX_H];
