@@ -95,6 +95,8 @@ static void test_footer_record_count(void **state)
     assert_true(largest < 4096);
     /* With the limit raised, the file's own size still bounds the count. */
     init.max_records = UINT64_MAX;
+    put64(d + n - 64 + 8, 1ull << 31);
+    rehash_footer(d, n);
     assert_int_equal(open_bytes(d, n, &init), PSEQ_ERR_CORRUPT);
     assert_true(largest < 4096);
     /* A count a little too large for the file. */
