@@ -6,6 +6,7 @@
 #include <fcntl.h>
 #include <stdio.h>
 #include <sys/stat.h>
+#include <sys/uio.h>
 #include <sys/time.h>
 #include <unistd.h>
 #include <xxhash.h>
@@ -15,7 +16,7 @@
 #include "internal.h"
 
 #define BUFFER_SIZE (4u << 20)  /* bytes collected before one write() */
-#define DIRECT_SIZE (1u << 20)  /* larger uncompressed pieces bypass the buffer */
+#define DIRECT_SIZE (64u << 10) /* larger pieces go to the kernel straight from the caller's memory */
 #define SPARSE_BLOCK (64u << 10)
 
 struct pseq_writer {
@@ -117,14 +118,45 @@ static pseq_result_t drain(pseq_writer_t *w)
     return rc;
 }
 
+/* The buffer and then `n` more bytes, in one writev(2) where possible:
+ * large pieces are never copied into the buffer. */
+static pseq_result_t drain_with(pseq_writer_t *w, const uint8_t *p, size_t n)
+{
+    if (w->opt.flags & PSEQ_WRITE_SPARSE) {
+        pseq_result_t rc = drain(w);
+        return rc ? rc : write_all(w, p, n);
+    }
+    struct iovec v[2] = { { w->buf, w->buf_len }, { (void *)p, n } };
+    int at = w->buf_len ? 0 : 1;
+    while (at < 2) {
+        ssize_t got = writev(w->fd, v + at, 2 - at);
+        if (got < 0) {
+            if (errno == EINTR)
+                continue;
+            w->failed = 1;
+            return fail(w, PSEQ_ERR_IO, "%s: write: %s", w->write_path, strerror(errno));
+        }
+        w->flushed += (uint64_t)got;
+        size_t left = (size_t)got;
+        while (at < 2 && left >= v[at].iov_len) {
+            left -= v[at].iov_len;
+            at++;
+        }
+        if (at < 2) {
+            v[at].iov_base = (uint8_t *)v[at].iov_base + left;
+            v[at].iov_len -= left;
+        }
+    }
+    w->buf_len = 0;
+    return PSEQ_OK;
+}
+
 /* Queue bytes at the end of the file. */
 static pseq_result_t emit(pseq_writer_t *w, const void *data, size_t n)
 {
     const uint8_t *p = data;
-    if (n >= DIRECT_SIZE) {
-        pseq_result_t rc = drain(w);
-        return rc ? rc : write_all(w, p, n);
-    }
+    if (n >= DIRECT_SIZE && p)
+        return drain_with(w, p, n);
     while (n > 0) {
         size_t room = BUFFER_SIZE - w->buf_len;
         size_t take = n < room ? n : room;

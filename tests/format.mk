@@ -74,8 +74,8 @@ EXTRA_DIST += tests/files
 BENCHMARKS += tests/bench/bench-format
 EXTRA_PROGRAMS += tests/bench/bench-format
 tests_bench_bench_format_SOURCES = tests/bench/bench-format.c
-tests_bench_bench_format_CFLAGS = $(AM_CFLAGS)
-tests_bench_bench_format_LDADD = libpseq.la -lm
+tests_bench_bench_format_CFLAGS = $(AM_CFLAGS) $(ZSTD_CFLAGS)
+tests_bench_bench_format_LDADD = libpseq.la $(ZSTD_LIBS) -lm
 tests_bench_bench_format_LDFLAGS = $(AM_LDFLAGS) -static
 
 # CLI tests of info, verify, recover.

@@ -18,6 +18,8 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <zstd.h>
+
 #include "pseq.h"
 #include "pseq_records.h"
 
@@ -217,6 +219,27 @@ int main(int argc, char **argv)
     }
     double copy_mbs = mb / median(t, runs);
     printf("  %-28s %9.1f MB/s  (baseline)\n", "plain file copy", copy_mbs);
+
+    /* zstd's own speed on the same planes, in memory: the ceiling for the writer. */
+    {
+        size_t cap = ZSTD_compressBound(W * H);
+        uint8_t *dst = malloc(cap);
+        ZSTD_CCtx *z = ZSTD_createCCtx();
+        ZSTD_CCtx_setParameter(z, ZSTD_c_compressionLevel, 1);
+        for (int i = 0; i < runs; i++) {
+            double t0 = now();
+            for (int k = 0; k < total; k++) {
+                ZSTD_compress2(z, dst, cap, f.mant[k], W * H);
+                ZSTD_compress2(z, dst, cap, f.expo[k], W * H / 2);
+            }
+            t[i] = now() - t0;
+        }
+        double zmbs = mb / median(t, runs);
+        printf("  %-28s %9.1f MB/s  %5.2fx copy   (in memory, no file: the codec's ceiling)\n", "ZSTD_compress2 level 1",
+               zmbs, zmbs / copy_mbs);
+        ZSTD_freeCCtx(z);
+        free(dst);
+    }
 
     struct { const char *name; int codec, level; } modes[] = {
         { "write, uncompressed", PSEQ_CODEC_NONE, 0 },
