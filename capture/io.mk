@@ -10,3 +10,7 @@ libpseq_capture_la_SOURCES += \
 	capture/raw_stream.h \
 	capture/raw_stream.c
 libpseq_capture_la_CFLAGS += $(XXHASH_CFLAGS)
+libpseq_capture_la_SOURCES += \
+	capture/recorder.h \
+	capture/recorder.c
+pseq_SOURCES += tools/cmd_capture.c tools/cmd_capture.h tools/cmd_capture_record.c

@@ -39,3 +39,16 @@ tests_fuzz_fuzz_raw_stream_LDADD = $(CAPTURE_TEST_LIBS)
 tests_fuzz_fuzz_raw_stream_LDFLAGS = $(FUZZLDFLAGS)
 nodist_EXTRA_tests_fuzz_fuzz_raw_stream_SOURCES = tools/link-as-cxx.cc
 EXTRA_DIST += tests/fuzz/corpus/raw-stream
+
+# The recorder's CLI tests: rawtool writes streams with chosen faults and
+# checks containers against them.
+check_PROGRAMS += tests/capture-io/rawtool
+tests_capture_io_rawtool_SOURCES = tests/capture-io/rawtool.c
+tests_capture_io_rawtool_CFLAGS = $(TESTCFLAGS)
+tests_capture_io_rawtool_LDADD = $(CAPTURE_TEST_LIBS)
+tests_capture_io_rawtool_LDFLAGS = $(TESTLDFLAGS)
+nodist_EXTRA_tests_capture_io_rawtool_SOURCES = tools/link-as-cxx.cc
+TESTS += tests/capture-io/record-kill.sh
+EXTRA_DIST += tests/capture-io/record-kill.sh
+TESTS += tests/capture-io/record.sh
+EXTRA_DIST += tests/capture-io/record.sh

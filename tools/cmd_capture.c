@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "cmd_capture.h"
 
 struct subcommand {
     const char *name;
@@ -16,6 +17,7 @@ static const struct subcommand subcommands[] = {
     /* simulate (tools/cmd_capture_simulate.c) */
 
     /* record (tools/cmd_capture_record.c) */
+    { "record", cmd_capture_record, "record a camera host's raw stream into a container" },
 
     { NULL, NULL, NULL }
 };

@@ -8,6 +8,7 @@ PSEQ_COMMAND("verify", cmd_verify, "check every checksum and structural rule")
 PSEQ_COMMAND("recover", cmd_recover, "rebuild a damaged or unfinished container")
 
 /* capture: sensor model, simulator, recorder, importers (capture/) */
+PSEQ_COMMAND("capture", cmd_capture, "simulate a capture rig, or record a camera host's stream")
 
 /* assembly and calibration (capture/) */
 
