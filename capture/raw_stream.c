@@ -32,6 +32,7 @@ static const uint8_t magic[4] = { 'P', 'S', 'R', 'F' };
 
 #define DEFAULT_SIDE 8192u
 #define MIN_BUFFER (64u << 10)
+#define HEADER_READ 4096u /* bytes asked for while no frame is pending */
 
 /* Little-endian fields; configure refuses big-endian hosts, so memcpy is the layout. */
 static uint16_t rd16(const uint8_t *p) { uint16_t v; memcpy(&v, p, 2); return v; }
@@ -228,6 +229,15 @@ pseq_result_t pseq_raw_decoder_space(pseq_raw_decoder_t *d, uint8_t **space, siz
         return PSEQ_ERR_STATE; /* next() was not called until it needed more */
     *space = d->buf + d->end;
     *room = d->cap - d->end;
+    /* While a frame is incomplete, ask for just its rest: the buffer then
+     * empties with the frame and never needs compacting (no second copy). */
+    size_t avail = d->end - d->start;
+    if (d->need > avail && d->need - avail < *room)
+        *room = d->need - avail;
+    /* Before a header is known, read little: what is read past a frame's end
+     * is copied again when the buffer is compacted. */
+    else if (d->need <= avail && *room > HEADER_READ)
+        *room = HEADER_READ;
     return PSEQ_OK;
 }
 

@@ -3,6 +3,7 @@
 #include "recorder.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <poll.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -513,6 +514,10 @@ pseq_result_t pseq_recorder_run(pseq_recorder_t *r, int fd, volatile sig_atomic_
         return rc;
     r->tick = tick;
     r->tick_user = tick_user;
+#ifdef F_SETPIPE_SZ
+    /* A larger pipe absorbs the camera host's bursts and halves the reads; not a pipe: no-op. */
+    (void)fcntl(fd, F_SETPIPE_SZ, 1 << 20);
+#endif
     int ended = 0;
     for (;;) {
         if (!ended && stop && *stop) {

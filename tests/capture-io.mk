@@ -52,3 +52,14 @@ TESTS += tests/capture-io/record-kill.sh
 EXTRA_DIST += tests/capture-io/record-kill.sh
 TESTS += tests/capture-io/record.sh
 EXTRA_DIST += tests/capture-io/record.sh
+
+# Benchmark (make bench): sustained ingest of the recorder against real time.
+BENCHMARKS += tests/bench/bench-record
+EXTRA_PROGRAMS += tests/bench/bench-record
+tests_bench_bench_record_SOURCES = tests/bench/bench-record.c
+tests_bench_bench_record_CFLAGS = $(TESTCFLAGS) $(ZSTD_CFLAGS) -O2 -DPSEQ_SRCDIR='"$(abs_top_srcdir)"'
+tests_bench_bench_record_LDADD = $(CAPTURE_TEST_LIBS) $(ZSTD_LIBS)
+tests_bench_bench_record_LDFLAGS = $(TESTLDFLAGS)
+nodist_EXTRA_tests_bench_bench_record_SOURCES = tools/link-as-cxx.cc
+EXTRA_DIST += tests/capture-io/data/studio-256x128.exr
+CLEANFILES += tests/bench/bench-record

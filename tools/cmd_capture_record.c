@@ -34,8 +34,8 @@ static const char usage[] =
     "                       of the stream's first two frame numbers)\n"
     "  --session KEY=VALUE  session metadata (repeatable): name, place, rig, operator, notes\n"
     "  --calibration FILE   copy the calibration records of container FILE\n"
-    "  --level N            zstd level for frames, -7..19 (default -1: fast enough for\n"
-    "                       20x real time; higher compresses better but slower)\n"
+    "  --level N            zstd level for frames, -7..19 (default -3: about 20x the\n"
+    "                       rig's real time on one core; 1 stores 15% smaller at ~13x)\n"
     "  --no-compress        store frames uncompressed\n"
     "  --sync               fsync at every flush (survives power loss; slower)\n"
     "  --flush-frames N     flush after N frames at the latest (default: 2 per camera)\n"
@@ -381,7 +381,7 @@ int cmd_capture_record(int argc, char **argv)
 {
     struct record_cli c;
     memset(&c, 0, sizeof c);
-    c.level = -1;
+    c.level = -3;
     c.compress = 1;
     c.flush_log = -1;
     int rc = parse_args(&c, argc, argv);

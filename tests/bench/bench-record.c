@@ -1,0 +1,285 @@
+/* bench-record.c — sustained ingest of `pseq capture record` (the recorder
+ * loop of capture/recorder.c: read from a pipe, decode, compress, append,
+ * flush per frame set) on one core, against the real-time rate of the
+ * paper's rig: 3 cameras × 640×512 at 25 frame sets per second.
+ *
+ * The frames are sensor-like: a real HDR environment (the test data's
+ * studio latlong) seen in an orthographic mirror ball, exposed at 8 times
+ * 2 µs·4.07^j, with shot and read noise, each pixel keeping its highest
+ * unsaturated exposure (mantissa 8 bits, exponent 4 bits). A child process
+ * feeds the stream through a pipe as fast as it can; the recorder process is
+ * single-threaded. Prints medians of several runs per zstd level and the
+ * ratio to real time (target ≥ 20×). */
+#include <math.h>
+#include <signal.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <zstd.h>
+
+#include "image_io.h"
+#include "pseq.h"
+#include "pseq_math.h"
+#include "raw_stream.h"
+#include "recorder.h"
+
+#define W 640
+#define H 512
+#define CAMERAS 3
+#define DISTINCT 6       /* distinct frame sets, cycled */
+#define SETS_PER_RUN 150 /* 6 s of real time per run */
+#define RUNS 3
+#define REAL_TIME_FPS 25.0
+
+static double now_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + t.tv_nsec * 1e-9;
+}
+
+static double cpu_s(void)
+{
+    struct rusage u;
+    getrusage(RUSAGE_SELF, &u);
+    return (double)u.ru_utime.tv_sec + u.ru_utime.tv_usec * 1e-6 + (double)u.ru_stime.tv_sec + u.ru_stime.tv_usec * 1e-6;
+}
+
+static uint32_t rng = 12345;
+static double uniform(void)
+{
+    rng ^= rng << 13;
+    rng ^= rng >> 17;
+    rng ^= rng << 5;
+    return (rng + 0.5) / 4294967296.0;
+}
+static double gauss(void)
+{
+    return sqrt(-2 * log(uniform())) * cos(2 * PSEQ_PI * uniform());
+}
+
+/* Radiance of channel c seen at pixel (x, y) of the mirror ball, env turned by `turn` radians. */
+static double ball_radiance(const pseq_image_t *env, int x, int y, int c, double turn)
+{
+    double u = (x + 0.5 - W / 2.0) / (H / 2.0), v = -(y + 0.5 - H / 2.0) / (H / 2.0);
+    double r2 = u * u + v * v;
+    if (r2 >= 1)
+        return 0.02; /* the rig's dark surroundings */
+    /* Orthographic view along -z: reflect d = (0,0,-1) about the normal n = (u, v, sqrt(1-r²)). */
+    double n[3] = { u, v, sqrt(1 - r2) }, d[3] = { 0, 0, -1 };
+    double k = 2 * pseq_dot3(d, n), dir[3] = { d[0] - k * n[0], d[1] - k * n[1], d[2] - k * n[2] };
+    double phi = atan2(dir[0], -dir[2]) + turn, theta = acos(fmax(-1, fmin(1, dir[1])));
+    double s = phi / (2 * PSEQ_PI) + 0.5;
+    s -= floor(s);
+    uint32_t ex = (uint32_t)(s * env->width) % env->width;
+    uint32_t ey = (uint32_t)(theta / PSEQ_PI * env->height);
+    if (ey >= env->height)
+        ey = env->height - 1;
+    return env->pixels[((size_t)ey * env->width + ex) * env->channels + (uint32_t)c];
+}
+
+/* One camera's planes: the highest unsaturated of 8 exposures (the paper's selection). */
+static void expose(const pseq_image_t *env, int camera, double turn, uint8_t *mantissa, uint8_t *exponent)
+{
+    const double scale = 4e6; /* DN per radiance unit per second */
+    uint8_t row[W];
+    for (int y = 0; y < H; y++) {
+        for (int x = 0; x < W; x++) {
+            double L = ball_radiance(env, x, y, camera, turn);
+            int best = 0;
+            double m = 255;
+            for (int j = 7; j >= 0; j--) {
+                double t = 2e-6 * pow(4.07, j);
+                double v = L * scale * t;
+                v += gauss() * sqrt(v / 40 + 0.25); /* shot noise (40 e-/DN) and read noise */
+                if (v < 250 || j == 0) {
+                    best = j;
+                    m = v;
+                    break;
+                }
+            }
+            mantissa[(size_t)y * W + x] = (uint8_t)(m < 0 ? 0 : m > 255 ? 255 : lround(m));
+            row[x] = (uint8_t)best;
+        }
+        pseq_exponent_pack_row(row, W, 4, exponent + (size_t)y * (W / 2));
+    }
+}
+
+struct result {
+    double wall, cpu;
+    uint64_t bytes_out, bytes_in;
+};
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* The feeding child: SETS_PER_RUN frame sets, numbered in order. */
+static void feed(int fd, uint8_t *planes[DISTINCT][CAMERAS])
+{
+    signal(SIGPIPE, SIG_IGN);
+    for (int s = 0; s < SETS_PER_RUN; s++)
+        for (int c = 0; c < CAMERAS; c++) {
+            uint8_t *p = planes[s % DISTINCT][c];
+            pseq_raw_frame_t f = { (uint32_t)c, s, (int64_t)s * 40000, W, H, 8, 4, 9.6, p, p + W * H };
+            if (pseq_raw_stream_write(fd, &f, PSEQ_BAND_RED + (uint32_t)c))
+                _exit(1);
+        }
+    _exit(0);
+}
+
+static int run_once(const char *dir, int codec, int level, uint8_t *planes[DISTINCT][CAMERAS], struct result *res)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/bench.pseq", dir);
+    int fds[2];
+    if (pipe(fds))
+        return 1;
+    pid_t child = fork();
+    if (child == 0) {
+        close(fds[0]);
+        feed(fds[1], planes);
+    }
+    close(fds[1]);
+    double t0 = now_s(), c0 = cpu_s();
+    pseq_writer_options_t wo = PSEQ_WRITER_OPTIONS;
+    wo.codec = (uint8_t)codec;
+    wo.zstd_level = level;
+    wo.sync = PSEQ_SYNC_NEVER; /* the final fsync of a long capture is not ingest */
+    pseq_writer_t *w = NULL;
+    pseq_recorder_t *rec = NULL;
+    int bad = pseq_writer_open(&w, path, NULL, &wo) || pseq_recorder_open(&rec, w, NULL, NULL, NULL) ||
+              pseq_recorder_run(rec, fds[0], NULL, NULL, NULL);
+    double t1 = now_s(), c1 = cpu_s();
+    pseq_recorder_stats_t st;
+    pseq_recorder_stats(rec, &st);
+    if (!bad && (st.frames != SETS_PER_RUN * CAMERAS || st.frame_sets != SETS_PER_RUN || st.errors)) {
+        fprintf(stderr, "bench-record: %llu frames, %llu sets, %llu errors\n", (unsigned long long)st.frames,
+                (unsigned long long)st.frame_sets, (unsigned long long)st.errors);
+        bad = 1;
+    }
+    res->wall = t1 - t0;
+    res->cpu = c1 - c0;
+    res->bytes_in = st.bytes_in;
+    res->bytes_out = pseq_writer_bytes(w);
+    if (!bad)
+        bad = pseq_writer_finish(w);
+    pseq_recorder_close(&rec);
+    pseq_writer_close(&w);
+    close(fds[0]);
+    int status;
+    waitpid(child, &status, 0);
+    unlink(path);
+    return bad || !WIFEXITED(status) || WEXITSTATUS(status);
+}
+
+/* Baseline in the same run: zstd alone compressing the same planes in memory,
+ * CPU seconds per frame set (what the recorder cannot beat at that level). */
+static double zstd_alone_cpu(int level, uint8_t *planes[DISTINCT][CAMERAS])
+{
+    size_t n = W * H + W / 2 * H, cap = ZSTD_compressBound(n);
+    uint8_t *out = malloc(cap);
+    ZSTD_CCtx *z = ZSTD_createCCtx();
+    ZSTD_CCtx_setParameter(z, ZSTD_c_compressionLevel, level);
+    double c0 = cpu_s();
+    int sets = 40;
+    for (int s = 0; s < sets; s++)
+        for (int c = 0; c < CAMERAS; c++)
+            if (ZSTD_isError(ZSTD_compress2(z, out, cap, planes[s % DISTINCT][c], n)))
+                sets = 0;
+    double per_set = (cpu_s() - c0) / sets;
+    ZSTD_freeCCtx(z);
+    free(out);
+    return per_set;
+}
+
+int main(int argc, char **argv)
+{
+    /* bench-record [--stream FILE] [ENV.exr]: --stream writes the workload as a
+     * raw stream file instead (to profile `pseq capture record --from FILE`). */
+    const char *stream_path = NULL;
+    if (argc > 2 && strcmp(argv[1], "--stream") == 0) {
+        stream_path = argv[2];
+        argc -= 2;
+        argv += 2;
+    }
+    const char *env_path = argc > 1 ? argv[1] : PSEQ_SRCDIR "/tests/capture-io/data/studio-256x128.exr";
+    pseq_image_t env;
+    char message[512];
+    if (pseq_image_read(env_path, 3, 8192, &env, message)) {
+        fprintf(stderr, "bench-record: %s\n", message);
+        return 1;
+    }
+    static uint8_t *planes[DISTINCT][CAMERAS];
+    for (int s = 0; s < DISTINCT; s++)
+        for (int c = 0; c < CAMERAS; c++) {
+            planes[s][c] = malloc(W * H + W / 2 * H);
+            /* The rig moves: the environment turns a little between frames. */
+            expose(&env, c, s * 0.01, planes[s][c], planes[s][c] + W * H);
+        }
+    pseq_image_free(&env);
+    if (stream_path) {
+        FILE *f = fopen(stream_path, "wb");
+        if (!f)
+            return 1;
+        pid_t child = fork();
+        if (child == 0)
+            feed(fileno(f), planes);
+        int status;
+        waitpid(child, &status, 0);
+        return fclose(f) != 0 || !WIFEXITED(status) || WEXITSTATUS(status);
+    }
+    const char *base = getenv("PSEQ_BENCH_DIR") ? getenv("PSEQ_BENCH_DIR") : "/tmp";
+    char dir[480];
+    snprintf(dir, sizeof dir, "%s/bench-record-XXXXXX", base);
+    if (!mkdtemp(dir))
+        return 1;
+    const double raw_mb = SETS_PER_RUN * CAMERAS * (double)pseq_raw_stream_frame_bytes(W, H, 4) / 1e6;
+    printf("bench-record: %d frame sets of %d x %dx%d (4-bit exponents) per run, %.0f MB; median of %d runs\n",
+           SETS_PER_RUN, CAMERAS, W, H, raw_mb, RUNS);
+    printf("real time: %.0f frame sets/s = %.1f MB/s. Ratios to it: by wall clock (the machine may be\n"
+           "shared), and per CPU-second of the recorder process (one core's worth), beside zstd alone\n"
+           "compressing the same planes in memory (the same run's baseline).\n",
+           REAL_TIME_FPS, raw_mb / SETS_PER_RUN * REAL_TIME_FPS);
+    printf("%-18s %9s %9s %9s %9s %6s\n", "codec", "sets/s", "x wall", "x CPU", "x zstd", "ratio");
+    struct {
+        const char *name;
+        int codec, level;
+    } configs[] = { { "none", PSEQ_CODEC_NONE, 1 },
+                    { "zstd -3 (default)", PSEQ_CODEC_ZSTD, -3 },
+                    { "zstd -1", PSEQ_CODEC_ZSTD, -1 },
+                    { "zstd 1", PSEQ_CODEC_ZSTD, 1 } };
+    int bad = 0;
+    for (size_t k = 0; k < sizeof configs / sizeof *configs && !bad; k++) {
+        double fps[RUNS], cpu_fps[RUNS], ratio = 0;
+        for (int r = 0; r < RUNS && !bad; r++) {
+            struct result res = { 0, 0, 0, 0 };
+            bad = run_once(dir, configs[k].codec, configs[k].level, planes, &res);
+            fps[r] = SETS_PER_RUN / res.wall;
+            cpu_fps[r] = SETS_PER_RUN / res.cpu;
+            ratio = (double)res.bytes_in / (double)res.bytes_out;
+        }
+        if (bad)
+            break;
+        qsort(fps, RUNS, sizeof *fps, cmp_double);
+        qsort(cpu_fps, RUNS, sizeof *cpu_fps, cmp_double);
+        char alone[16] = "-";
+        if (configs[k].codec == PSEQ_CODEC_ZSTD)
+            snprintf(alone, sizeof alone, "%.1f", 1.0 / zstd_alone_cpu(configs[k].level, planes) / REAL_TIME_FPS);
+        printf("%-18s %9.1f %9.1f %9.1f %9s %6.2f\n", configs[k].name, fps[RUNS / 2], fps[RUNS / 2] / REAL_TIME_FPS,
+               cpu_fps[RUNS / 2] / REAL_TIME_FPS, alone, ratio);
+    }
+    rmdir(dir);
+    for (int s = 0; s < DISTINCT; s++)
+        for (int c = 0; c < CAMERAS; c++)
+            free(planes[s][c]);
+    return bad;
+}
