@@ -2,6 +2,8 @@
 # the raw camera stream, the recorder and the importers (included from
 # capture/local.mk; sources go into libpseq-capture).
 libpseq_capture_la_SOURCES += \
+	capture/capture_message.h \
+	capture/capture_message.c \
 	capture/pose.h \
 	capture/pose.c \
 	capture/tracking_csv.h \
@@ -14,3 +16,10 @@ libpseq_capture_la_SOURCES += \
 	capture/recorder.h \
 	capture/recorder.c
 pseq_SOURCES += tools/cmd_capture.c tools/cmd_capture.h tools/cmd_capture_record.c
+libpseq_capture_la_SOURCES += \
+	capture/image_sequence.h \
+	capture/image_sequence.c \
+	capture/importer.h \
+	capture/importer.c \
+	capture/mirror_ball_resample.c
+pseq_SOURCES += tools/cmd_import.c tools/metadata.h tools/metadata.c

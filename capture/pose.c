@@ -7,19 +7,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "capture_message.h"
 #include "pseq_math.h"
 
-static void say(char *message, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-
-static void say(char *message, const char *fmt, ...)
-{
-    if (!message)
-        return;
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(message, PSEQ_POSE_MESSAGE_SIZE, fmt, ap);
-    va_end(ap);
-}
+#define say(message, ...) (void)capture_say(message, PSEQ_POSE_MESSAGE_SIZE, PSEQ_OK, __VA_ARGS__)
 
 static int compare_i64(const void *a, const void *b)
 {

@@ -11,27 +11,15 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "capture_message.h"
 #include "pseq_math.h"
 
 #define FIELD_MAX 64     /* longest field text: a double needs < 30 */
 #define COLUMNS_MAX 10
+#define fail(message, ...) capture_say(message, PSEQ_TRACKING_MESSAGE_SIZE, __VA_ARGS__)
 
 static const char *const column_names[COLUMNS_MAX] = { "frame", "time", "x",  "y",  "z",
                                                        "qw",    "qx",   "qy", "qz", "quality" };
-
-static pseq_result_t fail(char *message, pseq_result_t code, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-
-static pseq_result_t fail(char *message, pseq_result_t code, const char *fmt, ...)
-{
-    if (message) {
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(message, PSEQ_TRACKING_MESSAGE_SIZE, fmt, ap);
-        va_end(ap);
-    }
-    return code;
-}
 
 struct field {
     const char *p;

@@ -1,7 +1,7 @@
 # tests/capture-io.mk: tests of the capture I/O part of capture/ (tracking
 # CSV and poses, the raw stream, the recorder, the importers).
 # Programs that link libpseq-capture (C++ inside) link with the C++ driver.
-CAPTURE_TEST_LIBS = $(CAPTURE_LIBS) $(TEST_LIBS)
+CAPTURE_TEST_LIBS = $(CAPTURE_LIBS) $(TESTLIBS)
 
 check_PROGRAMS += tests/capture-io/test-tracking
 TESTS += tests/capture-io/test-tracking
@@ -63,3 +63,14 @@ tests_bench_bench_record_LDFLAGS = $(TESTLDFLAGS)
 nodist_EXTRA_tests_bench_bench_record_SOURCES = tools/link-as-cxx.cc
 EXTRA_DIST += tests/capture-io/data/studio-256x128.exr
 CLEANFILES += tests/bench/bench-record
+
+check_PROGRAMS += tests/capture-io/test-import
+TESTS += tests/capture-io/test-import
+tests_capture_io_test_import_SOURCES = tests/capture-io/test-import.c tests/capture-io/import_fixture.c \
+	tests/capture-io/import_fixture.h
+tests_capture_io_test_import_CFLAGS = $(TESTCFLAGS)
+tests_capture_io_test_import_LDADD = $(CAPTURE_TEST_LIBS)
+tests_capture_io_test_import_LDFLAGS = $(TESTLDFLAGS)
+nodist_EXTRA_tests_capture_io_test_import_SOURCES = tools/link-as-cxx.cc
+TESTS += tests/capture-io/import.sh
+EXTRA_DIST += tests/capture-io/import.sh

@@ -13,6 +13,7 @@
 
 #include "cli.h"
 #include "cmd_capture.h"
+#include "metadata.h"
 #include "pseq.h"
 #include "pseq_records.h"
 #include "recorder.h"
@@ -49,15 +50,11 @@ static const char usage[] =
     "wrong arguments. OUT is finished with everything intact in every case but a failed\n"
     "write or an empty stream.\n";
 
-#define MAX_SESSION 32
-
 struct record_cli {
     const char *out, *from, *stream_name, *flush_log_path, *calibration;
     uint32_t cameras[PSEQ_RECORDER_MAX_CAMERAS];
     size_t camera_count;
-    pseq_kv_t session[MAX_SESSION];
-    char *session_text[MAX_SESSION];
-    size_t session_count;
+    metadata_session_t session;
     long long level, flush_frames;
     int compress, sync, force;
     uint32_t max_w, max_h;
@@ -134,24 +131,6 @@ static int parse_cameras(struct record_cli *c, const char *text)
     return c->camera_count ? CLI_OK : cli_usage_error("--cameras: empty list");
 }
 
-static int parse_session(struct record_cli *c, const char *text)
-{
-    const char *eq = strchr(text, '=');
-    if (!eq || eq == text)
-        return cli_usage_error("--session: '%s' is not KEY=VALUE", text);
-    if (c->session_count == MAX_SESSION)
-        return cli_usage_error("--session: more than %d entries", MAX_SESSION);
-    char *copy = strdup(text);
-    if (!copy)
-        return CLI_FAILED;
-    copy[eq - text] = 0;
-    c->session_text[c->session_count] = copy;
-    c->session[c->session_count].key = copy;
-    c->session[c->session_count].value = copy + (eq - text) + 1;
-    c->session_count++;
-    return CLI_OK;
-}
-
 static int parse_args(struct record_cli *c, int argc, char **argv)
 {
     for (int i = 1; i < argc; i++) {
@@ -174,7 +153,7 @@ static int parse_args(struct record_cli *c, int argc, char **argv)
         } else if (strcmp(a, "--cameras") == 0) {
             rc = parse_cameras(c, v);
         } else if (strcmp(a, "--session") == 0) {
-            rc = parse_session(c, v);
+            rc = metadata_session_arg(&c->session, v);
         } else if (strcmp(a, "--calibration") == 0) {
             c->calibration = v;
         } else if (strcmp(a, "--level") == 0) {
@@ -213,50 +192,19 @@ static int parse_args(struct record_cli *c, int argc, char **argv)
     return CLI_OK;
 }
 
-static void iso_time(char *buf, size_t size)
-{
-    time_t t = time(NULL);
-    struct tm tm;
-    gmtime_r(&t, &tm);
-    strftime(buf, size, "%Y-%m-%dT%H:%M:%SZ", &tm);
-}
-
 /* Session (defaults, then the user's keys, which win) and provenance. */
 static pseq_result_t write_metadata(pseq_writer_t *w, const struct record_cli *c, int argc, char **argv)
 {
-    char date[32], name[256], command[2048];
-    iso_time(date, sizeof date);
+    char date[32], name[256];
+    metadata_now(date);
     const char *base = strrchr(c->out, '/');
     snprintf(name, sizeof name, "%s", base ? base + 1 : c->out);
     char *dot = strrchr(name, '.');
     if (dot && dot != name)
         *dot = 0;
-    pseq_kv_t s[MAX_SESSION + 4];
-    size_t n = 0;
-    const char *defaults[][2] = { { "name", name }, { "date", date }, { "software", pseq_version_string() } };
-    for (size_t d = 0; d < 3; d++) {
-        int overridden = 0;
-        for (size_t i = 0; i < c->session_count; i++)
-            overridden |= strcmp(c->session[i].key, defaults[d][0]) == 0;
-        if (!overridden)
-            s[n++] = (pseq_kv_t){ defaults[d][0], defaults[d][1] };
-    }
-    for (size_t i = 0; i < c->session_count; i++)
-        s[n++] = c->session[i];
-    pseq_result_t rc = pseq_write_session(w, s, n);
-    if (rc)
-        return rc;
-    size_t used = snprintf(command, sizeof command, "pseq capture");
-    for (int i = 0; i < argc && used < sizeof command; i++)
-        used += snprintf(command + used, sizeof command - used, " %s", argv[i]);
-    pseq_kv_t p[] = {
-        { "tool", "pseq capture record" },
-        { "version", pseq_version_string() },
-        { "command", command },
-        { "inputs", c->stream_name },
-        { "time", date },
-    };
-    return pseq_write_provenance(w, p, sizeof p / sizeof *p);
+    const pseq_kv_t defaults[] = { { "name", name }, { "date", date }, { "software", pseq_version_string() } };
+    pseq_result_t rc = metadata_write_session(w, defaults, 3, &c->session);
+    return rc ? rc : metadata_write_provenance(w, "pseq capture record", "pseq capture", argc, argv, c->stream_name);
 }
 
 static pseq_result_t copy_calibration(pseq_writer_t *w, const char *path, int *failed)
@@ -401,7 +349,6 @@ int cmd_capture_record(int argc, char **argv)
     } else if (rc < 0) {
         rc = CLI_OK; /* --help */
     }
-    for (size_t i = 0; i < c.session_count; i++)
-        free(c.session_text[i]);
+    metadata_free(&c.session);
     return rc;
 }

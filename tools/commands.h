@@ -9,6 +9,7 @@ PSEQ_COMMAND("recover", cmd_recover, "rebuild a damaged or unfinished container"
 
 /* capture: sensor model, simulator, recorder, importers (capture/) */
 PSEQ_COMMAND("capture", cmd_capture, "simulate a capture rig, or record a camera host's stream")
+PSEQ_COMMAND("import", cmd_import, "store existing HDR probe images and tracking as a container")
 
 /* assembly and calibration (capture/) */
 

@@ -1,0 +1,231 @@
+/* importer.c — image sequences into probe records (importer.h). Image files
+ * are read through image_io.h (OpenImageIO); mirror balls that are not
+ * already orthographic and inscribed are resampled in mirror_ball_resample.c. */
+#include "importer.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "capture_message.h"
+#include "image_io.h"
+#include "pseq_mapping.h"
+#include "pseq_pixel.h"
+
+#define DEFAULT_MAX_SIDE 16384u
+#define TRACKING_BLOCK 65536u /* samples per tracking record */
+#define HALF_MAX 65504.0f
+#define say(message, ...) capture_say(message, PSEQ_IMPORT_MESSAGE_SIZE, __VA_ARGS__)
+
+/* What the first image fixes for the whole sequence. */
+struct geometry {
+    uint32_t width, height;    /* of every source image */
+    pseq_sphere_view_t view;   /* mirror ball: resolved */
+    int passthrough;           /* already an orthographic inscribed mirror ball */
+    uint32_t side;             /* mirror ball probes: side × side */
+};
+
+static pseq_result_t check_shape(const pseq_import_options_t *o, const char *path, uint32_t w, uint32_t h,
+                                 struct geometry *g, char *message)
+{
+    memset(g, 0, sizeof *g);
+    g->width = w;
+    g->height = h;
+    if (o->mapping == PSEQ_MAP_LATLONG && w != 2 * h)
+        return say(message, PSEQ_ERR_CORRUPT, "%s: wrong size for a latlong image: %ux%u (width must be twice the height)",
+                   path, w, h);
+    if (o->mapping == PSEQ_MAP_ANGULAR && w != h)
+        return say(message, PSEQ_ERR_CORRUPT, "%s: wrong size for an angular map: %ux%u (it must be square)", path,
+                   w, h);
+    if (o->mapping != PSEQ_MAP_MIRROR_BALL)
+        return PSEQ_OK;
+    pseq_sphere_view_t v = o->view;
+    if (v.radius_px == 0) { /* inscribed */
+        v.center_px[0] = w / 2.0;
+        v.center_px[1] = h / 2.0;
+        v.radius_px = (w < h ? w : h) / 2.0;
+    }
+    /* Half a pixel of slack: an outline drawn to the image's edge. */
+    if (!(v.radius_px >= 2) || v.center_px[0] - v.radius_px < -0.5 || v.center_px[1] - v.radius_px < -0.5 ||
+        v.center_px[0] + v.radius_px > w + 0.5 || v.center_px[1] + v.radius_px > h + 0.5)
+        return say(message, PSEQ_ERR_CORRUPT,
+                   "%s: the sphere (centre %g,%g, radius %g px) does not lie inside the %ux%u image", path,
+                   v.center_px[0], v.center_px[1], v.radius_px, w, h);
+    g->view = v;
+    g->passthrough = v.viewing == PSEQ_VIEW_ORTHOGRAPHIC && w == h && v.center_px[0] == w / 2.0 &&
+                     v.center_px[1] == h / 2.0 && v.radius_px == w / 2.0;
+    g->side = g->passthrough ? w : (uint32_t)lround(2 * v.radius_px);
+    return PSEQ_OK;
+}
+
+/* Camera 0 and its calibration: the probes are radiance already (one
+ * exposure, k = 1, no black level); the sphere view is
+ * the one given, so assembly sees an imported rig like a captured one. */
+static pseq_result_t write_rig(pseq_writer_t *w, const struct geometry *g, int64_t first_frame, uint32_t pixel_type)
+{
+    pseq_camera_t cam;
+    memset(&cam, 0, sizeof cam);
+    cam.id = 0;
+    cam.band = PSEQ_BAND_MONO;
+    cam.width = g->width;
+    cam.height = g->height;
+    cam.bit_depth = 16; /* HDR pixels, not mantissas: the record's widest depth */
+    cam.exposure_count = 1;
+    snprintf(cam.name, sizeof cam.name, "imported");
+    pseq_result_t rc = pseq_write_camera(w, &cam);
+    if (rc)
+        return rc;
+    static const pseq_exposure_t radiance = { 1.0, 1.0, 1.0 };
+    pseq_calibration_t c;
+    memset(&c, 0, sizeof c);
+    c.camera = 0;
+    c.valid_from_frame = first_frame;
+    c.width = g->width;
+    c.height = g->height;
+    c.exposure_count = 1;
+    c.exposures = &radiance;
+    c.black_level = 0;
+    /* The largest value the probes can hold: nothing below it saturated. */
+    c.saturation_level = pixel_type == PSEQ_PIXEL_HALF ? HALF_MAX : FLT_MAX;
+    c.sphere = g->view;
+    c.reference_camera = 0;
+    c.alignment[0] = 1;
+    return pseq_write_calibration(w, &c);
+}
+
+static pseq_result_t write_tracking(pseq_writer_t *w, const pseq_import_options_t *o)
+{
+    for (size_t i = 0; i < o->tracking_count; i += TRACKING_BLOCK) {
+        size_t n = o->tracking_count - i < TRACKING_BLOCK ? o->tracking_count - i : TRACKING_BLOCK;
+        pseq_result_t rc = pseq_write_tracking(w, o->tracking + i, n);
+        if (rc)
+            return rc;
+    }
+    return PSEQ_OK;
+}
+
+/* Non-finite pixels are damage, not light; half cannot hold what exceeds 65504. */
+static pseq_result_t check_pixels(const float *px, uint32_t w, uint32_t h, uint32_t pixel_type, const char *path,
+                                  int64_t frame, char *message)
+{
+    for (size_t i = 0; i < (size_t)w * h * 3; i++) {
+        float v = px[i];
+        if (!isfinite(v))
+            return say(message, PSEQ_ERR_CORRUPT, "%s: frame %lld: pixel (%zu,%zu) is not finite", path,
+                       (long long)frame, (i / 3) % w, (i / 3) / w);
+        if (pixel_type == PSEQ_PIXEL_HALF && fabsf(v) > HALF_MAX)
+            return say(message, PSEQ_ERR_CORRUPT,
+                       "%s: frame %lld: pixel (%zu,%zu) is %g, beyond half precision's 65504 (use --pixel float)", path,
+                       (long long)frame, (i / 3) % w, (i / 3) / w, (double)v);
+    }
+    return PSEQ_OK;
+}
+
+static pseq_result_t import_one(pseq_writer_t *w, const pseq_import_options_t *o, const struct geometry *g,
+                                const pseq_image_file_t *file, int64_t frame0, const pseq_image_t *img,
+                                char *message)
+{
+    int64_t t = o->start_time_us + llround((double)(file->frame - frame0) * 1e6 / o->fps);
+    pseq_pose_t pose = { { 0, 0, 0 }, { 1, 0, 0, 0 }, 1 };
+    if (o->tracking) {
+        char why[PSEQ_POSE_MESSAGE_SIZE];
+        if (pseq_pose_at(o->tracking, o->tracking_count, t, &o->policy, &pose, why) != PSEQ_OK)
+            return say(message, PSEQ_ERR_CORRUPT, "%s: frame %lld at %.6f s: no pose: %s", file->path,
+                       (long long)file->frame, (double)t * 1e-6, why);
+    }
+    const float *px = img->pixels;
+    float *resampled = NULL;
+    uint32_t pw = img->width, ph = img->height;
+    if (o->mapping == PSEQ_MAP_MIRROR_BALL && !g->passthrough) {
+        pseq_result_t rc = pseq_import_mirror_ball_resample(img->pixels, img->width, img->height, &g->view, g->side,
+                                                            &resampled);
+        if (rc)
+            return say(message, rc, "%s: frame %lld: resampling the mirror ball failed: %s", file->path,
+                       (long long)file->frame, pseq_strerror(rc));
+        px = resampled;
+        pw = ph = g->side;
+    }
+    pseq_result_t rc = check_pixels(px, pw, ph, o->pixel_type, file->path, file->frame, message);
+    size_t count = (size_t)pw * ph;
+    void *encoded = NULL;
+    if (!rc) {
+        encoded = malloc(pseq_pixel_bytes(o->pixel_type, 3, count));
+        if (!encoded)
+            rc = say(message, PSEQ_ERR_OUT_OF_MEMORY, "%s: out of memory", file->path);
+        else if ((rc = pseq_pixels_encode(o->pixel_type, 3, px, count, encoded)))
+            say(message, rc, "%s: encoding pixels: %s", file->path, pseq_strerror(rc));
+    }
+    if (!rc) {
+        pseq_probe_t p;
+        memset(&p, 0, sizeof p);
+        p.frame = file->frame;
+        p.time_us = t;
+        p.camera = PSEQ_NO_CAMERA;
+        p.mapping = o->mapping;
+        p.width = pw;
+        p.height = ph;
+        p.channels = 3;
+        p.pixel_type = o->pixel_type;
+        memcpy(p.position, pose.position, sizeof p.position);
+        memcpy(p.orientation, pose.orientation, sizeof p.orientation);
+        p.axis_z = NAN;
+        p.pixels = encoded;
+        if ((rc = pseq_write_probe(w, &p)))
+            say(message, rc, "%s", pseq_writer_message(w));
+    }
+    free(encoded);
+    free(resampled);
+    return rc;
+}
+
+pseq_result_t pseq_import_sequence(pseq_writer_t *w, const pseq_image_sequence_t *seq,
+                                   const pseq_import_options_t *o, pseq_import_progress_fn progress, void *user,
+                                   char message[PSEQ_IMPORT_MESSAGE_SIZE])
+{
+    if (!w || !seq || seq->count == 0 || !o || o->size != sizeof *o)
+        return say(message, PSEQ_ERR_INVALID_ARGUMENT, "nothing to import");
+    if (o->mapping != PSEQ_MAP_LATLONG && o->mapping != PSEQ_MAP_ANGULAR && o->mapping != PSEQ_MAP_MIRROR_BALL)
+        return say(message, PSEQ_ERR_INVALID_ARGUMENT, "images can be latlong, angular or mirror-ball");
+    if (o->pixel_type != PSEQ_PIXEL_HALF && o->pixel_type != PSEQ_PIXEL_FLOAT)
+        return say(message, PSEQ_ERR_INVALID_ARGUMENT, "probes are stored as half or float");
+    if (!(o->fps > 0) || !isfinite(o->fps) || (o->tracking && o->tracking_count == 0))
+        return say(message, PSEQ_ERR_INVALID_ARGUMENT, "the image rate must be positive");
+    if (o->mapping == PSEQ_MAP_MIRROR_BALL &&
+        (!(o->view.radius_m > 0) || o->view.viewing > PSEQ_VIEW_PERSPECTIVE ||
+         (o->view.viewing == PSEQ_VIEW_PERSPECTIVE && !(o->view.distance_m > o->view.radius_m))))
+        return say(message, PSEQ_ERR_INVALID_ARGUMENT,
+                   "a mirror ball needs its physical radius, and perspective views a distance beyond it");
+    uint32_t max_side = o->max_side ? o->max_side : DEFAULT_MAX_SIDE;
+    struct geometry g;
+    pseq_result_t rc = PSEQ_OK;
+    int64_t frame0 = seq->files[0].frame;
+    for (size_t i = 0; i < seq->count && !rc; i++) {
+        const pseq_image_file_t *file = &seq->files[i];
+        pseq_image_t img;
+        char why[512];
+        if ((rc = pseq_image_read(file->path, 3, max_side, &img, why))) {
+            say(message, rc, "%s", why); /* names the file */
+            break;
+        }
+        if (i == 0) {
+            rc = check_shape(o, file->path, img.width, img.height, &g, message);
+            if (!rc && o->mapping == PSEQ_MAP_MIRROR_BALL && (rc = write_rig(w, &g, frame0, o->pixel_type)))
+                say(message, rc, "%s", pseq_writer_message(w));
+            if (!rc && (rc = write_tracking(w, o)))
+                say(message, rc, "%s", pseq_writer_message(w));
+        } else if (img.width != g.width || img.height != g.height) {
+            rc = say(message, PSEQ_ERR_CORRUPT, "%s: frame %lld: wrong size %ux%u; the sequence's images are %ux%u (%s)",
+                     file->path, (long long)file->frame, img.width, img.height, g.width, g.height,
+                     seq->files[0].path);
+        }
+        if (!rc)
+            rc = import_one(w, o, &g, file, frame0, &img, message);
+        pseq_image_free(&img);
+        if (!rc && progress)
+            progress(user, i + 1, seq->count);
+    }
+    return rc;
+}
