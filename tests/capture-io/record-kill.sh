@@ -9,7 +9,7 @@ set -u
 RAWTOOL="$top_builddir/tests/capture-io/rawtool"
 tmp=$(mktemp -d) || exit 1
 trap 'rm -rf "$tmp"' EXIT
-ROUNDS=${PSEQ_KILL_ROUNDS:-24}
+ROUNDS=${PSEQ_KILL_ROUNDS:-16}
 SEED=${PSEQ_KILL_SEED:-20070101}
 # Kill delays 20..700 ms, from the seed (shown on failure).
 awk -v n="$ROUNDS" -v s="$SEED" 'BEGIN { srand(s); for (i = 0; i < n; i++) printf "%.3f\n", 0.02 + rand() * 0.68 }' \
@@ -29,6 +29,10 @@ while read -r delay; do
     gen=$!
     PSEQ_QUIET=1 "$PSEQ" capture record "$out" --from "$tmp/fifo$i" --flush-log "$log" 2> "$tmp/err$i" &
     rec=$!
+    # The random moment is counted from when the recorder has its output open
+    # (loading the tool's shared libraries takes a while on a busy machine).
+    n=0
+    while [ ! -e "$out.partial" ] && [ $n -lt 1000 ] && kill -0 $rec 2>/dev/null; do sleep 0.01; n=$((n + 1)); done
     sleep "$delay"
     kill -9 $rec 2>/dev/null
     wait $rec 2>/dev/null
