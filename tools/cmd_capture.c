@@ -18,6 +18,7 @@ static const struct subcommand subcommands[] = {
     { "simulate", cmd_capture_simulate, "simulate the rig moving through a synthetic scene" },
 
     /* record (tools/cmd_capture_record.c) */
+    { "record", cmd_capture_record, "record a camera host's raw stream into a container" },
 
     { NULL, NULL, NULL }
 };

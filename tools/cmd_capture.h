@@ -1,11 +1,9 @@
-/* cmd_capture.h — the subcommands of `pseq capture` (tools/cmd_capture.c
- * dispatches), one line each, each in tools/cmd_capture_<name>.c. */
+/* cmd_capture.h — the `pseq capture` subcommands, one line each; each lives
+ * in tools/cmd_capture_<name>.c and is listed in cmd_capture.c's table. */
 #ifndef PSEQ_CMD_CAPTURE_H
 #define PSEQ_CMD_CAPTURE_H
 
-/* simulate (tools/cmd_capture_simulate.c) */
 int cmd_capture_simulate(int argc, char **argv);
-
-/* record (tools/cmd_capture_record.c) */
+int cmd_capture_record(int argc, char **argv);
 
 #endif /* PSEQ_CMD_CAPTURE_H */
