@@ -52,7 +52,8 @@ libpseq_capture_la_SOURCES += \
 	capture/sim_container.c
 libpseq_capture_la_CPPFLAGS = $(AM_CPPFLAGS) -DPSEQ_PKGDATADIR='"$(pkgdatadir)"' -DPSEQ_SRCDATADIR='"$(abs_top_srcdir)/data"'
 libpseq_capture_la_LIBADD += $(PTHREAD_LIBS)
-pseq_SOURCES += tools/cmd_capture.h tools/cmd_capture.c tools/cmd_capture_simulate.c
+# tools/cmd_capture.c (the dispatcher) comes with capture/io.mk.
+pseq_SOURCES += tools/cmd_capture_simulate.c
 
 # Data the simulator reads at run time: the default scene and its environment.
 dist_pkgdata_DATA = data/sim-scene.json
