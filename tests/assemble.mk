@@ -45,3 +45,16 @@ tests_assemble_test_half_SOURCES = tests/assemble/test-half.c
 tests_assemble_test_half_CFLAGS = $(TESTCFLAGS)
 tests_assemble_test_half_LDADD = $(TESTLIBS)
 tests_assemble_test_half_LDFLAGS = $(TESTLDFLAGS)
+
+# Compares an assembled simulator container with the simulator's truth.
+check_PROGRAMS += tests/assemble/check-sim
+tests_assemble_check_sim_SOURCES = tests/assemble/check-sim.c
+tests_assemble_check_sim_CFLAGS = $(TESTCFLAGS)
+tests_assemble_check_sim_LDADD = $(ASSEMBLE_TEST_LIBS)
+tests_assemble_check_sim_LDFLAGS = $(TESTLDFLAGS)
+nodist_EXTRA_tests_assemble_check_sim_SOURCES = tools/link-as-cxx.cc
+
+# CLI tests: bad input and a good run on synthetic captures; the simulator's
+# ground truth against assembly.
+TESTS += tests/assemble/cli.sh tests/assemble/sim.sh
+EXTRA_DIST += tests/assemble/cli.sh tests/assemble/sim.sh tests/assemble/env-only.json

@@ -1,7 +1,8 @@
 /* make-synth.c — write a synthetic capture (tests/assemble/synth.c) for the
  * CLI tests: make-synth OUT [--size N] [--frames N] [--no-tracking]
  * [--no-calibration-for ID] [--skip-raw ID] [--mono] [--yaw DEG_S]
- * [--backtrack] [--still N] [--lateral M] [--perspective] [--stacks]. */
+ * [--backtrack] [--still N] [--lateral M] [--perspective] [--stacks]
+ * [--calibration-grow N] [--tracking-frames N]. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -42,6 +43,10 @@ int main(int argc, char **argv)
             o.perspective = 1;
         else if (strcmp(a, "--stacks") == 0)
             o.stacks = 1;
+        else if (strcmp(a, "--calibration-grow") == 0)
+            o.calibration_grow = atoi(v), i++;
+        else if (strcmp(a, "--tracking-frames") == 0)
+            o.tracking_frames = atoi(v), i++;
         else {
             fprintf(stderr, "make-synth: unknown option %s\n", a);
             return 2;

@@ -186,8 +186,9 @@ pseq_result_t synth_write(const char *path, const synth_options_t *o)
     uint8_t *keep[3][2] = { { NULL, NULL }, { NULL, NULL }, { NULL, NULL } };
     pseq_exposure_t ex[SYNTH_EXPOSURES];
     synth_exposures(o, ex);
-    float *dark = malloc(SYNTH_EXPOSURES * px * sizeof *dark);
-    float *flat = malloc(px * sizeof *flat);
+    size_t cal_px = (size_t)(W + (uint32_t)o->calibration_grow) * (H + (uint32_t)o->calibration_grow);
+    float *dark = malloc(SYNTH_EXPOSURES * cal_px * sizeof *dark);
+    float *flat = malloc(cal_px * sizeof *flat);
     uint8_t *mant = malloc(px), *expo = malloc(px), *packed = malloc(px);
     uint8_t *stack = malloc(SYNTH_EXPOSURES * px);
     if (!dark || !flat || !mant || !expo || !packed || !stack) {
@@ -211,17 +212,18 @@ pseq_result_t synth_write(const char *path, const synth_options_t *o)
             goto out;
         if (o->no_calibration_for == c + 1)
             continue;
+        size_t cpx = (size_t)(W + (uint32_t)o->calibration_grow) * (H + (uint32_t)o->calibration_grow);
         for (uint32_t j = 0; j < SYNTH_EXPOSURES; j++)
-            for (size_t i = 0; i < px; i++)
-                dark[j * px + i] = synth_dark(c, j, i);
-        for (size_t i = 0; i < px; i++)
+            for (size_t i = 0; i < cpx; i++)
+                dark[j * cpx + i] = synth_dark(c, j, i);
+        for (size_t i = 0; i < cpx; i++)
             flat[i] = synth_flat(c, i);
         pseq_calibration_t cal;
         memset(&cal, 0, sizeof cal);
         cal.camera = cam.id;
         cal.valid_from_frame = 0;
-        cal.width = W;
-        cal.height = H;
+        cal.width = W + (uint32_t)o->calibration_grow;
+        cal.height = H + (uint32_t)o->calibration_grow;
         cal.exposure_count = SYNTH_EXPOSURES;
         cal.exposures = ex;
         cal.black_level = BLACK;
@@ -237,7 +239,8 @@ pseq_result_t synth_write(const char *path, const synth_options_t *o)
             goto out;
     }
     if (!o->no_tracking) {
-        size_t n = (size_t)(o->frames * o->frame_us / 10000.0) + 12;
+        uint32_t covered = o->tracking_frames > 0 ? (uint32_t)o->tracking_frames : o->frames;
+        size_t n = (size_t)(covered * o->frame_us / 10000.0) + 12;
         pseq_tracking_sample_t *s = calloc(n, sizeof *s);
         if (!s) {
             rc = PSEQ_ERR_OUT_OF_MEMORY;

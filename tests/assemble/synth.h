@@ -40,6 +40,8 @@ typedef struct synth_options {
     double base_log10;     /* ... from 10^this (default 0) */
     double sensitivity;    /* DN per radiance unit and second at gain 1 (default 1) */
     int wrong_alignment;   /* calibration claims the cameras are not rotated */
+    int calibration_grow;  /* calibration records this many pixels wider and taller than the frames */
+    int tracking_frames;   /* tracking covers only the first this many frames (0: all) */
     int repeat_pixels;     /* every frame repeats frame 0's pixels (fast; benchmarks) */
     int codec;             /* of raw frames: PSEQ_CODEC_ZSTD (default 0 = zstd) or 1 + PSEQ_CODEC_NONE */
 } synth_options_t;
