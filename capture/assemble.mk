@@ -17,8 +17,16 @@ libpseq_capture_la_SOURCES += \
 	capture/assemble_inputs.h \
 	capture/assemble_inputs.c \
 	capture/assemble_epoch.h \
-	capture/assemble_epoch.c
+	capture/assemble_epoch.c \
+	capture/nelder_mead.h \
+	capture/nelder_mead.c \
+	capture/calibrate.h \
+	capture/calibrate_common.h \
+	capture/calibrate_common.c \
+	capture/calibrate_sphere.c \
+	capture/calibrate_rotation.c \
+	capture/calibrate_darkflat.c
 libpseq_capture_la_CFLAGS += $(PTHREAD_CFLAGS)
 libpseq_capture_la_LIBADD += $(PTHREAD_LIBS)
 
-pseq_SOURCES += tools/cmd_assemble.c
+pseq_SOURCES += tools/cmd_assemble.c tools/cmd_calibrate.c

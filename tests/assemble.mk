@@ -56,5 +56,27 @@ nodist_EXTRA_tests_assemble_check_sim_SOURCES = tools/link-as-cxx.cc
 
 # CLI tests: bad input and a good run on synthetic captures; the simulator's
 # ground truth against assembly.
-TESTS += tests/assemble/cli.sh tests/assemble/sim.sh
-EXTRA_DIST += tests/assemble/cli.sh tests/assemble/sim.sh tests/assemble/env-only.json
+TESTS += tests/assemble/cli.sh tests/assemble/sim.sh tests/assemble/calibrate.sh
+EXTRA_DIST += tests/assemble/cli.sh tests/assemble/sim.sh tests/assemble/calibrate.sh tests/assemble/env-only.json
+
+# Copies a container with spoiled calibration (the estimators' tests).
+check_PROGRAMS += tests/assemble/perturb-calib
+tests_assemble_perturb_calib_SOURCES = tests/assemble/perturb-calib.c
+tests_assemble_perturb_calib_CFLAGS = $(TESTCFLAGS)
+tests_assemble_perturb_calib_LDADD = $(TESTLIBS)
+tests_assemble_perturb_calib_LDFLAGS = $(TESTLDFLAGS)
+
+# Compares estimated calibration with the simulator's truth.
+check_PROGRAMS += tests/assemble/check-calib
+tests_assemble_check_calib_SOURCES = tests/assemble/check-calib.c
+tests_assemble_check_calib_CFLAGS = $(TESTCFLAGS)
+tests_assemble_check_calib_LDADD = $(TESTLIBS)
+tests_assemble_check_calib_LDFLAGS = $(TESTLDFLAGS)
+
+# Writes a checkered environment (the calibration tests' target).
+check_PROGRAMS += tests/assemble/make-checker
+tests_assemble_make_checker_SOURCES = tests/assemble/make-checker.c
+tests_assemble_make_checker_CFLAGS = $(TESTCFLAGS)
+tests_assemble_make_checker_LDADD = $(ASSEMBLE_TEST_LIBS)
+tests_assemble_make_checker_LDFLAGS = $(TESTLDFLAGS)
+nodist_EXTRA_tests_assemble_make_checker_SOURCES = tools/link-as-cxx.cc

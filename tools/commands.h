@@ -14,6 +14,7 @@ PSEQ_COMMAND("import", cmd_import, "store existing HDR probe images and tracking
 
 /* assembly and calibration (capture/) */
 PSEQ_COMMAND("assemble", cmd_assemble, "assemble raw frames into HDR probes and a probe volume")
+PSEQ_COMMAND("calibrate", cmd_calibrate, "estimate the sphere, channel rotations, dark and flat from captures")
 
 /* rendering (render/) */
 

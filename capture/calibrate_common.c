@@ -1,0 +1,201 @@
+/* calibrate_common.c — see calibrate_common.h. */
+#include "calibrate_common.h"
+
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+static pseq_result_t say(char *message, pseq_result_t code, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+static pseq_result_t say(char *message, pseq_result_t code, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(message, PSEQ_CALIBRATE_MESSAGE_SIZE, fmt, ap);
+    va_end(ap);
+    return code;
+}
+
+static const char *why(pseq_reader_t *r, pseq_result_t rc)
+{
+    const char *m = r ? pseq_reader_message(r) : "";
+    return m && *m ? m : pseq_strerror(rc);
+}
+
+void pseq_calibrate_options_default(pseq_calibrate_options_t *o)
+{
+    memset(o, 0, sizeof *o);
+    o->first_frame = PSEQ_ANY_FRAME;
+    o->last_frame = PSEQ_ANY_FRAME;
+    o->max_frames = 8;
+    o->camera = PSEQ_ANY_CAMERA;
+}
+
+static int by_i64(const void *a, const void *b)
+{
+    int64_t x = *(const int64_t *)a, y = *(const int64_t *)b;
+    return (x > y) - (x < y);
+}
+
+/* Frames that every camera has a raw frame of, in the options' range. */
+static pseq_result_t choose_frames(cal_input_t *in, const pseq_calibrate_options_t *o, char *msg)
+{
+    size_t n = pseq_reader_count_matching(in->r, PSEQ_KIND_RAW_FRAME, in->cams[0].id, PSEQ_ANY_FRAME);
+    in->frames = malloc((n ? n : 1) * sizeof *in->frames);
+    if (!in->frames)
+        return PSEQ_ERR_OUT_OF_MEMORY;
+    size_t m = 0;
+    for (size_t i = 0; pseq_reader_find(in->r, PSEQ_KIND_RAW_FRAME, in->cams[0].id, PSEQ_ANY_FRAME, i, &i) == PSEQ_OK;
+         i++) {
+        pseq_record_info_t info;
+        pseq_reader_info(in->r, i, &info);
+        if ((o->first_frame != PSEQ_ANY_FRAME && info.frame < o->first_frame) ||
+            (o->last_frame != PSEQ_ANY_FRAME && info.frame > o->last_frame))
+            continue;
+        int all = 1;
+        for (size_t k = 1; k < in->camera_count; k++) {
+            size_t j;
+            all &= pseq_reader_find(in->r, PSEQ_KIND_RAW_FRAME, in->cams[k].id, info.frame, 0, &j) == PSEQ_OK;
+        }
+        if (all && m < n)
+            in->frames[m++] = info.frame;
+    }
+    qsort(in->frames, m, sizeof *in->frames, by_i64);
+    size_t keep = o->max_frames ? o->max_frames : 8;
+    if (m > keep) { /* evenly spread over the range */
+        for (size_t k = 0; k < keep; k++)
+            in->frames[k] = in->frames[k * (m - 1) / (keep - 1 ? keep - 1 : 1)];
+        m = keep;
+    }
+    in->frame_count = m;
+    if (m == 0)
+        return say(msg, PSEQ_ERR_NOT_FOUND, "%s: no frame that every camera recorded%s", in->path,
+                   o->first_frame != PSEQ_ANY_FRAME || o->last_frame != PSEQ_ANY_FRAME ? " in the range given" : "");
+    return PSEQ_OK;
+}
+
+pseq_result_t cal_open(const char *path, const pseq_calibrate_options_t *o, int need_frames, cal_input_t *in,
+                       char message[PSEQ_CALIBRATE_MESSAGE_SIZE])
+{
+    memset(in, 0, sizeof *in);
+    in->path = path;
+    pseq_result_t rc = pseq_reader_open(&in->r, path, NULL, 0);
+    if (rc)
+        return say(message, rc, "%s: %s", path, why(in->r, rc));
+    for (size_t i = 0; pseq_reader_find(in->r, PSEQ_KIND_CAMERA, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME, i, &i) == PSEQ_OK;
+         i++) {
+        pseq_camera_t cam;
+        if ((rc = pseq_read_camera(in->r, i, &cam)))
+            return say(message, rc, "%s: camera record %zu: %s", path, i, why(in->r, rc));
+        if (in->camera_count == CAL_MAX_CAMERAS)
+            return say(message, PSEQ_ERR_LIMIT, "%s: more than %d cameras", path, CAL_MAX_CAMERAS);
+        cal_camera_t *c = &in->cams[in->camera_count++];
+        c->id = cam.id;
+        c->band = cam.band;
+    }
+    if (in->camera_count == 0)
+        return say(message, PSEQ_ERR_NOT_FOUND, "%s: no camera records", path);
+    if (need_frames && (rc = choose_frames(in, o, message)))
+        return rc;
+    int64_t at = in->frame_count ? in->frames[0] : INT64_MAX;
+    for (size_t k = 0; k < in->camera_count; k++) {
+        cal_camera_t *c = &in->cams[k];
+        if (pseq_find_calibration(in->r, c->id, at, &c->record))
+            return say(message, PSEQ_ERR_NOT_FOUND,
+                       "%s: camera %u has no calibration record%s (its exposure table is needed)", path, c->id,
+                       in->frame_count ? " for the frames used" : "");
+        if ((rc = pseq_reader_load(in->r, c->record, &c->payload)) ||
+            (rc = pseq_parse_calibration(&c->payload, &c->cal)))
+            return say(message, rc, "%s: calibration record %zu: %s", path, c->record, why(in->r, rc));
+        if ((rc = pseq_shading_init(&c->shading, &c->cal)))
+            return say(message, rc, "%s: camera %u: the calibration's exposure table or levels are unusable", path,
+                       c->id);
+    }
+    in->reference = 0;
+    for (size_t k = 0; k < in->camera_count; k++)
+        if (in->cams[k].id == in->cams[0].cal.reference_camera)
+            in->reference = (int)k;
+    return PSEQ_OK;
+}
+
+void cal_close(cal_input_t *in)
+{
+    for (size_t k = 0; k < in->camera_count; k++) {
+        pseq_shading_free(&in->cams[k].shading);
+        pseq_payload_release(in->r, &in->cams[k].payload);
+    }
+    free(in->frames);
+    pseq_reader_close(&in->r);
+    memset(in, 0, sizeof *in);
+}
+
+pseq_result_t cal_radiance(cal_input_t *in, size_t k, int64_t frame, float *plane,
+                           char message[PSEQ_CALIBRATE_MESSAGE_SIZE])
+{
+    const cal_camera_t *c = &in->cams[k];
+    size_t i;
+    pseq_result_t rc = pseq_reader_find(in->r, PSEQ_KIND_RAW_FRAME, c->id, frame, 0, &i);
+    if (rc)
+        return say(message, rc, "%s: frame %lld: no raw frame from camera %u", in->path, (long long)frame, c->id);
+    pseq_payload_t p;
+    pseq_raw_frame_t f;
+    if ((rc = pseq_reader_load(in->r, i, &p)))
+        return say(message, rc, "%s: frame %lld: camera %u: %s", in->path, (long long)frame, c->id, why(in->r, rc));
+    char what[256];
+    if (!(rc = pseq_parse_raw_frame(&p, &f)) && !(rc = pseq_shading_check_frame(&c->shading, &f, what)))
+        pseq_hdr_eq3_rows(&c->shading, &f, 0, f.height, plane, NULL);
+    else if (rc)
+        say(message, rc, "%s: frame %lld: camera %u: %s", in->path, (long long)frame, c->id,
+            rc == PSEQ_ERR_CORRUPT ? what : pseq_strerror(rc));
+    pseq_payload_release(in->r, &p);
+    return rc;
+}
+
+pseq_result_t cal_write(cal_input_t *in, const char *out_path, const pseq_calibration_t *updated, size_t count,
+                        const pseq_calibrate_options_t *o, const char *what,
+                        char message[PSEQ_CALIBRATE_MESSAGE_SIZE])
+{
+    const char *dest = out_path ? out_path : in->path;
+    if (out_path && !o->overwrite && access(out_path, F_OK) == 0)
+        return say(message, PSEQ_ERR_EXISTS, "%s: exists (not replacing it; --force to)", out_path);
+    pseq_writer_options_t wo = PSEQ_WRITER_OPTIONS;
+    wo.flags = (!out_path || o->overwrite) ? PSEQ_WRITE_OVERWRITE : 0;
+    wo.sync = o->sync_never ? PSEQ_SYNC_NEVER : PSEQ_SYNC_AT_CLOSE;
+    pseq_writer_t *w = NULL;
+    pseq_result_t rc = pseq_writer_open(&w, dest, NULL, &wo);
+    size_t n = pseq_reader_count(in->r);
+    for (size_t i = 0; i < n && !rc; i++) {
+        pseq_record_info_t info;
+        pseq_reader_info(in->r, i, &info);
+        int replaced = -1;
+        for (size_t k = 0; k < count; k++)
+            if (info.kind == PSEQ_KIND_CALIBRATION && info.camera == updated[k].camera &&
+                info.frame == updated[k].valid_from_frame)
+                replaced = (int)k;
+        rc = replaced >= 0 ? pseq_write_calibration(w, &updated[replaced]) : pseq_writer_copy(w, in->r, i);
+    }
+    if (!rc) {
+        char when[64];
+        time_t now = time(NULL);
+        struct tm tm;
+        gmtime_r(&now, &tm);
+        strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", &tm);
+        pseq_kv_t kv[] = {
+            { "tool", "pseq calibrate" },
+            { "version", pseq_version_string() },
+            { "command", o->command ? o->command : "pseq calibrate" },
+            { "options", what },
+            { "inputs", in->path },
+            { "time", when },
+        };
+        rc = pseq_write_provenance(w, kv, sizeof kv / sizeof kv[0]);
+    }
+    if (!rc)
+        rc = pseq_writer_finish(w);
+    if (rc)
+        say(message, rc, "%s: %s", dest, *pseq_writer_message(w) ? pseq_writer_message(w) : pseq_strerror(rc));
+    pseq_writer_close(&w);
+    return rc;
+}

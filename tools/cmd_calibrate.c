@@ -1,0 +1,160 @@
+/* cmd_calibrate.c — `pseq calibrate sphere|rotation|dark-flat`: calibration
+ * estimated from a rig's own captures (capture/calibrate.h). */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "calibrate.h"
+#include "cli.h"
+#include "pseq_math.h"
+
+static const char usage[] =
+    "usage: pseq calibrate sphere    [OPTIONS] IN [OUT]\n"
+    "       pseq calibrate rotation  [OPTIONS] IN [OUT]\n"
+    "       pseq calibrate dark-flat [OPTIONS] --dark DARK.pseq --flat FLAT.pseq IN [OUT]\n"
+    "\n"
+    "Estimate calibration from the captures themselves and write it into OUT (every\n"
+    "record of IN, the calibration records updated), or into IN when OUT is left out\n"
+    "(replaced only once complete). The calibration records already in IN give the\n"
+    "exposure tables and the starting guesses.\n"
+    "\n"
+    "  sphere     the mirror sphere's centre and radius in each camera's image, from\n"
+    "             the radiance profile across its outline in the frames\n"
+    "  rotation   each camera's rotation onto the reference camera, by maximising the\n"
+    "             agreement of its radiance with the reference's over the sphere\n"
+    "  dark-flat  dark offsets per pixel and exposure from DARK (no light, with\n"
+    "             exposure stacks), and the flat field from FLAT (a uniform field)\n"
+    "\n"
+    "  --frames A:B     frames to use (default all)\n"
+    "  --max-frames N   at most N of them, evenly spread (default 8)\n"
+    "  --camera ID      sphere: only this camera\n"
+    "  --threads N      threads (default: every core)\n"
+    "  --dry-run        print the estimates, write nothing\n"
+    "  --force          replace OUT if it exists\n"
+    "  --no-sync        skip the fsync before the final rename\n";
+
+static int parse_range(const char *text, pseq_calibrate_options_t *o)
+{
+    char *end;
+    long long a = strtoll(text, &end, 10);
+    if (*end != ':')
+        return -1;
+    long long b = strtoll(end + 1, &end, 10);
+    if (*end || b < a)
+        return -1;
+    o->first_frame = a;
+    o->last_frame = b;
+    return 0;
+}
+
+static double angle_deg(const double a[4], const double b[4])
+{
+    double d = fabs(a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]);
+    return 2 * acos(d > 1 ? 1 : d) * 180 / PSEQ_PI;
+}
+
+int cmd_calibrate(int argc, char **argv)
+{
+    if (argc < 2 || cli_is_help(argv[1])) {
+        fputs(usage, argc < 2 ? stderr : stdout);
+        return argc < 2 ? CLI_USAGE : CLI_OK;
+    }
+    const char *what = argv[1];
+    pseq_result_t (*run)(const char *, const char *, const pseq_calibrate_options_t *, pseq_calibrate_report_t *,
+                         char *) = NULL;
+    if (strcmp(what, "sphere") == 0)
+        run = pseq_calibrate_sphere;
+    else if (strcmp(what, "rotation") == 0)
+        run = pseq_calibrate_rotation;
+    else if (strcmp(what, "dark-flat") == 0)
+        run = pseq_calibrate_darkflat;
+    else
+        return cli_usage_error("'%s' is not sphere, rotation or dark-flat", what);
+    static char name[64];
+    snprintf(name, sizeof name, "calibrate %s", what);
+    cli_command = name;
+    pseq_calibrate_options_t o;
+    pseq_calibrate_options_default(&o);
+    const char *paths[2] = { NULL, NULL };
+    int npaths = 0;
+    for (int i = 2; i < argc; i++) {
+        const char *a = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
+        long long n;
+        if (cli_is_help(a)) {
+            fputs(usage, stdout);
+            return CLI_OK;
+        } else if (strcmp(a, "--frames") == 0 && val) {
+            if (parse_range(val, &o))
+                return cli_usage_error("--frames: '%s' is not A:B", val);
+            i++;
+        } else if (strcmp(a, "--max-frames") == 0 && val) {
+            if (cli_parse_int(val, "--max-frames", 1, 100000, &n))
+                return CLI_USAGE;
+            o.max_frames = (uint32_t)n;
+            i++;
+        } else if (strcmp(a, "--camera") == 0 && val) {
+            if (cli_parse_int(val, "--camera", 0, UINT32_MAX - 2, &n))
+                return CLI_USAGE;
+            o.camera = (uint32_t)n;
+            i++;
+        } else if (strcmp(a, "--threads") == 0 && val) {
+            if (cli_parse_int(val, "--threads", 1, 64, &n))
+                return CLI_USAGE;
+            o.threads = (int)n;
+            i++;
+        } else if (strcmp(a, "--dark") == 0 && val) {
+            o.dark_path = val;
+            i++;
+        } else if (strcmp(a, "--flat") == 0 && val) {
+            o.flat_path = val;
+            i++;
+        } else if (strcmp(a, "--dry-run") == 0) {
+            o.dry_run = 1;
+        } else if (strcmp(a, "--force") == 0) {
+            o.overwrite = 1;
+        } else if (strcmp(a, "--no-sync") == 0) {
+            o.sync_never = 1;
+        } else if (a[0] == '-' && a[1]) {
+            return cli_usage_error("unknown option '%s' (or it needs a value)", a);
+        } else if (npaths < 2) {
+            paths[npaths++] = a;
+        } else {
+            return cli_usage_error("at most IN and OUT");
+        }
+    }
+    if (npaths == 0)
+        return cli_usage_error("no IN given");
+    if (run == pseq_calibrate_darkflat && !o.dark_path && !o.flat_path)
+        return cli_usage_error("dark-flat needs --dark, --flat or both");
+    pseq_calibrate_report_t rep;
+    char message[PSEQ_CALIBRATE_MESSAGE_SIZE];
+    o.command = "pseq calibrate";
+    pseq_result_t rc = run(paths[0], paths[1], &o, &rep, message);
+    if (rc) {
+        cli_error("%s", message);
+        return CLI_FAILED;
+    }
+    for (uint32_t k = 0; k < rep.cameras; k++) {
+        const pseq_calibrate_camera_t *c = &rep.camera[k];
+        if (run == pseq_calibrate_sphere)
+            printf("camera %u: centre (%.3f, %.3f) radius %.3f px (was (%.3f, %.3f) %.3f), from %u frames; "
+                   "unexplained %.4g (was %.4g)\n",
+                   c->camera, c->after.center_px[0], c->after.center_px[1], c->after.radius_px,
+                   c->before.center_px[0], c->before.center_px[1], c->before.radius_px, c->frames_used,
+                   c->score_after, c->score_before);
+        else if (run == pseq_calibrate_rotation)
+            printf("camera %u: rotation onto camera %u (w,x,y,z) = (%.6f, %.6f, %.6f, %.6f), %.3f° (was %.3f°, "
+                   "changed by %.3f°); correlation %.5f (was %.5f)\n",
+                   c->camera, rep.reference_camera, c->alignment_after[0], c->alignment_after[1],
+                   c->alignment_after[2], c->alignment_after[3],
+                   angle_deg(c->alignment_after, (double[4]){ 1, 0, 0, 0 }),
+                   angle_deg(c->alignment_before, (double[4]){ 1, 0, 0, 0 }),
+                   angle_deg(c->alignment_after, c->alignment_before), -c->score_after, -c->score_before);
+        else
+            printf("camera %u: dark offsets changed by %.4f DN RMS, flat field by %.5f RMS, from %u frames\n",
+                   c->camera, c->dark_rms_change_dn, c->flat_rms_change, c->frames_used);
+    }
+    if (!o.dry_run)
+        printf("%s: calibration updated\n", paths[1] ? paths[1] : paths[0]);
+    return CLI_OK;
+}
