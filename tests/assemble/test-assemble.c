@@ -18,6 +18,8 @@
 
 #include "assemble.h"
 #include "check.h"
+#include "hdr.h"
+#include "pseq_image.h"
 #include "pseq_mapping.h"
 #include "pseq_math.h"
 #include "synth.h"
@@ -348,6 +350,154 @@ static void test_eq2_method(void **state)
     release(&b);
 }
 
+/* Energy of the reference camera's image, Σ L·Ω over its usable disc. */
+static double disc_energy(const pseq_sphere_view_t *v, uint32_t w, uint32_t h, const float *L, uint32_t channels,
+                          uint32_t channel)
+{
+    double e = 0;
+    for (uint32_t y = 0; y < h; y++)
+        for (uint32_t x = 0; x < w; x++) {
+            double om = pseq_sphere_view_pixel_solid_angle(v, x, y);
+            if (om > 0)
+                e += om * L[((size_t)y * w + x) * channels + channel];
+        }
+    return e;
+}
+
+/* Mirror ball → latlong (assembly) → mirror ball (libformat's resampler):
+ * the energy of the usable disc survives within 1 %. */
+static void test_energy_round_trip(void **state)
+{
+    (void)state;
+    synth_options_t so;
+    base_options(&so);
+    so.frames = 1;
+    so.speed_m_s = 0;
+    pseq_assemble_options_t ao;
+    memset(&ao, 0, sizeof ao);
+    ao.pixel_type = PSEQ_PIXEL_FLOAT;
+    result_t res;
+    assemble_synth(&so, &ao, "energy", &res);
+    /* The green (reference) camera's radiance, by Eq. 3. */
+    size_t ci, fi;
+    pseq_payload_t pc, pf;
+    pseq_calibration_t cal;
+    pseq_raw_frame_t f;
+    assert_int_equal(pseq_find_calibration(res.r, 2, 0, &ci), PSEQ_OK);
+    assert_int_equal(pseq_reader_load(res.r, ci, &pc), PSEQ_OK);
+    assert_int_equal(pseq_parse_calibration(&pc, &cal), PSEQ_OK);
+    assert_int_equal(pseq_reader_find(res.r, PSEQ_KIND_RAW_FRAME, 2, 0, 0, &fi), PSEQ_OK);
+    assert_int_equal(pseq_reader_load(res.r, fi, &pf), PSEQ_OK);
+    assert_int_equal(pseq_parse_raw_frame(&pf, &f), PSEQ_OK);
+    pseq_shading_t sh;
+    assert_int_equal(pseq_shading_init(&sh, &cal), PSEQ_OK);
+    size_t n = (size_t)f.width * f.height;
+    float *ball = malloc(n * sizeof *ball), *back = malloc(n * 3 * sizeof *back);
+    pseq_hdr_eq3_rows(&sh, &f, 0, f.height, ball, NULL);
+    double before = disc_energy(&cal.sphere, f.width, f.height, ball, 1, 0);
+    /* The volume's slice is the world frame, here the rig's. */
+    const pseq_volume_t *v = &res.volume;
+    float *lat = check_slice(v, 0);
+    pseq_image_t src = { v->mapping, NULL, v->width, v->height, 3, 0, 0, lat, NULL, NULL, NULL };
+    pseq_image_t dst = { 0, &cal.sphere, f.width, f.height, 3, 0, 0, NULL, NULL, NULL, NULL };
+    pseq_resample_options_t ro = PSEQ_RESAMPLE_OPTIONS_INIT;
+    assert_int_equal(pseq_image_resample(&src, &dst, back, NULL, &ro), PSEQ_OK);
+    double after = disc_energy(&cal.sphere, f.width, f.height, back, 3, 1);
+    printf("# round trip mirror ball → %s %ux%u → mirror ball: energy %.6g → %.6g (%+.3f%%)\n",
+           v->mapping == PSEQ_MAP_LATLONG ? "latlong" : "octahedral", v->width, v->height, before, after,
+           100 * (after / before - 1));
+    assert_true(fabs(after / before - 1) < 0.01);
+    free(ball);
+    free(back);
+    free(lat);
+    pseq_shading_free(&sh);
+    pseq_payload_release(res.r, &pc);
+    pseq_payload_release(res.r, &pf);
+    release(&res);
+}
+
+/* Probes imported as latlong images in the rig frame (as pseq import
+ * stores them, with the rig's pose): assembly turns them into the world
+ * frame exactly like captured frames. */
+static void test_imported_latlong(void **state)
+{
+    (void)state;
+    synth_options_t so;
+    base_options(&so);
+    so.rim_exclude = 0; /* nothing is hidden in an imported latlong */
+    char in[128], out[128];
+    path_of(in, sizeof in, "import-in.pseq");
+    path_of(out, sizeof out, "import-out.pseq");
+    pseq_writer_options_t wo = PSEQ_WRITER_OPTIONS;
+    wo.flags = PSEQ_WRITE_OVERWRITE;
+    wo.sync = PSEQ_SYNC_NEVER;
+    pseq_writer_t *w;
+    assert_int_equal(pseq_writer_open(&w, in, NULL, &wo), PSEQ_OK);
+    const uint32_t W = 256, H = 128;
+    float *px = malloc((size_t)W * H * 3 * sizeof *px);
+    double yaw[3] = { 0, 30, 75 }, yax[3] = { 0, 1, 0 };
+    for (int f = 0; f < 3; f++) {
+        pseq_probe_t pr;
+        memset(&pr, 0, sizeof pr);
+        pr.frame = f;
+        pr.time_us = f * 40000;
+        pr.camera = PSEQ_NO_CAMERA;
+        pr.mapping = PSEQ_MAP_LATLONG;
+        pr.width = W;
+        pr.height = H;
+        pr.channels = 3;
+        pr.pixel_type = PSEQ_PIXEL_FLOAT;
+        pr.position[0] = 0.1 * f;
+        pseq_quat_from_axis_angle(yax, yaw[f] * PSEQ_PI / 180, pr.orientation);
+        pr.axis_z = NAN;
+        for (uint32_t y = 0; y < H; y++)
+            for (uint32_t x = 0; x < W; x++) {
+                double d[3], dw[3];
+                pseq_mapping_direction(PSEQ_MAP_LATLONG, (x + 0.5) / W, (y + 0.5) / H, d);
+                pseq_quat_rotate(pr.orientation, d, dw);
+                for (int c = 0; c < 3; c++)
+                    px[3 * ((size_t)y * W + x) + (size_t)c] = (float)synth_radiance(&so, c, dw);
+            }
+        pr.pixels = px;
+        assert_int_equal(pseq_write_probe(w, &pr), PSEQ_OK);
+    }
+    assert_int_equal(pseq_writer_finish(w), PSEQ_OK);
+    pseq_writer_close(&w);
+    free(px);
+    pseq_assemble_options_t ao;
+    memset(&ao, 0, sizeof ao);
+    ao.pixel_type = PSEQ_PIXEL_FLOAT;
+    ao.sync_never = 1;
+    ao.overwrite = 1;
+    ao.width = 128;
+    ao.height = 64;
+    char message[PSEQ_ASSEMBLE_MESSAGE_SIZE];
+    pseq_assemble_report_t rep;
+    if (pseq_assemble(in, out, &ao, &rep, message))
+        fail_msg("%s", message);
+    result_t res;
+    assert_int_equal(pseq_reader_open(&res.r, out, NULL, 0), PSEQ_OK);
+    size_t i;
+    assert_int_equal(pseq_reader_find(res.r, PSEQ_KIND_VOLUME, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME, 0, &i), PSEQ_OK);
+    assert_int_equal(pseq_reader_load(res.r, i, &res.payload), PSEQ_OK);
+    assert_int_equal(pseq_parse_volume(&res.payload, &res.volume), PSEQ_OK);
+    assert_int_equal(res.volume.count, 3);
+    for (uint32_t k = 0; k < 3; k++) {
+        float *rgb = check_slice(&res.volume, k);
+        accuracy_t a;
+        /* Whole sphere: an imported latlong has no blind spot. */
+        double none[4] = { 1, 0, 0, 0 };
+        synth_options_t whole = so;
+        whole.rim_exclude = 1; /* check_accuracy then excludes nothing */
+        check_accuracy(&whole, res.volume.mapping, res.volume.width, res.volume.height, rgb, none, -10, &a);
+        char what[64];
+        snprintf(what, sizeof what, "imported latlong, yaw %.0f°", yaw[k]);
+        expect_accuracy(what, &a, 0.01, 0.03);
+        free(rgb);
+    }
+    release(&res);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -358,6 +508,8 @@ int main(void)
         cmocka_unit_test(test_path_backtrack_and_still),
         cmocka_unit_test(test_in_place_and_reassembly),
         cmocka_unit_test(test_eq2_method),
+        cmocka_unit_test(test_energy_round_trip),
+        cmocka_unit_test(test_imported_latlong),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
