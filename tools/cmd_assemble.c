@@ -7,6 +7,7 @@
 
 #include "assemble.h"
 #include "cli.h"
+#include "image_io.h"
 #include "pseq_mapping.h"
 #include "pseq_pixel.h"
 
@@ -38,6 +39,7 @@ static const char usage[] =
     "  --zstd              compress the probe records (the volume is never compressed)\n"
     "  --force             replace OUT if it exists\n"
     "  --no-sync           skip the fsync before the final rename\n"
+    "  --png FILE          also write up to 8 slices of the volume, tone-mapped, as a PNG\n"
     "  -q, --quiet         no summary on stdout\n";
 
 static void on_progress(void *user, uint64_t done, uint64_t total)
@@ -51,6 +53,63 @@ static void on_warn(void *user, const char *message)
     (void)user;
     cli_progress_done();
     cli_warn("warning: %s", message);
+}
+
+/* Up to 8 slices, evenly spread along the axis, stacked top to bottom and
+ * tone-mapped (Reinhard, L/(1+L), with the mean luminance of the middle
+ * slice at 0.18) into an sRGB PNG for people to look at. */
+static int write_preview(const char *container, const char *png)
+{
+    pseq_reader_t *r = NULL;
+    pseq_payload_t p = { 0 };
+    pseq_volume_t v;
+    size_t i;
+    pseq_result_t rc = pseq_reader_open(&r, container, NULL, 0);
+    if (!rc)
+        rc = pseq_reader_find(r, PSEQ_KIND_VOLUME, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME, 0, &i);
+    if (!rc)
+        rc = pseq_reader_load(r, i, &p);
+    if (!rc)
+        rc = pseq_parse_volume(&p, &v);
+    if (rc) {
+        int status = cli_fail(container, rc, pseq_reader_message(r));
+        pseq_payload_release(r, &p);
+        pseq_reader_close(&r);
+        return status;
+    }
+    uint32_t rows = v.count < 8 ? v.count : 8;
+    size_t slice = (size_t)v.width * v.height;
+    pseq_image_t img = { v.width, v.height * rows, 3, malloc(slice * rows * 3 * sizeof(float)) };
+    if (!img.pixels) {
+        pseq_payload_release(r, &p);
+        pseq_reader_close(&r);
+        cli_error("%s: out of memory", png);
+        return CLI_FAILED;
+    }
+    for (uint32_t k = 0; k < rows; k++) {
+        uint32_t s = rows > 1 ? (uint32_t)((uint64_t)k * (v.count - 1) / (rows - 1)) : 0;
+        pseq_pixels_decode(v.pixel_type, 3, (const uint8_t *)v.pixels + s * pseq_volume_slice_bytes(&v), slice,
+                           img.pixels + k * slice * 3);
+    }
+    double lum = 0;
+    const float *mid = img.pixels + (rows / 2) * slice * 3;
+    for (size_t t = 0; t < slice; t++)
+        lum += 0.2126 * mid[3 * t] + 0.7152 * mid[3 * t + 1] + 0.0722 * mid[3 * t + 2];
+    double scale = lum > 0 ? 0.18 / (lum / slice) : 1;
+    for (size_t t = 0; t < slice * rows * 3; t++) {
+        double x = img.pixels[t] > 0 ? img.pixels[t] * scale : 0;
+        img.pixels[t] = (float)(x / (1 + x));
+    }
+    char message[512];
+    rc = pseq_image_write(png, &img, PSEQ_IMAGE_UINT8, message);
+    free(img.pixels);
+    pseq_payload_release(r, &p);
+    pseq_reader_close(&r);
+    if (rc) {
+        cli_error("%s", message);
+        return CLI_FAILED;
+    }
+    return CLI_OK;
 }
 
 static int parse_size(const char *text, uint32_t *w, uint32_t *h)
@@ -87,7 +146,7 @@ int cmd_assemble(int argc, char **argv)
 {
     pseq_assemble_options_t o;
     memset(&o, 0, sizeof o);
-    const char *paths[2] = { NULL, NULL };
+    const char *paths[2] = { NULL, NULL }, *png = NULL;
     int npaths = 0, quiet = 0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -156,6 +215,9 @@ int cmd_assemble(int argc, char **argv)
             o.overwrite = 1;
         } else if (strcmp(a, "--no-sync") == 0) {
             o.sync_never = 1;
+        } else if (strcmp(a, "--png") == 0 && val) {
+            png = val;
+            i++;
         } else if (strcmp(a, "-q") == 0 || strcmp(a, "--quiet") == 0) {
             quiet = 1;
         } else if (a[0] == '-' && a[1]) {
@@ -181,8 +243,10 @@ int cmd_assemble(int argc, char **argv)
         cli_error("%s", message);
         return CLI_FAILED;
     }
+    const char *out = paths[1] ? paths[1] : paths[0];
+    if (png && write_preview(out, png) != CLI_OK)
+        return CLI_FAILED;
     if (!quiet) {
-        const char *out = paths[1] ? paths[1] : paths[0];
         printf("%s: %llu probes, %llu volume slices, %s %ux%u %s\n", out, (unsigned long long)rep.frames,
                (unsigned long long)rep.slices, pseq_mapping_name(rep.mapping), rep.width, rep.height,
                pseq_pixel_type_name(rep.pixel_type));

@@ -40,9 +40,11 @@ expect_error missing-frame 'frame 1: no raw frame from the blue camera (id 3)' -
 expect_error mismatched-size 'frame 0: red camera: frames are 32x32, its calibration 34x34' --calibration-grow 2
 expect_error beyond-tracking 'frame 2: no tracking for it: time' --frames 3 --tracking-frames 1
 
-# A good run: summary on stdout, a clean file, probes and a volume.
+# A good run: summary on stdout, a clean file, probes and a volume, a PNG.
 "$MAKE_SYNTH" "$tmp/good.pseq" --size 48 --frames 5 || exit 1
-if "$PSEQ" assemble "$tmp/good.pseq" "$tmp/good-out.pseq" > "$tmp/good.out" 2> "$tmp/good.err"; then
+if "$PSEQ" assemble --png "$tmp/good.png" "$tmp/good.pseq" "$tmp/good-out.pseq" > "$tmp/good.out" 2> "$tmp/good.err"
+then
+    head -c 8 "$tmp/good.png" | od -An -c | grep -q 'P   N   G' || bad "good: no PNG preview"
     grep -q '5 probes, 5 volume slices, latlong' "$tmp/good.out" || bad "good: summary: $(cat "$tmp/good.out")"
     grep -q 'deviation from the axis: RMS' "$tmp/good.out" || bad "good: no axis report"
     "$PSEQ" verify -q "$tmp/good-out.pseq" || bad "good: pseq verify fails"
