@@ -59,10 +59,14 @@ static void make_input(const char *path, uint32_t frames)
     }
 }
 
+static uint32_t out_width, out_height; /* 0: assembly's default size */
+
 static int run(const char *in, const char *out, int threads, pseq_assemble_report_t *rep)
 {
     pseq_assemble_options_t o;
     memset(&o, 0, sizeof o);
+    o.width = out_width;
+    o.height = out_height;
     o.threads = threads;
     o.overwrite = 1;
     o.sync_never = 1;
@@ -156,39 +160,47 @@ int main(int argc, char **argv)
     int cores = pseq_cpu_count();
     printf("assembling %u frames of 3 × 512×512 (zstd raw frames) on %d core(s), %d runs each\n", frames, cores, RUNS);
 
-    double fps1[RUNS], fpsn[RUNS], copy_fps[RUNS];
-    pseq_assemble_report_t rep;
-    for (int k = 0; k < RUNS; k++) {
-        if (run(in, out, 1, &rep))
-            return 1;
-        fps1[k] = rep.frames / (rep.frame_seconds - rep.table_seconds);
-        if (run(in, out, cores, &rep))
-            return 1;
-        fpsn[k] = rep.frames / (rep.frame_seconds - rep.table_seconds);
-        /* The baseline: memcpy of the bytes assembly writes per frame (a
-         * probe and a volume slice), in the same run. */
-        size_t bytes = 2 * pseq_pixel_bytes(rep.pixel_type, 3, (uint64_t)rep.width * rep.height);
-        uint8_t *a = malloc(bytes), *b = malloc(bytes);
-        memset(a, 1, bytes);
-        memset(b, 2, bytes);
-        double t0 = now_s();
-        for (uint32_t f = 0; f < frames; f++) {
-            memcpy(f & 1 ? a : b, f & 1 ? b : a, bytes);
-            a[f % bytes] ^= b[(f * 7) % bytes];
+    /* Assembly's default size (as many texels as the sphere has pixels),
+     * then the usual 2:1 latlong of the camera's width. */
+    static const uint32_t sizes[2][2] = { { 0, 0 }, { 512, 256 } };
+    for (int z = 0; z < 2; z++) {
+        out_width = sizes[z][0];
+        out_height = sizes[z][1];
+        double fps1[RUNS], fpsn[RUNS], copy_fps[RUNS];
+        pseq_assemble_report_t rep;
+        for (int k = 0; k < RUNS; k++) {
+            if (run(in, out, 1, &rep))
+                return 1;
+            fps1[k] = rep.frames / (rep.frame_seconds - rep.table_seconds);
+            if (run(in, out, cores, &rep))
+                return 1;
+            fpsn[k] = rep.frames / (rep.frame_seconds - rep.table_seconds);
+            /* The baseline: memcpy of the bytes assembly writes per frame (a
+             * probe and a volume slice), in the same run. */
+            size_t bytes = 2 * pseq_pixel_bytes(rep.pixel_type, 3, (uint64_t)rep.width * rep.height);
+            uint8_t *a = malloc(bytes), *b = malloc(bytes);
+            memset(a, 1, bytes);
+            memset(b, 2, bytes);
+            double t0 = now_s();
+            for (uint32_t f = 0; f < frames; f++) {
+                memcpy(f & 1 ? a : b, f & 1 ? b : a, bytes);
+                a[f % bytes] ^= b[(f * 7) % bytes];
+            }
+            double t = now_s() - t0;
+            copy_fps[k] = frames / t;
+            free(a);
+            free(b);
         }
-        double t = now_s() - t0;
-        copy_fps[k] = frames / t;
-        free(a);
-        free(b);
+        double m1 = median(fps1, RUNS), mn = median(fpsn, RUNS), mc = median(copy_fps, RUNS);
+        printf("output: %s %ux%u %s%s, cube %u², %.1f M table weights (built in %.2f s, once per calibration)\n",
+               rep.mapping == 1 ? "latlong" : "octahedral", rep.width, rep.height, pseq_pixel_type_name(rep.pixel_type),
+               z == 0 ? " (default size)" : "", rep.cube_size, rep.taps / 1e6, rep.table_seconds);
+        printf("  1 thread:   %8.1f frames/s  = %6.2f × real time (25 fps)\n", m1, m1 / 25);
+        printf("  %d threads:  %8.1f frames/s  = %6.2f × real time (25 fps), %.2f × one thread\n", cores, mn, mn / 25,
+               mn / m1);
+        printf("  memcpy of the same output bytes: %.1f frames/s; assembly runs at %.4f × memcpy\n", mc, mn / mc);
     }
-    double m1 = median(fps1, RUNS), mn = median(fpsn, RUNS), mc = median(copy_fps, RUNS);
-    printf("output: %s %ux%u %s, cube %u², %.1f M table weights (built in %.2f s, once per calibration)\n",
-           rep.mapping == 1 ? "latlong" : "octahedral", rep.width, rep.height, pseq_pixel_type_name(rep.pixel_type),
-           rep.cube_size, rep.taps / 1e6, rep.table_seconds);
-    printf("1 thread:   %8.1f frames/s  = %6.2f × real time (25 fps)\n", m1, m1 / 25);
-    printf("%d threads:  %8.1f frames/s  = %6.2f × real time (25 fps), %.2f × one thread\n", cores, mn, mn / 25,
-           mn / m1);
-    printf("memcpy of the same output bytes: %.1f frames/s; assembly runs at %.4f × memcpy\n", mc, mn / mc);
+    out_width = out_height = 0;
 
     long anon_short, hwm_short, anon_long, hwm_long;
     uint32_t n_short = 24, n_long = 96;
