@@ -6,6 +6,7 @@ AM_CXXFLAGS = -std=c++17 $(PSEQ_WARN_CXXFLAGS) $(PSEQ_SAN_FLAGS) $(PTHREAD_CFLAG
 AM_LDFLAGS = $(PSEQ_SAN_FLAGS)
 
 lib_LTLIBRARIES =
+pkglib_LTLIBRARIES =
 noinst_LTLIBRARIES =
 bin_PROGRAMS =
 noinst_PROGRAMS =
@@ -32,6 +33,7 @@ AM_TESTS_ENVIRONMENT = \
 	PSEQ='$(abs_top_builddir)/pseq'; export PSEQ; \
 	top_srcdir='$(abs_top_srcdir)'; export top_srcdir; \
 	top_builddir='$(abs_top_builddir)'; export top_builddir; \
+	PSEQ_MODULE_DIR='$(abs_top_builddir)/capture/.libs'; export PSEQ_MODULE_DIR; \
 	PYTHON3_SYSTEM='$(PYTHON3_SYSTEM)'; export PYTHON3_SYSTEM;
 TEST_EXTENSIONS = .sh
 SH_LOG_COMPILER = $(SHELL)

@@ -1,6 +1,12 @@
 /* image_io.h — reading and writing ordinary image files (EXR, Radiance .hdr,
  * TIFF, PNG, ... anything OpenImageIO handles), for importers, the simulator's
- * environment maps and previews. C++ (OpenImageIO) stays in image_io.cc. */
+ * environment maps and previews.
+ *
+ * OpenImageIO (C++, and some 260 shared libraries) lives in a module,
+ * pseq-oiio.so (image_io_oiio.cc), that image_io.c loads on the first call,
+ * so that commands which never touch an image file start in milliseconds.
+ * The module is found in $PSEQ_MODULE_DIR, next to the running program in a
+ * build tree, or in the installed package library folder. */
 #ifndef PSEQ_IMAGE_IO_H
 #define PSEQ_IMAGE_IO_H
 
@@ -16,28 +22,28 @@ extern "C" {
 /* A float image: `channels` interleaved floats per pixel, rows top first. */
 typedef struct pseq_image {
     uint32_t width, height, channels;
-    float *pixels; /* malloc'd; free with pseq_image_free */
-} pseq_image_t;
+    float *pixels; /* malloc'd; free with pseq_raster_free */
+} pseq_raster_t;
 
 /* Read the first subimage of `path` as float. `want_channels` 0 keeps the
  * file's channels; 3 gives RGB (grey is replicated, alpha dropped). Images
  * wider or taller than `max_side` are refused before any pixel is read.
  * On failure `message` (MESSAGE_SIZE 512) says why, naming the file. */
-pseq_result_t pseq_image_read(const char *path, uint32_t want_channels, uint32_t max_side, pseq_image_t *image,
+pseq_result_t pseq_raster_read(const char *path, uint32_t want_channels, uint32_t max_side, pseq_raster_t *image,
                               char message[512]);
 
-/* Output encodings for pseq_image_write. */
+/* Output encodings for pseq_raster_write. */
 enum {
-    PSEQ_IMAGE_FLOAT = 0, /* 32-bit float (EXR, TIFF, HDR) */
-    PSEQ_IMAGE_HALF = 1,  /* 16-bit half (EXR) */
-    PSEQ_IMAGE_UINT8 = 2  /* 8-bit, values clamped to [0,1] and sRGB-encoded (PNG, JPEG) */
+    PSEQ_RASTER_FLOAT = 0, /* 32-bit float (EXR, TIFF, HDR) */
+    PSEQ_RASTER_HALF = 1,  /* 16-bit half (EXR) */
+    PSEQ_RASTER_UINT8 = 2  /* 8-bit, values clamped to [0,1] and sRGB-encoded (PNG, JPEG) */
 };
 
 /* Write `image` to `path` (format from the extension) via a temporary name
  * and a rename, so the file appears only when complete. */
-pseq_result_t pseq_image_write(const char *path, const pseq_image_t *image, int encoding, char message[512]);
+pseq_result_t pseq_raster_write(const char *path, const pseq_raster_t *image, int encoding, char message[512]);
 
-void pseq_image_free(pseq_image_t *image);
+void pseq_raster_free(pseq_raster_t *image);
 
 #ifdef __cplusplus
 }

@@ -125,7 +125,7 @@ static pseq_result_t check_pixels(const float *px, uint32_t w, uint32_t h, uint3
 }
 
 static pseq_result_t import_one(pseq_writer_t *w, const pseq_import_options_t *o, const struct geometry *g,
-                                const pseq_image_file_t *file, int64_t frame0, const pseq_image_t *img,
+                                const pseq_image_file_t *file, int64_t frame0, const pseq_raster_t *img,
                                 char *message)
 {
     int64_t t = o->start_time_us + llround((double)(file->frame - frame0) * 1e6 / o->fps);
@@ -204,9 +204,9 @@ pseq_result_t pseq_import_sequence(pseq_writer_t *w, const pseq_image_sequence_t
     int64_t frame0 = seq->files[0].frame;
     for (size_t i = 0; i < seq->count && !rc; i++) {
         const pseq_image_file_t *file = &seq->files[i];
-        pseq_image_t img;
+        pseq_raster_t img;
         char why[512];
-        if ((rc = pseq_image_read(file->path, 3, max_side, &img, why))) {
+        if ((rc = pseq_raster_read(file->path, 3, max_side, &img, why))) {
             say(message, rc, "%s", why); /* names the file */
             break;
         }
@@ -223,7 +223,7 @@ pseq_result_t pseq_import_sequence(pseq_writer_t *w, const pseq_image_sequence_t
         }
         if (!rc)
             rc = import_one(w, o, &g, file, frame0, &img, message);
-        pseq_image_free(&img);
+        pseq_raster_free(&img);
         if (!rc && progress)
             progress(user, i + 1, seq->count);
     }

@@ -2,7 +2,7 @@
  * radius, orthographic or perspective) to the orthographic inscribed
  * mirror-ball mapping, with the area-correct resampler of pseq_image.h
  * (spec/conventions.md §3, §4.4, §6). Kept apart from importer.c because
- * pseq_image.h and image_io.h both name a type pseq_image_t. */
+ * it is the one file of the importer that needs the resampler. */
 #include <stdlib.h>
 
 #include "importer.h"

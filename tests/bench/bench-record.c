@@ -65,7 +65,7 @@ static double gauss(void)
 }
 
 /* Radiance of channel c seen at pixel (x, y) of the mirror ball, env turned by `turn` radians. */
-static double ball_radiance(const pseq_image_t *env, int x, int y, int c, double turn)
+static double ball_radiance(const pseq_raster_t *env, int x, int y, int c, double turn)
 {
     double u = (x + 0.5 - W / 2.0) / (H / 2.0), v = -(y + 0.5 - H / 2.0) / (H / 2.0);
     double r2 = u * u + v * v;
@@ -85,7 +85,7 @@ static double ball_radiance(const pseq_image_t *env, int x, int y, int c, double
 }
 
 /* One camera's planes: the highest unsaturated of 8 exposures (the paper's selection). */
-static void expose(const pseq_image_t *env, int camera, double turn, uint8_t *mantissa, uint8_t *exponent)
+static void expose(const pseq_raster_t *env, int camera, double turn, uint8_t *mantissa, uint8_t *exponent)
 {
     const double scale = 4e6; /* DN per radiance unit per second */
     uint8_t row[W];
@@ -212,9 +212,9 @@ int main(int argc, char **argv)
         argv += 2;
     }
     const char *env_path = argc > 1 ? argv[1] : PSEQ_SRCDIR "/tests/capture-io/data/studio-256x128.exr";
-    pseq_image_t env;
+    pseq_raster_t env;
     char message[512];
-    if (pseq_image_read(env_path, 3, 8192, &env, message)) {
+    if (pseq_raster_read(env_path, 3, 8192, &env, message)) {
         fprintf(stderr, "bench-record: %s\n", message);
         return 1;
     }
@@ -225,7 +225,7 @@ int main(int argc, char **argv)
             /* The rig moves: the environment turns a little between frames. */
             expose(&env, c, s * 0.01, planes[s][c], planes[s][c] + W * H);
         }
-    pseq_image_free(&env);
+    pseq_raster_free(&env);
     if (stream_path) {
         FILE *f = fopen(stream_path, "wb");
         if (!f)

@@ -1,7 +1,7 @@
 /* import_fixture.h — synthetic probe images for the importer tests: a smooth
  * analytic environment L(d) point-sampled in any mapping or sphere view.
  * Kept apart from image_io.h (both pseq_image.h and image_io.h name a
- * pseq_image_t). */
+ * pseq_raster_t). */
 #ifndef IMPORT_FIXTURE_H
 #define IMPORT_FIXTURE_H
 

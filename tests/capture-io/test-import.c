@@ -60,8 +60,8 @@ static void write_sequence(const char *name, const float *px, uint32_t w, uint32
     char path[128], message[512];
     for (int i = 0; i < frames; i++) {
         snprintf(path, sizeof path, "%s/%s_%02d.exr", dir, name, 3 + i);
-        pseq_image_t img = { w, h, 3, (float *)px };
-        assert_int_equal(pseq_image_write(path, &img, PSEQ_IMAGE_FLOAT, message), PSEQ_OK);
+        pseq_raster_t img = { w, h, 3, (float *)px };
+        assert_int_equal(pseq_raster_write(path, &img, PSEQ_RASTER_FLOAT, message), PSEQ_OK);
     }
 }
 

@@ -1,6 +1,9 @@
-// image_io.cc — OpenImageIO behind the C header image_io.h. Every entry
-// point catches all exceptions and returns a result code.
+// image_io_oiio.cc — the module pseq-oiio.so: OpenImageIO behind the C
+// functions that image_io.c loads with dlopen (image_io.h). Every entry point
+// catches all exceptions and returns a result code.
 #include "image_io.h"
+
+#define PSEQ_MODULE_EXPORT __attribute__((visibility("default")))
 
 #include <OpenImageIO/imageio.h>
 
@@ -30,8 +33,8 @@ static float srgb_encode(float v)
     return v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1 / 2.4f) - 0.055f;
 }
 
-extern "C" pseq_result_t pseq_image_read(const char *path, uint32_t want_channels, uint32_t max_side,
-                                         pseq_image_t *image, char message[512])
+extern "C" PSEQ_MODULE_EXPORT pseq_result_t pseq_oiio_read(const char *path, uint32_t want_channels, uint32_t max_side,
+                                         pseq_raster_t *image, char message[512])
 {
     try {
         std::memset(image, 0, sizeof *image);
@@ -71,7 +74,7 @@ extern "C" pseq_result_t pseq_image_read(const char *path, uint32_t want_channel
     }
 }
 
-extern "C" pseq_result_t pseq_image_write(const char *path, const pseq_image_t *image, int encoding,
+extern "C" PSEQ_MODULE_EXPORT pseq_result_t pseq_oiio_write(const char *path, const pseq_raster_t *image, int encoding,
                                           char message[512])
 {
     std::string tmp;
@@ -88,16 +91,16 @@ extern "C" pseq_result_t pseq_image_write(const char *path, const pseq_image_t *
         auto out = ImageOutput::create(tmp);
         if (!out)
             return say(message, PSEQ_ERR_UNSUPPORTED, p + ": " + OIIO::geterror());
-        TypeDesc type = encoding == PSEQ_IMAGE_UINT8 ? TypeDesc::UINT8
-                        : encoding == PSEQ_IMAGE_HALF ? TypeDesc::HALF
+        TypeDesc type = encoding == PSEQ_RASTER_UINT8 ? TypeDesc::UINT8
+                        : encoding == PSEQ_RASTER_HALF ? TypeDesc::HALF
                                                       : TypeDesc::FLOAT;
         ImageSpec spec((int)image->width, (int)image->height, (int)image->channels, type);
-        if (encoding == PSEQ_IMAGE_UINT8)
+        if (encoding == PSEQ_RASTER_UINT8)
             spec.attribute("oiio:ColorSpace", "sRGB");
         if (!out->open(tmp, spec))
             return say(message, PSEQ_ERR_IO, p + ": " + out->geterror());
         bool ok;
-        if (encoding == PSEQ_IMAGE_UINT8) {
+        if (encoding == PSEQ_RASTER_UINT8) {
             size_t n = (size_t)image->width * image->height * image->channels;
             std::vector<float> enc(n);
             for (size_t i = 0; i < n; i++)
@@ -128,10 +131,3 @@ extern "C" pseq_result_t pseq_image_write(const char *path, const pseq_image_t *
     }
 }
 
-extern "C" void pseq_image_free(pseq_image_t *image)
-{
-    if (image) {
-        std::free(image->pixels);
-        image->pixels = nullptr;
-    }
-}
