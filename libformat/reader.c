@@ -144,8 +144,8 @@ static int scan_one(void *user, const walk_item_t *item, const uint8_t *payload)
 
 static pseq_result_t open_mapped(pseq_reader_t *r);
 
-pseq_result_t pseq_reader_open(pseq_reader_t **out, const char *path, const pseq_init_t *init,
-                               uint32_t flags)
+/* A new handle named `name` in *out (NULL only when out of memory). */
+static pseq_result_t reader_new(pseq_reader_t **out, const char *name, const pseq_init_t *init, uint32_t flags)
 {
     if (!out)
         return PSEQ_ERR_INVALID_ARGUMENT;
@@ -160,12 +160,21 @@ pseq_result_t pseq_reader_open(pseq_reader_t **out, const char *path, const pseq
     r->ctx = ctx;
     r->flags = flags;
     *out = r;
-    if (!path)
+    if (!name)
         return fail(r, PSEQ_ERR_INVALID_ARGUMENT, "no path");
-    r->path = ctx_strdup(&ctx, path);
+    r->path = ctx_strdup(&ctx, name);
     if (!r->path)
         return fail(r, PSEQ_ERR_OUT_OF_MEMORY, "out of memory");
+    return PSEQ_OK;
+}
 
+pseq_result_t pseq_reader_open(pseq_reader_t **out, const char *path, const pseq_init_t *init,
+                               uint32_t flags)
+{
+    pseq_result_t rc = reader_new(out, path, init, flags);
+    if (rc)
+        return rc;
+    pseq_reader_t *r = *out;
     char msg[MESSAGE_SIZE];
     if ((rc = map_file(path, &r->map, &r->size, msg)))
         return fail_msg(r, rc, msg);
@@ -175,23 +184,11 @@ pseq_result_t pseq_reader_open(pseq_reader_t **out, const char *path, const pseq
 pseq_result_t pseq_reader_open_memory(pseq_reader_t **out, const void *data, size_t size, const pseq_init_t *init,
                                       uint32_t flags)
 {
-    if (!out)
-        return PSEQ_ERR_INVALID_ARGUMENT;
-    *out = NULL;
-    pseq_context_t ctx;
-    pseq_result_t rc = context_init(&ctx, init);
+    pseq_result_t rc = reader_new(out, "(memory)", init, flags);
     if (rc)
         return rc;
-    pseq_reader_t *r = ctx_calloc(&ctx, sizeof *r);
-    if (!r)
-        return PSEQ_ERR_OUT_OF_MEMORY;
-    r->ctx = ctx;
-    r->flags = flags;
+    pseq_reader_t *r = *out;
     r->borrowed = 1;
-    *out = r;
-    r->path = ctx_strdup(&ctx, "(memory)");
-    if (!r->path)
-        return fail(r, PSEQ_ERR_OUT_OF_MEMORY, "out of memory");
     if (!data && size)
         return fail(r, PSEQ_ERR_INVALID_ARGUMENT, "no data");
     r->map = data;
