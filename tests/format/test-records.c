@@ -288,6 +288,30 @@ static void test_streaming_and_copy(void **state)
     free(back);
 }
 
+/* Regression: only small records, then an index big enough to compress
+ * (the streaming encoder's buffer must exist even though the small-record
+ * path made the encoder). */
+static void test_many_small_records(void **state)
+{
+    (void)state;
+    char path[1024];
+    snprintf(path, sizeof path, "%s", fixture_path("small-records.pseq"));
+    pseq_writer_options_t o = PSEQ_WRITER_OPTIONS;
+    o.sync = PSEQ_SYNC_NEVER;
+    pseq_writer_t *w = NULL;
+    assert_int_equal(pseq_writer_open(&w, path, NULL, &o), PSEQ_OK);
+    for (int i = 0; i < 500; i++) {
+        pseq_gap_t g = { 1, PSEQ_GAP_DROPPED, i, 1, i };
+        assert_int_equal(pseq_write_gap(w, &g), PSEQ_OK);
+    }
+    assert_int_equal(pseq_writer_finish(w), PSEQ_OK);
+    pseq_writer_close(&w);
+    pseq_reader_t *r = NULL;
+    assert_int_equal(pseq_reader_open(&r, path, NULL, 0), PSEQ_OK);
+    assert_int_equal(pseq_reader_count(r), 500);
+    pseq_reader_close(&r);
+}
+
 static void test_outputs_appear_only_when_complete(void **state)
 {
     (void)state;
@@ -371,6 +395,7 @@ int main(void)
         cmocka_unit_test(test_round_trip_none),
         cmocka_unit_test(test_scan_without_index),
         cmocka_unit_test(test_streaming_and_copy),
+        cmocka_unit_test(test_many_small_records),
         cmocka_unit_test(test_outputs_appear_only_when_complete),
         cmocka_unit_test(test_bad_arguments),
     };
