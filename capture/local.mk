@@ -8,6 +8,7 @@ libpseq_capture_la_CFLAGS = $(AM_CFLAGS) $(JANSSON_CFLAGS)
 libpseq_capture_la_CXXFLAGS = $(AM_CXXFLAGS) $(OIIO_CFLAGS)
 libpseq_capture_la_LIBADD = $(OIIO_LIBS) $(JANSSON_LIBS)
 CAPTURE_LIBS = libpseq-capture.la $(OIIO_LIBS) $(JANSSON_LIBS)
+include capture/io.mk
 
 # The simulator's scene (spec/sim-scene.md) and the JSON readers it shares
 # with the rig configuration.
@@ -52,7 +53,7 @@ libpseq_capture_la_SOURCES += \
 	capture/sim_container.c
 libpseq_capture_la_CPPFLAGS = $(AM_CPPFLAGS) -DPSEQ_PKGDATADIR='"$(pkgdatadir)"' -DPSEQ_SRCDATADIR='"$(abs_top_srcdir)/data"'
 libpseq_capture_la_LIBADD += $(PTHREAD_LIBS)
-pseq_SOURCES += tools/cmd_capture.h tools/cmd_capture.c tools/cmd_capture_simulate.c
+pseq_SOURCES += tools/cmd_capture_simulate.c
 
 # Data the simulator reads at run time: the default scene and its environment.
 dist_pkgdata_DATA = data/sim-scene.json
