@@ -57,6 +57,8 @@ size_t pseq_sim_session_kv(const pseq_sim_t *sim, const pseq_sim_output_t *out, 
     put(&b, "notes", "Simulated by pseq capture simulate (spec/simulator.md). Calibration records hold the true "
                      "calibration. Probe records flagged ground truth hold the noise-free radiance.");
     /* What the calibration records cannot hold: the simulation's own truth. */
+    put(&b, "sim.raw_frames", "%s",
+        out->raw_frame ? "sent as a raw camera stream (spec/raw-stream.md), not in this file" : "in this file");
     put(&b, "sim.seed", "%llu", (unsigned long long)o->seed);
     put(&b, "sim.frames", "%u", pseq_sim_frame_count(sim));
     put(&b, "sim.frame_time_s", "%.9g", pseq_sim_frame_time(sim));
@@ -123,51 +125,71 @@ static pseq_result_t fail(pseq_writer_t **w, const char *path, pseq_result_t rc,
 pseq_result_t pseq_sim_write_container(pseq_sim_t *sim, const char *path, const pseq_sim_output_t *out,
                                        char message[512])
 {
-    pseq_writer_options_t wo = PSEQ_WRITER_OPTIONS;
-    if (out->zstd_level)
-        wo.zstd_level = out->zstd_level;
-    if (out->overwrite)
-        wo.flags |= PSEQ_WRITE_OVERWRITE;
     pseq_writer_t *w = NULL;
-    pseq_result_t rc = pseq_writer_open(&w, path, NULL, &wo);
-    if (rc)
-        return fail(&w, path, rc, "cannot create", message);
-
+    pseq_result_t rc;
     char kvbuf[16384];
     pseq_kv_t kv[96];
-    size_t n = pseq_sim_session_kv(sim, out, kvbuf, sizeof kvbuf, kv, 96);
-    if ((rc = pseq_write_session(w, kv, n)))
-        return fail(&w, path, rc, "session", message);
+    size_t n;
     const uint32_t cams = pseq_sim_camera_count(sim);
-    for (uint32_t c = 0; c < cams; c++)
-        if ((rc = pseq_write_camera(w, &pseq_sim_camera(sim, c)->camera)))
-            return fail(&w, path, rc, "camera", message);
-    for (uint32_t c = 0; c < cams; c++)
-        if ((rc = pseq_write_calibration(w, &pseq_sim_camera(sim, c)->calibration)))
-            return fail(&w, path, rc, "calibration", message);
+    if (!path && !out->raw_frame) {
+        snprintf(message, 512, "nowhere to write to");
+        return PSEQ_ERR_INVALID_ARGUMENT;
+    }
+    if (path) {
+        pseq_writer_options_t wo = PSEQ_WRITER_OPTIONS;
+        if (out->zstd_level)
+            wo.zstd_level = out->zstd_level;
+        if (out->no_compress)
+            wo.codec = PSEQ_CODEC_NONE;
+        if (out->overwrite)
+            wo.flags |= PSEQ_WRITE_OVERWRITE;
+        if ((rc = pseq_writer_open(&w, path, NULL, &wo)))
+            return fail(&w, path, rc, "cannot create", message);
+        n = pseq_sim_session_kv(sim, out, kvbuf, sizeof kvbuf, kv, 96);
+        if ((rc = pseq_write_session(w, kv, n)))
+            return fail(&w, path, rc, "session", message);
+        for (uint32_t c = 0; c < cams; c++)
+            if ((rc = pseq_write_camera(w, &pseq_sim_camera(sim, c)->camera)))
+                return fail(&w, path, rc, "camera", message);
+        for (uint32_t c = 0; c < cams; c++)
+            if ((rc = pseq_write_calibration(w, &pseq_sim_camera(sim, c)->calibration)))
+                return fail(&w, path, rc, "calibration", message);
+    }
 
     const pseq_sim_options_t *o = pseq_sim_options(sim);
     const uint32_t frames = pseq_sim_frame_count(sim);
     for (uint32_t f = 0; f < frames; f++) {
         pseq_sim_frame_t *fr;
-        if ((rc = pseq_sim_frame(sim, f, &fr)))
-            return fail(&w, path, rc, "simulation", message);
-        if (fr->tracking_count && (rc = pseq_write_tracking(w, fr->tracking, fr->tracking_count)))
+        if ((rc = pseq_sim_frame(sim, f, &fr))) {
+            snprintf(message, 512, "frame %u: %s", f, pseq_strerror(rc));
+            pseq_writer_close(&w);
+            return rc;
+        }
+        if (w && fr->tracking_count && (rc = pseq_write_tracking(w, fr->tracking, fr->tracking_count)))
             return fail(&w, path, rc, "tracking", message);
         for (uint32_t c = 0; c < cams; c++) {
-            if ((rc = pseq_write_raw_frame(w, &fr->raw[c])))
+            if (out->raw_frame) {
+                if ((rc = out->raw_frame(out->raw_user, &fr->raw[c], pseq_sim_camera(sim, c)->camera.band,
+                                         message))) {
+                    pseq_writer_close(&w);
+                    return rc;
+                }
+            } else if ((rc = pseq_write_raw_frame(w, &fr->raw[c]))) {
                 return fail(&w, path, rc, "raw frame", message);
-            if (o->stacks && (rc = pseq_write_exposure_stack(w, &fr->stack[c])))
+            }
+            if (w && o->stacks && (rc = pseq_write_exposure_stack(w, &fr->stack[c])))
                 return fail(&w, path, rc, "exposure stack", message);
         }
-        if (o->truth_latlong && (rc = pseq_write_probe(w, &fr->truth_latlong)))
+        if (w && o->truth_latlong && (rc = pseq_write_probe(w, &fr->truth_latlong)))
             return fail(&w, path, rc, "truth probe", message);
-        for (uint32_t c = 0; o->truth_sensor && c < cams; c++)
+        for (uint32_t c = 0; w && o->truth_sensor && c < cams; c++)
             if ((rc = pseq_write_probe(w, &fr->truth_sensor[c])))
                 return fail(&w, path, rc, "truth probe", message);
         if (out->progress)
             out->progress(out->user, f + 1, frames);
     }
+    if (!w)
+        return PSEQ_OK;
     n = pseq_sim_provenance_kv(sim, out, kvbuf, sizeof kvbuf, kv, 96);
     if ((rc = pseq_write_provenance(w, kv, n)))
         return fail(&w, path, rc, "provenance", message);

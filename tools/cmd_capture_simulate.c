@@ -2,14 +2,18 @@
  * light probe records moving through a synthetic scene, as a container
  * with the true calibration and noise-free ground truth
  * (capture/simulate.h, spec/simulator.md). */
+#include <errno.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "cli.h"
 #include "cmd_capture.h"
 #include "data_path.h"
+#include "raw_stream.h"
 #include "rig.h"
 #include "scene.h"
 #include "sim_container.h"
@@ -17,6 +21,7 @@
 
 static const char usage[] =
     "usage: pseq capture simulate [OPTIONS] OUT.pseq\n"
+    "       pseq capture simulate --stream [--pace] [OPTIONS] [OUT.pseq] | pseq capture record ...\n"
     "\n"
     "Simulate the real-time light probe (three cameras, a mirror sphere, the\n"
     "paper's HDR sensor) moving along a path through a synthetic scene, and write\n"
@@ -50,12 +55,17 @@ static const char usage[] =
     "  --truth-size WxH      latlong truth size (sensor width x width/2)\n"
     "  --threads N           worker threads (all CPUs)\n"
     "  --level N             zstd level of the records (1)\n"
+    "  --no-compress         store records uncompressed\n"
+    "  --stream              write the raw frames to standard output as the camera\n"
+    "                        hosts' stream (spec/raw-stream.md) instead; OUT, if given,\n"
+    "                        gets everything else (calibration, tracking, truth)\n"
+    "  --pace                with --stream: emit frames at the capture's frame rate\n"
     "  --force               replace OUT if it exists\n"
     "  -q, --quiet           no progress or summary\n";
 
 typedef struct cli_opts {
     const char *out, *scene, *rig;
-    int quiet, force;
+    int quiet, force, stream, pace, no_compress;
     long long level;
     uint32_t width, height;
     int view; /* -1: the rig's */
@@ -121,6 +131,18 @@ static int parse(int argc, char **argv, cli_opts_t *c, pseq_sim_options_t *o)
         }
         if (strcmp(a, "--stacks") == 0) {
             o->stacks = 1;
+            continue;
+        }
+        if (strcmp(a, "--stream") == 0) {
+            c->stream = 1;
+            continue;
+        }
+        if (strcmp(a, "--pace") == 0) {
+            c->pace = 1;
+            continue;
+        }
+        if (strcmp(a, "--no-compress") == 0) {
+            c->no_compress = 1;
             continue;
         }
         if (a[0] != '-' || !a[1]) {
@@ -194,9 +216,37 @@ static int parse(int argc, char **argv, cli_opts_t *c, pseq_sim_options_t *o)
         if (bad)
             return CLI_USAGE;
     }
-    if (!c->out)
+    if (!c->out && !c->stream)
         return cli_usage_error("no OUT file given");
+    if (c->pace && !c->stream)
+        return cli_usage_error("--pace goes with --stream");
+    if (c->stream && isatty(STDOUT_FILENO))
+        return cli_usage_error("--stream writes binary frames: redirect standard output to a file or a pipe");
     return 0;
+}
+
+/* --stream: each raw frame to standard output, optionally at the capture's
+ * own pace (frame f leaves at start + f·T_f). */
+typedef struct stream_state {
+    double frame_s;
+    int pace;
+    struct timespec start;
+} stream_state_t;
+
+static pseq_result_t stream_frame(void *user, const pseq_raw_frame_t *f, uint32_t band, char *message)
+{
+    stream_state_t *st = user;
+    if (st->pace) {
+        double at = st->start.tv_sec + 1e-9 * st->start.tv_nsec + f->frame * st->frame_s;
+        struct timespec t = { (time_t)at, (long)((at - (time_t)at) * 1e9) };
+        while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &t, NULL) == EINTR)
+            ;
+    }
+    pseq_result_t rc = pseq_raw_stream_write(STDOUT_FILENO, f, band);
+    if (rc)
+        snprintf(message, 512, "standard output: frame %lld of camera %u: %s", (long long)f->frame, f->camera,
+                 errno == EPIPE ? "the reader went away" : strerror(errno));
+    return rc;
 }
 
 int cmd_capture_simulate(int argc, char **argv)
@@ -251,7 +301,16 @@ int cmd_capture_simulate(int argc, char **argv)
     }
     char command[4096];
     join_args(argc, argv, command, sizeof command);
-    pseq_sim_output_t out = { scene_path, c.rig, command, (int)c.level, c.force, progress, &c.quiet };
+    pseq_sim_output_t out = { .scene_path = scene_path, .rig_path = c.rig, .command = command,
+                              .zstd_level = (int)c.level, .overwrite = c.force, .no_compress = c.no_compress,
+                              .progress = progress, .user = &c.quiet };
+    stream_state_t st = { pseq_sim_frame_time(sim), c.pace, { 0, 0 } };
+    if (c.stream) {
+        signal(SIGPIPE, SIG_IGN); /* a reader that goes away is an error to report, not a death */
+        clock_gettime(CLOCK_MONOTONIC, &st.start);
+        out.raw_frame = stream_frame;
+        out.raw_user = &st;
+    }
     struct timespec t0, t1;
     clock_gettime(CLOCK_MONOTONIC, &t0);
     res = pseq_sim_write_container(sim, c.out, &out, msg);
@@ -263,7 +322,8 @@ int cmd_capture_simulate(int argc, char **argv)
     } else if (!c.quiet) {
         double secs = (t1.tv_sec - t0.tv_sec) + 1e-9 * (t1.tv_nsec - t0.tv_nsec);
         uint32_t frames = pseq_sim_frame_count(sim);
-        fprintf(stderr, "%s: %u frames of %u x %ux%u in %.2f s (%.1f frames/s), %.4g fps capture, %.4g m\n", c.out,
+        fprintf(stderr, "%s: %u frames of %u x %ux%u in %.2f s (%.1f frames/s), %.4g fps capture, %.4g m\n",
+                c.out ? c.out : "standard output",
                 frames, rig.camera_count, rig.sensor.width, rig.sensor.height, secs, frames / secs,
                 1.0 / pseq_sim_frame_time(sim), pseq_sim_motion(sim)->length_m);
     }

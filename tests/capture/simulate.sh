@@ -34,6 +34,26 @@ cmp -s "$tmp/a.rec" "$tmp/b.rec" || fail "records differ between 1 and 2 threads
 records "$tmp/a.pseq" 4 > "$tmp/a.raw" && records "$tmp/c.pseq" 4 > "$tmp/c.raw" || fail "listing raw frames"
 cmp -s "$tmp/a.raw" "$tmp/c.raw" && fail "seed 7 gave the same raw frames"
 
+# --stream: the raw frames as the camera hosts' stream; recorded, they are the
+# same records as the simulator writes itself (uncompressed, to compare
+# payloads). The side file gets the rest: calibration, tracking, truth.
+raw="--size 32 --frames 3 --supersample 1 -q --no-compress"
+"$PSEQ" capture simulate $raw --stream "$tmp/side.pseq" > "$tmp/stream.bin" || fail "--stream exited $?"
+"$PSEQ" capture record "$tmp/rec.pseq" --from "$tmp/stream.bin" --calibration "$tmp/side.pseq" --no-compress \
+    > /dev/null 2>&1 || fail "recording the stream"
+"$PSEQ" capture simulate $raw "$tmp/direct.pseq" || fail "simulate --no-compress"
+records "$tmp/rec.pseq" 4 > "$tmp/rec.raw" && records "$tmp/direct.pseq" 4 > "$tmp/direct.raw" || fail "listing"
+[ "$(wc -l < "$tmp/rec.raw")" = 9 ] || fail "recorded $(wc -l < "$tmp/rec.raw") raw frames, wanted 9"
+cmp -s "$tmp/rec.raw" "$tmp/direct.raw" || fail "streamed raw frames differ from the simulator's own"
+records "$tmp/side.pseq" 4 | grep -q . && fail "the side file holds raw frames"
+records "$tmp/side.pseq" 3 | wc -l | grep -q '^3$' || fail "the side file lacks the calibration"
+# Through a pipe, paced at the capture's 25.9 fps: 3 frames take at least 2 frame times.
+t0=$(date +%s%N)
+"$PSEQ" capture simulate $raw --stream --pace | "$PSEQ" capture record "$tmp/piped.pseq" > /dev/null 2>&1 || fail "pipe"
+t1=$(date +%s%N)
+[ $(( (t1 - t0) / 1000000 )) -ge 77 ] || fail "--pace: 3 frames in $(( (t1 - t0) / 1000000 )) ms"
+"$PSEQ" verify "$tmp/piped.pseq" > /dev/null || fail "verify the piped recording"
+
 # Bad input: one line, exit status, no output left.
 expect() { # status, pattern, output, command...
     st=$1; pat=$2; out=$3; shift 3
@@ -50,6 +70,7 @@ expect 2 "--frames: 'abc' is not a whole number" "$tmp/x.pseq" "$PSEQ" capture s
 expect 2 "--supersample: '0' is not a whole number from 1 to 16" "$tmp/x.pseq" "$PSEQ" capture simulate --supersample 0 "$tmp/x.pseq"
 expect 2 "--view: 'fisheye'" "$tmp/x.pseq" "$PSEQ" capture simulate --view fisheye "$tmp/x.pseq"
 expect 2 "no OUT file given" "$tmp/x.pseq" "$PSEQ" capture simulate --frames 2
+expect 2 "--pace goes with --stream" "$tmp/x.pseq" "$PSEQ" capture simulate --pace "$tmp/x.pseq"
 expect 2 "at most .* frames per second" "$tmp/x.pseq" "$PSEQ" capture simulate $small --fps 500 "$tmp/x.pseq"
 expect 1 "$tmp/none.json: No such file" "$tmp/x.pseq" "$PSEQ" capture simulate --scene "$tmp/none.json" "$tmp/x.pseq"
 cat > "$tmp/noexr.json" <<'J'

@@ -331,7 +331,7 @@ static void container(void **state)
     base_options(&o);
     o.stacks = 1;
     pseq_sim_t *s = make(&rig, &o);
-    pseq_sim_output_t out = { "scene.json", NULL, "test", 0, 0, NULL, NULL };
+    pseq_sim_output_t out = { .scene_path = "scene.json", .command = "test" };
     char m[512];
     assert_int_equal(pseq_sim_write_container(s, path, &out, m), PSEQ_OK);
     pseq_verify_report_t rep;
