@@ -20,6 +20,9 @@
 
 #define TAG_NOISE (1ull << 63) /* frame noise streams: (seed, TAG_NOISE | frame, camera, pixel) */
 #define MAX_THREADS 64
+#define MAX_EMITTERS 8
+#define EMITTER_DENSITY 128 /* samples per pixel width where a lamp may be */
+#define EMITTER_MARGIN 0.25 /* pixels (or texels) of room around a lamp's image */
 
 struct pseq_sim {
     pseq_rig_t rig;
@@ -35,6 +38,9 @@ struct pseq_sim {
     pseq_exposure_t *exposures[PSEQ_RIG_MAX_CAMERAS];
     float *dark[PSEQ_RIG_MAX_CAMERAS], *flat[PSEQ_RIG_MAX_CAMERAS];
     pseq_sphere_view_t views[PSEQ_RIG_MAX_CAMERAS];
+    pseq_sphere_view_t whole_views[PSEQ_RIG_MAX_CAMERAS]; /* the same without rim exclusion */
+    pseq_scene_emitter_t emitters[MAX_EMITTERS];
+    uint32_t emitter_count;
     /* per-frame buffers */
     uint8_t *mantissa[PSEQ_RIG_MAX_CAMERAS], *exponent[PSEQ_RIG_MAX_CAMERAS], *stack[PSEQ_RIG_MAX_CAMERAS];
     float *truth[PSEQ_RIG_MAX_CAMERAS], *latlong;
@@ -80,16 +86,163 @@ static double frame_mid_time(const pseq_sim_t *s, uint32_t f)
     return f * s->frame_s + 0.5 * s->rig.sensor.height * s->row_s + 0.5 * s->integration_s;
 }
 
+/* ---- integrating a pixel ---- */
+
+/* The radiance seen at image point (x, y) (pixel or texel units) into out[3]. */
+typedef void (*sample_fn)(const void *ctx, double x, double y, double out[3]);
+
+/* The mean over the pixel square [x, x+1]×[y, y+1] of an n×n grid of
+ * samples, except inside `rect` (x0, x1, y0, y1; NULL for none): that part
+ * is sampled at EMITTER_DENSITY points per pixel width and weighted by its
+ * area, and the grid points outside it stand for the rest (a finer grid if
+ * none falls outside). The lamp is far smaller than a pixel: s×s samples
+ * would catch it in 0, 1 or 2 of them (spec/simulator.md §1). */
+static void pixel_mean(sample_fn f, const void *ctx, double x, double y, uint32_t n, const double *rect,
+                       double out[3])
+{
+    double r[4] = { 0, 0, 0, 0 }, in[3] = { 0, 0, 0 }, area = 0, v[3];
+    if (rect) {
+        r[0] = fmax(rect[0], x);
+        r[1] = fmin(rect[1], x + 1);
+        r[2] = fmax(rect[2], y);
+        r[3] = fmin(rect[3], y + 1);
+        if (r[1] > r[0] && r[3] > r[2])
+            area = (r[1] - r[0]) * (r[3] - r[2]);
+    }
+    if (area > 0) {
+        uint32_t nx = (uint32_t)ceil((r[1] - r[0]) * EMITTER_DENSITY), ny = (uint32_t)ceil((r[3] - r[2]) * EMITTER_DENSITY);
+        for (uint32_t j = 0; j < ny; j++)
+            for (uint32_t i = 0; i < nx; i++) {
+                f(ctx, r[0] + (i + 0.5) * (r[1] - r[0]) / nx, r[2] + (j + 0.5) * (r[3] - r[2]) / ny, v);
+                for (int k = 0; k < 3; k++)
+                    in[k] += v[k];
+            }
+        for (int k = 0; k < 3; k++)
+            in[k] /= (double)nx * ny;
+    }
+    double rest[3] = { 0, 0, 0 };
+    if (area < 1 - 1e-12) {
+        uint32_t count = 0;
+        for (uint32_t g = n; count == 0 && g <= 64; g *= 2)
+            for (uint32_t j = 0; j < g; j++)
+                for (uint32_t i = 0; i < g; i++) {
+                    double px = x + (i + 0.5) / g, py = y + (j + 0.5) / g;
+                    if (area > 0 && px >= r[0] && px < r[1] && py >= r[2] && py < r[3])
+                        continue;
+                    f(ctx, px, py, v);
+                    for (int k = 0; k < 3; k++)
+                        rest[k] += v[k];
+                    count++;
+                }
+        for (int k = 0; k < 3; k++)
+            rest[k] /= count;
+    }
+    for (int k = 0; k < 3; k++)
+        out[k] = area * in[k] + (1 - area) * rest[k];
+}
+
+/* Grow box (x0, x1, y0, y1) to hold (x, y). */
+static void box_add(double box[4], double x, double y)
+{
+    box[0] = fmin(box[0], x);
+    box[1] = fmax(box[1], x);
+    box[2] = fmin(box[2], y);
+    box[3] = fmax(box[3], y);
+}
+
+static void box_widen(double box[4], double margin)
+{
+    box[0] -= margin;
+    box[1] += margin;
+    box[2] -= margin;
+    box[3] += margin;
+}
+
+/* Corner k of emitter e (0 its centre, 1..4 its corners). */
+static void emitter_point(const pseq_scene_emitter_t *e, int k, double x[3])
+{
+    double su = k == 0 ? 0 : (k & 1 ? 1 : -1), sv = k == 0 ? 0 : (k & 2 ? 1 : -1);
+    for (int i = 0; i < 3; i++)
+        x[i] = e->center[i] + su * e->half_u[i] + sv * e->half_v[i];
+}
+
 /* ---- one row of one camera ---- */
+
+typedef struct camera_sampler {
+    const pseq_sim_t *s;
+    const pseq_sphere_view_t *view;
+    double p[3], qt[4]; /* the rig's position and camera → world rotation for this row */
+    uint32_t band;
+} camera_sampler_t;
+
+static void camera_sample(const void *ctx, double px, double py, double out[3])
+{
+    const camera_sampler_t *cs = ctx;
+    sphere_ray_t ray;
+    sphere_optics_ray(cs->view, px, py, &ray);
+    double o[3], d[3];
+    pseq_quat_rotate(cs->qt, ray.origin, o);
+    pseq_quat_rotate(cs->qt, ray.direction, d);
+    for (int k = 0; k < 3; k++)
+        o[k] += cs->p[k];
+    float rgb[3];
+    pseq_scene_radiance(cs->s->scene, o, d, rgb);
+    out[0] = band_value(cs->band, rgb);
+    out[1] = out[2] = 0;
+}
+
+/* The image box of emitter e in camera view `view` at pose (p, qt): its
+ * centre's and corners' image points, each reflected from the sphere point
+ * that sends it to the camera (fixed-point steps for the parallax across
+ * the sphere). 0 if none is seen. */
+static int emitter_image_box(const pseq_sphere_view_t *view, const pseq_scene_emitter_t *e, const double p[3],
+                             const double qt[4], double box[4])
+{
+    double qi[4];
+    pseq_quat_conjugate(qt, qi);
+    box[0] = box[2] = INFINITY;
+    box[1] = box[3] = -INFINITY;
+    int seen = 0;
+    for (int k = 0; k < 5; k++) {
+        double x[3], pc[3] = { 0, 0, 0 }, dc[3];
+        emitter_point(e, k, x);
+        int ok = 1;
+        for (int it = 0; it < 3 && ok; it++) {
+            double pw[3], w[3];
+            pseq_quat_rotate(qt, pc, pw);
+            for (int i = 0; i < 3; i++)
+                w[i] = x[i] - (p[i] + pw[i]);
+            pseq_quat_rotate(qi, w, dc);
+            ok = it == 2 || sphere_optics_point(view, dc, pc);
+        }
+        double px, py;
+        if (ok && pseq_sphere_view_position(view, dc, &px, &py)) {
+            box_add(box, px, py);
+            seen = 1;
+        }
+    }
+    box_widen(box, EMITTER_MARGIN);
+    return seen;
+}
+
 static void camera_row(pseq_sim_t *s, uint32_t c, uint32_t y)
 {
     const pseq_sensor_config_t *sc = &s->rig.sensor;
     const pseq_rig_camera_t *cam = &s->rig.cameras[c];
     const uint32_t w = sc->width, n = sc->readout_count, ss = s->opt.supersample;
     const size_t plane = (size_t)w * sc->height;
-    double p[3], q[4], qt[4];
-    sim_motion_pose(&s->motion, row_time(s, s->cur, y + 0.5), p, q, NULL);
-    pseq_quat_mul(q, cam->rotation, qt); /* camera frame → rig → world */
+    camera_sampler_t cs = { s, &s->views[c], { 0 }, { 0 }, cam->band };
+    double q[4];
+    sim_motion_pose(&s->motion, row_time(s, s->cur, y + 0.5), cs.p, q, NULL);
+    pseq_quat_mul(q, cam->rotation, cs.qt); /* camera frame → rig → world */
+    /* The lamps this row may see, as one box (they rarely share a row). */
+    double box[4] = { INFINITY, -INFINITY, INFINITY, -INFINITY }, eb[4];
+    for (uint32_t k = 0; k < s->emitter_count; k++)
+        if (emitter_image_box(&s->whole_views[c], &s->emitters[k], cs.p, cs.qt, eb) && y + 1 > eb[2] && y < eb[3]) {
+            box_add(box, eb[0], eb[2]);
+            box_add(box, eb[1], eb[3]);
+        }
+    const int has_box = box[1] > box[0];
     uint8_t exps[32768];
     const pseq_sphere_view_t *view = &s->views[c];
     for (uint32_t x = 0; x < w; x++) {
@@ -97,22 +250,10 @@ static void camera_row(pseq_sim_t *s, uint32_t c, uint32_t y)
          * background behind it: one ray at its centre is enough there. */
         double dx = fabs(x + 0.5 - view->center_px[0]), dy = fabs(y + 0.5 - view->center_px[1]);
         double gap = hypot(dx > 0.5 ? dx - 0.5 : 0, dy > 0.5 ? dy - 0.5 : 0);
-        const uint32_t n_ss = gap > view->radius_px ? 1 : ss;
-        double sum = 0;
-        for (uint32_t j = 0; j < n_ss; j++)
-            for (uint32_t i = 0; i < n_ss; i++) {
-                sphere_ray_t ray;
-                sphere_optics_ray(view, x + (i + 0.5) / n_ss, y + (j + 0.5) / n_ss, &ray);
-                double o[3], d[3];
-                pseq_quat_rotate(qt, ray.origin, o);
-                pseq_quat_rotate(qt, ray.direction, d);
-                for (int k = 0; k < 3; k++)
-                    o[k] += p[k];
-                float rgb[3];
-                pseq_scene_radiance(s->scene, o, d, rgb);
-                sum += band_value(cam->band, rgb);
-            }
-        double radiance = sum / (n_ss * n_ss);
+        int outside = gap > view->radius_px;
+        double mean[3];
+        pixel_mean(camera_sample, &cs, x, y, outside ? 1 : ss, has_box && !outside ? box : NULL, mean);
+        double radiance = mean[0];
         size_t i = (size_t)y * w + x;
         if (s->truth[c])
             s->truth[c][i] = (float)radiance;
@@ -129,36 +270,109 @@ static void camera_row(pseq_sim_t *s, uint32_t c, uint32_t y)
 }
 
 /* ---- one row of the latlong truth ---- */
+
+typedef struct truth_sampler {
+    const pseq_sim_t *s;
+    double p[3], q[4]; /* the frame's mid-time pose */
+} truth_sampler_t;
+
+/* The world point of the sphere that reflects world direction w into the
+ * reference camera; the blind spot behind the sphere uses its centre. */
+static void reflection_point(const pseq_sim_t *s, const double p[3], const double q[4], const double w[3],
+                             double o[3])
+{
+    const uint32_t ref = s->rig.reference_camera;
+    const double *qr = s->rig.cameras[ref].rotation;
+    double qi[4], qri[4], dr[3], dc[3], pc[3] = { 0, 0, 0 };
+    pseq_quat_conjugate(q, qi);
+    pseq_quat_conjugate(qr, qri);
+    pseq_quat_rotate(qi, w, dr);
+    pseq_quat_rotate(qri, dr, dc);
+    sphere_optics_point(&s->views[ref], dc, pc);
+    pseq_quat_rotate(qr, pc, o);
+    pseq_quat_rotate(q, o, o);
+    for (int k = 0; k < 3; k++)
+        o[k] += p[k];
+}
+
+static void truth_sample(const void *ctx, double tx, double ty, double out[3])
+{
+    const truth_sampler_t *ts = ctx;
+    double w[3], o[3];
+    pseq_mapping_direction(PSEQ_MAP_LATLONG, tx / ts->s->truth_w, ty / ts->s->truth_h, w);
+    reflection_point(ts->s, ts->p, ts->q, w, o);
+    float rgb[3];
+    pseq_scene_radiance(ts->s->scene, o, w, rgb);
+    for (int k = 0; k < 3; k++)
+        out[k] = rgb[k];
+}
+
+/* The texel box of emitter e in the latlong truth: its points' directions
+ * from the sphere points that reflect them, in texel units, x unwrapped
+ * about the centre's (the whole width round a pole). */
+static int emitter_texel_box(const pseq_sim_t *s, const truth_sampler_t *ts, const pseq_scene_emitter_t *e,
+                             double box[4])
+{
+    box[0] = box[2] = INFINITY;
+    box[1] = box[3] = -INFINITY;
+    double cx = 0;
+    for (int k = 0; k < 5; k++) {
+        double x[3], w[3], o[3] = { ts->p[0], ts->p[1], ts->p[2] }, u, v;
+        emitter_point(e, k, x);
+        for (int it = 0; it < 3; it++) {
+            for (int i = 0; i < 3; i++)
+                w[i] = x[i] - o[i];
+            if (it < 2)
+                reflection_point(s, ts->p, ts->q, w, o);
+        }
+        pseq_mapping_position(PSEQ_MAP_LATLONG, w, &u, &v);
+        double tx = u * s->truth_w, ty = v * s->truth_h;
+        if (k == 0)
+            cx = tx;
+        else if (tx - cx > 0.5 * s->truth_w)
+            tx -= s->truth_w;
+        else if (cx - tx > 0.5 * s->truth_w)
+            tx += s->truth_w;
+        box_add(box, tx, ty);
+    }
+    box_widen(box, EMITTER_MARGIN);
+    if (box[1] - box[0] > 0.5 * s->truth_w) { /* around a pole */
+        box[0] = 0;
+        box[1] = s->truth_w;
+    }
+    return 1;
+}
+
 static void truth_row(pseq_sim_t *s, uint32_t y)
 {
-    const uint32_t ref = s->rig.reference_camera, ss = s->opt.supersample, tw = s->truth_w, th = s->truth_h;
-    double p[3], q[4], qi[4], qr[4], qri[4];
-    sim_motion_pose(&s->motion, frame_mid_time(s, s->cur), p, q, NULL);
-    pseq_quat_conjugate(q, qi);
-    memcpy(qr, s->rig.cameras[ref].rotation, sizeof qr);
-    pseq_quat_conjugate(qr, qri);
+    const uint32_t ss = s->opt.supersample, tw = s->truth_w;
+    truth_sampler_t ts = { s, { 0 }, { 0 } };
+    sim_motion_pose(&s->motion, frame_mid_time(s, s->cur), ts.p, ts.q, NULL);
+    double boxes[MAX_EMITTERS][4];
+    uint32_t nbox = 0;
+    for (uint32_t k = 0; k < s->emitter_count; k++)
+        if (emitter_texel_box(s, &ts, &s->emitters[k], boxes[nbox]) && y + 1 > boxes[nbox][2] && y < boxes[nbox][3])
+            nbox++;
     for (uint32_t x = 0; x < tw; x++) {
-        double acc[3] = { 0, 0, 0 };
-        for (uint32_t j = 0; j < ss; j++)
-            for (uint32_t i = 0; i < ss; i++) {
-                double w[3], dr[3], dc[3], pc[3] = { 0, 0, 0 }, o[3];
-                pseq_mapping_direction(PSEQ_MAP_LATLONG, (x + (i + 0.5) / ss) / tw, (y + (j + 0.5) / ss) / th, w);
-                /* The sphere point that reflects w into the reference
-                 * camera; the blind spot behind the sphere uses its centre. */
-                pseq_quat_rotate(qi, w, dr);
-                pseq_quat_rotate(qri, dr, dc);
-                sphere_optics_point(&s->views[ref], dc, pc);
-                pseq_quat_rotate(qr, pc, o);
-                pseq_quat_rotate(q, o, o);
-                for (int k = 0; k < 3; k++)
-                    o[k] += p[k];
-                float rgb[3];
-                pseq_scene_radiance(s->scene, o, w, rgb);
-                for (int k = 0; k < 3; k++)
-                    acc[k] += rgb[k];
+        /* The first lamp box over this texel, shifted by a turn if it
+         * straddles the seam. */
+        const double *rect = NULL;
+        double shifted[4];
+        for (uint32_t k = 0; k < nbox && !rect; k++)
+            for (int turn = -1; turn <= 1 && !rect; turn++) {
+                double x0 = boxes[k][0] + turn * (double)tw, x1 = boxes[k][1] + turn * (double)tw;
+                if (x + 1 > x0 && x < x1) {
+                    shifted[0] = x0;
+                    shifted[1] = x1;
+                    shifted[2] = boxes[k][2];
+                    shifted[3] = boxes[k][3];
+                    rect = shifted;
+                }
             }
+        double mean[3];
+        pixel_mean(truth_sample, &ts, x, y, ss, rect, mean);
         for (int k = 0; k < 3; k++)
-            s->latlong[3 * ((size_t)y * tw + x) + k] = (float)(acc[k] / (ss * ss));
+            s->latlong[3 * ((size_t)y * tw + x) + k] = (float)mean[k];
     }
 }
 
@@ -373,6 +587,11 @@ pseq_result_t pseq_sim_create(const pseq_rig_t *rig, const pseq_scene_t *scene, 
     sim_motion_init(&s->motion, start, end, frame_mid_time(s, 0), (s->frames - 1) * s->frame_s,
                     opt->speed_variation, opt->roll_deg);
 
+    s->emitter_count = (uint32_t)pseq_scene_emitter_count(scene);
+    if (s->emitter_count > MAX_EMITTERS)
+        s->emitter_count = MAX_EMITTERS; /* the rest are imaged with plain supersampling */
+    for (uint32_t k = 0; k < s->emitter_count; k++)
+        pseq_scene_get_emitter(scene, k, &s->emitters[k]);
     s->truth_w = opt->truth_width ? opt->truth_width : sc->width;
     s->truth_h = opt->truth_height ? opt->truth_height : (s->truth_w + 1) / 2;
     const size_t plane = (size_t)sc->width * sc->height;
@@ -401,6 +620,8 @@ pseq_result_t pseq_sim_create(const pseq_rig_t *rig, const pseq_scene_t *scene, 
             s->exposures[c][j] = (pseq_exposure_t){ sc->readouts[j].time_s, sc->readouts[j].gain,
                                                     pseq_sensor_k(sc, rc->sensitivity, j) };
         pseq_rig_sphere_view(rig, c, &s->views[c]);
+        s->whole_views[c] = s->views[c];
+        s->whole_views[c].rim_exclude = 0;
         pseq_sim_camera_t *sc_out = &s->cams[c];
         sc_out->camera = (pseq_camera_t){ c, rc->band, sc->width, sc->height, sc->bits, sc->readout_count, { 0 } };
         snprintf(sc_out->camera.name, sizeof sc_out->camera.name, "%s", rc->name);

@@ -204,6 +204,8 @@ static void latlong_truth(void **state)
         pseq_quat_conjugate(fr->orientation, qi);
         const float *px = p->pixels;
         int matched = 0;
+        pseq_scene_emitter_t em;
+        assert_int_equal(pseq_scene_get_emitter(scene, 0, &em), PSEQ_OK);
         for (uint32_t y = 0; y < 16; y++)
             for (uint32_t x = 0; x < 32; x++) {
                 double w[3], d[3], pt[3] = { 0, 0, 0 }, o3[3];
@@ -212,8 +214,14 @@ static void latlong_truth(void **state)
                 if (!sphere_optics_point(&v, d, pt))
                     continue;
                 pseq_quat_rotate(fr->orientation, pt, o3);
-                for (int k = 0; k < 3; k++)
+                double toward[3];
+                for (int k = 0; k < 3; k++) {
                     o3[k] += fr->position[k];
+                    toward[k] = em.center[k] - o3[k];
+                }
+                pseq_normalize3(toward);
+                if (pseq_dot3(toward, w) > cos(20 * PSEQ_PI / 180))
+                    continue; /* near the lamp texels take many rays: emitter_energy checks those */
                 float rgb[3];
                 pseq_scene_radiance(scene, o3, w, rgb);
                 for (int k = 0; k < 3; k++)
@@ -223,6 +231,149 @@ static void latlong_truth(void **state)
         assert_true(matched > 400);
         pseq_sim_free(&s);
     }
+}
+
+
+/* Integrate f over the pixel square at (x, y) with n×n rays. */
+typedef double (*ray_fn)(void *ctx, double px, double py);
+static double pixel_mean(ray_fn f, void *ctx, double x, double y, int n)
+{
+    double sum = 0;
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++)
+            sum += f(ctx, x + (i + 0.5) / n, y + (j + 0.5) / n);
+    return sum / (n * n);
+}
+
+typedef struct camera_ctx {
+    const pseq_sphere_view_t *view;
+    double q[4], p[3];
+    int band;
+} camera_ctx_t;
+
+static double camera_ray_radiance(void *c_, double px, double py)
+{
+    camera_ctx_t *c = c_;
+    sphere_ray_t ray;
+    sphere_optics_ray(c->view, px, py, &ray);
+    double o[3], d[3];
+    pseq_quat_rotate(c->q, ray.origin, o);
+    pseq_quat_rotate(c->q, ray.direction, d);
+    for (int k = 0; k < 3; k++)
+        o[k] += c->p[k];
+    float rgb[3];
+    pseq_scene_radiance(scene, o, d, rgb);
+    return rgb[c->band];
+}
+
+typedef struct latlong_ctx {
+    const pseq_sphere_view_t *view; /* the reference camera's */
+    double q[4], p[3];              /* rig → world at the frame's mid time (reference rotation identity) */
+    uint32_t width, height;
+} latlong_ctx_t;
+
+/* Green radiance of the latlong truth at texel point (tx, ty): from the
+ * sphere point reflecting that direction into the reference camera. */
+static double latlong_ray_radiance(void *c_, double tx, double ty)
+{
+    latlong_ctx_t *c = c_;
+    double w[3], d[3], pt[3] = { 0, 0, 0 }, o[3], qi[4];
+    pseq_mapping_direction(PSEQ_MAP_LATLONG, tx / c->width, ty / c->height, w);
+    pseq_quat_conjugate(c->q, qi);
+    pseq_quat_rotate(qi, w, d);
+    sphere_optics_point(c->view, d, pt);
+    pseq_quat_rotate(c->q, pt, o);
+    for (int k = 0; k < 3; k++)
+        o[k] += c->p[k];
+    float rgb[3];
+    pseq_scene_radiance(scene, o, w, rgb);
+    return rgb[1];
+}
+
+/* The projector's lamp is smaller than a pixel: the pixels (and truth
+ * texels) around it must hold its energy, as a brute-force 320×320 rays per
+ * pixel says, not what 2×2 rays happen to catch. */
+static void emitter_energy(void **state)
+{
+    (void)state;
+    pseq_rig_t rig;
+    small_rig(&rig, 128);
+    rig.cameras[0] = rig.cameras[1]; /* green alone */
+    rig.camera_count = 1;
+    rig.reference_camera = 0;
+    pseq_sim_options_t o;
+    base_options(&o);
+    o.supersample = 2;
+    o.frames = 30;
+    o.rolling_shutter = 0; /* every row at the frame's mid-time pose */
+    o.noise = 0;
+    o.truth_width = 128;
+    o.truth_height = 64;
+    pseq_sim_t *s = make(&rig, &o);
+    int checked = 0;
+    for (uint32_t f = 0; f < 30 && checked < 3; f++) {
+        pseq_sim_frame_t *fr;
+        assert_int_equal(pseq_sim_frame(s, f, &fr), PSEQ_OK);
+        const uint32_t c = 0;
+        const float *t = fr->truth_sensor[c].pixels;
+        pseq_sphere_view_t view;
+        pseq_rig_sphere_view(&rig, c, &view);
+        view.rim_exclude = 0;
+        camera_ctx_t ctx = { &view, { 0 }, { 0 }, 1 };
+        pseq_quat_mul(fr->orientation, rig.cameras[c].rotation, ctx.q);
+        memcpy(ctx.p, fr->position, sizeof ctx.p);
+        /* Where the lamp is: its direction from the sphere centre, in the
+         * camera's frame, imaged (the neighbourhood below covers the
+         * parallax across the sphere). */
+        pseq_scene_emitter_t em;
+        pseq_scene_get_emitter(scene, 0, &em);
+        double qi[4], w[3], dc[3], ex, ey;
+        pseq_quat_conjugate(ctx.q, qi);
+        for (int k = 0; k < 3; k++)
+            w[k] = em.center[k] - fr->position[k];
+        pseq_quat_rotate(qi, w, dc);
+        assert_int_equal(pseq_sphere_view_position(&view, dc, &ex, &ey), 1);
+        uint32_t bx = (uint32_t)ex, by = (uint32_t)ey, best = by * 128 + bx;
+        for (uint32_t y = by - 3; y <= by + 3; y++)
+            for (uint32_t x = bx - 3; x <= bx + 3; x++)
+                if (t[y * 128 + x] > t[best])
+                    best = y * 64 + x;
+        if (t[best] < 300) /* the environment stays below 120 */
+            continue; /* the lamp is behind a bar in this frame */
+        bx = best % 128;
+        by = best / 128;
+        double sim = 0, ref = 0;
+        for (uint32_t y = by - 2; y <= by + 2; y++)
+            for (uint32_t x = bx - 2; x <= bx + 2; x++) {
+                sim += t[y * 128 + x];
+                ref += pixel_mean(camera_ray_radiance, &ctx, x, y, 320);
+            }
+        if (fabs(sim - ref) > 0.02 * ref) {
+            fprintf(stderr, "frame %u: the lamp's pixels hold %g, brute force %g\n", f, sim, ref);
+            fail();
+        }
+        /* The latlong truth: ∫L dω over the texels round the lamp. */
+        latlong_ctx_t lc = { &view, { 0 }, { 0 }, 128, 64 };
+        memcpy(lc.q, fr->orientation, sizeof lc.q);
+        memcpy(lc.p, fr->position, sizeof lc.p);
+        double u, v;
+        pseq_mapping_position(PSEQ_MAP_LATLONG, w, &u, &v);
+        const float *ll = fr->truth_latlong.pixels;
+        double tsim = 0, tref = 0;
+        for (int ty = (int)(v * 64) - 2; ty <= (int)(v * 64) + 2; ty++)
+            for (int tx = (int)(u * 128) - 2; tx <= (int)(u * 128) + 2; tx++) {
+                double om = pseq_mapping_texel_solid_angle(PSEQ_MAP_LATLONG, 128, 64, (uint32_t)tx, (uint32_t)ty);
+                tsim += ll[3 * (ty * 128 + tx) + 1] * om;
+                tref += pixel_mean(latlong_ray_radiance, &lc, tx, ty, 320) * om;
+            }
+        if (fabs(tsim - tref) > 0.02 * tref) {
+            fprintf(stderr, "frame %u: the lamp's truth texels hold %g sr, brute force %g\n", f, tsim, tref);
+            fail();
+        }
+        checked++;
+    }
+    assert_int_equal(checked, 3);
+    pseq_sim_free(&s);
 }
 
 static void calibration_and_tracking(void **state)
@@ -391,6 +542,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(same_for_a_seed),        cmocka_unit_test(eq3_against_truth), cmocka_unit_test(latlong_truth),
+        cmocka_unit_test(emitter_energy),
         cmocka_unit_test(calibration_and_tracking), cmocka_unit_test(bad_options),     cmocka_unit_test(container),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
