@@ -15,6 +15,7 @@ struct subcommand {
 
 static const struct subcommand subcommands[] = {
     /* simulate (tools/cmd_capture_simulate.c) */
+    { "simulate", cmd_capture_simulate, "simulate the rig moving through a synthetic scene" },
 
     /* record (tools/cmd_capture_record.c) */
     { "record", cmd_capture_record, "record a camera host's raw stream into a container" },

@@ -3,6 +3,7 @@
 #ifndef PSEQ_CMD_CAPTURE_H
 #define PSEQ_CMD_CAPTURE_H
 
+int cmd_capture_simulate(int argc, char **argv);
 int cmd_capture_record(int argc, char **argv);
 
 #endif /* PSEQ_CMD_CAPTURE_H */
