@@ -246,8 +246,9 @@ int main(int argc, char **argv)
         { "write, zstd -1", PSEQ_CODEC_ZSTD, 1 },
         { "write, zstd -2", PSEQ_CODEC_ZSTD, 2 },
         { "write, zstd -3", PSEQ_CODEC_ZSTD, 3 },
+        { "write, zstd --fast=3", PSEQ_CODEC_ZSTD, -3 }, /* the recorder's default */
     };
-    double zstd1 = 0;
+    double zstd1 = 0, fast3 = 0;
     for (size_t m = 0; m < sizeof modes / sizeof modes[0]; m++) {
         for (int i = 0; i < runs; i++) {
             unlink(cont); /* as for the copy: freeing the old file's pages is not timed */
@@ -261,6 +262,8 @@ int main(int argc, char **argv)
         double ratio = (double)f.bytes / (double)ftell(cf);
         fclose(cf);
         printf("  %-28s %9.1f MB/s  %5.2fx copy   compression %.2f:1\n", modes[m].name, mbs, mbs / copy_mbs, ratio);
+        if (modes[m].level == -3)
+            fast3 = mbs;
         if (modes[m].codec == PSEQ_CODEC_ZSTD && modes[m].level == 1) {
             zstd1 = mbs;
             /* leave a zstd-1 file for the decode measurement */
@@ -273,7 +276,7 @@ int main(int argc, char **argv)
             printf("  %-28s %9.1f MB/s  %5.2fx copy\n", "read back, zstd -1", rmbs, rmbs / copy_mbs);
         }
     }
-    /* the last loop iteration wrote zstd-3; write uncompressed for reading */
+    /* the last loop iteration wrote a compressed file; write uncompressed for reading */
     write_container(cont, &f, PSEQ_CODEC_NONE, 0);
     for (int i = 0; i < runs; i++) {
         double t0 = now();
@@ -291,6 +294,7 @@ int main(int argc, char **argv)
     printf("  %-28s %9.1f MB/s  %5.2fx copy\n", "mapped read, uncompressed", mmbs, mmbs / copy_mbs);
     printf("  zstd -1 writing against the camera's real-time rate (%.1f MB/s): %.1fx (target >= 20x)\n", realtime,
            zstd1 / realtime);
+    printf("  zstd --fast=3 writing against the real-time rate: %.1fx\n", fast3 / realtime);
 
     unlink(raw);
     unlink(copy);
