@@ -3,7 +3,7 @@
  * (spec/sim-scene.md §3.1, §4). */
 #include <math.h>
 
-#include "pseq_image.h" /* not with image_io.h: both name a pseq_image_t */
+#include "pseq_image.h"
 #include "pseq_mapping.h"
 #include "pseq_math.h"
 #include "scene_internal.h"
