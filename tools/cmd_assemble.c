@@ -79,7 +79,7 @@ static int write_preview(const char *container, const char *png)
     }
     uint32_t rows = v.count < 8 ? v.count : 8;
     size_t slice = (size_t)v.width * v.height;
-    pseq_image_t img = { v.width, v.height * rows, 3, malloc(slice * rows * 3 * sizeof(float)) };
+    pseq_raster_t img = { v.width, v.height * rows, 3, malloc(slice * rows * 3 * sizeof(float)) };
     if (!img.pixels) {
         pseq_payload_release(r, &p);
         pseq_reader_close(&r);
@@ -101,7 +101,7 @@ static int write_preview(const char *container, const char *png)
         img.pixels[t] = (float)(x / (1 + x));
     }
     char message[512];
-    rc = pseq_image_write(png, &img, PSEQ_IMAGE_UINT8, message);
+    rc = pseq_raster_write(png, &img, PSEQ_RASTER_UINT8, message);
     free(img.pixels);
     pseq_payload_release(r, &p);
     pseq_reader_close(&r);

@@ -13,7 +13,7 @@ int main(int argc, char **argv)
         return 2;
     }
     int cells = argc > 2 ? atoi(argv[2]) : 32;
-    pseq_image_t img = { 1024, 512, 3, NULL };
+    pseq_raster_t img = { 1024, 512, 3, NULL };
     img.pixels = malloc((size_t)img.width * img.height * 3 * sizeof *img.pixels);
     if (!img.pixels || cells < 1)
         return 1;
@@ -24,7 +24,7 @@ int main(int argc, char **argv)
                 img.pixels[3 * ((size_t)y * img.width + x) + (size_t)c] = on ? 1.0f : 0.05f;
         }
     char message[512];
-    if (pseq_image_write(argv[1], &img, PSEQ_IMAGE_HALF, message)) {
+    if (pseq_raster_write(argv[1], &img, PSEQ_RASTER_HALF, message)) {
         fprintf(stderr, "make-checker: %s\n", message);
         return 1;
     }
