@@ -166,6 +166,7 @@ static void rgbe_decode(const uint8_t in[4], float *rgb)
  * its cost. Blocks holding Inf or NaN go through the scalar code, which
  * keeps its NaN payload rule. Returns how many values it converted. */
 #if defined(__GNUC__) && defined(__x86_64__)
+#include <cpuid.h>
 #include <immintrin.h>
 __attribute__((target("avx,f16c"))) static size_t halves_f16c(const float *src, size_t n, uint16_t *h)
 {
@@ -185,9 +186,17 @@ __attribute__((target("avx,f16c"))) static size_t halves_f16c(const float *src, 
     return i;
 }
 
+/* F16C from CPUID leaf 1 (ECX bit 29): clang's __builtin_cpu_supports does
+ * not know "f16c"; "avx" also covers the OS saving the YMM registers. */
+static int has_f16c(void)
+{
+    unsigned a, b, c, d;
+    return __builtin_cpu_supports("avx") && __get_cpuid(1, &a, &b, &c, &d) && (c & bit_F16C);
+}
+
 static size_t halves_fast(const float *src, size_t n, uint16_t *h)
 {
-    return __builtin_cpu_supports("f16c") && __builtin_cpu_supports("avx") ? halves_f16c(src, n, h) : 0;
+    return has_f16c() ? halves_f16c(src, n, h) : 0;
 }
 #else
 static size_t halves_fast(const float *src, size_t n, uint16_t *h)
