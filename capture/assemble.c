@@ -624,7 +624,7 @@ static pseq_result_t run(pipeline_t *p, pseq_writer_t *w, int scratch, const pse
     for (int t = 0; t < p->threads && !rc; t++) {
         worker_t *wk = &p->workers[t];
         wk->p = p;
-        wk->cube_rgb = malloc(cube_texels * 3 * sizeof(float));
+        wk->cube_rgb = calloc(cube_texels * PSEQ_CUBE_STRIDE, sizeof(float));
         if (!wk->cube_rgb)
             rc = PSEQ_ERR_OUT_OF_MEMORY;
         else if ((rc = pseq_reader_open(&wk->reader, p->in_path, NULL, 0)))

@@ -29,14 +29,21 @@ pseq_result_t pseq_shading_init(pseq_shading_t *s, const pseq_calibration_t *cal
     s->dark = cal->dark;
     if (cal->dark) {
         /* Each pixel reads the one offset its exponent names: laid out pixel
-         * by pixel, that is a gather within a few cache lines. */
+         * by pixel, that is a gather within a few cache lines (and fixed
+         * point, see PSEQ_DARK_UNITS). */
         size_t n = (size_t)cal->width * cal->height, N = cal->exposure_count;
         s->dark_by_pixel = malloc(n * N * sizeof *s->dark_by_pixel);
         if (!s->dark_by_pixel)
             return PSEQ_ERR_OUT_OF_MEMORY;
         for (size_t j = 0; j < N; j++)
-            for (size_t i = 0; i < n; i++)
-                s->dark_by_pixel[i * N + j] = cal->dark[j * n + i];
+            for (size_t i = 0; i < n; i++) {
+                float d = cal->dark[j * n + i] * PSEQ_DARK_UNITS;
+                if (!(d >= INT16_MIN)) { /* NaN, or below −256 DN */
+                    pseq_shading_free(s);
+                    return PSEQ_ERR_INVALID_ARGUMENT;
+                }
+                s->dark_by_pixel[i * N + j] = (int16_t)(d < INT16_MAX ? lrintf(d) : INT16_MAX);
+            }
     }
     if (cal->flat) {
         size_t n = (size_t)cal->width * cal->height;
@@ -81,7 +88,7 @@ pseq_result_t pseq_shading_check_frame(const pseq_shading_t *s, const pseq_raw_f
  * of k and of the dark offset each pixel's exponent names). */
 PSEQ_VECTOR_KERNEL
 static void eq3_run(const pseq_shading_t *s, const uint8_t *m, const uint8_t *e, int n, int last,
-                    const float *dark, const float *inv_flat, float *o, uint64_t counts[3])
+                    const int16_t *dark, const float *inv_flat, float *o, uint64_t counts[3])
 {
     float k[PSEQ_HDR_MAX_EXPOSURES];
     memcpy(k, s->k, sizeof k);
@@ -94,7 +101,7 @@ static void eq3_run(const pseq_shading_t *s, const uint8_t *m, const uint8_t *e,
         ex = ex > last ? last : ex;
         float raw = m[x];
         /* Shading correction (section 4.1), then Eq. 3: E = m·k(e). */
-        float d = dark ? dark[x * N + ex] : 0.0f;
+        float d = dark ? (float)dark[x * N + ex] * (1.0f / PSEQ_DARK_UNITS) : 0.0f;
         float g = inv_flat ? inv_flat[x] : 1.0f;
         float v = (raw - black - d) * g;
         neg += v < 0;
@@ -123,12 +130,8 @@ void pseq_hdr_eq3_rows(const pseq_shading_t *s, const pseq_raw_frame_t *f, uint3
         for (uint32_t x0 = 0; x0 < w; x0 += sizeof exps) {
             uint32_t n = w - x0 < sizeof exps ? w - x0 : (uint32_t)sizeof exps;
             const uint8_t *erow = f->exponent + (size_t)y * stride;
-            if (f->exponent_bits == 8) {
-                memcpy(exps, erow + x0, n);
-            } else {
-                for (uint32_t x = 0; x < n; x++)
-                    exps[x] = (uint8_t)pseq_exponent_at(erow, x0 + x, 4);
-            }
+            /* x0 is a multiple of the buffer's (even) size: whole bytes. */
+            pseq_exponent_unpack_row(erow + (f->exponent_bits == 8 ? x0 : x0 / 2), n, f->exponent_bits, exps);
             eq3_run(s, f->mantissa + base + x0, exps, (int)n, (int)last,
                     s->dark_by_pixel ? s->dark_by_pixel + (base + x0) * s->exposure_count : NULL,
                     s->inv_flat ? s->inv_flat + base + x0 : NULL, out + base + x0, counts);

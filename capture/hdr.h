@@ -21,6 +21,12 @@ extern "C" {
 
 #define PSEQ_HDR_MAX_EXPOSURES 64
 
+/* Dark offsets are held in fixed point, 1/PSEQ_DARK_UNITS DN in an int16
+ * (−256 to +256 DN: the whole range of an 8-bit readout). That halves the
+ * bytes assembly streams per pixel (16 instead of 32 with 8 exposures) and
+ * costs at most 1/256 DN, a 256th of the mantissa's own step. */
+#define PSEQ_DARK_UNITS 128
+
 /* A calibration record made ready for per-pixel work. */
 typedef struct pseq_shading {
     uint32_t width, height, exposure_count;
@@ -28,7 +34,7 @@ typedef struct pseq_shading {
     float black;                     /* DN subtracted from every readout */
     float saturation;                /* raw DN at and above which a readout is saturated */
     const float *dark;               /* [N][H][W] DN, borrowed from the calibration; or NULL */
-    float *dark_by_pixel;            /* [H][W][N] the same offsets pixel by pixel, owned; or NULL */
+    int16_t *dark_by_pixel;          /* [H][W][N] the same offsets pixel by pixel, in 1/PSEQ_DARK_UNITS DN, owned; or NULL */
     float *inv_flat;                 /* [H][W] 1/flat, owned; NULL when there is no flat field */
 } pseq_shading_t;
 
@@ -43,7 +49,9 @@ typedef struct pseq_hdr_stats {
 /* Prepare `cal` (which must outlive `s`: the dark planes are borrowed).
  * PSEQ_ERR_INVALID_ARGUMENT for an unusable table (no exposures, more than
  * PSEQ_HDR_MAX_EXPOSURES, k not finite, saturation not above black, a flat
- * gain that is not positive); PSEQ_ERR_OUT_OF_MEMORY. */
+ * gain that is not positive, a dark offset not finite or below −256 DN;
+ * offsets above 256 DN, which no 8-bit readout survives, are held as 256);
+ * PSEQ_ERR_OUT_OF_MEMORY. */
 pseq_result_t pseq_shading_init(pseq_shading_t *s, const pseq_calibration_t *cal);
 void pseq_shading_free(pseq_shading_t *s);
 
@@ -55,8 +63,8 @@ pseq_result_t pseq_shading_check_frame(const pseq_shading_t *s, const pseq_raw_f
 static inline float pseq_shading_correct(const pseq_shading_t *s, float raw, uint32_t j, size_t pixel)
 {
     float v = raw - s->black;
-    if (s->dark)
-        v -= s->dark[(size_t)j * s->width * s->height + pixel];
+    if (s->dark_by_pixel) /* the offsets Eq. 3 uses, so that Eqs. 2 and 3 agree exactly */
+        v -= (float)s->dark_by_pixel[pixel * s->exposure_count + j] * (1.0f / PSEQ_DARK_UNITS);
     if (s->inv_flat)
         v *= s->inv_flat[pixel];
     return v > 0 ? v : 0;

@@ -294,6 +294,55 @@ static void free_pieces(piece_t *pieces, int threads)
     }
 }
 
+/* ---- The sliced table (rig_cube.h) ---- */
+
+/* The build's per-texel tables (compressed rows), before slicing. */
+typedef struct texel_taps {
+    uint32_t *start; /* [texels + 1] into index/weight */
+    uint32_t *index;
+    uint16_t *weight;
+} texel_taps_t;
+
+static void free_taps(texel_taps_t *tt)
+{
+    free(tt->start);
+    free(tt->index);
+    free(tt->weight);
+}
+
+static pseq_result_t build_slices(const pseq_rig_cube_t *c, const texel_taps_t *tt, pseq_cube_channel_t *ch)
+{
+    const size_t S = PSEQ_CUBE_SLICE;
+    ch->slices = (c->texels + S - 1) / S;
+    if (!(ch->slice_start = malloc((ch->slices + 1) * sizeof *ch->slice_start)))
+        return PSEQ_ERR_OUT_OF_MEMORY;
+    size_t steps = 0;
+    ch->slice_start[0] = 0;
+    for (size_t s = 0; s < ch->slices; s++) {
+        uint32_t longest = 0;
+        for (size_t t = s * S; t < (s + 1) * S && t < c->texels; t++)
+            if (tt->start[t + 1] - tt->start[t] > longest)
+                longest = tt->start[t + 1] - tt->start[t];
+        steps += longest;
+        if (steps > UINT32_MAX / S)
+            return PSEQ_ERR_OUT_OF_MEMORY;
+        ch->slice_start[s + 1] = (uint32_t)steps;
+    }
+    ch->index = calloc(steps * S + 1, sizeof *ch->index);
+    ch->weight = calloc(steps * S + 1, sizeof *ch->weight);
+    if (!ch->index || !ch->weight)
+        return PSEQ_ERR_OUT_OF_MEMORY;
+    for (size_t t = 0; t < c->texels; t++) {
+        size_t s = t / S, lane = t % S;
+        for (uint32_t k = tt->start[t]; k < tt->start[t + 1]; k++) {
+            size_t at = ((size_t)ch->slice_start[s] + (k - tt->start[t])) * S + lane;
+            ch->index[at] = tt->index[k];
+            ch->weight[at] = tt->weight[k];
+        }
+    }
+    return PSEQ_OK;
+}
+
 /* ---- Hole fill tables ---- */
 
 static void texel_direction(const pseq_rig_cube_t *c, size_t t, double d[3])
@@ -304,16 +353,16 @@ static void texel_direction(const pseq_rig_cube_t *c, size_t t, double d[3])
     pseq_rig_cube_direction(c->n, face, i + 0.5, j + 0.5, d);
 }
 
-static int is_hole(const pseq_cube_channel_t *ch, size_t t)
+static int is_hole(const texel_taps_t *tt, size_t t)
 {
-    return ch->start[t] == ch->start[t + 1];
+    return tt->start[t] == tt->start[t + 1];
 }
 
-static pseq_result_t build_fill(const pseq_rig_cube_t *c, pseq_cube_channel_t *ch)
+static pseq_result_t build_fill(const pseq_rig_cube_t *c, const texel_taps_t *tt, pseq_cube_channel_t *ch)
 {
     size_t holes = 0;
     for (size_t t = 0; t < c->texels; t++)
-        holes += is_hole(ch, t);
+        holes += is_hole(tt, t);
     ch->hole_count = holes;
     if (holes == 0)
         return PSEQ_OK;
@@ -331,7 +380,7 @@ static pseq_result_t build_fill(const pseq_rig_cube_t *c, pseq_cube_channel_t *c
     size_t h = 0, ring_count = 0;
     size_t per_face = (size_t)c->side * c->side;
     for (size_t t = 0; t < c->texels; t++) {
-        if (!is_hole(ch, t))
+        if (!is_hole(tt, t))
             continue;
         ch->holes[h++] = (uint32_t)t;
         double d[3];
@@ -346,7 +395,7 @@ static pseq_result_t build_fill(const pseq_rig_cube_t *c, pseq_cube_channel_t *c
             if (xx < 0 || yy < 0 || xx >= (int)c->side || yy >= (int)c->side)
                 continue;
             size_t u = t - in_face + (size_t)yy * c->side + (size_t)xx;
-            if (!is_hole(ch, u) && !ring[u]) {
+            if (!is_hole(tt, u) && !ring[u]) {
                 ring[u] = 1;
                 ring_count++;
             }
@@ -462,6 +511,7 @@ pseq_result_t pseq_rig_cube_build(pseq_rig_cube_t *cube, uint32_t n, const pseq_
         build_t b = { cube, &src[c], want_row, pieces, threads };
         pseq_parallel_for(threads, cube->texels, build_range, &b);
         pseq_cube_channel_t *ch = &cube->ch[c];
+        texel_taps_t tt = { NULL, NULL, NULL };
         size_t total = 0;
         int failed = 0;
         for (int k = 0; k < threads; k++) {
@@ -470,33 +520,36 @@ pseq_result_t pseq_rig_cube_build(pseq_rig_cube_t *cube, uint32_t n, const pseq_
         }
         if (total > UINT32_MAX)
             failed = 1;
-        ch->start = malloc((cube->texels + 1) * sizeof *ch->start);
-        ch->index = malloc((total ? total : 1) * sizeof *ch->index);
-        ch->weight = malloc((total ? total : 1) * sizeof *ch->weight);
+        tt.start = malloc((cube->texels + 1) * sizeof *tt.start);
+        tt.index = malloc((total ? total : 1) * sizeof *tt.index);
+        tt.weight = malloc((total ? total : 1) * sizeof *tt.weight);
         if (want_row)
             cube->row = malloc(cube->texels * sizeof *cube->row);
-        if (failed || !ch->start || !ch->index || !ch->weight || (want_row && !cube->row)) {
+        if (failed || !tt.start || !tt.index || !tt.weight || (want_row && !cube->row)) {
             free_pieces(pieces, threads);
+            free_taps(&tt);
             rc = PSEQ_ERR_OUT_OF_MEMORY;
             break;
         }
         size_t at = 0;
-        ch->start[0] = 0;
+        tt.start[0] = 0;
         for (int k = 0; k < threads; k++) {
             size_t begin = cube->texels * (size_t)k / (size_t)threads, end = cube->texels * (size_t)(k + 1) / (size_t)threads;
             if (begin == end)
                 continue;
-            memcpy(ch->index + at, pieces[k].index, pieces[k].len * sizeof *ch->index);
-            memcpy(ch->weight + at, pieces[k].weight, pieces[k].len * sizeof *ch->weight);
+            memcpy(tt.index + at, pieces[k].index, pieces[k].len * sizeof *tt.index);
+            memcpy(tt.weight + at, pieces[k].weight, pieces[k].len * sizeof *tt.weight);
             for (size_t t = begin; t < end; t++)
-                ch->start[t + 1] = ch->start[t] + pieces[k].count[t - begin];
+                tt.start[t + 1] = tt.start[t] + pieces[k].count[t - begin];
             if (want_row)
                 memcpy(cube->row + begin, pieces[k].row, (end - begin) * sizeof *cube->row);
             at += pieces[k].len;
         }
         free_pieces(pieces, threads);
         cube->taps += total;
-        rc = build_fill(cube, ch);
+        if (!(rc = build_fill(cube, &tt, ch)))
+            rc = build_slices(cube, &tt, ch);
+        free_taps(&tt);
     }
     if (rc)
         pseq_rig_cube_free(cube);
@@ -509,7 +562,7 @@ void pseq_rig_cube_free(pseq_rig_cube_t *cube)
         return;
     for (int c = 0; c < 3; c++) {
         pseq_cube_channel_t *ch = &cube->ch[c];
-        free(ch->start);
+        free(ch->slice_start);
         free(ch->index);
         free(ch->weight);
         free(ch->holes);
@@ -521,23 +574,75 @@ void pseq_rig_cube_free(pseq_rig_cube_t *cube)
     memset(cube, 0, sizeof *cube);
 }
 
-PSEQ_VECTOR_KERNEL
-void pseq_rig_cube_apply(const pseq_rig_cube_t *cube, const float *const planes[3], size_t t0, size_t t1, float *out)
+/* Slices [s0, s1) of one channel into acc[(s − s0)·S + lane]. Padding has
+ * weight 0 and must add 0 even where the pixel it names holds Inf or NaN. */
+static void apply_slices(const pseq_cube_channel_t *ch, const float *src, size_t s0, size_t s1, float *acc)
 {
-    for (int c = 0; c < 3; c++) {
-        const pseq_cube_channel_t *ch = &cube->ch[c];
-        const float *src = planes[c];
-        const uint32_t *start = ch->start;
-        const uint32_t *index = ch->index;
-        const uint16_t *weight = ch->weight;
-        const float unit = 1.0f / (float)WEIGHT_ONE;
-        for (size_t t = t0; t < t1; t++) {
-            float v = 0;
-            for (uint32_t k = start[t]; k < start[t + 1]; k++)
-                v += (float)weight[k] * src[index[k]];
-            out[3 * t + (size_t)c] = v * unit;
+    const size_t S = PSEQ_CUBE_SLICE;
+    for (size_t s = s0; s < s1; s++) {
+        float *a = acc + (s - s0) * S;
+        for (size_t lane = 0; lane < S; lane++)
+            a[lane] = 0;
+        for (uint32_t k = ch->slice_start[s]; k < ch->slice_start[s + 1]; k++) {
+            const uint32_t *ix = ch->index + (size_t)k * S;
+            const uint16_t *wt = ch->weight + (size_t)k * S;
+            for (size_t lane = 0; lane < S; lane++)
+                a[lane] += wt[lane] ? (float)wt[lane] * src[ix[lane]] : 0.0f;
         }
     }
+}
+
+#if defined(__GNUC__) && defined(__x86_64__)
+#include <immintrin.h>
+/* The same with AVX2 gathers, a slice per step: the same products and
+ * sums in the same order, so the same result. */
+__attribute__((target("avx2"))) static void apply_slices_avx2(const pseq_cube_channel_t *ch, const float *src,
+                                                                size_t s0, size_t s1, float *acc)
+{
+    const __m256 zero = _mm256_setzero_ps();
+    for (size_t s = s0; s < s1; s++) {
+        __m256 a = zero;
+        for (uint32_t k = ch->slice_start[s]; k < ch->slice_start[s + 1]; k++) {
+            __m256i ix = _mm256_loadu_si256((const __m256i *)(const void *)(ch->index + (size_t)k * PSEQ_CUBE_SLICE));
+            __m128i w16 = _mm_loadu_si128((const __m128i *)(const void *)(ch->weight + (size_t)k * PSEQ_CUBE_SLICE));
+            __m256 w = _mm256_cvtepi32_ps(_mm256_cvtepu16_epi32(w16));
+            __m256 x = _mm256_i32gather_ps(src, ix, 4);
+            __m256 p = _mm256_and_ps(_mm256_mul_ps(w, x), _mm256_cmp_ps(w, zero, _CMP_NEQ_OQ));
+            a = _mm256_add_ps(a, p);
+        }
+        _mm256_storeu_ps(acc + (s - s0) * PSEQ_CUBE_SLICE, a);
+    }
+}
+#define HAVE_APPLY_AVX2 1
+#endif
+
+void pseq_rig_cube_apply(const pseq_rig_cube_t *cube, const float *const planes[3], size_t t0, size_t t1, float *out)
+{
+    const size_t S = PSEQ_CUBE_SLICE, BATCH = 64; /* slices per batch of sums */
+    const float unit = 1.0f / (float)WEIGHT_ONE;
+#if HAVE_APPLY_AVX2
+    int avx2 = __builtin_cpu_supports("avx2");
+#endif
+    float acc[64 * PSEQ_CUBE_SLICE];
+    for (int c = 0; c < 3; c++) {
+        const pseq_cube_channel_t *ch = &cube->ch[c];
+        size_t s_end = (t1 + S - 1) / S;
+        for (size_t s0 = t0 / S; s0 < s_end; s0 += BATCH) {
+            size_t s1 = s0 + BATCH < s_end ? s0 + BATCH : s_end;
+#if HAVE_APPLY_AVX2
+            if (avx2)
+                apply_slices_avx2(ch, planes[c], s0, s1, acc);
+            else
+#endif
+                apply_slices(ch, planes[c], s0, s1, acc);
+            size_t t_end = s1 * S < t1 ? s1 * S : t1;
+            for (size_t t = s0 * S; t < t_end; t++)
+                out[PSEQ_CUBE_STRIDE * t + (size_t)c] = acc[t - s0 * S] * unit;
+        }
+    }
+    /* The row timing each texel (world_map.c reads it with the colour). */
+    for (size_t t = t0; t < t1; t++)
+        out[PSEQ_CUBE_STRIDE * t + 3] = cube->row ? cube->row[t] : 0.0f;
 }
 
 PSEQ_VECTOR_KERNEL
@@ -552,7 +657,7 @@ void pseq_rig_cube_fill(const pseq_rig_cube_t *cube, float *out)
             double sum = 0;
             uint32_t a = ch->segment_start[s], b = ch->segment_start[s + 1];
             for (uint32_t k = a; k < b; k++)
-                sum += out[3 * (size_t)ch->segment_texels[k] + (size_t)c];
+                sum += out[PSEQ_CUBE_STRIDE * (size_t)ch->segment_texels[k] + (size_t)c];
             seg[s] = b > a ? (float)(sum / (b - a)) : 0.0f;
         }
         for (size_t k = 0; k < ch->hole_count; k++) {
@@ -560,7 +665,7 @@ void pseq_rig_cube_fill(const pseq_rig_cube_t *cube, float *out)
             float v = 0;
             for (uint32_t s = 0; s < ch->segments; s++)
                 v += w[s] * seg[s];
-            out[3 * (size_t)ch->holes[k] + (size_t)c] = v;
+            out[PSEQ_CUBE_STRIDE * (size_t)ch->holes[k] + (size_t)c] = v;
         }
     }
 }

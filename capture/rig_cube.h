@@ -44,10 +44,19 @@ typedef struct pseq_probe_source {
     int is_reference;        /* the channel whose rows time the probe (rolling shutter) */
 } pseq_probe_source_t;
 
+/* Texels per slice of the per-frame table (below). */
+#define PSEQ_CUBE_SLICE 8
+
+/* One channel's first-stage weights, as a sliced ELLPACK table: texels go
+ * in slices of PSEQ_CUBE_SLICE, each texel's taps padded with zero weights
+ * to its slice's longest, stored tap by tap across the slice. Applying it is
+ * then branch-free gathers (a tap of every texel in the slice at once), not
+ * a short loop of unpredictable length per texel. */
 typedef struct pseq_cube_channel {
-    uint32_t *start;         /* [texels + 1] into index/weight */
-    uint32_t *index;         /* source pixel y·width + x */
-    uint16_t *weight;        /* units of 1/65535, summing to 65535 per texel that has data */
+    size_t slices;           /* ceil(texels / PSEQ_CUBE_SLICE) */
+    uint32_t *slice_start;   /* [slices + 1] into index/weight, in steps of PSEQ_CUBE_SLICE */
+    uint32_t *index;         /* [..][PSEQ_CUBE_SLICE] source pixel y·width + x */
+    uint16_t *weight;        /* the same: units of 1/65535, summing to 65535 per texel that has data, 0 in padding */
     size_t hole_count;       /* texels without data */
     uint32_t *holes;         /* [hole_count] texel indices */
     uint32_t segments;       /* border segments the holes are filled from (0: no holes) */
@@ -62,7 +71,7 @@ typedef struct pseq_rig_cube {
     size_t texels;           /* 6·side² */
     pseq_cube_channel_t ch[3];
     float *row;              /* [texels] reference channel's source row (pixel-centre units), NaN where unknown; NULL for mapped sources */
-    size_t taps;             /* total over channels, for reports */
+    size_t taps;             /* total over channels, for reports (without padding) */
 } pseq_rig_cube_t;
 
 /* Face size for output texels of angular size at most `texel_rad`: the
@@ -76,8 +85,14 @@ uint32_t pseq_rig_cube_size_for(double texel_rad);
 pseq_result_t pseq_rig_cube_build(pseq_rig_cube_t *cube, uint32_t n, const pseq_probe_source_t src[3], int threads);
 void pseq_rig_cube_free(pseq_rig_cube_t *cube);
 
-/* Texels [t0, t1) of the RGB cube (`out` is [texels][3]) from the three
- * channels' planes. Holes get 0 until pseq_rig_cube_fill. */
+/* An RGB cube holds PSEQ_CUBE_STRIDE floats per texel: R, G, B and the
+ * texel's source row (`row`, or 0), so that a lookup of the colour and of the
+ * row timing it is one 16-byte load from one cache line. */
+#define PSEQ_CUBE_STRIDE 4
+
+/* Texels [t0, t1) of the RGB cube (`out` is [texels][PSEQ_CUBE_STRIDE])
+ * from the three channels' planes; t0 a multiple of PSEQ_CUBE_SLICE. Holes
+ * get 0 until pseq_rig_cube_fill. */
 void pseq_rig_cube_apply(const pseq_rig_cube_t *cube, const float *const planes[3], size_t t0, size_t t1, float *out);
 
 /* Fill every channel's holes: inverse-square angular-distance weighting of
@@ -151,10 +166,10 @@ static inline void pseq_rig_cube_sample_at(const pseq_rig_cube_t *c, const float
     float wx = fx - (float)i, wy = fy - (float)j;
     wx = wx < 0 ? 0 : wx > 1 ? 1 : wx;
     wy = wy < 0 ? 0 : wy > 1 ? 1 : wy;
-    const float *p00 = rgb + 3 * pseq_rig_cube_texel(c, face, i, j);
-    const float *p10 = p00 + 3;
-    const float *p01 = p00 + 3 * c->side;
-    const float *p11 = p01 + 3;
+    const float *p00 = rgb + PSEQ_CUBE_STRIDE * pseq_rig_cube_texel(c, face, i, j);
+    const float *p10 = p00 + PSEQ_CUBE_STRIDE;
+    const float *p01 = p00 + PSEQ_CUBE_STRIDE * c->side;
+    const float *p11 = p01 + PSEQ_CUBE_STRIDE;
     float w00 = (1 - wx) * (1 - wy), w10 = wx * (1 - wy), w01 = (1 - wx) * wy, w11 = wx * wy;
     for (int k = 0; k < 3; k++)
         out[k] = w00 * p00[k] + w10 * p10[k] + w01 * p01[k] + w11 * p11[k];

@@ -9,6 +9,10 @@
 #include "pseq_mapping.h"
 #include "pseq_math.h"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 pseq_result_t pseq_world_map_init(pseq_world_map_t *m, uint32_t mapping, uint32_t width, uint32_t height)
 {
     memset(m, 0, sizeof *m);
@@ -109,20 +113,12 @@ typedef struct render_ctx {
     int rolling;
 } render_ctx_t;
 
-PSEQ_VECTOR_KERNEL
-static void render_block(const render_ctx_t *c, size_t t0, size_t n, float *out)
+/* Face and position in texel units of n directions (not necessarily unit):
+ * x = N/2 + (2N/π)·atan(d_a/|d_m|), equi-angular. */
+static inline void project_block(size_t n, float N, const float *dx, const float *dy, const float *dz, int *face,
+                                 float *px, float *py)
 {
-    float dx[BLOCK], dy[BLOCK], dz[BLOCK], px[BLOCK], py[BLOCK], ta[BLOCK], tb[BLOCK], inv[BLOCK], sm[BLOCK];
-    int face[BLOCK], axis[BLOCK];
-    const float *M = c->M;
-    const float *dirs = c->m->dirs + 3 * t0;
-    const float N = (float)c->cube->n, scale = N * 0.63661977236758134f; /* N·2/π: equi-angular */
-    for (size_t k = 0; k < n; k++) {
-        float a = dirs[3 * k], b = dirs[3 * k + 1], e = dirs[3 * k + 2];
-        dx[k] = M[0] * a + M[1] * b + M[2] * e;
-        dy[k] = M[3] * a + M[4] * b + M[5] * e;
-        dz[k] = M[6] * a + M[7] * b + M[8] * e;
-    }
+    const float scale = N * 0.63661977236758134f; /* N·2/π */
     for (size_t k = 0; k < n; k++) {
         float ax = fabsf(dx[k]), ay = fabsf(dy[k]), az = fabsf(dz[k]);
         int isx = ax >= ay && ax >= az, isy = !isx && ay >= az;
@@ -130,44 +126,79 @@ static void render_block(const render_ctx_t *c, size_t t0, size_t n, float *out)
         float dm = isx ? dx[k] : isy ? dy[k] : dz[k];
         float da = isx ? dy[k] : isy ? dz[k] : dx[k];
         float db = isx ? dz[k] : isy ? dx[k] : dy[k];
-        axis[k] = isx ? 0 : isy ? 1 : 2;
-        face[k] = 2 * axis[k] + (dm < 0);
-        sm[k] = dm < 0 ? -1.0f : 1.0f;
-        inv[k] = 1.0f / major;
-        ta[k] = da * inv[k];
-        tb[k] = db * inv[k];
-        px[k] = pseq_fast_atan(ta[k]) * scale + 0.5f * N;
-        py[k] = pseq_fast_atan(tb[k]) * scale + 0.5f * N;
+        face[k] = 2 * (isx ? 0 : isy ? 1 : 2) + (dm < 0);
+        float inv = 1.0f / major;
+        px[k] = pseq_fast_atan(da * inv) * scale + 0.5f * N;
+        py[k] = pseq_fast_atan(db * inv) * scale + 0.5f * N;
     }
+}
+
+PSEQ_VECTOR_KERNEL
+static void render_block(const render_ctx_t *c, size_t t0, size_t n, float *out)
+{
+    float dx[BLOCK], dy[BLOCK], dz[BLOCK], px[BLOCK], py[BLOCK];
+    int face[BLOCK];
+    const float *M = c->M;
+    const float *dirs = c->m->dirs + 3 * t0;
     const pseq_rig_cube_t *cube = c->cube;
+    const float N = (float)cube->n;
+    for (size_t k = 0; k < n; k++) {
+        float a = dirs[3 * k], b = dirs[3 * k + 1], e = dirs[3 * k + 2];
+        dx[k] = M[0] * a + M[1] * b + M[2] * e;
+        dy[k] = M[3] * a + M[4] * b + M[5] * e;
+        dz[k] = M[6] * a + M[7] * b + M[8] * e;
+    }
+    project_block(n, N, dx, dy, dz, face, px, py);
     if (c->rolling) {
         float dt[BLOCK];
+        const int hi = (int)cube->n - 1;
         for (size_t k = 0; k < n; k++) {
             int i = (int)px[k], j = (int)py[k];
-            i = i > (int)cube->n - 1 ? (int)cube->n - 1 : i;
-            j = j > (int)cube->n - 1 ? (int)cube->n - 1 : j;
-            float row = cube->row[pseq_rig_cube_texel(cube, (uint32_t)face[k], i, j)];
+            i = i > hi ? hi : i;
+            j = j > hi ? hi : j;
+            float row = c->rgb[PSEQ_CUBE_STRIDE * pseq_rig_cube_texel(cube, (uint32_t)face[k], i, j) + 3];
             /* NaN: no row saw this direction (the filled blind spot). */
             dt[k] = row == row ? (row - c->ref_row) * c->row_time : 0.0f;
         }
-        /* δd = −dt·(ω × d), carried into face coordinates to first order:
-         * x = N/2 + (2N/π)·atan(t_a), t_a = d_a/|d_m|. */
+        /* The row's own direction: d − dt·(ω × d), first order in the
+         * rotation (world_map.h), then projected again. */
         for (size_t k = 0; k < n; k++) {
             float ex = -dt[k] * (c->w[1] * dz[k] - c->w[2] * dy[k]);
             float ey = -dt[k] * (c->w[2] * dx[k] - c->w[0] * dz[k]);
             float ez = -dt[k] * (c->w[0] * dy[k] - c->w[1] * dx[k]);
-            int m = axis[k];
-            float em = sm[k] * (m == 0 ? ex : m == 1 ? ey : ez);
-            float ea = m == 0 ? ey : m == 1 ? ez : ex;
-            float eb = m == 0 ? ez : m == 1 ? ex : ey;
-            float dta = (ea - ta[k] * em) * inv[k];
-            float dtb = (eb - tb[k] * em) * inv[k];
-            px[k] += scale * dta / (1 + ta[k] * ta[k]);
-            py[k] += scale * dtb / (1 + tb[k] * tb[k]);
+            dx[k] += ex;
+            dy[k] += ey;
+            dz[k] += ez;
         }
+        project_block(n, N, dx, dy, dz, face, px, py);
     }
-    for (size_t k = 0; k < n; k++)
-        pseq_rig_cube_sample_at(cube, c->rgb, (uint32_t)face[k], px[k], py[k], out + 3 * (t0 + k));
+    /* Bilinear lookups (pseq_rig_cube_sample_at): a texel's RGB and pad are
+     * one 16-byte load, so a lookup is four loads and four multiply-adds. */
+    const float *rgb = c->rgb;
+    float *o = out + 3 * t0;
+    for (size_t k = 0; k < n; k++) {
+#if defined(__SSE2__)
+        const int hi = (int)cube->n - 1;
+        float fx = px[k] - 0.5f, fy = py[k] - 0.5f;
+        int i = (int)(fx + 1.0f) - 1, j = (int)(fy + 1.0f) - 1; /* floor for fx >= -1 */
+        i = i < -1 ? -1 : i > hi ? hi : i;
+        j = j < -1 ? -1 : j > hi ? hi : j;
+        float wx = fx - (float)i, wy = fy - (float)j;
+        wx = wx < 0 ? 0 : wx > 1 ? 1 : wx;
+        wy = wy < 0 ? 0 : wy > 1 ? 1 : wy;
+        const float *p00 = rgb + PSEQ_CUBE_STRIDE * pseq_rig_cube_texel(cube, (uint32_t)face[k], i, j);
+        const float *p01 = p00 + PSEQ_CUBE_STRIDE * cube->side;
+        __m128 v = _mm_mul_ps(_mm_loadu_ps(p00), _mm_set1_ps((1 - wx) * (1 - wy)));
+        v = _mm_add_ps(v, _mm_mul_ps(_mm_loadu_ps(p00 + PSEQ_CUBE_STRIDE), _mm_set1_ps(wx * (1 - wy))));
+        v = _mm_add_ps(v, _mm_mul_ps(_mm_loadu_ps(p01), _mm_set1_ps((1 - wx) * wy)));
+        v = _mm_add_ps(v, _mm_mul_ps(_mm_loadu_ps(p01 + PSEQ_CUBE_STRIDE), _mm_set1_ps(wx * wy)));
+        float r[4];
+        _mm_storeu_ps(r, v);
+        o[3 * k] = r[0], o[3 * k + 1] = r[1], o[3 * k + 2] = r[2];
+#else
+        pseq_rig_cube_sample_at(cube, rgb, (uint32_t)face[k], px[k], py[k], o + 3 * k);
+#endif
+    }
 }
 
 void pseq_world_map_render(const pseq_world_map_t *m, const pseq_rig_cube_t *cube, const float *cube_rgb,

@@ -29,8 +29,15 @@ void pseq_exponent_unpack_row(const uint8_t *row, uint32_t width, uint32_t bits,
         memcpy(e, row, width);
         return;
     }
-    for (uint32_t x = 0; x < width; x++)
-        e[x] = (uint8_t)((row[x >> 1] >> ((x & 1u) * 4u)) & 0xFu);
+    /* Byte by byte, both nibbles at once (even x in the low nibble), so that
+     * the loop vectorizes: assembly unpacks every row of every frame. */
+    uint32_t pairs = width / 2;
+    for (uint32_t i = 0; i < pairs; i++) {
+        e[2 * i] = (uint8_t)(row[i] & 0xFu);
+        e[2 * i + 1] = (uint8_t)(row[i] >> 4);
+    }
+    if (width & 1u)
+        e[width - 1] = (uint8_t)(row[pairs] & 0xFu);
 }
 
 pseq_result_t pseq_write_raw_frame(pseq_writer_t *w, const pseq_raw_frame_t *fr)

@@ -1,6 +1,8 @@
 /* synth.c — synthetic captures for assembly's tests (see synth.h). */
 #include "synth.h"
 
+#include "hdr.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -132,7 +134,10 @@ double synth_pixel_bound(const synth_options_t *o, int c, uint32_t x, uint32_t y
     pseq_exposure_t e[SYNTH_EXPOSURES];
     synth_exposures(o, e);
     double flat = o->flat ? synth_flat(c, (size_t)y * o->size + x) : 1.0;
-    return 0.5 * e[exponent].k / flat;
+    /* Half the mantissa's step, plus the rounding of the dark offset that
+     * assembly holds in fixed point (hdr.h). */
+    double dn = 0.5 + (o->dark ? 0.5 / PSEQ_DARK_UNITS : 0.0);
+    return dn * e[exponent].k / flat;
 }
 
 static double window_us(const synth_options_t *o)
