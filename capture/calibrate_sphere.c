@@ -1,27 +1,41 @@
 /* calibrate_sphere.c — the mirror sphere's centre and radius in each
  * camera's image, from the images (calibrate.h).
  *
- * The outline of a mirror sphere need not be an edge in radiance: a perfect
+ * The outline of a mirror sphere is not an edge in radiance: a perfect
  * mirror at grazing incidence reflects what lies straight behind the
- * sphere, which is also what the camera sees just outside the outline. What
- * marks the outline is texture: inside, the reflection compresses the whole
- * sphere of directions into the disc, ever more towards the rim
- * (θ = 2·asin(r/R)); outside, the camera sees a small patch of the scene
- * behind, magnified and smooth. So the measure is the local variation of
- * log radiance, |∇ ln L| averaged over the frames, and the outline is where
- * it falls. Along every direction from the centre it is modelled as
+ * sphere, which is also what the camera sees just outside the outline
+ * (spec/mirror-sphere.md). What marks the outline is texture: inside, the
+ * reflection compresses the whole sphere of directions into the disc, ever
+ * more towards the rim (θ = 2·asin(r/R)); outside, the camera sees a small
+ * patch of the scene behind, magnified and smooth (orthographic viewing of
+ * a distant scene: one direction, a uniform field).
  *
- *   a + c·max(0, R − r) inside the circle, b outside, + e·bump(r − R),
+ * So, per sector of about 8 pixels of arc around a candidate circle, the
+ * background B is the median of the pixels just outside it, and every
+ * pixel's deviation |L − B| (mean over the frames) is modelled as
  *
- * with the step spread over the two pixels a central difference spans and a
- * bump for outlines that are also edges in radiance (a real sphere's dark
- * rim, a contrasting background); a, b, c, e are free for every sector of
- * about 8 pixels of arc. For a candidate
- * (cx, cy, R) the model is fitted by least squares; the candidate's score is
- * the fraction of the measure's variance in a band around the circle that
- * the model leaves unexplained, summed over sectors. Candidates come from a
- * scan of R and of the centre, then Nelder–Mead, re-centring the band of
- * pixels each round until the estimate settles.
+ *   a·f(pixel) + b,
+ *
+ * f the fraction of the pixel's square that the disc covers (a half-plane
+ * at the pixel's distance from the circle, exact to O(1/R)). Linear
+ * radiance makes the model exact in expectation: a pixel part inside
+ * averages texture T over its covered part and B over the rest, so
+ * L − B = f·(T − B); b is the noise outside. a, b are free per sector, so
+ * the level of texture and of noise may vary around the outline. A
+ * candidate's score is the fraction of the deviation's variance in a band
+ * around the circle that the model leaves unexplained, summed over sectors.
+ * It is minimised by Nelder–Mead coarse to fine: first with f a ramp 8 and
+ * then 4 pixels wide in a wide band (a start several pixels off still has
+ * the outline inside the band and the background outside it), then with
+ * the exact coverage; the band and the backgrounds are chosen anew around
+ * each round's estimate until it settles. Without a start, scans of the
+ * radius and of the centre at the coarsest scale give one.
+ *
+ * Limitation: where the scene behind the sphere has no structure close to
+ * the direction straight behind it (a uniform wall), the last ring of the
+ * disc is uniform too and the outline is where texture ends, short of the
+ * true one by R·(1 − cos(δ/2)) for structure δ away from that direction.
+ * A calibration target therefore needs fine structure all round.
  */
 #include <math.h>
 #include <stdio.h>
@@ -33,139 +47,189 @@
 #include "parallel.h"
 #include "pseq_math.h"
 
-#define TERMS 4
-#define BAND_PX 5.0    /* half-width of the band of pixels around the outline */
-#define BUMP_PX 1.0    /* half-width of the edge bump */
-#define SCALE_PX 4.0   /* radial scale of the slope term (conditioning) */
-#define NOISE_FLOOR_DN 4.0 /* radiance below this many DN of the longest readout counts as dark */
+#define SECTOR_ARC_PX 8.0 /* arc length of a sector */
+#define MIN_SECTORS 12
+#define MAX_SECTORS 512
+
+/* One scale of the coarse-to-fine fit: the ramp width (0: exact pixel
+ * coverage) and the band's half-width, both pixels. The background comes
+ * from the band's outer half. */
+typedef struct fit_scale {
+    double ramp_px, band_px;
+} fit_scale_t;
+
+static const fit_scale_t scales[] = { { 8, 24 }, { 4, 12 }, { 0, 6 } };
+#define SCALE_COUNT (sizeof scales / sizeof scales[0])
 
 typedef struct sphere_fit {
     uint32_t width, height;
-    const float *measure;       /* [height][width] mean |∇ ln L| over the frames */
-    /* the band of pixels used in a round */
-    size_t count;
+    float *const *planes; /* [frames][height][width] radiance */
+    size_t frames;
+    double ramp_px, band_px;
+    /* the band of pixels used in a round, with its deviations and sectors */
+    size_t count, sectors;
     uint32_t *pixels;
-    double band_cx, band_cy, band_r;
-    uint32_t sectors;
+    float *deviation;
+    uint16_t *sector;
+    /* scratch for the backgrounds: [pixel count], [sectors + 1] */
+    float *scratch;
+    size_t *start;
 } sphere_fit_t;
 
-/* The band: pixels whose centres lie within BAND_PX of the circle. */
+static int cmp_float(const void *a, const void *b)
+{
+    float x = *(const float *)a, y = *(const float *)b;
+    return (x > y) - (x < y);
+}
+
+static size_t sector_of(double dx, double dy, size_t sectors)
+{
+    size_t q = (size_t)((atan2(dy, dx) + PSEQ_PI) / (2 * PSEQ_PI) * sectors);
+    return q >= sectors ? sectors - 1 : q;
+}
+
+/* The band around (cx, cy, r): pixels whose centres lie within band_px of
+ * the circle, each with its sector (fixed for the round, so that the score
+ * is smooth in the candidate) and its deviation from its sector's
+ * background in every frame. 0 if too few pixels or sectors remain. */
 static int choose_band(sphere_fit_t *s, double cx, double cy, double r)
 {
-    s->band_cx = cx;
-    s->band_cy = cy;
-    s->band_r = r;
+    const double lo = r - s->band_px, hi = r + s->band_px, outer = r + 0.5 * s->band_px;
+    size_t sec = (size_t)lround(2 * PSEQ_PI * r / SECTOR_ARC_PX);
+    s->sectors = sec < MIN_SECTORS ? MIN_SECTORS : sec > MAX_SECTORS ? MAX_SECTORS : sec;
     s->count = 0;
-    double lo = r - BAND_PX, hi = r + BAND_PX;
-    for (uint32_t y = 0; y < s->height; y++)
-        for (uint32_t x = 0; x < s->width; x++) {
+    if (!(r > s->band_px))
+        return 0;
+    int y0 = (int)floor(cy - hi), y1 = (int)ceil(cy + hi), x0 = (int)floor(cx - hi), x1 = (int)ceil(cx + hi);
+    y0 = y0 < 0 ? 0 : y0;
+    x0 = x0 < 0 ? 0 : x0;
+    y1 = y1 > (int)s->height - 1 ? (int)s->height - 1 : y1;
+    x1 = x1 > (int)s->width - 1 ? (int)s->width - 1 : x1;
+    for (int y = y0; y <= y1; y++)
+        for (int x = x0; x <= x1; x++) {
             double dx = x + 0.5 - cx, dy = y + 0.5 - cy, d = sqrt(dx * dx + dy * dy);
-            if (d >= lo && d <= hi && x > 0 && y > 0 && x + 1 < s->width && y + 1 < s->height)
-                s->pixels[s->count++] = y * s->width + x;
+            if (d >= lo && d <= hi) {
+                s->pixels[s->count] = (uint32_t)y * s->width + (uint32_t)x;
+                s->sector[s->count] = (uint16_t)sector_of(dx, dy, s->sectors);
+                s->deviation[s->count] = 0;
+                s->count++;
+            }
         }
-    uint32_t sec = (uint32_t)lround(2 * PSEQ_PI * r / 8);
-    s->sectors = sec < 12 ? 12 : sec > 256 ? 256 : sec;
-    return s->count >= 16 * s->sectors;
+    /* Outer pixels grouped by sector (a counting sort), for the medians. */
+    size_t *start = s->start;
+    memset(start, 0, (s->sectors + 1) * sizeof *start);
+    for (size_t k = 0; k < s->count; k++) {
+        uint32_t idx = s->pixels[k];
+        double dx = idx % s->width + 0.5 - cx, dy = idx / s->width + 0.5 - cy;
+        if (dx * dx + dy * dy >= outer * outer)
+            start[s->sector[k] + 1]++;
+    }
+    for (size_t q = 0; q < s->sectors; q++)
+        start[q + 1] += start[q];
+    size_t usable = 0;
+    for (size_t q = 0; q < s->sectors; q++)
+        usable += start[q + 1] - start[q] >= 3;
+    if (usable < MIN_SECTORS || s->count < 16 * s->sectors)
+        return 0;
+    float background[MAX_SECTORS];
+    for (size_t f = 0; f < s->frames; f++) {
+        const float *plane = s->planes[f];
+        size_t fill[MAX_SECTORS];
+        memcpy(fill, start, s->sectors * sizeof *fill);
+        for (size_t k = 0; k < s->count; k++) {
+            uint32_t idx = s->pixels[k];
+            double dx = idx % s->width + 0.5 - cx, dy = idx / s->width + 0.5 - cy;
+            if (dx * dx + dy * dy >= outer * outer)
+                s->scratch[fill[s->sector[k]]++] = plane[idx];
+        }
+        for (size_t q = 0; q < s->sectors; q++) {
+            size_t n = start[q + 1] - start[q];
+            if (n < 3) {
+                background[q] = NAN; /* the image's edge: the sector says nothing */
+                continue;
+            }
+            qsort(s->scratch + start[q], n, sizeof *s->scratch, cmp_float);
+            background[q] = s->scratch[start[q] + n / 2];
+        }
+        for (size_t k = 0; k < s->count; k++)
+            s->deviation[k] += fabsf(plane[s->pixels[k]] - background[s->sector[k]]) / (float)s->frames;
+    }
+    return 1;
 }
 
-/* The model's terms at a pixel whose centre lies at distance d from the
- * centre: inside fraction of the two pixels a central difference spans,
- * outside fraction, the inside slope, and a bump on the circle (the measure peaks there when the outline is also an edge in
- * radiance, as for a real sphere's dark rim or a contrasting background). */
-static void terms(double d, double r, double t[TERMS])
+/* The fraction of a unit pixel square on the inner side of a straight
+ * outline at signed distance `inside` (pixels, positive inside) from the
+ * pixel's centre, the outline's normal being (nx, ny): the distribution of
+ * the square's points along the normal is the convolution of two boxes of
+ * widths |nx| and |ny| (a trapezoid), and this is its integral. */
+static double coverage(double inside, double nx, double ny)
 {
-    double in = (r - d + 1) / 2;
-    in = in < 0 ? 0 : in > 1 ? 1 : in;
-    double bump = 1 - fabs(d - r) / BUMP_PX;
-    t[0] = in;
-    t[1] = 1 - in;
-    t[2] = in * (r - d > 0 ? (r - d) / SCALE_PX : 0);
-    t[3] = bump > 0 ? bump : 0;
-}
-
-/* Least squares a, b, c, e for one sector from its normal equations; returns the
- * residual sum of squares. Small ridge keeps degenerate sectors solvable. */
-static double solve_rss(double A[TERMS][TERMS], const double b[TERMS], double yy)
-{
-    double L[TERMS][TERMS], z[TERMS], x[TERMS];
-    double ridge = 1e-9 * (A[0][0] + 1e-300);
-    for (int i = 0; i < TERMS; i++)
-        for (int j = 0; j <= i; j++) {
-            double v = A[i][j] + (i == j ? ridge : 0);
-            for (int k = 0; k < j; k++)
-                v -= L[i][k] * L[j][k];
-            if (i == j)
-                L[i][i] = sqrt(v > 1e-300 ? v : 1e-300);
-            else
-                L[i][j] = v / L[j][j];
-        }
-    for (int i = 0; i < TERMS; i++) {
-        double v = b[i];
-        for (int k = 0; k < i; k++)
-            v -= L[i][k] * z[k];
-        z[i] = v / L[i][i];
+    double u = fabs(nx), v = fabs(ny);
+    if (v > u) {
+        double t = u;
+        u = v;
+        v = t;
     }
-    for (int i = TERMS - 1; i >= 0; i--) {
-        double v = z[i];
-        for (int k = i + 1; k < TERMS; k++)
-            v -= L[k][i] * x[k];
-        x[i] = v / L[i][i];
-    }
-    double fit = 0;
-    for (int i = 0; i < TERMS; i++)
-        fit += x[i] * b[i];
-    return yy - fit;
+    double s = inside, hi = 0.5 * (u + v), mid = 0.5 * (u - v);
+    if (s <= -hi)
+        return 0;
+    if (s >= hi)
+        return 1;
+    if (v < 1e-9)
+        return 0.5 + s / u;
+    if (s < -mid)
+        return (s + hi) * (s + hi) / (2 * u * v);
+    if (s > mid)
+        return 1 - (hi - s) * (hi - s) / (2 * u * v);
+    return 0.5 + s / u;
 }
 
 typedef struct sector_sums {
-    double A[TERMS][TERMS], b[TERMS], yy, y, n;
+    double n, f, ff, v, vf, vv;
 } sector_sums_t;
 
-/* Unexplained variance fraction for (cx, cy, r), summed over sectors and frames. */
+/* Unexplained variance fraction of the deviations for (cx, cy, r), summed over sectors. */
 static double score(void *user, const double *p)
 {
     sphere_fit_t *s = user;
-    double cx = p[0], cy = p[1], r = p[2];
-    if (!(r > 2 * BAND_PX))
+    const double cx = p[0], cy = p[1], r = p[2];
+    if (!(r > s->band_px))
         return 1e30;
-    size_t nsec = s->sectors;
-    sector_sums_t *acc = calloc(nsec, sizeof *acc);
-    if (!acc)
-        return 1e30;
+    sector_sums_t acc[MAX_SECTORS];
+    memset(acc, 0, s->sectors * sizeof *acc);
     for (size_t k = 0; k < s->count; k++) {
-        uint32_t idx = s->pixels[k], x = idx % s->width, y = idx / s->width;
-        double t[TERMS], dx = x + 0.5 - cx, dy = y + 0.5 - cy;
-        terms(sqrt(dx * dx + dy * dy), r, t);
-        double phi = atan2(dy, dx);
-        size_t sec = (size_t)((phi + PSEQ_PI) / (2 * PSEQ_PI) * nsec);
-        if (sec >= nsec)
-            sec = nsec - 1;
-        {
-            double v = s->measure[idx];
-            if (!isfinite(v))
-                continue;
-            sector_sums_t *a = &acc[sec];
-            for (int i = 0; i < TERMS; i++) {
-                for (int j = 0; j <= i; j++)
-                    a->A[i][j] += t[i] * t[j];
-                a->b[i] += t[i] * v;
-            }
-            a->yy += v * v;
-            a->y += v;
-            a->n += 1;
+        float v = s->deviation[k];
+        if (!isfinite(v))
+            continue;
+        uint32_t idx = s->pixels[k];
+        double dx = idx % s->width + 0.5 - cx, dy = idx / s->width + 0.5 - cy, d = sqrt(dx * dx + dy * dy);
+        double f;
+        if (s->ramp_px > 0) {
+            f = 0.5 + (r - d) / s->ramp_px;
+            f = f < 0 ? 0 : f > 1 ? 1 : f;
+        } else {
+            f = d > 0 ? coverage(r - d, dx / d, dy / d) : 1;
         }
+        sector_sums_t *a = &acc[s->sector[k]];
+        a->n += 1;
+        a->f += f;
+        a->ff += f * f;
+        a->v += v;
+        a->vf += v * f;
+        a->vv += (double)v * v;
     }
     double total = 0;
-    for (size_t q = 0; q < nsec; q++) {
-        sector_sums_t *a = &acc[q];
-        if (a->n < 2 * TERMS)
+    for (size_t q = 0; q < s->sectors; q++) {
+        const sector_sums_t *a = &acc[q];
+        if (a->n < 8)
             continue;
-        double tss = a->yy - a->y * a->y / a->n;
-        if (!(tss > 1e-20 * a->yy))
+        double tss = a->vv - a->v * a->v / a->n, sff = a->ff - a->f * a->f / a->n, svf = a->vf - a->v * a->f / a->n;
+        if (!(tss > 1e-12 * a->vv))
             continue; /* no structure: says nothing about the outline */
-        total += solve_rss(a->A, a->b, a->yy) / tss;
+        /* Least squares of v on (f, 1): the residual is tss − svf²/sff. */
+        double rss = sff > 1e-12 * a->n ? tss - svf * svf / sff : tss;
+        total += rss / tss;
     }
-    free(acc);
     return total;
 }
 
@@ -185,76 +249,58 @@ static void scan(sphere_fit_t *s, double p[3], int which, double lo, double hi, 
     p[which] = arg;
 }
 
-/* Refine (cx, cy, r) from p: scans if `search`, then Nelder–Mead rounds. */
+static void set_scale(sphere_fit_t *s, size_t i)
+{
+    s->ramp_px = scales[i].ramp_px;
+    s->band_px = scales[i].band_px;
+}
+
+/* Refine (cx, cy, r) from p: scans if `search`, then Nelder–Mead rounds at
+ * each scale. Returns the final score (INFINITY if no band could be
+ * chosen) and in *before the start's score in the final band. */
 static double fit_sphere(sphere_fit_t *s, double p[3], int search, double *before)
 {
-    if (choose_band(s, p[0], p[1], p[2]))
-        *before = score(s, p);
-    else
-        *before = INFINITY;
+    double first[3] = { p[0], p[1], p[2] };
+    set_scale(s, 0);
     if (search) {
         double m = s->width < s->height ? s->width : s->height;
-        scan(s, p, 2, 0.25 * m, 0.5 * m, (int)(0.25 * m));
+        scan(s, p, 2, 0.2 * m, 0.5 * m, (int)(0.15 * m));
         for (int pass = 0; pass < 2; pass++) {
-            scan(s, p, 0, p[0] - 0.08 * m, p[0] + 0.08 * m, (int)(0.16 * m));
-            scan(s, p, 1, p[1] - 0.08 * m, p[1] + 0.08 * m, (int)(0.16 * m));
-            scan(s, p, 2, p[2] - 4, p[2] + 4, 16);
+            scan(s, p, 0, p[0] - 0.08 * m, p[0] + 0.08 * m, (int)(0.08 * m));
+            scan(s, p, 1, p[1] - 0.08 * m, p[1] + 0.08 * m, (int)(0.08 * m));
+            scan(s, p, 2, p[2] - 8, p[2] + 8, 16);
         }
     }
-    double v = INFINITY, first[3] = { p[0], p[1], p[2] };
-    for (int round = 0; round < 8; round++) {
-        double start[3] = { p[0], p[1], p[2] };
-        if (!choose_band(s, p[0], p[1], p[2]))
-            break;
-        /* Restarts: the simplex can collapse before it reaches the minimum. */
-        double step[3] = { 1, 1, 1 };
-        for (int restart = 0; restart < 3; restart++) {
-            double prev = v;
-            v = pseq_nelder_mead(score, s, 3, p, step, 1e-3, 400);
-            step[0] = step[1] = step[2] = 0.25;
-            if (restart > 0 && prev - v < 1e-9 * fabs(v))
+    double v = INFINITY;
+    for (size_t k = 0; k < SCALE_COUNT; k++) {
+        set_scale(s, k);
+        double unit = scales[k].ramp_px > 1 ? scales[k].ramp_px : 1;
+        for (int round = 0; round < 8; round++) {
+            double start[3] = { p[0], p[1], p[2] };
+            if (!choose_band(s, p[0], p[1], p[2])) {
+                v = INFINITY;
+                break;
+            }
+            /* Restarts: the simplex can collapse before it reaches the minimum. */
+            double step[3] = { 0.5 * unit, 0.5 * unit, 0.5 * unit };
+            v = INFINITY;
+            for (int restart = 0; restart < 3; restart++) {
+                double prev = v;
+                v = pseq_nelder_mead(score, s, 3, p, step, 1e-3 * unit, 400);
+                step[0] = step[1] = step[2] = 0.25 * unit;
+                if (restart > 0 && prev - v < 1e-9 * fabs(v))
+                    break;
+            }
+            double moved = fmax(fabs(p[0] - start[0]), fmax(fabs(p[1] - start[1]), fabs(p[2] - start[2])));
+            if (moved < 0.02 * unit)
                 break;
         }
-        double moved = fmax(fabs(p[0] - start[0]), fmax(fabs(p[1] - start[1]), fabs(p[2] - start[2])));
-        if (moved < 0.02)
+        if (!isfinite(v))
             break;
     }
     /* The starting point's score in the final band, for the report. */
-    if (isfinite(v))
-        *before = score(s, first);
+    *before = isfinite(v) ? score(s, first) : INFINITY;
     return v;
-}
-
-/* Mean over the frames of |∇ ln max(L, floor)| by central differences; NaN
- * at the image border. The floor, a few DN of the longest readout, keeps
- * the sensor's noise in dark parts (the scene behind the sphere is often
- * dark) from passing for texture. */
-static void gradient_measure(float *const *planes, size_t frames, uint32_t w, uint32_t h, float floor_v, float *out)
-{
-    size_t n = (size_t)w * h;
-    for (size_t i = 0; i < n; i++)
-        out[i] = 0;
-    float *lg = malloc(n * sizeof *lg);
-    if (!lg) {
-        for (size_t i = 0; i < n; i++)
-            out[i] = NAN;
-        return;
-    }
-    for (size_t f = 0; f < frames; f++) {
-        for (size_t i = 0; i < n; i++)
-            lg[i] = logf(planes[f][i] > floor_v ? planes[f][i] : floor_v);
-        for (uint32_t y = 1; y + 1 < h; y++)
-            for (uint32_t x = 1; x + 1 < w; x++) {
-                size_t i = (size_t)y * w + x;
-                float gx = 0.5f * (lg[i + 1] - lg[i - 1]), gy = 0.5f * (lg[i + w] - lg[i - w]);
-                out[i] += sqrtf(gx * gx + gy * gy) / (float)frames;
-            }
-    }
-    for (uint32_t x = 0; x < w; x++)
-        out[x] = out[(size_t)(h - 1) * w + x] = NAN;
-    for (uint32_t y = 0; y < h; y++)
-        out[(size_t)y * w] = out[(size_t)y * w + w - 1] = NAN;
-    free(lg);
 }
 
 typedef struct sphere_job {
@@ -297,20 +343,20 @@ static void fit_camera(sphere_job_t *job)
     cal_input_t *in = job->in;
     const cal_camera_t *c = &in->cams[job->k];
     uint32_t w = c->cal.width, h = c->cal.height;
+    size_t n = (size_t)w * h;
     sphere_fit_t s;
     memset(&s, 0, sizeof s);
     s.width = w;
     s.height = h;
-    s.pixels = malloc((size_t)w * h * sizeof *s.pixels);
-    float *measure = malloc((size_t)w * h * sizeof *measure);
-    double k_min = INFINITY;
-    for (uint32_t j = 0; j < c->cal.exposure_count; j++)
-        k_min = fmin(k_min, c->cal.exposures[j].k);
-    if (measure)
-        gradient_measure(job->planes, in->frame_count, w, h, (float)(NOISE_FLOOR_DN * k_min), measure);
-    s.measure = measure;
+    s.planes = job->planes;
+    s.frames = in->frame_count;
+    s.pixels = malloc(n * sizeof *s.pixels);
+    s.deviation = malloc(n * sizeof *s.deviation);
+    s.sector = malloc(n * sizeof *s.sector);
+    s.scratch = malloc(n * sizeof *s.scratch);
+    s.start = malloc((MAX_SECTORS + 1) * sizeof *s.start);
     const pseq_sphere_view_t *v0 = &c->cal.sphere;
-    int known = v0->radius_px > 2 * BAND_PX && v0->center_px[0] > 0 && v0->center_px[1] > 0;
+    int known = v0->radius_px > scales[0].band_px && v0->center_px[0] > 0 && v0->center_px[1] > 0;
     double p[3] = { known ? v0->center_px[0] : 0.5 * w, known ? v0->center_px[1] : 0.5 * h,
                     known ? v0->radius_px : 0.45 * (w < h ? w : h) };
     pseq_calibrate_camera_t *res = job->result;
@@ -318,18 +364,19 @@ static void fit_camera(sphere_job_t *job)
     res->before = *v0;
     res->after = *v0;
     res->frames_used = (uint32_t)in->frame_count;
-    if (!s.pixels || !measure) {
+    if (s.pixels && s.deviation && s.sector && s.scratch && s.start) {
+        res->score_after = fit_sphere(&s, p, !known, &res->score_before);
+        res->after.center_px[0] = p[0];
+        res->after.center_px[1] = p[1];
+        res->after.radius_px = p[2];
+    } else {
         res->score_before = res->score_after = INFINITY;
-        free(s.pixels);
-        free(measure);
-        return;
     }
-    res->score_after = fit_sphere(&s, p, !known, &res->score_before);
-    res->after.center_px[0] = p[0];
-    res->after.center_px[1] = p[1];
-    res->after.radius_px = p[2];
     free(s.pixels);
-    free(measure);
+    free(s.deviation);
+    free(s.sector);
+    free(s.scratch);
+    free(s.start);
 }
 
 static void fit_range(void *user, size_t begin, size_t end, int thread)
