@@ -185,7 +185,7 @@ static double coverage(double inside, double nx, double ny)
 }
 
 typedef struct sector_sums {
-    double n, f, ff, v, vf, vv;
+    double n, f, ff, v, vf, vv, h, hh, fh, vh;
 } sector_sums_t;
 
 /* Unexplained variance fraction of the deviations for (cx, cy, r), summed over sectors. */
@@ -210,12 +210,19 @@ static double score(void *user, const double *p)
         } else {
             f = d > 0 ? coverage(r - d, dx / d, dy / d) : 1;
         }
+        /* The level of texture may drift with depth: near the rim a pixel
+         * averages the scene over ever longer strips of directions. */
+        double h = d < r ? f * (r - d) / s->band_px : 0;
         sector_sums_t *a = &acc[s->sector[k]];
         a->n += 1;
         a->f += f;
         a->ff += f * f;
+        a->h += h;
+        a->hh += h * h;
+        a->fh += f * h;
         a->v += v;
         a->vf += v * f;
+        a->vh += v * h;
         a->vv += (double)v * v;
     }
     double total = 0;
@@ -226,8 +233,13 @@ static double score(void *user, const double *p)
         double tss = a->vv - a->v * a->v / a->n, sff = a->ff - a->f * a->f / a->n, svf = a->vf - a->v * a->f / a->n;
         if (!(tss > 1e-12 * a->vv))
             continue; /* no structure: says nothing about the outline */
-        /* Least squares of v on (f, 1): the residual is tss − svf²/sff. */
-        double rss = sff > 1e-12 * a->n ? tss - svf * svf / sff : tss;
+        /* Least squares of v on (f, h, 1), centred: 2×2 normal equations. */
+        double shh = a->hh - a->h * a->h / a->n, sfh = a->fh - a->f * a->h / a->n, svh = a->vh - a->v * a->h / a->n;
+        double det = sff * shh - sfh * sfh, rss;
+        if (det > 1e-9 * sff * shh)
+            rss = tss - (svf * (shh * svf - sfh * svh) + svh * (sff * svh - sfh * svf)) / det;
+        else
+            rss = sff > 1e-12 * a->n ? tss - svf * svf / sff : tss;
         total += rss / tss;
     }
     return total;
