@@ -100,14 +100,26 @@ static int choose_band(sphere_fit_t *s, double cx, double cy, double r)
     s->count = 0;
     if (!(r > s->band_px))
         return 0;
-    int y0 = (int)floor(cy - hi), y1 = (int)ceil(cy + hi), x0 = (int)floor(cx - hi), x1 = (int)ceil(cx + hi);
+    /* Row by row, only the spans of the annulus (the scans call this often). */
+    int y0 = (int)floor(cy - hi), y1 = (int)ceil(cy + hi);
     y0 = y0 < 0 ? 0 : y0;
-    x0 = x0 < 0 ? 0 : x0;
     y1 = y1 > (int)s->height - 1 ? (int)s->height - 1 : y1;
-    x1 = x1 > (int)s->width - 1 ? (int)s->width - 1 : x1;
-    for (int y = y0; y <= y1; y++)
+    for (int y = y0; y <= y1; y++) {
+        double dy = y + 0.5 - cy, outer_dx = hi * hi - dy * dy;
+        if (outer_dx < 0)
+            continue;
+        outer_dx = sqrt(outer_dx);
+        int x0 = (int)floor(cx - outer_dx - 0.5), x1 = (int)ceil(cx + outer_dx - 0.5);
+        x0 = x0 < 0 ? 0 : x0;
+        x1 = x1 > (int)s->width - 1 ? (int)s->width - 1 : x1;
+        double inner_dx = lo > fabs(dy) ? sqrt(lo * lo - dy * dy) : -1;
         for (int x = x0; x <= x1; x++) {
-            double dx = x + 0.5 - cx, dy = y + 0.5 - cy, d = sqrt(dx * dx + dy * dy);
+            double dx = x + 0.5 - cx;
+            if (fabs(dx) < inner_dx - 1) {
+                x = (int)floor(cx + inner_dx - 1.5); /* skip the disc's inside */
+                continue;
+            }
+            double d = sqrt(dx * dx + dy * dy);
             if (d >= lo && d <= hi) {
                 s->pixels[s->count] = (uint32_t)y * s->width + (uint32_t)x;
                 s->sector[s->count] = (uint16_t)sector_of(dx, dy, s->sectors);
@@ -115,6 +127,7 @@ static int choose_band(sphere_fit_t *s, double cx, double cy, double r)
                 s->count++;
             }
         }
+    }
     /* Outer pixels grouped by sector (a counting sort), for the medians. */
     size_t *start = s->start;
     memset(start, 0, (s->sectors + 1) * sizeof *start);
