@@ -248,11 +248,19 @@ static double score(void *user, const double *p)
             continue; /* no structure: says nothing about the outline */
         /* Least squares of v on (f, h, 1), centred: 2×2 normal equations. */
         double shh = a->hh - a->h * a->h / a->n, sfh = a->fh - a->f * a->h / a->n, svh = a->vh - a->v * a->h / a->n;
-        double det = sff * shh - sfh * sfh, rss;
-        if (det > 1e-9 * sff * shh)
-            rss = tss - (svf * (shh * svf - sfh * svh) + svh * (sff * svh - sfh * svf)) / det;
-        else
-            rss = sff > 1e-12 * a->n ? tss - svf * svf / sff : tss;
+        double det = sff * shh - sfh * sfh, rss = tss, step;
+        if (det > 1e-9 * sff * shh) {
+            step = (shh * svf - sfh * svh) / det;
+            rss = tss - (svf * step + svh * (sff * svh - sfh * svf) / det);
+        } else {
+            step = sff > 1e-12 * a->n ? svf / sff : 0;
+            rss = tss - svf * step;
+        }
+        /* The outline is where texture falls going outwards: a sector whose
+         * deviation rises there explains nothing (circles inside the disc,
+         * where texture grows denser towards the rim, would otherwise fit). */
+        if (!(step > 0))
+            rss = tss;
         total += rss / tss;
     }
     return total;
