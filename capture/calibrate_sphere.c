@@ -14,22 +14,27 @@
  * background B is the median of the pixels just outside it, and every
  * pixel's deviation |L − B| (mean over the frames) is modelled as
  *
- *   a·f(pixel) + b,
+ *   a·f + c·f·max(0, R − d)/W + b,
  *
  * f the fraction of the pixel's square that the disc covers (a half-plane
- * at the pixel's distance from the circle, exact to O(1/R)). Linear
- * radiance makes the model exact in expectation: a pixel part inside
- * averages texture T over its covered part and B over the rest, so
- * L − B = f·(T − B); b is the noise outside. a, b are free per sector, so
- * the level of texture and of noise may vary around the outline. A
- * candidate's score is the fraction of the deviation's variance in a band
- * around the circle that the model leaves unexplained, summed over sectors.
- * It is minimised by Nelder–Mead coarse to fine: first with f a ramp 8 and
- * then 4 pixels wide in a wide band (a start several pixels off still has
- * the outline inside the band and the background outside it), then with
- * the exact coverage; the band and the backgrounds are chosen anew around
- * each round's estimate until it settles. Without a start, scans of the
- * radius and of the centre at the coarsest scale give one.
+ * at the pixel's distance d from the centre, exact to O(1/R)), W the
+ * band's half-width. Linear radiance makes the step term exact in
+ * expectation: a pixel part inside averages texture T over its covered
+ * part and B over the rest, so L − B = f·(T − B). The slope c takes up the
+ * drift of the texture's level with depth (near the rim a pixel averages
+ * the scene over ever longer strips of directions, which lowers |T − B|);
+ * b is the noise outside. a, b, c are free per sector, so texture and
+ * noise may vary around the outline, but a must be positive: the outline
+ * is where texture falls going outwards (circles inside the disc, where
+ * texture grows denser towards the rim, would otherwise fit). A
+ * candidate's score is the fraction of the deviation's variance in the
+ * band that the model leaves unexplained, summed over sectors. It is
+ * minimised by Nelder–Mead coarse to fine: first with f a ramp 8 and then
+ * 4 pixels wide in a wide band (a start several pixels off still has the
+ * outline inside the band and the background outside it), then with the
+ * exact coverage; the band, its sectors and the backgrounds are chosen
+ * anew around each round's estimate until it settles. Without a start,
+ * scans of the radius and of the centre at the coarsest scale give one.
  *
  * Limitation: where the scene behind the sphere has no structure close to
  * the direction straight behind it (a uniform wall), the last ring of the
@@ -223,8 +228,7 @@ static double score(void *user, const double *p)
         } else {
             f = d > 0 ? coverage(r - d, dx / d, dy / d) : 1;
         }
-        /* The level of texture may drift with depth: near the rim a pixel
-         * averages the scene over ever longer strips of directions. */
+        /* The slope term (see the top). */
         double h = d < r ? f * (r - d) / s->band_px : 0;
         sector_sums_t *a = &acc[s->sector[k]];
         a->n += 1;

@@ -2,9 +2,14 @@
 # tests/assemble/calibrate.sh — pseq calibrate recovers the simulator's true
 # calibration from the captures alone. Each input is the simulator's file
 # with the quantity to estimate spoiled (tests/assemble/perturb-calib):
-#  - sphere: centres moved by (3, −2) px and radii by +2 px; captures of a
-#    checkered room (a calibration target: a perfect mirror's outline shows
-#    only against structure behind the sphere), 256×256: within 0.3 px;
+#  - sphere: centres moved by (3, −2) px and radii by +2 px, and no start at
+#    all; captures of a checkered room (a calibration target: a perfect
+#    mirror's outline shows only where the texture of the scene behind the
+#    sphere ends), 256×256 and the paper's 512×512: within 0.25 px; and
+#    perspective viewing, 256×256, of a finer checker (there the camera sees
+#    the background itself just outside the outline, and with the room's
+#    11° squares one square can fill both sides of it, so that the texture
+#    ends short of the outline): within 0.25 px;
 #  - rotation: alignments set to the identity (the cameras are ±5° apart);
 #    the checkered room: within 0.25 px; the Fig. 9 scene, whose near walls
 #    and floor the cameras see with parallax: within 0.25 px as well;
@@ -35,12 +40,21 @@ cat > "$tmp/flat.json" <<JSON
   "path": { "start": [0.0, 0.0, -0.35], "end": [0.0, 0.0, 0.35] }, "objects": [] }
 JSON
 
-# Sphere.
+# Sphere: TRUE NAME PERTURBATION; a radius of −1000 px leaves no start.
+sphere() {
+    "$T/perturb-calib" "$1" "$tmp/$2.pseq" --sphere "$3" || bad "perturb $2"
+    "$PSEQ" calibrate sphere --no-sync "$tmp/$2.pseq" "$tmp/$2-est.pseq" > /dev/null || bad "calibrate sphere ($2)"
+    "$T/check-calib" sphere "$1" "$tmp/$2-est.pseq" 0.25 || bad "sphere ($2): not within 0.25 px"
+}
 sim --scene "$tmp/checker.json" --size 256 --frames 4 "$tmp/room.pseq"
-"$T/perturb-calib" "$tmp/room.pseq" "$tmp/room-sphere.pseq" --sphere 3,-2,2 || bad "perturb"
-"$PSEQ" calibrate sphere --no-sync "$tmp/room-sphere.pseq" "$tmp/room-sphere-est.pseq" || bad "calibrate sphere"
-"$T/check-calib" sphere "$tmp/room.pseq" "$tmp/room-sphere-est.pseq" 0.3 || bad "sphere: not within 0.3 px"
+sphere "$tmp/room.pseq" room-sphere 3,-2,2
 "$PSEQ" verify -q "$tmp/room-sphere-est.pseq" || bad "sphere: output does not verify"
+sphere "$tmp/room.pseq" room-nostart 0,0,-1000
+sim --scene "$tmp/checker.json" --size 512 --frames 1 "$tmp/room512.pseq"
+sphere "$tmp/room512.pseq" room512-sphere 3,-2,2
+mkdir "$tmp/fine" && "$T/make-checker" "$tmp/fine/checker.exr" 128 && cp "$tmp/checker.json" "$tmp/fine/" || exit 1
+sim --scene "$tmp/fine/checker.json" --size 256 --frames 1 --view perspective "$tmp/persp.pseq"
+sphere "$tmp/persp.pseq" persp-sphere 3,-2,2
 
 # Rotation: the room, and the Fig. 9 scene.
 "$T/perturb-calib" "$tmp/room.pseq" "$tmp/room-rot.pseq" --no-alignment || bad "perturb"
