@@ -31,7 +31,8 @@
  * band that the model leaves unexplained, summed over sectors. It is
  * minimised by Nelder–Mead coarse to fine: first with f a ramp 8 and then
  * 4 pixels wide in a wide band (a start several pixels off still has the
- * outline inside the band and the background outside it), then with the
+ * outline inside the band and the background outside it; both narrower
+ * for a small image of the sphere), then with the
  * exact coverage; the band, its sectors and the backgrounds are chosen
  * anew around each round's estimate until it settles. Without a start,
  * scans of the radius and of the centre at the coarsest scale give one.
@@ -286,10 +287,14 @@ static void scan(sphere_fit_t *s, double p[3], int which, double lo, double hi, 
     p[which] = arg;
 }
 
-static void set_scale(sphere_fit_t *s, size_t i)
+/* Scale i for an outline of radius about r: a small sphere's image, whose
+ * outline lies close to the image's edge, gets narrower bands (no narrower
+ * than the finest) and ramps in proportion. */
+static void set_scale(sphere_fit_t *s, size_t i, double r)
 {
-    s->ramp_px = scales[i].ramp_px;
-    s->band_px = scales[i].band_px;
+    double band = fmin(scales[i].band_px, fmax(scales[SCALE_COUNT - 1].band_px, 0.2 * r));
+    s->ramp_px = scales[i].ramp_px * band / scales[i].band_px;
+    s->band_px = band;
 }
 
 /* Refine (cx, cy, r) from p: scans if `search`, then Nelder–Mead rounds at
@@ -298,7 +303,7 @@ static void set_scale(sphere_fit_t *s, size_t i)
 static double fit_sphere(sphere_fit_t *s, double p[3], int search, double *before)
 {
     double first[3] = { p[0], p[1], p[2] };
-    set_scale(s, 0);
+    set_scale(s, 0, p[2]);
     if (search) {
         double m = s->width < s->height ? s->width : s->height;
         scan(s, p, 2, 0.2 * m, 0.5 * m, (int)(0.15 * m));
@@ -310,8 +315,8 @@ static double fit_sphere(sphere_fit_t *s, double p[3], int search, double *befor
     }
     double v = INFINITY;
     for (size_t k = 0; k < SCALE_COUNT; k++) {
-        set_scale(s, k);
-        double unit = scales[k].ramp_px > 1 ? scales[k].ramp_px : 1;
+        set_scale(s, k, p[2]);
+        double unit = s->ramp_px > 1 ? s->ramp_px : 1;
         for (int round = 0; round < 8; round++) {
             double start[3] = { p[0], p[1], p[2] };
             if (!choose_band(s, p[0], p[1], p[2])) {
@@ -393,7 +398,7 @@ static void fit_camera(sphere_job_t *job)
     s.scratch = malloc(n * sizeof *s.scratch);
     s.start = malloc((MAX_SECTORS + 1) * sizeof *s.start);
     const pseq_sphere_view_t *v0 = &c->cal.sphere;
-    int known = v0->radius_px > scales[0].band_px && v0->center_px[0] > 0 && v0->center_px[1] > 0;
+    int known = v0->radius_px > scales[SCALE_COUNT - 1].band_px && v0->center_px[0] > 0 && v0->center_px[1] > 0;
     double p[3] = { known ? v0->center_px[0] : 0.5 * w, known ? v0->center_px[1] : 0.5 * h,
                     known ? v0->radius_px : 0.45 * (w < h ? w : h) };
     pseq_calibrate_camera_t *res = job->result;
