@@ -1,2 +1,31 @@
 # render/: light lookups (environment, environment1D), sampling, the renderer.
-RENDER_LIBS =
+# Library: libpseq-render (not installed); it uses libformat only.
+noinst_LTLIBRARIES += libpseq-render.la
+libpseq_render_la_SOURCES = \
+	render/pseq_env.h \
+	render/env_internal.h \
+	render/texel.h \
+	render/env_volume.c \
+	render/env1d.c \
+	render/pseq_light.h \
+	render/dist2d.h \
+	render/dist2d.c \
+	render/dir_tables.c \
+	render/light.c \
+	render/parallel.h \
+	render/parallel.c \
+	render/pseq_render.h \
+	render/render_internal.h \
+	render/rng.h \
+	render/geometry.h \
+	render/shapes.c \
+	render/bvh.c \
+	render/bsdf.h \
+	render/bsdf.c \
+	render/camera.c \
+	render/integrator.c \
+	render/scene.c \
+	render/render_frame.c
+libpseq_render_la_CFLAGS = $(AM_CFLAGS)
+libpseq_render_la_LIBADD = $(PTHREAD_LIBS) -lm
+RENDER_LIBS = libpseq-render.la

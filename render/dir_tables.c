@@ -1,0 +1,252 @@
+/* dir_tables.c — tabulated direction distributions of a light at positions
+ * along an axis, interpolated in z (spec/environment1d.md §7).
+ *
+ * Cells are a latitude–longitude grid about a pole: row r spans polar angles
+ * [π·r/nv, π·(r+1)/nv], column i azimuths [2π·i/nu, 2π·(i+1)/nu], so rows
+ * near the pole are as finely sampled in angle as the equator. Within a cell
+ * directions are drawn uniformly in solid angle (cos θ uniform), so the
+ * density of a cell is its probability over its solid angle. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dist2d.h"
+#include "parallel.h"
+#include "pseq_light.h"
+#include "pseq_math.h"
+
+struct pseq_dir_tables {
+    pseq_dir_tables_options_t opt;
+    double ex[3], ey[3], ez[3]; /* cell frame: ez the pole */
+    double *cos_edge;           /* [nv+1] cos of each row's polar edges, decreasing */
+    double *omega;              /* [nv] solid angle of one cell of each row */
+    float *conditional;         /* [count+1][nv][nu]; table `count` is the path-wide mean */
+    float *marginal;            /* [count+1][nv] */
+    double *total;              /* [count+1] weight of each table */
+    double spacing_inverse;     /* 1 / distance between table positions */
+    pseq_radiance_fn radiance;
+    const void *ctx;
+    int failed;
+};
+
+static dist2d_t table(const pseq_dir_tables_t *t, uint32_t j)
+{
+    size_t cells = (size_t)t->opt.nu * t->opt.nv;
+    dist2d_t d = { t->opt.nu, t->opt.nv, t->marginal + (size_t)j * t->opt.nv, t->conditional + j * cells };
+    return d;
+}
+
+static double position(const pseq_dir_tables_t *t, uint32_t j)
+{
+    if (t->opt.count < 2)
+        return t->opt.z_first;
+    return t->opt.z_first + (t->opt.z_last - t->opt.z_first) * j / (t->opt.count - 1);
+}
+
+static void cell_direction(const pseq_dir_tables_t *t, double cos_theta, double phi, double d[3])
+{
+    double s = sqrt(fmax(0.0, 1 - cos_theta * cos_theta));
+    double c = cos(phi) * s, n = sin(phi) * s;
+    for (int k = 0; k < 3; k++)
+        d[k] = c * t->ex[k] + n * t->ey[k] + cos_theta * t->ez[k];
+}
+
+static void build_one(void *ctx, size_t j, int thread)
+{
+    pseq_dir_tables_t *t = ctx;
+    uint32_t nu = t->opt.nu, nv = t->opt.nv, s = t->opt.subsamples;
+    double *w = malloc(sizeof *w * nu * nv);
+    if (!w) {
+        t->failed = 1;
+        return;
+    }
+    double z = position(t, (uint32_t)j), P[3];
+    for (int k = 0; k < 3; k++)
+        P[k] = t->opt.origin[k] + z * t->opt.axis[k];
+    for (uint32_t r = 0; r < nv; r++)
+        for (uint32_t i = 0; i < nu; i++) {
+            double acc = 0, wsum = 0;
+            for (uint32_t b = 0; b < s; b++) {
+                double theta = PSEQ_PI * (r + (b + 0.5) / s) / nv, st = sin(theta);
+                for (uint32_t a = 0; a < s; a++) {
+                    double phi = 2 * PSEQ_PI * (i + (a + 0.5) / s) / nu, d[3];
+                    cell_direction(t, cos(theta), phi, d);
+                    float rgb[3];
+                    t->radiance(t->ctx, P, d, rgb);
+                    double y = 0.2126 * rgb[0] + 0.7152 * rgb[1] + 0.0722 * rgb[2];
+                    acc += (y > 0 && isfinite(y) ? y : 0) * st;
+                    wsum += st;
+                }
+            }
+            w[(size_t)r * nu + i] = (wsum > 0 ? acc / wsum : 0) * t->omega[r];
+        }
+    dist2d_t d = table(t, (uint32_t)j);
+    t->total[j] = dist2d_build(nu, nv, w, (float *)d.conditional, (float *)d.marginal);
+    free(w);
+    (void)thread;
+}
+
+/* The path-wide mean, from the stored tables in order (deterministic). */
+static int build_global(pseq_dir_tables_t *t)
+{
+    uint32_t nu = t->opt.nu, nv = t->opt.nv, n = t->opt.count;
+    double *w = calloc((size_t)nu * nv, sizeof *w);
+    if (!w)
+        return 0;
+    for (uint32_t j = 0; j < n; j++) {
+        dist2d_t d = table(t, j);
+        for (uint32_t r = 0; r < nv; r++)
+            for (uint32_t i = 0; i < nu; i++)
+                w[(size_t)r * nu + i] += t->total[j] * dist2d_prob(&d, i, r);
+    }
+    dist2d_t g = table(t, n);
+    t->total[n] = dist2d_build(nu, nv, w, (float *)g.conditional, (float *)g.marginal);
+    free(w);
+    return 1;
+}
+
+static int frame_from_pole(const double pole[3], double ex[3], double ey[3], double ez[3])
+{
+    memcpy(ez, pole, 3 * sizeof *ez);
+    if (!(pseq_normalize3(ez) > 0))
+        return 0;
+    double helper[3] = { 1, 0, 0 };
+    if (fabs(ez[0]) > 0.9)
+        helper[0] = 0, helper[1] = 1;
+    pseq_cross3(ez, helper, ex);
+    pseq_normalize3(ex);
+    pseq_cross3(ez, ex, ey);
+    return 1;
+}
+
+pseq_result_t pseq_dir_tables_build(pseq_dir_tables_t **out, const pseq_dir_tables_options_t *o,
+                                    pseq_radiance_fn radiance, const void *ctx)
+{
+    *out = NULL;
+    if (!o || o->size < sizeof *o || !radiance || o->count < 1 || o->nu < 2 || o->nv < 1 || o->subsamples < 1 ||
+        o->nu > 8192 || o->nv > 4096 || o->subsamples > 64 || !(o->global_weight >= 0 && o->global_weight < 1) ||
+        !isfinite(o->z_first) || !isfinite(o->z_last) || (o->count > 1 && !(o->z_last > o->z_first)))
+        return PSEQ_ERR_INVALID_ARGUMENT;
+    pseq_dir_tables_t *t = calloc(1, sizeof *t);
+    if (!t)
+        return PSEQ_ERR_OUT_OF_MEMORY;
+    t->opt = *o;
+    t->radiance = radiance;
+    t->ctx = ctx;
+    pseq_normalize3(t->opt.axis);
+    if (!frame_from_pole(o->pole, t->ex, t->ey, t->ez) || !(pseq_length3(t->opt.axis) > 0)) {
+        free(t);
+        return PSEQ_ERR_INVALID_ARGUMENT;
+    }
+    uint32_t nu = o->nu, nv = o->nv, n = o->count;
+    size_t cells = (size_t)nu * nv;
+    t->cos_edge = malloc(sizeof *t->cos_edge * (nv + 1));
+    t->omega = malloc(sizeof *t->omega * nv);
+    t->conditional = malloc(sizeof *t->conditional * cells * (n + 1));
+    t->marginal = malloc(sizeof *t->marginal * (size_t)nv * (n + 1));
+    t->total = calloc(n + 1, sizeof *t->total);
+    if (!t->cos_edge || !t->omega || !t->conditional || !t->marginal || !t->total) {
+        pseq_dir_tables_free(&t);
+        return PSEQ_ERR_OUT_OF_MEMORY;
+    }
+    for (uint32_t r = 0; r <= nv; r++)
+        t->cos_edge[r] = r == 0 ? 1.0 : r == nv ? -1.0 : cos(PSEQ_PI * r / nv);
+    for (uint32_t r = 0; r < nv; r++)
+        t->omega[r] = 2 * PSEQ_PI / nu * (t->cos_edge[r] - t->cos_edge[r + 1]);
+    t->spacing_inverse = n > 1 ? (n - 1) / (o->z_last - o->z_first) : 0;
+    pseq_result_t rc = pseq_parallel_for(n, o->threads, build_one, t);
+    if (rc || t->failed || !build_global(t)) {
+        pseq_dir_tables_free(&t);
+        return rc ? rc : PSEQ_ERR_OUT_OF_MEMORY;
+    }
+    *out = t;
+    return PSEQ_OK;
+}
+
+void pseq_dir_tables_free(pseq_dir_tables_t **pt)
+{
+    if (!pt || !*pt)
+        return;
+    pseq_dir_tables_t *t = *pt;
+    free(t->cos_edge);
+    free(t->omega);
+    free(t->conditional);
+    free(t->marginal);
+    free(t->total);
+    free(t);
+    *pt = NULL;
+}
+
+size_t pseq_dir_tables_bytes(const pseq_dir_tables_t *t)
+{
+    size_t n = t->opt.count + 1;
+    return n * ((size_t)t->opt.nu * t->opt.nv + t->opt.nv) * sizeof(float) + sizeof *t;
+}
+
+/* The two tables around P and the weight of the second (z interpolation). */
+static void around(const pseq_dir_tables_t *t, const double P[3], uint32_t *j0, uint32_t *j1, double *tz)
+{
+    if (t->opt.count < 2) {
+        *j0 = *j1 = 0;
+        *tz = 0;
+        return;
+    }
+    double w[3] = { P[0] - t->opt.origin[0], P[1] - t->opt.origin[1], P[2] - t->opt.origin[2] };
+    double x = (pseq_dot3(w, t->opt.axis) - t->opt.z_first) * t->spacing_inverse;
+    double last = t->opt.count - 1;
+    if (!(x > 0)) /* also NaN */
+        x = 0;
+    if (x > last)
+        x = last;
+    uint32_t a = (uint32_t)x;
+    if (a >= t->opt.count - 1)
+        a = t->opt.count - 2;
+    *j0 = a;
+    *j1 = a + 1;
+    *tz = x - a;
+}
+
+void pseq_dir_tables_sample(const pseq_dir_tables_t *t, const double P[3], const double u[3], double d[3],
+                            double *pdf)
+{
+    uint32_t j0, j1;
+    double tz;
+    around(t, P, &j0, &j1, &tz);
+    double g = t->opt.global_weight, w0 = (1 - g) * (1 - tz);
+    uint32_t j = u[2] < w0 ? j0 : u[2] < 1 - g ? j1 : t->opt.count;
+    dist2d_t dist = table(t, j);
+    uint32_t i, r;
+    double fu, fv;
+    dist2d_sample(&dist, u[0], u[1], &i, &r, &fu, &fv);
+    double phi = 2 * PSEQ_PI * (i + fu) / t->opt.nu;
+    double ct = t->cos_edge[r] + fv * (t->cos_edge[r + 1] - t->cos_edge[r]);
+    cell_direction(t, ct, phi, d);
+    *pdf = pseq_dir_tables_pdf(t, P, d);
+    if (!(*pdf > 0)) /* a sample on a cell edge rounded into an empty neighbour */
+        *pdf = dist2d_prob(&dist, i, r) / t->omega[r];
+}
+
+double pseq_dir_tables_pdf(const pseq_dir_tables_t *t, const double P[3], const double d[3])
+{
+    double lx = pseq_dot3(d, t->ex), ly = pseq_dot3(d, t->ey), lz = pseq_dot3(d, t->ez);
+    double theta = acos(lz > 1 ? 1 : lz < -1 ? -1 : lz);
+    uint32_t nv = t->opt.nv, nu = t->opt.nu;
+    uint32_t r = (uint32_t)(theta / PSEQ_PI * nv);
+    if (r >= nv)
+        r = nv - 1;
+    double phi = atan2(ly, lx);
+    if (phi < 0)
+        phi += 2 * PSEQ_PI;
+    uint32_t i = (uint32_t)(phi / (2 * PSEQ_PI) * nu);
+    if (i >= nu)
+        i = nu - 1;
+    uint32_t j0, j1;
+    double tz;
+    around(t, P, &j0, &j1, &tz);
+    double g = t->opt.global_weight;
+    dist2d_t a = table(t, j0), b = table(t, j1), c = table(t, t->opt.count);
+    double p = (1 - g) * ((1 - tz) * dist2d_prob(&a, i, r) + (tz > 0 ? tz * dist2d_prob(&b, i, r) : 0));
+    if (g > 0)
+        p += g * dist2d_prob(&c, i, r);
+    return p / t->omega[r];
+}

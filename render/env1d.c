@@ -1,0 +1,262 @@
+/* env1d.c — environment1D(P, d) in its three modes (paper 5.1, 5.3, 5.4).
+ * Every step is derived in spec/environment1d.md; section numbers below
+ * refer to it. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "env_internal.h"
+#include "pseq_mapping.h"
+#include "pseq_math.h"
+
+struct pseq_env1d {
+    const pseq_env_volume_t *v;
+    pseq_env1d_config_t config;
+    int identity;        /* placement is the identity: skip the transforms */
+    double rot[9];       /* R, volume → scene (row-major) */
+    double inv_scale;
+    uint32_t single;     /* the slice of single mode */
+};
+
+static const char *const mode_names[] = { "single", "nearest", "reprojected" };
+
+const char *pseq_env_mode_name(int mode)
+{
+    return mode >= 0 && mode <= PSEQ_ENV_REPROJECTED ? mode_names[mode] : NULL;
+}
+
+pseq_result_t pseq_env_mode_from_name(const char *name, int *mode)
+{
+    for (int i = 0; i <= PSEQ_ENV_REPROJECTED; i++)
+        if (name && strcmp(name, mode_names[i]) == 0) {
+            *mode = i;
+            return PSEQ_OK;
+        }
+    return PSEQ_ERR_UNSUPPORTED;
+}
+
+/* Scene → volume frame: x_v = Rᵀ(x − T)/s, d_v = Rᵀ d. */
+static inline void to_volume_point(const pseq_env1d_t *e, const double p[3], double out[3])
+{
+    const double *t = e->config.placement.translate, *m = e->rot;
+    double a = p[0] - t[0], b = p[1] - t[1], c = p[2] - t[2];
+    out[0] = (m[0] * a + m[3] * b + m[6] * c) * e->inv_scale;
+    out[1] = (m[1] * a + m[4] * b + m[7] * c) * e->inv_scale;
+    out[2] = (m[2] * a + m[5] * b + m[8] * c) * e->inv_scale;
+}
+
+static inline void to_volume_direction(const pseq_env1d_t *e, const double d[3], double out[3])
+{
+    const double *m = e->rot;
+    out[0] = m[0] * d[0] + m[3] * d[1] + m[6] * d[2];
+    out[1] = m[1] * d[0] + m[4] * d[1] + m[7] * d[2];
+    out[2] = m[2] * d[0] + m[5] * d[1] + m[8] * d[2];
+}
+
+static inline void to_scene_point(const pseq_env1d_t *e, const double p[3], double out[3])
+{
+    const double *t = e->config.placement.translate, *m = e->rot;
+    double s = e->config.placement.scale;
+    for (int i = 0; i < 3; i++)
+        out[i] = t[i] + s * (m[3 * i] * p[0] + m[3 * i + 1] * p[1] + m[3 * i + 2] * p[2]);
+}
+
+static double axial(const pseq_env_volume_t *v, const double p[3])
+{
+    double w[3] = { p[0] - v->rec.axis_origin[0], p[1] - v->rec.axis_origin[1], p[2] - v->rec.axis_origin[2] };
+    return pseq_dot3(w, v->rec.axis_direction);
+}
+
+pseq_result_t pseq_env1d_create(pseq_env1d_t **out, const pseq_env_volume_t *v, const pseq_env1d_config_t *cfg,
+                                char message[256])
+{
+#define BAD(...) (snprintf(message, 256, __VA_ARGS__), PSEQ_ERR_INVALID_ARGUMENT)
+    *out = NULL;
+    if (!v || !cfg || cfg->size < sizeof *cfg)
+        return BAD("no volume or configuration");
+    if (!pseq_env_mode_name(cfg->mode))
+        return BAD("unknown mode %d", cfg->mode);
+    const double *q = cfg->placement.rotate;
+    double qn = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+    if (!(fabs(qn - 1) < 1e-6))
+        return BAD("placement rotation is not a unit quaternion");
+    if (!(cfg->placement.scale > 0) || !isfinite(cfg->placement.scale))
+        return BAD("placement scale must be > 0");
+    for (int i = 0; i < 3; i++)
+        if (!isfinite(cfg->placement.translate[i]))
+            return BAD("placement translation is not finite");
+    if (!(cfg->intensity >= 0) || !isfinite(cfg->intensity))
+        return BAD("intensity must be >= 0");
+    if (cfg->mode == PSEQ_ENV_SINGLE && !cfg->probe_by_point && cfg->probe >= v->rec.count)
+        return BAD("probe %u out of range: the volume has %u probes (0..%u)", cfg->probe, v->rec.count,
+                   v->rec.count - 1);
+    pseq_env1d_t *e = calloc(1, sizeof *e);
+    if (!e) {
+        snprintf(message, 256, "out of memory");
+        return PSEQ_ERR_OUT_OF_MEMORY;
+    }
+    e->v = v;
+    e->config = *cfg;
+    e->config.size = sizeof e->config;
+    double qq[4] = { q[0], q[1], q[2], q[3] };
+    pseq_quat_normalize(qq);
+    pseq_quat_to_matrix(qq, e->rot);
+    e->inv_scale = 1 / cfg->placement.scale;
+    e->identity = qq[0] == 1 && cfg->placement.scale == 1 && cfg->placement.translate[0] == 0 &&
+                  cfg->placement.translate[1] == 0 && cfg->placement.translate[2] == 0;
+    e->single = cfg->probe;
+    if (cfg->mode == PSEQ_ENV_SINGLE && cfg->probe_by_point) {
+        double pv[3];
+        to_volume_point(e, cfg->point, pv);
+        e->single = env_nearest(v, axial(v, pv));
+    }
+    *out = e;
+    return PSEQ_OK;
+#undef BAD
+}
+
+void pseq_env1d_destroy(pseq_env1d_t **e)
+{
+    if (e && *e) {
+        free(*e);
+        *e = NULL;
+    }
+}
+
+const pseq_env1d_config_t *pseq_env1d_config(const pseq_env1d_t *e)
+{
+    return &e->config;
+}
+
+const pseq_env_volume_t *pseq_env1d_volume(const pseq_env1d_t *e)
+{
+    return e->v;
+}
+
+double pseq_ray_axis_projection(const double origin[3], const double axis[3], const double P[3], const double d[3])
+{
+    /* Eq. 5 with the axis as z: q(u) = P + u·d, minimise |q(u)_⊥|². With
+     * w = P − O, the perpendicular parts w⊥ = w − (w·e)e, d⊥ = d − (d·e)e give
+     * u* = −(w⊥·d⊥)/|d⊥|² and z_proj = w·e + u*·(d·e) (§4). */
+    double w[3] = { P[0] - origin[0], P[1] - origin[1], P[2] - origin[2] };
+    double wz = pseq_dot3(w, axis), dz = pseq_dot3(d, axis);
+    double wp[3] = { w[0] - wz * axis[0], w[1] - wz * axis[1], w[2] - wz * axis[2] };
+    double dp[3] = { d[0] - dz * axis[0], d[1] - dz * axis[1], d[2] - dz * axis[2] };
+    double dd = pseq_dot3(dp, dp);
+    if (!(dd > 1e-18))
+        return wz; /* parallel to the axis */
+    return wz - pseq_dot3(wp, dp) / dd * dz;
+}
+
+/* §4–§5: the slices (k0, k1, weight t of k1) whose virtual viewpoints for
+ * direction d bracket z_proj. With one camera direction a for every probe the
+ * viewpoint of slice k is at z_k + σ(d)·(a·e), so the slice position sought is
+ * z_proj − σ·(a·e). Otherwise f(k) = z_k + σ_k(d)·(a_k·e) is searched
+ * locally from that first guess. */
+static void reprojected_bracket(const pseq_env_volume_t *v, double zproj, const double d[3], uint32_t *k0,
+                                uint32_t *k1, float *t)
+{
+    double sigma = env_offset_from_cos(v, pseq_dot3(d, v->camera_mean));
+    env_bracket(v, zproj - sigma * v->camera_mean_axial, k0, k1, t);
+    if (v->uniform_camera || v->rec.count < 2)
+        return;
+    uint32_t n = v->rec.count, lo = *k0 < n - 1 ? *k0 : n - 2;
+    double f0 = 0, f1 = 0;
+    for (int step = 0; step < 64; step++) {
+        f0 = v->z[lo] + env_offset_from_cos(v, pseq_dot3(d, v->camera[lo])) * v->camera_axial[lo];
+        f1 = v->z[lo + 1] + env_offset_from_cos(v, pseq_dot3(d, v->camera[lo + 1])) * v->camera_axial[lo + 1];
+        if (zproj < f0 && lo > 0)
+            lo--;
+        else if (zproj > f1 && lo + 2 < n)
+            lo++;
+        else
+            break;
+    }
+    if (zproj <= f0 && lo == 0) {
+        *k0 = *k1 = 0;
+        *t = 0;
+    } else if (zproj >= f1 && lo + 2 == n) {
+        *k0 = *k1 = n - 1;
+        *t = 0;
+    } else {
+        double tt = f1 > f0 ? (zproj - f0) / (f1 - f0) : 0.5;
+        *k0 = lo;
+        *k1 = lo + 1;
+        *t = (float)(tt < 0 ? 0 : tt > 1 ? 1 : tt);
+    }
+}
+
+void pseq_environment1d(const pseq_env1d_t *e, const double P[3], const double d[3], float rgb[3])
+{
+    const pseq_env_volume_t *v = e->v;
+    double pv[3], dv[3];
+    if (e->identity) {
+        memcpy(pv, P, sizeof pv);
+        memcpy(dv, d, sizeof dv);
+    } else {
+        to_volume_point(e, P, pv);
+        to_volume_direction(e, d, dv);
+    }
+    pseq_normalize3(dv);
+    double u, w;
+    texel_footprint_t f;
+    pseq_mapping_position(v->rec.mapping, dv, &u, &w);
+    texel_footprint(v->rec.mapping, v->rec.width, v->rec.height, u, w, &f);
+    float s = e->config.intensity;
+    rgb[0] = rgb[1] = rgb[2] = 0;
+    switch (e->config.mode) {
+    case PSEQ_ENV_SINGLE:
+        env_fetch_add(v, e->single, &f, s, rgb);
+        break;
+    case PSEQ_ENV_NEAREST: /* the probe nearest P's projection on the axis */
+        env_fetch_add(v, env_nearest(v, axial(v, pv)), &f, s, rgb);
+        break;
+    default: { /* trilinear: bilinear in each slice, linear in z (5.4) */
+        uint32_t k0, k1;
+        float t;
+        reprojected_bracket(v, pseq_ray_axis_projection(v->rec.axis_origin, v->rec.axis_direction, pv, dv), dv,
+                            &k0, &k1, &t);
+        if (k0 == k1 || t == 0) {
+            env_fetch_add(v, k0, &f, s, rgb);
+        } else {
+            env_fetch_add(v, k0, &f, s * (1 - t), rgb);
+            env_fetch_add(v, k1, &f, s * t, rgb);
+        }
+        break;
+    }
+    }
+}
+
+uint32_t pseq_env1d_probe_at(const pseq_env1d_t *e, const double P[3])
+{
+    if (e->config.mode == PSEQ_ENV_SINGLE)
+        return e->single;
+    double pv[3];
+    to_volume_point(e, P, pv);
+    return env_nearest(e->v, axial(e->v, pv));
+}
+
+void pseq_env1d_axis(const pseq_env1d_t *e, double origin[3], double direction[3], double *z_first,
+                     double *z_last)
+{
+    const pseq_volume_t *r = &e->v->rec;
+    to_scene_point(e, r->axis_origin, origin);
+    const double *m = e->rot;
+    for (int i = 0; i < 3; i++)
+        direction[i] = m[3 * i] * r->axis_direction[0] + m[3 * i + 1] * r->axis_direction[1] +
+                       m[3 * i + 2] * r->axis_direction[2];
+    pseq_normalize3(direction);
+    double s = e->config.placement.scale;
+    if (z_first)
+        *z_first = s * e->v->z[0];
+    if (z_last)
+        *z_last = s * e->v->z[r->count - 1];
+}
+
+double pseq_env1d_axial(const pseq_env1d_t *e, const double P[3])
+{
+    double pv[3];
+    to_volume_point(e, P, pv);
+    return e->config.placement.scale * axial(e->v, pv);
+}

@@ -1,0 +1,141 @@
+/* env_internal.h — what env_volume.c and env1d.c share about an opened probe
+ * volume. Private to render/. Derivations: spec/environment1d.md. */
+#ifndef PSEQ_RENDER_ENV_INTERNAL_H
+#define PSEQ_RENDER_ENV_INTERNAL_H
+
+#include <math.h>
+
+#include "pseq.h"
+#include "pseq_env.h"
+#include "pseq_pixel.h"
+#include "pseq_records.h"
+#include "texel.h"
+
+/* g(c) = σ·cos(θ/2) tabulated over c = cos(θ/2) in [0, 1] (spec/environment1d.md §3). */
+#define ENV_OFFSET_TABLE 512
+
+struct pseq_env_volume {
+    pseq_reader_t *reader;
+    pseq_payload_t payload;
+    pseq_volume_t rec;
+    int mapped;
+    size_t slice_texels;       /* width × height */
+    size_t slice_bytes;
+    const unsigned char *pixels;
+    double *z;                 /* [count] slice positions, metres along the axis */
+    double (*camera)[3];       /* [count] unit direction towards each probe's camera (rig +z in world) */
+    double *camera_axial;      /* [count] camera · axis */
+    int uniform_camera;        /* every camera direction within 1e-6 rad of camera_mean */
+    double camera_mean[3];
+    double camera_mean_axial;
+    int uniform_spacing;       /* z_k = z_0 + k·dz to 1e-9 of the range */
+    double dz_inverse;
+    double offset_g[ENV_OFFSET_TABLE + 1];
+    char message[512];
+};
+
+/* Half floats decode through a 64 Ki-entry table built once per process. */
+extern float env_half_table[65536];
+void env_half_table_init(void);
+
+/* acc += scale · Σ weight_i · texel_i of slice k. */
+static inline void env_fetch_add(const struct pseq_env_volume *v, uint32_t k, const texel_footprint_t *f,
+                                 float scale, float acc[3])
+{
+    const unsigned char *base = v->pixels + (size_t)k * v->slice_bytes;
+    switch (v->rec.pixel_type) {
+    case PSEQ_PIXEL_FLOAT:
+        for (int i = 0; i < 4; i++) {
+            const float *p = (const float *)(const void *)base + f->index[i] * 3;
+            float w = f->weight[i] * scale;
+            acc[0] += w * p[0];
+            acc[1] += w * p[1];
+            acc[2] += w * p[2];
+        }
+        break;
+    case PSEQ_PIXEL_HALF:
+        for (int i = 0; i < 4; i++) {
+            const uint16_t *p = (const uint16_t *)(const void *)base + f->index[i] * 3;
+            float w = f->weight[i] * scale;
+            acc[0] += w * env_half_table[p[0]];
+            acc[1] += w * env_half_table[p[1]];
+            acc[2] += w * env_half_table[p[2]];
+        }
+        break;
+    default: /* shared-exponent types: 4 bytes per RGB texel */
+        for (int i = 0; i < 4; i++) {
+            float px[3];
+            pseq_pixels_decode(v->rec.pixel_type, 3, base + f->index[i] * 4, 1, px);
+            float w = f->weight[i] * scale;
+            acc[0] += w * px[0];
+            acc[1] += w * px[1];
+            acc[2] += w * px[2];
+        }
+        break;
+    }
+}
+
+/* σ of a probe whose camera direction makes cos θ = cos_theta with the ray. */
+static inline double env_offset_from_cos(const struct pseq_env_volume *v, double cos_theta)
+{
+    double c2 = 0.5 * (1 + cos_theta);
+    double c = c2 > 0 ? sqrt(c2) : 0;
+    double x = c * ENV_OFFSET_TABLE;
+    int i = (int)x;
+    if (i >= ENV_OFFSET_TABLE)
+        i = ENV_OFFSET_TABLE - 1;
+    double t = x - i;
+    double g = v->offset_g[i] + t * (v->offset_g[i + 1] - v->offset_g[i]);
+    /* σ = g/c grows without bound at the rim (θ → π); 1e-12 keeps it finite,
+     * and such rays clamp to an end of the volume anyway. */
+    return g / (c > 1e-12 ? c : 1e-12);
+}
+
+/* The slices around position z (metres along the axis): k0 ≤ k1 = k0 or k0+1
+ * and weight t of k1, clamped to the ends (5.4: "the outermost sample"). */
+static inline void env_bracket(const struct pseq_env_volume *v, double z, uint32_t *k0, uint32_t *k1, float *t)
+{
+    uint32_t n = v->rec.count;
+    if (!(z > v->z[0])) { /* also NaN */
+        *k0 = *k1 = 0;
+        *t = 0;
+        return;
+    }
+    if (z >= v->z[n - 1]) {
+        *k0 = *k1 = n - 1;
+        *t = 0;
+        return;
+    }
+    uint32_t lo;
+    if (v->uniform_spacing) {
+        double x = (z - v->z[0]) * v->dz_inverse;
+        lo = (uint32_t)x;
+        if (lo > n - 2)
+            lo = n - 2;
+    } else { /* largest lo with z[lo] <= z */
+        uint32_t a = 0, b = n - 1;
+        while (b - a > 1) {
+            uint32_t m = a + (b - a) / 2;
+            if (v->z[m] <= z)
+                a = m;
+            else
+                b = m;
+        }
+        lo = a;
+    }
+    double tt = (z - v->z[lo]) / (v->z[lo + 1] - v->z[lo]);
+    *k0 = lo;
+    *k1 = lo + 1;
+    *t = (float)(tt < 0 ? 0 : tt > 1 ? 1 : tt);
+}
+
+/* The slice nearest position z. */
+static inline uint32_t env_nearest(const struct pseq_env_volume *v, double z)
+{
+    uint32_t k0, k1;
+    float t;
+    env_bracket(v, z, &k0, &k1, &t);
+    return t > 0.5f ? k1 : k0;
+}
+
+#endif /* PSEQ_RENDER_ENV_INTERNAL_H */

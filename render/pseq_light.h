@@ -1,0 +1,101 @@
+/* pseq_light.h — the light a render sees: a radiance function L(P, d) (the
+ * radiance arriving at point P from direction d) and the strategies that
+ * sample directions for it, which the integrator combines with BSDF
+ * sampling by multiple importance sampling (spec/scene.md §7).
+ *
+ * Strategies:
+ *  - direction tables: tabulated 2-D distributions of L at positions along
+ *    an axis, interpolated in z (for probe volumes: one per probe position,
+ *    built from the viewpoint-corrected environment1D itself);
+ *  - rectangle emitters: uniform area sampling of small bright rectangles
+ *    whose radiance the radiance function returns (a projector's lamp).
+ * The light's sampling density is the mixture of its strategies, and its
+ * pdf is evaluated for any direction, as MIS needs.
+ *
+ * Threads: everything here is immutable once built; sampling and pdf are
+ * thread-safe and allocate nothing.
+ */
+#ifndef PSEQ_LIGHT_H
+#define PSEQ_LIGHT_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "pseq.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Radiance arriving at P from unit direction d (thread-safe). */
+typedef void (*pseq_radiance_fn)(const void *ctx, const double P[3], const double d[3], float rgb[3]);
+
+/* ---- direction tables along an axis ---- */
+typedef struct pseq_dir_tables pseq_dir_tables_t;
+
+typedef struct pseq_dir_tables_options {
+    size_t size;              /* sizeof(pseq_dir_tables_options_t) */
+    double origin[3];         /* axis point of z = 0 (scene metres) */
+    double axis[3];           /* unit axis direction */
+    double z_first, z_last;   /* table positions spread evenly over [z_first, z_last] */
+    uint32_t count;           /* number of tables (≥ 1; one table ignores the axis) */
+    uint32_t nu, nv;          /* cells in azimuth and polar angle (≥ 2, ≥ 1) */
+    uint32_t subsamples;      /* radiance samples per cell side (≥ 1) */
+    double pole[3];           /* unit polar axis of the cells (e.g. the scene's up) */
+    double global_weight;     /* [0,1): share of a path-wide mean table in the mixture, so
+                                 light the local tables miss is still found */
+    int threads;              /* ≥ 1 */
+} pseq_dir_tables_options_t;
+#define PSEQ_DIR_TABLES_OPTIONS { sizeof(pseq_dir_tables_options_t), { 0, 0, 0 }, { 0, 0, 1 }, 0, 0, 1, \
+                                  64, 32, 2, { 0, 1, 0 }, 0.0, 1 }
+
+/* Tabulate L at the table positions (the axis points origin + z·axis):
+ * each cell's weight is its solid angle times its mean luminance over
+ * subsamples² stratified directions. PSEQ_ERR_INVALID_ARGUMENT for bad
+ * options, PSEQ_ERR_OUT_OF_MEMORY. Free with pseq_dir_tables_free. */
+pseq_result_t pseq_dir_tables_build(pseq_dir_tables_t **t, const pseq_dir_tables_options_t *options,
+                                    pseq_radiance_fn radiance, const void *ctx);
+void pseq_dir_tables_free(pseq_dir_tables_t **t);
+/* Bytes the tables hold. */
+size_t pseq_dir_tables_bytes(const pseq_dir_tables_t *t);
+
+/* Sample a unit direction for point P from u[0..2] in [0,1); *pdf is its
+ * solid-angle density (> 0). */
+void pseq_dir_tables_sample(const pseq_dir_tables_t *t, const double P[3], const double u[3], double d[3],
+                            double *pdf);
+/* The solid-angle density with which pseq_dir_tables_sample returns unit d at P. */
+double pseq_dir_tables_pdf(const pseq_dir_tables_t *t, const double P[3], const double d[3]);
+
+/* ---- rectangle emitters ---- */
+typedef struct pseq_rect_emitter {
+    double center[3];
+    double half_u[3], half_v[3]; /* perpendicular half edges: corners center ± half_u ± half_v */
+    double normal[3];            /* unit; light leaves on this side only */
+    float radiance[3];           /* for choosing among emitters (power ∝ area × luminance) */
+} pseq_rect_emitter_t;
+
+/* ---- a light ---- */
+typedef struct pseq_light {
+    pseq_radiance_fn radiance;
+    const void *ctx;
+    const pseq_dir_tables_t *tables;     /* NULL: no table strategy */
+    const pseq_rect_emitter_t *emitters; /* [emitter_count] */
+    size_t emitter_count;
+    double emitter_share;                /* probability of the emitter strategy when both exist */
+} pseq_light_t;
+
+/* Sample a direction towards the light at P. Returns 1 with unit *d and the
+ * light's mixture density *pdf > 0, or 0 when the chosen strategy yields no
+ * direction (an emitter faces away; the sample then contributes nothing,
+ * which the density accounts for). 0 as well for a light without strategies. */
+int pseq_light_sample(const pseq_light_t *l, const double P[3], const double u[3], double d[3], double *pdf);
+/* The mixture density of pseq_light_sample for unit d at P (0 if it never
+ * returns d). */
+double pseq_light_pdf(const pseq_light_t *l, const double P[3], const double d[3]);
+/* 1 when the light has a sampling strategy. */
+int pseq_light_can_sample(const pseq_light_t *l);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* PSEQ_LIGHT_H */

@@ -1,0 +1,143 @@
+/* render_frame.c — one frame: the frame's geometry, then 16×16 tiles of the
+ * requested region handed to threads. Each camera sample draws from its own
+ * random stream keyed by (seed, frame, pixel, sample) and each pixel's sum
+ * runs over its samples in order, so a pixel's value never depends on the
+ * region, the tiling or the threads: regions assemble bit-exactly into the
+ * whole image (spec/scene.md §8). */
+#include <math.h>
+#include <pthread.h>
+#include <stdatomic.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "parallel.h"
+#include "pseq_math.h"
+#include "render_internal.h"
+
+#define TILE 16
+
+typedef struct job {
+    const pseq_render_scene_t *scene;
+    const pseq_render_options_t *opt;
+    integrator_t it;
+    camera_t camera;
+    int64_t frame;
+    uint32_t x0, y0, x1, y1, tiles_x;
+    size_t tiles;
+    float *rgba;
+    pthread_mutex_t lock;
+    uint64_t done;
+    atomic_int cancelled;
+} job_t;
+
+static void backplate(const job_t *j, double px, double py, const double o[3], const double d[3], double rgb[3])
+{
+    const pseq_render_scene_t *s = j->scene;
+    rgb[0] = rgb[1] = rgb[2] = 0;
+    if (s->backplate == PSEQ_BACKPLATE_ENVIRONMENT) {
+        float le[3];
+        j->it.light->radiance(j->it.light->ctx, o, d, le);
+        for (int i = 0; i < 3; i++)
+            rgb[i] = le[i];
+    } else if (s->backplate == PSEQ_BACKPLATE_IMAGE) {
+        /* bilinear over the plate stretched to the frame, clamped at its edges */
+        uint32_t w = s->backplate_width, h = s->backplate_height;
+        double x = px / j->camera.desc.width * w - 0.5, y = py / j->camera.desc.height * h - 0.5;
+        double xf = floor(x), yf = floor(y), fx = x - xf, fy = y - yf;
+        for (int k = 0; k < 4; k++) {
+            int64_t xi = (int64_t)xf + (k & 1), yi = (int64_t)yf + (k >> 1);
+            xi = xi < 0 ? 0 : xi >= w ? w - 1 : xi;
+            yi = yi < 0 ? 0 : yi >= h ? h - 1 : yi;
+            double wgt = ((k & 1) ? fx : 1 - fx) * ((k >> 1) ? fy : 1 - fy);
+            const float *p = s->backplate_pixels + 3 * ((size_t)yi * w + (size_t)xi);
+            for (int i = 0; i < 3; i++)
+                rgb[i] += wgt * p[i];
+        }
+    }
+}
+
+static void render_tile(void *ctx, size_t index, int thread)
+{
+    job_t *j = ctx;
+    (void)thread;
+    if (atomic_load(&j->cancelled) || (j->opt->cancel && *j->opt->cancel)) {
+        atomic_store(&j->cancelled, 1);
+        return;
+    }
+    uint32_t tx = (uint32_t)(index % j->tiles_x), ty = (uint32_t)(index / j->tiles_x);
+    uint32_t xa = j->x0 + tx * TILE, ya = j->y0 + ty * TILE;
+    uint32_t xb = xa + TILE < j->x1 ? xa + TILE : j->x1, yb = ya + TILE < j->y1 ? ya + TILE : j->y1;
+    uint32_t width = j->camera.desc.width, spp = j->opt->samples;
+    for (uint32_t y = ya; y < yb; y++)
+        for (uint32_t x = xa; x < xb; x++) {
+            double sum[3] = { 0, 0, 0 }, covered = 0;
+            uint64_t pixel = (uint64_t)y * width + x;
+            for (uint32_t s = 0; s < spp; s++) {
+                rng_t rng;
+                rng_seed(&rng, j->opt->seed, j->frame, pixel, s);
+                double px = x + rng_uniform(&rng), py = y + rng_uniform(&rng), o[3], d[3], L[3];
+                camera_ray(&j->camera, px, py, o, d);
+                if (integrate_path(&j->it, o, d, &rng, L))
+                    covered += 1;
+                else
+                    backplate(j, px, py, o, d, L);
+                for (int i = 0; i < 3; i++)
+                    if (isfinite(L[i])) /* a NaN or ∞ sample would poison the pixel: count it as 0 */
+                        sum[i] += L[i];
+            }
+            float *out = j->rgba + 4 * ((size_t)(y - j->y0) * (j->x1 - j->x0) + (x - j->x0));
+            for (int i = 0; i < 3; i++)
+                out[i] = (float)(sum[i] / spp);
+            out[3] = (float)(covered / spp);
+        }
+    if (j->opt->progress) {
+        pthread_mutex_lock(&j->lock);
+        j->done++;
+        j->opt->progress(j->opt->progress_user, j->done, j->tiles);
+        pthread_mutex_unlock(&j->lock);
+    }
+}
+
+pseq_result_t pseq_render_frame(const pseq_render_scene_t *s, int64_t frame, const pseq_light_t *light,
+                                const pseq_render_options_t *opt, float *rgba)
+{
+    if (!s || !light || !light->radiance || !opt || opt->size < sizeof *opt || !rgba || !s->has_camera ||
+        opt->samples < 1 || opt->max_depth < 1 || opt->threads < 1)
+        return PSEQ_ERR_INVALID_ARGUMENT;
+    job_t *j = calloc(1, sizeof *j);
+    if (!j)
+        return PSEQ_ERR_OUT_OF_MEMORY;
+    j->scene = s;
+    j->opt = opt;
+    j->frame = frame;
+    j->rgba = rgba;
+    camera_init(&j->camera, &s->camera);
+    j->x0 = opt->x0, j->y0 = opt->y0, j->x1 = opt->x1, j->y1 = opt->y1;
+    if (!j->x0 && !j->y0 && !j->x1 && !j->y1) {
+        j->x1 = s->camera.width;
+        j->y1 = s->camera.height;
+    }
+    if (j->x1 <= j->x0 || j->y1 <= j->y0 || j->x1 > s->camera.width || j->y1 > s->camera.height) {
+        free(j);
+        return PSEQ_ERR_INVALID_ARGUMENT;
+    }
+    frame_geometry_t g;
+    if (!frame_geometry_build(s, frame, &g)) {
+        free(j);
+        return PSEQ_ERR_OUT_OF_MEMORY;
+    }
+    j->it.scene = s;
+    j->it.geometry = &g;
+    j->it.light = light;
+    j->it.max_depth = opt->max_depth;
+    j->tiles_x = (j->x1 - j->x0 + TILE - 1) / TILE;
+    j->tiles = (size_t)j->tiles_x * ((j->y1 - j->y0 + TILE - 1) / TILE);
+    pthread_mutex_init(&j->lock, NULL);
+    pseq_result_t rc = pseq_parallel_for(j->tiles, opt->threads, render_tile, j);
+    pthread_mutex_destroy(&j->lock);
+    frame_geometry_free(&g);
+    if (!rc && atomic_load(&j->cancelled))
+        rc = PSEQ_ERR_STATE;
+    free(j);
+    return rc;
+}
