@@ -130,8 +130,11 @@ pseq_result_t pseq_env_volume_open(pseq_env_volume_t **out, const char *path, ui
         return fail(v, PSEQ_ERR_INVALID_ARGUMENT, "no path given");
     pseq_result_t rc = pseq_reader_open(&v->reader, path, NULL, 0);
     if (rc)
-        return fail(v, rc, "%s", v->reader && *pseq_reader_message(v->reader) ? pseq_reader_message(v->reader)
-                                                                                 : pseq_strerror(rc));
+    {
+        const char *m = v->reader && *pseq_reader_message(v->reader) ? pseq_reader_message(v->reader)
+                                                                      : pseq_strerror(rc);
+        return strstr(m, path) ? fail(v, rc, "%s", m) : fail(v, rc, "%s: %s", path, m);
+    }
     size_t i = 0, start = 0;
     for (uint32_t n = 0;; n++, start = i + 1) {
         rc = pseq_reader_find(v->reader, PSEQ_KIND_VOLUME, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME, start, &i);

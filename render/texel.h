@@ -1,10 +1,13 @@
 /* texel.h — bilinear footprints and texel fetches over the slices of a probe
  * volume, shared by environment() and environment1D() so both filter alike.
  * Private to render/. Addressing at the borders follows each mapping's
- * topology (spec/environment1d.md §5): latlong wraps in u and clamps in v
- * (as OpenImageIO's latlong environment lookups do); the octahedral map folds
- * across each edge onto its mirror image (the point (1+ε, b) of the square is
- * the direction of (1−ε, −b)). */
+ * topology, as libformat's pseq_image_lookup does for float images
+ * (spec/conventions.md §6, spec/environment1d.md §5): latlong wraps in u,
+ * and a tap beyond a pole is the edge row half a turn round; the octahedral
+ * map folds across each edge onto its mirror image (the point (1+ε, b) of
+ * the square is the direction of (1−ε, −b)). Volumes may hold half or
+ * shared-exponent pixels, which pseq_image_lookup (float only) does not
+ * read, and environment1D blends two slices with one footprint. */
 #ifndef PSEQ_RENDER_TEXEL_H
 #define PSEQ_RENDER_TEXEL_H
 
@@ -62,11 +65,16 @@ static inline void texel_footprint(uint32_t mapping, uint32_t width, uint32_t he
     for (int i = 0; i < 4; i++) {
         if (mapping == PSEQ_MAP_OCTAHEDRAL) {
             texel_fold_octahedral(&xs[i], &ys[i], w, h);
-        } else { /* latlong */
+        } else { /* latlong: a tap beyond a pole is the edge row half a turn round */
+            if (ys[i] < 0 || ys[i] >= h) {
+                ys[i] = ys[i] < 0 ? -1 - ys[i] : 2 * h - 1 - ys[i];
+                ys[i] = ys[i] < 0 ? 0 : ys[i] >= h ? h - 1 : ys[i];
+                if (!(w & 1))
+                    xs[i] += w / 2;
+            }
             xs[i] %= w;
             if (xs[i] < 0)
                 xs[i] += w;
-            ys[i] = ys[i] < 0 ? 0 : ys[i] >= h ? h - 1 : ys[i];
         }
         f->index[i] = (size_t)ys[i] * width + (size_t)xs[i];
     }
