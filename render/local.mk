@@ -25,7 +25,10 @@ libpseq_render_la_SOURCES = \
 	render/camera.c \
 	render/integrator.c \
 	render/scene.c \
-	render/render_frame.c
+	render/render_frame.c \
+	render/obj.c \
+	render/pseq_env_light.h \
+	render/env_light.c
 libpseq_render_la_CFLAGS = $(AM_CFLAGS)
 libpseq_render_la_LIBADD = $(PTHREAD_LIBS) -lm
 RENDER_LIBS = libpseq-render.la

@@ -68,6 +68,18 @@ typedef struct pseq_shape {
     size_t triangle_count;
 } pseq_shape_t;
 
+/* A triangle mesh read from a Wavefront OBJ file (spec/scene.md §3.5). */
+typedef struct pseq_mesh {
+    float *vertices;     /* [vertex_count][3] */
+    float *normals;      /* [vertex_count][3], or NULL when the file has none */
+    uint32_t *triangles; /* [triangle_count][3] */
+    size_t vertex_count, triangle_count;
+} pseq_mesh_t;
+/* Load `path`; on failure `message` (256 bytes) names the file and line.
+ * PSEQ_ERR_IO, PSEQ_ERR_CORRUPT, PSEQ_ERR_OUT_OF_MEMORY. Free with pseq_mesh_free. */
+pseq_result_t pseq_obj_load(const char *path, pseq_mesh_t *mesh, char message[256]);
+void pseq_mesh_free(pseq_mesh_t *mesh);
+
 /* Piecewise-linear translation over frames, held before the first key and
  * after the last: "moved along the path". Keys in increasing frame order. */
 typedef struct pseq_motion_key {

@@ -1,0 +1,85 @@
+/* env_light.c — environment1D as a sampled light (pseq_env_light.h).
+ *
+ * Tables sit at evenly spaced positions z_j on the capture axis and tabulate
+ * L(A_j, d) = environment1D(A_j, d) at the axis points A_j, so in the
+ * reprojected mode each already carries the single-viewpoint correction and
+ * the parallax of near sources; a shading point uses the two tables around
+ * its own axial position, blended linearly (spec/environment1d.md §7). Off
+ * the axis the true light shifts with parallax, so a small share of the
+ * path-wide mean table keeps every direction that is bright anywhere along
+ * the path reachable; BSDF sampling and MIS cover the rest. */
+#include <math.h>
+#include <stdlib.h>
+
+#include "pseq_env_light.h"
+#include "pseq_math.h"
+
+struct pseq_env_light {
+    pseq_dir_tables_t *tables;
+    pseq_light_t light;
+};
+
+static void radiance(const void *ctx, const double P[3], const double d[3], float rgb[3])
+{
+    pseq_environment1d(ctx, P, d, rgb);
+}
+
+pseq_result_t pseq_env_light_create(pseq_env_light_t **out, const pseq_env1d_t *e, const pseq_env_light_options_t *o)
+{
+    *out = NULL;
+    if (!e || !o || o->size < sizeof *o || o->max_tables < 1 || o->subsamples < 1 || o->threads < 1 ||
+        o->global_weight >= 1)
+        return PSEQ_ERR_INVALID_ARGUMENT;
+    pseq_env_light_t *l = calloc(1, sizeof *l);
+    if (!l)
+        return PSEQ_ERR_OUT_OF_MEMORY;
+    const pseq_env1d_config_t *cfg = pseq_env1d_config(e);
+    const pseq_volume_t *vol = pseq_env_volume_record(pseq_env1d_volume(e));
+    pseq_dir_tables_options_t t = PSEQ_DIR_TABLES_OPTIONS;
+    pseq_env1d_axis(e, t.origin, t.axis, &t.z_first, &t.z_last);
+    t.count = cfg->mode == PSEQ_ENV_SINGLE || vol->count < 2 ? 1 : vol->count < o->max_tables ? vol->count
+                                                                                                : o->max_tables;
+    /* cells about as fine as the volume's texels, with subsamples² taps each */
+    uint32_t rows = o->table_rows;
+    if (!rows) {
+        double latlong_rows = vol->mapping == PSEQ_MAP_LATLONG ? vol->height : 0.63 * vol->height;
+        rows = (uint32_t)(latlong_rows / o->subsamples);
+        rows = rows < 8 ? 8 : rows > 256 ? 256 : rows;
+    }
+    t.nv = rows;
+    t.nu = 2 * rows;
+    t.subsamples = o->subsamples;
+    static const double up[3] = { 0, 1, 0 };
+    pseq_quat_rotate(cfg->placement.rotate, up, t.pole);
+    t.global_weight = o->global_weight >= 0 ? o->global_weight : cfg->mode == PSEQ_ENV_SINGLE ? 0.0 : 0.1;
+    t.threads = o->threads;
+    pseq_result_t rc = pseq_dir_tables_build(&l->tables, &t, radiance, e);
+    if (rc) {
+        free(l);
+        return rc;
+    }
+    l->light.radiance = radiance;
+    l->light.ctx = e;
+    l->light.tables = l->tables;
+    *out = l;
+    return PSEQ_OK;
+}
+
+void pseq_env_light_free(pseq_env_light_t **l)
+{
+    if (l && *l) {
+        pseq_dir_tables_free(&(*l)->tables);
+        free(*l);
+        *l = NULL;
+    }
+}
+
+const pseq_light_t *pseq_env_light_get(const pseq_env_light_t *l)
+{
+    return &l->light;
+}
+
+size_t pseq_env_light_bytes(const pseq_env_light_t *l)
+{
+    return pseq_dir_tables_bytes(l->tables);
+}
