@@ -97,7 +97,7 @@ static int build_global(pseq_dir_tables_t *t)
         dist2d_t d = table(t, j);
         for (uint32_t r = 0; r < nv; r++)
             for (uint32_t i = 0; i < nu; i++)
-                w[(size_t)r * nu + i] += t->total[j] * dist2d_prob(&d, i, r);
+                w[(size_t)r * nu + i] += t->total[j] / n * dist2d_prob(&d, i, r);
     }
     dist2d_t g = table(t, n);
     t->total[n] = dist2d_build(nu, nv, w, (float *)g.conditional, (float *)g.marginal);
@@ -249,4 +249,9 @@ double pseq_dir_tables_pdf(const pseq_dir_tables_t *t, const double P[3], const 
     if (g > 0)
         p += g * dist2d_prob(&c, i, r);
     return p / t->omega[r];
+}
+
+double pseq_dir_tables_power(const pseq_dir_tables_t *t)
+{
+    return t->total[t->opt.count]; /* the path-wide table: the mean of ∫ Y dω over the positions */
 }

@@ -204,28 +204,21 @@ void pseq_environment1d(const pseq_env1d_t *e, const double P[3], const double d
     pseq_mapping_position(v->rec.mapping, dv, &u, &w);
     texel_footprint(v->rec.mapping, v->rec.width, v->rec.height, u, w, &f);
     float s = e->config.intensity;
-    rgb[0] = rgb[1] = rgb[2] = 0;
+    uint32_t k0, k1;
+    float t = 0;
     switch (e->config.mode) {
     case PSEQ_ENV_SINGLE:
-        env_fetch_add(v, e->single, &f, s, rgb);
+        k0 = k1 = e->single;
         break;
     case PSEQ_ENV_NEAREST: /* the probe nearest P's projection on the axis */
-        env_fetch_add(v, env_nearest(v, axial(v, pv)), &f, s, rgb);
+        k0 = k1 = env_nearest(v, axial(v, pv));
         break;
-    default: { /* trilinear: bilinear in each slice, linear in z (5.4) */
-        uint32_t k0, k1;
-        float t;
+    default: /* trilinear: bilinear in each slice, linear in z (5.4) */
         reprojected_bracket(v, pseq_ray_axis_projection(v->rec.axis_origin, v->rec.axis_direction, pv, dv), dv,
                             &k0, &k1, &t);
-        if (k0 == k1 || t == 0) {
-            env_fetch_add(v, k0, &f, s, rgb);
-        } else {
-            env_fetch_add(v, k0, &f, s * (1 - t), rgb);
-            env_fetch_add(v, k1, &f, s * t, rgb);
-        }
         break;
     }
-    }
+    env_fetch2(v, k0, k1, t, &f, s, rgb);
 }
 
 uint32_t pseq_env1d_probe_at(const pseq_env1d_t *e, const double P[3])
@@ -259,4 +252,79 @@ double pseq_env1d_axial(const pseq_env1d_t *e, const double P[3])
     double pv[3];
     to_volume_point(e, P, pv);
     return e->config.placement.scale * axial(e->v, pv);
+}
+
+/* The axis point of a slice's virtual viewpoint for the ray towards X: its
+ * position plus the offset of that ray (iterated once, as σ depends on the
+ * direction it gives). Volume frame. */
+static double slice_viewpoint(const pseq_env_volume_t *v, double z_slice, const double X[3])
+{
+    double vp = z_slice;
+    for (int it = 0; it < 2; it++) {
+        double A[3], u[3];
+        for (int i = 0; i < 3; i++)
+            A[i] = v->rec.axis_origin[i] + vp * v->rec.axis_direction[i];
+        for (int i = 0; i < 3; i++)
+            u[i] = X[i] - A[i];
+        if (!(pseq_normalize3(u) > 0))
+            break;
+        vp = z_slice + env_offset_from_cos(v, pseq_dot3(u, v->camera_mean)) * v->camera_mean_axial;
+    }
+    return vp;
+}
+
+/* g(a) = z_proj(P, dir(X − A(a))) − a: zero where the ray from P parallel to
+ * the line A(a)→X passes closest to the axis at A(a) itself. */
+static double fixed_point_gap(const pseq_env_volume_t *v, const double P[3], const double X[3], double a)
+{
+    double u[3];
+    for (int i = 0; i < 3; i++)
+        u[i] = X[i] - (v->rec.axis_origin[i] + a * v->rec.axis_direction[i]);
+    if (!(pseq_normalize3(u) > 0))
+        return 0;
+    return pseq_ray_axis_projection(v->rec.axis_origin, v->rec.axis_direction, P, u) - a;
+}
+
+void pseq_env1d_apparent_viewpoint(const pseq_env1d_t *e, const double P[3], const double X[3], double V[3])
+{
+    const pseq_env_volume_t *v = e->v;
+    double pv[3], xv[3];
+    to_volume_point(e, P, pv);
+    to_volume_point(e, X, xv);
+    uint32_t n = v->rec.count;
+    double a;
+    if (e->config.mode == PSEQ_ENV_SINGLE) {
+        a = slice_viewpoint(v, v->z[e->single], xv);
+    } else if (e->config.mode == PSEQ_ENV_NEAREST) {
+        a = slice_viewpoint(v, v->z[env_nearest(v, axial(v, pv))], xv);
+    } else {
+        /* Newton on g from P's own axial position, with a secant slope */
+        double span = v->z[n - 1] - v->z[0] + 1e-3, h = 1e-4 * span;
+        a = axial(v, pv);
+        double g = fixed_point_gap(v, pv, xv, a);
+        for (int it = 0; it < 12 && fabs(g) > 1e-7 * span; it++) {
+            double slope = (fixed_point_gap(v, pv, xv, a + h) - g) / h;
+            double step = slope != 0 ? -g / slope : -g;
+            if (!isfinite(step))
+                break;
+            if (fabs(step) > 0.25 * span) /* damp jumps far along the axis */
+                step = copysign(0.25 * span, step);
+            a += step;
+            g = fixed_point_gap(v, pv, xv, a);
+        }
+        /* the slice that viewpoint needs, clamped as the lookup clamps */
+        double u[3];
+        for (int i = 0; i < 3; i++)
+            u[i] = xv[i] - (v->rec.axis_origin[i] + a * v->rec.axis_direction[i]);
+        pseq_normalize3(u);
+        double zs = a - env_offset_from_cos(v, pseq_dot3(u, v->camera_mean)) * v->camera_mean_axial;
+        if (zs < v->z[0])
+            a = slice_viewpoint(v, v->z[0], xv);
+        else if (zs > v->z[n - 1])
+            a = slice_viewpoint(v, v->z[n - 1], xv);
+    }
+    double av[3];
+    for (int i = 0; i < 3; i++)
+        av[i] = v->rec.axis_origin[i] + a * v->rec.axis_direction[i];
+    to_scene_point(e, av, V);
 }

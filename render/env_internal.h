@@ -38,41 +38,53 @@ struct pseq_env_volume {
 extern float env_half_table[65536];
 void env_half_table_init(void);
 
-/* acc += scale · Σ weight_i · texel_i of slice k. */
-static inline void env_fetch_add(const struct pseq_env_volume *v, uint32_t k, const texel_footprint_t *f,
-                                 float scale, float acc[3])
+#define ENV_INLINE static inline __attribute__((always_inline))
+
+/* rgb = Σ_i w_i · ((1−t)·texel_i(k0) + t·texel_i(k1)) · scale: bilinear in
+ * two slices and linear between them, with one footprint (k0 = k1 and t = 0
+ * for a single slice). */
+ENV_INLINE void env_fetch2(const struct pseq_env_volume *v, uint32_t k0, uint32_t k1, float t,
+                           const texel_footprint_t *f, float scale, float rgb[3])
 {
-    const unsigned char *base = v->pixels + (size_t)k * v->slice_bytes;
+    const unsigned char *b0 = v->pixels + (size_t)k0 * v->slice_bytes;
+    const unsigned char *b1 = v->pixels + (size_t)k1 * v->slice_bytes;
+    float w0 = (1 - t) * scale, w1 = t * scale, r = 0, g = 0, b = 0;
     switch (v->rec.pixel_type) {
-    case PSEQ_PIXEL_FLOAT:
-        for (int i = 0; i < 4; i++) {
-            const float *p = (const float *)(const void *)base + f->index[i] * 3;
-            float w = f->weight[i] * scale;
-            acc[0] += w * p[0];
-            acc[1] += w * p[1];
-            acc[2] += w * p[2];
-        }
-        break;
     case PSEQ_PIXEL_HALF:
         for (int i = 0; i < 4; i++) {
-            const uint16_t *p = (const uint16_t *)(const void *)base + f->index[i] * 3;
-            float w = f->weight[i] * scale;
-            acc[0] += w * env_half_table[p[0]];
-            acc[1] += w * env_half_table[p[1]];
-            acc[2] += w * env_half_table[p[2]];
+            const uint16_t *p = (const uint16_t *)(const void *)b0 + f->index[i] * 3;
+            const uint16_t *q = (const uint16_t *)(const void *)b1 + f->index[i] * 3;
+            float a = f->weight[i] * w0, c = f->weight[i] * w1;
+            r += a * env_half_table[p[0]] + c * env_half_table[q[0]];
+            g += a * env_half_table[p[1]] + c * env_half_table[q[1]];
+            b += a * env_half_table[p[2]] + c * env_half_table[q[2]];
+        }
+        break;
+    case PSEQ_PIXEL_FLOAT:
+        for (int i = 0; i < 4; i++) {
+            const float *p = (const float *)(const void *)b0 + f->index[i] * 3;
+            const float *q = (const float *)(const void *)b1 + f->index[i] * 3;
+            float a = f->weight[i] * w0, c = f->weight[i] * w1;
+            r += a * p[0] + c * q[0];
+            g += a * p[1] + c * q[1];
+            b += a * p[2] + c * q[2];
         }
         break;
     default: /* shared-exponent types: 4 bytes per RGB texel */
         for (int i = 0; i < 4; i++) {
-            float px[3];
-            pseq_pixels_decode(v->rec.pixel_type, 3, base + f->index[i] * 4, 1, px);
-            float w = f->weight[i] * scale;
-            acc[0] += w * px[0];
-            acc[1] += w * px[1];
-            acc[2] += w * px[2];
+            float p[3], q[3];
+            pseq_pixels_decode(v->rec.pixel_type, 3, b0 + f->index[i] * 4, 1, p);
+            pseq_pixels_decode(v->rec.pixel_type, 3, b1 + f->index[i] * 4, 1, q);
+            float a = f->weight[i] * w0, c = f->weight[i] * w1;
+            r += a * p[0] + c * q[0];
+            g += a * p[1] + c * q[1];
+            b += a * p[2] + c * q[2];
         }
         break;
     }
+    rgb[0] = r;
+    rgb[1] = g;
+    rgb[2] = b;
 }
 
 /* σ of a probe whose camera direction makes cos θ = cos_theta with the ray. */

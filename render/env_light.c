@@ -16,8 +16,14 @@
 
 struct pseq_env_light {
     pseq_dir_tables_t *tables;
+    pseq_point_source_t sources[PSEQ_LIGHT_MAX_SOURCES];
     pseq_light_t light;
 };
+
+static void viewpoint(const void *ctx, const double P[3], const double X[3], double V[3])
+{
+    pseq_env1d_apparent_viewpoint(ctx, P, X, V);
+}
 
 static void radiance(const void *ctx, const double P[3], const double d[3], float rgb[3])
 {
@@ -61,6 +67,25 @@ pseq_result_t pseq_env_light_create(pseq_env_light_t **out, const pseq_env1d_t *
     l->light.radiance = radiance;
     l->light.ctx = e;
     l->light.tables = l->tables;
+    if (o->find_sources) {
+        size_t n = 0;
+        rc = pseq_env1d_find_sources(e, l->sources, PSEQ_LIGHT_MAX_SOURCES, &n);
+        if (rc) {
+            pseq_env_light_free(&l);
+            return rc;
+        }
+        /* each source's share follows its part of the light the tables saw,
+         * within [5%, 50%] in all, so neither strategy starves */
+        double total = pseq_dir_tables_power(l->tables), p = 0;
+        for (size_t i = 0; i < n; i++)
+            p += l->sources[i].power;
+        double share = total > 0 ? p / total : 0.5;
+        l->light.sources = l->sources;
+        l->light.source_count = n;
+        l->light.source_share = n ? (share < 0.05 ? 0.05 : share > 0.5 ? 0.5 : share) : 0;
+        l->light.viewpoint = viewpoint;
+        l->light.viewpoint_ctx = e;
+    }
     *out = l;
     return PSEQ_OK;
 }

@@ -206,8 +206,8 @@ void pseq_env_volume_environment(const pseq_env_volume_t *v, uint32_t k, const d
     texel_footprint_t f;
     pseq_mapping_position(v->rec.mapping, dir, &u, &w);
     texel_footprint(v->rec.mapping, v->rec.width, v->rec.height, u, w, &f);
-    rgb[0] = rgb[1] = rgb[2] = 0;
-    env_fetch_add(v, k < v->rec.count ? k : v->rec.count - 1, &f, 1.0f, rgb);
+    k = k < v->rec.count ? k : v->rec.count - 1;
+    env_fetch2(v, k, k, 0.0f, &f, 1.0f, rgb);
 }
 
 double pseq_env_volume_offset(const pseq_env_volume_t *v, uint32_t k, const double dir[3])

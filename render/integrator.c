@@ -64,6 +64,7 @@ int integrate_path(const integrator_t *it, const double o_in[3], const double d_
     double o[3] = { o_in[0], o_in[1], o_in[2] }, d[3] = { d_in[0], d_in[1], d_in[2] };
     double beta[3] = { 1, 1, 1 }, prev_pdf = 0, prev_p[3] = { o[0], o[1], o[2] };
     int prev_delta = 1;
+    pseq_light_point_t lp; /* the light's view of the current (then previous) vertex */
     L[0] = L[1] = L[2] = 0;
     for (uint32_t depth = 0;; depth++) {
         hit_t h;
@@ -72,7 +73,7 @@ int integrate_path(const integrator_t *it, const double o_in[3], const double d_
                 return 0;
             float le[3];
             light->radiance(light->ctx, prev_p, d, le);
-            double w = prev_delta || !can_sample ? 1 : power_heuristic(prev_pdf, pseq_light_pdf(light, prev_p, d));
+            double w = prev_delta || !can_sample ? 1 : power_heuristic(prev_pdf, pseq_light_pdf_at(light, &lp, d));
             for (int i = 0; i < 3; i++)
                 L[i] += beta[i] * w * le[i];
             break;
@@ -100,7 +101,8 @@ int integrate_path(const integrator_t *it, const double o_in[3], const double d_
         double ul[3] = { rng_uniform(rng), rng_uniform(rng), rng_uniform(rng) };
         if (can_sample && !bsdf_is_delta(m)) {
             double wi_w[3], pdf_l;
-            if (pseq_light_sample(light, s.p, ul, wi_w, &pdf_l) && pseq_dot3(wi_w, s.ng) > 0) {
+            pseq_light_prepare(light, s.p, &lp);
+            if (pseq_light_sample_at(light, &lp, ul, wi_w, &pdf_l) && pseq_dot3(wi_w, s.ng) > 0) {
                 double wi[3], f[3], pdf_b;
                 to_local(t, b, s.ns, wi_w, wi);
                 bsdf_eval(m, wo, wi, f, &pdf_b);

@@ -2,8 +2,11 @@
  * (pseq_light.h; spec/scene.md §7). One-sample MIS over the strategies is
  * the mixture itself: pick a strategy with its share, sample it, and report
  * the mixture's density, which the integrator then weighs against the BSDF's
- * by the power heuristic. */
+ * by the power heuristic. Shares: point-source cones `source_share` (split
+ * by power), then emitters `emitter_share` of the rest (all of it without
+ * tables), then the direction tables. */
 #include <math.h>
+#include <string.h>
 
 #include "pseq_light.h"
 #include "pseq_math.h"
@@ -27,7 +30,7 @@ static double emitter_power(const pseq_rect_emitter_t *e)
     return p > 0 && isfinite(p) ? p : 0;
 }
 
-static double emitters_power(const pseq_light_t *l)
+static double sum_emitters(const pseq_light_t *l)
 {
     double sum = 0;
     for (size_t i = 0; i < l->emitter_count; i++)
@@ -35,18 +38,67 @@ static double emitters_power(const pseq_light_t *l)
     return sum;
 }
 
-static double emitter_share(const pseq_light_t *l)
+static size_t source_count(const pseq_light_t *l)
 {
-    if (!l->emitter_count || !(emitters_power(l) > 0))
-        return 0;
-    if (!l->tables)
-        return 1;
-    return l->emitter_share;
+    return l->source_count < PSEQ_LIGHT_MAX_SOURCES ? l->source_count : PSEQ_LIGHT_MAX_SOURCES;
+}
+
+static double source_power(const pseq_point_source_t *s)
+{
+    return s->power > 0 && isfinite(s->power) && s->radius_rad > 0 ? s->power : 0;
+}
+
+static double sum_sources(const pseq_light_t *l)
+{
+    double sum = 0;
+    for (size_t i = 0; i < source_count(l); i++)
+        sum += source_power(&l->sources[i]);
+    return sum;
+}
+
+/* The three shares (cones, emitters, tables), summing to 1 when anything samples. */
+static void shares(const pseq_light_t *l, double *cones, double *emitters, double *tables)
+{
+    int has_cones = sum_sources(l) > 0, has_emitters = l->emitter_count && sum_emitters(l) > 0;
+    int has_tables = l->tables != NULL;
+    double rest = 1;
+    *cones = *emitters = *tables = 0;
+    if (has_cones) {
+        *cones = has_emitters || has_tables ? l->source_share : 1;
+        rest -= *cones;
+    }
+    if (has_emitters) {
+        *emitters = has_tables ? rest * l->emitter_share : rest;
+        rest -= *emitters;
+    }
+    if (has_tables)
+        *tables = rest;
 }
 
 int pseq_light_can_sample(const pseq_light_t *l)
 {
-    return l && (l->tables || emitter_share(l) > 0);
+    double c, e, t;
+    shares(l, &c, &e, &t);
+    return c + e + t > 0;
+}
+
+void pseq_light_prepare(const pseq_light_t *l, const double P[3], pseq_light_point_t *lp)
+{
+    memcpy(lp->P, P, sizeof lp->P);
+    for (size_t i = 0; i < source_count(l); i++) {
+        const pseq_point_source_t *s = &l->sources[i];
+        double V[3];
+        if (l->viewpoint)
+            l->viewpoint(l->viewpoint_ctx, P, s->position, V);
+        else
+            memcpy(V, P, sizeof V);
+        double *a = lp->cone_axis[i];
+        for (int k = 0; k < 3; k++)
+            a[k] = s->position[k] - V[k];
+        if (!(pseq_normalize3(a) > 0))
+            a[0] = 0, a[1] = 1, a[2] = 0;
+        lp->cone_cos[i] = cos(s->radius_rad);
+    }
 }
 
 /* Density of uniform area sampling of emitter e, as solid angle at P, for
@@ -70,7 +122,7 @@ static double rect_pdf(const pseq_rect_emitter_t *e, const double P[3], const do
 
 static double emitters_pdf(const pseq_light_t *l, const double P[3], const double d[3])
 {
-    double total = emitters_power(l), p = 0;
+    double total = sum_emitters(l), p = 0;
     for (size_t i = 0; i < l->emitter_count; i++) {
         double w = emitter_power(&l->emitters[i]) / total;
         if (w > 0)
@@ -79,33 +131,82 @@ static double emitters_pdf(const pseq_light_t *l, const double P[3], const doubl
     return p;
 }
 
-double pseq_light_pdf(const pseq_light_t *l, const double P[3], const double d[3])
+static double cones_pdf(const pseq_light_t *l, const pseq_light_point_t *lp, const double d[3])
 {
-    double share = emitter_share(l), p = 0;
-    if (share > 0)
-        p += share * emitters_pdf(l, P, d);
-    if (l->tables && share < 1)
-        p += (1 - share) * pseq_dir_tables_pdf(l->tables, P, d);
+    double total = sum_sources(l), p = 0;
+    for (size_t i = 0; i < source_count(l); i++) {
+        double w = source_power(&l->sources[i]) / total;
+        if (w > 0 && pseq_dot3(d, lp->cone_axis[i]) >= lp->cone_cos[i])
+            p += w / (2 * PSEQ_PI * (1 - lp->cone_cos[i]));
+    }
     return p;
 }
 
-int pseq_light_sample(const pseq_light_t *l, const double P[3], const double u[3], double d[3], double *pdf)
+double pseq_light_pdf_at(const pseq_light_t *l, const pseq_light_point_t *lp, const double d[3])
 {
-    double share = emitter_share(l);
-    if (!l->tables && share <= 0)
+    double sc, se, st, p = 0;
+    shares(l, &sc, &se, &st);
+    if (sc > 0)
+        p += sc * cones_pdf(l, lp, d);
+    if (se > 0)
+        p += se * emitters_pdf(l, lp->P, d);
+    if (st > 0)
+        p += st * pseq_dir_tables_pdf(l->tables, lp->P, d);
+    return p;
+}
+
+/* Pick index i with probability power_i / total, from x in [0, total). */
+static size_t pick(size_t n, double (*power)(const void *item), const void *items, size_t stride, double x)
+{
+    double acc = 0;
+    size_t last = n;
+    for (size_t i = 0; i < n; i++) {
+        double p = power((const char *)items + i * stride);
+        if (p > 0)
+            last = i;
+        acc += p;
+        if (x < acc && p > 0)
+            return i;
+    }
+    return last; /* rounding at the top end */
+}
+
+static double emitter_power_v(const void *e)
+{
+    return emitter_power(e);
+}
+
+static double source_power_v(const void *s)
+{
+    return source_power(s);
+}
+
+int pseq_light_sample_at(const pseq_light_t *l, const pseq_light_point_t *lp, const double u[3], double d[3],
+                         double *pdf)
+{
+    double sc, se, st;
+    shares(l, &sc, &se, &st);
+    const double *P = lp->P;
+    if (sc + se + st <= 0)
         return 0;
-    if (u[2] < share) {
-        /* pick an emitter by power, reusing u[2] rescaled */
-        double total = emitters_power(l), x = u[2] / share * total, acc = 0;
-        const pseq_rect_emitter_t *e = NULL;
-        for (size_t i = 0; i < l->emitter_count && !e; i++) {
-            acc += emitter_power(&l->emitters[i]);
-            if (x < acc)
-                e = &l->emitters[i];
-        }
-        for (size_t i = l->emitter_count; !e && i-- > 0;) /* rounding at the top end */
-            if (emitter_power(&l->emitters[i]) > 0)
-                e = &l->emitters[i];
+    if (u[2] < sc) {
+        size_t i = pick(source_count(l), source_power_v, l->sources, sizeof *l->sources, u[2] / sc * sum_sources(l));
+        /* uniform in the cone about its axis */
+        double c = lp->cone_cos[i], z = 1 - u[0] * (1 - c), r = sqrt(fmax(0.0, 1 - z * z)), phi = 2 * PSEQ_PI * u[1];
+        const double *a = lp->cone_axis[i];
+        double t[3], b[3], helper[3] = { 1, 0, 0 };
+        if (fabs(a[0]) > 0.9)
+            helper[0] = 0, helper[1] = 1;
+        pseq_cross3(a, helper, t);
+        pseq_normalize3(t);
+        pseq_cross3(a, t, b);
+        for (int k = 0; k < 3; k++)
+            d[k] = r * cos(phi) * t[k] + r * sin(phi) * b[k] + z * a[k];
+        pseq_normalize3(d);
+    } else if (u[2] < sc + se) {
+        size_t i = pick(l->emitter_count, emitter_power_v, l->emitters, sizeof *l->emitters,
+                        (u[2] - sc) / se * sum_emitters(l));
+        const pseq_rect_emitter_t *e = &l->emitters[i];
         double a = 2 * u[0] - 1, b = 2 * u[1] - 1, s[3];
         for (int k = 0; k < 3; k++)
             s[k] = e->center[k] + a * e->half_u[k] + b * e->half_v[k] - P[k];
@@ -113,9 +214,25 @@ int pseq_light_sample(const pseq_light_t *l, const double P[3], const double u[3
             return 0; /* P is behind the emitter: no light this way */
         d[0] = s[0], d[1] = s[1], d[2] = s[2];
     } else {
-        double v[3] = { u[0], u[1], share > 0 ? (u[2] - share) / (1 - share) : u[2] }, p;
+        double v[3] = { u[0], u[1], (u[2] - sc - se) / st }, p;
+        if (v[2] >= 1)
+            v[2] = 0x1.fffffffffffffp-1;
         pseq_dir_tables_sample(l->tables, P, v, d, &p);
     }
-    *pdf = pseq_light_pdf(l, P, d);
+    *pdf = pseq_light_pdf_at(l, lp, d);
     return *pdf > 0;
+}
+
+int pseq_light_sample(const pseq_light_t *l, const double P[3], const double u[3], double d[3], double *pdf)
+{
+    pseq_light_point_t lp;
+    pseq_light_prepare(l, P, &lp);
+    return pseq_light_sample_at(l, &lp, u, d, pdf);
+}
+
+double pseq_light_pdf(const pseq_light_t *l, const double P[3], const double d[3])
+{
+    pseq_light_point_t lp;
+    pseq_light_prepare(l, P, &lp);
+    return pseq_light_pdf_at(l, &lp, d);
 }

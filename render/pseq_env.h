@@ -120,6 +120,15 @@ void pseq_env1d_axis(const pseq_env1d_t *e, double origin[3], double direction[3
 /* Axial coordinate of scene point P (scene metres along the axis). */
 double pseq_env1d_axial(const pseq_env1d_t *e, const double P[3]);
 
+/* Where environment1D shows a small light source at scene point X to a
+ * point P: the scene point V (on the capture axis) from which the lookup's
+ * data sees X, so that the source appears in direction X − V from P. For
+ * the reprojected mode V is the axis point whose own view of X is what the
+ * lookup from P returns along that direction (the fixed point of
+ * spec/environment1d.md §7); for nearest and single, the virtual viewpoint
+ * of the slice used. Sampling uses it to aim at sources with parallax. */
+void pseq_env1d_apparent_viewpoint(const pseq_env1d_t *e, const double P[3], const double X[3], double V[3]);
+
 /* Eq. 5: the axial coordinate of the point of the line P + u·d closest to the
  * capture axis (all in the volume's frame; d unit). When d is parallel to the
  * axis every point is equally close and P's own coordinate is returned. */

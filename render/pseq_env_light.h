@@ -25,9 +25,15 @@ typedef struct pseq_env_light_options {
     uint32_t table_rows;    /* polar rows of each table; 0: from the volume's resolution */
     uint32_t subsamples;    /* radiance samples per cell side (default 2) */
     double global_weight;   /* share of the path-wide table; < 0: the default for the mode */
+    int find_sources;       /* aim samples at triangulated compact sources (default 1) */
     int threads;            /* for building the tables, ≥ 1 */
 } pseq_env_light_options_t;
-#define PSEQ_ENV_LIGHT_OPTIONS { sizeof(pseq_env_light_options_t), 128, 0, 2, -1.0, 1 }
+#define PSEQ_ENV_LIGHT_OPTIONS { sizeof(pseq_env_light_options_t), 128, 0, 2, -1.0, 1, 1 }
+
+/* Find up to `max` compact near sources in the volume of lookup e and
+ * place them in scene space by triangulation across the probes
+ * (spec/environment1d.md §7.2). Sources at infinity are not reported. */
+pseq_result_t pseq_env1d_find_sources(const pseq_env1d_t *e, pseq_point_source_t *out, size_t max, size_t *found);
 
 /* PSEQ_ERR_INVALID_ARGUMENT for bad options, PSEQ_ERR_OUT_OF_MEMORY. */
 pseq_result_t pseq_env_light_create(pseq_env_light_t **l, const pseq_env1d_t *e,

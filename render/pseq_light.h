@@ -56,6 +56,8 @@ typedef struct pseq_dir_tables_options {
 pseq_result_t pseq_dir_tables_build(pseq_dir_tables_t **t, const pseq_dir_tables_options_t *options,
                                     pseq_radiance_fn radiance, const void *ctx);
 void pseq_dir_tables_free(pseq_dir_tables_t **t);
+/* Mean over the positions of ∫ Y dω (luminance times solid angle). */
+double pseq_dir_tables_power(const pseq_dir_tables_t *t);
 /* Bytes the tables hold. */
 size_t pseq_dir_tables_bytes(const pseq_dir_tables_t *t);
 
@@ -74,6 +76,22 @@ typedef struct pseq_rect_emitter {
     float radiance[3];           /* for choosing among emitters (power ∝ area × luminance) */
 } pseq_rect_emitter_t;
 
+/* ---- small sources with parallax ---- */
+/* A compact bright source at a point in space, as a radiance field shows it:
+ * from a shading point P it appears within radius_rad of the direction
+ * X − V(P), where V(P) is the light's apparent viewpoint (P itself for a
+ * true light field; for environment1D, pseq_env1d_apparent_viewpoint). It is
+ * sampled uniformly within that cone. */
+typedef struct pseq_point_source {
+    double position[3];
+    double radius_rad; /* (0, π/2) */
+    double power;      /* ∫ Y dω it adds, for shares */
+} pseq_point_source_t;
+#define PSEQ_LIGHT_MAX_SOURCES 8
+
+/* V(P) for a source at X (thread-safe). */
+typedef void (*pseq_viewpoint_fn)(const void *ctx, const double P[3], const double X[3], double V[3]);
+
 /* ---- a light ---- */
 typedef struct pseq_light {
     pseq_radiance_fn radiance;
@@ -81,16 +99,34 @@ typedef struct pseq_light {
     const pseq_dir_tables_t *tables;     /* NULL: no table strategy */
     const pseq_rect_emitter_t *emitters; /* [emitter_count] */
     size_t emitter_count;
-    double emitter_share;                /* probability of the emitter strategy when both exist */
+    double emitter_share;                /* probability of the emitter strategy when tables exist too */
+    const pseq_point_source_t *sources;  /* [source_count ≤ PSEQ_LIGHT_MAX_SOURCES] */
+    size_t source_count;
+    double source_share;                 /* probability of the source cones (split by power) */
+    pseq_viewpoint_fn viewpoint;         /* NULL: V(P) = P */
+    const void *viewpoint_ctx;
 } pseq_light_t;
 
-/* Sample a direction towards the light at P. Returns 1 with unit *d and the
- * light's mixture density *pdf > 0, or 0 when the chosen strategy yields no
- * direction (an emitter faces away; the sample then contributes nothing,
- * which the density accounts for). 0 as well for a light without strategies. */
-int pseq_light_sample(const pseq_light_t *l, const double P[3], const double u[3], double d[3], double *pdf);
-/* The mixture density of pseq_light_sample for unit d at P (0 if it never
+/* What sampling needs at one shading point, computed once for it. */
+typedef struct pseq_light_point {
+    double P[3];
+    double cone_axis[PSEQ_LIGHT_MAX_SOURCES][3];
+    double cone_cos[PSEQ_LIGHT_MAX_SOURCES];
+} pseq_light_point_t;
+void pseq_light_prepare(const pseq_light_t *l, const double P[3], pseq_light_point_t *lp);
+
+/* Sample a direction towards the light at a prepared point. Returns 1 with
+ * unit *d and the light's mixture density *pdf > 0, or 0 when the chosen
+ * strategy yields no direction (an emitter faces away; the sample then
+ * contributes nothing, which the density accounts for). 0 as well for a
+ * light without strategies. */
+int pseq_light_sample_at(const pseq_light_t *l, const pseq_light_point_t *lp, const double u[3], double d[3],
+                         double *pdf);
+/* The mixture density of pseq_light_sample_at for unit d (0 if it never
  * returns d). */
+double pseq_light_pdf_at(const pseq_light_t *l, const pseq_light_point_t *lp, const double d[3]);
+/* The same without a prepared point. */
+int pseq_light_sample(const pseq_light_t *l, const double P[3], const double u[3], double d[3], double *pdf);
 double pseq_light_pdf(const pseq_light_t *l, const double P[3], const double d[3]);
 /* 1 when the light has a sampling strategy. */
 int pseq_light_can_sample(const pseq_light_t *l);

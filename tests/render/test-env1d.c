@@ -21,6 +21,7 @@
 #include <cmocka.h>
 
 #include "pseq_env.h"
+#include "pseq_env_light.h"
 #include "pseq_mapping.h"
 #include "pseq_math.h"
 #include "synth.h"
@@ -503,6 +504,59 @@ static void test_no_allocation_and_threads(void **state)
     pseq_env_volume_close(&v);
 }
 
+
+/* A small bright sphere in the field: triangulated from the probes within a
+ * centimetre, and environment1D shows it to off-axis points in the direction
+ * the apparent viewpoint predicts (spec/environment1d.md §7.2). */
+static void test_find_sources(void **state)
+{
+    (void)state;
+    synth_capture_t c;
+    synth_capture_default(&c);
+    c.count = 48;
+    c.width = 256;
+    c.height = 128;
+    synth_field_t f;
+    synth_field_default(&f);
+    double X[3] = { 0.2, 0.3, 0.15 };
+    memcpy(f.spot, X, sizeof X);
+    f.spot_radius = 0.008;
+    f.spot_rgb[0] = f.spot_rgb[1] = f.spot_rgb[2] = 20000;
+    char path[512];
+    path_in_tmp(path, sizeof path, "spot.pseq");
+    assert_int_equal(synth_write_volume(path, &f, &c), PSEQ_OK);
+    pseq_env_volume_t *v = open_volume(path);
+    for (int mode = PSEQ_ENV_NEAREST; mode <= PSEQ_ENV_REPROJECTED; mode++) {
+        pseq_env1d_t *e = make_lookup(v, mode);
+        pseq_point_source_t src[4];
+        size_t n = 0;
+        assert_int_equal(pseq_env1d_find_sources(e, src, 4, &n), PSEQ_OK);
+        assert_int_equal(n, 1);
+        double err = sqrt(pow(src[0].position[0] - X[0], 2) + pow(src[0].position[1] - X[1], 2) +
+                          pow(src[0].position[2] - X[2], 2));
+        printf("%s: source at (%.4f %.4f %.4f), %.1f mm off, radius %.4f rad\n", pseq_env_mode_name(mode),
+               src[0].position[0], src[0].position[1], src[0].position[2], 1000 * err, src[0].radius_rad);
+        assert_true(err < 0.01);
+        /* from points off the axis the lookup shows it where predicted */
+        uint64_t seed = 3;
+        int seen = 0, tries = 200;
+        for (int k = 0; k < tries; k++) {
+            double P[3] = { 0.3 * (synth_uniform(&seed) - 0.5), 0.3 * (synth_uniform(&seed) - 0.5),
+                            0.5 * (synth_uniform(&seed) - 0.5) }, V[3], d[3];
+            pseq_env1d_apparent_viewpoint(e, P, src[0].position, V);
+            for (int i = 0; i < 3; i++)
+                d[i] = src[0].position[i] - V[i];
+            float rgb[3];
+            pseq_environment1d(e, P, d, rgb);
+            seen += rgb[1] > 200;
+        }
+        printf("  seen in the predicted direction from %d of %d off-axis points\n", seen, tries);
+        assert_true(seen >= tries * 9 / 10);
+        pseq_env1d_destroy(&e);
+    }
+    pseq_env_volume_close(&v);
+}
+
 static void test_bad_input(void **state)
 {
     (void)state;
@@ -552,6 +606,7 @@ int main(void)
         cmocka_unit_test(test_borders),
         cmocka_unit_test(test_placement),
         cmocka_unit_test(test_no_allocation_and_threads),
+        cmocka_unit_test(test_find_sources),
         cmocka_unit_test(test_bad_input),
     };
     int rc = cmocka_run_group_tests(tests, NULL, NULL);

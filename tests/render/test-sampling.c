@@ -179,7 +179,7 @@ static void test_emitters(void **state)
 {
     (void)state;
     pseq_rect_emitter_t e = { { 0, 1, 0 }, { 0.05, 0, 0 }, { 0, 0, 0.02 }, { 0, -1, 0 }, { 100, 100, 100 } };
-    pseq_light_t l = { flat_radiance, NULL, NULL, &e, 1, 1.0 };
+    pseq_light_t l = { .radiance = flat_radiance, .ctx = NULL, .tables = NULL, .emitters = &e, .emitter_count = 1, .emitter_share = 1.0 };
     pdf_ctx_t c = { NULL, &l, &e, { 0.1, 0, 0.05 } };
     /* ∫ pdf = 1 needs a grid fine enough for a ≈ 0.004 sr target */
     double norm = integrate_sphere(light_pdf, &c, 3000);
@@ -227,7 +227,7 @@ static void test_mixture(void **state)
     pseq_dir_tables_t *t = NULL;
     assert_int_equal(pseq_dir_tables_build(&t, &o, lobe_radiance, NULL), PSEQ_OK);
     pseq_rect_emitter_t e = { { 0, 1, 0 }, { 0.2, 0, 0 }, { 0, 0, 0.2 }, { 0, -1, 0 }, { 10, 10, 10 } };
-    pseq_light_t l = { lobe_radiance, NULL, t, &e, 1, 0.3 };
+    pseq_light_t l = { .radiance = lobe_radiance, .ctx = NULL, .tables = t, .emitters = &e, .emitter_count = 1, .emitter_share = 0.3 };
     pdf_ctx_t c = { t, &l, &e, { 0, 0, 0 } };
     double norm = integrate_sphere(light_pdf, &c, 1500);
     printf("mixture: integral of pdf %.5f\n", norm);
