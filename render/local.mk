@@ -33,3 +33,13 @@ libpseq_render_la_SOURCES = \
 libpseq_render_la_CFLAGS = $(AM_CFLAGS)
 libpseq_render_la_LIBADD = $(PTHREAD_LIBS) -lm
 RENDER_LIBS = libpseq-render.la
+
+# `pseq render` and the Fig. 9 / Fig. 7 commands (tools layer: JSON, images, simulator).
+pseq_SOURCES += \
+	tools/cmd_render.c \
+	tools/scene_file.h \
+	tools/scene_file.c \
+	tools/render_output.h \
+	tools/render_output.c \
+	tools/truth_volume.h \
+	tools/truth_volume.c

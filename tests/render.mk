@@ -27,3 +27,18 @@ tests_render_test_render_SOURCES = tests/render/test-render.c
 tests_render_test_render_CFLAGS = $(TESTCFLAGS)
 tests_render_test_render_LDADD = $(RENDER_TEST_LIBS)
 tests_render_test_render_LDFLAGS = $(TESTLDFLAGS)
+
+# the CLI: tests/render/make-volume writes the synthetic volumes it renders
+check_PROGRAMS += tests/render/make-volume
+tests_render_make_volume_SOURCES = tests/render/make-volume.c tests/render/synth.c
+tests_render_make_volume_CFLAGS = $(TESTCFLAGS)
+tests_render_make_volume_LDADD = $(TESTLIBS)
+tests_render_make_volume_LDFLAGS = $(TESTLDFLAGS)
+TESTS += tests/render/render-cli.sh
+EXTRA_DIST += tests/render/render-cli.sh
+check_PROGRAMS += tests/render/image-equal
+tests_render_image_equal_SOURCES = tests/render/image-equal.c
+tests_render_image_equal_CFLAGS = $(TESTCFLAGS)
+tests_render_image_equal_LDADD = $(CAPTURE_LIBS) $(TESTLIBS)
+tests_render_image_equal_LDFLAGS = $(TESTLDFLAGS)
+nodist_EXTRA_tests_render_image_equal_SOURCES = tools/link-as-cxx.cc

@@ -14,6 +14,7 @@ PSEQ_COMMAND("plan", cmd_plan, "frame rate, bandwidth, dynamic range and Fig. 5 
 /* assembly and calibration (capture/) */
 
 /* rendering (render/) */
+PSEQ_COMMAND("render", cmd_render, "render a scene lit by a probe volume (environment1D)")
 
 /* export and conversion */
 

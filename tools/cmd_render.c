@@ -1,0 +1,366 @@
+/* cmd_render.c — `pseq render SCENE`: render a scene file (spec/scene.md)
+ * lit by a probe volume through environment1D, to EXR and PNG. Tiles and
+ * frame ranges split a job across machines and assemble bit-exactly into
+ * the image a whole render gives (spec/scene.md §8). */
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "image_io.h"
+#include "parallel.h"
+#include "render_output.h"
+#include "scene_file.h"
+
+static const char usage[] =
+    "usage: pseq render [OPTIONS] SCENE\n"
+    "\n"
+    "Render the scene file SCENE (spec/scene.md): synthetic objects lit by a\n"
+    "probe volume through environment1D, in the light's mode (single,\n"
+    "nearest or reprojected). Writes OUT.exr (float RGBA: radiance and\n"
+    "coverage) and OUT.png (tone-mapped); animations write OUT.NNNN.exr/png.\n"
+    "\n"
+    "  -o, --output FILE.exr  output (default: the scene's \"output\")\n"
+    "  --mode MODE            override the light's mode: single, nearest, reprojected\n"
+    "  --samples N            samples per pixel (scene: render.samples)\n"
+    "  --max-depth N          path vertices (scene: render.max_depth)\n"
+    "  --seed N               random seed; output is the same for a seed\n"
+    "  --threads N            threads (0: all processors)\n"
+    "  --size WxH             override the camera's image size\n"
+    "  --frames A-B           render frames A..B (scene: render.frames)\n"
+    "  --frame N              render frame N only\n"
+    "  --tile I/N             render band I (0..N-1) of N horizontal bands into\n"
+    "                         OUT[.NNNN].tileI-of-N.exr (for a render farm)\n"
+    "  --assemble N           join the N bands of each frame into OUT[.NNNN].exr/png\n"
+    "  --exposure EV          PNG exposure in stops (scene: render.exposure)\n"
+    "  --tonemap T            PNG tone curve: clamp, reinhard, filmic\n"
+    "  -q, --quiet            no progress or summary\n"
+    "\n"
+    "Errors name the scene file and key. Images appear only when complete.\n";
+
+typedef struct options {
+    const char *scene, *output, *mode;
+    long long samples, depth, seed, threads, width, height;
+    int64_t first, last;
+    int frames_given;
+    long long tile, tiles, assemble;
+    double exposure;
+    int exposure_given, tonemap, quiet;
+} options_t;
+
+static int parse_range(const char *s, int64_t *a, int64_t *b)
+{
+    char *end;
+    errno = 0;
+    long long x = strtoll(s, &end, 10);
+    if (end == s || errno)
+        return -1;
+    long long y = x;
+    if (*end == '-' && end != s) {
+        const char *t = end + 1;
+        y = strtoll(t, &end, 10);
+        if (end == t || errno)
+            return -1;
+    }
+    if (*end || y < x)
+        return -1;
+    *a = x;
+    *b = y;
+    return 0;
+}
+
+static int parse_options(int argc, char **argv, options_t *o)
+{
+    memset(o, 0, sizeof *o);
+    o->samples = o->depth = o->seed = o->threads = o->width = o->height = -1;
+    o->tonemap = -1;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+#define NEED()                                                                                                         \
+    do {                                                                                                               \
+        if (!v)                                                                                                        \
+            return cli_usage_error("%s needs a value", a);                                                            \
+        i++;                                                                                                           \
+    } while (0)
+        if (cli_is_help(a)) {
+            fputs(usage, stdout);
+            return 1;
+        } else if (!strcmp(a, "-o") || !strcmp(a, "--output")) {
+            NEED();
+            o->output = v;
+        } else if (!strcmp(a, "--mode")) {
+            NEED();
+            int m;
+            if (pseq_env_mode_from_name(v, &m))
+                return cli_usage_error("--mode: '%s' is none of single, nearest, reprojected", v);
+            o->mode = v;
+        } else if (!strcmp(a, "--samples")) {
+            NEED();
+            if (cli_parse_int(v, "--samples", 1, 1 << 24, &o->samples))
+                return CLI_USAGE;
+        } else if (!strcmp(a, "--max-depth")) {
+            NEED();
+            if (cli_parse_int(v, "--max-depth", 1, 1024, &o->depth))
+                return CLI_USAGE;
+        } else if (!strcmp(a, "--seed")) {
+            NEED();
+            if (cli_parse_int(v, "--seed", 0, 1ll << 53, &o->seed))
+                return CLI_USAGE;
+        } else if (!strcmp(a, "--threads")) {
+            NEED();
+            if (cli_parse_int(v, "--threads", 0, 4096, &o->threads))
+                return CLI_USAGE;
+        } else if (!strcmp(a, "--size")) {
+            NEED();
+            char *x = strchr(v, 'x');
+            if (!x)
+                return cli_usage_error("--size: expected WxH, got '%s'", v);
+            char wbuf[32];
+            snprintf(wbuf, sizeof wbuf, "%.*s", (int)(x - v), v);
+            if (cli_parse_int(wbuf, "--size width", 1, 65536, &o->width) ||
+                cli_parse_int(x + 1, "--size height", 1, 65536, &o->height))
+                return CLI_USAGE;
+        } else if (!strcmp(a, "--frames") || !strcmp(a, "--frame")) {
+            NEED();
+            if (parse_range(v, &o->first, &o->last) || (!strcmp(a, "--frame") && o->first != o->last))
+                return cli_usage_error("%s: expected %s, got '%s'", a, strcmp(a, "--frame") ? "A-B" : "N", v);
+            o->frames_given = 1;
+        } else if (!strcmp(a, "--tile")) {
+            NEED();
+            char *slash = strchr(v, '/');
+            char ibuf[32];
+            if (!slash)
+                return cli_usage_error("--tile: expected I/N, got '%s'", v);
+            snprintf(ibuf, sizeof ibuf, "%.*s", (int)(slash - v), v);
+            if (cli_parse_int(slash + 1, "--tile N", 1, 65536, &o->tiles) ||
+                cli_parse_int(ibuf, "--tile I", 0, o->tiles - 1, &o->tile))
+                return CLI_USAGE;
+        } else if (!strcmp(a, "--assemble")) {
+            NEED();
+            if (cli_parse_int(v, "--assemble", 1, 65536, &o->assemble))
+                return CLI_USAGE;
+        } else if (!strcmp(a, "--exposure")) {
+            NEED();
+            if (cli_parse_double(v, "--exposure", -100, 100, &o->exposure))
+                return CLI_USAGE;
+            o->exposure_given = 1;
+        } else if (!strcmp(a, "--tonemap")) {
+            NEED();
+            o->tonemap = !strcmp(v, "clamp") ? TONEMAP_CLAMP : !strcmp(v, "reinhard") ? TONEMAP_REINHARD
+                                                              : !strcmp(v, "filmic")   ? TONEMAP_FILMIC
+                                                                                        : -2;
+            if (o->tonemap == -2)
+                return cli_usage_error("--tonemap: '%s' is none of clamp, reinhard, filmic", v);
+        } else if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) {
+            o->quiet = 1;
+        } else if (a[0] == '-' && a[1]) {
+            return cli_usage_error("unknown option '%s'", a);
+        } else if (o->scene) {
+            return cli_usage_error("one SCENE only");
+        } else {
+            o->scene = a;
+        }
+#undef NEED
+    }
+    if (!o->scene)
+        return cli_usage_error("no SCENE given");
+    if (o->tiles && o->assemble)
+        return cli_usage_error("--tile and --assemble do not go together");
+    return 0;
+}
+
+/* Output names of one frame: OUT[.NNNN][.tileI-of-N].exr and .png. */
+static void frame_paths(const char *out, int animated, int64_t frame, long long tile, long long tiles, char *exr,
+                        char *png)
+{
+    char suffix[96] = "";
+    if (animated)
+        snprintf(suffix, sizeof suffix, ".%04lld", (long long)frame);
+    char base[PATH_MAX - 64];
+    sibling_path(out, suffix, "", base, sizeof base);
+    if (tiles) {
+        snprintf(exr, PATH_MAX, "%s.tile%lld-of-%lld.exr", base, tile, tiles);
+        png[0] = 0;
+    } else {
+        snprintf(exr, PATH_MAX, "%s.exr", base);
+        snprintf(png, PATH_MAX, "%s.png", base);
+    }
+}
+
+/* Rows of band i of n over height h: [i·h/n, (i+1)·h/n). */
+static void band(uint32_t h, long long i, long long n, uint32_t *y0, uint32_t *y1)
+{
+    *y0 = (uint32_t)((uint64_t)h * (uint64_t)i / (uint64_t)n);
+    *y1 = (uint32_t)((uint64_t)h * (uint64_t)(i + 1) / (uint64_t)n);
+}
+
+typedef struct progress_ctx {
+    char label[64];
+    int quiet;
+} progress_ctx_t;
+
+static void progress(void *user, uint64_t done, uint64_t total)
+{
+    progress_ctx_t *p = user;
+    if (!p->quiet)
+        cli_progress(p->label, done, total);
+}
+
+static int assemble_frame(const options_t *o, const pseq_camera_desc_t *cam, const char *out, int animated,
+                          int64_t frame, double exposure, int tonemap)
+{
+    char exr[PATH_MAX], png[PATH_MAX], msg[512];
+    frame_paths(out, animated, frame, 0, 0, exr, png);
+    uint32_t w = cam->width, h = cam->height;
+    float *rgba = malloc(sizeof *rgba * 4 * (size_t)w * h);
+    if (!rgba) {
+        cli_error("%s: out of memory", exr);
+        return CLI_FAILED;
+    }
+    for (long long i = 0; i < o->assemble; i++) {
+        char tile[PATH_MAX], unused[PATH_MAX];
+        frame_paths(out, animated, frame, i, o->assemble, tile, unused);
+        uint32_t y0, y1;
+        band(h, i, o->assemble, &y0, &y1);
+        pseq_image_t img;
+        if (pseq_image_read(tile, 0, 65536, &img, msg)) {
+            cli_error("%s", msg);
+            free(rgba);
+            return CLI_FAILED;
+        }
+        if (img.width != w || img.height != y1 - y0 || img.channels != 4) {
+            cli_error("%s: %ux%u with %u channels, but band %lld of %lld of a %ux%u render is %ux%u RGBA", tile,
+                      img.width, img.height, img.channels, i, o->assemble, w, h, w, y1 - y0);
+            pseq_image_free(&img);
+            free(rgba);
+            return CLI_FAILED;
+        }
+        memcpy(rgba + 4 * (size_t)y0 * w, img.pixels, sizeof *rgba * 4 * (size_t)w * (y1 - y0));
+        pseq_image_free(&img);
+    }
+    int rc = CLI_OK;
+    if (write_render(exr, png, rgba, w, h, exposure, tonemap, msg)) {
+        cli_error("%s", msg);
+        rc = CLI_FAILED;
+    } else if (!o->quiet) {
+        printf("%s, %s: assembled from %lld bands\n", exr, png, o->assemble);
+    }
+    free(rgba);
+    return rc;
+}
+
+int cmd_render(int argc, char **argv)
+{
+    options_t o;
+    int rc = parse_options(argc, argv, &o);
+    if (rc)
+        return rc == 1 ? CLI_OK : rc;
+    scene_file_t sf;
+    char msg[512];
+    if (scene_file_load(o.scene, o.mode, &sf, msg)) {
+        cli_error("%s", msg);
+        return CLI_FAILED;
+    }
+    rc = CLI_OK;
+    const char *out = o.output ? o.output : sf.output;
+    if (!out[0]) {
+        cli_error("%s: output: not given (add \"output\" to the scene or use -o FILE.exr)", o.scene);
+        rc = CLI_USAGE;
+        goto done;
+    }
+    pseq_camera_desc_t cam;
+    {
+        /* overrides */
+        pseq_render_options_t *ro = &sf.render;
+        if (o.samples > 0)
+            ro->samples = (uint32_t)o.samples;
+        if (o.depth > 0)
+            ro->max_depth = (uint32_t)o.depth;
+        if (o.seed >= 0)
+            ro->seed = (uint64_t)o.seed;
+        if (o.threads >= 0)
+            ro->threads = (int)o.threads;
+        if (ro->threads == 0)
+            ro->threads = pseq_processor_count();
+        if (o.exposure_given)
+            sf.exposure = o.exposure;
+        if (o.tonemap >= 0)
+            sf.tonemap = o.tonemap;
+    }
+    cam = sf.camera;
+    if (o.width > 0) {
+        cam.width = (uint32_t)o.width;
+        cam.height = (uint32_t)o.height;
+        pseq_render_scene_set_camera(sf.scene, &cam);
+    }
+    int animated = sf.frame_last > sf.frame_first;
+    int64_t first = o.frames_given ? o.first : sf.frame_first, last = o.frames_given ? o.last : sf.frame_last;
+    if (o.frames_given && (first < sf.frame_first || last > sf.frame_last)) {
+        cli_error("%s: --frames %lld-%lld: the scene's render.frames are %lld-%lld", o.scene, (long long)first,
+                  (long long)last, (long long)sf.frame_first, (long long)sf.frame_last);
+        rc = CLI_USAGE;
+        goto done;
+    }
+    if (o.assemble) {
+        for (int64_t f = first; f <= last && !rc; f++)
+            rc = assemble_frame(&o, &cam, out, animated, f, sf.exposure, sf.tonemap);
+        goto done;
+    }
+    if (!pseq_env_volume_is_mapped(sf.volume) && !o.quiet)
+        cli_warn("%s: the probe volume is compressed: decoded into memory instead of mapped", o.scene);
+    for (int64_t f = first; f <= last && !rc; f++) {
+        pseq_env1d_t *e = NULL;
+        pseq_env_light_t *l = NULL;
+        if (scene_file_frame_light(&sf, f, sf.render.threads, &e, &l, msg)) {
+            cli_error("%s", msg);
+            rc = CLI_FAILED;
+            break;
+        }
+        pseq_render_options_t ro = sf.render;
+        uint32_t y0 = 0, y1 = cam.height;
+        if (o.tiles) {
+            band(cam.height, o.tile, o.tiles, &y0, &y1);
+            ro.x0 = 0, ro.x1 = cam.width, ro.y0 = y0, ro.y1 = y1;
+            if (y1 == y0) {
+                cli_error("--tile %lld/%lld: the band is empty for %u rows", o.tile, o.tiles, cam.height);
+                rc = CLI_USAGE;
+            }
+        }
+        progress_ctx_t pc;
+        snprintf(pc.label, sizeof pc.label, "frame %lld", (long long)f);
+        pc.quiet = o.quiet;
+        ro.progress = progress;
+        ro.progress_user = &pc;
+        float *rgba = rc ? NULL : malloc(sizeof *rgba * 4 * (size_t)cam.width * (y1 - y0));
+        if (!rc && !rgba) {
+            cli_error("%s: out of memory for a %ux%u image", o.scene, cam.width, y1 - y0);
+            rc = CLI_FAILED;
+        }
+        if (!rc) {
+            pseq_result_t r = pseq_render_frame(sf.scene, f, pseq_env_light_get(l), &ro, rgba);
+            if (!o.quiet)
+                cli_progress_done();
+            char exr[PATH_MAX], png[PATH_MAX];
+            frame_paths(out, animated, f, o.tile, o.tiles, exr, png);
+            if (r) {
+                cli_error("%s: frame %lld: %s", o.scene, (long long)f, pseq_strerror(r));
+                rc = CLI_FAILED;
+            } else if (write_render(exr, png[0] ? png : NULL, rgba, cam.width, y1 - y0, sf.exposure, sf.tonemap,
+                                    msg)) {
+                cli_error("%s", msg);
+                rc = CLI_FAILED;
+            } else if (!o.quiet) {
+                printf("%s%s%s: frame %lld, %ux%u, %u samples, %s light\n", exr, png[0] ? ", " : "", png,
+                       (long long)f, cam.width, y1 - y0, ro.samples, pseq_env_mode_name(sf.light.mode));
+            }
+        }
+        free(rgba);
+        pseq_env_light_free(&l);
+        pseq_env1d_destroy(&e);
+    }
+done:
+    scene_file_free(&sf);
+    return rc;
+}
