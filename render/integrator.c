@@ -56,7 +56,7 @@ static void offset(const double p[3], const double ng[3], double out[3])
         out[i] = p[i] + eps * ng[i];
 }
 
-int integrate_path(const integrator_t *it, const double o_in[3], const double d_in[3], rng_t *rng, double L[3])
+int integrate_path(const integrator_t *it, const double o_in[3], const double d_in[3], sampler_t *smp, double L[3])
 {
     const pseq_light_t *light = it->light;
     const bvh_t *bvh = &it->geometry->bvh;
@@ -98,7 +98,10 @@ int integrate_path(const integrator_t *it, const double o_in[3], const double d_
         offset(s.p, s.ng, p_off);
 
         /* next-event estimation: light sampling, weighed against the BSDF */
-        double ul[3] = { rng_uniform(rng), rng_uniform(rng), rng_uniform(rng) };
+        double ul[3], u0, u1;
+        sampler_2d(smp, &ul[0], &ul[1]);
+        sampler_2d(smp, &ul[2], &u0); /* the strategy pick, and the BSDF's first number */
+        u1 = sampler_1d(smp);
         if (can_sample && !bsdf_is_delta(m)) {
             double wi_w[3], pdf_l;
             pseq_light_prepare(light, s.p, &lp);
@@ -117,7 +120,7 @@ int integrate_path(const integrator_t *it, const double o_in[3], const double d_
         }
 
         /* continue the path by BSDF sampling */
-        double u0 = rng_uniform(rng), u1 = rng_uniform(rng), urr = rng_uniform(rng);
+        double urr = sampler_1d(smp);
         bsdf_sample_t bs;
         if (!bsdf_sample(m, wo, u0, u1, &bs))
             break;

@@ -73,11 +73,13 @@ static void render_tile(void *ctx, size_t index, int thread)
             double sum[3] = { 0, 0, 0 }, covered = 0;
             uint64_t pixel = (uint64_t)y * width + x;
             for (uint32_t s = 0; s < spp; s++) {
-                rng_t rng;
-                rng_seed(&rng, j->opt->seed, j->frame, pixel, s);
-                double px = x + rng_uniform(&rng), py = y + rng_uniform(&rng), o[3], d[3], L[3];
+                sampler_t smp;
+                sampler_start(&smp, j->opt->seed, j->frame, pixel, s, spp);
+                double jx, jy, o[3], d[3], L[3];
+                sampler_2d(&smp, &jx, &jy);
+                double px = x + jx, py = y + jy;
                 camera_ray(&j->camera, px, py, o, d);
-                if (integrate_path(&j->it, o, d, &rng, L))
+                if (integrate_path(&j->it, o, d, &smp, L))
                     covered += 1;
                 else
                     backplate(j, px, py, o, d, L);

@@ -60,6 +60,6 @@ typedef struct integrator {
     const pseq_light_t *light;
     uint32_t max_depth;
 } integrator_t;
-int integrate_path(const integrator_t *it, const double o[3], const double d[3], rng_t *rng, double rgb[3]);
+int integrate_path(const integrator_t *it, const double o[3], const double d[3], sampler_t *smp, double rgb[3]);
 
 #endif /* PSEQ_RENDER_INTERNAL_H */

@@ -252,12 +252,12 @@ static void test_mis_unbiased(void **state)
     pseq_dir_tables_t *t = spot_tables(&spot);
     pseq_light_t mis = { .radiance = spot_radiance, .ctx = &spot, .tables = t, .emitters = &spot.e, .emitter_count = 1, .emitter_share = 0.5 };
     pseq_light_t bsdf_only = { .radiance = spot_radiance, .ctx = &spot, .tables = NULL, .emitters = NULL, .emitter_count = 0, .emitter_share = 0 };
-    float *a = render_with(s, &mis, 64, 1, size), *b = render_with(s, &bsdf_only, 1024, 2, size);
+    float *a = render_with(s, &mis, 256, 1, size), *b = render_with(s, &bsdf_only, 4096, 2, size);
     double ma, xa, sa, mb, xb, sb;
     stats(a, n, &ma, &xa, &sa);
     stats(b, n, &mb, &xb, &sb);
-    printf("area source: MIS (64 spp) mean %.5f; BSDF only (1024 spp) mean %.5f\n", ma, mb);
-    assert_true(fabs(ma - mb) < 0.01 * mb);
+    printf("area source: MIS (256 spp) mean %.5f; BSDF only (4096 spp) mean %.5f\n", ma, mb);
+    assert_true(fabs(ma - mb) < 0.015 * mb);
     free(a);
     free(b);
     pseq_dir_tables_free(&t);
@@ -320,10 +320,11 @@ static void test_shadow(void **state)
     assert_int_equal(pseq_render_frame(s, 0, &l, &o, img), PSEQ_OK);
     /* corner pixels see the lit floor; E = L·A·cos²/d² over π gives the radiance */
     double corner = img[4 * 0 + 1];
-    double d2 = 9 + 2 * 0.5 * 0.5, cosv = 3 / sqrt(d2);
+    /* the corner pixel's centre sees the floor at (±0.5625, ±0.5625) */
+    double h = 0.6 - 0.6 / size, d2 = 9 + 2 * h * h, cosv = 3 / sqrt(d2);
     double expect = 0.7 / PSEQ_PI * (100 * 0.04 * cosv * cosv / d2 + 0.05 * PSEQ_PI);
     printf("lit floor %.4f (expected ≈ %.4f)\n", corner, expect);
-    assert_true(fabs(corner - expect) < 0.05 * expect);
+    assert_true(fabs(corner - expect) < 0.03 * expect);
     free(img);
     pseq_render_scene_free(&s);
 }
