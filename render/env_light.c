@@ -74,15 +74,15 @@ pseq_result_t pseq_env_light_create(pseq_env_light_t **out, const pseq_env1d_t *
             pseq_env_light_free(&l);
             return rc;
         }
-        /* each source's share follows its part of the light the tables saw,
-         * within [5%, 50%] in all, so neither strategy starves */
+        /* the cones' share: the sources' power while seen over the path's mean
+         * light, within [5%, 70%], so that neither strategy starves */
         double total = pseq_dir_tables_power(l->tables), p = 0;
         for (size_t i = 0; i < n; i++)
             p += l->sources[i].power;
         double share = total > 0 ? p / total : 0.5;
         l->light.sources = l->sources;
         l->light.source_count = n;
-        l->light.source_share = n ? (share < 0.05 ? 0.05 : share > 0.5 ? 0.5 : share) : 0;
+        l->light.source_share = n ? (share < 0.05 ? 0.05 : share > 0.7 ? 0.7 : share) : 0;
         l->light.viewpoint = viewpoint;
         l->light.viewpoint_ctx = e;
     }

@@ -319,7 +319,7 @@ enough:;
             for (int i = 0; i < 3; i++)
                 src->position[i] = pl->translate[i] + pl->scale * xs[i];
             src->radius_rad = radius;
-            src->power = power / s.count; /* mean over the scanned probes, unseen ones as 0 */
+            src->power = power / inliers; /* while it is seen */
         }
         /* retire what this source (or the failed spot) explains */
         for (size_t i = 0; i < nc; i++) {

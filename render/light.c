@@ -131,13 +131,27 @@ static double emitters_pdf(const pseq_light_t *l, const double P[3], const doubl
     return p;
 }
 
+/* Density of the source cones: a tent in angle about the axis, falling
+ * linearly from the centre to zero at radius R, as the bilinear blob a
+ * compact source leaves in the probes does. In the tangent plane (angle ρ,
+ * the exponential map) it is 3/(πR²)·(1 − ρ/R); per solid angle that times
+ * ρ/sin ρ. */
+static double tent_pdf(double R, double cos_angle)
+{
+    double rho = acos(cos_angle > 1 ? 1 : cos_angle < -1 ? -1 : cos_angle);
+    if (!(rho < R))
+        return 0;
+    double jac = rho > 1e-8 ? rho / sin(rho) : 1;
+    return 3 / (PSEQ_PI * R * R) * (1 - rho / R) * jac;
+}
+
 static double cones_pdf(const pseq_light_t *l, const pseq_light_point_t *lp, const double d[3])
 {
     double total = sum_sources(l), p = 0;
     for (size_t i = 0; i < source_count(l); i++) {
         double w = source_power(&l->sources[i]) / total;
         if (w > 0 && pseq_dot3(d, lp->cone_axis[i]) >= lp->cone_cos[i])
-            p += w / (2 * PSEQ_PI * (1 - lp->cone_cos[i]));
+            p += w * tent_pdf(l->sources[i].radius_rad, pseq_dot3(d, lp->cone_axis[i]));
     }
     return p;
 }
@@ -191,8 +205,10 @@ int pseq_light_sample_at(const pseq_light_t *l, const pseq_light_point_t *lp, co
         return 0;
     if (u[2] < sc) {
         size_t i = pick(source_count(l), source_power_v, l->sources, sizeof *l->sources, u[2] / sc * sum_sources(l));
-        /* uniform in the cone about its axis */
-        double c = lp->cone_cos[i], z = 1 - u[0] * (1 - c), r = sqrt(fmax(0.0, 1 - z * z)), phi = 2 * PSEQ_PI * u[1];
+        /* a tent about the axis (tent_pdf): the inverse of the radial CDF
+         * 3t² − 2t³ is t = ½ − sin(asin(1 − 2u)/3) */
+        double frac = 0.5 - sin(asin(1 - 2 * u[0]) / 3), rho = frac * l->sources[i].radius_rad;
+        double z = cos(rho), r = sin(rho), phi = 2 * PSEQ_PI * u[1];
         const double *a = lp->cone_axis[i];
         double t[3], b[3], helper[3] = { 1, 0, 0 };
         if (fabs(a[0]) > 0.9)

@@ -42,4 +42,10 @@ pseq_SOURCES += \
 	tools/render_output.h \
 	tools/render_output.c \
 	tools/truth_volume.h \
-	tools/truth_volume.c
+	tools/truth_volume.c \
+	tools/image_sheet.h \
+	tools/image_sheet.c \
+	tools/fig_common.h \
+	tools/fig_common.c \
+	tools/cmd_fig9.c
+pseq_CFLAGS += $(CAIRO_CFLAGS)

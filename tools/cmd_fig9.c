@@ -1,0 +1,367 @@
+/* cmd_fig9.c — `pseq fig9`: the paper's Fig. 9 with numbers. Synthetic
+ * diffuse objects along the capture path of the simulator's scene (a
+ * projector throwing stripes) are rendered three ways with the same samples:
+ * lit by the scene itself (ground truth), and by the simulated probe
+ * sequence through naive nearest-probe and reprojected environment1D
+ * lookups. Prints each method's relative RMSE against the truth and writes a
+ * side-by-side sheet with error heat maps (spec/environment1d.md §8). */
+#include <limits.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "fig_common.h"
+#include "image_sheet.h"
+#include "parallel.h"
+#include "pseq_math.h"
+#include "render_output.h"
+
+static const char usage[] =
+    "usage: pseq fig9 [OPTIONS]\n"
+    "\n"
+    "The paper's Fig. 9: diffuse objects along the capture path of the\n"
+    "simulator's scene, rendered lit by the scene itself (ground truth), by the\n"
+    "naive nearest probe and by reprojected environment1D lookups from the\n"
+    "simulated probe sequence. Prints each method's relative RMSE against the\n"
+    "ground truth and writes a side-by-side PNG with error heat maps.\n"
+    "\n"
+    "  --scene FILE          simulator scene (default: data/sim-scene.json)\n"
+    "  --volume FILE         take the probe volume from FILE (e.g. pseq assemble's)\n"
+    "                        instead of simulating the sequence\n"
+    "  --probes N            probes to simulate along the path (100)\n"
+    "  --probe-size WxH      latlong size of each probe (256x128)\n"
+    "  --supersample S       simulator rays per probe texel side (8)\n"
+    "  --size WxH            render size (240x180)\n"
+    "  --samples N           samples per pixel, the same for all three (256)\n"
+    "  --seed N              random seed (1)\n"
+    "  --threads N           threads (0: all processors)\n"
+    "  --keep DIR            keep the simulated containers in DIR\n"
+    "  -o, --output FILE.png the sheet (fig9.png); FILE-truth.exr, -nearest.exr and\n"
+    "                        -reprojected.exr hold the renders\n"
+    "  -q, --quiet           print only the figures\n";
+
+typedef struct fig9_options {
+    const char *scene, *volume, *keep, *output;
+    long long probes, pw, ph, supersample, width, height, samples, seed, threads;
+    int quiet;
+} fig9_options_t;
+
+static int parse_size(const char *v, const char *what, long long *w, long long *h)
+{
+    char wb[32];
+    const char *x = strchr(v, 'x');
+    if (!x || (size_t)(x - v) >= sizeof wb)
+        return cli_usage_error("%s: expected WxH, got '%s'", what, v);
+    snprintf(wb, sizeof wb, "%.*s", (int)(x - v), v);
+    return cli_parse_int(wb, what, 1, 16384, w) || cli_parse_int(x + 1, what, 1, 16384, h) ? CLI_USAGE : 0;
+}
+
+static int parse(int argc, char **argv, fig9_options_t *o)
+{
+    memset(o, 0, sizeof *o);
+    o->probes = 100, o->pw = 256, o->ph = 128, o->supersample = 8, o->width = 240, o->height = 180;
+    o->samples = 256, o->seed = 1, o->output = "fig9.png";
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        int bad = 0;
+        if (cli_is_help(a)) {
+            fputs(usage, stdout);
+            return 1;
+        }
+        if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) {
+            o->quiet = 1;
+            continue;
+        }
+        if (a[0] != '-')
+            return cli_usage_error("unexpected argument '%s'", a);
+        if (!v)
+            return cli_usage_error("%s needs a value (or is unknown)", a);
+        i++;
+        if (!strcmp(a, "--scene"))
+            o->scene = v;
+        else if (!strcmp(a, "--volume"))
+            o->volume = v;
+        else if (!strcmp(a, "--keep"))
+            o->keep = v;
+        else if (!strcmp(a, "-o") || !strcmp(a, "--output"))
+            o->output = v;
+        else if (!strcmp(a, "--probes"))
+            bad = cli_parse_int(v, a, 2, 100000, &o->probes);
+        else if (!strcmp(a, "--probe-size"))
+            bad = parse_size(v, a, &o->pw, &o->ph);
+        else if (!strcmp(a, "--supersample"))
+            bad = cli_parse_int(v, a, 1, 16, &o->supersample);
+        else if (!strcmp(a, "--size"))
+            bad = parse_size(v, a, &o->width, &o->height);
+        else if (!strcmp(a, "--samples"))
+            bad = cli_parse_int(v, a, 1, 1 << 20, &o->samples);
+        else if (!strcmp(a, "--seed"))
+            bad = cli_parse_int(v, a, 0, 1ll << 53, &o->seed);
+        else if (!strcmp(a, "--threads"))
+            bad = cli_parse_int(v, a, 0, 4096, &o->threads);
+        else
+            return cli_usage_error("unknown option '%s'", a);
+        if (bad)
+            return CLI_USAGE;
+    }
+    return 0;
+}
+
+/* Diffuse objects placed along the path: a stage just under it, a sphere,
+ * a cylinder and a box on it, all within about 5 cm of the axis, where the
+ * paper's 1-D light field holds (§5.2, §5.4: no variation across the path at
+ * the scale of the objects); the camera looks across the path. */
+static int fig9_scene(const fig_frame_t *f, uint32_t w, uint32_t h, pseq_render_scene_t **out)
+{
+    pseq_render_scene_t *s = NULL;
+    if (pseq_render_scene_new(&s))
+        return -1;
+    pseq_material_t white = { PSEQ_MATERIAL_DIFFUSE, { 0.75f, 0.75f, 0.75f }, 0 };
+    uint32_t m;
+    int rc = pseq_render_scene_add_material(s, &white, &m) != 0;
+    double L = f->length > 0 ? f->length : 0.7, floor_b = -0.045;
+    pseq_shape_t stage = { 0 };
+    stage.type = PSEQ_SHAPE_RECTANGLE;
+    fig_point(f, 0, floor_b, 0, stage.center);
+    for (int i = 0; i < 3; i++) {
+        stage.half_u[i] = 0.09 * f->side[i];
+        stage.half_v[i] = 0.47 * L * f->along[i];
+    }
+    rc |= pseq_render_scene_add_object(s, &stage, NULL, m, NULL, 0, NULL) != 0;
+    pseq_shape_t ball = { 0 };
+    ball.type = PSEQ_SHAPE_SPHERE;
+    ball.radius = 0.04;
+    fig_point(f, -0.2 * L, floor_b + ball.radius, 0, ball.center);
+    rc |= pseq_render_scene_add_object(s, &ball, NULL, m, NULL, 0, NULL) != 0;
+    pseq_shape_t cyl = { 0 };
+    cyl.type = PSEQ_SHAPE_CYLINDER;
+    fig_point(f, 0.22 * L, floor_b, -0.01, cyl.center);
+    memcpy(cyl.axis, f->up, sizeof cyl.axis);
+    cyl.radius = 0.03;
+    cyl.height = 0.08;
+    cyl.caps = 1;
+    rc |= pseq_render_scene_add_object(s, &cyl, NULL, m, NULL, 0, NULL) != 0;
+    pseq_shape_t box = { 0 };
+    box.type = PSEQ_SHAPE_BOX;
+    box.half_size[0] = box.half_size[1] = box.half_size[2] = 0.025;
+    double c[3], axis[3] = { f->up[0], f->up[1], f->up[2] }, q[4], r[9], t[12];
+    fig_point(f, 0.02 * L, floor_b + 0.025, 0.03, c);
+    pseq_quat_from_axis_angle(axis, 0.5, q);
+    pseq_quat_to_matrix(q, r);
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++)
+            t[4 * i + j] = r[3 * i + j];
+        t[4 * i + 3] = c[i];
+    }
+    rc |= pseq_render_scene_add_object(s, &box, t, m, NULL, 0, NULL) != 0;
+    pseq_camera_desc_t cam = { PSEQ_CAMERA_PERSPECTIVE, { 0 }, { 0 }, { 0 }, 50, 0, w, h };
+    fig_point(f, 0, 0.14, -0.42, cam.position);
+    fig_point(f, 0, -0.03, 0, cam.look_at);
+    memcpy(cam.up, f->up, sizeof cam.up);
+    rc |= pseq_render_scene_set_camera(s, &cam) != 0;
+    if (rc) {
+        pseq_render_scene_free(&s);
+        return -1;
+    }
+    *out = s;
+    return 0;
+}
+
+typedef struct progress_ctx {
+    const char *label;
+    int quiet;
+} progress_ctx_t;
+
+static void progress(void *user, uint64_t done, uint64_t total)
+{
+    progress_ctx_t *p = user;
+    if (!p->quiet)
+        cli_progress(p->label, done, total);
+}
+
+static int render_one(const pseq_render_scene_t *s, const pseq_light_t *l, const pseq_render_options_t *base,
+                      const char *label, int quiet, float *rgba)
+{
+    pseq_render_options_t o = *base;
+    progress_ctx_t p = { label, quiet };
+    o.progress = progress;
+    o.progress_user = &p;
+    pseq_result_t rc = pseq_render_frame(s, 0, l, &o, rgba);
+    if (!quiet)
+        cli_progress_done();
+    if (rc)
+        cli_error("rendering %s: %s", label, pseq_strerror(rc));
+    return rc ? -1 : 0;
+}
+
+int cmd_fig9(int argc, char **argv)
+{
+    fig9_options_t o;
+    int rc = parse(argc, argv, &o);
+    if (rc)
+        return rc == 1 ? CLI_OK : rc;
+    char msg[512], scene_path[PATH_MAX], dir[PATH_MAX] = "", sim_path[PATH_MAX], vol_path[PATH_MAX];
+    if (o.scene)
+        snprintf(scene_path, sizeof scene_path, "%s", o.scene);
+    else if (fig_default_scene(scene_path, msg)) {
+        cli_error("%s", msg);
+        return CLI_FAILED;
+    }
+    int threads = o.threads > 0 ? (int)o.threads : pseq_processor_count();
+    pseq_scene_t *scene = NULL;
+    if (pseq_scene_load(scene_path, &scene, msg)) {
+        cli_error("%s", msg);
+        return CLI_FAILED;
+    }
+    rc = CLI_FAILED;
+    pseq_env_volume_t *vol = NULL;
+    pseq_render_scene_t *rs = NULL;
+    fig_truth_t truth;
+    memset(&truth, 0, sizeof truth);
+    float *img[3] = { NULL, NULL, NULL };
+    /* the probe sequence */
+    if (o.volume) {
+        snprintf(vol_path, sizeof vol_path, "%s", o.volume);
+    } else {
+        if (o.keep) {
+            snprintf(dir, sizeof dir, "%s", o.keep);
+        } else {
+            snprintf(dir, sizeof dir, "%s/pseq-fig9-XXXXXX", getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp");
+            if (!mkdtemp(dir)) {
+                cli_error("%s: cannot make a temporary folder", dir);
+                dir[0] = 0;
+                goto done;
+            }
+        }
+        snprintf(sim_path, sizeof sim_path, "%.4000s/sequence.pseq", dir);
+        snprintf(vol_path, sizeof vol_path, "%.4000s/volume.pseq", dir);
+        fig_capture_t cap = { (uint32_t)o.probes, (uint32_t)o.pw, (uint32_t)o.ph, (uint32_t)o.supersample, threads,
+                              o.quiet };
+        if (fig_simulate_volume(scene_path, &cap, sim_path, vol_path, msg)) {
+            cli_error("%s", msg);
+            goto done;
+        }
+    }
+    if (pseq_env_volume_open(&vol, vol_path, 0, PSEQ_ENV_ALLOW_DECODE)) {
+        cli_error("%s", pseq_env_volume_message(vol));
+        goto done;
+    }
+    fig_frame_t f;
+    fig_path_frame(scene, &f);
+    if (fig9_scene(&f, (uint32_t)o.width, (uint32_t)o.height, &rs)) {
+        cli_error("%s: cannot place the objects along its path", scene_path);
+        goto done;
+    }
+    if (fig_truth_light(scene, threads, &truth, msg)) {
+        cli_error("%s: %s", scene_path, msg);
+        goto done;
+    }
+    size_t n = (size_t)o.width * o.height;
+    for (int i = 0; i < 3; i++)
+        if (!(img[i] = malloc(sizeof(float) * 4 * n))) {
+            cli_error("out of memory");
+            goto done;
+        }
+    pseq_render_options_t ro = PSEQ_RENDER_OPTIONS;
+    ro.samples = (uint32_t)o.samples;
+    ro.max_depth = 3;
+    ro.seed = (uint64_t)o.seed;
+    ro.threads = threads;
+    if (render_one(rs, &truth.light, &ro, "ground truth", o.quiet, img[0]))
+        goto done;
+    static const int modes[2] = { PSEQ_ENV_NEAREST, PSEQ_ENV_REPROJECTED };
+    for (int k = 0; k < 2; k++) {
+        pseq_env1d_t *e = NULL;
+        pseq_env_light_t *l = NULL;
+        if (fig_volume_light(vol, modes[k], threads, &e, &l, msg)) {
+            cli_error("%s: %s", vol_path, msg);
+            goto done;
+        }
+        int bad = render_one(rs, pseq_env_light_get(l), &ro, pseq_env_mode_name(modes[k]), o.quiet, img[1 + k]);
+        pseq_env_light_free(&l);
+        pseq_env1d_destroy(&e);
+        if (bad)
+            goto done;
+    }
+    double err_near = relative_rmse(img[1], img[0], n), err_rep = relative_rmse(img[2], img[0], n);
+    const pseq_volume_t *v = pseq_env_volume_record(vol);
+    printf("Fig. 9: %s, %u probes %ux%u, %lldx%lld pixels, %lld samples\n", scene_path, v->count, v->width,
+           v->height, o.width, o.height, o.samples);
+    printf("relative RMSE against the ground truth:\n");
+    printf("  nearest      %.4f\n", err_near);
+    printf("  reprojected  %.4f  (%.2f of nearest)\n", err_rep, err_near > 0 ? err_rep / err_near : 0);
+    /* files: the three renders and the sheet */
+    const char *names[3] = { "-truth", "-nearest", "-reprojected" };
+    for (int i = 0; i < 3; i++) {
+        char exr[PATH_MAX];
+        sibling_path(o.output, names[i], ".exr", exr, sizeof exr);
+        if (write_render(exr, NULL, img[i], (uint32_t)o.width, (uint32_t)o.height, 0, TONEMAP_FILMIC, msg)) {
+            cli_error("%s", msg);
+            goto done;
+        }
+    }
+    /* tone-mapped renders on top, error heat maps below: |method − truth|
+     * per pixel over the truth's mean radiance, full red at 50% */
+    double mean = 0;
+    size_t covered = 0;
+    for (size_t i = 0; i < n; i++)
+        if (img[0][4 * i + 3] > 0) {
+            mean += (img[0][4 * i] + img[0][4 * i + 1] + img[0][4 * i + 2]) / 3;
+            covered++;
+        }
+    mean = covered ? mean / covered : 1;
+    double exposure = mean > 0 ? log2(0.18 / mean) : 0;
+    float *disp = malloc(sizeof(float) * 3 * n * 5);
+    if (!disp) {
+        cli_error("out of memory");
+        goto done;
+    }
+    for (int k = 0; k < 3; k++)
+        for (size_t i = 0; i < n; i++)
+            tonemap_rgb(img[k] + 4 * i, exposure, TONEMAP_FILMIC, disp + 3 * (k * n + i));
+    for (int k = 0; k < 2; k++)
+        for (size_t i = 0; i < n; i++) {
+            double e = 0;
+            for (int c = 0; c < 3; c++) {
+                double d = img[1 + k][4 * i + c] - img[0][4 * i + c];
+                e += d * d;
+            }
+            heat_rgb(sqrt(e / 3) / mean, 0.5, disp + 3 * ((3 + k) * n + i));
+        }
+    char l1[96], l2[96], title[256];
+    snprintf(l1, sizeof l1, "error: nearest, RMSE %.1f%%", 100 * err_near);
+    snprintf(l2, sizeof l2, "error: reprojected, RMSE %.1f%%", 100 * err_rep);
+    snprintf(title, sizeof title, "Fig. 9: %u probes, %lld spp; heat: |error| / mean radiance, red = 50%%", v->count,
+             o.samples);
+    sheet_cell_t cells[6] = { { disp, "ground truth (the scene itself)" },
+                              { disp + 3 * n, "naive nearest probe" },
+                              { disp + 6 * n, "reprojected environment1D" },
+                              { NULL, NULL },
+                              { disp + 9 * n, l1 },
+                              { disp + 12 * n, l2 } };
+    pseq_result_t wr = sheet_write(o.output, title, cells, 3, 2, (uint32_t)o.width, (uint32_t)o.height, msg);
+    free(disp);
+    if (wr) {
+        cli_error("%s", msg);
+        goto done;
+    }
+    if (!o.quiet)
+        printf("wrote %s and its three renders (EXR)\n", o.output);
+    rc = CLI_OK;
+done:
+    for (int i = 0; i < 3; i++)
+        free(img[i]);
+    fig_truth_free(&truth);
+    pseq_render_scene_free(&rs);
+    pseq_env_volume_close(&vol);
+    pseq_scene_free(&scene);
+    if (dir[0] && !o.keep) {
+        remove(sim_path);
+        remove(vol_path);
+        rmdir(dir);
+    }
+    return rc;
+}

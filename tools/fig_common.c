@@ -1,0 +1,163 @@
+/* fig_common.c — see fig_common.h. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+#include "data_path.h"
+#include "fig_common.h"
+#include "pseq_math.h"
+#include "rig.h"
+#include "sim_container.h"
+#include "simulate.h"
+#include "truth_volume.h"
+
+static void scene_radiance(const void *ctx, const double P[3], const double d[3], float rgb[3])
+{
+    pseq_scene_radiance(ctx, P, d, rgb);
+}
+
+void fig_path_frame(const pseq_scene_t *scene, fig_frame_t *f)
+{
+    double end[3];
+    pseq_scene_path(scene, f->start, end);
+    for (int i = 0; i < 3; i++) {
+        f->along[i] = end[i] - f->start[i];
+        f->mid[i] = 0.5 * (end[i] + f->start[i]);
+    }
+    f->length = pseq_normalize3(f->along);
+    if (!(f->length > 0))
+        f->along[0] = 0, f->along[1] = 0, f->along[2] = 1;
+    double y[3] = { 0, 1, 0 }, k = pseq_dot3(y, f->along);
+    for (int i = 0; i < 3; i++)
+        f->up[i] = y[i] - k * f->along[i];
+    if (!(pseq_normalize3(f->up) > 0))
+        f->up[0] = 1, f->up[1] = 0, f->up[2] = 0;
+    pseq_cross3(f->along, f->up, f->side);
+}
+
+void fig_point(const fig_frame_t *f, double a, double b, double c, double out[3])
+{
+    for (int i = 0; i < 3; i++)
+        out[i] = f->mid[i] + a * f->along[i] + b * f->up[i] + c * f->side[i];
+}
+
+int fig_truth_light(const pseq_scene_t *scene, int threads, fig_truth_t *t, char message[512])
+{
+    memset(t, 0, sizeof *t);
+    fig_frame_t f;
+    fig_path_frame(scene, &f);
+    pseq_dir_tables_options_t o = PSEQ_DIR_TABLES_OPTIONS;
+    memcpy(o.origin, f.mid, sizeof o.origin);
+    memcpy(o.axis, f.along, sizeof o.axis);
+    o.z_first = -f.length / 2;
+    o.z_last = f.length / 2;
+    o.count = f.length > 0 ? 32 : 1;
+    o.nu = 256;
+    o.nv = 128;
+    o.global_weight = 0.1;
+    o.threads = threads;
+    memcpy(o.pole, f.up, sizeof o.pole);
+    if (pseq_dir_tables_build(&t->tables, &o, scene_radiance, scene)) {
+        snprintf(message, 512, "ground truth: cannot tabulate the scene's light");
+        return -1;
+    }
+    size_t n = pseq_scene_emitter_count(scene);
+    if (n > 8)
+        n = 8;
+    for (size_t i = 0; i < n; i++) {
+        pseq_scene_emitter_t e;
+        pseq_scene_get_emitter(scene, i, &e);
+        memcpy(t->emitters[i].center, e.center, sizeof e.center);
+        memcpy(t->emitters[i].half_u, e.half_u, sizeof e.half_u);
+        memcpy(t->emitters[i].half_v, e.half_v, sizeof e.half_v);
+        memcpy(t->emitters[i].normal, e.normal, sizeof e.normal);
+        memcpy(t->emitters[i].radiance, e.radiance, sizeof e.radiance);
+    }
+    t->light.radiance = scene_radiance;
+    t->light.ctx = scene;
+    t->light.tables = t->tables;
+    t->light.emitters = t->emitters;
+    t->light.emitter_count = n;
+    t->light.emitter_share = 0.5;
+    return 0;
+}
+
+void fig_truth_free(fig_truth_t *t)
+{
+    pseq_dir_tables_free(&t->tables);
+}
+
+typedef struct sim_progress {
+    int quiet;
+} sim_progress_t;
+
+static void sim_progress(void *user, uint32_t done, uint32_t total)
+{
+    if (!((sim_progress_t *)user)->quiet)
+        cli_progress("simulating", done, total);
+}
+
+int fig_simulate_volume(const char *scene_path, const fig_capture_t *c, const char *sim_path, const char *volume_path,
+                        char message[512])
+{
+    pseq_rig_t rig;
+    pseq_rig_paper(&rig);
+    /* the raw camera frames are a by-product here: keep them small */
+    pseq_rig_set_size(&rig, 32, 32);
+    pseq_scene_t *scene = NULL;
+    if (pseq_scene_load(scene_path, &scene, message))
+        return -1;
+    pseq_sim_options_t o;
+    pseq_sim_options_default(&o);
+    o.frames = c->frames;
+    o.supersample = c->supersample;
+    o.noise = 0;
+    o.truth_latlong = 1;
+    o.truth_width = c->width;
+    o.truth_height = c->height;
+    o.threads = (uint32_t)c->threads;
+    pseq_sim_t *sim = NULL;
+    int rc = -1;
+    if (!pseq_sim_create(&rig, scene, &o, &sim, message)) {
+        sim_progress_t p = { c->quiet };
+        pseq_sim_output_t out = { scene_path, NULL, "pseq fig9/fig7: simulated probe sequence", 1, 1, sim_progress,
+                                  &p };
+        if (!pseq_sim_write_container(sim, sim_path, &out, message))
+            rc = truth_volume_write(sim_path, volume_path, message) ? -1 : 0;
+        if (!c->quiet)
+            cli_progress_done();
+    }
+    pseq_sim_free(&sim);
+    pseq_scene_free(&scene);
+    return rc;
+}
+
+int fig_volume_light(const pseq_env_volume_t *volume, int mode, int threads, pseq_env1d_t **e, pseq_env_light_t **l,
+                     char message[512])
+{
+    pseq_env1d_config_t cfg = PSEQ_ENV1D_CONFIG;
+    cfg.mode = mode;
+    char msg[256];
+    if (pseq_env1d_create(e, volume, &cfg, msg)) {
+        snprintf(message, 512, "light: %s", msg);
+        return -1;
+    }
+    pseq_env_light_options_t lo = PSEQ_ENV_LIGHT_OPTIONS;
+    lo.threads = threads;
+    if (pseq_env_light_create(l, *e, &lo)) {
+        snprintf(message, 512, "light: cannot build its sampling tables");
+        pseq_env1d_destroy(e);
+        return -1;
+    }
+    return 0;
+}
+
+int fig_default_scene(char *buf, char message[512])
+{
+    if (!pseq_data_file("sim-scene.json", buf, PATH_MAX)) {
+        snprintf(message, 512, "%.400s: the default scene is not there (set PSEQ_DATA_DIR or give --scene)", buf);
+        return -1;
+    }
+    return 0;
+}

@@ -1,0 +1,57 @@
+/* fig_common.h — what `pseq fig9` and `pseq fig7` share: the simulator's
+ * scene as a ground-truth light, a probe sequence simulated through the
+ * mirror sphere, and the synthetic objects placed along the capture path.
+ * The figures' set-up is spec/environment1d.md §8. */
+#ifndef PSEQ_TOOLS_FIG_COMMON_H
+#define PSEQ_TOOLS_FIG_COMMON_H
+
+#include <limits.h>
+#include <stdint.h>
+
+#include "pseq_env.h"
+#include "pseq_env_light.h"
+#include "pseq_light.h"
+#include "pseq_render.h"
+#include "scene.h"
+
+/* The scene "lit by itself": L(P, d) = pseq_scene_radiance, its emitters
+ * sampled by area, direction tables along the capture path for the rest. */
+typedef struct fig_truth {
+    pseq_dir_tables_t *tables;
+    pseq_rect_emitter_t emitters[8];
+    pseq_light_t light;
+} fig_truth_t;
+int fig_truth_light(const pseq_scene_t *scene, int threads, fig_truth_t *t, char message[512]);
+void fig_truth_free(fig_truth_t *t);
+
+/* A probe sequence of `scene_path` along its path: the simulator's
+ * noise-free latlong probes (the mirror-sphere optics are exact), made into
+ * a probe volume at `volume_path`; the simulator's container is kept at
+ * `sim_path`. */
+typedef struct fig_capture {
+    uint32_t frames;          /* probes along the path */
+    uint32_t width, height;   /* latlong probe size */
+    uint32_t supersample;     /* simulator rays per texel side */
+    int threads;
+    int quiet;
+} fig_capture_t;
+int fig_simulate_volume(const char *scene_path, const fig_capture_t *c, const char *sim_path, const char *volume_path,
+                        char message[512]);
+
+/* The path of the scene as a frame: start, unit direction along, up (+y made
+ * perpendicular), side = along × up, length. */
+typedef struct fig_frame {
+    double start[3], mid[3], along[3], up[3], side[3], length;
+} fig_frame_t;
+void fig_path_frame(const pseq_scene_t *scene, fig_frame_t *f);
+/* mid + a·along + b·up + c·side */
+void fig_point(const fig_frame_t *f, double a, double b, double c, double out[3]);
+
+/* The environment1D light of `volume` in `mode`, sampled as pseq render does. */
+int fig_volume_light(const pseq_env_volume_t *volume, int mode, int threads, pseq_env1d_t **e,
+                     pseq_env_light_t **l, char message[512]);
+
+/* Path of the default simulator scene into buf (PATH_MAX); -1 with message. */
+int fig_default_scene(char *buf, char message[512]);
+
+#endif /* PSEQ_TOOLS_FIG_COMMON_H */
