@@ -1,6 +1,7 @@
 /* image.c — bilinear lookups by direction and the area-correct resampler
  * shared by assembly, rendering and conversion (pseq_image.h;
  * spec/conventions.md §6). No allocation, no locks, no state. */
+#include <float.h>
 #include <math.h>
 
 #include "geometry.h"
@@ -110,8 +111,11 @@ static int bilinear(const pseq_image_t *img, double fx, double fy, float *out)
 {
     const uint32_t C = img->channels;
     const size_t stride = row_stride(img);
-    double flx = floor(fx), fly = floor(fy);
-    long x0 = (long)flx, y0 = (long)fly;
+    /* floor by conversion: libm's floor is a call without SSE4.1 */
+    long x0 = (long)fx, y0 = (long)fy;
+    x0 -= fx < (double)x0;
+    y0 -= fy < (double)y0;
+    double flx = (double)x0, fly = (double)y0;
     float tx = (float)(fx - flx), ty = (float)(fy - fly);
     float w[4] = { (1 - tx) * (1 - ty), tx * (1 - ty), (1 - tx) * ty, tx * ty };
     const float *p[4];
@@ -145,6 +149,64 @@ static int bilinear(const pseq_image_t *img, double fx, double fy, float *out)
     return 1;
 }
 
+/* ---- fast positions for the hot path ----
+ * atan(t) on [0, 1] as t·P(t²), P of degree 8 fitted minimax (Lawson's
+ * iteration; |error| < 6e-9 rad, a 1e-5 of a pixel even at 16384 columns),
+ * so lookups need no libm atan2/hypot. pseq_mapping_position stays exact. */
+static inline double atan01(double t)
+{
+    /* Estrin's scheme: the same polynomial with a quarter of Horner's
+     * dependency chain, which is what the lookup waits on. */
+    double t2 = t * t, t4 = t2 * t2, t8 = t4 * t4;
+    double p01 = 0.9999998863818209 - 0.33332597022106575 * t2;
+    double p23 = 0.19985906674998108 - 0.1416122856916221 * t2;
+    double p45 = 0.10498943810111847 - 0.07234852713128975 * t2;
+    double p67 = 0.0397811693375975 - 0.014401324527608644 * t2;
+    double p03 = p01 + p23 * t4, p47 = p45 + p67 * t4;
+    return t * (p03 + t8 * (p47 + t8 * 0.002456716153295596));
+}
+
+/* atan2 without branches: on random directions every quadrant test would
+ * be a mispredicted jump. Agrees with atan2 on signed zeros' quadrants. */
+static inline double fast_atan2(double y, double x)
+{
+    double ax = fabs(x), ay = fabs(y);
+    /* ternaries compile to maxsd/minsd; fmax/fmin are libm calls at -O2 */
+    double mx = ax > ay ? ax : ay, mn = ax > ay ? ay : ax;
+    double a = atan01(mx > 0 ? mn / mx : 0.0);
+    double swap = (double)(ay > ax);
+    a = swap * (0.5 * PSEQ_PI) + (1 - 2 * swap) * a; /* octant: π/2 − a */
+    a = (double)signbit(x) * PSEQ_PI + copysign(a, x); /* x < 0: π − a */
+    return copysign(a, y);
+}
+
+/* (u, v) of a non-zero direction for latlong and octahedral images, as
+ * mapping.c computes them (spec/conventions.md §4.1–4.2). */
+static inline void fast_position(uint32_t mapping, const double d[3], double *u, double *v)
+{
+    if (mapping == PSEQ_MAP_LATLONG) {
+        double h = sqrt(d[0] * d[0] + d[2] * d[2]);
+        *u = 0.5 - fast_atan2(d[0], d[2]) * (0.5 / PSEQ_PI);
+        *v = 0.5 - fast_atan2(d[1], h) * (1.0 / PSEQ_PI);
+        return;
+    }
+    double n2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    double inv = 1.0 / sqrt(n2);
+    double x = fabs(d[0]) * inv, y = fabs(d[1]) * inv, z = fabs(d[2]) * inv;
+    double r = sqrt((x * x + y * y) / (1.0 + z));
+    double mx = x > y ? x : y, mn = x > y ? y : x;
+    double phi = atan01(mx > 0 ? mn / mx : 0.0) * (2 / PSEQ_PI);
+    double flip = (double)(x < y);
+    phi = flip + (1 - 2 * flip) * phi;
+    double bb = phi * r, aa = r - bb;
+    /* lower hemisphere: (aa, bb) → (1 − bb, 1 − aa), branch-free */
+    double k = (double)signbit(d[2]) * (1.0 - aa - bb);
+    aa += k;
+    bb += k;
+    *u = 0.5 * (copysign(aa, d[0]) + 1.0);
+    *v = 0.5 * (1.0 - copysign(bb, d[1]));
+}
+
 /* Continuous pixel coordinates of (u, v). */
 static inline void uv_to_pixel(const pseq_image_t *img, double u, double v, double *fx, double *fy)
 {
@@ -165,6 +227,8 @@ int pseq_image_lookup_uv(const pseq_image_t *img, double u, double v, float *out
             out[c] = 0;
         return 0;
     }
+    u = u < 0 ? 0 : (u > 1 ? 1 : u);
+    v = v < 0 ? 0 : (v > 1 ? 1 : v);
     uv_to_pixel(img, u, v, &fx, &fy);
     return bilinear(img, fx, fy, out);
 }
@@ -181,7 +245,11 @@ int pseq_image_lookup(const pseq_image_t *img, const double dir[3], float *out)
         return bilinear(img, px - 0.5, py - 0.5, out);
     }
     double u, v, fx, fy;
-    pseq_mapping_position(img->mapping, dir, &u, &v);
+    double n2 = dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2];
+    if (img->mapping <= PSEQ_MAP_OCTAHEDRAL && n2 > 0 && n2 <= DBL_MAX)
+        fast_position(img->mapping, dir, &u, &v);
+    else
+        pseq_mapping_position(img->mapping, dir, &u, &v);
     uv_to_pixel(img, u, v, &fx, &fy);
     return bilinear(img, fx, fy, out);
 }
@@ -252,6 +320,17 @@ static double source_texel_omega(const pseq_image_t *img, const double dir[3])
     return pseq_mapping_jacobian(img->mapping, u, v) / ((double)W * H);
 }
 
+/* Could texel (x, y) hold any of the destination's domain? (Only disc
+ * mappings and views have texels outside it.) */
+static int texel_touches_domain(const pseq_image_t *img, uint32_t x, uint32_t y)
+{
+    if (img->view)
+        return pseq_sphere_view_pixel_solid_angle(img->view, x, y) > 0;
+    if (img->mapping == PSEQ_MAP_ANGULAR || img->mapping == PSEQ_MAP_MIRROR_BALL)
+        return pseq_mapping_texel_solid_angle(img->mapping, img->width, img->height, x, y) > 0;
+    return 1;
+}
+
 static inline void to_source(const double *q, const double in[3], double out[3])
 {
     if (q)
@@ -264,11 +343,16 @@ static inline void to_source(const double *q, const double in[3], double out[3])
 }
 
 /* Samples per axis for texel (x, y): enough that the grid is `density`
- * times finer than the smallest source texel seen at five pilot points. */
+ * times finer than the smallest source texel seen at the pilot points — the
+ * centre and four points near the corners. Where the source's texel size
+ * varies slowly over one destination texel (octahedral: not at all; sphere
+ * views, whose inverse is the expensive part) the centre alone is used when
+ * it can be. */
 static uint32_t samples_for_texel(const pseq_image_t *src, const pseq_image_t *dst, uint32_t x,
                                   uint32_t y, const pseq_resample_options_t *o)
 {
     static const double pilot[5][2] = { { 0.5, 0.5 }, { 0.1, 0.1 }, { 0.9, 0.1 }, { 0.1, 0.9 }, { 0.9, 0.9 } };
+    const int centre_enough = src->view || src->mapping == PSEQ_MAP_OCTAHEDRAL;
     double ratio = 0;
     for (int k = 0; k < 5; k++) {
         double d[3], ds[3], jac;
@@ -276,8 +360,11 @@ static uint32_t samples_for_texel(const pseq_image_t *src, const pseq_image_t *d
             continue;
         to_source(o->rotation, d, ds);
         double os = source_texel_omega(src, ds);
-        if (os > 0 && jac > 0) /* (os = 0: the source does not see this direction) */
+        if (os > 0 && jac > 0) { /* (os = 0: the source does not see this direction) */
             ratio = fmax(ratio, jac / os);
+            if (centre_enough)
+                break;
+        }
     }
     double n = ceil(o->density * sqrt(ratio));
     if (!(n >= o->min_samples))
@@ -313,19 +400,26 @@ pseq_result_t pseq_image_resample(const pseq_image_t *src, const pseq_image_t *d
             double acc[PSEQ_IMAGE_MAX_CHANNELS] = { 0 };
             double w_domain = 0, w_valid = 0;
             float val[PSEQ_IMAGE_MAX_CHANNELS];
-            for (uint32_t j = 0; j < n; j++)
-                for (uint32_t i = 0; i < n; i++) {
-                    double d[3], ds[3], jac;
-                    if (!texel_point(dst, x, y, (i + 0.5) / n, (j + 0.5) / n, d, &jac))
-                        continue;
-                    w_domain += jac;
-                    to_source(o.rotation, d, ds);
-                    if (!pseq_image_lookup(src, ds, val))
-                        continue;
-                    w_valid += jac;
-                    for (uint32_t c = 0; c < C; c++)
-                        acc[c] += jac * val[c];
-                }
+            for (;;) {
+                for (uint32_t j = 0; j < n; j++)
+                    for (uint32_t i = 0; i < n; i++) {
+                        double d[3], ds[3], jac;
+                        if (!texel_point(dst, x, y, (i + 0.5) / n, (j + 0.5) / n, d, &jac))
+                            continue;
+                        w_domain += jac;
+                        to_source(o.rotation, d, ds);
+                        if (!pseq_image_lookup(src, ds, val))
+                            continue;
+                        w_valid += jac;
+                        for (uint32_t c = 0; c < C; c++)
+                            acc[c] += jac * val[c];
+                    }
+                /* A sliver of a texel cut by a disc's rim can fall between
+                 * all the grid points: refine until one lands or the cap. */
+                if (w_domain > 0 || n >= o.max_samples || !texel_touches_domain(dst, x, y))
+                    break;
+                n = n * 4 < o.max_samples ? n * 4 : o.max_samples;
+            }
             float *out = dst_pixels + (size_t)y * stride + (size_t)x * C;
             for (uint32_t c = 0; c < C; c++)
                 out[c] = w_valid > 0 ? (float)(acc[c] / w_valid) : 0.0f;

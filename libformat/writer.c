@@ -6,6 +6,7 @@
 #include <fcntl.h>
 #include <stdio.h>
 #include <sys/stat.h>
+#include <sys/uio.h>
 #include <sys/time.h>
 #include <unistd.h>
 #include <xxhash.h>
@@ -15,7 +16,7 @@
 #include "internal.h"
 
 #define BUFFER_SIZE (4u << 20)  /* bytes collected before one write() */
-#define DIRECT_SIZE (1u << 20)  /* larger uncompressed pieces bypass the buffer */
+#define DIRECT_SIZE (64u << 10) /* larger pieces go to the kernel straight from the caller's memory */
 #define SPARSE_BLOCK (64u << 10)
 
 struct pseq_writer {
@@ -117,14 +118,45 @@ static pseq_result_t drain(pseq_writer_t *w)
     return rc;
 }
 
+/* The buffer and then `n` more bytes, in one writev(2) where possible:
+ * large pieces are never copied into the buffer. */
+static pseq_result_t drain_with(pseq_writer_t *w, const uint8_t *p, size_t n)
+{
+    if (w->opt.flags & PSEQ_WRITE_SPARSE) {
+        pseq_result_t rc = drain(w);
+        return rc ? rc : write_all(w, p, n);
+    }
+    struct iovec v[2] = { { w->buf, w->buf_len }, { (void *)p, n } };
+    int at = w->buf_len ? 0 : 1;
+    while (at < 2) {
+        ssize_t got = writev(w->fd, v + at, 2 - at);
+        if (got < 0) {
+            if (errno == EINTR)
+                continue;
+            w->failed = 1;
+            return fail(w, PSEQ_ERR_IO, "%s: write: %s", w->write_path, strerror(errno));
+        }
+        w->flushed += (uint64_t)got;
+        size_t left = (size_t)got;
+        while (at < 2 && left >= v[at].iov_len) {
+            left -= v[at].iov_len;
+            at++;
+        }
+        if (at < 2) {
+            v[at].iov_base = (uint8_t *)v[at].iov_base + left;
+            v[at].iov_len -= left;
+        }
+    }
+    w->buf_len = 0;
+    return PSEQ_OK;
+}
+
 /* Queue bytes at the end of the file. */
 static pseq_result_t emit(pseq_writer_t *w, const void *data, size_t n)
 {
     const uint8_t *p = data;
-    if (n >= DIRECT_SIZE) {
-        pseq_result_t rc = drain(w);
-        return rc ? rc : write_all(w, p, n);
-    }
+    if (n >= DIRECT_SIZE && p)
+        return drain_with(w, p, n);
     while (n > 0) {
         size_t room = BUFFER_SIZE - w->buf_len;
         size_t take = n < room ? n : room;
@@ -468,18 +500,75 @@ pseq_result_t pseq_writer_end(pseq_writer_t *w)
     return maybe_auto_flush(w);
 }
 
+#define SMALL_RECORD (256u << 10)
+
+/* A small record is compressed in memory first and stored uncompressed when
+ * zstd does not make it smaller (short text, noise), so nothing grows. */
+static pseq_result_t append_small(pseq_writer_t *w, const pseq_record_header_t *h, const pseq_span_t *parts,
+                                  size_t part_count, size_t total)
+{
+    size_t bound = ZSTD_compressBound(total);
+    uint8_t *raw = ctx_alloc(&w->ctx, total + bound + 2 * ALIGN);
+    if (!raw)
+        return fail(w, PSEQ_ERR_OUT_OF_MEMORY, "out of memory for a record of %zu bytes", total);
+    uint8_t *packed = raw + pad64(total) + ALIGN;
+    size_t at = 0;
+    for (size_t i = 0; i < part_count; i++) {
+        if (parts[i].data)
+            memcpy(raw + at, parts[i].data, parts[i].size);
+        else
+            memset(raw + at, 0, parts[i].size);
+        at += parts[i].size;
+    }
+    pseq_result_t rc = PSEQ_OK;
+    if (!w->zstd) {
+        ZSTD_customMem mem = { zstd_alloc, zstd_free, &w->ctx };
+        w->zstd = ZSTD_createCCtx_advanced(mem);
+        if (!w->zstd)
+            rc = fail(w, PSEQ_ERR_OUT_OF_MEMORY, "out of memory for a zstd encoder");
+    }
+    size_t packed_size = 0;
+    if (!rc) {
+        ZSTD_CCtx_reset(w->zstd, ZSTD_reset_session_and_parameters);
+        ZSTD_CCtx_setParameter(w->zstd, ZSTD_c_compressionLevel, h->zstd_level ? h->zstd_level : w->opt.zstd_level);
+        packed_size = ZSTD_compress2(w->zstd, packed, bound, raw, total);
+        if (ZSTD_isError(packed_size))
+            rc = fail(w, PSEQ_ERR_COMPRESS, "zstd: %s", ZSTD_getErrorName(packed_size));
+    }
+    if (!rc) {
+        int keep_packed = packed_size < total;
+        const uint8_t *stored = keep_packed ? packed : raw;
+        size_t stored_size = keep_packed ? packed_size : total;
+        memset((uint8_t *)stored + stored_size, 0, (size_t)(pad64(stored_size) - stored_size));
+        record_header_t rh = {
+            .kind = h->kind, .flags = h->flags, .codec = keep_packed ? PSEQ_CODEC_ZSTD : PSEQ_CODEC_NONE,
+            .camera = h->camera, .frame = h->frame, .time_us = h->time_us, .stored_size = stored_size,
+            .raw_size = total, .payload_hash = payload_hash(stored, stored_size),
+        };
+        rc = writer_append_stored(w, &rh, stored);
+    }
+    ctx_free(&w->ctx, raw);
+    return rc;
+}
+
 pseq_result_t pseq_writer_append(pseq_writer_t *w, const pseq_record_header_t *h,
                                  const pseq_span_t *parts, size_t part_count)
 {
-    pseq_result_t rc = pseq_writer_begin(w, h);
+    pseq_result_t rc = check_usable(w);
     if (rc)
         return rc;
-    if (w->rec_zstd) {
-        uint64_t total = 0;
-        for (size_t i = 0; i < part_count; i++)
-            total += parts[i].size;
+    if (!h || (!parts && part_count))
+        return fail(w, PSEQ_ERR_INVALID_ARGUMENT, "no record header or parts");
+    uint64_t total = 0;
+    for (size_t i = 0; i < part_count; i++)
+        total += parts[i].size;
+    int codec = h->codec < 0 ? w->opt.codec : h->codec;
+    if (codec == PSEQ_CODEC_ZSTD && total <= SMALL_RECORD && !w->open && h->kind != 0)
+        return append_small(w, h, parts, part_count, (size_t)total);
+    if ((rc = pseq_writer_begin(w, h)))
+        return rc;
+    if (w->rec_zstd)
         ZSTD_CCtx_setPledgedSrcSize(w->zstd, total); /* lets zstd size its window and record the size */
-    }
     for (size_t i = 0; i < part_count; i++)
         if ((rc = pseq_writer_put(w, parts[i].data, parts[i].size)))
             return rc;
@@ -535,6 +624,11 @@ uint64_t pseq_writer_count(const pseq_writer_t *w)
 uint64_t pseq_writer_bytes(const pseq_writer_t *w)
 {
     return w ? position(w) : 0;
+}
+
+const pseq_context_t *writer_context(const pseq_writer_t *w)
+{
+    return &w->ctx;
 }
 
 const char *pseq_writer_message(const pseq_writer_t *w)

@@ -69,3 +69,15 @@ TESTS += tests/fuzz/replay-reader.sh tests/fuzz/replay-recover.sh
 EXTRA_DIST += tests/fuzz/replay-reader.sh tests/fuzz/replay-recover.sh tests/fuzz/run-fuzzers \
 	tests/fuzz/corpus/reader tests/fuzz/corpus/recover
 EXTRA_DIST += tests/files
+
+# Benchmark (make bench): container throughput against a plain copy.
+BENCHMARKS += tests/bench/bench-format
+EXTRA_PROGRAMS += tests/bench/bench-format
+tests_bench_bench_format_SOURCES = tests/bench/bench-format.c
+tests_bench_bench_format_CFLAGS = $(AM_CFLAGS) $(ZSTD_CFLAGS)
+tests_bench_bench_format_LDADD = libpseq.la $(ZSTD_LIBS) -lm
+tests_bench_bench_format_LDFLAGS = $(AM_LDFLAGS) -static
+
+# CLI tests of info, verify, recover.
+TESTS += tests/cli/format.sh
+EXTRA_DIST += tests/cli/lib.sh tests/cli/format.sh tests/cli/expected/info-every-kind.txt

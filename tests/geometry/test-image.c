@@ -65,6 +65,16 @@ static void fill_mean(pseq_image_t *img, float *px, int sub)
         }
 }
 
+/* A new image in `mapping` holding the field's texel means; free *px. */
+static pseq_image_t field_image(uint32_t mapping, uint32_t w, uint32_t h, uint32_t c, int sub, float **px)
+{
+    pseq_image_t img = image_of(mapping, w, h, c, NULL);
+    *px = alloc_image(w, h, c);
+    fill_mean(&img, *px, sub);
+    img.pixels = *px;
+    return img;
+}
+
 static double energy(const pseq_image_t *img, const float *px, uint32_t channel)
 {
     double e = 0;
@@ -174,6 +184,49 @@ static void test_lookup_accuracy(void **state)
     }
 }
 
+/* The lookup's own positions (a polynomial atan, spec/conventions.md §6)
+ * against the exact pseq_mapping_position: on an image of random values the
+ * two lookups differ by at most the image's slope times the position error. */
+static void test_lookup_fast_positions(void **state)
+{
+    (void)state;
+    const uint32_t maps[2] = { PSEQ_MAP_LATLONG, PSEQ_MAP_OCTAHEDRAL };
+    const uint32_t W = 4096, H[2] = { 2048, 4096 };
+    uint64_t seed = 99;
+    for (int m = 0; m < 2; m++) {
+        float *px = alloc_image(W, H[m], 1);
+        for (size_t i = 0; i < (size_t)W * H[m]; i++)
+            px[i] = (float)gt_uniform(&seed);
+        pseq_image_t img = image_of(maps[m], W, H[m], 1, px);
+        double worst = 0;
+        for (int k = 0; k < 200000; k++) {
+            double d[3], u, v;
+            gt_direction(&seed, d);
+            double scale = k % 3 == 0 ? 1e-3 : (k % 3 == 1 ? 1.0 : 1e5); /* not unit length */
+            d[0] *= scale, d[1] *= scale, d[2] *= scale;
+            float a, b;
+            pseq_mapping_position(maps[m], d, &u, &v);
+            assert_int_equal(pseq_image_lookup(&img, d, &a), 1);
+            assert_int_equal(pseq_image_lookup_uv(&img, u, v, &b), 1);
+            worst = fmax(worst, fabs(a - b));
+        }
+        print_message("%-11s 4096 wide: direction lookup vs exact position within %.2g\n",
+                      pseq_mapping_name(maps[m]), worst);
+        assert_true(worst < 1e-4); /* 1e-4 of a pixel's step at most */
+        /* hostile directions: zero, infinite, NaN look along +z (or give zeros) */
+        double bad[3][3] = { { 0, 0, 0 }, { INFINITY, 1, 0 }, { NAN, 0, 1 } };
+        for (int k = 0; k < 3; k++) {
+            float a = -1;
+            pseq_image_lookup(&img, bad[k], &a);
+            assert_true(a >= 0 && a <= 1);
+        }
+        float a = -1;
+        assert_int_equal(pseq_image_lookup_uv(&img, 1e300, -1e300, &a), 1);
+        assert_int_equal(pseq_image_lookup_uv(&img, NAN, 0.5, &a), 0);
+        free(px);
+    }
+}
+
 static int odd_columns_invalid(void *ctx, uint32_t x, uint32_t y)
 {
     (void)ctx, (void)y;
@@ -275,21 +328,22 @@ static void test_resample_energy(void **state)
 {
     (void)state;
     const double truth = field_integral();
-    pseq_image_t src = image_of(PSEQ_MAP_LATLONG, 512, 256, 3, NULL);
-    float *sp = alloc_image(512, 256, 3);
-    fill_mean(&src, sp, 4);
-    src.pixels = sp;
+    float *sp;
+    pseq_image_t src = field_image(PSEQ_MAP_LATLONG, 512, 256, 3, 4, &sp);
     double e_src = energy(&src, sp, 0);
     print_message("analytic ∫L dω = %.6f; latlong 512×256 source %.6f\n", truth, e_src);
     assert_true(fabs(e_src - truth) / truth < 1e-3);
 
-    /* latlong → octahedral → mirror ball → angular → latlong, each step
-     * and the whole chain within 1% */
-    const uint32_t chain[4][3] = { { PSEQ_MAP_OCTAHEDRAL, 192, 192 }, { PSEQ_MAP_MIRROR_BALL, 256, 256 },
-                                   { PSEQ_MAP_ANGULAR, 256, 256 }, { PSEQ_MAP_LATLONG, 256, 128 } };
+    /* latlong → octahedral → mirror ball → angular → latlong, and back the
+     * other way round (latlong → mirror ball → octahedral → latlong): each
+     * step within 1% of the source's energy */
+    const uint32_t chain[7][3] = { { PSEQ_MAP_OCTAHEDRAL, 192, 192 }, { PSEQ_MAP_MIRROR_BALL, 256, 256 },
+                                   { PSEQ_MAP_ANGULAR, 256, 256 },    { PSEQ_MAP_LATLONG, 256, 128 },
+                                   { PSEQ_MAP_MIRROR_BALL, 200, 200 }, { PSEQ_MAP_OCTAHEDRAL, 128, 128 },
+                                   { PSEQ_MAP_LATLONG, 512, 256 } };
     pseq_image_t prev = src;
     float *prev_px = sp;
-    for (int k = 0; k < 4; k++) {
+    for (int k = 0; k < 7; k++) {
         pseq_image_t dst = image_of(chain[k][0], chain[k][1], chain[k][2], 3, NULL);
         float *dp = alloc_image(dst.width, dst.height, 3);
         assert_int_equal(pseq_image_resample(&prev, &dst, dp, NULL, NULL), PSEQ_OK);
@@ -343,10 +397,8 @@ static void test_resample_constant(void **state)
 static void test_resample_downsample(void **state)
 {
     (void)state;
-    pseq_image_t src = image_of(PSEQ_MAP_LATLONG, 1024, 512, 1, NULL);
-    float *sp = alloc_image(1024, 512, 1);
-    fill_mean(&src, sp, 2);
-    src.pixels = sp;
+    float *sp;
+    pseq_image_t src = field_image(PSEQ_MAP_LATLONG, 1024, 512, 1, 2, &sp);
     const uint32_t dsts[3][3] = { { PSEQ_MAP_OCTAHEDRAL, 16, 16 }, { PSEQ_MAP_LATLONG, 16, 8 },
                                   { PSEQ_MAP_MIRROR_BALL, 24, 24 } };
     for (int k = 0; k < 3; k++) {
@@ -381,10 +433,8 @@ static void test_resample_downsample(void **state)
 static void test_resample_options(void **state)
 {
     (void)state;
-    pseq_image_t src = image_of(PSEQ_MAP_OCTAHEDRAL, 256, 256, 1, NULL);
-    float *sp = alloc_image(256, 256, 1);
-    fill_mean(&src, sp, 2);
-    src.pixels = sp;
+    float *sp;
+    pseq_image_t src = field_image(PSEQ_MAP_OCTAHEDRAL, 256, 256, 1, 2, &sp);
     /* a destination in a frame rotated 30° about x: d_src = q·d_dst */
     double axis[3] = { 1, 0, 0 }, q[4];
     pseq_quat_from_axis_angle(axis, PSEQ_PI / 6, q);
@@ -487,14 +537,62 @@ static void test_resample_from_view(void **state)
     free(cam);
 }
 
+/* An environment into a camera image (what a simulator renders): pixels
+ * hold the mean over their solid angle, the rim band and background get
+ * coverage 0, and the image's energy is the field's over the usable cone. */
+static void test_resample_to_view(void **state)
+{
+    (void)state;
+    float *sp;
+    pseq_image_t src = field_image(PSEQ_MAP_LATLONG, 512, 256, 1, 4, &sp);
+    const uint32_t viewings[2] = { PSEQ_VIEW_ORTHOGRAPHIC, PSEQ_VIEW_PERSPECTIVE };
+    for (int k = 0; k < 2; k++) {
+        pseq_sphere_view_t v = { { 96.0, 95.5 }, 90.0, 0.025, viewings[k], 0.2, 0.03 };
+        pseq_image_t dst = image_of(0, 192, 192, 1, NULL);
+        dst.view = &v;
+        float *out = alloc_image(192, 192, 1), *cov = alloc_image(192, 192, 1);
+        assert_int_equal(pseq_image_resample(&src, &dst, out, cov, NULL), PSEQ_OK);
+        double worst = 0, e = 0, e_truth = 0;
+        for (uint32_t y = 0; y < 192; y++)
+            for (uint32_t x = 0; x < 192; x++) {
+                double d[3], om = pseq_sphere_view_pixel_solid_angle(&v, x, y);
+                e += out[y * 192 + x] * om;
+                if (om == 0) {
+                    assert_true(cov[y * 192 + x] == 0 && out[y * 192 + x] == 0);
+                    continue;
+                }
+                assert_float_equal(cov[y * 192 + x], 1.0f, 1e-6);
+                double a = (x + 0.5 - v.center_px[0]) / v.radius_px, b = (v.center_px[1] - y - 0.5) / v.radius_px;
+                if (a * a + b * b < 0.8 && pseq_sphere_view_direction(&v, x + 0.5, y + 0.5, d))
+                    worst = fmax(worst, fabs(out[y * 192 + x] - field(d)) / field(d));
+            }
+        /* the field's integral over the usable cone, by fine quadrature in θ, ψ */
+        double th_max = pseq_sphere_view_theta(&v, 1 - v.rim_exclude);
+        const int nt = 800, np = 800;
+        for (int i = 0; i < nt; i++)
+            for (int j = 0; j < np; j++) {
+                double th = th_max * (i + 0.5) / nt, ps = 2 * PSEQ_PI * (j + 0.5) / np;
+                double d[3] = { sin(th) * cos(ps), sin(th) * sin(ps), cos(th) };
+                e_truth += field(d) * sin(th) * (th_max / nt) * (2 * PSEQ_PI / np);
+            }
+        print_message("latlong → sphere view %u: pixels within %.3g of the field, energy %+.3f%%\n",
+                      viewings[k], worst, 100 * (e - e_truth) / e_truth);
+        assert_true(worst < 0.02);
+        assert_true(fabs(e - e_truth) / e_truth < 0.01);
+        free(out), free(cov);
+    }
+    free(sp);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_lookup_wrapping),    cmocka_unit_test(test_lookup_accuracy),
         cmocka_unit_test(test_lookup_exclusion),   cmocka_unit_test(test_lookup_sphere_view),
+        cmocka_unit_test(test_lookup_fast_positions),
         cmocka_unit_test(test_resample_energy),    cmocka_unit_test(test_resample_constant),
         cmocka_unit_test(test_resample_downsample), cmocka_unit_test(test_resample_options),
-        cmocka_unit_test(test_resample_from_view),
+        cmocka_unit_test(test_resample_from_view), cmocka_unit_test(test_resample_to_view),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
