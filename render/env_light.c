@@ -10,6 +10,7 @@
  * the path reachable; BSDF sampling and MIS cover the rest. */
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "pseq_env_light.h"
 #include "pseq_math.h"
@@ -69,8 +70,10 @@ pseq_result_t pseq_env_light_create(pseq_env_light_t **out, const pseq_env1d_t *
     l->light.tables = l->tables;
     if (o->find_sources) {
         size_t n = 0;
-        rc = pseq_env1d_find_sources(e, l->sources, PSEQ_LIGHT_MAX_SOURCES, &n);
-        if (rc) {
+        if (o->known_sources) {
+            n = o->known_source_count < PSEQ_LIGHT_MAX_SOURCES ? o->known_source_count : PSEQ_LIGHT_MAX_SOURCES;
+            memcpy(l->sources, o->known_sources, n * sizeof *l->sources);
+        } else if ((rc = pseq_env1d_find_sources(e, l->sources, PSEQ_LIGHT_MAX_SOURCES, &n))) {
             pseq_env_light_free(&l);
             return rc;
         }

@@ -47,5 +47,6 @@ pseq_SOURCES += \
 	tools/image_sheet.c \
 	tools/fig_common.h \
 	tools/fig_common.c \
-	tools/cmd_fig9.c
+	tools/cmd_fig9.c \
+	tools/cmd_fig7.c
 pseq_CFLAGS += $(CAIRO_CFLAGS)

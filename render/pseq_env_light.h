@@ -26,9 +26,12 @@ typedef struct pseq_env_light_options {
     uint32_t subsamples;    /* radiance samples per cell side (default 2) */
     double global_weight;   /* share of the path-wide table; < 0: the default for the mode */
     int find_sources;       /* aim samples at triangulated compact sources (default 1) */
+    const pseq_point_source_t *known_sources; /* with find_sources: use these instead of searching */
+    size_t known_source_count;
     int threads;            /* for building the tables, ≥ 1 */
 } pseq_env_light_options_t;
-#define PSEQ_ENV_LIGHT_OPTIONS { sizeof(pseq_env_light_options_t), 128, 0, 2, -1.0, 1, 1 }
+#define PSEQ_ENV_LIGHT_OPTIONS { .size = sizeof(pseq_env_light_options_t), .max_tables = 128, .table_rows = 0, \
+                                 .subsamples = 2, .global_weight = -1.0, .find_sources = 1, .threads = 1 }
 
 /* Find up to `max` compact near sources in the volume of lookup e and
  * place them in scene space by triangulation across the probes

@@ -16,6 +16,7 @@ PSEQ_COMMAND("plan", cmd_plan, "frame rate, bandwidth, dynamic range and Fig. 5 
 /* rendering (render/) */
 PSEQ_COMMAND("render", cmd_render, "render a scene lit by a probe volume (environment1D)")
 PSEQ_COMMAND("fig9", cmd_fig9, "the paper's Fig. 9 with numbers: truth vs nearest vs reprojected")
+PSEQ_COMMAND("fig7", cmd_fig7, "Fig. 7 vs Fig. 1: one probe per frame vs spatially varying, flicker")
 
 /* export and conversion */
 

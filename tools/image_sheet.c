@@ -33,6 +33,12 @@ pseq_result_t sheet_write(const char *png_path, const char *title, const sheet_c
     cairo_paint(cr);
     cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
     cairo_set_font_size(cr, 15);
+    {
+        cairo_text_extents_t ext;
+        cairo_text_extents(cr, title, &ext);
+        if (ext.x_advance > W - 2 * pad && ext.x_advance > 0)
+            cairo_set_font_size(cr, fmax(7, 15.0 * (W - 2 * pad) / ext.x_advance));
+    }
     cairo_set_source_rgb(cr, 0, 0, 0);
     cairo_move_to(cr, pad, 20);
     cairo_show_text(cr, title);
@@ -57,6 +63,14 @@ pseq_result_t sheet_write(const char *png_path, const char *title, const sheet_c
                 cairo_paint(cr);
             }
             if (sc->label) {
+                /* shrink the label to its cell's width */
+                cairo_text_extents_t ext;
+                double size = 12;
+                cairo_set_font_size(cr, size);
+                cairo_text_extents(cr, sc->label, &ext);
+                if (ext.x_advance > w && ext.x_advance > 0)
+                    size = fmax(6, size * w / ext.x_advance);
+                cairo_set_font_size(cr, size);
                 cairo_set_source_rgb(cr, 0, 0, 0);
                 cairo_move_to(cr, x0, y0 + h + 15);
                 cairo_show_text(cr, sc->label);
