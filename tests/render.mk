@@ -42,3 +42,5 @@ tests_render_image_equal_CFLAGS = $(TESTCFLAGS)
 tests_render_image_equal_LDADD = $(CAPTURE_LIBS) $(TESTLIBS)
 tests_render_image_equal_LDFLAGS = $(TESTLDFLAGS)
 nodist_EXTRA_tests_render_image_equal_SOURCES = tools/link-as-cxx.cc
+TESTS += tests/render/figures.sh
+EXTRA_DIST += tests/render/figures.sh
