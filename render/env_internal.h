@@ -34,9 +34,28 @@ struct pseq_env_volume {
     char message[512];
 };
 
-/* Half floats decode through a 64 Ki-entry table built once per process. */
-extern float env_half_table[65536];
-void env_half_table_init(void);
+/* IEEE half → float without a table (a 256 KiB table would crowd the cache
+ * the texels need): Giesen's "half to float done quick", exact for every
+ * value, denormals, infinities and NaNs included. */
+static inline float env_half(uint16_t h)
+{
+    union {
+        uint32_t u;
+        float f;
+    } o, magic = { 113u << 23 };
+    const uint32_t shifted_exp = 0x7c00u << 13;
+    o.u = (uint32_t)(h & 0x7fffu) << 13;
+    uint32_t exp = shifted_exp & o.u;
+    o.u += (127u - 15u) << 23;
+    if (exp == shifted_exp) {
+        o.u += (128u - 16u) << 23; /* Inf, NaN */
+    } else if (exp == 0) {
+        o.u += 1u << 23; /* zero, denormal */
+        o.f -= magic.f;
+    }
+    o.u |= (uint32_t)(h & 0x8000u) << 16;
+    return o.f;
+}
 
 #define ENV_INLINE static inline __attribute__((always_inline))
 
@@ -55,9 +74,9 @@ ENV_INLINE void env_fetch2(const struct pseq_env_volume *v, uint32_t k0, uint32_
             const uint16_t *p = (const uint16_t *)(const void *)b0 + f->index[i] * 3;
             const uint16_t *q = (const uint16_t *)(const void *)b1 + f->index[i] * 3;
             float a = f->weight[i] * w0, c = f->weight[i] * w1;
-            r += a * env_half_table[p[0]] + c * env_half_table[q[0]];
-            g += a * env_half_table[p[1]] + c * env_half_table[q[1]];
-            b += a * env_half_table[p[2]] + c * env_half_table[q[2]];
+            r += a * env_half(p[0]) + c * env_half(q[0]);
+            g += a * env_half(p[1]) + c * env_half(q[1]);
+            b += a * env_half(p[2]) + c * env_half(q[2]);
         }
         break;
     case PSEQ_PIXEL_FLOAT:

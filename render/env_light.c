@@ -53,6 +53,21 @@ pseq_result_t pseq_env_light_create(pseq_env_light_t **out, const pseq_env1d_t *
         rows = (uint32_t)(latlong_rows / o->subsamples);
         rows = rows < 8 ? 8 : rows > 256 ? 256 : rows;
     }
+    /* the tables stay within 5% of the volume's pixels (at least 2 MiB), so
+     * the mapped volume remains nearly all a render holds: fewer positions
+     * first (not below 16), then coarser cells */
+    double budget = fmax(2.0 * (1 << 20), 0.05 * (double)pseq_env_volume_pixel_bytes(pseq_env1d_volume(e)));
+    for (;;) {
+        double bytes = 4.0 * (2.0 * rows * rows + rows) * (t.count + 1);
+        if (bytes <= budget)
+            break;
+        if (t.count > 16)
+            t.count = t.count / 2 > 16 ? t.count / 2 : 16;
+        else if (rows > 8)
+            rows /= 2;
+        else
+            break;
+    }
     t.nv = rows;
     t.nu = 2 * rows;
     t.subsamples = o->subsamples;

@@ -3,7 +3,6 @@
  * single-viewpoint offset table); the plain bilinear environment() of one
  * probe. Derivations: spec/environment1d.md §2–§3, §5. */
 #include <math.h>
-#include <pthread.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -12,20 +11,6 @@
 #include "env_internal.h"
 #include "pseq_mapping.h"
 #include "pseq_math.h"
-
-float env_half_table[65536];
-static pthread_once_t half_once = PTHREAD_ONCE_INIT;
-
-static void build_half_table(void)
-{
-    for (uint32_t i = 0; i < 65536; i++)
-        env_half_table[i] = pseq_half_to_float((uint16_t)i);
-}
-
-void env_half_table_init(void)
-{
-    pthread_once(&half_once, build_half_table);
-}
 
 static pseq_result_t fail(pseq_env_volume_t *v, pseq_result_t code, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
@@ -114,7 +99,6 @@ static pseq_result_t prepare(pseq_env_volume_t *v)
         v->dz_inverse = 1 / dz;
     }
     build_offset_table(v);
-    env_half_table_init();
     return PSEQ_OK;
 }
 

@@ -44,3 +44,20 @@ tests_render_image_equal_LDFLAGS = $(TESTLDFLAGS)
 nodist_EXTRA_tests_render_image_equal_SOURCES = tools/link-as-cxx.cc
 TESTS += tests/render/figures.sh
 EXTRA_DIST += tests/render/figures.sh
+
+# make bench: lookups/s (against environment() and OpenImageIO), whole renders, memory.
+BENCHMARKS += tests/bench/bench-env1d
+EXTRA_PROGRAMS += tests/bench/bench-env1d
+tests_bench_bench_env1d_SOURCES = tests/bench/bench-env1d.cc tests/render/synth.c
+tests_bench_bench_env1d_CPPFLAGS = $(AM_CPPFLAGS) -I$(top_srcdir)/tests/render
+tests_bench_bench_env1d_CFLAGS = $(AM_CFLAGS)
+tests_bench_bench_env1d_CXXFLAGS = $(AM_CXXFLAGS) $(OIIO_CFLAGS) $(IMATH_CFLAGS)
+tests_bench_bench_env1d_LDADD = libpseq-render.la libpseq.la $(OIIO_LIBS) $(PTHREAD_LIBS) -lm
+tests_bench_bench_env1d_LDFLAGS = $(AM_LDFLAGS) -static
+BENCHMARKS += tests/bench/bench-render
+EXTRA_PROGRAMS += tests/bench/bench-render
+tests_bench_bench_render_SOURCES = tests/bench/bench-render.c tests/render/synth.c
+tests_bench_bench_render_CPPFLAGS = $(AM_CPPFLAGS) -I$(top_srcdir)/tests/render
+tests_bench_bench_render_CFLAGS = $(AM_CFLAGS)
+tests_bench_bench_render_LDADD = libpseq-render.la libpseq.la $(PTHREAD_LIBS) -lm
+tests_bench_bench_render_LDFLAGS = $(AM_LDFLAGS) -static

@@ -1,0 +1,180 @@
+/* bench-render.c — whole renders (issue 6): a scene of diffuse, glossy and
+ * mirror objects along the path, lit by a probe volume spatially varying
+ * (reprojected) and by one probe (single), at equal samples: the time ratio
+ * (target ≤ 1.3×); and the process's peak memory against the volume's size
+ * plus the scene's own (target ≤ 1.1× volume + scene), the volume being
+ * mapped, not copied. The volume is written by a child process so that its
+ * making does not count. Times are CPU time; medians of three runs.
+ * Usage: bench-render [PROBES [WIDTHxHEIGHT [SAMPLES]]] (default 160 512x256 16). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "parallel.h"
+#include "pseq_env_light.h"
+#include "pseq_mapping.h"
+#include "pseq_math.h"
+#include "pseq_render.h"
+#include "synth.h"
+
+static double cpu_now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static int cmp(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+static double peak_mb(void)
+{
+    struct rusage ru;
+    getrusage(RUSAGE_SELF, &ru);
+    return ru.ru_maxrss / 1024.0; /* kB on Linux */
+}
+
+/* A light field with stripes along the path and a small bright spot. */
+static int write_volume(const char *path, const synth_capture_t *c)
+{
+    size_t texels = (size_t)c->width * c->height;
+    float *px = malloc(texels * 3 * c->count * sizeof *px);
+    if (!px)
+        return 1;
+    for (uint32_t k = 0; k < c->count; k++) {
+        double z = synth_probe_z(c, k);
+        for (uint32_t y = 0; y < c->height; y++)
+            for (uint32_t x = 0; x < c->width; x++) {
+                double d[3];
+                pseq_mapping_direction(c->mapping, (x + 0.5) / c->width, (y + 0.5) / c->height, d);
+                float *p = px + 3 * (k * texels + (size_t)y * c->width + x);
+                double stripe = sin(2 * PSEQ_PI * (z + 0.3 * d[2]) / 0.066) > 0 ? 1 : 0.1;
+                double spot = pseq_dot3(d, (double[3]){ -0.35, 0.7, 0.6 }) > 0.9997 ? 4000 * stripe : 0;
+                for (int i = 0; i < 3; i++)
+                    p[i] = (float)(0.3 + 0.7 * (d[1] > 0 ? d[1] : 0) * (1 + 0.1 * i) + spot);
+            }
+    }
+    int rc = synth_write_pixels(path, c, px) != PSEQ_OK;
+    free(px);
+    return rc;
+}
+
+static pseq_render_scene_t *make_scene(uint32_t w, uint32_t h)
+{
+    pseq_render_scene_t *s = NULL;
+    pseq_render_scene_new(&s);
+    pseq_material_t mats[3] = { { PSEQ_MATERIAL_DIFFUSE, { 0.7f, 0.7f, 0.7f }, 0 },
+                                { PSEQ_MATERIAL_GLOSSY, { 0.9f, 0.8f, 0.5f }, 0.2f },
+                                { PSEQ_MATERIAL_MIRROR, { 0.9f, 0.9f, 0.9f }, 0 } };
+    uint32_t id[3];
+    for (int i = 0; i < 3; i++)
+        pseq_render_scene_add_material(s, &mats[i], &id[i]);
+    pseq_shape_t stage = { 0 };
+    stage.type = PSEQ_SHAPE_RECTANGLE;
+    stage.center[1] = -0.05;
+    stage.half_u[0] = 0.1;
+    stage.half_v[2] = 0.33;
+    pseq_render_scene_add_object(s, &stage, NULL, id[0], NULL, 0, NULL);
+    for (int k = 0; k < 3; k++) {
+        pseq_shape_t b = { 0 };
+        b.type = PSEQ_SHAPE_SPHERE;
+        b.center[1] = -0.01;
+        b.center[2] = -0.2 + 0.2 * k;
+        b.radius = 0.04;
+        pseq_render_scene_add_object(s, &b, NULL, id[k], NULL, 0, NULL);
+    }
+    pseq_camera_desc_t cam = { PSEQ_CAMERA_PERSPECTIVE, { 0.45, 0.15, 0 }, { 0, -0.03, 0 }, { 0, 1, 0 }, 55, 0, w, h };
+    pseq_render_scene_set_camera(s, &cam);
+    return s;
+}
+
+int main(int argc, char **argv)
+{
+    synth_capture_t c;
+    synth_capture_default(&c);
+    c.count = argc > 1 ? (uint32_t)atoi(argv[1]) : 160;
+    c.width = 512, c.height = 256;
+    if (argc > 2 && sscanf(argv[2], "%ux%u", &c.width, &c.height) != 2)
+        return 2;
+    uint32_t spp = argc > 3 ? (uint32_t)atoi(argv[3]) : 16;
+    c.pixel_type = PSEQ_PIXEL_HALF;
+    c.z_first = -0.35, c.z_last = 0.35;
+    char dir[512], path[600];
+    snprintf(dir, sizeof dir, "%s/pseq-bench-render-%d", getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp", (int)getpid());
+    snprintf(path, sizeof path, "%s/volume.pseq", dir);
+    if (mkdir(dir, 0700))
+        return 1;
+    pid_t child = fork();
+    if (child == 0)
+        _exit(write_volume(path, &c));
+    int status = 1;
+    waitpid(child, &status, 0);
+    if (!WIFEXITED(status) || WEXITSTATUS(status)) {
+        fprintf(stderr, "bench-render: could not write %s\n", path);
+        return 1;
+    }
+    uint32_t w = 160, h = 120;
+    pseq_render_scene_t *scene = make_scene(w, h);
+    float *img = malloc(sizeof *img * 4 * w * h);
+    double base = peak_mb();
+    pseq_env_volume_t *v = NULL;
+    if (pseq_env_volume_open(&v, path, 0, 0)) {
+        fprintf(stderr, "bench-render: %s\n", pseq_env_volume_message(v));
+        return 1;
+    }
+    double volume_mb = pseq_env_volume_pixel_bytes(v) / (1024.0 * 1024.0);
+    int threads = pseq_processor_count();
+    double t[2][3], build[2];
+    size_t table_bytes[2];
+    for (int mode = 0; mode < 2; mode++) {
+        pseq_env1d_config_t cfg = PSEQ_ENV1D_CONFIG;
+        cfg.mode = mode == 0 ? PSEQ_ENV_SINGLE : PSEQ_ENV_REPROJECTED;
+        cfg.probe = c.count / 2;
+        pseq_env1d_t *e = NULL;
+        char msg[256];
+        pseq_env1d_create(&e, v, &cfg, msg);
+        pseq_env_light_options_t lo = PSEQ_ENV_LIGHT_OPTIONS;
+        lo.threads = threads;
+        pseq_env_light_t *l = NULL;
+        double t0 = cpu_now();
+        pseq_env_light_create(&l, e, &lo);
+        build[mode] = cpu_now() - t0;
+        table_bytes[mode] = pseq_env_light_bytes(l);
+        pseq_render_options_t o = PSEQ_RENDER_OPTIONS;
+        o.samples = spp;
+        o.max_depth = 4;
+        o.threads = threads;
+        for (int run = 0; run < 3; run++) {
+            double a = cpu_now();
+            pseq_render_frame(scene, 0, pseq_env_light_get(l), &o, img);
+            t[mode][run] = cpu_now() - a;
+        }
+        qsort(t[mode], 3, sizeof t[mode][0], cmp);
+        pseq_env_light_free(&l);
+        pseq_env1d_destroy(&e);
+    }
+    double peak = peak_mb();
+    printf("volume: %u probes %ux%u half, %.1f MiB mapped; render %ux%u, %u samples, %d threads, CPU time\n", c.count,
+           c.width, c.height, volume_mb, w, h, spp, threads);
+    printf("  single probe:        light %.2f s, render %.2f s (median of 3)\n", build[0], t[0][1]);
+    printf("  spatially varying:   light %.2f s, render %.2f s   %.2fx the single-probe render (target <= 1.3x)\n",
+           build[1], t[1][1], t[1][1] / t[0][1]);
+    printf("  with the light's set-up: %.2fx\n", (t[1][1] + build[1]) / (t[0][1] + build[0]));
+    printf("  peak memory: %.1f MiB above the scene's %.1f MiB = %.3fx the volume (target <= 1.1x); tables %.1f MiB\n",
+           peak - base, base, (peak - base) / volume_mb, table_bytes[1] / (1024.0 * 1024.0));
+    pseq_env_volume_close(&v);
+    pseq_render_scene_free(&scene);
+    free(img);
+    remove(path);
+    rmdir(dir);
+    return 0;
+}
