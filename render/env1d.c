@@ -328,3 +328,38 @@ void pseq_env1d_apparent_viewpoint(const pseq_env1d_t *e, const double P[3], con
         av[i] = v->rec.axis_origin[i] + a * v->rec.axis_direction[i];
     to_scene_point(e, av, V);
 }
+
+void env1d_to_volume(const pseq_env1d_t *e, const double P[3], const double d[3], double pv[3], double dv[3])
+{
+    if (P)
+        to_volume_point(e, P, pv);
+    if (d) {
+        to_volume_direction(e, d, dv);
+        pseq_normalize3(dv);
+    }
+}
+
+void env1d_direction_to_scene(const pseq_env1d_t *e, const double dv[3], double ds[3])
+{
+    const double *m = e->rot;
+    for (int i = 0; i < 3; i++)
+        ds[i] = m[3 * i] * dv[0] + m[3 * i + 1] * dv[1] + m[3 * i + 2] * dv[2];
+}
+
+void env1d_slices(const pseq_env1d_t *e, const double pv[3], const double dv[3], uint32_t *k0, uint32_t *k1, float *t)
+{
+    const pseq_env_volume_t *v = e->v;
+    *t = 0;
+    switch (e->config.mode) {
+    case PSEQ_ENV_SINGLE:
+        *k0 = *k1 = e->single;
+        break;
+    case PSEQ_ENV_NEAREST:
+        *k0 = *k1 = env_nearest(v, axial(v, pv));
+        break;
+    default:
+        reprojected_bracket(v, pseq_ray_axis_projection(v->rec.axis_origin, v->rec.axis_direction, pv, dv), dv, k0,
+                            k1, t);
+        break;
+    }
+}

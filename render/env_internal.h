@@ -7,6 +7,7 @@
 
 #include "pseq.h"
 #include "pseq_env.h"
+#include "pseq_light.h"
 #include "pseq_pixel.h"
 #include "pseq_records.h"
 #include "texel.h"
@@ -105,6 +106,38 @@ ENV_INLINE void env_fetch2(const struct pseq_env_volume *v, uint32_t k0, uint32_
     rgb[1] = g;
     rgb[2] = b;
 }
+
+/* One texel of slice k (texel index within the slice) as RGB. */
+static inline void env_texel(const struct pseq_env_volume *v, uint32_t k, size_t index, float rgb[3])
+{
+    const unsigned char *b = v->pixels + (size_t)k * v->slice_bytes;
+    switch (v->rec.pixel_type) {
+    case PSEQ_PIXEL_HALF: {
+        const uint16_t *p = (const uint16_t *)(const void *)b + index * 3;
+        rgb[0] = env_half(p[0]), rgb[1] = env_half(p[1]), rgb[2] = env_half(p[2]);
+        break;
+    }
+    case PSEQ_PIXEL_FLOAT: {
+        const float *p = (const float *)(const void *)b + index * 3;
+        rgb[0] = p[0], rgb[1] = p[1], rgb[2] = p[2];
+        break;
+    }
+    default:
+        pseq_pixels_decode(v->rec.pixel_type, 3, b + index * 4, 1, rgb);
+        break;
+    }
+}
+
+/* What env_blob.c needs of a lookup (env1d.c): P and d in the volume's frame,
+ * a volume-frame direction back in the scene, and the slices (k0, k1, weight
+ * t of k1) environment1D reads for (P, d), all in the volume's frame. */
+void env1d_to_volume(const pseq_env1d_t *e, const double P[3], const double d[3], double pv[3], double dv[3]);
+void env1d_direction_to_scene(const pseq_env1d_t *e, const double dv[3], double ds[3]);
+void env1d_slices(const pseq_env1d_t *e, const double pv[3], const double dv[3], uint32_t *k0, uint32_t *k1,
+                  float *t);
+
+/* The source sampler of env_blob.c for lookup e. */
+void env_blob_sampler(const pseq_env1d_t *e, pseq_source_sampler_t *s);
 
 /* σ of a probe whose camera direction makes cos θ = cos_theta with the ray. */
 static inline double env_offset_from_cos(const struct pseq_env_volume *v, double cos_theta)

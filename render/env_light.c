@@ -12,11 +12,13 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "env_internal.h"
 #include "pseq_env_light.h"
 #include "pseq_math.h"
 
 struct pseq_env_light {
     pseq_dir_tables_t *tables;
+    pseq_source_sampler_t sampler;
     pseq_point_source_t sources[PSEQ_LIGHT_MAX_SOURCES];
     pseq_light_t light;
 };
@@ -103,6 +105,8 @@ pseq_result_t pseq_env_light_create(pseq_env_light_t **out, const pseq_env1d_t *
         l->light.source_share = n ? (share < 0.05 ? 0.05 : share > 0.7 ? 0.7 : share) : 0;
         l->light.viewpoint = viewpoint;
         l->light.viewpoint_ctx = e;
+        env_blob_sampler(e, &l->sampler);
+        l->light.source_sampler = &l->sampler;
     }
     *out = l;
     return PSEQ_OK;

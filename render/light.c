@@ -98,6 +98,8 @@ void pseq_light_prepare(const pseq_light_t *l, const double P[3], pseq_light_poi
         if (!(pseq_normalize3(a) > 0))
             a[0] = 0, a[1] = 1, a[2] = 0;
         lp->cone_cos[i] = cos(s->radius_rad);
+        const pseq_source_sampler_t *ss = l->source_sampler;
+        lp->exact[i] = ss && ss->prepare(ss->ctx, P, a, lp->state[i]);
     }
 }
 
@@ -150,7 +152,11 @@ static double cones_pdf(const pseq_light_t *l, const pseq_light_point_t *lp, con
     double total = sum_sources(l), p = 0;
     for (size_t i = 0; i < source_count(l); i++) {
         double w = source_power(&l->sources[i]) / total;
-        if (w > 0 && pseq_dot3(d, lp->cone_axis[i]) >= lp->cone_cos[i])
+        if (!(w > 0))
+            continue;
+        if (lp->exact[i])
+            p += w * l->source_sampler->pdf(l->source_sampler->ctx, lp->state[i], d);
+        else if (pseq_dot3(d, lp->cone_axis[i]) >= lp->cone_cos[i])
             p += w * tent_pdf(l->sources[i].radius_rad, pseq_dot3(d, lp->cone_axis[i]));
     }
     return p;
@@ -204,7 +210,19 @@ int pseq_light_sample_at(const pseq_light_t *l, const pseq_light_point_t *lp, co
     if (sc + se + st <= 0)
         return 0;
     if (u[2] < sc) {
-        size_t i = pick(source_count(l), source_power_v, l->sources, sizeof *l->sources, u[2] / sc * sum_sources(l));
+        double x = u[2] / sc * sum_sources(l);
+        size_t i = pick(source_count(l), source_power_v, l->sources, sizeof *l->sources, x);
+        if (lp->exact[i]) {
+            /* reuse what is left of u[2] within the picked source's share */
+            double below = 0;
+            for (size_t k = 0; k < i; k++)
+                below += source_power(&l->sources[k]);
+            double w = source_power(&l->sources[i]), r = w > 0 ? (x - below) / w : 0.5;
+            double v3[3] = { u[0], u[1], r < 0 ? 0 : r >= 1 ? 0x1.fffffffffffffp-1 : r };
+            l->source_sampler->sample(l->source_sampler->ctx, lp->state[i], v3, d);
+            *pdf = pseq_light_pdf_at(l, lp, d);
+            return *pdf > 0;
+        }
         /* a tent about the axis (tent_pdf): the inverse of the radial CDF
          * 3t² − 2t³ is t = ½ − sin(asin(1 − 2u)/3) */
         double frac = 0.5 - sin(asin(1 - 2 * u[0]) / 3), rho = frac * l->sources[i].radius_rad;

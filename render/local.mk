@@ -29,7 +29,8 @@ libpseq_render_la_SOURCES = \
 	render/obj.c \
 	render/pseq_env_light.h \
 	render/env_light.c \
-	render/env_sources.c
+	render/env_sources.c \
+	render/env_blob.c
 libpseq_render_la_CFLAGS = $(AM_CFLAGS)
 libpseq_render_la_LIBADD = $(PTHREAD_LIBS) -lm
 RENDER_LIBS = libpseq-render.la

@@ -92,6 +92,19 @@ typedef struct pseq_point_source {
 /* V(P) for a source at X (thread-safe). */
 typedef void (*pseq_viewpoint_fn)(const void *ctx, const double P[3], const double X[3], double V[3]);
 
+/* A light may sample its sources more exactly than a cone (a probe volume
+ * samples the source's image in its own texels, env_blob.c): `prepare` fills
+ * a source's state for a point from the cone axis and returns 1, or 0 to use
+ * the cone; `sample` draws a direction from u[0..2]; `pdf` is its density.
+ * All thread-safe. */
+#define PSEQ_LIGHT_SOURCE_STATE 512
+typedef struct pseq_source_sampler {
+    int (*prepare)(const void *ctx, const double P[3], const double axis[3], void *state);
+    void (*sample)(const void *ctx, const void *state, const double u[3], double d[3]);
+    double (*pdf)(const void *ctx, const void *state, const double d[3]);
+    const void *ctx;
+} pseq_source_sampler_t;
+
 /* ---- a light ---- */
 typedef struct pseq_light {
     pseq_radiance_fn radiance;
@@ -105,6 +118,7 @@ typedef struct pseq_light {
     double source_share;                 /* probability of the source cones (split by power) */
     pseq_viewpoint_fn viewpoint;         /* NULL: V(P) = P */
     const void *viewpoint_ctx;
+    const pseq_source_sampler_t *source_sampler; /* NULL: cones only */
 } pseq_light_t;
 
 /* What sampling needs at one shading point, computed once for it. */
@@ -112,6 +126,8 @@ typedef struct pseq_light_point {
     double P[3];
     double cone_axis[PSEQ_LIGHT_MAX_SOURCES][3];
     double cone_cos[PSEQ_LIGHT_MAX_SOURCES];
+    int exact[PSEQ_LIGHT_MAX_SOURCES]; /* the source sampler took this source */
+    _Alignas(16) unsigned char state[PSEQ_LIGHT_MAX_SOURCES][PSEQ_LIGHT_SOURCE_STATE];
 } pseq_light_point_t;
 void pseq_light_prepare(const pseq_light_t *l, const double P[3], pseq_light_point_t *lp);
 

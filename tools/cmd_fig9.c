@@ -111,9 +111,12 @@ static int parse(int argc, char **argv, fig9_options_t *o)
 }
 
 /* Diffuse objects placed along the path: a stage just under it, a sphere,
- * a cylinder and a box on it, all within about 5 cm of the axis, where the
+ * a cylinder and a box on it, all within 2–3 cm of the axis, where the
  * paper's 1-D light field holds (§5.2, §5.4: no variation across the path at
- * the scale of the objects); the camera looks across the path. */
+ * the scale of the objects; 12 cm off it, the light of the near projector
+ * would already be 10% off, spec/environment1d.md §8); the camera looks
+ * across the path. Sizes in metres, scaled by S. */
+#define S 0.5
 static int fig9_scene(const fig_frame_t *f, uint32_t w, uint32_t h, pseq_render_scene_t **out)
 {
     pseq_render_scene_t *s = NULL;
@@ -122,33 +125,33 @@ static int fig9_scene(const fig_frame_t *f, uint32_t w, uint32_t h, pseq_render_
     pseq_material_t white = { PSEQ_MATERIAL_DIFFUSE, { 0.75f, 0.75f, 0.75f }, 0 };
     uint32_t m;
     int rc = pseq_render_scene_add_material(s, &white, &m) != 0;
-    double L = f->length > 0 ? f->length : 0.7, floor_b = -0.045;
+    double L = f->length > 0 ? f->length : 0.7, floor_b = -0.045 * S;
     pseq_shape_t stage = { 0 };
     stage.type = PSEQ_SHAPE_RECTANGLE;
     fig_point(f, 0, floor_b, 0, stage.center);
     for (int i = 0; i < 3; i++) {
-        stage.half_u[i] = 0.09 * f->side[i];
+        stage.half_u[i] = 0.09 * S * f->side[i];
         stage.half_v[i] = 0.47 * L * f->along[i];
     }
     rc |= pseq_render_scene_add_object(s, &stage, NULL, m, NULL, 0, NULL) != 0;
     pseq_shape_t ball = { 0 };
     ball.type = PSEQ_SHAPE_SPHERE;
-    ball.radius = 0.04;
+    ball.radius = 0.04 * S;
     fig_point(f, -0.2 * L, floor_b + ball.radius, 0, ball.center);
     rc |= pseq_render_scene_add_object(s, &ball, NULL, m, NULL, 0, NULL) != 0;
     pseq_shape_t cyl = { 0 };
     cyl.type = PSEQ_SHAPE_CYLINDER;
-    fig_point(f, 0.22 * L, floor_b, -0.01, cyl.center);
+    fig_point(f, 0.22 * L, floor_b, -0.01 * S, cyl.center);
     memcpy(cyl.axis, f->up, sizeof cyl.axis);
-    cyl.radius = 0.03;
-    cyl.height = 0.08;
+    cyl.radius = 0.03 * S;
+    cyl.height = 0.08 * S;
     cyl.caps = 1;
     rc |= pseq_render_scene_add_object(s, &cyl, NULL, m, NULL, 0, NULL) != 0;
     pseq_shape_t box = { 0 };
     box.type = PSEQ_SHAPE_BOX;
-    box.half_size[0] = box.half_size[1] = box.half_size[2] = 0.025;
+    box.half_size[0] = box.half_size[1] = box.half_size[2] = 0.025 * S;
     double c[3], axis[3] = { f->up[0], f->up[1], f->up[2] }, q[4], r[9], t[12];
-    fig_point(f, 0.02 * L, floor_b + 0.025, 0.03, c);
+    fig_point(f, 0.02 * L, floor_b + 0.025 * S, 0.03 * S, c);
     pseq_quat_from_axis_angle(axis, 0.5, q);
     pseq_quat_to_matrix(q, r);
     for (int i = 0; i < 3; i++) {
@@ -158,8 +161,8 @@ static int fig9_scene(const fig_frame_t *f, uint32_t w, uint32_t h, pseq_render_
     }
     rc |= pseq_render_scene_add_object(s, &box, t, m, NULL, 0, NULL) != 0;
     pseq_camera_desc_t cam = { PSEQ_CAMERA_PERSPECTIVE, { 0 }, { 0 }, { 0 }, 50, 0, w, h };
-    fig_point(f, 0, 0.14, -0.42, cam.position);
-    fig_point(f, 0, -0.03, 0, cam.look_at);
+    fig_point(f, 0, 0.14 * S, -0.42 * S, cam.position);
+    fig_point(f, 0, -0.03 * S, 0, cam.look_at);
     memcpy(cam.up, f->up, sizeof cam.up);
     rc |= pseq_render_scene_set_camera(s, &cam) != 0;
     if (rc) {
@@ -169,6 +172,7 @@ static int fig9_scene(const fig_frame_t *f, uint32_t w, uint32_t h, pseq_render_
     *out = s;
     return 0;
 }
+#undef S
 
 typedef struct progress_ctx {
     const char *label;

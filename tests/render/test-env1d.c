@@ -552,6 +552,52 @@ static void test_find_sources(void **state)
         }
         printf("  seen in the predicted direction from %d of %d off-axis points\n", seen, tries);
         assert_true(seen >= tries * 9 / 10);
+        /* the light's density (tables, and the source's image in the probes)
+         * integrates to one, and E[L/p] is the irradiance-free integral ∫L dω */
+        pseq_env_light_options_t lo = PSEQ_ENV_LIGHT_OPTIONS;
+        pseq_env_light_t *el = NULL;
+        assert_int_equal(pseq_env_light_create(&el, e, &lo), PSEQ_OK);
+        const pseq_light_t *L = pseq_env_light_get(el);
+        assert_int_equal(L->source_count, 1);
+        double pts[2][3] = { { 0.05, -0.04, 0.1 }, { -0.03, 0.06, -0.2 } };
+        for (int k = 0; k < 2; k++) {
+            pseq_light_point_t lp;
+            pseq_light_prepare(L, pts[k], &lp);
+            int m = 1600;
+            double norm = 0, truth = 0;
+            for (int j = 0; j < m; j++) {
+                double t0 = PSEQ_PI * j / m, t1 = PSEQ_PI * (j + 1) / m, tm = 0.5 * (t0 + t1);
+                double om = (cos(t0) - cos(t1)) * PSEQ_PI / m;
+                for (int i = 0; i < 2 * m; i++) {
+                    double ph = PSEQ_PI * (i + 0.5) / m, d[3] = { sin(tm) * cos(ph), cos(tm), sin(tm) * sin(ph) };
+                    norm += pseq_light_pdf_at(L, &lp, d) * om;
+                    float rgb[3];
+                    pseq_environment1d(e, pts[k], d, rgb);
+                    truth += rgb[1] * om;
+                }
+            }
+            double sum = 0, sum2 = 0;
+            int samples = 100000, bad = 0;
+            for (int i = 0; i < samples; i++) {
+                double u[3] = { synth_uniform(&seed), synth_uniform(&seed), synth_uniform(&seed) }, d[3], pdf;
+                double x = 0;
+                if (pseq_light_sample_at(L, &lp, u, d, &pdf)) {
+                    bad += fabs(pdf - pseq_light_pdf_at(L, &lp, d)) > 1e-6 * pdf;
+                    float rgb[3];
+                    pseq_environment1d(e, pts[k], d, rgb);
+                    x = rgb[1] / pdf;
+                }
+                sum += x;
+                sum2 += x * x;
+            }
+            double mean = sum / samples, sd = sqrt((sum2 / samples - mean * mean) / samples);
+            printf("  light density at point %d: integral %.4f, E[L/p] %.4f ± %.4f, quadrature %.4f, "
+                   "relative sd per sample %.2f\n", k, norm, mean, sd, truth, sd * sqrt(samples) / mean);
+            assert_int_equal(bad, 0);
+            assert_true(fabs(norm - 1) < 0.01);
+            assert_true(fabs(mean - truth) < 4 * sd + 0.01 * truth);
+        }
+        pseq_env_light_free(&el);
         pseq_env1d_destroy(&e);
     }
     pseq_env_volume_close(&v);
