@@ -3,11 +3,19 @@
 noinst_LTLIBRARIES += libpseq-capture.la
 libpseq_capture_la_SOURCES = \
 	capture/image_io.h \
-	capture/image_io.cc
+	capture/image_io.c
+libpseq_capture_la_CPPFLAGS = $(AM_CPPFLAGS) -DPSEQ_MODULE_INSTALL_DIR='"$(pkglibdir)"'
 libpseq_capture_la_CFLAGS = $(AM_CFLAGS) $(JANSSON_CFLAGS)
-libpseq_capture_la_CXXFLAGS = $(AM_CXXFLAGS) $(OIIO_CFLAGS)
-libpseq_capture_la_LIBADD = $(OIIO_LIBS) $(JANSSON_LIBS)
-CAPTURE_LIBS = libpseq-capture.la $(OIIO_LIBS) $(JANSSON_LIBS)
+libpseq_capture_la_LIBADD = $(JANSSON_LIBS)
+CAPTURE_LIBS = libpseq-capture.la $(JANSSON_LIBS)
+
+# OpenImageIO, loaded by image_io.c on first use (see image_io.h).
+pkglib_LTLIBRARIES += capture/pseq-oiio.la
+capture_pseq_oiio_la_SOURCES = capture/image_io_oiio.cc capture/image_io.h
+capture_pseq_oiio_la_CXXFLAGS = $(AM_CXXFLAGS) $(OIIO_CFLAGS) -fvisibility=hidden
+capture_pseq_oiio_la_LIBADD = $(OIIO_LIBS)
+capture_pseq_oiio_la_LDFLAGS = -module -avoid-version -shared -no-undefined
+include capture/io.mk
 
 # The simulator's scene (spec/sim-scene.md) and the JSON readers it shares
 # with the rig configuration.
@@ -50,11 +58,13 @@ libpseq_capture_la_SOURCES += \
 	capture/simulate.c \
 	capture/sim_container.h \
 	capture/sim_container.c
-libpseq_capture_la_CPPFLAGS = $(AM_CPPFLAGS) -DPSEQ_PKGDATADIR='"$(pkgdatadir)"' -DPSEQ_SRCDATADIR='"$(abs_top_srcdir)/data"'
+libpseq_capture_la_CPPFLAGS += -DPSEQ_PKGDATADIR='"$(pkgdatadir)"' -DPSEQ_SRCDATADIR='"$(abs_top_srcdir)/data"'
 libpseq_capture_la_LIBADD += $(PTHREAD_LIBS)
-pseq_SOURCES += tools/cmd_capture.h tools/cmd_capture.c tools/cmd_capture_simulate.c
+pseq_SOURCES += tools/cmd_capture_simulate.c
 
 # Data the simulator reads at run time: the default scene and its environment.
 dist_pkgdata_DATA = data/sim-scene.json
 hdridir = $(pkgdatadir)/hdri
 dist_hdri_DATA = data/hdri/studio.exr data/hdri/README.md
+
+include capture/assemble.mk

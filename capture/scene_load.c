@@ -184,9 +184,9 @@ static pseq_result_t load_environment(json_fields_t *jf, const json_t *e, const 
             snprintf(path, sizeof path, "%s", file);
         else
             snprintf(path, sizeof path, "%s/%s", base_dir, file);
-        pseq_image_t img = { 0 };
+        pseq_raster_t img = { 0 };
         char msg[512];
-        pseq_result_t rc = pseq_image_read(path, 3, SCENE_MAX_ENV_SIDE, &img, msg);
+        pseq_result_t rc = pseq_raster_read(path, 3, SCENE_MAX_ENV_SIDE, &img, msg);
         if (rc) {
             jf_fail(jf, "environment.file: %s", msg);
             return rc;

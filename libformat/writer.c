@@ -383,8 +383,7 @@ pseq_result_t pseq_writer_begin(pseq_writer_t *w, const pseq_record_header_t *h)
             ZSTD_customMem mem = { zstd_alloc, zstd_free, &w->ctx };
             w->zstd = ZSTD_createCCtx_advanced(mem);
         }
-        /* separately: append_small may have made the encoder without it, and a
-         * streaming record with no output buffer would never finish */
+        /* append_small may have made the encoder without the streaming buffer. */
         if (w->zstd && !w->zout) {
             w->zout_size = ZSTD_CStreamOutSize();
             w->zout = ctx_alloc(&w->ctx, w->zout_size);

@@ -1,0 +1,193 @@
+/* world_map.c — the second resampling stage (see world_map.h). */
+#include "world_map.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "parallel.h"
+#include "pseq_mapping.h"
+#include "pseq_math.h"
+
+pseq_result_t pseq_world_map_init(pseq_world_map_t *m, uint32_t mapping, uint32_t width, uint32_t height)
+{
+    memset(m, 0, sizeof *m);
+    if (mapping != PSEQ_MAP_LATLONG && mapping != PSEQ_MAP_OCTAHEDRAL)
+        return PSEQ_ERR_UNSUPPORTED;
+    if (width == 0 || height == 0)
+        return PSEQ_ERR_INVALID_ARGUMENT;
+    m->mapping = mapping;
+    m->width = width;
+    m->height = height;
+    m->dirs = malloc((size_t)width * height * 3 * sizeof *m->dirs);
+    if (!m->dirs)
+        return PSEQ_ERR_OUT_OF_MEMORY;
+    for (uint32_t y = 0; y < height; y++)
+        for (uint32_t x = 0; x < width; x++) {
+            double d[3] = { 0, 0, 1 };
+            pseq_mapping_direction(mapping, (x + 0.5) / width, (y + 0.5) / height, d);
+            pseq_normalize3(d);
+            float *o = m->dirs + 3 * ((size_t)y * width + x);
+            o[0] = (float)d[0];
+            o[1] = (float)d[1];
+            o[2] = (float)d[2];
+        }
+    return PSEQ_OK;
+}
+
+void pseq_world_map_free(pseq_world_map_t *m)
+{
+    if (!m)
+        return;
+    free(m->dirs);
+    memset(m, 0, sizeof *m);
+}
+
+static double angle_between(const double a[3], const double b[3])
+{
+    double c[3];
+    pseq_cross3(a, b, c);
+    return atan2(pseq_length3(c), pseq_dot3(a, b));
+}
+
+double pseq_world_map_texel_angle(const pseq_world_map_t *m)
+{
+    double worst = 0;
+    for (uint32_t y = 0; y < m->height; y++)
+        for (uint32_t x = 0; x < m->width; x++) {
+            double c[4][3];
+            for (int k = 0; k < 4; k++) {
+                c[k][0] = c[k][1] = 0;
+                c[k][2] = 1;
+                pseq_mapping_direction(m->mapping, (double)(x + (k & 1)) / m->width,
+                                       (double)(y + (k >> 1)) / m->height, c[k]);
+                pseq_normalize3(c[k]);
+            }
+            double d = fmax(angle_between(c[0], c[3]), angle_between(c[1], c[2]));
+            if (d > worst)
+                worst = d;
+        }
+    return worst / sqrt(2.0);
+}
+
+void pseq_frame_motion_from_poses(const double q_first[4], const double q_ref[4], const double q_last[4],
+                                  double first_row, double ref_row, double last_row, double row_time_us,
+                                  double threshold_rad, pseq_frame_motion_t *mo)
+{
+    memset(mo, 0, sizeof *mo);
+    memcpy(mo->rig_to_world, q_ref, sizeof mo->rig_to_world);
+    mo->row_time_us = row_time_us;
+    mo->ref_row = ref_row;
+    /* Body rotation from the first row's rig frame to the last's. */
+    double inv[4], rel[4];
+    pseq_quat_conjugate(q_first, inv);
+    pseq_quat_mul(inv, q_last, rel);
+    if (rel[0] < 0)
+        for (int k = 0; k < 4; k++)
+            rel[k] = -rel[k];
+    double s = sqrt(rel[1] * rel[1] + rel[2] * rel[2] + rel[3] * rel[3]);
+    double angle = 2 * atan2(s, rel[0]);
+    double dt = (last_row - first_row) * row_time_us;
+    if (s > 0 && dt > 0) {
+        for (int k = 0; k < 3; k++)
+            mo->omega_rig[k] = rel[k + 1] / s * angle / dt;
+        mo->rolling = angle > threshold_rad;
+    }
+}
+
+/* One block of texels, written so that the compiler can vectorize the
+ * arithmetic (branch-free face selection); the lookups stay scalar. */
+#define BLOCK 64
+
+typedef struct render_ctx {
+    const pseq_world_map_t *m;
+    const pseq_rig_cube_t *cube;
+    const float *rgb;
+    float M[9];
+    float w[3];
+    float row_time, ref_row;
+    int rolling;
+} render_ctx_t;
+
+PSEQ_VECTOR_KERNEL
+static void render_block(const render_ctx_t *c, size_t t0, size_t n, float *out)
+{
+    float dx[BLOCK], dy[BLOCK], dz[BLOCK], px[BLOCK], py[BLOCK], ta[BLOCK], tb[BLOCK], inv[BLOCK], sm[BLOCK];
+    int face[BLOCK], axis[BLOCK];
+    const float *M = c->M;
+    const float *dirs = c->m->dirs + 3 * t0;
+    const float N = (float)c->cube->n, scale = N * 0.63661977236758134f; /* N·2/π: equi-angular */
+    for (size_t k = 0; k < n; k++) {
+        float a = dirs[3 * k], b = dirs[3 * k + 1], e = dirs[3 * k + 2];
+        dx[k] = M[0] * a + M[1] * b + M[2] * e;
+        dy[k] = M[3] * a + M[4] * b + M[5] * e;
+        dz[k] = M[6] * a + M[7] * b + M[8] * e;
+    }
+    for (size_t k = 0; k < n; k++) {
+        float ax = fabsf(dx[k]), ay = fabsf(dy[k]), az = fabsf(dz[k]);
+        int isx = ax >= ay && ax >= az, isy = !isx && ay >= az;
+        float major = isx ? ax : isy ? ay : az;
+        float dm = isx ? dx[k] : isy ? dy[k] : dz[k];
+        float da = isx ? dy[k] : isy ? dz[k] : dx[k];
+        float db = isx ? dz[k] : isy ? dx[k] : dy[k];
+        axis[k] = isx ? 0 : isy ? 1 : 2;
+        face[k] = 2 * axis[k] + (dm < 0);
+        sm[k] = dm < 0 ? -1.0f : 1.0f;
+        inv[k] = 1.0f / major;
+        ta[k] = da * inv[k];
+        tb[k] = db * inv[k];
+        px[k] = pseq_fast_atan(ta[k]) * scale + 0.5f * N;
+        py[k] = pseq_fast_atan(tb[k]) * scale + 0.5f * N;
+    }
+    const pseq_rig_cube_t *cube = c->cube;
+    if (c->rolling) {
+        float dt[BLOCK];
+        for (size_t k = 0; k < n; k++) {
+            int i = (int)px[k], j = (int)py[k];
+            i = i > (int)cube->n - 1 ? (int)cube->n - 1 : i;
+            j = j > (int)cube->n - 1 ? (int)cube->n - 1 : j;
+            float row = cube->row[pseq_rig_cube_texel(cube, (uint32_t)face[k], i, j)];
+            /* NaN: no row saw this direction (the filled blind spot). */
+            dt[k] = row == row ? (row - c->ref_row) * c->row_time : 0.0f;
+        }
+        /* δd = −dt·(ω × d), carried into face coordinates to first order:
+         * x = N/2 + (2N/π)·atan(t_a), t_a = d_a/|d_m|. */
+        for (size_t k = 0; k < n; k++) {
+            float ex = -dt[k] * (c->w[1] * dz[k] - c->w[2] * dy[k]);
+            float ey = -dt[k] * (c->w[2] * dx[k] - c->w[0] * dz[k]);
+            float ez = -dt[k] * (c->w[0] * dy[k] - c->w[1] * dx[k]);
+            int m = axis[k];
+            float em = sm[k] * (m == 0 ? ex : m == 1 ? ey : ez);
+            float ea = m == 0 ? ey : m == 1 ? ez : ex;
+            float eb = m == 0 ? ez : m == 1 ? ex : ey;
+            float dta = (ea - ta[k] * em) * inv[k];
+            float dtb = (eb - tb[k] * em) * inv[k];
+            px[k] += scale * dta / (1 + ta[k] * ta[k]);
+            py[k] += scale * dtb / (1 + tb[k] * tb[k]);
+        }
+    }
+    for (size_t k = 0; k < n; k++)
+        pseq_rig_cube_sample_at(cube, c->rgb, (uint32_t)face[k], px[k], py[k], out + 3 * (t0 + k));
+}
+
+void pseq_world_map_render(const pseq_world_map_t *m, const pseq_rig_cube_t *cube, const float *cube_rgb,
+                           const pseq_frame_motion_t *mo, size_t t0, size_t t1, float *out)
+{
+    render_ctx_t c;
+    c.m = m;
+    c.cube = cube;
+    c.rgb = cube_rgb;
+    /* World → rig at t_ref. */
+    double inv[4], rot[9];
+    pseq_quat_conjugate(mo->rig_to_world, inv);
+    pseq_quat_to_matrix(inv, rot);
+    for (int k = 0; k < 9; k++)
+        c.M[k] = (float)rot[k];
+    c.rolling = mo->rolling && cube->row;
+    for (int k = 0; k < 3; k++)
+        c.w[k] = (float)mo->omega_rig[k];
+    c.row_time = (float)mo->row_time_us;
+    c.ref_row = (float)mo->ref_row;
+    for (size_t t = t0; t < t1; t += BLOCK)
+        render_block(&c, t, t1 - t < BLOCK ? t1 - t : BLOCK, out);
+}
