@@ -134,8 +134,10 @@ static void pixel_mean(sample_fn f, const void *ctx, double x, double y, uint32_
                         rest[k] += v[k];
                     count++;
                 }
+        /* a box covering every grid point of the pixel leaves only slivers
+         * of it outside: they take the box's mean (was 0/0, a NaN texel) */
         for (int k = 0; k < 3; k++)
-            rest[k] /= count;
+            rest[k] = count ? rest[k] / count : in[k];
     }
     for (int k = 0; k < 3; k++)
         out[k] = area * in[k] + (1 - area) * rest[k];
