@@ -11,7 +11,7 @@
 #include <string.h>
 
 #include "dist2d.h"
-#include "parallel.h"
+#include "render_parallel.h"
 #include "pseq_light.h"
 #include "pseq_math.h"
 
@@ -154,7 +154,7 @@ pseq_result_t pseq_dir_tables_build(pseq_dir_tables_t **out, const pseq_dir_tabl
     for (uint32_t r = 0; r < nv; r++)
         t->omega[r] = 2 * PSEQ_PI / nu * (t->cos_edge[r] - t->cos_edge[r + 1]);
     t->spacing_inverse = n > 1 ? (n - 1) / (o->z_last - o->z_first) : 0;
-    pseq_result_t rc = pseq_parallel_for(n, o->threads, build_one, t);
+    pseq_result_t rc = pseq_render_parallel_for(n, o->threads, build_one, t);
     if (rc || t->failed || !build_global(t)) {
         pseq_dir_tables_free(&t);
         return rc ? rc : PSEQ_ERR_OUT_OF_MEMORY;

@@ -12,8 +12,8 @@ libpseq_render_la_SOURCES = \
 	render/dist2d.c \
 	render/dir_tables.c \
 	render/light.c \
-	render/parallel.h \
-	render/parallel.c \
+	render/render_parallel.h \
+	render/render_parallel.c \
 	render/pseq_render.h \
 	render/render_internal.h \
 	render/rng.h \

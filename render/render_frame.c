@@ -10,7 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "parallel.h"
+#include "render_parallel.h"
 #include "pseq_math.h"
 #include "render_internal.h"
 
@@ -135,7 +135,7 @@ pseq_result_t pseq_render_frame(const pseq_render_scene_t *s, int64_t frame, con
     j->tiles_x = (j->x1 - j->x0 + TILE - 1) / TILE;
     j->tiles = (size_t)j->tiles_x * ((j->y1 - j->y0 + TILE - 1) / TILE);
     pthread_mutex_init(&j->lock, NULL);
-    pseq_result_t rc = pseq_parallel_for(j->tiles, opt->threads, render_tile, j);
+    pseq_result_t rc = pseq_render_parallel_for(j->tiles, opt->threads, render_tile, j);
     pthread_mutex_destroy(&j->lock);
     frame_geometry_free(&g);
     if (!rc && atomic_load(&j->cancelled))

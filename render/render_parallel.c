@@ -1,10 +1,10 @@
-/* parallel.c — see parallel.h. */
+/* render_parallel.c — see render_parallel.h. */
 #include <pthread.h>
 #include <stdatomic.h>
 #include <stdlib.h>
 #include <unistd.h>
 
-#include "parallel.h"
+#include "render_parallel.h"
 
 struct job {
     size_t n;
@@ -31,7 +31,7 @@ static void *run(void *arg)
     return NULL;
 }
 
-pseq_result_t pseq_parallel_for(size_t n, int threads, void (*fn)(void *ctx, size_t i, int thread), void *ctx)
+pseq_result_t pseq_render_parallel_for(size_t n, int threads, void (*fn)(void *ctx, size_t i, int thread), void *ctx)
 {
     struct job job = { n, 0, fn, ctx };
     if (threads < 1)
@@ -63,7 +63,7 @@ pseq_result_t pseq_parallel_for(size_t n, int threads, void (*fn)(void *ctx, siz
     return PSEQ_OK;
 }
 
-int pseq_processor_count(void)
+int pseq_render_processor_count(void)
 {
     long n = sysconf(_SC_NPROCESSORS_ONLN);
     return n >= 1 ? (int)n : 1;

@@ -15,7 +15,7 @@
 #include "cli.h"
 #include "fig_common.h"
 #include "image_sheet.h"
-#include "parallel.h"
+#include "render_parallel.h"
 #include "pseq_math.h"
 #include "render_output.h"
 
@@ -214,7 +214,7 @@ int cmd_fig9(int argc, char **argv)
         cli_error("%s", msg);
         return CLI_FAILED;
     }
-    int threads = o.threads > 0 ? (int)o.threads : pseq_processor_count();
+    int threads = o.threads > 0 ? (int)o.threads : pseq_render_processor_count();
     pseq_scene_t *scene = NULL;
     if (pseq_scene_load(scene_path, &scene, msg)) {
         cli_error("%s", msg);

@@ -9,7 +9,7 @@
 
 #include "cli.h"
 #include "image_io.h"
-#include "parallel.h"
+#include "render_parallel.h"
 #include "render_output.h"
 #include "scene_file.h"
 
@@ -283,7 +283,7 @@ int cmd_render(int argc, char **argv)
         if (o.threads >= 0)
             ro->threads = (int)o.threads;
         if (ro->threads == 0)
-            ro->threads = pseq_processor_count();
+            ro->threads = pseq_render_processor_count();
         if (o.exposure_given)
             sf.exposure = o.exposure;
         if (o.tonemap >= 0)

@@ -13,7 +13,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "usage: image-equal A B\n");
         return 2;
     }
-    pseq_image_t a, b;
+    pseq_raster_t a, b;
     char msg[512];
     if (pseq_raster_read(argv[1], 0, 65536, &a, msg) || pseq_raster_read(argv[2], 0, 65536, &b, msg)) {
         fprintf(stderr, "image-equal: %s\n", msg);
