@@ -31,11 +31,11 @@ static const char usage[] =
     "  --scene FILE          simulator scene (default: data/sim-scene.json)\n"
     "  --volume FILE         take the probe volume from FILE (e.g. pseq assemble's)\n"
     "                        instead of simulating the sequence\n"
-    "  --probes N            probes to simulate along the path (100)\n"
+    "  --probes N            probes to simulate along the path (200)\n"
     "  --probe-size WxH      latlong size of each probe (256x128)\n"
-    "  --supersample S       simulator rays per probe texel side (8)\n"
+    "  --supersample S       simulator rays per probe texel side (4)\n"
     "  --size WxH            render size (240x180)\n"
-    "  --samples N           samples per pixel, the same for all three (256)\n"
+    "  --samples N           samples per pixel, the same for all three (512)\n"
     "  --seed N              random seed (1)\n"
     "  --threads N           threads (0: all processors)\n"
     "  --keep DIR            keep the simulated containers in DIR\n"
@@ -62,8 +62,12 @@ static int parse_size(const char *v, const char *what, long long *w, long long *
 static int parse(int argc, char **argv, fig9_options_t *o)
 {
     memset(o, 0, sizeof *o);
-    o->probes = 100, o->pw = 256, o->ph = 128, o->supersample = 8, o->width = 240, o->height = 180;
-    o->samples = 256, o->seed = 1, o->output = "fig9.png";
+    /* 200 probes over the 70 cm path (3.5 mm apart): the stripes' edges are
+     * about that wide on the path, and interpolating in z across wider gaps
+     * blurs them (spec/environment1d.md §8). The simulator integrates the lamp
+     * densely whatever the supersampling, so 4x4 rays suffice for the rest. */
+    o->probes = 200, o->pw = 256, o->ph = 128, o->supersample = 4, o->width = 240, o->height = 180;
+    o->samples = 512, o->seed = 1, o->output = "fig9.png";
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         int bad = 0;

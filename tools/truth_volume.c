@@ -191,6 +191,16 @@ pseq_result_t truth_volume_write(const char *in, const char *out, char message[5
         }
         memcpy(pixels + k * slice, pr.pixels, slice);
         pseq_payload_release(r, &p);
+        /* a NaN or infinite texel would spread through every render lit by
+         * the volume (bilinear and trilinear weights): refuse it here */
+        const float *f = (const float *)(pixels + k * slice);
+        for (size_t j = 0; j < slice / sizeof *f; j++)
+            if (!isfinite(f[j])) {
+                snprintf(message, 512, "%.400s: ground-truth probe of frame %lld: texel %zu is not finite", in,
+                         (long long)s[k].frame, j / 3);
+                rc = PSEQ_ERR_CORRUPT;
+                goto done;
+            }
         entries[k].z = s[k].z;
         entries[k].frame = s[k].frame;
         memcpy(entries[k].position, s[k].position, sizeof entries[k].position);
