@@ -30,9 +30,9 @@ static const char usage[] =
     "\n"
     "  --scene FILE          simulator scene (default: data/sim-scene.json)\n"
     "  --volume FILE         take the probe volume from FILE instead of simulating\n"
-    "  --probes N            probes to simulate (100)\n"
+    "  --probes N            probes to simulate (200)\n"
     "  --probe-size WxH      latlong size of each probe (256x128)\n"
-    "  --supersample S       simulator rays per probe texel side (8)\n"
+    "  --supersample S       simulator rays per probe texel side (4)\n"
     "  --frames N            animation frames (48)\n"
     "  --size WxH            render size (96x72)\n"
     "  --samples N           samples per pixel (64)\n"
@@ -60,7 +60,7 @@ static int parse_size(const char *v, const char *what, long long *w, long long *
 static int parse(int argc, char **argv, fig7_options_t *o)
 {
     memset(o, 0, sizeof *o);
-    o->probes = 100, o->pw = 256, o->ph = 128, o->supersample = 8, o->frames = 48, o->width = 96, o->height = 72;
+    o->probes = 200, o->pw = 256, o->ph = 128, o->supersample = 4, o->frames = 48, o->width = 96, o->height = 72;
     o->samples = 64, o->seed = 1, o->output = "fig7.png";
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
