@@ -121,6 +121,17 @@ cp "$tmp/out.0000.exr" "$tmp/keep.exr"
 "$PSEQ" render typo.json -o "$tmp/out.exr" 2>/dev/null
 cmp -s "$tmp/out.0000.exr" "$tmp/keep.exr" || fail "a failing render touched the finished image"
 ls "$tmp" | grep -q "tmp-" && fail "temporary files left behind: $(ls "$tmp" | grep tmp-)"
+# ... nor does one stopped half-way (SIGTERM, then SIGKILL, during a long render)
+for sig in TERM KILL; do
+  "$PSEQ" render -q scene.json -o "$tmp/out.exr" --frame 0 --size 400x300 --samples 4096 --threads 1 2>/dev/null &
+  pid=$!
+  sleep 1
+  kill -$sig $pid 2>/dev/null || fail "the long render ended within a second: nothing was stopped ($sig)"
+  wait $pid 2>/dev/null
+  cmp -s "$tmp/out.0000.exr" "$tmp/keep.exr" || fail "a render stopped by SIG$sig replaced the finished image"
+  [ -e "$tmp/out.0000.png" ] || fail "a render stopped by SIG$sig removed the finished PNG"
+done
+ls "$tmp" | grep -q "tmp-" && fail "a stopped render left temporary files: $(ls "$tmp" | grep tmp-)"
 
 [ "$fails" -eq 0 ] || { echo "$fails failure(s)"; exit 1; }
 echo "render-cli: all checks passed"
