@@ -5,7 +5,7 @@
  * plus the scene's own (target ≤ 1.1× volume + scene), the volume being
  * mapped, not copied. The volume is written by a child process so that its
  * making does not count. Times are CPU time; medians of three runs.
- * Usage: bench-render [PROBES [WIDTHxHEIGHT [SAMPLES]]] (default 160 512x256 16). */
+ * Usage: bench-render [PROBES [WIDTHxHEIGHT [SAMPLES]]] (default 160 512x256 64). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -105,7 +105,7 @@ int main(int argc, char **argv)
     c.width = 512, c.height = 256;
     if (argc > 2 && sscanf(argv[2], "%ux%u", &c.width, &c.height) != 2)
         return 2;
-    uint32_t spp = argc > 3 ? (uint32_t)atoi(argv[3]) : 16;
+    uint32_t spp = argc > 3 ? (uint32_t)atoi(argv[3]) : 64;
     c.pixel_type = PSEQ_PIXEL_HALF;
     c.z_first = -0.35, c.z_last = 0.35;
     char dir[512], path[600];
