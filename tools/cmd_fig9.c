@@ -34,8 +34,8 @@ static const char usage[] =
     "  --probes N            probes to simulate along the path (200)\n"
     "  --probe-size WxH      latlong size of each probe (256x128)\n"
     "  --supersample S       simulator rays per probe texel side (4)\n"
-    "  --size WxH            render size (240x180)\n"
-    "  --samples N           samples per pixel, the same for all three (512)\n"
+    "  --size WxH            render size (240x120)\n"
+    "  --samples N           samples per pixel, the same for all three (1024)\n"
     "  --seed N              random seed (1)\n"
     "  --threads N           threads (0: all processors)\n"
     "  --keep DIR            keep the simulated containers in DIR\n"
@@ -66,8 +66,8 @@ static int parse(int argc, char **argv, fig9_options_t *o)
      * about that wide on the path, and interpolating in z across wider gaps
      * blurs them (spec/environment1d.md §8). The simulator integrates the lamp
      * densely whatever the supersampling, so 4x4 rays suffice for the rest. */
-    o->probes = 200, o->pw = 256, o->ph = 128, o->supersample = 4, o->width = 240, o->height = 180;
-    o->samples = 512, o->seed = 1, o->output = "fig9.png";
+    o->probes = 200, o->pw = 256, o->ph = 128, o->supersample = 4, o->width = 240, o->height = 120;
+    o->samples = 1024, o->seed = 1, o->output = "fig9.png";
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         int bad = 0;
@@ -164,9 +164,11 @@ static int fig9_scene(const fig_frame_t *f, uint32_t w, uint32_t h, pseq_render_
         t[4 * i + 3] = c[i];
     }
     rc |= pseq_render_scene_add_object(s, &box, t, m, NULL, 0, NULL) != 0;
-    pseq_camera_desc_t cam = { PSEQ_CAMERA_PERSPECTIVE, { 0 }, { 0 }, { 0 }, 50, 0, w, h };
-    fig_point(f, 0, 0.14 * S, -0.42 * S, cam.position);
-    fig_point(f, 0, -0.03 * S, 0, cam.look_at);
+    /* above and beside the path, far enough for the whole row of objects
+     * (they sit at ±0.22 of the path's length) to be in view */
+    pseq_camera_desc_t cam = { PSEQ_CAMERA_PERSPECTIVE, { 0 }, { 0 }, { 0 }, 34, 0, w, h };
+    fig_point(f, 0, 0.29 * L, -0.43 * L, cam.position);
+    fig_point(f, 0, -0.03, 0, cam.look_at);
     memcpy(cam.up, f->up, sizeof cam.up);
     rc |= pseq_render_scene_set_camera(s, &cam) != 0;
     if (rc) {
