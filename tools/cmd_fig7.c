@@ -346,7 +346,8 @@ int cmd_fig7(int argc, char **argv)
     plot_t p = { "Fig. 7 vs Fig. 1: the moving sphere's mean radiance",
                  "one probe per frame flickers; spatially varying light follows the scene",
                  { "frame", 0, (double)(frames - 1), 0, 0 },
-                 { "mean radiance of the sphere", 0, ymax * 1.1 + 1e-9, 0, 0 },
+                 /* headroom above the curves for the legend (top right) */
+                 { "mean radiance of the sphere", 0, ymax * 1.45 + 1e-9, 0, 0 },
                  series,
                  3,
                  0,
