@@ -1,1 +1,63 @@
-# tests/render.mk: tests of render (added as the work lands).
+# tests/render.mk: tests of render/ (environment1D, sampling, the renderer)
+# and of the render commands.
+RENDER_TEST_LIBS = libpseq-render.la $(TESTLIBS) $(PTHREAD_LIBS)
+RENDER_UNIT_TESTS = \
+	tests/render/test-env1d
+check_PROGRAMS += $(RENDER_UNIT_TESTS)
+TESTS += $(RENDER_UNIT_TESTS)
+noinst_HEADERS += tests/render/synth.h
+
+tests_render_test_env1d_SOURCES = tests/render/test-env1d.c tests/render/synth.c
+tests_render_test_env1d_CFLAGS = $(TESTCFLAGS)
+tests_render_test_env1d_LDADD = $(RENDER_TEST_LIBS)
+tests_render_test_env1d_LDFLAGS = $(TESTLDFLAGS) -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc
+
+RENDER_UNIT_TESTS += tests/render/test-sampling
+check_PROGRAMS += tests/render/test-sampling
+TESTS += tests/render/test-sampling
+tests_render_test_sampling_SOURCES = tests/render/test-sampling.c tests/render/synth.c
+tests_render_test_sampling_CFLAGS = $(TESTCFLAGS)
+tests_render_test_sampling_LDADD = $(RENDER_TEST_LIBS)
+tests_render_test_sampling_LDFLAGS = $(TESTLDFLAGS)
+
+RENDER_UNIT_TESTS += tests/render/test-render
+check_PROGRAMS += tests/render/test-render
+TESTS += tests/render/test-render
+tests_render_test_render_SOURCES = tests/render/test-render.c
+tests_render_test_render_CFLAGS = $(TESTCFLAGS)
+tests_render_test_render_LDADD = $(RENDER_TEST_LIBS)
+tests_render_test_render_LDFLAGS = $(TESTLDFLAGS)
+
+# the CLI: tests/render/make-volume writes the synthetic volumes it renders
+check_PROGRAMS += tests/render/make-volume
+tests_render_make_volume_SOURCES = tests/render/make-volume.c tests/render/synth.c
+tests_render_make_volume_CFLAGS = $(TESTCFLAGS)
+tests_render_make_volume_LDADD = $(TESTLIBS)
+tests_render_make_volume_LDFLAGS = $(TESTLDFLAGS)
+TESTS += tests/render/render-cli.sh
+EXTRA_DIST += tests/render/render-cli.sh
+check_PROGRAMS += tests/render/image-equal
+tests_render_image_equal_SOURCES = tests/render/image-equal.c
+tests_render_image_equal_CFLAGS = $(TESTCFLAGS)
+tests_render_image_equal_LDADD = $(CAPTURE_LIBS) $(TESTLIBS)
+tests_render_image_equal_LDFLAGS = $(TESTLDFLAGS)
+nodist_EXTRA_tests_render_image_equal_SOURCES = tools/link-as-cxx.cc
+TESTS += tests/render/figures.sh
+EXTRA_DIST += tests/render/figures.sh
+
+# make bench: lookups/s (against environment() and OpenImageIO), whole renders, memory.
+BENCHMARKS += tests/bench/bench-env1d
+EXTRA_PROGRAMS += tests/bench/bench-env1d
+tests_bench_bench_env1d_SOURCES = tests/bench/bench-env1d.cc tests/render/synth.c
+tests_bench_bench_env1d_CPPFLAGS = $(AM_CPPFLAGS) -I$(top_srcdir)/tests/render
+tests_bench_bench_env1d_CFLAGS = $(AM_CFLAGS)
+tests_bench_bench_env1d_CXXFLAGS = $(AM_CXXFLAGS) $(OIIO_CFLAGS) $(IMATH_CFLAGS)
+tests_bench_bench_env1d_LDADD = libpseq-render.la libpseq.la $(OIIO_LIBS) $(PTHREAD_LIBS) -lm
+tests_bench_bench_env1d_LDFLAGS = $(AM_LDFLAGS) -static
+BENCHMARKS += tests/bench/bench-render
+EXTRA_PROGRAMS += tests/bench/bench-render
+tests_bench_bench_render_SOURCES = tests/bench/bench-render.c tests/render/synth.c
+tests_bench_bench_render_CPPFLAGS = $(AM_CPPFLAGS) -I$(top_srcdir)/tests/render
+tests_bench_bench_render_CFLAGS = $(AM_CFLAGS)
+tests_bench_bench_render_LDADD = libpseq-render.la libpseq.la $(PTHREAD_LIBS) -lm
+tests_bench_bench_render_LDFLAGS = $(AM_LDFLAGS) -static

@@ -17,6 +17,9 @@ PSEQ_COMMAND("assemble", cmd_assemble, "assemble raw frames into HDR probes and 
 PSEQ_COMMAND("calibrate", cmd_calibrate, "estimate the sphere, channel rotations, dark and flat from captures")
 
 /* rendering (render/) */
+PSEQ_COMMAND("render", cmd_render, "render a scene lit by a probe volume (environment1D)")
+PSEQ_COMMAND("fig9", cmd_fig9, "the paper's Fig. 9 with numbers: truth vs nearest vs reprojected")
+PSEQ_COMMAND("fig7", cmd_fig7, "Fig. 7 vs Fig. 1: one probe per frame vs spatially varying, flicker")
 
 /* export and conversion */
 
