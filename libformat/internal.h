@@ -221,6 +221,13 @@ pseq_result_t typed_check(uint16_t kind, const record_header_t *h, const pseq_pa
 
 /* Writer internals used by recover and copy. */
 pseq_result_t writer_append_stored(pseq_writer_t *w, const record_header_t *h, const uint8_t *stored);
+/* The open record's payload will be `total` bytes (lets zstd size its window). */
+void writer_pledge(pseq_writer_t *w, uint64_t total);
+/* Payload bytes put into the open record so far. */
+uint64_t writer_open_size(const pseq_writer_t *w);
+/* Set the writer's message and return code. */
+pseq_result_t writer_fail(pseq_writer_t *w, pseq_result_t code, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
 const pseq_context_t *reader_context(const pseq_reader_t *r);
 const uint8_t *reader_map(const pseq_reader_t *r, uint64_t *size);
 

@@ -267,6 +267,13 @@ typedef struct pseq_payload {
 PSEQ_EXPORT pseq_result_t pseq_reader_load(pseq_reader_t *r, size_t i, pseq_payload_t *p);
 PSEQ_EXPORT void pseq_payload_release(pseq_reader_t *r, pseq_payload_t *p);
 
+/* Let record i's mapped pages leave this process's resident memory: they
+ * stay in the kernel's page cache and are mapped in again on the next
+ * access, so every pointer into the record stays valid. For tools that
+ * stream through files larger than memory; pages the record shares with
+ * its neighbours are kept. */
+PSEQ_EXPORT pseq_result_t pseq_reader_drop_pages(pseq_reader_t *r, size_t i);
+
 /* Verify record i's stored checksum (and that it decodes). */
 PSEQ_EXPORT pseq_result_t pseq_reader_check(pseq_reader_t *r, size_t i);
 

@@ -215,6 +215,15 @@ PSEQ_EXPORT size_t pseq_volume_slice_bytes(const pseq_volume_t *v);
 /* Written with codec none unless the caller's header says otherwise, so that
  * renderers map it; pixels are 64-byte aligned in the file. */
 PSEQ_EXPORT pseq_result_t pseq_write_volume(pseq_writer_t *w, const pseq_volume_t *v, int codec);
+/* The same record written in pieces, so that memory stays bounded whatever
+ * the volume's size: begin writes everything but the pixels (v->pixels is
+ * ignored) and leaves the record open; the caller then puts exactly
+ * v->count slices of pseq_volume_slice_bytes(v) bytes, in order, with
+ * pseq_writer_put; end checks the amount (PSEQ_ERR_STATE if it is wrong,
+ * the record staying open) and closes the record. `v` must be the same
+ * description at begin and end. */
+PSEQ_EXPORT pseq_result_t pseq_write_volume_begin(pseq_writer_t *w, const pseq_volume_t *v, int codec);
+PSEQ_EXPORT pseq_result_t pseq_write_volume_end(pseq_writer_t *w, const pseq_volume_t *v);
 PSEQ_EXPORT pseq_result_t pseq_parse_volume(const pseq_payload_t *p, pseq_volume_t *v);
 
 /* ---- gap: frames a recorder did not receive as expected. ---- */

@@ -436,6 +436,23 @@ void pseq_payload_release(pseq_reader_t *r, pseq_payload_t *p)
     memset(p, 0, sizeof *p);
 }
 
+pseq_result_t pseq_reader_drop_pages(pseq_reader_t *r, size_t i)
+{
+    if (!r)
+        return PSEQ_ERR_INVALID_ARGUMENT;
+    if (i >= r->count)
+        return fail(r, PSEQ_ERR_NOT_FOUND, "record %zu: the file has %zu", i, r->count);
+    const pseq_record_info_t *e = &r->records[i];
+    uint64_t page = (uint64_t)sysconf(_SC_PAGESIZE);
+    uint64_t start = (e->offset + page - 1) / page * page;
+    uint64_t end = (e->offset + RECORD_HEADER_SIZE + pad64(e->stored_size)) / page * page;
+    /* A read-only shared mapping has no dirty pages, so MADV_DONTNEED only
+     * unmaps them from this process (posix_madvise's variant is a no-op on Linux). */
+    if (end > start && madvise((void *)(uintptr_t)(r->map + start), (size_t)(end - start), MADV_DONTNEED) != 0)
+        return fail(r, PSEQ_ERR_IO, "madvise: %s", strerror(errno));
+    return PSEQ_OK;
+}
+
 pseq_result_t pseq_reader_check(pseq_reader_t *r, size_t i)
 {
     if (!r)

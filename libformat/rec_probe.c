@@ -104,20 +104,20 @@ size_t pseq_volume_slice_bytes(const pseq_volume_t *v)
     return pseq_pixel_bytes(v->pixel_type, v->channels, (uint64_t)v->width * v->height);
 }
 
-pseq_result_t pseq_write_volume(pseq_writer_t *w, const pseq_volume_t *v, int codec)
+/* The fixed part of a volume record (§6.8) for `v`, with the places of its
+ * two regions; shared by the one-shot and the streaming writer. */
+static pseq_result_t volume_fixed(const pseq_volume_t *v, uint8_t f[VOLUME_FIXED], layout_part_t parts[2])
 {
-    if (!w || !v || !v->entries || !v->pixels || v->count == 0 || v->width == 0 || v->height == 0 ||
-        !valid_mapping(v->mapping) || !valid_pixels(v->pixel_type, v->channels))
+    if (!v || !v->entries || v->count == 0 || v->width == 0 || v->height == 0 || !valid_mapping(v->mapping) ||
+        !valid_pixels(v->pixel_type, v->channels))
         return PSEQ_ERR_INVALID_ARGUMENT;
     for (uint32_t k = 1; k < v->count; k++)
         if (!(v->entries[k].z > v->entries[k - 1].z))
             return PSEQ_ERR_INVALID_ARGUMENT;
-    layout_part_t parts[2] = {
-        { v->entries, (uint64_t)v->count * ENTRY_BYTES, 0 },
-        { v->pixels, (uint64_t)pseq_volume_slice_bytes(v) * v->count, 0 },
-    };
+    parts[0] = (layout_part_t){ v->entries, (uint64_t)v->count * ENTRY_BYTES, 0 };
+    parts[1] = (layout_part_t){ v->pixels, (uint64_t)pseq_volume_slice_bytes(v) * v->count, 0 };
     layout_place(VOLUME_FIXED, parts, 2, 1);
-    uint8_t f[VOLUME_FIXED] = { 0 };
+    memset(f, 0, VOLUME_FIXED);
     wr32(f + 0, VOLUME_FIXED);
     wr32(f + 4, v->mapping);
     wr32(f + 8, v->width);
@@ -139,9 +139,65 @@ pseq_result_t pseq_write_volume(pseq_writer_t *w, const pseq_volume_t *v, int co
     wr64(f + 128, parts[0].offset);
     wr64(f + 136, parts[1].offset);
     wr64(f + 144, parts[1].size);
+    return PSEQ_OK;
+}
+
+static pseq_record_header_t volume_header(int codec)
+{
     pseq_record_header_t h = PSEQ_RECORD_HEADER(PSEQ_KIND_VOLUME);
     h.codec = codec < 0 ? PSEQ_CODEC_NONE : codec;
+    return h;
+}
+
+pseq_result_t pseq_write_volume(pseq_writer_t *w, const pseq_volume_t *v, int codec)
+{
+    uint8_t f[VOLUME_FIXED];
+    layout_part_t parts[2];
+    if (!w || !v || !v->pixels)
+        return PSEQ_ERR_INVALID_ARGUMENT;
+    pseq_result_t rc = volume_fixed(v, f, parts);
+    if (rc)
+        return rc;
+    pseq_record_header_t h = volume_header(codec);
     return layout_append(w, &h, f, sizeof f, parts, 2);
+}
+
+/* Streaming: everything up to the pixels now; the slices follow through
+ * pseq_writer_put, the pixel region being the last region of the payload. */
+pseq_result_t pseq_write_volume_begin(pseq_writer_t *w, const pseq_volume_t *v, int codec)
+{
+    uint8_t f[VOLUME_FIXED];
+    layout_part_t parts[2];
+    if (!w)
+        return PSEQ_ERR_INVALID_ARGUMENT;
+    pseq_result_t rc = volume_fixed(v, f, parts);
+    if (rc)
+        return rc;
+    pseq_record_header_t h = volume_header(codec);
+    if ((rc = pseq_writer_begin(w, &h)))
+        return rc;
+    writer_pledge(w, parts[1].offset + parts[1].size);
+    if ((rc = pseq_writer_put(w, f, sizeof f)) ||
+        (rc = pseq_writer_put(w, NULL, (size_t)(parts[0].offset - VOLUME_FIXED))) ||
+        (rc = pseq_writer_put(w, parts[0].data, (size_t)parts[0].size)))
+        return rc;
+    return pseq_writer_put(w, NULL, (size_t)(parts[1].offset - parts[0].offset - parts[0].size));
+}
+
+pseq_result_t pseq_write_volume_end(pseq_writer_t *w, const pseq_volume_t *v)
+{
+    uint8_t f[VOLUME_FIXED];
+    layout_part_t parts[2];
+    if (!w)
+        return PSEQ_ERR_INVALID_ARGUMENT;
+    pseq_result_t rc = volume_fixed(v, f, parts);
+    if (rc)
+        return rc;
+    uint64_t want = parts[1].offset + parts[1].size, have = writer_open_size(w);
+    if (have != want)
+        return writer_fail(w, PSEQ_ERR_STATE, "volume record holds %llu bytes, %u slices need %llu",
+                           (unsigned long long)have, v->count, (unsigned long long)want);
+    return pseq_writer_end(w);
 }
 
 pseq_result_t pseq_parse_volume(const pseq_payload_t *p, pseq_volume_t *v)

@@ -51,11 +51,27 @@ struct pseq_writer {
 static pseq_result_t fail(pseq_writer_t *w, pseq_result_t code, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 
+static pseq_result_t vfail(pseq_writer_t *w, pseq_result_t code, const char *fmt, va_list ap)
+{
+    vsnprintf(w->message, sizeof w->message, fmt, ap);
+    return code;
+}
+
 static pseq_result_t fail(pseq_writer_t *w, pseq_result_t code, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(w->message, sizeof w->message, fmt, ap);
+    vfail(w, code, fmt, ap);
+    va_end(ap);
+    return code;
+}
+
+/* The same, for the record helpers of other files (internal.h). */
+pseq_result_t writer_fail(pseq_writer_t *w, pseq_result_t code, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vfail(w, code, fmt, ap);
     va_end(ap);
     return code;
 }
@@ -482,6 +498,17 @@ pseq_result_t pseq_writer_append(pseq_writer_t *w, const pseq_record_header_t *h
         if ((rc = pseq_writer_put(w, parts[i].data, parts[i].size)))
             return rc;
     return pseq_writer_end(w);
+}
+
+void writer_pledge(pseq_writer_t *w, uint64_t total)
+{
+    if (w && w->open && w->rec_zstd && w->rec.raw_size == 0)
+        ZSTD_CCtx_setPledgedSrcSize(w->zstd, total);
+}
+
+uint64_t writer_open_size(const pseq_writer_t *w)
+{
+    return w && w->open ? w->rec.raw_size : 0;
 }
 
 /* Append a record whose stored bytes are already encoded (copy, recover). */
