@@ -29,6 +29,15 @@ pseq_need_pkg([CAIRO], [cairo >= 1.14], [libcairo2-dev])
 pseq_need_pkg([CMOCKA], [cmocka >= 1.1], [libcmocka-dev])
 pseq_need_pkg([TBB], [tbb], [libtbb-dev])
 
+# The exporters use only OpenEXR's C core (libOpenEXRCore, "C all the way").
+pseq_save_LIBS=$LIBS
+AC_SEARCH_LIBS([exr_start_write], [OpenEXRCore OpenEXRCore-3_1], [],
+  [AC_MSG_ERROR([OpenEXR's C core (libOpenEXRCore) not found: install the Debian package libopenexr-dev])])
+LIBS=$pseq_save_LIBS
+AS_CASE([$ac_cv_search_exr_start_write], ["none required"], [OPENEXR_CORE_LIBS=""],
+  [OPENEXR_CORE_LIBS=$ac_cv_search_exr_start_write])
+AC_SUBST([OPENEXR_CORE_LIBS])
+
 AX_PTHREAD([], [AC_MSG_ERROR([POSIX threads are required (libc6-dev)])])
 AC_SEARCH_LIBS([sqrt], [m])
 

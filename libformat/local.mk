@@ -36,5 +36,6 @@ pkginclude_HEADERS += \
 	libformat/pseq_pixel.h \
 	libformat/pseq_math.h
 
-# The exporters (OpenEXR, OpenVDB) will live in their own library beside libpseq.
-EXPORT_LIBS =
+# The exporters (OpenEXR, OpenVDB) live in their own library beside libpseq.
+include libformat/export.mk
+EXPORT_LIBS = libpseq-export.la $(OPENEXR_CORE_LIBS) $(OPENVDB_LIBS)
