@@ -190,6 +190,11 @@ PSEQ_EXPORT pseq_result_t pseq_writer_begin(pseq_writer_t *w, const pseq_record_
 PSEQ_EXPORT pseq_result_t pseq_writer_put(pseq_writer_t *w, const void *data, size_t size);
 PSEQ_EXPORT pseq_result_t pseq_writer_end(pseq_writer_t *w);
 
+/* Change the default codec (PSEQ_CODEC_NONE or _ZSTD) and zstd level (0:
+ * keep the current one) for the records appended from now on, e.g. by the
+ * typed writers, which take the writer's default. */
+PSEQ_EXPORT pseq_result_t pseq_writer_set_codec(pseq_writer_t *w, int codec, int zstd_level);
+
 /* Hand every complete record to the kernel (and fsync under
  * PSEQ_SYNC_EVERY_FLUSH). After it returns, a killed writer leaves a file from
  * which pseq_recover restores every record appended so far. */
@@ -276,7 +281,7 @@ PSEQ_EXPORT void pseq_payload_release(pseq_reader_t *r, pseq_payload_t *p);
  * stay in the kernel's page cache and are mapped in again on the next
  * access, so every pointer into the record stays valid. For tools that
  * stream through files larger than memory; pages the record shares with
- * its neighbours are kept. */
+ * its neighbours are kept. A no-op for readers over memory. */
 PSEQ_EXPORT pseq_result_t pseq_reader_drop_pages(pseq_reader_t *r, size_t i);
 
 /* Verify record i's stored checksum (and that it decodes). */

@@ -457,6 +457,8 @@ pseq_result_t pseq_reader_drop_pages(pseq_reader_t *r, size_t i)
         return PSEQ_ERR_INVALID_ARGUMENT;
     if (i >= r->count)
         return fail(r, PSEQ_ERR_NOT_FOUND, "record %zu: the file has %zu", i, r->count);
+    if (r->borrowed) /* the caller's memory: MADV_DONTNEED would zero private pages */
+        return PSEQ_OK;
     const pseq_record_info_t *e = &r->records[i];
     uint64_t page = (uint64_t)sysconf(_SC_PAGESIZE);
     uint64_t start = (e->offset + page - 1) / page * page;

@@ -554,6 +554,22 @@ pseq_result_t pseq_writer_flush(pseq_writer_t *w)
     return PSEQ_OK;
 }
 
+pseq_result_t pseq_writer_set_codec(pseq_writer_t *w, int codec, int zstd_level)
+{
+    pseq_result_t rc = check_usable(w);
+    if (rc)
+        return rc;
+    if (codec != PSEQ_CODEC_NONE && codec != PSEQ_CODEC_ZSTD)
+        return fail(w, PSEQ_ERR_INVALID_ARGUMENT, "unknown codec %d", codec);
+    if (zstd_level && (zstd_level < ZSTD_minCLevel() || zstd_level > ZSTD_maxCLevel()))
+        return fail(w, PSEQ_ERR_INVALID_ARGUMENT, "zstd level %d outside %d..%d", zstd_level, ZSTD_minCLevel(),
+                    ZSTD_maxCLevel());
+    w->opt.codec = (uint8_t)codec;
+    if (zstd_level)
+        w->opt.zstd_level = zstd_level;
+    return PSEQ_OK;
+}
+
 uint64_t pseq_writer_count(const pseq_writer_t *w)
 {
     return w ? w->index_len : 0;
