@@ -224,6 +224,9 @@ typedef struct pseq_reader pseq_reader_t;
 /* Reader flags. */
 #define PSEQ_OPEN_SCAN 0x1u       /* no usable index: walk the records instead */
 #define PSEQ_OPEN_NO_VERIFY 0x2u  /* skip payload checksums in pseq_reader_read/load */
+#define PSEQ_OPEN_STREAM 0x4u     /* the caller streams through the file: checksums of large
+                                     mapped payloads are computed piecewise, each piece's pages
+                                     leaving the resident set afterwards (pseq_reader_drop_pages) */
 
 /* Open a container. Opening reads the header, the footer and the index; it
  * does not touch records. The file is mapped read-only. */

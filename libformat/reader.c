@@ -10,6 +10,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <xxhash.h>
+
 #include "internal.h"
 
 struct pseq_reader {
@@ -345,10 +347,47 @@ static pseq_result_t check_header(pseq_reader_t *r, size_t i, const uint8_t **pa
     return PSEQ_OK;
 }
 
+/* Drop the whole pages inside [p, p + n) of a file mapping from the resident set. */
+static pseq_result_t drop_range(const pseq_reader_t *r, const uint8_t *p, uint64_t n)
+{
+    if (r->borrowed) /* the caller's memory: MADV_DONTNEED would zero private pages */
+        return PSEQ_OK;
+    uint64_t page = (uint64_t)sysconf(_SC_PAGESIZE);
+    uint64_t from = (uint64_t)(p - r->map), to = from + n;
+    uint64_t start = (from + page - 1) / page * page, end = to / page * page;
+    /* A read-only shared mapping has no dirty pages, so MADV_DONTNEED only
+     * unmaps them from this process (posix_madvise's variant is a no-op on Linux). */
+    if (end > start && madvise((void *)(uintptr_t)(r->map + start), (size_t)(end - start), MADV_DONTNEED) != 0)
+        return PSEQ_ERR_IO;
+    return PSEQ_OK;
+}
+
+#define STREAM_PIECE (16u << 20)
+
+/* payload_hash (§3) in pieces, letting each piece's pages go (PSEQ_OPEN_STREAM). */
+static uint64_t streamed_payload_hash(const pseq_reader_t *r, const uint8_t *payload, uint64_t stored)
+{
+    uint64_t n = pad64(stored);
+    XXH3_state_t *st = XXH3_createState();
+    if (!st)
+        return payload_hash(payload, stored);
+    XXH3_64bits_reset(st);
+    for (uint64_t at = 0; at < n; at += STREAM_PIECE) {
+        uint64_t take = n - at < STREAM_PIECE ? n - at : STREAM_PIECE;
+        XXH3_64bits_update(st, payload + at, (size_t)take);
+        drop_range(r, payload + at, take);
+    }
+    uint64_t h = XXH3_64bits_digest(st);
+    XXH3_freeState(st);
+    return h;
+}
+
 static pseq_result_t check_payload_hash(pseq_reader_t *r, size_t i, const uint8_t *payload)
 {
     const pseq_record_info_t *e = &r->records[i];
-    uint64_t have = payload_hash(payload, e->stored_size);
+    uint64_t have = (r->flags & PSEQ_OPEN_STREAM) && e->stored_size > STREAM_PIECE
+                        ? streamed_payload_hash(r, payload, e->stored_size)
+                        : payload_hash(payload, e->stored_size);
     if (have != e->payload_hash)
         return fail(r, PSEQ_ERR_CHECKSUM, "%s record %zu at offset %llu: payload checksum %016llx, expected %016llx",
                     pseq_kind_name(e->kind) ? pseq_kind_name(e->kind) : "unknown", i,
@@ -457,15 +496,8 @@ pseq_result_t pseq_reader_drop_pages(pseq_reader_t *r, size_t i)
         return PSEQ_ERR_INVALID_ARGUMENT;
     if (i >= r->count)
         return fail(r, PSEQ_ERR_NOT_FOUND, "record %zu: the file has %zu", i, r->count);
-    if (r->borrowed) /* the caller's memory: MADV_DONTNEED would zero private pages */
-        return PSEQ_OK;
     const pseq_record_info_t *e = &r->records[i];
-    uint64_t page = (uint64_t)sysconf(_SC_PAGESIZE);
-    uint64_t start = (e->offset + page - 1) / page * page;
-    uint64_t end = (e->offset + RECORD_HEADER_SIZE + pad64(e->stored_size)) / page * page;
-    /* A read-only shared mapping has no dirty pages, so MADV_DONTNEED only
-     * unmaps them from this process (posix_madvise's variant is a no-op on Linux). */
-    if (end > start && madvise((void *)(uintptr_t)(r->map + start), (size_t)(end - start), MADV_DONTNEED) != 0)
+    if (drop_range(r, r->map + e->offset, RECORD_HEADER_SIZE + pad64(e->stored_size)))
         return fail(r, PSEQ_ERR_IO, "madvise: %s", strerror(errno));
     return PSEQ_OK;
 }
