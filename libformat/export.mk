@@ -5,7 +5,22 @@
 noinst_LTLIBRARIES += libpseq-export.la
 libpseq_export_la_SOURCES = \
 	libformat/pseq_exr.h \
-	libformat/exr_writer.c
+	libformat/exr_writer.c \
+	libformat/pseq_probes.h \
+	libformat/probe_select.c \
+	libformat/probe_remap.h \
+	libformat/probe_remap.c \
+	libformat/pseq_export.h \
+	libformat/output_name.c \
+	libformat/export_exr.c \
+	libformat/z_resample.h \
+	libformat/z_resample.c \
+	libformat/pseq_convert.h \
+	libformat/convert_internal.h \
+	libformat/convert.c \
+	libformat/convert_probe.c \
+	libformat/convert_volume.c
 libpseq_export_la_CFLAGS = $(AM_CFLAGS) $(OPENEXR_CFLAGS)
 libpseq_export_la_CXXFLAGS = $(AM_CXXFLAGS)
 libpseq_export_la_LIBADD = $(OPENEXR_CORE_LIBS) $(PTHREAD_LIBS) -lm
+

@@ -14,5 +14,7 @@ PSEQ_COMMAND("recover", cmd_recover, "rebuild a damaged or unfinished container"
 /* rendering (render/) */
 
 /* export and conversion */
+PSEQ_COMMAND("export", cmd_export, "write probes as OpenEXR, volumes as OpenVDB")
+PSEQ_COMMAND("convert", cmd_convert, "resample, crop and re-compress a container")
 
 /* the end-to-end demo */

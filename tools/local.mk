@@ -15,3 +15,6 @@ pseq_LDADD = $(RENDER_LIBS) $(EXPORT_LIBS) $(CAPTURE_LIBS) libpseq.la $(JANSSON_
 pseq_LDFLAGS = $(AM_LDFLAGS) -static
 # Area libraries hold C++ (OpenImageIO, OpenVDB shims): link with the C++ driver.
 nodist_EXTRA_pseq_SOURCES = tools/link-as-cxx.cc
+
+# The export and conversion commands (their library is in libformat/export.mk).
+include tools/export.mk

@@ -1,0 +1,17 @@
+/* probe_remap.h — resampling one probe into another mapping or size,
+ * area-correctly, with the shared resampler of pseq_image.h; used by the
+ * exporters and converters of libpseq-export. Not installed. */
+#ifndef PSEQ_PROBE_REMAP_H
+#define PSEQ_PROBE_REMAP_H
+
+#include "pseq_records.h"
+
+/* Resample `src` (whose pixels, as floats [height][width][channels], are
+ * `src_pixels`) into the mapping and size of `dst` (channels are src's);
+ * with sample_border a latlong destination gets OpenEXR's LatLongMap pixel
+ * centres. `out` holds dst width·height·channels floats (caller allocates).
+ * Rows are shared among threads. */
+pseq_result_t probe_remap(const pseq_probe_t *src, const float *src_pixels, const pseq_probe_t *dst,
+                          int sample_border, float *out);
+
+#endif /* PSEQ_PROBE_REMAP_H */

@@ -1,0 +1,61 @@
+/* pseq_export.h — the exports of libpseq-export as whole operations, so
+ * that the pseq commands stay thin: probes to OpenEXR files, and output
+ * names for numbered files. The file formats are written by pseq_exr.h and
+ * pseq_vdb.h. */
+#ifndef PSEQ_EXPORT_H
+#define PSEQ_EXPORT_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "pseq_exr.h"
+#include "pseq_probes.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Progress of a long operation: `done` of `total` steps. */
+typedef void (*pseq_progress_fn)(void *user, uint64_t done, uint64_t total);
+
+/* ---- numbered output names ---- */
+
+/* How many frame-number slots `pattern` has: one printf conversion
+ * %d / %0Nd / %Nd, or one run of '#' (N of them mean %0Nd); "%%" is a
+ * literal '%'. Returns 0 or 1, or -1 for anything else (two slots, another
+ * conversion). */
+int pseq_output_pattern_slots(const char *pattern);
+
+/* The name for `frame`: the pattern with its slot filled. PSEQ_ERR_INVALID_ARGUMENT
+ * for a pattern without exactly one slot, PSEQ_ERR_BUFFER_TOO_SMALL if it does
+ * not fit in `size` bytes. */
+pseq_result_t pseq_output_name(const char *pattern, int64_t frame, char *out, size_t size);
+
+/* ---- probes to OpenEXR ---- */
+
+typedef struct pseq_export_exr_options {
+    size_t size;               /* sizeof(pseq_export_exr_options_t) */
+    const char *output;        /* one file (one probe, or multipart), or a pattern with one slot */
+    int multipart;             /* every probe a part of one file */
+    uint32_t mapping;          /* mapping written; 0: each probe's own */
+    uint32_t width, height;    /* size written; 0: the probe's when the mapping is its own, else
+                                  H×H for disc mappings and 2H×H for latlong, H the probe's height */
+    int sample_border;         /* latlong with OpenEXR's LatLongMap pixel centres (resampled) */
+    pseq_exr_options_t exr;    /* channel type, compression, threads, overwrite, comments */
+    pseq_progress_fn progress; /* may be NULL */
+    void *progress_user;
+} pseq_export_exr_options_t;
+#define PSEQ_EXPORT_EXR_OPTIONS { sizeof(pseq_export_exr_options_t), NULL, 0, 0, 0, 0, 0, PSEQ_EXR_OPTIONS, NULL, NULL }
+
+/* Write the listed probes of `r` as OpenEXR. Probes whose mapping, size and
+ * pixel centres stay as they are go out unchanged (half or float pixels
+ * bit for bit); others are resampled area-correctly (pseq_image.h). Every
+ * output is checked for existence before any is written; each appears only
+ * when complete. `message` (512 bytes) says what failed, naming the file. */
+pseq_result_t pseq_export_exr(pseq_reader_t *r, const pseq_probe_list_t *list, const pseq_export_exr_options_t *options,
+                              char message[512]);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* PSEQ_EXPORT_H */

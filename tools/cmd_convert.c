@@ -1,0 +1,151 @@
+/* cmd_convert.c — `pseq convert IN OUT`: a new container from an old one,
+ * resampled, cropped, re-compressed (libformat/pseq_convert.h does the work). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "cmd_export.h"
+#include "pseq_convert.h"
+#include "pseq_mapping.h"
+#include "pseq_pixel.h"
+#include "range.h"
+
+static const char usage[] =
+    "usage: pseq convert IN OUT [options]\n"
+    "\n"
+    "Write a new container from IN, record by record, with memory bounded by a few\n"
+    "probes whatever IN's length. Calibration, cameras, session, tracking and\n"
+    "provenance always come along, and a provenance record says what was done.\n"
+    "OUT appears only when complete; IN is never modified.\n"
+    "\n"
+    "  --size WxH           resample probes and volume slices to this size (area-correct)\n"
+    "  --mapping M          resample them into latlong, octahedral, angular or mirror-ball\n"
+    "  --spacing M          resample the volume along its axis to M metres between slices\n"
+    "  --frames A:B         keep frames A to B (raw frames, probes, slices, gaps)\n"
+    "  --z A:B              keep probes and slices whose axis position (metres) is in [A, B]\n"
+    "  --codec zstd|none    store every record with zstd, or uncompressed (for mapped\n"
+    "                       access); default: records keep their codec\n"
+    "  --level N            zstd level 1..22 (default 3)\n"
+    "  --probe-pixel T      store probes as half, float, rgb9e5 or rgbe (lossy but 4 bytes)\n"
+    "  --volume-pixel T     store volume slices as half or float\n"
+    "  -f, --force          replace OUT if it exists\n"
+    "  -q, --quiet          no summary\n";
+
+static const char *value(int argc, char **argv, int *i)
+{
+    if (*i + 1 >= argc) {
+        cli_usage_error("%s needs a value", argv[*i]);
+        return NULL;
+    }
+    return argv[++*i];
+}
+
+/* The command line, for the provenance record. */
+static char *join(int argc, char **argv)
+{
+    size_t n = 16;
+    for (int i = 0; i < argc; i++)
+        n += strlen(argv[i]) + 1;
+    char *s = malloc(n);
+    if (!s)
+        return NULL;
+    strcpy(s, "pseq");
+    for (int i = 0; i < argc; i++) {
+        strcat(s, " ");
+        strcat(s, argv[i]);
+    }
+    return s;
+}
+
+int cmd_convert(int argc, char **argv)
+{
+    const char *in = NULL, *out = NULL;
+    pseq_convert_options_t o = PSEQ_CONVERT_OPTIONS;
+    int quiet = 0;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i], *v;
+        long long n;
+        if (cli_is_help(a)) {
+            fputs(usage, stdout);
+            return CLI_OK;
+        } else if (strcmp(a, "--size") == 0) {
+            if (!(v = value(argc, argv, &i)) || size_parse(v, a, &o.width, &o.height))
+                return CLI_USAGE;
+        } else if (strcmp(a, "--mapping") == 0) {
+            if (!(v = value(argc, argv, &i)))
+                return CLI_USAGE;
+            if (pseq_mapping_from_name(v, &o.mapping))
+                return cli_usage_error("unknown mapping '%s' (latlong, octahedral, angular, mirror-ball)", v);
+        } else if (strcmp(a, "--spacing") == 0) {
+            if (!(v = value(argc, argv, &i)) || cli_parse_double(v, a, 1e-9, 1e6, &o.spacing_m))
+                return CLI_USAGE;
+        } else if (strcmp(a, "--frames") == 0) {
+            if (!(v = value(argc, argv, &i)) || range_parse_frames(v, a, &o.frame_first, &o.frame_last))
+                return CLI_USAGE;
+        } else if (strcmp(a, "--z") == 0) {
+            if (!(v = value(argc, argv, &i)) || range_parse_metres(v, a, &o.z_first_m, &o.z_last_m))
+                return CLI_USAGE;
+        } else if (strcmp(a, "--codec") == 0) {
+            if (!(v = value(argc, argv, &i)))
+                return CLI_USAGE;
+            if (strcmp(v, "zstd") == 0)
+                o.codec = PSEQ_CODEC_ZSTD;
+            else if (strcmp(v, "none") == 0)
+                o.codec = PSEQ_CODEC_NONE;
+            else
+                return cli_usage_error("unknown codec '%s' (zstd or none)", v);
+        } else if (strcmp(a, "--level") == 0) {
+            if (!(v = value(argc, argv, &i)) || cli_parse_int(v, a, 1, 22, &n))
+                return CLI_USAGE;
+            o.zstd_level = (int)n;
+        } else if (strcmp(a, "--probe-pixel") == 0 || strcmp(a, "--volume-pixel") == 0) {
+            uint32_t t;
+            if (!(v = value(argc, argv, &i)))
+                return CLI_USAGE;
+            if (pseq_pixel_type_from_name(v, &t))
+                return cli_usage_error("unknown pixel type '%s' (half, float, rgb9e5, rgbe)", v);
+            if (a[2] == 'v' && t != PSEQ_PIXEL_HALF && t != PSEQ_PIXEL_FLOAT)
+                return cli_usage_error("volume slices are half or float (renderers map them), not %s", v);
+            *(a[2] == 'v' ? &o.volume_pixel : &o.probe_pixel) = t;
+        } else if (strcmp(a, "-f") == 0 || strcmp(a, "--force") == 0) {
+            o.flags |= PSEQ_WRITE_OVERWRITE;
+        } else if (strcmp(a, "-q") == 0 || strcmp(a, "--quiet") == 0) {
+            quiet = 1;
+        } else if (a[0] == '-' && a[1]) {
+            return cli_usage_error("unknown option '%s'", a);
+        } else if (!in) {
+            in = a;
+        } else if (!out) {
+            out = a;
+        } else {
+            return cli_usage_error("IN and OUT only");
+        }
+    }
+    if (!in || !out)
+        return cli_usage_error("convert needs IN and OUT");
+    if (o.zstd_level && o.codec == PSEQ_CONVERT_KEEP_CODEC)
+        o.codec = PSEQ_CODEC_ZSTD;
+    if (o.zstd_level && o.codec == PSEQ_CODEC_NONE)
+        return cli_usage_error("--level goes with --codec zstd");
+    char *command = join(argc, argv);
+    o.command = command;
+    o.progress = cmd_export_progress;
+    o.progress_user = "convert";
+    char message[512];
+    pseq_convert_report_t rep;
+    pseq_result_t rc = pseq_convert(in, out, &o, &rep, message);
+    free(command);
+    if (rc) {
+        cli_progress_done();
+        cli_error("%s", message);
+        return rc == PSEQ_ERR_INVALID_ARGUMENT ? CLI_USAGE : CLI_FAILED;
+    }
+    if (!quiet)
+        printf("%s: %llu records (%llu copied, %llu rewritten, %llu dropped), %llu -> %llu bytes\n", out,
+               (unsigned long long)rep.records_out, (unsigned long long)rep.copied,
+               (unsigned long long)rep.rewritten, (unsigned long long)rep.dropped,
+               (unsigned long long)rep.bytes_in, (unsigned long long)rep.bytes_out);
+    return CLI_OK;
+}

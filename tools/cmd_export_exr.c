@@ -1,0 +1,160 @@
+/* cmd_export_exr.c — `pseq export exr FILE -o OUTPUT`: probes as OpenEXR
+ * images (libformat/pseq_export.h does the work). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "cmd_export.h"
+#include "pseq_export.h"
+#include "pseq_mapping.h"
+#include "range.h"
+
+static const char usage[] =
+    "usage: pseq export exr FILE -o OUTPUT [options]\n"
+    "\n"
+    "Write probes of a container as OpenEXR images: one file per probe, named by a\n"
+    "pattern with one frame-number slot, or all of them as the parts of one\n"
+    "multi-part file. Latlong images carry OpenEXR's envmap attribute and\n"
+    "orientation; every part carries the probe's frame, time, position and\n"
+    "orientation (pseq:frame, pseq:timeUs, pseq:position, pseq:rigToWorld,\n"
+    "worldToCamera). Files appear only when complete.\n"
+    "\n"
+    "  -o, --output PATH     one file, or a pattern: probe.%04d.exr or probe.####.exr\n"
+    "      --multipart       every chosen probe a part of the one file OUTPUT\n"
+    "      --frames A:B      frames A to B (either end may be left out; A alone: one frame)\n"
+    "      --z A:B           probes whose position along the axis (metres) is in [A, B]\n"
+    "      --camera ID|rgb   probes of one camera, or the RGB probes (default: any)\n"
+    "      --ground-truth    the simulator's noise-free probes instead of the measured ones\n"
+    "      --volume          the slices of the probe volume instead of the probe records\n"
+    "      --mapping M       latlong, angular, mirror-ball or octahedral (default: each probe's own)\n"
+    "      --size WxH        image size (default: the probe's, or H×H / 2H×H in another mapping)\n"
+    "      --sample-border   latlong with OpenEXR's LatLongMap pixel centres (first and last\n"
+    "                        columns on the seam; resampled). Default: centres at (x+0.5)/W,\n"
+    "                        as renderers read them, pixels unchanged\n"
+    "      --float           32-bit float channels (default: half)\n"
+    "      --compression C   none, rle, zips, zip (default), piz, pxr24, b44, b44a, dwaa, dwab\n"
+    "      --zip-level N     1..9 for zip and zips\n"
+    "      --threads N       threads compressing each image (default: one per core)\n"
+    "  -f, --force           replace existing files\n";
+
+/* Value of an option that takes one. */
+static const char *value(int argc, char **argv, int *i)
+{
+    if (*i + 1 >= argc) {
+        cli_usage_error("%s needs a value", argv[*i]);
+        return NULL;
+    }
+    return argv[++*i];
+}
+
+int cmd_export_exr(int argc, char **argv)
+{
+    const char *path = NULL;
+    pseq_export_exr_options_t o = PSEQ_EXPORT_EXR_OPTIONS;
+    pseq_probe_selection_t sel = PSEQ_PROBE_SELECTION_ALL;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i], *v;
+        long long n;
+        if (cli_is_help(a)) {
+            fputs(usage, stdout);
+            return CLI_OK;
+        } else if (strcmp(a, "-o") == 0 || strcmp(a, "--output") == 0) {
+            if (!(o.output = value(argc, argv, &i)))
+                return CLI_USAGE;
+        } else if (strcmp(a, "--multipart") == 0) {
+            o.multipart = 1;
+        } else if (strcmp(a, "--frames") == 0) {
+            if (!(v = value(argc, argv, &i)) || range_parse_frames(v, a, &sel.frame_first, &sel.frame_last))
+                return CLI_USAGE;
+        } else if (strcmp(a, "--z") == 0) {
+            if (!(v = value(argc, argv, &i)) || range_parse_metres(v, a, &sel.z_first_m, &sel.z_last_m))
+                return CLI_USAGE;
+        } else if (strcmp(a, "--camera") == 0) {
+            if (!(v = value(argc, argv, &i)))
+                return CLI_USAGE;
+            if (strcmp(v, "rgb") == 0)
+                sel.camera = PSEQ_NO_CAMERA;
+            else if (cli_parse_int(v, a, 0, UINT32_MAX - 2, &n))
+                return CLI_USAGE;
+            else
+                sel.camera = (uint32_t)n;
+        } else if (strcmp(a, "--ground-truth") == 0) {
+            sel.truth = PSEQ_SELECT_GROUND_TRUTH;
+        } else if (strcmp(a, "--volume") == 0) {
+            sel.from_volume = 1;
+        } else if (strcmp(a, "--mapping") == 0) {
+            if (!(v = value(argc, argv, &i)))
+                return CLI_USAGE;
+            if (pseq_mapping_from_name(v, &o.mapping))
+                return cli_usage_error("unknown mapping '%s' (latlong, angular, mirror-ball, octahedral)", v);
+        } else if (strcmp(a, "--size") == 0) {
+            if (!(v = value(argc, argv, &i)) || size_parse(v, a, &o.width, &o.height))
+                return CLI_USAGE;
+        } else if (strcmp(a, "--sample-border") == 0) {
+            o.sample_border = 1;
+        } else if (strcmp(a, "--float") == 0) {
+            o.exr.pixel_type = PSEQ_PIXEL_FLOAT;
+        } else if (strcmp(a, "--half") == 0) {
+            o.exr.pixel_type = PSEQ_PIXEL_HALF;
+        } else if (strcmp(a, "--compression") == 0) {
+            if (!(v = value(argc, argv, &i)))
+                return CLI_USAGE;
+            if (pseq_exr_compression_from_name(v, &o.exr.compression))
+                return cli_usage_error("unknown compression '%s' (none, rle, zips, zip, piz, pxr24, b44, b44a, "
+                                       "dwaa, dwab)",
+                                       v);
+        } else if (strcmp(a, "--zip-level") == 0) {
+            if (!(v = value(argc, argv, &i)) || cli_parse_int(v, a, 1, 9, &n))
+                return CLI_USAGE;
+            o.exr.zip_level = (int)n;
+        } else if (strcmp(a, "--threads") == 0) {
+            if (!(v = value(argc, argv, &i)) || cli_parse_int(v, a, 1, 64, &n))
+                return CLI_USAGE;
+            o.exr.threads = (uint32_t)n;
+        } else if (strcmp(a, "-f") == 0 || strcmp(a, "--force") == 0) {
+            o.exr.flags |= PSEQ_EXR_OVERWRITE;
+        } else if (a[0] == '-' && a[1]) {
+            return cli_usage_error("unknown option '%s'", a);
+        } else if (path) {
+            return cli_usage_error("one FILE only");
+        } else {
+            path = a;
+        }
+    }
+    if (!path)
+        return cli_usage_error("no FILE given");
+    if (!o.output)
+        return cli_usage_error("no output given (-o)");
+    if ((o.width == 0) != (o.height == 0))
+        return cli_usage_error("--size needs both width and height");
+
+    pseq_reader_t *r = NULL;
+    pseq_result_t rc = pseq_reader_open(&r, path, NULL, 0);
+    if (rc) {
+        int status = cli_fail(path, rc, pseq_reader_message(r));
+        pseq_reader_close(&r);
+        return status;
+    }
+    char message[512], comments[1024];
+    pseq_probe_list_t list;
+    int status = CLI_OK;
+    if ((rc = pseq_probes_select(r, &sel, &list, message))) {
+        cli_error("%s", message);
+        status = CLI_FAILED;
+    } else {
+        snprintf(comments, sizeof comments, "%s: pseq export exr from %s", pseq_version_string(), path);
+        o.exr.comments = comments;
+        o.progress = cmd_export_progress;
+        o.progress_user = "export exr";
+        if ((rc = pseq_export_exr(r, &list, &o, message))) {
+            cli_progress_done();
+            cli_error("%s", message);
+            status = rc == PSEQ_ERR_INVALID_ARGUMENT ? CLI_USAGE : CLI_FAILED;
+        }
+        pseq_probe_list_free(&list);
+    }
+    pseq_reader_close(&r);
+    return status;
+}
