@@ -11,61 +11,11 @@
 #include "convert_internal.h"
 #include "probe_remap.h"
 #include "pseq_pixel.h"
+#include "volume_slices.h"
 #include "z_resample.h"
 
-#define CACHED 4                      /* decoded source slices kept */
 #define MAX_SLICES (1u << 22)         /* most output slices a plan may make */
 #define DROP_EVERY ((size_t)64 << 20) /* let consumed pages go after this many source bytes */
-
-struct slice_cache {
-    uint32_t index[CACHED];
-    float *values[CACHED];
-    int used[CACHED];
-    unsigned next;
-};
-
-/* Source slice j as floats, decoded once while it stays among the last few. */
-static pseq_result_t source_slice(const pseq_volume_t *v, struct slice_cache *sc, size_t values, uint32_t j,
-                                  const float **out)
-{
-    for (int k = 0; k < CACHED; k++)
-        if (sc->used[k] && sc->index[k] == j) {
-            *out = sc->values[k];
-            return PSEQ_OK;
-        }
-    unsigned k = sc->next++ % CACHED;
-    if (!sc->values[k] && !(sc->values[k] = malloc(values * sizeof(float))))
-        return PSEQ_ERR_OUT_OF_MEMORY;
-    const uint8_t *src = (const uint8_t *)v->pixels + (size_t)j * pseq_volume_slice_bytes(v);
-    pseq_result_t rc = pseq_pixels_decode(v->pixel_type, v->channels, src, (size_t)v->width * v->height, sc->values[k]);
-    if (rc)
-        return rc;
-    sc->index[k] = j;
-    sc->used[k] = 1;
-    *out = sc->values[k];
-    return PSEQ_OK;
-}
-
-/* Output slices from the kept source slices one to one (no resampling along z). */
-static pseq_result_t plan_subset(const pseq_volume_t *v, const uint32_t *kept, uint32_t n, z_plan_t *plan)
-{
-    memset(plan, 0, sizeof *plan);
-    plan->entries = malloc(n * sizeof *plan->entries);
-    plan->first = malloc((n + 1) * sizeof *plan->first);
-    plan->weights = malloc(n * sizeof *plan->weights);
-    if (!plan->entries || !plan->first || !plan->weights) {
-        z_plan_free(plan);
-        return PSEQ_ERR_OUT_OF_MEMORY;
-    }
-    for (uint32_t k = 0; k < n; k++) {
-        plan->entries[k] = v->entries[kept[k]];
-        plan->first[k] = k;
-        plan->weights[k] = (z_weight_t){ kept[k], 1.0 };
-    }
-    plan->first[n] = n;
-    plan->count = n;
-    return PSEQ_OK;
-}
 
 struct job {
     conv_t *c;
@@ -90,7 +40,8 @@ static pseq_result_t stream_slices(struct job *job)
     size_t out_pixels = (size_t)job->out.width * job->out.height;
     size_t out_values = out_pixels * job->out.channels, slice_in = pseq_volume_slice_bytes(v);
     size_t slice_out = pseq_volume_slice_bytes(&job->out);
-    struct slice_cache cache = { 0 };
+    slice_cache_t cache;
+    slice_cache_init(&cache, v);
     float *sum = malloc(in_values * sizeof(float));
     float *remapped = job->remap ? malloc(out_values * sizeof(float)) : NULL;
     void *encoded = malloc(slice_out);
@@ -107,15 +58,7 @@ static pseq_result_t stream_slices(struct job *job)
             /* Nothing changes: the stored slice goes out as it is. */
             bytes = (const uint8_t *)v->pixels + (size_t)plan->weights[plan->first[k]].slice * slice_in;
         } else {
-            memset(sum, 0, in_values * sizeof(float));
-            for (size_t q = plan->first[k]; q < plan->first[k + 1] && !rc; q++) {
-                const float *s;
-                if ((rc = source_slice(v, &cache, in_values, plan->weights[q].slice, &s)))
-                    break;
-                float wgt = (float)plan->weights[q].weight;
-                for (size_t t = 0; t < in_values; t++)
-                    sum[t] += wgt * s[t];
-            }
+            rc = slice_compose(&cache, plan, k, sum);
             const float *values = sum;
             if (!rc && job->remap) {
                 rc = probe_remap(&src_geometry, sum, &dst_geometry, 0, remapped);
@@ -139,8 +82,7 @@ static pseq_result_t stream_slices(struct job *job)
             since_drop = 0;
         }
     }
-    for (int k = 0; k < CACHED; k++)
-        free(cache.values[k]);
+    slice_cache_free(&cache);
     free(sum);
     free(remapped);
     free(encoded);
@@ -175,7 +117,7 @@ pseq_result_t conv_volume(conv_t *c, size_t i)
         c->rep.dropped++;
     } else {
         rc = o->spacing_m > 0 ? z_plan_make(v.entries, kept[0], kept[n - 1], o->spacing_m, MAX_SLICES, &plan)
-                              : plan_subset(&v, kept, n, &plan);
+                              : z_plan_subset(v.entries, kept, n, &plan);
         if (rc == PSEQ_ERR_LIMIT)
             conv_fail(c, rc, "%s: a spacing of %g m makes more than %u slices", c->in_path, o->spacing_m, MAX_SLICES);
         else if (rc)

@@ -15,12 +15,21 @@ libpseq_export_la_SOURCES = \
 	libformat/export_exr.c \
 	libformat/z_resample.h \
 	libformat/z_resample.c \
+	libformat/volume_slices.h \
+	libformat/volume_slices.c \
 	libformat/pseq_convert.h \
 	libformat/convert_internal.h \
 	libformat/convert.c \
 	libformat/convert_probe.c \
-	libformat/convert_volume.c
+	libformat/convert_volume.c \
+	libformat/pseq_sh.h \
+	libformat/sh.c \
+	libformat/pseq_lighting.h \
+	libformat/lighting_volume.c \
+	libformat/export_vdb.c \
+	libformat/pseq_vdb.h \
+	libformat/vdb_writer.cc
 libpseq_export_la_CFLAGS = $(AM_CFLAGS) $(OPENEXR_CFLAGS)
-libpseq_export_la_CXXFLAGS = $(AM_CXXFLAGS)
-libpseq_export_la_LIBADD = $(OPENEXR_CORE_LIBS) $(PTHREAD_LIBS) -lm
+libpseq_export_la_CXXFLAGS = $(AM_CXXFLAGS) $(IMATH_CFLAGS) $(TBB_CFLAGS)
+libpseq_export_la_LIBADD = $(OPENEXR_CORE_LIBS) $(OPENVDB_LIBS) $(PTHREAD_LIBS) -lm
 

@@ -9,7 +9,9 @@
 #include <stdint.h>
 
 #include "pseq_exr.h"
+#include "pseq_lighting.h"
 #include "pseq_probes.h"
+#include "pseq_vdb.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -54,6 +56,43 @@ typedef struct pseq_export_exr_options {
  * when complete. `message` (512 bytes) says what failed, naming the file. */
 pseq_result_t pseq_export_exr(pseq_reader_t *r, const pseq_probe_list_t *list, const pseq_export_exr_options_t *options,
                               char message[512]);
+
+/* ---- volumes to OpenVDB ---- */
+
+typedef struct pseq_export_vdb_options {
+    size_t size;                 /* sizeof(pseq_export_vdb_options_t) */
+    const char *output;
+    int lighting;                /* 0: the probe volume over (u, v, z); 1: the world lighting volume */
+    double spacing_m;            /* probe volume: slice spacing of the grid; 0: the volume's own when
+                                    uniform (within 0.1%), else its mean spacing (resampled) */
+    int64_t frame_first, frame_last; /* probe volume: slices kept */
+    double z_first_m, z_last_m;
+    uint32_t flags;              /* PSEQ_VDB_OVERWRITE, PSEQ_VDB_HALF */
+    pseq_lighting_options_t lighting_options;
+    pseq_radiance_fn radiance;   /* lighting: the reprojected lookup */
+    void *radiance_user;
+    const char *source;          /* recorded in the file's metadata; may be NULL */
+    pseq_progress_fn progress;
+    void *progress_user;
+} pseq_export_vdb_options_t;
+#define PSEQ_EXPORT_VDB_OPTIONS                                                                           \
+    { sizeof(pseq_export_vdb_options_t), NULL, 0, 0, INT64_MIN, INT64_MAX, -INFINITY, INFINITY, 0,     \
+      PSEQ_LIGHTING_OPTIONS, NULL, NULL, NULL, NULL, NULL }
+
+/* What an export wrote, for the command's summary. */
+typedef struct pseq_export_vdb_report {
+    uint32_t dims[3];
+    uint64_t active_voxels;
+    double voxel_m[3];
+} pseq_export_vdb_report_t;
+
+/* Write the first volume record of `r` as OpenVDB: either grid `radiance`
+ * (Vec3f) over (u, v, z) index space, or the lighting volume: `color`
+ * (irradiance) and `sh_0` .. `sh_8` (Vec3f), with transforms, class and
+ * vector_type metadata (README, "pseq export vdb"). PSEQ_ERR_NOT_FOUND when
+ * the file holds no volume. */
+pseq_result_t pseq_export_vdb(pseq_reader_t *r, const pseq_export_vdb_options_t *options,
+                              pseq_export_vdb_report_t *report, char message[512]);
 
 #ifdef __cplusplus
 }

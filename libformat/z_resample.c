@@ -132,6 +132,26 @@ pseq_result_t z_plan_make(const pseq_volume_entry_t *e, uint32_t lo, uint32_t hi
     return rc;
 }
 
+pseq_result_t z_plan_subset(const pseq_volume_entry_t *e, const uint32_t *kept, uint32_t n, z_plan_t *plan)
+{
+    memset(plan, 0, sizeof *plan);
+    plan->entries = malloc((n ? n : 1) * sizeof *plan->entries);
+    plan->first = malloc((n + 1) * sizeof *plan->first);
+    plan->weights = malloc((n ? n : 1) * sizeof *plan->weights);
+    if (!plan->entries || !plan->first || !plan->weights) {
+        z_plan_free(plan);
+        return PSEQ_ERR_OUT_OF_MEMORY;
+    }
+    for (uint32_t k = 0; k < n; k++) {
+        plan->entries[k] = e[kept[k]];
+        plan->first[k] = k;
+        plan->weights[k] = (z_weight_t){ kept[k], 1.0 };
+    }
+    plan->first[n] = n;
+    plan->count = n;
+    return PSEQ_OK;
+}
+
 void z_plan_free(z_plan_t *plan)
 {
     free(plan->entries);

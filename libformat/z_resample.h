@@ -31,6 +31,8 @@ typedef struct z_plan {
  * PSEQ_ERR_OUT_OF_MEMORY. Free with z_plan_free. */
 pseq_result_t z_plan_make(const pseq_volume_entry_t *entries, uint32_t lo, uint32_t hi, double spacing_m,
                           uint32_t max_count, z_plan_t *plan);
+/* Plan outputs that are the source slices kept[0..n) as they are. */
+pseq_result_t z_plan_subset(const pseq_volume_entry_t *entries, const uint32_t *kept, uint32_t n, z_plan_t *plan);
 void z_plan_free(z_plan_t *plan);
 
 /* The largest relative deviation of the spacing of slices lo..hi from

@@ -1,11 +1,139 @@
-/* cmd_export_vdb.c — `pseq export vdb`: placeholder until the VDB writer lands (in progress). */
+/* cmd_export_vdb.c — `pseq export vdb FILE -o OUTPUT`: the probe volume, or
+ * a world lighting volume around the path, as OpenVDB (libformat/pseq_export.h
+ * does the work; the lighting volume's radiance comes from the renderer's
+ * reprojected lookup, tools/export_lookup.h). */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
 #include "cli.h"
 #include "cmd_export.h"
+#include "export_lookup.h"
+#include "pseq_export.h"
+#include "range.h"
+
+static const char usage[] =
+    "usage: pseq export vdb FILE -o OUTPUT.vdb [options]\n"
+    "\n"
+    "Write the probe volume of FILE as OpenVDB. By default one Vec3f grid\n"
+    "'radiance' over (u, v, z) index space: x the pixel column, y the row from the\n"
+    "bottom, z the slice; the transform maps x, y to u, v in [0, 1] and z to metres\n"
+    "along the capture axis (uniform slices; others are resampled). With\n"
+    "--lighting, a world-space lighting volume around the capture path instead,\n"
+    "for Houdini and Blender: 'color' (irradiance) and 'sh_0'..'sh_8' (order-2\n"
+    "spherical-harmonic coefficients), computed with the reprojected\n"
+    "environment1D lookup. The file appears only when complete.\n"
+    "\n"
+    "  -o, --output PATH     the .vdb file\n"
+    "      --lighting        the world lighting volume instead of the probe volume\n"
+    "      --spacing M       probe volume: slice spacing of the grid in metres\n"
+    "      --frames A:B      probe volume: slices of frames A to B\n"
+    "      --z A:B           probe volume: slices whose axis position (metres) is in [A, B]\n"
+    "      --voxel M         lighting: voxel edge in metres (default: a 32nd of the path)\n"
+    "      --radius M        lighting: how far around the path (default: 8 voxels)\n"
+    "      --directions WxH  lighting: latlong quadrature per voxel (default 64x32)\n"
+    "      --threads N       lighting: threads (default: one per core)\n"
+    "      --half            store values as half floats\n"
+    "  -f, --force           replace OUTPUT if it exists\n";
+
+static const char *value(int argc, char **argv, int *i)
+{
+    if (*i + 1 >= argc) {
+        cli_usage_error("%s needs a value", argv[*i]);
+        return NULL;
+    }
+    return argv[++*i];
+}
 
 int cmd_export_vdb(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    cli_error("not yet");
-    return CLI_FAILED;
+    const char *path = NULL;
+    pseq_export_vdb_options_t o = PSEQ_EXPORT_VDB_OPTIONS;
+    int cropped = 0;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i], *v;
+        long long n;
+        if (cli_is_help(a)) {
+            fputs(usage, stdout);
+            return CLI_OK;
+        } else if (strcmp(a, "-o") == 0 || strcmp(a, "--output") == 0) {
+            if (!(o.output = value(argc, argv, &i)))
+                return CLI_USAGE;
+        } else if (strcmp(a, "--lighting") == 0) {
+            o.lighting = 1;
+        } else if (strcmp(a, "--spacing") == 0) {
+            if (!(v = value(argc, argv, &i)) || cli_parse_double(v, a, 1e-9, 1e6, &o.spacing_m))
+                return CLI_USAGE;
+        } else if (strcmp(a, "--frames") == 0) {
+            if (!(v = value(argc, argv, &i)) || range_parse_frames(v, a, &o.frame_first, &o.frame_last))
+                return CLI_USAGE;
+            cropped = 1;
+        } else if (strcmp(a, "--z") == 0) {
+            if (!(v = value(argc, argv, &i)) || range_parse_metres(v, a, &o.z_first_m, &o.z_last_m))
+                return CLI_USAGE;
+            cropped = 1;
+        } else if (strcmp(a, "--voxel") == 0) {
+            if (!(v = value(argc, argv, &i)) || cli_parse_double(v, a, 1e-6, 1e6, &o.lighting_options.voxel_m))
+                return CLI_USAGE;
+        } else if (strcmp(a, "--radius") == 0) {
+            if (!(v = value(argc, argv, &i)) || cli_parse_double(v, a, 1e-6, 1e6, &o.lighting_options.radius_m))
+                return CLI_USAGE;
+        } else if (strcmp(a, "--directions") == 0) {
+            if (!(v = value(argc, argv, &i)) ||
+                size_parse(v, a, &o.lighting_options.directions_w, &o.lighting_options.directions_h))
+                return CLI_USAGE;
+        } else if (strcmp(a, "--threads") == 0) {
+            if (!(v = value(argc, argv, &i)) || cli_parse_int(v, a, 1, 64, &n))
+                return CLI_USAGE;
+            o.lighting_options.threads = (uint32_t)n;
+        } else if (strcmp(a, "--half") == 0) {
+            o.flags |= PSEQ_VDB_HALF;
+        } else if (strcmp(a, "-f") == 0 || strcmp(a, "--force") == 0) {
+            o.flags |= PSEQ_VDB_OVERWRITE;
+        } else if (a[0] == '-' && a[1]) {
+            return cli_usage_error("unknown option '%s'", a);
+        } else if (path) {
+            return cli_usage_error("one FILE only");
+        } else {
+            path = a;
+        }
+    }
+    if (!path)
+        return cli_usage_error("no FILE given");
+    if (!o.output)
+        return cli_usage_error("no output given (-o)");
+    if (o.lighting && (cropped || o.spacing_m > 0))
+        return cli_usage_error("--frames, --z and --spacing are for the probe volume, not --lighting");
+
+    pseq_reader_t *r = NULL;
+    pseq_result_t rc = pseq_reader_open(&r, path, NULL, 0);
+    if (rc) {
+        int status = cli_fail(path, rc, pseq_reader_message(r));
+        pseq_reader_close(&r);
+        return status;
+    }
+    char message[512];
+    export_lookup_t *lookup = NULL;
+    if (o.lighting) {
+        if ((rc = export_lookup_open(&lookup, r, message))) {
+            cli_error("%s", message);
+            pseq_reader_close(&r);
+            return CLI_FAILED;
+        }
+        o.radiance = export_lookup_radiance;
+        o.radiance_user = lookup;
+    }
+    o.source = path;
+    o.progress = cmd_export_progress;
+    o.progress_user = o.lighting ? "lighting volume" : "probe volume";
+    pseq_export_vdb_report_t rep;
+    rc = pseq_export_vdb(r, &o, &rep, message);
+    export_lookup_close(&lookup);
+    pseq_reader_close(&r);
+    if (rc) {
+        cli_progress_done();
+        cli_error("%s", message);
+        return CLI_FAILED;
+    }
+    return CLI_OK;
 }

@@ -1,0 +1,246 @@
+/* lighting_volume.c — irradiance and SH coefficients on a world grid
+ * around the capture path (pseq_lighting.h). */
+#include "pseq_lighting.h"
+
+#include <math.h>
+#include <pthread.h>
+#include <stdatomic.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "pseq_math.h"
+
+/* The path as a polyline of at most PATH_POINTS points: every stride-th
+ * entry position and the last. Finer than the voxels in any real capture,
+ * and it keeps the distance test cheap. */
+#define PATH_POINTS 257
+
+struct path {
+    uint32_t n;
+    double p[PATH_POINTS][3];
+};
+
+static void path_of(const pseq_volume_t *v, struct path *path)
+{
+    uint32_t stride = (v->count + PATH_POINTS - 2) / (PATH_POINTS - 1);
+    stride = stride ? stride : 1;
+    path->n = 0;
+    for (uint32_t k = 0; k < v->count; k += stride)
+        memcpy(path->p[path->n++], v->entries[k].position, sizeof path->p[0]);
+    if ((v->count - 1) % stride)
+        memcpy(path->p[path->n++], v->entries[v->count - 1].position, sizeof path->p[0]);
+}
+
+/* Distance from p to the polyline. */
+static double path_distance(const struct path *path, const double p[3])
+{
+    double best = INFINITY;
+    for (uint32_t k = 0; k < path->n; k++) {
+        const double *a = path->p[k], *b = path->p[k + 1 < path->n ? k + 1 : k];
+        double ab[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] }, ap[3] = { p[0] - a[0], p[1] - a[1], p[2] - a[2] };
+        double len2 = pseq_dot3(ab, ab), t = len2 > 0 ? pseq_dot3(ap, ab) / len2 : 0;
+        t = t < 0 ? 0 : t > 1 ? 1 : t;
+        double d[3] = { ap[0] - t * ab[0], ap[1] - t * ab[1], ap[2] - t * ab[2] };
+        double n = pseq_length3(d);
+        best = n < best ? n : best;
+    }
+    return best;
+}
+
+struct work {
+    const pseq_volume_t *v;
+    pseq_lighting_t *out;
+    const pseq_sphere_quadrature_t *quad;
+    double *basis;          /* [count][9]: Y at each quadrature direction, computed once */
+    pseq_radiance_fn fn;
+    void *user;
+    uint64_t count;
+    atomic_uint_fast64_t next, done;
+    atomic_int failed;
+    pseq_result_t error;
+    const pseq_lighting_options_t *o;
+};
+
+#define BATCH 16
+
+static void *compute(void *arg)
+{
+    struct work *wk = arg;
+    pseq_lighting_t *L = wk->out;
+    size_t nd = wk->quad->count;
+    float *rgb = malloc(nd * 3 * sizeof(float));
+    if (!rgb) {
+        wk->error = PSEQ_ERR_OUT_OF_MEMORY;
+        atomic_store(&wk->failed, 1);
+        return NULL;
+    }
+    for (;;) {
+        uint64_t start = atomic_fetch_add(&wk->next, BATCH);
+        if (start >= wk->count || atomic_load(&wk->failed))
+            break;
+        uint64_t end = start + BATCH < wk->count ? start + BATCH : wk->count;
+        for (uint64_t q = start; q < end; q++) {
+            const int32_t *ijk = L->ijk + 3 * q;
+            double p[3];
+            for (int a = 0; a < 3; a++)
+                p[a] = L->origin[a] + L->voxel_m * ijk[a];
+            pseq_result_t rc = wk->fn(wk->user, p, wk->quad->directions, nd, rgb);
+            if (rc) {
+                wk->error = rc;
+                atomic_store(&wk->failed, 1);
+                break;
+            }
+            double sh[PSEQ_SH_COUNT][3] = { { 0 } }, total[3] = { 0 };
+            for (size_t d = 0; d < nd; d++) {
+                double w = wk->quad->weights[d];
+                const double *y9 = wk->basis + PSEQ_SH_COUNT * d;
+                for (int c = 0; c < 3; c++) {
+                    double lw = rgb[3 * d + c] * w;
+                    total[c] += lw;
+                    for (int i = 0; i < PSEQ_SH_COUNT; i++)
+                        sh[i][c] += lw * y9[i];
+                }
+            }
+            for (int c = 0; c < 3; c++) {
+                /* Mean of E(n) over normals: ∫max(0, n·ω) dn = π for every ω,
+                 * so it is (π/4π)·∫L dω. */
+                L->irradiance[3 * q + c] = (float)(total[c] / 4);
+                for (int i = 0; i < PSEQ_SH_COUNT; i++)
+                    L->sh[(PSEQ_SH_COUNT * q + i) * 3 + c] = (float)sh[i][c];
+            }
+        }
+        uint64_t done = atomic_fetch_add(&wk->done, end - start) + (end - start);
+        if (wk->o->progress && (done == wk->count || done % 256 < BATCH))
+            wk->o->progress(wk->o->progress_user, done, wk->count);
+    }
+    free(rgb);
+    return NULL;
+}
+
+void pseq_lighting_free(pseq_lighting_t *l)
+{
+    free(l->ijk);
+    free(l->irradiance);
+    free(l->sh);
+    memset(l, 0, sizeof *l);
+}
+
+pseq_result_t pseq_lighting_compute(const pseq_volume_t *v, const pseq_lighting_options_t *o, pseq_radiance_fn fn,
+                                    void *user, pseq_lighting_t *L, char message[512])
+{
+    memset(L, 0, sizeof *L);
+    message[0] = 0;
+    if (!v || !o || o->size != sizeof *o || !fn || v->count == 0) {
+        snprintf(message, 512, "lighting volume: bad arguments");
+        return PSEQ_ERR_INVALID_ARGUMENT;
+    }
+    /* The path's bounding box. */
+    double lo[3] = { INFINITY, INFINITY, INFINITY }, hi[3] = { -INFINITY, -INFINITY, -INFINITY }, length = 0;
+    for (uint32_t k = 0; k < v->count; k++) {
+        const double *p = v->entries[k].position;
+        for (int a = 0; a < 3; a++) {
+            lo[a] = fmin(lo[a], p[a]);
+            hi[a] = fmax(hi[a], p[a]);
+        }
+        if (k) {
+            const double *q = v->entries[k - 1].position;
+            double d[3] = { p[0] - q[0], p[1] - q[1], p[2] - q[2] };
+            length += pseq_length3(d);
+        }
+    }
+    double voxel = o->voxel_m > 0 ? o->voxel_m : (length > 0 ? length / 32 : 0.01);
+    double radius = o->radius_m > 0 ? o->radius_m : 8 * voxel;
+    uint64_t cells = 1;
+    for (int a = 0; a < 3; a++) {
+        lo[a] -= radius;
+        hi[a] += radius;
+        L->dims[a] = (uint32_t)fmin(floor((hi[a] - lo[a]) / voxel) + 1, 4e9);
+        L->origin[a] = 0.5 * (lo[a] + hi[a]) - 0.5 * voxel * (L->dims[a] - 1); /* centred on the box */
+        cells *= L->dims[a];
+    }
+    uint64_t limit = o->max_voxels ? o->max_voxels : (1u << 24);
+    if (cells > 4 * limit) {
+        snprintf(message, 512, "a lighting grid of %ux%ux%u voxels is too large; choose a larger voxel", L->dims[0],
+                 L->dims[1], L->dims[2]);
+        return PSEQ_ERR_LIMIT;
+    }
+    L->voxel_m = voxel;
+    L->radius_m = radius;
+    /* Two passes over the box: count the voxels near the path, then list them. */
+    struct path path;
+    path_of(v, &path);
+    uint64_t active = 0;
+    for (int pass = 0; pass < 2; pass++) {
+        uint64_t n = 0;
+        for (uint32_t z = 0; z < L->dims[2]; z++)
+            for (uint32_t y = 0; y < L->dims[1]; y++)
+                for (uint32_t x = 0; x < L->dims[0]; x++) {
+                    double p[3] = { L->origin[0] + voxel * x, L->origin[1] + voxel * y, L->origin[2] + voxel * z };
+                    if (path_distance(&path, p) > radius)
+                        continue;
+                    if (pass == 1) {
+                        L->ijk[3 * n] = (int32_t)x;
+                        L->ijk[3 * n + 1] = (int32_t)y;
+                        L->ijk[3 * n + 2] = (int32_t)z;
+                    }
+                    n++;
+                }
+        if (pass == 0) {
+            active = n;
+            if (active > limit) {
+                snprintf(message, 512,
+                         "%llu voxels lie near the path, more than the limit of %llu; choose a larger voxel or a "
+                         "smaller radius",
+                         (unsigned long long)active, (unsigned long long)limit);
+                return PSEQ_ERR_LIMIT;
+            }
+            L->ijk = malloc((active ? active : 1) * 3 * sizeof *L->ijk);
+            if (!L->ijk)
+                goto oom;
+        }
+    }
+    L->count = active;
+    L->irradiance = calloc((active ? active : 1) * 3, sizeof(float));
+    L->sh = calloc((active ? active : 1) * 3 * PSEQ_SH_COUNT, sizeof(float));
+    struct work wk = { .v = v, .out = L, .fn = fn, .user = user, .count = active, .o = o };
+    pseq_sphere_quadrature_t quad;
+    pseq_result_t rc = pseq_sphere_quadrature_latlong(o->directions_w ? o->directions_w : 64,
+                                                      o->directions_h ? o->directions_h : 32, &quad);
+    wk.quad = &quad;
+    wk.basis = rc ? NULL : malloc(quad.count * PSEQ_SH_COUNT * sizeof(double));
+    if (!L->irradiance || !L->sh || rc || !wk.basis) {
+        free(wk.basis);
+        pseq_sphere_quadrature_free(&quad);
+        goto oom;
+    }
+    L->directions = (uint32_t)quad.count;
+    for (size_t d = 0; d < quad.count; d++)
+        pseq_sh_basis(quad.directions + 3 * d, wk.basis + PSEQ_SH_COUNT * d);
+    atomic_init(&wk.next, 0);
+    atomic_init(&wk.done, 0);
+    atomic_init(&wk.failed, 0);
+    long threads = o->threads ? (long)o->threads : sysconf(_SC_NPROCESSORS_ONLN);
+    threads = threads < 1 ? 1 : threads > 64 ? 64 : threads;
+    pthread_t tid[64];
+    long started = 0;
+    for (long t = 1; t < threads; t++, started++)
+        if (pthread_create(&tid[t], NULL, compute, &wk) != 0)
+            break;
+    compute(&wk);
+    for (long t = 1; t <= started; t++)
+        pthread_join(tid[t], NULL);
+    free(wk.basis);
+    pseq_sphere_quadrature_free(&quad);
+    if (atomic_load(&wk.failed)) {
+        snprintf(message, 512, "radiance lookup failed: %s", pseq_strerror(wk.error));
+        pseq_lighting_free(L);
+        return wk.error ? wk.error : PSEQ_ERR_INVALID_ARGUMENT;
+    }
+    return PSEQ_OK;
+oom:
+    snprintf(message, 512, "out of memory for a lighting grid of %ux%ux%u voxels", L->dims[0], L->dims[1], L->dims[2]);
+    pseq_lighting_free(L);
+    return PSEQ_ERR_OUT_OF_MEMORY;
+}

@@ -1,0 +1,58 @@
+/* pseq_lighting.h — a world-space lighting volume around the capture path,
+ * for Houdini and Blender (libpseq-export): per voxel the irradiance and
+ * the order-2 spherical-harmonic coefficients of the incident radiance
+ * (pseq_sh.h), integrated over a quadrature of directions with a radiance
+ * lookup the caller supplies — pseq export vdb passes the renderer's
+ * reprojected environment1D lookup (Eq. 5 of the paper).
+ *
+ * The grid is axis-aligned in the world frame with cubic voxels; voxel
+ * (i, j, k) has its centre at origin + voxel_m·(i, j, k). Voxels whose
+ * centre lies within radius_m of the path (the polyline through the volume
+ * entries' positions) are computed; the others stay inactive. */
+#ifndef PSEQ_LIGHTING_H
+#define PSEQ_LIGHTING_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "pseq_records.h"
+#include "pseq_sh.h"
+
+/* Radiance arriving at world point p from each of n unit directions dirs
+ * (pointing from p towards where the light comes from): rgb[n][3]. Must be
+ * safe to call from several threads at once. */
+typedef pseq_result_t (*pseq_radiance_fn)(void *user, const double p[3], const double *dirs, size_t n, float *rgb);
+
+typedef struct pseq_lighting_options {
+    size_t size;                    /* sizeof(pseq_lighting_options_t) */
+    double voxel_m;                 /* voxel edge; 0: a 32nd of the path's length */
+    double radius_m;                /* how far around the path; 0: 8 voxels */
+    uint32_t directions_w, directions_h; /* latlong quadrature; 0: 64×32 */
+    uint32_t threads;               /* 0: one per online core */
+    uint64_t max_voxels;            /* refuse grids with more active voxels; 0: 2^24 */
+    void (*progress)(void *user, uint64_t done, uint64_t total);
+    void *progress_user;
+} pseq_lighting_options_t;
+#define PSEQ_LIGHTING_OPTIONS { sizeof(pseq_lighting_options_t), 0, 0, 0, 0, 0, 0, NULL, NULL }
+
+typedef struct pseq_lighting {
+    double origin[3];     /* world centre of voxel (0, 0, 0) */
+    double voxel_m, radius_m;
+    uint32_t dims[3];     /* voxels along world x, y, z */
+    uint64_t count;       /* active voxels */
+    int32_t *ijk;         /* [count][3]: their indices */
+    float *irradiance;    /* [count][3]: mean irradiance over surface orientations,
+                             (1/4)∫L dω = π·(mean radiance); the irradiance on any surface
+                             when the light is the same from every direction */
+    float *sh;            /* [count][9][3]: L_lm per channel */
+    uint32_t directions;  /* quadrature size used */
+} pseq_lighting_t;
+
+/* Compute the lighting volume around the path of `v` (its entries'
+ * positions). `message` (512 bytes) says what failed. Free with
+ * pseq_lighting_free. */
+pseq_result_t pseq_lighting_compute(const pseq_volume_t *v, const pseq_lighting_options_t *options, pseq_radiance_fn fn,
+                                    void *user, pseq_lighting_t *out, char message[512]);
+void pseq_lighting_free(pseq_lighting_t *l);
+
+#endif /* PSEQ_LIGHTING_H */
