@@ -240,6 +240,7 @@ uint64_t writer_open_size(const pseq_writer_t *w);
 pseq_result_t writer_fail(pseq_writer_t *w, pseq_result_t code, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 const pseq_context_t *reader_context(const pseq_reader_t *r);
+const pseq_context_t *writer_context(const pseq_writer_t *w);
 const uint8_t *reader_map(const pseq_reader_t *r, uint64_t *size);
 
 #endif /* PSEQ_INTERNAL_H */
