@@ -41,9 +41,12 @@ typedef struct pseq_sphere_quadrature {
     double *weights;    /* [count], steradians */
 } pseq_sphere_quadrature_t;
 
-/* The midpoint rule on a latlong grid of width × height cells, each cell's
- * weight its exact solid angle (Δφ·(sin θ_top − sin θ_bottom) in latitude).
- * Caller frees with pseq_sphere_quadrature_free. */
+/* A product rule with width × height directions: Gauss–Legendre in the
+ * vertical component y (height nodes) times the midpoint rule in longitude
+ * (width equal steps), weights summing to 4π. It integrates polynomials in
+ * x, y, z of degree < min(2·height, width) exactly — products of order-2
+ * harmonics (degree 4) from 3 × 5 up. Caller frees with
+ * pseq_sphere_quadrature_free. */
 pseq_result_t pseq_sphere_quadrature_latlong(uint32_t width, uint32_t height, pseq_sphere_quadrature_t *q);
 void pseq_sphere_quadrature_free(pseq_sphere_quadrature_t *q);
 

@@ -50,6 +50,29 @@ void pseq_sh_irradiance(const float coeffs[PSEQ_SH_COUNT][3], const double n[3],
     }
 }
 
+/* Gauss–Legendre nodes and weights on [−1, 1] (Newton's method on P_n,
+ * Numerical Recipes' gauleg). */
+static void gauss_legendre(uint32_t n, double *x, double *w)
+{
+    for (uint32_t i = 0; i < (n + 1) / 2; i++) {
+        double z = cos(PSEQ_PI * (i + 0.75) / (n + 0.5)), z1, pp;
+        do {
+            double p1 = 1, p2 = 0;
+            for (uint32_t j = 1; j <= n; j++) {
+                double p3 = p2;
+                p2 = p1;
+                p1 = ((2.0 * j - 1) * z * p2 - (j - 1.0) * p3) / j;
+            }
+            pp = n * (z * p1 - p2) / (z * z - 1);
+            z1 = z;
+            z = z1 - p1 / pp;
+        } while (fabs(z - z1) > 1e-15);
+        x[i] = z;
+        x[n - 1 - i] = -z;
+        w[i] = w[n - 1 - i] = 2 / ((1 - z * z) * pp * pp);
+    }
+}
+
 pseq_result_t pseq_sphere_quadrature_latlong(uint32_t width, uint32_t height, pseq_sphere_quadrature_t *q)
 {
     q->count = 0;
@@ -60,24 +83,29 @@ pseq_result_t pseq_sphere_quadrature_latlong(uint32_t width, uint32_t height, ps
     size_t n = (size_t)width * height;
     q->directions = malloc(n * 3 * sizeof(double));
     q->weights = malloc(n * sizeof(double));
-    if (!q->directions || !q->weights) {
+    double *gy = malloc(height * sizeof(double)), *gw = malloc(height * sizeof(double));
+    if (!q->directions || !q->weights || !gy || !gw) {
+        free(gy);
+        free(gw);
         pseq_sphere_quadrature_free(q);
         return PSEQ_ERR_OUT_OF_MEMORY;
     }
+    gauss_legendre(height, gy, gw);
     double dphi = 2 * PSEQ_PI / width;
     size_t k = 0;
     for (uint32_t y = 0; y < height; y++) {
-        double top = PSEQ_PI * (0.5 - (double)y / height), bottom = PSEQ_PI * (0.5 - (double)(y + 1) / height);
-        double lat = 0.5 * (top + bottom), w = dphi * (sin(top) - sin(bottom));
+        double up = gy[y], across = sqrt(1 - up * up);
         for (uint32_t x = 0; x < width; x++, k++) {
             double lon = PSEQ_PI - dphi * (x + 0.5);
             double *d = q->directions + 3 * k;
-            d[0] = sin(lon) * cos(lat);
-            d[1] = sin(lat);
-            d[2] = cos(lon) * cos(lat);
-            q->weights[k] = w;
+            d[0] = sin(lon) * across;
+            d[1] = up;
+            d[2] = cos(lon) * across;
+            q->weights[k] = gw[y] * dphi;
         }
     }
+    free(gy);
+    free(gw);
     q->count = n;
     return PSEQ_OK;
 }

@@ -14,7 +14,7 @@ struct builder {
 
 static pseq_result_t add(struct builder *b, uint32_t slice, double weight)
 {
-    if (weight == 0)
+    if (fabs(weight) < 1e-12) /* a neighbour reached only by rounding */
         return PSEQ_OK;
     z_plan_t *p = b->plan;
     /* Consecutive contributions to one slice merge (segments share ends). */
@@ -61,7 +61,7 @@ static pseq_result_t add_box(struct builder *b, const pseq_volume_entry_t *e, ui
     for (uint32_t j = *from; j < hi && e[j].z < b0 && !rc; j++) {
         double za = e[j].z, zb = e[j + 1].z;
         double a = a0 > za ? a0 : za, bb = b0 < zb ? b0 : zb;
-        if (!(bb > a))
+        if (!(bb - a > 1e-9 * h)) /* touching at an end, to rounding */
             continue;
         double d = zb - za;
         double upper = ((bb - za) * (bb - za) - (a - za) * (a - za)) / (2 * d); /* ∫ t dz */

@@ -1,8 +1,10 @@
 /* fixture.c — containers with known content (fixture.h). */
 #include "fixture.h"
 
+#include <dirent.h>
 #include <math.h>
 #include <stdio.h>
+#include <unistd.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -162,4 +164,39 @@ pseq_result_t fixture_write(const char *path, const fixture_t *f)
     free(rgb);
     free(enc);
     return rc;
+}
+
+char *fixture_tmpdir(void)
+{
+    const char *base = getenv("TMPDIR");
+    char tmpl[4096];
+    snprintf(tmpl, sizeof tmpl, "%s/pseq-export-XXXXXX", base && *base ? base : "/tmp");
+    char *d = mkdtemp(tmpl);
+    return d ? strdup(d) : NULL;
+}
+
+void fixture_rmdir(char *dir)
+{
+    if (!dir)
+        return;
+    DIR *d = opendir(dir);
+    struct dirent *e;
+    while (d && (e = readdir(d))) {
+        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
+            continue;
+        char p[4096];
+        snprintf(p, sizeof p, "%s/%s", dir, e->d_name);
+        unlink(p);
+    }
+    if (d)
+        closedir(d);
+    rmdir(dir);
+    free(dir);
+}
+
+const char *fixture_path(const char *dir, const char *name, int slot)
+{
+    static char buf[4][4096];
+    snprintf(buf[slot & 3], sizeof buf[0], "%s/%s", dir, name);
+    return buf[slot & 3];
 }

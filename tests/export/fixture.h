@@ -40,6 +40,13 @@ void fixture_radiance(const double d[3], double z, double out[3]);
  * (OpenEXR's orientation, centres at (x+0.5)/W). */
 void fixture_latlong_direction(uint32_t width, uint32_t height, double x, double y, double d[3]);
 
+/* A fresh temporary folder (mkdtemp under $TMPDIR or /tmp), and its
+ * removal with everything in it (one level deep: tests write flat). */
+char *fixture_tmpdir(void);
+void fixture_rmdir(char *dir);
+/* dir/name in a static buffer per call slot (0..3). */
+const char *fixture_path(const char *dir, const char *name, int slot);
+
 /* Write the container; PSEQ_OK or a code with a message on stderr. */
 pseq_result_t fixture_write(const char *path, const fixture_t *f);
 

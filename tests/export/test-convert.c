@@ -1,0 +1,345 @@
+/* test-convert.c — pseq_convert (pseq_convert.h) on fixture containers
+ * whose content is known in closed form: records carried over byte for
+ * byte, codecs, lossy probe storage within each encoding's bound, crops,
+ * resampling along the axis exact for the fixture's linear profile,
+ * provenance, and every refusal. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "fixture.h"
+#include "pseq_convert.h"
+#include "pseq_math.h"
+#include "pseq_pixel.h"
+#include "pseq_records.h"
+
+static char *dir;
+static const char *in_path;
+
+static int setup(void **state)
+{
+    (void)state;
+    dir = fixture_tmpdir();
+    if (!dir)
+        return -1;
+    static char path[4096];
+    snprintf(path, sizeof path, "%s/in.pseq", dir);
+    in_path = path;
+    fixture_t f = FIXTURE_DEFAULTS;
+    f.probes = 9;
+    f.with_volume = 1;
+    f.with_truth = 1;
+    return fixture_write(in_path, &f) == PSEQ_OK ? 0 : -1;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    fixture_rmdir(dir);
+    return 0;
+}
+
+static pseq_result_t run(const pseq_convert_options_t *o, const char *out, pseq_convert_report_t *rep, char *msg)
+{
+    pseq_convert_options_t copy = *o;
+    copy.flags |= PSEQ_WRITE_OVERWRITE;
+    return pseq_convert(in_path, out, &copy, rep, msg);
+}
+
+/* The value of a key in the last provenance record. */
+static char *last_provenance(pseq_reader_t *r, const char *key)
+{
+    size_t i = 0, last = SIZE_MAX;
+    while (pseq_reader_find(r, PSEQ_KIND_PROVENANCE, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME, i, &i) == PSEQ_OK)
+        last = i++;
+    pseq_kv_list_t kv;
+    if (last == SIZE_MAX || pseq_read_kv(r, last, &kv))
+        return NULL;
+    const char *v = pseq_kv_get(&kv, key);
+    char *s = v ? strdup(v) : NULL;
+    pseq_kv_list_free(r, &kv);
+    return s;
+}
+
+static void test_copy_everything(void **state)
+{
+    (void)state;
+    pseq_convert_options_t o = PSEQ_CONVERT_OPTIONS;
+    o.command = "pseq convert in.pseq out.pseq";
+    pseq_convert_report_t rep;
+    char msg[512];
+    const char *out = fixture_path(dir, "copy.pseq", 1);
+    assert_int_equal(run(&o, out, &rep, msg), PSEQ_OK);
+    assert_int_equal(rep.copied, rep.records_in);
+    assert_int_equal(rep.records_out, rep.records_in + 1);
+    pseq_reader_t *a = NULL, *b = NULL;
+    assert_int_equal(pseq_reader_open(&a, in_path, NULL, 0), PSEQ_OK);
+    assert_int_equal(pseq_reader_open(&b, out, NULL, 0), PSEQ_OK);
+    for (size_t i = 0; i < pseq_reader_count(a); i++) {
+        pseq_record_info_t x, y;
+        pseq_reader_info(a, i, &x);
+        pseq_reader_info(b, i, &y);
+        assert_int_equal(x.kind, y.kind);
+        assert_int_equal(x.payload_hash, y.payload_hash); /* byte for byte */
+    }
+    pseq_record_info_t p;
+    pseq_reader_info(b, pseq_reader_count(b) - 1, &p);
+    assert_int_equal(p.kind, PSEQ_KIND_PROVENANCE);
+    const char *keys[] = { "tool", "version", "command", "options", "inputs", "done", "time" };
+    for (size_t k = 0; k < 7; k++) {
+        char *v = last_provenance(b, keys[k]);
+        assert_non_null(v);
+        assert_true(strlen(v) > 0);
+        free(v);
+    }
+    char *cmd = last_provenance(b, "command");
+    assert_string_equal(cmd, "pseq convert in.pseq out.pseq");
+    free(cmd);
+    pseq_reader_close(&a);
+    pseq_reader_close(&b);
+    assert_int_equal(pseq_verify(out, NULL, NULL, NULL, NULL), PSEQ_OK);
+}
+
+static void test_codecs(void **state)
+{
+    (void)state;
+    pseq_convert_options_t o = PSEQ_CONVERT_OPTIONS;
+    pseq_convert_report_t rep;
+    char msg[512];
+    const char *out = fixture_path(dir, "none.pseq", 1);
+    o.codec = PSEQ_CODEC_NONE;
+    assert_int_equal(run(&o, out, &rep, msg), PSEQ_OK);
+    pseq_reader_t *r = NULL;
+    assert_int_equal(pseq_reader_open(&r, out, NULL, 0), PSEQ_OK);
+    for (size_t i = 0; i < pseq_reader_count(r); i++) {
+        pseq_record_info_t e;
+        pseq_reader_info(r, i, &e);
+        assert_int_equal(e.codec, PSEQ_CODEC_NONE);
+        const void *data;
+        size_t size;
+        assert_int_equal(pseq_reader_map(r, i, &data, &size), PSEQ_OK); /* mapped access */
+    }
+    pseq_reader_close(&r);
+    out = fixture_path(dir, "zstd.pseq", 1);
+    o.codec = PSEQ_CODEC_ZSTD;
+    o.zstd_level = 19;
+    assert_int_equal(run(&o, out, &rep, msg), PSEQ_OK);
+    assert_int_equal(rep.copied, 0);
+    assert_int_equal(pseq_reader_open(&r, out, NULL, 0), PSEQ_OK);
+    size_t i;
+    assert_int_equal(pseq_reader_find(r, PSEQ_KIND_VOLUME, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME, 0, &i), PSEQ_OK);
+    pseq_record_info_t e;
+    pseq_reader_info(r, i, &e);
+    assert_int_equal(e.codec, PSEQ_CODEC_ZSTD);
+    assert_true(e.stored_size < e.raw_size);
+    char *opts = last_provenance(r, "options");
+    assert_non_null(strstr(opts, "codec=zstd level=19"));
+    free(opts);
+    pseq_reader_close(&r);
+    assert_int_equal(pseq_verify(out, NULL, NULL, NULL, NULL), PSEQ_OK);
+}
+
+/* The fixture's radiance at probe pixel (x, y) of a probe at axis position z. */
+static void truth(const pseq_probe_t *p, uint32_t x, uint32_t y, double L[3])
+{
+    double d[3], w[3];
+    fixture_latlong_direction(p->width, p->height, x, y, d);
+    pseq_quat_rotate(fixture_orientation, d, w);
+    fixture_radiance(w, p->axis_z, L);
+}
+
+/* Worst error of a file's probes against the truth, relative to each
+ * pixel's largest channel (what a shared exponent can promise). */
+static double probe_error(const char *path, uint32_t want_type, int truth_flag)
+{
+    pseq_reader_t *r = NULL;
+    assert_int_equal(pseq_reader_open(&r, path, NULL, 0), PSEQ_OK);
+    size_t i = 0, n = 0;
+    double worst = 0;
+    while (pseq_reader_find(r, PSEQ_KIND_PROBE, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME, i, &i) == PSEQ_OK) {
+        pseq_payload_t pl;
+        pseq_probe_t p;
+        assert_int_equal(pseq_reader_load(r, i, &pl), PSEQ_OK);
+        assert_int_equal(pseq_parse_probe(&pl, &p), PSEQ_OK);
+        if (((p.flags & PSEQ_PROBE_GROUND_TRUTH) != 0) == truth_flag) {
+            n++;
+            assert_int_equal(p.pixel_type, want_type);
+            size_t count = (size_t)p.width * p.height;
+            float *v = malloc(count * 3 * sizeof(float));
+            assert_int_equal(pseq_pixels_decode(p.pixel_type, 3, p.pixels, count, v), PSEQ_OK);
+            for (uint32_t y = 0; y < p.height; y++)
+                for (uint32_t x = 0; x < p.width; x++) {
+                    double L[3];
+                    truth(&p, x, y, L);
+                    double m = fmax(L[0], fmax(L[1], L[2]));
+                    for (int c = 0; c < 3; c++)
+                        worst = fmax(worst, fabs(v[3 * ((size_t)y * p.width + x) + c] - L[c]) / m);
+                }
+            free(v);
+        }
+        pseq_payload_release(r, &pl);
+        i++;
+    }
+    pseq_reader_close(&r);
+    assert_true(n > 0);
+    return worst;
+}
+
+static void test_lossy_probes(void **state)
+{
+    (void)state;
+    /* Shared exponents keep 9 (RGB9E5) or 8 (RGBE) bits of the largest
+     * channel: rounding costs half a step, truncation (RGBE) a whole one,
+     * on top of the input's half precision (2^-11). */
+    const struct {
+        uint32_t type;
+        double bound;
+    } cases[] = { { PSEQ_PIXEL_RGB9E5, 1.0 / 512 + 1.0 / 2048 }, { PSEQ_PIXEL_RGBE, 1.0 / 128 + 1.0 / 2048 },
+                  { PSEQ_PIXEL_FLOAT, 1.0 / 2048 }, { PSEQ_PIXEL_HALF, 1.0 / 2048 } };
+    for (size_t k = 0; k < 4; k++) {
+        pseq_convert_options_t o = PSEQ_CONVERT_OPTIONS;
+        o.probe_pixel = cases[k].type;
+        pseq_convert_report_t rep;
+        char msg[512];
+        const char *out = fixture_path(dir, "lossy.pseq", 1);
+        assert_int_equal(run(&o, out, &rep, msg), PSEQ_OK);
+        double e = probe_error(out, cases[k].type, 0);
+        assert_true(e <= cases[k].bound);
+        assert_true(e > 0);
+        /* ground truth keeps its float pixels, exactly */
+        assert_true(probe_error(out, PSEQ_PIXEL_FLOAT, 1) < 1e-6);
+        assert_int_equal(pseq_verify(out, NULL, NULL, NULL, NULL), PSEQ_OK);
+    }
+}
+
+static void test_crop(void **state)
+{
+    (void)state;
+    pseq_convert_options_t o = PSEQ_CONVERT_OPTIONS;
+    o.frame_first = 102;
+    o.frame_last = 105;
+    pseq_convert_report_t rep;
+    char msg[512];
+    const char *out = fixture_path(dir, "crop.pseq", 1);
+    assert_int_equal(run(&o, out, &rep, msg), PSEQ_OK);
+    pseq_reader_t *r = NULL;
+    assert_int_equal(pseq_reader_open(&r, out, NULL, 0), PSEQ_OK);
+    assert_int_equal(pseq_reader_count_matching(r, PSEQ_KIND_PROBE, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME), 8);
+    assert_int_equal(pseq_reader_count_matching(r, PSEQ_KIND_CALIBRATION, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME), 1);
+    assert_int_equal(pseq_reader_count_matching(r, PSEQ_KIND_TRACKING, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME), 1);
+    assert_int_equal(pseq_reader_count_matching(r, PSEQ_KIND_SESSION, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME), 1);
+    size_t i;
+    assert_int_equal(pseq_reader_find(r, PSEQ_KIND_VOLUME, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME, 0, &i), PSEQ_OK);
+    pseq_payload_t p;
+    pseq_volume_t v;
+    assert_int_equal(pseq_reader_load(r, i, &p), PSEQ_OK);
+    assert_int_equal(pseq_parse_volume(&p, &v), PSEQ_OK);
+    assert_int_equal(v.count, 4);
+    assert_int_equal(v.entries[0].frame, 102);
+    assert_int_equal(v.entries[3].frame, 105);
+    pseq_payload_release(r, &p);
+    pseq_reader_close(&r);
+
+    o = (pseq_convert_options_t)PSEQ_CONVERT_OPTIONS;
+    o.z_first_m = 0.035;
+    o.z_last_m = 0.061; /* frames 104..106 */
+    assert_int_equal(run(&o, out, &rep, msg), PSEQ_OK);
+    assert_int_equal(rep.probes_out, 6);
+    assert_int_equal(rep.slices_out, 3);
+}
+
+static void test_spacing(void **state)
+{
+    (void)state;
+    pseq_convert_options_t o = PSEQ_CONVERT_OPTIONS;
+    o.spacing_m = 0.0037;
+    o.volume_pixel = PSEQ_PIXEL_HALF;
+    pseq_convert_report_t rep;
+    char msg[512];
+    const char *out = fixture_path(dir, "spacing.pseq", 1);
+    assert_int_equal(run(&o, out, &rep, msg), PSEQ_OK);
+    assert_int_equal(rep.slices_out, 22); /* 0 .. 0.08 in steps of 0.0037 */
+    pseq_reader_t *r = NULL;
+    size_t i;
+    pseq_payload_t p;
+    pseq_volume_t v;
+    assert_int_equal(pseq_reader_open(&r, out, NULL, 0), PSEQ_OK);
+    assert_int_equal(pseq_reader_find(r, PSEQ_KIND_VOLUME, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME, 0, &i), PSEQ_OK);
+    assert_int_equal(pseq_reader_load(r, i, &p), PSEQ_OK);
+    assert_int_equal(pseq_parse_volume(&p, &v), PSEQ_OK);
+    assert_int_equal(v.pixel_type, PSEQ_PIXEL_HALF);
+    size_t n = (size_t)v.width * v.height;
+    float *s = malloc(n * 3 * sizeof(float));
+    double worst = 0;
+    for (uint32_t k = 0; k < v.count; k++) {
+        assert_true(fabs(v.entries[k].z - 0.0037 * k) < 1e-12);
+        /* positions follow the axis: origin + z·(1, 0, 0) */
+        assert_true(fabs(v.entries[k].position[0] - (fixture_axis_origin[0] + v.entries[k].z)) < 1e-12);
+        pseq_pixels_decode(v.pixel_type, 3, (const uint8_t *)v.pixels + k * pseq_volume_slice_bytes(&v), n, s);
+        for (uint32_t y = 0; y < v.height; y++)
+            for (uint32_t x = 0; x < v.width; x++) {
+                double d[3], L[3];
+                fixture_latlong_direction(v.width, v.height, x, y, d);
+                fixture_radiance(d, v.entries[k].z, L); /* world frame: volumes */
+                for (int c = 0; c < 3; c++)
+                    worst = fmax(worst, fabs(s[3 * ((size_t)y * v.width + x) + c] - L[c]) / L[c]);
+            }
+    }
+    assert_true(worst < 1.0 / 1024); /* linear in z: exact but for half precision */
+    free(s);
+    pseq_payload_release(r, &p);
+    pseq_reader_close(&r);
+}
+
+static void test_refusals(void **state)
+{
+    (void)state;
+    pseq_convert_options_t o = PSEQ_CONVERT_OPTIONS;
+    pseq_convert_report_t rep;
+    char msg[512];
+    const char *out = fixture_path(dir, "refused.pseq", 1);
+    assert_int_equal(pseq_convert(in_path, in_path, &o, &rep, msg), PSEQ_ERR_INVALID_ARGUMENT);
+    assert_non_null(strstr(msg, "is the input"));
+    assert_int_equal(run(&o, out, &rep, msg), PSEQ_OK);
+    assert_int_equal(pseq_convert(in_path, out, &o, &rep, msg), PSEQ_ERR_EXISTS);
+    o.frame_first = 500;
+    assert_int_equal(run(&o, out, &rep, msg), PSEQ_ERR_NOT_FOUND);
+    assert_non_null(strstr(msg, "keep none"));
+    o = (pseq_convert_options_t)PSEQ_CONVERT_OPTIONS;
+    o.frame_first = 10;
+    o.frame_last = 5;
+    assert_int_equal(run(&o, out, &rep, msg), PSEQ_ERR_INVALID_ARGUMENT);
+    o = (pseq_convert_options_t)PSEQ_CONVERT_OPTIONS;
+    o.volume_pixel = PSEQ_PIXEL_RGBE;
+    assert_int_equal(run(&o, out, &rep, msg), PSEQ_ERR_INVALID_ARGUMENT);
+    o = (pseq_convert_options_t)PSEQ_CONVERT_OPTIONS;
+    o.mapping = 42;
+    assert_int_equal(run(&o, out, &rep, msg), PSEQ_ERR_UNSUPPORTED);
+    /* a file without a volume cannot be resampled along the axis */
+    fixture_t f = FIXTURE_DEFAULTS;
+    const char *novol = fixture_path(dir, "novol.pseq", 2);
+    assert_int_equal(fixture_write(novol, &f), PSEQ_OK);
+    o = (pseq_convert_options_t)PSEQ_CONVERT_OPTIONS;
+    o.spacing_m = 0.01;
+    assert_int_equal(pseq_convert(novol, out, &o, &rep, msg), PSEQ_ERR_NOT_FOUND);
+    assert_non_null(strstr(msg, "no probe volume"));
+    /* an unwritable output: nothing appears, the input is untouched */
+    o = (pseq_convert_options_t)PSEQ_CONVERT_OPTIONS;
+    assert_int_equal(pseq_convert(in_path, "/nonexistent-dir/out.pseq", &o, &rep, msg), PSEQ_ERR_IO);
+    assert_int_equal(pseq_verify(in_path, NULL, NULL, NULL, NULL), PSEQ_OK);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_copy_everything), cmocka_unit_test(test_codecs), cmocka_unit_test(test_lossy_probes),
+        cmocka_unit_test(test_crop),           cmocka_unit_test(test_spacing), cmocka_unit_test(test_refusals),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
