@@ -363,14 +363,18 @@ pseq_result_t pseq_writer_begin(pseq_writer_t *w, const pseq_record_header_t *h)
     w->rec_zstd = codec == PSEQ_CODEC_ZSTD;
     XXH3_64bits_reset(w->hash);
     if (w->rec_zstd) {
+        /* The context may exist already without the stream buffer: small
+         * records are compressed in one call (append_small) and need none. */
         if (!w->zstd) {
             ZSTD_customMem mem = { zstd_alloc, zstd_free, &w->ctx };
             w->zstd = ZSTD_createCCtx_advanced(mem);
+        }
+        if (!w->zout) {
             w->zout_size = ZSTD_CStreamOutSize();
             w->zout = ctx_alloc(&w->ctx, w->zout_size);
-            if (!w->zstd || !w->zout)
-                return fail(w, PSEQ_ERR_OUT_OF_MEMORY, "out of memory for a zstd encoder");
         }
+        if (!w->zstd || !w->zout)
+            return fail(w, PSEQ_ERR_OUT_OF_MEMORY, "out of memory for a zstd encoder");
         ZSTD_CCtx_reset(w->zstd, ZSTD_reset_session_and_parameters);
         int level = h->zstd_level ? h->zstd_level : w->opt.zstd_level;
         size_t e = ZSTD_CCtx_setParameter(w->zstd, ZSTD_c_compressionLevel, level);
