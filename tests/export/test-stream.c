@@ -199,6 +199,31 @@ static void test_stream_checksum(void **state)
     fixture_rmdir(dir);
 }
 
+/* A small record first (compressed in one call) and a large one after it
+ * (streamed): the streaming buffer must exist then too. This hung. */
+static void test_small_then_large(void **state)
+{
+    (void)state;
+    char *dir = fixture_tmpdir();
+    const char *path = fixture_path(dir, "small-large.pseq", 0);
+    static float px[256][512][3];
+    for (size_t i = 0; i < sizeof px / sizeof(float); i++)
+        ((float *)px)[i] = (float)(i % 1013) * 0.5f;
+    pseq_probe_t p = { .frame = 1, .camera = PSEQ_NO_CAMERA, .mapping = PSEQ_MAP_LATLONG, .width = 512, .height = 256,
+                       .channels = 3, .pixel_type = PSEQ_PIXEL_FLOAT, .orientation = { 1, 0, 0, 0 }, .pixels = px };
+    pseq_kv_t kv = { "name", "small" };
+    pseq_writer_options_t o = PSEQ_WRITER_OPTIONS;
+    o.sync = PSEQ_SYNC_NEVER;
+    pseq_writer_t *w = NULL;
+    assert_int_equal(pseq_writer_open(&w, path, NULL, &o), PSEQ_OK);
+    assert_int_equal(pseq_write_session(w, &kv, 1), PSEQ_OK);
+    assert_int_equal(pseq_write_probe(w, &p), PSEQ_OK);
+    assert_int_equal(pseq_writer_finish(w), PSEQ_OK);
+    pseq_writer_close(&w);
+    assert_int_equal(pseq_verify(path, NULL, NULL, NULL, NULL), PSEQ_OK);
+    fixture_rmdir(dir);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -206,6 +231,7 @@ int main(void)
         cmocka_unit_test(test_streamed_volume_wrong_size),
         cmocka_unit_test(test_set_codec),
         cmocka_unit_test(test_stream_checksum),
+        cmocka_unit_test(test_small_then_large),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
