@@ -8,3 +8,37 @@ tests_export_make_fixture_SOURCES = tests/export/make-fixture.c tests/export/fix
 tests_export_make_fixture_CFLAGS = $(TESTCFLAGS)
 tests_export_make_fixture_LDADD = $(TESTLIBS)
 tests_export_make_fixture_LDFLAGS = $(TESTLDFLAGS)
+
+EXPORT_TEST_COMMON = tests/export/fixture.c tests/export/fixture.h
+
+check_PROGRAMS += tests/export/test-stream
+tests_export_test_stream_SOURCES = tests/export/test-stream.c $(EXPORT_TEST_COMMON)
+tests_export_test_stream_CFLAGS = $(TESTCFLAGS)
+tests_export_test_stream_LDADD = $(TESTLIBS)
+tests_export_test_stream_LDFLAGS = $(TESTLDFLAGS)
+TESTS += tests/export/test-stream
+
+check_PROGRAMS += tests/export/test-z-resample
+tests_export_test_z_resample_SOURCES = tests/export/test-z-resample.c
+tests_export_test_z_resample_CFLAGS = $(TESTCFLAGS)
+tests_export_test_z_resample_LDADD = $(EXPORT_TEST_LIBS)
+tests_export_test_z_resample_LDFLAGS = $(TESTLDFLAGS)
+TESTS += tests/export/test-z-resample
+
+check_PROGRAMS += tests/export/test-sh
+tests_export_test_sh_SOURCES = tests/export/test-sh.c
+tests_export_test_sh_CFLAGS = $(TESTCFLAGS)
+tests_export_test_sh_LDADD = $(EXPORT_TEST_LIBS)
+tests_export_test_sh_LDFLAGS = $(TESTLDFLAGS)
+TESTS += tests/export/test-sh
+
+check_PROGRAMS += tests/export/test-convert
+tests_export_test_convert_SOURCES = tests/export/test-convert.c $(EXPORT_TEST_COMMON)
+tests_export_test_convert_CFLAGS = $(TESTCFLAGS)
+tests_export_test_convert_LDADD = $(EXPORT_TEST_LIBS)
+tests_export_test_convert_LDFLAGS = $(TESTLDFLAGS)
+TESTS += tests/export/test-convert
+
+# CLI tests, checked with external tools (OpenEXR, OpenImageIO, OpenVDB).
+TESTS += tests/export/export-exr.sh
+EXTRA_DIST += tests/export/export-exr.sh tests/export/check_exr.py
