@@ -8,6 +8,8 @@
 #   check_exr.py env FILE SUBIMAGE Z TOL     environment() at known directions
 #   check_exr.py pixels FILE SUBIMAGE Z TOL  every pixel at its centre (x+0.5)/W
 #   check_exr.py attrs FILE SUBIMAGE FRAME   envmap, position, orientation, frame, time
+#   check_exr.py disc FILE MAPPING Z RMAX TOL  angular or mirror-ball pixels inside
+#                                              radius RMAX of the disc, by their own formulas
 import math
 import random
 import sys
@@ -83,6 +85,46 @@ def pixels(path, sub, z, tol):
     print("%s: %dx%d pixels within %.6f of the truth" % (path, spec.width, spec.height, worst))
 
 
+def disc_direction(mapping, a, b):
+    """Direction seen at disc position (a, b) (right, up; radius 1)."""
+    r = math.hypot(a, b)
+    if mapping == "angular":
+        # Debevec's light probe gallery: r = acos(D_z) / (pi sqrt(D_x^2 + D_y^2))
+        theta = math.pi * r
+        if r == 0:
+            return (0.0, 0.0, 1.0)
+        return (a / r * math.sin(theta), b / r * math.sin(theta), math.cos(theta))
+    # orthographic mirror ball seen from +z: the camera ray (0, 0, -1)
+    # reflected about the normal (a, b, sqrt(1 - r^2))
+    nz = math.sqrt(max(0.0, 1 - r * r))
+    return (2 * a * nz, 2 * b * nz, 2 * nz * nz - 1)
+
+
+def disc(path, mapping, z, rmax, tol):
+    inp = oiio.ImageInput.open(path)
+    if not inp:
+        fail("%s: cannot open" % path)
+    spec = inp.spec()
+    if spec.getattribute("pseq:mapping") != mapping:
+        fail("%s: pseq:mapping %s, want %s" % (path, spec.getattribute("pseq:mapping"), mapping))
+    if spec.getattribute("textureformat") == "LatLong Environment":
+        fail("%s: a %s image must not claim to be latlong" % (path, mapping))
+    px = inp.read_image("float")
+    worst, n = 0, 0
+    for y in range(spec.height):
+        for x in range(spec.width):
+            a = 2 * (x + 0.5) / spec.width - 1
+            b = 1 - 2 * (y + 0.5) / spec.height
+            if math.hypot(a, b) > rmax:
+                continue
+            want = radiance(rig_to_world(disc_direction(mapping, a, b)), z)
+            worst = max(worst, max(abs(g - w) / w for g, w in zip(px[y, x], want)))
+            n += 1
+    if worst > tol:
+        fail("%s: %s pixels off by %.5f (> %g)" % (path, mapping, worst, tol))
+    print("%s: %d %s pixels within %.5f of the truth" % (path, n, mapping, worst))
+
+
 def attrs(path, sub, frame):
     inp = oiio.ImageInput.open(path)
     if not inp or not inp.seek_subimage(sub, 0):
@@ -123,5 +165,7 @@ if __name__ == "__main__":
         pixels(sys.argv[2], int(sys.argv[3]), float(sys.argv[4]), float(sys.argv[5]))
     elif what == "attrs":
         attrs(sys.argv[2], int(sys.argv[3]), int(sys.argv[4]))
+    elif what == "disc":
+        disc(sys.argv[2], sys.argv[3], float(sys.argv[4]), float(sys.argv[5]), float(sys.argv[6]))
     else:
         fail("unknown check " + what)

@@ -28,6 +28,18 @@ $py "$check" attrs probe.0102.exr 0 102 || fail "attributes"
 $py "$check" pixels probe.0102.exr 0 0.02 0.0005 || fail "pixels"
 $py "$check" env probe.0102.exr 0 0.02 0.02 || fail "environment lookups"
 
+# OpenEXR's own LatLongMap pixel centres (resampled): tighter still
+expect 0 "$PSEQ" export exr f.pseq -o border.exr --frames 102 --sample-border
+$py "$check" env border.exr 0 0.02 0.008 || fail "environment lookups with --sample-border"
+
+# angular (Debevec) and mirror-ball images, checked by their own formulas
+expect 0 "$PSEQ" export exr f.pseq -o angular.exr --frames 101 --mapping angular --size 128x128
+run exrheader angular.exr; grep_out 'pseq:mapping (type string): "angular"'
+grep -q "envmap" out && fail "an angular map must not carry envmap"
+$py "$check" disc angular.exr angular 0.01 0.97 0.005 || fail "angular pixels"
+expect 0 "$PSEQ" export exr f.pseq -o ball.exr --frames 101 --mapping mirror-ball
+$py "$check" disc ball.exr mirror-ball 0.01 0.9 0.005 || fail "mirror-ball pixels"
+
 # one multi-part file, float, another compression
 expect 0 "$PSEQ" export exr f.pseq -o all.exr --multipart --float --compression piz
 run exrinfo all.exr

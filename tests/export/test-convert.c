@@ -15,6 +15,7 @@
 
 #include "fixture.h"
 #include "pseq_convert.h"
+#include "pseq_mapping.h"
 #include "pseq_math.h"
 #include "pseq_pixel.h"
 #include "pseq_records.h"
@@ -297,6 +298,99 @@ static void test_spacing(void **state)
     pseq_reader_close(&r);
 }
 
+/* The mean of the fixture's field over texel (x, y) of a W×H image in
+ * `mapping` (rig frame when `rig`), by an n×n grid of samples weighted by
+ * the mapping's Jacobian: what an area-correct resampler must produce. */
+static void texel_mean(uint32_t mapping, uint32_t w, uint32_t h, uint32_t x, uint32_t y, double z, int rig,
+                       double out[3])
+{
+    const int n = 12;
+    double sum[3] = { 0 }, wsum = 0;
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++) {
+            double u = (x + (i + 0.5) / n) / w, v = (y + (j + 0.5) / n) / h, d[3], wd[3], L[3];
+            if (!pseq_mapping_direction(mapping, u, v, d))
+                continue;
+            double jac = pseq_mapping_jacobian(mapping, u, v);
+            if (rig)
+                pseq_quat_rotate(fixture_orientation, d, wd);
+            else
+                memcpy(wd, d, sizeof wd);
+            fixture_radiance(wd, z, L);
+            for (int c = 0; c < 3; c++)
+                sum[c] += jac * L[c];
+            wsum += jac;
+        }
+    for (int c = 0; c < 3; c++)
+        out[c] = sum[c] / wsum;
+}
+
+/* Worst relative difference of a float image from the texel means. */
+static double resampled_error(uint32_t mapping, uint32_t w, uint32_t h, const float *px, double z, int rig)
+{
+    double worst = 0;
+    for (uint32_t y = 0; y < h; y++)
+        for (uint32_t x = 0; x < w; x++) {
+            double L[3];
+            texel_mean(mapping, w, h, x, y, z, rig, L);
+            for (int c = 0; c < 3; c++)
+                worst = fmax(worst, fabs(px[3 * (y * w + x) + c] - L[c]) / L[c]);
+        }
+    return worst;
+}
+
+/* Angular resampling: a smaller latlong, and the volume as octahedral;
+ * each texel must be the mean of the field over its solid angle. */
+static void test_resample_angular(void **state)
+{
+    (void)state;
+    pseq_convert_options_t o = PSEQ_CONVERT_OPTIONS;
+    o.width = 32;
+    o.height = 16;
+    o.probe_pixel = PSEQ_PIXEL_FLOAT;
+    pseq_convert_report_t rep;
+    char msg[512];
+    const char *out = fixture_path(dir, "small.pseq", 1);
+    assert_int_equal(run(&o, out, &rep, msg), PSEQ_OK);
+    pseq_reader_t *r = NULL;
+    assert_int_equal(pseq_reader_open(&r, out, NULL, 0), PSEQ_OK);
+    size_t i;
+    assert_int_equal(pseq_reader_find(r, PSEQ_KIND_PROBE, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME, 0, &i), PSEQ_OK);
+    pseq_payload_t pl;
+    pseq_probe_t p;
+    assert_int_equal(pseq_reader_load(r, i, &pl), PSEQ_OK);
+    assert_int_equal(pseq_parse_probe(&pl, &p), PSEQ_OK);
+    assert_int_equal(p.width, 32);
+    assert_int_equal(p.height, 16);
+    double err = resampled_error(PSEQ_MAP_LATLONG, 32, 16, p.pixels, p.axis_z, 1);
+    print_message("latlong 64x32 -> 32x16: texel means within %g\n", err);
+    /* The source's own pixels are point samples reconstructed bilinearly,
+     * which near the poles costs about half a percent; point sampling the
+     * destination instead of averaging would be off by 2.7% there. */
+    assert_true(err < 0.01);
+    pseq_payload_release(r, &pl);
+    pseq_reader_close(&r);
+
+    o = (pseq_convert_options_t)PSEQ_CONVERT_OPTIONS;
+    o.mapping = PSEQ_MAP_OCTAHEDRAL;
+    out = fixture_path(dir, "octa.pseq", 1);
+    assert_int_equal(run(&o, out, &rep, msg), PSEQ_OK);
+    assert_int_equal(pseq_reader_open(&r, out, NULL, 0), PSEQ_OK);
+    assert_int_equal(pseq_reader_find(r, PSEQ_KIND_VOLUME, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME, 0, &i), PSEQ_OK);
+    pseq_volume_t v;
+    assert_int_equal(pseq_reader_load(r, i, &pl), PSEQ_OK);
+    assert_int_equal(pseq_parse_volume(&pl, &v), PSEQ_OK);
+    assert_int_equal(v.mapping, PSEQ_MAP_OCTAHEDRAL);
+    assert_int_equal(v.width, 32); /* H×H at the same angular resolution */
+    assert_int_equal(v.height, 32);
+    const float *s = (const float *)v.pixels + 4 * (size_t)32 * 32 * 3; /* slice 4 */
+    err = resampled_error(PSEQ_MAP_OCTAHEDRAL, 32, 32, s, v.entries[4].z, 0);
+    print_message("volume latlong 64x32 -> octahedral 32x32: texel means within %g\n", err);
+    assert_true(err < 0.01);
+    pseq_payload_release(r, &pl);
+    pseq_reader_close(&r);
+}
+
 static void test_refusals(void **state)
 {
     (void)state;
@@ -339,7 +433,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_copy_everything), cmocka_unit_test(test_codecs), cmocka_unit_test(test_lossy_probes),
-        cmocka_unit_test(test_crop),           cmocka_unit_test(test_spacing), cmocka_unit_test(test_refusals),
+        cmocka_unit_test(test_crop),           cmocka_unit_test(test_spacing), cmocka_unit_test(test_resample_angular),
+        cmocka_unit_test(test_refusals),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
