@@ -40,5 +40,6 @@ tests_export_test_convert_LDFLAGS = $(TESTLDFLAGS)
 TESTS += tests/export/test-convert
 
 # CLI tests, checked with external tools (OpenEXR, OpenImageIO, OpenVDB).
-TESTS += tests/export/export-exr.sh
-EXTRA_DIST += tests/export/export-exr.sh tests/export/check_exr.py
+TESTS += tests/export/export-exr.sh tests/export/export-vdb.sh tests/export/convert.sh
+EXTRA_DIST += tests/export/export-exr.sh tests/export/check_exr.py tests/export/export-vdb.sh tests/export/check_vdb.py \
+	tests/export/convert.sh
