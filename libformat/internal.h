@@ -230,6 +230,14 @@ pseq_result_t recover_map(const pseq_context_t *ctx, const uint8_t *map, uint64_
                           const pseq_init_t *init, const pseq_writer_options_t *options, pseq_problem_fn fn,
                           void *user, pseq_recover_report_t *rep);
 
+/* The geometry part (bytes 0..127) of volume and volume-coded records
+ * (§6.8, §6.10), shared by both; decode checks mapping, sizes, pixel type
+ * and viewing. volume_entries_ok checks the axis is a unit vector and z
+ * strictly increasing and finite. */
+void volume_geometry_encode(const pseq_volume_t *v, uint8_t f[128]);
+pseq_result_t volume_geometry_decode(const uint8_t *d, pseq_volume_t *v);
+int volume_entries_ok(const pseq_volume_t *v);
+
 /* Writer internals used by recover and copy. */
 pseq_result_t writer_append_stored(pseq_writer_t *w, const record_header_t *h, const uint8_t *stored);
 /* The open record's payload will be `total` bytes (lets zstd size its window). */

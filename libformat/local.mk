@@ -21,6 +21,7 @@ libpseq_la_SOURCES = \
 	libformat/rec_tracking.c \
 	libformat/rec_probe.c \
 	libformat/rec_gap.c \
+	libformat/rec_volume_coded.c \
 	libformat/rec_any.c \
 	libformat/pixel.c \
 	libformat/geometry.h \

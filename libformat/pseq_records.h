@@ -226,6 +226,36 @@ PSEQ_EXPORT pseq_result_t pseq_write_volume_begin(pseq_writer_t *w, const pseq_v
 PSEQ_EXPORT pseq_result_t pseq_write_volume_end(pseq_writer_t *w, const pseq_volume_t *v);
 PSEQ_EXPORT pseq_result_t pseq_parse_volume(const pseq_payload_t *p, pseq_volume_t *v);
 
+/* ---- volume-coded: a probe volume stored by a transform codec. ----
+ * The slices are coded in blocks of consecutive slices, each block's bytes
+ * decodable alone (spec/format.md §6.10; the codec's bitstream §6.10.1 is
+ * implemented by the converters of libpseq-export). Renderers decode it
+ * into a volume first (pseq convert --volume-codec none). */
+enum { PSEQ_VOLUME_CODEC_WAVELET = 1 /* 3-D CDF 9/7 wavelets, uniform quantization, zstd */ };
+
+typedef struct pseq_volume_block {
+    uint32_t first_slice;  /* the block holds slices first_slice .. first_slice + slice_count − 1 */
+    uint32_t slice_count;
+    uint64_t offset;       /* of its bytes within the record's data */
+    uint64_t size;
+    uint64_t reserved;     /* 0 */
+} pseq_volume_block_t;     /* 32 bytes, the file layout */
+
+typedef struct pseq_volume_coded {
+    pseq_volume_t volume;  /* geometry, axis, sphere view and entries; pixels NULL, and
+                              pixel_type the type the decoded slices are meant to take */
+    uint32_t codec;        /* PSEQ_VOLUME_CODEC_* */
+    uint32_t block_count;
+    const pseq_volume_block_t *blocks; /* [block_count], in slice order, covering every slice once */
+    const uint8_t *data;   /* block i: data + blocks[i].offset, blocks[i].size bytes */
+    uint64_t data_size;
+    double error;          /* relative RMSE of the decoded slices, as the encoder measured it (NaN: unknown) */
+} pseq_volume_coded_t;
+/* Written uncompressed (the blocks are). PSEQ_ERR_INVALID_ARGUMENT for blocks
+ * that do not cover the slices in order or lie outside the data. */
+PSEQ_EXPORT pseq_result_t pseq_write_volume_coded(pseq_writer_t *w, const pseq_volume_coded_t *v);
+PSEQ_EXPORT pseq_result_t pseq_parse_volume_coded(const pseq_payload_t *p, pseq_volume_coded_t *v);
+
 /* ---- gap: frames a recorder did not receive as expected. ---- */
 enum {
     PSEQ_GAP_DROPPED = 1,      /* frame numbers skipped */

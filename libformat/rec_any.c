@@ -11,6 +11,7 @@ static_assert(sizeof(pseq_tracking_sample_t) == 80, "tracking sample is 80 bytes
 static_assert(offsetof(pseq_tracking_sample_t, orientation) == 40, "tracking sample layout");
 static_assert(sizeof(pseq_volume_entry_t) == 72, "volume entry is 72 bytes");
 static_assert(offsetof(pseq_volume_entry_t, orientation) == 40, "volume entry layout");
+static_assert(sizeof(pseq_volume_block_t) == 32, "volume block entry is 32 bytes");
 
 pseq_result_t kv_check(const pseq_payload_t *p, uint32_t max_items);
 
@@ -106,6 +107,12 @@ pseq_result_t typed_check(uint16_t kind, const record_header_t *h, const pseq_pa
         pseq_volume_t v;
         if (!(rc = pseq_parse_volume(p, &v)))
             rc = side_ok(ctx, v.width, v.height);
+        break;
+    }
+    case PSEQ_KIND_VOLUME_CODED: {
+        pseq_volume_coded_t v;
+        if (!(rc = pseq_parse_volume_coded(p, &v)))
+            rc = side_ok(ctx, v.volume.width, v.volume.height);
         break;
     }
     case PSEQ_KIND_GAP: {

@@ -104,20 +104,9 @@ size_t pseq_volume_slice_bytes(const pseq_volume_t *v)
     return pseq_pixel_bytes(v->pixel_type, v->channels, (uint64_t)v->width * v->height);
 }
 
-/* The fixed part of a volume record (§6.8) for `v`, with the places of its
- * two regions; shared by the one-shot and the streaming writer. */
-static pseq_result_t volume_fixed(const pseq_volume_t *v, uint8_t f[VOLUME_FIXED], layout_part_t parts[2])
+void volume_geometry_encode(const pseq_volume_t *v, uint8_t f[128])
 {
-    if (!v || !v->entries || v->count == 0 || v->width == 0 || v->height == 0 || !valid_mapping(v->mapping) ||
-        !valid_pixels(v->pixel_type, v->channels))
-        return PSEQ_ERR_INVALID_ARGUMENT;
-    for (uint32_t k = 1; k < v->count; k++)
-        if (!(v->entries[k].z > v->entries[k - 1].z))
-            return PSEQ_ERR_INVALID_ARGUMENT;
-    parts[0] = (layout_part_t){ v->entries, (uint64_t)v->count * ENTRY_BYTES, 0 };
-    parts[1] = (layout_part_t){ v->pixels, (uint64_t)pseq_volume_slice_bytes(v) * v->count, 0 };
-    layout_place(VOLUME_FIXED, parts, 2, 1);
-    memset(f, 0, VOLUME_FIXED);
+    memset(f, 0, 128);
     wr32(f + 0, VOLUME_FIXED);
     wr32(f + 4, v->mapping);
     wr32(f + 8, v->width);
@@ -136,6 +125,61 @@ static pseq_result_t volume_fixed(const pseq_volume_t *v, uint8_t f[VOLUME_FIXED
     wrf64(f + 104, v->sphere.radius_m);
     wrf64(f + 112, v->sphere.distance_m);
     wrf64(f + 120, v->sphere.rim_exclude);
+}
+
+pseq_result_t volume_geometry_decode(const uint8_t *d, pseq_volume_t *v)
+{
+    memset(v, 0, sizeof *v);
+    v->mapping = rd32(d + 4);
+    v->width = rd32(d + 8);
+    v->height = rd32(d + 12);
+    v->channels = rd32(d + 16);
+    v->pixel_type = rd32(d + 20);
+    v->count = rd32(d + 24);
+    v->sphere.viewing = rd32(d + 28);
+    for (int k = 0; k < 3; k++) {
+        v->axis_origin[k] = rdf64(d + 32 + 8 * k);
+        v->axis_direction[k] = rdf64(d + 56 + 8 * k);
+    }
+    v->sphere.center_px[0] = rdf64(d + 80);
+    v->sphere.center_px[1] = rdf64(d + 88);
+    v->sphere.radius_px = rdf64(d + 96);
+    v->sphere.radius_m = rdf64(d + 104);
+    v->sphere.distance_m = rdf64(d + 112);
+    v->sphere.rim_exclude = rdf64(d + 120);
+    if (v->count == 0 || v->width == 0 || v->height == 0 || !valid_mapping(v->mapping) ||
+        !valid_pixels(v->pixel_type, v->channels) || v->sphere.viewing > PSEQ_VIEW_PERSPECTIVE)
+        return PSEQ_ERR_CORRUPT;
+    return PSEQ_OK;
+}
+
+int volume_entries_ok(const pseq_volume_t *v)
+{
+    double len = sqrt(v->axis_direction[0] * v->axis_direction[0] + v->axis_direction[1] * v->axis_direction[1] +
+                      v->axis_direction[2] * v->axis_direction[2]);
+    if (!(fabs(len - 1) < 1e-6))
+        return 0;
+    for (uint32_t k = 0; k < v->count; k++)
+        if (!isfinite(v->entries[k].z) || (k > 0 && !(v->entries[k].z > v->entries[k - 1].z)))
+            return 0;
+    return 1;
+}
+
+/* The fixed part of a volume record (§6.8) for `v`, with the places of its
+ * two regions; shared by the one-shot and the streaming writer. */
+static pseq_result_t volume_fixed(const pseq_volume_t *v, uint8_t f[VOLUME_FIXED], layout_part_t parts[2])
+{
+    if (!v || !v->entries || v->count == 0 || v->width == 0 || v->height == 0 || !valid_mapping(v->mapping) ||
+        !valid_pixels(v->pixel_type, v->channels))
+        return PSEQ_ERR_INVALID_ARGUMENT;
+    for (uint32_t k = 1; k < v->count; k++)
+        if (!(v->entries[k].z > v->entries[k - 1].z))
+            return PSEQ_ERR_INVALID_ARGUMENT;
+    parts[0] = (layout_part_t){ v->entries, (uint64_t)v->count * ENTRY_BYTES, 0 };
+    parts[1] = (layout_part_t){ v->pixels, (uint64_t)pseq_volume_slice_bytes(v) * v->count, 0 };
+    layout_place(VOLUME_FIXED, parts, 2, 1);
+    memset(f, 0, VOLUME_FIXED);
+    volume_geometry_encode(v, f);
     wr64(f + 128, parts[0].offset);
     wr64(f + 136, parts[1].offset);
     wr64(f + 144, parts[1].size);
@@ -209,28 +253,9 @@ pseq_result_t pseq_parse_volume(const pseq_payload_t *p, pseq_volume_t *v)
     if (rc)
         return rc;
     const uint8_t *d = p->data;
-    memset(v, 0, sizeof *v);
-    v->mapping = rd32(d + 4);
-    v->width = rd32(d + 8);
-    v->height = rd32(d + 12);
-    v->channels = rd32(d + 16);
-    v->pixel_type = rd32(d + 20);
-    v->count = rd32(d + 24);
-    v->sphere.viewing = rd32(d + 28);
-    for (int k = 0; k < 3; k++) {
-        v->axis_origin[k] = rdf64(d + 32 + 8 * k);
-        v->axis_direction[k] = rdf64(d + 56 + 8 * k);
-    }
-    v->sphere.center_px[0] = rdf64(d + 80);
-    v->sphere.center_px[1] = rdf64(d + 88);
-    v->sphere.radius_px = rdf64(d + 96);
-    v->sphere.radius_m = rdf64(d + 104);
-    v->sphere.distance_m = rdf64(d + 112);
-    v->sphere.rim_exclude = rdf64(d + 120);
+    if ((rc = volume_geometry_decode(d, v)))
+        return rc;
     uint64_t e_off = rd64(d + 128), px_off = rd64(d + 136), px_len = rd64(d + 144);
-    if (v->count == 0 || v->width == 0 || v->height == 0 || !valid_mapping(v->mapping) ||
-        !valid_pixels(v->pixel_type, v->channels) || v->sphere.viewing > PSEQ_VIEW_PERSPECTIVE)
-        return PSEQ_ERR_CORRUPT;
     uint64_t pixels = (uint64_t)v->width * v->height;
     if (pixels > p->size || v->count > p->size / ENTRY_BYTES)
         return PSEQ_ERR_CORRUPT;
@@ -241,12 +266,5 @@ pseq_result_t pseq_parse_volume(const pseq_payload_t *p, pseq_volume_t *v)
         return PSEQ_ERR_CORRUPT;
     v->entries = (const pseq_volume_entry_t *)(const void *)(d + e_off);
     v->pixels = d + px_off;
-    double len = sqrt(v->axis_direction[0] * v->axis_direction[0] + v->axis_direction[1] * v->axis_direction[1] +
-                      v->axis_direction[2] * v->axis_direction[2]);
-    if (!(fabs(len - 1) < 1e-6))
-        return PSEQ_ERR_CORRUPT;
-    for (uint32_t k = 0; k < v->count; k++)
-        if (!isfinite(v->entries[k].z) || (k > 0 && !(v->entries[k].z > v->entries[k - 1].z)))
-            return PSEQ_ERR_CORRUPT;
-    return PSEQ_OK;
+    return volume_entries_ok(v) ? PSEQ_OK : PSEQ_ERR_CORRUPT;
 }
