@@ -224,6 +224,70 @@ static void test_small_then_large(void **state)
     fixture_rmdir(dir);
 }
 
+/* volume-coded records (§6.10): round trip, verify, and block tables that
+ * do not cover the slices are refused by writer and parser alike. */
+static void test_volume_coded_record(void **state)
+{
+    (void)state;
+    char *dir = fixture_tmpdir();
+    const char *path = fixture_path(dir, "coded.pseq", 0);
+    pseq_volume_entry_t e[K];
+    entries(e);
+    uint8_t data[300];
+    for (int i = 0; i < 300; i++)
+        data[i] = (uint8_t)i;
+    pseq_volume_block_t b[2] = { { 0, 3, 0, 100, 0 }, { 3, 2, 100, 200, 0 } };
+    pseq_volume_coded_t c = { .codec = PSEQ_VOLUME_CODEC_WAVELET, .block_count = 2, .blocks = b, .data = data,
+                              .data_size = 300, .error = 0.004 };
+    volume_desc(&c.volume, e, NULL);
+    pseq_writer_options_t o = PSEQ_WRITER_OPTIONS;
+    o.sync = PSEQ_SYNC_NEVER;
+    pseq_writer_t *w = NULL;
+    assert_int_equal(pseq_writer_open(&w, path, NULL, &o), PSEQ_OK);
+    assert_int_equal(pseq_write_volume_coded(w, &c), PSEQ_OK);
+    b[1].first_slice = 2; /* overlaps block 0 */
+    assert_int_equal(pseq_write_volume_coded(w, &c), PSEQ_ERR_INVALID_ARGUMENT);
+    b[1].first_slice = 3;
+    b[1].slice_count = 1; /* leaves slice 4 out */
+    assert_int_equal(pseq_write_volume_coded(w, &c), PSEQ_ERR_INVALID_ARGUMENT);
+    b[1].slice_count = 2;
+    b[1].size = 201; /* past the data */
+    assert_int_equal(pseq_write_volume_coded(w, &c), PSEQ_ERR_INVALID_ARGUMENT);
+    b[1].size = 200;
+    assert_int_equal(pseq_writer_finish(w), PSEQ_OK);
+    pseq_writer_close(&w);
+    assert_int_equal(pseq_verify(path, NULL, NULL, NULL, NULL), PSEQ_OK);
+    assert_string_equal(pseq_kind_name(PSEQ_KIND_VOLUME_CODED), "volume-coded");
+
+    pseq_reader_t *r = NULL;
+    assert_int_equal(pseq_reader_open(&r, path, NULL, 0), PSEQ_OK);
+    size_t i;
+    assert_int_equal(pseq_reader_find(r, PSEQ_KIND_VOLUME_CODED, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME, 0, &i), PSEQ_OK);
+    pseq_payload_t p;
+    pseq_volume_coded_t got;
+    assert_int_equal(pseq_reader_load(r, i, &p), PSEQ_OK);
+    assert_int_equal(pseq_parse_volume_coded(&p, &got), PSEQ_OK);
+    assert_int_equal(got.volume.count, K);
+    assert_int_equal(got.volume.width, W);
+    assert_int_equal(got.block_count, 2);
+    assert_int_equal(got.blocks[1].first_slice, 3);
+    assert_int_equal(got.data_size, 300);
+    assert_memory_equal(got.data, data, 300);
+    assert_true(got.error == 0.004);
+    assert_true(got.volume.entries[4].z == e[4].z);
+    /* A damaged block table is corrupt. */
+    uint8_t *copy = malloc(p.size + 64);
+    uint8_t *aligned = copy + (64 - (uintptr_t)copy % 64) % 64;
+    memcpy(aligned, p.data, p.size);
+    pseq_payload_t bad = { aligned, p.size, NULL };
+    ((pseq_volume_block_t *)(void *)(aligned + ((const uint8_t *)got.blocks - (const uint8_t *)p.data)))[1].slice_count = 9;
+    assert_int_equal(pseq_parse_volume_coded(&bad, &got), PSEQ_ERR_CORRUPT);
+    free(copy);
+    pseq_payload_release(r, &p);
+    pseq_reader_close(&r);
+    fixture_rmdir(dir);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -232,6 +296,7 @@ int main(void)
         cmocka_unit_test(test_set_codec),
         cmocka_unit_test(test_stream_checksum),
         cmocka_unit_test(test_small_then_large),
+        cmocka_unit_test(test_volume_coded_record),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
