@@ -138,6 +138,7 @@ static pseq_result_t convert_record(conv_t *c, size_t i)
     case PSEQ_KIND_PROBE:
         return conv_probe(c, i);
     case PSEQ_KIND_VOLUME:
+    case PSEQ_KIND_VOLUME_CODED:
         return conv_volume(c, i);
     case PSEQ_KIND_RAW_FRAME:
     case PSEQ_KIND_EXPOSURE_STACK:
@@ -182,6 +183,16 @@ void pseq_convert_describe(const pseq_convert_options_t *o, char *out, size_t si
         ADD(" frames=%lld:%lld", (long long)o->frame_first, (long long)o->frame_last);
     if (isfinite(o->z_first_m) || isfinite(o->z_last_m))
         ADD(" z=%.9g:%.9g", o->z_first_m, o->z_last_m);
+    if (o->volume_codec != PSEQ_CONVERT_KEEP_CODEC)
+        ADD(" volume-codec=%s", o->volume_codec == PSEQ_VOLUME_CODEC_WAVELET ? "wavelet" : "none");
+    if (o->codec_step > 0)
+        ADD(" codec-step=%.9g", o->codec_step);
+    else if (o->codec_error > 0)
+        ADD(" codec-error=%.9g", o->codec_error);
+    if (o->codec_block)
+        ADD(" codec-block=%u", o->codec_block);
+    if (o->adaptive_error > 0)
+        ADD(" adaptive=%.9g", o->adaptive_error);
 #undef ADD
     if (n >= size && size > 0)
         out[size - 1] = 0;
@@ -233,6 +244,14 @@ static pseq_result_t check_options(conv_t *c)
         return conv_fail(c, PSEQ_ERR_INVALID_ARGUMENT, "spacing %g is not a positive length", o->spacing_m);
     if (o->frame_first > o->frame_last || !(o->z_first_m <= o->z_last_m))
         return conv_fail(c, PSEQ_ERR_INVALID_ARGUMENT, "the crop range is empty");
+    if (o->volume_codec != PSEQ_CONVERT_KEEP_CODEC && o->volume_codec != PSEQ_CODEC_NONE &&
+        o->volume_codec != PSEQ_VOLUME_CODEC_WAVELET)
+        return conv_fail(c, PSEQ_ERR_INVALID_ARGUMENT, "unknown volume codec %d", o->volume_codec);
+    if (!(o->codec_error >= 0 && o->codec_error < 1) || !(o->codec_step >= 0) || !isfinite(o->codec_step) ||
+        o->codec_block > 4096 || !(o->adaptive_error >= 0 && o->adaptive_error < 1))
+        return conv_fail(c, PSEQ_ERR_INVALID_ARGUMENT, "codec error, step, block or adaptive tolerance out of range");
+    if (o->adaptive_error > 0 && o->spacing_m > 0)
+        return conv_fail(c, PSEQ_ERR_INVALID_ARGUMENT, "choose a spacing or an adaptive reduction, not both");
     return PSEQ_OK;
 }
 
@@ -264,8 +283,12 @@ pseq_result_t pseq_convert(const char *in, const char *out, const pseq_convert_o
     c.rep.records_in = n;
     c.rep.bytes_in = pseq_reader_file_size(c.r);
     size_t spare;
-    if (o->spacing_m > 0 && pseq_reader_find(c.r, PSEQ_KIND_VOLUME, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME, 0, &spare)) {
-        rc = conv_fail(&c, PSEQ_ERR_NOT_FOUND, "%s: holds no probe volume to resample along the axis", in);
+    int needs_volume = o->spacing_m > 0 || o->adaptive_error > 0 || o->volume_codec != PSEQ_CONVERT_KEEP_CODEC ||
+                       o->codec_error > 0 || o->codec_step > 0;
+    if (needs_volume && pseq_reader_find(c.r, PSEQ_KIND_VOLUME, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME, 0, &spare) &&
+        pseq_reader_find(c.r, PSEQ_KIND_VOLUME_CODED, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME, 0, &spare)) {
+        rc = conv_fail(&c, PSEQ_ERR_NOT_FOUND, "%s: holds no probe volume (%s works on volumes)", in,
+                       o->spacing_m > 0 ? "--spacing" : o->adaptive_error > 0 ? "--adaptive" : "--volume-codec");
         pseq_reader_close(&c.r);
         return rc;
     }
@@ -278,7 +301,9 @@ pseq_result_t pseq_convert(const char *in, const char *out, const pseq_convert_o
         conv_fail(&c, rc, "%s", pseq_writer_message(c.w));
     } else {
         uint64_t had = pseq_reader_count_matching(c.r, PSEQ_KIND_PROBE, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME);
+        c.progress_total = n;
         for (size_t i = 0; i < n && !rc; i++) {
+            c.progress_done = i;
             rc = convert_record(&c, i);
             pseq_reader_drop_pages(c.r, i);
             if (o->progress)

@@ -15,6 +15,7 @@ typedef struct conv {
     pseq_convert_report_t rep;
     char *message;      /* 512 bytes */
     const char *in_path, *out_path;
+    uint64_t progress_done, progress_total; /* records, for long steps inside one */
 } conv_t;
 
 /* Set the message (prefixed by nothing: callers name the file) and return code. */

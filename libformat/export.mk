@@ -17,6 +17,8 @@ libpseq_export_la_SOURCES = \
 	libformat/z_resample.c \
 	libformat/volume_slices.h \
 	libformat/volume_slices.c \
+	libformat/volume_adaptive.h \
+	libformat/volume_adaptive.c \
 	libformat/pseq_convert.h \
 	libformat/convert_internal.h \
 	libformat/convert.c \
@@ -27,9 +29,11 @@ libpseq_export_la_SOURCES = \
 	libformat/pseq_lighting.h \
 	libformat/lighting_volume.c \
 	libformat/export_vdb.c \
+	libformat/pseq_codec.h \
+	libformat/wavelet_codec.c \
 	libformat/pseq_vdb.h \
 	libformat/vdb_writer.cc
-libpseq_export_la_CFLAGS = $(AM_CFLAGS) $(OPENEXR_CFLAGS)
+libpseq_export_la_CFLAGS = $(AM_CFLAGS) $(OPENEXR_CFLAGS) $(ZSTD_CFLAGS)
 libpseq_export_la_CXXFLAGS = $(AM_CXXFLAGS) $(IMATH_CFLAGS) $(TBB_CFLAGS)
-libpseq_export_la_LIBADD = $(OPENEXR_CORE_LIBS) $(OPENVDB_LIBS) $(PTHREAD_LIBS) -lm
+libpseq_export_la_LIBADD = $(OPENEXR_CORE_LIBS) $(OPENVDB_LIBS) $(ZSTD_LIBS) $(PTHREAD_LIBS) -lm
 

@@ -38,10 +38,20 @@ typedef struct pseq_convert_options {
     const char *command;     /* the command line, for the provenance record; may be NULL */
     pseq_progress_fn progress;
     void *progress_user;
+    /* Volumes stored by a transform codec (volume-coded records, spec/format.md §6.10). */
+    int volume_codec;        /* PSEQ_CONVERT_KEEP_CODEC: coded volumes stay coded, plain ones plain;
+                                PSEQ_CODEC_NONE: coded volumes decoded into plain ones;
+                                PSEQ_VOLUME_CODEC_WAVELET: volumes coded */
+    double codec_error;      /* coding: relative RMSE target of each block (0: 0.01, or the
+                                input's recorded error when re-coding) */
+    double codec_step;       /* coding: a fixed quantization step instead (radiance units) */
+    uint32_t codec_block;    /* coding: slices per block (0: 16) */
+    double adaptive_error;   /* > 0: drop volume slices that interpolation reproduces within
+                                this relative RMSE (volume_adaptive.h) */
 } pseq_convert_options_t;
 #define PSEQ_CONVERT_OPTIONS                                                                                    \
     { sizeof(pseq_convert_options_t), PSEQ_CONVERT_KEEP_CODEC, 0, 0, 0, 0, 0, 0, 0, INT64_MIN, INT64_MAX,      \
-      -INFINITY, INFINITY, 0, NULL, NULL, NULL }
+      -INFINITY, INFINITY, 0, NULL, NULL, NULL, PSEQ_CONVERT_KEEP_CODEC, 0, 0, 0, 0 }
 
 typedef struct pseq_convert_report {
     uint64_t records_in, records_out;
@@ -51,6 +61,8 @@ typedef struct pseq_convert_report {
     uint64_t probes_out, slices_in, slices_out;
     uint64_t bytes_in, bytes_out;
     uint64_t pixel_bytes;     /* pixel bytes read (probes and slices), for throughput */
+    uint64_t volume_bytes;    /* stored bytes of the volume written (plain or coded) */
+    double volume_error;      /* coding or adaptive: the largest relative error measured */
 } pseq_convert_report_t;
 
 /* Convert `in` into `out` (which appears only when complete; never the same

@@ -11,7 +11,11 @@
 #define SLICE_CACHE 4
 
 typedef struct slice_cache {
-    const pseq_volume_t *volume;
+    const pseq_volume_t *volume;       /* geometry and, for plain volumes, the pixels */
+    const pseq_volume_coded_t *coded;  /* or the coded source: one decoded block is kept */
+    float *block;                      /* decoded slices of block `block_index` */
+    uint32_t block_index;
+    int block_held;
     uint32_t index[SLICE_CACHE];
     float *values[SLICE_CACHE];
     int used[SLICE_CACHE];
@@ -20,6 +24,8 @@ typedef struct slice_cache {
 
 /* Start a cache over `v` (nothing is allocated yet). */
 void slice_cache_init(slice_cache_t *c, const pseq_volume_t *v);
+/* The same over a volume-coded record (wavelet blocks, pseq_codec.h). */
+void slice_cache_init_coded(slice_cache_t *c, const pseq_volume_coded_t *v);
 void slice_cache_free(slice_cache_t *c);
 
 /* Source slice j as floats [height][width][channels], borrowed from the cache. */

@@ -1,7 +1,7 @@
 # tests/export.mk: tests of export and conversion (libpseq-export, pseq
 # export, pseq convert). The fixture writer builds containers whose content
 # is known in closed form (tests/export/fixture.h).
-EXPORT_TEST_LIBS = libpseq-export.la $(OPENEXR_CORE_LIBS) $(OPENVDB_LIBS) $(TESTLIBS) $(PTHREAD_LIBS)
+EXPORT_TEST_LIBS = libpseq-export.la $(OPENEXR_CORE_LIBS) $(OPENVDB_LIBS) $(ZSTD_LIBS) $(TESTLIBS) $(PTHREAD_LIBS)
 
 check_PROGRAMS += tests/export/make-fixture
 tests_export_make_fixture_SOURCES = tests/export/make-fixture.c tests/export/fixture.c tests/export/fixture.h
@@ -43,3 +43,10 @@ TESTS += tests/export/test-convert
 TESTS += tests/export/export-exr.sh tests/export/export-vdb.sh tests/export/convert.sh
 EXTRA_DIST += tests/export/export-exr.sh tests/export/check_exr.py tests/export/export-vdb.sh tests/export/check_vdb.py \
 	tests/export/convert.sh
+
+check_PROGRAMS += tests/export/test-codec
+tests_export_test_codec_SOURCES = tests/export/test-codec.c
+tests_export_test_codec_CFLAGS = $(TESTCFLAGS)
+tests_export_test_codec_LDADD = $(EXPORT_TEST_LIBS)
+tests_export_test_codec_LDFLAGS = $(TESTLDFLAGS)
+TESTS += tests/export/test-codec

@@ -30,6 +30,14 @@ static const char usage[] =
     "  --level N            zstd level 1..22 (default 3)\n"
     "  --probe-pixel T      store probes as half, float, rgb9e5 or rgbe (lossy but 4 bytes)\n"
     "  --volume-pixel T     store volume slices as half or float\n"
+    "  --volume-codec C     wavelet: store the volume by a transform codec across the sequence\n"
+    "                       (a volume-coded record, many times smaller, not mappable);\n"
+    "                       none: decode such a volume back into a mappable one\n"
+    "  --codec-error E      wavelet: relative RMSE allowed in each block of slices (default 0.01)\n"
+    "  --codec-step S       wavelet: a fixed quantization step (radiance units) instead\n"
+    "  --codec-block N      wavelet: slices per independently decodable block (default 16)\n"
+    "  --adaptive E         keep only the volume slices needed for lookups between them to stay\n"
+    "                       within relative RMSE E of the full volume\n"
     "  -f, --force          replace OUT if it exists\n"
     "  -q, --quiet          no summary\n";
 
@@ -109,6 +117,28 @@ int cmd_convert(int argc, char **argv)
             if (a[2] == 'v' && t != PSEQ_PIXEL_HALF && t != PSEQ_PIXEL_FLOAT)
                 return cli_usage_error("volume slices are half or float (renderers map them), not %s", v);
             *(a[2] == 'v' ? &o.volume_pixel : &o.probe_pixel) = t;
+        } else if (strcmp(a, "--volume-codec") == 0) {
+            if (!(v = value(argc, argv, &i)))
+                return CLI_USAGE;
+            if (strcmp(v, "wavelet") == 0)
+                o.volume_codec = PSEQ_VOLUME_CODEC_WAVELET;
+            else if (strcmp(v, "none") == 0)
+                o.volume_codec = PSEQ_CODEC_NONE;
+            else
+                return cli_usage_error("unknown volume codec '%s' (wavelet or none)", v);
+        } else if (strcmp(a, "--codec-error") == 0) {
+            if (!(v = value(argc, argv, &i)) || cli_parse_double(v, a, 1e-9, 0.5, &o.codec_error))
+                return CLI_USAGE;
+        } else if (strcmp(a, "--codec-step") == 0) {
+            if (!(v = value(argc, argv, &i)) || cli_parse_double(v, a, 1e-12, 1e12, &o.codec_step))
+                return CLI_USAGE;
+        } else if (strcmp(a, "--codec-block") == 0) {
+            if (!(v = value(argc, argv, &i)) || cli_parse_int(v, a, 1, 4096, &n))
+                return CLI_USAGE;
+            o.codec_block = (uint32_t)n;
+        } else if (strcmp(a, "--adaptive") == 0) {
+            if (!(v = value(argc, argv, &i)) || cli_parse_double(v, a, 1e-9, 0.5, &o.adaptive_error))
+                return CLI_USAGE;
         } else if (strcmp(a, "-f") == 0 || strcmp(a, "--force") == 0) {
             o.flags |= PSEQ_WRITE_OVERWRITE;
         } else if (strcmp(a, "-q") == 0 || strcmp(a, "--quiet") == 0) {
@@ -129,6 +159,12 @@ int cmd_convert(int argc, char **argv)
         o.codec = PSEQ_CODEC_ZSTD;
     if (o.zstd_level && o.codec == PSEQ_CODEC_NONE)
         return cli_usage_error("--level goes with --codec zstd");
+    if ((o.codec_error > 0 || o.codec_step > 0 || o.codec_block) && o.volume_codec == PSEQ_CONVERT_KEEP_CODEC)
+        o.volume_codec = PSEQ_VOLUME_CODEC_WAVELET;
+    if ((o.codec_error > 0 || o.codec_step > 0 || o.codec_block) && o.volume_codec == PSEQ_CODEC_NONE)
+        return cli_usage_error("--codec-error, --codec-step and --codec-block go with --volume-codec wavelet");
+    if (o.adaptive_error > 0 && o.spacing_m > 0)
+        return cli_usage_error("choose --spacing or --adaptive, not both");
     char *command = join(argc, argv);
     o.command = command;
     o.progress = cmd_export_progress;
@@ -142,10 +178,17 @@ int cmd_convert(int argc, char **argv)
         cli_error("%s", message);
         return rc == PSEQ_ERR_INVALID_ARGUMENT ? CLI_USAGE : CLI_FAILED;
     }
-    if (!quiet)
+    if (!quiet) {
         printf("%s: %llu records (%llu copied, %llu rewritten, %llu dropped), %llu -> %llu bytes\n", out,
                (unsigned long long)rep.records_out, (unsigned long long)rep.copied,
                (unsigned long long)rep.rewritten, (unsigned long long)rep.dropped,
                (unsigned long long)rep.bytes_in, (unsigned long long)rep.bytes_out);
+        if (rep.slices_in)
+            printf("volume: %llu slices -> %llu, %llu bytes stored%s", (unsigned long long)rep.slices_in,
+                   (unsigned long long)rep.slices_out, (unsigned long long)rep.volume_bytes,
+                   rep.volume_error > 0 ? "" : "\n");
+        if (rep.slices_in && rep.volume_error > 0)
+            printf(", relative error %.3g\n", rep.volume_error);
+    }
     return CLI_OK;
 }

@@ -45,7 +45,8 @@ expect 0 "$PSEQ" convert f.pseq small.pseq -f -q
 expect 1 "$PSEQ" convert f.pseq /nonexistent-dir/x.pseq; grep_err "/nonexistent-dir/x.pseq"
 [ "$(wc -l < err)" -eq 1 ] || fail "unwritable output: more than one line"
 "$fixture" novol.pseq --probes 2 || exit 99
-expect 1 "$PSEQ" convert novol.pseq x.pseq --spacing 0.01; expect_stderr_line "pseq convert: novol.pseq: holds no probe volume to resample along the axis"
+expect 1 "$PSEQ" convert novol.pseq x.pseq --spacing 0.01; expect_stderr_line "pseq convert: novol.pseq: holds no probe volume (--spacing works on volumes)"
+expect 1 "$PSEQ" convert novol.pseq x.pseq --volume-codec wavelet; expect_stderr_line "pseq convert: novol.pseq: holds no probe volume (--volume-codec works on volumes)"
 expect 1 "$PSEQ" convert missing.pseq x.pseq; expect_stderr_line "pseq convert: missing.pseq: No such file or directory"
 expect 2 "$PSEQ" convert f.pseq; grep_err "convert needs IN and OUT"
 expect 0 "$PSEQ" convert --help; grep_out "usage: pseq convert"

@@ -391,6 +391,175 @@ static void test_resample_angular(void **state)
     pseq_reader_close(&r);
 }
 
+/* All float slices of the first volume (plain or coded, decoded by a
+ * convert into `scratch`), and its entries. */
+static float *volume_values(const char *path, const char *scratch, uint32_t *count, uint32_t *w, uint32_t *h,
+                            pseq_volume_entry_t **entries)
+{
+    pseq_convert_options_t o = PSEQ_CONVERT_OPTIONS;
+    o.volume_codec = PSEQ_CODEC_NONE;
+    o.volume_pixel = PSEQ_PIXEL_FLOAT;
+    o.flags = PSEQ_WRITE_OVERWRITE;
+    pseq_convert_report_t rep;
+    char msg[512];
+    assert_int_equal(pseq_convert(path, scratch, &o, &rep, msg), PSEQ_OK);
+    pseq_reader_t *r = NULL;
+    size_t i;
+    pseq_payload_t p;
+    pseq_volume_t v;
+    assert_int_equal(pseq_reader_open(&r, scratch, NULL, 0), PSEQ_OK);
+    assert_int_equal(pseq_reader_find(r, PSEQ_KIND_VOLUME, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME, 0, &i), PSEQ_OK);
+    assert_int_equal(pseq_reader_load(r, i, &p), PSEQ_OK);
+    assert_int_equal(pseq_parse_volume(&p, &v), PSEQ_OK);
+    size_t n = (size_t)v.count * v.width * v.height * 3;
+    float *out = malloc(n * sizeof(float));
+    memcpy(out, v.pixels, n * sizeof(float));
+    *entries = malloc(v.count * sizeof **entries);
+    memcpy(*entries, v.entries, v.count * sizeof **entries);
+    *count = v.count;
+    *w = v.width;
+    *h = v.height;
+    pseq_payload_release(r, &p);
+    pseq_reader_close(&r);
+    return out;
+}
+
+static double rel_rmse(const float *a, const float *b, size_t n)
+{
+    double e = 0, s = 0;
+    for (size_t i = 0; i < n; i++) {
+        e += ((double)a[i] - b[i]) * ((double)a[i] - b[i]);
+        s += (double)b[i] * b[i];
+    }
+    return sqrt(e / s);
+}
+
+/* The wavelet codec through convert: smaller, within the error asked for,
+ * decodable back into a mappable volume, and re-codable. */
+static void test_volume_codec(void **state)
+{
+    (void)state;
+    const char *coded = fixture_path(dir, "coded.pseq", 1), *back = fixture_path(dir, "back.pseq", 2);
+    uint32_t k0, w0, h0, k1, w1, h1;
+    pseq_volume_entry_t *e0, *e1;
+    float *orig = volume_values(in_path, back, &k0, &w0, &h0, &e0);
+    const double targets[] = { 0.001, 0.01 };
+    for (int t = 0; t < 2; t++) {
+        pseq_convert_options_t o = PSEQ_CONVERT_OPTIONS;
+        o.volume_codec = PSEQ_VOLUME_CODEC_WAVELET;
+        o.codec_error = targets[t];
+        o.codec_block = 4; /* three blocks: 4 + 4 + 1 slices */
+        pseq_convert_report_t rep;
+        char msg[512];
+        assert_int_equal(run(&o, coded, &rep, msg), PSEQ_OK);
+        assert_true(rep.volume_error <= targets[t] * 1.0001);
+        uint64_t plain = (uint64_t)k0 * w0 * h0 * 3 * 4;
+        print_message("codec error %g: %llu bytes, %.1fx float32\n", targets[t], (unsigned long long)rep.volume_bytes,
+                      (double)plain / rep.volume_bytes);
+        assert_true(rep.volume_bytes * 4 < plain);
+        assert_int_equal(pseq_verify(coded, NULL, NULL, NULL, NULL), PSEQ_OK);
+        pseq_reader_t *r = NULL;
+        size_t i;
+        assert_int_equal(pseq_reader_open(&r, coded, NULL, 0), PSEQ_OK);
+        assert_int_equal(pseq_reader_find(r, PSEQ_KIND_VOLUME_CODED, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME, 0, &i), PSEQ_OK);
+        assert_int_not_equal(pseq_reader_find(r, PSEQ_KIND_VOLUME, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME, 0, &i), PSEQ_OK);
+        pseq_reader_close(&r);
+        float *dec = volume_values(coded, back, &k1, &w1, &h1, &e1);
+        assert_int_equal(k1, k0);
+        double err = rel_rmse(dec, orig, (size_t)k0 * w0 * h0 * 3);
+        assert_true(err <= targets[t] * 1.0001);
+        assert_true(err > targets[t] * 0.2);
+        for (uint32_t k = 0; k < k0; k++)
+            assert_true(e1[k].z == e0[k].z && e1[k].frame == e0[k].frame);
+        free(dec);
+        free(e1);
+    }
+    /* A coded volume cropped while staying coded. */
+    pseq_convert_options_t o = PSEQ_CONVERT_OPTIONS;
+    o.frame_first = 103;
+    pseq_convert_report_t rep;
+    char msg[512];
+    const char *cropped = fixture_path(dir, "coded-crop.pseq", 3);
+    assert_int_equal(pseq_convert(coded, cropped, &o, &rep, msg), PSEQ_OK);
+    assert_int_equal(rep.slices_out, 6);
+    float *dec = volume_values(cropped, back, &k1, &w1, &h1, &e1);
+    assert_int_equal(k1, 6);
+    assert_int_equal(e1[0].frame, 103);
+    assert_true(rel_rmse(dec, orig + (size_t)3 * w0 * h0 * 3, (size_t)6 * w0 * h0 * 3) < 0.02);
+    free(dec);
+    free(e1);
+    free(orig);
+    free(e0);
+}
+
+/* Dropping slices: every dropped one is reproduced by interpolation within
+ * the tolerance; the fixture is linear in z, so all but the ends go. */
+static void test_adaptive(void **state)
+{
+    (void)state;
+    pseq_convert_options_t o = PSEQ_CONVERT_OPTIONS;
+    o.adaptive_error = 0.001;
+    pseq_convert_report_t rep;
+    char msg[512];
+    const char *out = fixture_path(dir, "adaptive.pseq", 1);
+    assert_int_equal(run(&o, out, &rep, msg), PSEQ_OK);
+    assert_int_equal(rep.slices_out, 2);
+    assert_true(rep.volume_error < 1e-6);
+    /* A volume that is not linear in z keeps what it needs, and no more:
+     * slice k is f(d)·(1 + sin 3z_k). */
+    const uint32_t K = 40, W = 16, H = 8;
+    static float px[40][8][16][3];
+    pseq_volume_entry_t e[40];
+    for (uint32_t k = 0; k < K; k++) {
+        memset(&e[k], 0, sizeof e[k]);
+        e[k].z = 0.05 * k;
+        e[k].frame = k;
+        e[k].orientation[0] = 1;
+        for (uint32_t y = 0; y < H; y++)
+            for (uint32_t x = 0; x < W; x++)
+                for (int c = 0; c < 3; c++)
+                    px[k][y][x][c] = (float)((1 + 0.1 * x + 0.2 * c + 0.05 * y) * (1.5 + sin(3 * e[k].z)));
+    }
+    pseq_volume_t v = { .mapping = PSEQ_MAP_LATLONG, .width = W, .height = H, .channels = 3,
+                        .pixel_type = PSEQ_PIXEL_FLOAT, .count = K, .axis_direction = { 1, 0, 0 }, .entries = e,
+                        .pixels = px };
+    const char *curved = fixture_path(dir, "curved.pseq", 2);
+    pseq_writer_options_t wo = PSEQ_WRITER_OPTIONS;
+    wo.flags = PSEQ_WRITE_OVERWRITE;
+    wo.sync = PSEQ_SYNC_NEVER;
+    pseq_writer_t *w = NULL;
+    assert_int_equal(pseq_writer_open(&w, curved, NULL, &wo), PSEQ_OK);
+    assert_int_equal(pseq_write_volume(w, &v, PSEQ_CODEC_NONE), PSEQ_OK);
+    assert_int_equal(pseq_writer_finish(w), PSEQ_OK);
+    pseq_writer_close(&w);
+    o.adaptive_error = 0.01;
+    o.flags = PSEQ_WRITE_OVERWRITE;
+    assert_int_equal(pseq_convert(curved, out, &o, &rep, msg), PSEQ_OK);
+    print_message("adaptive 1%%: %llu of %u slices kept, worst dropped slice %.4f\n",
+                  (unsigned long long)rep.slices_out, K, rep.volume_error);
+    assert_true(rep.slices_out > 2 && rep.slices_out < 2 * K / 3); /* lerp error 9 sin(3z) L²/8 allows L ≈ 2 spacings */
+    assert_true(rep.volume_error <= 0.01);
+    /* Check the promise directly: each original slice from the kept ones around it. */
+    uint32_t kc, kw, kh;
+    pseq_volume_entry_t *ke;
+    float *kv = volume_values(out, fixture_path(dir, "kept.pseq", 3), &kc, &kw, &kh, &ke);
+    size_t slice = (size_t)W * H * 3;
+    uint32_t a = 0;
+    for (uint32_t k = 0; k < K; k++) {
+        while (a + 1 < kc && ke[a + 1].z <= e[k].z)
+            a++;
+        uint32_t b = a + 1 < kc ? a + 1 : a;
+        double t = b == a ? 0 : (e[k].z - ke[a].z) / (ke[b].z - ke[a].z);
+        float lerp[8 * 16 * 3];
+        for (size_t q = 0; q < slice; q++)
+            lerp[q] = (float)((1 - t) * kv[a * slice + q] + t * kv[b * slice + q]);
+        /* uniform weights stand in for solid angles: 1.3 for the difference */
+        assert_true(rel_rmse(lerp, &px[k][0][0][0], slice) <= 0.01 * 1.3);
+    }
+    free(kv);
+    free(ke);
+}
+
 static void test_refusals(void **state)
 {
     (void)state;
@@ -422,7 +591,17 @@ static void test_refusals(void **state)
     o = (pseq_convert_options_t)PSEQ_CONVERT_OPTIONS;
     o.spacing_m = 0.01;
     assert_int_equal(pseq_convert(novol, out, &o, &rep, msg), PSEQ_ERR_NOT_FOUND);
-    assert_non_null(strstr(msg, "no probe volume"));
+    assert_non_null(strstr(msg, "holds no probe volume (--spacing works on volumes)"));
+    o.spacing_m = 0;
+    o.adaptive_error = 0.01;
+    assert_int_equal(pseq_convert(novol, out, &o, &rep, msg), PSEQ_ERR_NOT_FOUND);
+    o.adaptive_error = 0;
+    o.volume_codec = PSEQ_VOLUME_CODEC_WAVELET;
+    assert_int_equal(pseq_convert(novol, out, &o, &rep, msg), PSEQ_ERR_NOT_FOUND);
+    o = (pseq_convert_options_t)PSEQ_CONVERT_OPTIONS;
+    o.adaptive_error = 0.01;
+    o.spacing_m = 0.01;
+    assert_int_equal(run(&o, out, &rep, msg), PSEQ_ERR_INVALID_ARGUMENT);
     /* an unwritable output: nothing appears, the input is untouched */
     o = (pseq_convert_options_t)PSEQ_CONVERT_OPTIONS;
     assert_int_equal(pseq_convert(in_path, "/nonexistent-dir/out.pseq", &o, &rep, msg), PSEQ_ERR_IO);
@@ -434,6 +613,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_copy_everything), cmocka_unit_test(test_codecs), cmocka_unit_test(test_lossy_probes),
         cmocka_unit_test(test_crop),           cmocka_unit_test(test_spacing), cmocka_unit_test(test_resample_angular),
+        cmocka_unit_test(test_volume_codec),   cmocka_unit_test(test_adaptive),
         cmocka_unit_test(test_refusals),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
