@@ -240,6 +240,11 @@ int volume_entries_ok(const pseq_volume_t *v);
 
 /* Writer internals used by recover and copy. */
 pseq_result_t writer_append_stored(pseq_writer_t *w, const record_header_t *h, const uint8_t *stored);
+/* The same, handing the stored bytes over `piece` bytes at a time (0: at
+ * once) and calling done(user, piece) after each (PSEQ_OPEN_STREAM copies). */
+pseq_result_t writer_append_stored_pieces(pseq_writer_t *w, const record_header_t *h, const uint8_t *stored,
+                                          size_t piece, void (*done)(void *user, const uint8_t *p, size_t n),
+                                          void *user);
 /* The open record's payload will be `total` bytes (lets zstd size its window). */
 void writer_pledge(pseq_writer_t *w, uint64_t total);
 /* Payload bytes put into the open record so far. */

@@ -226,8 +226,9 @@ typedef struct pseq_reader pseq_reader_t;
 #define PSEQ_OPEN_SCAN 0x1u       /* no usable index: walk the records instead */
 #define PSEQ_OPEN_NO_VERIFY 0x2u  /* skip payload checksums in pseq_reader_read/load */
 #define PSEQ_OPEN_STREAM 0x4u     /* the caller streams through the file: checksums of large
-                                     mapped payloads are computed piecewise, each piece's pages
-                                     leaving the resident set afterwards (pseq_reader_drop_pages) */
+                                     mapped payloads are computed, and pseq_writer_copy copies
+                                     them, piecewise, each piece's pages leaving the resident set
+                                     afterwards (pseq_reader_drop_pages) */
 
 /* Open a container. Opening reads the header, the footer and the index; it
  * does not touch records. The file is mapped read-only. */
@@ -288,9 +289,10 @@ PSEQ_EXPORT void pseq_payload_release(pseq_reader_t *r, pseq_payload_t *p);
 
 /* Let record i's mapped pages leave this process's resident memory: they
  * stay in the kernel's page cache and are mapped in again on the next
- * access, so every pointer into the record stays valid. For tools that
- * stream through files larger than memory; pages the record shares with
- * its neighbours are kept. A no-op for readers over memory. */
+ * access, so every pointer into the file stays valid. For tools that
+ * stream through files larger than memory; the pages the record shares with
+ * its neighbours go too (they come back when used). A no-op for readers
+ * over memory. */
 PSEQ_EXPORT pseq_result_t pseq_reader_drop_pages(pseq_reader_t *r, size_t i);
 
 /* Verify record i's stored checksum (and that it decodes). */

@@ -372,7 +372,12 @@ static pseq_result_t drop_range(const pseq_reader_t *r, const uint8_t *p, uint64
         return PSEQ_OK;
     uint64_t page = (uint64_t)sysconf(_SC_PAGESIZE);
     uint64_t from = (uint64_t)(p - r->map), to = from + n;
-    uint64_t start = (from + page - 1) / page * page, end = to / page * page;
+    /* Whole pages, the ones shared with neighbouring records too: they come
+     * back on their next access, and keeping them would leave a page per
+     * record behind in a stream of small records. */
+    uint64_t start = from / page * page, end = (to + page - 1) / page * page;
+    uint64_t limit = (r->size + page - 1) / page * page;
+    end = end < limit ? end : limit;
     /* A read-only shared mapping has no dirty pages, so MADV_DONTNEED only
      * unmaps them from this process (posix_madvise's variant is a no-op on Linux). */
     if (end > start && madvise((void *)(uintptr_t)(r->map + start), (size_t)(end - start), MADV_DONTNEED) != 0)
@@ -380,7 +385,8 @@ static pseq_result_t drop_range(const pseq_reader_t *r, const uint8_t *p, uint64
     return PSEQ_OK;
 }
 
-#define STREAM_PIECE (16u << 20)
+#define STREAM_PIECE (4u << 20)
+#define DROP_BEHIND (2u << 20) /* a huge page's worth */
 
 /* payload_hash (§3) in pieces, letting each piece's pages go (PSEQ_OPEN_STREAM). */
 static uint64_t streamed_payload_hash(const pseq_reader_t *r, const uint8_t *payload, uint64_t stored)
@@ -515,7 +521,11 @@ pseq_result_t pseq_reader_drop_pages(pseq_reader_t *r, size_t i)
     if (i >= r->count)
         return fail(r, PSEQ_ERR_NOT_FOUND, "record %zu: the file has %zu", i, r->count);
     const pseq_record_info_t *e = &r->records[i];
-    if (drop_range(r, r->map + e->offset, RECORD_HEADER_SIZE + pad64(e->stored_size)))
+    /* From some way before the record too: faulting a page in maps its
+     * neighbours (fault-around, large folios), those behind it included,
+     * which a stream would otherwise leave resident record after record. */
+    uint64_t behind = e->offset < DROP_BEHIND ? e->offset : DROP_BEHIND;
+    if (drop_range(r, r->map + e->offset - behind, behind + RECORD_HEADER_SIZE + pad64(e->stored_size)))
         return fail(r, PSEQ_ERR_IO, "madvise: %s", strerror(errno));
     return PSEQ_OK;
 }
@@ -533,6 +543,11 @@ pseq_result_t pseq_reader_check(pseq_reader_t *r, size_t i)
     return rc;
 }
 
+static void dropped_after_copy(void *user, const uint8_t *p, size_t n)
+{
+    drop_range(user, p, n);
+}
+
 pseq_result_t pseq_writer_copy(pseq_writer_t *w, pseq_reader_t *r, size_t i)
 {
     if (!w || !r)
@@ -546,6 +561,9 @@ pseq_result_t pseq_writer_copy(pseq_writer_t *w, pseq_reader_t *r, size_t i)
         .time_us = e->time_us, .stored_size = e->stored_size, .raw_size = e->raw_size,
         .payload_hash = e->payload_hash,
     };
+    if ((r->flags & PSEQ_OPEN_STREAM) && e->stored_size > STREAM_PIECE)
+        return writer_append_stored_pieces(w, &h, r->map + e->offset + RECORD_HEADER_SIZE, STREAM_PIECE,
+                                           dropped_after_copy, r);
     return writer_append_stored(w, &h, r->map + e->offset + RECORD_HEADER_SIZE);
 }
 

@@ -608,6 +608,13 @@ uint64_t writer_open_size(const pseq_writer_t *w)
 /* Append a record whose stored bytes are already encoded (copy, recover). */
 pseq_result_t writer_append_stored(pseq_writer_t *w, const record_header_t *h, const uint8_t *stored)
 {
+    return writer_append_stored_pieces(w, h, stored, 0, NULL, NULL);
+}
+
+pseq_result_t writer_append_stored_pieces(pseq_writer_t *w, const record_header_t *h, const uint8_t *stored,
+                                          size_t piece, void (*done)(void *user, const uint8_t *p, size_t n),
+                                          void *user)
+{
     pseq_result_t rc = check_usable(w);
     if (rc)
         return rc;
@@ -622,8 +629,18 @@ pseq_result_t writer_append_stored(pseq_writer_t *w, const record_header_t *h, c
         .camera = h->camera, .frame = h->frame, .time_us = h->time_us,
         .stored_size = h->stored_size, .raw_size = h->raw_size, .payload_hash = h->payload_hash,
     };
-    if ((rc = emit(w, hdr, sizeof hdr)) || (rc = emit(w, stored, (size_t)pad64(h->stored_size))))
+    if ((rc = emit(w, hdr, sizeof hdr)))
         return rc;
+    size_t total = (size_t)pad64(h->stored_size);
+    if (!piece)
+        piece = total ? total : 1;
+    for (size_t at = 0; at < total; at += piece) {
+        size_t n = total - at < piece ? total - at : piece;
+        if ((rc = emit(w, stored + at, n)))
+            return rc;
+        if (done)
+            done(user, stored + at, n);
+    }
     if ((rc = index_push(w, &info)))
         return rc;
     return maybe_auto_flush(w);
