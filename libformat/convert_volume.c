@@ -19,7 +19,7 @@
 #include "z_resample.h"
 
 #define MAX_SLICES (1u << 22)         /* most output slices a plan may make */
-#define DROP_EVERY ((size_t)64 << 20) /* let consumed pages go after this many source bytes */
+#define DROP_EVERY ((size_t)4 << 20) /* let consumed pages go after this many source bytes */
 #define DEFAULT_BLOCK 16
 
 struct job {

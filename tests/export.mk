@@ -50,3 +50,19 @@ tests_export_test_codec_CFLAGS = $(TESTCFLAGS)
 tests_export_test_codec_LDADD = $(EXPORT_TEST_LIBS)
 tests_export_test_codec_LDFLAGS = $(TESTLDFLAGS)
 TESTS += tests/export/test-codec
+
+# Benchmarks (make bench): EXR export against oiiotool, convert's streaming
+# throughput against a plain copy, convert's peak memory against length.
+EXPORT_BENCH_COMMON = tests/export/bench_util.c tests/export/bench_util.h $(EXPORT_TEST_COMMON)
+BENCHMARKS += tests/bench/bench-export-exr
+EXTRA_PROGRAMS += tests/bench/bench-export-exr
+tests_bench_bench_export_exr_SOURCES = tests/bench/bench-export-exr.c $(EXPORT_BENCH_COMMON)
+tests_bench_bench_export_exr_CFLAGS = $(AM_CFLAGS)
+tests_bench_bench_export_exr_LDADD = libpseq.la -lm
+tests_bench_bench_export_exr_LDFLAGS = $(AM_LDFLAGS) -static
+BENCHMARKS += tests/bench/bench-convert
+EXTRA_PROGRAMS += tests/bench/bench-convert
+tests_bench_bench_convert_SOURCES = tests/bench/bench-convert.c $(EXPORT_BENCH_COMMON)
+tests_bench_bench_convert_CFLAGS = $(AM_CFLAGS)
+tests_bench_bench_convert_LDADD = libpseq.la -lm
+tests_bench_bench_convert_LDFLAGS = $(AM_LDFLAGS) -static

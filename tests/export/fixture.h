@@ -9,6 +9,7 @@
 #include <stdint.h>
 
 #include "pseq.h"
+#include "pseq_records.h"
 
 typedef struct fixture {
     uint32_t probes;       /* K probes (frames first_frame.., z = k·spacing) */
