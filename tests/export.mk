@@ -42,10 +42,10 @@ TESTS += tests/export/test-convert
 # CLI tests, checked with external tools (OpenEXR, OpenImageIO, OpenVDB).
 TESTS += tests/export/export-exr.sh tests/export/export-vdb.sh tests/export/convert.sh
 EXTRA_DIST += tests/export/export-exr.sh tests/export/check_exr.py tests/export/export-vdb.sh tests/export/check_vdb.py \
-	tests/export/convert.sh
+	tests/export/convert.sh tests/export/fixture.py
 
 check_PROGRAMS += tests/export/test-codec
-tests_export_test_codec_SOURCES = tests/export/test-codec.c
+tests_export_test_codec_SOURCES = tests/export/test-codec.c $(EXPORT_TEST_COMMON)
 tests_export_test_codec_CFLAGS = $(TESTCFLAGS)
 tests_export_test_codec_LDADD = $(EXPORT_TEST_LIBS)
 tests_export_test_codec_LDFLAGS = $(TESTLDFLAGS)

@@ -41,15 +41,6 @@ static const char usage[] =
     "  -f, --force          replace OUT if it exists\n"
     "  -q, --quiet          no summary\n";
 
-static const char *value(int argc, char **argv, int *i)
-{
-    if (*i + 1 >= argc) {
-        cli_usage_error("%s needs a value", argv[*i]);
-        return NULL;
-    }
-    return argv[++*i];
-}
-
 /* The command line, for the provenance record. */
 static char *join(int argc, char **argv)
 {
@@ -79,24 +70,24 @@ int cmd_convert(int argc, char **argv)
             fputs(usage, stdout);
             return CLI_OK;
         } else if (strcmp(a, "--size") == 0) {
-            if (!(v = value(argc, argv, &i)) || size_parse(v, a, &o.width, &o.height))
+            if (!(v = option_value(argc, argv, &i)) || size_parse(v, a, &o.width, &o.height))
                 return CLI_USAGE;
         } else if (strcmp(a, "--mapping") == 0) {
-            if (!(v = value(argc, argv, &i)))
+            if (!(v = option_value(argc, argv, &i)))
                 return CLI_USAGE;
             if (pseq_mapping_from_name(v, &o.mapping))
                 return cli_usage_error("unknown mapping '%s' (latlong, octahedral, angular, mirror-ball)", v);
         } else if (strcmp(a, "--spacing") == 0) {
-            if (!(v = value(argc, argv, &i)) || cli_parse_double(v, a, 1e-9, 1e6, &o.spacing_m))
+            if (!(v = option_value(argc, argv, &i)) || cli_parse_double(v, a, 1e-9, 1e6, &o.spacing_m))
                 return CLI_USAGE;
         } else if (strcmp(a, "--frames") == 0) {
-            if (!(v = value(argc, argv, &i)) || range_parse_frames(v, a, &o.frame_first, &o.frame_last))
+            if (!(v = option_value(argc, argv, &i)) || range_parse_frames(v, a, &o.frame_first, &o.frame_last))
                 return CLI_USAGE;
         } else if (strcmp(a, "--z") == 0) {
-            if (!(v = value(argc, argv, &i)) || range_parse_metres(v, a, &o.z_first_m, &o.z_last_m))
+            if (!(v = option_value(argc, argv, &i)) || range_parse_metres(v, a, &o.z_first_m, &o.z_last_m))
                 return CLI_USAGE;
         } else if (strcmp(a, "--codec") == 0) {
-            if (!(v = value(argc, argv, &i)))
+            if (!(v = option_value(argc, argv, &i)))
                 return CLI_USAGE;
             if (strcmp(v, "zstd") == 0)
                 o.codec = PSEQ_CODEC_ZSTD;
@@ -105,12 +96,12 @@ int cmd_convert(int argc, char **argv)
             else
                 return cli_usage_error("unknown codec '%s' (zstd or none)", v);
         } else if (strcmp(a, "--level") == 0) {
-            if (!(v = value(argc, argv, &i)) || cli_parse_int(v, a, 1, 22, &n))
+            if (!(v = option_value(argc, argv, &i)) || cli_parse_int(v, a, 1, 22, &n))
                 return CLI_USAGE;
             o.zstd_level = (int)n;
         } else if (strcmp(a, "--probe-pixel") == 0 || strcmp(a, "--volume-pixel") == 0) {
             uint32_t t;
-            if (!(v = value(argc, argv, &i)))
+            if (!(v = option_value(argc, argv, &i)))
                 return CLI_USAGE;
             if (pseq_pixel_type_from_name(v, &t))
                 return cli_usage_error("unknown pixel type '%s' (half, float, rgb9e5, rgbe)", v);
@@ -118,7 +109,7 @@ int cmd_convert(int argc, char **argv)
                 return cli_usage_error("volume slices are half or float (renderers map them), not %s", v);
             *(a[2] == 'v' ? &o.volume_pixel : &o.probe_pixel) = t;
         } else if (strcmp(a, "--volume-codec") == 0) {
-            if (!(v = value(argc, argv, &i)))
+            if (!(v = option_value(argc, argv, &i)))
                 return CLI_USAGE;
             if (strcmp(v, "wavelet") == 0)
                 o.volume_codec = PSEQ_VOLUME_CODEC_WAVELET;
@@ -127,17 +118,17 @@ int cmd_convert(int argc, char **argv)
             else
                 return cli_usage_error("unknown volume codec '%s' (wavelet or none)", v);
         } else if (strcmp(a, "--codec-error") == 0) {
-            if (!(v = value(argc, argv, &i)) || cli_parse_double(v, a, 1e-9, 0.5, &o.codec_error))
+            if (!(v = option_value(argc, argv, &i)) || cli_parse_double(v, a, 1e-9, 0.5, &o.codec_error))
                 return CLI_USAGE;
         } else if (strcmp(a, "--codec-step") == 0) {
-            if (!(v = value(argc, argv, &i)) || cli_parse_double(v, a, 1e-12, 1e12, &o.codec_step))
+            if (!(v = option_value(argc, argv, &i)) || cli_parse_double(v, a, 1e-12, 1e12, &o.codec_step))
                 return CLI_USAGE;
         } else if (strcmp(a, "--codec-block") == 0) {
-            if (!(v = value(argc, argv, &i)) || cli_parse_int(v, a, 1, 4096, &n))
+            if (!(v = option_value(argc, argv, &i)) || cli_parse_int(v, a, 1, 4096, &n))
                 return CLI_USAGE;
             o.codec_block = (uint32_t)n;
         } else if (strcmp(a, "--adaptive") == 0) {
-            if (!(v = value(argc, argv, &i)) || cli_parse_double(v, a, 1e-9, 0.5, &o.adaptive_error))
+            if (!(v = option_value(argc, argv, &i)) || cli_parse_double(v, a, 1e-9, 0.5, &o.adaptive_error))
                 return CLI_USAGE;
         } else if (strcmp(a, "-f") == 0 || strcmp(a, "--force") == 0) {
             o.flags |= PSEQ_WRITE_OVERWRITE;

@@ -39,16 +39,6 @@ static const char usage[] =
     "      --threads N       threads compressing each image (default: one per core)\n"
     "  -f, --force           replace existing files\n";
 
-/* Value of an option that takes one. */
-static const char *value(int argc, char **argv, int *i)
-{
-    if (*i + 1 >= argc) {
-        cli_usage_error("%s needs a value", argv[*i]);
-        return NULL;
-    }
-    return argv[++*i];
-}
-
 int cmd_export_exr(int argc, char **argv)
 {
     const char *path = NULL;
@@ -61,18 +51,18 @@ int cmd_export_exr(int argc, char **argv)
             fputs(usage, stdout);
             return CLI_OK;
         } else if (strcmp(a, "-o") == 0 || strcmp(a, "--output") == 0) {
-            if (!(o.output = value(argc, argv, &i)))
+            if (!(o.output = option_value(argc, argv, &i)))
                 return CLI_USAGE;
         } else if (strcmp(a, "--multipart") == 0) {
             o.multipart = 1;
         } else if (strcmp(a, "--frames") == 0) {
-            if (!(v = value(argc, argv, &i)) || range_parse_frames(v, a, &sel.frame_first, &sel.frame_last))
+            if (!(v = option_value(argc, argv, &i)) || range_parse_frames(v, a, &sel.frame_first, &sel.frame_last))
                 return CLI_USAGE;
         } else if (strcmp(a, "--z") == 0) {
-            if (!(v = value(argc, argv, &i)) || range_parse_metres(v, a, &sel.z_first_m, &sel.z_last_m))
+            if (!(v = option_value(argc, argv, &i)) || range_parse_metres(v, a, &sel.z_first_m, &sel.z_last_m))
                 return CLI_USAGE;
         } else if (strcmp(a, "--camera") == 0) {
-            if (!(v = value(argc, argv, &i)))
+            if (!(v = option_value(argc, argv, &i)))
                 return CLI_USAGE;
             if (strcmp(v, "rgb") == 0)
                 sel.camera = PSEQ_NO_CAMERA;
@@ -85,12 +75,12 @@ int cmd_export_exr(int argc, char **argv)
         } else if (strcmp(a, "--volume") == 0) {
             sel.from_volume = 1;
         } else if (strcmp(a, "--mapping") == 0) {
-            if (!(v = value(argc, argv, &i)))
+            if (!(v = option_value(argc, argv, &i)))
                 return CLI_USAGE;
             if (pseq_mapping_from_name(v, &o.mapping))
                 return cli_usage_error("unknown mapping '%s' (latlong, angular, mirror-ball, octahedral)", v);
         } else if (strcmp(a, "--size") == 0) {
-            if (!(v = value(argc, argv, &i)) || size_parse(v, a, &o.width, &o.height))
+            if (!(v = option_value(argc, argv, &i)) || size_parse(v, a, &o.width, &o.height))
                 return CLI_USAGE;
         } else if (strcmp(a, "--sample-border") == 0) {
             o.sample_border = 1;
@@ -99,18 +89,18 @@ int cmd_export_exr(int argc, char **argv)
         } else if (strcmp(a, "--half") == 0) {
             o.exr.pixel_type = PSEQ_PIXEL_HALF;
         } else if (strcmp(a, "--compression") == 0) {
-            if (!(v = value(argc, argv, &i)))
+            if (!(v = option_value(argc, argv, &i)))
                 return CLI_USAGE;
             if (pseq_exr_compression_from_name(v, &o.exr.compression))
                 return cli_usage_error("unknown compression '%s' (none, rle, zips, zip, piz, pxr24, b44, b44a, "
                                        "dwaa, dwab)",
                                        v);
         } else if (strcmp(a, "--zip-level") == 0) {
-            if (!(v = value(argc, argv, &i)) || cli_parse_int(v, a, 1, 9, &n))
+            if (!(v = option_value(argc, argv, &i)) || cli_parse_int(v, a, 1, 9, &n))
                 return CLI_USAGE;
             o.exr.zip_level = (int)n;
         } else if (strcmp(a, "--threads") == 0) {
-            if (!(v = value(argc, argv, &i)) || cli_parse_int(v, a, 1, 64, &n))
+            if (!(v = option_value(argc, argv, &i)) || cli_parse_int(v, a, 1, 64, &n))
                 return CLI_USAGE;
             o.exr.threads = (uint32_t)n;
         } else if (strcmp(a, "-f") == 0 || strcmp(a, "--force") == 0) {
@@ -131,12 +121,9 @@ int cmd_export_exr(int argc, char **argv)
         return cli_usage_error("--size needs both width and height");
 
     pseq_reader_t *r = NULL;
-    pseq_result_t rc = pseq_reader_open(&r, path, NULL, 0);
-    if (rc) {
-        int status = cli_fail(path, rc, pseq_reader_message(r));
-        pseq_reader_close(&r);
-        return status;
-    }
+    if (open_input(path, 0, &r) != CLI_OK)
+        return CLI_FAILED;
+    pseq_result_t rc;
     char message[512], comments[1024];
     pseq_probe_list_t list;
     int status = CLI_OK;

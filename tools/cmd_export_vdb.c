@@ -36,15 +36,6 @@ static const char usage[] =
     "      --half            store values as half floats\n"
     "  -f, --force           replace OUTPUT if it exists\n";
 
-static const char *value(int argc, char **argv, int *i)
-{
-    if (*i + 1 >= argc) {
-        cli_usage_error("%s needs a value", argv[*i]);
-        return NULL;
-    }
-    return argv[++*i];
-}
-
 int cmd_export_vdb(int argc, char **argv)
 {
     const char *path = NULL;
@@ -57,33 +48,33 @@ int cmd_export_vdb(int argc, char **argv)
             fputs(usage, stdout);
             return CLI_OK;
         } else if (strcmp(a, "-o") == 0 || strcmp(a, "--output") == 0) {
-            if (!(o.output = value(argc, argv, &i)))
+            if (!(o.output = option_value(argc, argv, &i)))
                 return CLI_USAGE;
         } else if (strcmp(a, "--lighting") == 0) {
             o.lighting = 1;
         } else if (strcmp(a, "--spacing") == 0) {
-            if (!(v = value(argc, argv, &i)) || cli_parse_double(v, a, 1e-9, 1e6, &o.spacing_m))
+            if (!(v = option_value(argc, argv, &i)) || cli_parse_double(v, a, 1e-9, 1e6, &o.spacing_m))
                 return CLI_USAGE;
         } else if (strcmp(a, "--frames") == 0) {
-            if (!(v = value(argc, argv, &i)) || range_parse_frames(v, a, &o.frame_first, &o.frame_last))
+            if (!(v = option_value(argc, argv, &i)) || range_parse_frames(v, a, &o.frame_first, &o.frame_last))
                 return CLI_USAGE;
             cropped = 1;
         } else if (strcmp(a, "--z") == 0) {
-            if (!(v = value(argc, argv, &i)) || range_parse_metres(v, a, &o.z_first_m, &o.z_last_m))
+            if (!(v = option_value(argc, argv, &i)) || range_parse_metres(v, a, &o.z_first_m, &o.z_last_m))
                 return CLI_USAGE;
             cropped = 1;
         } else if (strcmp(a, "--voxel") == 0) {
-            if (!(v = value(argc, argv, &i)) || cli_parse_double(v, a, 1e-6, 1e6, &o.lighting_options.voxel_m))
+            if (!(v = option_value(argc, argv, &i)) || cli_parse_double(v, a, 1e-6, 1e6, &o.lighting_options.voxel_m))
                 return CLI_USAGE;
         } else if (strcmp(a, "--radius") == 0) {
-            if (!(v = value(argc, argv, &i)) || cli_parse_double(v, a, 1e-6, 1e6, &o.lighting_options.radius_m))
+            if (!(v = option_value(argc, argv, &i)) || cli_parse_double(v, a, 1e-6, 1e6, &o.lighting_options.radius_m))
                 return CLI_USAGE;
         } else if (strcmp(a, "--directions") == 0) {
-            if (!(v = value(argc, argv, &i)) ||
+            if (!(v = option_value(argc, argv, &i)) ||
                 size_parse(v, a, &o.lighting_options.directions_w, &o.lighting_options.directions_h))
                 return CLI_USAGE;
         } else if (strcmp(a, "--threads") == 0) {
-            if (!(v = value(argc, argv, &i)) || cli_parse_int(v, a, 1, 64, &n))
+            if (!(v = option_value(argc, argv, &i)) || cli_parse_int(v, a, 1, 64, &n))
                 return CLI_USAGE;
             o.lighting_options.threads = (uint32_t)n;
         } else if (strcmp(a, "--half") == 0) {
@@ -106,12 +97,9 @@ int cmd_export_vdb(int argc, char **argv)
         return cli_usage_error("--frames, --z and --spacing are for the probe volume, not --lighting");
 
     pseq_reader_t *r = NULL;
-    pseq_result_t rc = pseq_reader_open(&r, path, NULL, 0);
-    if (rc) {
-        int status = cli_fail(path, rc, pseq_reader_message(r));
-        pseq_reader_close(&r);
-        return status;
-    }
+    if (open_input(path, 0, &r) != CLI_OK)
+        return CLI_FAILED;
+    pseq_result_t rc;
     char message[512];
     export_lookup_t *lookup = NULL;
     if (o.lighting) {

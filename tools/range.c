@@ -24,21 +24,54 @@ static int split(const char *text, char *a, char *b, size_t n)
     return 0;
 }
 
-int range_parse_frames(const char *text, const char *option, int64_t *first, int64_t *last)
+/* Both ends of "A:B" through `end`, each bounded by [lo, hi] of its kind. */
+static int parse_range(const char *text, const char *option, const char *what,
+                       int (*end)(const char *text, const char *option, void *out), void *first, void *last,
+                       int (*less)(const void *a, const void *b))
 {
     char a[64], b[64];
-    long long lo = INT64_MIN, hi = INT64_MAX;
     if (split(text, a, b, sizeof a) != 0 || (!*a && !*b)) {
-        cli_error("%s: '%s' is not a range of frames (A:B, A:, :B or A)", option, text);
+        cli_error("%s: '%s' is not a range of %s (A:B, A:, :B or A)", option, text, what);
         return -1;
     }
-    if ((*a && cli_parse_int(a, option, INT64_MIN + 2, INT64_MAX, &lo)) ||
-        (*b && cli_parse_int(b, option, INT64_MIN + 2, INT64_MAX, &hi)))
+    if ((*a && end(a, option, first)) || (*b && end(b, option, last)))
         return -1;
-    if (lo > hi) {
+    if (less(last, first)) {
         cli_error("%s: the range %s is empty", option, text);
         return -1;
     }
+    return 0;
+}
+
+static int frame_end(const char *text, const char *option, void *out)
+{
+    long long v;
+    if (cli_parse_int(text, option, INT64_MIN + 2, INT64_MAX, &v))
+        return -1;
+    *(int64_t *)out = v;
+    return 0;
+}
+
+static int frame_less(const void *a, const void *b)
+{
+    return *(const int64_t *)a < *(const int64_t *)b;
+}
+
+static int metre_end(const char *text, const char *option, void *out)
+{
+    return cli_parse_double(text, option, -1e12, 1e12, out);
+}
+
+static int metre_less(const void *a, const void *b)
+{
+    return *(const double *)a < *(const double *)b;
+}
+
+int range_parse_frames(const char *text, const char *option, int64_t *first, int64_t *last)
+{
+    int64_t lo = INT64_MIN, hi = INT64_MAX;
+    if (parse_range(text, option, "frames", frame_end, &lo, &hi, frame_less))
+        return -1;
     *first = lo;
     *last = hi;
     return 0;
@@ -46,18 +79,9 @@ int range_parse_frames(const char *text, const char *option, int64_t *first, int
 
 int range_parse_metres(const char *text, const char *option, double *first, double *last)
 {
-    char a[64], b[64];
     double lo = -INFINITY, hi = INFINITY;
-    if (split(text, a, b, sizeof a) != 0 || (!*a && !*b)) {
-        cli_error("%s: '%s' is not a range of metres (A:B, A:, :B or A)", option, text);
+    if (parse_range(text, option, "metres", metre_end, &lo, &hi, metre_less))
         return -1;
-    }
-    if ((*a && cli_parse_double(a, option, -1e12, 1e12, &lo)) || (*b && cli_parse_double(b, option, -1e12, 1e12, &hi)))
-        return -1;
-    if (lo > hi) {
-        cli_error("%s: the range %s is empty", option, text);
-        return -1;
-    }
     *first = lo;
     *last = hi;
     return 0;
@@ -80,4 +104,23 @@ int size_parse(const char *text, const char *option, uint32_t *width, uint32_t *
     *width = (uint32_t)wv;
     *height = (uint32_t)hv;
     return 0;
+}
+
+const char *option_value(int argc, char **argv, int *i)
+{
+    if (*i + 1 >= argc) {
+        cli_usage_error("%s needs a value", argv[*i]);
+        return NULL;
+    }
+    return argv[++*i];
+}
+
+int open_input(const char *path, uint32_t flags, pseq_reader_t **r)
+{
+    pseq_result_t rc = pseq_reader_open(r, path, NULL, flags);
+    if (!rc)
+        return CLI_OK;
+    int status = cli_fail(path, rc, pseq_reader_message(*r));
+    pseq_reader_close(r);
+    return status;
 }

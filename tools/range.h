@@ -1,14 +1,25 @@
-/* range.h — the option values that `pseq export` and `pseq convert` share:
- * closed ranges "A:B" (either end may be left out: "A:", ":B"; "A" alone is
- * A:A) of frames or of metres along the axis, and image sizes "WxH". Each
- * returns 0, or -1 after a one-line error naming the option. */
+/* range.h — what the option parsers of `pseq export` and `pseq convert`
+ * share: closed ranges "A:B" (either end may be left out: "A:", ":B"; "A"
+ * alone is A:A) of frames or of metres along the axis, image sizes "WxH",
+ * an option's value, and opening the input. The parsers return 0, or -1
+ * after a one-line error naming the option. */
 #ifndef PSEQ_RANGE_H
 #define PSEQ_RANGE_H
 
 #include <stdint.h>
 
+#include "pseq.h"
+
 int range_parse_frames(const char *text, const char *option, int64_t *first, int64_t *last);
 int range_parse_metres(const char *text, const char *option, double *first, double *last);
 int size_parse(const char *text, const char *option, uint32_t *width, uint32_t *height);
+
+/* The value of option argv[*i], advancing *i; NULL after a usage error when
+ * it has none. */
+const char *option_value(int argc, char **argv, int *i);
+
+/* Open `path` for reading (flags as pseq_reader_open). Returns CLI_OK with
+ * *r set, or CLI_FAILED after the one-line error. */
+int open_input(const char *path, uint32_t flags, pseq_reader_t **r);
 
 #endif /* PSEQ_RANGE_H */

@@ -1,9 +1,6 @@
 # check_exr.py — checks of `pseq export exr` output with OpenImageIO (a
 # library no one here wrote), against the closed form of the test fixture
-# (tests/export/fixture.c, repeated here):
-#   L(d, z) = ((1.25 + d_x)·s, (1.25 + d_y)·s/2, (1.25 + d_z)·2s), s = 1 + z/2,
-# with d the WORLD direction; probes are stored in the rig frame, which a
-# rotation of 30° about +y takes to the world.
+# (fixture.py).
 #
 #   check_exr.py env FILE SUBIMAGE Z TOL     environment() at known directions
 #   check_exr.py pixels FILE SUBIMAGE Z TOL  every pixel at its centre (x+0.5)/W
@@ -11,21 +8,14 @@
 #   check_exr.py disc FILE MAPPING Z RMAX TOL  angular or mirror-ball pixels inside
 #                                              radius RMAX of the disc, by their own formulas
 import math
+import os
 import random
 import sys
 
 import OpenImageIO as oiio
 
-C, S = math.cos(math.radians(30)), math.sin(math.radians(30))
-
-
-def rig_to_world(d):
-    return (C * d[0] + S * d[2], d[1], -S * d[0] + C * d[2])
-
-
-def radiance(d, z):
-    s = 1 + 0.5 * z
-    return ((1.25 + d[0]) * s, (1.25 + d[1]) * s * 0.5, (1.25 + d[2]) * s * 2)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from fixture import latlong_direction, radiance, rig_to_world  # noqa: E402
 
 
 def normalize(v):

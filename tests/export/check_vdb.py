@@ -1,26 +1,18 @@
 # check_vdb.py — checks of `pseq export vdb` output with Debian's pyopenvdb
 # (/usr/bin/python3) against the closed form of the test fixture
-# (tests/export/fixture.c): volume slices hold, in world directions,
-#   L(d, z) = ((1.25 + d_x)·s, (1.25 + d_y)·s/2, (1.25 + d_z)·2s), s = 1 + z/2.
+# (fixture.py): volume slices hold it in world directions.
 #
 #   check_vdb.py probe FILE W H SLICES Z0 DZ TOL
 #   check_vdb.py lighting FILE VOXEL TOL
 import math
+import os
 import random
 import sys
 
 import pyopenvdb as vdb
 
-
-def radiance(d, z):
-    s = 1 + 0.5 * z
-    return ((1.25 + d[0]) * s, (1.25 + d[1]) * s * 0.5, (1.25 + d[2]) * s * 2)
-
-
-def latlong_direction(x, y, w, h):
-    u, v = (x + 0.5) / w, (y + 0.5) / h
-    lon, lat = math.pi - 2 * math.pi * u, math.pi * (0.5 - v)
-    return (math.sin(lon) * math.cos(lat), math.sin(lat), math.cos(lon) * math.cos(lat))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from fixture import latlong_direction, radiance  # noqa: E402
 
 
 def fail(msg):

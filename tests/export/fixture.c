@@ -38,6 +38,8 @@ void fixture_latlong_direction(uint32_t width, uint32_t height, double x, double
 
 static void fill(const fixture_t *f, double z, const double *rig_to_world, float *rgb)
 {
+    if (f->constant_z)
+        z = 0;
     for (uint32_t y = 0; y < f->height; y++)
         for (uint32_t x = 0; x < f->width; x++) {
             double d[3], w[3], L[3];
@@ -199,4 +201,14 @@ const char *fixture_path(const char *dir, const char *name, int slot)
     static char buf[4][4096];
     snprintf(buf[slot & 3], sizeof buf[0], "%s/%s", dir, name);
     return buf[slot & 3];
+}
+
+double fixture_rel_rmse(const float *a, const float *b, size_t n)
+{
+    double e = 0, s = 0;
+    for (size_t i = 0; i < n; i++) {
+        e += ((double)a[i] - b[i]) * ((double)a[i] - b[i]);
+        s += (double)b[i] * b[i];
+    }
+    return sqrt(e / s);
 }

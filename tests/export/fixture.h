@@ -6,6 +6,7 @@
 #ifndef PSEQ_TEST_FIXTURE_H
 #define PSEQ_TEST_FIXTURE_H
 
+#include <stddef.h>
 #include <stdint.h>
 
 #include "pseq.h"
@@ -22,8 +23,9 @@ typedef struct fixture {
     int with_truth;        /* also ground-truth probes (exact float radiance) */
     int codec;             /* PSEQ_CODEC_* for all records but the volume */
     int volume_codec;
+    int constant_z;        /* the same light at every position (s = 1 below) */
 } fixture_t;
-#define FIXTURE_DEFAULTS { 8, 100, 0.01, 64, 32, PSEQ_PIXEL_HALF, 1, 0, 0, PSEQ_CODEC_ZSTD, PSEQ_CODEC_NONE }
+#define FIXTURE_DEFAULTS { 8, 100, 0.01, 64, 32, PSEQ_PIXEL_HALF, 1, 0, 0, PSEQ_CODEC_ZSTD, PSEQ_CODEC_NONE, 0 }
 
 /* Capture axis of every fixture: origin and direction (world), and the
  * rig → world rotation of every probe (30° about +y). */
@@ -34,7 +36,7 @@ extern const double fixture_orientation[4];
 /* The radiance of the fixture's light field at axis position z (metres)
  * in world direction d (unit): out[3]. Smooth, positive, different in every
  * channel and axis: R grows towards +x, G towards +y, B towards +z, all
- * linear in z. */
+ * linear in z (pass z = 0 for the constant_z fixture). */
 void fixture_radiance(const double d[3], double z, double out[3]);
 
 /* Unit direction of the centre of latlong pixel (x, y) of a W×H image
@@ -47,6 +49,9 @@ char *fixture_tmpdir(void);
 void fixture_rmdir(char *dir);
 /* dir/name in a static buffer per call slot (0..3). */
 const char *fixture_path(const char *dir, const char *name, int slot);
+
+/* ‖a − b‖/‖b‖ over n floats. */
+double fixture_rel_rmse(const float *a, const float *b, size_t n);
 
 /* Write the container; PSEQ_OK or a code with a message on stderr. */
 pseq_result_t fixture_write(const char *path, const fixture_t *f);

@@ -1,7 +1,7 @@
 /* make-fixture.c — write a fixture container (fixture.h) for the shell
  * tests and benchmarks of export and conversion:
  *   make-fixture OUT [--probes K] [--size WxH] [--spacing M] [--pixel T]
- *                    [--volume] [--no-probes] [--truth] [--codec none|zstd] */
+ *                    [--volume] [--no-probes] [--truth] [--constant-z] [--codec none|zstd] */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -27,6 +27,8 @@ int main(int argc, char **argv)
             f.with_volume = 1;
         } else if (strcmp(a, "--no-probes") == 0) {
             f.with_probes = 0;
+        } else if (strcmp(a, "--constant-z") == 0) {
+            f.constant_z = 1;
         } else if (strcmp(a, "--truth") == 0) {
             f.with_truth = 1;
         } else if (strcmp(a, "--codec") == 0 && v) {

@@ -10,6 +10,7 @@
 #include <string.h>
 #include <cmocka.h>
 
+#include "fixture.h"
 #include "pseq_codec.h"
 
 /* A smooth field with one bright spot that moves from slice to slice, like a
@@ -30,16 +31,6 @@ static float *block(uint32_t w, uint32_t h, uint32_t s)
     return b;
 }
 
-static double rel_rmse(const float *a, const float *b, size_t n)
-{
-    double e = 0, s = 0;
-    for (size_t i = 0; i < n; i++) {
-        e += ((double)a[i] - b[i]) * ((double)a[i] - b[i]);
-        s += (double)b[i] * b[i];
-    }
-    return sqrt(e / s);
-}
-
 static void test_round_trip(void **state)
 {
     (void)state;
@@ -58,7 +49,7 @@ static void test_round_trip(void **state)
             assert_int_equal(pseq_wavelet_encode(b, w, h, 3, s, &o, &bytes, &size, &err, &step), PSEQ_OK);
             assert_true(step == 1e-5);
             assert_int_equal(pseq_wavelet_decode(bytes, size, w, h, 3, s, out), PSEQ_OK);
-            double got = rel_rmse(out, b, n);
+            double got = fixture_rel_rmse(out, b, n);
             assert_true(got < 1e-6);
             assert_true(fabs(got - err) < 1e-7); /* the encoder's measure is the decoder's result */
             /* The header must match the block it is decoded for. */
@@ -87,7 +78,7 @@ static void test_error_target(void **state)
         double err, step;
         assert_int_equal(pseq_wavelet_encode(b, w, h, 3, s, &o, &bytes, &size, &err, &step), PSEQ_OK);
         assert_int_equal(pseq_wavelet_decode(bytes, size, w, h, 3, s, out), PSEQ_OK);
-        double got = rel_rmse(out, b, n);
+        double got = fixture_rel_rmse(out, b, n);
         print_message("target %g: error %.5f, %zu bytes (%.1fx float32)\n", targets[k], got, size,
                       (double)n * 4 / size);
         assert_true(got <= targets[k] * 1.0001);

@@ -68,6 +68,15 @@ static char *last_provenance(pseq_reader_t *r, const char *key)
     return s;
 }
 
+/* The first volume record of an open reader, parsed (release p after). */
+static void load_volume(pseq_reader_t *r, pseq_payload_t *p, pseq_volume_t *v)
+{
+    size_t i;
+    assert_int_equal(pseq_reader_find(r, PSEQ_KIND_VOLUME, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME, 0, &i), PSEQ_OK);
+    assert_int_equal(pseq_reader_load(r, i, p), PSEQ_OK);
+    assert_int_equal(pseq_parse_volume(p, v), PSEQ_OK);
+}
+
 static void test_copy_everything(void **state)
 {
     (void)state;
@@ -235,12 +244,9 @@ static void test_crop(void **state)
     assert_int_equal(pseq_reader_count_matching(r, PSEQ_KIND_CALIBRATION, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME), 1);
     assert_int_equal(pseq_reader_count_matching(r, PSEQ_KIND_TRACKING, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME), 1);
     assert_int_equal(pseq_reader_count_matching(r, PSEQ_KIND_SESSION, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME), 1);
-    size_t i;
-    assert_int_equal(pseq_reader_find(r, PSEQ_KIND_VOLUME, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME, 0, &i), PSEQ_OK);
     pseq_payload_t p;
     pseq_volume_t v;
-    assert_int_equal(pseq_reader_load(r, i, &p), PSEQ_OK);
-    assert_int_equal(pseq_parse_volume(&p, &v), PSEQ_OK);
+    load_volume(r, &p, &v);
     assert_int_equal(v.count, 4);
     assert_int_equal(v.entries[0].frame, 102);
     assert_int_equal(v.entries[3].frame, 105);
@@ -267,13 +273,10 @@ static void test_spacing(void **state)
     assert_int_equal(run(&o, out, &rep, msg), PSEQ_OK);
     assert_int_equal(rep.slices_out, 22); /* 0 .. 0.08 in steps of 0.0037 */
     pseq_reader_t *r = NULL;
-    size_t i;
     pseq_payload_t p;
     pseq_volume_t v;
     assert_int_equal(pseq_reader_open(&r, out, NULL, 0), PSEQ_OK);
-    assert_int_equal(pseq_reader_find(r, PSEQ_KIND_VOLUME, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME, 0, &i), PSEQ_OK);
-    assert_int_equal(pseq_reader_load(r, i, &p), PSEQ_OK);
-    assert_int_equal(pseq_parse_volume(&p, &v), PSEQ_OK);
+    load_volume(r, &p, &v);
     assert_int_equal(v.pixel_type, PSEQ_PIXEL_HALF);
     size_t n = (size_t)v.width * v.height;
     float *s = malloc(n * 3 * sizeof(float));
@@ -376,10 +379,8 @@ static void test_resample_angular(void **state)
     out = fixture_path(dir, "octa.pseq", 1);
     assert_int_equal(run(&o, out, &rep, msg), PSEQ_OK);
     assert_int_equal(pseq_reader_open(&r, out, NULL, 0), PSEQ_OK);
-    assert_int_equal(pseq_reader_find(r, PSEQ_KIND_VOLUME, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME, 0, &i), PSEQ_OK);
     pseq_volume_t v;
-    assert_int_equal(pseq_reader_load(r, i, &pl), PSEQ_OK);
-    assert_int_equal(pseq_parse_volume(&pl, &v), PSEQ_OK);
+    load_volume(r, &pl, &v);
     assert_int_equal(v.mapping, PSEQ_MAP_OCTAHEDRAL);
     assert_int_equal(v.width, 32); /* H×H at the same angular resolution */
     assert_int_equal(v.height, 32);
@@ -404,13 +405,10 @@ static float *volume_values(const char *path, const char *scratch, uint32_t *cou
     char msg[512];
     assert_int_equal(pseq_convert(path, scratch, &o, &rep, msg), PSEQ_OK);
     pseq_reader_t *r = NULL;
-    size_t i;
     pseq_payload_t p;
     pseq_volume_t v;
     assert_int_equal(pseq_reader_open(&r, scratch, NULL, 0), PSEQ_OK);
-    assert_int_equal(pseq_reader_find(r, PSEQ_KIND_VOLUME, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME, 0, &i), PSEQ_OK);
-    assert_int_equal(pseq_reader_load(r, i, &p), PSEQ_OK);
-    assert_int_equal(pseq_parse_volume(&p, &v), PSEQ_OK);
+    load_volume(r, &p, &v);
     size_t n = (size_t)v.count * v.width * v.height * 3;
     float *out = malloc(n * sizeof(float));
     memcpy(out, v.pixels, n * sizeof(float));
@@ -422,16 +420,6 @@ static float *volume_values(const char *path, const char *scratch, uint32_t *cou
     pseq_payload_release(r, &p);
     pseq_reader_close(&r);
     return out;
-}
-
-static double rel_rmse(const float *a, const float *b, size_t n)
-{
-    double e = 0, s = 0;
-    for (size_t i = 0; i < n; i++) {
-        e += ((double)a[i] - b[i]) * ((double)a[i] - b[i]);
-        s += (double)b[i] * b[i];
-    }
-    return sqrt(e / s);
 }
 
 /* The wavelet codec through convert: smaller, within the error asked for,
@@ -466,7 +454,7 @@ static void test_volume_codec(void **state)
         pseq_reader_close(&r);
         float *dec = volume_values(coded, back, &k1, &w1, &h1, &e1);
         assert_int_equal(k1, k0);
-        double err = rel_rmse(dec, orig, (size_t)k0 * w0 * h0 * 3);
+        double err = fixture_rel_rmse(dec, orig, (size_t)k0 * w0 * h0 * 3);
         assert_true(err <= targets[t] * 1.0001);
         assert_true(err > targets[t] * 0.2);
         for (uint32_t k = 0; k < k0; k++)
@@ -485,7 +473,7 @@ static void test_volume_codec(void **state)
     float *dec = volume_values(cropped, back, &k1, &w1, &h1, &e1);
     assert_int_equal(k1, 6);
     assert_int_equal(e1[0].frame, 103);
-    assert_true(rel_rmse(dec, orig + (size_t)3 * w0 * h0 * 3, (size_t)6 * w0 * h0 * 3) < 0.02);
+    assert_true(fixture_rel_rmse(dec, orig + (size_t)3 * w0 * h0 * 3, (size_t)6 * w0 * h0 * 3) < 0.02);
     free(dec);
     free(e1);
     free(orig);
@@ -554,7 +542,7 @@ static void test_adaptive(void **state)
         for (size_t q = 0; q < slice; q++)
             lerp[q] = (float)((1 - t) * kv[a * slice + q] + t * kv[b * slice + q]);
         /* uniform weights stand in for solid angles: 1.3 for the difference */
-        assert_true(rel_rmse(lerp, &px[k][0][0][0], slice) <= 0.01 * 1.3);
+        assert_true(fixture_rel_rmse(lerp, &px[k][0][0][0], slice) <= 0.01 * 1.3);
     }
     free(kv);
     free(ke);
