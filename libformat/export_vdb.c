@@ -252,7 +252,11 @@ pseq_result_t pseq_export_vdb(pseq_reader_t *r, const pseq_export_vdb_options_t 
     const char *path = pseq_reader_path(r);
     size_t i;
     if (pseq_reader_find(r, PSEQ_KIND_VOLUME, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME, 0, &i) != PSEQ_OK)
-        return fail(message, PSEQ_ERR_NOT_FOUND, "%s: holds no probe volume (run pseq assemble first)", path);
+        return fail(message, PSEQ_ERR_NOT_FOUND,
+                    pseq_reader_find(r, PSEQ_KIND_VOLUME_CODED, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME, 0, &i) == PSEQ_OK
+                        ? "%s: holds a coded volume only; decode it first (pseq convert --volume-codec none)"
+                        : "%s: holds no probe volume (run pseq assemble first)",
+                    path);
     pseq_payload_t p;
     pseq_volume_t v;
     pseq_result_t rc = pseq_reader_load(r, i, &p);

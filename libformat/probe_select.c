@@ -60,7 +60,11 @@ static pseq_result_t select_volume(pseq_reader_t *r, const pseq_probe_selection_
     size_t i, cap = 0;
     const char *path = pseq_reader_path(r);
     if (pseq_reader_find(r, PSEQ_KIND_VOLUME, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME, 0, &i) != PSEQ_OK) {
-        snprintf(msg, 512, "%s: holds no probe volume", path);
+        if (pseq_reader_find(r, PSEQ_KIND_VOLUME_CODED, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME, 0, &i) == PSEQ_OK)
+            snprintf(msg, 512, "%s: holds a coded volume only; decode it first (pseq convert --volume-codec none)",
+                     path);
+        else
+            snprintf(msg, 512, "%s: holds no probe volume", path);
         return PSEQ_ERR_NOT_FOUND;
     }
     pseq_payload_t p;

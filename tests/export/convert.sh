@@ -32,6 +32,18 @@ expect 0 "$PSEQ" info --json flat.pseq
 $py -c 'import json; j=json.load(open("out")); assert j["volumes"][0]["mapped"] and j["compression_ratio"] == 1.0, j' \
   || fail "--codec none left compressed records"
 
+# the transform codec: a volume-coded record, smaller, decoded back for use
+expect 0 "$PSEQ" convert f.pseq coded.pseq --volume-codec wavelet --codec-error 0.002 --codec-block 4
+grep_out "volume: 6 slices -> 6, [0-9]* bytes stored, relative error"
+expect 0 "$PSEQ" verify coded.pseq
+expect 0 "$PSEQ" info coded.pseq; grep_out "volume-coded  *1"
+expect 1 "$PSEQ" export vdb coded.pseq -o x.vdb; expect_stderr_line "pseq export vdb: coded.pseq: holds a coded volume only; decode it first (pseq convert --volume-codec none)"
+expect 0 "$PSEQ" convert coded.pseq plain.pseq --volume-codec none -q
+expect 0 "$PSEQ" export vdb plain.pseq -o plain.vdb
+expect 2 "$PSEQ" convert f.pseq x.pseq --codec-error 0.01 --volume-codec none; grep_err "go with --volume-codec wavelet"
+expect 2 "$PSEQ" convert f.pseq x.pseq --adaptive 0.01 --spacing 0.01; grep_err "not both"
+expect 0 "$PSEQ" convert f.pseq fewer.pseq --adaptive 0.001; grep_out "volume: 6 slices -> 2"
+
 # bad input: one line each, nothing written, input untouched
 expect 2 "$PSEQ" convert f.pseq x.pseq --mapping cubemap; grep_err "unknown mapping 'cubemap'"
 expect 2 "$PSEQ" convert f.pseq x.pseq --frames 9:3; expect_stderr_line "pseq convert: --frames: the range 9:3 is empty"
