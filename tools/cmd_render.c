@@ -224,8 +224,8 @@ static int assemble_frame(const options_t *o, const pseq_camera_desc_t *cam, con
         frame_paths(out, animated, frame, i, o->assemble, tile, unused);
         uint32_t y0, y1;
         band(h, i, o->assemble, &y0, &y1);
-        pseq_image_t img;
-        if (pseq_image_read(tile, 0, 65536, &img, msg)) {
+        pseq_raster_t img;
+        if (pseq_raster_read(tile, 0, 65536, &img, msg)) {
             cli_error("%s", msg);
             free(rgba);
             return CLI_FAILED;
@@ -233,12 +233,12 @@ static int assemble_frame(const options_t *o, const pseq_camera_desc_t *cam, con
         if (img.width != w || img.height != y1 - y0 || img.channels != 4) {
             cli_error("%s: %ux%u with %u channels, but band %lld of %lld of a %ux%u render is %ux%u RGBA", tile,
                       img.width, img.height, img.channels, i, o->assemble, w, h, w, y1 - y0);
-            pseq_image_free(&img);
+            pseq_raster_free(&img);
             free(rgba);
             return CLI_FAILED;
         }
         memcpy(rgba + 4 * (size_t)y0 * w, img.pixels, sizeof *rgba * 4 * (size_t)w * (y1 - y0));
-        pseq_image_free(&img);
+        pseq_raster_free(&img);
     }
     int rc = CLI_OK;
     if (write_render(exr, png, rgba, w, h, exposure, tonemap, msg)) {

@@ -121,8 +121,8 @@ int fig_simulate_volume(const char *scene_path, const fig_capture_t *c, const ch
     int rc = -1;
     if (!pseq_sim_create(&rig, scene, &o, &sim, message)) {
         sim_progress_t p = { c->quiet };
-        pseq_sim_output_t out = { scene_path, NULL, "pseq fig9/fig7: simulated probe sequence", 1, 1, sim_progress,
-                                  &p };
+        pseq_sim_output_t out = { .scene_path = scene_path, .command = "pseq fig9/fig7: simulated probe sequence",
+                                  .zstd_level = 1, .overwrite = 1, .progress = sim_progress, .user = &p };
         if (!pseq_sim_write_container(sim, sim_path, &out, message))
             rc = truth_volume_write(sim_path, volume_path, message) ? -1 : 0;
         if (!c->quiet)

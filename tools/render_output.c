@@ -37,8 +37,8 @@ pseq_result_t write_render(const char *exr_path, const char *png_path, const flo
                            double exposure, int tonemap, char message[512])
 {
     size_t n = (size_t)w * h;
-    pseq_image_t img = { w, h, 4, (float *)rgba };
-    pseq_result_t rc = pseq_image_write(exr_path, &img, PSEQ_IMAGE_FLOAT, message);
+    pseq_raster_t img = { w, h, 4, (float *)rgba };
+    pseq_result_t rc = pseq_raster_write(exr_path, &img, PSEQ_RASTER_FLOAT, message);
     if (rc || !png_path)
         return rc;
     float *rgb = malloc(n * 3 * sizeof *rgb);
@@ -48,8 +48,8 @@ pseq_result_t write_render(const char *exr_path, const char *png_path, const flo
     }
     for (size_t i = 0; i < n; i++)
         tonemap_rgb(rgba + 4 * i, exposure, tonemap, rgb + 3 * i);
-    pseq_image_t png = { w, h, 3, rgb };
-    rc = pseq_image_write(png_path, &png, PSEQ_IMAGE_UINT8, message);
+    pseq_raster_t png = { w, h, 3, rgb };
+    rc = pseq_raster_write(png_path, &png, PSEQ_RASTER_UINT8, message);
     free(rgb);
     return rc;
 }

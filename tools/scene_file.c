@@ -545,12 +545,12 @@ static int backplate(ctx_t *c, const json_t *root)
         return json_is_object(b) ? -1 : jf_fail(&c->jf, "backplate: \"environment\", \"none\" or {\"image\": FILE}");
     char full[PATH_MAX], msg[512];
     resolve(c, file, full);
-    pseq_image_t img;
-    if (pseq_image_read(full, 3, 32768, &img, msg))
+    pseq_raster_t img;
+    if (pseq_raster_read(full, 3, 32768, &img, msg))
         return jf_fail(&c->jf, "backplate.image: %s", msg);
     pseq_result_t rc = pseq_render_scene_set_backplate(c->sf->scene, PSEQ_BACKPLATE_IMAGE, img.pixels, img.width,
                                                        img.height);
-    pseq_image_free(&img);
+    pseq_raster_free(&img);
     return rc ? jf_fail(&c->jf, "backplate.image: out of memory") : 0;
 }
 

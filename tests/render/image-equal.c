@@ -15,7 +15,7 @@ int main(int argc, char **argv)
     }
     pseq_image_t a, b;
     char msg[512];
-    if (pseq_image_read(argv[1], 0, 65536, &a, msg) || pseq_image_read(argv[2], 0, 65536, &b, msg)) {
+    if (pseq_raster_read(argv[1], 0, 65536, &a, msg) || pseq_raster_read(argv[2], 0, 65536, &b, msg)) {
         fprintf(stderr, "image-equal: %s\n", msg);
         return 2;
     }
@@ -23,7 +23,7 @@ int main(int argc, char **argv)
                memcmp(a.pixels, b.pixels, sizeof(float) * a.width * a.height * a.channels) == 0;
     if (!same)
         fprintf(stderr, "image-equal: %s and %s differ\n", argv[1], argv[2]);
-    pseq_image_free(&a);
-    pseq_image_free(&b);
+    pseq_raster_free(&a);
+    pseq_raster_free(&b);
     return same ? 0 : 1;
 }
