@@ -156,7 +156,8 @@ static pseq_result_t write_coded(struct job *job)
         /* The whole volume's error from the blocks': energies add. */
         double e = 0;
         for (size_t i = 0; i < (size_t)n * values; i++)
-            e += (double)block[i] * block[i];
+            if (isfinite(block[i])) /* non-finite values code as 0 (pseq_codec.h) */
+                e += (double)block[i] * block[i];
         energy += e;
         error_energy += err * err * e;
         worst = err > worst ? err : worst;

@@ -17,14 +17,17 @@ typedef struct pseq_wavelet_options {
     uint32_t levels_z;    /* 0: as many as the block allows, up to 5 */
     int colour;           /* 1: YCoCg for three channels (default), 0: none */
     int zstd_level;       /* 0: 9 */
+    int tone;             /* PSEQ_WAVELET_AUTO: log coding for non-negative blocks (radiance), else linear */
 } pseq_wavelet_options_t;
-#define PSEQ_WAVELET_OPTIONS { sizeof(pseq_wavelet_options_t), 0, 0.01, 0, 0, 1, 0 }
+enum { PSEQ_WAVELET_AUTO = 0, PSEQ_WAVELET_LINEAR = 1, PSEQ_WAVELET_LOG = 2 };
+#define PSEQ_WAVELET_OPTIONS { sizeof(pseq_wavelet_options_t), 0, 0.01, 0, 0, 1, 0, PSEQ_WAVELET_AUTO }
 
 /* Encode `slices` slices of width × height × channels floats
  * ([slices][height][width][channels], as volume slices) into *bytes
  * (malloc'd, free with free). *error receives the relative RMSE of the
- * decoded block, *step the Δ used. PSEQ_ERR_INVALID_ARGUMENT for bad sizes
- * or options, PSEQ_ERR_OUT_OF_MEMORY, PSEQ_ERR_COMPRESS. */
+ * decoded block, *step the Δ used. Non-finite values are coded as 0 (and
+ * the error measured against 0 there). PSEQ_ERR_INVALID_ARGUMENT for bad
+ * sizes or options, PSEQ_ERR_OUT_OF_MEMORY, PSEQ_ERR_COMPRESS. */
 pseq_result_t pseq_wavelet_encode(const float *block, uint32_t width, uint32_t height, uint32_t channels,
                                   uint32_t slices, const pseq_wavelet_options_t *options, uint8_t **bytes,
                                   size_t *size, double *error, double *step);

@@ -43,16 +43,20 @@ static pseq_result_t span_error(struct work *w, uint32_t ia, uint32_t ib, double
             double pn = 0, pd = 0;
             for (uint32_t c = 0; c < w->channels; c++) {
                 size_t i = p * w->channels + c;
-                double d = s[i] - ((1 - t) * w->a[i] + t * w->b[i]);
+                /* Non-finite texels (a simulator's or sensor's glitches) count as 0,
+                 * as the codec stores them; NaN must not compare as "small enough". */
+                double x = isfinite(s[i]) ? s[i] : 0, a = isfinite(w->a[i]) ? w->a[i] : 0,
+                       b = isfinite(w->b[i]) ? w->b[i] : 0;
+                double d = x - ((1 - t) * a + t * b);
                 pn += d * d;
-                pd += (double)s[i] * s[i];
+                pd += x * x;
             }
             num += w->weight[p] * pn;
             den += w->weight[p] * pd;
         }
         double err = den > 0 ? sqrt(num / den) : (num > 0 ? INFINITY : 0);
         *worst = err > *worst ? err : *worst;
-        if (*worst > tolerance)
+        if (!(*worst <= tolerance))
             return PSEQ_OK; /* no need to look further */
     }
     return PSEQ_OK;
@@ -86,7 +90,7 @@ pseq_result_t adaptive_select(slice_cache_t *source, const uint32_t *kept, uint3
             double err;
             if ((rc = copy_slice(&w, kept[b], w.b)) || (rc = span_error(&w, a, b, tolerance, &err)))
                 break;
-            if (err > tolerance)
+            if (!(err <= tolerance))
                 break;
             best = b;
             best_err = err;

@@ -13,6 +13,7 @@
 #define HEADER 56
 #define MAX_LEVELS 5
 #define DEAD_ZONE 0.1 /* a coefficient under (0.5 + DEAD_ZONE)·Δ quantizes to 0 */
+#define FLOOR_FRACTION 1e-3 /* log coding's ε, of the block's mean */
 
 /* JPEG 2000's irreversible 9/7 lifting, normalised to be nearly orthonormal
  * (synthesis norms 0.99 and 1.02), so that one step serves every subband. */
@@ -131,6 +132,25 @@ static double channel_factor(int colour, uint32_t c)
     return colour ? ycocg[c] : 1.0;
 }
 
+/* §6.10.1 tone: with a floor ε > 0 the coded values are log(v + ε), so
+ * the quantization error is relative, as bright sources and dim walls both
+ * need; decoded values are exp(c) − ε, never below 0. */
+static void to_log(float *v, size_t n, double floor)
+{
+    if (floor > 0)
+        for (size_t i = 0; i < n; i++)
+            v[i] = (float)log((v[i] > 0 ? v[i] : 0) + floor);
+}
+
+static void from_log(float *v, size_t n, double floor)
+{
+    if (floor > 0)
+        for (size_t i = 0; i < n; i++) {
+            double x = exp(v[i]) - floor;
+            v[i] = (float)(x > 0 ? x : 0);
+        }
+}
+
 /* Interleaved pixels → planar channels (with YCoCg), and back. */
 static void to_planes(const float *px, size_t n, uint32_t channels, int colour, float *planes)
 {
@@ -175,7 +195,7 @@ static int64_t quantize(float c, double step)
 /* Relative RMSE of the block decoded from coefficients `coef` quantized with
  * `step`; `work` and `px` are scratch. */
 static double trial_error(const float *block, const float *coef, size_t n, uint32_t channels, int colour,
-                          const struct dims *g, double step, float *work, float *px, double *t)
+                          double floor, const struct dims *g, double step, float *work, float *px, double *t)
 {
     for (uint32_t c = 0; c < channels; c++) {
         double dc = step * channel_factor(colour, c);
@@ -184,6 +204,7 @@ static double trial_error(const float *block, const float *coef, size_t n, uint3
         transform(work + c * n, g, 1, t);
     }
     from_planes(work, n, channels, colour, px);
+    from_log(px, n * channels, floor);
     double e = 0, s = 0;
     for (size_t i = 0; i < n * channels; i++) {
         double d = (double)px[i] - block[i];
@@ -244,29 +265,58 @@ pseq_result_t pseq_wavelet_encode(const float *block, uint32_t width, uint32_t h
     float *px = malloc(n * channels * sizeof(float));
     double *t = malloc(maxdim * sizeof(double));
     uint8_t *stream = NULL;
+    float *sanitized = NULL;
     pseq_result_t rc = coef && work && px && t ? PSEQ_OK : PSEQ_ERR_OUT_OF_MEMORY;
     if (rc)
         goto done;
-    to_planes(block, n, channels, colour, coef);
+    /* Non-finite values (a simulator's or sensor's glitches) code as 0, and
+     * the error is measured against that. */
+    size_t dirty = 0;
+    for (size_t i = 0; i < n * channels; i++)
+        dirty += !isfinite(block[i]);
+    if (dirty) {
+        if (!(sanitized = malloc(n * channels * sizeof(float)))) {
+            rc = PSEQ_ERR_OUT_OF_MEMORY;
+            goto done;
+        }
+        for (size_t i = 0; i < n * channels; i++)
+            sanitized[i] = isfinite(block[i]) ? block[i] : 0.0f;
+        block = sanitized;
+    }
+    /* The floor: ε = FLOOR_FRACTION of the mean for non-negative blocks
+     * (radiance), linear coding otherwise or when asked. */
+    double floor = 0, total = 0;
+    int negative = 0;
+    for (size_t i = 0; i < n * channels; i++) {
+        total += block[i];
+        negative |= block[i] < 0;
+    }
+    if (o->tone == PSEQ_WAVELET_LOG || (o->tone == PSEQ_WAVELET_AUTO && !negative))
+        floor = total > 0 ? FLOOR_FRACTION * total / (n * channels) : 1e-6;
+    float *tone = px;
+    memcpy(tone, block, n * channels * sizeof(float));
+    to_log(tone, n * channels, floor);
+    to_planes(tone, n, channels, colour, coef);
     for (uint32_t c = 0; c < channels; c++)
         transform(coef + c * n, &g, 0, t);
 
     /* The step: given, or the largest (by bisection on its logarithm) whose
-     * error stays within the target. */
+     * error stays within the target, from a guess scaled by the
+     * coefficients' own size. */
     double step = o->step, err;
     if (step <= 0) {
         double energy = 0;
         for (size_t i = 0; i < n * channels; i++)
-            energy += (double)block[i] * block[i];
+            energy += (double)coef[i] * coef[i];
         double rms = sqrt(energy / (n * channels));
         if (rms == 0) {
             step = 1;
         } else {
-            double lo = log(o->error * rms * 3.4641 / 256), hi = log(o->error * rms * 3.4641 * 256);
+            double lo = log(o->error * rms * 3.4641 / 4096), hi = log(o->error * rms * 3.4641 * 64);
             double best = exp(lo);
-            for (int it = 0; it < 16; it++) {
+            for (int it = 0; it < 18; it++) {
                 double mid = 0.5 * (lo + hi);
-                if (trial_error(block, coef, n, channels, colour, &g, exp(mid), work, px, t) <= o->error) {
+                if (trial_error(block, coef, n, channels, colour, floor, &g, exp(mid), work, px, t) <= o->error) {
                     best = exp(mid);
                     lo = mid;
                 } else {
@@ -276,7 +326,11 @@ pseq_result_t pseq_wavelet_encode(const float *block, uint32_t width, uint32_t h
             step = best;
         }
     }
-    err = trial_error(block, coef, n, channels, colour, &g, step, work, px, t);
+    err = trial_error(block, coef, n, channels, colour, floor, &g, step, work, px, t);
+    if (!(step > 0) || !isfinite(step) || !isfinite(err)) {
+        rc = PSEQ_ERR_INVALID_ARGUMENT;
+        goto done;
+    }
 
     /* Coefficient stream: zigzag LEB128 per channel, then one zstd frame. */
     stream = malloc(n * channels * 10);
@@ -322,6 +376,7 @@ pseq_result_t pseq_wavelet_encode(const float *block, uint32_t width, uint32_t h
     wr32(out + 32, width);
     wr32(out + 36, height);
     wr64(out + 40, used);
+    memcpy(out + 48, &floor, 8);
     *bytes = out;
     *size = HEADER + packed;
     if (error)
@@ -329,6 +384,7 @@ pseq_result_t pseq_wavelet_encode(const float *block, uint32_t width, uint32_t h
     if (step_used)
         *step_used = step;
 done:
+    free(sanitized);
     free(coef);
     free(work);
     free(px);
@@ -342,15 +398,16 @@ pseq_result_t pseq_wavelet_decode(const uint8_t *bytes, size_t size, uint32_t wi
 {
     if (!bytes || !out || size < HEADER)
         return PSEQ_ERR_CORRUPT;
-    double step;
+    double step, floor;
     memcpy(&step, bytes + 16, 8);
+    memcpy(&floor, bytes + 48, 8);
     uint32_t lxy = rd32(bytes + 4), lz = rd32(bytes + 8), colour = rd32(bytes + 12);
     uint64_t used = rd64(bytes + 40);
     size_t n = (size_t)width * height * slices, maxdim = width > height ? width : height;
     maxdim = maxdim > slices ? maxdim : slices;
     if (rd32(bytes) != 1 || lxy > MAX_LEVELS || lz > MAX_LEVELS || colour > 1 || (colour && channels != 3) ||
         !(step > 0) || !isfinite(step) || rd32(bytes + 24) != channels || rd32(bytes + 28) != slices ||
-        rd32(bytes + 32) != width || rd32(bytes + 36) != height || rd64(bytes + 48) != 0 ||
+        rd32(bytes + 32) != width || rd32(bytes + 36) != height || !(floor >= 0) || !isfinite(floor) ||
         used < n * channels || used > n * channels * 10)
         return PSEQ_ERR_CORRUPT;
     unsigned long long content = ZSTD_getFrameContentSize(bytes + HEADER, size - HEADER);
@@ -391,8 +448,10 @@ pseq_result_t pseq_wavelet_decode(const uint8_t *bytes, size_t size, uint32_t wi
     }
     if (!rc && at != used)
         rc = PSEQ_ERR_CORRUPT;
-    if (!rc)
+    if (!rc) {
         from_planes(planes, n, channels, (int)colour, out);
+        from_log(out, n * channels, floor);
+    }
     free(stream);
     free(planes);
     free(t);

@@ -3,7 +3,7 @@
 # (fixture.py): volume slices hold it in world directions.
 #
 #   check_vdb.py probe FILE W H SLICES Z0 DZ TOL
-#   check_vdb.py lighting FILE VOXEL TOL
+#   check_vdb.py lighting FILE VOXEL RADIUS TOL   (the constant-z fixture)
 import math
 import os
 import random
@@ -56,42 +56,61 @@ def probe(path, w, h, slices, z0, dz, tol):
     print("%s: radiance grid %dx%dx%d, transform and 400 voxels within %.2g" % (path, w, h, slices, worst))
 
 
-SH = [0.28209479177387814, 0.48860251190291992, 0.48860251190291992, 0.48860251190291992,
-      1.09254843059207907, 1.09254843059207907, 0.31539156525252001, 1.09254843059207907,
-      0.54627421529603954]
-
-
-def basis(d):
-    x, y, z = d
-    return [SH[0], SH[1] * y, SH[2] * z, SH[3] * x, SH[4] * x * y, SH[5] * y * z, SH[6] * (3 * z * z - 1),
-            SH[7] * x * z, SH[8] * (x * x - y * y)]
-
-
-def lighting(path, voxel, tol):
+def lighting(path, voxel, radius, tol):
+    """The constant-z fixture: every voxel sees the same light L(d) = a_c + b_c d_c
+    (channel c grows along world axis c), whose order-2 SH coefficients are
+    L_00 = a_c 2 sqrt(pi), b_c sqrt(4 pi / 3) on the channel's own axis and 0
+    elsewhere; the irradiance averaged over orientations is pi a_c."""
     grids, meta = vdb.readAll(path)
     names = [g.name for g in grids]
     want_names = ["color"] + ["sh_%d" % i for i in range(9)]
     if names != want_names:
         fail("%s: grids %s, want %s" % (path, names, want_names))
+    if "pseq:sh_basis" not in meta or meta.get("pseq:lookup", "").find("reprojected") < 0:
+        fail("%s: file metadata %s" % (path, sorted(meta)))
     for g in grids:
         if type(g).__name__ != "Vec3SGrid" or g.gridClass != "unknown" or g.vectorType != "invariant":
             fail("%s: grid %s: %s class %s vector_type %s" % (path, g.name, type(g).__name__, g.gridClass,
                                                                g.vectorType))
-        vs = g.transform.voxelSize()
-        if not close(vs, (voxel, voxel, voxel), 1e-12):
-            fail("%s: grid %s voxel size %s" % (path, g.name, vs))
-    print("%s: grids %s, Vec3f, class unknown, vector_type invariant, voxel %g m" % (path, names, voxel))
-    # The fixture's field is linear in z, and z is the axis position of the
-    # point where each ray passes closest to the axis: so the expected light
-    # at a voxel is the field itself at z = axial coordinate of that point,
-    # integrated over the sphere (the caller's tolerance covers the clamp at
-    # the ends of the volume, and the viewpoint offset, which the voxels
-    # chosen here avoid).
-    color = grids[0]
-    n = color.activeVoxelCount()
+        if not close(g.transform.voxelSize(), (voxel, voxel, voxel), 1e-12):
+            fail("%s: grid %s voxel size %s" % (path, g.name, g.transform.voxelSize()))
+    for i, g in enumerate(grids[1:]):
+        lm = {0: (0, 0), 1: (1, -1), 2: (1, 0), 3: (1, 1), 4: (2, -2), 5: (2, -1), 6: (2, 0), 7: (2, 1), 8: (2, 2)}[i]
+        if (g.metadata["pseq:sh_l"], g.metadata["pseq:sh_m"]) != lm:
+            fail("%s: %s is (l, m) = (%s, %s), want %s" % (path, g.name, g.metadata["pseq:sh_l"],
+                                                          g.metadata["pseq:sh_m"], lm))
+    factor = (1.0, 0.5, 2.0)
+    a = [1.25 * f for f in factor]
+    want = {"color": [math.pi * x for x in a], "sh_0": [2 * math.sqrt(math.pi) * x for x in a]}
+    c1 = math.sqrt(4 * math.pi / 3)
+    for i in range(1, 9):
+        want["sh_%d" % i] = [0.0, 0.0, 0.0]
+    want["sh_3"][0], want["sh_1"][1], want["sh_2"][2] = c1 * factor[0], c1 * factor[1], c1 * factor[2]
+    # the path: the fixture's 11 probes along +x from (0.5, 1, -2), 0.05 m apart
+    first, last = (0.5, 1.0, -2.0), (1.0, 1.0, -2.0)
+    worst, n = 0, 0
+    accs = {g.name: g.getConstAccessor() for g in grids}
+    for item in grids[0].citerOnValues():
+        lo, hi = item.min, item.max
+        if lo != hi:
+            fail("%s: active tiles" % path)
+        p = grids[0].transform.indexToWorld(lo)
+        t = min(max((p[0] - first[0]) / (last[0] - first[0]), 0), 1)
+        q = (first[0] + t * (last[0] - first[0]), first[1], first[2])
+        dist = math.sqrt(sum((x - y) ** 2 for x, y in zip(p, q)))
+        if dist > radius + 1e-9:
+            fail("%s: voxel %s at %s lies %.4f m from the path, more than %g" % (path, lo, p, dist, radius))
+        for name, w in want.items():
+            got = accs[name].getValue(lo)
+            scale = max(abs(x) for x in want["sh_0"])
+            worst = max(worst, max(abs(g - v) for g, v in zip(got, w)) / scale)
+        n += 1
     if n == 0:
         fail("%s: no active voxels" % path)
-    print("%s: %d active voxels" % (path, n))
+    if worst > tol:
+        fail("%s: coefficients off by %.5f of L_00 (> %g)" % (path, worst, tol))
+    print("%s: %d voxels within %g m of the path; color and sh_0..sh_8 within %.2g of the closed form"
+          % (path, n, radius, worst))
 
 
 if __name__ == "__main__":
@@ -100,6 +119,6 @@ if __name__ == "__main__":
         probe(sys.argv[2], int(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5]), float(sys.argv[6]),
               float(sys.argv[7]), float(sys.argv[8]))
     elif what == "lighting":
-        lighting(sys.argv[2], float(sys.argv[3]), float(sys.argv[4]))
+        lighting(sys.argv[2], float(sys.argv[3]), float(sys.argv[4]), float(sys.argv[5]))
     else:
         fail("unknown check " + what)

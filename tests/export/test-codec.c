@@ -39,10 +39,12 @@ static void test_round_trip(void **state)
         uint32_t w = sizes[k][0], h = sizes[k][1], s = sizes[k][2];
         size_t n = (size_t)w * h * s * 3;
         float *b = block(w, h, s), *out = malloc(n * sizeof(float));
-        for (int colour = 0; colour < 2; colour++) {
+        for (int mode = 0; mode < 4; mode++) {
+            int colour = mode & 1, log_tone = mode >> 1;
             pseq_wavelet_options_t o = PSEQ_WAVELET_OPTIONS;
             o.step = 1e-5;
             o.colour = colour;
+            o.tone = log_tone ? PSEQ_WAVELET_LOG : PSEQ_WAVELET_LINEAR;
             uint8_t *bytes;
             size_t size;
             double err, step;
@@ -50,7 +52,7 @@ static void test_round_trip(void **state)
             assert_true(step == 1e-5);
             assert_int_equal(pseq_wavelet_decode(bytes, size, w, h, 3, s, out), PSEQ_OK);
             double got = fixture_rel_rmse(out, b, n);
-            assert_true(got < 1e-6);
+            assert_true(got < (log_tone ? 1e-5 : 1e-6)); /* log coding's error is relative to each value */
             assert_true(fabs(got - err) < 1e-7); /* the encoder's measure is the decoder's result */
             /* The header must match the block it is decoded for. */
             assert_int_equal(pseq_wavelet_decode(bytes, size, w + 1, h, 3, s, out), PSEQ_ERR_CORRUPT);
@@ -95,11 +97,36 @@ static void test_error_target(void **state)
     free(out);
 }
 
+/* Non-finite values code as 0 rather than poisoning the block. */
+static void test_non_finite(void **state)
+{
+    (void)state;
+    uint32_t w = 16, h = 8, s = 4;
+    size_t n = (size_t)w * h * s * 3;
+    float *b = block(w, h, s), *out = malloc(n * sizeof(float));
+    b[100] = NAN;
+    b[200] = INFINITY;
+    pseq_wavelet_options_t o = PSEQ_WAVELET_OPTIONS;
+    o.error = 0.001;
+    uint8_t *bytes;
+    size_t size;
+    double err, step;
+    assert_int_equal(pseq_wavelet_encode(b, w, h, 3, s, &o, &bytes, &size, &err, &step), PSEQ_OK);
+    assert_true(isfinite(step) && err <= 0.001);
+    assert_int_equal(pseq_wavelet_decode(bytes, size, w, h, 3, s, out), PSEQ_OK);
+    b[100] = b[200] = 0;
+    assert_true(fixture_rel_rmse(out, b, n) <= 0.001 * 1.0001);
+    free(bytes);
+    free(b);
+    free(out);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_round_trip),
         cmocka_unit_test(test_error_target),
+        cmocka_unit_test(test_non_finite),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
