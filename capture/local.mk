@@ -66,3 +66,5 @@ pseq_SOURCES += tools/cmd_capture_simulate.c
 dist_pkgdata_DATA = data/sim-scene.json
 hdridir = $(pkgdatadir)/hdri
 dist_hdri_DATA = data/hdri/studio.exr data/hdri/README.md
+
+include capture/assemble.mk

@@ -169,6 +169,7 @@ enum {
     PSEQ_PIXEL_RGBE = 4    /* Ward's RGBE, 4 bytes per RGB pixel */
 };
 #define PSEQ_PROBE_GROUND_TRUTH 0x1u /* noise-free radiance from the simulator */
+#define PSEQ_PROBE_ASSEMBLED 0x2u    /* derived by pseq assemble (world directions); replaced when re-assembled */
 
 typedef struct pseq_probe {
     int64_t frame;
