@@ -32,8 +32,22 @@ libpseq_export_la_SOURCES = \
 	libformat/pseq_codec.h \
 	libformat/wavelet_codec.c \
 	libformat/pseq_vdb.h \
-	libformat/vdb_writer.cc
+	libformat/vdb_module.h \
+	libformat/vdb_module.c \
+	libformat/module_load.h \
+	libformat/module_load.c
+libpseq_export_la_CPPFLAGS = $(AM_CPPFLAGS) -DPSEQ_MODULE_INSTALL_DIR='"$(pkglibdir)"'
 libpseq_export_la_CFLAGS = $(AM_CFLAGS) $(OPENEXR_CFLAGS) $(ZSTD_CFLAGS)
-libpseq_export_la_CXXFLAGS = $(AM_CXXFLAGS) $(IMATH_CFLAGS) $(TBB_CFLAGS)
-libpseq_export_la_LIBADD = $(OPENEXR_CORE_LIBS) $(OPENVDB_LIBS) $(ZSTD_LIBS) $(PTHREAD_LIBS) -lm
+libpseq_export_la_LIBADD = $(OPENEXR_CORE_LIBS) $(ZSTD_LIBS) $(PTHREAD_LIBS) -ldl -lm
+
+# OpenVDB, loaded by vdb_module.c on the first VDB written: its libraries
+# take ~60 ms to load, which every pseq command would pay if linked.
+pkglib_LTLIBRARIES += libformat/pseq-vdb.la
+libformat_pseq_vdb_la_SOURCES = libformat/vdb_writer.cc libformat/vdb_module.h libformat/pseq_vdb.h
+# Default visibility: hidden copies of OpenVDB's template statics crash its
+# initialize() (the grid registry); the module exports only its table anyway
+# (everything else in vdb_writer.cc has internal linkage).
+libformat_pseq_vdb_la_CXXFLAGS = $(AM_CXXFLAGS) $(IMATH_CFLAGS) $(TBB_CFLAGS)
+libformat_pseq_vdb_la_LIBADD = $(OPENVDB_LIBS)
+libformat_pseq_vdb_la_LDFLAGS = -module -avoid-version -shared -no-undefined
 

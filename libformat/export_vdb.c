@@ -27,6 +27,16 @@ static pseq_result_t fail(char *message, pseq_result_t code, const char *fmt, ..
     return code;
 }
 
+/* The writer's message (it names the file), or, with no writer (the
+ * OpenVDB module did not load), the output and why. */
+static void vdb_error(char *message, pseq_result_t code, const pseq_vdb_writer_t *w, const char *output)
+{
+    if (w && *pseq_vdb_message(w))
+        fail(message, code, "%s", pseq_vdb_message(w));
+    else
+        fail(message, code, "%s: %s", output, *pseq_vdb_message(NULL) ? pseq_vdb_message(NULL) : pseq_strerror(code));
+}
+
 /* Metadata every export carries, on the file and on each grid. */
 static pseq_result_t common_meta(pseq_vdb_writer_t *w, int grid, const pseq_volume_t *v, const char *source)
 {
@@ -134,7 +144,7 @@ static pseq_result_t probe_volume(pseq_reader_t *r, const pseq_volume_t *v, cons
     if (!rc)
         rc = pseq_vdb_finish(w);
     if (rc)
-        fail(message, rc, "%s", *pseq_vdb_message(w) ? pseq_vdb_message(w) : pseq_strerror(rc));
+        vdb_error(message, rc, w, o->output);
     if (rep && !rc) {
         rep->dims[0] = v->width;
         rep->dims[1] = v->height;
@@ -231,7 +241,7 @@ static pseq_result_t lighting_volume(pseq_reader_t *r, const pseq_volume_t *v, c
     if (!rc)
         rc = pseq_vdb_finish(w);
     if (rc)
-        fail(message, rc, "%s", w && *pseq_vdb_message(w) ? pseq_vdb_message(w) : pseq_strerror(rc));
+        vdb_error(message, rc, w, o->output);
     if (rep && !rc) {
         memcpy(rep->dims, L.dims, sizeof rep->dims);
         rep->active_voxels = L.count;

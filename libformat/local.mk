@@ -45,4 +45,4 @@ pkginclude_HEADERS += \
 
 # The exporters (OpenEXR, OpenVDB) live in their own library beside libpseq.
 include libformat/export.mk
-EXPORT_LIBS = libpseq-export.la $(OPENEXR_CORE_LIBS) $(OPENVDB_LIBS) $(ZSTD_LIBS)
+EXPORT_LIBS = libpseq-export.la $(OPENEXR_CORE_LIBS) $(ZSTD_LIBS) -ldl

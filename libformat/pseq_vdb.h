@@ -2,6 +2,10 @@
  * one C++ file that includes OpenVDB is vdb_writer.cc; no C++ type crosses
  * this header and every entry point catches every exception.
  *
+ * OpenVDB itself is the module pseq-vdb.so, loaded on the first
+ * pseq_vdb_open (PSEQ_ERR_UNSUPPORTED, with *w NULL and the reason in
+ * pseq_vdb_message(NULL), if it cannot be).
+ *
  * A writer collects grids in memory (OpenVDB builds a tree), then writes
  * them at finish under "<path>.tmp-<pid>" and renames the file into place;
  * a writer closed unfinished leaves nothing behind. */
@@ -74,7 +78,8 @@ uint64_t pseq_vdb_active_voxels(const pseq_vdb_writer_t *w, int grid);
 pseq_result_t pseq_vdb_finish(pseq_vdb_writer_t *w);
 /* Free the writer (NULL accepted) and set *w to NULL. */
 void pseq_vdb_close(pseq_vdb_writer_t **w);
-/* What went wrong, naming the file; "" if nothing. Borrowed. */
+/* What went wrong, naming the file; "" if nothing. For NULL: why the module
+ * did not load, or "". Borrowed. */
 const char *pseq_vdb_message(const pseq_vdb_writer_t *w);
 
 #ifdef __cplusplus

@@ -1,6 +1,9 @@
 // vdb_writer.cc — the only file that includes OpenVDB (it compiles for a
 // while): float and Vec3f grids with affine transforms and metadata, behind
-// the C header pseq_vdb.h. Every entry point catches every exception.
+// the C header pseq_vdb.h. Built as the module pseq-vdb.so, loaded on first
+// use by vdb_module.c (OpenVDB's libraries take ~60 ms to load and
+// initialise, which every pseq command would otherwise pay). Every entry
+// point catches every exception.
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -13,6 +16,7 @@
 #include <openvdb/openvdb.h>
 
 #include "pseq_vdb.h"
+#include "vdb_module.h"
 
 struct pseq_vdb_writer {
     std::string path, tmp_path;
@@ -90,11 +94,9 @@ float scalar(const float *v, size_t n)
     return v[n];
 }
 
-} // namespace
 
-extern "C" {
 
-pseq_result_t pseq_vdb_open(pseq_vdb_writer_t **out, const char *path, uint32_t flags)
+pseq_result_t vdb_open(pseq_vdb_writer_t **out, const char *path, uint32_t flags)
 {
     if (!out)
         return PSEQ_ERR_INVALID_ARGUMENT;
@@ -117,7 +119,7 @@ pseq_result_t pseq_vdb_open(pseq_vdb_writer_t **out, const char *path, uint32_t 
     });
 }
 
-pseq_result_t pseq_vdb_add_grid(pseq_vdb_writer_t *w, const pseq_vdb_grid_desc_t *d, int *grid)
+pseq_result_t vdb_add_grid(pseq_vdb_writer_t *w, const pseq_vdb_grid_desc_t *d, int *grid)
 {
     return guarded(w, [&]() -> pseq_result_t {
         if (!d || !d->name || !grid || (d->components != 1 && d->components != 3) ||
@@ -146,7 +148,7 @@ pseq_result_t pseq_vdb_add_grid(pseq_vdb_writer_t *w, const pseq_vdb_grid_desc_t
     });
 }
 
-pseq_result_t pseq_vdb_set_block(pseq_vdb_writer_t *w, int grid, const int32_t origin[3], const uint32_t dims[3],
+pseq_result_t vdb_set_block(pseq_vdb_writer_t *w, int grid, const int32_t origin[3], const uint32_t dims[3],
                                  const float *values, const uint8_t *active)
 {
     return guarded(w, [&]() -> pseq_result_t {
@@ -161,7 +163,7 @@ pseq_result_t pseq_vdb_set_block(pseq_vdb_writer_t *w, int grid, const int32_t o
     });
 }
 
-pseq_result_t pseq_vdb_set_voxels(pseq_vdb_writer_t *w, int grid, const int32_t *ijk, const float *values,
+pseq_result_t vdb_set_voxels(pseq_vdb_writer_t *w, int grid, const int32_t *ijk, const float *values,
                                   size_t count)
 {
     return guarded(w, [&]() -> pseq_result_t {
@@ -176,7 +178,7 @@ pseq_result_t pseq_vdb_set_voxels(pseq_vdb_writer_t *w, int grid, const int32_t 
     });
 }
 
-pseq_result_t pseq_vdb_meta_string(pseq_vdb_writer_t *w, int grid, const char *key, const char *value)
+pseq_result_t vdb_meta_string(pseq_vdb_writer_t *w, int grid, const char *key, const char *value)
 {
     return guarded(w, [&]() -> pseq_result_t {
         openvdb::MetaMap *m = meta_of(w, grid);
@@ -187,7 +189,7 @@ pseq_result_t pseq_vdb_meta_string(pseq_vdb_writer_t *w, int grid, const char *k
     });
 }
 
-pseq_result_t pseq_vdb_meta_double(pseq_vdb_writer_t *w, int grid, const char *key, double value)
+pseq_result_t vdb_meta_double(pseq_vdb_writer_t *w, int grid, const char *key, double value)
 {
     return guarded(w, [&]() -> pseq_result_t {
         openvdb::MetaMap *m = meta_of(w, grid);
@@ -198,7 +200,7 @@ pseq_result_t pseq_vdb_meta_double(pseq_vdb_writer_t *w, int grid, const char *k
     });
 }
 
-pseq_result_t pseq_vdb_meta_int(pseq_vdb_writer_t *w, int grid, const char *key, int64_t value)
+pseq_result_t vdb_meta_int(pseq_vdb_writer_t *w, int grid, const char *key, int64_t value)
 {
     return guarded(w, [&]() -> pseq_result_t {
         openvdb::MetaMap *m = meta_of(w, grid);
@@ -209,7 +211,7 @@ pseq_result_t pseq_vdb_meta_int(pseq_vdb_writer_t *w, int grid, const char *key,
     });
 }
 
-pseq_result_t pseq_vdb_meta_vec3d(pseq_vdb_writer_t *w, int grid, const char *key, const double value[3])
+pseq_result_t vdb_meta_vec3d(pseq_vdb_writer_t *w, int grid, const char *key, const double value[3])
 {
     return guarded(w, [&]() -> pseq_result_t {
         openvdb::MetaMap *m = meta_of(w, grid);
@@ -220,7 +222,7 @@ pseq_result_t pseq_vdb_meta_vec3d(pseq_vdb_writer_t *w, int grid, const char *ke
     });
 }
 
-uint64_t pseq_vdb_active_voxels(const pseq_vdb_writer_t *w, int grid)
+uint64_t vdb_active_voxels(const pseq_vdb_writer_t *w, int grid)
 {
     try {
         if (!w || grid < 0 || (size_t)grid >= w->grids.size())
@@ -231,7 +233,7 @@ uint64_t pseq_vdb_active_voxels(const pseq_vdb_writer_t *w, int grid)
     }
 }
 
-pseq_result_t pseq_vdb_finish(pseq_vdb_writer_t *w)
+pseq_result_t vdb_finish(pseq_vdb_writer_t *w)
 {
     return guarded(w, [&]() -> pseq_result_t {
         if (w->finished)
@@ -261,7 +263,7 @@ pseq_result_t pseq_vdb_finish(pseq_vdb_writer_t *w)
     });
 }
 
-void pseq_vdb_close(pseq_vdb_writer_t **w)
+void vdb_close(pseq_vdb_writer_t **w)
 {
     if (!w || !*w)
         return;
@@ -272,9 +274,17 @@ void pseq_vdb_close(pseq_vdb_writer_t **w)
     *w = nullptr;
 }
 
-const char *pseq_vdb_message(const pseq_vdb_writer_t *w)
+const char *vdb_message(const pseq_vdb_writer_t *w)
 {
     return w ? w->message : "";
 }
 
-} // extern "C"
+} // namespace
+
+// The module's one entry point (vdb_module.h): libpseq-export finds it with
+// dlsym, so that OpenVDB loads only when a VDB is written.
+extern "C" __attribute__((visibility("default"))) const pseq_vdb_ops_t pseq_vdb_module_ops = {
+    sizeof(pseq_vdb_ops_t), vdb_open,      vdb_add_grid,      vdb_set_block, vdb_set_voxels, vdb_meta_string,
+    vdb_meta_double,        vdb_meta_int,  vdb_meta_vec3d,    vdb_active_voxels, vdb_finish, vdb_close,
+    vdb_message,
+};

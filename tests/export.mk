@@ -1,7 +1,7 @@
 # tests/export.mk: tests of export and conversion (libpseq-export, pseq
 # export, pseq convert). The fixture writer builds containers whose content
 # is known in closed form (tests/export/fixture.h).
-EXPORT_TEST_LIBS = libpseq-export.la $(OPENEXR_CORE_LIBS) $(OPENVDB_LIBS) $(ZSTD_LIBS) $(TESTLIBS) $(PTHREAD_LIBS)
+EXPORT_TEST_LIBS = libpseq-export.la $(OPENEXR_CORE_LIBS) $(ZSTD_LIBS) -ldl $(TESTLIBS) $(PTHREAD_LIBS)
 
 check_PROGRAMS += tests/export/make-fixture
 tests_export_make_fixture_SOURCES = tests/export/make-fixture.c tests/export/fixture.c tests/export/fixture.h
@@ -40,9 +40,9 @@ tests_export_test_convert_LDFLAGS = $(TESTLDFLAGS)
 TESTS += tests/export/test-convert
 
 # CLI tests, checked with external tools (OpenEXR, OpenImageIO, OpenVDB).
-TESTS += tests/export/export-exr.sh tests/export/export-vdb.sh tests/export/convert.sh
+TESTS += tests/export/export-exr.sh tests/export/export-vdb.sh tests/export/convert.sh tests/export/deps.sh
 EXTRA_DIST += tests/export/export-exr.sh tests/export/check_exr.py tests/export/export-vdb.sh tests/export/check_vdb.py \
-	tests/export/convert.sh tests/export/fixture.py
+	tests/export/convert.sh tests/export/fixture.py tests/export/deps.sh
 
 check_PROGRAMS += tests/export/test-codec
 tests_export_test_codec_SOURCES = tests/export/test-codec.c $(EXPORT_TEST_COMMON)
