@@ -16,7 +16,9 @@
  * Columns: stored bytes of the volume record, float32 bytes / stored bytes,
  * relative RMSE ‖x̂ − x‖/‖x‖ of the slices (interpolated along z as
  * environment1D does, for adaptive volumes) and of the rendered image.
- * Usage: bench-codec [WxH] [SAMPLES]; run from the build folder. */
+ * Usage: bench-codec [--volume FILE] [WxH [SAMPLES [FIG9-OPTIONS...]]]; run from the build
+ * folder. FIG9-OPTIONS go to `pseq fig9` (e.g. --probes 20 --probe-size
+ * 64x32 --supersample 2 for the small table of tests/export/rate-distortion.sh). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -74,6 +76,51 @@ static int volume_bytes(const char *path, uint64_t *stored, uint64_t *float32)
     return rc;
 }
 
+/* A copy of the float volume in `in` at `out` with its non-finite texels
+ * set to 0, as the codec stores them: the simulated sequence has a few
+ * (one NaN texel in 2.5 million at the default settings), and a render
+ * through a NaN texel loses every sample that touches it, which would be
+ * counted as the codec's error. *count: texel values replaced. */
+static int sanitized_copy(const char *in, const char *out, size_t *count)
+{
+    pseq_reader_t *r = NULL;
+    pseq_writer_t *w = NULL;
+    pseq_payload_t p;
+    pseq_volume_t v;
+    size_t i;
+    int rc = -1;
+    *count = 0;
+    if (pseq_reader_open(&r, in, NULL, 0) ||
+        pseq_reader_find(r, PSEQ_KIND_VOLUME, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME, 0, &i) || pseq_reader_load(r, i, &p)) {
+        pseq_reader_close(&r);
+        return -1;
+    }
+    if (!pseq_parse_volume(&p, &v) && v.pixel_type == PSEQ_PIXEL_FLOAT) {
+        size_t n = (size_t)v.count * v.width * v.height * v.channels;
+        float *px = malloc(n * sizeof(float));
+        pseq_writer_options_t wo = PSEQ_WRITER_OPTIONS;
+        wo.codec = PSEQ_CODEC_NONE;
+        wo.flags = PSEQ_WRITE_OVERWRITE;
+        if (px) {
+            memcpy(px, v.pixels, n * sizeof(float));
+            for (size_t k = 0; k < n; k++)
+                if (!isfinite(px[k])) {
+                    px[k] = 0;
+                    ++*count;
+                }
+            v.pixels = px;
+            if (!pseq_writer_open(&w, out, NULL, &wo) && !pseq_write_volume(w, &v, PSEQ_CODEC_NONE) &&
+                !pseq_writer_finish(w))
+                rc = 0;
+            pseq_writer_close(&w);
+            free(px);
+        }
+    }
+    pseq_payload_release(r, &p);
+    pseq_reader_close(&r);
+    return rc;
+}
+
 /* ‖x̂ − x‖/‖x‖ over the slices of the float32 volume `a`, x̂ the float
  * volume `b` interpolated along z at a's slice positions. */
 static double slice_error(const pseq_volume_t *a, const pseq_volume_t *b)
@@ -90,11 +137,9 @@ static double slice_error(const pseq_volume_t *a, const pseq_volume_t *b)
         const float *x = (const float *)a->pixels + k * n, *y0 = (const float *)b->pixels + m * n,
                     *y1 = (const float *)b->pixels + q * n;
         for (size_t v = 0; v < n; v++) {
-            /* The simulator's few non-finite texels code as 0. */
-            double xv = isfinite(x[v]) ? x[v] : 0, a = isfinite(y0[v]) ? y0[v] : 0, b = isfinite(y1[v]) ? y1[v] : 0;
-            double d = (1 - t) * a + t * b - xv;
+            double d = (1 - t) * y0[v] + t * y1[v] - x[v];
             e += d * d;
-            s += xv * xv;
+            s += (double)x[v] * x[v];
         }
     }
     return s > 0 ? sqrt(e / s) : NAN;
@@ -196,23 +241,41 @@ static int run(const char *fmt, const char *a, const char *b, const char *c, con
 
 int main(int argc, char **argv)
 {
+    const char *given = NULL; /* --volume FILE: a float volume instead of fig9's */
+    if (argc > 2 && !strcmp(argv[1], "--volume")) {
+        given = argv[2];
+        argv += 2;
+        argc -= 2;
+    }
     uint32_t w = 160, h = 120, spp = argc > 2 ? (uint32_t)atoi(argv[2]) : 32;
     if (argc > 1 && sscanf(argv[1], "%ux%u", &w, &h) != 2)
         return 2;
-    char *dir = fixture_tmpdir(), cwd[4096], pseq[4200], volume[4200], coded[4200], decoded[4200];
+    char *dir = fixture_tmpdir(), cwd[4096], pseq[4200], volume[4200], coded[4200], decoded[4200], raw[4200];
     if (!dir || !getcwd(cwd, sizeof cwd))
         return 1;
     snprintf(pseq, sizeof pseq, "%s/pseq", cwd);
-    if (run("'%s' help | grep -q '^  fig9 '%s%s%s", pseq, "", "", "")) {
+    if (!given && run("'%s' help | grep -q '^  fig9 '%s%s%s", pseq, "", "", "")) {
         printf("bench-codec: skipped: needs 'pseq fig9' (the renderer) for the Fig. 9 sequence\n");
         return 0;
     }
-    snprintf(volume, sizeof volume, "%s/volume.pseq", dir);
+    snprintf(raw, sizeof raw, "%s/volume.pseq", dir);
+    snprintf(volume, sizeof volume, "%s/reference.pseq", dir);
     snprintf(coded, sizeof coded, "%s/coded.pseq", dir);
     snprintf(decoded, sizeof decoded, "%s/decoded.pseq", dir);
     /* The sequence only: fig9's own render is made as small as it goes. */
-    if (run("'%s' fig9 --keep '%s' -o '%s/fig9.png' --size 8x6 --samples 1 -q >/dev/null", pseq, dir, dir, ""))
+    char extra[4096] = "";
+    for (int i = 3; i < argc; i++) {
+        size_t used = strlen(extra);
+        snprintf(extra + used, sizeof extra - used, " '%s'", argv[i]);
+    }
+    if (!given && run("'%s' fig9 --keep '%s' -o '%s/fig9.png' --size 8x6 --samples 1 -q%s >/dev/null", pseq, dir, dir,
+                      extra))
         return 1;
+    size_t non_finite;
+    if (sanitized_copy(given ? given : raw, volume, &non_finite)) {
+        fprintf(stderr, "bench-codec: %s: no float probe volume\n", given ? given : raw);
+        return 1;
+    }
     struct lit ref;
     pseq_render_scene_t *scene = NULL;
     pseq_env_light_t *sampling = NULL;
@@ -238,6 +301,8 @@ int main(int argc, char **argv)
     printf("rate-distortion of stored probe volumes: simulated Fig. 9 sequence (%u probes %ux%u, float32 %.1f MB), "
            "renders %ux%u at %u spp\n",
            orig->count, orig->width, orig->height, f32 / 1e6, w, h, spp);
+    printf("(the reference: %zu non-finite texel values of the %s set to 0, as the codec stores them)\n", non_finite,
+           given ? given : "simulated volume");
     printf("%-30s %11s %8s %13s %13s\n", "setting", "bytes", "ratio", "slice error", "render error");
     printf("%-30s %11llu %8.1f %13s %13s\n", "float32 (reference)", (unsigned long long)stored, (double)f32 / stored,
            "0", "0");
