@@ -66,8 +66,12 @@ tests_bench_bench_convert_SOURCES = tests/bench/bench-convert.c $(EXPORT_BENCH_C
 tests_bench_bench_convert_CFLAGS = $(AM_CFLAGS)
 tests_bench_bench_convert_LDADD = libpseq.la -lm
 tests_bench_bench_convert_LDFLAGS = $(AM_LDFLAGS) -static
+# bench-codec prints the rate-distortion table (issue 3); it is also built
+# for make check, where rate-distortion.sh runs it at small settings.
 BENCHMARKS += tests/bench/bench-codec
-EXTRA_PROGRAMS += tests/bench/bench-codec
+check_PROGRAMS += tests/bench/bench-codec
+TESTS += tests/export/rate-distortion.sh
+EXTRA_DIST += tests/export/rate-distortion.sh
 tests_bench_bench_codec_SOURCES = tests/bench/bench-codec.c $(EXPORT_BENCH_COMMON)
 tests_bench_bench_codec_CFLAGS = $(AM_CFLAGS)
 tests_bench_bench_codec_LDADD = $(RENDER_LIBS) libpseq.la $(PTHREAD_LIBS) -lm

@@ -253,7 +253,12 @@ int main(int argc, char **argv)
     char *dir = fixture_tmpdir(), cwd[4096], pseq[4200], volume[4200], coded[4200], decoded[4200], raw[4200];
     if (!dir || !getcwd(cwd, sizeof cwd))
         return 1;
-    snprintf(pseq, sizeof pseq, "%s/pseq", cwd);
+    /* The tool: $PSEQ (as make check sets it), else ./pseq. */
+    const char *tool = getenv("PSEQ");
+    if (tool && *tool)
+        snprintf(pseq, sizeof pseq, "%s", tool);
+    else
+        snprintf(pseq, sizeof pseq, "%s/pseq", cwd);
     if (!given && run("'%s' help | grep -q '^  fig9 '%s%s%s", pseq, "", "", "")) {
         printf("bench-codec: skipped: needs 'pseq fig9' (the renderer) for the Fig. 9 sequence\n");
         return 0;
