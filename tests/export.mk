@@ -76,3 +76,9 @@ tests_bench_bench_codec_SOURCES = tests/bench/bench-codec.c $(EXPORT_BENCH_COMMO
 tests_bench_bench_codec_CFLAGS = $(AM_CFLAGS)
 tests_bench_bench_codec_LDADD = $(RENDER_LIBS) libpseq.la $(PTHREAD_LIBS) -lm
 tests_bench_bench_codec_LDFLAGS = $(AM_LDFLAGS) -static
+
+# make bench-export: only this area's benchmarks, in one run.
+EXPORT_BENCHMARKS = tests/bench/bench-export-exr tests/bench/bench-convert tests/bench/bench-codec
+bench-export: $(EXPORT_BENCHMARKS) pseq$(EXEEXT)
+	@for b in $(EXPORT_BENCHMARKS); do echo "== $$b"; ./$$b || exit 1; done
+.PHONY: bench-export
