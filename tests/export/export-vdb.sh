@@ -26,6 +26,18 @@ expect 0 "$PSEQ" export vdb f.pseq -o half.vdb --half
 run vdb_print -l -m half.vdb; grep_out "is_saved_as_half_float: true"
 $py "$check" probe half.vdb 32 16 6 0 0.01 1e-3 || fail "half probe volume"
 
+# the world lighting volume, on the fixture whose light is the same at
+# every position: grids, classes, transform, metadata and the closed-form
+# SH coefficients and irradiance (check_vdb.py lighting)
+"$fixture" c.pseq --probes 11 --spacing 0.05 --constant-z --volume --no-probes || exit 99
+expect 0 "$PSEQ" export vdb c.pseq -o light.vdb --lighting --voxel 0.05 --radius 0.1 --threads 2
+ls | grep -q 'tmp-' && fail "temporary files left behind"
+run vdb_print -l -m light.vdb
+for g in color sh_0 sh_4 sh_8; do grep_out "Name: $g\$"; done
+grep_out "vector_type: invariant"
+grep_out "pseq:lookup: reprojected environment1D"
+$py "$check" lighting light.vdb 0.05 0.1 0.002 || fail "lighting volume"
+
 # bad input
 "$fixture" novol.pseq --probes 2 || exit 99
 expect 1 "$PSEQ" export vdb novol.pseq -o x.vdb; expect_stderr_line "pseq export vdb: novol.pseq: holds no probe volume (run pseq assemble first)"
