@@ -82,3 +82,13 @@ EXPORT_BENCHMARKS = tests/bench/bench-export-exr tests/bench/bench-convert tests
 bench-export: $(EXPORT_BENCHMARKS) pseq$(EXEEXT)
 	@for b in $(EXPORT_BENCHMARKS); do echo "== $$b"; ./$$b || exit 1; done
 .PHONY: bench-export
+
+# Fuzz target: the wavelet block decoder; replay-wavelet.sh replays its corpus.
+FUZZ_TARGETS += tests/fuzz/fuzz-wavelet
+check_PROGRAMS += tests/fuzz/fuzz-wavelet
+tests_fuzz_fuzz_wavelet_SOURCES = tests/fuzz/fuzz-wavelet.c $(FUZZ_DRIVER)
+tests_fuzz_fuzz_wavelet_CFLAGS = $(FUZZCFLAGS) $(ZSTD_CFLAGS)
+tests_fuzz_fuzz_wavelet_LDADD = $(EXPORT_TEST_LIBS) -lm
+tests_fuzz_fuzz_wavelet_LDFLAGS = $(FUZZLDFLAGS)
+TESTS += tests/fuzz/replay-wavelet.sh
+EXTRA_DIST += tests/fuzz/replay-wavelet.sh tests/fuzz/corpus/wavelet
