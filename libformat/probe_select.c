@@ -12,6 +12,13 @@ static int chosen(const pseq_probe_selection_t *sel, const pseq_probe_t *p)
 {
     if (p->frame < sel->frame_first || p->frame > sel->frame_last)
         return 0;
+    if (sel->frame_set_count) {
+        size_t k = 0;
+        while (k < sel->frame_set_count && !(p->frame >= sel->frame_sets[k][0] && p->frame <= sel->frame_sets[k][1]))
+            k++;
+        if (k == sel->frame_set_count)
+            return 0;
+    }
     if (sel->camera != PSEQ_ANY_CAMERA && p->camera != sel->camera)
         return 0;
     int truth = (p->flags & PSEQ_PROBE_GROUND_TRUTH) != 0;

@@ -27,9 +27,11 @@ typedef struct pseq_probe_selection {
     uint32_t camera;              /* PSEQ_ANY_CAMERA, PSEQ_NO_CAMERA (RGB probes) or an id */
     uint32_t truth;               /* PSEQ_SELECT_* */
     int from_volume;              /* take the slices of the first volume record instead of probes */
+    const int64_t (*frame_sets)[2]; /* with frame_set_count > 0: a frame must also lie in one of */
+    size_t frame_set_count;         /*   these closed ranges [first, last] (a chosen set) */
 } pseq_probe_selection_t;
 #define PSEQ_PROBE_SELECTION_ALL \
-    { INT64_MIN, INT64_MAX, -INFINITY, INFINITY, PSEQ_ANY_CAMERA, PSEQ_SELECT_MEASURED, 0 }
+    { INT64_MIN, INT64_MAX, -INFINITY, INFINITY, PSEQ_ANY_CAMERA, PSEQ_SELECT_MEASURED, 0, NULL, 0 }
 
 /* One chosen probe: where it is and its header (pixels NULL). */
 typedef struct pseq_probe_item {

@@ -23,7 +23,8 @@ static const char usage[] =
     "\n"
     "  -o, --output PATH     one file, or a pattern: probe.%04d.exr or probe.####.exr\n"
     "      --multipart       every chosen probe a part of the one file OUTPUT\n"
-    "      --frames A:B      frames A to B (either end may be left out; A alone: one frame)\n"
+    "      --frames SET      frames A:B (either end may be left out; A alone: one frame),\n"
+    "                        or several such joined by commas: 100,104,110:119\n"
     "      --z A:B           probes whose position along the axis (metres) is in [A, B]\n"
     "      --camera ID|rgb   probes of one camera, or the RGB probes (default: any)\n"
     "      --ground-truth    the simulator's noise-free probes instead of the measured ones\n"
@@ -44,6 +45,7 @@ int cmd_export_exr(int argc, char **argv)
     const char *path = NULL;
     pseq_export_exr_options_t o = PSEQ_EXPORT_EXR_OPTIONS;
     pseq_probe_selection_t sel = PSEQ_PROBE_SELECTION_ALL;
+    int64_t frame_sets[256][2];
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v;
         long long n;
@@ -56,8 +58,10 @@ int cmd_export_exr(int argc, char **argv)
         } else if (strcmp(a, "--multipart") == 0) {
             o.multipart = 1;
         } else if (strcmp(a, "--frames") == 0) {
-            if (!(v = option_value(argc, argv, &i)) || range_parse_frames(v, a, &sel.frame_first, &sel.frame_last))
+            if (!(v = option_value(argc, argv, &i)) ||
+                range_parse_frame_set(v, a, frame_sets, sizeof frame_sets / sizeof frame_sets[0], &sel.frame_set_count))
                 return CLI_USAGE;
+            sel.frame_sets = (const int64_t(*)[2])frame_sets;
         } else if (strcmp(a, "--z") == 0) {
             if (!(v = option_value(argc, argv, &i)) || range_parse_metres(v, a, &sel.z_first_m, &sel.z_last_m))
                 return CLI_USAGE;

@@ -77,6 +77,34 @@ int range_parse_frames(const char *text, const char *option, int64_t *first, int
     return 0;
 }
 
+int range_parse_frame_set(const char *text, const char *option, int64_t (*ranges)[2], size_t max, size_t *count)
+{
+    char item[160];
+    *count = 0;
+    for (const char *at = text;;) {
+        const char *comma = strchr(at, ',');
+        size_t len = comma ? (size_t)(comma - at) : strlen(at);
+        if (len >= sizeof item) {
+            cli_error("%s: '%.*s' is too long for a range", option, (int)len, at);
+            return -1;
+        }
+        if (*count == max) {
+            cli_error("%s: more than %zu ranges", option, max);
+            return -1;
+        }
+        memcpy(item, at, len);
+        item[len] = 0;
+        ranges[*count][0] = INT64_MIN;
+        ranges[*count][1] = INT64_MAX;
+        if (range_parse_frames(item, option, &ranges[*count][0], &ranges[*count][1]))
+            return -1;
+        ++*count;
+        if (!comma)
+            return 0;
+        at = comma + 1;
+    }
+}
+
 int range_parse_metres(const char *text, const char *option, double *first, double *last)
 {
     double lo = -INFINITY, hi = INFINITY;

@@ -11,6 +11,9 @@
 #include "pseq.h"
 
 int range_parse_frames(const char *text, const char *option, int64_t *first, int64_t *last);
+/* A set of frames: ranges as above joined by commas ("3,7,10:12"), at most
+ * `max` of them, into ranges[*count]. */
+int range_parse_frame_set(const char *text, const char *option, int64_t (*ranges)[2], size_t max, size_t *count);
 int range_parse_metres(const char *text, const char *option, double *first, double *last);
 int size_parse(const char *text, const char *option, uint32_t *width, uint32_t *height);
 

@@ -61,6 +61,10 @@ expect 0 "$PSEQ" export exr f.pseq -o 'sel.####.exr' --frames 101:102
 [ -f sel.0101.exr ] && [ -f sel.0102.exr ] && [ ! -f sel.0100.exr ] || fail "--frames 101:102 chose the wrong probes"
 expect 0 "$PSEQ" export exr f.pseq -o 'z.%d.exr' --z 0.015:
 [ -f z.102.exr ] && [ -f z.103.exr ] && [ ! -f z.101.exr ] || fail "--z 0.015: chose the wrong probes"
+expect 0 "$PSEQ" export exr f.pseq -o 'set.%d.exr' --frames 100,102:103
+[ -f set.100.exr ] && [ ! -e set.101.exr ] && [ -f set.102.exr ] && [ -f set.103.exr ] || fail "--frames 100,102:103 chose the wrong probes"
+expect 0 "$PSEQ" export exr f.pseq -o set.exr --multipart --frames 103,101
+run exrinfo set.exr; grep_out " part 2: frame-103"; grep -q " part 3" out && fail "set.exr: more than two parts"
 expect 0 "$PSEQ" export exr f.pseq -o 'truth.%d.exr' --ground-truth --float
 $py "$check" pixels truth.101.exr 0 0.01 0.000001 || fail "ground-truth pixels"
 expect 0 "$PSEQ" export exr f.pseq -o 'slice.%d.exr' --volume --frames 100
@@ -69,6 +73,7 @@ run exrheader slice.100.exr; grep_out "pseq:frame (type int): 100"
 # bad input: one line naming the problem, nothing written
 expect 2 "$PSEQ" export exr f.pseq -o x.exr --mapping cubic; grep_err "unknown mapping 'cubic'"
 expect 2 "$PSEQ" export exr f.pseq -o x.exr --frames 5:2; grep_err "the range 5:2 is empty"
+expect 2 "$PSEQ" export exr f.pseq -o x.exr --frames 100,,102; grep_err "is not a range of frames"
 expect 1 "$PSEQ" export exr f.pseq -o x.exr --frames 900:; expect_stderr_line "pseq export exr: f.pseq: no probe matches the chosen frames, positions and camera"
 expect 2 "$PSEQ" export exr f.pseq -o many.exr; grep_err "need a pattern with one frame-number slot"
 expect 2 "$PSEQ" export exr f.pseq -o 'bad.%s.exr' --frames 100; grep_err "not a usable output pattern"
