@@ -4,6 +4,7 @@
 #
 #   check_vdb.py probe FILE W H SLICES Z0 DZ TOL
 #   check_vdb.py lighting FILE VOXEL RADIUS TOL   (the constant-z fixture)
+#   check_vdb.py lighting-axis FILE TOL           (the fixture linear in z)
 import math
 import os
 import random
@@ -56,6 +57,49 @@ def probe(path, w, h, slices, z0, dz, tol):
     print("%s: radiance grid %dx%dx%d, transform and 400 voxels within %.2g" % (path, w, h, slices, worst))
 
 
+def closed_form(scale):
+    """color and sh_0..sh_8 of L(d) = scale (a_c + b_c d_c) (fixture.py's
+    radiance at one position, scale = 1 + z/2)."""
+    factor = (1.0, 0.5, 2.0)
+    a = [1.25 * f * scale for f in factor]
+    want = {"color": [math.pi * x for x in a], "sh_0": [2 * math.sqrt(math.pi) * x for x in a]}
+    c1 = math.sqrt(4 * math.pi / 3) * scale
+    for i in range(1, 9):
+        want["sh_%d" % i] = [0.0, 0.0, 0.0]
+    want["sh_3"][0], want["sh_1"][1], want["sh_2"][2] = c1 * factor[0], c1 * factor[1], c1 * factor[2]
+    return want
+
+
+def lighting_axis(path, tol):
+    """The fixture whose light grows along the path (linear in z): at voxels
+    on the capture axis (origin (0.5, 1, -2), direction +x) every ray's
+    projection (Eq. 5) is the voxel's own z = x - 0.5, so the light there is
+    the closed form scaled by 1 + z/2, up to the single-viewpoint offset of
+    a few centimetres (the caller's tolerance). Voxels within 0.1 m of the
+    path's ends (clamping) are left out."""
+    grids, meta = vdb.readAll(path)
+    accs = {g.name: g.getConstAccessor() for g in grids}
+    worst, n, zs = 0, 0, []
+    for item in grids[0].citerOnValues():
+        p = grids[0].transform.indexToWorld(item.min)
+        z = p[0] - 0.5
+        if abs(p[1] - 1) > 1e-6 or abs(p[2] + 2) > 1e-6 or not 0.1 <= z <= 0.4:
+            continue
+        want = closed_form(1 + 0.5 * z)
+        scale = max(abs(x) for x in want["sh_0"])
+        for name, w in want.items():
+            got = accs[name].getValue(item.min)
+            worst = max(worst, max(abs(g - v) for g, v in zip(got, w)) / scale)
+        n += 1
+        zs.append(z)
+    if n < 3:
+        fail("%s: only %d voxels on the axis" % (path, n))
+    if worst > tol:
+        fail("%s: on the axis, coefficients off by %.5f of L_00 (> %g)" % (path, worst, tol))
+    print("%s: %d voxels on the axis (z %.3f..%.3f m): color and sh_0..sh_8 within %.2g of the closed form"
+          % (path, n, min(zs), max(zs), worst))
+
+
 def lighting(path, voxel, radius, tol):
     """The constant-z fixture: every voxel sees the same light L(d) = a_c + b_c d_c
     (channel c grows along world axis c), whose order-2 SH coefficients are
@@ -79,13 +123,7 @@ def lighting(path, voxel, radius, tol):
         if (g.metadata["pseq:sh_l"], g.metadata["pseq:sh_m"]) != lm:
             fail("%s: %s is (l, m) = (%s, %s), want %s" % (path, g.name, g.metadata["pseq:sh_l"],
                                                           g.metadata["pseq:sh_m"], lm))
-    factor = (1.0, 0.5, 2.0)
-    a = [1.25 * f for f in factor]
-    want = {"color": [math.pi * x for x in a], "sh_0": [2 * math.sqrt(math.pi) * x for x in a]}
-    c1 = math.sqrt(4 * math.pi / 3)
-    for i in range(1, 9):
-        want["sh_%d" % i] = [0.0, 0.0, 0.0]
-    want["sh_3"][0], want["sh_1"][1], want["sh_2"][2] = c1 * factor[0], c1 * factor[1], c1 * factor[2]
+    want = closed_form(1.0)
     # the path: the fixture's 11 probes along +x from (0.5, 1, -2), 0.05 m apart
     first, last = (0.5, 1.0, -2.0), (1.0, 1.0, -2.0)
     worst, n = 0, 0
@@ -118,6 +156,8 @@ if __name__ == "__main__":
     if what == "probe":
         probe(sys.argv[2], int(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5]), float(sys.argv[6]),
               float(sys.argv[7]), float(sys.argv[8]))
+    elif what == "lighting-axis":
+        lighting_axis(sys.argv[2], float(sys.argv[3]))
     elif what == "lighting":
         lighting(sys.argv[2], float(sys.argv[3]), float(sys.argv[4]), float(sys.argv[5]))
     else:

@@ -37,6 +37,12 @@ for g in color sh_0 sh_4 sh_8; do grep_out "Name: $g\$"; done
 grep_out "vector_type: invariant"
 grep_out "pseq:lookup: reprojected environment1D"
 $py "$check" lighting light.vdb 0.05 0.1 0.002 || fail "lighting volume"
+# and on the fixture whose light grows along the path: on the axis, the
+# light of the voxel's own position (to the viewpoint offset's 0.5%; one
+# probe's shift along the path would be 2%)
+"$fixture" g.pseq --probes 11 --spacing 0.05 --volume --no-probes || exit 99
+expect 0 "$PSEQ" export vdb g.pseq -o grow.vdb --lighting --voxel 0.05 --radius 0.1 --threads 2
+$py "$check" lighting-axis grow.vdb 0.01 || fail "lighting volume along the path"
 
 # bad input
 "$fixture" novol.pseq --probes 2 || exit 99
