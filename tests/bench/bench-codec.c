@@ -239,6 +239,20 @@ static int run(const char *fmt, const char *a, const char *b, const char *c, con
     return st;
 }
 
+/* The temporary folder goes on every exit, failures included. */
+static char *work_dir;
+
+static void remove_work_dir(void)
+{
+    if (work_dir) {
+        char cmd[8192];
+        snprintf(cmd, sizeof cmd, "rm -rf '%s'", work_dir);
+        bench_run(cmd, NULL);
+        free(work_dir);
+        work_dir = NULL;
+    }
+}
+
 int main(int argc, char **argv)
 {
     const char *given = NULL; /* --volume FILE: a float volume instead of fig9's */
@@ -253,6 +267,8 @@ int main(int argc, char **argv)
     char *dir = fixture_tmpdir(), cwd[4096], pseq[4200], volume[4200], coded[4200], decoded[4200], raw[4200];
     if (!dir || !getcwd(cwd, sizeof cwd))
         return 1;
+    work_dir = dir;
+    atexit(remove_work_dir);
     /* The tool: $PSEQ (as make check sets it), else ./pseq. */
     const char *tool = getenv("PSEQ");
     if (tool && *tool)
@@ -260,7 +276,7 @@ int main(int argc, char **argv)
     else
         snprintf(pseq, sizeof pseq, "%s/pseq", cwd);
     if (!given && run("'%s' help | grep -q '^  fig9 '%s%s%s", pseq, "", "", "")) {
-        printf("bench-codec: skipped: needs 'pseq fig9' (the renderer) for the Fig. 9 sequence\n");
+        printf("bench-codec: skipped: needs %s with its fig9 command (run from the build folder, or set PSEQ)\n", pseq);
         return 0;
     }
     snprintf(raw, sizeof raw, "%s/volume.pseq", dir);
@@ -339,9 +355,5 @@ int main(int argc, char **argv)
     free(img);
     free(rgb0);
     free(rgb1);
-    char cmd[8192];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    bench_run(cmd, NULL);
-    free(dir);
     return 0;
 }
