@@ -230,8 +230,28 @@ pseq_result_t recover_map(const pseq_context_t *ctx, const uint8_t *map, uint64_
                           const pseq_init_t *init, const pseq_writer_options_t *options, pseq_problem_fn fn,
                           void *user, pseq_recover_report_t *rep);
 
+/* The geometry part (bytes 0..127) of volume and volume-coded records
+ * (§6.8, §6.10), shared by both; decode checks mapping, sizes, pixel type
+ * and viewing. volume_entries_ok checks the axis is a unit vector and z
+ * strictly increasing and finite. */
+void volume_geometry_encode(const pseq_volume_t *v, uint8_t f[128]);
+pseq_result_t volume_geometry_decode(const uint8_t *d, pseq_volume_t *v);
+int volume_entries_ok(const pseq_volume_t *v);
+
 /* Writer internals used by recover and copy. */
 pseq_result_t writer_append_stored(pseq_writer_t *w, const record_header_t *h, const uint8_t *stored);
+/* The same, handing the stored bytes over `piece` bytes at a time (0: at
+ * once) and calling done(user, piece) after each (PSEQ_OPEN_STREAM copies). */
+pseq_result_t writer_append_stored_pieces(pseq_writer_t *w, const record_header_t *h, const uint8_t *stored,
+                                          size_t piece, void (*done)(void *user, const uint8_t *p, size_t n),
+                                          void *user);
+/* The open record's payload will be `total` bytes (lets zstd size its window). */
+void writer_pledge(pseq_writer_t *w, uint64_t total);
+/* Payload bytes put into the open record so far. */
+uint64_t writer_open_size(const pseq_writer_t *w);
+/* Set the writer's message and return code. */
+pseq_result_t writer_fail(pseq_writer_t *w, pseq_result_t code, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
 const pseq_context_t *reader_context(const pseq_reader_t *r);
 const pseq_context_t *writer_context(const pseq_writer_t *w);
 const uint8_t *reader_map(const pseq_reader_t *r, uint64_t *size);

@@ -21,6 +21,7 @@ libpseq_la_SOURCES = \
 	libformat/rec_tracking.c \
 	libformat/rec_probe.c \
 	libformat/rec_gap.c \
+	libformat/rec_volume_coded.c \
 	libformat/rec_any.c \
 	libformat/pixel.c \
 	libformat/geometry.h \
@@ -42,5 +43,6 @@ pkginclude_HEADERS += \
 	libformat/pseq_pixel.h \
 	libformat/pseq_math.h
 
-# The exporters (OpenEXR, OpenVDB) will live in their own library beside libpseq.
-EXPORT_LIBS =
+# The exporters (OpenEXR, OpenVDB) live in their own library beside libpseq.
+include libformat/export.mk
+EXPORT_LIBS = libpseq-export.la $(OPENEXR_CORE_LIBS) $(ZSTD_LIBS) -ldl

@@ -77,6 +77,7 @@ enum {
     PSEQ_KIND_VOLUME = 8,
     PSEQ_KIND_PROVENANCE = 9,
     PSEQ_KIND_GAP = 10,
+    PSEQ_KIND_VOLUME_CODED = 11, /* a probe volume stored by a transform codec (§6.10) */
     PSEQ_KIND_INDEX = 255
 };
 /* "raw-frame" etc., or NULL for a kind this library does not know. */
@@ -190,6 +191,11 @@ PSEQ_EXPORT pseq_result_t pseq_writer_begin(pseq_writer_t *w, const pseq_record_
 PSEQ_EXPORT pseq_result_t pseq_writer_put(pseq_writer_t *w, const void *data, size_t size);
 PSEQ_EXPORT pseq_result_t pseq_writer_end(pseq_writer_t *w);
 
+/* Change the default codec (PSEQ_CODEC_NONE or _ZSTD) and zstd level (0:
+ * keep the current one) for the records appended from now on, e.g. by the
+ * typed writers, which take the writer's default. */
+PSEQ_EXPORT pseq_result_t pseq_writer_set_codec(pseq_writer_t *w, int codec, int zstd_level);
+
 /* Hand every complete record to the kernel (and fsync under
  * PSEQ_SYNC_EVERY_FLUSH). After it returns, a killed writer leaves a file from
  * which pseq_recover restores every record appended so far. */
@@ -219,6 +225,10 @@ typedef struct pseq_reader pseq_reader_t;
 /* Reader flags. */
 #define PSEQ_OPEN_SCAN 0x1u       /* no usable index: walk the records instead */
 #define PSEQ_OPEN_NO_VERIFY 0x2u  /* skip payload checksums in pseq_reader_read/load */
+#define PSEQ_OPEN_STREAM 0x4u     /* the caller streams through the file: checksums of large
+                                     mapped payloads are computed, and pseq_writer_copy copies
+                                     them, piecewise, each piece's pages leaving the resident set
+                                     afterwards (pseq_reader_drop_pages) */
 
 /* Open a container. Opening reads the header, the footer and the index; it
  * does not touch records. The file is mapped read-only. */
@@ -276,6 +286,14 @@ typedef struct pseq_payload {
 /* Map record i if uncompressed, else decode it (checksums as for read). */
 PSEQ_EXPORT pseq_result_t pseq_reader_load(pseq_reader_t *r, size_t i, pseq_payload_t *p);
 PSEQ_EXPORT void pseq_payload_release(pseq_reader_t *r, pseq_payload_t *p);
+
+/* Let record i's mapped pages leave this process's resident memory: they
+ * stay in the kernel's page cache and are mapped in again on the next
+ * access, so every pointer into the file stays valid. For tools that
+ * stream through files larger than memory; the pages the record shares with
+ * its neighbours go too (they come back when used). A no-op for readers
+ * over memory. */
+PSEQ_EXPORT pseq_result_t pseq_reader_drop_pages(pseq_reader_t *r, size_t i);
 
 /* Verify record i's stored checksum (and that it decodes). */
 PSEQ_EXPORT pseq_result_t pseq_reader_check(pseq_reader_t *r, size_t i);

@@ -104,22 +104,9 @@ size_t pseq_volume_slice_bytes(const pseq_volume_t *v)
     return pseq_pixel_bytes(v->pixel_type, v->channels, (uint64_t)v->width * v->height);
 }
 
-/* The fixed part and the entries of a volume, with the zero bytes up to its
- * 64-aligned pixel region; the pixels follow (§6.8). */
-static pseq_result_t volume_begin(pseq_writer_t *w, const pseq_volume_t *v, int codec)
+void volume_geometry_encode(const pseq_volume_t *v, uint8_t f[128])
 {
-    if (!w || !v || !v->entries || v->count == 0 || v->width == 0 || v->height == 0 ||
-        !valid_mapping(v->mapping) || !valid_pixels(v->pixel_type, v->channels))
-        return PSEQ_ERR_INVALID_ARGUMENT;
-    for (uint32_t k = 1; k < v->count; k++)
-        if (!(v->entries[k].z > v->entries[k - 1].z))
-            return PSEQ_ERR_INVALID_ARGUMENT;
-    layout_part_t parts[2] = {
-        { v->entries, (uint64_t)v->count * ENTRY_BYTES, 0 },
-        { NULL, (uint64_t)pseq_volume_slice_bytes(v) * v->count, 0 },
-    };
-    layout_place(VOLUME_FIXED, parts, 2, 1);
-    uint8_t f[VOLUME_FIXED] = { 0 };
+    memset(f, 0, 128);
     wr32(f + 0, VOLUME_FIXED);
     wr32(f + 4, v->mapping);
     wr32(f + 8, v->width);
@@ -138,49 +125,10 @@ static pseq_result_t volume_begin(pseq_writer_t *w, const pseq_volume_t *v, int 
     wrf64(f + 104, v->sphere.radius_m);
     wrf64(f + 112, v->sphere.distance_m);
     wrf64(f + 120, v->sphere.rim_exclude);
-    wr64(f + 128, parts[0].offset);
-    wr64(f + 136, parts[1].offset);
-    wr64(f + 144, parts[1].size);
-    pseq_record_header_t h = PSEQ_RECORD_HEADER(PSEQ_KIND_VOLUME);
-    h.codec = codec < 0 ? PSEQ_CODEC_NONE : codec;
-    pseq_result_t rc = pseq_writer_begin(w, &h);
-    if (!rc)
-        rc = pseq_writer_put(w, f, sizeof f);
-    if (!rc && parts[0].offset > VOLUME_FIXED)
-        rc = pseq_writer_put(w, NULL, (size_t)(parts[0].offset - VOLUME_FIXED));
-    if (!rc)
-        rc = pseq_writer_put(w, v->entries, (size_t)parts[0].size);
-    if (!rc && parts[1].offset > parts[0].offset + parts[0].size)
-        rc = pseq_writer_put(w, NULL, (size_t)(parts[1].offset - parts[0].offset - parts[0].size));
-    return rc;
 }
 
-pseq_result_t pseq_write_volume(pseq_writer_t *w, const pseq_volume_t *v, int codec)
+pseq_result_t volume_geometry_decode(const uint8_t *d, pseq_volume_t *v)
 {
-    if (!v || !v->pixels)
-        return PSEQ_ERR_INVALID_ARGUMENT;
-    pseq_result_t rc = volume_begin(w, v, codec);
-    if (!rc)
-        rc = pseq_writer_put(w, v->pixels, pseq_volume_slice_bytes(v) * v->count);
-    if (!rc)
-        rc = pseq_writer_end(w);
-    return rc;
-}
-
-pseq_result_t pseq_write_volume_begin(pseq_writer_t *w, const pseq_volume_t *v, int codec)
-{
-    return volume_begin(w, v, codec);
-}
-
-pseq_result_t pseq_parse_volume(const pseq_payload_t *p, pseq_volume_t *v)
-{
-    uint32_t fixed;
-    if (!v)
-        return PSEQ_ERR_INVALID_ARGUMENT;
-    pseq_result_t rc = payload_check_fixed(p, VOLUME_FIXED, &fixed);
-    if (rc)
-        return rc;
-    const uint8_t *d = p->data;
     memset(v, 0, sizeof *v);
     v->mapping = rd32(d + 4);
     v->width = rd32(d + 8);
@@ -199,10 +147,115 @@ pseq_result_t pseq_parse_volume(const pseq_payload_t *p, pseq_volume_t *v)
     v->sphere.radius_m = rdf64(d + 104);
     v->sphere.distance_m = rdf64(d + 112);
     v->sphere.rim_exclude = rdf64(d + 120);
-    uint64_t e_off = rd64(d + 128), px_off = rd64(d + 136), px_len = rd64(d + 144);
     if (v->count == 0 || v->width == 0 || v->height == 0 || !valid_mapping(v->mapping) ||
         !valid_pixels(v->pixel_type, v->channels) || v->sphere.viewing > PSEQ_VIEW_PERSPECTIVE)
         return PSEQ_ERR_CORRUPT;
+    return PSEQ_OK;
+}
+
+int volume_entries_ok(const pseq_volume_t *v)
+{
+    double len = sqrt(v->axis_direction[0] * v->axis_direction[0] + v->axis_direction[1] * v->axis_direction[1] +
+                      v->axis_direction[2] * v->axis_direction[2]);
+    if (!(fabs(len - 1) < 1e-6))
+        return 0;
+    for (uint32_t k = 0; k < v->count; k++)
+        if (!isfinite(v->entries[k].z) || (k > 0 && !(v->entries[k].z > v->entries[k - 1].z)))
+            return 0;
+    return 1;
+}
+
+/* The fixed part of a volume record (§6.8) for `v`, with the places of its
+ * two regions; shared by the one-shot and the streaming writer. */
+static pseq_result_t volume_fixed(const pseq_volume_t *v, uint8_t f[VOLUME_FIXED], layout_part_t parts[2])
+{
+    if (!v || !v->entries || v->count == 0 || v->width == 0 || v->height == 0 || !valid_mapping(v->mapping) ||
+        !valid_pixels(v->pixel_type, v->channels))
+        return PSEQ_ERR_INVALID_ARGUMENT;
+    for (uint32_t k = 1; k < v->count; k++)
+        if (!(v->entries[k].z > v->entries[k - 1].z))
+            return PSEQ_ERR_INVALID_ARGUMENT;
+    parts[0] = (layout_part_t){ v->entries, (uint64_t)v->count * ENTRY_BYTES, 0 };
+    parts[1] = (layout_part_t){ v->pixels, (uint64_t)pseq_volume_slice_bytes(v) * v->count, 0 };
+    layout_place(VOLUME_FIXED, parts, 2, 1);
+    memset(f, 0, VOLUME_FIXED);
+    volume_geometry_encode(v, f);
+    wr64(f + 128, parts[0].offset);
+    wr64(f + 136, parts[1].offset);
+    wr64(f + 144, parts[1].size);
+    return PSEQ_OK;
+}
+
+static pseq_record_header_t volume_header(int codec)
+{
+    pseq_record_header_t h = PSEQ_RECORD_HEADER(PSEQ_KIND_VOLUME);
+    h.codec = codec < 0 ? PSEQ_CODEC_NONE : codec;
+    return h;
+}
+
+pseq_result_t pseq_write_volume(pseq_writer_t *w, const pseq_volume_t *v, int codec)
+{
+    uint8_t f[VOLUME_FIXED];
+    layout_part_t parts[2];
+    if (!w || !v || !v->pixels)
+        return PSEQ_ERR_INVALID_ARGUMENT;
+    pseq_result_t rc = volume_fixed(v, f, parts);
+    if (rc)
+        return rc;
+    pseq_record_header_t h = volume_header(codec);
+    return layout_append(w, &h, f, sizeof f, parts, 2);
+}
+
+/* Streaming: everything up to the pixels now; the slices follow through
+ * pseq_writer_put, the pixel region being the last region of the payload. */
+pseq_result_t pseq_write_volume_begin(pseq_writer_t *w, const pseq_volume_t *v, int codec)
+{
+    uint8_t f[VOLUME_FIXED];
+    layout_part_t parts[2];
+    if (!w)
+        return PSEQ_ERR_INVALID_ARGUMENT;
+    pseq_result_t rc = volume_fixed(v, f, parts);
+    if (rc)
+        return rc;
+    pseq_record_header_t h = volume_header(codec);
+    if ((rc = pseq_writer_begin(w, &h)))
+        return rc;
+    writer_pledge(w, parts[1].offset + parts[1].size);
+    if ((rc = pseq_writer_put(w, f, sizeof f)) ||
+        (rc = pseq_writer_put(w, NULL, (size_t)(parts[0].offset - VOLUME_FIXED))) ||
+        (rc = pseq_writer_put(w, parts[0].data, (size_t)parts[0].size)))
+        return rc;
+    return pseq_writer_put(w, NULL, (size_t)(parts[1].offset - parts[0].offset - parts[0].size));
+}
+
+pseq_result_t pseq_write_volume_end(pseq_writer_t *w, const pseq_volume_t *v)
+{
+    uint8_t f[VOLUME_FIXED];
+    layout_part_t parts[2];
+    if (!w)
+        return PSEQ_ERR_INVALID_ARGUMENT;
+    pseq_result_t rc = volume_fixed(v, f, parts);
+    if (rc)
+        return rc;
+    uint64_t want = parts[1].offset + parts[1].size, have = writer_open_size(w);
+    if (have != want)
+        return writer_fail(w, PSEQ_ERR_STATE, "volume record holds %llu bytes, %u slices need %llu",
+                           (unsigned long long)have, v->count, (unsigned long long)want);
+    return pseq_writer_end(w);
+}
+
+pseq_result_t pseq_parse_volume(const pseq_payload_t *p, pseq_volume_t *v)
+{
+    uint32_t fixed;
+    if (!v)
+        return PSEQ_ERR_INVALID_ARGUMENT;
+    pseq_result_t rc = payload_check_fixed(p, VOLUME_FIXED, &fixed);
+    if (rc)
+        return rc;
+    const uint8_t *d = p->data;
+    if ((rc = volume_geometry_decode(d, v)))
+        return rc;
+    uint64_t e_off = rd64(d + 128), px_off = rd64(d + 136), px_len = rd64(d + 144);
     uint64_t pixels = (uint64_t)v->width * v->height;
     if (pixels > p->size || v->count > p->size / ENTRY_BYTES)
         return PSEQ_ERR_CORRUPT;
@@ -213,12 +266,5 @@ pseq_result_t pseq_parse_volume(const pseq_payload_t *p, pseq_volume_t *v)
         return PSEQ_ERR_CORRUPT;
     v->entries = (const pseq_volume_entry_t *)(const void *)(d + e_off);
     v->pixels = d + px_off;
-    double len = sqrt(v->axis_direction[0] * v->axis_direction[0] + v->axis_direction[1] * v->axis_direction[1] +
-                      v->axis_direction[2] * v->axis_direction[2]);
-    if (!(fabs(len - 1) < 1e-6))
-        return PSEQ_ERR_CORRUPT;
-    for (uint32_t k = 0; k < v->count; k++)
-        if (!isfinite(v->entries[k].z) || (k > 0 && !(v->entries[k].z > v->entries[k - 1].z)))
-            return PSEQ_ERR_CORRUPT;
-    return PSEQ_OK;
+    return volume_entries_ok(v) ? PSEQ_OK : PSEQ_ERR_CORRUPT;
 }

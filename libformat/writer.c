@@ -52,11 +52,27 @@ struct pseq_writer {
 static pseq_result_t fail(pseq_writer_t *w, pseq_result_t code, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 
+static pseq_result_t vfail(pseq_writer_t *w, pseq_result_t code, const char *fmt, va_list ap)
+{
+    vsnprintf(w->message, sizeof w->message, fmt, ap);
+    return code;
+}
+
 static pseq_result_t fail(pseq_writer_t *w, pseq_result_t code, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(w->message, sizeof w->message, fmt, ap);
+    vfail(w, code, fmt, ap);
+    va_end(ap);
+    return code;
+}
+
+/* The same, for the record helpers of other files (internal.h). */
+pseq_result_t writer_fail(pseq_writer_t *w, pseq_result_t code, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vfail(w, code, fmt, ap);
     va_end(ap);
     return code;
 }
@@ -578,8 +594,26 @@ pseq_result_t pseq_writer_append(pseq_writer_t *w, const pseq_record_header_t *h
     return pseq_writer_end(w);
 }
 
+void writer_pledge(pseq_writer_t *w, uint64_t total)
+{
+    if (w && w->open && w->rec_zstd && w->rec.raw_size == 0)
+        ZSTD_CCtx_setPledgedSrcSize(w->zstd, total);
+}
+
+uint64_t writer_open_size(const pseq_writer_t *w)
+{
+    return w && w->open ? w->rec.raw_size : 0;
+}
+
 /* Append a record whose stored bytes are already encoded (copy, recover). */
 pseq_result_t writer_append_stored(pseq_writer_t *w, const record_header_t *h, const uint8_t *stored)
+{
+    return writer_append_stored_pieces(w, h, stored, 0, NULL, NULL);
+}
+
+pseq_result_t writer_append_stored_pieces(pseq_writer_t *w, const record_header_t *h, const uint8_t *stored,
+                                          size_t piece, void (*done)(void *user, const uint8_t *p, size_t n),
+                                          void *user)
 {
     pseq_result_t rc = check_usable(w);
     if (rc)
@@ -595,8 +629,18 @@ pseq_result_t writer_append_stored(pseq_writer_t *w, const record_header_t *h, c
         .camera = h->camera, .frame = h->frame, .time_us = h->time_us,
         .stored_size = h->stored_size, .raw_size = h->raw_size, .payload_hash = h->payload_hash,
     };
-    if ((rc = emit(w, hdr, sizeof hdr)) || (rc = emit(w, stored, (size_t)pad64(h->stored_size))))
+    if ((rc = emit(w, hdr, sizeof hdr)))
         return rc;
+    size_t total = (size_t)pad64(h->stored_size);
+    if (!piece)
+        piece = total ? total : 1;
+    for (size_t at = 0; at < total; at += piece) {
+        size_t n = total - at < piece ? total - at : piece;
+        if ((rc = emit(w, stored + at, n)))
+            return rc;
+        if (done)
+            done(user, stored + at, n);
+    }
     if ((rc = index_push(w, &info)))
         return rc;
     return maybe_auto_flush(w);
@@ -616,6 +660,22 @@ pseq_result_t pseq_writer_flush(pseq_writer_t *w)
         w->failed = 1;
         return fail(w, PSEQ_ERR_IO, "%s: fdatasync: %s", w->write_path, strerror(errno));
     }
+    return PSEQ_OK;
+}
+
+pseq_result_t pseq_writer_set_codec(pseq_writer_t *w, int codec, int zstd_level)
+{
+    pseq_result_t rc = check_usable(w);
+    if (rc)
+        return rc;
+    if (codec != PSEQ_CODEC_NONE && codec != PSEQ_CODEC_ZSTD)
+        return fail(w, PSEQ_ERR_INVALID_ARGUMENT, "unknown codec %d", codec);
+    if (zstd_level && (zstd_level < ZSTD_minCLevel() || zstd_level > ZSTD_maxCLevel()))
+        return fail(w, PSEQ_ERR_INVALID_ARGUMENT, "zstd level %d outside %d..%d", zstd_level, ZSTD_minCLevel(),
+                    ZSTD_maxCLevel());
+    w->opt.codec = (uint8_t)codec;
+    if (zstd_level)
+        w->opt.zstd_level = zstd_level;
     return PSEQ_OK;
 }
 

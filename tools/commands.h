@@ -22,5 +22,7 @@ PSEQ_COMMAND("fig9", cmd_fig9, "the paper's Fig. 9 with numbers: truth vs neares
 PSEQ_COMMAND("fig7", cmd_fig7, "Fig. 7 vs Fig. 1: one probe per frame vs spatially varying, flicker")
 
 /* export and conversion */
+PSEQ_COMMAND("export", cmd_export, "write probes as OpenEXR, volumes as OpenVDB")
+PSEQ_COMMAND("convert", cmd_convert, "resample, crop and re-compress a container")
 
 /* the end-to-end demo */
