@@ -27,7 +27,7 @@ FUZZCFLAGS = $(AM_CFLAGS)
 FUZZLDFLAGS = $(AM_LDFLAGS) -static
 FUZZ_DRIVER = tests/fuzz/replay.c
 endif
-EXTRA_DIST += tests/fuzz/replay.c
+EXTRA_DIST += tests/fuzz/replay.c tests/lsan.supp
 
 include tests/format.mk
 include tests/geometry.mk

@@ -8,7 +8,8 @@ command -v objdump >/dev/null || { echo "objdump missing"; exit 77; }
 lib="$top_builddir/.libs/libpseq.so"
 if [ -f "$lib" ]; then
   objdump -p "$lib" | awk '/NEEDED/ {print $2}' > needed
-  grep -v -E '^(libzstd|libxxhash|libm|libc)\.so' needed > extra
+  # (the sanitizer runtimes come with --enable-sanitizers)
+  grep -v -E '^(libzstd|libxxhash|libm|libc|libasan|libubsan)\.so' needed > extra
   [ -s extra ] && fail "libpseq.so needs more than zstd and xxhash: $(tr '\n' ' ' < extra)"
   grep -q '^libzstd' needed && grep -q '^libxxhash' needed || fail "libpseq.so: NEEDED $(tr '\n' ' ' < needed)"
 fi
