@@ -27,7 +27,9 @@ step "Shading correction, HDR assembly, channel alignment, mapping, tracking: a 
 step "What the container holds" "info probes.pseq" info probes.pseq
 step "Every checksum and structural rule" "verify probes.pseq" verify probes.pseq
 
-# Objects along the capture path, lit by the volume just assembled.
+# Objects along the capture path, lit by the volume just assembled. (The
+# chrome ball stands apart: next to a diffuse object it would focus the
+# projector onto it, a caustic that path tracing renders as speckle.)
 cat > scene.json <<'EOF'
 {
   "probeseq_render": 1,
@@ -41,11 +43,11 @@ cat > scene.json <<'EOF'
     "gold": { "type": "glossy", "color": [1.0, 0.78, 0.35], "roughness": 0.2 }
   },
   "objects": [
-    { "type": "sphere", "center": [0.0, -0.05, -0.22], "radius": 0.05, "material": "chrome" },
-    { "type": "sphere", "center": [0.0, -0.05, -0.07], "radius": 0.05, "material": "white" },
-    { "type": "box", "center": [0.0, -0.05, 0.08], "size": [0.08, 0.08, 0.08], "rotate": [0, 1, 0, 30],
+    { "type": "sphere", "center": [0.0, -0.05, -0.2], "radius": 0.05, "material": "white" },
+    { "type": "cylinder", "center": [0.0, -0.1, -0.06], "radius": 0.04, "height": 0.1, "material": "white" },
+    { "type": "box", "center": [0.0, -0.05, 0.07], "size": [0.08, 0.08, 0.08], "rotate": [0, 1, 0, 30],
       "material": "gold" },
-    { "type": "cylinder", "center": [0.0, -0.1, 0.22], "radius": 0.04, "height": 0.1, "material": "white" }
+    { "type": "sphere", "center": [0.0, -0.05, 0.26], "radius": 0.05, "material": "chrome" }
   ],
   "render": { "samples": 128, "max_depth": 4, "seed": 1 }
 }
