@@ -618,12 +618,13 @@ __attribute__((target("avx2"))) static void apply_slices_avx2(const pseq_cube_ch
 
 void pseq_rig_cube_apply(const pseq_rig_cube_t *cube, const float *const planes[3], size_t t0, size_t t1, float *out)
 {
-    const size_t S = PSEQ_CUBE_SLICE, BATCH = 64; /* slices per batch of sums */
+    enum { BATCH = 64 }; /* slices per batch of sums */
+    const size_t S = PSEQ_CUBE_SLICE;
     const float unit = 1.0f / (float)WEIGHT_ONE;
 #if HAVE_APPLY_AVX2
     int avx2 = __builtin_cpu_supports("avx2");
 #endif
-    float acc[64 * PSEQ_CUBE_SLICE];
+    float acc[BATCH * PSEQ_CUBE_SLICE];
     for (int c = 0; c < 3; c++) {
         const pseq_cube_channel_t *ch = &cube->ch[c];
         size_t s_end = (t1 + S - 1) / S;

@@ -78,6 +78,42 @@ int cli_parse_double(const char *text, const char *what, double min, double max,
     return 0;
 }
 
+/* A whole number in [min, max] spanning exactly [text, end). */
+static int parse_side(const char *text, const char *end, uint32_t min, uint32_t max, uint32_t *out)
+{
+    char *stop = NULL;
+    errno = 0;
+    long long v = end > text && (*text >= '0' && *text <= '9') ? strtoll(text, &stop, 10) : -1;
+    if (errno || stop != end || v < min || v > max)
+        return -1;
+    *out = (uint32_t)v;
+    return 0;
+}
+
+int cli_parse_size(const char *text, const char *what, uint32_t min, uint32_t max, uint32_t *w, uint32_t *h)
+{
+    const char *x = strchr(text, 'x');
+    if (!x || parse_side(text, x, min, max, w) || parse_side(x + 1, x + 1 + strlen(x + 1), min, max, h)) {
+        cli_error("%s: '%s' is not a size WxH with sides %u to %u", what, text, min, max);
+        return -1;
+    }
+    return 0;
+}
+
+char *cli_command_line(int argc, char **argv)
+{
+    size_t n = strlen("pseq") + 1;
+    for (int i = 0; i < argc; i++)
+        n += strlen(argv[i]) + 1;
+    char *s = malloc(n);
+    if (!s)
+        return NULL;
+    char *at = s + sprintf(s, "pseq");
+    for (int i = 0; i < argc; i++)
+        at += sprintf(at, " %s", argv[i]);
+    return s;
+}
+
 int cli_is_help(const char *arg)
 {
     return strcmp(arg, "-h") == 0 || strcmp(arg, "--help") == 0;

@@ -35,6 +35,14 @@ int cli_fail(const char *path, pseq_result_t code, const char *message);
 int cli_parse_int(const char *text, const char *what, long long min, long long max, long long *out);
 int cli_parse_double(const char *text, const char *what, double min, double max, double *out);
 
+/* A size "WxH", each side a whole number in [min, max]. Returns 0, or -1
+ * after cli_error naming `what`. */
+int cli_parse_size(const char *text, const char *what, uint32_t min, uint32_t max, uint32_t *w, uint32_t *h);
+
+/* The command line as "pseq ARG ..." (argv[0] is the subcommand), for
+ * provenance records; malloc'ed, NULL when out of memory. */
+char *cli_command_line(int argc, char **argv);
+
 /* True when `arg` is "-h" or "--help". */
 int cli_is_help(const char *arg);
 

@@ -112,36 +112,6 @@ static int write_preview(const char *container, const char *png)
     return CLI_OK;
 }
 
-static int parse_size(const char *text, uint32_t *w, uint32_t *h)
-{
-    char *end;
-    long a = strtol(text, &end, 10);
-    if (*end != 'x' || a < 1 || a > 32768)
-        return -1;
-    long b = strtol(end + 1, &end, 10);
-    if (*end || b < 1 || b > 32768)
-        return -1;
-    *w = (uint32_t)a;
-    *h = (uint32_t)b;
-    return 0;
-}
-
-static char *join_args(int argc, char **argv)
-{
-    size_t n = strlen("pseq ") + 1;
-    for (int i = 0; i < argc; i++)
-        n += strlen(argv[i]) + 1;
-    char *s = malloc(n);
-    if (!s)
-        return NULL;
-    strcpy(s, "pseq");
-    for (int i = 0; i < argc; i++) {
-        strcat(s, " ");
-        strcat(s, argv[i]);
-    }
-    return s;
-}
-
 int cmd_assemble(int argc, char **argv)
 {
     pseq_assemble_options_t o;
@@ -162,8 +132,8 @@ int cmd_assemble(int argc, char **argv)
                 return cli_usage_error("--mapping: '%s' is not latlong or octahedral", val);
             i++;
         } else if (strcmp(a, "--size") == 0 && val) {
-            if (parse_size(val, &o.width, &o.height))
-                return cli_usage_error("--size: '%s' is not WIDTHxHEIGHT", val);
+            if (cli_parse_size(val, "--size", 1, 32768, &o.width, &o.height))
+                return CLI_USAGE;
             i++;
         } else if (strcmp(a, "--pixel") == 0 && val) {
             if (pseq_pixel_type_from_name(val, &o.pixel_type) ||
@@ -230,7 +200,7 @@ int cmd_assemble(int argc, char **argv)
     }
     if (npaths == 0)
         return cli_usage_error("no IN given");
-    char *command = join_args(argc, argv);
+    char *command = cli_command_line(argc, argv);
     o.command = command;
     o.progress = on_progress;
     o.warn = on_warn;

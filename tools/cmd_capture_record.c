@@ -163,10 +163,9 @@ static int parse_args(struct record_cli *c, int argc, char **argv)
         } else if (strcmp(a, "--flush-log") == 0) {
             c->flush_log_path = v;
         } else if (strcmp(a, "--max-size") == 0) {
-            unsigned w, h;
-            char tail;
-            if (sscanf(v, "%ux%u%c", &w, &h, &tail) != 2 || w == 0 || h == 0 || w > 65536 || h > 65536)
-                return cli_usage_error("--max-size: '%s' is not WIDTHxHEIGHT (at most 65536x65536)", v);
+            uint32_t w, h;
+            if (cli_parse_size(v, a, 1, 65536, &w, &h))
+                return CLI_USAGE;
             c->max_w = w;
             c->max_h = h;
         } else if (strcmp(a, "--no-compress") == 0) {

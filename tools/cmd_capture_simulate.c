@@ -72,21 +72,16 @@ typedef struct cli_opts {
     double distance;
 } cli_opts_t;
 
+/* N (a square) or WxH, sides 8 to 8192. */
 static int parse_size(const char *text, const char *what, uint32_t *w, uint32_t *h)
 {
-    unsigned a, b;
-    char extra;
-    if (sscanf(text, "%ux%u%c", &a, &b, &extra) == 2 && a >= 8 && b >= 8 && a <= 8192 && b <= 8192) {
-        *w = a;
-        *h = b;
-        return 0;
-    }
-    if (sscanf(text, "%u%c", &a, &extra) == 1 && a >= 8 && a <= 8192) {
-        *w = *h = a;
-        return 0;
-    }
-    cli_error("%s: '%s' is not N or WxH with sides 8 to 8192", what, text);
-    return -1;
+    long long n;
+    if (strchr(text, 'x'))
+        return cli_parse_size(text, what, 8, 8192, w, h);
+    if (cli_parse_int(text, what, 8, 8192, &n))
+        return -1;
+    *w = *h = (uint32_t)n;
+    return 0;
 }
 
 static void progress(void *user, uint32_t done, uint32_t total)

@@ -42,23 +42,6 @@ static const char usage[] =
     "  -f, --force          replace OUT if it exists\n"
     "  -q, --quiet          no summary\n";
 
-/* The command line, for the provenance record. */
-static char *join(int argc, char **argv)
-{
-    size_t n = 16;
-    for (int i = 0; i < argc; i++)
-        n += strlen(argv[i]) + 1;
-    char *s = malloc(n);
-    if (!s)
-        return NULL;
-    strcpy(s, "pseq");
-    for (int i = 0; i < argc; i++) {
-        strcat(s, " ");
-        strcat(s, argv[i]);
-    }
-    return s;
-}
-
 int cmd_convert(int argc, char **argv)
 {
     const char *in = NULL, *out = NULL;
@@ -71,7 +54,7 @@ int cmd_convert(int argc, char **argv)
             fputs(usage, stdout);
             return CLI_OK;
         } else if (strcmp(a, "--size") == 0) {
-            if (!(v = option_value(argc, argv, &i)) || size_parse(v, a, &o.width, &o.height))
+            if (!(v = option_value(argc, argv, &i)) || cli_parse_size(v, a, 1, 32768, &o.width, &o.height))
                 return CLI_USAGE;
         } else if (strcmp(a, "--mapping") == 0) {
             if (!(v = option_value(argc, argv, &i)))
@@ -157,7 +140,7 @@ int cmd_convert(int argc, char **argv)
         return cli_usage_error("--codec-error, --codec-step and --codec-block go with --volume-codec wavelet");
     if (o.adaptive_error > 0 && o.spacing_m > 0)
         return cli_usage_error("choose --spacing or --adaptive, not both");
-    char *command = join(argc, argv);
+    char *command = cli_command_line(argc, argv);
     o.command = command;
     o.progress = cmd_export_progress;
     o.progress_user = "convert";

@@ -84,7 +84,7 @@ int cmd_export_exr(int argc, char **argv)
             if (pseq_mapping_from_name(v, &o.mapping))
                 return cli_usage_error("unknown mapping '%s' (latlong, angular, mirror-ball, octahedral)", v);
         } else if (strcmp(a, "--size") == 0) {
-            if (!(v = option_value(argc, argv, &i)) || size_parse(v, a, &o.width, &o.height))
+            if (!(v = option_value(argc, argv, &i)) || cli_parse_size(v, a, 1, 32768, &o.width, &o.height))
                 return CLI_USAGE;
         } else if (strcmp(a, "--sample-border") == 0) {
             o.sample_border = 1;

@@ -71,7 +71,7 @@ int cmd_export_vdb(int argc, char **argv)
                 return CLI_USAGE;
         } else if (strcmp(a, "--directions") == 0) {
             if (!(v = option_value(argc, argv, &i)) ||
-                size_parse(v, a, &o.lighting_options.directions_w, &o.lighting_options.directions_h))
+                cli_parse_size(v, a, 1, 32768, &o.lighting_options.directions_w, &o.lighting_options.directions_h))
                 return CLI_USAGE;
         } else if (strcmp(a, "--threads") == 0) {
             if (!(v = option_value(argc, argv, &i)) || cli_parse_int(v, a, 1, 64, &n))

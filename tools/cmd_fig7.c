@@ -43,19 +43,10 @@ static const char usage[] =
 
 typedef struct fig7_options {
     const char *scene, *volume, *output;
-    long long probes, pw, ph, supersample, frames, width, height, samples, seed, threads;
+    long long probes, supersample, frames, samples, seed, threads;
+    uint32_t pw, ph, width, height;
     int quiet, table;
 } fig7_options_t;
-
-static int parse_size(const char *v, const char *what, long long *w, long long *h)
-{
-    char wb[32];
-    const char *x = strchr(v, 'x');
-    if (!x || (size_t)(x - v) >= sizeof wb)
-        return cli_usage_error("%s: expected WxH, got '%s'", what, v);
-    snprintf(wb, sizeof wb, "%.*s", (int)(x - v), v);
-    return cli_parse_int(wb, what, 1, 16384, w) || cli_parse_int(x + 1, what, 1, 16384, h) ? CLI_USAGE : 0;
-}
 
 static int parse(int argc, char **argv, fig7_options_t *o)
 {
@@ -91,13 +82,13 @@ static int parse(int argc, char **argv, fig7_options_t *o)
         else if (!strcmp(a, "--probes"))
             bad = cli_parse_int(v, a, 2, 100000, &o->probes);
         else if (!strcmp(a, "--probe-size"))
-            bad = parse_size(v, a, &o->pw, &o->ph);
+            bad = cli_parse_size(v, a, 1, 16384, &o->pw, &o->ph);
         else if (!strcmp(a, "--supersample"))
             bad = cli_parse_int(v, a, 1, 16, &o->supersample);
         else if (!strcmp(a, "--frames"))
             bad = cli_parse_int(v, a, 2, 100000, &o->frames);
         else if (!strcmp(a, "--size"))
-            bad = parse_size(v, a, &o->width, &o->height);
+            bad = cli_parse_size(v, a, 1, 16384, &o->width, &o->height);
         else if (!strcmp(a, "--samples"))
             bad = cli_parse_int(v, a, 1, 1 << 20, &o->samples);
         else if (!strcmp(a, "--seed"))
@@ -313,7 +304,7 @@ int cmd_fig7(int argc, char **argv)
         for (int k = 0; k < 2; k++)
             dev[k] += (mean[k][i] - mean[2][i]) * (mean[k][i] - mean[2][i]) / frames;
     }
-    printf("Fig. 7 vs Fig. 1: a sphere moving along the path, %lld frames, %lldx%lld, %lld samples\n",
+    printf("Fig. 7 vs Fig. 1: a sphere moving along the path, %lld frames, %ux%u, %lld samples\n",
            (long long)frames, o.width, o.height, o.samples);
     printf("flicker (mean frame-to-frame change of its mean radiance, over the mean):\n");
     printf("  one probe per frame (Fig. 7)   %.4f   off the truth by %.4f rms\n", fl[0], tm > 0 ? sqrt(dev[0]) / tm : 0);

@@ -45,19 +45,10 @@ static const char usage[] =
 
 typedef struct fig9_options {
     const char *scene, *volume, *keep, *output;
-    long long probes, pw, ph, supersample, width, height, samples, seed, threads;
+    long long probes, supersample, samples, seed, threads;
+    uint32_t pw, ph, width, height;
     int quiet;
 } fig9_options_t;
-
-static int parse_size(const char *v, const char *what, long long *w, long long *h)
-{
-    char wb[32];
-    const char *x = strchr(v, 'x');
-    if (!x || (size_t)(x - v) >= sizeof wb)
-        return cli_usage_error("%s: expected WxH, got '%s'", what, v);
-    snprintf(wb, sizeof wb, "%.*s", (int)(x - v), v);
-    return cli_parse_int(wb, what, 1, 16384, w) || cli_parse_int(x + 1, what, 1, 16384, h) ? CLI_USAGE : 0;
-}
 
 static int parse(int argc, char **argv, fig9_options_t *o)
 {
@@ -95,11 +86,11 @@ static int parse(int argc, char **argv, fig9_options_t *o)
         else if (!strcmp(a, "--probes"))
             bad = cli_parse_int(v, a, 2, 100000, &o->probes);
         else if (!strcmp(a, "--probe-size"))
-            bad = parse_size(v, a, &o->pw, &o->ph);
+            bad = cli_parse_size(v, a, 1, 16384, &o->pw, &o->ph);
         else if (!strcmp(a, "--supersample"))
             bad = cli_parse_int(v, a, 1, 16, &o->supersample);
         else if (!strcmp(a, "--size"))
-            bad = parse_size(v, a, &o->width, &o->height);
+            bad = cli_parse_size(v, a, 1, 16384, &o->width, &o->height);
         else if (!strcmp(a, "--samples"))
             bad = cli_parse_int(v, a, 1, 1 << 20, &o->samples);
         else if (!strcmp(a, "--seed"))
@@ -298,7 +289,7 @@ int cmd_fig9(int argc, char **argv)
     }
     double err_near = relative_rmse(img[1], img[0], n), err_rep = relative_rmse(img[2], img[0], n);
     const pseq_volume_t *v = pseq_env_volume_record(vol);
-    printf("Fig. 9: %s, %u probes %ux%u, %lldx%lld pixels, %lld samples\n", scene_path, v->count, v->width,
+    printf("Fig. 9: %s, %u probes %ux%u, %ux%u pixels, %lld samples\n", scene_path, v->count, v->width,
            v->height, o.width, o.height, o.samples);
     printf("relative RMSE against the ground truth:\n");
     printf("  nearest      %.4f\n", err_near);

@@ -311,10 +311,9 @@ int cmd_plan(int argc, char **argv)
     }
     pseq_sensor_config_t *c = &rig.sensor;
     if (size) {
-        unsigned w, h;
-        char extra;
-        if (sscanf(size, "%ux%u%c", &w, &h, &extra) != 2 || w < 1 || h < 1 || w > 32768 || h > 32768)
-            return cli_usage_error("--size: '%s' is not WxH with sides 1 to 32768", size);
+        uint32_t w, h;
+        if (cli_parse_size(size, "--size", 1, 32768, &w, &h))
+            return CLI_USAGE;
         pseq_rig_set_size(&rig, w, h);
     }
     double list[PSEQ_SENSOR_MAX_READOUTS];

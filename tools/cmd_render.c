@@ -114,14 +114,10 @@ static int parse_options(int argc, char **argv, options_t *o)
                 return CLI_USAGE;
         } else if (!strcmp(a, "--size")) {
             NEED();
-            char *x = strchr(v, 'x');
-            if (!x)
-                return cli_usage_error("--size: expected WxH, got '%s'", v);
-            char wbuf[32];
-            snprintf(wbuf, sizeof wbuf, "%.*s", (int)(x - v), v);
-            if (cli_parse_int(wbuf, "--size width", 1, 65536, &o->width) ||
-                cli_parse_int(x + 1, "--size height", 1, 65536, &o->height))
+            uint32_t w, h;
+            if (cli_parse_size(v, "--size", 1, 65536, &w, &h))
                 return CLI_USAGE;
+            o->width = w, o->height = h;
         } else if (!strcmp(a, "--frames") || !strcmp(a, "--frame")) {
             NEED();
             if (parse_range(v, &o->first, &o->last) || (!strcmp(a, "--frame") && o->first != o->last))

@@ -115,25 +115,6 @@ int range_parse_metres(const char *text, const char *option, double *first, doub
     return 0;
 }
 
-int size_parse(const char *text, const char *option, uint32_t *width, uint32_t *height)
-{
-    char w[32], h[32];
-    const char *x = strchr(text, 'x');
-    long long wv, hv;
-    if (!x || (size_t)(x - text) >= sizeof w || strlen(x + 1) >= sizeof h) {
-        cli_error("%s: '%s' is not a size WxH", option, text);
-        return -1;
-    }
-    memcpy(w, text, (size_t)(x - text));
-    w[x - text] = 0;
-    strcpy(h, x + 1);
-    if (cli_parse_int(w, option, 1, 32768, &wv) || cli_parse_int(h, option, 1, 32768, &hv))
-        return -1;
-    *width = (uint32_t)wv;
-    *height = (uint32_t)hv;
-    return 0;
-}
-
 const char *option_value(int argc, char **argv, int *i)
 {
     if (*i + 1 >= argc) {

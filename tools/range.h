@@ -15,7 +15,6 @@ int range_parse_frames(const char *text, const char *option, int64_t *first, int
  * `max` of them, into ranges[*count]. */
 int range_parse_frame_set(const char *text, const char *option, int64_t (*ranges)[2], size_t max, size_t *count);
 int range_parse_metres(const char *text, const char *option, double *first, double *last);
-int size_parse(const char *text, const char *option, uint32_t *width, uint32_t *height);
 
 /* The value of option argv[*i], advancing *i; NULL after a usage error when
  * it has none. */
