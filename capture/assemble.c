@@ -6,7 +6,12 @@
  * it (decode, Eq. 3, first-stage table, hole fill, rotation into the world
  * frame, pixel encoding) into one of a ring of slots; the calling thread
  * writes the slots in plan order. The ring has 2·threads slots, which is
- * what bounds memory. */
+ * what bounds memory.
+ *
+ * Every stage streams its data from memory once (a frame's tables and
+ * planes are far larger than the caches), so the stages avoid passes: the
+ * world-frame probe is rendered a chunk of texels at a time into a buffer
+ * that stays in cache, and clamped and encoded from there. */
 #include "assemble.h"
 
 #include <errno.h>
@@ -34,12 +39,15 @@
  * twentieth of an output texel during a frame. */
 #define ROLLING_THRESHOLD_TEXELS 0.05
 
+/* Output texels rendered per step into a worker's buffer (48 KiB of floats:
+ * it stays in the L1/L2 cache until encoded). */
+#define RENDER_CHUNK 4096
+
 enum { SLOT_FREE = 0, SLOT_BUSY = 1, SLOT_READY = 2 };
 
 typedef struct slot {
     int state;
     size_t item;
-    float *rgb;     /* [texels][3] */
     void *encoded;  /* pixel_type bytes */
     int rolling;
     uint64_t clamped; /* values over the half-float range */
@@ -58,6 +66,7 @@ typedef struct worker {
     float *interleaved;
     size_t interleaved_floats;
     float *cube_rgb;
+    float rendered[3 * RENDER_CHUNK]; /* one chunk of the world-frame probe */
     void *decode;          /* reused buffer for compressed frames */
     size_t decode_capacity;
 } worker_t;
@@ -143,8 +152,10 @@ static pseq_result_t load_reusing(worker_t *w, size_t rec, pseq_payload_t *pl)
     return PSEQ_OK;
 }
 
-/* Eq. 3 (or Eq. 2 / Debevec–Malik from stacks) for channel c of frame f. */
-static pseq_result_t radiance_plane(worker_t *w, const asm_frame_t *f, asm_epoch_t *e, int c, float *plane,
+/* Eq. 3 (or Eq. 2 / Debevec–Malik from stacks) for channel c of frame f:
+ * with `shared`, the plane feeds every channel (a mono rig) and is computed
+ * whole, otherwise Eq. 3 only where channel c's table reads it. */
+static pseq_result_t radiance_plane(worker_t *w, const asm_frame_t *f, asm_epoch_t *e, int c, int shared, float *plane,
                                     pseq_hdr_stats_t *stats, char *msg)
 {
     pipeline_t *p = w->p;
@@ -168,6 +179,8 @@ static pseq_result_t radiance_plane(worker_t *w, const asm_frame_t *f, asm_epoch
             snprintf(why, sizeof why, "row time %g µs differs from the camera's %g µs", raw.row_time_us,
                      p->in->row_time_us[c]);
             rc = PSEQ_ERR_CORRUPT;
+        } else if (!shared && e->cube.ch[c].span && e->cube.ch[c].rows == raw.height) {
+            pseq_hdr_eq3_spans(sh, &raw, e->cube.ch[c].span, plane, stats);
         } else {
             pseq_hdr_eq3_rows(sh, &raw, 0, raw.height, plane, stats);
         }
@@ -216,6 +229,7 @@ static pseq_result_t probe_planes(worker_t *w, const asm_frame_t *f, const pseq_
 
 /* Half floats end at 65504: larger radiance would become infinite. Clamp it
  * and count, so the user learns to choose float (or other units). */
+PSEQ_VECTOR_KERNEL
 static uint64_t clamp_to_half(float *v, size_t n)
 {
     const float top = 65504.0f;
@@ -270,15 +284,19 @@ static pseq_result_t assemble_item(worker_t *w, size_t item, slot_t *slot, char 
             rc = PSEQ_ERR_OUT_OF_MEMORY;
         } else {
             float *at = w->planes[0];
+            int same_as_first[3] = { 0, 0, 0 };
+            for (int c = 1; c < 3; c++)
+                same_as_first[c] = f->raw[c] == f->raw[0] && f->cal[c] == f->cal[0] && f->stack[c] == f->stack[0];
+            int mono = same_as_first[1] || same_as_first[2];
             for (int c = 0; c < 3 && !rc; c++) {
-                int same = c > 0 && f->raw[c] == f->raw[0] && f->cal[c] == f->cal[0] && f->stack[c] == f->stack[0];
+                int same = same_as_first[c];
                 if (same) { /* a mono rig: one camera feeds every channel */
                     w->planes[c] = w->planes[0];
                     continue;
                 }
                 w->planes[c] = at;
                 at += (size_t)e->shading[c].width * e->shading[c].height;
-                rc = radiance_plane(w, f, e, c, w->planes[c], &slot->stats, msg);
+                rc = radiance_plane(w, f, e, c, c == 0 && mono, w->planes[c], &slot->stats, msg);
             }
         }
     }
@@ -292,10 +310,14 @@ static pseq_result_t assemble_item(worker_t *w, size_t item, slot_t *slot, char 
                                      f->last_row, f->row_time_us,
                                      p->opt->no_rolling ? INFINITY : p->rolling_threshold_rad, &motion);
         slot->rolling = motion.rolling && e->cube.row;
-        pseq_world_map_render(p->map, &e->cube, w->cube_rgb, &motion, 0, p->out_texels, slot->rgb);
-        if (p->opt->pixel_type == PSEQ_PIXEL_HALF)
-            slot->clamped = clamp_to_half(slot->rgb, 3 * p->out_texels);
-        rc = pseq_pixels_encode(p->opt->pixel_type, 3, slot->rgb, p->out_texels, slot->encoded);
+        size_t texel_bytes = pseq_pixel_bytes(p->opt->pixel_type, 3, 1);
+        for (size_t t = 0; t < p->out_texels && !rc; t += RENDER_CHUNK) {
+            size_t n = p->out_texels - t < RENDER_CHUNK ? p->out_texels - t : RENDER_CHUNK;
+            pseq_world_map_render(p->map, &e->cube, w->cube_rgb, &motion, t, t + n, w->rendered);
+            if (p->opt->pixel_type == PSEQ_PIXEL_HALF)
+                slot->clamped += clamp_to_half(w->rendered, 3 * n);
+            rc = pseq_pixels_encode(p->opt->pixel_type, 3, w->rendered, n, (uint8_t *)slot->encoded + t * texel_bytes);
+        }
         if (rc)
             snprintf(msg, PSEQ_ASSEMBLE_MESSAGE_SIZE, "frame %lld: encoding pixels: %s", (long long)f->frame,
                      pseq_strerror(rc));
@@ -519,10 +541,15 @@ static pseq_result_t write_items(pipeline_t *p, pseq_writer_t *w, int scratch, c
 {
     const pseq_path_plan_t *plan = p->plan;
     const pseq_assemble_options_t *o = p->opt;
+    /* Probes within the merge distance become one slice: the weighted mean
+     * of their pixels as stored (decoded), so a slice is what its probes
+     * read back as. */
     float *acc = malloc(p->out_texels * 3 * sizeof *acc);
+    float *probe = malloc(p->out_texels * 3 * sizeof *probe);
     void *acc_encoded = malloc(p->encoded_bytes);
-    if (!acc || !acc_encoded) {
+    if (!acc || !probe || !acc_encoded) {
         free(acc);
+        free(probe);
         free(acc_encoded);
         return PSEQ_ERR_OUT_OF_MEMORY;
     }
@@ -581,9 +608,10 @@ static pseq_result_t write_items(pipeline_t *p, pseq_writer_t *w, int scratch, c
             float wgt = (float)pseq_path_weight(plan, points, o->duplicates, sl, pi);
             if (k == sl->first)
                 memset(acc, 0, p->out_texels * 3 * sizeof *acc);
-            for (size_t i = 0; i < 3 * p->out_texels; i++)
-                acc[i] += wgt * slot->rgb[i];
-            if (k + 1 == sl->first + sl->count) {
+            rc = pseq_pixels_decode(o->pixel_type, 3, slot->encoded, p->out_texels, probe);
+            for (size_t i = 0; i < 3 * p->out_texels && !rc; i++)
+                acc[i] += wgt * probe[i];
+            if (!rc && k + 1 == sl->first + sl->count) {
                 rc = pseq_pixels_encode(o->pixel_type, 3, acc, p->out_texels, acc_encoded);
                 if (!rc)
                     rc = write_all(scratch, acc_encoded, p->encoded_bytes);
@@ -601,6 +629,7 @@ static pseq_result_t write_items(pipeline_t *p, pseq_writer_t *w, int scratch, c
             o->progress(o->user, k + 1, p->items);
     }
     free(acc);
+    free(probe);
     free(acc_encoded);
     return rc;
 }
@@ -614,9 +643,8 @@ static pseq_result_t run(pipeline_t *p, pseq_writer_t *w, int scratch, const pse
     if (!p->slots || !p->workers)
         return PSEQ_ERR_OUT_OF_MEMORY;
     for (size_t k = 0; k < p->slot_count; k++) {
-        p->slots[k].rgb = malloc(p->out_texels * 3 * sizeof(float));
         p->slots[k].encoded = malloc(p->encoded_bytes);
-        if (!p->slots[k].rgb || !p->slots[k].encoded)
+        if (!p->slots[k].encoded)
             return PSEQ_ERR_OUT_OF_MEMORY;
     }
     size_t cube_texels = 6 * (size_t)(p->cache.cube_size + 2) * (p->cache.cube_size + 2);
@@ -668,7 +696,6 @@ static void pipeline_free(pipeline_t *p)
         }
     if (p->slots)
         for (size_t k = 0; k < p->slot_count; k++) {
-            free(p->slots[k].rgb);
             free(p->slots[k].encoded);
         }
     free(p->workers);

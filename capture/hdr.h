@@ -75,6 +75,11 @@ static inline float pseq_shading_correct(const pseq_shading_t *s, float raw, uin
  * saturated) gives its lower bound. `stats` may be NULL. */
 void pseq_hdr_eq3_rows(const pseq_shading_t *s, const pseq_raw_frame_t *f, uint32_t y0, uint32_t y1, float *out,
                        pseq_hdr_stats_t *stats);
+/* The same for the pixels [span[y][0], span[y][1]) of each row y only (the
+ * ones a resampling table reads; the others of `out` are left as they
+ * were). stats counts those pixels. */
+void pseq_hdr_eq3_spans(const pseq_shading_t *s, const pseq_raw_frame_t *f, const uint32_t (*span)[2], float *out,
+                        pseq_hdr_stats_t *stats);
 
 /* Eq. 2 over rows [y0, y1) of a full exposure stack: the highest readout
  * below saturation, corrected, times its k. */

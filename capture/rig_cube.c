@@ -16,6 +16,7 @@
 #define WEIGHT_ONE 65535u     /* table weights are 16-bit fixed point */
 #define MIN_COVERAGE 0.25     /* fraction of a texel's samples that must see data */
 #define FILL_SEGMENTS 64
+#define FILL_BLOCK 32 /* holes filled together */
 /* Cube texels no larger than the output's largest: the second stage is
  * then an interpolation at about one cube texel per output texel. */
 #define MARGIN 1.0
@@ -310,6 +311,29 @@ static void free_taps(texel_taps_t *tt)
     free(tt->weight);
 }
 
+/* Which pixels of each source row the table reads: Eq. 3 is computed for
+ * those only (outside the sphere and in its rim it would be wasted). */
+static pseq_result_t build_spans(const texel_taps_t *tt, size_t taps, const pseq_probe_source_t *src,
+                                 pseq_cube_channel_t *ch)
+{
+    ch->rows = src->height;
+    if (!(ch->span = malloc((size_t)src->height * sizeof *ch->span)))
+        return PSEQ_ERR_OUT_OF_MEMORY;
+    for (uint32_t y = 0; y < src->height; y++)
+        ch->span[y][0] = src->width, ch->span[y][1] = 0;
+    for (size_t k = 0; k < taps; k++) {
+        uint32_t y = tt->index[k] / src->width, x = tt->index[k] % src->width;
+        if (x < ch->span[y][0])
+            ch->span[y][0] = x;
+        if (x + 1 > ch->span[y][1])
+            ch->span[y][1] = x + 1;
+    }
+    for (uint32_t y = 0; y < src->height; y++)
+        if (ch->span[y][1] == 0)
+            ch->span[y][0] = 0;
+    return PSEQ_OK;
+}
+
 static pseq_result_t build_slices(const pseq_rig_cube_t *c, const texel_taps_t *tt, pseq_cube_channel_t *ch)
 {
     const size_t S = PSEQ_CUBE_SLICE;
@@ -456,30 +480,31 @@ static pseq_result_t build_fill(const pseq_rig_cube_t *c, const texel_taps_t *tt
         pseq_normalize3(seg_dir[s]);
     ch->segments = K;
 
-    /* Each hole texel: weights 1/(θ² + ε) over the non-empty segments. */
-    ch->hole_weights = malloc(holes * K * sizeof *ch->hole_weights);
+    /* Each hole texel: weights 1/(θ² + ε) over the non-empty segments, in
+     * blocks of FILL_BLOCK holes laid out segment by segment (so that the
+     * per-frame sums run across the holes of a block in vector lanes). */
+    size_t blocks = (holes + FILL_BLOCK - 1) / FILL_BLOCK;
+    ch->hole_weights = calloc(blocks * K * FILL_BLOCK, sizeof *ch->hole_weights);
     if (!ch->hole_weights) {
         free(seg_dir);
         return PSEQ_ERR_OUT_OF_MEMORY;
     }
     double texel = (PSEQ_PI / 2) / c->n, eps = texel * texel;
     for (size_t k = 0; k < holes; k++) {
-        double d[3], sum = 0;
+        double d[3], v[FILL_SEGMENTS], sum = 0;
         texel_direction(c, ch->holes[k], d);
-        float *w = ch->hole_weights + k * K;
         for (uint32_t s = 0; s < K; s++) {
-            if (ch->segment_start[s + 1] == ch->segment_start[s]) {
-                w[s] = 0;
+            v[s] = 0;
+            if (ch->segment_start[s + 1] == ch->segment_start[s])
                 continue;
-            }
             double cosang = pseq_dot3(d, seg_dir[s]);
             double ang = acos(cosang > 1 ? 1 : cosang < -1 ? -1 : cosang);
-            double v = 1.0 / (ang * ang + eps);
-            w[s] = (float)v;
-            sum += v;
+            v[s] = 1.0 / (ang * ang + eps);
+            sum += v[s];
         }
+        uint16_t *w = ch->hole_weights + (k / FILL_BLOCK) * K * FILL_BLOCK + k % FILL_BLOCK;
         for (uint32_t s = 0; s < K; s++)
-            w[s] = (float)(w[s] / sum);
+            w[s * FILL_BLOCK] = (uint16_t)lrint(v[s] / sum * WEIGHT_ONE);
     }
     free(seg_dir);
     return PSEQ_OK;
@@ -547,7 +572,7 @@ pseq_result_t pseq_rig_cube_build(pseq_rig_cube_t *cube, uint32_t n, const pseq_
         }
         free_pieces(pieces, threads);
         cube->taps += total;
-        if (!(rc = build_fill(cube, &tt, ch)))
+        if (!(rc = build_fill(cube, &tt, ch)) && !(rc = build_spans(&tt, total, &src[c], ch)))
             rc = build_slices(cube, &tt, ch);
         free_taps(&tt);
     }
@@ -569,6 +594,7 @@ void pseq_rig_cube_free(pseq_rig_cube_t *cube)
         free(ch->segment_start);
         free(ch->segment_texels);
         free(ch->hole_weights);
+        free(ch->span);
     }
     free(cube->row);
     memset(cube, 0, sizeof *cube);
@@ -594,8 +620,10 @@ static void apply_slices(const pseq_cube_channel_t *ch, const float *src, size_t
 
 #if defined(__GNUC__) && defined(__x86_64__)
 #include <immintrin.h>
-/* The same with AVX2 gathers, a slice per step: the same products and
- * sums in the same order, so the same result. */
+/* The same eight lanes at a time: the same products and sums in the same
+ * order, so the same result. The eight pixels are scalar loads: AVX2's
+ * gather instruction is slower than them on AMD Zen (2.3 against 1.8 ms a
+ * frame of 3 × 512² in bench-assemble's pipeline). */
 __attribute__((target("avx2"))) static void apply_slices_avx2(const pseq_cube_channel_t *ch, const float *src,
                                                                 size_t s0, size_t s1, float *acc)
 {
@@ -603,10 +631,11 @@ __attribute__((target("avx2"))) static void apply_slices_avx2(const pseq_cube_ch
     for (size_t s = s0; s < s1; s++) {
         __m256 a = zero;
         for (uint32_t k = ch->slice_start[s]; k < ch->slice_start[s + 1]; k++) {
-            __m256i ix = _mm256_loadu_si256((const __m256i *)(const void *)(ch->index + (size_t)k * PSEQ_CUBE_SLICE));
+            const uint32_t *q = ch->index + (size_t)k * PSEQ_CUBE_SLICE;
             __m128i w16 = _mm_loadu_si128((const __m128i *)(const void *)(ch->weight + (size_t)k * PSEQ_CUBE_SLICE));
             __m256 w = _mm256_cvtepi32_ps(_mm256_cvtepu16_epi32(w16));
-            __m256 x = _mm256_i32gather_ps(src, ix, 4);
+            __m256 x = _mm256_setr_ps(src[q[0]], src[q[1]], src[q[2]], src[q[3]], src[q[4]], src[q[5]], src[q[6]],
+                                      src[q[7]]);
             __m256 p = _mm256_and_ps(_mm256_mul_ps(w, x), _mm256_cmp_ps(w, zero, _CMP_NEQ_OQ));
             a = _mm256_add_ps(a, p);
         }
@@ -661,12 +690,15 @@ void pseq_rig_cube_fill(const pseq_rig_cube_t *cube, float *out)
                 sum += out[PSEQ_CUBE_STRIDE * (size_t)ch->segment_texels[k] + (size_t)c];
             seg[s] = b > a ? (float)(sum / (b - a)) : 0.0f;
         }
-        for (size_t k = 0; k < ch->hole_count; k++) {
-            const float *w = ch->hole_weights + k * ch->segments;
-            float v = 0;
+        for (size_t k0 = 0; k0 < ch->hole_count; k0 += FILL_BLOCK) {
+            const uint16_t *w = ch->hole_weights + (k0 / FILL_BLOCK) * ch->segments * FILL_BLOCK;
+            float v[FILL_BLOCK] = { 0 };
             for (uint32_t s = 0; s < ch->segments; s++)
-                v += w[s] * seg[s];
-            out[PSEQ_CUBE_STRIDE * (size_t)ch->holes[k] + (size_t)c] = v;
+                for (size_t j = 0; j < FILL_BLOCK; j++)
+                    v[j] += (float)w[s * FILL_BLOCK + j] * seg[s];
+            size_t n = ch->hole_count - k0 < FILL_BLOCK ? ch->hole_count - k0 : FILL_BLOCK;
+            for (size_t j = 0; j < n; j++)
+                out[PSEQ_CUBE_STRIDE * (size_t)ch->holes[k0 + j] + (size_t)c] = v[j] * (1.0f / (float)WEIGHT_ONE);
         }
     }
 }

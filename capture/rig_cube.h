@@ -62,7 +62,9 @@ typedef struct pseq_cube_channel {
     uint32_t segments;       /* border segments the holes are filled from (0: no holes) */
     uint32_t *segment_start; /* [segments + 1] into segment_texels */
     uint32_t *segment_texels;
-    float *hole_weights;     /* [hole_count][segments] */
+    uint16_t *hole_weights;  /* [blocks][segments][32 holes], units of 1/65535 (read every frame: half the bytes of floats) */
+    uint32_t rows;           /* the source's height */
+    uint32_t (*span)[2];     /* [rows]: the pixels [x0, x1) of each source row that the table reads (x0 = x1: none) */
 } pseq_cube_channel_t;
 
 typedef struct pseq_rig_cube {

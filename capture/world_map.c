@@ -134,7 +134,7 @@ static inline void project_block(size_t n, float N, const float *dx, const float
 }
 
 PSEQ_VECTOR_KERNEL
-static void render_block(const render_ctx_t *c, size_t t0, size_t n, float *out)
+static void render_block(const render_ctx_t *c, size_t t0, size_t n, float *o)
 {
     float dx[BLOCK], dy[BLOCK], dz[BLOCK], px[BLOCK], py[BLOCK];
     int face[BLOCK];
@@ -175,7 +175,6 @@ static void render_block(const render_ctx_t *c, size_t t0, size_t n, float *out)
     /* Bilinear lookups (pseq_rig_cube_sample_at): a texel's RGB and pad are
      * one 16-byte load, so a lookup is four loads and four multiply-adds. */
     const float *rgb = c->rgb;
-    float *o = out + 3 * t0;
     for (size_t k = 0; k < n; k++) {
 #if defined(__SSE2__)
         const int hi = (int)cube->n - 1;
@@ -220,5 +219,5 @@ void pseq_world_map_render(const pseq_world_map_t *m, const pseq_rig_cube_t *cub
     c.row_time = (float)mo->row_time_us;
     c.ref_row = (float)mo->ref_row;
     for (size_t t = t0; t < t1; t += BLOCK)
-        render_block(&c, t, t1 - t < BLOCK ? t1 - t : BLOCK, out);
+        render_block(&c, t, t1 - t < BLOCK ? t1 - t : BLOCK, out + 3 * (t - t0));
 }

@@ -57,8 +57,10 @@ void pseq_frame_motion_from_poses(const double q_first[4], const double q_ref[4]
                                   double first_row, double ref_row, double last_row, double row_time_us,
                                   double threshold_rad, pseq_frame_motion_t *motion);
 
-/* Texels [t0, t1) of the output (`out` is [height·width][3] floats) from an
- * RGB cube laid out as pseq_rig_cube_apply writes it. */
+/* Texels [t0, t1) of the output into out[0 .. 3·(t1 − t0)) (RGB floats,
+ * texel t0 first) from an RGB cube laid out as pseq_rig_cube_apply writes
+ * it. Assembly renders a few thousand texels at a time into a buffer that
+ * stays in cache and encodes them from there. */
 void pseq_world_map_render(const pseq_world_map_t *m, const pseq_rig_cube_t *cube, const float *cube_rgb,
                            const pseq_frame_motion_t *motion, size_t t0, size_t t1, float *out);
 

@@ -196,7 +196,13 @@ static int has_f16c(void)
 
 static size_t halves_fast(const float *src, size_t n, uint16_t *h)
 {
-    return has_f16c() ? halves_f16c(src, n, h) : 0;
+    /* Asked once: CPUID is a trap to the hypervisor in a virtual machine,
+     * and assembly encodes a frame a few thousand texels at a time. */
+    static int known = -1;
+    int f16c = __atomic_load_n(&known, __ATOMIC_RELAXED);
+    if (f16c < 0)
+        __atomic_store_n(&known, f16c = has_f16c(), __ATOMIC_RELAXED);
+    return f16c ? halves_f16c(src, n, h) : 0;
 }
 #else
 static size_t halves_fast(const float *src, size_t n, uint16_t *h)

@@ -2,7 +2,8 @@
  * CLI tests: make-synth OUT [--size N] [--frames N] [--no-tracking]
  * [--no-calibration-for ID] [--skip-raw ID] [--mono] [--yaw DEG_S]
  * [--backtrack] [--still N] [--lateral M] [--perspective] [--stacks]
- * [--calibration-grow N] [--tracking-frames N]. */
+ * [--calibration-grow N] [--tracking-frames N] [--sensitivity S]
+ * [--dyn-range LOG10] [--repeat-pixels]. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -47,6 +48,12 @@ int main(int argc, char **argv)
             o.calibration_grow = atoi(v), i++;
         else if (strcmp(a, "--tracking-frames") == 0)
             o.tracking_frames = atoi(v), i++;
+        else if (strcmp(a, "--sensitivity") == 0)
+            o.sensitivity = atof(v), i++;
+        else if (strcmp(a, "--dyn-range") == 0)
+            o.dyn_range_log10 = atof(v), i++;
+        else if (strcmp(a, "--repeat-pixels") == 0)
+            o.repeat_pixels = 1;
         else {
             fprintf(stderr, "make-synth: unknown option %s\n", a);
             return 2;

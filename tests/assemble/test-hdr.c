@@ -2,7 +2,8 @@
  * the known radiance of a synthetic capture: Eq. 3 stays within the
  * quantization bound of Fig. 5 over more than 10^7:1, Eq. 2 from the full
  * stacks agrees with it exactly, the Debevec–Malik merge stays within a few
- * percent, and leaving out the fixed-pattern correction breaks the bound. */
+ * percent, and leaving out the fixed-pattern correction breaks the bound.
+ * The vectorized Eq. 3 equals its per-pixel definition to the bit. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -283,6 +284,90 @@ static void test_bad_calibration(void **state)
     unload(fx, &l);
 }
 
+static uint64_t lcg(uint64_t *x)
+{
+    *x = *x * 6364136223846793005ull + 1442695040888963407ull;
+    return *x >> 33;
+}
+
+/* Every vector path of Eq. 3 (AVX-512 for N <= 8, AVX2, scalar; row tails
+ * that are no multiple of 8) gives exactly pseq_shading_correct(m, e)·k(e),
+ * the per-pixel definition Eq. 2 also uses, and the same counts: random
+ * mantissas (some saturated, some below black), exponents including ones
+ * naming no exposure (read as the last), with and without dark and flat. */
+static void test_eq3_vector_paths_exact(void **state)
+{
+    (void)state;
+    static const uint32_t counts[] = { 1, 3, 8, 16 };
+    static const uint32_t widths[] = { 37, 64, 203 };
+    uint64_t seed = 12345;
+    for (size_t ci = 0; ci < sizeof counts / sizeof *counts; ci++)
+        for (size_t wi = 0; wi < sizeof widths / sizeof *widths; wi++)
+            for (int shading = 0; shading < 4; shading++) {
+                const uint32_t N = counts[ci], W = widths[wi], H = 5, bits = N > 8 ? 8 : 4;
+                const size_t n = (size_t)W * H, stride = pseq_exponent_stride(W, bits);
+                pseq_exposure_t ex[16];
+                for (uint32_t j = 0; j < N; j++)
+                    ex[j] = (pseq_exposure_t){ 1e-3 / (j + 1), 1, 1000.0 * (j + 1) * (j + 1) };
+                float *dark = malloc(N * n * sizeof *dark), *flat = malloc(n * sizeof *flat);
+                uint8_t *mant = malloc(n), *expo = calloc(stride * H, 1);
+                float *got = malloc(n * sizeof *got);
+                for (size_t i = 0; i < N * n; i++)
+                    dark[i] = (float)(lcg(&seed) % 4000) / 300.0f - 3.0f;
+                for (size_t i = 0; i < n; i++) {
+                    flat[i] = 0.8f + (float)(lcg(&seed) % 1000) / 2500.0f;
+                    mant[i] = (uint8_t)(lcg(&seed) % 256);
+                }
+                uint32_t emax = bits == 4 ? 15 : N + 3; /* some name no exposure */
+                for (uint32_t y = 0; y < H; y++)
+                    for (uint32_t x = 0; x < W; x++) {
+                        unsigned v = (unsigned)(lcg(&seed) % (emax + 1));
+                        uint8_t *b = expo + y * stride + (bits == 8 ? x : x / 2);
+                        *b = bits == 8 ? (uint8_t)v : (uint8_t)(*b | v << (x & 1) * 4);
+                    }
+                pseq_calibration_t cal;
+                memset(&cal, 0, sizeof cal);
+                cal.width = W, cal.height = H, cal.exposure_count = N, cal.exposures = ex;
+                cal.black_level = 6, cal.saturation_level = 250;
+                cal.dark = shading & 1 ? dark : NULL;
+                cal.flat = shading & 2 ? flat : NULL;
+                pseq_shading_t sh;
+                assert_int_equal(pseq_shading_init(&sh, &cal), PSEQ_OK);
+                pseq_raw_frame_t f;
+                memset(&f, 0, sizeof f);
+                f.width = W, f.height = H, f.exposure_count = N, f.exponent_bits = bits;
+                f.mantissa = mant, f.exponent = expo;
+                pseq_hdr_stats_t st;
+                memset(&st, 0, sizeof st);
+                pseq_hdr_eq3_rows(&sh, &f, 0, H, got, &st);
+                uint64_t sat = 0, neg = 0, bad = 0;
+                for (uint32_t y = 0; y < H; y++)
+                    for (uint32_t x = 0; x < W; x++) {
+                        size_t i = (size_t)y * W + x;
+                        unsigned e = pseq_exponent_at(expo + y * stride, x, bits);
+                        bad += e >= N;
+                        e = e >= N ? N - 1 : e;
+                        sat += mant[i] >= cal.saturation_level;
+                        float raw = mant[i] - sh.black;
+                        if (sh.dark_by_pixel)
+                            raw -= (float)sh.dark_by_pixel[i * N + e] * (1.0f / PSEQ_DARK_UNITS);
+                        if (sh.inv_flat)
+                            raw *= sh.inv_flat[i];
+                        neg += raw < 0;
+                        float want = pseq_shading_correct(&sh, mant[i], e, i) * sh.k[e];
+                        if (memcmp(&want, &got[i], sizeof want) != 0)
+                            fail_msg("N=%u W=%u shading=%d pixel (%u,%u): %.9g, the definition %.9g", N, W, shading, x,
+                                     y, got[i], want);
+                    }
+                assert_int_equal(st.saturated, sat);
+                assert_int_equal(st.below_black, neg);
+                assert_int_equal(st.bad_exponents, bad);
+                assert_int_equal(st.pixels, n);
+                pseq_shading_free(&sh);
+                free(dark), free(flat), free(mant), free(expo), free(got);
+            }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -291,6 +376,7 @@ int main(void)
         cmocka_unit_test(test_debevec_merge),
         cmocka_unit_test(test_uncorrected_fails),
         cmocka_unit_test(test_bad_calibration),
+        cmocka_unit_test(test_eq3_vector_paths_exact),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
