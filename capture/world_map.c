@@ -149,17 +149,21 @@ static void render_block(const render_ctx_t *c, size_t t0, size_t n, float *o)
         dz[k] = M[6] * a + M[7] * b + M[8] * e;
     }
     project_block(n, N, dx, dy, dz, face, px, py);
+    const int side = (int)cube->side, hi = (int)cube->n - 1;
     if (c->rolling) {
         float dt[BLOCK];
-        const int hi = (int)cube->n - 1;
-        for (size_t k = 0; k < n; k++) {
+        int at[BLOCK];
+        for (size_t k = 0; k < n; k++) { /* the texel holding the direction */
             int i = (int)px[k], j = (int)py[k];
             i = i > hi ? hi : i;
             j = j > hi ? hi : j;
-            float row = c->rgb[PSEQ_CUBE_STRIDE * pseq_rig_cube_texel(cube, (uint32_t)face[k], i, j) + 3];
-            /* NaN: no row saw this direction (the filled blind spot). */
-            dt[k] = row == row ? (row - c->ref_row) * c->row_time : 0.0f;
+            at[k] = face[k] * side * side + (j + 1) * side + (i + 1);
         }
+        const float *rgb = c->rgb;
+        for (size_t k = 0; k < n; k++)
+            dt[k] = rgb[PSEQ_CUBE_STRIDE * (size_t)at[k] + 3];
+        for (size_t k = 0; k < n; k++) /* NaN: no row saw this direction (the filled blind spot). */
+            dt[k] = dt[k] == dt[k] ? (dt[k] - c->ref_row) * c->row_time : 0.0f;
         /* The row's own direction: d − dt·(ω × d), first order in the
          * rotation (world_map.h), then projected again. */
         for (size_t k = 0; k < n; k++) {
@@ -172,29 +176,37 @@ static void render_block(const render_ctx_t *c, size_t t0, size_t n, float *o)
         }
         project_block(n, N, dx, dy, dz, face, px, py);
     }
-    /* Bilinear lookups (pseq_rig_cube_sample_at): a texel's RGB and pad are
-     * one 16-byte load, so a lookup is four loads and four multiply-adds. */
-    const float *rgb = c->rgb;
+    /* Bilinear lookups (pseq_rig_cube_sample_at): first every texel's
+     * corner and weights (branch-free, in vector lanes), then the loads: a
+     * texel's RGB and pad are one 16-byte load, so a lookup is four loads
+     * and four multiply-adds. */
+    int at[BLOCK];
+    float wx[BLOCK], wy[BLOCK];
     for (size_t k = 0; k < n; k++) {
-#if defined(__SSE2__)
-        const int hi = (int)cube->n - 1;
         float fx = px[k] - 0.5f, fy = py[k] - 0.5f;
         int i = (int)(fx + 1.0f) - 1, j = (int)(fy + 1.0f) - 1; /* floor for fx >= -1 */
         i = i < -1 ? -1 : i > hi ? hi : i;
         j = j < -1 ? -1 : j > hi ? hi : j;
-        float wx = fx - (float)i, wy = fy - (float)j;
-        wx = wx < 0 ? 0 : wx > 1 ? 1 : wx;
-        wy = wy < 0 ? 0 : wy > 1 ? 1 : wy;
-        const float *p00 = rgb + PSEQ_CUBE_STRIDE * pseq_rig_cube_texel(cube, (uint32_t)face[k], i, j);
-        const float *p01 = p00 + PSEQ_CUBE_STRIDE * cube->side;
-        __m128 v = _mm_mul_ps(_mm_loadu_ps(p00), _mm_set1_ps((1 - wx) * (1 - wy)));
-        v = _mm_add_ps(v, _mm_mul_ps(_mm_loadu_ps(p00 + PSEQ_CUBE_STRIDE), _mm_set1_ps(wx * (1 - wy))));
-        v = _mm_add_ps(v, _mm_mul_ps(_mm_loadu_ps(p01), _mm_set1_ps((1 - wx) * wy)));
-        v = _mm_add_ps(v, _mm_mul_ps(_mm_loadu_ps(p01 + PSEQ_CUBE_STRIDE), _mm_set1_ps(wx * wy)));
+        float u = fx - (float)i, v = fy - (float)j;
+        wx[k] = u < 0 ? 0 : u > 1 ? 1 : u;
+        wy[k] = v < 0 ? 0 : v > 1 ? 1 : v;
+        at[k] = face[k] * side * side + (j + 1) * side + (i + 1);
+    }
+    const float *rgb = c->rgb;
+    for (size_t k = 0; k < n; k++) {
+#if defined(__SSE2__)
+        const float *p00 = rgb + PSEQ_CUBE_STRIDE * (size_t)at[k];
+        const float *p01 = p00 + PSEQ_CUBE_STRIDE * (size_t)side;
+        float ux = wx[k], uy = wy[k];
+        __m128 v = _mm_mul_ps(_mm_loadu_ps(p00), _mm_set1_ps((1 - ux) * (1 - uy)));
+        v = _mm_add_ps(v, _mm_mul_ps(_mm_loadu_ps(p00 + PSEQ_CUBE_STRIDE), _mm_set1_ps(ux * (1 - uy))));
+        v = _mm_add_ps(v, _mm_mul_ps(_mm_loadu_ps(p01), _mm_set1_ps((1 - ux) * uy)));
+        v = _mm_add_ps(v, _mm_mul_ps(_mm_loadu_ps(p01 + PSEQ_CUBE_STRIDE), _mm_set1_ps(ux * uy)));
         float r[4];
         _mm_storeu_ps(r, v);
         o[3 * k] = r[0], o[3 * k + 1] = r[1], o[3 * k + 2] = r[2];
 #else
+        (void)at, (void)wx, (void)wy;
         pseq_rig_cube_sample_at(cube, rgb, (uint32_t)face[k], px[k], py[k], o + 3 * k);
 #endif
     }
