@@ -162,11 +162,20 @@ static void render_block(const render_ctx_t *c, size_t t0, size_t n, float *o)
         const float *rgb = c->rgb;
         for (size_t k = 0; k < n; k++)
             dt[k] = rgb[PSEQ_CUBE_STRIDE * (size_t)at[k] + 3];
-        for (size_t k = 0; k < n; k++) /* NaN: no row saw this direction (the filled blind spot). */
+        /* NaN: no row saw this direction (the filled blind spot). */
+        size_t k = 0;
+#if defined(__SSE2__)
+        for (; k + 4 <= n; k += 4) {
+            __m128 row = _mm_loadu_ps(dt + k);
+            __m128 v = _mm_mul_ps(_mm_sub_ps(row, _mm_set1_ps(c->ref_row)), _mm_set1_ps(c->row_time));
+            _mm_storeu_ps(dt + k, _mm_and_ps(v, _mm_cmpeq_ps(row, row)));
+        }
+#endif
+        for (; k < n; k++)
             dt[k] = dt[k] == dt[k] ? (dt[k] - c->ref_row) * c->row_time : 0.0f;
         /* The row's own direction: d − dt·(ω × d), first order in the
          * rotation (world_map.h), then projected again. */
-        for (size_t k = 0; k < n; k++) {
+        for (k = 0; k < n; k++) {
             float ex = -dt[k] * (c->w[1] * dz[k] - c->w[2] * dy[k]);
             float ey = -dt[k] * (c->w[2] * dx[k] - c->w[0] * dz[k]);
             float ez = -dt[k] * (c->w[0] * dy[k] - c->w[1] * dx[k]);
@@ -182,7 +191,30 @@ static void render_block(const render_ctx_t *c, size_t t0, size_t n, float *o)
      * and four multiply-adds. */
     int at[BLOCK];
     float wx[BLOCK], wy[BLOCK];
-    for (size_t k = 0; k < n; k++) {
+    size_t k = 0;
+#if defined(__SSE2__)
+    { /* four at a time in SSE2 (GCC will not if-convert these clamps); the
+       * texel index is exact in floats (below 2^24) */
+        const __m128 half = _mm_set1_ps(0.5f), one = _mm_set1_ps(1.0f), zero = _mm_setzero_ps();
+        const __m128 lo = _mm_set1_ps(-1.0f), top = _mm_set1_ps((float)hi), fside = _mm_set1_ps((float)side);
+        const __m128 fface = _mm_set1_ps((float)side * (float)side);
+        for (; k + 4 <= n; k += 4) {
+            __m128 fx = _mm_sub_ps(_mm_loadu_ps(px + k), half), fy = _mm_sub_ps(_mm_loadu_ps(py + k), half);
+            /* floor for fx >= -1, then clamped to [-1, N − 1] */
+            __m128 i = _mm_sub_ps(_mm_cvtepi32_ps(_mm_cvttps_epi32(_mm_add_ps(fx, one))), one);
+            __m128 j = _mm_sub_ps(_mm_cvtepi32_ps(_mm_cvttps_epi32(_mm_add_ps(fy, one))), one);
+            i = _mm_min_ps(_mm_max_ps(i, lo), top);
+            j = _mm_min_ps(_mm_max_ps(j, lo), top);
+            _mm_storeu_ps(wx + k, _mm_min_ps(_mm_max_ps(_mm_sub_ps(fx, i), zero), one));
+            _mm_storeu_ps(wy + k, _mm_min_ps(_mm_max_ps(_mm_sub_ps(fy, j), zero), one));
+            __m128 f = _mm_cvtepi32_ps(_mm_loadu_si128((const __m128i *)(const void *)(face + k)));
+            __m128 t = _mm_add_ps(_mm_add_ps(_mm_mul_ps(f, fface), _mm_mul_ps(_mm_add_ps(j, one), fside)),
+                                  _mm_add_ps(i, one));
+            _mm_storeu_si128((__m128i *)(void *)(at + k), _mm_cvtps_epi32(t));
+        }
+    }
+#endif
+    for (; k < n; k++) {
         float fx = px[k] - 0.5f, fy = py[k] - 0.5f;
         int i = (int)(fx + 1.0f) - 1, j = (int)(fy + 1.0f) - 1; /* floor for fx >= -1 */
         i = i < -1 ? -1 : i > hi ? hi : i;
@@ -193,7 +225,7 @@ static void render_block(const render_ctx_t *c, size_t t0, size_t n, float *o)
         at[k] = face[k] * side * side + (j + 1) * side + (i + 1);
     }
     const float *rgb = c->rgb;
-    for (size_t k = 0; k < n; k++) {
+    for (k = 0; k < n; k++) {
 #if defined(__SSE2__)
         const float *p00 = rgb + PSEQ_CUBE_STRIDE * (size_t)at[k];
         const float *p01 = p00 + PSEQ_CUBE_STRIDE * (size_t)side;
