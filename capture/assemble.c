@@ -647,7 +647,9 @@ static pseq_result_t run(pipeline_t *p, pseq_writer_t *w, int scratch, const pse
         if (!p->slots[k].encoded)
             return PSEQ_ERR_OUT_OF_MEMORY;
     }
+    /* Every epoch's cube has this size (pseq_rig_cube_rgb_floats: whole slices). */
     size_t cube_texels = 6 * (size_t)(p->cache.cube_size + 2) * (p->cache.cube_size + 2);
+    cube_texels = (cube_texels + PSEQ_CUBE_SLICE - 1) / PSEQ_CUBE_SLICE * PSEQ_CUBE_SLICE;
     pseq_result_t rc = PSEQ_OK;
     for (int t = 0; t < p->threads && !rc; t++) {
         worker_t *wk = &p->workers[t];

@@ -600,21 +600,24 @@ void pseq_rig_cube_free(pseq_rig_cube_t *cube)
     memset(cube, 0, sizeof *cube);
 }
 
-/* Slices [s0, s1) of one channel into acc[(s − s0)·S + lane]. Padding has
- * weight 0 and must add 0 even where the pixel it names holds Inf or NaN. */
-static void apply_slices(const pseq_cube_channel_t *ch, const float *src, size_t s0, size_t s1, float *acc)
+/* Slices [s0, s1) of channel c into the RGB cube: texel t = S·s + lane gets
+ * its sum at out[PSEQ_CUBE_STRIDE·t + c], in units of 1/WEIGHT_ONE scaled
+ * back. Padding has weight 0 and must add 0 even where the pixel it names
+ * holds Inf or NaN. */
+static void apply_slices(const pseq_cube_channel_t *ch, const float *src, size_t s0, size_t s1, int c, float *out)
 {
     const size_t S = PSEQ_CUBE_SLICE;
+    const float unit = 1.0f / (float)WEIGHT_ONE;
     for (size_t s = s0; s < s1; s++) {
-        float *a = acc + (s - s0) * S;
-        for (size_t lane = 0; lane < S; lane++)
-            a[lane] = 0;
+        float a[PSEQ_CUBE_SLICE] = { 0 };
         for (uint32_t k = ch->slice_start[s]; k < ch->slice_start[s + 1]; k++) {
             const uint32_t *ix = ch->index + (size_t)k * S;
             const uint16_t *wt = ch->weight + (size_t)k * S;
             for (size_t lane = 0; lane < S; lane++)
                 a[lane] += wt[lane] ? (float)wt[lane] * src[ix[lane]] : 0.0f;
         }
+        for (size_t lane = 0; lane < S; lane++)
+            out[PSEQ_CUBE_STRIDE * (s * S + lane) + (size_t)c] = a[lane] * unit;
     }
 }
 
@@ -625,9 +628,9 @@ static void apply_slices(const pseq_cube_channel_t *ch, const float *src, size_t
  * gather instruction is slower than them on AMD Zen (2.3 against 1.8 ms a
  * frame of 3 × 512² in bench-assemble's pipeline). */
 __attribute__((target("avx2"))) static void apply_slices_avx2(const pseq_cube_channel_t *ch, const float *src,
-                                                                size_t s0, size_t s1, float *acc)
+                                                                size_t s0, size_t s1, int c, float *out)
 {
-    const __m256 zero = _mm256_setzero_ps();
+    const __m256 zero = _mm256_setzero_ps(), unit = _mm256_set1_ps(1.0f / (float)WEIGHT_ONE);
     for (size_t s = s0; s < s1; s++) {
         __m256 a = zero;
         for (uint32_t k = ch->slice_start[s]; k < ch->slice_start[s + 1]; k++) {
@@ -639,7 +642,11 @@ __attribute__((target("avx2"))) static void apply_slices_avx2(const pseq_cube_ch
             __m256 p = _mm256_and_ps(_mm256_mul_ps(w, x), _mm256_cmp_ps(w, zero, _CMP_NEQ_OQ));
             a = _mm256_add_ps(a, p);
         }
-        _mm256_storeu_ps(acc + (s - s0) * PSEQ_CUBE_SLICE, a);
+        float v[PSEQ_CUBE_SLICE];
+        _mm256_storeu_ps(v, _mm256_mul_ps(a, unit));
+        float *o = out + PSEQ_CUBE_STRIDE * s * PSEQ_CUBE_SLICE + c;
+        for (int lane = 0; lane < PSEQ_CUBE_SLICE; lane++)
+            o[PSEQ_CUBE_STRIDE * lane] = v[lane];
     }
 }
 #define HAVE_APPLY_AVX2 1
@@ -647,28 +654,20 @@ __attribute__((target("avx2"))) static void apply_slices_avx2(const pseq_cube_ch
 
 void pseq_rig_cube_apply(const pseq_rig_cube_t *cube, const float *const planes[3], size_t t0, size_t t1, float *out)
 {
-    enum { BATCH = 64 }; /* slices per batch of sums */
     const size_t S = PSEQ_CUBE_SLICE;
-    const float unit = 1.0f / (float)WEIGHT_ONE;
 #if HAVE_APPLY_AVX2
     int avx2 = __builtin_cpu_supports("avx2");
 #endif
-    float acc[BATCH * PSEQ_CUBE_SLICE];
+    /* Channel by channel: one source plane at a time stays in the cache
+     * while its slices gather from it. */
+    size_t s0 = t0 / S, s1 = (t1 + S - 1) / S;
     for (int c = 0; c < 3; c++) {
-        const pseq_cube_channel_t *ch = &cube->ch[c];
-        size_t s_end = (t1 + S - 1) / S;
-        for (size_t s0 = t0 / S; s0 < s_end; s0 += BATCH) {
-            size_t s1 = s0 + BATCH < s_end ? s0 + BATCH : s_end;
 #if HAVE_APPLY_AVX2
-            if (avx2)
-                apply_slices_avx2(ch, planes[c], s0, s1, acc);
-            else
+        if (avx2)
+            apply_slices_avx2(&cube->ch[c], planes[c], s0, s1, c, out);
+        else
 #endif
-                apply_slices(ch, planes[c], s0, s1, acc);
-            size_t t_end = s1 * S < t1 ? s1 * S : t1;
-            for (size_t t = s0 * S; t < t_end; t++)
-                out[PSEQ_CUBE_STRIDE * t + (size_t)c] = acc[t - s0 * S] * unit;
-        }
+            apply_slices(&cube->ch[c], planes[c], s0, s1, c, out);
     }
     /* The row timing each texel (world_map.c reads it with the colour). */
     for (size_t t = t0; t < t1; t++)

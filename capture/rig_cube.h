@@ -93,9 +93,16 @@ void pseq_rig_cube_free(pseq_rig_cube_t *cube);
 #define PSEQ_CUBE_STRIDE 4
 
 /* Texels [t0, t1) of the RGB cube (`out` is [texels][PSEQ_CUBE_STRIDE])
- * from the three channels' planes; t0 a multiple of PSEQ_CUBE_SLICE. Holes
- * get 0 until pseq_rig_cube_fill. */
+ * from the three channels' planes; t0 a multiple of PSEQ_CUBE_SLICE, and
+ * `out` has room for whole slices (pseq_rig_cube_rgb_floats): the colours
+ * of the padding texels past t1 are written too. Holes get 0 until
+ * pseq_rig_cube_fill. */
 void pseq_rig_cube_apply(const pseq_rig_cube_t *cube, const float *const planes[3], size_t t0, size_t t1, float *out);
+/* Floats an RGB cube buffer needs: every texel of whole slices. */
+static inline size_t pseq_rig_cube_rgb_floats(const pseq_rig_cube_t *c)
+{
+    return (c->texels + PSEQ_CUBE_SLICE - 1) / PSEQ_CUBE_SLICE * PSEQ_CUBE_SLICE * PSEQ_CUBE_STRIDE;
+}
 
 /* Fill every channel's holes: inverse-square angular-distance weighting of
  * the mean radiance of border segments around the hole (a smooth membrane
