@@ -63,8 +63,9 @@ typedef struct pseq_assemble_report {
     uint32_t mapping, width, height, pixel_type;
     uint32_t cube_size;      /* face size of the intermediate cube */
     uint64_t taps;           /* weights in the resampling table */
-    uint64_t saturated;      /* pixels with every exposure saturated (lower bounds) */
-    uint64_t bad_exponents;
+    uint64_t saturated;      /* pixels with every exposure saturated (lower bounds); Eq. 3 counts
+                                only the pixels the probes read (inside the sphere, off its rim) */
+    uint64_t bad_exponents;  /* exponents naming no exposure, among the same pixels */
     uint64_t clamped;        /* half output: values above 65504, clamped */
     uint64_t hole_texels;    /* cube texels filled (the blind spot), per channel, last table */
     uint64_t rolling_frames; /* frames with the rolling-shutter correction on */
