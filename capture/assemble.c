@@ -366,40 +366,6 @@ static void *worker_main(void *arg)
 
 /* ---- output ---- */
 
-static pseq_result_t write_all(int fd, const void *data, size_t n)
-{
-    const uint8_t *b = data;
-    while (n > 0) {
-        ssize_t k = write(fd, b, n);
-        if (k < 0 && errno == EINTR)
-            continue;
-        if (k <= 0)
-            return PSEQ_ERR_IO;
-        b += k;
-        n -= (size_t)k;
-    }
-    return PSEQ_OK;
-}
-
-/* An unnamed scratch file beside the output: it vanishes whatever happens. */
-static int open_scratch(const char *out_path)
-{
-    char *copy = strdup(out_path);
-    if (!copy)
-        return -1;
-    const char *dir = dirname(copy);
-    int fd = open(dir, O_TMPFILE | O_RDWR | O_CLOEXEC, 0600);
-    if (fd < 0) {
-        char tmpl[4096];
-        snprintf(tmpl, sizeof tmpl, "%s/.pseq-assemble-XXXXXX", dir);
-        fd = mkstemp(tmpl);
-        if (fd >= 0)
-            unlink(tmpl);
-    }
-    free(copy);
-    return fd;
-}
-
 static void default_size(uint32_t mapping, double radius_px, uint32_t *w, uint32_t *h)
 {
     /* As many texels as the sphere has pixels: π·R² for 4π steradians. */
@@ -415,8 +381,11 @@ static void default_size(uint32_t mapping, double radius_px, uint32_t *w, uint32
     }
 }
 
-static pseq_result_t write_volume(pseq_writer_t *w, int scratch, const pipeline_t *p, const pseq_axis_t *axis,
-                                  const pseq_path_point_t *points, char *msg)
+/* The volume's record, reserved in the output before the first frame: its
+ * slices are filled in plan order as the frames come (write_items), after
+ * the probes written meanwhile, so no slice is ever copied again. */
+static pseq_result_t reserve_volume(pseq_writer_t *w, const pipeline_t *p, const pseq_axis_t *axis,
+                                    const pseq_path_point_t *points)
 {
     const pseq_path_plan_t *plan = p->plan;
     pseq_volume_entry_t *entries = calloc(plan->slice_count, sizeof *entries);
@@ -447,28 +416,7 @@ static pseq_result_t write_volume(pseq_writer_t *w, int scratch, const pipeline_
     if (f0->cal[c] >= 0)
         v.sphere = p->in->cals[f0->cal[c]].sphere;
     v.entries = entries;
-    pseq_result_t rc = pseq_write_volume_begin(w, &v, PSEQ_CODEC_NONE);
-    size_t chunk = 4u << 20;
-    uint8_t *buf = rc ? NULL : malloc(chunk);
-    if (!rc && !buf)
-        rc = PSEQ_ERR_OUT_OF_MEMORY;
-    uint64_t total = (uint64_t)pseq_volume_slice_bytes(&v) * v.count, done = 0;
-    while (!rc && done < total) {
-        size_t want = total - done < chunk ? (size_t)(total - done) : chunk;
-        ssize_t got = pread(scratch, buf, want, (off_t)done);
-        if (got < 0 && errno == EINTR)
-            continue;
-        if (got <= 0) {
-            snprintf(msg, PSEQ_ASSEMBLE_MESSAGE_SIZE, "scratch file: %s", got < 0 ? strerror(errno) : "short read");
-            rc = PSEQ_ERR_IO;
-            break;
-        }
-        rc = pseq_writer_put(w, buf, (size_t)got);
-        done += (uint64_t)got;
-    }
-    if (!rc)
-        rc = pseq_writer_end(w);
-    free(buf);
+    pseq_result_t rc = pseq_write_volume_reserve(w, &v);
     free(entries);
     return rc;
 }
@@ -535,8 +483,9 @@ static void warn(const pseq_assemble_options_t *o, const char *fmt, ...)
     o->warn(o->user, buf);
 }
 
-/* The writer's side of the ring: probes in plan order, slices to scratch. */
-static pseq_result_t write_items(pipeline_t *p, pseq_writer_t *w, int scratch, const pseq_path_point_t *points,
+/* The writer's side of the ring: probes in plan order, and the volume's
+ * slices into its reserved record. */
+static pseq_result_t write_items(pipeline_t *p, pseq_writer_t *w, const pseq_path_point_t *points,
                                  pseq_assemble_report_t *rep, char *msg)
 {
     const pseq_path_plan_t *plan = p->plan;
@@ -603,7 +552,7 @@ static pseq_result_t write_items(pipeline_t *p, pseq_writer_t *w, int scratch, c
             s++;
         const pseq_slice_t *sl = &plan->slices[s];
         if (sl->count == 1) {
-            rc = write_all(scratch, slot->encoded, p->encoded_bytes);
+            rc = pseq_writer_fill(w, slot->encoded, p->encoded_bytes);
         } else {
             float wgt = (float)pseq_path_weight(plan, points, o->duplicates, sl, pi);
             if (k == sl->first)
@@ -614,11 +563,11 @@ static pseq_result_t write_items(pipeline_t *p, pseq_writer_t *w, int scratch, c
             if (!rc && k + 1 == sl->first + sl->count) {
                 rc = pseq_pixels_encode(o->pixel_type, 3, acc, p->out_texels, acc_encoded);
                 if (!rc)
-                    rc = write_all(scratch, acc_encoded, p->encoded_bytes);
+                    rc = pseq_writer_fill(w, acc_encoded, p->encoded_bytes);
             }
         }
-        if (rc == PSEQ_ERR_IO)
-            snprintf(msg, PSEQ_ASSEMBLE_MESSAGE_SIZE, "scratch file beside the output: %s", strerror(errno));
+        if (rc && *pseq_writer_message(w))
+            snprintf(msg, PSEQ_ASSEMBLE_MESSAGE_SIZE, "%s", pseq_writer_message(w));
         rep->frames++;
         pthread_mutex_lock(&p->lock);
         slot->state = SLOT_FREE;
@@ -634,7 +583,7 @@ static pseq_result_t write_items(pipeline_t *p, pseq_writer_t *w, int scratch, c
     return rc;
 }
 
-static pseq_result_t run(pipeline_t *p, pseq_writer_t *w, int scratch, const pseq_path_point_t *points,
+static pseq_result_t run(pipeline_t *p, pseq_writer_t *w, const pseq_path_point_t *points,
                          pseq_assemble_report_t *rep, char *msg)
 {
     p->slot_count = 2 * (size_t)p->threads;
@@ -670,7 +619,7 @@ static pseq_result_t run(pipeline_t *p, pseq_writer_t *w, int scratch, const pse
     }
     double t0 = now_s();
     if (!rc)
-        rc = write_items(p, w, scratch, points, rep, msg);
+        rc = write_items(p, w, points, rep, msg);
     if (rc)
         pipeline_fail(p, rc, msg);
     for (int t = 0; t < p->threads; t++)
@@ -747,7 +696,7 @@ pseq_result_t pseq_assemble(const char *in_path, const char *out_path, const pse
     memset(&p, 0, sizeof p);
     pthread_mutex_init(&p.lock, NULL);
     pthread_cond_init(&p.cond, NULL);
-    int cache_ready = 0, scratch = -1;
+    int cache_ready = 0;
     char why[512] = "";
 
     pseq_result_t rc = pseq_reader_open(&r, in_path, NULL, 0);
@@ -837,13 +786,6 @@ pseq_result_t pseq_assemble(const char *in_path, const char *out_path, const pse
         }
         rep->copied++;
     }
-    if ((scratch = open_scratch(dest)) < 0) {
-        snprintf(message, PSEQ_ASSEMBLE_MESSAGE_SIZE, "%s: cannot make a scratch file beside it: %s", dest,
-                 strerror(errno));
-        rc = PSEQ_ERR_IO;
-        goto done;
-    }
-
     p.opt = &o;
     p.in_path = in_path;
     p.in = &in;
@@ -860,7 +802,12 @@ pseq_result_t pseq_assemble(const char *in_path, const char *out_path, const pse
     }
     cache_ready = 1;
     why[0] = 0;
-    if ((rc = run(&p, w, scratch, points, rep, why))) {
+    if ((rc = reserve_volume(w, &p, &rep->axis, points))) {
+        snprintf(message, PSEQ_ASSEMBLE_MESSAGE_SIZE, "%s: the volume: %s", dest,
+                 *pseq_writer_message(w) ? pseq_writer_message(w) : pseq_strerror(rc));
+        goto done;
+    }
+    if ((rc = run(&p, w, points, rep, why))) {
         snprintf(message, PSEQ_ASSEMBLE_MESSAGE_SIZE, "%s: %s", in_path, *why ? why : pseq_strerror(rc));
         goto done;
     }
@@ -869,12 +816,7 @@ pseq_result_t pseq_assemble(const char *in_path, const char *out_path, const pse
     for (int k = 0; k < ASM_EPOCH_CACHE; k++)
         if (p.cache.slots[k].valid && p.cache.slots[k].cube.taps > rep->taps)
             rep->taps = p.cache.slots[k].cube.taps;
-    if ((rc = write_volume(w, scratch, &p, &rep->axis, points, why))) {
-        snprintf(message, PSEQ_ASSEMBLE_MESSAGE_SIZE, "%s: writing the volume: %s", dest,
-                 *why ? why : *pseq_writer_message(w) ? pseq_writer_message(w) : pseq_strerror(rc));
-        goto done;
-    }
-    if ((rc = write_provenance(w, &p, rep)) || (rc = pseq_writer_finish(w))) {
+    if ((rc = pseq_writer_fill_end(w)) || (rc = write_provenance(w, &p, rep)) || (rc = pseq_writer_finish(w))) {
         snprintf(message, PSEQ_ASSEMBLE_MESSAGE_SIZE, "%s: %s", dest,
                  *pseq_writer_message(w) ? pseq_writer_message(w) : pseq_strerror(rc));
         goto done;
@@ -890,8 +832,6 @@ done:
     /* Closing an unfinished writer removes its .partial: a failed run leaves
      * the output (or the input it would replace) as it was. */
     pseq_writer_close(&w);
-    if (scratch >= 0)
-        close(scratch);
     if (cache_ready)
         asm_epoch_cache_free(&p.cache);
     pipeline_free(&p);

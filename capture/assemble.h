@@ -13,8 +13,9 @@
  *
  * Memory is bounded by a few frames per thread plus the resampling tables of
  * one calibration, whatever the sequence length: frames are streamed in the
- * order of the volume, and the volume's slices pass through a scratch file
- * beside the output.
+ * order of the volume, and each slice goes straight into the volume record,
+ * reserved in the output before the first frame (pseq_writer_reserve), with
+ * the probes following it.
  */
 #ifndef PSEQ_ASSEMBLE_H
 #define PSEQ_ASSEMBLE_H

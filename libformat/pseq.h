@@ -191,6 +191,17 @@ PSEQ_EXPORT pseq_result_t pseq_writer_begin(pseq_writer_t *w, const pseq_record_
 PSEQ_EXPORT pseq_result_t pseq_writer_put(pseq_writer_t *w, const void *data, size_t size);
 PSEQ_EXPORT pseq_result_t pseq_writer_end(pseq_writer_t *w);
 
+/* A record written later, in place, while other records follow it: reserve
+ * its header and `size` payload bytes (stored uncompressed) at the current
+ * end; fill the payload in order, from its start, with any number of
+ * records appended meanwhile; fill_end checks that all `size` bytes came and
+ * completes the header (data NULL fills zeros). Assembly writes a frame's probe record and its slice
+ * of the volume record at once this way, without a scratch copy. One
+ * reservation at a time; finishing the writer before fill_end fails. */
+PSEQ_EXPORT pseq_result_t pseq_writer_reserve(pseq_writer_t *w, const pseq_record_header_t *h, uint64_t size);
+PSEQ_EXPORT pseq_result_t pseq_writer_fill(pseq_writer_t *w, const void *data, size_t size);
+PSEQ_EXPORT pseq_result_t pseq_writer_fill_end(pseq_writer_t *w);
+
 /* Change the default codec (PSEQ_CODEC_NONE or _ZSTD) and zstd level (0:
  * keep the current one) for the records appended from now on, e.g. by the
  * typed writers, which take the writer's default. */

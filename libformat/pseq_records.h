@@ -225,6 +225,11 @@ PSEQ_EXPORT pseq_result_t pseq_write_volume(pseq_writer_t *w, const pseq_volume_
  * description at begin and end. */
 PSEQ_EXPORT pseq_result_t pseq_write_volume_begin(pseq_writer_t *w, const pseq_volume_t *v, int codec);
 PSEQ_EXPORT pseq_result_t pseq_write_volume_end(pseq_writer_t *w, const pseq_volume_t *v);
+/* The same record reserved (pseq_writer_reserve): everything but the pixels
+ * is filled now, uncompressed; the caller fills exactly v->count slices in
+ * order with pseq_writer_fill, other records being appended meanwhile, and
+ * completes it with pseq_writer_fill_end. */
+PSEQ_EXPORT pseq_result_t pseq_write_volume_reserve(pseq_writer_t *w, const pseq_volume_t *v);
 PSEQ_EXPORT pseq_result_t pseq_parse_volume(const pseq_payload_t *p, pseq_volume_t *v);
 
 /* ---- volume-coded: a probe volume stored by a transform codec. ----

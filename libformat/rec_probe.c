@@ -206,9 +206,22 @@ pseq_result_t pseq_write_volume(pseq_writer_t *w, const pseq_volume_t *v, int co
     return layout_append(w, &h, f, sizeof f, parts, 2);
 }
 
-/* Streaming: everything up to the pixels now; the slices follow through
- * pseq_writer_put, the pixel region being the last region of the payload. */
-pseq_result_t pseq_write_volume_begin(pseq_writer_t *w, const pseq_volume_t *v, int codec)
+/* Everything of a volume record up to its pixels, through `put`
+ * (pseq_writer_put into an open record, or pseq_writer_fill into a reserved
+ * one). */
+static pseq_result_t volume_head(pseq_writer_t *w, const uint8_t f[VOLUME_FIXED], const layout_part_t parts[2],
+                                 pseq_result_t (*put)(pseq_writer_t *, const void *, size_t))
+{
+    pseq_result_t rc;
+    if ((rc = put(w, f, VOLUME_FIXED)) || (rc = put(w, NULL, (size_t)(parts[0].offset - VOLUME_FIXED))) ||
+        (rc = put(w, parts[0].data, (size_t)parts[0].size)))
+        return rc;
+    return put(w, NULL, (size_t)(parts[1].offset - parts[0].offset - parts[0].size));
+}
+
+/* A volume record opened (streamed with pseq_writer_put) or reserved
+ * (filled with pseq_writer_fill), everything up to its pixels written. */
+static pseq_result_t volume_start(pseq_writer_t *w, const pseq_volume_t *v, int codec, int reserve)
 {
     uint8_t f[VOLUME_FIXED];
     layout_part_t parts[2];
@@ -218,14 +231,28 @@ pseq_result_t pseq_write_volume_begin(pseq_writer_t *w, const pseq_volume_t *v, 
     if (rc)
         return rc;
     pseq_record_header_t h = volume_header(codec);
+    uint64_t size = parts[1].offset + parts[1].size;
+    if (reserve) {
+        if ((rc = pseq_writer_reserve(w, &h, size)))
+            return rc;
+        return volume_head(w, f, parts, pseq_writer_fill);
+    }
     if ((rc = pseq_writer_begin(w, &h)))
         return rc;
-    writer_pledge(w, parts[1].offset + parts[1].size);
-    if ((rc = pseq_writer_put(w, f, sizeof f)) ||
-        (rc = pseq_writer_put(w, NULL, (size_t)(parts[0].offset - VOLUME_FIXED))) ||
-        (rc = pseq_writer_put(w, parts[0].data, (size_t)parts[0].size)))
-        return rc;
-    return pseq_writer_put(w, NULL, (size_t)(parts[1].offset - parts[0].offset - parts[0].size));
+    writer_pledge(w, size);
+    return volume_head(w, f, parts, pseq_writer_put);
+}
+
+/* Streaming: everything up to the pixels now; the slices follow through
+ * pseq_writer_put, the pixel region being the last region of the payload. */
+pseq_result_t pseq_write_volume_begin(pseq_writer_t *w, const pseq_volume_t *v, int codec)
+{
+    return volume_start(w, v, codec, 0);
+}
+
+pseq_result_t pseq_write_volume_reserve(pseq_writer_t *w, const pseq_volume_t *v)
+{
+    return volume_start(w, v, PSEQ_CODEC_NONE, 1);
 }
 
 pseq_result_t pseq_write_volume_end(pseq_writer_t *w, const pseq_volume_t *v)

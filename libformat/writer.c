@@ -43,6 +43,13 @@ struct pseq_writer {
     size_t zout_size;
     int rec_zstd;         /* this record is compressed */
 
+    /* the reserved record (pseq_writer_reserve .. fill_end) */
+    int reserved;
+    record_header_t res;
+    uint64_t res_offset;  /* of its header */
+    size_t res_index;     /* its entry in the index */
+    XXH3_state_t *res_hash;
+
     uint32_t since_flush;
     int failed;           /* a write failed: every later call fails */
     int finished;         /* pseq_writer_finish ran */
@@ -206,17 +213,11 @@ static pseq_result_t emit_zeros(pseq_writer_t *w, size_t n)
     return PSEQ_OK;
 }
 
-/* Overwrite bytes at an earlier offset: in the buffer if still there, else pwrite. */
-static pseq_result_t patch(pseq_writer_t *w, uint64_t offset, const uint8_t *p, size_t n)
+/* pwrite all of it at `offset` (below the flushed end). */
+static pseq_result_t write_at(pseq_writer_t *w, uint64_t offset, const uint8_t *p, size_t n)
 {
-    if (offset >= w->flushed) {
-        memcpy(w->buf + (offset - w->flushed), p, n);
-        return PSEQ_OK;
-    }
-    /* A header split across the flushed boundary: patch both sides. */
-    size_t in_file = (size_t)(w->flushed - offset) < n ? (size_t)(w->flushed - offset) : n;
-    while (in_file > 0) {
-        ssize_t got = pwrite(w->fd, p, in_file, (off_t)offset);
+    while (n > 0) {
+        ssize_t got = pwrite(w->fd, p, n, (off_t)offset);
         if (got < 0) {
             if (errno == EINTR)
                 continue;
@@ -226,8 +227,24 @@ static pseq_result_t patch(pseq_writer_t *w, uint64_t offset, const uint8_t *p, 
         p += got;
         offset += (uint64_t)got;
         n -= (size_t)got;
-        in_file -= (size_t)got;
     }
+    return PSEQ_OK;
+}
+
+/* Overwrite bytes at an earlier offset: in the buffer if still there, else pwrite. */
+static pseq_result_t patch(pseq_writer_t *w, uint64_t offset, const uint8_t *p, size_t n)
+{
+    if (offset >= w->flushed) {
+        memcpy(w->buf + (offset - w->flushed), p, n);
+        return PSEQ_OK;
+    }
+    /* A header split across the flushed boundary: patch both sides. */
+    size_t in_file = (size_t)(w->flushed - offset) < n ? (size_t)(w->flushed - offset) : n;
+    pseq_result_t rc = write_at(w, offset, p, in_file);
+    if (rc)
+        return rc;
+    p += in_file;
+    n -= in_file;
     if (n > 0)
         memcpy(w->buf, p, n);
     return PSEQ_OK;
@@ -251,6 +268,8 @@ static void writer_free(pseq_writer_t *w)
     ZSTD_freeCCtx(w->zstd);
     if (w->hash)
         XXH3_freeState(w->hash);
+    if (w->res_hash)
+        XXH3_freeState(w->res_hash);
     ctx_free(&ctx, w->zout);
     ctx_free(&ctx, w->buf);
     ctx_free(&ctx, w->index);
@@ -646,6 +665,110 @@ pseq_result_t writer_append_stored_pieces(pseq_writer_t *w, const record_header_
     return maybe_auto_flush(w);
 }
 
+/* ---- Reserved records (pseq.h) ---- */
+
+pseq_result_t pseq_writer_reserve(pseq_writer_t *w, const pseq_record_header_t *h, uint64_t size)
+{
+    pseq_result_t rc = check_usable(w);
+    if (rc)
+        return rc;
+    if (w->open || w->reserved)
+        return fail(w, PSEQ_ERR_STATE, "a record is already open or reserved");
+    if (!h || h->kind == 0)
+        return fail(w, PSEQ_ERR_INVALID_ARGUMENT, "record kind 0 is not allowed");
+    if (size > w->ctx.max_record_bytes)
+        return fail(w, PSEQ_ERR_LIMIT, "record larger than the limit of %llu bytes",
+                    (unsigned long long)w->ctx.max_record_bytes);
+    if ((uint64_t)w->index_len >= w->ctx.max_records)
+        return fail(w, PSEQ_ERR_LIMIT, "more than %llu records", (unsigned long long)w->ctx.max_records);
+    if (!w->res_hash && !(w->res_hash = XXH3_createState()))
+        return fail(w, PSEQ_ERR_OUT_OF_MEMORY, "out of memory for a hash state");
+    memset(&w->res, 0, sizeof w->res);
+    w->res.kind = h->kind;
+    w->res.flags = h->flags;
+    w->res.codec = PSEQ_CODEC_NONE;
+    w->res.camera = h->camera;
+    w->res.frame = h->frame;
+    w->res.time_us = h->time_us;
+    w->res.raw_size = size;
+    w->res_offset = position(w);
+    /* The header goes out blank now; the payload's place is skipped (a hole
+     * until filled) so that later records follow it. */
+    static const uint8_t blank[RECORD_HEADER_SIZE];
+    if ((rc = emit(w, blank, sizeof blank)) || (rc = drain(w)))
+        return rc;
+    uint64_t room = pad64(size);
+    if (lseek(w->fd, (off_t)room, SEEK_CUR) < 0) {
+        w->failed = 1;
+        return fail(w, PSEQ_ERR_IO, "%s: seek: %s", w->write_path, strerror(errno));
+    }
+    w->flushed += room;
+    pseq_record_info_t info = {
+        .offset = w->res_offset, .kind = w->res.kind, .flags = w->res.flags, .codec = PSEQ_CODEC_NONE,
+        .camera = w->res.camera, .frame = w->res.frame, .time_us = w->res.time_us,
+        .stored_size = size, .raw_size = size,
+    };
+    w->res_index = w->index_len;
+    if ((rc = index_push(w, &info)))
+        return rc;
+    XXH3_64bits_reset(w->res_hash);
+    w->reserved = 1;
+    return PSEQ_OK;
+}
+
+pseq_result_t pseq_writer_fill(pseq_writer_t *w, const void *data, size_t n)
+{
+    pseq_result_t rc = check_usable(w);
+    if (rc)
+        return rc;
+    if (!w->reserved)
+        return fail(w, PSEQ_ERR_STATE, "no record is reserved");
+    if (n > w->res.raw_size - w->res.stored_size)
+        return fail(w, PSEQ_ERR_STATE, "%zu bytes more than the %llu reserved", n,
+                    (unsigned long long)w->res.raw_size);
+    if (!data) { /* zeros */
+        static const uint8_t zeros[4096];
+        for (size_t take; n > 0; n -= take) {
+            take = n < sizeof zeros ? n : sizeof zeros;
+            if ((rc = pseq_writer_fill(w, zeros, take)))
+                return rc;
+        }
+        return PSEQ_OK;
+    }
+    if (n == 0)
+        return PSEQ_OK;
+    if ((rc = write_at(w, w->res_offset + RECORD_HEADER_SIZE + w->res.stored_size, data, n)))
+        return rc;
+    XXH3_64bits_update(w->res_hash, data, n);
+    w->res.stored_size += n;
+    return PSEQ_OK;
+}
+
+pseq_result_t pseq_writer_fill_end(pseq_writer_t *w)
+{
+    pseq_result_t rc = check_usable(w);
+    if (rc)
+        return rc;
+    if (!w->reserved)
+        return fail(w, PSEQ_ERR_STATE, "no record is reserved");
+    if (w->res.stored_size != w->res.raw_size)
+        return fail(w, PSEQ_ERR_STATE, "reserved record filled with %llu of its %llu bytes",
+                    (unsigned long long)w->res.stored_size, (unsigned long long)w->res.raw_size);
+    static const uint8_t zeros[ALIGN];
+    size_t pad = (size_t)(pad64(w->res.stored_size) - w->res.stored_size);
+    XXH3_64bits_update(w->res_hash, zeros, pad);
+    if ((rc = write_at(w, w->res_offset + RECORD_HEADER_SIZE + w->res.stored_size, zeros, pad)))
+        return rc;
+    w->res.payload_hash = XXH3_64bits_digest(w->res_hash);
+    uint8_t hdr[RECORD_HEADER_SIZE];
+    record_header_encode(&w->res, hdr);
+    if ((rc = write_at(w, w->res_offset, hdr, sizeof hdr)))
+        return rc;
+    w->index[w->res_index].payload_hash = w->res.payload_hash;
+    w->reserved = 0;
+    return PSEQ_OK;
+}
+
 pseq_result_t pseq_writer_flush(pseq_writer_t *w)
 {
     pseq_result_t rc = check_usable(w);
@@ -772,6 +895,8 @@ pseq_result_t pseq_writer_finish(pseq_writer_t *w)
         return fail(w, PSEQ_ERR_STATE, "%s is already finished", w->path);
     if (w->open)
         return fail(w, PSEQ_ERR_STATE, "finish while a record is open");
+    if (w->reserved)
+        return fail(w, PSEQ_ERR_STATE, "finish while a reserved record is not filled");
     rc = write_index_and_footer(w);
     if (!rc && w->opt.sync != PSEQ_SYNC_NEVER && fsync(w->fd) != 0)
         rc = fail(w, PSEQ_ERR_IO, "%s: fsync: %s", w->write_path, strerror(errno));

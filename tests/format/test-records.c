@@ -1,5 +1,6 @@
 /* test-records.c — round trip of every record kind through the writer and
- * the reader, random access, mapped access, streaming and copying. */
+ * the reader, random access, mapped access, streaming, reserved records and
+ * copying. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -288,6 +289,91 @@ static void test_streaming_and_copy(void **state)
     free(back);
 }
 
+/* A reserved record (the volume) filled slice by slice while other records
+ * follow it: the same bytes as the volume written in one go, every record
+ * intact, and misuse refused without damage. */
+static void test_reserved_volume(void **state)
+{
+    (void)state;
+    char path[1024], whole[1024];
+    snprintf(path, sizeof path, "%s", fixture_path("reserved.pseq"));
+    snprintf(whole, sizeof whole, "%s", fixture_path("reserved-whole.pseq"));
+    enum { W = 16, H = 8, N = 5 };
+    pseq_volume_entry_t ent[N];
+    float px[N][H * W * 3];
+    for (int k = 0; k < N; k++) {
+        ent[k] = (pseq_volume_entry_t){ 0.01 * k, k, { 0.01 * k, 1.5, -0.2 }, { 1, 0, 0, 0 } };
+        for (int i = 0; i < H * W * 3; i++)
+            px[k][i] = (float)(k * 1000 + i);
+    }
+    pseq_volume_t v = { .mapping = PSEQ_MAP_LATLONG, .width = W, .height = H, .channels = 3,
+                        .pixel_type = PSEQ_PIXEL_FLOAT, .count = N, .entries = ent };
+    v.axis_direction[0] = 1;
+    pseq_writer_options_t o = PSEQ_WRITER_OPTIONS;
+    o.sync = PSEQ_SYNC_NEVER;
+    o.codec = PSEQ_CODEC_ZSTD; /* the probes in between are compressed; the volume never is */
+    pseq_writer_t *w = NULL;
+    assert_int_equal(pseq_writer_open(&w, path, NULL, &o), PSEQ_OK);
+    assert_int_equal(pseq_writer_fill(w, px[0], 4), PSEQ_ERR_STATE); /* nothing reserved */
+    assert_int_equal(pseq_write_volume_reserve(w, &v), PSEQ_OK);
+    assert_int_equal(pseq_write_volume_reserve(w, &v), PSEQ_ERR_STATE); /* one at a time */
+    pseq_record_header_t h = PSEQ_RECORD_HEADER(300);
+    for (int k = 0; k < N; k++) {
+        h.frame = k;
+        pseq_span_t part = { px[k], sizeof px[k] };
+        assert_int_equal(pseq_writer_append(w, &h, &part, 1), PSEQ_OK);
+        if (k == 2)
+            assert_int_equal(pseq_writer_fill_end(w), PSEQ_ERR_STATE); /* 2 of 5 slices */
+        assert_int_equal(pseq_writer_fill(w, px[k], sizeof px[k]), PSEQ_OK);
+    }
+    assert_int_equal(pseq_writer_fill(w, px[0], 4), PSEQ_ERR_STATE); /* beyond the reservation */
+    assert_int_equal(pseq_writer_finish(w), PSEQ_ERR_STATE);           /* not completed */
+    assert_int_equal(pseq_writer_fill_end(w), PSEQ_OK);
+    assert_int_equal(pseq_writer_count(w), N + 1);
+    assert_int_equal(pseq_writer_finish(w), PSEQ_OK);
+    pseq_writer_close(&w);
+
+    v.pixels = px;
+    assert_int_equal(pseq_writer_open(&w, whole, NULL, &o), PSEQ_OK);
+    assert_int_equal(pseq_write_volume(w, &v, -1), PSEQ_OK);
+    assert_int_equal(pseq_writer_finish(w), PSEQ_OK);
+    pseq_writer_close(&w);
+
+    pseq_verify_report_t rep;
+    assert_int_equal(pseq_verify(path, NULL, NULL, NULL, &rep), PSEQ_OK);
+    pseq_reader_t *r = NULL, *r1 = NULL;
+    assert_int_equal(pseq_reader_open(&r, path, NULL, 0), PSEQ_OK);
+    assert_int_equal(pseq_reader_open(&r1, whole, NULL, 0), PSEQ_OK);
+    assert_int_equal(pseq_reader_count(r), N + 1);
+    pseq_record_info_t a, b;
+    assert_int_equal(pseq_reader_info(r, 0, &a), PSEQ_OK);
+    assert_int_equal(pseq_reader_info(r1, 0, &b), PSEQ_OK);
+    assert_int_equal(a.kind, PSEQ_KIND_VOLUME);
+    assert_int_equal(a.codec, PSEQ_CODEC_NONE);
+    assert_int_equal(a.raw_size, b.raw_size);
+    assert_int_equal(a.payload_hash, b.payload_hash);
+    const void *d1, *d2;
+    size_t n1, n2;
+    assert_int_equal(pseq_reader_map(r, 0, &d1, &n1), PSEQ_OK);
+    assert_int_equal(pseq_reader_map(r1, 0, &d2, &n2), PSEQ_OK);
+    assert_int_equal(n1, n2);
+    assert_memory_equal(d1, d2, n1);
+    pseq_payload_t pl = { d1, n1, NULL };
+    pseq_volume_t back;
+    assert_int_equal(pseq_parse_volume(&pl, &back), PSEQ_OK);
+    assert_int_equal(back.count, N);
+    assert_memory_equal(back.pixels, px, sizeof px);
+    for (int k = 0; k < N; k++) {
+        assert_int_equal(pseq_reader_info(r, (size_t)k + 1, &a), PSEQ_OK);
+        assert_int_equal(a.frame, k);
+        float got[H * W * 3];
+        assert_int_equal(pseq_reader_read(r, (size_t)k + 1, got, sizeof got), PSEQ_OK);
+        assert_memory_equal(got, px[k], sizeof got);
+    }
+    pseq_reader_close(&r);
+    pseq_reader_close(&r1);
+}
+
 /* Regression: only small records, then an index big enough to compress
  * (the streaming encoder's buffer must exist even though the small-record
  * path made the encoder). */
@@ -395,6 +481,7 @@ int main(void)
         cmocka_unit_test(test_round_trip_none),
         cmocka_unit_test(test_scan_without_index),
         cmocka_unit_test(test_streaming_and_copy),
+        cmocka_unit_test(test_reserved_volume),
         cmocka_unit_test(test_many_small_records),
         cmocka_unit_test(test_outputs_appear_only_when_complete),
         cmocka_unit_test(test_bad_arguments),
