@@ -2,22 +2,22 @@
  * spec/format.md: file header (§2), record header (§3), index entries and
  * footer (§8), and the payload hash. */
 #include <stdio.h>
-#include <xxhash.h>
 #define ZSTD_STATIC_LINKING_ONLY /* ZSTD_customMem: our allocator for zstd contexts */
 #include <zstd.h>
 
+#include "hash.h"
 #include "internal.h"
 
 uint64_t pseq_hash64(const void *data, size_t size)
 {
-    return XXH3_64bits(data, size);
+    return hash64(data, size);
 }
 
 uint64_t payload_hash(const uint8_t *payload, uint64_t stored_size)
 {
     /* The padding is part of the hashed region (§3), so the region is
      * contiguous in a mapped file and every pad byte is covered. */
-    return XXH3_64bits(payload, (size_t)pad64(stored_size));
+    return hash64(payload, (size_t)pad64(stored_size));
 }
 
 static int all_zero(const uint8_t *p, size_t n)
@@ -39,7 +39,7 @@ pseq_result_t file_header_check(const uint8_t *map, uint64_t size, uint16_t *maj
     }
     if (memcmp(map + FH_MAGIC, FILE_MAGIC, 8) != 0)
         return report(msg, PSEQ_ERR_BAD_MAGIC, "not a probeseq container (bad magic)");
-    uint64_t want = XXH3_64bits(map, FH_HASH);
+    uint64_t want = hash64(map, FH_HASH);
     uint64_t have = rd64(map + FH_HASH);
     if (want != have)
         return report(msg, PSEQ_ERR_CHECKSUM, "file header: checksum %016llx, expected %016llx",
@@ -71,7 +71,7 @@ void record_header_encode(const record_header_t *h, uint8_t out[RECORD_HEADER_SI
     wr64(out + RH_STORED, h->stored_size);
     wr64(out + RH_RAW, h->raw_size);
     wr64(out + RH_PAYLOAD_HASH, h->payload_hash);
-    wr64(out + RH_HASH, XXH3_64bits(out, RH_HASH));
+    wr64(out + RH_HASH, hash64(out, RH_HASH));
 }
 
 pseq_result_t record_header_decode(const uint8_t *p, const pseq_context_t *ctx, record_header_t *h,
@@ -79,7 +79,7 @@ pseq_result_t record_header_decode(const uint8_t *p, const pseq_context_t *ctx, 
 {
     if (memcmp(p + RH_MAGIC, RECORD_MAGIC, 4) != 0)
         return report(msg, PSEQ_ERR_CORRUPT, "no record header (bad record magic)");
-    uint64_t want = XXH3_64bits(p, RH_HASH), have = rd64(p + RH_HASH);
+    uint64_t want = hash64(p, RH_HASH), have = rd64(p + RH_HASH);
     if (want != have)
         return report(msg, PSEQ_ERR_CHECKSUM, "record header checksum %016llx, expected %016llx",
                       (unsigned long long)have, (unsigned long long)want);
@@ -123,7 +123,7 @@ pseq_result_t footer_check(const uint8_t *map, uint64_t size, uint64_t *index_of
     const uint8_t *f = map + size - FOOTER_SIZE;
     if (memcmp(f + FT_MAGIC, FOOTER_MAGIC, 8) != 0)
         return report(msg, PSEQ_ERR_NO_INDEX, "no footer at the end of the file (unfinished or truncated?)");
-    uint64_t want = XXH3_64bits(f, FT_HASH), have = rd64(f + FT_HASH);
+    uint64_t want = hash64(f, FT_HASH), have = rd64(f + FT_HASH);
     if (want != have)
         return report(msg, PSEQ_ERR_CHECKSUM, "footer checksum %016llx, expected %016llx",
                       (unsigned long long)have, (unsigned long long)want);

@@ -5,6 +5,9 @@ libpseq_la_SOURCES = \
 	libformat/internal.h \
 	libformat/error.c \
 	libformat/context.c \
+	libformat/hash.h \
+	libformat/hash.c \
+	libformat/hash_avx2.c \
 	libformat/layout.c \
 	libformat/index.c \
 	libformat/writer.c \

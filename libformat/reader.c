@@ -10,8 +10,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <xxhash.h>
 
+#include "hash.h"
 #include "internal.h"
 
 struct pseq_reader {
@@ -389,17 +389,16 @@ static pseq_result_t drop_range(const pseq_reader_t *r, const uint8_t *p, uint64
 static uint64_t streamed_payload_hash(const pseq_reader_t *r, const uint8_t *payload, uint64_t stored)
 {
     uint64_t n = pad64(stored);
-    XXH3_state_t *st = XXH3_createState();
+    hash_state_t *st = hash_new();
     if (!st)
         return payload_hash(payload, stored);
-    XXH3_64bits_reset(st);
     for (uint64_t at = 0; at < n; at += STREAM_PIECE) {
         uint64_t take = n - at < STREAM_PIECE ? n - at : STREAM_PIECE;
-        XXH3_64bits_update(st, payload + at, (size_t)take);
+        hash_update(st, payload + at, (size_t)take);
         drop_range(r, payload + at, take);
     }
-    uint64_t h = XXH3_64bits_digest(st);
-    XXH3_freeState(st);
+    uint64_t h = hash_digest(st);
+    hash_free(st);
     return h;
 }
 

@@ -13,6 +13,7 @@
 #define ZSTD_STATIC_LINKING_ONLY /* ZSTD_customMem: our allocator for zstd contexts */
 #include <zstd.h>
 
+#include "hash.h"
 #include "internal.h"
 
 #define BUFFER_SIZE (4u << 20)  /* bytes collected before one write() */
@@ -37,7 +38,7 @@ struct pseq_writer {
     int open;
     record_header_t rec;
     uint64_t rec_offset;  /* of its header */
-    XXH3_state_t *hash;
+    hash_state_t *hash;
     ZSTD_CCtx *zstd;
     uint8_t *zout;        /* ZSTD_CStreamOutSize() bytes */
     size_t zout_size;
@@ -48,7 +49,7 @@ struct pseq_writer {
     record_header_t res;
     uint64_t res_offset;  /* of its header */
     size_t res_index;     /* its entry in the index */
-    XXH3_state_t *res_hash;
+    hash_state_t *res_hash;
 
     uint32_t since_flush;
     int failed;           /* a write failed: every later call fails */
@@ -267,9 +268,9 @@ static void writer_free(pseq_writer_t *w)
         close(w->fd);
     ZSTD_freeCCtx(w->zstd);
     if (w->hash)
-        XXH3_freeState(w->hash);
+        hash_free(w->hash);
     if (w->res_hash)
-        XXH3_freeState(w->res_hash);
+        hash_free(w->res_hash);
     ctx_free(&ctx, w->zout);
     ctx_free(&ctx, w->buf);
     ctx_free(&ctx, w->index);
@@ -315,7 +316,7 @@ pseq_result_t pseq_writer_open(pseq_writer_t **out, const char *path, const pseq
     size_t n = strlen(path);
     w->write_path = ctx_alloc(&ctx, n + sizeof ".partial");
     w->buf = ctx_alloc(&ctx, BUFFER_SIZE);
-    w->hash = XXH3_createState();
+    w->hash = hash_new();
     if (!w->path || !w->write_path || !w->buf || !w->hash)
         return fail(w, PSEQ_ERR_OUT_OF_MEMORY, "out of memory opening %s", path);
     memcpy(w->write_path, path, n + 1);
@@ -354,7 +355,7 @@ pseq_result_t pseq_writer_open(pseq_writer_t **out, const char *path, const pseq
     wr64(h + FH_FILE_ID, id0);
     wr64(h + FH_FILE_ID + 8, id1);
     wri64(h + FH_CREATED_US, now_us);
-    wr64(h + FH_HASH, XXH3_64bits(h, FH_HASH));
+    wr64(h + FH_HASH, hash64(h, FH_HASH));
     memcpy(w->header_hash, h + FH_HASH, 8);
     return emit(w, h, sizeof h);
 }
@@ -412,7 +413,7 @@ pseq_result_t pseq_writer_begin(pseq_writer_t *w, const pseq_record_header_t *h)
     w->rec.time_us = h->time_us;
     w->rec_offset = position(w);
     w->rec_zstd = codec == PSEQ_CODEC_ZSTD;
-    XXH3_64bits_reset(w->hash);
+    hash_reset(w->hash);
     if (w->rec_zstd) {
         if (!w->zstd) {
             ZSTD_customMem mem = { zstd_alloc, zstd_free, &w->ctx };
@@ -444,7 +445,7 @@ pseq_result_t pseq_writer_begin(pseq_writer_t *w, const pseq_record_header_t *h)
 
 static pseq_result_t put_stored(pseq_writer_t *w, const void *data, size_t n)
 {
-    XXH3_64bits_update(w->hash, data, n);
+    hash_update(w->hash, data, n);
     w->rec.stored_size += n;
     return emit(w, data, n);
 }
@@ -517,11 +518,11 @@ pseq_result_t pseq_writer_end(pseq_writer_t *w)
     size_t pad = (size_t)(pad64(w->rec.stored_size) - w->rec.stored_size);
     if (pad) {
         static const uint8_t zeros[ALIGN];
-        XXH3_64bits_update(w->hash, zeros, pad);
+        hash_update(w->hash, zeros, pad);
         if ((rc = emit_zeros(w, pad)))
             return rc;
     }
-    w->rec.payload_hash = XXH3_64bits_digest(w->hash);
+    w->rec.payload_hash = hash_digest(w->hash);
     uint8_t hdr[RECORD_HEADER_SIZE];
     record_header_encode(&w->rec, hdr);
     if ((rc = patch(w, w->rec_offset, hdr, sizeof hdr)))
@@ -681,7 +682,7 @@ pseq_result_t pseq_writer_reserve(pseq_writer_t *w, const pseq_record_header_t *
                     (unsigned long long)w->ctx.max_record_bytes);
     if ((uint64_t)w->index_len >= w->ctx.max_records)
         return fail(w, PSEQ_ERR_LIMIT, "more than %llu records", (unsigned long long)w->ctx.max_records);
-    if (!w->res_hash && !(w->res_hash = XXH3_createState()))
+    if (!w->res_hash && !(w->res_hash = hash_new()))
         return fail(w, PSEQ_ERR_OUT_OF_MEMORY, "out of memory for a hash state");
     memset(&w->res, 0, sizeof w->res);
     w->res.kind = h->kind;
@@ -711,7 +712,7 @@ pseq_result_t pseq_writer_reserve(pseq_writer_t *w, const pseq_record_header_t *
     w->res_index = w->index_len;
     if ((rc = index_push(w, &info)))
         return rc;
-    XXH3_64bits_reset(w->res_hash);
+    hash_reset(w->res_hash);
     w->reserved = 1;
     return PSEQ_OK;
 }
@@ -739,7 +740,7 @@ pseq_result_t pseq_writer_fill(pseq_writer_t *w, const void *data, size_t n)
         return PSEQ_OK;
     if ((rc = write_at(w, w->res_offset + RECORD_HEADER_SIZE + w->res.stored_size, data, n)))
         return rc;
-    XXH3_64bits_update(w->res_hash, data, n);
+    hash_update(w->res_hash, data, n);
     w->res.stored_size += n;
     return PSEQ_OK;
 }
@@ -756,10 +757,10 @@ pseq_result_t pseq_writer_fill_end(pseq_writer_t *w)
                     (unsigned long long)w->res.stored_size, (unsigned long long)w->res.raw_size);
     static const uint8_t zeros[ALIGN];
     size_t pad = (size_t)(pad64(w->res.stored_size) - w->res.stored_size);
-    XXH3_64bits_update(w->res_hash, zeros, pad);
+    hash_update(w->res_hash, zeros, pad);
     if ((rc = write_at(w, w->res_offset + RECORD_HEADER_SIZE + w->res.stored_size, zeros, pad)))
         return rc;
-    w->res.payload_hash = XXH3_64bits_digest(w->res_hash);
+    w->res.payload_hash = hash_digest(w->res_hash);
     uint8_t hdr[RECORD_HEADER_SIZE];
     record_header_encode(&w->res, hdr);
     if ((rc = write_at(w, w->res_offset, hdr, sizeof hdr)))
@@ -854,7 +855,7 @@ static pseq_result_t write_index_and_footer(pseq_writer_t *w)
     wr64(f + FT_RECORD_COUNT, count);
     wr64(f + FT_FILE_SIZE, position(w) + FOOTER_SIZE);
     memcpy(f + FT_HEADER_HASH, w->header_hash, 8);
-    wr64(f + FT_HASH, XXH3_64bits(f, FT_HASH));
+    wr64(f + FT_HASH, hash64(f, FT_HASH));
     memcpy(f + FT_MAGIC, FOOTER_MAGIC, 8);
     if ((rc = emit(w, f, sizeof f)) || (rc = drain(w)))
         return rc;

@@ -13,6 +13,7 @@
 #include "fixtures.h"
 #include "pseq.h"
 #include "pseq_records.h"
+#include <xxhash.h>
 
 static void test_hash_vector(void **state)
 {
@@ -20,6 +21,23 @@ static void test_hash_vector(void **state)
     /* spec/format.md §1 */
     assert_int_equal(pseq_hash64("123456789", 9), 0x72dcb18b67a17dffull);
     assert_int_equal(pseq_hash64("", 0), 0x2d06800538d394c2ull);
+}
+
+/* libpseq hashes through its AVX2 build of XXH3 where the CPU has AVX2:
+ * the same value as libxxhash for every length class XXH3 treats apart
+ * (0–16, 17–128, 129–240, long inputs, stripes and blocks, odd tails). */
+static void test_hash_matches_libxxhash(void **state)
+{
+    (void)state;
+    size_t big = (3u << 20) + 77;
+    uint8_t *b = malloc(big);
+    fixture_fill(b, big, 9);
+    for (size_t n = 0; n <= 2048; n++)
+        assert_int_equal(pseq_hash64(b + n % 13, n), XXH3_64bits(b + n % 13, n));
+    static const size_t sizes[] = { 4095, 4096, 65536, 65537, 1u << 20, (3u << 20) + 77 };
+    for (size_t k = 0; k < sizeof sizes / sizeof *sizes; k++)
+        assert_int_equal(pseq_hash64(b, sizes[k]), XXH3_64bits(b, sizes[k]));
+    free(b);
 }
 
 static void check_sample(const char *path, int codec)
@@ -477,6 +495,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_hash_vector),
+        cmocka_unit_test(test_hash_matches_libxxhash),
         cmocka_unit_test(test_round_trip_zstd),
         cmocka_unit_test(test_round_trip_none),
         cmocka_unit_test(test_scan_without_index),
