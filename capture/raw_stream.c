@@ -63,7 +63,7 @@ static int fields_ok(uint32_t width, uint32_t height, uint32_t bits, uint32_t ex
 static uint64_t payload_hash(const uint8_t *mantissa, size_t m_len, const uint8_t *exponent, size_t e_len)
 {
     if (mantissa + m_len == exponent)
-        return XXH3_64bits(mantissa, m_len + e_len);
+        return pseq_hash64(mantissa, m_len + e_len);
     XXH3_state_t state;
     XXH3_64bits_reset(&state);
     XXH3_64bits_update(&state, mantissa, m_len);
@@ -407,7 +407,7 @@ int pseq_raw_decoder_next(pseq_raw_decoder_t *d, pseq_raw_event_t *ev)
         }
         pseq_raw_frame_t *f = &ev->frame;
         const uint8_t *payload = p + PSEQ_RAW_HEADER_SIZE;
-        if (XXH3_64bits(payload, (size_t)ev->payload_bytes) != rd64(p + H_PAYLOAD_HASH)) {
+        if (pseq_hash64(payload, (size_t)ev->payload_bytes) != rd64(p + H_PAYLOAD_HASH)) {
             /* Cut short or corrupt: the rest of its extent is scanned for the next sync. */
             ev->type = PSEQ_RAW_BAD_FRAME;
             ev->reason = "payload checksum mismatch (frame cut short or corrupt)";
