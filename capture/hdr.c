@@ -128,10 +128,15 @@ static void eq3_run(const pseq_shading_t *s, const uint8_t *m, const uint8_t *e,
  * pixel-major) are two 512-bit loads from which one two-source word permute
  * picks the offset each pixel's exponent names. The loads are unmasked
  * (masked loads from memory not in cache are several times slower on AMD
- * Zen 4); the table's zero padding keeps them inside it. The arithmetic is eq3_run's,
- * operation for operation (no fused multiply-adds), so the result is the
+ * Zen 4); the table's zero padding keeps them inside it. The arithmetic is
+ * eq3_run's, operation for operation (no fused multiply-adds), so the result is the
  * same to the bit; x0 = 0 and the caller runs the tail (n % 8) with eq3_run. */
-__attribute__((target("avx512f,avx512bw,avx512vl,avx2"), optimize("fp-contract=off"))) static void
+#if defined(__clang__) /* contracts only within one expression: never across these intrinsics */
+#define EQ3_NO_CONTRACT
+#else
+#define EQ3_NO_CONTRACT optimize("fp-contract=off")
+#endif
+__attribute__((target("avx512f,avx512bw,avx512vl,avx2"), EQ3_NO_CONTRACT)) static void
 eq3_run_avx512(const pseq_shading_t *s, const uint8_t *m, const uint8_t *e, int n, int last, const int16_t *dark,
                const float *inv_flat, float *o, uint64_t counts[3])
 {
