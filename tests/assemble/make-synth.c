@@ -12,7 +12,7 @@
 
 int main(int argc, char **argv)
 {
-    if (argc < 2) {
+    if (argc < 2 || argv[1][0] == '-') { /* OUT first: an option there is a mistake, not a file name */
         fprintf(stderr, "usage: make-synth OUT [options]\n");
         return 2;
     }
