@@ -5,8 +5,9 @@
  * Threads: `threads` workers each take the next frame of the plan, assemble
  * it (decode, Eq. 3, first-stage table, hole fill, rotation into the world
  * frame, pixel encoding) into one of a ring of slots; the calling thread
- * writes the slots in plan order. The ring has 2·threads slots, which is
- * what bounds memory.
+ * writes the slots in plan order: each probe as a record, and its slice
+ * into the volume record reserved before the first frame. The ring has
+ * 2·threads slots, which is what bounds memory.
  *
  * Every stage streams its data from memory once (a frame's tables and
  * planes are far larger than the caches), so the stages avoid passes: the
@@ -14,9 +15,6 @@
  * that stays in cache, and clamped and encoded from there. */
 #include "assemble.h"
 
-#include <errno.h>
-#include <fcntl.h>
-#include <libgen.h>
 #include <math.h>
 #include <pthread.h>
 #include <stdarg.h>
@@ -289,8 +287,7 @@ static pseq_result_t assemble_item(worker_t *w, size_t item, slot_t *slot, char 
                 same_as_first[c] = f->raw[c] == f->raw[0] && f->cal[c] == f->cal[0] && f->stack[c] == f->stack[0];
             int mono = same_as_first[1] || same_as_first[2];
             for (int c = 0; c < 3 && !rc; c++) {
-                int same = same_as_first[c];
-                if (same) { /* a mono rig: one camera feeds every channel */
+                if (same_as_first[c]) { /* a mono rig: one camera feeds every channel */
                     w->planes[c] = w->planes[0];
                     continue;
                 }
