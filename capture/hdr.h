@@ -34,7 +34,8 @@ typedef struct pseq_shading {
     float black;                     /* DN subtracted from every readout */
     float saturation;                /* raw DN at and above which a readout is saturated */
     const float *dark;               /* [N][H][W] DN, borrowed from the calibration; or NULL */
-    int16_t *dark_by_pixel;          /* [H][W][N] the same offsets pixel by pixel, in 1/PSEQ_DARK_UNITS DN, owned; or NULL */
+    int16_t *dark_by_pixel;          /* [H][W][N] the same offsets pixel by pixel, in 1/PSEQ_DARK_UNITS DN, owned
+                                        (64-byte aligned, 128 zero bytes after the end); or NULL */
     float *inv_flat;                 /* [H][W] 1/flat, owned; NULL when there is no flat field */
 } pseq_shading_t;
 
