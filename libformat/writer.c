@@ -389,7 +389,9 @@ static pseq_result_t index_push(pseq_writer_t *w, const pseq_record_info_t *info
     return PSEQ_OK;
 }
 
-pseq_result_t pseq_writer_begin(pseq_writer_t *w, const pseq_record_header_t *h)
+/* What every new record needs: a usable writer, no record open, a kind,
+ * and room in the index. */
+static pseq_result_t check_record_start(pseq_writer_t *w, const pseq_record_header_t *h)
 {
     pseq_result_t rc = check_usable(w);
     if (rc)
@@ -398,11 +400,19 @@ pseq_result_t pseq_writer_begin(pseq_writer_t *w, const pseq_record_header_t *h)
         return fail(w, PSEQ_ERR_STATE, "a record is already open");
     if (!h || h->kind == 0)
         return fail(w, PSEQ_ERR_INVALID_ARGUMENT, "record kind 0 is not allowed");
+    if ((uint64_t)w->index_len >= w->ctx.max_records)
+        return fail(w, PSEQ_ERR_LIMIT, "more than %llu records", (unsigned long long)w->ctx.max_records);
+    return PSEQ_OK;
+}
+
+pseq_result_t pseq_writer_begin(pseq_writer_t *w, const pseq_record_header_t *h)
+{
+    pseq_result_t rc = check_record_start(w, h);
+    if (rc)
+        return rc;
     int codec = h->codec < 0 ? w->opt.codec : h->codec;
     if (codec != PSEQ_CODEC_NONE && codec != PSEQ_CODEC_ZSTD)
         return fail(w, PSEQ_ERR_INVALID_ARGUMENT, "unknown codec %d", codec);
-    if ((uint64_t)w->index_len >= w->ctx.max_records)
-        return fail(w, PSEQ_ERR_LIMIT, "more than %llu records", (unsigned long long)w->ctx.max_records);
 
     memset(&w->rec, 0, sizeof w->rec);
     w->rec.kind = h->kind;
@@ -670,18 +680,14 @@ pseq_result_t writer_append_stored_pieces(pseq_writer_t *w, const record_header_
 
 pseq_result_t pseq_writer_reserve(pseq_writer_t *w, const pseq_record_header_t *h, uint64_t size)
 {
-    pseq_result_t rc = check_usable(w);
+    pseq_result_t rc = check_record_start(w, h);
     if (rc)
         return rc;
-    if (w->open || w->reserved)
-        return fail(w, PSEQ_ERR_STATE, "a record is already open or reserved");
-    if (!h || h->kind == 0)
-        return fail(w, PSEQ_ERR_INVALID_ARGUMENT, "record kind 0 is not allowed");
+    if (w->reserved)
+        return fail(w, PSEQ_ERR_STATE, "a record is already reserved");
     if (size > w->ctx.max_record_bytes)
         return fail(w, PSEQ_ERR_LIMIT, "record larger than the limit of %llu bytes",
                     (unsigned long long)w->ctx.max_record_bytes);
-    if ((uint64_t)w->index_len >= w->ctx.max_records)
-        return fail(w, PSEQ_ERR_LIMIT, "more than %llu records", (unsigned long long)w->ctx.max_records);
     if (!w->res_hash && !(w->res_hash = hash_new()))
         return fail(w, PSEQ_ERR_OUT_OF_MEMORY, "out of memory for a hash state");
     memset(&w->res, 0, sizeof w->res);
