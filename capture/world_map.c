@@ -157,7 +157,7 @@ static void render_block(const render_ctx_t *c, size_t t0, size_t n, float *o)
             int i = (int)px[k], j = (int)py[k];
             i = i > hi ? hi : i;
             j = j > hi ? hi : j;
-            at[k] = face[k] * side * side + (j + 1) * side + (i + 1);
+            at[k] = (int)pseq_rig_cube_texel(cube, (uint32_t)face[k], i, j);
         }
         const float *rgb = c->rgb;
         for (size_t k = 0; k < n; k++)
@@ -194,7 +194,7 @@ static void render_block(const render_ctx_t *c, size_t t0, size_t n, float *o)
     size_t k = 0;
 #if defined(__SSE2__)
     { /* four at a time in SSE2 (GCC will not if-convert these clamps); the
-       * texel index is exact in floats (below 2^24) */
+       * texel index (pseq_rig_cube_texel) is exact in floats (below 2^24) */
         const __m128 half = _mm_set1_ps(0.5f), one = _mm_set1_ps(1.0f), zero = _mm_setzero_ps();
         const __m128 lo = _mm_set1_ps(-1.0f), top = _mm_set1_ps((float)hi), fside = _mm_set1_ps((float)side);
         const __m128 fface = _mm_set1_ps((float)side * (float)side);
@@ -222,7 +222,7 @@ static void render_block(const render_ctx_t *c, size_t t0, size_t n, float *o)
         float u = fx - (float)i, v = fy - (float)j;
         wx[k] = u < 0 ? 0 : u > 1 ? 1 : u;
         wy[k] = v < 0 ? 0 : v > 1 ? 1 : v;
-        at[k] = face[k] * side * side + (j + 1) * side + (i + 1);
+        at[k] = (int)pseq_rig_cube_texel(cube, (uint32_t)face[k], i, j);
     }
     const float *rgb = c->rgb;
     for (k = 0; k < n; k++) {
