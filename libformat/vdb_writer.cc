@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <memory>
 #include <string>
 #include <sys/stat.h>
@@ -52,6 +53,41 @@ template <typename F> pseq_result_t guarded(pseq_vdb_writer_t *w, F body)
     } catch (...) {
         return fail(w, PSEQ_ERR_INVALID_ARGUMENT, "OpenVDB: unknown exception");
     }
+}
+
+// openvdb::io::File::write closes its std::ofstream without looking at it,
+// so a full disk passed silently and left a truncated file. The archive's
+// stream writer is protected; a subclass hands it a stream whose state is
+// checked after the writes and after the close.
+class CheckedFile : public openvdb::io::File {
+public:
+    using File::File;
+    void write_to(std::ostream &os, const openvdb::GridPtrVec &grids, const openvdb::MetaMap &meta) const
+    {
+        Archive::write(os, grids, /*seekable=*/true, meta);
+    }
+};
+
+// Write the grids to `path`; "" when every byte reached the file, else
+// the reason (strerror).
+std::string write_checked(const std::string &path, const openvdb::GridPtrVec &grids, const openvdb::MetaMap &meta)
+{
+    std::ofstream os;
+    errno = 0;
+    os.open(path, std::ios_base::out | std::ios_base::binary | std::ios_base::trunc);
+    if (!os)
+        return std::strerror(errno ? errno : EIO);
+    CheckedFile(path).write_to(os, grids, meta);
+    bool written = os.good();
+    int e = errno; // from the write that failed, if one did
+    if (written) {
+        os.close(); // flushes the last buffer and closes: both can fail
+        written = !os.fail();
+        e = errno;
+    }
+    if (!written)
+        return std::strerror(e ? e : EIO);
+    return "";
 }
 
 openvdb::MetaMap *meta_of(pseq_vdb_writer_t *w, int grid)
@@ -241,13 +277,16 @@ pseq_result_t vdb_finish(pseq_vdb_writer_t *w)
         w->finished = true;
         if (w->grids.empty())
             return fail(w, PSEQ_ERR_INVALID_ARGUMENT, "no grids to write");
+        std::string why;
         try {
-            openvdb::io::File file(w->tmp_path);
-            file.write(w->grids, w->file_meta);
-            file.close();
+            why = write_checked(w->tmp_path, w->grids, w->file_meta);
         } catch (...) {
             unlink(w->tmp_path.c_str());
             throw;
+        }
+        if (!why.empty()) {
+            unlink(w->tmp_path.c_str());
+            return fail(w, PSEQ_ERR_IO, why);
         }
         struct stat st;
         if (!(w->flags & PSEQ_VDB_OVERWRITE) && stat(w->path.c_str(), &st) == 0) {
