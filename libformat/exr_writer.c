@@ -3,6 +3,7 @@
  * centre column, +x a quarter in from the left), which is what probeseq's
  * latlong mapping means (spec/conventions.md), so pixels go out unchanged. */
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <openexr.h>
 #include <pthread.h>
@@ -23,6 +24,7 @@
 struct pseq_exr_writer {
     exr_context_t ctx;
     char *path, *tmp_path;
+    int fd;             /* tmp_path, written through write_stream; -1 when closed */
     pseq_exr_options_t opt;
     size_t count;       /* parts */
     pseq_probe_t *parts;
@@ -160,6 +162,38 @@ static int channel_index(uint32_t channels, const char *name)
     return -1;
 }
 
+/* ---- the file ---- */
+
+/* OpenEXR's own file stream closes without looking at close(2)'s result,
+ * where a full disk or a failed write-back shows last (NFS, quotas); so the
+ * writer owns the descriptor and gives OpenEXR this write function. */
+static int64_t write_stream(exr_const_context_t ctx, void *user, const void *buffer, uint64_t size, uint64_t offset,
+                            exr_stream_error_func_ptr_t error_cb)
+{
+    const pseq_exr_writer_t *w = user;
+    const char *p = buffer;
+    uint64_t done = 0;
+    while (done < size) {
+        ssize_t got = pwrite(w->fd, p + done, (size_t)(size - done), (off_t)(offset + done));
+        if (got < 0 && errno == EINTR)
+            continue;
+        if (got <= 0) {
+            error_cb(ctx, EXR_ERR_WRITE_IO, "%s", got < 0 ? strerror(errno) : "short write");
+            return -1;
+        }
+        done += (uint64_t)got;
+    }
+    return (int64_t)done;
+}
+
+/* Close the temporary file; 0, or -1 with errno set. */
+static int close_file(pseq_exr_writer_t *w)
+{
+    int rc = w->fd >= 0 ? close(w->fd) : 0;
+    w->fd = -1;
+    return rc;
+}
+
 /* ---- open ---- */
 
 pseq_result_t pseq_exr_open(pseq_exr_writer_t **out, const char *path, const pseq_probe_t *parts,
@@ -172,6 +206,7 @@ pseq_result_t pseq_exr_open(pseq_exr_writer_t **out, const char *path, const pse
     if (!w)
         return PSEQ_ERR_OUT_OF_MEMORY;
     *out = w;
+    w->fd = -1;
     pseq_exr_options_t defaults = PSEQ_EXR_OPTIONS;
     w->opt = options ? *options : defaults;
     if (!path || !*path)
@@ -212,8 +247,13 @@ pseq_result_t pseq_exr_open(pseq_exr_writer_t **out, const char *path, const pse
     if (!(w->opt.flags & PSEQ_EXR_OVERWRITE) && stat(path, &st) == 0)
         return fail(w, PSEQ_ERR_EXISTS, "exists (not overwriting it)");
 
+    w->fd = open(w->tmp_path, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    if (w->fd < 0)
+        return fail(w, PSEQ_ERR_IO, "cannot create %s: %s", w->tmp_path, strerror(errno));
     exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
     init.error_handler_fn = on_exr_error;
+    init.user_data = w;
+    init.write_fn = write_stream;
     if (w->opt.zip_level)
         init.zip_level = w->opt.zip_level;
     char said[MESSAGE_SIZE] = "";
@@ -222,8 +262,9 @@ pseq_result_t pseq_exr_open(pseq_exr_writer_t **out, const char *path, const pse
     if (rv) {
         exr_message_target = NULL;
         w->ctx = NULL;
-        return fail(w, PSEQ_ERR_IO, "cannot create %s: %s", w->tmp_path,
-                    errno ? strerror(errno) : exr_get_default_error_message(rv));
+        close_file(w);
+        unlink(w->tmp_path);
+        return fail_exr(w, rv, "starting the file", said);
     }
     exr_pixel_type_t type = w->opt.pixel_type == PSEQ_PIXEL_HALF ? EXR_PIXEL_HALF : EXR_PIXEL_FLOAT;
     for (size_t i = 0; i < count && !rv; i++) {
@@ -438,8 +479,14 @@ pseq_result_t pseq_exr_finish(pseq_exr_writer_t *w)
     w->ctx = NULL;
     w->finished = 1;
     if (rv) {
+        close_file(w);
         unlink(w->tmp_path);
         return fail_exr(w, rv, "finishing the file", said);
+    }
+    if (close_file(w) != 0) {
+        int e = errno;
+        unlink(w->tmp_path);
+        return fail(w, PSEQ_ERR_IO, "%s", strerror(e));
     }
     struct stat st;
     if (!(w->opt.flags & PSEQ_EXR_OVERWRITE) && stat(w->path, &st) == 0) {
@@ -465,6 +512,9 @@ void pseq_exr_close(pseq_exr_writer_t **pw)
         exr_message_target = ignored;
         exr_finish(&w->ctx);
         exr_message_target = NULL;
+    }
+    if (w->fd >= 0) {
+        close_file(w);
         unlink(w->tmp_path);
     }
     free(w->parts);
