@@ -16,10 +16,28 @@ static const char usage[] =
     "\n"
     "  --force   replace OUT if it exists\n";
 
+/* Problems are printed one behind: the last may be why recovery failed
+ * (the output's disk, a file that is not a container), and then it goes
+ * into the one failure line instead of a line of its own. */
+struct problems {
+    const char *in;
+    char last[600];
+    int pending;
+};
+
+static void print_pending(struct problems *pr)
+{
+    if (pr->pending)
+        fprintf(stderr, "pseq recover: %s: %s\n", pr->in, pr->last);
+    pr->pending = 0;
+}
+
 static void print_dropped(void *user, const pseq_problem_t *p)
 {
-    const char *path = user;
-    fprintf(stderr, "pseq recover: %s: offset %llu: %s\n", path, (unsigned long long)p->offset, p->message);
+    struct problems *pr = user;
+    print_pending(pr);
+    snprintf(pr->last, sizeof pr->last, "offset %llu: %s", (unsigned long long)p->offset, p->message);
+    pr->pending = 1;
 }
 
 int cmd_recover(int argc, char **argv)
@@ -50,11 +68,16 @@ int cmd_recover(int argc, char **argv)
     if (force)
         opt.flags |= PSEQ_WRITE_OVERWRITE;
     pseq_recover_report_t rep;
-    pseq_result_t rc = pseq_recover(in, out, NULL, &opt, print_dropped, (void *)in, &rep);
+    struct problems pr = { .in = in };
+    pseq_result_t rc = pseq_recover(in, out, NULL, &opt, print_dropped, &pr, &rep);
     if (rc) {
-        cli_error("%s: nothing written to %s (%s)", in, out, pseq_strerror(rc));
+        if (pr.pending)
+            cli_error("%s: nothing written to %s: %s", in, out, pr.last);
+        else
+            cli_error("%s: nothing written to %s (%s)", in, out, pseq_strerror(rc));
         return CLI_FAILED;
     }
+    print_pending(&pr);
     printf("%s: kept %llu records, dropped %llu (%llu of %llu bytes not carried over)\n", out,
            (unsigned long long)rep.kept, (unsigned long long)rep.dropped, (unsigned long long)rep.dropped_bytes,
            (unsigned long long)rep.input_bytes);
