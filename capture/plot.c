@@ -9,6 +9,8 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "pseq_output.h"
+
 #define MARGIN_L 86.0
 #define MARGIN_R 24.0
 #define MARGIN_T 64.0
@@ -264,25 +266,39 @@ static void draw(cairo_t *cr, const plot_t *p, double width, double height)
         draw_legend(cr, &f);
 }
 
-static pseq_result_t finish(const char *tmp, const char *path, cairo_status_t st, char message[512])
+static cairo_status_t to_output(void *output, const unsigned char *data, unsigned int length)
 {
-    if (st != CAIRO_STATUS_SUCCESS) {
-        unlink(tmp);
-        snprintf(message, 512, "%s: %s", path, cairo_status_to_string(st));
+    return pseq_output_write(output, data, length) ? CAIRO_STATUS_WRITE_ERROR : CAIRO_STATUS_SUCCESS;
+}
+
+/* Put the drawing in place, or say why not: the disk's reason (errno) when
+ * a write failed, else cairo's. */
+static pseq_result_t finish(pseq_output_t *o, cairo_status_t st, const char *path, char message[512])
+{
+    if (st != CAIRO_STATUS_SUCCESS && (!o || !o->error)) {
+        if (o)
+            pseq_output_abort(o);
+        if (snprintf(message, 512, "%s: %s", path, cairo_status_to_string(st)) >= 512)
+            message[511] = 0; /* cut, still one line */
         return PSEQ_ERR_IO;
     }
-    if (rename(tmp, path) != 0) {
-        snprintf(message, 512, "%s: %s", path, strerror(errno));
-        unlink(tmp);
-        return PSEQ_ERR_IO;
-    }
-    return PSEQ_OK;
+    return pseq_output_commit(o, 1, message);
+}
+
+pseq_result_t plot_png_write(cairo_surface_t *s, const char *path, char message[512])
+{
+    pseq_output_t o;
+    pseq_result_t rc;
+    if ((rc = pseq_output_begin(&o, path, 1, 0, message)) || (rc = pseq_output_open(&o, message)))
+        return rc;
+    return finish(&o, cairo_surface_write_to_png_stream(s, to_output, &o), path, message);
 }
 
 pseq_result_t plot_write(const plot_t *p, const char *png_path, const char *svg_path, char message[512])
 {
     double w = p->width_pt > 0 ? p->width_pt : 720, h = p->height_pt > 0 ? p->height_pt : 450;
-    char tmp[4200];
+    pseq_output_t o;
+    pseq_result_t rc;
     message[0] = 0;
     if (png_path) {
         const double scale = 2; /* 1440 × 900 pixels for the default size */
@@ -292,27 +308,24 @@ pseq_result_t plot_write(const plot_t *p, const char *png_path, const char *svg_
         draw(cr, p, w, h);
         cairo_status_t st = cairo_status(cr);
         cairo_destroy(cr);
-        snprintf(tmp, sizeof tmp, "%s.tmp-%ld", png_path, (long)getpid());
-        if (st == CAIRO_STATUS_SUCCESS)
-            st = cairo_surface_write_to_png(s, tmp);
+        rc = st == CAIRO_STATUS_SUCCESS ? plot_png_write(s, png_path, message) : finish(NULL, st, png_path, message);
         cairo_surface_destroy(s);
-        pseq_result_t rc = finish(tmp, png_path, st, message);
         if (rc)
             return rc;
     }
     if (svg_path) {
-        snprintf(tmp, sizeof tmp, "%s.tmp-%ld", svg_path, (long)getpid());
-        cairo_surface_t *s = cairo_svg_surface_create(tmp, w, h);
+        if ((rc = pseq_output_begin(&o, svg_path, 1, 0, message)) || (rc = pseq_output_open(&o, message)))
+            return rc;
+        cairo_surface_t *s = cairo_svg_surface_create_for_stream(to_output, &o, w, h);
         cairo_t *cr = cairo_create(s);
         draw(cr, p, w, h);
         cairo_status_t st = cairo_status(cr);
         cairo_destroy(cr);
-        cairo_surface_finish(s);
+        cairo_surface_finish(s); /* writes the document out */
         if (st == CAIRO_STATUS_SUCCESS)
             st = cairo_surface_status(s);
         cairo_surface_destroy(s);
-        pseq_result_t rc = finish(tmp, svg_path, st, message);
-        if (rc)
+        if ((rc = finish(&o, st, svg_path, message)))
             return rc;
     }
     return PSEQ_OK;

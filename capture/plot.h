@@ -4,6 +4,7 @@
 #ifndef PSEQ_PLOT_H
 #define PSEQ_PLOT_H
 
+#include <cairo.h>
 #include <stddef.h>
 
 #include "pseq.h"
@@ -37,5 +38,9 @@ typedef struct plot {
  * appears only when complete (written as NAME.tmp-PID, then renamed). On
  * failure `message` (512) names the file. */
 pseq_result_t plot_write(const plot_t *p, const char *png_path, const char *svg_path, char message[512]);
+
+/* Write the image surface `s` as a PNG at `path`, which appears only when
+ * complete (pseq_output.h); the message names the path and the reason. */
+pseq_result_t plot_png_write(cairo_surface_t *s, const char *path, char message[512]);
 
 #endif /* PSEQ_PLOT_H */

@@ -1,6 +1,7 @@
 /* tracking_csv.c — the strict tracking CSV parser and writer (tracking_csv.h;
  * format: DESIGN.md "Conventions", README "pseq import"). */
 #include "tracking_csv.h"
+#include "pseq_output.h"
 
 #include <errno.h>
 #include <math.h>
@@ -326,29 +327,18 @@ pseq_result_t pseq_tracking_csv_write(const char *path, const pseq_tracking_samp
 {
     if (!path || (!s && n))
         return fail(message, PSEQ_ERR_INVALID_ARGUMENT, "nothing to write");
-    char tmp[4096];
-    if ((size_t)snprintf(tmp, sizeof tmp, "%s.tmp-%ld", path, (long)getpid()) >= sizeof tmp)
-        return fail(message, PSEQ_ERR_INVALID_ARGUMENT, "%s: path too long", path);
-    FILE *f = fopen(tmp, "wx");
-    if (!f)
-        return fail(message, PSEQ_ERR_IO, "%s: %s", tmp, strerror(errno));
-    fputs("frame,time,x,y,z,qw,qx,qy,qz,quality\n", f);
-    for (size_t i = 0; i < n; i++) {
+    pseq_output_t o;
+    pseq_result_t rc = pseq_output_begin(&o, path, 1, 0, message);
+    if (rc || (rc = pseq_output_open(&o, message)))
+        return rc;
+    pseq_output_printf(&o, "frame,time,x,y,z,qw,qx,qy,qz,quality\n");
+    for (size_t i = 0; i < n && !o.error; i++) {
         long long frame = s[i].frame == PSEQ_NO_FRAME ? (long long)i : (long long)s[i].frame;
         /* %.17g: doubles come back bit for bit; time is whole microseconds. */
-        fprintf(f, "%lld,%.6f,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", frame, (double)s[i].time_us * 1e-6,
-                s[i].position[0], s[i].position[1], s[i].position[2], s[i].orientation[0], s[i].orientation[1],
-                s[i].orientation[2], s[i].orientation[3], s[i].quality);
+        pseq_output_printf(&o, "%lld,%.6f,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", frame,
+                           (double)s[i].time_us * 1e-6, s[i].position[0], s[i].position[1], s[i].position[2],
+                           s[i].orientation[0], s[i].orientation[1], s[i].orientation[2], s[i].orientation[3],
+                           s[i].quality);
     }
-    int bad = ferror(f);
-    if (fclose(f) != 0 || bad) {
-        unlink(tmp);
-        return fail(message, PSEQ_ERR_IO, "%s: write failed", tmp);
-    }
-    if (rename(tmp, path) != 0) {
-        int e = errno;
-        unlink(tmp);
-        return fail(message, PSEQ_ERR_IO, "rename %s to %s: %s", tmp, path, strerror(e));
-    }
-    return PSEQ_OK;
+    return pseq_output_commit(&o, 1, message);
 }

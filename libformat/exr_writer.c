@@ -18,13 +18,15 @@
 #include "pseq_exr.h"
 #include "pseq_mapping.h"
 #include "pseq_math.h"
+#include "pseq_output.h"
 
 #define MESSAGE_SIZE 512
 
 struct pseq_exr_writer {
     exr_context_t ctx;
-    char *path, *tmp_path;
-    int fd;             /* tmp_path, written through write_stream; -1 when closed */
+    char *path;
+    pseq_output_t out;  /* the temporary file and its renaming into place (pseq_output.h) */
+    int fd;             /* out.tmp, written through write_stream; -1 when closed */
     pseq_exr_options_t opt;
     size_t count;       /* parts */
     pseq_probe_t *parts;
@@ -212,11 +214,11 @@ pseq_result_t pseq_exr_open(pseq_exr_writer_t **out, const char *path, const pse
     if (!path || !*path)
         return fail(w, PSEQ_ERR_INVALID_ARGUMENT, "no output path");
     w->path = dup_string(path);
-    size_t n = strlen(path) + 32;
-    w->tmp_path = malloc(n);
-    if (!w->path || !w->tmp_path)
+    if (!w->path)
         return fail(w, PSEQ_ERR_OUT_OF_MEMORY, "out of memory");
-    snprintf(w->tmp_path, n, "%s.tmp-%ld", path, (long)getpid());
+    char said_path[PSEQ_OUTPUT_MESSAGE_SIZE];
+    if (pseq_output_begin(&w->out, path, (w->opt.flags & PSEQ_EXR_OVERWRITE) != 0, 0, said_path))
+        return fail(w, PSEQ_ERR_INVALID_ARGUMENT, "path too long");
     if (w->opt.size != sizeof(pseq_exr_options_t))
         return fail(w, PSEQ_ERR_INVALID_ARGUMENT, "EXR options: size field %zu, expected %zu", w->opt.size,
                     sizeof(pseq_exr_options_t));
@@ -247,9 +249,9 @@ pseq_result_t pseq_exr_open(pseq_exr_writer_t **out, const char *path, const pse
     if (!(w->opt.flags & PSEQ_EXR_OVERWRITE) && stat(path, &st) == 0)
         return fail(w, PSEQ_ERR_EXISTS, "exists (not overwriting it)");
 
-    w->fd = open(w->tmp_path, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    w->fd = open(w->out.tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
     if (w->fd < 0)
-        return fail(w, PSEQ_ERR_IO, "cannot create %s: %s", w->tmp_path, strerror(errno));
+        return fail(w, PSEQ_ERR_IO, "cannot create %s: %s", w->out.tmp, strerror(errno));
     exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
     init.error_handler_fn = on_exr_error;
     init.user_data = w;
@@ -258,12 +260,12 @@ pseq_result_t pseq_exr_open(pseq_exr_writer_t **out, const char *path, const pse
         init.zip_level = w->opt.zip_level;
     char said[MESSAGE_SIZE] = "";
     exr_message_target = said;
-    exr_result_t rv = exr_start_write(&w->ctx, w->tmp_path, EXR_WRITE_FILE_DIRECTLY, &init);
+    exr_result_t rv = exr_start_write(&w->ctx, w->out.tmp, EXR_WRITE_FILE_DIRECTLY, &init);
     if (rv) {
         exr_message_target = NULL;
         w->ctx = NULL;
         close_file(w);
-        unlink(w->tmp_path);
+        pseq_output_abort(&w->out);
         return fail_exr(w, rv, "starting the file", said);
     }
     exr_pixel_type_t type = w->opt.pixel_type == PSEQ_PIXEL_HALF ? EXR_PIXEL_HALF : EXR_PIXEL_FLOAT;
@@ -480,25 +482,19 @@ pseq_result_t pseq_exr_finish(pseq_exr_writer_t *w)
     w->finished = 1;
     if (rv) {
         close_file(w);
-        unlink(w->tmp_path);
+        pseq_output_abort(&w->out);
         return fail_exr(w, rv, "finishing the file", said);
     }
-    if (close_file(w) != 0) {
-        int e = errno;
-        unlink(w->tmp_path);
+    int closed = close_file(w) == 0;
+    int e = errno;
+    pseq_result_t rc = pseq_output_commit(&w->out, closed, said);
+    if (!closed)
         return fail(w, PSEQ_ERR_IO, "%s", strerror(e));
+    if (rc) {
+        snprintf(w->message, sizeof w->message, "%s", said);
+        w->failed = 1;
     }
-    struct stat st;
-    if (!(w->opt.flags & PSEQ_EXR_OVERWRITE) && stat(w->path, &st) == 0) {
-        unlink(w->tmp_path);
-        return fail(w, PSEQ_ERR_EXISTS, "appeared while writing; not replacing it");
-    }
-    if (rename(w->tmp_path, w->path) != 0) {
-        int e = errno;
-        unlink(w->tmp_path);
-        return fail(w, PSEQ_ERR_IO, "rename from %s: %s", w->tmp_path, strerror(e));
-    }
-    return PSEQ_OK;
+    return rc;
 }
 
 void pseq_exr_close(pseq_exr_writer_t **pw)
@@ -515,11 +511,10 @@ void pseq_exr_close(pseq_exr_writer_t **pw)
     }
     if (w->fd >= 0) {
         close_file(w);
-        unlink(w->tmp_path);
+        pseq_output_abort(&w->out);
     }
     free(w->parts);
     free(w->path);
-    free(w->tmp_path);
     free(w);
 }
 

@@ -31,7 +31,9 @@ libpseq_la_SOURCES = \
 	libformat/mapping.c \
 	libformat/solid_angle.c \
 	libformat/sphere_view.c \
-	libformat/image.c
+	libformat/image.c \
+	libformat/pseq_output.h \
+	libformat/output_file.c
 libpseq_la_CPPFLAGS = $(AM_CPPFLAGS) -DPSEQ_BUILDING_LIBRARY
 libpseq_la_CFLAGS = $(AM_CFLAGS) -fvisibility=hidden $(ZSTD_CFLAGS) $(XXHASH_CFLAGS)
 libpseq_la_LIBADD = $(ZSTD_LIBS) $(XXHASH_LIBS) -lm

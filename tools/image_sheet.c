@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "image_sheet.h"
+#include "plot.h"
 
 static uint8_t srgb8(float v)
 {
@@ -77,20 +78,8 @@ pseq_result_t sheet_write(const char *png_path, const char *title, const sheet_c
             }
         }
     cairo_destroy(cr);
-    char tmp[4200];
-    snprintf(tmp, sizeof tmp, "%s.tmp-%d.png", png_path, (int)getpid());
-    cairo_status_t st = cairo_surface_write_to_png(surf, tmp);
+    pseq_result_t rc = plot_png_write(surf, png_path, message);
     cairo_surface_destroy(surf);
     cairo_surface_destroy(cell);
-    if (st != CAIRO_STATUS_SUCCESS) {
-        remove(tmp);
-        snprintf(message, 512, "%s: %s", png_path, cairo_status_to_string(st));
-        return PSEQ_ERR_IO;
-    }
-    if (rename(tmp, png_path)) {
-        snprintf(message, 512, "%s: rename: %s", png_path, strerror(errno));
-        remove(tmp);
-        return PSEQ_ERR_IO;
-    }
-    return PSEQ_OK;
+    return rc;
 }

@@ -287,8 +287,16 @@ static ssize_t cookie_read(void *c, char *buf, size_t n)
 }
 static ssize_t cookie_write(void *c, const char *buf, size_t n)
 {
-    ssize_t got = write((int)(intptr_t)c, buf, n);
-    return got < 0 ? 0 : got; /* stdio's cookie protocol: 0 is an error, errno kept */
+    /* As glibc's file streams do: retry short writes until one fails. A
+     * cookie stream takes anything short of n as an error, errno kept. */
+    size_t done = 0;
+    while (done < n) {
+        ssize_t got = write((int)(intptr_t)c, buf + done, n - done);
+        if (got <= 0)
+            break;
+        done += (size_t)got;
+    }
+    return (ssize_t)done;
 }
 static int cookie_seek(void *c, off64_t *offset, int whence)
 {

@@ -57,7 +57,7 @@ fault_case() {
   run "$@"
   [ "$status" -eq 0 ] && [ -s "$out" ] || { fail "'$*' without a fault: exit $status: $(cat err)"; return; }
   cp "$out" "before/$out"
-  size=$(wc -c < "$out")
+  size=$(wc -c < "$out") fired=0
   for fault in "write 0 ENOSPC" "write $((size / 2)) EIO" "write $((size - 1)) ENOSPC" "fsync 0 EIO" "close 0 EIO" \
                "write 0 ENOSPC fresh"; do
     on=${fault%% *} rest=${fault#* }; n=${rest%% *} rest=${rest#* }; e=${rest%% *}
@@ -67,13 +67,14 @@ fault_case() {
     run env PSEQ_FAULT_PATH="$pattern" PSEQ_FAULT_AFTER=$n PSEQ_FAULT_ON=$on PSEQ_FAULT_ERRNO=$e \
       PSEQ_FAULT_LOG="$PWD/log" LD_PRELOAD="$shim" "$@"
     [ -s log ] || continue  # this output never got that far, or is never synced
-    eval "fired_$on=1"
+    eval "fired_$on=1"; fired=1
     check_run "'$*' ($fault)" "$out"
     case $fault in
       *fresh) [ -e "$out" ] && fail "'$*' ($fault): $out appeared" ;;
       *) cmp -s "$out" "before/$out" || fail "'$*' ($fault): $out changed" ;;
     esac
   done
+  [ $fired = 1 ] || fail "'$*': no fault reached $out (pattern $pattern)"
   rm -f "$out" "before/$out"
 }
 
@@ -91,7 +92,7 @@ fault_case out.pseq 'out.pseq*' "$PSEQ" capture simulate -q --force --size 32 --
   --truth-size 32x16 out.pseq
 fault_case out.pseq 'out.pseq*' "$PSEQ" capture record --force out.pseq --from stream.raw
 fault_case out.pseq 'out.pseq*' "$PSEQ" recover --force vol.pseq out.pseq
-fault_case out.pseq 'out.pseq*' "$PSEQ" calibrate sphere --force sim.pseq out.pseq
+fault_case out.pseq 'out.pseq*' "$PSEQ" calibrate rotation --force sim.pseq out.pseq
 fault_case out.png 'out.png*' "$PSEQ" plan --plot out
 fault_case out.svg 'out.svg*' "$PSEQ" plan --plot out
 fault_case out.png 'out*.png*' "$PSEQ" fig9 -q --scene sim-scene.json --probes 4 --probe-size 16x8 --supersample 1 \
