@@ -1,5 +1,6 @@
 /* pseq.c — the front end: `pseq COMMAND [ARGS]`, in the manner of git.
  * Commands are listed in commands.h; each lives in its own cmd_*.c file. */
+#include <errno.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -31,7 +32,7 @@ static void print_help(FILE *out)
     fprintf(out, "\nThe container format is specified in spec/format.md.\n");
 }
 
-int main(int argc, char **argv)
+static int dispatch(int argc, char **argv)
 {
     if (argc < 2) {
         print_help(stderr);
@@ -63,4 +64,27 @@ int main(int argc, char **argv)
         }
     fprintf(stderr, "pseq: '%s' is not a command; see 'pseq help'\n", name);
     return CLI_USAGE;
+}
+
+/* What a command prints on stdout is buffered: a full disk or a broken
+ * device shows only at the flush. A command whose output was lost fails,
+ * naming the reason (a JSON report cut short is worse than none). */
+static int finish_stdout(int rc)
+{
+    errno = 0;
+    int failed = fflush(stdout) != 0 || ferror(stdout);
+    int e = errno;
+    if (fclose(stdout) != 0 && !failed) {
+        failed = 1;
+        e = errno;
+    }
+    if (!failed)
+        return rc;
+    cli_error("standard output: %s", strerror(e ? e : EIO));
+    return rc ? rc : CLI_FAILED;
+}
+
+int main(int argc, char **argv)
+{
+    return finish_stdout(dispatch(argc, argv));
 }

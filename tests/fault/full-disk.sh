@@ -53,6 +53,7 @@ check_run() {
 # replacing an existing OUT when it has its --force
 fault_case() {
   out=$1 pattern=$2; shift 2
+  case "$*" in *"${FAULT_ONLY:-}"*) ;; *) return ;; esac  # FAULT_ONLY=WORDS: only the cases that have them
   rm -f "$out"
   run "$@"
   [ "$status" -eq 0 ] && [ -s "$out" ] || { fail "'$*' without a fault: exit $status: $(cat err)"; return; }
@@ -79,14 +80,14 @@ fault_case() {
 }
 
 fault_case out.pseq 'out.pseq*' "$PSEQ" assemble -q --force sim.pseq out.pseq
-fault_case out.png 'out.png*' "$PSEQ" assemble -q --force --png out.png sim.pseq asm.pseq
+fault_case out.png 'out*.png' "$PSEQ" assemble -q --force --png out.png sim.pseq asm.pseq
 fault_case out.pseq 'out.pseq*' "$PSEQ" convert -f vol.pseq out.pseq
 fault_case out.exr 'out.exr*' "$PSEQ" export exr -f vol.pseq -o out.exr --frames 100
 fault_case out.exr 'out.exr*' "$PSEQ" export exr -f vol.pseq -o out.exr --multipart
 fault_case out.vdb 'out.vdb*' "$PSEQ" export vdb -f vol.pseq -o out.vdb
 fault_case out.vdb 'out.vdb*' "$PSEQ" export vdb -f vol.pseq -o out.vdb --lighting --voxel 0.05 --radius 0.1
-fault_case out.exr 'out.exr*' "$PSEQ" render -q scene.json -o out.exr
-fault_case out.png 'out.png*' "$PSEQ" render -q scene.json -o out.exr
+fault_case out.exr 'out*.exr' "$PSEQ" render -q scene.json -o out.exr
+fault_case out.png 'out*.png' "$PSEQ" render -q scene.json -o out.exr
 fault_case out.pseq 'out.pseq*' "$PSEQ" import --force out.pseq probe.exr --mapping latlong
 fault_case out.pseq 'out.pseq*' "$PSEQ" capture simulate -q --force --size 32 --frames 2 --supersample 1 \
   --truth-size 32x16 out.pseq
@@ -97,7 +98,7 @@ fault_case out.png 'out.png*' "$PSEQ" plan --plot out
 fault_case out.svg 'out.svg*' "$PSEQ" plan --plot out
 fault_case out.png 'out*.png*' "$PSEQ" fig9 -q --scene sim-scene.json --probes 4 --probe-size 16x8 --supersample 1 \
   --size 16x8 --samples 1 -o out.png
-fault_case out-truth.exr 'out-truth.exr*' "$PSEQ" fig9 -q --scene sim-scene.json --probes 4 --probe-size 16x8 \
+fault_case out-truth.exr 'out-truth*.exr' "$PSEQ" fig9 -q --scene sim-scene.json --probes 4 --probe-size 16x8 \
   --supersample 1 --size 16x8 --samples 1 -o out.png
 
 # standard output on a full device (info --json, plan --json write nowhere else)
