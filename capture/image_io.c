@@ -10,11 +10,13 @@
 
 #include "config.h"
 #include "image_io.h"
+#include "pseq_output.h"
 
 #define MODULE_NAME "pseq-oiio.so"
 
 typedef pseq_result_t (*read_fn)(const char *, uint32_t, uint32_t, pseq_raster_t *, char *);
-typedef pseq_result_t (*write_fn)(const char *, const pseq_raster_t *, int, char *);
+typedef pseq_result_t (*write_fn)(const char *, const char *, const pseq_raster_t *, int, unsigned char **, size_t *,
+                                  char *);
 
 static pthread_once_t once = PTHREAD_ONCE_INIT;
 static read_fn module_read;
@@ -70,7 +72,7 @@ static void load(void)
         return;
     }
     module_read = (read_fn)dlsym(h, "pseq_oiio_read");
-    module_write = (write_fn)dlsym(h, "pseq_oiio_write");
+    module_write = (write_fn)dlsym(h, "pseq_oiio_encode");
     if (!module_read || !module_write)
         snprintf(load_error, sizeof load_error, "%s lacks its entry points: %s", MODULE_NAME, dlerror());
 }
@@ -96,7 +98,26 @@ pseq_result_t pseq_raster_read(const char *path, uint32_t want_channels, uint32_
 pseq_result_t pseq_raster_write(const char *path, const pseq_raster_t *image, int encoding, char message[512])
 {
     pseq_result_t rc = ready(path, message);
-    return rc ? rc : module_write(path, image, encoding, message);
+    pseq_output_t o;
+    /* The temporary keeps the extension: OpenImageIO picks the format by it. */
+    if (rc || (rc = pseq_output_begin(&o, path, 1, 1, message)))
+        return rc;
+    unsigned char *bytes = NULL;
+    size_t size = 0;
+    if ((rc = module_write(path, o.tmp, image, encoding, &bytes, &size, message))) {
+        pseq_output_abort(&o);
+        return rc;
+    }
+    if (bytes) { /* encoded in memory: every write of the file is ours to check */
+        if (!(rc = pseq_output_open(&o, message)))
+            pseq_output_write(&o, bytes, size);
+        free(bytes);
+        if (rc) {
+            pseq_output_abort(&o);
+            return rc;
+        }
+    }
+    return pseq_output_commit(&o, 1, message);
 }
 
 void pseq_raster_free(pseq_raster_t *image)

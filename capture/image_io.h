@@ -40,7 +40,9 @@ enum {
 };
 
 /* Write `image` to `path` (format from the extension) via a temporary name
- * and a rename, so the file appears only when complete. */
+ * and a rename, so the file appears only when complete (pseq_output.h):
+ * every write and the close are checked; the message names the path and
+ * the reason. */
 pseq_result_t pseq_raster_write(const char *path, const pseq_raster_t *image, int encoding, char message[512]);
 
 void pseq_raster_free(pseq_raster_t *image);

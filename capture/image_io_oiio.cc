@@ -5,6 +5,7 @@
 
 #define PSEQ_MODULE_EXPORT __attribute__((visibility("default")))
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include <cmath>
@@ -74,21 +75,22 @@ extern "C" PSEQ_MODULE_EXPORT pseq_result_t pseq_oiio_read(const char *path, uin
     }
 }
 
-extern "C" PSEQ_MODULE_EXPORT pseq_result_t pseq_oiio_write(const char *path, const pseq_raster_t *image, int encoding,
-                                          char message[512])
+// Encode `image` in the format `path`'s extension names: into memory (*bytes,
+// malloc'ed, *size) when the format's writer takes an IOProxy, else into the
+// file `file_path` (*bytes NULL). The caller owns the temporary file, its
+// checked writes and its renaming (image_io.c, pseq_output.h): OpenImageIO's
+// own file writing let a full disk pass as success.
+extern "C" PSEQ_MODULE_EXPORT pseq_result_t pseq_oiio_encode(const char *path, const char *file_path,
+                                                             const pseq_raster_t *image, int encoding,
+                                                             unsigned char **bytes, size_t *size, char message[512])
 {
-    std::string tmp;
+    *bytes = nullptr;
+    *size = 0;
     try {
-        if (!image || !image->pixels || !image->width || !image->height || !image->channels)
-            return say(message, PSEQ_ERR_INVALID_ARGUMENT, std::string(path) + ": empty image");
-        // Keep the extension on the temporary name: OpenImageIO picks the format from it.
         std::string p(path);
-        size_t dot = p.find_last_of('.');
-        size_t slash = p.find_last_of('/');
-        if (dot == std::string::npos || (slash != std::string::npos && dot < slash))
-            return say(message, PSEQ_ERR_INVALID_ARGUMENT, p + ": no extension to choose a format by");
-        tmp = p.substr(0, dot) + ".tmp-" + std::to_string(getpid()) + p.substr(dot);
-        auto out = ImageOutput::create(tmp);
+        if (!image || !image->pixels || !image->width || !image->height || !image->channels)
+            return say(message, PSEQ_ERR_INVALID_ARGUMENT, p + ": empty image");
+        auto out = ImageOutput::create(p);
         if (!out)
             return say(message, PSEQ_ERR_UNSUPPORTED, p + ": " + OIIO::geterror());
         TypeDesc type = encoding == PSEQ_RASTER_UINT8 ? TypeDesc::UINT8
@@ -97,7 +99,10 @@ extern "C" PSEQ_MODULE_EXPORT pseq_result_t pseq_oiio_write(const char *path, co
         ImageSpec spec((int)image->width, (int)image->height, (int)image->channels, type);
         if (encoding == PSEQ_RASTER_UINT8)
             spec.attribute("oiio:ColorSpace", "sRGB");
-        if (!out->open(tmp, spec))
+        std::vector<unsigned char> buffer;
+        Filesystem::IOVecOutput memory(buffer);
+        bool in_memory = out->supports("ioproxy") && out->set_ioproxy(&memory);
+        if (!out->open(in_memory ? p : std::string(file_path), spec))
             return say(message, PSEQ_ERR_IO, p + ": " + out->geterror());
         bool ok;
         if (encoding == PSEQ_RASTER_UINT8) {
@@ -109,25 +114,19 @@ extern "C" PSEQ_MODULE_EXPORT pseq_result_t pseq_oiio_write(const char *path, co
         } else {
             ok = out->write_image(TypeDesc::FLOAT, image->pixels);
         }
-        if (!ok || !out->close()) {
-            std::string err = out->geterror();
-            std::remove(tmp.c_str());
-            return say(message, PSEQ_ERR_IO, p + ": " + err);
-        }
-        if (std::rename(tmp.c_str(), path) != 0) {
-            std::string err = std::strerror(errno);
-            std::remove(tmp.c_str());
-            return say(message, PSEQ_ERR_IO, p + ": rename: " + err);
+        if (!ok || !out->close())
+            return say(message, PSEQ_ERR_IO, p + ": " + out->geterror());
+        if (in_memory) {
+            *bytes = (unsigned char *)std::malloc(buffer.size() ? buffer.size() : 1);
+            if (!*bytes)
+                return say(message, PSEQ_ERR_OUT_OF_MEMORY, p + ": out of memory");
+            std::memcpy(*bytes, buffer.data(), buffer.size());
+            *size = buffer.size();
         }
         return PSEQ_OK;
     } catch (const std::exception &e) {
-        if (!tmp.empty())
-            std::remove(tmp.c_str());
         return say(message, PSEQ_ERR_IO, std::string(path) + ": " + e.what());
     } catch (...) {
-        if (!tmp.empty())
-            std::remove(tmp.c_str());
         return say(message, PSEQ_ERR_IO, std::string(path) + ": unknown error writing the image");
     }
 }
-
