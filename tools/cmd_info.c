@@ -54,6 +54,31 @@ static const char *band_name(uint32_t band)
 }
 
 /* Everything `info` reports, gathered once as JSON; the text form is printed from it. */
+/* Record i's payload; on failure *why is the reader's message. */
+static pseq_result_t load(pseq_reader_t *r, size_t i, pseq_payload_t *p, const char **why)
+{
+    pseq_result_t rc = pseq_reader_load(r, i, p);
+    *why = rc ? pseq_reader_message(r) : NULL;
+    return rc;
+}
+
+/* A record info could not read or parse is listed, so that info never
+ * leaves damage out in silence: the report carries it and the command
+ * fails, as verify does (issue 12). */
+static void note_damaged(json_t *damaged, const pseq_record_info_t *e, pseq_result_t rc, const char *why)
+{
+    const char *name = pseq_kind_name(e->kind);
+    char text[600];
+    /* The reader's messages name the record; a parser's code does not. */
+    if (why && *why)
+        snprintf(text, sizeof text, "%s", why);
+    else
+        snprintf(text, sizeof text, "%s record at offset %llu: %s", name ? name : "unknown",
+                 (unsigned long long)e->offset, pseq_strerror(rc));
+    json_array_append_new(damaged, json_pack("{s:I,s:s,s:s}", "offset", (json_int_t)e->offset, "kind",
+                                             name ? name : "unknown", "problem", text));
+}
+
 static json_t *gather(pseq_reader_t *r)
 {
     json_t *root = json_object();
@@ -72,7 +97,7 @@ static json_t *gather(pseq_reader_t *r)
     uint64_t stored = 0, raw = 0, tracking_samples = 0, ground_truth = 0;
     json_t *cameras = json_array(), *calibrations = json_array(), *volumes = json_array();
     json_t *sessions = json_array(), *provenance = json_array(), *gaps = json_array();
-    json_t *probe_maps = json_object();
+    json_t *probe_maps = json_object(), *damaged = json_array();
 
     for (size_t i = 0; i < n; i++) {
         pseq_record_info_t e;
@@ -85,6 +110,8 @@ static json_t *gather(pseq_reader_t *r)
         if (e.flags & PSEQ_RECORD_GROUND_TRUTH)
             ground_truth++;
         pseq_payload_t p;
+        pseq_result_t rc = PSEQ_OK;
+        const char *problem = NULL;
         switch (e.kind) {
         case PSEQ_KIND_RAW_FRAME: {
             size_t c = 0;
@@ -104,7 +131,7 @@ static json_t *gather(pseq_reader_t *r)
         }
         case PSEQ_KIND_CAMERA: {
             pseq_camera_t c;
-            if (pseq_read_camera(r, i, &c) == PSEQ_OK)
+            if ((rc = pseq_read_camera(r, i, &c)) == PSEQ_OK)
                 json_array_append_new(cameras, json_pack("{s:i,s:s,s:s,s:i,s:i,s:i,s:i}", "id", (json_int_t)c.id,
                                                          "name", c.name, "band", band_name(c.band), "width",
                                                          (json_int_t)c.width, "height", (json_int_t)c.height,
@@ -113,9 +140,9 @@ static json_t *gather(pseq_reader_t *r)
             break;
         }
         case PSEQ_KIND_CALIBRATION:
-            if (pseq_reader_load(r, i, &p) == PSEQ_OK) {
+            if ((rc = load(r, i, &p, &problem)) == PSEQ_OK) {
                 pseq_calibration_t c;
-                if (pseq_parse_calibration(&p, &c) == PSEQ_OK) {
+                if ((rc = pseq_parse_calibration(&p, &c)) == PSEQ_OK) {
                     double tmin = INFINITY, tmax = 0;
                     for (uint32_t j = 0; j < c.exposure_count; j++) {
                         tmin = fmin(tmin, c.exposures[j].time_s);
@@ -136,9 +163,9 @@ static json_t *gather(pseq_reader_t *r)
             }
             break;
         case PSEQ_KIND_TRACKING:
-            if (pseq_reader_load(r, i, &p) == PSEQ_OK) {
+            if ((rc = load(r, i, &p, &problem)) == PSEQ_OK) {
                 pseq_tracking_t t;
-                if (pseq_parse_tracking(&p, &t) == PSEQ_OK)
+                if ((rc = pseq_parse_tracking(&p, &t)) == PSEQ_OK)
                     tracking_samples += t.count;
                 pseq_payload_release(r, &p);
             }
@@ -146,9 +173,9 @@ static json_t *gather(pseq_reader_t *r)
         case PSEQ_KIND_PROBE:
             /* The fixed part of a probe is small; the pixels are not touched
              * when the record is mapped, but compressed ones must be decoded. */
-            if (pseq_reader_load(r, i, &p) == PSEQ_OK) {
+            if ((rc = load(r, i, &p, &problem)) == PSEQ_OK) {
                 pseq_probe_t pr;
-                if (pseq_parse_probe(&p, &pr) == PSEQ_OK) {
+                if ((rc = pseq_parse_probe(&p, &pr)) == PSEQ_OK) {
                     char key[96];
                     snprintf(key, sizeof key, "%s %ux%u %s%s", pseq_mapping_name(pr.mapping), pr.width, pr.height,
                              pseq_pixel_type_name(pr.pixel_type),
@@ -161,9 +188,9 @@ static json_t *gather(pseq_reader_t *r)
             }
             break;
         case PSEQ_KIND_VOLUME:
-            if (pseq_reader_load(r, i, &p) == PSEQ_OK) {
+            if ((rc = load(r, i, &p, &problem)) == PSEQ_OK) {
                 pseq_volume_t v;
-                if (pseq_parse_volume(&p, &v) == PSEQ_OK)
+                if ((rc = pseq_parse_volume(&p, &v)) == PSEQ_OK)
                     json_array_append_new(
                         volumes, json_pack("{s:s,s:i,s:i,s:s,s:i,s:f,s:f,s:[f,f,f],s:[f,f,f],s:b}", "mapping",
                                            pseq_mapping_name(v.mapping), "width", (json_int_t)v.width, "height",
@@ -183,10 +210,10 @@ static json_t *gather(pseq_reader_t *r)
             json_array_append_new(provenance, kv_object(r, i));
             break;
         case PSEQ_KIND_GAP:
-            if (pseq_reader_load(r, i, &p) == PSEQ_OK) {
+            if ((rc = load(r, i, &p, &problem)) == PSEQ_OK) {
                 pseq_gap_t g;
                 static const char *why[] = { "", "dropped", "duplicate", "out-of-order", "truncated" };
-                if (pseq_parse_gap(&p, &g) == PSEQ_OK)
+                if ((rc = pseq_parse_gap(&p, &g)) == PSEQ_OK)
                     json_array_append_new(gaps, json_pack("{s:i,s:s,s:I,s:I}", "camera", (json_int_t)g.camera,
                                                           "reason", why[g.reason], "first_frame",
                                                           (json_int_t)g.first_frame, "count", (json_int_t)g.count));
@@ -194,6 +221,11 @@ static json_t *gather(pseq_reader_t *r)
             }
             break;
         }
+        if (rc == PSEQ_OK)
+            continue;
+        if (e.kind == PSEQ_KIND_CAMERA)
+            problem = pseq_reader_message(r);
+        note_damaged(damaged, &e, rc, problem);
     }
 
     json_t *kinds = json_object();
@@ -223,6 +255,7 @@ static json_t *gather(pseq_reader_t *r)
     json_object_set_new(root, "probes", probe_maps);
     json_object_set_new(root, "volumes", volumes);
     json_object_set_new(root, "gaps", gaps);
+    json_object_set_new(root, "damaged", damaged);
     json_object_set_new(root, "ground_truth_records", json_integer((json_int_t)ground_truth));
     json_object_set_new(root, "session", sessions);
     json_object_set_new(root, "provenance", provenance);
@@ -363,6 +396,13 @@ int cmd_info(int argc, char **argv)
     } else {
         print_text(j);
     }
+    /* After the report, so what could be read is still shown. */
+    size_t k;
+    json_t *d;
+    json_t *damaged = json_object_get(j, "damaged");
+    json_array_foreach(damaged, k, d)
+        cli_error("%s: damaged: %s", path, json_string_value(json_object_get(d, "problem")));
+    int status = json_array_size(damaged) ? CLI_FAILED : CLI_OK;
     json_decref(j);
-    return CLI_OK;
+    return status;
 }
