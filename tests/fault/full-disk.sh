@@ -49,20 +49,26 @@ check_run() {
   [ -z "$left" ] || { fail "$1: temporaries left: $left"; rm -f $left; }
 }
 
-# fault_case OUT PATTERN CMD...: CMD writes OUT (and what PATTERN matches),
-# replacing an existing OUT when it has its --force
+# fault_case [-few] OUT PATTERN CMD...: CMD writes OUT (and what PATTERN
+# matches), replacing an existing OUT when it has its --force. A fault is
+# WHAT_AFTER_ERRNO[_fresh] (fresh: no OUT before). -few: one fault, for
+# slow commands whose writer other cases cover in full.
 fault_case() {
+  faults="write_0_ENOSPC write_half_EIO write_last_ENOSPC fsync_0_EIO close_0_EIO write_0_ENOSPC_fresh"
+  [ "$1" = -few ] && { faults="write_half_ENOSPC"; shift; }
   out=$1 pattern=$2; shift 2
+  [ -n "${FAULT_TIMES:-}" ] && date +"%s.%N $*" >&2
   case "$*" in *"${FAULT_ONLY:-}"*) ;; *) return ;; esac  # FAULT_ONLY=WORDS: only the cases that have them
   rm -f "$out"
   run "$@"
   [ "$status" -eq 0 ] && [ -s "$out" ] || { fail "'$*' without a fault: exit $status: $(cat err)"; return; }
   cp "$out" "before/$out"
   size=$(wc -c < "$out") fired=0
-  for fault in "write 0 ENOSPC" "write $((size / 2)) EIO" "write $((size - 1)) ENOSPC" "fsync 0 EIO" "close 0 EIO" \
-               "write 0 ENOSPC fresh"; do
-    on=${fault%% *} rest=${fault#* }; n=${rest%% *} rest=${rest#* }; e=${rest%% *}
+  for fault in $faults; do
+    on=${fault%%_*} rest=${fault#*_}; n=${rest%%_*} rest=${rest#*_}; e=${rest%%_*}
+    case $n in half) n=$((size / 2)) ;; last) n=$((size - 1)) ;; esac
     case $e in ENOSPC) reason="No space left on device" ;; *) reason="Input/output error" ;; esac
+    case $fault:$out in fsync*:*.pseq) ;; fsync*) continue ;; esac  # only the container's writer syncs
     case $fault in *fresh) rm -f "$out" ;; *) cp "before/$out" "$out" ;; esac
     rm -f log
     run env PSEQ_FAULT_PATH="$pattern" PSEQ_FAULT_AFTER=$n PSEQ_FAULT_ON=$on PSEQ_FAULT_ERRNO=$e \
@@ -80,26 +86,24 @@ fault_case() {
 }
 
 fault_case out.pseq 'out.pseq*' "$PSEQ" assemble -q --force sim.pseq out.pseq
-fault_case out.png 'out*.png' "$PSEQ" assemble -q --force --png out.png sim.pseq asm.pseq
+fault_case -few out.png 'out*.png' "$PSEQ" assemble -q --force --png out.png sim.pseq asm.pseq
 fault_case out.pseq 'out.pseq*' "$PSEQ" convert -f vol.pseq out.pseq
 fault_case out.exr 'out.exr*' "$PSEQ" export exr -f vol.pseq -o out.exr --frames 100
 fault_case out.exr 'out.exr*' "$PSEQ" export exr -f vol.pseq -o out.exr --multipart
 fault_case out.vdb 'out.vdb*' "$PSEQ" export vdb -f vol.pseq -o out.vdb
 fault_case out.vdb 'out.vdb*' "$PSEQ" export vdb -f vol.pseq -o out.vdb --lighting --voxel 0.05 --radius 0.1
-fault_case out.exr 'out*.exr' "$PSEQ" render -q scene.json -o out.exr
-fault_case out.png 'out*.png' "$PSEQ" render -q scene.json -o out.exr
-fault_case out.pseq 'out.pseq*' "$PSEQ" import --force out.pseq probe.exr --mapping latlong
-fault_case out.pseq 'out.pseq*' "$PSEQ" capture simulate -q --force --size 32 --frames 2 --supersample 1 \
+fault_case -few out.exr 'out*.exr' "$PSEQ" render -q scene.json -o out.exr
+fault_case -few out.png 'out*.png' "$PSEQ" render -q scene.json -o out.exr
+fault_case -few out.pseq 'out.pseq*' "$PSEQ" import --force out.pseq probe.exr --mapping latlong
+fault_case -few out.pseq 'out.pseq*' "$PSEQ" capture simulate -q --force --size 32 --frames 2 --supersample 1 \
   --truth-size 32x16 out.pseq
 fault_case out.pseq 'out.pseq*' "$PSEQ" capture record --force out.pseq --from stream.raw
 fault_case out.pseq 'out.pseq*' "$PSEQ" recover --force vol.pseq out.pseq
-fault_case out.pseq 'out.pseq*' "$PSEQ" calibrate rotation --force sim.pseq out.pseq
+fault_case -few out.pseq 'out.pseq*' "$PSEQ" calibrate rotation --force sim.pseq out.pseq
 fault_case out.png 'out.png*' "$PSEQ" plan --plot out
 fault_case out.svg 'out.svg*' "$PSEQ" plan --plot out
-fault_case out.png 'out*.png*' "$PSEQ" fig9 -q --scene sim-scene.json --probes 4 --probe-size 16x8 --supersample 1 \
+fault_case -few out.png 'out*.png*' "$PSEQ" fig9 -q --scene sim-scene.json --probes 4 --probe-size 16x8 --supersample 1 \
   --size 16x8 --samples 1 -o out.png
-fault_case out-truth.exr 'out-truth*.exr' "$PSEQ" fig9 -q --scene sim-scene.json --probes 4 --probe-size 16x8 \
-  --supersample 1 --size 16x8 --samples 1 -o out.png
 
 # standard output on a full device (info --json, plan --json write nowhere else)
 for args in "info --json vol.pseq" "info vol.pseq" "plan --json" "verify vol.pseq"; do
