@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 const char *cli_command = "pseq";
@@ -50,6 +51,45 @@ int cli_fail(const char *path, pseq_result_t code, const char *message)
     else
         cli_error("%s: %s", path, pseq_strerror(code));
     return CLI_FAILED;
+}
+
+int cli_check_output(const char *path, int replace)
+{
+    struct stat st;
+    if (stat(path, &st) == 0) {
+        if (S_ISDIR(st.st_mode)) {
+            cli_error("%s: is a folder, not a file", path);
+            return CLI_FAILED;
+        }
+        if (!replace) {
+            cli_error("%s exists (not overwriting it)", path);
+            return CLI_FAILED;
+        }
+    }
+    /* The folder: what is left of the last '/' ("." without one, "/" for "/x"). */
+    char dir[4096];
+    const char *slash = strrchr(path, '/');
+    size_t n = slash ? (size_t)(slash - path) : 0;
+    if (n >= sizeof dir) {
+        cli_error("%s: path too long", path);
+        return CLI_FAILED;
+    }
+    if (slash) {
+        memcpy(dir, path, n ? n : 1);
+        dir[n ? n : 1] = 0;
+    } else {
+        strcpy(dir, ".");
+    }
+    int e = stat(dir, &st) != 0 ? errno : S_ISDIR(st.st_mode) ? 0 : ENOTDIR;
+    if (e) {
+        cli_error("%s: %s", path, strerror(e));
+        return CLI_FAILED;
+    }
+    if (access(dir, W_OK | X_OK) != 0) {
+        cli_error("%s: cannot write in %s: %s", path, dir, strerror(errno));
+        return CLI_FAILED;
+    }
+    return 0;
 }
 
 int cli_parse_int(const char *text, const char *what, long long min, long long max, long long *out)

@@ -30,6 +30,13 @@ int cli_usage_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 /* Report a libpseq failure on `path`, preferring the handle's message. Returns CLI_FAILED. */
 int cli_fail(const char *path, pseq_result_t code, const char *message);
 
+/* Before any work: can `path` be written as an output? Its folder must
+ * exist and be writable, `path` must not be a folder, and an existing file
+ * is refused unless `replace` (the command's --force, or a command whose
+ * outputs are always replaced). Returns 0, or CLI_FAILED after one
+ * cli_error line naming `path` and the reason. Nothing is created. */
+int cli_check_output(const char *path, int replace);
+
 /* Strict number parsing: the whole string must be a number in range.
  * Return 0 on success, -1 (after cli_error naming `what`) otherwise. */
 int cli_parse_int(const char *text, const char *what, long long min, long long max, long long *out);

@@ -200,6 +200,10 @@ int cmd_assemble(int argc, char **argv)
     }
     if (npaths == 0)
         return cli_usage_error("no IN given");
+    /* Every output before the work: a preview that cannot be written must
+     * neither cost the assembly nor leave OUT written behind a failure. */
+    if (cli_check_output(paths[1] ? paths[1] : paths[0], !paths[1] || o.overwrite) || (png && cli_check_output(png, 1)))
+        return CLI_FAILED;
     char *command = cli_command_line(argc, argv);
     o.command = command;
     o.progress = on_progress;

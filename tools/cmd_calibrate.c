@@ -127,6 +127,9 @@ int cmd_calibrate(int argc, char **argv)
         return cli_usage_error("no IN given");
     if (run == pseq_calibrate_darkflat && !o.dark_path && !o.flat_path)
         return cli_usage_error("dark-flat needs --dark, --flat or both");
+    /* Without OUT, IN is replaced once the new file is complete. */
+    if (cli_check_output(paths[1] ? paths[1] : paths[0], !paths[1] || o.overwrite))
+        return CLI_FAILED;
     pseq_calibrate_report_t rep;
     char message[PSEQ_CALIBRATE_MESSAGE_SIZE];
     o.command = "pseq calibrate";

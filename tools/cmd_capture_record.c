@@ -238,6 +238,8 @@ static pseq_result_t copy_calibration(pseq_writer_t *w, const char *path, int *f
 
 static int record(struct record_cli *c, int argc, char **argv)
 {
+    if (cli_check_output(c->out, c->force))
+        return CLI_FAILED;
     int fd = STDIN_FILENO;
     if (c->from && strcmp(c->from, "-") != 0) {
         fd = open(c->from, O_RDONLY | O_CLOEXEC);

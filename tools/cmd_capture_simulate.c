@@ -254,6 +254,8 @@ int cmd_capture_simulate(int argc, char **argv)
     int rc = parse(argc, argv, &c, &o);
     if (rc)
         return rc == 1 ? CLI_OK : rc;
+    if (c.out && cli_check_output(c.out, c.force))
+        return CLI_FAILED;
 
     char msg[512], scene_path[4096];
     pseq_rig_t rig;

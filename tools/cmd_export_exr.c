@@ -123,6 +123,9 @@ int cmd_export_exr(int argc, char **argv)
         return cli_usage_error("no output given (-o)");
     if ((o.width == 0) != (o.height == 0))
         return cli_usage_error("--size needs both width and height");
+    /* A pattern's files are checked one by one as they are named. */
+    if (cli_check_output(o.output, (o.exr.flags & PSEQ_EXR_OVERWRITE) || pseq_output_pattern_slots(o.output) == 1))
+        return CLI_FAILED;
 
     pseq_reader_t *r = NULL;
     if (open_input(path, 0, &r) != CLI_OK)

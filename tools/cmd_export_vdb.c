@@ -95,6 +95,8 @@ int cmd_export_vdb(int argc, char **argv)
         return cli_usage_error("no output given (-o)");
     if (o.lighting && (cropped || o.spacing_m > 0))
         return cli_usage_error("--frames, --z and --spacing are for the probe volume, not --lighting");
+    if (cli_check_output(o.output, (o.flags & PSEQ_VDB_OVERWRITE) != 0))
+        return CLI_FAILED;
 
     pseq_reader_t *r = NULL;
     if (open_input(path, 0, &r) != CLI_OK)

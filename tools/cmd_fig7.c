@@ -182,6 +182,8 @@ int cmd_fig7(int argc, char **argv)
     int rc = parse(argc, argv, &o);
     if (rc)
         return rc == 1 ? CLI_OK : rc;
+    if (cli_check_output(o.output, 1))
+        return CLI_FAILED;
     char msg[512], scene_path[PATH_MAX], dir[PATH_MAX] = "", sim_path[PATH_MAX], vol_path[PATH_MAX];
     if (o.scene)
         snprintf(scene_path, sizeof scene_path, "%s", o.scene);

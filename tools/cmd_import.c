@@ -183,6 +183,8 @@ static int run(struct import_cli *c, int argc, char **argv)
     pseq_image_sequence_t seq = { 0, NULL };
     pseq_writer_t *w = NULL;
     int status = CLI_FAILED;
+    if (cli_check_output(c->out, c->force))
+        return CLI_FAILED;
     pseq_import_options_t o;
     memset(&o, 0, sizeof o);
     o.size = sizeof o;

@@ -64,6 +64,8 @@ int cmd_recover(int argc, char **argv)
         return cli_usage_error("IN and OUT are both needed");
     if (strcmp(in, out) == 0)
         return cli_usage_error("OUT must differ from IN (IN is never modified)");
+    if (cli_check_output(out, force))
+        return CLI_FAILED;
     pseq_writer_options_t opt = PSEQ_WRITER_OPTIONS;
     if (force)
         opt.flags |= PSEQ_WRITE_OVERWRITE;

@@ -266,6 +266,11 @@ int cmd_render(int argc, char **argv)
         rc = CLI_USAGE;
         goto done;
     }
+    /* OUT[.NNNN].exr and .png go beside OUT; render replaces its images. */
+    if (cli_check_output(out, 1)) {
+        rc = CLI_FAILED;
+        goto done;
+    }
     pseq_camera_desc_t cam;
     {
         /* overrides */
