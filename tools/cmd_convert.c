@@ -140,7 +140,8 @@ int cmd_convert(int argc, char **argv)
         return cli_usage_error("--codec-error, --codec-step and --codec-block go with --volume-codec wavelet");
     if (o.adaptive_error > 0 && o.spacing_m > 0)
         return cli_usage_error("choose --spacing or --adaptive, not both");
-    if (cli_check_output(out, (o.flags & PSEQ_WRITE_OVERWRITE) != 0))
+    /* (OUT naming IN is pseq_convert's usage error, said as such.) */
+    if (strcmp(in, out) != 0 && cli_check_output(out, (o.flags & PSEQ_WRITE_OVERWRITE) != 0))
         return CLI_FAILED;
     char *command = cli_command_line(argc, argv);
     o.command = command;

@@ -113,7 +113,7 @@ expect silent-camera 1
 cp "$tmp/pipe.pseq" "$tmp/keep.pseq"
 "$RAWTOOL" gen --frames 3 | "$PSEQ" capture record "$tmp/pipe.pseq" > /dev/null 2> "$tmp/err"
 status=$?
-printf 'pseq capture record: pipe.pseq: pipe.pseq exists (not overwriting it)\n' > "$tmp/want-err"
+printf 'pseq capture record: pipe.pseq exists (not overwriting it)\n' > "$tmp/want-err"
 expect exists 1
 cmp -s "$tmp/pipe.pseq" "$tmp/keep.pseq" || { echo "exists: the existing file changed"; fail=1; }
 "$RAWTOOL" gen --frames 3 | "$PSEQ" capture record "$tmp/pipe.pseq" --force > /dev/null 2>&1 || fail=1

@@ -83,7 +83,7 @@ expect 1 "$tmp/none-rig.json" "$tmp/x.pseq" "$PSEQ" capture simulate --rig "$tmp
 # An existing output is not replaced (without --force) and stays as it was.
 cp "$tmp/c.pseq" "$tmp/keep.pseq"
 "$PSEQ" capture simulate $small "$tmp/c.pseq" 2> "$tmp/e" && fail "replaced an existing file"
-grep -q "^pseq capture simulate: $tmp/c.pseq: cannot create" "$tmp/e" || fail "exists: '$(cat "$tmp/e")'"
+grep -q "^pseq capture simulate: $tmp/c.pseq exists (not overwriting it)" "$tmp/e" || fail "exists: '$(cat "$tmp/e")'"
 cmp -s "$tmp/c.pseq" "$tmp/keep.pseq" || fail "the existing file changed"
 "$PSEQ" capture simulate $small --force "$tmp/c.pseq" || fail "--force"
 exit 0

@@ -50,7 +50,7 @@ expect 1 "$PSEQ" export vdb novol.pseq -o x.vdb; expect_stderr_line "pseq export
 expect 1 "$PSEQ" export vdb f.pseq -o x.vdb --frames 900:; grep_err "keep no slice"
 expect 2 "$PSEQ" export vdb f.pseq -o x.vdb --z 3:1; grep_err "is empty"
 expect 2 "$PSEQ" export vdb f.pseq -o x.vdb --lighting --spacing 0.1; grep_err "are for the probe volume"
-expect 1 "$PSEQ" export vdb f.pseq -o probe.vdb; grep_err "probe.vdb: exists"
+expect 1 "$PSEQ" export vdb f.pseq -o probe.vdb; grep_err "probe.vdb exists"
 expect 0 "$PSEQ" export vdb f.pseq -o probe.vdb -f
 expect 1 "$PSEQ" export vdb f.pseq -o /nonexistent-dir/x.vdb; grep_err "/nonexistent-dir/x.vdb"
 [ "$(wc -l < err)" -eq 1 ] || fail "unwritable output: more than one line"
