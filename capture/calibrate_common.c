@@ -166,6 +166,7 @@ pseq_result_t cal_write(cal_input_t *in, const char *out_path, const pseq_calibr
     pseq_writer_t *w = NULL;
     pseq_result_t rc = pseq_writer_open(&w, dest, NULL, &wo);
     size_t n = pseq_reader_count(in->r);
+    int input_damaged = 0; /* a record of IN failed its check: said against IN, not the output */
     for (size_t i = 0; i < n && !rc; i++) {
         pseq_record_info_t info;
         pseq_reader_info(in->r, i, &info);
@@ -175,6 +176,7 @@ pseq_result_t cal_write(cal_input_t *in, const char *out_path, const pseq_calibr
                 info.frame == updated[k].valid_from_frame)
                 replaced = (int)k;
         rc = replaced >= 0 ? pseq_write_calibration(w, &updated[replaced]) : pseq_writer_copy(w, in->r, i);
+        input_damaged = rc && replaced < 0 && !*pseq_writer_message(w);
     }
     if (!rc) {
         char when[64];
@@ -194,7 +196,9 @@ pseq_result_t cal_write(cal_input_t *in, const char *out_path, const pseq_calibr
     }
     if (!rc)
         rc = pseq_writer_finish(w);
-    if (rc)
+    if (rc && input_damaged)
+        say(message, rc, "%s: %s", in->path, pseq_reader_message(in->r));
+    else if (rc)
         say(message, rc, "%s: %s", dest, *pseq_writer_message(w) ? pseq_writer_message(w) : pseq_strerror(rc));
     pseq_writer_close(&w);
     return rc;

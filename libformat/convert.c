@@ -85,15 +85,15 @@ pseq_result_t conv_copy_record(conv_t *c, size_t i)
     /* Stored bytes go over as they are unless a codec, or a level, is asked for. */
     int verbatim = o->codec == PSEQ_CONVERT_KEEP_CODEC || (o->codec == info.codec && !(o->zstd_level && o->codec));
     if (verbatim) {
-        if ((rc = pseq_writer_copy(c->w, c->r, i)))
-            return conv_fail(c, rc, "%s: %s", c->out_path,
-                             *pseq_writer_message(c->w) ? pseq_writer_message(c->w) : pseq_reader_message(c->r));
+        if ((rc = pseq_writer_copy(c->w, c->r, i))) /* the input's damage, or the output's write */
+            return *pseq_writer_message(c->w) ? conv_fail(c, rc, "%s: %s", c->out_path, pseq_writer_message(c->w))
+                                              : conv_fail(c, rc, "%s: %s", c->in_path, pseq_reader_message(c->r));
         c->rep.copied++;
         return PSEQ_OK;
     }
     pseq_payload_t p;
     if ((rc = pseq_reader_load(c->r, i, &p)))
-        return conv_fail(c, rc, "%s", pseq_reader_message(c->r));
+        return conv_fail(c, rc, "%s: %s", c->in_path, pseq_reader_message(c->r));
     pseq_record_header_t h = { info.kind, info.flags, info.camera, info.frame, info.time_us, o->codec, o->zstd_level };
     pseq_span_t span = { p.data, p.size };
     rc = pseq_writer_append(c->w, &h, &span, 1);
@@ -116,7 +116,7 @@ static pseq_result_t conv_gap(conv_t *c, size_t i)
     pseq_gap_t g;
     pseq_result_t rc = pseq_reader_load(c->r, i, &p);
     if (rc)
-        return conv_fail(c, rc, "%s", pseq_reader_message(c->r));
+        return conv_fail(c, rc, "%s: %s", c->in_path, pseq_reader_message(c->r));
     rc = pseq_parse_gap(&p, &g);
     pseq_payload_release(c->r, &p);
     if (rc)

@@ -77,7 +77,7 @@ pseq_result_t conv_probe(conv_t *c, size_t i)
     pseq_probe_t p;
     pseq_result_t rc = pseq_reader_load(c->r, i, &payload);
     if (rc)
-        return conv_fail(c, rc, "%s", pseq_reader_message(c->r));
+        return conv_fail(c, rc, "%s: %s", c->in_path, pseq_reader_message(c->r));
     if ((rc = pseq_parse_probe(&payload, &p))) {
         pseq_payload_release(c->r, &payload);
         return conv_fail(c, rc, "%s: probe record %zu: %s", c->in_path, i, pseq_strerror(rc));

@@ -198,7 +198,7 @@ pseq_result_t conv_volume(conv_t *c, size_t i)
     pseq_volume_t *v = &coded.volume;
     pseq_result_t rc = pseq_reader_load(c->r, i, &payload);
     if (rc)
-        return conv_fail(c, rc, "%s", pseq_reader_message(c->r));
+        return conv_fail(c, rc, "%s: %s", c->in_path, pseq_reader_message(c->r));
     rc = input_coded ? pseq_parse_volume_coded(&payload, &coded) : pseq_parse_volume(&payload, v);
     if (rc) {
         pseq_payload_release(c->r, &payload);

@@ -107,7 +107,7 @@ static pseq_result_t write_pixels(struct run *run, pseq_probe_loader_t *loader, 
     pseq_probe_t p;
     pseq_result_t rc = pseq_probe_loader_get(loader, &run->list->items[i], &p);
     if (rc)
-        return fail(run, rc, "%s", pseq_reader_message(run->r));
+        return fail(run, rc, "%s: %s", pseq_reader_path(run->r), pseq_reader_message(run->r));
     const void *pixels;
     uint32_t type;
     if ((rc = prepare(run->o, &p, &run->targets[i], run->decoded, run->scratch, &pixels, &type)))

@@ -271,7 +271,7 @@ pseq_result_t pseq_export_vdb(pseq_reader_t *r, const pseq_export_vdb_options_t 
     pseq_volume_t v;
     pseq_result_t rc = pseq_reader_load(r, i, &p);
     if (rc)
-        return fail(message, rc, "%s", pseq_reader_message(r));
+        return fail(message, rc, "%s: %s", path, pseq_reader_message(r));
     if ((rc = pseq_parse_volume(&p, &v)))
         fail(message, rc, "%s: volume record %zu: %s", path, i, pseq_strerror(rc));
     else

@@ -78,7 +78,7 @@ static pseq_result_t select_volume(pseq_reader_t *r, const pseq_probe_selection_
     pseq_volume_t v;
     pseq_result_t rc = pseq_reader_load(r, i, &p);
     if (rc) {
-        snprintf(msg, 512, "%s", pseq_reader_message(r));
+        snprintf(msg, 512, "%s: %s", pseq_reader_path(r), pseq_reader_message(r));
         return rc;
     }
     if ((rc = pseq_parse_volume(&p, &v))) {
@@ -113,7 +113,7 @@ pseq_result_t pseq_probes_select(pseq_reader_t *r, const pseq_probe_selection_t 
             pseq_probe_item_t item = { .record = i };
             seen++;
             if ((rc = pseq_reader_load(r, i, &p))) {
-                snprintf(message, 512, "%s", pseq_reader_message(r));
+                snprintf(message, 512, "%s: %s", pseq_reader_path(r), pseq_reader_message(r));
                 break;
             }
             if ((rc = pseq_parse_probe(&p, &item.header))) {

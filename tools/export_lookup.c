@@ -6,6 +6,7 @@
 
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "pseq_env.h"
 
@@ -26,8 +27,11 @@ pseq_result_t export_lookup_open(export_lookup_t **out, pseq_reader_t *r, char m
     /* A compressed volume cannot be mapped; it is decoded for the lookup. */
     pseq_result_t rc = pseq_env_volume_open(&l->volume, path, 0, PSEQ_ENV_ALLOW_DECODE);
     if (rc) {
-        snprintf(message, 512, "%s: %s", path,
-                 *pseq_env_volume_message(l->volume) ? pseq_env_volume_message(l->volume) : pseq_strerror(rc));
+        const char *why = *pseq_env_volume_message(l->volume) ? pseq_env_volume_message(l->volume) : pseq_strerror(rc);
+        if (strstr(why, path)) /* its messages name the file already */
+            snprintf(message, 512, "%s", why);
+        else
+            snprintf(message, 512, "%s: %s", path, why);
         export_lookup_close(&l);
         return rc;
     }
