@@ -18,7 +18,9 @@ static const char usage[] =
     "Show what a container holds: records by kind with their sizes, cameras,\n"
     "frames, calibration, tracking, probes and volumes, the session metadata,\n"
     "provenance and the overall compression ratio. Reads the index only, plus\n"
-    "the small records it summarises.\n"
+    "the small records it summarises. A record among those that cannot be read\n"
+    "is reported as damaged (a line on stderr; \"damaged\" in the JSON) and the\n"
+    "exit status is 1; pseq verify checks every record.\n"
     "\n"
     "  --json    print one JSON object instead of text\n";
 
