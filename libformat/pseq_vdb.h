@@ -7,7 +7,8 @@
  * pseq_vdb_message(NULL), if it cannot be).
  *
  * A writer collects grids in memory (OpenVDB builds a tree), then writes
- * them at finish under "<path>.tmp-<pid>" and renames the file into place;
+ * them at finish under "<path>.tmp-<pid>" (every write and the close
+ * checked) and renames the file into place (pseq_output.h);
  * a writer closed unfinished leaves nothing behind. */
 #ifndef PSEQ_VDB_H
 #define PSEQ_VDB_H

@@ -10,8 +10,6 @@
 #include <fstream>
 #include <memory>
 #include <string>
-#include <sys/stat.h>
-#include <unistd.h>
 #include <vector>
 
 #include <openvdb/openvdb.h>
@@ -19,8 +17,8 @@
 #include "pseq_vdb.h"
 #include "vdb_module.h"
 
-struct pseq_vdb_writer {
-    std::string path, tmp_path;
+struct pseq_vdb_module_writer {
+    std::string path, file_path; // the destination (for messages), the file written
     uint32_t flags = 0;
     openvdb::GridPtrVec grids;
     std::vector<uint32_t> components;
@@ -31,14 +29,14 @@ struct pseq_vdb_writer {
 
 namespace {
 
-pseq_result_t fail(pseq_vdb_writer_t *w, pseq_result_t code, const std::string &what)
+pseq_result_t fail(pseq_vdb_module_writer_t *w, pseq_result_t code, const std::string &what)
 {
     std::snprintf(w->message, sizeof w->message, "%s: %s", w->path.c_str(), what.c_str());
     return code;
 }
 
 // Run `body`, turning exceptions into result codes with a message.
-template <typename F> pseq_result_t guarded(pseq_vdb_writer_t *w, F body)
+template <typename F> pseq_result_t guarded(pseq_vdb_module_writer_t *w, F body)
 {
     if (!w)
         return PSEQ_ERR_INVALID_ARGUMENT;
@@ -90,7 +88,7 @@ std::string write_checked(const std::string &path, const openvdb::GridPtrVec &gr
     return "";
 }
 
-openvdb::MetaMap *meta_of(pseq_vdb_writer_t *w, int grid)
+openvdb::MetaMap *meta_of(pseq_vdb_module_writer_t *w, int grid)
 {
     if (grid == -1)
         return &w->file_meta;
@@ -132,30 +130,27 @@ float scalar(const float *v, size_t n)
 
 
 
-pseq_result_t vdb_open(pseq_vdb_writer_t **out, const char *path, uint32_t flags)
+pseq_result_t vdb_open(pseq_vdb_module_writer_t **out, const char *path, const char *file_path, uint32_t flags)
 {
     if (!out)
         return PSEQ_ERR_INVALID_ARGUMENT;
     *out = nullptr;
-    pseq_vdb_writer_t *w = new (std::nothrow) pseq_vdb_writer_t;
+    pseq_vdb_module_writer_t *w = new (std::nothrow) pseq_vdb_module_writer_t;
     if (!w)
         return PSEQ_ERR_OUT_OF_MEMORY;
     *out = w;
     return guarded(w, [&]() -> pseq_result_t {
-        if (!path || !*path)
+        if (!path || !*path || !file_path || !*file_path)
             return fail(w, PSEQ_ERR_INVALID_ARGUMENT, "no output path");
         w->path = path;
-        w->tmp_path = w->path + ".tmp-" + std::to_string((long)getpid());
+        w->file_path = file_path;
         w->flags = flags;
-        struct stat st;
-        if (!(flags & PSEQ_VDB_OVERWRITE) && stat(path, &st) == 0)
-            return fail(w, PSEQ_ERR_EXISTS, "exists (not overwriting it)");
         openvdb::initialize();
         return PSEQ_OK;
     });
 }
 
-pseq_result_t vdb_add_grid(pseq_vdb_writer_t *w, const pseq_vdb_grid_desc_t *d, int *grid)
+pseq_result_t vdb_add_grid(pseq_vdb_module_writer_t *w, const pseq_vdb_grid_desc_t *d, int *grid)
 {
     return guarded(w, [&]() -> pseq_result_t {
         if (!d || !d->name || !grid || (d->components != 1 && d->components != 3) ||
@@ -184,7 +179,7 @@ pseq_result_t vdb_add_grid(pseq_vdb_writer_t *w, const pseq_vdb_grid_desc_t *d, 
     });
 }
 
-pseq_result_t vdb_set_block(pseq_vdb_writer_t *w, int grid, const int32_t origin[3], const uint32_t dims[3],
+pseq_result_t vdb_set_block(pseq_vdb_module_writer_t *w, int grid, const int32_t origin[3], const uint32_t dims[3],
                                  const float *values, const uint8_t *active)
 {
     return guarded(w, [&]() -> pseq_result_t {
@@ -199,7 +194,7 @@ pseq_result_t vdb_set_block(pseq_vdb_writer_t *w, int grid, const int32_t origin
     });
 }
 
-pseq_result_t vdb_set_voxels(pseq_vdb_writer_t *w, int grid, const int32_t *ijk, const float *values,
+pseq_result_t vdb_set_voxels(pseq_vdb_module_writer_t *w, int grid, const int32_t *ijk, const float *values,
                                   size_t count)
 {
     return guarded(w, [&]() -> pseq_result_t {
@@ -214,7 +209,7 @@ pseq_result_t vdb_set_voxels(pseq_vdb_writer_t *w, int grid, const int32_t *ijk,
     });
 }
 
-pseq_result_t vdb_meta_string(pseq_vdb_writer_t *w, int grid, const char *key, const char *value)
+pseq_result_t vdb_meta_string(pseq_vdb_module_writer_t *w, int grid, const char *key, const char *value)
 {
     return guarded(w, [&]() -> pseq_result_t {
         openvdb::MetaMap *m = meta_of(w, grid);
@@ -225,7 +220,7 @@ pseq_result_t vdb_meta_string(pseq_vdb_writer_t *w, int grid, const char *key, c
     });
 }
 
-pseq_result_t vdb_meta_double(pseq_vdb_writer_t *w, int grid, const char *key, double value)
+pseq_result_t vdb_meta_double(pseq_vdb_module_writer_t *w, int grid, const char *key, double value)
 {
     return guarded(w, [&]() -> pseq_result_t {
         openvdb::MetaMap *m = meta_of(w, grid);
@@ -236,7 +231,7 @@ pseq_result_t vdb_meta_double(pseq_vdb_writer_t *w, int grid, const char *key, d
     });
 }
 
-pseq_result_t vdb_meta_int(pseq_vdb_writer_t *w, int grid, const char *key, int64_t value)
+pseq_result_t vdb_meta_int(pseq_vdb_module_writer_t *w, int grid, const char *key, int64_t value)
 {
     return guarded(w, [&]() -> pseq_result_t {
         openvdb::MetaMap *m = meta_of(w, grid);
@@ -247,7 +242,7 @@ pseq_result_t vdb_meta_int(pseq_vdb_writer_t *w, int grid, const char *key, int6
     });
 }
 
-pseq_result_t vdb_meta_vec3d(pseq_vdb_writer_t *w, int grid, const char *key, const double value[3])
+pseq_result_t vdb_meta_vec3d(pseq_vdb_module_writer_t *w, int grid, const char *key, const double value[3])
 {
     return guarded(w, [&]() -> pseq_result_t {
         openvdb::MetaMap *m = meta_of(w, grid);
@@ -258,7 +253,7 @@ pseq_result_t vdb_meta_vec3d(pseq_vdb_writer_t *w, int grid, const char *key, co
     });
 }
 
-uint64_t vdb_active_voxels(const pseq_vdb_writer_t *w, int grid)
+uint64_t vdb_active_voxels(const pseq_vdb_module_writer_t *w, int grid)
 {
     try {
         if (!w || grid < 0 || (size_t)grid >= w->grids.size())
@@ -269,7 +264,7 @@ uint64_t vdb_active_voxels(const pseq_vdb_writer_t *w, int grid)
     }
 }
 
-pseq_result_t vdb_finish(pseq_vdb_writer_t *w)
+pseq_result_t vdb_finish(pseq_vdb_module_writer_t *w)
 {
     return guarded(w, [&]() -> pseq_result_t {
         if (w->finished)
@@ -277,32 +272,12 @@ pseq_result_t vdb_finish(pseq_vdb_writer_t *w)
         w->finished = true;
         if (w->grids.empty())
             return fail(w, PSEQ_ERR_INVALID_ARGUMENT, "no grids to write");
-        std::string why;
-        try {
-            why = write_checked(w->tmp_path, w->grids, w->file_meta);
-        } catch (...) {
-            unlink(w->tmp_path.c_str());
-            throw;
-        }
-        if (!why.empty()) {
-            unlink(w->tmp_path.c_str());
-            return fail(w, PSEQ_ERR_IO, why);
-        }
-        struct stat st;
-        if (!(w->flags & PSEQ_VDB_OVERWRITE) && stat(w->path.c_str(), &st) == 0) {
-            unlink(w->tmp_path.c_str());
-            return fail(w, PSEQ_ERR_EXISTS, "appeared while writing; not replacing it");
-        }
-        if (rename(w->tmp_path.c_str(), w->path.c_str()) != 0) {
-            std::string why = std::strerror(errno);
-            unlink(w->tmp_path.c_str());
-            return fail(w, PSEQ_ERR_IO, "rename from " + w->tmp_path + ": " + why);
-        }
-        return PSEQ_OK;
+        std::string why = write_checked(w->file_path, w->grids, w->file_meta);
+        return why.empty() ? PSEQ_OK : fail(w, PSEQ_ERR_IO, why);
     });
 }
 
-void vdb_close(pseq_vdb_writer_t **w)
+void vdb_close(pseq_vdb_module_writer_t **w)
 {
     if (!w || !*w)
         return;
@@ -313,7 +288,7 @@ void vdb_close(pseq_vdb_writer_t **w)
     *w = nullptr;
 }
 
-const char *vdb_message(const pseq_vdb_writer_t *w)
+const char *vdb_message(const pseq_vdb_module_writer_t *w)
 {
     return w ? w->message : "";
 }

@@ -80,4 +80,4 @@ tests_bench_bench_format_LDFLAGS = $(AM_LDFLAGS) -static
 
 # CLI tests of info, verify, recover.
 TESTS += tests/cli/format.sh tests/cli/info-damaged.sh tests/cli/outputs.sh
-EXTRA_DIST += tests/cli/lib.sh tests/cli/format.sh tests/cli/info-damaged.sh tests/cli/outputs.sh tests/cli/expected/info-every-kind.txt
+EXTRA_DIST += tests/cli/lib.sh tests/cli/format.sh tests/cli/info-damaged.sh tests/cli/outputs.sh tests/cli/inputs.sh tests/cli/expected/info-every-kind.txt

@@ -8,25 +8,7 @@
 # - a damaged record of an input is reported against the input's name
 #   (convert and calibrate named the output, export named no file at all).
 . "$top_srcdir/tests/cli/lib.sh"
-PSEQ_DATA_DIR="$top_srcdir/data"; export PSEQ_DATA_DIR
-PSEQ_QUIET=1; export PSEQ_QUIET
-T="$top_builddir/tests"
-"$T/export/make-fixture" vol.pseq --probes 6 --size 32x16 --volume || exit 99
-"$PSEQ" capture simulate -q --size 32 --frames 3 --supersample 1 --truth-size 32x16 --truth none sim.pseq || exit 99
-"$T/render/make-volume" light.pseq 8 32x16 half || exit 99
-"$T/capture-io/rawtool" gen --frames 3 > stream.raw || exit 99
-"$PSEQ" export exr vol.pseq -o probe.exr --frames 100 > /dev/null || exit 99
-cat > scene.json <<'EOF'
-{
-  "probeseq_render": 1,
-  "camera": { "type": "perspective", "fov": 50, "position": [0.7, 0.35, 0.0], "look_at": [0, 0, 0],
-              "up": [0, 1, 0], "width": 16, "height": 12 },
-  "light": { "file": "light.pseq", "mode": "reprojected" },
-  "materials": { "white": { "type": "diffuse", "color": [0.7, 0.7, 0.7] } },
-  "objects": [ { "type": "sphere", "center": [0, 0, 0], "radius": 0.1, "material": "white" } ],
-  "render": { "samples": 1, "max_depth": 1, "seed": 1, "threads": 1 }
-}
-EOF
+. "$top_srcdir/tests/cli/inputs.sh"
 # damaged inputs: 8 bytes inside a payload (verify says which record)
 damage() { cp "$1" "$2"; printf 'XXXXXXXX' | dd of="$2" bs=1 seek="$3" conv=notrunc 2> /dev/null; }
 damage vol.pseq dvol.pseq $(($(wc -c < vol.pseq) - 20000))

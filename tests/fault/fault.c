@@ -243,26 +243,27 @@ ssize_t writev(int fd, const struct iovec *iov, int count_)
     return total;
 }
 
-int fsync(int fd)
+/* fsync and fdatasync: the fault, or the real call. */
+static int sync_or_fail(int fd, const char *what, int (*real)(int))
 {
-    setup();
     if (cfg.on == ON_FSYNC && is_watched(fd)) {
-        note("fsync", fd);
+        note(what, fd);
         errno = cfg.error;
         return -1;
     }
-    return cfg.fsync(fd);
+    return real(fd);
+}
+
+int fsync(int fd)
+{
+    setup();
+    return sync_or_fail(fd, "fsync", cfg.fsync);
 }
 
 int fdatasync(int fd)
 {
     setup();
-    if (cfg.on == ON_FSYNC && is_watched(fd)) {
-        note("fdatasync", fd);
-        errno = cfg.error;
-        return -1;
-    }
-    return cfg.fdatasync(fd);
+    return sync_or_fail(fd, "fdatasync", cfg.fdatasync);
 }
 
 int close(int fd)

@@ -13,28 +13,7 @@ shim="$top_builddir/tests/fault/.libs/pseq-fault.so"
 # A preload cannot come before the sanitizers' runtime: nothing to test there.
 ldd "$PSEQ" | grep -q 'libasan\|libubsan' && { echo "sanitizer build: skipped"; exit 77; }
 LD_PRELOAD="$shim" "$PSEQ" --version > /dev/null 2>&1 || { echo "the shim does not load"; exit 99; }
-PSEQ_DATA_DIR="$top_srcdir/data"; export PSEQ_DATA_DIR
-PSEQ_QUIET=1; export PSEQ_QUIET
-T="$top_builddir/tests"
-
-# inputs: a volume with probes, a short simulated capture, a raw stream,
-# a render scene and a latlong probe image
-"$T/export/make-fixture" vol.pseq --probes 6 --size 32x16 --volume || exit 99
-"$PSEQ" capture simulate -q --size 32 --frames 3 --supersample 1 --truth-size 32x16 --truth none sim.pseq || exit 99
-"$T/render/make-volume" light.pseq 8 32x16 half || exit 99
-"$T/capture-io/rawtool" gen --frames 6 > stream.raw || exit 99
-"$PSEQ" export exr vol.pseq -o probe.exr --frames 100 > /dev/null 2>&1 || exit 99
-cat > scene.json <<'EOF'
-{
-  "probeseq_render": 1,
-  "camera": { "type": "perspective", "fov": 50, "position": [0.7, 0.35, 0.0], "look_at": [0, -0.05, 0],
-              "up": [0, 1, 0], "width": 24, "height": 16 },
-  "light": { "file": "light.pseq", "mode": "reprojected" },
-  "materials": { "white": { "type": "diffuse", "color": [0.7, 0.7, 0.7] } },
-  "objects": [ { "type": "sphere", "center": [0, 0, 0], "radius": 0.1, "material": "white" } ],
-  "render": { "samples": 2, "max_depth": 2, "seed": 1, "threads": 1 }
-}
-EOF
+. "$top_srcdir/tests/cli/inputs.sh"
 sed -e "s#\"hdri/studio.exr\"#\"$top_srcdir/data/hdri/studio.exr\"#" "$top_srcdir/data/sim-scene.json" > sim-scene.json
 mkdir before
 fired_write=0 fired_fsync=0 fired_close=0
