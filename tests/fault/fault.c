@@ -49,7 +49,6 @@ static struct {
     enum fault_on on;
     int error;
     const char *log;
-    int (*open)(const char *, int, ...);
     int (*openat)(int, const char *, int, ...);
     FILE *(*fopen)(const char *, const char *);
     ssize_t (*write)(int, const void *, size_t);
@@ -68,7 +67,6 @@ static void setup(void)
 {
     if (cfg.ready)
         return;
-    cfg.open = (int (*)(const char *, int, ...))dlsym(RTLD_NEXT, "open");
     cfg.openat = (int (*)(int, const char *, int, ...))dlsym(RTLD_NEXT, "openat");
     cfg.fopen = (FILE * (*)(const char *, const char *)) dlsym(RTLD_NEXT, "fopen");
     cfg.write = (ssize_t (*)(int, const void *, size_t))dlsym(RTLD_NEXT, "write");
@@ -113,7 +111,7 @@ static void note(const char *what, int fd)
 {
     if (!cfg.log)
         return;
-    int lfd = cfg.open(cfg.log, O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0666);
+    int lfd = cfg.openat(AT_FDCWD, cfg.log, O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0666);
     if (lfd < 0)
         return;
     char line[128];
@@ -146,36 +144,34 @@ static void count(int fd, ssize_t got)
         __atomic_fetch_add(&written, (long long)got, __ATOMIC_RELAXED);
 }
 
-int open(const char *path, int flags, ...)
+/* open's mode argument is there only when it creates a file. */
+static int takes_mode(int flags)
 {
-    setup();
-    mode_t mode = 0;
-    if (flags & (O_CREAT | __O_TMPFILE)) {
-        va_list ap;
-        va_start(ap, flags);
-        mode = va_arg(ap, mode_t);
-        va_end(ap);
-    }
-    int fd = cfg.open(path, flags, mode);
-    watch(fd, path, flags);
-    return fd;
+    return (flags & O_CREAT) || (flags & __O_TMPFILE) == __O_TMPFILE;
 }
-int open64(const char *path, int flags, ...) __attribute__((alias("open")));
 
 int openat(int dir, const char *path, int flags, ...)
 {
+    va_list ap;
+    va_start(ap, flags);
+    mode_t mode = takes_mode(flags) ? va_arg(ap, mode_t) : 0;
+    va_end(ap);
     setup();
-    mode_t mode = 0;
-    if (flags & (O_CREAT | __O_TMPFILE)) {
-        va_list ap;
-        va_start(ap, flags);
-        mode = va_arg(ap, mode_t);
-        va_end(ap);
-    }
     int fd = cfg.openat(dir, path, flags, mode);
     watch(fd, path, flags);
     return fd;
 }
+
+int open(const char *path, int flags, ...)
+{
+    va_list ap;
+    va_start(ap, flags);
+    mode_t mode = takes_mode(flags) ? va_arg(ap, mode_t) : 0;
+    va_end(ap);
+    return openat(AT_FDCWD, path, flags, mode);
+}
+int open64(const char *path, int flags, ...) __attribute__((alias("open")));
+
 int openat64(int dir, const char *path, int flags, ...) __attribute__((alias("openat")));
 
 /* The _FORTIFY_SOURCE entry points of open. */
