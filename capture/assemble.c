@@ -257,7 +257,8 @@ static pseq_result_t assemble_item(worker_t *w, size_t item, slot_t *slot, char 
             return rc;
         }
         if (probe.mapping != PSEQ_MAP_LATLONG && probe.mapping != PSEQ_MAP_OCTAHEDRAL &&
-            probe.mapping != PSEQ_MAP_ANGULAR && probe.mapping != PSEQ_MAP_MIRROR_BALL) {
+            probe.mapping != PSEQ_MAP_ANGULAR && probe.mapping != PSEQ_MAP_MIRROR_BALL &&
+            probe.mapping != PSEQ_MAP_SPHERE_VIEW) {
             pseq_payload_release(w->reader, &probe_payload);
             snprintf(msg, PSEQ_ASSEMBLE_MESSAGE_SIZE, "frame %lld: imported probe in unknown mapping %u",
                      (long long)f->frame, probe.mapping);

@@ -96,11 +96,43 @@ static pseq_result_t build_raw(asm_epoch_cache_t *c, asm_epoch_t *e, const asm_f
     return PSEQ_OK;
 }
 
-/* An imported probe: its own mapping, or for a mirror ball with a
- * calibration its sphere view and each channel's alignment. */
-static void build_import(asm_epoch_cache_t *c, asm_epoch_t *e, const asm_frame_t *f, const pseq_probe_t *probe)
+/* Whether a calibration's view is the mirror-ball mapping of the probe
+ * itself; any other view belongs to the camera's image, not to this probe
+ * (files written before sphere-view probes existed held resampled balls
+ * beside their camera's perspective or off-centre view). */
+static int is_inscribed_orthographic(const pseq_sphere_view_t *v, const pseq_probe_t *probe)
+{
+    return v->viewing == PSEQ_VIEW_ORTHOGRAPHIC && probe->width == probe->height &&
+           v->center_px[0] == probe->width / 2.0 && v->center_px[1] == probe->height / 2.0 &&
+           v->radius_px == probe->width / 2.0;
+}
+
+/* An imported probe: its own mapping, each channel's alignment from the
+ * calibration of the probe's size, and for a camera's view of the sphere
+ * (PSEQ_MAP_SPHERE_VIEW) that camera's sphere view, which says how the
+ * stored pixels map to directions (spec/format.md §6.7). */
+static pseq_result_t build_import(asm_epoch_cache_t *c, asm_epoch_t *e, const asm_frame_t *f,
+                                  const pseq_probe_t *probe, char *message)
 {
     const asm_inputs_t *in = c->inputs;
+    const asm_calibration_t *own = NULL; /* the probe's camera's, in force at its frame */
+    if (probe->mapping == PSEQ_MAP_SPHERE_VIEW) {
+        for (size_t j = 0; j < in->cal_count; j++)
+            if (in->cals[j].camera == probe->camera && in->cals[j].valid_from <= f->frame &&
+                (!own || in->cals[j].valid_from >= own->valid_from))
+                own = &in->cals[j];
+        if (!own || !(own->sphere.radius_px > 0)) {
+            snprintf(message, 512, "frame %lld: the probe is camera %u's view of the sphere, but that camera has no "
+                     "calibration with a sphere for it", (long long)f->frame, probe->camera);
+            return PSEQ_ERR_CORRUPT;
+        }
+        if (own->width != probe->width || own->height != probe->height) {
+            snprintf(message, 512, "frame %lld: the probe is camera %u's view of the sphere at %ux%u, but its "
+                     "calibration is for %ux%u images", (long long)f->frame, probe->camera, probe->width,
+                     probe->height, own->width, own->height);
+            return PSEQ_ERR_CORRUPT;
+        }
+    }
     for (int k = 0; k < 3; k++) {
         pseq_probe_source_t *s = &e->source[k];
         s->width = probe->width;
@@ -108,19 +140,23 @@ static void build_import(asm_epoch_cache_t *c, asm_epoch_t *e, const asm_frame_t
         s->alignment[0] = 1;
         s->is_reference = k == 1;
         s->mapping = probe->mapping;
-        const asm_calibration_t *ac = f->cal[k] >= 0 ? &in->cals[f->cal[k]] : NULL;
+        const asm_calibration_t *ac = own ? own : f->cal[k] >= 0 ? &in->cals[f->cal[k]] : NULL;
         if (!ac)
             for (size_t j = 0; j < in->cal_count; j++) /* an import's single calibration */
                 if (in->cals[j].valid_from <= f->frame)
                     ac = &in->cals[j];
-        if (ac && ac->width == probe->width && ac->height == probe->height) {
+        if (ac && ac->width == probe->width && ac->height == probe->height)
             memcpy(s->alignment, ac->alignment, sizeof s->alignment);
-            if (probe->mapping == PSEQ_MAP_MIRROR_BALL && ac->sphere.radius_px > 0) {
-                s->from_sphere = 1;
-                s->view = ac->sphere;
-            }
+        if (own) {
+            s->from_sphere = 1;
+            s->view = own->sphere;
+        } else if (probe->mapping == PSEQ_MAP_MIRROR_BALL && ac && ac->width == probe->width &&
+                   ac->height == probe->height && is_inscribed_orthographic(&ac->sphere, probe)) {
+            s->from_sphere = 1; /* the same mapping, with the calibration's rim exclusion */
+            s->view = ac->sphere;
         }
     }
+    return PSEQ_OK;
 }
 
 pseq_result_t asm_epoch_acquire(asm_epoch_cache_t *c, const asm_frame_t *f, const pseq_probe_t *probe,
@@ -173,7 +209,7 @@ pseq_result_t asm_epoch_acquire(asm_epoch_cache_t *c, const asm_frame_t *f, cons
     clock_gettime(CLOCK_MONOTONIC, &t0);
     pseq_result_t rc = PSEQ_OK;
     if (probe)
-        build_import(c, e, f, probe);
+        rc = build_import(c, e, f, probe, message);
     else
         rc = build_raw(c, e, f, message);
     /* Building takes a fraction of a second on all threads; the others wait

@@ -1,6 +1,6 @@
 /* importer.c — image sequences into probe records (importer.h). Image files
- * are read through image_io.h (OpenImageIO); mirror balls that are not
- * already orthographic and inscribed are resampled in mirror_ball_resample.c. */
+ * are read through image_io.h (OpenImageIO); mirror balls are stored as the
+ * camera saw them, never resampled (spec/format.md §6.7). */
 #include "importer.h"
 
 #include <float.h>
@@ -24,8 +24,7 @@
 struct geometry {
     uint32_t width, height;    /* of every source image */
     pseq_sphere_view_t view;   /* mirror ball: resolved */
-    int passthrough;           /* already an orthographic inscribed mirror ball */
-    uint32_t side;             /* mirror ball probes: side × side */
+    uint32_t probe_mapping;    /* what the probes are stored as */
 };
 
 static pseq_result_t check_shape(const pseq_import_options_t *o, const char *path, uint32_t w, uint32_t h,
@@ -34,6 +33,7 @@ static pseq_result_t check_shape(const pseq_import_options_t *o, const char *pat
     memset(g, 0, sizeof *g);
     g->width = w;
     g->height = h;
+    g->probe_mapping = o->mapping;
     if (o->mapping == PSEQ_MAP_LATLONG && w != 2 * h)
         return say(message, PSEQ_ERR_CORRUPT, "%s: wrong size for a latlong image: %ux%u (width must be twice the height)",
                    path, w, h);
@@ -55,15 +55,19 @@ static pseq_result_t check_shape(const pseq_import_options_t *o, const char *pat
                    "%s: the sphere (centre %g,%g, radius %g px) does not lie inside the %ux%u image", path,
                    v.center_px[0], v.center_px[1], v.radius_px, w, h);
     g->view = v;
-    g->passthrough = v.viewing == PSEQ_VIEW_ORTHOGRAPHIC && w == h && v.center_px[0] == w / 2.0 &&
-                     v.center_px[1] == h / 2.0 && v.radius_px == w / 2.0;
-    g->side = g->passthrough ? w : (uint32_t)lround(2 * v.radius_px);
+    /* An orthographic inscribed ball is the mirror-ball mapping itself; any
+     * other view is kept as the camera saw it and its calibration says how
+     * it maps (resampling would lose detail and, for σ, the true view). */
+    int inscribed = v.viewing == PSEQ_VIEW_ORTHOGRAPHIC && w == h && v.center_px[0] == w / 2.0 &&
+                    v.center_px[1] == h / 2.0 && v.radius_px == w / 2.0;
+    g->probe_mapping = inscribed ? PSEQ_MAP_MIRROR_BALL : PSEQ_MAP_SPHERE_VIEW;
     return PSEQ_OK;
 }
 
 /* Camera 0 and its calibration: the probes are radiance already (one
- * exposure, k = 1, no black level); the sphere view is
- * the one given, so assembly sees an imported rig like a captured one. */
+ * exposure, k = 1, no black level); the sphere view is the one given, in
+ * the images' own pixels, so assembly (and `pseq calibrate sphere`) sees an
+ * imported rig like a captured one. */
 static pseq_result_t write_rig(pseq_writer_t *w, const struct geometry *g, int64_t first_frame, uint32_t pixel_type)
 {
     pseq_camera_t cam;
@@ -137,17 +141,7 @@ static pseq_result_t import_one(pseq_writer_t *w, const pseq_import_options_t *o
                        (long long)file->frame, (double)t * 1e-6, why);
     }
     const float *px = img->pixels;
-    float *resampled = NULL;
     uint32_t pw = img->width, ph = img->height;
-    if (o->mapping == PSEQ_MAP_MIRROR_BALL && !g->passthrough) {
-        pseq_result_t rc = pseq_import_mirror_ball_resample(img->pixels, img->width, img->height, &g->view, g->side,
-                                                            &resampled);
-        if (rc)
-            return say(message, rc, "%s: frame %lld: resampling the mirror ball failed: %s", file->path,
-                       (long long)file->frame, pseq_strerror(rc));
-        px = resampled;
-        pw = ph = g->side;
-    }
     pseq_result_t rc = check_pixels(px, pw, ph, o->pixel_type, file->path, file->frame, message);
     size_t count = (size_t)pw * ph;
     void *encoded = NULL;
@@ -163,8 +157,9 @@ static pseq_result_t import_one(pseq_writer_t *w, const pseq_import_options_t *o
         memset(&p, 0, sizeof p);
         p.frame = file->frame;
         p.time_us = t;
-        p.camera = PSEQ_NO_CAMERA;
-        p.mapping = o->mapping;
+        /* A camera's view names the camera whose calibration resolves it. */
+        p.camera = g->probe_mapping == PSEQ_MAP_SPHERE_VIEW ? 0 : PSEQ_NO_CAMERA;
+        p.mapping = g->probe_mapping;
         p.width = pw;
         p.height = ph;
         p.channels = 3;
@@ -177,7 +172,6 @@ static pseq_result_t import_one(pseq_writer_t *w, const pseq_import_options_t *o
             say(message, rc, "%s", pseq_writer_message(w));
     }
     free(encoded);
-    free(resampled);
     return rc;
 }
 

@@ -3,12 +3,14 @@
  * OpenImageIO reads, each stored as a probe record in its source mapping
  * with the rig's pose at its time, interpolated from tracking (pose.h).
  *
- * Mirror-ball images become orthographic mirror-ball probes with the ball
- * inscribed (spec/conventions.md §4.4): an image that already is one is
- * stored as it is; one with the ball elsewhere, or seen in perspective, is
- * resampled area-correctly through the sphere view (pseq_image.h). The view
- * itself (centre, radius, viewing model, distance, physical radius) goes
- * into a camera and a calibration record, exactly as for a captured rig. */
+ * Mirror-ball images are stored as they are, never resampled: one that is
+ * an orthographic ball inscribed in a square image as a mirror-ball probe
+ * (spec/conventions.md §4.4), any other (ball elsewhere, not inscribed, or
+ * seen in perspective) as a sphere-view probe of camera 0 (spec/format.md
+ * §6.7). The view itself (centre, radius, viewing model, distance, physical
+ * radius) goes into camera 0's calibration record, exactly as for a
+ * captured rig, and says how a sphere-view probe's pixels map to
+ * directions and, for the single-viewpoint offset, how each was seen. */
 #ifndef PSEQ_IMPORTER_H
 #define PSEQ_IMPORTER_H
 
@@ -53,13 +55,6 @@ typedef void (*pseq_import_progress_fn)(void *user, size_t done, size_t total);
 pseq_result_t pseq_import_sequence(pseq_writer_t *w, const pseq_image_sequence_t *seq,
                                    const pseq_import_options_t *options, pseq_import_progress_fn progress,
                                    void *user, char message[PSEQ_IMPORT_MESSAGE_SIZE]);
-
-/* The mirror-ball resampler alone: a W×H float RGB image whose sphere is
- * seen as `view` becomes an orthographic, inscribed mirror ball of side×side
- * (malloc'd into *out). PSEQ_ERR_INVALID_ARGUMENT for a view outside the
- * image or side 0; PSEQ_ERR_OUT_OF_MEMORY. */
-pseq_result_t pseq_import_mirror_ball_resample(const float *rgb, uint32_t width, uint32_t height,
-                                               const pseq_sphere_view_t *view, uint32_t side, float **out);
 
 #ifdef __cplusplus
 }

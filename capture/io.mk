@@ -20,6 +20,5 @@ libpseq_capture_la_SOURCES += \
 	capture/image_sequence.h \
 	capture/image_sequence.c \
 	capture/importer.h \
-	capture/importer.c \
-	capture/mirror_ball_resample.c
+	capture/importer.c
 pseq_SOURCES += tools/cmd_import.c tools/metadata.h tools/metadata.c

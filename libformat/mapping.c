@@ -17,6 +17,7 @@ const char *pseq_mapping_name(uint32_t m)
     case PSEQ_MAP_OCTAHEDRAL: return "octahedral";
     case PSEQ_MAP_ANGULAR: return "angular";
     case PSEQ_MAP_MIRROR_BALL: return "mirror-ball";
+    case PSEQ_MAP_SPHERE_VIEW: return "sphere-view"; /* a probe's own, never a choice of output */
     }
     return NULL;
 }

@@ -160,7 +160,10 @@ enum {
     PSEQ_MAP_LATLONG = 1,     /* OpenEXR envmap latlong orientation */
     PSEQ_MAP_OCTAHEDRAL = 2,  /* equal-area octahedral (Clarberg 2008) */
     PSEQ_MAP_ANGULAR = 3,     /* Debevec's angular map */
-    PSEQ_MAP_MIRROR_BALL = 4  /* orthographic mirror ball */
+    PSEQ_MAP_MIRROR_BALL = 4, /* orthographic mirror ball, inscribed in the image */
+    PSEQ_MAP_SPHERE_VIEW = 5  /* probes only: the mirror sphere as the probe's camera imaged it; pixel ↔
+                                 direction by the sphere view of that camera's calibration in force at the
+                                 probe's frame (pseq_probe_sphere_view, spec/format.md §6.7) */
 };
 enum {
     PSEQ_PIXEL_HALF = 1,   /* IEEE binary16 per channel */
@@ -190,6 +193,13 @@ typedef struct pseq_probe {
 PSEQ_EXPORT size_t pseq_pixel_bytes(uint32_t pixel_type, uint32_t channels, uint64_t pixel_count);
 PSEQ_EXPORT pseq_result_t pseq_write_probe(pseq_writer_t *w, const pseq_probe_t *p);
 PSEQ_EXPORT pseq_result_t pseq_parse_probe(const pseq_payload_t *p, pseq_probe_t *probe);
+/* How a PSEQ_MAP_SPHERE_VIEW probe maps pixels to directions: the sphere view
+ * of its camera's calibration in force at its frame (spec/format.md §6.7).
+ * PSEQ_ERR_NOT_FOUND without such a calibration, PSEQ_ERR_CORRUPT when the
+ * calibration's size is not the probe's or it has no sphere,
+ * PSEQ_ERR_INVALID_ARGUMENT for a probe in another mapping. */
+PSEQ_EXPORT pseq_result_t pseq_probe_sphere_view(pseq_reader_t *r, const pseq_probe_t *probe,
+                                                 pseq_sphere_view_t *view);
 
 /* ---- probe volume: I(φ, θ, z), laid out for mapped lookups. ---- */
 typedef struct pseq_volume_entry {

@@ -110,3 +110,26 @@ pseq_result_t pseq_find_calibration(const pseq_reader_t *r, uint32_t camera, int
 {
     return pseq_reader_find_before(r, PSEQ_KIND_CALIBRATION, camera, frame, index);
 }
+
+pseq_result_t pseq_probe_sphere_view(pseq_reader_t *r, const pseq_probe_t *probe, pseq_sphere_view_t *view)
+{
+    if (!r || !probe || !view || probe->mapping != PSEQ_MAP_SPHERE_VIEW)
+        return PSEQ_ERR_INVALID_ARGUMENT;
+    size_t i;
+    pseq_result_t rc = pseq_find_calibration(r, probe->camera, probe->frame, &i);
+    if (rc)
+        return rc;
+    pseq_payload_t p;
+    pseq_calibration_t c;
+    if ((rc = pseq_reader_load(r, i, &p)))
+        return rc;
+    if (!(rc = pseq_parse_calibration(&p, &c))) {
+        /* The view is in the camera's pixels: a probe of another size is not that camera's image. */
+        if (c.width != probe->width || c.height != probe->height || !(c.sphere.radius_px > 0))
+            rc = PSEQ_ERR_CORRUPT;
+        else
+            *view = c.sphere;
+    }
+    pseq_payload_release(r, &p);
+    return rc;
+}

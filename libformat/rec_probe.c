@@ -23,6 +23,13 @@ static int valid_mapping(uint32_t m)
     return m >= PSEQ_MAP_LATLONG && m <= PSEQ_MAP_MIRROR_BALL;
 }
 
+/* A probe may also be a camera's own view of the sphere, which its camera's
+ * calibration resolves (spec/format.md §6.7); a volume may not. */
+static int valid_probe_mapping(uint32_t m, uint32_t camera)
+{
+    return valid_mapping(m) || (m == PSEQ_MAP_SPHERE_VIEW && camera != PSEQ_NO_CAMERA);
+}
+
 static int valid_pixels(uint32_t type, uint32_t channels)
 {
     if (channels == 0 || channels > 4)
@@ -32,8 +39,8 @@ static int valid_pixels(uint32_t type, uint32_t channels)
 
 pseq_result_t pseq_write_probe(pseq_writer_t *w, const pseq_probe_t *pr)
 {
-    if (!w || !pr || !pr->pixels || pr->width == 0 || pr->height == 0 || !valid_mapping(pr->mapping) ||
-        !valid_pixels(pr->pixel_type, pr->channels))
+    if (!w || !pr || !pr->pixels || pr->width == 0 || pr->height == 0 ||
+        !valid_probe_mapping(pr->mapping, pr->camera) || !valid_pixels(pr->pixel_type, pr->channels))
         return PSEQ_ERR_INVALID_ARGUMENT;
     layout_part_t part = { pr->pixels, pseq_pixel_bytes(pr->pixel_type, pr->channels, (uint64_t)pr->width * pr->height), 0 };
     layout_place(PROBE_FIXED, &part, 1, 1);
@@ -88,7 +95,7 @@ pseq_result_t pseq_parse_probe(const pseq_payload_t *p, pseq_probe_t *pr)
         pr->orientation[k] = rdf64(d + 72 + 8 * k);
     pr->axis_z = rdf64(d + 104);
     uint64_t off = rd64(d + 112), len = rd64(d + 120);
-    if (pr->width == 0 || pr->height == 0 || !valid_mapping(pr->mapping) ||
+    if (pr->width == 0 || pr->height == 0 || !valid_probe_mapping(pr->mapping, pr->camera) ||
         !valid_pixels(pr->pixel_type, pr->channels))
         return PSEQ_ERR_CORRUPT;
     uint64_t want = (uint64_t)pr->width * pr->height;

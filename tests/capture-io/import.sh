@@ -55,7 +55,7 @@ imp "$tmp/ball_%04d.exr" --mapping mirror-ball --view perspective --distance 0.5
 expect mirror-ball 0 ""
 "$PSEQ" info "$tmp/out.pseq" > "$tmp/info"
 grep -q 'sphere (24.00, 24.00) r 22.00 px, 0.0400 m, perspective' "$tmp/info" || { echo "mirror-ball: calibration"; cat "$tmp/info"; fail=1; }
-grep -q 'probes: 1 mirror-ball 44x44 half' "$tmp/info" || { echo "mirror-ball: probe"; fail=1; }
+grep -q 'probes: 1 sphere-view 48x48 half' "$tmp/info" || { echo "mirror-ball: probe"; fail=1; }
 rm -f "$tmp/out.pseq"
 
 # 4. Bad images.

@@ -30,28 +30,3 @@ float *fixture_image(uint32_t mapping, const pseq_sphere_view_t *view, uint32_t 
         }
     return px;
 }
-
-double fixture_mirror_ball_error(const float *probe, uint32_t side, const pseq_sphere_view_t *view, double rho_max,
-                                 unsigned *count)
-{
-    double worst = 0;
-    *count = 0;
-    for (uint32_t y = 0; y < side; y++)
-        for (uint32_t x = 0; x < side; x++) {
-            double u = (x + 0.5) / side, v = (y + 0.5) / side, a = 2 * u - 1, b = 1 - 2 * v;
-            double d[3], px, py;
-            if (hypot(a, b) > rho_max || !pseq_mapping_direction(PSEQ_MAP_MIRROR_BALL, u, v, d) ||
-                !pseq_sphere_view_position(view, d, &px, &py))
-                continue;
-            if (hypot(px - view->center_px[0], py - view->center_px[1]) > rho_max * view->radius_px)
-                continue;
-            for (int c = 0; c < 3; c++) {
-                double want = fixture_radiance(d, c), got = probe[((size_t)y * side + x) * 3 + c];
-                double e = fabs(got - want) / want;
-                if (e > worst)
-                    worst = e;
-            }
-            ++*count;
-        }
-    return worst;
-}

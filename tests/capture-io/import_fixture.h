@@ -16,10 +16,4 @@ double fixture_radiance(const double d[3], int c);
  * `view`; 0 outside the domain. Caller frees. */
 float *fixture_image(uint32_t mapping, const pseq_sphere_view_t *view, uint32_t w, uint32_t h);
 
-/* Largest relative error of a mirror-ball probe (side×side RGB floats)
- * against the environment, over texels whose direction `view` sees at
- * ρ ≤ rho_max (and, for the probe, ρ ≤ rho_max); *count gets how many. */
-double fixture_mirror_ball_error(const float *probe, uint32_t side, const pseq_sphere_view_t *view, double rho_max,
-                                 unsigned *count);
-
 #endif

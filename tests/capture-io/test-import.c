@@ -236,8 +236,9 @@ static void test_mirror_ball_inscribed(void **state)
     pseq_track_free(&t);
 }
 
-/* A view that is not the inscribed orthographic one: resampled, then checked. */
-static void resampled_case(const char *name, const pseq_sphere_view_t *view, uint32_t w, uint32_t h, double tolerance)
+/* A view that is not the inscribed orthographic one: stored as it is, a
+ * sphere-view probe of camera 0 that the calibration resolves. */
+static void camera_view_case(const char *name, const pseq_sphere_view_t *view, uint32_t w, uint32_t h)
 {
     pseq_track_t t = tracking();
     float *src = fixture_image(0, view, w, h);
@@ -246,15 +247,24 @@ static void resampled_case(const char *name, const pseq_sphere_view_t *view, uin
     check_calibration(r, view, w, h);
     for (int k = 0; k < 5; k += 4) {
         uint32_t pw, ph;
-        float *px = probe_pixels(r, k, PSEQ_MAP_MIRROR_BALL, PSEQ_PIXEL_FLOAT, &pw, &ph);
-        assert_int_equal(pw, (uint32_t)lround(2 * view->radius_px));
-        assert_int_equal(ph, pw);
-        unsigned count;
-        double e = fixture_mirror_ball_error(px, pw, view, 0.9, &count);
-        printf("%s: %u texels compared, largest relative error %.4f\n", name, count, e);
-        assert_true(count > pw * pw / 4);
-        assert_true(e < tolerance);
+        float *px = probe_pixels(r, k, PSEQ_MAP_SPHERE_VIEW, PSEQ_PIXEL_FLOAT, &pw, &ph);
+        assert_int_equal(pw, w);
+        assert_int_equal(ph, h);
+        expect_same(px, src, (size_t)w * h * 3, 0); /* lossless */
         free(px);
+        size_t i;
+        pseq_payload_t p;
+        pseq_probe_t pr;
+        pseq_sphere_view_t got;
+        assert_int_equal(pseq_reader_find(r, PSEQ_KIND_PROBE, 0, 3 + k, 0, &i), PSEQ_OK);
+        assert_int_equal(pseq_reader_load(r, i, &p), PSEQ_OK);
+        assert_int_equal(pseq_parse_probe(&p, &pr), PSEQ_OK);
+        assert_int_equal(pseq_probe_sphere_view(r, &pr, &got), PSEQ_OK);
+        assert_true(got.center_px[0] == view->center_px[0] && got.center_px[1] == view->center_px[1] &&
+                    got.radius_px == view->radius_px && got.radius_m == view->radius_m &&
+                    got.viewing == view->viewing && got.distance_m == view->distance_m &&
+                    got.rim_exclude == view->rim_exclude);
+        pseq_payload_release(r, &p);
     }
     pseq_reader_close(&r);
     free(src);
@@ -265,14 +275,14 @@ static void test_mirror_ball_off_centre(void **state)
 {
     (void)state;
     pseq_sphere_view_t v = { { 45, 28 }, 25, 0.05, PSEQ_VIEW_ORTHOGRAPHIC, 0, 0.04 };
-    resampled_case("offset", &v, 80, 60, 0.01);
+    camera_view_case("offset", &v, 80, 60);
 }
 
 static void test_mirror_ball_perspective(void **state)
 {
     (void)state;
     pseq_sphere_view_t v = { { 32, 32 }, 30, 0.05, PSEQ_VIEW_PERSPECTIVE, 0.4, 0.04 };
-    resampled_case("perspective", &v, 64, 64, 0.01);
+    camera_view_case("perspective", &v, 64, 64);
 }
 
 int main(void)
