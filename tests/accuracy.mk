@@ -1,0 +1,16 @@
+# tests/accuracy.mk: accuracy against independent truth (issue 11). The
+# fixture generator (tests/accuracy/mirror_truth.c) ray-traces mirror-ball
+# rigs from first principles, without libpseq's geometry; the tests grade
+# import, assembly, reprojection, calibration and the simulator's optics
+# against it.
+ACCURACY_FIXTURE = tests/accuracy/mirror_truth.c tests/accuracy/mirror_truth.h
+
+check_PROGRAMS += tests/accuracy/mirror-fixture
+tests_accuracy_mirror_fixture_SOURCES = tests/accuracy/mirror-fixture.c $(ACCURACY_FIXTURE)
+tests_accuracy_mirror_fixture_CFLAGS = $(TESTCFLAGS) -I$(srcdir)/capture
+tests_accuracy_mirror_fixture_LDADD = $(CAPTURE_TEST_LIBS)
+tests_accuracy_mirror_fixture_LDFLAGS = $(TESTLDFLAGS)
+nodist_EXTRA_tests_accuracy_mirror_fixture_SOURCES = tools/link-as-cxx.cc
+
+TESTS += tests/accuracy/import-assemble.sh
+EXTRA_DIST += tests/accuracy/import-assemble.sh
