@@ -14,6 +14,11 @@ static pseq_result_t rewrite(conv_t *c, size_t i, const pseq_probe_t *p)
     const pseq_convert_options_t *o = c->o;
     pseq_probe_t q = *p;
     conv_geometry(o, p->mapping, p->width, p->height, &q.mapping, &q.width, &q.height);
+    if (q.mapping == PSEQ_MAP_SPHERE_VIEW && (q.width != p->width || q.height != p->height))
+        return conv_fail(c, PSEQ_ERR_UNSUPPORTED,
+                         "%s: probe of frame %lld is camera %u's own view of the mirror sphere: it is kept as it is, "
+                         "or converted into another mapping (--mapping), not resized", c->in_path,
+                         (long long)p->frame, p->camera);
     /* Ground truth keeps its pixels: it is there to be compared against. */
     if (o->probe_pixel && !(p->flags & PSEQ_PROBE_GROUND_TRUTH))
         q.pixel_type = o->probe_pixel;
@@ -38,7 +43,14 @@ static pseq_result_t rewrite(conv_t *c, size_t i, const pseq_probe_t *p)
         goto done;
     }
     if (remap) {
-        if ((rc = probe_remap(p, values, &q, 0, remapped.data))) {
+        pseq_sphere_view_t view;
+        if (p->mapping == PSEQ_MAP_SPHERE_VIEW && (rc = pseq_probe_sphere_view(c->r, p, &view))) {
+            conv_fail(c, rc, "%s: probe of frame %lld: no calibration of camera %u says how it maps (its view of "
+                      "the sphere)", c->in_path, (long long)p->frame, p->camera);
+            goto done;
+        }
+        if ((rc = probe_remap(p, values, p->mapping == PSEQ_MAP_SPHERE_VIEW ? &view : NULL, &q, 0,
+                              remapped.data))) {
             conv_fail(c, rc, "%s: probe of frame %lld: resampling: %s", c->in_path, (long long)p->frame,
                       pseq_strerror(rc));
             goto done;

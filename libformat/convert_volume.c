@@ -49,7 +49,7 @@ static pseq_result_t produce(struct job *job, uint32_t k, const float **values)
                              .channels = job->in->channels };
         pseq_probe_t dst = { .mapping = job->out.mapping, .width = job->out.width, .height = job->out.height,
                              .channels = job->out.channels };
-        rc = probe_remap(&src, job->sum, &dst, 0, job->remapped);
+        rc = probe_remap(&src, job->sum, NULL, &dst, 0, job->remapped);
     }
     *values = job->remap ? job->remapped : job->sum;
     /* Mapped source pages are let go now and then; pointers stay valid. */

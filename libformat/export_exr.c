@@ -58,8 +58,9 @@ static void part_name(const pseq_probe_t *p, size_t index, int repeat, char *out
 
 /* Pixels of one probe ready for the EXR writer: either the probe's own
  * half/float plane, or floats in `scratch` (decoded and/or resampled). */
-static pseq_result_t prepare(const pseq_export_exr_options_t *o, const pseq_probe_t *p, const struct target *t,
-                             float *decoded, float *scratch, const void **pixels, uint32_t *type)
+static pseq_result_t prepare(pseq_reader_t *r, const pseq_export_exr_options_t *o, const pseq_probe_t *p,
+                             const struct target *t, float *decoded, float *scratch, const void **pixels,
+                             uint32_t *type)
 {
     if (!t->remap && (p->pixel_type == PSEQ_PIXEL_HALF || p->pixel_type == PSEQ_PIXEL_FLOAT)) {
         *pixels = p->pixels;
@@ -74,7 +75,11 @@ static pseq_result_t prepare(const pseq_export_exr_options_t *o, const pseq_prob
         *pixels = decoded;
         return PSEQ_OK;
     }
-    rc = probe_remap(p, decoded, &t->header, o->sample_border, scratch);
+    pseq_sphere_view_t view;
+    if (p->mapping == PSEQ_MAP_SPHERE_VIEW && (rc = pseq_probe_sphere_view(r, p, &view)))
+        return rc;
+    rc = probe_remap(p, decoded, p->mapping == PSEQ_MAP_SPHERE_VIEW ? &view : NULL, &t->header, o->sample_border,
+                     scratch);
     *pixels = scratch;
     return rc;
 }
@@ -110,9 +115,11 @@ static pseq_result_t write_pixels(struct run *run, pseq_probe_loader_t *loader, 
         return fail(run, rc, "%s", pseq_reader_message(run->r));
     const void *pixels;
     uint32_t type;
-    if ((rc = prepare(run->o, &p, &run->targets[i], run->decoded, run->scratch, &pixels, &type)))
+    if ((rc = prepare(run->r, run->o, &p, &run->targets[i], run->decoded, run->scratch, &pixels, &type)))
         return fail(run, rc, "%s: probe of frame %lld: %s", pseq_reader_path(run->r), (long long)p.frame,
-                    pseq_strerror(rc));
+                    p.mapping == PSEQ_MAP_SPHERE_VIEW && rc != PSEQ_ERR_OUT_OF_MEMORY
+                        ? "no calibration of its camera says how it maps (its view of the sphere)"
+                        : pseq_strerror(rc));
     if ((rc = pseq_exr_write_part(w, part, pixels, type)))
         return fail(run, rc, "%s", pseq_exr_message(w));
     if (run->o->progress)
@@ -239,6 +246,13 @@ pseq_result_t pseq_export_exr(pseq_reader_t *r, const pseq_probe_list_t *list, c
     for (size_t i = 0; i < n && !rc; i++) {
         const pseq_probe_t *p = &list->items[i].header;
         target_of(o, p, &run.targets[i]);
+        if (run.targets[i].remap && run.targets[i].header.mapping == PSEQ_MAP_SPHERE_VIEW) {
+            rc = fail(&run, PSEQ_ERR_UNSUPPORTED,
+                      "%s: probe of frame %lld is camera %u's own view of the mirror sphere: it is exported as it "
+                      "is, or into another mapping (--mapping), not resized", pseq_reader_path(r),
+                      (long long)p->frame, p->camera);
+            break;
+        }
         size_t in = (size_t)p->width * p->height * p->channels;
         size_t out = (size_t)run.targets[i].header.width * run.targets[i].header.height * p->channels;
         largest_in = in > largest_in ? in : largest_in;

@@ -24,13 +24,14 @@ static void *resample_rows(void *arg)
 
 #define MAX_THREADS 16
 
-pseq_result_t probe_remap(const pseq_probe_t *src, const float *src_pixels, const pseq_probe_t *dst,
-                          int sample_border, float *out)
+pseq_result_t probe_remap(const pseq_probe_t *src, const float *src_pixels, const pseq_sphere_view_t *view,
+                          const pseq_probe_t *dst, int sample_border, float *out)
 {
-    if (!src || !src_pixels || !dst || !out || dst->width == 0 || dst->height == 0)
+    if (!src || !src_pixels || !dst || !out || dst->width == 0 || dst->height == 0 ||
+        (src->mapping == PSEQ_MAP_SPHERE_VIEW) != (view != NULL) || dst->mapping == PSEQ_MAP_SPHERE_VIEW)
         return PSEQ_ERR_INVALID_ARGUMENT;
-    pseq_image_t s = { .mapping = src->mapping, .width = src->width, .height = src->height,
-                       .channels = src->channels, .pixels = src_pixels };
+    pseq_image_t s = { .mapping = view ? 0 : src->mapping, .view = view, .width = src->width,
+                       .height = src->height, .channels = src->channels, .pixels = src_pixels };
     pseq_image_t d = { .mapping = dst->mapping, .width = dst->width, .height = dst->height,
                        .channels = src->channels,
                        .flags = sample_border && dst->mapping == PSEQ_MAP_LATLONG ? PSEQ_IMAGE_SAMPLE_BORDER : 0 };

@@ -7,11 +7,13 @@
 #include "pseq_records.h"
 
 /* Resample `src` (whose pixels, as floats [height][width][channels], are
- * `src_pixels`) into the mapping and size of `dst` (channels are src's);
+ * `src_pixels`) into the mapping and size of `dst` (channels are src's); a
+ * sphere-view source maps through `view` (pseq_probe_sphere_view; NULL for
+ * the other mappings), and no destination is a sphere view;
  * with sample_border a latlong destination gets OpenEXR's LatLongMap pixel
  * centres. `out` holds dst width·height·channels floats (caller allocates).
  * Rows are shared among threads. */
-pseq_result_t probe_remap(const pseq_probe_t *src, const float *src_pixels, const pseq_probe_t *dst,
-                          int sample_border, float *out);
+pseq_result_t probe_remap(const pseq_probe_t *src, const float *src_pixels, const pseq_sphere_view_t *view,
+                          const pseq_probe_t *dst, int sample_border, float *out);
 
 #endif /* PSEQ_PROBE_REMAP_H */
