@@ -55,12 +55,10 @@ static pseq_result_t check_shape(const pseq_import_options_t *o, const char *pat
                    "%s: the sphere (centre %g,%g, radius %g px) does not lie inside the %ux%u image", path,
                    v.center_px[0], v.center_px[1], v.radius_px, w, h);
     g->view = v;
-    /* An orthographic inscribed ball is the mirror-ball mapping itself; any
-     * other view is kept as the camera saw it and its calibration says how
-     * it maps (resampling would lose detail and, for σ, the true view). */
-    int inscribed = v.viewing == PSEQ_VIEW_ORTHOGRAPHIC && w == h && v.center_px[0] == w / 2.0 &&
-                    v.center_px[1] == h / 2.0 && v.radius_px == w / 2.0;
-    g->probe_mapping = inscribed ? PSEQ_MAP_MIRROR_BALL : PSEQ_MAP_SPHERE_VIEW;
+    /* Kept as the camera saw it, even when it is the mirror-ball mapping
+     * already: the calibration then says how it maps, and stays the one
+     * place to correct a guessed centre or radius (`pseq calibrate sphere`). */
+    g->probe_mapping = PSEQ_MAP_SPHERE_VIEW;
     return PSEQ_OK;
 }
 

@@ -3,14 +3,14 @@
  * OpenImageIO reads, each stored as a probe record in its source mapping
  * with the rig's pose at its time, interpolated from tracking (pose.h).
  *
- * Mirror-ball images are stored as they are, never resampled: one that is
- * an orthographic ball inscribed in a square image as a mirror-ball probe
- * (spec/conventions.md §4.4), any other (ball elsewhere, not inscribed, or
- * seen in perspective) as a sphere-view probe of camera 0 (spec/format.md
- * §6.7). The view itself (centre, radius, viewing model, distance, physical
- * radius) goes into camera 0's calibration record, exactly as for a
- * captured rig, and says how a sphere-view probe's pixels map to
- * directions and, for the single-viewpoint offset, how each was seen. */
+ * Mirror-ball images are stored as they are, never resampled, as
+ * sphere-view probes of camera 0 (spec/format.md §6.7), whatever the view
+ * (inscribed or not, centred or not, orthographic or perspective). The view
+ * itself (centre, radius, viewing model, distance, physical radius) goes
+ * into camera 0's calibration record, exactly as for a captured rig, and
+ * says how the probes' pixels map to directions and, for the
+ * single-viewpoint offset, how each was seen; `pseq calibrate sphere`
+ * corrects it there. */
 #ifndef PSEQ_IMPORTER_H
 #define PSEQ_IMPORTER_H
 

@@ -226,7 +226,7 @@ static void test_mirror_ball_inscribed(void **state)
     check_calibration(r, &resolved, 48, 48);
     for (int k = 0; k < 5; k++) {
         uint32_t w, h;
-        float *px = probe_pixels(r, k, PSEQ_MAP_MIRROR_BALL, PSEQ_PIXEL_FLOAT, &w, &h);
+        float *px = probe_pixels(r, k, PSEQ_MAP_SPHERE_VIEW, PSEQ_PIXEL_FLOAT, &w, &h);
         assert_int_equal(w, 48);
         expect_same(px, src, 48 * 48 * 3, 0); /* stored as it is */
         free(px);
