@@ -35,6 +35,7 @@ typedef struct pseq_calibrate_options {
     uint32_t camera;                 /* sphere: one camera, or PSEQ_ANY_CAMERA for all */
     int threads;                     /* 0: every core */
     int dry_run;                     /* estimate and report, write nothing */
+    int search;                      /* sphere: ignore the calibration's centre and radius, scan for them */
     int overwrite;                   /* an existing OUT may be replaced */
     int sync_never;
     const char *dark_path;           /* dark-flat: captures with no light (with exposure stacks) */

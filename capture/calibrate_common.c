@@ -8,6 +8,9 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "pseq_mapping.h"
+#include "pseq_pixel.h"
+
 static pseq_result_t say(char *message, pseq_result_t code, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 static pseq_result_t say(char *message, pseq_result_t code, const char *fmt, ...)
 {
@@ -39,16 +42,32 @@ static int by_i64(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-/* Frames that every camera has a raw frame of, in the options' range. */
+/* The record camera k recorded at `frame`: a raw frame, or else an image of
+ * the sphere as that camera took it (an imported photograph: a sphere-view
+ * probe). PSEQ_ERR_NOT_FOUND if neither. */
+static pseq_result_t camera_image(const cal_input_t *in, uint32_t camera, int64_t frame, size_t *index)
+{
+    if (pseq_reader_find(in->r, PSEQ_KIND_RAW_FRAME, camera, frame, 0, index) == PSEQ_OK)
+        return PSEQ_OK;
+    return pseq_reader_find(in->r, PSEQ_KIND_PROBE, camera, frame, 0, index);
+}
+
+/* Frames that every camera has an image of, in the options' range: raw
+ * frames, or where the file has none, probes of the camera (only a
+ * sphere-view probe carries a camera id together with its camera's pixels). */
 static pseq_result_t choose_frames(cal_input_t *in, const pseq_calibrate_options_t *o, char *msg)
 {
-    size_t n = pseq_reader_count_matching(in->r, PSEQ_KIND_RAW_FRAME, in->cams[0].id, PSEQ_ANY_FRAME);
+    uint16_t kind = PSEQ_KIND_RAW_FRAME;
+    size_t n = pseq_reader_count_matching(in->r, kind, in->cams[0].id, PSEQ_ANY_FRAME);
+    if (n == 0) {
+        kind = PSEQ_KIND_PROBE;
+        n = pseq_reader_count_matching(in->r, kind, in->cams[0].id, PSEQ_ANY_FRAME);
+    }
     in->frames = malloc((n ? n : 1) * sizeof *in->frames);
     if (!in->frames)
         return PSEQ_ERR_OUT_OF_MEMORY;
     size_t m = 0;
-    for (size_t i = 0; pseq_reader_find(in->r, PSEQ_KIND_RAW_FRAME, in->cams[0].id, PSEQ_ANY_FRAME, i, &i) == PSEQ_OK;
-         i++) {
+    for (size_t i = 0; pseq_reader_find(in->r, kind, in->cams[0].id, PSEQ_ANY_FRAME, i, &i) == PSEQ_OK; i++) {
         pseq_record_info_t info;
         pseq_reader_info(in->r, i, &info);
         if ((o->first_frame != PSEQ_ANY_FRAME && info.frame < o->first_frame) ||
@@ -57,7 +76,7 @@ static pseq_result_t choose_frames(cal_input_t *in, const pseq_calibrate_options
         int all = 1;
         for (size_t k = 1; k < in->camera_count; k++) {
             size_t j;
-            all &= pseq_reader_find(in->r, PSEQ_KIND_RAW_FRAME, in->cams[k].id, info.frame, 0, &j) == PSEQ_OK;
+            all &= camera_image(in, in->cams[k].id, info.frame, &j) == PSEQ_OK;
         }
         if (all && m < n)
             in->frames[m++] = info.frame;
@@ -131,14 +150,57 @@ void cal_close(cal_input_t *in)
     memset(in, 0, sizeof *in);
 }
 
+/* Radiance of a sphere-view probe (record i) as the mean of its channels:
+ * the image its camera took, already in radiance (imported photographs). */
+static pseq_result_t probe_radiance(cal_input_t *in, const cal_camera_t *c, size_t i, int64_t frame, float *plane,
+                                    char *message)
+{
+    pseq_payload_t p;
+    pseq_probe_t pr;
+    pseq_result_t rc = pseq_reader_load(in->r, i, &p);
+    if (rc)
+        return say(message, rc, "%s: frame %lld: camera %u: %s", in->path, (long long)frame, c->id, why(in->r, rc));
+    if ((rc = pseq_parse_probe(&p, &pr))) {
+        say(message, rc, "%s: frame %lld: camera %u: probe record %zu: %s", in->path, (long long)frame, c->id, i,
+            pseq_strerror(rc));
+    } else if (pr.mapping != PSEQ_MAP_SPHERE_VIEW || pr.width != c->cal.width || pr.height != c->cal.height) {
+        rc = say(message, PSEQ_ERR_CORRUPT,
+                 "%s: frame %lld: camera %u: the probe is a %ux%u %s image, not the camera's %ux%u view of the sphere",
+                 in->path, (long long)frame, c->id, pr.width, pr.height, pseq_mapping_name(pr.mapping), c->cal.width,
+                 c->cal.height);
+    } else {
+        size_t n = (size_t)pr.width * pr.height;
+        float *rgb = malloc(n * pr.channels * sizeof *rgb);
+        if (!rgb)
+            rc = say(message, PSEQ_ERR_OUT_OF_MEMORY, "%s: out of memory for a %ux%u probe", in->path, pr.width,
+                     pr.height);
+        else if ((rc = pseq_pixels_decode(pr.pixel_type, pr.channels, pr.pixels, n, rgb)))
+            say(message, rc, "%s: frame %lld: camera %u: %s", in->path, (long long)frame, c->id, pseq_strerror(rc));
+        for (size_t k = 0; !rc && k < n; k++) {
+            double sum = 0;
+            for (uint32_t ch = 0; ch < pr.channels; ch++)
+                sum += rgb[k * pr.channels + ch];
+            plane[k] = (float)(sum / pr.channels);
+        }
+        free(rgb);
+    }
+    pseq_payload_release(in->r, &p);
+    return rc;
+}
+
 pseq_result_t cal_radiance(cal_input_t *in, size_t k, int64_t frame, float *plane,
                            char message[PSEQ_CALIBRATE_MESSAGE_SIZE])
 {
     const cal_camera_t *c = &in->cams[k];
     size_t i;
-    pseq_result_t rc = pseq_reader_find(in->r, PSEQ_KIND_RAW_FRAME, c->id, frame, 0, &i);
+    pseq_result_t rc = camera_image(in, c->id, frame, &i);
     if (rc)
-        return say(message, rc, "%s: frame %lld: no raw frame from camera %u", in->path, (long long)frame, c->id);
+        return say(message, rc, "%s: frame %lld: no raw frame or image of the sphere from camera %u", in->path,
+                   (long long)frame, c->id);
+    pseq_record_info_t info;
+    pseq_reader_info(in->r, i, &info);
+    if (info.kind == PSEQ_KIND_PROBE)
+        return probe_radiance(in, c, i, frame, plane, message);
     pseq_payload_t p;
     pseq_raw_frame_t f;
     if ((rc = pseq_reader_load(in->r, i, &p)))

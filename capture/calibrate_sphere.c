@@ -244,6 +244,7 @@ static double score(void *user, const double *p)
         a->vv += (double)v * v;
     }
     double total = 0;
+    size_t used = 0;
     for (size_t q = 0; q < s->sectors; q++) {
         const sector_sums_t *a = &acc[q];
         if (a->n < 8)
@@ -267,8 +268,13 @@ static double score(void *user, const double *p)
         if (!(step > 0))
             rss = tss;
         total += rss / tss;
+        used++;
     }
-    return total;
+    /* A sector that cannot be judged (past the image's edge, no structure)
+     * explains nothing: else circles reaching out of the image would win,
+     * and one where nothing has structure would fit perfectly. Per sector,
+     * so that small circles, with fewer sectors, do not win either. */
+    return used ? (total + (double)(s->sectors - used)) / (double)s->sectors : INFINITY;
 }
 
 /* A scan of one parameter over [lo, hi] in `steps`; keeps the best. */
@@ -349,6 +355,7 @@ typedef struct sphere_job {
     cal_input_t *in;
     size_t k;
     float **planes; /* [in->frame_count] */
+    int search;     /* scan for the sphere whatever the calibration says */
     pseq_calibrate_camera_t *result;
 } sphere_job_t;
 
@@ -398,7 +405,12 @@ static void fit_camera(sphere_job_t *job)
     s.scratch = malloc(n * sizeof *s.scratch);
     s.start = malloc((MAX_SECTORS + 1) * sizeof *s.start);
     const pseq_sphere_view_t *v0 = &c->cal.sphere;
-    int known = v0->radius_px > scales[SCALE_COUNT - 1].band_px && v0->center_px[0] > 0 && v0->center_px[1] > 0;
+    /* A start is usable when the widest band around it lies in the image:
+     * a guess at the image's edge (an import's default, inscribed) is not. */
+    double band = scales[SCALE_COUNT - 1].band_px;
+    int known = !job->search && v0->radius_px > scales[SCALE_COUNT - 1].band_px &&
+                v0->center_px[0] - v0->radius_px - band >= 0 && v0->center_px[1] - v0->radius_px - band >= 0 &&
+                v0->center_px[0] + v0->radius_px + band <= w && v0->center_px[1] + v0->radius_px + band <= h;
     double p[3] = { known ? v0->center_px[0] : 0.5 * w, known ? v0->center_px[1] : 0.5 * h,
                     known ? v0->radius_px : 0.45 * (w < h ? w : h) };
     pseq_calibrate_camera_t *res = job->result;
@@ -448,6 +460,7 @@ pseq_result_t pseq_calibrate_sphere(const char *in_path, const char *out, const 
         jobs[n].in = &in;
         jobs[n].k = k;
         jobs[n].result = &report->camera[n];
+        jobs[n].search = o->search;
         n++;
     }
     if (n == 0) {

@@ -14,3 +14,6 @@ nodist_EXTRA_tests_accuracy_mirror_fixture_SOURCES = tools/link-as-cxx.cc
 
 TESTS += tests/accuracy/import-assemble.sh
 EXTRA_DIST += tests/accuracy/import-assemble.sh
+
+TESTS += tests/accuracy/calibrate-import.sh
+EXTRA_DIST += tests/accuracy/calibrate-import.sh

@@ -29,6 +29,9 @@ static const char usage[] =
     "  --frames A:B     frames to use (default all)\n"
     "  --max-frames N   at most N of them, evenly spread (default 8)\n"
     "  --camera ID      sphere: only this camera\n"
+    "  --search         sphere: ignore the centre and radius in the calibration and\n"
+    "                   scan the images for the outline (also done when the guess\n"
+    "                   lies at the image's edge, as an import's inscribed default)\n"
     "  --threads N      threads (default: every core)\n"
     "  --dry-run        print the estimates, write nothing\n"
     "  --force          replace OUT if it exists\n"
@@ -111,6 +114,8 @@ int cmd_calibrate(int argc, char **argv)
             i++;
         } else if (strcmp(a, "--dry-run") == 0) {
             o.dry_run = 1;
+        } else if (strcmp(a, "--search") == 0) {
+            o.search = 1;
         } else if (strcmp(a, "--force") == 0) {
             o.overwrite = 1;
         } else if (strcmp(a, "--no-sync") == 0) {

@@ -16,7 +16,7 @@
  * Options: --view orthographic|perspective, --size WxH, --center X,Y,
  * --radius PX, --sphere-radius M, --distance M, --frames N, --z0 M, --z1 M,
  * --roll DEG (roll of the first frame about the path), --roll-step DEG,
- * --env analytic|FILE.exr, --near (lamp and slats), --supersample N,
+ * --env analytic|target|FILE.exr (target: a checker all round, for calibration), --near (lamp and slats), --supersample N,
  * --cone DEG (compare: only directions within DEG of world +z, the camera's
  * side), --max-texels T, --max-rmse E (compare: exit 1 beyond them).
  * Images are read and written with the project's image reader (OpenImageIO);
@@ -138,6 +138,10 @@ static int load_env(const options_t *o, truth_env_t *e, pseq_raster_t *img)
     memset(img, 0, sizeof *img);
     if (strcmp(o->env, "analytic") == 0)
         return 0;
+    if (strcmp(o->env, "target") == 0) {
+        e->target = 1;
+        return 0;
+    }
     char why[512];
     if (pseq_raster_read(o->env, 3, 16384, img, why)) {
         fprintf(stderr, "mirror-fixture: %s\n", why);

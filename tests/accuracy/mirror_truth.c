@@ -76,6 +76,18 @@ void truth_env(const truth_env_t *e, const double d[3], double rgb[3])
         return;
     }
     truth_env_base(d, rgb);
+    /* The target leaves a smooth cap straight behind the sphere, as a wall
+     * far behind a real ball would: what a camera sees just past the
+     * outline is then smooth, as pseq calibrate sphere expects. */
+    if (e->target && d[2] > -cos(TRUTH_TARGET_CAP_DEG * PI / 180)) {
+        double cell = 5 * PI / 180, lam = atan2(d[0], d[2]), phi = asin(fmax(-1.0, fmin(1.0, d[1])));
+        int odd = ((long)floor(lam / cell) + (long)floor(phi / cell)) & 1;
+        for (int c = 0; c < 3; c++)
+            rgb[c] *= odd ? 1.6 : 0.4;
+        return;
+    }
+    if (e->target)
+        return;
     double s = TRUTH_SPOT_SIGMA_DEG * PI / 180;
     for (int k = 0; k < TRUTH_SPOTS; k++) {
         double a[3];

@@ -17,7 +17,11 @@
 typedef struct truth_env {
     const float *latlong; /* NULL: analytic; else [h][w][3] */
     uint32_t width, height;
+    int target;           /* analytic: a calibration target instead of the spots, fine
+                             structure all round (a checker of 5° cells on the gradient)
+                             but for a smooth cap of TRUTH_TARGET_CAP_DEG around −z */
 } truth_env_t;
+#define TRUTH_TARGET_CAP_DEG 6.0
 
 #define TRUTH_SPOTS 14
 /* Spot k of the analytic environment: unit world direction. */
