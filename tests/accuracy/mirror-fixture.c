@@ -10,7 +10,15 @@
  *                             averaged over each texel by this program, and the
  *                             angular offset of each spot's centroid in texels
  *   truth-at X Y Z OUT.exr    the brute-force radiance arriving at a world point,
- *                             as a latlong image (near field included)
+ *                             as a latlong image (near field included); with
+ *                             --reproject what the paper's method ideally
+ *                             returns there: each direction d traced from the
+ *                             point of the path (world z axis, within
+ *                             [--z0, --z1]) nearest the line P + u·d (Eq. 5)
+ *   env1d FILE.pseq X Y Z OUT.exr   what a renderer looks up at a world point
+ *                             from the file's probe volume (render/pseq_env.h,
+ *                             --mode reprojected|nearest|single), as a latlong
+ *                             image, each texel averaged like truth-at's
  *   rmse A.exr B.exr          relative RMSE of A against B
  *
  * Options: --view orthographic|perspective, --size WxH, --center X,Y,
@@ -18,7 +26,8 @@
  * --roll DEG (roll of the first frame about the path), --roll-step DEG,
  * --env analytic|target|FILE.exr (target: a checker all round, for calibration), --near (lamp and slats), --supersample N,
  * --cone DEG (compare: only directions within DEG of world +z, the camera's
- * side), --max-texels T, --max-rmse E (compare: exit 1 beyond them).
+ * side), --max-texels T, --max-rmse E (compare: exit 1 beyond them),
+ * --mode M (env1d).
  * Images are read and written with the project's image reader (OpenImageIO);
  * no geometry of libpseq is used. */
 #include <math.h>
@@ -28,6 +37,7 @@
 
 #include "image_io.h"
 #include "mirror_truth.h"
+#include "pseq_env.h"
 
 static const double PI = 3.14159265358979323846;
 
@@ -39,6 +49,8 @@ typedef struct options {
     int near;
     double cone, max_texels, max_rmse;
     uint32_t out_w, out_h;
+    const char *mode;
+    int reproject;
 } options_t;
 
 static int die(const char *fmt, const char *what)
@@ -66,12 +78,13 @@ static int parse(int argc, char **argv, int i, options_t *o, char **pos, int *np
     o->max_rmse = INFINITY;
     o->out_w = 192;
     o->out_h = 96;
+    o->mode = "reprojected";
     int have_centre = 0, have_radius = 0;
     *npos = 0;
     for (; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        if (strcmp(a, "--near") == 0) {
-            o->near = 1;
+        if (strcmp(a, "--near") == 0 || strcmp(a, "--reproject") == 0) {
+            *(a[2] == 'n' ? &o->near : &o->reproject) = 1;
             continue;
         }
         if (strncmp(a, "--", 2) != 0) {
@@ -119,6 +132,8 @@ static int parse(int argc, char **argv, int i, options_t *o, char **pos, int *np
             o->max_texels = atof(v);
         else if (strcmp(a, "--max-rmse") == 0)
             o->max_rmse = atof(v);
+        else if (strcmp(a, "--mode") == 0)
+            o->mode = v;
         else
             return die("unknown option %s", a);
     }
@@ -222,10 +237,22 @@ static void latlong_dir(double u, double v, double d[3])
     d[2] = cos(lam) * cos(phi);
 }
 
-/* The environment (or, with a point, everything arriving there) averaged
- * over each texel of a W×H latlong, area-weighted, 6×6 samples a texel. */
-static void resample_truth(const truth_env_t *e, const truth_near_t *n, const double *at, uint32_t w, uint32_t h,
-                           float *out)
+/* Where the ray from `at` along d is looked up by the paper's method: the
+ * point of the path (the world z axis, z in [z0, z1]) nearest its line. */
+static void reprojected_origin(const double at[3], const double d[3], double z0, double z1, double o[3])
+{
+    double across = d[0] * d[0] + d[1] * d[1], z = at[2];
+    if (across > 1e-12)
+        z = at[2] - (at[0] * d[0] + at[1] * d[1]) / across * d[2];
+    o[0] = o[1] = 0;
+    o[2] = z < z0 ? z0 : z > z1 ? z1 : z;
+}
+
+/* The environment (or, with a point, everything arriving there; with
+ * `reproject` at the path point reprojected_origin gives) averaged over each
+ * texel of a W×H latlong, area-weighted, 6×6 samples a texel. */
+static void resample_truth(const truth_env_t *e, const truth_near_t *n, const double *at, const options_t *reproject,
+                           uint32_t w, uint32_t h, float *out)
 {
     const int S = 6;
     for (uint32_t y = 0; y < h; y++)
@@ -236,8 +263,11 @@ static void resample_truth(const truth_env_t *e, const truth_near_t *n, const do
                     double u = (x + (i + 0.5) / S) / w, v = (y + (j + 0.5) / S) / h, d[3], rgb[3];
                     latlong_dir(u, v, d);
                     double wt = cos(PI * (0.5 - v));
+                    double from[3];
+                    if (at && reproject)
+                        reprojected_origin(at, d, reproject->z0, reproject->z1, from);
                     if (at)
-                        truth_trace(e, n, at, d, rgb);
+                        truth_trace(e, n, reproject ? from : at, d, rgb);
                     else
                         truth_env(e, d, rgb);
                     for (int c = 0; c < 3; c++)
@@ -300,7 +330,7 @@ static int cmd_compare_env(const options_t *o, char **files, int count)
             ww = img.width;
             wh = img.height;
             want = malloc((size_t)ww * wh * 3 * sizeof *want);
-            resample_truth(&e, NULL, NULL, ww, wh, want);
+            resample_truth(&e, NULL, NULL, NULL, ww, wh, want);
         }
         double num = 0, den = 0;
         for (uint32_t y = 0; y < wh; y++)
@@ -352,10 +382,50 @@ static int cmd_truth_at(const options_t *o, char **pos)
     float *px = malloc((size_t)o->out_w * o->out_h * 3 * sizeof *px);
     if (!px)
         return 1;
-    resample_truth(&e, &n, at, o->out_w, o->out_h, px);
+    resample_truth(&e, &n, at, o->reproject ? o : NULL, o->out_w, o->out_h, px);
     int rc = write_image(pos[3], px, o->out_w, o->out_h);
     free(px);
     pseq_raster_free(&envimg);
+    return rc;
+}
+
+static int cmd_env1d(const options_t *o, char **pos)
+{
+    pseq_env_volume_t *vol = NULL;
+    pseq_env1d_t *env = NULL;
+    pseq_env1d_config_t cfg = PSEQ_ENV1D_CONFIG;
+    char why[256] = "";
+    if (pseq_env_volume_open(&vol, pos[0], 0, 0) || pseq_env_mode_from_name(o->mode, &cfg.mode) ||
+        pseq_env1d_create(&env, vol, &cfg, why)) {
+        fprintf(stderr, "mirror-fixture: %s: %s%s\n", pos[0], vol ? pseq_env_volume_message(vol) : "", why);
+        pseq_env_volume_close(&vol);
+        return 1;
+    }
+    double at[3] = { atof(pos[1]), atof(pos[2]), atof(pos[3]) };
+    uint32_t w = o->out_w, h = o->out_h;
+    float *px = malloc((size_t)w * h * 3 * sizeof *px);
+    const int S = 6; /* as resample_truth */
+    for (uint32_t y = 0; px && y < h; y++)
+        for (uint32_t x = 0; x < w; x++) {
+            double sum[3] = { 0, 0, 0 }, wsum = 0;
+            for (int j = 0; j < S; j++)
+                for (int i = 0; i < S; i++) {
+                    double u = (x + (i + 0.5) / S) / w, v = (y + (j + 0.5) / S) / h, d[3];
+                    float rgb[3];
+                    latlong_dir(u, v, d);
+                    double wt = cos(PI * (0.5 - v));
+                    pseq_environment1d(env, at, d, rgb);
+                    for (int c = 0; c < 3; c++)
+                        sum[c] += wt * rgb[c];
+                    wsum += wt;
+                }
+            for (int c = 0; c < 3; c++)
+                px[((size_t)y * w + x) * 3 + c] = (float)(sum[c] / wsum);
+        }
+    int rc = px ? write_image(pos[4], px, w, h) : 1;
+    free(px);
+    pseq_env1d_destroy(&env);
+    pseq_env_volume_close(&vol);
     return rc;
 }
 
@@ -404,6 +474,8 @@ int main(int argc, char **argv)
         rc = cmd_compare_env(&o, pos, npos);
     else if (strcmp(cmd, "truth-at") == 0 && npos == 4)
         rc = cmd_truth_at(&o, pos);
+    else if (strcmp(cmd, "env1d") == 0 && npos == 5)
+        rc = cmd_env1d(&o, pos);
     else if (strcmp(cmd, "rmse") == 0 && npos == 2)
         rc = cmd_rmse(&o, pos);
     else
