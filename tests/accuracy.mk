@@ -20,3 +20,11 @@ EXTRA_DIST += tests/accuracy/calibrate-import.sh
 
 TESTS += tests/accuracy/env1d.sh
 EXTRA_DIST += tests/accuracy/env1d.sh
+
+check_PROGRAMS += tests/accuracy/test-sim-optics
+TESTS += tests/accuracy/test-sim-optics
+tests_accuracy_test_sim_optics_SOURCES = tests/accuracy/test-sim-optics.c $(ACCURACY_FIXTURE)
+tests_accuracy_test_sim_optics_CFLAGS = $(TESTCFLAGS) -I$(srcdir)/capture
+tests_accuracy_test_sim_optics_LDADD = $(CAPTURE_TEST_LIBS)
+tests_accuracy_test_sim_optics_LDFLAGS = $(TESTLDFLAGS)
+nodist_EXTRA_tests_accuracy_test_sim_optics_SOURCES = tools/link-as-cxx.cc

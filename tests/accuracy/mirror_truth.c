@@ -188,56 +188,60 @@ void truth_trace(const truth_env_t *e, const truth_near_t *n, const double o[3],
     truth_env(e, d, rgb);
 }
 
+int truth_camera_ray(const truth_camera_t *c, double px, double py, double origin[3], double dir[3])
+{
+    /* image point in units of the outline radius, x right, y up */
+    double a = (px - c->cx) / c->r, b = -(py - c->cy) / c->r;
+    double o[3], d[3];
+    if (c->perspective) {
+        double tan_limb = c->R / sqrt(c->D * c->D - c->R * c->R);
+        o[0] = 0;
+        o[1] = 0;
+        o[2] = c->D;
+        d[0] = a * tan_limb;
+        d[1] = b * tan_limb;
+        d[2] = -1;
+    } else {
+        o[0] = a * c->R;
+        o[1] = b * c->R;
+        o[2] = 10 * c->R;
+        d[0] = d[1] = 0;
+        d[2] = -1;
+    }
+    double len = sqrt(dot3(d, d));
+    for (int k = 0; k < 3; k++)
+        d[k] /= len;
+    /* ray–sphere: |o + t·d|² = R² */
+    double bb = dot3(o, d), cc = dot3(o, o) - c->R * c->R, disc = bb * bb - cc;
+    if (!(disc > 0)) { /* past the sphere: the camera sees the scene behind it */
+        memcpy(origin, o, 3 * sizeof *o);
+        memcpy(dir, d, 3 * sizeof *d);
+        return 0;
+    }
+    double t = -bb - sqrt(disc), p[3], n[3];
+    for (int k = 0; k < 3; k++) {
+        p[k] = o[k] + t * d[k];
+        n[k] = p[k] / c->R;
+    }
+    double dn = dot3(d, n);
+    for (int k = 0; k < 3; k++) {
+        origin[k] = p[k];
+        dir[k] = d[k] - 2 * dn * n[k]; /* mirror reflection */
+    }
+    return 1;
+}
+
 void truth_render(const truth_camera_t *c, const truth_env_t *e, const truth_near_t *n, const double pos[3],
                   const double q[4], float *out)
 {
     int ss = c->supersample > 0 ? c->supersample : 1;
-    double tan_limb = c->R / sqrt(c->D * c->D - c->R * c->R);
     for (uint32_t y = 0; y < c->height; y++)
         for (uint32_t x = 0; x < c->width; x++) {
             double sum[3] = { 0, 0, 0 };
             for (int j = 0; j < ss; j++)
                 for (int i = 0; i < ss; i++) {
-                    /* image point in units of the outline radius, x right, y up */
-                    double a = (x + (i + 0.5) / ss - c->cx) / c->r, b = -(y + (j + 0.5) / ss - c->cy) / c->r;
-                    double o[3], d[3];
-                    if (c->perspective) {
-                        o[0] = 0;
-                        o[1] = 0;
-                        o[2] = c->D;
-                        d[0] = a * tan_limb;
-                        d[1] = b * tan_limb;
-                        d[2] = -1;
-                    } else {
-                        o[0] = a * c->R;
-                        o[1] = b * c->R;
-                        o[2] = 10 * c->R;
-                        d[0] = d[1] = 0;
-                        d[2] = -1;
-                    }
-                    double len = sqrt(dot3(d, d));
-                    for (int k = 0; k < 3; k++)
-                        d[k] /= len;
-                    /* ray–sphere: |o + t·d|² = R² */
-                    double bb = dot3(o, d), cc = dot3(o, o) - c->R * c->R, disc = bb * bb - cc;
-                    double start[3], dir[3];
-                    if (disc > 0) {
-                        double t = -bb - sqrt(disc);
-                        double p[3], nn[3];
-                        for (int k = 0; k < 3; k++) {
-                            p[k] = o[k] + t * d[k];
-                            nn[k] = p[k] / c->R;
-                        }
-                        double dn = dot3(d, nn);
-                        for (int k = 0; k < 3; k++) {
-                            start[k] = p[k];
-                            dir[k] = d[k] - 2 * dn * nn[k]; /* mirror reflection */
-                        }
-                    } else { /* past the sphere: the camera sees the scene behind it */
-                        memcpy(start, o, sizeof start);
-                        memcpy(dir, d, sizeof dir);
-                    }
-                    double ow[3], dw[3], rgb[3];
+                    double start[3], dir[3], ow[3], dw[3], rgb[3];
+                    truth_camera_ray(c, x + (i + 0.5) / ss, y + (j + 0.5) / ss, start, dir);
                     truth_rotate(q, start, ow);
                     truth_rotate(q, dir, dw);
                     for (int k = 0; k < 3; k++)

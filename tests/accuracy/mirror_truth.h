@@ -60,6 +60,11 @@ typedef struct truth_camera {
     int supersample;     /* n: n×n stratified samples per pixel */
 } truth_camera_t;
 
+/* The ray camera point (px, py) sees, in the rig frame: returns 1 and the
+ * reflection (origin on the sphere, unit direction), or 0 and the camera ray
+ * itself when it passes the sphere. */
+int truth_camera_ray(const truth_camera_t *c, double px, double py, double origin[3], double dir[3]);
+
 /* One image of the rig at world position `pos` with rig → world rotation q
  * (w, x, y, z): RGB floats [height][width][3] into `out`. */
 void truth_render(const truth_camera_t *c, const truth_env_t *e, const truth_near_t *n, const double pos[3],
