@@ -13,7 +13,7 @@ tests_accuracy_mirror_fixture_LDFLAGS = $(TESTLDFLAGS)
 nodist_EXTRA_tests_accuracy_mirror_fixture_SOURCES = tools/link-as-cxx.cc
 
 TESTS += tests/accuracy/import-assemble.sh
-EXTRA_DIST += tests/accuracy/import-assemble.sh
+EXTRA_DIST += tests/accuracy/import-assemble.sh tests/accuracy/common.sh
 
 TESTS += tests/accuracy/calibrate-import.sh
 EXTRA_DIST += tests/accuracy/calibrate-import.sh

@@ -10,13 +10,8 @@
 # (0.45 px on this case, the same from every start), so the limit is 0.6 px
 # until the estimator models perspective backgrounds. Then the calibrated file is assembled
 # and graded against the environment like any import (import-assemble.sh).
-set -u
-: "${PSEQ:?}" "${top_srcdir:?}" "${top_builddir:?}"
-FIXTURE="$top_builddir/tests/accuracy/mirror-fixture"
-tmp=$(mktemp -d) || exit 1
-trap 'rm -rf "$tmp"' EXIT
-export PSEQ_QUIET=1
-fail=0
+# shellcheck source=common.sh
+. "${top_srcdir:?}/tests/accuracy/common.sh"
 
 # case NAME CX CY R TOLERANCE "VIEW-OPTIONS" GUESSES...: each guess "X,Y RADIUS" or "default".
 case_() {

@@ -11,13 +11,8 @@
 #   the nearest probe, and perspective must be no worse than 1.2×
 #   orthographic. The RMSE against the physical radiance at the point (what
 #   the method itself cannot reach) is printed too.
-set -u
-: "${PSEQ:?}" "${top_srcdir:?}" "${top_builddir:?}"
-FIXTURE="$top_builddir/tests/accuracy/mirror-fixture"
-tmp=$(mktemp -d) || exit 1
-trap 'rm -rf "$tmp"' EXIT
-export PSEQ_QUIET=1
-fail=0
+# shellcheck source=common.sh
+. "${top_srcdir:?}/tests/accuracy/common.sh"
 R=0.025
 PATH_Z="--z0 -0.3 --z1 0.3"
 POINTS="0.05,-0.03,0.0 -0.04,0.02,0.12"

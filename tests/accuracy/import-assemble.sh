@@ -10,13 +10,8 @@
 # non-inscribed and rolled rigs, the analytic environment and data/hdri/studio.exr;
 # case "issue" is issue 11's failing one (128×128, R 0.025 m, D 0.35 m,
 # fov 2·asin(R/D)). Prints one line of figures per case.
-set -u
-: "${PSEQ:?}" "${top_srcdir:?}" "${top_builddir:?}"
-FIXTURE="$top_builddir/tests/accuracy/mirror-fixture"
-tmp=$(mktemp -d) || exit 1
-trap 'rm -rf "$tmp"' EXIT
-export PSEQ_QUIET=1
-fail=0
+# shellcheck source=common.sh
+. "${top_srcdir:?}/tests/accuracy/common.sh"
 OUT_SIZE=192x96
 
 # run NAME "FIXTURE-OPTIONS" "IMPORT-OPTIONS" "COMPARE-OPTIONS": prints the figures, keeps them in $tmp/NAME.txt.
