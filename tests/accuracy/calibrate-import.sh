@@ -42,7 +42,7 @@ case_() {
             exit !(e < tol && f < tol && g < tol) }' || { echo "  beyond $tol px"; fail=1; }
     done
     # The calibrated import assembles like a correctly guessed one.
-    "$PSEQ" assemble "$tmp/$name.pseq" "$tmp/$name-a.pseq" --size 192x96 --pixel float -q &&
+    "$PSEQ" assemble "$tmp/$name.pseq" "$tmp/$name-a.pseq" --size 192x96 --pixel float -q --no-sync &&
         "$PSEQ" export exr "$tmp/$name-a.pseq" --volume -o "$tmp/$name/out.%04d.exr" --float > /dev/null ||
         { echo "$name: assembling the calibrated file failed"; fail=1; }
     rm -rf "$tmp/$name" "$tmp/$name.pseq" "$tmp/$name-a.pseq"

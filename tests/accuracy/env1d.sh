@@ -24,7 +24,7 @@ rig() {
     "$FIXTURE" render "$tmp/$1" --frames "$2" $PATH_Z --supersample 2 $3 &&
         "$PSEQ" import "$tmp/$1.pseq" "$tmp/$1/ball_%04d.exr" --mapping mirror-ball \
             --tracking "$tmp/$1/track.csv" --pixel float $4 > /dev/null &&
-        "$PSEQ" assemble "$tmp/$1.pseq" "$tmp/$1-a.pseq" --size 192x96 --pixel float -q ||
+        "$PSEQ" assemble "$tmp/$1.pseq" "$tmp/$1-a.pseq" --size 192x96 --pixel float -q --no-sync ||
         { echo "$1: the pipeline failed"; fail=1; return 1; }
     rm -rf "$tmp/$1" "$tmp/$1.pseq"
 }

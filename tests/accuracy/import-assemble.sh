@@ -22,7 +22,7 @@ run() {
     if ! "$FIXTURE" render "$tmp/$name" --frames 5 $2 ||
         ! "$PSEQ" import "$tmp/$name.pseq" "$tmp/$name/ball_%04d.exr" --mapping mirror-ball \
             --tracking "$tmp/$name/track.csv" --pixel float $3 > /dev/null ||
-        ! "$PSEQ" assemble "$tmp/$name.pseq" "$tmp/$name-a.pseq" --size $OUT_SIZE --pixel float -q ||
+        ! "$PSEQ" assemble "$tmp/$name.pseq" "$tmp/$name-a.pseq" --size $OUT_SIZE --pixel float -q --no-sync ||
         ! "$PSEQ" export exr "$tmp/$name-a.pseq" --volume -o "$tmp/$name/out.%04d.exr" --float > /dev/null; then
         echo "$name: the pipeline failed"
         fail=1
