@@ -37,3 +37,4 @@ include tests/assemble.mk
 include tests/render.mk
 include tests/export.mk
 include tests/fault.mk
+include tests/accuracy.mk
