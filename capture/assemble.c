@@ -580,6 +580,29 @@ static pseq_result_t write_items(pipeline_t *p, pseq_writer_t *w, const pseq_pat
     return rc;
 }
 
+/* The pre-flight estimate (pseq_estimate_t): per output texel, the map's
+ * directions and the writer's accumulator and probe (3 floats each) and the
+ * ring of encoded results (two per thread); per thread a cube of
+ * PSEQ_CUBE_STRIDE floats per texel; per cached epoch its tables, about four
+ * taps (index and weight) per cube texel and channel. The cube's face has
+ * (π/2)/texel texels, the texel about √(4π/texels) wide. The output holds
+ * the input's records, the volume's slices and a probe per frame. */
+static void assemble_estimate(const char *in_path, const char *dest, const pseq_assemble_options_t *o,
+                              const asm_inputs_t *in, size_t slices, pseq_estimate_t *e)
+{
+    double texels = (double)o->width * o->height;
+    double encoded = (double)pseq_pixel_bytes(o->pixel_type, 3, 1) * texels;
+    double face = fmin(4096, ceil((PSEQ_PI / 2) / sqrt(4 * PSEQ_PI / texels))) + 2;
+    double cube = 6 * face * face;
+    e->memory_bytes = texels * 3 * sizeof(float) * 3 + encoded * 2 * o->threads +
+                      cube * PSEQ_CUBE_STRIDE * sizeof(float) * o->threads +
+                      cube * 3 * 4 * (sizeof(uint32_t) + sizeof(float)) * ASM_EPOCH_CACHE;
+    struct stat st;
+    double input = stat(in_path, &st) == 0 ? (double)st.st_size : 0;
+    e->output_bytes = input + encoded * ((double)slices + (o->no_probes ? 0 : (double)in->frame_count));
+    e->output = dest;
+}
+
 static pseq_result_t run(pipeline_t *p, pseq_writer_t *w, const pseq_path_point_t *points,
                          pseq_assemble_report_t *rep, char *msg)
 {
@@ -724,17 +747,6 @@ pseq_result_t pseq_assemble(const char *in_path, const char *out_path, const pse
         }
         default_size(o.mapping, radius > 0 ? radius : 128, &o.width, &o.height);
     }
-    if ((rc = pseq_world_map_init(&map, o.mapping, o.width, o.height))) {
-        snprintf(message, PSEQ_ASSEMBLE_MESSAGE_SIZE, "out of memory for a %ux%u map", o.width, o.height);
-        goto done;
-    }
-    double texel = pseq_world_map_texel_angle(&map);
-    rep->mapping = o.mapping;
-    rep->width = o.width;
-    rep->height = o.height;
-    rep->pixel_type = o.pixel_type;
-    rep->cube_size = pseq_rig_cube_size_for(texel);
-
     /* The path: axis, positions, order (section 4.2). */
     points = calloc(in.frame_count, sizeof *points);
     if (!points) {
@@ -760,6 +772,23 @@ pseq_result_t pseq_assemble(const char *in_path, const char *out_path, const pse
         warn(&o, "%s: the path is far from a line: RMS deviation %.3f m (max %.3f m) over %.3f m; the 1D volume "
                  "assumes probes on the axis",
              in_path, rep->axis.rms_deviation_m, rep->axis.max_deviation_m, rep->axis.extent_m);
+
+    pseq_estimate_t estimate;
+    assemble_estimate(in_path, dest, &o, &in, plan.slice_count, &estimate);
+    if (o.preflight && o.preflight(o.preflight_user, &estimate, message, PSEQ_ASSEMBLE_MESSAGE_SIZE)) {
+        rc = PSEQ_ERR_LIMIT;
+        goto done;
+    }
+    if ((rc = pseq_world_map_init(&map, o.mapping, o.width, o.height))) {
+        snprintf(message, PSEQ_ASSEMBLE_MESSAGE_SIZE, "out of memory for a %ux%u map", o.width, o.height);
+        goto done;
+    }
+    double texel = pseq_world_map_texel_angle(&map);
+    rep->mapping = o.mapping;
+    rep->width = o.width;
+    rep->height = o.height;
+    rep->pixel_type = o.pixel_type;
+    rep->cube_size = pseq_rig_cube_size_for(texel);
 
     /* Output: every input record but earlier assembly output, then ours. */
     pseq_writer_options_t wo = PSEQ_WRITER_OPTIONS;

@@ -55,6 +55,11 @@ typedef struct pseq_assemble_options {
     void (*progress)(void *user, uint64_t done, uint64_t total);
     void (*warn)(void *user, const char *message);
     void *user;
+    /* Asked with the estimate once the output's size is known, before any
+     * table or output is made; refusing makes pseq_assemble return
+     * PSEQ_ERR_LIMIT with its line. May be NULL. */
+    pseq_preflight_fn preflight;
+    void *preflight_user;
 } pseq_assemble_options_t;
 
 typedef struct pseq_assemble_report {

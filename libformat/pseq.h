@@ -65,6 +65,22 @@ PSEQ_EXPORT const char *pseq_version_string(void);
 #define PSEQ_FORMAT_MAJOR 1
 #define PSEQ_FORMAT_MINOR 0
 
+/* ---- Pre-flight estimates ----
+ * What a long operation will need, worked out from its options and the
+ * sizes in its input before it allocates or writes anything large, so that
+ * a caller can refuse a request that cannot finish (a 193 GB output on a
+ * disk with 78 GB free, a grid that outgrows memory). Figures are upper
+ * estimates, not exact. */
+typedef struct pseq_estimate {
+    double memory_bytes; /* peak heap of the operation */
+    double output_bytes; /* bytes written under `output` (uncompressed where a codec may shrink them) */
+    const char *output;  /* the output file (its folder is where the bytes go); NULL: none */
+} pseq_estimate_t;
+/* A caller's verdict on an estimate, called once before the work starts:
+ * 0 to go on; non-zero to refuse, with one line (the figures) in `why`.
+ * The operation then returns PSEQ_ERR_LIMIT with that line as its message. */
+typedef int (*pseq_preflight_fn)(void *user, const pseq_estimate_t *estimate, char *why, size_t why_size);
+
 /* ---- Record kinds (spec/format.md §5). Values are part of the format. ---- */
 enum {
     PSEQ_KIND_SESSION = 1,

@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 const char *cli_command = "pseq";
@@ -141,4 +142,109 @@ void cli_progress_done(void)
         fputc('\n', stderr);
         progress_shown = 0;
     }
+}
+
+/* ---- Pre-flight limits (cli.h) ---- */
+
+static double physical_memory_bytes(void)
+{
+    long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+    return pages > 0 && page > 0 ? (double)pages * (double)page : 0;
+}
+
+/* "193 GB", "1.5 GB", "640 MB": decimal units, as df -H and disk labels. */
+static const char *format_bytes(double bytes, char buf[32])
+{
+    static const char *const unit[] = { "bytes", "kB", "MB", "GB", "TB", "PB", "EB" };
+    int u = 0;
+    while (bytes >= 1000 && u < 6)
+        bytes /= 1000, u++;
+    snprintf(buf, 32, u == 0 || bytes >= 10 ? "%.0f %s" : "%.1f %s", bytes, unit[u]);
+    return buf;
+}
+
+int cli_limits_option(int argc, char **argv, int *i, cli_limits_t *limits)
+{
+    const char *a = argv[*i];
+    if (strcmp(a, "--yes") == 0) {
+        limits->yes = 1;
+        return 1;
+    }
+    if (strcmp(a, "--max-memory") != 0)
+        return 0;
+    const char *v = *i + 1 < argc ? argv[*i + 1] : NULL;
+    char *end = NULL;
+    errno = 0;
+    double x = v ? strtod(v, &end) : -1;
+    double scale = 1;
+    if (v && end != v) {
+        const char *units = "kMGT";
+        const char *u = *end ? strchr(units, *end == 'K' ? 'k' : *end) : NULL;
+        if (u) {
+            scale = pow(1000, (double)(u - units + 1));
+            end++;
+        }
+    }
+    if (!v || errno || end == v || *end || !isfinite(x) || !(x > 0) || !isfinite(x * scale)) {
+        cli_error("--max-memory: '%s' is not a size in bytes (a number, optionally with k, M, G or T)",
+                  v ? v : "");
+        return -1;
+    }
+    limits->max_memory_bytes = x * scale;
+    (*i)++;
+    return 1;
+}
+
+/* The folder `path` is written in: its directory part, or "." */
+static void folder_of(const char *path, char *dir, size_t size)
+{
+    const char *slash = strrchr(path, '/');
+    if (!slash)
+        snprintf(dir, size, ".");
+    else if (slash == path)
+        snprintf(dir, size, "/");
+    else
+        snprintf(dir, size, "%.*s", (int)(slash - path), path);
+}
+
+int cli_preflight_check(void *user, const pseq_estimate_t *e, char *why, size_t why_size)
+{
+    const cli_limits_t *l = user;
+    char need[32], have[32];
+    if (l && l->yes)
+        return 0;
+    double ram = physical_memory_bytes();
+    double limit = l && l->max_memory_bytes > 0 ? l->max_memory_bytes : 0.75 * ram;
+    if (limit > 0 && e->memory_bytes > limit) {
+        char rambuf[32], source[64] = "--max-memory";
+        if (!(l && l->max_memory_bytes > 0))
+            snprintf(source, sizeof source, "3/4 of %s of RAM", format_bytes(ram, rambuf));
+        snprintf(why, why_size, "needs %s of memory; the limit is %s (%s; --max-memory SIZE or --yes to go on)",
+                 format_bytes(e->memory_bytes, need), format_bytes(limit, have), source);
+        return 1;
+    }
+    if (e->output && e->output_bytes > 0) {
+        char dir[4096];
+        struct statvfs fs;
+        folder_of(e->output, dir, sizeof dir);
+        /* An unreadable folder is for the writer to report, naming it. */
+        if (statvfs(dir, &fs) == 0) {
+            double free_bytes = (double)fs.f_bavail * (double)fs.f_frsize;
+            if (e->output_bytes > free_bytes) {
+                snprintf(why, why_size, "needs %s for %s; %s free on %s (--yes to try anyway)",
+                         format_bytes(e->output_bytes, need), e->output, format_bytes(free_bytes, have), dir);
+                return 1;
+            }
+        }
+    }
+    return 0;
+}
+
+int cli_preflight(const cli_limits_t *limits, const pseq_estimate_t *estimate)
+{
+    char why[512];
+    if (!cli_preflight_check((void *)limits, estimate, why, sizeof why))
+        return CLI_OK;
+    cli_error("%s", why);
+    return CLI_FAILED;
 }

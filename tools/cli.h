@@ -51,6 +51,37 @@ int cli_is_help(const char *arg);
 void cli_progress(const char *label, uint64_t done, uint64_t total);
 void cli_progress_done(void);
 
+/* ---- Pre-flight limits ----
+ * Every command with an option that sets a size estimates what the request
+ * needs (its library's estimator fills a pseq_estimate_t) and checks it here
+ * before any work: memory against --max-memory (default: three quarters of
+ * the physical memory), the output against the free space of its folder.
+ * --yes goes on past both. */
+typedef struct cli_limits {
+    double max_memory_bytes; /* 0: the default */
+    int yes;                 /* --yes: go on whatever the estimate */
+} cli_limits_t;
+
+/* The usage lines of the two options, for --help texts. */
+#define CLI_LIMITS_USAGE                                                                                   \
+    "  --max-memory SIZE   refuse requests estimated to need more memory (SIZE in\n"                       \
+    "                      bytes, or with k, M, G, T; default: 3/4 of physical memory)\n"                  \
+    "  --yes               go on even past the memory limit or the free disk space\n"
+
+/* When argv[*i] is --max-memory SIZE or --yes: record it, step *i past its
+ * value and return 1; -1 (after cli_error) for a bad or missing SIZE; 0 for
+ * any other argument. */
+int cli_limits_option(int argc, char **argv, int *i, cli_limits_t *limits);
+
+/* The check, as a pseq_preflight_fn (`user` is a const cli_limits_t *):
+ * 0, or non-zero with one line in `why`, e.g.
+ * "needs 193 GB for out.pseq; 78 GB free on /work (--yes to try anyway)". */
+int cli_preflight_check(void *user, const pseq_estimate_t *estimate, char *why, size_t why_size);
+
+/* cli_preflight_check for a command that estimates by itself: CLI_OK, or
+ * CLI_FAILED after printing the line. */
+int cli_preflight(const cli_limits_t *limits, const pseq_estimate_t *estimate);
+
 /* Every subcommand's entry point, from the table. */
 #define PSEQ_COMMAND(name, fn, summary) int fn(int argc, char **argv);
 #include "commands.h"

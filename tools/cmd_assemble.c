@@ -40,6 +40,7 @@ static const char usage[] =
     "  --force             replace OUT if it exists\n"
     "  --no-sync           skip the fsync before the final rename\n"
     "  --png FILE          also write up to 8 slices of the volume, tone-mapped, as a PNG\n"
+    CLI_LIMITS_USAGE
     "  -q, --quiet         no summary on stdout\n";
 
 static void on_progress(void *user, uint64_t done, uint64_t total)
@@ -118,11 +119,17 @@ int cmd_assemble(int argc, char **argv)
     memset(&o, 0, sizeof o);
     const char *paths[2] = { NULL, NULL }, *png = NULL;
     int npaths = 0, quiet = 0;
+    cli_limits_t limits = { 0 };
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         const char *val = i + 1 < argc ? argv[i + 1] : NULL;
         long long n;
         double d;
+        int limit_option = cli_limits_option(argc, argv, &i, &limits);
+        if (limit_option < 0)
+            return CLI_USAGE;
+        if (limit_option)
+            continue;
         if (cli_is_help(a)) {
             fputs(usage, stdout);
             return CLI_OK;
@@ -204,6 +211,8 @@ int cmd_assemble(int argc, char **argv)
     o.command = command;
     o.progress = on_progress;
     o.warn = on_warn;
+    o.preflight = cli_preflight_check;
+    o.preflight_user = &limits;
     pseq_assemble_report_t rep;
     char message[PSEQ_ASSEMBLE_MESSAGE_SIZE];
     pseq_result_t rc = pseq_assemble(paths[0], paths[1], &o, &rep, message);
