@@ -231,6 +231,7 @@ pseq_result_t pseq_export_exr(pseq_reader_t *r, const pseq_probe_list_t *list, c
     if (o->mapping && !pseq_mapping_name(o->mapping))
         return fail(&run, PSEQ_ERR_UNSUPPORTED, "unknown mapping %u", o->mapping);
     size_t n = list->count, largest_in = 0, largest_out = 0;
+    double output_bytes = 0;
     run.targets = calloc(n, sizeof *run.targets);
     run.names = calloc(n, sizeof *run.names);
     pseq_result_t rc = PSEQ_OK;
@@ -243,7 +244,13 @@ pseq_result_t pseq_export_exr(pseq_reader_t *r, const pseq_probe_list_t *list, c
         size_t out = (size_t)run.targets[i].header.width * run.targets[i].header.height * p->channels;
         largest_in = in > largest_in ? in : largest_in;
         largest_out = out > largest_out ? out : largest_out;
+        output_bytes += (double)out * pseq_pixel_bytes(o->exr.pixel_type, 1, 1);
     }
+    /* Pre-flight: the decoded and resampled floats of the largest probe and
+     * the writer's copy in the file's type; the files uncompressed. */
+    pseq_estimate_t estimate = { ((double)largest_in + 2.0 * largest_out) * sizeof(float), output_bytes, o->output };
+    if (!rc && o->preflight && o->preflight(o->preflight_user, &estimate, message, MSG))
+        rc = PSEQ_ERR_LIMIT;
     if (!rc)
         rc = make_names(&run);
     if (!rc) {

@@ -52,6 +52,43 @@ static pseq_result_t common_meta(pseq_vdb_writer_t *w, int grid, const pseq_volu
     return rc;
 }
 
+/* The pre-flight question (pseq_export_vdb_options_t.preflight): PSEQ_OK
+ * to go on, PSEQ_ERR_LIMIT with the caller's line in `message`. */
+static pseq_result_t ask_preflight(const pseq_export_vdb_options_t *o, double memory_bytes, double output_bytes,
+                                   char *message)
+{
+    pseq_estimate_t e = { memory_bytes, output_bytes, o->output };
+    return o->preflight && o->preflight(o->preflight_user, &e, message, MSG) ? PSEQ_ERR_LIMIT : PSEQ_OK;
+}
+
+/* The probe volume's estimate: OpenVDB holds every voxel as a Vec3f in
+ * dense leaves (8³ voxels and their masks, about 5% more) until the file
+ * is written; the file has 3 floats or halves per voxel at most. */
+static pseq_result_t probe_volume_preflight(const pseq_volume_t *v, const pseq_export_vdb_options_t *o,
+                                            uint32_t slices, char *message)
+{
+    double voxels = (double)v->width * v->height * slices;
+    double slice_buffers = (double)v->width * v->height * (v->channels + 3) * sizeof(float);
+    return ask_preflight(o, voxels * 3 * sizeof(float) * 1.05 + slice_buffers,
+                         voxels * 3 * (o->flags & PSEQ_VDB_HALF ? 2 : sizeof(float)), message);
+}
+
+/* The lighting volume's estimate: per quadrature direction its vector,
+ * weight and SH basis (doubles) and each thread's radiance; per active
+ * voxel (at most max_voxels) its index, irradiance and SH, and the same
+ * again in OpenVDB, and in the file ten Vec3f grids. */
+static pseq_result_t lighting_preflight(const pseq_export_vdb_options_t *o, char *message)
+{
+    const pseq_lighting_options_t *lo = &o->lighting_options;
+    double directions = (double)(lo->directions_w ? lo->directions_w : 64) * (lo->directions_h ? lo->directions_h : 32);
+    double threads = lo->threads ? lo->threads : 64;
+    double voxels = (double)(lo->max_voxels ? lo->max_voxels : (1u << 24));
+    double per_voxel = 3 * sizeof(int32_t) + (1 + PSEQ_SH_COUNT) * 3 * sizeof(float);
+    return ask_preflight(o, directions * ((4 + PSEQ_SH_COUNT) * sizeof(double) + threads * 3 * sizeof(float)) +
+                                2 * voxels * per_voxel,
+                         0, message);
+}
+
 /* The probe volume: voxel (i, j, k) is pixel column i, row H−1−j (so that
  * y grows upwards, as the images' v falls), slice k. */
 static pseq_result_t probe_volume(pseq_reader_t *r, const pseq_volume_t *v, const pseq_export_vdb_options_t *o,
@@ -84,6 +121,10 @@ static pseq_result_t probe_volume(pseq_reader_t *r, const pseq_volume_t *v, cons
     if (rc)
         return fail(message, rc, "%s: %s planning the grid's slices", path,
                     rc == PSEQ_ERR_LIMIT ? "too many slices" : "out of memory");
+    if ((rc = probe_volume_preflight(v, o, plan.count, message))) {
+        z_plan_free(&plan);
+        return rc;
+    }
     double dz = plan.count > 1 ? (plan.entries[plan.count - 1].z - plan.entries[0].z) / (plan.count - 1) : 1.0;
     double z0 = plan.entries[0].z;
 
@@ -177,7 +218,10 @@ static pseq_result_t lighting_volume(pseq_reader_t *r, const pseq_volume_t *v, c
     }
     pseq_lighting_t L;
     char why[MSG];
-    pseq_result_t rc = pseq_lighting_compute(v, &lo, o->radiance, o->radiance_user, &L, why);
+    pseq_result_t rc = lighting_preflight(o, message);
+    if (rc)
+        return rc;
+    rc = pseq_lighting_compute(v, &lo, o->radiance, o->radiance_user, &L, why);
     if (rc)
         return fail(message, rc, "%s: %s", path, why);
     double s = L.voxel_m;

@@ -46,8 +46,11 @@ typedef struct pseq_export_exr_options {
     pseq_exr_options_t exr;    /* channel type, compression, threads, overwrite, comments */
     pseq_progress_fn progress; /* may be NULL */
     void *progress_user;
+    pseq_preflight_fn preflight; /* asked with the estimate before any buffer or file; may be NULL */
+    void *preflight_user;
 } pseq_export_exr_options_t;
-#define PSEQ_EXPORT_EXR_OPTIONS { sizeof(pseq_export_exr_options_t), NULL, 0, 0, 0, 0, 0, PSEQ_EXR_OPTIONS, NULL, NULL }
+#define PSEQ_EXPORT_EXR_OPTIONS                                                                                   \
+    { sizeof(pseq_export_exr_options_t), NULL, 0, 0, 0, 0, 0, PSEQ_EXR_OPTIONS, NULL, NULL, NULL, NULL }
 
 /* Write the listed probes of `r` as OpenEXR. Probes whose mapping, size and
  * pixel centres stay as they are go out unchanged (half or float pixels
@@ -74,10 +77,12 @@ typedef struct pseq_export_vdb_options {
     const char *source;          /* recorded in the file's metadata; may be NULL */
     pseq_progress_fn progress;
     void *progress_user;
+    pseq_preflight_fn preflight; /* asked with the estimate before the grid is built; may be NULL */
+    void *preflight_user;
 } pseq_export_vdb_options_t;
 #define PSEQ_EXPORT_VDB_OPTIONS                                                                           \
     { sizeof(pseq_export_vdb_options_t), NULL, 0, 0, INT64_MIN, INT64_MAX, -INFINITY, INFINITY, 0,     \
-      PSEQ_LIGHTING_OPTIONS, NULL, NULL, NULL, NULL, NULL }
+      PSEQ_LIGHTING_OPTIONS, NULL, NULL, NULL, NULL, NULL, NULL, NULL }
 
 /* What an export wrote, for the command's summary. */
 typedef struct pseq_export_vdb_report {

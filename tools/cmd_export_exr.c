@@ -38,7 +38,8 @@ static const char usage[] =
     "      --compression C   none, rle, zips, zip (default), piz, pxr24, b44, b44a, dwaa, dwab\n"
     "      --zip-level N     1..9 for zip and zips\n"
     "      --threads N       threads compressing each image (default: one per core)\n"
-    "  -f, --force           replace existing files\n";
+    "  -f, --force           replace existing files\n"
+    CLI_LIMITS_USAGE;
 
 int cmd_export_exr(int argc, char **argv)
 {
@@ -46,9 +47,15 @@ int cmd_export_exr(int argc, char **argv)
     pseq_export_exr_options_t o = PSEQ_EXPORT_EXR_OPTIONS;
     pseq_probe_selection_t sel = PSEQ_PROBE_SELECTION_ALL;
     int64_t frame_sets[256][2];
+    cli_limits_t limits = { 0 };
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v;
         long long n;
+        int limit_option = cli_limits_option(argc, argv, &i, &limits);
+        if (limit_option < 0)
+            return CLI_USAGE;
+        if (limit_option)
+            continue;
         if (cli_is_help(a)) {
             fputs(usage, stdout);
             return CLI_OK;
@@ -139,6 +146,8 @@ int cmd_export_exr(int argc, char **argv)
         o.exr.comments = comments;
         o.progress = cmd_export_progress;
         o.progress_user = "export exr";
+        o.preflight = cli_preflight_check;
+        o.preflight_user = &limits;
         if ((rc = pseq_export_exr(r, &list, &o, message))) {
             cli_progress_done();
             cli_error("%s", message);

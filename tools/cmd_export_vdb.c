@@ -34,16 +34,23 @@ static const char usage[] =
     "      --directions WxH  lighting: latlong quadrature per voxel (default 64x32)\n"
     "      --threads N       lighting: threads (default: one per core)\n"
     "      --half            store values as half floats\n"
-    "  -f, --force           replace OUTPUT if it exists\n";
+    "  -f, --force           replace OUTPUT if it exists\n"
+    CLI_LIMITS_USAGE;
 
 int cmd_export_vdb(int argc, char **argv)
 {
     const char *path = NULL;
     pseq_export_vdb_options_t o = PSEQ_EXPORT_VDB_OPTIONS;
     int cropped = 0;
+    cli_limits_t limits = { 0 };
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v;
         long long n;
+        int limit_option = cli_limits_option(argc, argv, &i, &limits);
+        if (limit_option < 0)
+            return CLI_USAGE;
+        if (limit_option)
+            continue;
         if (cli_is_help(a)) {
             fputs(usage, stdout);
             return CLI_OK;
@@ -112,6 +119,8 @@ int cmd_export_vdb(int argc, char **argv)
         o.radiance_user = lookup;
     }
     o.source = path;
+    o.preflight = cli_preflight_check;
+    o.preflight_user = &limits;
     o.progress = cmd_export_progress;
     o.progress_user = o.lighting ? "lighting volume" : "probe volume";
     pseq_export_vdb_report_t rep;
