@@ -227,6 +227,34 @@ static pseq_result_t write_provenance(conv_t *c)
     return rc ? conv_fail(c, rc, "%s", pseq_writer_message(c->w)) : PSEQ_OK;
 }
 
+pseq_result_t conv_preflight(conv_t *c, double memory_bytes, double output_bytes)
+{
+    pseq_estimate_t e = { memory_bytes, output_bytes, c->out_path };
+    const pseq_convert_options_t *o = c->o;
+    return o->preflight && o->preflight(o->preflight_user, &e, c->message, MSG) ? PSEQ_ERR_LIMIT : PSEQ_OK;
+}
+
+/* The estimate before the output opens: records as they are, but probes
+ * resampled to WxH (at most 4 float channels: decoded, resampled and
+ * encoded at once); volumes that change are estimated again by
+ * conv_volume, once their slices are planned. */
+static pseq_result_t preflight_records(conv_t *c)
+{
+    const pseq_convert_options_t *o = c->o;
+    double texels = (double)o->width * o->height, output = 0, memory = 0;
+    for (size_t i = 0; i < pseq_reader_count(c->r); i++) {
+        pseq_record_info_t info;
+        pseq_reader_info(c->r, i, &info);
+        if (info.kind == PSEQ_KIND_PROBE && texels > 0) {
+            output += texels * 4 * sizeof(float);
+            memory = fmax(memory, 3 * texels * 4 * sizeof(float) + 2.0 * info.raw_size);
+        } else {
+            output += (double)info.raw_size;
+        }
+    }
+    return conv_preflight(c, memory, output);
+}
+
 static pseq_result_t check_options(conv_t *c)
 {
     const pseq_convert_options_t *o = c->o;
@@ -289,6 +317,10 @@ pseq_result_t pseq_convert(const char *in, const char *out, const pseq_convert_o
         pseq_reader_find(c.r, PSEQ_KIND_VOLUME_CODED, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME, 0, &spare)) {
         rc = conv_fail(&c, PSEQ_ERR_NOT_FOUND, "%s: holds no probe volume (%s works on volumes)", in,
                        o->spacing_m > 0 ? "--spacing" : o->adaptive_error > 0 ? "--adaptive" : "--volume-codec");
+        pseq_reader_close(&c.r);
+        return rc;
+    }
+    if ((rc = preflight_records(&c))) {
         pseq_reader_close(&c.r);
         return rc;
     }

@@ -21,6 +21,10 @@ typedef struct conv {
 /* Set the message (prefixed by nothing: callers name the file) and return code. */
 pseq_result_t conv_fail(conv_t *c, pseq_result_t code, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 
+/* Ask the caller's pre-flight check (options.preflight) about an estimate
+ * of what comes next; PSEQ_OK, or PSEQ_ERR_LIMIT with its line as the message. */
+pseq_result_t conv_preflight(conv_t *c, double memory_bytes, double output_bytes);
+
 /* The codec a rewritten record gets: the option's, or (keep) the record's own. */
 int conv_codec_for(const conv_t *c, size_t record);
 

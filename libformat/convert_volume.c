@@ -264,6 +264,15 @@ pseq_result_t conv_volume(conv_t *c, size_t i)
         job.out.pixels = NULL;
         job.remap = job.out.mapping != v->mapping || job.out.width != v->width || job.out.height != v->height;
         job.same_pixels = job.out.pixel_type == v->pixel_type;
+        /* Pre-flight: a slice summed, resampled and encoded (or a block of
+         * them coded); the slices written. */
+        double in_values = (double)v->width * v->height * v->channels;
+        double out_values = (double)job.out.width * job.out.height * v->channels;
+        double coded_block = output_coded(c, input_coded) ? (o->codec_block ? o->codec_block : DEFAULT_BLOCK) : 0;
+        rc = conv_preflight(c, (in_values + out_values * (2 + coded_block)) * sizeof(float),
+                            (double)pseq_pixel_bytes(job.out.pixel_type, 1, 1) * out_values * plan.count);
+    }
+    if (n && !rc && !untouched) {
         job.sum = malloc((size_t)v->width * v->height * v->channels * sizeof(float));
         job.remapped = job.remap ? malloc((size_t)job.out.width * job.out.height * v->channels * sizeof(float)) : NULL;
         if (!job.sum || (job.remap && !job.remapped))

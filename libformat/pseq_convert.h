@@ -48,10 +48,16 @@ typedef struct pseq_convert_options {
     uint32_t codec_block;    /* coding: slices per block (0: 16) */
     double adaptive_error;   /* > 0: drop volume slices that interpolation reproduces within
                                 this relative RMSE (volume_adaptive.h) */
+    /* Asked with the estimate before the output is opened (the probes and
+     * whatever is copied) and again before a volume is resampled or coded
+     * (its slices); refusing makes pseq_convert return PSEQ_ERR_LIMIT with
+     * the line. May be NULL. */
+    pseq_preflight_fn preflight;
+    void *preflight_user;
 } pseq_convert_options_t;
 #define PSEQ_CONVERT_OPTIONS                                                                                    \
     { sizeof(pseq_convert_options_t), PSEQ_CONVERT_KEEP_CODEC, 0, 0, 0, 0, 0, 0, 0, INT64_MIN, INT64_MAX,      \
-      -INFINITY, INFINITY, 0, NULL, NULL, NULL, PSEQ_CONVERT_KEEP_CODEC, 0, 0, 0, 0 }
+      -INFINITY, INFINITY, 0, NULL, NULL, NULL, PSEQ_CONVERT_KEEP_CODEC, 0, 0, 0, 0, NULL, NULL }
 
 typedef struct pseq_convert_report {
     uint64_t records_in, records_out;

@@ -40,6 +40,7 @@ static const char usage[] =
     "  --adaptive E         keep only the volume slices needed for lookups between them to stay\n"
     "                       within relative RMSE E of the full volume\n"
     "  -f, --force          replace OUT if it exists\n"
+    CLI_LIMITS_USAGE
     "  -q, --quiet          no summary\n";
 
 int cmd_convert(int argc, char **argv)
@@ -47,9 +48,15 @@ int cmd_convert(int argc, char **argv)
     const char *in = NULL, *out = NULL;
     pseq_convert_options_t o = PSEQ_CONVERT_OPTIONS;
     int quiet = 0;
+    cli_limits_t limits = { 0 };
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v;
         long long n;
+        int limit_option = cli_limits_option(argc, argv, &i, &limits);
+        if (limit_option < 0)
+            return CLI_USAGE;
+        if (limit_option)
+            continue;
         if (cli_is_help(a)) {
             fputs(usage, stdout);
             return CLI_OK;
@@ -144,6 +151,8 @@ int cmd_convert(int argc, char **argv)
     o.command = command;
     o.progress = cmd_export_progress;
     o.progress_user = "convert";
+    o.preflight = cli_preflight_check;
+    o.preflight_user = &limits;
     char message[512];
     pseq_convert_report_t rep;
     pseq_result_t rc = pseq_convert(in, out, &o, &rep, message);

@@ -36,6 +36,7 @@ static const char usage[] =
     "  --exposure EV          PNG exposure in stops (scene: render.exposure)\n"
     "  --tonemap T            PNG tone curve: clamp, reinhard, filmic\n"
     "  -q, --quiet            no progress or summary\n"
+    CLI_LIMITS_USAGE
     "\n"
     "Errors name the scene file and key. Images appear only when complete.\n";
 
@@ -47,6 +48,7 @@ typedef struct options {
     long long tile, tiles, assemble;
     double exposure;
     int exposure_given, tonemap, quiet;
+    cli_limits_t limits;
 } options_t;
 
 static int parse_range(const char *s, int64_t *a, int64_t *b)
@@ -84,6 +86,11 @@ static int parse_options(int argc, char **argv, options_t *o)
             return cli_usage_error("%s needs a value", a);                                                            \
         i++;                                                                                                           \
     } while (0)
+        int limit_option = cli_limits_option(argc, argv, &i, &o->limits);
+        if (limit_option < 0)
+            return CLI_USAGE;
+        if (limit_option)
+            continue;
         if (cli_is_help(a)) {
             fputs(usage, stdout);
             return 1;
@@ -247,6 +254,18 @@ static int assemble_frame(const options_t *o, const pseq_camera_desc_t *cam, con
     return rc;
 }
 
+/* The pre-flight estimate of rendering `frames` frames of `rows` rows:
+ * per pixel the RGBA floats rendered into, the image library's copy of
+ * them for the EXR and, for the PNG, the tone-mapped floats and bytes; the
+ * files hold float RGBA and 8-bit RGB, uncompressed at most. */
+static pseq_estimate_t render_estimate(uint32_t width, uint32_t rows, int64_t frames, int png, const char *out)
+{
+    double pixels = (double)width * rows;
+    pseq_estimate_t e = { pixels * (2 * 4 * sizeof(float) + (png ? 3 * sizeof(float) + 3 : 0)),
+                          pixels * (4 * sizeof(float) + (png ? 3 : 0)) * (double)frames, out };
+    return e;
+}
+
 int cmd_render(int argc, char **argv)
 {
     options_t o;
@@ -298,6 +317,16 @@ int cmd_render(int argc, char **argv)
                   (long long)last, (long long)sf.frame_first, (long long)sf.frame_last);
         rc = CLI_USAGE;
         goto done;
+    }
+    {
+        uint32_t rows = cam.height;
+        if (o.tiles)
+            rows = (uint32_t)((cam.height + (uint64_t)o.tiles - 1) / (uint64_t)o.tiles);
+        pseq_estimate_t e = render_estimate(cam.width, rows, last - first + 1, !o.tiles, out);
+        if (o.assemble)
+            e.memory_bytes += (double)cam.width * cam.height * 4 * sizeof(float);
+        if ((rc = cli_preflight(&o.limits, &e)))
+            goto done;
     }
     if (o.assemble) {
         for (int64_t f = first; f <= last && !rc; f++)
