@@ -511,6 +511,29 @@ static int check_options(const pseq_sim_options_t *o, char *message)
     return bad ? -1 : 0;
 }
 
+/* The pre-flight estimate (pseq_sim_options_t.preflight). Per camera and
+ * pixel: the dark frames (a float per readout), the flat field, mantissa and
+ * exponent planes, the stack and truth when kept (rows are imaged on the
+ * stack, so supersampling costs time, not memory); the latlong truth. The
+ * container: per frame and camera a raw frame (mantissa byte, exponent
+ * nibble, a byte per readout with stacks, a float per pixel of truth) and
+ * the half RGB latlong truth. */
+static void sim_estimate(const pseq_sim_t *s, pseq_estimate_t *e)
+{
+    const pseq_sensor_config_t *sc = &s->rig.sensor;
+    const pseq_sim_options_t *o = &s->opt;
+    double plane = (double)sc->width * sc->height, readouts = sc->readout_count;
+    double cams = s->rig.camera_count;
+    double latlong = (double)s->truth_w * s->truth_h * 3;
+    double per_camera = plane * (readouts * sizeof(float) + sizeof(float) + 1.5 + (o->stacks ? readouts : 0) +
+                                 (o->truth_sensor ? sizeof(float) : 0));
+    e->memory_bytes = cams * per_camera + (o->truth_latlong ? latlong * sizeof(float) : 0);
+    double per_frame = cams * plane * (1.5 + (o->stacks ? readouts : 0) + (o->truth_sensor ? sizeof(float) : 0)) +
+                       (o->truth_latlong ? latlong * 2 : 0);
+    e->output_bytes = per_frame * s->frames;
+    e->output = o->output;
+}
+
 pseq_result_t pseq_sim_create(const pseq_rig_t *rig, const pseq_scene_t *scene, const pseq_sim_options_t *opt,
                               pseq_sim_t **out, char message[512])
 {
@@ -596,6 +619,14 @@ pseq_result_t pseq_sim_create(const pseq_rig_t *rig, const pseq_scene_t *scene, 
         pseq_scene_get_emitter(scene, k, &s->emitters[k]);
     s->truth_w = opt->truth_width ? opt->truth_width : sc->width;
     s->truth_h = opt->truth_height ? opt->truth_height : (s->truth_w + 1) / 2;
+    if (opt->preflight) {
+        pseq_estimate_t e;
+        sim_estimate(s, &e);
+        if (opt->preflight(opt->preflight_user, &e, message, 512)) {
+            free(s);
+            return PSEQ_ERR_LIMIT;
+        }
+    }
     const size_t plane = (size_t)sc->width * sc->height;
     int ok = 1;
     for (uint32_t c = 0; c < rig->camera_count; c++) {

@@ -38,6 +38,13 @@ typedef struct pseq_sim_options {
     int truth_latlong;         /* RGB latlong truth per frame, world frame */
     int truth_sensor;          /* per-camera truth in the camera's image */
     uint32_t truth_width, truth_height; /* latlong size; 0: sensor width × width/2 */
+    /* Asked by pseq_sim_create with the estimate for the whole run (its
+     * planes, the threads' buffers, and the container at `output` with every
+     * frame uncompressed) before any plane is allocated; refusing makes it
+     * return PSEQ_ERR_LIMIT with the line. May be NULL. */
+    pseq_preflight_fn preflight;
+    void *preflight_user;
+    const char *output;        /* for the estimate; NULL: no container (a stream) */
 } pseq_sim_options_t;
 
 /* Defaults: 60 frames along the scene's path, supersample 2, noise on,

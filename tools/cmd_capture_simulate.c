@@ -61,6 +61,7 @@ static const char usage[] =
     "                        gets everything else (calibration, tracking, truth)\n"
     "  --pace                with --stream: emit frames at the capture's frame rate\n"
     "  --force               replace OUT if it exists\n"
+    CLI_LIMITS_USAGE
     "  -q, --quiet           no progress or summary\n";
 
 typedef struct cli_opts {
@@ -70,6 +71,7 @@ typedef struct cli_opts {
     uint32_t width, height;
     int view; /* -1: the rig's */
     double distance;
+    cli_limits_t limits;
 } cli_opts_t;
 
 /* N (a square) or WxH, sides 8 to 8192. */
@@ -140,6 +142,11 @@ static int parse(int argc, char **argv, cli_opts_t *c, pseq_sim_options_t *o)
             c->no_compress = 1;
             continue;
         }
+        int limit_option = cli_limits_option(argc, argv, &i, &c->limits);
+        if (limit_option < 0)
+            return CLI_USAGE;
+        if (limit_option)
+            continue;
         if (a[0] != '-' || !a[1]) {
             if (c->out)
                 return cli_usage_error("one OUT file only ('%s' and '%s')", c->out, a);
@@ -286,6 +293,9 @@ int cmd_capture_simulate(int argc, char **argv)
         return CLI_FAILED;
     }
     pseq_sim_t *sim = NULL;
+    o.preflight = cli_preflight_check;
+    o.preflight_user = &c.limits;
+    o.output = c.out;
     pseq_result_t res = pseq_sim_create(&rig, scene, &o, &sim, msg);
     if (res) {
         pseq_scene_free(&scene);
