@@ -39,6 +39,7 @@ static const char usage[] =
     "  --seed N, --threads N as pseq render\n"
     "  -o, --output FILE.png brightness plot (fig7.png); FILE-frames.png a sheet of frames\n"
     "  --table               also print each frame's mean radiance, three ways\n"
+    CLI_LIMITS_USAGE
     "  -q, --quiet           print only the figures\n";
 
 typedef struct fig7_options {
@@ -46,6 +47,7 @@ typedef struct fig7_options {
     long long probes, supersample, frames, samples, seed, threads;
     uint32_t pw, ph, width, height;
     int quiet, table;
+    cli_limits_t limits;
 } fig7_options_t;
 
 static int parse(int argc, char **argv, fig7_options_t *o)
@@ -68,6 +70,11 @@ static int parse(int argc, char **argv, fig7_options_t *o)
             o->table = 1;
             continue;
         }
+        int limit_option = cli_limits_option(argc, argv, &i, &o->limits);
+        if (limit_option < 0)
+            return CLI_USAGE;
+        if (limit_option)
+            continue;
         if (a[0] != '-')
             return cli_usage_error("unexpected argument '%s'", a);
         if (!v)
@@ -190,6 +197,14 @@ int cmd_fig7(int argc, char **argv)
         return CLI_FAILED;
     }
     int threads = o.threads > 0 ? (int)o.threads : pseq_render_processor_count();
+    /* Pre-flight: the render and the twelve panels kept for the sheet (RGB
+     * floats), and the sheet as 8-bit RGB. */
+    fig_capture_t cap = { (uint32_t)o.probes, (uint32_t)o.pw, (uint32_t)o.ph, (uint32_t)o.supersample, threads,
+                          o.quiet };
+    double pixels = (double)o.width * o.height;
+    if (fig_preflight(&o.limits, o.volume ? NULL : &cap, NULL, o.output, pixels * (4 + 12 * 3) * sizeof(float),
+                      pixels * 12 * 3))
+        return CLI_FAILED;
     pseq_scene_t *scene = NULL;
     if (pseq_scene_load(scene_path, &scene, msg)) {
         cli_error("%s", msg);
@@ -222,8 +237,6 @@ int cmd_fig7(int argc, char **argv)
         }
         snprintf(sim_path, sizeof sim_path, "%.4000s/sequence.pseq", dir);
         snprintf(vol_path, sizeof vol_path, "%.4000s/volume.pseq", dir);
-        fig_capture_t cap = { (uint32_t)o.probes, (uint32_t)o.pw, (uint32_t)o.ph, (uint32_t)o.supersample, threads,
-                              o.quiet };
         if (fig_simulate_volume(scene_path, &cap, sim_path, vol_path, msg)) {
             cli_error("%s", msg);
             goto done;

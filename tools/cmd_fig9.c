@@ -41,6 +41,7 @@ static const char usage[] =
     "  --keep DIR            keep the simulated containers in DIR\n"
     "  -o, --output FILE.png the sheet (fig9.png); FILE-truth.exr, -nearest.exr and\n"
     "                        -reprojected.exr hold the renders\n"
+    CLI_LIMITS_USAGE
     "  -q, --quiet           print only the figures\n";
 
 typedef struct fig9_options {
@@ -48,6 +49,7 @@ typedef struct fig9_options {
     long long probes, supersample, samples, seed, threads;
     uint32_t pw, ph, width, height;
     int quiet;
+    cli_limits_t limits;
 } fig9_options_t;
 
 static int parse(int argc, char **argv, fig9_options_t *o)
@@ -70,6 +72,11 @@ static int parse(int argc, char **argv, fig9_options_t *o)
             o->quiet = 1;
             continue;
         }
+        int limit_option = cli_limits_option(argc, argv, &i, &o->limits);
+        if (limit_option < 0)
+            return CLI_USAGE;
+        if (limit_option)
+            continue;
         if (a[0] != '-')
             return cli_usage_error("unexpected argument '%s'", a);
         if (!v)
@@ -212,6 +219,14 @@ int cmd_fig9(int argc, char **argv)
         return CLI_FAILED;
     }
     int threads = o.threads > 0 ? (int)o.threads : pseq_render_processor_count();
+    /* Pre-flight: three RGBA renders and the sheet's five RGB panels;
+     * their EXR files and the PNG. */
+    fig_capture_t cap = { (uint32_t)o.probes, (uint32_t)o.pw, (uint32_t)o.ph, (uint32_t)o.supersample, threads,
+                          o.quiet };
+    double pixels = (double)o.width * o.height;
+    if (fig_preflight(&o.limits, o.volume ? NULL : &cap, o.keep, o.output, pixels * (3 * 4 + 5 * 3) * sizeof(float),
+                      pixels * (3 * 4 * sizeof(float) + 5 * 3)))
+        return CLI_FAILED;
     pseq_scene_t *scene = NULL;
     if (pseq_scene_load(scene_path, &scene, msg)) {
         cli_error("%s", msg);
@@ -239,8 +254,6 @@ int cmd_fig9(int argc, char **argv)
         }
         snprintf(sim_path, sizeof sim_path, "%.4000s/sequence.pseq", dir);
         snprintf(vol_path, sizeof vol_path, "%.4000s/volume.pseq", dir);
-        fig_capture_t cap = { (uint32_t)o.probes, (uint32_t)o.pw, (uint32_t)o.ph, (uint32_t)o.supersample, threads,
-                              o.quiet };
         if (fig_simulate_volume(scene_path, &cap, sim_path, vol_path, msg)) {
             cli_error("%s", msg);
             goto done;

@@ -1,6 +1,7 @@
 /* fig_common.c — see fig_common.h. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
@@ -160,4 +161,20 @@ int fig_default_scene(char *buf, char message[512])
         return -1;
     }
     return 0;
+}
+
+int fig_preflight(const cli_limits_t *limits, const fig_capture_t *c, const char *keep, const char *output,
+                  double memory_bytes, double output_bytes)
+{
+    char sim_path[PATH_MAX];
+    pseq_estimate_t e = { memory_bytes, output_bytes, output };
+    if (c) {
+        double texels = (double)c->width * c->height;
+        snprintf(sim_path, sizeof sim_path, "%.4000s/sequence.pseq",
+                 keep ? keep : getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp");
+        e.memory_bytes += texels * 3 * sizeof(float) * ((double)c->frames + 1);
+        e.output_bytes += texels * 3 * (2 + sizeof(float)) * (double)c->frames;
+        e.output = sim_path;
+    }
+    return cli_preflight(limits, &e);
 }
