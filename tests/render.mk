@@ -57,3 +57,8 @@ tests_bench_bench_render_CPPFLAGS = $(AM_CPPFLAGS) -I$(top_srcdir)/tests/render
 tests_bench_bench_render_CFLAGS = $(AM_CFLAGS)
 tests_bench_bench_render_LDADD = libpseq-render.la libpseq.la $(PTHREAD_LIBS) -lm
 tests_bench_bench_render_LDFLAGS = $(AM_LDFLAGS) -static
+
+# Pre-flight limits of every command with a size option (issue 12 item 4);
+# its fixtures come from the assemble, export and render helpers.
+TESTS += tests/cli/limits.sh
+EXTRA_DIST += tests/cli/limits.sh
