@@ -148,6 +148,13 @@ pseq_result_t pseq_pose_at(const pseq_tracking_sample_t *s, size_t n, int64_t t,
         pose->position[k] = s[lo].position[k] + u * (s[hi].position[k] - s[lo].position[k]);
     pseq_quat_slerp(s[lo].orientation, s[hi].orientation, u, pose->orientation);
     pose->quality = s[lo].quality + u * (s[hi].quality - s[lo].quality);
+    /* Samples from a container were never checked by the CSV reader. */
+    for (int k = 0; k < 3; k++)
+        if (!isfinite(pose->position[k])) {
+            say(message, "time %.6f s: the position interpolated between %s and %s is not finite", ts,
+                describe(&s[lo], a, sizeof a), describe(&s[hi], b, sizeof b));
+            return PSEQ_ERR_CORRUPT;
+        }
     return PSEQ_OK;
 }
 

@@ -265,6 +265,13 @@ pseq_result_t pseq_tracking_csv_parse(const char *name, const char *text, size_t
                           "%s:%zu: time %.6f s of frame %lld is not after %.6f s (line %zu): time must increase", name,
                           ps.line, (double)s->time_us * 1e-6, (long long)s->frame, (double)prev->time_us * 1e-6,
                           lines[track->count - 1]);
+            /* Poses between samples are interpolated linearly (pose.h): the
+             * step to the next sample must itself be a finite number. */
+            for (int axis = 0; axis < 3 && !rc; axis++)
+                if (!isfinite(s->position[axis] - prev->position[axis]))
+                    rc = fail(message, PSEQ_ERR_CORRUPT,
+                              "%s:%zu: column %c: %g is too far from %g (line %zu) to interpolate between them", name,
+                              ps.line, "xyz"[axis], s->position[axis], prev->position[axis], lines[track->count - 1]);
             if (rc)
                 break;
         }

@@ -95,6 +95,11 @@ expect in-gap 1 "pseq import: ll_0002.exr: frame 2 at 0.300000 s: no pose: time 
 printf '0,0,0,0,0,1,0,0,0\n1,0.1,0,0,0,1,0,0,0\n2,0.05,0,0,0,1,0,0,0\n' | csv
 imp "$tmp/ll_%04d.exr" --mapping latlong --tracking "$tmp/bad.csv"
 expect csv-time 1 "pseq import: bad.csv:4: time 0.050000 s of frame 2 is not after 0.100000 s (line 3): time must increase"
+# issue 12 item 5: each value finite, but the step between them overflows,
+# so interpolated poses would be -inf
+printf '0,0,1e308,0,0,1,0,0,0\n1,0.1,-1e308,0,0,1,0,0,0\n' | csv
+imp "$tmp/ll_%04d.exr" --mapping latlong --tracking "$tmp/bad.csv"
+expect csv-overflow 1 "pseq import: bad.csv:3: column x: -1e+308 is too far from 1e+308 (line 2) to interpolate between them"
 imp "$tmp/ll_%04d.exr" --mapping latlong --tracking "$tmp/track.csv" --fps 5
 expect beyond-tracking 1 "pseq import: ll_0003.exr: frame 3 at 0.600000 s: no pose: time 0.600000 s is after the tracked range (last sample: frame 5 at 0.500000 s); nothing written to out.pseq"
 
