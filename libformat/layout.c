@@ -42,7 +42,7 @@ pseq_result_t file_header_check(const uint8_t *map, uint64_t size, uint16_t *maj
     uint64_t want = hash64(map, FH_HASH);
     uint64_t have = rd64(map + FH_HASH);
     if (want != have)
-        return report(msg, PSEQ_ERR_CHECKSUM, "file header: checksum %016llx, expected %016llx",
+        return report(msg, PSEQ_ERR_CHECKSUM, "checksum %016llx, expected %016llx",
                       (unsigned long long)have, (unsigned long long)want);
     uint16_t maj = rd16(map + FH_MAJOR), min = rd16(map + FH_MINOR);
     if (maj != PSEQ_FORMAT_MAJOR)
@@ -50,7 +50,7 @@ pseq_result_t file_header_check(const uint8_t *map, uint64_t size, uint16_t *maj
                       (unsigned)maj, (unsigned)min);
     if (rd32(map + FH_HEADER_SIZE) != FILE_HEADER_SIZE || rd64(map + FH_FLAGS) != 0 ||
         !all_zero(map + FH_RESERVED, 8))
-        return report(msg, PSEQ_ERR_CORRUPT, "file header: size, flags or reserved bytes not as in version 1.0");
+        return report(msg, PSEQ_ERR_CORRUPT, "size, flags or reserved bytes not as in version 1.0");
     if (major)
         *major = maj;
     if (minor)

@@ -203,8 +203,11 @@ static pseq_result_t open_mapped(pseq_reader_t *r)
     pseq_result_t rc;
     uint32_t flags = r->flags;
     char msg[MESSAGE_SIZE];
-    if ((rc = file_header_check(r->map, r->size, &r->major, &r->minor, msg)))
-        return fail_msg(r, rc, msg);
+    if ((rc = file_header_check(r->map, r->size, &r->major, &r->minor, msg))) {
+        char where[MESSAGE_SIZE + 16];
+        snprintf(where, sizeof where, "file header: %s", msg);
+        return fail_msg(r, rc, where);
+    }
     if (flags & PSEQ_OPEN_SCAN) {
         struct scan s = { r, 0, PSEQ_OK };
         uint64_t end = r->size & ~(uint64_t)(ALIGN - 1);

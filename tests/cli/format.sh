@@ -33,6 +33,11 @@ done
 expect 1 "$PSEQ" verify "$files/bad-payload-checksum.pseq"; grep_out "offset [0-9]* raw-frame: raw-frame record: payload checksum"
 expect 1 "$PSEQ" verify -q "$files/bad-payload-checksum.pseq"; [ -s out ] && fail "verify -q printed"
 expect 2 "$PSEQ" verify
+# a damaged file header is named once (issue 12: "file header: file header:")
+cp "$files/good-minimal.pseq" header.pseq
+printf 'X' | dd of=header.pseq bs=1 seek=20 conv=notrunc 2>/dev/null
+expect 1 "$PSEQ" verify header.pseq; grep_out "offset 0 -: file header: checksum"
+grep -q "file header: file header" out && fail "verify names the file header twice: $(cat out)"
 
 # recover: IN untouched, OUT valid, only when complete
 cp "$files/bad-truncated.pseq" cut.pseq
