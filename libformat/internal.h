@@ -219,6 +219,15 @@ pseq_result_t layout_append(pseq_writer_t *w, const pseq_record_header_t *h, con
 pseq_result_t typed_check(uint16_t kind, const record_header_t *h, const pseq_payload_t *p,
                           const pseq_context_t *ctx, char *msg);
 
+/* The numbers of a parsed record against spec/format.md §6 (rec_values.c):
+ * PSEQ_OK, or PSEQ_ERR_CORRUPT with the field and its value in `msg`. */
+pseq_result_t values_camera(const pseq_camera_t *c, char *msg);
+pseq_result_t values_calibration(const pseq_calibration_t *c, char *msg);
+pseq_result_t values_raw_frame(const pseq_raw_frame_t *f, char *msg);
+pseq_result_t values_tracking(const pseq_tracking_t *t, char *msg);
+pseq_result_t values_probe(const pseq_probe_t *p, char *msg);
+pseq_result_t values_volume(const pseq_volume_t *v, char *msg);
+
 /* Map a whole file read-only (size 0: *map NULL); message names the problem. */
 pseq_result_t map_file(const char *path, const uint8_t **map, uint64_t *size, char *msg);
 void unmap_file(const uint8_t *map, uint64_t size);

@@ -26,6 +26,7 @@ libpseq_la_SOURCES = \
 	libformat/rec_gap.c \
 	libformat/rec_volume_coded.c \
 	libformat/rec_any.c \
+	libformat/rec_values.c \
 	libformat/pixel.c \
 	libformat/geometry.h \
 	libformat/mapping.c \

@@ -34,13 +34,18 @@ pseq_result_t typed_check(uint16_t kind, const record_header_t *h, const pseq_pa
         break;
     case PSEQ_KIND_CAMERA: {
         pseq_camera_t c;
-        if (!(rc = pseq_parse_camera(p, &c)) && !(rc = side_ok(ctx, c.width, c.height)))
+        if (!(rc = pseq_parse_camera(p, &c)) && !(rc = side_ok(ctx, c.width, c.height))) {
+            if ((rc = values_camera(&c, msg)))
+                return rc;
             camera = c.id;
+        }
         break;
     }
     case PSEQ_KIND_CALIBRATION: {
         pseq_calibration_t c;
         if (!(rc = pseq_parse_calibration(p, &c)) && !(rc = side_ok(ctx, c.width, c.height))) {
+            if ((rc = values_calibration(&c, msg)))
+                return rc;
             camera = c.camera;
             frame = c.valid_from_frame;
         }
@@ -49,6 +54,8 @@ pseq_result_t typed_check(uint16_t kind, const record_header_t *h, const pseq_pa
     case PSEQ_KIND_RAW_FRAME: {
         pseq_raw_frame_t f;
         if (!(rc = pseq_parse_raw_frame(p, &f)) && !(rc = side_ok(ctx, f.width, f.height))) {
+            if ((rc = values_raw_frame(&f, msg)))
+                return rc;
             camera = f.camera;
             frame = f.frame;
             time_us = f.time_us;
@@ -90,12 +97,16 @@ pseq_result_t typed_check(uint16_t kind, const record_header_t *h, const pseq_pa
             for (size_t i = 1; i < t.count && !rc; i++)
                 if (t.samples[i].time_us < t.samples[i - 1].time_us)
                     return report(msg, PSEQ_ERR_CORRUPT, "sample %zu goes back in time", i);
+            if (!rc && (rc = values_tracking(&t, msg)))
+                return rc;
         }
         break;
     }
     case PSEQ_KIND_PROBE: {
         pseq_probe_t pr;
         if (!(rc = pseq_parse_probe(p, &pr)) && !(rc = side_ok(ctx, pr.width, pr.height))) {
+            if ((rc = values_probe(&pr, msg)))
+                return rc;
             camera = pr.camera;
             frame = pr.frame;
             time_us = pr.time_us;
@@ -105,14 +116,15 @@ pseq_result_t typed_check(uint16_t kind, const record_header_t *h, const pseq_pa
     }
     case PSEQ_KIND_VOLUME: {
         pseq_volume_t v;
-        if (!(rc = pseq_parse_volume(p, &v)))
-            rc = side_ok(ctx, v.width, v.height);
+        if (!(rc = pseq_parse_volume(p, &v)) && !(rc = side_ok(ctx, v.width, v.height)) && (rc = values_volume(&v, msg)))
+            return rc;
         break;
     }
     case PSEQ_KIND_VOLUME_CODED: {
         pseq_volume_coded_t v;
-        if (!(rc = pseq_parse_volume_coded(p, &v)))
-            rc = side_ok(ctx, v.volume.width, v.volume.height);
+        if (!(rc = pseq_parse_volume_coded(p, &v)) && !(rc = side_ok(ctx, v.volume.width, v.volume.height)) &&
+            (rc = values_volume(&v.volume, msg)))
+            return rc;
         break;
     }
     case PSEQ_KIND_GAP: {
