@@ -13,7 +13,7 @@
 
 #define MODULE_NAME "pseq-oiio.so"
 
-typedef pseq_result_t (*read_fn)(const char *, uint32_t, uint32_t, pseq_raster_t *, char *);
+typedef pseq_result_t (*read_fn)(const char *, uint32_t, uint32_t, pseq_raster_t *, pseq_raster_source_t *, char *);
 typedef pseq_result_t (*write_fn)(const char *, const pseq_raster_t *, int, char *);
 
 static pthread_once_t once = PTHREAD_ONCE_INIT;
@@ -88,9 +88,16 @@ static pseq_result_t ready(const char *path, char message[512])
 pseq_result_t pseq_raster_read(const char *path, uint32_t want_channels, uint32_t max_side, pseq_raster_t *image,
                                char message[512])
 {
+    return pseq_raster_read_source(path, want_channels, max_side, image, NULL, message);
+}
+
+pseq_result_t pseq_raster_read_source(const char *path, uint32_t want_channels, uint32_t max_side,
+                                      pseq_raster_t *image, pseq_raster_source_t *source, char message[512])
+{
+    pseq_raster_source_t unused;
     memset(image, 0, sizeof *image);
     pseq_result_t rc = ready(path, message);
-    return rc ? rc : module_read(path, want_channels, max_side, image, message);
+    return rc ? rc : module_read(path, want_channels, max_side, image, source ? source : &unused, message);
 }
 
 pseq_result_t pseq_raster_write(const char *path, const pseq_raster_t *image, int encoding, char message[512])

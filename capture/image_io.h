@@ -25,12 +25,24 @@ typedef struct pseq_image {
     float *pixels; /* malloc'd; free with pseq_raster_free */
 } pseq_raster_t;
 
+/* What a read says about the file's range and encoding. */
+typedef struct pseq_raster_source {
+    uint32_t integer_bits; /* the file's integer sample bits (8 for a PNG or JPEG): low dynamic
+                              range, highlights clipped at the top code; 0 for float and half */
+    int srgb_decoded;      /* the file was sRGB-encoded and its colours were decoded to linear */
+} pseq_raster_source_t;
+
 /* Read the first subimage of `path` as float. `want_channels` 0 keeps the
- * file's channels; 3 gives RGB (grey is replicated, alpha dropped). Images
- * wider or taller than `max_side` are refused before any pixel is read.
+ * file's channels; 3 gives RGB (grey is replicated, alpha dropped). Colour
+ * channels of integer files in sRGB (OpenImageIO's oiio:ColorSpace) are
+ * decoded to linear values, so that pixels are proportional to radiance.
+ * Images wider or taller than `max_side` are refused before any pixel is read.
  * On failure `message` (MESSAGE_SIZE 512) says why, naming the file. */
 pseq_result_t pseq_raster_read(const char *path, uint32_t want_channels, uint32_t max_side, pseq_raster_t *image,
                               char message[512]);
+/* pseq_raster_read, also filling `source` (may be NULL). */
+pseq_result_t pseq_raster_read_source(const char *path, uint32_t want_channels, uint32_t max_side,
+                                      pseq_raster_t *image, pseq_raster_source_t *source, char message[512]);
 
 /* Output encodings for pseq_raster_write. */
 enum {

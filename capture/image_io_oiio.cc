@@ -24,6 +24,12 @@ static pseq_result_t say(char *message, pseq_result_t code, const std::string &t
     return code;
 }
 
+/* The sRGB transfer function and its inverse (IEC 61966-2-1). */
+static float srgb_decode(float v)
+{
+    return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
+}
+
 static float srgb_encode(float v)
 {
     if (!(v > 0))
@@ -34,10 +40,11 @@ static float srgb_encode(float v)
 }
 
 extern "C" PSEQ_MODULE_EXPORT pseq_result_t pseq_oiio_read(const char *path, uint32_t want_channels, uint32_t max_side,
-                                         pseq_raster_t *image, char message[512])
+                                         pseq_raster_t *image, pseq_raster_source_t *source, char message[512])
 {
     try {
         std::memset(image, 0, sizeof *image);
+        std::memset(source, 0, sizeof *source);
         auto in = ImageInput::open(path);
         if (!in)
             return say(message, PSEQ_ERR_IO, std::string(path) + ": " + OIIO::geterror());
@@ -52,6 +59,14 @@ extern "C" PSEQ_MODULE_EXPORT pseq_result_t pseq_oiio_read(const char *path, uin
         if (!in->read_image(0, 0, 0, nc, TypeDesc::FLOAT, all.data()))
             return say(message, PSEQ_ERR_IO, std::string(path) + ": " + in->geterror());
         in->close();
+        int integer = spec.format.basetype != TypeDesc::FLOAT && spec.format.basetype != TypeDesc::HALF &&
+                      spec.format.basetype != TypeDesc::DOUBLE;
+        std::string space = spec.get_string_attribute("oiio:ColorSpace");
+        int srgb = integer && (space == "sRGB" || space == "srgb_rec709_scene" || space.empty());
+        if (srgb)
+            for (size_t i = 0; i < all.size(); i++)
+                if ((int)(i % nc) != spec.alpha_channel)
+                    all[i] = srgb_decode(all[i]);
         uint32_t out_c = want_channels ? want_channels : nc;
         float *px = (float *)std::malloc((size_t)w * h * out_c * sizeof(float));
         if (!px)
@@ -66,6 +81,8 @@ extern "C" PSEQ_MODULE_EXPORT pseq_result_t pseq_oiio_read(const char *path, uin
         image->height = h;
         image->channels = out_c;
         image->pixels = px;
+        source->integer_bits = integer ? (uint32_t)spec.format.size() * 8 : 0;
+        source->srgb_decoded = srgb;
         return PSEQ_OK;
     } catch (const std::exception &e) {
         return say(message, PSEQ_ERR_IO, std::string(path) + ": " + e.what());

@@ -205,10 +205,19 @@ pseq_result_t pseq_import_sequence(pseq_writer_t *w, const pseq_image_sequence_t
     for (size_t i = 0; i < seq->count && !rc; i++) {
         const pseq_image_file_t *file = &seq->files[i];
         pseq_raster_t img;
+        pseq_raster_source_t src;
         char why[512];
-        if ((rc = pseq_raster_read(file->path, 3, max_side, &img, why))) {
+        if ((rc = pseq_raster_read_source(file->path, 3, max_side, &img, &src, why))) {
             say(message, rc, "%s", why); /* names the file */
             break;
+        }
+        if (i == 0 && src.integer_bits && o->warn) {
+            char note[512];
+            snprintf(note, sizeof note,
+                     "%s: %u-bit integer pixels: low dynamic range, highlights clipped at the top code%s; a light "
+                     "probe wants an HDR image (EXR, .hdr)",
+                     file->path, src.integer_bits, src.srgb_decoded ? ", sRGB decoded to linear" : "");
+            o->warn(o->warn_user, note);
         }
         if (i == 0) {
             rc = check_shape(o, file->path, img.width, img.height, &g, message);

@@ -38,6 +38,10 @@ typedef struct pseq_import_options {
     size_t tracking_count;
     pseq_pose_policy_t policy; /* when a pose may be interpolated (pseq_pose_policy_default) */
     uint32_t max_side;      /* larger images are refused before reading; 0: 16384 */
+    /* Told once, naming the first image, when the images are integer
+     * (8-bit PNG, JPEG): low dynamic range for a light probe. May be NULL. */
+    void (*warn)(void *user, const char *message);
+    void *warn_user;
 } pseq_import_options_t;
 
 /* Called after each image, e.g. for a progress line. */

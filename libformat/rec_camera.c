@@ -5,7 +5,8 @@
 
 pseq_result_t pseq_write_camera(pseq_writer_t *w, const pseq_camera_t *c)
 {
-    if (!w || !c || memchr(c->name, 0, sizeof c->name) == NULL)
+    /* FFFFFFFF means "no camera" (spec/format.md §6.2): not an id. */
+    if (!w || !c || memchr(c->name, 0, sizeof c->name) == NULL || c->id == PSEQ_NO_CAMERA)
         return PSEQ_ERR_INVALID_ARGUMENT;
     uint8_t f[CAMERA_FIXED] = { 0 };
     wr32(f + 0, CAMERA_FIXED);

@@ -44,7 +44,7 @@ pseq_result_t pseq_write_raw_frame(pseq_writer_t *w, const pseq_raw_frame_t *fr)
 {
     if (!w || !fr || !fr->mantissa || !fr->exponent || fr->width == 0 || fr->height == 0 ||
         (fr->exponent_bits != 4 && fr->exponent_bits != 8) || fr->exposure_count == 0 ||
-        fr->exposure_count > (1u << fr->exponent_bits))
+        fr->exposure_count > (1u << fr->exponent_bits) || fr->camera == PSEQ_NO_CAMERA)
         return PSEQ_ERR_INVALID_ARGUMENT;
     layout_part_t parts[2] = {
         { fr->mantissa, (uint64_t)fr->width * fr->height, 0 },

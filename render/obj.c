@@ -89,7 +89,7 @@ pseq_result_t pseq_obj_load(const char *path, pseq_mesh_t *mesh, char message[25
         size_t len = strlen(line);
         if (len == sizeof line - 1 && line[len - 1] != '\n' && !feof(f)) {
             rc = say(message, PSEQ_ERR_CORRUPT, path, lineno, "line longer than 4095 bytes");
-            break;
+            goto out; /* not on to "no faces", which would replace the message */
         }
         const char *s = line;
         while (isspace((unsigned char)*s))

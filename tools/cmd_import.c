@@ -176,6 +176,13 @@ static void show_progress(void *user, size_t done, size_t total)
     cli_progress("importing", done, total);
 }
 
+static void show_warning(void *user, const char *message)
+{
+    (void)user;
+    cli_progress_done();
+    cli_warn("warning: %s", message);
+}
+
 static int run(struct import_cli *c, int argc, char **argv)
 {
     char message[PSEQ_IMPORT_MESSAGE_SIZE];
@@ -190,6 +197,7 @@ static int run(struct import_cli *c, int argc, char **argv)
     o.view = c->view;
     o.pixel_type = c->pixel_type;
     o.fps = c->fps;
+    o.warn = show_warning;
     if (c->tracking_path) {
         pseq_tracking_csv_options_t to = PSEQ_TRACKING_CSV_OPTIONS;
         to.allow_gaps = c->allow_gaps;

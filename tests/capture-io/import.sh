@@ -119,4 +119,21 @@ imp "$tmp/ball_0000.exr" --mapping mirror-ball --view perspective
 expect no-distance 2 "pseq import: --view perspective needs --distance, larger than the sphere's radius (0.05 m)
 try 'pseq import --help'"
 "$PSEQ" import --help | grep -q 'SLERP' || { echo "help"; fail=1; }
+
+# 8. An 8-bit sRGB PNG (issue 12): one warning that it is low dynamic range,
+# and its code 128 stored as linear radiance, the sRGB curve computed here.
+py="${PYTHON3_SYSTEM:-/usr/bin/python3}"
+"$py" -c "
+import OpenImageIO as oiio, numpy as np
+o = oiio.ImageOutput.create('$tmp/ldr.png'); o.open('$tmp/ldr.png', oiio.ImageSpec(64, 32, 3, 'uint8'))
+o.write_image(np.full((32, 64, 3), 128, dtype=np.uint8)); o.close()" || exit 99
+imp "$tmp/ldr.png" --mapping latlong
+expect png-ldr 0 "pseq import: warning: ldr.png: 8-bit integer pixels: low dynamic range, highlights clipped at the top code, sRGB decoded to linear; a light probe wants an HDR image (EXR, .hdr)"
+"$PSEQ" export exr "$tmp/out.pseq" -o "$tmp/ldr.exr" --float 2> /dev/null || { echo "png-ldr: export failed"; fail=1; }
+"$py" -c "
+import OpenImageIO as oiio
+v = oiio.ImageBuf('$tmp/ldr.exr').getpixel(5, 5)[0]
+want = ((128 / 255 + 0.055) / 1.055) ** 2.4
+exit(0 if abs(v - want) < 1e-3 else 1)" || { echo "png-ldr: 128 is not sRGB-decoded"; fail=1; }
+rm -f "$tmp/out.pseq"
 exit $fail

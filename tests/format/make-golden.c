@@ -3,6 +3,7 @@
  * and test-golden checks that each still gives exactly its expected codes.
  * The damaged files are made by editing the bytes as spec/format.md lays
  * them out, re-hashing where the damage must get past a checksum. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -96,6 +97,41 @@ static void bad_exponent(pseq_writer_t *w)
     pseq_write_raw_frame(w, &fr);
 }
 
+/* Record k's camera (header, payload offset 4, index entry) set to
+ * FFFFFFFF, "no camera", everything re-hashed: only the value is wrong.
+ * The file must have an uncompressed index (codec none). */
+static void set_no_camera(uint8_t *d, size_t n, int k)
+{
+    size_t rec = record_at(d, k), idx = get64(d + n - 64);
+    memset(d + rec + 12, 0xFF, 4);
+    memset(d + rec + 64 + 4, 0xFF, 4);
+    rehash_payload(d + rec);
+    memset(d + idx + 64 + (size_t)k * 64 + 16, 0xFF, 4);
+    put64(d + idx + 64 + (size_t)k * 64 + 56, get64(d + rec + 48));
+    rehash_payload(d + idx);
+}
+
+static void one_camera(pseq_writer_t *w)
+{
+    pseq_camera_t c = { 0, PSEQ_BAND_RED, 4, 4, 8, 4, "red" };
+    pseq_write_camera(w, &c);
+}
+
+static void one_raw_frame(pseq_writer_t *w)
+{
+    uint8_t m[16] = { 0 }, e[8] = { 0 };
+    pseq_raw_frame_t fr = { 0, 0, 0, 4, 4, 4, 4, 0, m, e };
+    pseq_write_raw_frame(w, &fr);
+}
+
+static void infinite_probe(pseq_writer_t *w)
+{
+    float px[4 * 2 * 3] = { 0 };
+    pseq_probe_t p = { 3, 1000, PSEQ_NO_CAMERA, PSEQ_MAP_LATLONG, 4, 2, 3, PSEQ_PIXEL_FLOAT, 0,
+                       { -INFINITY, 0, 0 }, { 1, 0, 0, 0 }, NAN, px };
+    pseq_write_probe(w, &p);
+}
+
 int main(int argc, char **argv)
 {
     outdir = argc > 1 ? argv[1] : ".";
@@ -178,6 +214,20 @@ int main(int argc, char **argv)
 
     d = write_and_read("tmp.pseq", PSEQ_CODEC_NONE, &n, bad_exponent);
     save("bad-exponent-out-of-range.pseq", d, n);
+    free(d);
+
+    /* Camera id FFFFFFFF where a record must name a camera (§6.2, §6.4). */
+    d = write_and_read("tmp.pseq", PSEQ_CODEC_NONE, &n, one_camera);
+    set_no_camera(d, n, 0);
+    save("bad-camera-no-camera.pseq", d, n);
+    free(d);
+    d = write_and_read("tmp.pseq", PSEQ_CODEC_NONE, &n, one_raw_frame);
+    set_no_camera(d, n, 0);
+    save("bad-raw-frame-no-camera.pseq", d, n);
+    free(d);
+    /* A probe at x = -inf (what a tracking CSV with x = ±1e308 once gave). */
+    d = write_and_read("tmp.pseq", PSEQ_CODEC_NONE, &n, infinite_probe);
+    save("bad-probe-infinite-position.pseq", d, n);
     free(d);
 
     save("bad-empty.pseq", (const uint8_t *)"", 0);

@@ -481,6 +481,14 @@ static void test_bad_arguments(void **state)
     assert_int_equal(pseq_write_volume(w, &v, -1), PSEQ_ERR_INVALID_ARGUMENT); /* z not increasing */
     pseq_kv_t kv = { "", "v" };
     assert_int_equal(pseq_write_session(w, &kv, 1), PSEQ_ERR_INVALID_ARGUMENT);
+    /* FFFFFFFF is "no camera", never a camera's id (issue 12, spec/format.md §6.2, §6.4) */
+    pseq_camera_t cam = { PSEQ_NO_CAMERA, PSEQ_BAND_RED, 4, 4, 8, 4, "red" };
+    assert_int_equal(pseq_write_camera(w, &cam), PSEQ_ERR_INVALID_ARGUMENT);
+    uint8_t m[16] = { 0 }, e[8] = { 0 };
+    pseq_raw_frame_t nocam = { PSEQ_NO_CAMERA, 0, 0, 4, 4, 4, 4, 0, m, e };
+    assert_int_equal(pseq_write_raw_frame(w, &nocam), PSEQ_ERR_INVALID_ARGUMENT);
+    nocam.camera = 0;
+    assert_int_equal(pseq_write_raw_frame(w, &nocam), PSEQ_OK);
     pseq_writer_close(&w);
 
     pseq_reader_t *r = NULL;

@@ -113,6 +113,10 @@ expect_error nomesh.json 1 "nomesh.json: objects[4].file"
 sed 's/"material": "chrome"/"material": "steel"/' scene.json > nomat.json
 expect_error nomat.json 1 "nomat.json: objects[1].material: no material named 'steel'"
 expect_error "$tmp/does-not-exist.json" 1 "does-not-exist.json"
+# a long line before any face is reported as such, not as "no faces" (issue 12)
+{ printf '# %05000d\n' 0; cat quad.obj; } > long.obj
+sed 's/quad.obj/long.obj/' scene.json > longline.json
+expect_error longline.json 1 "long.obj:1: line longer than 4095 bytes"
 "$PSEQ" render scene.json --tile 5/4 -o x.exr 2>/dev/null; [ $? -eq 2 ] || fail "--tile 5/4 is not a usage error"
 "$PSEQ" render --help | grep -q "usage: pseq render" || fail "--help"
 
