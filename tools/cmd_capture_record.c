@@ -42,6 +42,7 @@ static const char usage[] =
     "  --flush-frames N     flush after N frames at the latest (default: 2 per camera)\n"
     "  --flush-log FILE     after every flush append 'flushed FRAMES BYTES' to FILE\n"
     "  --max-size WxH       largest frame accepted (default 8192x8192)\n"
+    CLI_LIMITS_USAGE
     "  --force              replace OUT if it exists\n"
     "\n"
     "Exit status: 0 when the stream was intact (dropped, duplicate and late frames are\n"
@@ -58,6 +59,7 @@ struct record_cli {
     long long level, flush_frames;
     int compress, sync, force;
     uint32_t max_w, max_h;
+    cli_limits_t limits;
     int flush_log;
     uint64_t logged_flushes;
     double last_status;
@@ -144,6 +146,11 @@ static int parse_args(struct record_cli *c, int argc, char **argv)
             fputs(usage, stdout);
             return -1;
         }
+        int limit_option = cli_limits_option(argc, argv, &i, &c->limits);
+        if (limit_option < 0)
+            return CLI_USAGE;
+        if (limit_option)
+            continue;
         if (takes && !v)
             return cli_usage_error("%s needs a value", a);
         int rc = CLI_OK;
@@ -238,6 +245,13 @@ static pseq_result_t copy_calibration(pseq_writer_t *w, const char *path, int *f
 
 static int record(struct record_cli *c, int argc, char **argv)
 {
+    /* Pre-flight: the largest frame --max-size admits, in the decoder's
+     * buffer and once more per camera in the frame set being gathered
+     * (a stream's length, so the output's, is not known before it ends). */
+    double frame = (double)pseq_raw_stream_frame_bytes(c->max_w ? c->max_w : 8192, c->max_h ? c->max_h : 8192, 8);
+    pseq_estimate_t e = { frame * (1.0 + (c->camera_count ? (double)c->camera_count : 3)), 0, NULL };
+    if (cli_preflight(&c->limits, &e))
+        return CLI_FAILED;
     int fd = STDIN_FILENO;
     if (c->from && strcmp(c->from, "-") != 0) {
         fd = open(c->from, O_RDONLY | O_CLOEXEC);

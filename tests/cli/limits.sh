@@ -51,6 +51,7 @@ refused "convert --size" "$PSEQ" convert f.pseq c.pseq --size 32768x16384
 refused "convert --spacing" "$PSEQ" convert f.pseq c.pseq --spacing 0.0000001
 refused "capture simulate --frames" "$PSEQ" capture simulate x.pseq --size 8192 --frames 10000000
 refused "capture simulate --truth-size" "$PSEQ" capture simulate x.pseq --truth-size 8192x8192 --frames 1000000
+refused "capture record --max-size" "$PSEQ" capture record x.pseq --max-size 65536x65536 --from /dev/null
 refused "fig9 --probes --probe-size" "$PSEQ" fig9 -q --probes 100000 --probe-size 16384x8192 -o v.png
 refused "fig9 --size" "$PSEQ" fig9 -q --size 16384x16384 --volume f.pseq -o v.png
 refused "fig7 --probes --probe-size" "$PSEQ" fig7 -q --probes 100000 --probe-size 16384x8192 -o v.png
