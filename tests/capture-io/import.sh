@@ -95,6 +95,11 @@ expect in-gap 1 "pseq import: ll_0002.exr: frame 2 at 0.300000 s: no pose: time 
 printf '0,0,0,0,0,1,0,0,0\n1,0.1,0,0,0,1,0,0,0\n2,0.05,0,0,0,1,0,0,0\n' | csv
 imp "$tmp/ll_%04d.exr" --mapping latlong --tracking "$tmp/bad.csv"
 expect csv-time 1 "pseq import: bad.csv:4: time 0.050000 s of frame 2 is not after 0.100000 s (line 3): time must increase"
+# issue 12 item 5: each value finite, but the step between them overflows,
+# so interpolated poses would be -inf
+printf '0,0,1e308,0,0,1,0,0,0\n1,0.1,-1e308,0,0,1,0,0,0\n' | csv
+imp "$tmp/ll_%04d.exr" --mapping latlong --tracking "$tmp/bad.csv"
+expect csv-overflow 1 "pseq import: bad.csv:3: column x: -1e+308 is too far from 1e+308 (line 2) to interpolate between them"
 imp "$tmp/ll_%04d.exr" --mapping latlong --tracking "$tmp/track.csv" --fps 5
 expect beyond-tracking 1 "pseq import: ll_0003.exr: frame 3 at 0.600000 s: no pose: time 0.600000 s is after the tracked range (last sample: frame 5 at 0.500000 s); nothing written to out.pseq"
 
@@ -114,4 +119,21 @@ imp "$tmp/ball_0000.exr" --mapping mirror-ball --view perspective
 expect no-distance 2 "pseq import: --view perspective needs --distance, larger than the sphere's radius (0.05 m)
 try 'pseq import --help'"
 "$PSEQ" import --help | grep -q 'SLERP' || { echo "help"; fail=1; }
+
+# 8. An 8-bit sRGB PNG (issue 12): one warning that it is low dynamic range,
+# and its code 128 stored as linear radiance, the sRGB curve computed here.
+py="${PYTHON3_SYSTEM:-/usr/bin/python3}"
+"$py" -c "
+import OpenImageIO as oiio, numpy as np
+o = oiio.ImageOutput.create('$tmp/ldr.png'); o.open('$tmp/ldr.png', oiio.ImageSpec(64, 32, 3, 'uint8'))
+o.write_image(np.full((32, 64, 3), 128, dtype=np.uint8)); o.close()" || exit 99
+imp "$tmp/ldr.png" --mapping latlong
+expect png-ldr 0 "pseq import: warning: ldr.png: 8-bit integer pixels: low dynamic range, highlights clipped at the top code, sRGB decoded to linear; a light probe wants an HDR image (EXR, .hdr)"
+"$PSEQ" export exr "$tmp/out.pseq" -o "$tmp/ldr.exr" --float 2> /dev/null || { echo "png-ldr: export failed"; fail=1; }
+"$py" -c "
+import OpenImageIO as oiio
+v = oiio.ImageBuf('$tmp/ldr.exr').getpixel(5, 5)[0]
+want = ((128 / 255 + 0.055) / 1.055) ** 2.4
+exit(0 if abs(v - want) < 1e-3 else 1)" || { echo "png-ldr: 128 is not sRGB-decoded"; fail=1; }
+rm -f "$tmp/out.pseq"
 exit $fail
