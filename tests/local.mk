@@ -36,3 +36,4 @@ include tests/capture-io.mk
 include tests/assemble.mk
 include tests/render.mk
 include tests/export.mk
+include tests/safety.mk

@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 const char *cli_command = "pseq";
@@ -112,6 +113,41 @@ char *cli_command_line(int argc, char **argv)
     for (int i = 0; i < argc; i++)
         at += sprintf(at, " %s", argv[i]);
     return s;
+}
+
+/* stat() follows symbolic links, so each name resolves to the file itself. */
+static int is_file(const struct stat *in, const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0 && st.st_dev == in->st_dev && st.st_ino == in->st_ino;
+}
+
+int cli_check_distinct(const char *in, const char *out)
+{
+    struct stat st;
+    if (!in || !out || strcmp(in, "-") == 0 || stat(in, &st) != 0)
+        return CLI_OK;
+    if (is_file(&st, out)) {
+        cli_error("%s: is the input %s (the same file); inputs are never modified: write to another name", out, in);
+        return CLI_USAGE;
+    }
+    char partial[4096];
+    if (snprintf(partial, sizeof partial, "%s.partial", out) < (int)sizeof partial && is_file(&st, partial)) {
+        cli_error("%s: its temporary %s is the input; write to another name", out, partial);
+        return CLI_USAGE;
+    }
+    return CLI_OK;
+}
+
+int cli_check_distinct_all(const char *const *ins, size_t n_ins, const char *const *outs, size_t n_outs)
+{
+    for (size_t o = 0; o < n_outs; o++)
+        for (size_t i = 0; i < n_ins; i++) {
+            int rc = outs[o] ? cli_check_distinct(ins[i], outs[o]) : CLI_OK;
+            if (rc != CLI_OK)
+                return rc;
+        }
+    return CLI_OK;
 }
 
 int cli_is_help(const char *arg)

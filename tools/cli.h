@@ -6,6 +6,7 @@
 #define PSEQ_CLI_H
 
 #include <stdarg.h>
+#include <stddef.h>
 #include <stdint.h>
 
 #include "pseq.h"
@@ -42,6 +43,17 @@ int cli_parse_size(const char *text, const char *what, uint32_t min, uint32_t ma
 /* The command line as "pseq ARG ..." (argv[0] is the subcommand), for
  * provenance records; malloc'ed, NULL when out of memory. */
 char *cli_command_line(int argc, char **argv);
+
+/* Inputs are never modified: refuse (one line naming both, CLI_USAGE) when
+ * the output `out` is the input `in` — the same file by device and inode,
+ * whatever the spelling ("X", "./X", a symlink, a hard link) — or when `out`'s
+ * temporary "<out>.partial" is. Returns CLI_OK when they are different files
+ * (or `in` cannot be read: its reader reports that). */
+int cli_check_distinct(const char *in, const char *out);
+
+/* The same for every pair of `ins` and `outs` (NULL entries are skipped):
+ * the first refusal's status, or CLI_OK. */
+int cli_check_distinct_all(const char *const *ins, size_t n_ins, const char *const *outs, size_t n_outs);
 
 /* True when `arg` is "-h" or "--help". */
 int cli_is_help(const char *arg);

@@ -200,6 +200,13 @@ int cmd_assemble(int argc, char **argv)
     }
     if (npaths == 0)
         return cli_usage_error("no IN given");
+    int distinct = paths[1] ? cli_check_distinct(paths[0], paths[1]) : CLI_OK;
+    if (distinct == CLI_OK && png)
+        distinct = cli_check_distinct(paths[0], png);
+    if (distinct == CLI_OK && png && paths[1])
+        distinct = cli_check_distinct(png, paths[1]);
+    if (distinct != CLI_OK)
+        return distinct;
     char *command = cli_command_line(argc, argv);
     o.command = command;
     o.progress = on_progress;

@@ -127,6 +127,14 @@ int cmd_calibrate(int argc, char **argv)
         return cli_usage_error("no IN given");
     if (run == pseq_calibrate_darkflat && !o.dark_path && !o.flat_path)
         return cli_usage_error("dark-flat needs --dark, --flat or both");
+    const char *out = paths[1] ? paths[1] : paths[0];
+    int distinct = paths[1] ? cli_check_distinct(paths[0], out) : CLI_OK;
+    if (distinct == CLI_OK)
+        distinct = cli_check_distinct(o.dark_path, out);
+    if (distinct == CLI_OK)
+        distinct = cli_check_distinct(o.flat_path, out);
+    if (distinct != CLI_OK)
+        return distinct;
     pseq_calibrate_report_t rep;
     char message[PSEQ_CALIBRATE_MESSAGE_SIZE];
     o.command = "pseq calibrate";
@@ -156,6 +164,6 @@ int cmd_calibrate(int argc, char **argv)
                    c->camera, c->dark_rms_change_dn, c->flat_rms_change, c->frames_used);
     }
     if (!o.dry_run)
-        printf("%s: calibration updated\n", paths[1] ? paths[1] : paths[0]);
+        printf("%s: calibration updated\n", out);
     return CLI_OK;
 }

@@ -334,7 +334,15 @@ int cmd_capture_record(int argc, char **argv)
     int rc = parse_args(&c, argc, argv);
     if (rc == 0) {
         c.stream_name = c.from && strcmp(c.from, "-") != 0 ? c.from : "stdin";
-        if (c.flush_log_path) {
+        const char *inputs[] = { c.from, c.calibration };
+        for (size_t k = 0; k < 2 && rc == 0; k++) {
+            rc = cli_check_distinct(inputs[k], c.out);
+            if (rc == 0 && c.flush_log_path)
+                rc = cli_check_distinct(inputs[k], c.flush_log_path);
+        }
+        if (rc == 0 && c.flush_log_path)
+            rc = cli_check_distinct(c.out, c.flush_log_path);
+        if (rc == 0 && c.flush_log_path) {
             c.flush_log = open(c.flush_log_path, O_WRONLY | O_CREAT | O_TRUNC | O_APPEND | O_CLOEXEC, 0666);
             if (c.flush_log < 0) {
                 cli_error("%s: %s", c.flush_log_path, strerror(errno));

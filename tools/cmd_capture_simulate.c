@@ -280,6 +280,10 @@ int cmd_capture_simulate(int argc, char **argv)
         cli_error("%s: the default scene is not there (set PSEQ_DATA_DIR or give --scene)", scene_path);
         return CLI_FAILED;
     }
+    const char *ins[] = { scene_path, c.rig }, *outs[] = { c.out };
+    int distinct = cli_check_distinct_all(ins, 2, outs, 1);
+    if (distinct != CLI_OK)
+        return distinct;
     pseq_scene_t *scene = NULL;
     if (pseq_scene_load(scene_path, &scene, msg)) {
         cli_error("%s", msg);

@@ -140,6 +140,9 @@ int cmd_convert(int argc, char **argv)
         return cli_usage_error("--codec-error, --codec-step and --codec-block go with --volume-codec wavelet");
     if (o.adaptive_error > 0 && o.spacing_m > 0)
         return cli_usage_error("choose --spacing or --adaptive, not both");
+    int distinct = cli_check_distinct(in, out);
+    if (distinct != CLI_OK)
+        return distinct;
     char *command = cli_command_line(argc, argv);
     o.command = command;
     o.progress = cmd_export_progress;

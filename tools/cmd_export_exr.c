@@ -40,6 +40,20 @@ static const char usage[] =
     "      --threads N       threads compressing each image (default: one per core)\n"
     "  -f, --force           replace existing files\n";
 
+/* A numbered output pattern names one file per probe: none may be the input. */
+static int check_numbered_outputs(const char *in, const char *pattern, const pseq_probe_list_t *list)
+{
+    if (pseq_output_pattern_slots(pattern) != 1)
+        return CLI_OK;
+    for (size_t i = 0; i < list->count; i++) {
+        char name[4096];
+        if (pseq_output_name(pattern, list->items[i].header.frame, name, sizeof name) == PSEQ_OK &&
+            cli_check_distinct(in, name) != CLI_OK)
+            return CLI_USAGE;
+    }
+    return CLI_OK;
+}
+
 int cmd_export_exr(int argc, char **argv)
 {
     const char *path = NULL;
@@ -124,6 +138,9 @@ int cmd_export_exr(int argc, char **argv)
     if ((o.width == 0) != (o.height == 0))
         return cli_usage_error("--size needs both width and height");
 
+    int distinct = cli_check_distinct(path, o.output);
+    if (distinct != CLI_OK)
+        return distinct;
     pseq_reader_t *r = NULL;
     if (open_input(path, 0, &r) != CLI_OK)
         return CLI_FAILED;
@@ -134,6 +151,8 @@ int cmd_export_exr(int argc, char **argv)
     if ((rc = pseq_probes_select(r, &sel, &list, message))) {
         cli_error("%s", message);
         status = CLI_FAILED;
+    } else if ((status = check_numbered_outputs(path, o.output, &list)) != CLI_OK) {
+        pseq_probe_list_free(&list);
     } else {
         snprintf(comments, sizeof comments, "%s: pseq export exr from %s", pseq_version_string(), path);
         o.exr.comments = comments;

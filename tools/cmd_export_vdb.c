@@ -96,6 +96,9 @@ int cmd_export_vdb(int argc, char **argv)
     if (o.lighting && (cropped || o.spacing_m > 0))
         return cli_usage_error("--frames, --z and --spacing are for the probe volume, not --lighting");
 
+    int distinct = cli_check_distinct(path, o.output);
+    if (distinct != CLI_OK)
+        return distinct;
     pseq_reader_t *r = NULL;
     if (open_input(path, 0, &r) != CLI_OK)
         return CLI_FAILED;

@@ -189,6 +189,11 @@ int cmd_fig7(int argc, char **argv)
         cli_error("%s", msg);
         return CLI_FAILED;
     }
+    char sheet[PATH_MAX];
+    sibling_path(o.output, "-frames", ".png", sheet, sizeof sheet);
+    const char *ins[] = { scene_path, o.volume }, *outs[] = { o.output, sheet };
+    if ((rc = cli_check_distinct_all(ins, 2, outs, 2)) != CLI_OK)
+        return rc;
     int threads = o.threads > 0 ? (int)o.threads : pseq_render_processor_count();
     pseq_scene_t *scene = NULL;
     if (pseq_scene_load(scene_path, &scene, msg)) {
@@ -349,8 +354,6 @@ int cmd_fig7(int argc, char **argv)
         cli_error("%s", msg);
         goto done;
     }
-    char sheet[PATH_MAX];
-    sibling_path(o.output, "-frames", ".png", sheet, sizeof sheet);
     sheet_cell_t cells[12];
     static const char *const rows[3] = { "one probe (Fig. 7)", "spatially varying (Fig. 1)", "truth" };
     char labels[12][64];

@@ -211,6 +211,15 @@ int cmd_fig9(int argc, char **argv)
         cli_error("%s", msg);
         return CLI_FAILED;
     }
+    const char *names[3] = { "-truth", "-nearest", "-reprojected" };
+    {
+        char exr[3][PATH_MAX];
+        const char *ins[] = { scene_path, o.volume }, *outs[] = { o.output, exr[0], exr[1], exr[2] };
+        for (int i = 0; i < 3; i++)
+            sibling_path(o.output, names[i], ".exr", exr[i], sizeof exr[i]);
+        if ((rc = cli_check_distinct_all(ins, 2, outs, 4)) != CLI_OK)
+            return rc;
+    }
     int threads = o.threads > 0 ? (int)o.threads : pseq_render_processor_count();
     pseq_scene_t *scene = NULL;
     if (pseq_scene_load(scene_path, &scene, msg)) {
@@ -295,7 +304,6 @@ int cmd_fig9(int argc, char **argv)
     printf("  nearest      %.4f\n", err_near);
     printf("  reprojected  %.4f  (%.2f of nearest)\n", err_rep, err_near > 0 ? err_rep / err_near : 0);
     /* files: the three renders and the sheet */
-    const char *names[3] = { "-truth", "-nearest", "-reprojected" };
     for (int i = 0; i < 3; i++) {
         char exr[PATH_MAX];
         sibling_path(o.output, names[i], ".exr", exr, sizeof exr);

@@ -206,6 +206,12 @@ static int run(struct import_cli *c, int argc, char **argv)
         cli_error("%s", message);
         goto done;
     }
+    if ((status = cli_check_distinct(c->tracking_path, c->out)) != CLI_OK)
+        goto done;
+    for (size_t k = 0; k < seq.count; k++)
+        if ((status = cli_check_distinct(seq.files[k].path, c->out)) != CLI_OK)
+            goto done;
+    status = CLI_FAILED;
     pseq_writer_options_t wo = PSEQ_WRITER_OPTIONS;
     if (c->force)
         wo.flags |= PSEQ_WRITE_OVERWRITE;

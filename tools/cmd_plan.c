@@ -372,6 +372,10 @@ int cmd_plan(int argc, char **argv)
     if (plot) {
         snprintf(png, sizeof png, "%s.png", plot);
         snprintf(svg, sizeof svg, "%s.svg", plot);
+        const char *ins[] = { rig_path }, *outs[] = { png, svg };
+        int distinct = cli_check_distinct_all(ins, 1, outs, 2);
+        if (distinct != CLI_OK)
+            return distinct;
         if (fig5_plot(c, &rig.compare, png, svg, msg)) {
             cli_error("%s", msg);
             return CLI_FAILED;

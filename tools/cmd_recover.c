@@ -44,8 +44,9 @@ int cmd_recover(int argc, char **argv)
     }
     if (!in || !out)
         return cli_usage_error("IN and OUT are both needed");
-    if (strcmp(in, out) == 0)
-        return cli_usage_error("OUT must differ from IN (IN is never modified)");
+    int distinct = cli_check_distinct(in, out);
+    if (distinct != CLI_OK)
+        return distinct;
     pseq_writer_options_t opt = PSEQ_WRITER_OPTIONS;
     if (force)
         opt.flags |= PSEQ_WRITE_OVERWRITE;

@@ -204,11 +204,28 @@ static void progress(void *user, uint64_t done, uint64_t total)
         cli_progress(p->label, done, total);
 }
 
-static int assemble_frame(const options_t *o, const pseq_camera_desc_t *cam, const char *out, int animated,
-                          int64_t frame, double exposure, int tonemap)
+/* No output may be the scene or a file it reads (inputs are never modified). */
+static int check_outputs(const scene_file_t *sf, const char *exr, const char *png)
+{
+    const char *outs[] = { exr, png && png[0] ? png : NULL }, *scene[] = { sf->path };
+    int rc = cli_check_distinct_all(scene, 1, outs, 2);
+    return rc ? rc : cli_check_distinct_all((const char *const *)sf->inputs, sf->input_count, outs, 2);
+}
+
+static int assemble_frame(const options_t *o, const scene_file_t *sf, const pseq_camera_desc_t *cam, const char *out,
+                          int animated, int64_t frame)
 {
     char exr[PATH_MAX], png[PATH_MAX], msg[512];
     frame_paths(out, animated, frame, 0, 0, exr, png);
+    int distinct = check_outputs(sf, exr, png);
+    for (long long i = 0; i < o->assemble && distinct == CLI_OK; i++) {
+        char tile[PATH_MAX], unused[PATH_MAX];
+        frame_paths(out, animated, frame, i, o->assemble, tile, unused);
+        const char *tiles[] = { tile }, *outs[] = { exr, png };
+        distinct = cli_check_distinct_all(tiles, 1, outs, 2);
+    }
+    if (distinct != CLI_OK)
+        return distinct;
     uint32_t w = cam->width, h = cam->height;
     float *rgba = malloc(sizeof *rgba * 4 * (size_t)w * h);
     if (!rgba) {
@@ -237,7 +254,7 @@ static int assemble_frame(const options_t *o, const pseq_camera_desc_t *cam, con
         pseq_raster_free(&img);
     }
     int rc = CLI_OK;
-    if (write_render(exr, png, rgba, w, h, exposure, tonemap, msg)) {
+    if (write_render(exr, png, rgba, w, h, sf->exposure, sf->tonemap, msg)) {
         cli_error("%s", msg);
         rc = CLI_FAILED;
     } else if (!o->quiet) {
@@ -301,7 +318,7 @@ int cmd_render(int argc, char **argv)
     }
     if (o.assemble) {
         for (int64_t f = first; f <= last && !rc; f++)
-            rc = assemble_frame(&o, &cam, out, animated, f, sf.exposure, sf.tonemap);
+            rc = assemble_frame(&o, &sf, &cam, out, animated, f);
         goto done;
     }
     if (!pseq_env_volume_is_mapped(sf.volume) && !o.quiet)
@@ -309,6 +326,10 @@ int cmd_render(int argc, char **argv)
     for (int64_t f = first; f <= last && !rc; f++) {
         pseq_env1d_t *e = NULL;
         pseq_env_light_t *l = NULL;
+        char exr[PATH_MAX], png[PATH_MAX];
+        frame_paths(out, animated, f, o.tile, o.tiles, exr, png);
+        if ((rc = check_outputs(&sf, exr, png)) != CLI_OK)
+            break;
         if (scene_file_frame_light(&sf, f, sf.render.threads, &e, &l, msg)) {
             cli_error("%s", msg);
             rc = CLI_FAILED;
@@ -338,8 +359,6 @@ int cmd_render(int argc, char **argv)
             pseq_result_t r = pseq_render_frame(sf.scene, f, pseq_env_light_get(l), &ro, rgba);
             if (!o.quiet)
                 cli_progress_done();
-            char exr[PATH_MAX], png[PATH_MAX];
-            frame_paths(out, animated, f, o.tile, o.tiles, exr, png);
             if (r) {
                 cli_error("%s: frame %lld: %s", o.scene, (long long)f, pseq_strerror(r));
                 rc = CLI_FAILED;

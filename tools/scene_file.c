@@ -33,6 +33,23 @@ static void resolve(const ctx_t *c, const char *name, char out[PATH_MAX])
         out[0] = 0;
 }
 
+/* Keep the name of a file the scene reads, so that no output may replace it. */
+static int remember_input(ctx_t *c, const char *full)
+{
+    scene_file_t *sf = c->sf;
+    char **grown = realloc(sf->inputs, (sf->input_count + 1) * sizeof *grown);
+    char *copy = strdup(full);
+    if (!grown || !copy) {
+        free(copy);
+        if (grown)
+            sf->inputs = grown;
+        return jf_fail(&c->jf, "out of memory");
+    }
+    sf->inputs = grown;
+    sf->inputs[sf->input_count++] = copy;
+    return 0;
+}
+
 /* An optional placement: scale (number or 3 numbers), then rotate
  * [axis x, y, z, degrees], then translate, as a 3×4 matrix. */
 static int transform(ctx_t *c, const json_t *o, const char *where, double m[12], int *uniform)
@@ -324,6 +341,8 @@ static int objects(ctx_t *c, const json_t *root)
             if (jf_string(&c->jf, o, where, "file", 1, &file))
                 return -1;
             resolve(c, file, full);
+            if (remember_input(c, full))
+                return -1;
             if (pseq_obj_load(full, &mesh, msg))
                 return jf_fail(&c->jf, "%s.file: %s", where, msg);
             sh.vertices = mesh.vertices;
@@ -446,6 +465,8 @@ static int light(ctx_t *c, const json_t *root, const char *mode_override)
     /* the container */
     char full[PATH_MAX];
     resolve(c, file, full);
+    if (remember_input(c, full))
+        return -1;
     pseq_result_t rc = pseq_env_volume_open(&sf->volume, full, (uint32_t)volume, PSEQ_ENV_ALLOW_DECODE);
     if (rc) {
         if (rc == PSEQ_ERR_NOT_FOUND)
@@ -545,6 +566,8 @@ static int backplate(ctx_t *c, const json_t *root)
         return json_is_object(b) ? -1 : jf_fail(&c->jf, "backplate: \"environment\", \"none\" or {\"image\": FILE}");
     char full[PATH_MAX], msg[512];
     resolve(c, file, full);
+    if (remember_input(c, full))
+        return -1;
     pseq_raster_t img;
     if (pseq_raster_read(full, 3, 32768, &img, msg))
         return jf_fail(&c->jf, "backplate.image: %s", msg);
@@ -626,6 +649,11 @@ void scene_file_free(scene_file_t *sf)
     free(sf->object_names);
     sf->object_names = NULL;
     sf->object_count = 0;
+    for (size_t i = 0; i < sf->input_count; i++)
+        free(sf->inputs[i]);
+    free(sf->inputs);
+    sf->inputs = NULL;
+    sf->input_count = 0;
 }
 
 int scene_file_frame_light(const scene_file_t *sf, int64_t frame, int threads, pseq_env1d_t **e, pseq_env_light_t **l,

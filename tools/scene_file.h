@@ -30,6 +30,8 @@ typedef struct scene_file {
     char output[PATH_MAX];       /* EXR path ("" when none given) */
     char **object_names;         /* [object_count] ("" for unnamed), owned */
     size_t object_count;
+    char **inputs;               /* [input_count] every file the scene reads (container, meshes, backplate), owned */
+    size_t input_count;
 } scene_file_t;
 
 /* The light of one frame: the lookup (single mode picks its probe from the

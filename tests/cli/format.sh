@@ -42,7 +42,7 @@ expect 0 "$PSEQ" recover cut.pseq fixed.pseq; grep_out "kept [0-9]* records"
 expect 0 "$PSEQ" verify fixed.pseq
 expect 1 "$PSEQ" recover cut.pseq fixed.pseq; grep_err "exists"
 expect 0 "$PSEQ" recover --force cut.pseq fixed.pseq
-expect 2 "$PSEQ" recover cut.pseq cut.pseq; grep_err "must differ"
+expect 2 "$PSEQ" recover cut.pseq cut.pseq; grep_err "is the input"
 expect 1 "$PSEQ" recover "$files/bad-magic.pseq" nothing.pseq
 [ -e nothing.pseq ] && fail "recover left an output for a non-container"
 [ -e nothing.pseq.partial ] && fail "recover left a partial output"
