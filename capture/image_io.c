@@ -10,6 +10,7 @@
 
 #include "config.h"
 #include "image_io.h"
+#include "pseq_temp.h"
 
 #define MODULE_NAME "pseq-oiio.so"
 
@@ -93,10 +94,23 @@ pseq_result_t pseq_raster_read(const char *path, uint32_t want_channels, uint32_
     return rc ? rc : module_read(path, want_channels, max_side, image, message);
 }
 
+/* The module writes STEM.tmp-PID.EXT (image_io_oiio.cc: OpenImageIO picks
+ * the format by the extension) and renames it; registered for that long, so
+ * that a signal removes it (pseq_temp.h). */
 pseq_result_t pseq_raster_write(const char *path, const pseq_raster_t *image, int encoding, char message[512])
 {
     pseq_result_t rc = ready(path, message);
-    return rc ? rc : module_write(path, image, encoding, message);
+    if (rc)
+        return rc;
+    const char *dot = strrchr(path, '.'), *slash = strrchr(path, '/');
+    char tmp[PATH_MAX];
+    int ticket = -1;
+    if (dot && (!slash || dot > slash) &&
+        snprintf(tmp, sizeof tmp, "%.*s.tmp-%ld%s", (int)(dot - path), path, (long)getpid(), dot) < (int)sizeof tmp)
+        ticket = pseq_temp_register(tmp);
+    rc = module_write(path, image, encoding, message);
+    pseq_temp_forget(ticket);
+    return rc;
 }
 
 void pseq_raster_free(pseq_raster_t *image)

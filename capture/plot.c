@@ -9,6 +9,8 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "pseq_temp.h"
+
 #define MARGIN_L 86.0
 #define MARGIN_R 24.0
 #define MARGIN_T 64.0
@@ -293,15 +295,18 @@ pseq_result_t plot_write(const plot_t *p, const char *png_path, const char *svg_
         cairo_status_t st = cairo_status(cr);
         cairo_destroy(cr);
         snprintf(tmp, sizeof tmp, "%s.tmp-%ld", png_path, (long)getpid());
+        int ticket = pseq_temp_register(tmp); /* a signal removes it (pseq_temp.h) */
         if (st == CAIRO_STATUS_SUCCESS)
             st = cairo_surface_write_to_png(s, tmp);
         cairo_surface_destroy(s);
         pseq_result_t rc = finish(tmp, png_path, st, message);
+        pseq_temp_forget(ticket);
         if (rc)
             return rc;
     }
     if (svg_path) {
         snprintf(tmp, sizeof tmp, "%s.tmp-%ld", svg_path, (long)getpid());
+        int ticket = pseq_temp_register(tmp);
         cairo_surface_t *s = cairo_svg_surface_create(tmp, w, h);
         cairo_t *cr = cairo_create(s);
         draw(cr, p, w, h);
@@ -312,6 +317,7 @@ pseq_result_t plot_write(const plot_t *p, const char *png_path, const char *svg_
             st = cairo_surface_status(s);
         cairo_surface_destroy(s);
         pseq_result_t rc = finish(tmp, svg_path, st, message);
+        pseq_temp_forget(ticket);
         if (rc)
             return rc;
     }

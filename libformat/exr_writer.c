@@ -17,12 +17,14 @@
 #include "pseq_exr.h"
 #include "pseq_mapping.h"
 #include "pseq_math.h"
+#include "pseq_temp.h"
 
 #define MESSAGE_SIZE 512
 
 struct pseq_exr_writer {
     exr_context_t ctx;
     char *path, *tmp_path;
+    int temp_ticket;    /* tmp_path in the table a signal handler empties (pseq_temp.h) */
     pseq_exr_options_t opt;
     size_t count;       /* parts */
     pseq_probe_t *parts;
@@ -172,6 +174,7 @@ pseq_result_t pseq_exr_open(pseq_exr_writer_t **out, const char *path, const pse
     if (!w)
         return PSEQ_ERR_OUT_OF_MEMORY;
     *out = w;
+    w->temp_ticket = -1;
     pseq_exr_options_t defaults = PSEQ_EXR_OPTIONS;
     w->opt = options ? *options : defaults;
     if (!path || !*path)
@@ -218,6 +221,7 @@ pseq_result_t pseq_exr_open(pseq_exr_writer_t **out, const char *path, const pse
         init.zip_level = w->opt.zip_level;
     char said[MESSAGE_SIZE] = "";
     exr_message_target = said;
+    w->temp_ticket = pseq_temp_register(w->tmp_path);
     exr_result_t rv = exr_start_write(&w->ctx, w->tmp_path, EXR_WRITE_FILE_DIRECTLY, &init);
     if (rv) {
         exr_message_target = NULL;
@@ -467,6 +471,7 @@ void pseq_exr_close(pseq_exr_writer_t **pw)
         exr_message_target = NULL;
         unlink(w->tmp_path);
     }
+    pseq_temp_forget(w->temp_ticket); /* renamed into place or removed by now */
     free(w->parts);
     free(w->path);
     free(w->tmp_path);

@@ -11,6 +11,8 @@ libpseq_la_SOURCES = \
 	libformat/layout.c \
 	libformat/index.c \
 	libformat/writer.c \
+	libformat/pseq_temp.h \
+	libformat/temp_registry.c \
 	libformat/reader.c \
 	libformat/mapfile.c \
 	libformat/walk.c \
@@ -40,6 +42,7 @@ libpseq_la_LDFLAGS = -version-info $(PSEQ_LT_VERSION) -no-undefined
 
 pkginclude_HEADERS += \
 	libformat/pseq.h \
+	libformat/pseq_temp.h \
 	libformat/pseq_records.h \
 	libformat/pseq_mapping.h \
 	libformat/pseq_image.h \

@@ -8,6 +8,7 @@
 
 #include "config.h"
 #include "module_load.h"
+#include "pseq_temp.h"
 #include "vdb_module.h"
 
 static pthread_once_t once = PTHREAD_ONCE_INIT;
@@ -83,9 +84,16 @@ uint64_t pseq_vdb_active_voxels(const pseq_vdb_writer_t *w, int grid)
     return w ? ops->active_voxels(w, grid) : 0;
 }
 
+/* The module writes its temporary only inside finish: registered for that
+ * long, so that a signal removes it (pseq_temp.h). */
 pseq_result_t pseq_vdb_finish(pseq_vdb_writer_t *w)
 {
-    return w ? ops->finish(w) : PSEQ_ERR_INVALID_ARGUMENT;
+    if (!w)
+        return PSEQ_ERR_INVALID_ARGUMENT;
+    int ticket = pseq_temp_register(ops->temp_path(w));
+    pseq_result_t rc = ops->finish(w);
+    pseq_temp_forget(ticket);
+    return rc;
 }
 
 void pseq_vdb_close(pseq_vdb_writer_t **w)

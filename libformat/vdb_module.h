@@ -26,6 +26,7 @@ typedef struct pseq_vdb_ops {
     pseq_result_t (*finish)(pseq_vdb_writer_t *w);
     void (*close)(pseq_vdb_writer_t **w);
     const char *(*message)(const pseq_vdb_writer_t *w);
+    const char *(*temp_path)(const pseq_vdb_writer_t *w); /* the file finish writes before its rename */
 } pseq_vdb_ops_t;
 
 #endif /* PSEQ_VDB_MODULE_H */

@@ -279,6 +279,12 @@ const char *vdb_message(const pseq_vdb_writer_t *w)
     return w ? w->message : "";
 }
 
+/* The temporary finish writes, for the table of temporaries (pseq_temp.h). */
+const char *vdb_temp_path(const pseq_vdb_writer_t *w)
+{
+    return w ? w->tmp_path.c_str() : "";
+}
+
 } // namespace
 
 // The module's one entry point (vdb_module.h): libpseq-export finds it with
@@ -286,5 +292,5 @@ const char *vdb_message(const pseq_vdb_writer_t *w)
 extern "C" __attribute__((visibility("default"))) const pseq_vdb_ops_t pseq_vdb_module_ops = {
     sizeof(pseq_vdb_ops_t), vdb_open,      vdb_add_grid,      vdb_set_block, vdb_set_voxels, vdb_meta_string,
     vdb_meta_double,        vdb_meta_int,  vdb_meta_vec3d,    vdb_active_voxels, vdb_finish, vdb_close,
-    vdb_message,
+    vdb_message,            vdb_temp_path,
 };

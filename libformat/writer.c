@@ -15,6 +15,7 @@
 
 #include "hash.h"
 #include "internal.h"
+#include "pseq_temp.h"
 
 #define BUFFER_SIZE (4u << 20)  /* bytes collected before one write() */
 #define DIRECT_SIZE (64u << 10) /* larger pieces go to the kernel straight from the caller's memory */
@@ -26,6 +27,8 @@ struct pseq_writer {
     int fd;
     char *path;          /* final name */
     char *write_path;    /* the name bytes go to (.partial unless in place) */
+    int lock_fd;         /* holds the .partial's lock until it is renamed or removed (pseq_temp.h) */
+    int temp_ticket;     /* its entry in the table a signal handler empties */
     uint8_t *buf;        /* pending bytes, not yet written */
     size_t buf_len;
     uint64_t flushed;    /* bytes already handed to the kernel */
@@ -261,9 +264,20 @@ static void zstd_free(void *opaque, void *p)
     ctx_free(opaque, p);
 }
 
+/* The .partial was renamed into place or removed: nothing left to guard. */
+static void release_temporary(pseq_writer_t *w)
+{
+    pseq_temp_forget(w->temp_ticket);
+    w->temp_ticket = -1;
+    if (w->lock_fd >= 0)
+        close(w->lock_fd);
+    w->lock_fd = -1;
+}
+
 static void writer_free(pseq_writer_t *w)
 {
     const pseq_context_t ctx = w->ctx;
+    release_temporary(w);
     if (w->fd >= 0)
         close(w->fd);
     ZSTD_freeCCtx(w->zstd);
@@ -294,6 +308,8 @@ pseq_result_t pseq_writer_open(pseq_writer_t **out, const char *path, const pseq
         return PSEQ_ERR_OUT_OF_MEMORY;
     w->ctx = ctx;
     w->fd = -1;
+    w->lock_fd = -1;
+    w->temp_ticket = -1;
     *out = w;
     pseq_writer_options_t defaults = PSEQ_WRITER_OPTIONS;
     if (!options)
@@ -332,11 +348,25 @@ pseq_result_t pseq_writer_open(pseq_writer_t **out, const char *path, const pseq
         flags = (flags & ~O_EXCL) | O_TRUNC;
     w->fd = open(w->write_path, flags, 0666);
     if (w->fd < 0) {
+        int why = errno;
+        if (why == EEXIST && pseq_temp_state(w->write_path, 0) == PSEQ_TEMP_LIVE)
+            return fail(w, PSEQ_ERR_EXISTS, "%s is being written by a running process (it holds the file's lock)",
+                        w->write_path);
+        errno = why;
         if (errno == EEXIST)
             return fail(w, PSEQ_ERR_EXISTS,
                         "%s exists: an interrupted write? recover it with 'pseq recover' or remove it",
                         w->write_path);
         return fail(w, PSEQ_ERR_IO, "%s: %s", w->write_path, strerror(errno));
+    }
+    if (!in_place) {
+        /* Locked, so that a later run knows a .partial nobody holds is stale;
+         * on a second descriptor, so that the lock outlasts close() until the
+         * rename. Registered, so that a signal removes it. */
+        w->lock_fd = fcntl(w->fd, F_DUPFD_CLOEXEC, 0);
+        if (w->lock_fd >= 0)
+            pseq_temp_lock(w->lock_fd);
+        w->temp_ticket = pseq_temp_register(w->write_path);
     }
 
     /* File header (§2). */
@@ -922,6 +952,7 @@ pseq_result_t pseq_writer_finish(pseq_writer_t *w)
     }
     if (rc && !in_place)
         unlink(w->write_path);
+    release_temporary(w);
     w->failed = rc != PSEQ_OK;
     w->finished = 1;
     return rc;
@@ -939,5 +970,5 @@ void pseq_writer_close(pseq_writer_t **pw)
         if (!(w->opt.flags & PSEQ_WRITE_IN_PLACE))
             unlink(w->write_path);
     }
-    writer_free(w);
+    writer_free(w); /* after the unlink: releases the lock and the registration */
 }

@@ -1,5 +1,6 @@
 /* cli.c — the shared voice of the pseq subcommands (see cli.h). */
 #include "cli.h"
+#include "pseq_temp.h"
 
 #include <errno.h>
 #include <math.h>
@@ -147,6 +148,44 @@ int cli_check_distinct_all(const char *const *ins, size_t n_ins, const char *con
             if (rc != CLI_OK)
                 return rc;
         }
+    return CLI_OK;
+}
+
+int cli_check_partial(const char *out, int force, int policy)
+{
+    char partial[4096];
+    if (!out || snprintf(partial, sizeof partial, "%s.partial", out) >= (int)sizeof partial)
+        return CLI_OK; /* the writer reports a name too long */
+    int state = pseq_temp_state(partial, 0);
+    if (state == PSEQ_TEMP_ABSENT)
+        return CLI_OK;
+    if (state < 0) {
+        cli_error("%s: cannot tell whether a running process is writing it: %s", partial, strerror(errno));
+        return CLI_FAILED;
+    }
+    if (state == PSEQ_TEMP_LIVE) {
+        cli_error("%s: being written by a running process (it holds the file's lock); not touching it", partial);
+        return CLI_FAILED;
+    }
+    if (policy == CLI_STALE_KEEP) {
+        size_t n = strlen(out);
+        int ext = n > 5 && strcmp(out + n - 5, ".pseq") == 0;
+        cli_error("%s: left by a recording that was killed; it may hold the only copy of its frames: run "
+                  "'pseq recover %s %.*s-recovered%s', then remove it",
+                  partial, partial, (int)(ext ? n - 5 : n), out, ext ? ".pseq" : "");
+        return CLI_FAILED;
+    }
+    if (!force) {
+        cli_error("%s: left by an interrupted run (no process holds it); --force removes it", partial);
+        return CLI_FAILED;
+    }
+    state = pseq_temp_state(partial, 1);
+    if (state == PSEQ_TEMP_LIVE || state < 0) {
+        cli_error("%s: %s", partial, state < 0 ? strerror(errno) : "a running process took it; not touching it");
+        return CLI_FAILED;
+    }
+    if (state == PSEQ_TEMP_STALE)
+        cli_warn("%s: removed, a stale temporary left by an interrupted run", partial);
     return CLI_OK;
 }
 

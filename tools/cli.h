@@ -55,6 +55,17 @@ int cli_check_distinct(const char *in, const char *out);
  * the first refusal's status, or CLI_OK. */
 int cli_check_distinct_all(const char *const *ins, size_t n_ins, const char *const *outs, size_t n_outs);
 
+/* Before writing the container `out`: its temporary "<out>.partial", if
+ * there, is either held by a running writer (its lock, pseq_temp.h:
+ * refused) or stale, left by a run that was killed. A command that derives
+ * its output from inputs that are still there (CLI_STALE_DERIVED) removes a
+ * stale one under `force` and says so in one line, and refuses without;
+ * capture record (CLI_STALE_KEEP) never removes one — after kill -9 it holds
+ * the only copy of the frames — and names the pseq recover command to run.
+ * Returns CLI_OK, or CLI_FAILED after one line. */
+enum { CLI_STALE_DERIVED, CLI_STALE_KEEP };
+int cli_check_partial(const char *out, int force, int policy);
+
 /* True when `arg` is "-h" or "--help". */
 int cli_is_help(const char *arg);
 

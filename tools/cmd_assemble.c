@@ -207,6 +207,8 @@ int cmd_assemble(int argc, char **argv)
         distinct = cli_check_distinct(png, paths[1]);
     if (distinct != CLI_OK)
         return distinct;
+    if (cli_check_partial(paths[1] ? paths[1] : paths[0], o.overwrite, CLI_STALE_DERIVED) != CLI_OK)
+        return CLI_FAILED;
     char *command = cli_command_line(argc, argv);
     o.command = command;
     o.progress = on_progress;

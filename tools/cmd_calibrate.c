@@ -135,6 +135,8 @@ int cmd_calibrate(int argc, char **argv)
         distinct = cli_check_distinct(o.flat_path, out);
     if (distinct != CLI_OK)
         return distinct;
+    if (!o.dry_run && cli_check_partial(out, o.overwrite, CLI_STALE_DERIVED) != CLI_OK)
+        return CLI_FAILED;
     pseq_calibrate_report_t rep;
     char message[PSEQ_CALIBRATE_MESSAGE_SIZE];
     o.command = "pseq calibrate";

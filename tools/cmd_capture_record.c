@@ -342,6 +342,8 @@ int cmd_capture_record(int argc, char **argv)
         }
         if (rc == 0 && c.flush_log_path)
             rc = cli_check_distinct(c.out, c.flush_log_path);
+        if (rc == 0)
+            rc = cli_check_partial(c.out, c.force, CLI_STALE_KEEP);
         if (rc == 0 && c.flush_log_path) {
             c.flush_log = open(c.flush_log_path, O_WRONLY | O_CREAT | O_TRUNC | O_APPEND | O_CLOEXEC, 0666);
             if (c.flush_log < 0) {

@@ -284,6 +284,8 @@ int cmd_capture_simulate(int argc, char **argv)
     int distinct = cli_check_distinct_all(ins, 2, outs, 1);
     if (distinct != CLI_OK)
         return distinct;
+    if (c.out && cli_check_partial(c.out, c.force, CLI_STALE_DERIVED) != CLI_OK)
+        return CLI_FAILED;
     pseq_scene_t *scene = NULL;
     if (pseq_scene_load(scene_path, &scene, msg)) {
         cli_error("%s", msg);

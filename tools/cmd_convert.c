@@ -143,6 +143,8 @@ int cmd_convert(int argc, char **argv)
     int distinct = cli_check_distinct(in, out);
     if (distinct != CLI_OK)
         return distinct;
+    if (cli_check_partial(out, (o.flags & PSEQ_WRITE_OVERWRITE) != 0, CLI_STALE_DERIVED) != CLI_OK)
+        return CLI_FAILED;
     char *command = cli_command_line(argc, argv);
     o.command = command;
     o.progress = cmd_export_progress;

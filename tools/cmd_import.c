@@ -211,6 +211,8 @@ static int run(struct import_cli *c, int argc, char **argv)
     for (size_t k = 0; k < seq.count; k++)
         if ((status = cli_check_distinct(seq.files[k].path, c->out)) != CLI_OK)
             goto done;
+    if ((status = cli_check_partial(c->out, c->force, CLI_STALE_DERIVED)) != CLI_OK)
+        goto done;
     status = CLI_FAILED;
     pseq_writer_options_t wo = PSEQ_WRITER_OPTIONS;
     if (c->force)

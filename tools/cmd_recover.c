@@ -47,6 +47,8 @@ int cmd_recover(int argc, char **argv)
     int distinct = cli_check_distinct(in, out);
     if (distinct != CLI_OK)
         return distinct;
+    if (cli_check_partial(out, force, CLI_STALE_DERIVED) != CLI_OK)
+        return CLI_FAILED;
     pseq_writer_options_t opt = PSEQ_WRITER_OPTIONS;
     if (force)
         opt.flags |= PSEQ_WRITE_OVERWRITE;

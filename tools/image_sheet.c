@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "image_sheet.h"
+#include "pseq_temp.h"
 
 static uint8_t srgb8(float v)
 {
@@ -79,18 +80,22 @@ pseq_result_t sheet_write(const char *png_path, const char *title, const sheet_c
     cairo_destroy(cr);
     char tmp[4200];
     snprintf(tmp, sizeof tmp, "%s.tmp-%d.png", png_path, (int)getpid());
+    int ticket = pseq_temp_register(tmp); /* a signal removes it (pseq_temp.h) */
     cairo_status_t st = cairo_surface_write_to_png(surf, tmp);
     cairo_surface_destroy(surf);
     cairo_surface_destroy(cell);
     if (st != CAIRO_STATUS_SUCCESS) {
         remove(tmp);
+        pseq_temp_forget(ticket);
         snprintf(message, 512, "%s: %s", png_path, cairo_status_to_string(st));
         return PSEQ_ERR_IO;
     }
     if (rename(tmp, png_path)) {
         snprintf(message, 512, "%s: rename: %s", png_path, strerror(errno));
         remove(tmp);
+        pseq_temp_forget(ticket);
         return PSEQ_ERR_IO;
     }
+    pseq_temp_forget(ticket);
     return PSEQ_OK;
 }

@@ -6,6 +6,8 @@ pseq_SOURCES = \
 	tools/commands.h \
 	tools/cli.c \
 	tools/cli.h \
+	tools/signals.h \
+	tools/signals.c \
 	tools/cmd_info.c \
 	tools/cmd_verify.c \
 	tools/cmd_recover.c

@@ -5,6 +5,7 @@
 
 #include "cli.h"
 #include "pseq.h"
+#include "signals.h"
 
 struct command {
     const char *name;
@@ -59,6 +60,7 @@ int main(int argc, char **argv)
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         if (strcmp(commands[i].name, name) == 0) {
             cli_command = commands[i].name;
+            signals_install();
             return commands[i].run(argc - 1, argv + 1);
         }
     fprintf(stderr, "pseq: '%s' is not a command; see 'pseq help'\n", name);
