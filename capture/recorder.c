@@ -41,6 +41,7 @@ struct pseq_recorder {
     int discovering;     /* the camera set is still being learnt from the first frame number */
     uint32_t since_flush; /* raw frames */
     int dirty;           /* records appended since the last flush */
+    int stopped;         /* the run was asked to stop: the frame being received when it was is cut by us */
     pseq_recorder_stats_t stats;
 };
 
@@ -358,7 +359,10 @@ static pseq_result_t account_lost(pseq_recorder_t *r, struct camera *c, int64_t 
 static pseq_result_t take_lost(pseq_recorder_t *r, const pseq_raw_event_t *ev, uint32_t reason, const char *what)
 {
     const pseq_raw_frame_t *f = &ev->frame;
-    tell(r, 1, "frame %lld camera %u (stream offset %llu): %s", (long long)f->frame, f->camera,
+    /* A frame cut short by a stop request is a gap like any other, but no
+     * fault of the stream: a warning. */
+    int is_error = !(r->stopped && ev->type == PSEQ_RAW_TRUNCATED);
+    tell(r, is_error, "frame %lld camera %u (stream offset %llu): %s", (long long)f->frame, f->camera,
          (unsigned long long)ev->offset, what);
     pseq_result_t rc = account_lost(r, find_camera(r, f->camera), f->frame, f->time_us);
     return rc ? rc : write_gap(r, f->camera, reason, f->frame, 1, f->time_us);
@@ -459,8 +463,9 @@ pseq_result_t pseq_recorder_event(pseq_recorder_t *r, const pseq_raw_event_t *ev
     case PSEQ_RAW_BAD_FRAME:
         return take_lost(r, ev, PSEQ_GAP_TRUNCATED, ev->reason ? ev->reason : "damaged");
     case PSEQ_RAW_TRUNCATED:
-        snprintf(what, sizeof what, "truncated: the stream ends after %llu of its %llu data bytes",
-                 (unsigned long long)ev->received, (unsigned long long)ev->payload_bytes);
+        snprintf(what, sizeof what, "truncated: the %s after %llu of its %llu data bytes",
+                 r->stopped ? "recording was stopped" : "stream ends", (unsigned long long)ev->received,
+                 (unsigned long long)ev->payload_bytes);
         return take_lost(r, ev, PSEQ_GAP_TRUNCATED, what);
     }
     return PSEQ_OK;
@@ -524,6 +529,7 @@ pseq_result_t pseq_recorder_run(pseq_recorder_t *r, int fd, volatile sig_atomic_
             /* Stopped: what is already buffered is still decoded and stored. */
             pseq_raw_decoder_end(d);
             ended = 1;
+            r->stopped = 1;
         }
         pseq_raw_event_t ev;
         int t = pseq_raw_decoder_next(d, &ev);

@@ -16,7 +16,7 @@
 extern "C" {
 #endif
 
-/* Remember `path` (copied) until pseq_temp_forget. Returns a ticket >= 0,
+/* Remember `path` (copied; a file or an empty-at-the-end folder) until pseq_temp_forget. Returns a ticket >= 0,
  * or -1 when the table is full or the path too long (then only a signal
  * leaves the file behind). Thread-safe. */
 PSEQ_EXPORT int pseq_temp_register(const char *path);
@@ -26,8 +26,10 @@ PSEQ_EXPORT int pseq_temp_register(const char *path);
  * rather than leaving the file). -1 is ignored. Thread-safe. */
 PSEQ_EXPORT void pseq_temp_forget(int ticket);
 
-/* unlink() every registered temporary. Async-signal-safe (lock-free
- * atomics and unlink only): meant for signal handlers. */
+/* unlink() every registered temporary, then rmdir() those that are
+ * folders (a scratch folder, registered before the files in it).
+ * Async-signal-safe (lock-free atomics, unlink and rmdir only): meant for
+ * signal handlers. */
 PSEQ_EXPORT void pseq_temp_remove_all(void);
 
 /* Take an exclusive open-file-description lock (fcntl F_OFD_SETLK) on the

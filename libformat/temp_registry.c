@@ -62,11 +62,16 @@ void pseq_temp_forget(int ticket)
 
 void pseq_temp_remove_all(void)
 {
+    /* Files first, then the (scratch) folders they were in. */
+    char folder[SLOTS] = { 0 };
     for (int i = 0; i < SLOTS; i++) {
         int expected = READY;
-        if (atomic_compare_exchange_strong(&slots[i].state, &expected, REMOVING))
-            unlink(slots[i].path);
+        if (atomic_compare_exchange_strong(&slots[i].state, &expected, REMOVING) && unlink(slots[i].path) != 0)
+            folder[i] = errno == EISDIR;
     }
+    for (int i = 0; i < SLOTS; i++)
+        if (folder[i])
+            rmdir(slots[i].path);
 }
 
 static int lock(int fd, short type)

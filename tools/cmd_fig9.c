@@ -204,7 +204,8 @@ int cmd_fig9(int argc, char **argv)
     int rc = parse(argc, argv, &o);
     if (rc)
         return rc == 1 ? CLI_OK : rc;
-    char msg[512], scene_path[PATH_MAX], dir[PATH_MAX] = "", sim_path[PATH_MAX], vol_path[PATH_MAX];
+    char msg[512], scene_path[PATH_MAX], vol_path[PATH_MAX];
+    fig_scratch_t scratch = { .dir = "" };
     if (o.scene)
         snprintf(scene_path, sizeof scene_path, "%s", o.scene);
     else if (fig_default_scene(scene_path, msg)) {
@@ -236,21 +237,12 @@ int cmd_fig9(int argc, char **argv)
     if (o.volume) {
         snprintf(vol_path, sizeof vol_path, "%s", o.volume);
     } else {
-        if (o.keep) {
-            snprintf(dir, sizeof dir, "%s", o.keep);
-        } else {
-            snprintf(dir, sizeof dir, "%s/pseq-fig9-XXXXXX", getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp");
-            if (!mkdtemp(dir)) {
-                cli_error("%s: cannot make a temporary folder", dir);
-                dir[0] = 0;
-                goto done;
-            }
-        }
-        snprintf(sim_path, sizeof sim_path, "%.4000s/sequence.pseq", dir);
-        snprintf(vol_path, sizeof vol_path, "%.4000s/volume.pseq", dir);
+        if (fig_scratch_make(&scratch, "fig9", o.keep))
+            goto done;
+        snprintf(vol_path, sizeof vol_path, "%s", scratch.vol);
         fig_capture_t cap = { (uint32_t)o.probes, (uint32_t)o.pw, (uint32_t)o.ph, (uint32_t)o.supersample, threads,
                               o.quiet };
-        if (fig_simulate_volume(scene_path, &cap, sim_path, vol_path, msg)) {
+        if (fig_simulate_volume(scene_path, &cap, scratch.sim, vol_path, msg)) {
             cli_error("%s", msg);
             goto done;
         }
@@ -367,10 +359,6 @@ done:
     pseq_render_scene_free(&rs);
     pseq_env_volume_close(&vol);
     pseq_scene_free(&scene);
-    if (dir[0] && !o.keep) {
-        remove(sim_path);
-        remove(vol_path);
-        rmdir(dir);
-    }
+    fig_scratch_remove(&scratch);
     return rc;
 }

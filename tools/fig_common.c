@@ -1,12 +1,15 @@
 /* fig_common.c — see fig_common.h. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cli.h"
 #include "data_path.h"
 #include "fig_common.h"
 #include "pseq_math.h"
+#include "pseq_temp.h"
 #include "rig.h"
 #include "sim_container.h"
 #include "simulate.h"
@@ -160,4 +163,42 @@ int fig_default_scene(char *buf, char message[512])
         return -1;
     }
     return 0;
+}
+
+int fig_scratch_make(fig_scratch_t *s, const char *figure, const char *keep)
+{
+    memset(s, 0, sizeof *s);
+    s->keep = keep != NULL;
+    for (int i = 0; i < 3; i++)
+        s->tickets[i] = -1;
+    if (keep) {
+        snprintf(s->dir, sizeof s->dir, "%s", keep);
+    } else {
+        snprintf(s->dir, sizeof s->dir, "%s/pseq-%s-XXXXXX", getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp", figure);
+        if (!mkdtemp(s->dir)) {
+            cli_error("%s: cannot make a temporary folder", s->dir);
+            s->dir[0] = 0;
+            return -1;
+        }
+    }
+    snprintf(s->sim, sizeof s->sim, "%.4000s/sequence.pseq", s->dir);
+    snprintf(s->vol, sizeof s->vol, "%.4000s/volume.pseq", s->dir);
+    if (!keep) {
+        const char *paths[3] = { s->dir, s->sim, s->vol };
+        for (int i = 0; i < 3; i++)
+            s->tickets[i] = pseq_temp_register(paths[i]);
+    }
+    return 0;
+}
+
+void fig_scratch_remove(fig_scratch_t *s)
+{
+    if (!s->dir[0] || s->keep)
+        return;
+    remove(s->sim);
+    remove(s->vol);
+    rmdir(s->dir);
+    for (int i = 0; i < 3; i++)
+        pseq_temp_forget(s->tickets[i]);
+    s->dir[0] = 0;
 }

@@ -38,6 +38,19 @@ typedef struct fig_capture {
 int fig_simulate_volume(const char *scene_path, const fig_capture_t *c, const char *sim_path, const char *volume_path,
                         char message[512]);
 
+/* A scratch folder for that sequence and its volume: `keep` as given (and
+ * kept), or a new one in $TMPDIR named after `figure`, whose files and
+ * folder fig_scratch_remove removes — and, should a signal come first, the
+ * signal handler (pseq_temp.h). fig_scratch_make returns 0, or -1 after
+ * cli_error (then `dir` is empty). */
+typedef struct fig_scratch {
+    char dir[PATH_MAX], sim[PATH_MAX], vol[PATH_MAX];
+    int keep;
+    int tickets[3];
+} fig_scratch_t;
+int fig_scratch_make(fig_scratch_t *s, const char *figure, const char *keep);
+void fig_scratch_remove(fig_scratch_t *s);
+
 /* The path of the scene as a frame: start, unit direction along, up (+y made
  * perpendicular), side = along × up, length. */
 typedef struct fig_frame {

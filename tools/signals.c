@@ -4,11 +4,10 @@
  * never look at a flag; temp_registry.c says why that is safe) and ends
  * the process at once with _exit(128 + signal), the status a shell reports
  * for a command killed by that signal. Everything here is
- * async-signal-safe: the note is formatted before any signal can come. */
+ * async-signal-safe: write, strlen, unlink, rmdir, _exit. */
 #include "signals.h"
 
 #include <signal.h>
-#include <stdio.h>
 #include <string.h>
 #include <unistd.h>
 
@@ -16,17 +15,28 @@
 #include "pseq_temp.h"
 
 static const int handled[] = { SIGINT, SIGTERM, SIGHUP };
-static const char *const names[] = { "SIGINT", "SIGTERM", "SIGHUP" };
+static const char *const tails[] = { ": stopped by SIGINT; its temporary files are removed\n",
+                                     ": stopped by SIGTERM; its temporary files are removed\n",
+                                     ": stopped by SIGHUP; its temporary files are removed\n" };
 #define HANDLED (sizeof handled / sizeof handled[0])
-static char note[HANDLED][128];
-static size_t note_len[HANDLED];
+
+static void say(const char *s)
+{
+    if (write(STDERR_FILENO, s, strlen(s)) < 0)
+        return; /* nothing more to do about it: the process ends */
+}
 
 static void on_signal(int sig)
 {
     pseq_temp_remove_all();
     for (size_t k = 0; k < HANDLED; k++)
-        if (handled[k] == sig && write(STDERR_FILENO, note[k], note_len[k]) < 0)
-            break; /* nothing more to do about it: the process ends */
+        if (handled[k] == sig) {
+            /* cli_command as it is now: "export exr" once export has
+             * dispatched to its subcommand */
+            say("pseq ");
+            say(cli_command);
+            say(tails[k]);
+        }
     _exit(128 + sig);
 }
 
@@ -39,9 +49,6 @@ void signals_install(void)
     for (size_t k = 0; k < HANDLED; k++)
         sigaddset(&sa.sa_mask, handled[k]); /* one handler at a time */
     for (size_t k = 0; k < HANDLED; k++) {
-        int n = snprintf(note[k], sizeof note[k], "pseq %s: stopped by %s; its temporary files are removed\n",
-                         cli_command, names[k]);
-        note_len[k] = n > 0 && (size_t)n < sizeof note[k] ? (size_t)n : 0;
         struct sigaction old;
         if (sigaction(handled[k], NULL, &old) == 0 && old.sa_handler != SIG_IGN)
             sigaction(handled[k], &sa, NULL);
