@@ -37,7 +37,8 @@ static const char usage[] =
     "  --no-rolling        no per-row rolling-shutter correction\n"
     "  --no-probes         write only the volume, no per-frame probes\n"
     "  --zstd              compress the probe records (the volume is never compressed)\n"
-    "  --force             replace OUT if it exists\n"
+    "  --force             replace OUT if it exists, and remove a stale OUT.partial\n"
+    "                      (one no running process holds: left by a killed run)\n"
     "  --no-sync           skip the fsync before the final rename\n"
     "  --png FILE          also write up to 8 slices of the volume, tone-mapped, as a PNG\n"
     "  -q, --quiet         no summary on stdout\n";

@@ -31,7 +31,8 @@ static const char usage[] =
     "  --camera ID      sphere: only this camera\n"
     "  --threads N      threads (default: every core)\n"
     "  --dry-run        print the estimates, write nothing\n"
-    "  --force          replace OUT if it exists\n"
+    "  --force          replace OUT if it exists, and remove a stale OUT.partial\n"
+    "                   (one no running process holds: left by a killed run)\n"
     "  --no-sync        skip the fsync before the final rename\n";
 
 static int parse_range(const char *text, pseq_calibrate_options_t *o)

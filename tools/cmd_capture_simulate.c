@@ -60,7 +60,8 @@ static const char usage[] =
     "                        hosts' stream (spec/raw-stream.md) instead; OUT, if given,\n"
     "                        gets everything else (calibration, tracking, truth)\n"
     "  --pace                with --stream: emit frames at the capture's frame rate\n"
-    "  --force               replace OUT if it exists\n"
+    "  --force               replace OUT if it exists, and remove a stale OUT.partial\n"
+    "                        (one no running process holds: left by a killed run)\n"
     "  -q, --quiet           no progress or summary\n";
 
 typedef struct cli_opts {

@@ -39,7 +39,8 @@ static const char usage[] =
     "  --codec-block N      wavelet: slices per independently decodable block (default 16)\n"
     "  --adaptive E         keep only the volume slices needed for lookups between them to stay\n"
     "                       within relative RMSE E of the full volume\n"
-    "  -f, --force          replace OUT if it exists\n"
+    "  -f, --force          replace OUT if it exists, and remove a stale OUT.partial\n"
+    "                       (one no running process holds: left by a killed run)\n"
     "  -q, --quiet          no summary\n";
 
 int cmd_convert(int argc, char **argv)

@@ -48,7 +48,8 @@ static const char usage[] =
     "  --rim-exclude F       fraction of the radius near the rim not to use (default 0)\n"
     "other:\n"
     "  --session KEY=VALUE   session metadata (repeatable)\n"
-    "  --force               replace OUT if it exists\n";
+    "  --force               replace OUT if it exists, and remove a stale OUT.partial\n"
+    "                        (one no running process holds: left by a killed run)\n";
 
 struct import_cli {
     const char *out, *pattern, *tracking_path;

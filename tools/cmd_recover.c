@@ -14,7 +14,8 @@ static const char usage[] =
     "footer; damaged and incomplete records are listed and left out. IN is never\n"
     "modified; OUT appears only when complete.\n"
     "\n"
-    "  --force   replace OUT if it exists\n";
+    "  --force   replace OUT if it exists, and remove a stale OUT.partial\n"
+    "            (one no running process holds: left by a killed run)\n";
 
 static void print_dropped(void *user, const pseq_problem_t *p)
 {
