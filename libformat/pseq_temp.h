@@ -29,7 +29,8 @@ PSEQ_EXPORT void pseq_temp_forget(int ticket);
 /* unlink() every registered temporary, then rmdir() those that are
  * folders (a scratch folder, registered before the files in it).
  * Async-signal-safe (lock-free atomics, unlink and rmdir only): meant for
- * signal handlers. */
+ * a signal handler that then ends the process (the entries it took are not
+ * reused). */
 PSEQ_EXPORT void pseq_temp_remove_all(void);
 
 /* Take an exclusive open-file-description lock (fcntl F_OFD_SETLK) on the

@@ -2,8 +2,10 @@
 #include "cli.h"
 #include "pseq_temp.h"
 
+#include <dirent.h>
 #include <errno.h>
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -187,6 +189,49 @@ int cli_check_partial(const char *out, int force, int policy)
     if (state == PSEQ_TEMP_STALE)
         cli_warn("%s: removed, a stale temporary left by an interrupted run", partial);
     return CLI_OK;
+}
+
+/* The pid in `entry` if it is prefix ".tmp-" digits suffix, else 0. */
+static long temp_pid(const char *entry, const char *prefix, size_t prefix_len, const char *suffix)
+{
+    if (strncmp(entry, prefix, prefix_len) != 0 || strncmp(entry + prefix_len, ".tmp-", 5) != 0)
+        return 0;
+    char *end;
+    const char *digits = entry + prefix_len + 5;
+    if (*digits < '1' || *digits > '9')
+        return 0;
+    errno = 0;
+    long pid = strtol(digits, &end, 10);
+    return errno || strcmp(end, suffix) != 0 ? 0 : pid;
+}
+
+void cli_remove_stale_temps(const char *out)
+{
+    char dir[4096]; /* with its trailing slash; "" for the current folder */
+    const char *slash = strrchr(out, '/'), *base = slash ? slash + 1 : out;
+    if (snprintf(dir, sizeof dir, "%.*s", slash ? (int)(slash - out) + 1 : 0, out) >= (int)sizeof dir)
+        return;
+    const char *dot = strrchr(base, '.');
+    size_t base_len = strlen(base), stem_len = dot && dot != base ? (size_t)(dot - base) : base_len;
+    DIR *d = opendir(dir[0] ? dir : ".");
+    if (!d)
+        return; /* the writer reports an unusable folder */
+    struct dirent *e;
+    while ((e = readdir(d))) {
+        long pid = temp_pid(e->d_name, base, base_len, "");
+        if (!pid)
+            pid = temp_pid(e->d_name, base, base_len, ".png");
+        if (!pid && stem_len < base_len)
+            pid = temp_pid(e->d_name, base, stem_len, dot);
+        /* Gone: no such process. A live one (or one not ours to signal) keeps its file. */
+        if (!pid || pid == (long)getpid() || kill((pid_t)pid, 0) == 0 || errno != ESRCH)
+            continue;
+        char path[8192];
+        snprintf(path, sizeof path, "%s%s", dir, e->d_name);
+        if (unlink(path) == 0)
+            cli_warn("%s: removed, a stale temporary left by a killed run (process %ld)", path, pid);
+    }
+    closedir(d);
 }
 
 int cli_is_help(const char *arg)

@@ -210,6 +210,8 @@ int cmd_assemble(int argc, char **argv)
         return distinct;
     if (cli_check_partial(paths[1] ? paths[1] : paths[0], o.overwrite, CLI_STALE_DERIVED) != CLI_OK)
         return CLI_FAILED;
+    if (png)
+        cli_remove_stale_temps(png);
     char *command = cli_command_line(argc, argv);
     o.command = command;
     o.progress = on_progress;

@@ -40,16 +40,21 @@ static const char usage[] =
     "      --threads N       threads compressing each image (default: one per core)\n"
     "  -f, --force           replace existing files\n";
 
-/* A numbered output pattern names one file per probe: none may be the input. */
-static int check_numbered_outputs(const char *in, const char *pattern, const pseq_probe_list_t *list)
+/* Every output file: never the input (a numbered pattern names one per
+ * probe), and rid of temporaries a killed export left. */
+static int prepare_outputs(const char *in, const char *pattern, const pseq_probe_list_t *list)
 {
-    if (pseq_output_pattern_slots(pattern) != 1)
+    if (pseq_output_pattern_slots(pattern) != 1) {
+        cli_remove_stale_temps(pattern);
         return CLI_OK;
+    }
     for (size_t i = 0; i < list->count; i++) {
         char name[4096];
-        if (pseq_output_name(pattern, list->items[i].header.frame, name, sizeof name) == PSEQ_OK &&
-            cli_check_distinct(in, name) != CLI_OK)
+        if (pseq_output_name(pattern, list->items[i].header.frame, name, sizeof name) != PSEQ_OK)
+            continue; /* the export reports it */
+        if (cli_check_distinct(in, name) != CLI_OK)
             return CLI_USAGE;
+        cli_remove_stale_temps(name);
     }
     return CLI_OK;
 }
@@ -151,7 +156,7 @@ int cmd_export_exr(int argc, char **argv)
     if ((rc = pseq_probes_select(r, &sel, &list, message))) {
         cli_error("%s", message);
         status = CLI_FAILED;
-    } else if ((status = check_numbered_outputs(path, o.output, &list)) != CLI_OK) {
+    } else if ((status = prepare_outputs(path, o.output, &list)) != CLI_OK) {
         pseq_probe_list_free(&list);
     } else {
         snprintf(comments, sizeof comments, "%s: pseq export exr from %s", pseq_version_string(), path);

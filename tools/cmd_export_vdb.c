@@ -99,6 +99,7 @@ int cmd_export_vdb(int argc, char **argv)
     int distinct = cli_check_distinct(path, o.output);
     if (distinct != CLI_OK)
         return distinct;
+    cli_remove_stale_temps(o.output);
     pseq_reader_t *r = NULL;
     if (open_input(path, 0, &r) != CLI_OK)
         return CLI_FAILED;

@@ -195,6 +195,8 @@ int cmd_fig7(int argc, char **argv)
     const char *ins[] = { scene_path, o.volume }, *outs[] = { o.output, sheet };
     if ((rc = cli_check_distinct_all(ins, 2, outs, 2)) != CLI_OK)
         return rc;
+    cli_remove_stale_temps(o.output);
+    cli_remove_stale_temps(sheet);
     int threads = o.threads > 0 ? (int)o.threads : pseq_render_processor_count();
     pseq_scene_t *scene = NULL;
     if (pseq_scene_load(scene_path, &scene, msg)) {

@@ -220,6 +220,8 @@ int cmd_fig9(int argc, char **argv)
             sibling_path(o.output, names[i], ".exr", exr[i], sizeof exr[i]);
         if ((rc = cli_check_distinct_all(ins, 2, outs, 4)) != CLI_OK)
             return rc;
+        for (int i = 0; i < 4; i++)
+            cli_remove_stale_temps(outs[i]);
     }
     int threads = o.threads > 0 ? (int)o.threads : pseq_render_processor_count();
     pseq_scene_t *scene = NULL;

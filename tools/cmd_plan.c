@@ -376,6 +376,8 @@ int cmd_plan(int argc, char **argv)
         int distinct = cli_check_distinct_all(ins, 1, outs, 2);
         if (distinct != CLI_OK)
             return distinct;
+        cli_remove_stale_temps(png);
+        cli_remove_stale_temps(svg);
         if (fig5_plot(c, &rig.compare, png, svg, msg)) {
             cli_error("%s", msg);
             return CLI_FAILED;

@@ -226,6 +226,8 @@ static int assemble_frame(const options_t *o, const scene_file_t *sf, const pseq
     }
     if (distinct != CLI_OK)
         return distinct;
+    cli_remove_stale_temps(exr);
+    cli_remove_stale_temps(png);
     uint32_t w = cam->width, h = cam->height;
     float *rgba = malloc(sizeof *rgba * 4 * (size_t)w * h);
     if (!rgba) {
@@ -330,6 +332,9 @@ int cmd_render(int argc, char **argv)
         frame_paths(out, animated, f, o.tile, o.tiles, exr, png);
         if ((rc = check_outputs(&sf, exr, png)) != CLI_OK)
             break;
+        cli_remove_stale_temps(exr);
+        if (png[0])
+            cli_remove_stale_temps(png);
         if (scene_file_frame_light(&sf, f, sf.render.threads, &e, &l, msg)) {
             cli_error("%s", msg);
             rc = CLI_FAILED;

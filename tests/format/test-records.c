@@ -13,6 +13,8 @@
 #include "fixtures.h"
 #include "pseq.h"
 #include "pseq_records.h"
+#include "pseq_temp.h"
+#include <sys/stat.h>
 #include <xxhash.h>
 
 static void test_hash_vector(void **state)
@@ -416,6 +418,33 @@ static void test_many_small_records(void **state)
     pseq_reader_close(&r);
 }
 
+/* What a signal handler removes: registered files, then registered folders
+ * (the folder first in the table, as a scratch folder is); nothing forgotten. */
+static void test_temp_registry(void **state)
+{
+    (void)state;
+    char dir[1024], inside[1100], kept[1100];
+    snprintf(dir, sizeof dir, "%s", fixture_path("scratch.d"));
+    snprintf(inside, sizeof inside, "%s/file", dir);
+    snprintf(kept, sizeof kept, "%s", fixture_path("kept.tmp"));
+    assert_int_equal(mkdir(dir, 0777), 0);
+    FILE *f = fopen(inside, "wb");
+    assert_non_null(f);
+    fclose(f);
+    assert_non_null(f = fopen(kept, "wb"));
+    fclose(f);
+    int t_dir = pseq_temp_register(dir), t_inside = pseq_temp_register(inside), t_kept = pseq_temp_register(kept);
+    assert_true(t_dir >= 0 && t_inside >= 0 && t_kept >= 0);
+    pseq_temp_forget(t_kept); /* renamed into place, say: not the handler's any more */
+    pseq_temp_remove_all();
+    struct stat st;
+    assert_int_not_equal(stat(inside, &st), 0);
+    assert_int_not_equal(stat(dir, &st), 0);
+    assert_int_equal(stat(kept, &st), 0);
+    remove(kept);
+    assert_int_equal(pseq_temp_register(""), -1);
+}
+
 static void test_outputs_appear_only_when_complete(void **state)
 {
     (void)state;
@@ -431,15 +460,29 @@ static void test_outputs_appear_only_when_complete(void **state)
     f = fopen(partial, "rb");
     assert_non_null(f);
     fclose(f);
-    /* A second writer must not clobber the unfinished one. */
+    /* A second writer must not clobber the unfinished one, and knows it is
+     * live: the first holds the .partial's lock (pseq_temp.h). */
     pseq_writer_t *w2 = NULL;
     assert_int_equal(pseq_writer_open(&w2, path, NULL, NULL), PSEQ_ERR_EXISTS);
-    assert_non_null(strstr(pseq_writer_message(w2), "recover"));
+    assert_non_null(strstr(pseq_writer_message(w2), "being written by a running process"));
+    assert_int_equal(pseq_temp_state(partial, 1), PSEQ_TEMP_LIVE); /* and never removed */
+    assert_non_null(f = fopen(partial, "rb"));
+    fclose(f);
     pseq_writer_close(&w2);
     assert_int_equal(pseq_writer_flush(w), PSEQ_OK);
     pseq_writer_close(&w); /* abandoned: the partial file goes */
     assert_null(fopen(partial, "rb"));
     assert_null(fopen(path, "rb"));
+    /* One that no writer holds (a killed one's) is stale: recover it. */
+    f = fopen(partial, "wb");
+    assert_non_null(f);
+    fclose(f);
+    assert_int_equal(pseq_temp_state(partial, 0), PSEQ_TEMP_STALE);
+    assert_int_equal(pseq_writer_open(&w2, path, NULL, NULL), PSEQ_ERR_EXISTS);
+    assert_non_null(strstr(pseq_writer_message(w2), "recover"));
+    pseq_writer_close(&w2);
+    assert_int_equal(pseq_temp_state(partial, 1), PSEQ_TEMP_STALE);
+    assert_int_equal(pseq_temp_state(partial, 0), PSEQ_TEMP_ABSENT);
 
     assert_int_equal(pseq_writer_open(&w, path, NULL, NULL), PSEQ_OK);
     assert_int_equal(pseq_write_session(w, &kv, 1), PSEQ_OK);
@@ -503,6 +546,7 @@ int main(void)
         cmocka_unit_test(test_reserved_volume),
         cmocka_unit_test(test_many_small_records),
         cmocka_unit_test(test_outputs_appear_only_when_complete),
+        cmocka_unit_test(test_temp_registry),
         cmocka_unit_test(test_bad_arguments),
     };
     int failed = cmocka_run_group_tests(tests, NULL, NULL);

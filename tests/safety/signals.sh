@@ -78,9 +78,13 @@ interrupted() {
     fi
     stopped=$((stopped + 1))
     [ $status -eq $((128 + $(signum $sig))) ] || fail "$name, SIG$sig at $pct%: exit status $status: $(cat err)"
-    # (nothing at all when the signal came before the handlers were set)
-    [ ! -s err ] || [ "$(cat err)" = "pseq ${cmd_name:-$name}: stopped by SIG$sig; its temporary files are removed" ] ||
-      fail "$name, SIG$sig at $pct%: stderr '$(cat err)'"
+    # (nothing at all when the signal came before the handlers were set;
+    # the first word only before export named its subcommand)
+    said=$(cat err)
+    cmd=${cmd_name:-$name}
+    [ -z "$said" ] || [ "$said" = "pseq $cmd: stopped by SIG$sig; its temporary files are removed" ] ||
+      [ "$said" = "pseq ${cmd%% *}: stopped by SIG$sig; its temporary files are removed" ] ||
+      fail "$name, SIG$sig at $pct%: stderr '$said'"
     intact $outputs || fail "$name, SIG$sig at $pct%: an existing output changed and is not complete"
   done
   [ $stopped -ge 2 ] || fail "$name: only $stopped of 4 runs were stopped by the signal (the others finished first)"
@@ -88,21 +92,24 @@ interrupted() {
   echo "$name: $ms ms a run; $stopped of 4 runs stopped by a signal"
 }
 
-# killed NAME OUT CMD...: kill -9 once OUT.partial exists; the re-run (CMD
-# has --force) removes the stale .partial, says so, and succeeds.
+# killed NAME OUT CMD...: kill -9 once a temporary exists (OUT.partial, or
+# an image's NAME.tmp-PID); the re-run (CMD has --force) removes each stale
+# one, says so, and succeeds.
 killed() {
-  name=$1 output=$2 partial=$2.partial; shift 2
+  name=$1 output=$2; shift 2
   start "$@"
-  n=0
-  while [ ! -e "$partial" ] && [ $n -lt 500 ] && kill -0 $pid 2> /dev/null; do sleep 0.01; n=$((n + 1)); done
+  while [ -z "$(leftovers)" ] && kill -0 $pid 2> /dev/null; do :; done
   kill -9 $pid
   wait $pid 2> /dev/null
-  [ -e "$partial" ] || { fail "$name: no $partial after kill -9 (finished first?)"; return; }
+  left=$(leftovers)
+  [ -n "$left" ] || { fail "$name: no temporary after kill -9 (finished first?)"; return; }
   "$@" > out 2> err || fail "$name: the re-run after kill -9 failed: $(cat err)"
-  grep -q "^pseq .*: $partial: removed, a stale temporary left by an interrupted run$" err ||
-    fail "$name: the re-run did not say it removed $partial: $(cat err)"
+  for f in $left; do
+    grep -q "^pseq .*: ${f#./}: removed, a stale temporary left by a" err ||
+      fail "$name: the re-run did not say it removed $f: $(cat err)"
+  done
   [ -z "$(leftovers)" ] || fail "$name: left $(leftovers) after the re-run"
-  "$PSEQ" verify -q "$output" || fail "$name: the re-run's $output does not verify"
+  case $output in *.pseq) "$PSEQ" verify -q "$output" || fail "$name: the re-run's $output does not verify" ;; esac
 }
 
 # inputs, each sized for a second or so of work
@@ -137,6 +144,11 @@ killed calibrate cal.pseq "$PSEQ" calibrate sphere --force raw.pseq cal.pseq
 # In place (no OUT): IN.partial is the temporary; IN itself is untouched.
 cp raw.pseq inplace.pseq
 killed "assemble in place" inplace.pseq "$PSEQ" assemble -q --force --threads 1 inplace.pseq
+killed "export exr" probe.0100.exr "$PSEQ" export exr -f f.pseq -o 'probe.%04d.exr'
+killed "export exr --multipart" parts.exr "$PSEQ" export exr -f f.pseq --multipart -o parts.exr
+killed "export vdb" f.vdb "$PSEQ" export vdb -f f.pseq -o f.vdb
+# (a large image with one sample: its files take long enough to write to be caught)
+killed render big.exr "$PSEQ" render -q scene.json --size 1600x1200 --samples 1 -o big.exr
 
 # Without --force a stale .partial is refused, saying what --force does.
 cp f.pseq stale.pseq.partial
