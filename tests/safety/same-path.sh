@@ -59,14 +59,8 @@ done
 
 # render: the scene's light container (named like an output) and the scene file
 cp vol.pseq light.exr
-cat > scene.json <<'JSON'
-{ "probeseq_render": 1,
-  "camera": { "type": "perspective", "fov": 50, "position": [0.7, 0.3, 0], "look_at": [0, 0, 0], "up": [0, 1, 0],
-              "width": 8, "height": 6 },
-  "light": { "file": "light.exr", "mode": "nearest" },
-  "materials": { "white": { "type": "diffuse", "color": [0.7, 0.7, 0.7] } },
-  "objects": [ { "type": "sphere", "center": [0, 0, 0], "radius": 0.05, "material": "white" } ] }
-JSON
+. "$top_srcdir/tests/safety/scene.sh"
+write_scene scene.json light.exr 8x6 4
 for out in $(spellings light.exr .exr); do
   refused light.exr "$PSEQ" render scene.json -o "$out"
 done

@@ -116,15 +116,8 @@ killed() {
 "$top_builddir/tests/assemble/make-synth" raw.pseq --size 128 --frames 120 > /dev/null || exit 99
 "$top_builddir/tests/export/make-fixture" f.pseq --probes 24 --size 384x192 --volume > /dev/null || exit 99
 "$top_builddir/tests/render/make-volume" light.pseq 16 64x32 half > /dev/null || exit 99
-cat > scene.json <<'JSON'
-{ "probeseq_render": 1,
-  "camera": { "type": "perspective", "fov": 50, "position": [0.7, 0.3, 0], "look_at": [0, 0, 0], "up": [0, 1, 0],
-              "width": 64, "height": 48 },
-  "light": { "file": "light.pseq", "mode": "reprojected" },
-  "materials": { "white": { "type": "diffuse", "color": [0.7, 0.7, 0.7] } },
-  "objects": [ { "type": "sphere", "center": [0, 0, 0], "radius": 0.05, "material": "white" } ],
-  "render": { "samples": 256 } }
-JSON
+. "$top_srcdir/tests/safety/scene.sh"
+write_scene scene.json light.pseq 64x48 256
 inputs=$(sums raw.pseq f.pseq light.pseq)
 
 interrupted assemble asm.pseq "$PSEQ" assemble -q --force --threads 1 raw.pseq asm.pseq
