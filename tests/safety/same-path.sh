@@ -41,6 +41,7 @@ done
 for out in $(spellings raw.pseq .pseq); do
   refused raw.pseq "$PSEQ" assemble --force raw.pseq "$out"
   refused raw.pseq "$PSEQ" assemble --force raw.pseq raw2.pseq --png "$out"
+  refused raw.pseq "$PSEQ" calibrate dark-flat --force --dark raw.pseq vol.pseq "$out"
 done
 
 # a numbered EXR output: one of its files is the input
@@ -74,7 +75,9 @@ for out in $(spellings fig.png .png); do
   refused fig.png "$PSEQ" fig7 --volume fig.png -o "$out"
 done
 cp "$top_srcdir/data/sim-scene.json" sim.json
-refused sim.json "$PSEQ" capture simulate --force --scene sim.json sim.json
+for out in $(spellings sim.json .json); do
+  refused sim.json "$PSEQ" capture simulate --force --scene sim.json "$out"
+done
 
 # recover X.partial X: X's temporary would be the input
 cp vol.pseq kept.pseq.partial
