@@ -25,7 +25,7 @@ static const char usage[] =
     "OUT while the capture runs: a camera record per camera (from its first frame),\n"
     "every intact frame as a raw-frame record, and a gap record for every frame that\n"
     "was dropped, repeated, late, cut short or refused. The stream ends at end of\n"
-    "input, or on SIGINT/SIGTERM (what was received is kept, the frame being received\n"
+    "input, or on SIGINT/SIGTERM/SIGHUP (what was received is kept, a frame cut short\n"
     "is a gap, and OUT is finished). Until then OUT.partial\n"
     "is flushed after every complete frame set (and at least every --flush-frames\n"
     "frames, and when input pauses for 0.1 s): if the recorder is killed,\n"
@@ -289,8 +289,11 @@ static int record(struct record_cli *c, int argc, char **argv)
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal; /* no SA_RESTART: a blocked read returns to see the flag */
+    /* In place of the tool's handlers (signals.h), which would remove the
+     * .partial: from here on it holds frames. */
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
+    sigaction(SIGHUP, &sa, NULL);
     rc = pseq_recorder_run(rec, fd, &stop_requested, tick, c);
     if (c->status_shown) {
         fputc('\n', stderr);

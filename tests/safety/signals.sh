@@ -160,7 +160,7 @@ kill -TERM $pid
 wait $pid
 
 # capture record: a signal ends the recording with a finished file
-for sig in INT TERM; do
+for sig in INT TERM HUP; do
   rm -f rec.pseq
   mkfifo fifo
   "$RAWTOOL" gen --frames 600 --size 96x64 --seed 7 --pace-us 2000 > fifo &
