@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "pseq_output.h"
+#include "pseq_temp.h"
 
 static pseq_result_t say(char *message, pseq_result_t code, const char *path, const char *why)
 {
@@ -21,6 +22,7 @@ pseq_result_t pseq_output_begin(pseq_output_t *o, const char *path, int overwrit
 {
     memset(o, 0, sizeof *o);
     o->overwrite = overwrite;
+    o->temp_ticket = -1;
     if (!path || !*path)
         return say(message, PSEQ_ERR_INVALID_ARGUMENT, "(no path)", "no output path");
     size_t n = strlen(path);
@@ -30,6 +32,7 @@ pseq_result_t pseq_output_begin(pseq_output_t *o, const char *path, int overwrit
     const char *slash = strrchr(path, '/'), *dot = strrchr(path, '.');
     const char *ext = keep_extension && dot && (!slash || dot > slash + 1) ? dot : "";
     snprintf(o->tmp, sizeof o->tmp, "%s.tmp-%ld%s", path, (long)getpid(), ext);
+    o->temp_ticket = pseq_temp_register(o->tmp);
     return PSEQ_OK;
 }
 
@@ -65,7 +68,7 @@ int pseq_output_printf(pseq_output_t *o, const char *fmt, ...)
     return 0;
 }
 
-pseq_result_t pseq_output_commit(pseq_output_t *o, int ok, char message[PSEQ_OUTPUT_MESSAGE_SIZE])
+static pseq_result_t finish(pseq_output_t *o, int ok, char message[PSEQ_OUTPUT_MESSAGE_SIZE])
 {
     int e = o->error;
     if (o->file) {
@@ -95,6 +98,16 @@ pseq_result_t pseq_output_commit(pseq_output_t *o, int ok, char message[PSEQ_OUT
     return PSEQ_OK;
 }
 
+pseq_result_t pseq_output_commit(pseq_output_t *o, int ok, char message[PSEQ_OUTPUT_MESSAGE_SIZE])
+{
+    pseq_result_t rc = finish(o, ok, message);
+    /* Renamed or removed by now: forgetting it earlier would let a signal
+     * in between leave the temporary behind. */
+    pseq_temp_forget(o->temp_ticket);
+    o->temp_ticket = -1;
+    return rc;
+}
+
 void pseq_output_abort(pseq_output_t *o)
 {
     if (o->file)
@@ -102,4 +115,6 @@ void pseq_output_abort(pseq_output_t *o)
     o->file = NULL;
     if (o->tmp[0])
         unlink(o->tmp);
+    pseq_temp_forget(o->temp_ticket);
+    o->temp_ticket = -1;
 }

@@ -3,7 +3,8 @@
  * PATH.tmp-PID.EXT where a library picks the format by the extension) and
  * renamed into place only when every write, the flush and the close
  * succeeded; removed otherwise. One copy for every writer of the project
- * that is not the container's (libformat/writer.c keeps its .partial).
+ * that is not the container's (libformat/writer.c keeps its .partial, locked
+ * and registered the same way).
  * Not installed. Messages are one line, "PATH: reason" (strerror). */
 #ifndef PSEQ_OUTPUT_H
 #define PSEQ_OUTPUT_H
@@ -21,11 +22,13 @@ typedef struct pseq_output {
     FILE *file;       /* pseq_output_open's stream on tmp, or NULL */
     int error;        /* errno of the first failed pseq_output_write, or 0 */
     int overwrite;    /* commit may replace an existing path */
+    int temp_ticket;  /* tmp in the table a signal handler empties (pseq_temp.h), or -1 */
 } pseq_output_t;
 
 /* Name the temporary for `path` (keep_extension: end it in path's
- * extension). Creates nothing. PSEQ_ERR_INVALID_ARGUMENT for a path too
- * long, with the message. */
+ * extension) and register it for removal on a signal (pseq_temp.h) until
+ * commit or abort, one of which must follow. Creates nothing.
+ * PSEQ_ERR_INVALID_ARGUMENT for a path too long, with the message. */
 PSEQ_EXPORT pseq_result_t pseq_output_begin(pseq_output_t *o, const char *path, int overwrite, int keep_extension,
                                             char message[PSEQ_OUTPUT_MESSAGE_SIZE]);
 

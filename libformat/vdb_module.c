@@ -24,7 +24,7 @@ static void load(void)
     if (!h)
         return;
     const pseq_vdb_ops_t *t = dlsym(h, PSEQ_VDB_MODULE_SYMBOL);
-    if (!t || t->size != sizeof(pseq_vdb_ops_t)) {
+    if (!t || t->size != sizeof(pseq_vdb_ops_t) || t->version != PSEQ_VDB_MODULE_VERSION) {
         snprintf(load_error, sizeof load_error, "%s: %s", PSEQ_VDB_MODULE_NAME,
                  t ? "built for another version of libpseq-export" : "no " PSEQ_VDB_MODULE_SYMBOL);
         dlclose(h);

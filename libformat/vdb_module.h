@@ -12,11 +12,15 @@
 
 #define PSEQ_VDB_MODULE_NAME "pseq-vdb.so"
 #define PSEQ_VDB_MODULE_SYMBOL "pseq_vdb_module_ops"
+/* Bumped whenever an entry's contract changes without changing the table's
+ * size (2: open takes the file to write; the C side owns the temporary). */
+#define PSEQ_VDB_MODULE_VERSION 2u
 
 typedef struct pseq_vdb_module_writer pseq_vdb_module_writer_t;
 
 typedef struct pseq_vdb_ops {
-    size_t size; /* sizeof(pseq_vdb_ops_t) of the module's build: checked on load */
+    size_t size;      /* sizeof(pseq_vdb_ops_t) of the module's build: checked on load */
+    uint32_t version; /* PSEQ_VDB_MODULE_VERSION of the module's build: checked on load */
     pseq_result_t (*open)(pseq_vdb_module_writer_t **w, const char *path, const char *file_path, uint32_t flags);
     pseq_result_t (*add_grid)(pseq_vdb_module_writer_t *w, const pseq_vdb_grid_desc_t *desc, int *grid);
     pseq_result_t (*set_block)(pseq_vdb_module_writer_t *w, int grid, const int32_t origin[3], const uint32_t dims[3],

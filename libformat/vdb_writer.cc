@@ -298,7 +298,7 @@ const char *vdb_message(const pseq_vdb_module_writer_t *w)
 // The module's one entry point (vdb_module.h): libpseq-export finds it with
 // dlsym, so that OpenVDB loads only when a VDB is written.
 extern "C" __attribute__((visibility("default"))) const pseq_vdb_ops_t pseq_vdb_module_ops = {
-    sizeof(pseq_vdb_ops_t), vdb_open,      vdb_add_grid,      vdb_set_block, vdb_set_voxels, vdb_meta_string,
-    vdb_meta_double,        vdb_meta_int,  vdb_meta_vec3d,    vdb_active_voxels, vdb_finish, vdb_close,
-    vdb_message,
+    sizeof(pseq_vdb_ops_t), PSEQ_VDB_MODULE_VERSION, vdb_open,       vdb_add_grid,      vdb_set_block,
+    vdb_set_voxels,         vdb_meta_string,         vdb_meta_double, vdb_meta_int,      vdb_meta_vec3d,
+    vdb_active_voxels,      vdb_finish,              vdb_close,       vdb_message,
 };

@@ -38,3 +38,4 @@ include tests/render.mk
 include tests/export.mk
 include tests/fault.mk
 include tests/accuracy.mk
+include tests/safety.mk

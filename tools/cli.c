@@ -1,8 +1,11 @@
 /* cli.c — the shared voice of the pseq subcommands (see cli.h). */
 #include "cli.h"
+#include "pseq_temp.h"
 
+#include <dirent.h>
 #include <errno.h>
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -153,6 +156,122 @@ char *cli_command_line(int argc, char **argv)
     for (int i = 0; i < argc; i++)
         at += sprintf(at, " %s", argv[i]);
     return s;
+}
+
+/* stat() follows symbolic links, so each name resolves to the file itself. */
+static int is_file(const struct stat *in, const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0 && st.st_dev == in->st_dev && st.st_ino == in->st_ino;
+}
+
+int cli_check_distinct(const char *in, const char *out)
+{
+    struct stat st;
+    if (!in || !out || strcmp(in, "-") == 0 || stat(in, &st) != 0)
+        return CLI_OK;
+    if (is_file(&st, out)) {
+        cli_error("%s: is the input %s (the same file); inputs are never modified: write to another name", out, in);
+        return CLI_USAGE;
+    }
+    char partial[4096];
+    if (snprintf(partial, sizeof partial, "%s.partial", out) < (int)sizeof partial && is_file(&st, partial)) {
+        cli_error("%s: its temporary %s is the input; write to another name", out, partial);
+        return CLI_USAGE;
+    }
+    return CLI_OK;
+}
+
+int cli_check_distinct_all(const char *const *ins, size_t n_ins, const char *const *outs, size_t n_outs)
+{
+    for (size_t o = 0; o < n_outs; o++)
+        for (size_t i = 0; i < n_ins; i++) {
+            int rc = outs[o] ? cli_check_distinct(ins[i], outs[o]) : CLI_OK;
+            if (rc != CLI_OK)
+                return rc;
+        }
+    return CLI_OK;
+}
+
+int cli_check_partial(const char *out, int force, int policy)
+{
+    char partial[4096];
+    if (!out || snprintf(partial, sizeof partial, "%s.partial", out) >= (int)sizeof partial)
+        return CLI_OK; /* the writer reports a name too long */
+    int state = pseq_temp_state(partial, 0);
+    if (state == PSEQ_TEMP_ABSENT)
+        return CLI_OK;
+    if (state < 0) {
+        cli_error("%s: cannot tell whether a running process is writing it: %s", partial, strerror(errno));
+        return CLI_FAILED;
+    }
+    if (state == PSEQ_TEMP_LIVE) {
+        cli_error("%s: being written by a running process (it holds the file's lock); not touching it", partial);
+        return CLI_FAILED;
+    }
+    if (policy == CLI_STALE_KEEP) {
+        size_t n = strlen(out);
+        int ext = n > 5 && strcmp(out + n - 5, ".pseq") == 0;
+        cli_error("%s: left by a recording that was killed; it may hold the only copy of its frames: run "
+                  "'pseq recover %s %.*s-recovered%s', then remove it",
+                  partial, partial, (int)(ext ? n - 5 : n), out, ext ? ".pseq" : "");
+        return CLI_FAILED;
+    }
+    if (!force) {
+        cli_error("%s: left by an interrupted run (no process holds it); --force removes it", partial);
+        return CLI_FAILED;
+    }
+    state = pseq_temp_state(partial, 1);
+    if (state == PSEQ_TEMP_LIVE || state < 0) {
+        cli_error("%s: %s", partial, state < 0 ? strerror(errno) : "a running process took it; not touching it");
+        return CLI_FAILED;
+    }
+    if (state == PSEQ_TEMP_STALE)
+        cli_warn("%s: removed, a stale temporary left by an interrupted run", partial);
+    return CLI_OK;
+}
+
+/* The pid in `entry` if it is prefix ".tmp-" digits suffix, else 0. */
+static long temp_pid(const char *entry, const char *prefix, size_t prefix_len, const char *suffix)
+{
+    if (strncmp(entry, prefix, prefix_len) != 0 || strncmp(entry + prefix_len, ".tmp-", 5) != 0)
+        return 0;
+    char *end;
+    const char *digits = entry + prefix_len + 5;
+    if (*digits < '1' || *digits > '9')
+        return 0;
+    errno = 0;
+    long pid = strtol(digits, &end, 10);
+    return errno || strcmp(end, suffix) != 0 ? 0 : pid;
+}
+
+void cli_remove_stale_temps(const char *out)
+{
+    char dir[4096]; /* with its trailing slash; "" for the current folder */
+    const char *slash = strrchr(out, '/'), *base = slash ? slash + 1 : out;
+    if (snprintf(dir, sizeof dir, "%.*s", slash ? (int)(slash - out) + 1 : 0, out) >= (int)sizeof dir)
+        return;
+    const char *dot = strrchr(base, '.');
+    size_t base_len = strlen(base), stem_len = dot && dot != base ? (size_t)(dot - base) : base_len;
+    DIR *d = opendir(dir[0] ? dir : ".");
+    if (!d)
+        return; /* the writer reports an unusable folder */
+    struct dirent *e;
+    while ((e = readdir(d))) {
+        long pid = temp_pid(e->d_name, base, base_len, "");
+        if (!pid)
+            pid = temp_pid(e->d_name, base, base_len, ".png");
+        if (!pid && stem_len < base_len)
+            pid = temp_pid(e->d_name, base, stem_len, dot);
+        /* Gone: no such process. A live one (or one not ours to signal) keeps its file. */
+        if (!pid || pid == (long)getpid() || kill((pid_t)pid, 0) == 0 || errno != ESRCH)
+            continue;
+        char path[8192];
+        snprintf(path, sizeof path, "%s%s", dir, e->d_name);
+        if (unlink(path) == 0)
+            cli_warn("%s: removed, a stale temporary left by a killed run (process %ld)", path, pid);
+    }
+    closedir(d);
 }
 
 int cli_is_help(const char *arg)

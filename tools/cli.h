@@ -6,6 +6,7 @@
 #define PSEQ_CLI_H
 
 #include <stdarg.h>
+#include <stddef.h>
 #include <stdint.h>
 
 #include "pseq.h"
@@ -49,6 +50,34 @@ int cli_parse_size(const char *text, const char *what, uint32_t min, uint32_t ma
 /* The command line as "pseq ARG ..." (argv[0] is the subcommand), for
  * provenance records; malloc'ed, NULL when out of memory. */
 char *cli_command_line(int argc, char **argv);
+
+/* Inputs are never modified: refuse (one line naming both, CLI_USAGE) when
+ * the output `out` is the input `in` — the same file by device and inode,
+ * whatever the spelling ("X", "./X", a symlink, a hard link) — or when `out`'s
+ * temporary "<out>.partial" is. Returns CLI_OK when they are different files
+ * (or `in` cannot be read: its reader reports that). */
+int cli_check_distinct(const char *in, const char *out);
+
+/* The same for every pair of `ins` and `outs` (NULL entries are skipped):
+ * the first refusal's status, or CLI_OK. */
+int cli_check_distinct_all(const char *const *ins, size_t n_ins, const char *const *outs, size_t n_outs);
+
+/* Before writing the container `out`: its temporary "<out>.partial", if
+ * there, is either held by a running writer (its lock, pseq_temp.h:
+ * refused) or stale, left by a run that was killed. A command that derives
+ * its output from inputs that are still there (CLI_STALE_DERIVED) removes a
+ * stale one under `force` and says so in one line, and refuses without;
+ * capture record (CLI_STALE_KEEP) never removes one — after kill -9 it holds
+ * the only copy of the frames — and names the pseq recover command to run.
+ * Returns CLI_OK, or CLI_FAILED after one line. */
+enum { CLI_STALE_DERIVED, CLI_STALE_KEEP };
+int cli_check_partial(const char *out, int force, int policy);
+
+/* EXR, VDB and PNG writers write "<out>.tmp-<pid>" (or "<stem>.tmp-<pid><ext>")
+ * and rename it; one that was killed leaves it behind. Such files never
+ * block a run (another pid, another name), and an unfinished image is worth
+ * nothing: remove those of `out` whose process is gone, one line each. */
+void cli_remove_stale_temps(const char *out);
 
 /* True when `arg` is "-h" or "--help". */
 int cli_is_help(const char *arg);

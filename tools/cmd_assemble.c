@@ -37,7 +37,8 @@ static const char usage[] =
     "  --no-rolling        no per-row rolling-shutter correction\n"
     "  --no-probes         write only the volume, no per-frame probes\n"
     "  --zstd              compress the probe records (the volume is never compressed)\n"
-    "  --force             replace OUT if it exists\n"
+    "  --force             replace OUT if it exists, and remove a stale OUT.partial\n"
+    "                      (one no running process holds: left by a killed run)\n"
     "  --no-sync           skip the fsync before the final rename\n"
     "  --png FILE          also write up to 8 slices of the volume, tone-mapped, as a PNG\n"
     CLI_LIMITS_USAGE
@@ -207,6 +208,17 @@ int cmd_assemble(int argc, char **argv)
     }
     if (npaths == 0)
         return cli_usage_error("no IN given");
+    int distinct = paths[1] ? cli_check_distinct(paths[0], paths[1]) : CLI_OK;
+    if (distinct == CLI_OK && png)
+        distinct = cli_check_distinct(paths[0], png);
+    if (distinct == CLI_OK && png && paths[1])
+        distinct = cli_check_distinct(png, paths[1]);
+    if (distinct != CLI_OK)
+        return distinct;
+    if (cli_check_partial(paths[1] ? paths[1] : paths[0], o.overwrite, CLI_STALE_DERIVED) != CLI_OK)
+        return CLI_FAILED;
+    if (png)
+        cli_remove_stale_temps(png);
     /* Every output before the work: a preview that cannot be written must
      * neither cost the assembly nor leave OUT written behind a failure. */
     if (cli_check_output(paths[1] ? paths[1] : paths[0], !paths[1] || o.overwrite) || (png && cli_check_output(png, 1)))

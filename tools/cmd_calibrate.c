@@ -34,7 +34,8 @@ static const char usage[] =
     "                   lies at the image's edge, as an import's inscribed default)\n"
     "  --threads N      threads (default: every core)\n"
     "  --dry-run        print the estimates, write nothing\n"
-    "  --force          replace OUT if it exists\n"
+    "  --force          replace OUT if it exists, and remove a stale OUT.partial\n"
+    "                   (one no running process holds: left by a killed run)\n"
     "  --no-sync        skip the fsync before the final rename\n";
 
 static int parse_range(const char *text, pseq_calibrate_options_t *o)
@@ -132,8 +133,17 @@ int cmd_calibrate(int argc, char **argv)
         return cli_usage_error("no IN given");
     if (run == pseq_calibrate_darkflat && !o.dark_path && !o.flat_path)
         return cli_usage_error("dark-flat needs --dark, --flat or both");
+    const char *out = paths[1] ? paths[1] : paths[0];
+    int distinct = paths[1] ? cli_check_distinct(paths[0], out) : CLI_OK;
+    if (distinct == CLI_OK)
+        distinct = cli_check_distinct(o.dark_path, out);
+    if (distinct == CLI_OK)
+        distinct = cli_check_distinct(o.flat_path, out);
+    if (distinct != CLI_OK)
+        return distinct;
     /* Without OUT, IN is replaced once the new file is complete. */
-    if (cli_check_output(paths[1] ? paths[1] : paths[0], !paths[1] || o.overwrite))
+    if (!o.dry_run && (cli_check_partial(out, o.overwrite, CLI_STALE_DERIVED) != CLI_OK ||
+                       cli_check_output(out, !paths[1] || o.overwrite)))
         return CLI_FAILED;
     pseq_calibrate_report_t rep;
     char message[PSEQ_CALIBRATE_MESSAGE_SIZE];
@@ -164,6 +174,6 @@ int cmd_calibrate(int argc, char **argv)
                    c->camera, c->dark_rms_change_dn, c->flat_rms_change, c->frames_used);
     }
     if (!o.dry_run)
-        printf("%s: calibration updated\n", paths[1] ? paths[1] : paths[0]);
+        printf("%s: calibration updated\n", out);
     return CLI_OK;
 }

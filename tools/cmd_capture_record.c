@@ -25,10 +25,13 @@ static const char usage[] =
     "OUT while the capture runs: a camera record per camera (from its first frame),\n"
     "every intact frame as a raw-frame record, and a gap record for every frame that\n"
     "was dropped, repeated, late, cut short or refused. The stream ends at end of\n"
-    "input, or on SIGINT/SIGTERM (what was received is kept). Until then OUT.partial\n"
+    "input, or on SIGINT/SIGTERM/SIGHUP (what was received is kept, a frame cut short\n"
+    "is a gap, and OUT is finished). Until then OUT.partial\n"
     "is flushed after every complete frame set (and at least every --flush-frames\n"
     "frames, and when input pauses for 0.1 s): if the recorder is killed,\n"
-    "'pseq recover OUT.partial OUT' restores every frame received before the last flush.\n"
+    "'pseq recover OUT.partial NEW.pseq' restores every frame received before the last\n"
+    "flush. A .partial left so is never removed: recording to OUT again is refused\n"
+    "until it is recovered and removed.\n"
     "\n"
     "  --from FILE|-        read the stream from FILE, or standard input (-, the default)\n"
     "  --cameras LIST       camera ids to expect, e.g. 0,1,2 (default: those that send one\n"
@@ -43,7 +46,7 @@ static const char usage[] =
     "  --flush-log FILE     after every flush append 'flushed FRAMES BYTES' to FILE\n"
     "  --max-size WxH       largest frame accepted (default 8192x8192)\n"
     CLI_LIMITS_USAGE
-    "  --force              replace OUT if it exists\n"
+    "  --force              replace OUT if it exists (never a stale OUT.partial)\n"
     "\n"
     "Exit status: 0 when the stream was intact (dropped, duplicate and late frames are\n"
     "warnings, recorded as gaps); 1 when data arrived damaged or was refused (garbage,\n"
@@ -300,8 +303,11 @@ static int record(struct record_cli *c, int argc, char **argv)
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal; /* no SA_RESTART: a blocked read returns to see the flag */
+    /* In place of the tool's handlers (signals.h), which would remove the
+     * .partial: from here on it holds frames. */
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
+    sigaction(SIGHUP, &sa, NULL);
     rc = pseq_recorder_run(rec, fd, &stop_requested, tick, c);
     if (c->status_shown) {
         fputc('\n', stderr);
@@ -348,7 +354,17 @@ int cmd_capture_record(int argc, char **argv)
     int rc = parse_args(&c, argc, argv);
     if (rc == 0) {
         c.stream_name = c.from && strcmp(c.from, "-") != 0 ? c.from : "stdin";
-        if (c.flush_log_path) {
+        const char *inputs[] = { c.from, c.calibration };
+        for (size_t k = 0; k < 2 && rc == 0; k++) {
+            rc = cli_check_distinct(inputs[k], c.out);
+            if (rc == 0 && c.flush_log_path)
+                rc = cli_check_distinct(inputs[k], c.flush_log_path);
+        }
+        if (rc == 0 && c.flush_log_path)
+            rc = cli_check_distinct(c.out, c.flush_log_path);
+        if (rc == 0)
+            rc = cli_check_partial(c.out, c.force, CLI_STALE_KEEP);
+        if (rc == 0 && c.flush_log_path) {
             c.flush_log = open(c.flush_log_path, O_WRONLY | O_CREAT | O_TRUNC | O_APPEND | O_CLOEXEC, 0666);
             if (c.flush_log < 0) {
                 cli_error("%s: %s", c.flush_log_path, strerror(errno));

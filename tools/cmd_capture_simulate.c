@@ -60,7 +60,8 @@ static const char usage[] =
     "                        hosts' stream (spec/raw-stream.md) instead; OUT, if given,\n"
     "                        gets everything else (calibration, tracking, truth)\n"
     "  --pace                with --stream: emit frames at the capture's frame rate\n"
-    "  --force               replace OUT if it exists\n"
+    "  --force               replace OUT if it exists, and remove a stale OUT.partial\n"
+    "                        (one no running process holds: left by a killed run)\n"
     CLI_LIMITS_USAGE
     "  -q, --quiet           no progress or summary\n";
 
@@ -289,6 +290,12 @@ int cmd_capture_simulate(int argc, char **argv)
         cli_error("%s: the default scene is not there (set PSEQ_DATA_DIR or give --scene)", scene_path);
         return CLI_FAILED;
     }
+    const char *ins[] = { scene_path, c.rig }, *outs[] = { c.out };
+    int distinct = cli_check_distinct_all(ins, 2, outs, 1);
+    if (distinct != CLI_OK)
+        return distinct;
+    if (c.out && cli_check_partial(c.out, c.force, CLI_STALE_DERIVED) != CLI_OK)
+        return CLI_FAILED;
     pseq_scene_t *scene = NULL;
     if (pseq_scene_load(scene_path, &scene, msg)) {
         cli_error("%s", msg);

@@ -39,7 +39,8 @@ static const char usage[] =
     "  --codec-block N      wavelet: slices per independently decodable block (default 16)\n"
     "  --adaptive E         keep only the volume slices needed for lookups between them to stay\n"
     "                       within relative RMSE E of the full volume\n"
-    "  -f, --force          replace OUT if it exists\n"
+    "  -f, --force          replace OUT if it exists, and remove a stale OUT.partial\n"
+    "                       (one no running process holds: left by a killed run)\n"
     CLI_LIMITS_USAGE
     "  -q, --quiet          no summary\n";
 
@@ -147,8 +148,11 @@ int cmd_convert(int argc, char **argv)
         return cli_usage_error("--codec-error, --codec-step and --codec-block go with --volume-codec wavelet");
     if (o.adaptive_error > 0 && o.spacing_m > 0)
         return cli_usage_error("choose --spacing or --adaptive, not both");
-    /* (OUT naming IN is pseq_convert's usage error, said as such.) */
-    if (strcmp(in, out) != 0 && cli_check_output(out, (o.flags & PSEQ_WRITE_OVERWRITE) != 0))
+    int distinct = cli_check_distinct(in, out);
+    if (distinct != CLI_OK)
+        return distinct;
+    if (cli_check_partial(out, (o.flags & PSEQ_WRITE_OVERWRITE) != 0, CLI_STALE_DERIVED) != CLI_OK ||
+        cli_check_output(out, (o.flags & PSEQ_WRITE_OVERWRITE) != 0))
         return CLI_FAILED;
     char *command = cli_command_line(argc, argv);
     o.command = command;

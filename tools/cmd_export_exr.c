@@ -41,6 +41,25 @@ static const char usage[] =
     "  -f, --force           replace existing files\n"
     CLI_LIMITS_USAGE;
 
+/* Every output file: never the input (a numbered pattern names one per
+ * probe), and rid of temporaries a killed export left. */
+static int prepare_outputs(const char *in, const char *pattern, const pseq_probe_list_t *list)
+{
+    if (pseq_output_pattern_slots(pattern) != 1) {
+        cli_remove_stale_temps(pattern);
+        return CLI_OK;
+    }
+    for (size_t i = 0; i < list->count; i++) {
+        char name[4096];
+        if (pseq_output_name(pattern, list->items[i].header.frame, name, sizeof name) != PSEQ_OK)
+            continue; /* the export reports it */
+        if (cli_check_distinct(in, name) != CLI_OK)
+            return CLI_USAGE;
+        cli_remove_stale_temps(name);
+    }
+    return CLI_OK;
+}
+
 int cmd_export_exr(int argc, char **argv)
 {
     const char *path = NULL;
@@ -134,6 +153,9 @@ int cmd_export_exr(int argc, char **argv)
     if (cli_check_output(o.output, (o.exr.flags & PSEQ_EXR_OVERWRITE) || pseq_output_pattern_slots(o.output) == 1))
         return CLI_FAILED;
 
+    int distinct = cli_check_distinct(path, o.output);
+    if (distinct != CLI_OK)
+        return distinct;
     pseq_reader_t *r = NULL;
     if (open_input(path, 0, &r) != CLI_OK)
         return CLI_FAILED;
@@ -144,6 +166,8 @@ int cmd_export_exr(int argc, char **argv)
     if ((rc = pseq_probes_select(r, &sel, &list, message))) {
         cli_error("%s", message);
         status = CLI_FAILED;
+    } else if ((status = prepare_outputs(path, o.output, &list)) != CLI_OK) {
+        pseq_probe_list_free(&list);
     } else {
         snprintf(comments, sizeof comments, "%s: pseq export exr from %s", pseq_version_string(), path);
         o.exr.comments = comments;

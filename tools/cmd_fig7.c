@@ -191,13 +191,21 @@ int cmd_fig7(int argc, char **argv)
         return rc == 1 ? CLI_OK : rc;
     if (cli_check_output(o.output, 1))
         return CLI_FAILED;
-    char msg[512], scene_path[PATH_MAX], dir[PATH_MAX] = "", sim_path[PATH_MAX], vol_path[PATH_MAX];
+    char msg[512], scene_path[PATH_MAX], vol_path[PATH_MAX];
+    fig_scratch_t scratch = { .dir = "" };
     if (o.scene)
         snprintf(scene_path, sizeof scene_path, "%s", o.scene);
     else if (fig_default_scene(scene_path, msg)) {
         cli_error("%s", msg);
         return CLI_FAILED;
     }
+    char sheet[PATH_MAX];
+    sibling_path(o.output, "-frames", ".png", sheet, sizeof sheet);
+    const char *ins[] = { scene_path, o.volume }, *outs[] = { o.output, sheet };
+    if ((rc = cli_check_distinct_all(ins, 2, outs, 2)) != CLI_OK)
+        return rc;
+    cli_remove_stale_temps(o.output);
+    cli_remove_stale_temps(sheet);
     int threads = o.threads > 0 ? (int)o.threads : pseq_render_processor_count();
     /* Pre-flight: the render and the twelve panels kept for the sheet (RGB
      * floats), and the sheet as 8-bit RGB. */
@@ -231,15 +239,10 @@ int cmd_fig7(int argc, char **argv)
     if (o.volume) {
         snprintf(vol_path, sizeof vol_path, "%s", o.volume);
     } else {
-        snprintf(dir, sizeof dir, "%s/pseq-fig7-XXXXXX", getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp");
-        if (!mkdtemp(dir)) {
-            cli_error("%s: cannot make a temporary folder", dir);
-            dir[0] = 0;
+        if (fig_scratch_make(&scratch, "fig7", NULL))
             goto done;
-        }
-        snprintf(sim_path, sizeof sim_path, "%.4000s/sequence.pseq", dir);
-        snprintf(vol_path, sizeof vol_path, "%.4000s/volume.pseq", dir);
-        if (fig_simulate_volume(scene_path, &cap, sim_path, vol_path, msg)) {
+        snprintf(vol_path, sizeof vol_path, "%s", scratch.vol);
+        if (fig_simulate_volume(scene_path, &cap, scratch.sim, vol_path, msg)) {
             cli_error("%s", msg);
             goto done;
         }
@@ -364,8 +367,6 @@ int cmd_fig7(int argc, char **argv)
         cli_error("%s", msg);
         goto done;
     }
-    char sheet[PATH_MAX];
-    sibling_path(o.output, "-frames", ".png", sheet, sizeof sheet);
     sheet_cell_t cells[12];
     static const char *const rows[3] = { "one probe (Fig. 7)", "spatially varying (Fig. 1)", "truth" };
     char labels[12][64];
@@ -395,10 +396,6 @@ done:
     pseq_render_scene_free(&rs);
     pseq_env_volume_close(&vol);
     pseq_scene_free(&scene);
-    if (dir[0]) {
-        remove(sim_path);
-        remove(vol_path);
-        rmdir(dir);
-    }
+    fig_scratch_remove(&scratch);
     return rc;
 }

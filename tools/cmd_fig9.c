@@ -215,12 +215,24 @@ int cmd_fig9(int argc, char **argv)
     snprintf(kept, sizeof kept, "%.4000s/sequence.pseq", o.keep ? o.keep : ".");
     if (cli_check_output(o.output, 1) || (o.keep && cli_check_output(kept, 1)))
         return CLI_FAILED;
-    char msg[512], scene_path[PATH_MAX], dir[PATH_MAX] = "", sim_path[PATH_MAX], vol_path[PATH_MAX];
+    char msg[512], scene_path[PATH_MAX], vol_path[PATH_MAX];
+    fig_scratch_t scratch = { .dir = "" };
     if (o.scene)
         snprintf(scene_path, sizeof scene_path, "%s", o.scene);
     else if (fig_default_scene(scene_path, msg)) {
         cli_error("%s", msg);
         return CLI_FAILED;
+    }
+    const char *names[3] = { "-truth", "-nearest", "-reprojected" };
+    {
+        char exr[3][PATH_MAX];
+        const char *ins[] = { scene_path, o.volume }, *outs[] = { o.output, exr[0], exr[1], exr[2] };
+        for (int i = 0; i < 3; i++)
+            sibling_path(o.output, names[i], ".exr", exr[i], sizeof exr[i]);
+        if ((rc = cli_check_distinct_all(ins, 2, outs, 4)) != CLI_OK)
+            return rc;
+        for (int i = 0; i < 4; i++)
+            cli_remove_stale_temps(outs[i]);
     }
     int threads = o.threads > 0 ? (int)o.threads : pseq_render_processor_count();
     /* Pre-flight: three RGBA renders and the sheet's five RGB panels;
@@ -246,19 +258,10 @@ int cmd_fig9(int argc, char **argv)
     if (o.volume) {
         snprintf(vol_path, sizeof vol_path, "%s", o.volume);
     } else {
-        if (o.keep) {
-            snprintf(dir, sizeof dir, "%s", o.keep);
-        } else {
-            snprintf(dir, sizeof dir, "%s/pseq-fig9-XXXXXX", getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp");
-            if (!mkdtemp(dir)) {
-                cli_error("%s: cannot make a temporary folder", dir);
-                dir[0] = 0;
-                goto done;
-            }
-        }
-        snprintf(sim_path, sizeof sim_path, "%.4000s/sequence.pseq", dir);
-        snprintf(vol_path, sizeof vol_path, "%.4000s/volume.pseq", dir);
-        if (fig_simulate_volume(scene_path, &cap, sim_path, vol_path, msg)) {
+        if (fig_scratch_make(&scratch, "fig9", o.keep))
+            goto done;
+        snprintf(vol_path, sizeof vol_path, "%s", scratch.vol);
+        if (fig_simulate_volume(scene_path, &cap, scratch.sim, vol_path, msg)) {
             cli_error("%s", msg);
             goto done;
         }
@@ -312,7 +315,6 @@ int cmd_fig9(int argc, char **argv)
     printf("  nearest      %.4f\n", err_near);
     printf("  reprojected  %.4f  (%.2f of nearest)\n", err_rep, err_near > 0 ? err_rep / err_near : 0);
     /* files: the three renders and the sheet */
-    const char *names[3] = { "-truth", "-nearest", "-reprojected" };
     for (int i = 0; i < 3; i++) {
         char exr[PATH_MAX];
         sibling_path(o.output, names[i], ".exr", exr, sizeof exr);
@@ -376,10 +378,6 @@ done:
     pseq_render_scene_free(&rs);
     pseq_env_volume_close(&vol);
     pseq_scene_free(&scene);
-    if (dir[0] && !o.keep) {
-        remove(sim_path);
-        remove(vol_path);
-        rmdir(dir);
-    }
+    fig_scratch_remove(&scratch);
     return rc;
 }

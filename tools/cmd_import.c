@@ -49,7 +49,8 @@ static const char usage[] =
     "  --rim-exclude F       fraction of the radius near the rim not to use (default 0)\n"
     "other:\n"
     "  --session KEY=VALUE   session metadata (repeatable)\n"
-    "  --force               replace OUT if it exists\n";
+    "  --force               replace OUT if it exists, and remove a stale OUT.partial\n"
+    "                        (one no running process holds: left by a killed run)\n";
 
 struct import_cli {
     const char *out, *pattern, *tracking_path;
@@ -217,6 +218,14 @@ static int run(struct import_cli *c, int argc, char **argv)
         cli_error("%s", message);
         goto done;
     }
+    if ((status = cli_check_distinct(c->tracking_path, c->out)) != CLI_OK)
+        goto done;
+    for (size_t k = 0; k < seq.count; k++)
+        if ((status = cli_check_distinct(seq.files[k].path, c->out)) != CLI_OK)
+            goto done;
+    if ((status = cli_check_partial(c->out, c->force, CLI_STALE_DERIVED)) != CLI_OK)
+        goto done;
+    status = CLI_FAILED;
     pseq_writer_options_t wo = PSEQ_WRITER_OPTIONS;
     if (c->force)
         wo.flags |= PSEQ_WRITE_OVERWRITE;

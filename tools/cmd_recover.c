@@ -14,7 +14,8 @@ static const char usage[] =
     "footer; damaged and incomplete records are listed and left out. IN is never\n"
     "modified; OUT appears only when complete.\n"
     "\n"
-    "  --force   replace OUT if it exists\n";
+    "  --force   replace OUT if it exists, and remove a stale OUT.partial\n"
+    "            (one no running process holds: left by a killed run)\n";
 
 /* Problems are printed one behind: the last may be why recovery failed
  * (the output's disk, a file that is not a container), and then it goes
@@ -62,9 +63,10 @@ int cmd_recover(int argc, char **argv)
     }
     if (!in || !out)
         return cli_usage_error("IN and OUT are both needed");
-    if (strcmp(in, out) == 0)
-        return cli_usage_error("OUT must differ from IN (IN is never modified)");
-    if (cli_check_output(out, force))
+    int distinct = cli_check_distinct(in, out);
+    if (distinct != CLI_OK)
+        return distinct;
+    if (cli_check_partial(out, force, CLI_STALE_DERIVED) != CLI_OK || cli_check_output(out, force))
         return CLI_FAILED;
     pseq_writer_options_t opt = PSEQ_WRITER_OPTIONS;
     if (force)
