@@ -251,18 +251,18 @@ void cli_remove_stale_temps(const char *out)
     const char *slash = strrchr(out, '/'), *base = slash ? slash + 1 : out;
     if (snprintf(dir, sizeof dir, "%.*s", slash ? (int)(slash - out) + 1 : 0, out) >= (int)sizeof dir)
         return;
+    /* The names pseq_output.h gives: OUT.tmp-PID, or OUT.tmp-PID.EXT where a
+     * library picks the format by the extension. */
     const char *dot = strrchr(base, '.');
-    size_t base_len = strlen(base), stem_len = dot && dot != base ? (size_t)(dot - base) : base_len;
+    size_t base_len = strlen(base);
     DIR *d = opendir(dir[0] ? dir : ".");
     if (!d)
         return; /* the writer reports an unusable folder */
     struct dirent *e;
     while ((e = readdir(d))) {
         long pid = temp_pid(e->d_name, base, base_len, "");
-        if (!pid)
-            pid = temp_pid(e->d_name, base, base_len, ".png");
-        if (!pid && stem_len < base_len)
-            pid = temp_pid(e->d_name, base, stem_len, dot);
+        if (!pid && dot && dot != base)
+            pid = temp_pid(e->d_name, base, base_len, dot);
         /* Gone: no such process. A live one (or one not ours to signal) keeps its file. */
         if (!pid || pid == (long)getpid() || kill((pid_t)pid, 0) == 0 || errno != ESRCH)
             continue;

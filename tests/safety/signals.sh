@@ -140,8 +140,19 @@ killed "assemble in place" inplace.pseq "$PSEQ" assemble -q --force --threads 1 
 killed "export exr" probe.0100.exr "$PSEQ" export exr -f f.pseq -o 'probe.%04d.exr'
 killed "export exr --multipart" parts.exr "$PSEQ" export exr -f f.pseq --multipart -o parts.exr
 killed "export vdb" f.vdb "$PSEQ" export vdb -f f.pseq -o f.vdb
-# (a large image with one sample: its files take long enough to write to be caught)
-killed render big.exr "$PSEQ" render -q scene.json --size 1600x1200 --samples 1 -o big.exr
+# render encodes its images in memory and writes each file in one go, so a
+# kill -9 rarely finds its temporary: leave one as a killed run would (the
+# name pseq_output.h gives, with the pid of a process that has ended).
+sh -c 'exit 0' &
+dead=$!
+wait $dead
+: > "big.exr.tmp-$dead.exr"
+: > "big.png.tmp-$dead.png"
+"$PSEQ" render -q scene.json --size 64x48 --samples 1 -o big.exr > out 2> err || fail "render over stale temporaries: $(cat err)"
+for f in "big.exr.tmp-$dead.exr" "big.png.tmp-$dead.png"; do
+  [ ! -e "$f" ] || fail "render: the stale $f is still there"
+  grep -q "^pseq .*: $f: removed, a stale temporary left by a" err || fail "render did not say it removed $f: $(cat err)"
+done
 
 # Without --force a stale .partial is refused, saying what --force does.
 cp f.pseq stale.pseq.partial
