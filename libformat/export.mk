@@ -27,6 +27,8 @@ libpseq_export_la_SOURCES = \
 	libformat/pseq_sh.h \
 	libformat/sh.c \
 	libformat/pseq_lighting.h \
+	libformat/lighting_quadrature.h \
+	libformat/lighting_quadrature.c \
 	libformat/lighting_volume.c \
 	libformat/export_vdb.c \
 	libformat/pseq_codec.h \

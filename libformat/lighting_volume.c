@@ -10,6 +10,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "lighting_quadrature.h"
 #include "pseq_math.h"
 
 /* The path as a polyline of at most PATH_POINTS points: every stride-th
@@ -50,17 +51,18 @@ static double path_distance(const struct path *path, const double p[3])
 }
 
 struct work {
-    const pseq_volume_t *v;
     pseq_lighting_t *out;
-    const pseq_sphere_quadrature_t *quad;
-    double *basis;          /* [count][9]: Y at each quadrature direction, computed once */
+    const lighting_rules_t *rules;
     pseq_radiance_fn fn;
     void *user;
+    const pseq_lighting_options_t *o;
+    double tolerance;
     uint64_t count;
+    float *error;           /* [count]: each voxel's estimated error, summarised at the end */
+    uint32_t *refined;      /* [count]: blocks it refined */
     atomic_uint_fast64_t next, done;
     atomic_int failed;
-    pseq_result_t error;
-    const pseq_lighting_options_t *o;
+    pseq_result_t error_code;
 };
 
 #define BATCH 16
@@ -69,10 +71,10 @@ static void *compute(void *arg)
 {
     struct work *wk = arg;
     pseq_lighting_t *L = wk->out;
-    size_t nd = wk->quad->count;
-    float *rgb = malloc(nd * 3 * sizeof(float));
-    if (!rgb) {
-        wk->error = PSEQ_ERR_OUT_OF_MEMORY;
+    lighting_scratch_t *scratch = NULL;
+    pseq_result_t rc = lighting_scratch_create(wk->rules, &scratch);
+    if (rc) {
+        wk->error_code = rc;
         atomic_store(&wk->failed, 1);
         return NULL;
     }
@@ -86,36 +88,28 @@ static void *compute(void *arg)
             double p[3];
             for (int a = 0; a < 3; a++)
                 p[a] = L->origin[a] + L->voxel_m * ijk[a];
-            pseq_result_t rc = wk->fn(wk->user, p, wk->quad->directions, nd, rgb);
+            lighting_integral_t in;
+            rc = lighting_integrate(wk->rules, scratch, p, wk->fn, wk->user, wk->tolerance, &in);
             if (rc) {
-                wk->error = rc;
+                wk->error_code = rc;
                 atomic_store(&wk->failed, 1);
                 break;
-            }
-            double sh[PSEQ_SH_COUNT][3] = { { 0 } }, total[3] = { 0 };
-            for (size_t d = 0; d < nd; d++) {
-                double w = wk->quad->weights[d];
-                const double *y9 = wk->basis + PSEQ_SH_COUNT * d;
-                for (int c = 0; c < 3; c++) {
-                    double lw = rgb[3 * d + c] * w;
-                    total[c] += lw;
-                    for (int i = 0; i < PSEQ_SH_COUNT; i++)
-                        sh[i][c] += lw * y9[i];
-                }
             }
             for (int c = 0; c < 3; c++) {
                 /* Mean of E(n) over normals: ∫max(0, n·ω) dn = π for every ω,
                  * so it is (π/4π)·∫L dω. */
-                L->irradiance[3 * q + c] = (float)(total[c] / 4);
+                L->irradiance[3 * q + c] = (float)(in.total[c] / 4);
                 for (int i = 0; i < PSEQ_SH_COUNT; i++)
-                    L->sh[(PSEQ_SH_COUNT * q + i) * 3 + c] = (float)sh[i][c];
+                    L->sh[(PSEQ_SH_COUNT * q + i) * 3 + c] = (float)in.sh[i][c];
             }
+            wk->error[q] = (float)in.error;
+            wk->refined[q] = in.refined;
         }
         uint64_t done = atomic_fetch_add(&wk->done, end - start) + (end - start);
         if (wk->o->progress && (done == wk->count || done % 256 < BATCH))
             wk->o->progress(wk->o->progress_user, done, wk->count);
     }
-    free(rgb);
+    lighting_scratch_free(&scratch);
     return NULL;
 }
 
@@ -156,7 +150,9 @@ pseq_result_t pseq_lighting_compute(const pseq_volume_t *v, const pseq_lighting_
     for (int a = 0; a < 3; a++) {
         lo[a] -= radius;
         hi[a] += radius;
-        L->dims[a] = (uint32_t)fmin(floor((hi[a] - lo[a]) / voxel) + 1, 4e9);
+        /* a box of a whole number of voxels (the default: 32 along the path
+         * plus 8 each side) keeps its last layer despite rounding */
+        L->dims[a] = (uint32_t)fmin(floor((hi[a] - lo[a]) / voxel * (1 + 1e-9)) + 1, 4e9);
         L->origin[a] = 0.5 * (lo[a] + hi[a]) - 0.5 * voxel * (L->dims[a] - 1); /* centred on the box */
         cells *= L->dims[a];
     }
@@ -168,7 +164,10 @@ pseq_result_t pseq_lighting_compute(const pseq_volume_t *v, const pseq_lighting_
     }
     L->voxel_m = voxel;
     L->radius_m = radius;
-    /* Two passes over the box: count the voxels near the path, then list them. */
+    /* Two passes over the box: count the voxels near the path, then list them.
+     * A voxel exactly radius from the path counts (to rounding: the default
+     * request puts the layers beyond both ends there). */
+    double reach = radius * (1 + 1e-9);
     struct path path;
     path_of(v, &path);
     uint64_t active = 0;
@@ -178,7 +177,7 @@ pseq_result_t pseq_lighting_compute(const pseq_volume_t *v, const pseq_lighting_
             for (uint32_t y = 0; y < L->dims[1]; y++)
                 for (uint32_t x = 0; x < L->dims[0]; x++) {
                     double p[3] = { L->origin[0] + voxel * x, L->origin[1] + voxel * y, L->origin[2] + voxel * z };
-                    if (path_distance(&path, p) > radius)
+                    if (path_distance(&path, p) > reach)
                         continue;
                     if (pass == 1) {
                         L->ijk[3 * n] = (int32_t)x;
@@ -204,20 +203,28 @@ pseq_result_t pseq_lighting_compute(const pseq_volume_t *v, const pseq_lighting_
     L->count = active;
     L->irradiance = calloc((active ? active : 1) * 3, sizeof(float));
     L->sh = calloc((active ? active : 1) * 3 * PSEQ_SH_COUNT, sizeof(float));
-    struct work wk = { .v = v, .out = L, .fn = fn, .user = user, .count = active, .o = o };
-    pseq_sphere_quadrature_t quad;
-    pseq_result_t rc = pseq_sphere_quadrature_latlong(o->directions_w ? o->directions_w : 64,
-                                                      o->directions_h ? o->directions_h : 32, &quad);
-    wk.quad = &quad;
-    wk.basis = rc ? NULL : malloc(quad.count * PSEQ_SH_COUNT * sizeof(double));
-    if (!L->irradiance || !L->sh || rc || !wk.basis) {
-        free(wk.basis);
-        pseq_sphere_quadrature_free(&quad);
+    lighting_rules_t *rules = NULL;
+    pseq_result_t rc = lighting_rules_create(o->radiance_from_volume ? v : NULL,
+                                             o->directions_w ? o->directions_w : 64,
+                                             o->directions_h ? o->directions_h : 32, &rules);
+    if (rc && rc != PSEQ_ERR_OUT_OF_MEMORY) {
+        snprintf(message, 512, "the volume's texels cannot be integrated: %s", pseq_strerror(rc));
+        pseq_lighting_free(L);
+        return rc;
+    }
+    struct work wk = { .out = L, .rules = rules, .fn = fn, .user = user, .o = o, .count = active,
+                       .tolerance = o->tolerance > 0 ? o->tolerance : 0.005 };
+    wk.error = malloc((active ? active : 1) * sizeof *wk.error);
+    wk.refined = malloc((active ? active : 1) * sizeof *wk.refined);
+    if (!L->irradiance || !L->sh || rc || !wk.error || !wk.refined) {
+        free(wk.error);
+        free(wk.refined);
+        lighting_rules_free(&rules);
         goto oom;
     }
-    L->directions = (uint32_t)quad.count;
-    for (size_t d = 0; d < quad.count; d++)
-        pseq_sh_basis(quad.directions + 3 * d, wk.basis + PSEQ_SH_COUNT * d);
+    L->directions = lighting_rules_directions(rules);
+    L->tolerance = wk.tolerance;
+    L->error_bounded = lighting_rules_bounded(rules);
     atomic_init(&wk.next, 0);
     atomic_init(&wk.done, 0);
     atomic_init(&wk.failed, 0);
@@ -231,13 +238,25 @@ pseq_result_t pseq_lighting_compute(const pseq_volume_t *v, const pseq_lighting_
     compute(&wk);
     for (long t = 1; t <= started; t++)
         pthread_join(tid[t], NULL);
-    free(wk.basis);
-    pseq_sphere_quadrature_free(&quad);
+    lighting_rules_free(&rules);
     if (atomic_load(&wk.failed)) {
-        snprintf(message, 512, "radiance lookup failed: %s", pseq_strerror(wk.error));
+        free(wk.error);
+        free(wk.refined);
+        snprintf(message, 512, "radiance lookup failed: %s", pseq_strerror(wk.error_code));
         pseq_lighting_free(L);
-        return wk.error ? wk.error : PSEQ_ERR_INVALID_ARGUMENT;
+        return wk.error_code ? wk.error_code : PSEQ_ERR_INVALID_ARGUMENT;
     }
+    double sum = 0, refined = 0;
+    for (uint64_t q = 0; q < active; q++) {
+        L->error_max = fmax(L->error_max, wk.error[q]);
+        sum += wk.error[q];
+        refined += wk.refined[q];
+        L->above_tolerance += wk.error[q] > wk.tolerance;
+    }
+    L->error_mean = active ? sum / (double)active : 0;
+    L->refined_mean = active ? refined / (double)active : 0;
+    free(wk.error);
+    free(wk.refined);
     return PSEQ_OK;
 oom:
     snprintf(message, 512, "out of memory for a lighting grid of %ux%ux%u voxels", L->dims[0], L->dims[1], L->dims[2]);

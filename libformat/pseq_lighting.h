@@ -1,9 +1,13 @@
 /* pseq_lighting.h — a world-space lighting volume around the capture path,
  * for Houdini and Blender (libpseq-export): per voxel the irradiance and
  * the order-2 spherical-harmonic coefficients of the incident radiance
- * (pseq_sh.h), integrated over a quadrature of directions with a radiance
+ * (pseq_sh.h), integrated over the sphere of directions with a radiance
  * lookup the caller supplies — pseq export vdb passes the renderer's
- * reprojected environment1D lookup (Eq. 5 of the paper).
+ * reprojected environment1D lookup (Eq. 5 of the paper). When the radiance
+ * interpolates the volume's own texels, as environment1D does, the integral
+ * is taken over blocks of those texels with a bound on each block's error,
+ * refined texel by texel until each voxel's bound is within a tolerance
+ * (lighting_quadrature.h says how).
  *
  * The grid is axis-aligned in the world frame with cubic voxels; voxel
  * (i, j, k) has its centre at origin + voxel_m·(i, j, k). Voxels whose
@@ -27,13 +31,18 @@ typedef struct pseq_lighting_options {
     size_t size;                    /* sizeof(pseq_lighting_options_t) */
     double voxel_m;                 /* voxel edge; 0: a 32nd of the path's length */
     double radius_m;                /* how far around the path; 0: 8 voxels */
-    uint32_t directions_w, directions_h; /* latlong quadrature; 0: 64×32 */
+    uint32_t directions_w, directions_h; /* the coarse rule: texel blocks of about this many over
+                                       the sphere, or the latlong rule; 0: 64×32 */
     uint32_t threads;               /* 0: one per online core */
     uint64_t max_voxels;            /* refuse grids with more active voxels; 0: 2^24 */
     void (*progress)(void *user, uint64_t done, uint64_t total);
     void *progress_user;
+    int radiance_from_volume;       /* 1: fn interpolates the volume's texels (bilinear within a
+                                       slice, linear between slices, as environment1D does), so
+                                       its texel blocks bound the error; 0: latlong rule only */
+    double tolerance;               /* bound on each voxel's relative error in `color`; 0: 0.005 */
 } pseq_lighting_options_t;
-#define PSEQ_LIGHTING_OPTIONS { sizeof(pseq_lighting_options_t), 0, 0, 0, 0, 0, 0, NULL, NULL }
+#define PSEQ_LIGHTING_OPTIONS { sizeof(pseq_lighting_options_t), 0, 0, 0, 0, 0, 0, NULL, NULL, 0, 0 }
 
 typedef struct pseq_lighting {
     double origin[3];     /* world centre of voxel (0, 0, 0) */
@@ -45,7 +54,16 @@ typedef struct pseq_lighting {
                              (1/4)∫L dω = π·(mean radiance); the irradiance on any surface
                              when the light is the same from every direction */
     float *sh;            /* [count][9][3]: L_lm per channel */
-    uint32_t directions;  /* quadrature size used */
+    uint32_t directions;  /* directions of the coarse rule */
+    /* With radiance_from_volume: each voxel's bound on the error of its
+     * `color` (|Δ| over its largest channel; lighting_quadrature.h), the
+     * largest and the mean; otherwise error_bounded is 0. */
+    int error_bounded;
+    double error_max, error_mean;
+    double refined_mean;      /* texel blocks integrated texel by texel, per voxel */
+    uint64_t above_tolerance; /* voxels whose bound exceeds the tolerance (none unless the
+                                 texels themselves cannot reach it) */
+    double tolerance;         /* the tolerance used */
 } pseq_lighting_t;
 
 /* Compute the lighting volume around the path of `v` (its entries'

@@ -92,3 +92,16 @@ tests_fuzz_fuzz_wavelet_LDADD = $(EXPORT_TEST_LIBS) -lm
 tests_fuzz_fuzz_wavelet_LDFLAGS = $(FUZZLDFLAGS)
 TESTS += tests/fuzz/replay-wavelet.sh
 EXTRA_DIST += tests/fuzz/replay-wavelet.sh tests/fuzz/corpus/wavelet
+
+# The lighting volume against a brute-force integral of the same radiance,
+# on a simulated capture with a compact lamp (lighting-accuracy.sh).
+check_PROGRAMS += tests/export/test-lighting-accuracy
+tests_export_test_lighting_accuracy_SOURCES = tests/export/test-lighting-accuracy.c tools/export_lookup.c \
+	tools/export_lookup.h
+tests_export_test_lighting_accuracy_CFLAGS = $(TESTCFLAGS)
+tests_export_test_lighting_accuracy_CPPFLAGS = $(AM_CPPFLAGS) -I$(top_srcdir)/tools
+tests_export_test_lighting_accuracy_LDADD = libpseq-export.la $(RENDER_LIBS) $(OPENEXR_CORE_LIBS) $(ZSTD_LIBS) -ldl \
+	$(TESTLIBS) $(PTHREAD_LIBS)
+tests_export_test_lighting_accuracy_LDFLAGS = $(TESTLDFLAGS)
+TESTS += tests/export/lighting-accuracy.sh
+EXTRA_DIST += tests/export/lighting-accuracy.sh

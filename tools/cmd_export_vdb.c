@@ -110,6 +110,7 @@ int cmd_export_vdb(int argc, char **argv)
         }
         o.radiance = export_lookup_radiance;
         o.radiance_user = lookup;
+        o.lighting_options.radiance_from_volume = 1; /* environment1D interpolates its texels */
     }
     o.source = path;
     o.progress = cmd_export_progress;

@@ -1,0 +1,312 @@
+/* lighting_quadrature.c — one voxel's integral of the incident radiance and
+ * its SH projection: blocks of the volume's texels with a bound on each
+ * block's error, refined texel by texel where the bounds say so
+ * (lighting_quadrature.h). */
+#include "lighting_quadrature.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "pseq_mapping.h"
+#include "pseq_math.h"
+#include "pseq_pixel.h"
+
+struct lighting_rules {
+    size_t blocks;
+    double *block_dir;    /* [blocks][3], in refinement order (largest bound first) */
+    double *block_omega;  /* [blocks] */
+    double *block_basis;  /* [blocks][9] */
+    double *suffix;       /* [blocks + 1]: Σ of the bounds of blocks k.. (0 without a bound) */
+    size_t *first_texel;  /* [blocks + 1]: where block k's texels start in the texel arrays */
+    size_t texels;
+    double *texel_dir;    /* [texels][3], block by block in refinement order */
+    double *texel_omega;  /* [texels] */
+    double *texel_basis;  /* [texels][9] */
+    int bounded;
+};
+
+struct lighting_scratch {
+    float *rgb; /* [blocks + texels][3] */
+};
+
+void lighting_rules_free(lighting_rules_t **pr)
+{
+    if (!pr || !*pr)
+        return;
+    lighting_rules_t *r = *pr;
+    free(r->block_dir);
+    free(r->block_omega);
+    free(r->block_basis);
+    free(r->suffix);
+    free(r->first_texel);
+    free(r->texel_dir);
+    free(r->texel_omega);
+    free(r->texel_basis);
+    free(r);
+    *pr = NULL;
+}
+
+/* The latlong product rule alone, for radiance that is no volume's texels. */
+static pseq_result_t latlong_rules(uint32_t width, uint32_t height, lighting_rules_t *r)
+{
+    pseq_sphere_quadrature_t q;
+    pseq_result_t rc = pseq_sphere_quadrature_latlong(width, height, &q);
+    if (rc)
+        return rc;
+    r->blocks = q.count;
+    r->block_dir = q.directions;
+    r->block_omega = q.weights;
+    r->suffix = calloc(q.count + 1, sizeof *r->suffix);
+    r->first_texel = calloc(q.count + 1, sizeof *r->first_texel);
+    r->block_basis = malloc(q.count * PSEQ_SH_COUNT * sizeof *r->block_basis);
+    if (!r->suffix || !r->first_texel || !r->block_basis)
+        return PSEQ_ERR_OUT_OF_MEMORY;
+    for (size_t k = 0; k < q.count; k++)
+        pseq_sh_basis(r->block_dir + 3 * k, r->block_basis + PSEQ_SH_COUNT * k);
+    return PSEQ_OK;
+}
+
+typedef struct block {
+    uint32_t x0, x1, y0, y1; /* texels [x0, x1) × [y0, y1) */
+    float lo[3], hi[3];      /* range of the texels its directions read, over every slice */
+    double omega, bound;
+} block_t;
+
+static int by_bound(const void *a, const void *b)
+{
+    double x = ((const block_t *)a)->bound, y = ((const block_t *)b)->bound;
+    return x > y ? -1 : x < y;
+}
+
+/* Widen block b's range by the texels that bilinear taps from its
+ * directions can reach: one texel round the block, latlong wrapping in u
+ * and, beyond a pole, the whole edge row (texel.h addresses it half a turn
+ * round). An octahedral block at the square's edge folds onto texels
+ * elsewhere: it gets no bound and is always refined. */
+static void widen(block_t *b, uint32_t mapping, uint32_t w, uint32_t h, const float *rgb)
+{
+    if (mapping != PSEQ_MAP_LATLONG && (b->x0 == 0 || b->y0 == 0 || b->x1 == w || b->y1 == h)) {
+        b->bound = INFINITY;
+        return;
+    }
+    int64_t ya = (int64_t)b->y0 - 1, yb = (int64_t)b->y1 + 1;
+    for (int64_t y = ya < 0 ? 0 : ya; y < (yb > h ? h : yb); y++) {
+        int whole_row = (ya < 0 && y == 0) || (yb > h && y == h - 1);
+        int64_t xa = whole_row ? 0 : (int64_t)b->x0 - 1, xb = whole_row ? w : (int64_t)b->x1 + 1;
+        for (int64_t x = xa; x < xb; x++) {
+            const float *c = rgb + 3 * ((size_t)y * w + (size_t)((x + w) % w));
+            for (int k = 0; k < 3; k++) {
+                b->lo[k] = fminf(b->lo[k], c[k]);
+                b->hi[k] = fmaxf(b->hi[k], c[k]);
+            }
+        }
+    }
+}
+
+static pseq_result_t texel_rules(const pseq_volume_t *v, uint32_t width, uint32_t height, lighting_rules_t *r)
+{
+    uint32_t w = v->width, h = v->height;
+    uint32_t side = (uint32_t)fmax(1.0, round((double)w / width)), side_y = (uint32_t)fmax(1.0, round((double)h / height));
+    side = side < side_y ? side : side_y; /* square blocks of texels, at most the requested spacing */
+    uint32_t bw = (w + side - 1) / side, bh = (h + side - 1) / side;
+    size_t nb = (size_t)bw * bh, texels = (size_t)w * h;
+    block_t *blocks = malloc(nb * sizeof *blocks);
+    float *rgb = malloc(texels * 3 * sizeof *rgb);
+    double *omega = malloc(texels * sizeof *omega);
+    pseq_result_t rc = PSEQ_ERR_OUT_OF_MEMORY;
+    if (!blocks || !rgb || !omega)
+        goto done;
+    for (uint32_t y = 0; y < h; y++)
+        for (uint32_t x = 0; x < w; x++)
+            omega[(size_t)y * w + x] = pseq_mapping_texel_solid_angle(v->mapping, w, h, x, y);
+    for (uint32_t by = 0; by < bh; by++)
+        for (uint32_t bx = 0; bx < bw; bx++) {
+            block_t *b = &blocks[(size_t)by * bw + bx];
+            b->x0 = bx * side, b->y0 = by * side;
+            b->x1 = b->x0 + side < w ? b->x0 + side : w;
+            b->y1 = b->y0 + side < h ? b->y0 + side : h;
+            b->omega = 0;
+            for (uint32_t y = b->y0; y < b->y1; y++)
+                for (uint32_t x = b->x0; x < b->x1; x++)
+                    b->omega += omega[(size_t)y * w + x];
+            for (int k = 0; k < 3; k++)
+                b->lo[k] = INFINITY, b->hi[k] = -INFINITY;
+            b->bound = 0;
+        }
+    size_t slice = pseq_volume_slice_bytes(v);
+    for (uint32_t s = 0; s < v->count; s++) {
+        if (pseq_pixels_decode(v->pixel_type, 3, (const unsigned char *)v->pixels + (size_t)s * slice, texels, rgb)) {
+            rc = PSEQ_ERR_UNSUPPORTED;
+            goto done;
+        }
+        for (size_t i = 0; i < nb; i++)
+            if (blocks[i].bound == 0)
+                widen(&blocks[i], v->mapping, w, h, rgb);
+    }
+    for (size_t i = 0; i < nb; i++) {
+        block_t *b = &blocks[i];
+        if (b->bound == 0)
+            for (int k = 0; k < 3; k++) {
+                /* a non-finite texel leaves no bound: refine */
+                double range = (double)b->hi[k] - b->lo[k];
+                b->bound = isfinite(range) ? fmax(b->bound, range * b->omega) : INFINITY;
+            }
+    }
+    qsort(blocks, nb, sizeof *blocks, by_bound);
+    r->blocks = nb;
+    r->texels = texels;
+    r->block_dir = malloc(nb * 3 * sizeof *r->block_dir);
+    r->block_omega = malloc(nb * sizeof *r->block_omega);
+    r->block_basis = malloc(nb * PSEQ_SH_COUNT * sizeof *r->block_basis);
+    r->suffix = malloc((nb + 1) * sizeof *r->suffix);
+    r->first_texel = malloc((nb + 1) * sizeof *r->first_texel);
+    r->texel_dir = malloc(texels * 3 * sizeof *r->texel_dir);
+    r->texel_omega = malloc(texels * sizeof *r->texel_omega);
+    r->texel_basis = malloc(texels * PSEQ_SH_COUNT * sizeof *r->texel_basis);
+    if (!r->block_dir || !r->block_omega || !r->block_basis || !r->suffix || !r->first_texel || !r->texel_dir ||
+        !r->texel_omega || !r->texel_basis)
+        goto done;
+    r->suffix[nb] = 0;
+    for (size_t i = nb; i-- > 0;)
+        r->suffix[i] = r->suffix[i + 1] + blocks[i].bound;
+    size_t t = 0;
+    for (size_t i = 0; i < nb; i++) {
+        const block_t *b = &blocks[i];
+        pseq_mapping_direction(v->mapping, 0.5 * (b->x0 + b->x1) / w, 0.5 * (b->y0 + b->y1) / h,
+                               r->block_dir + 3 * i);
+        pseq_normalize3(r->block_dir + 3 * i);
+        r->block_omega[i] = b->omega;
+        pseq_sh_basis(r->block_dir + 3 * i, r->block_basis + PSEQ_SH_COUNT * i);
+        r->first_texel[i] = t;
+        for (uint32_t y = b->y0; y < b->y1; y++)
+            for (uint32_t x = b->x0; x < b->x1; x++, t++) {
+                pseq_mapping_direction(v->mapping, (x + 0.5) / w, (y + 0.5) / h, r->texel_dir + 3 * t);
+                pseq_normalize3(r->texel_dir + 3 * t);
+                r->texel_omega[t] = omega[(size_t)y * w + x];
+                pseq_sh_basis(r->texel_dir + 3 * t, r->texel_basis + PSEQ_SH_COUNT * t);
+            }
+    }
+    r->first_texel[nb] = t;
+    r->bounded = 1;
+    rc = PSEQ_OK;
+done:
+    free(blocks);
+    free(rgb);
+    free(omega);
+    return rc;
+}
+
+pseq_result_t lighting_rules_create(const pseq_volume_t *v, uint32_t width, uint32_t height, lighting_rules_t **out)
+{
+    *out = NULL;
+    if (!width || !height || (v && (!v->pixels || v->channels != 3 || !v->width || !v->height || !v->count)))
+        return PSEQ_ERR_INVALID_ARGUMENT;
+    lighting_rules_t *r = calloc(1, sizeof *r);
+    if (!r)
+        return PSEQ_ERR_OUT_OF_MEMORY;
+    pseq_result_t rc = v ? texel_rules(v, width, height, r) : latlong_rules(width, height, r);
+    if (rc) {
+        lighting_rules_free(&r);
+        return rc;
+    }
+    *out = r;
+    return PSEQ_OK;
+}
+
+uint32_t lighting_rules_directions(const lighting_rules_t *r)
+{
+    return (uint32_t)r->blocks;
+}
+
+int lighting_rules_bounded(const lighting_rules_t *r)
+{
+    return r->bounded;
+}
+
+void lighting_scratch_free(lighting_scratch_t **ps)
+{
+    if (!ps || !*ps)
+        return;
+    free((*ps)->rgb);
+    free(*ps);
+    *ps = NULL;
+}
+
+pseq_result_t lighting_scratch_create(const lighting_rules_t *r, lighting_scratch_t **out)
+{
+    *out = NULL;
+    lighting_scratch_t *s = calloc(1, sizeof *s);
+    if (!s)
+        return PSEQ_ERR_OUT_OF_MEMORY;
+    s->rgb = malloc((r->blocks + r->texels + 1) * 3 * sizeof *s->rgb);
+    if (!s->rgb) {
+        lighting_scratch_free(&s);
+        return PSEQ_ERR_OUT_OF_MEMORY;
+    }
+    *out = s;
+    return PSEQ_OK;
+}
+
+/* sum ± L·w·Y over n directions */
+static void accumulate(const float *rgb, const double *w, const double *basis, size_t n, double sign,
+                       double total[3], double sh[PSEQ_SH_COUNT][3])
+{
+    for (size_t k = 0; k < n; k++)
+        for (int c = 0; c < 3; c++) {
+            double lw = sign * rgb[3 * k + c] * w[k];
+            total[c] += lw;
+            for (int i = 0; i < PSEQ_SH_COUNT; i++)
+                sh[i][c] += lw * basis[PSEQ_SH_COUNT * k + i];
+        }
+}
+
+static double largest(const double total[3])
+{
+    return fmax(fabs(total[0]), fmax(fabs(total[1]), fabs(total[2])));
+}
+
+/* The first k with suffix[k] ≤ target (suffix decreases to 0 at n). */
+static size_t first_within(const double *suffix, size_t n, double target)
+{
+    size_t a = 0, b = n;
+    while (a < b) {
+        size_t m = a + (b - a) / 2;
+        if (suffix[m] <= target)
+            b = m;
+        else
+            a = m + 1;
+    }
+    return a;
+}
+
+pseq_result_t lighting_integrate(const lighting_rules_t *r, lighting_scratch_t *s, const double p[3],
+                                 pseq_radiance_fn fn, void *user, double tolerance, lighting_integral_t *out)
+{
+    memset(out, 0, sizeof *out);
+    float *block_rgb = s->rgb, *texel_rgb = s->rgb + 3 * r->blocks;
+    pseq_result_t rc = fn(user, p, r->block_dir, r->blocks, block_rgb);
+    if (rc)
+        return rc;
+    accumulate(block_rgb, r->block_omega, r->block_basis, r->blocks, 1, out->total, out->sh);
+    /* refine the blocks of largest bound, in order, until the rest is within
+     * the tolerance of the (refined) total */
+    size_t k = 0;
+    for (;;) {
+        size_t want = first_within(r->suffix, r->blocks, tolerance * largest(out->total));
+        if (want <= k)
+            break;
+        size_t t0 = r->first_texel[k], t1 = r->first_texel[want];
+        if ((rc = fn(user, p, r->texel_dir + 3 * t0, t1 - t0, texel_rgb + 3 * t0)))
+            return rc;
+        accumulate(block_rgb + 3 * k, r->block_omega + k, r->block_basis + PSEQ_SH_COUNT * k, want - k, -1,
+                   out->total, out->sh);
+        accumulate(texel_rgb + 3 * t0, r->texel_omega + t0, r->texel_basis + PSEQ_SH_COUNT * t0, t1 - t0, 1,
+                   out->total, out->sh);
+        k = want;
+    }
+    double scale = largest(out->total);
+    out->error = scale > 0 ? r->suffix[k] / scale : 0;
+    out->refined = (uint32_t)k;
+    return PSEQ_OK;
+}
