@@ -17,9 +17,10 @@ struct lighting_rules {
     double *block_dir;    /* [blocks][3], in refinement order (largest bound first) */
     double *block_omega;  /* [blocks] */
     double *block_basis;  /* [blocks][9] */
-    double *suffix;       /* [blocks + 1]: Σ of the bounds of blocks k.. (0 without a bound) */
-    size_t *first_texel;  /* [blocks + 1]: where block k's texels start in the texel arrays */
-    size_t texels;
+    double *checker;      /* [blocks]: weight in the embedded rule (every other block, twice) */
+    size_t first_refined; /* blocks refined in every voxel: those that may hold much light */
+    size_t *first_texel;  /* [blocks + 1]: where block k's samples start in the sample arrays */
+    size_t texels;        /* samples: 2 × 2 per texel */
     double *texel_dir;    /* [texels][3], block by block in refinement order */
     double *texel_omega;  /* [texels] */
     double *texel_basis;  /* [texels][9] */
@@ -38,7 +39,7 @@ void lighting_rules_free(lighting_rules_t **pr)
     free(r->block_dir);
     free(r->block_omega);
     free(r->block_basis);
-    free(r->suffix);
+    free(r->checker);
     free(r->first_texel);
     free(r->texel_dir);
     free(r->texel_omega);
@@ -57,51 +58,77 @@ static pseq_result_t latlong_rules(uint32_t width, uint32_t height, lighting_rul
     r->blocks = q.count;
     r->block_dir = q.directions;
     r->block_omega = q.weights;
-    r->suffix = calloc(q.count + 1, sizeof *r->suffix);
+    r->checker = malloc(q.count * sizeof *r->checker);
     r->first_texel = calloc(q.count + 1, sizeof *r->first_texel);
     r->block_basis = malloc(q.count * PSEQ_SH_COUNT * sizeof *r->block_basis);
-    if (!r->suffix || !r->first_texel || !r->block_basis)
+    if (!r->checker || !r->first_texel || !r->block_basis)
         return PSEQ_ERR_OUT_OF_MEMORY;
-    for (size_t k = 0; k < q.count; k++)
+    for (size_t k = 0; k < q.count; k++) {
         pseq_sh_basis(r->block_dir + 3 * k, r->block_basis + PSEQ_SH_COUNT * k);
+        r->checker[k] = r->block_omega[k]; /* no embedded rule: no estimate */
+    }
     return PSEQ_OK;
 }
 
+/* A block always integrated sample by sample when the light it may hold
+ * (its brightest texel over every slice times its solid angle) is more than
+ * this share of the volume's mean light: a lamp's track along the path. */
+#define REFINE_SHARE 1e-3
+
 typedef struct block {
     uint32_t x0, x1, y0, y1; /* texels [x0, x1) × [y0, y1) */
-    float lo[3], hi[3];      /* range of the texels its directions read, over every slice */
-    double omega, bound;
+    int parity;              /* of the block's column + row, for the embedded rule */
+    double peak;             /* brightest luminance its directions can read, over every slice */
+    double omega, importance;
 } block_t;
 
-static int by_bound(const void *a, const void *b)
+static int by_importance(const void *a, const void *b)
 {
-    double x = ((const block_t *)a)->bound, y = ((const block_t *)b)->bound;
+    double x = ((const block_t *)a)->importance, y = ((const block_t *)b)->importance;
     return x > y ? -1 : x < y;
 }
 
-/* Widen block b's range by the texels that bilinear taps from its
- * directions can reach: one texel round the block, latlong wrapping in u
- * and, beyond a pole, the whole edge row (texel.h addresses it half a turn
- * round). An octahedral block at the square's edge folds onto texels
- * elsewhere: it gets no bound and is always refined. */
+static double luminance(const float *c)
+{
+    double y = 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
+    return isfinite(y) ? fmax(y, 0) : INFINITY;
+}
+
+/* Raise block b's peak by the texels that bilinear taps from its directions
+ * can reach: one texel round the block, latlong wrapping in u and, beyond a
+ * pole, the whole edge row (texel.h addresses it half a turn round). An
+ * octahedral block at the square's edge folds onto texels elsewhere: it is
+ * always refined. */
 static void widen(block_t *b, uint32_t mapping, uint32_t w, uint32_t h, const float *rgb)
 {
     if (mapping != PSEQ_MAP_LATLONG && (b->x0 == 0 || b->y0 == 0 || b->x1 == w || b->y1 == h)) {
-        b->bound = INFINITY;
+        b->peak = INFINITY;
         return;
     }
     int64_t ya = (int64_t)b->y0 - 1, yb = (int64_t)b->y1 + 1;
     for (int64_t y = ya < 0 ? 0 : ya; y < (yb > h ? h : yb); y++) {
         int whole_row = (ya < 0 && y == 0) || (yb > h && y == h - 1);
         int64_t xa = whole_row ? 0 : (int64_t)b->x0 - 1, xb = whole_row ? w : (int64_t)b->x1 + 1;
-        for (int64_t x = xa; x < xb; x++) {
-            const float *c = rgb + 3 * ((size_t)y * w + (size_t)((x + w) % w));
-            for (int k = 0; k < 3; k++) {
-                b->lo[k] = fminf(b->lo[k], c[k]);
-                b->hi[k] = fmaxf(b->hi[k], c[k]);
-            }
-        }
+        for (int64_t x = xa; x < xb; x++)
+            b->peak = fmax(b->peak, luminance(rgb + 3 * ((size_t)y * w + (size_t)((x + w) % w))));
     }
+}
+
+/* The 2 × 2 samples of texel (x, y): centres of its quarters, weighted by
+ * the mapping's Jacobian and scaled to sum to the texel's solid angle. */
+static void texel_samples(uint32_t mapping, uint32_t w, uint32_t h, uint32_t x, uint32_t y, double omega,
+                          double dir[4][3], double weight[4])
+{
+    double sum = 0;
+    for (int q = 0; q < 4; q++) {
+        double u = (x + 0.25 + 0.5 * (q & 1)) / w, v = (y + 0.25 + 0.5 * (q >> 1)) / h;
+        pseq_mapping_direction(mapping, u, v, dir[q]);
+        pseq_normalize3(dir[q]);
+        weight[q] = pseq_mapping_jacobian(mapping, u, v);
+        sum += weight[q];
+    }
+    for (int q = 0; q < 4; q++)
+        weight[q] = sum > 0 ? weight[q] * omega / sum : omega / 4;
 }
 
 static pseq_result_t texel_rules(const pseq_volume_t *v, uint32_t width, uint32_t height, lighting_rules_t *r)
@@ -113,7 +140,7 @@ static pseq_result_t texel_rules(const pseq_volume_t *v, uint32_t width, uint32_
     size_t nb = (size_t)bw * bh, texels = (size_t)w * h;
     block_t *blocks = malloc(nb * sizeof *blocks);
     float *rgb = malloc(texels * 3 * sizeof *rgb);
-    double *omega = malloc(texels * sizeof *omega);
+    double *omega = malloc(texels * sizeof *omega), mean_light = 0;
     pseq_result_t rc = PSEQ_ERR_OUT_OF_MEMORY;
     if (!blocks || !rgb || !omega)
         goto done;
@@ -126,13 +153,12 @@ static pseq_result_t texel_rules(const pseq_volume_t *v, uint32_t width, uint32_
             b->x0 = bx * side, b->y0 = by * side;
             b->x1 = b->x0 + side < w ? b->x0 + side : w;
             b->y1 = b->y0 + side < h ? b->y0 + side : h;
+            b->parity = (int)((bx + by) % 2);
             b->omega = 0;
             for (uint32_t y = b->y0; y < b->y1; y++)
                 for (uint32_t x = b->x0; x < b->x1; x++)
                     b->omega += omega[(size_t)y * w + x];
-            for (int k = 0; k < 3; k++)
-                b->lo[k] = INFINITY, b->hi[k] = -INFINITY;
-            b->bound = 0;
+            b->peak = 0;
         }
     size_t slice = pseq_volume_slice_bytes(v);
     for (uint32_t s = 0; s < v->count; s++) {
@@ -140,36 +166,30 @@ static pseq_result_t texel_rules(const pseq_volume_t *v, uint32_t width, uint32_
             rc = PSEQ_ERR_UNSUPPORTED;
             goto done;
         }
+        for (size_t i = 0; i < texels; i++)
+            mean_light += luminance(rgb + 3 * i) * omega[i] / v->count;
         for (size_t i = 0; i < nb; i++)
-            if (blocks[i].bound == 0)
-                widen(&blocks[i], v->mapping, w, h, rgb);
+            widen(&blocks[i], v->mapping, w, h, rgb);
     }
+    r->first_refined = 0;
     for (size_t i = 0; i < nb; i++) {
-        block_t *b = &blocks[i];
-        if (b->bound == 0)
-            for (int k = 0; k < 3; k++) {
-                /* a non-finite texel leaves no bound: refine */
-                double range = (double)b->hi[k] - b->lo[k];
-                b->bound = isfinite(range) ? fmax(b->bound, range * b->omega) : INFINITY;
-            }
+        blocks[i].importance = blocks[i].peak * blocks[i].omega;
+        r->first_refined += !(blocks[i].importance <= REFINE_SHARE * mean_light);
     }
-    qsort(blocks, nb, sizeof *blocks, by_bound);
+    qsort(blocks, nb, sizeof *blocks, by_importance);
     r->blocks = nb;
-    r->texels = texels;
+    r->texels = 4 * texels;
     r->block_dir = malloc(nb * 3 * sizeof *r->block_dir);
     r->block_omega = malloc(nb * sizeof *r->block_omega);
     r->block_basis = malloc(nb * PSEQ_SH_COUNT * sizeof *r->block_basis);
-    r->suffix = malloc((nb + 1) * sizeof *r->suffix);
+    r->checker = malloc(nb * sizeof *r->checker);
     r->first_texel = malloc((nb + 1) * sizeof *r->first_texel);
-    r->texel_dir = malloc(texels * 3 * sizeof *r->texel_dir);
-    r->texel_omega = malloc(texels * sizeof *r->texel_omega);
-    r->texel_basis = malloc(texels * PSEQ_SH_COUNT * sizeof *r->texel_basis);
-    if (!r->block_dir || !r->block_omega || !r->block_basis || !r->suffix || !r->first_texel || !r->texel_dir ||
+    r->texel_dir = malloc(r->texels * 3 * sizeof *r->texel_dir);
+    r->texel_omega = malloc(r->texels * sizeof *r->texel_omega);
+    r->texel_basis = malloc(r->texels * PSEQ_SH_COUNT * sizeof *r->texel_basis);
+    if (!r->block_dir || !r->block_omega || !r->block_basis || !r->checker || !r->first_texel || !r->texel_dir ||
         !r->texel_omega || !r->texel_basis)
         goto done;
-    r->suffix[nb] = 0;
-    for (size_t i = nb; i-- > 0;)
-        r->suffix[i] = r->suffix[i + 1] + blocks[i].bound;
     size_t t = 0;
     for (size_t i = 0; i < nb; i++) {
         const block_t *b = &blocks[i];
@@ -177,14 +197,15 @@ static pseq_result_t texel_rules(const pseq_volume_t *v, uint32_t width, uint32_
                                r->block_dir + 3 * i);
         pseq_normalize3(r->block_dir + 3 * i);
         r->block_omega[i] = b->omega;
+        r->checker[i] = b->parity ? 0 : 2 * b->omega;
         pseq_sh_basis(r->block_dir + 3 * i, r->block_basis + PSEQ_SH_COUNT * i);
         r->first_texel[i] = t;
         for (uint32_t y = b->y0; y < b->y1; y++)
-            for (uint32_t x = b->x0; x < b->x1; x++, t++) {
-                pseq_mapping_direction(v->mapping, (x + 0.5) / w, (y + 0.5) / h, r->texel_dir + 3 * t);
-                pseq_normalize3(r->texel_dir + 3 * t);
-                r->texel_omega[t] = omega[(size_t)y * w + x];
-                pseq_sh_basis(r->texel_dir + 3 * t, r->texel_basis + PSEQ_SH_COUNT * t);
+            for (uint32_t x = b->x0; x < b->x1; x++, t += 4) {
+                texel_samples(v->mapping, w, h, x, y, omega[(size_t)y * w + x], (double(*)[3])(r->texel_dir + 3 * t),
+                              r->texel_omega + t);
+                for (int q = 0; q < 4; q++)
+                    pseq_sh_basis(r->texel_dir + 3 * (t + q), r->texel_basis + PSEQ_SH_COUNT * (t + q));
             }
     }
     r->first_texel[nb] = t;
@@ -266,20 +287,6 @@ static double largest(const double total[3])
     return fmax(fabs(total[0]), fmax(fabs(total[1]), fabs(total[2])));
 }
 
-/* The first k with suffix[k] ≤ target (suffix decreases to 0 at n). */
-static size_t first_within(const double *suffix, size_t n, double target)
-{
-    size_t a = 0, b = n;
-    while (a < b) {
-        size_t m = a + (b - a) / 2;
-        if (suffix[m] <= target)
-            b = m;
-        else
-            a = m + 1;
-    }
-    return a;
-}
-
 pseq_result_t lighting_integrate(const lighting_rules_t *r, lighting_scratch_t *s, const double p[3],
                                  pseq_radiance_fn fn, void *user, double tolerance, lighting_integral_t *out)
 {
@@ -289,24 +296,45 @@ pseq_result_t lighting_integrate(const lighting_rules_t *r, lighting_scratch_t *
     if (rc)
         return rc;
     accumulate(block_rgb, r->block_omega, r->block_basis, r->blocks, 1, out->total, out->sh);
-    /* refine the blocks of largest bound, in order, until the rest is within
-     * the tolerance of the (refined) total */
-    size_t k = 0;
+    if (!r->bounded)
+        return PSEQ_OK;
+    /* Refine the blocks that may hold much light, then more, in order, while
+     * the estimate exceeds the tolerance. The estimate is the difference
+     * from an embedded rule of half the samples on a lattice √2 coarser (so
+     * Richardson's factor for a second-order rule, (√2)² − 1, is 1): every
+     * other block for the blocks not refined, the diagonal quarters of each
+     * texel for those refined. */
+    size_t done = 0, want = r->first_refined;
+    double change[3] = { 0 };
     for (;;) {
-        size_t want = first_within(r->suffix, r->blocks, tolerance * largest(out->total));
-        if (want <= k)
+        for (size_t k = done; k < want; k++) {
+            size_t t0 = r->first_texel[k], t1 = r->first_texel[k + 1];
+            if ((rc = fn(user, p, r->texel_dir + 3 * t0, t1 - t0, texel_rgb)))
+                return rc;
+            accumulate(block_rgb + 3 * k, r->block_omega + k, r->block_basis + PSEQ_SH_COUNT * k, 1, -1, out->total,
+                       out->sh);
+            accumulate(texel_rgb, r->texel_omega + t0, r->texel_basis + PSEQ_SH_COUNT * t0, t1 - t0, 1, out->total,
+                       out->sh);
+            /* the embedded rule: the diagonal quarters of each texel, twice */
+            for (size_t q = t0; q < t1; q++) {
+                double wd = (q - t0) % 4 == 0 || (q - t0) % 4 == 3 ? r->texel_omega[q] : -r->texel_omega[q];
+                for (int c = 0; c < 3; c++)
+                    change[c] += texel_rgb[3 * (q - t0) + c] * wd;
+            }
+        }
+        done = want;
+        double rest[3] = { 0 }, estimate = 0;
+        for (size_t k = done; k < r->blocks; k++)
+            for (int c = 0; c < 3; c++)
+                rest[c] += (r->block_omega[k] - r->checker[k]) * block_rgb[3 * k + c];
+        for (int c = 0; c < 3; c++)
+            estimate = fmax(estimate, fabs(rest[c]) + fabs(change[c]));
+        double scale = largest(out->total);
+        out->error = scale > 0 ? estimate / scale : 0;
+        out->refined = (uint32_t)done;
+        if (out->error <= tolerance || done == r->blocks)
             break;
-        size_t t0 = r->first_texel[k], t1 = r->first_texel[want];
-        if ((rc = fn(user, p, r->texel_dir + 3 * t0, t1 - t0, texel_rgb + 3 * t0)))
-            return rc;
-        accumulate(block_rgb + 3 * k, r->block_omega + k, r->block_basis + PSEQ_SH_COUNT * k, want - k, -1,
-                   out->total, out->sh);
-        accumulate(texel_rgb + 3 * t0, r->texel_omega + t0, r->texel_basis + PSEQ_SH_COUNT * t0, t1 - t0, 1,
-                   out->total, out->sh);
-        k = want;
+        want = 2 * done + 64 < r->blocks ? 2 * done + 64 : r->blocks;
     }
-    double scale = largest(out->total);
-    out->error = scale > 0 ? r->suffix[k] / scale : 0;
-    out->refined = (uint32_t)k;
     return PSEQ_OK;
 }

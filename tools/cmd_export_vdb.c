@@ -25,13 +25,19 @@ static const char usage[] =
     "environment1D lookup. The file appears only when complete.\n"
     "\n"
     "  -o, --output PATH     the .vdb file\n"
-    "      --lighting        the world lighting volume instead of the probe volume\n"
+    "      --lighting        the world lighting volume instead of the probe volume; prints\n"
+    "                        the estimated quadrature error of each voxel's 'color'\n"
     "      --spacing M       probe volume: slice spacing of the grid in metres\n"
     "      --frames A:B      probe volume: slices of frames A to B\n"
     "      --z A:B           probe volume: slices whose axis position (metres) is in [A, B]\n"
     "      --voxel M         lighting: voxel edge in metres (default: a 32nd of the path)\n"
     "      --radius M        lighting: how far around the path (default: 8 voxels)\n"
-    "      --directions WxH  lighting: latlong quadrature per voxel (default 64x32)\n"
+    "      --directions WxH  lighting: coarse directions per voxel, blocks of the volume's\n"
+    "                        texels (default 64x32); blocks that may hold much light, and\n"
+    "                        more where a voxel's error estimate asks, are integrated\n"
+    "                        texel by texel\n"
+    "      --tolerance E     lighting: refine each voxel until its estimated error of\n"
+    "                        'color' is at most E (relative; default 0.005)\n"
     "      --threads N       lighting: threads (default: one per core)\n"
     "      --half            store values as half floats\n"
     "  -f, --force           replace OUTPUT if it exists\n";
@@ -73,6 +79,9 @@ int cmd_export_vdb(int argc, char **argv)
             if (!(v = option_value(argc, argv, &i)) ||
                 cli_parse_size(v, a, 1, 32768, &o.lighting_options.directions_w, &o.lighting_options.directions_h))
                 return CLI_USAGE;
+        } else if (strcmp(a, "--tolerance") == 0) {
+            if (!(v = option_value(argc, argv, &i)) || cli_parse_double(v, a, 1e-6, 1, &o.lighting_options.tolerance))
+                return CLI_USAGE;
         } else if (strcmp(a, "--threads") == 0) {
             if (!(v = option_value(argc, argv, &i)) || cli_parse_int(v, a, 1, 64, &n))
                 return CLI_USAGE;
@@ -93,6 +102,8 @@ int cmd_export_vdb(int argc, char **argv)
         return cli_usage_error("no FILE given");
     if (!o.output)
         return cli_usage_error("no output given (-o)");
+    if (!o.lighting && (o.lighting_options.tolerance > 0 || o.lighting_options.directions_w))
+        return cli_usage_error("--directions and --tolerance are for --lighting");
     if (o.lighting && (cropped || o.spacing_m > 0))
         return cli_usage_error("--frames, --z and --spacing are for the probe volume, not --lighting");
 
@@ -123,6 +134,16 @@ int cmd_export_vdb(int argc, char **argv)
         cli_progress_done();
         cli_error("%s", message);
         return CLI_FAILED;
+    }
+    if (o.lighting && rep.error_bounded) {
+        cli_progress_done();
+        printf("%s: %llu voxels; estimated quadrature error of color %.2f%% at most, %.3f%% on average "
+               "(tolerance %.2f%%",
+               o.output, (unsigned long long)rep.active_voxels, 100 * rep.error_max, 100 * rep.error_mean,
+               100 * rep.tolerance);
+        if (rep.above_tolerance)
+            printf("; %llu voxels above it with every block refined", (unsigned long long)rep.above_tolerance);
+        printf(")\n");
     }
     return CLI_OK;
 }

@@ -1,20 +1,22 @@
 /* test-lighting-accuracy.c — the lighting volume of `pseq export vdb
  * --lighting` (pseq_lighting.h, libformat/lighting_quadrature.c) against a
  * brute-force integral written here: a dense equal-area grid over the sphere
- * of directions (cells uniform in cos θ and φ, 8 or more per probe texel
+ * of directions (cells uniform in cos θ and φ, 6 or more per probe texel
  * along each axis) of the same reprojected environment1D radiance, with the
  * SH basis spelled out from Ramamoorthi & Hanrahan (2001) Eq. 3.
  *
  *   test-lighting-accuracy FILE.pseq
  *
  * FILE holds an assembled probe volume with a compact near lamp (the demo's
- * simulated Fig. 9 scene). The test finds the sharpest change of light along
- * the path (a slat's shadow edge on the lamp) and the brightest point, lays
- * a short path of voxels around each, and requires every voxel — on the axis
- * and off it — within 2% of the brute force in `color` and sh_0..sh_8
- * (relative to the voxel's sh_0). It also runs the base latlong rule alone,
- * as the export was before sources and refinement, and requires it to miss
- * by more than that somewhere, so the check can tell the two apart. */
+ * simulated Fig. 9 scene). The test computes the lighting volume of FILE's
+ * path at the export's defaults, finds the sharpest change of light along
+ * the path (a slat's shadow edge on the lamp) and the brightest point, and
+ * requires the voxels in three layers across each — on the axis and off it
+ * out to the radius — within 2% of the brute force in `color` and
+ * sh_0..sh_8 (relative to the voxel's sh_0), and the export's own error
+ * estimate within 2%. It also runs the latlong rule alone, as the export
+ * was before, and requires it to miss by more than that somewhere, so the
+ * check can tell the two apart. */
 #include <math.h>
 #include <pthread.h>
 #include <stdio.h>
@@ -133,21 +135,6 @@ static double voxel_error(const pseq_lighting_t *L, uint64_t q, const truth_t *t
     return worst;
 }
 
-static double path_distance(const double a[3], const double b[3], const double p[3])
-{
-    double ab[3], ap[3], len2 = 0, t = 0, d2 = 0;
-    for (int k = 0; k < 3; k++) {
-        ab[k] = b[k] - a[k];
-        ap[k] = p[k] - a[k];
-        len2 += ab[k] * ab[k];
-        t += ap[k] * ab[k];
-    }
-    t = len2 > 0 ? fmin(1, fmax(0, t / len2)) : 0;
-    for (int k = 0; k < 3; k++)
-        d2 += (ap[k] - t * ab[k]) * (ap[k] - t * ab[k]);
-    return sqrt(d2);
-}
-
 /* The export's lighting volume of the file's own path and volume, at its
  * default voxel and radius: with the volume's texels (as pseq export vdb
  * computes it) or the latlong rule alone (as it did before). */
@@ -200,8 +187,8 @@ int main(int argc, char **argv)
         fprintf(stderr, "test-lighting-accuracy: %s: no volume\n", argv[1]);
         return 1;
     }
-    /* 8 brute-force cells per texel along each axis at the equator */
-    grid_phi = 8 * vol.width;
+    /* 6 brute-force cells per texel along each axis at the equator */
+    grid_phi = 6 * vol.width;
     grid_theta = grid_phi / 2;
     const double *first = vol.entries[0].position, *last = vol.entries[vol.count - 1].position;
     double along[3], length = 0;
@@ -246,8 +233,7 @@ int main(int argc, char **argv)
     lighting(&vol, 0, &B);
     /* Voxels in three layers across each site: on the axis and off it in
      * every direction out to the radius (offsets in voxels, across the path). */
-    static const double across[][2] = { { 0, 0 }, { 1, 0 }, { 0, -2 }, { -3, 1 }, { 0, 4 },
-                                        { 5, -2 }, { -4, -4 }, { 0, -6 }, { 5, 5 }, { -8, 0 } };
+    static const double across[][2] = { { 0, 0 }, { 1, 0 }, { -2, 1 }, { 0, -4 }, { 5, 2 }, { -4, -5 }, { 0, 8 } };
     enum { ACROSS = sizeof across / sizeof across[0] };
     double e1[3] = { 1, 0, 0 }, e2[3];
     if (fabs(along[0]) > 0.9)
@@ -294,6 +280,16 @@ int main(int argc, char **argv)
         worst = fmax(worst, fmax(on, off));
         before = fmax(before, base);
     }
+    /* the default request is symmetric about the path: radius beyond each end */
+    double lo = INFINITY, hi = -INFINITY;
+    for (uint64_t q = 0; q < L.count; q++) {
+        double a = 0;
+        for (int k = 0; k < 3; k++)
+            a += (L.origin[k] + L.voxel_m * L.ijk[3 * q + k] - first[k]) * along[k];
+        lo = fmin(lo, a), hi = fmax(hi, a);
+    }
+    int symmetric = fabs(-lo - L.radius_m) < 1e-6 && fabs(hi - length - L.radius_m) < 1e-6;
+    printf("voxels from %.4f to %.4f m along the path (%.4f m long, radius %.4f m)\n", lo, hi, length, L.radius_m);
     double estimate = L.error_max;
     printf("%llu voxels: error bound %.2f%% at most, %.3f%% on average; %.1f blocks refined per voxel\n",
            (unsigned long long)L.count, 100 * L.error_max, 100 * L.error_mean, L.refined_mean);
@@ -304,6 +300,10 @@ int main(int argc, char **argv)
     export_lookup_close(&lookup);
     pseq_reader_close(&r);
     int ok = 1;
+    if (!symmetric) {
+        fprintf(stderr, "FAIL: the voxels do not reach the radius beyond both ends of the path\n");
+        ok = 0;
+    }
     if (!(worst <= LIMIT)) {
         fprintf(stderr, "FAIL: a voxel is %.2f%% off the brute force (limit %.0f%%)\n", 100 * worst, 100 * LIMIT);
         ok = 0;
