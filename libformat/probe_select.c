@@ -24,6 +24,8 @@ static int chosen(const pseq_probe_selection_t *sel, const pseq_probe_t *p)
     int truth = (p->flags & PSEQ_PROBE_GROUND_TRUTH) != 0;
     if ((sel->truth == PSEQ_SELECT_MEASURED && truth) || (sel->truth == PSEQ_SELECT_GROUND_TRUTH && !truth))
         return 0;
+    if (sel->assembled == PSEQ_SELECT_UNASSEMBLED && (p->flags & PSEQ_PROBE_ASSEMBLED))
+        return 0;
     if (isinf(sel->z_first_m) && isinf(sel->z_last_m) && sel->z_first_m < 0 && sel->z_last_m > 0)
         return 1;
     return isfinite(p->axis_z) && p->axis_z >= sel->z_first_m && p->axis_z <= sel->z_last_m;
@@ -96,6 +98,59 @@ static pseq_result_t select_volume(pseq_reader_t *r, const pseq_probe_selection_
     return rc;
 }
 
+/* Order of frame, camera and truth flag (0: the same probe of a frame). */
+static int frame_camera_order(const pseq_probe_item_t *x, const pseq_probe_item_t *y)
+{
+    int tx = (x->header.flags & PSEQ_PROBE_GROUND_TRUTH) != 0, ty = (y->header.flags & PSEQ_PROBE_GROUND_TRUTH) != 0;
+    if (x->header.frame != y->header.frame)
+        return x->header.frame < y->header.frame ? -1 : 1;
+    if (x->header.camera != y->header.camera)
+        return x->header.camera < y->header.camera ? -1 : 1;
+    return tx - ty;
+}
+
+/* Items by frame, camera and truth, then file order. */
+static int by_frame_camera(const void *a, const void *b)
+{
+    const pseq_probe_item_t *x = *(pseq_probe_item_t *const *)a, *y = *(pseq_probe_item_t *const *)b;
+    int o = frame_camera_order(x, y);
+    return o ? o : (x < y ? -1 : x > y);
+}
+
+/* PSEQ_SELECT_PREFER_ASSEMBLED: where a frame and camera (and truth flag)
+ * have an assembled probe, leave out the others — the probe the assembled
+ * one was derived from — keeping file order. */
+static pseq_result_t prefer_assembled(pseq_probe_list_t *list)
+{
+    pseq_probe_item_t **order = malloc((list->count ? list->count : 1) * sizeof *order);
+    unsigned char *drop = calloc(list->count ? list->count : 1, 1);
+    if (!order || !drop) {
+        free(order);
+        free(drop);
+        return PSEQ_ERR_OUT_OF_MEMORY;
+    }
+    for (size_t i = 0; i < list->count; i++)
+        order[i] = &list->items[i];
+    qsort(order, list->count, sizeof *order, by_frame_camera);
+    for (size_t a = 0, b; a < list->count; a = b) {
+        int any = 0;
+        for (b = a; b < list->count && frame_camera_order(order[a], order[b]) == 0; b++)
+            any |= (order[b]->header.flags & PSEQ_PROBE_ASSEMBLED) != 0;
+        for (size_t k = a; any && k < b; k++)
+            if (!(order[k]->header.flags & PSEQ_PROBE_ASSEMBLED))
+                drop[order[k] - list->items] = 1;
+    }
+    size_t kept = 0;
+    for (size_t i = 0; i < list->count; i++)
+        if (!drop[i])
+            list->items[kept++] = list->items[i];
+    list->superseded = list->count - kept;
+    list->count = kept;
+    free(order);
+    free(drop);
+    return PSEQ_OK;
+}
+
 pseq_result_t pseq_probes_select(pseq_reader_t *r, const pseq_probe_selection_t *sel, pseq_probe_list_t *list,
                                  char message[512])
 {
@@ -131,6 +186,8 @@ pseq_result_t pseq_probes_select(pseq_reader_t *r, const pseq_probe_selection_t 
             snprintf(message, 512, "%s: holds no probes", path);
             rc = PSEQ_ERR_NOT_FOUND;
         }
+        if (!rc && sel->assembled == PSEQ_SELECT_PREFER_ASSEMBLED)
+            rc = prefer_assembled(list);
     }
     if (rc == PSEQ_ERR_OUT_OF_MEMORY)
         snprintf(message, 512, "%s: out of memory listing probes", path);

@@ -21,6 +21,14 @@ enum {
     PSEQ_SELECT_GROUND_TRUTH = 1, /* only the simulator's noise-free probes */
     PSEQ_SELECT_BOTH = 2
 };
+/* Probe records pseq assemble derived (PSEQ_PROBE_ASSEMBLED) and the ones it
+ * derived them from (imported or recorded). */
+enum {
+    PSEQ_SELECT_PREFER_ASSEMBLED = 0, /* both, but where a frame and camera have an assembled
+                                         probe, that one alone: what a user means by the frame */
+    PSEQ_SELECT_UNASSEMBLED = 1,      /* only probes not derived by pseq assemble */
+    PSEQ_SELECT_EVERY = 2             /* both, side by side */
+};
 typedef struct pseq_probe_selection {
     int64_t frame_first, frame_last;
     double z_first_m, z_last_m;   /* probes with unknown axis_z pass only when both are infinite */
@@ -29,9 +37,11 @@ typedef struct pseq_probe_selection {
     int from_volume;              /* take the slices of the first volume record instead of probes */
     const int64_t (*frame_sets)[2]; /* with frame_set_count > 0: a frame must also lie in one of */
     size_t frame_set_count;         /*   these closed ranges [first, last] (a chosen set) */
+    uint32_t assembled;             /* PSEQ_SELECT_PREFER_ASSEMBLED, _UNASSEMBLED or _EVERY */
 } pseq_probe_selection_t;
 #define PSEQ_PROBE_SELECTION_ALL \
-    { INT64_MIN, INT64_MAX, -INFINITY, INFINITY, PSEQ_ANY_CAMERA, PSEQ_SELECT_MEASURED, 0, NULL, 0 }
+    { INT64_MIN, INT64_MAX, -INFINITY, INFINITY, PSEQ_ANY_CAMERA, PSEQ_SELECT_MEASURED, 0, NULL, 0, \
+      PSEQ_SELECT_PREFER_ASSEMBLED }
 
 /* One chosen probe: where it is and its header (pixels NULL). */
 typedef struct pseq_probe_item {
@@ -43,6 +53,7 @@ typedef struct pseq_probe_item {
 typedef struct pseq_probe_list {
     size_t count;
     pseq_probe_item_t *items; /* in file order (volume slices in z order); free with pseq_probe_list_free */
+    size_t superseded;        /* probes left out for an assembled one of the same frame and camera */
 } pseq_probe_list_t;
 
 /* List the probes of `r` that `sel` chooses. Reads each probe's fixed part

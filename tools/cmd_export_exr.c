@@ -27,6 +27,9 @@ static const char usage[] =
     "                        or several such joined by commas: 100,104,110:119\n"
     "      --z A:B           probes whose position along the axis (metres) is in [A, B]\n"
     "      --camera ID|rgb   probes of one camera, or the RGB probes (default: any)\n"
+    "      --unassembled     the probes as imported or recorded, not those pseq assemble\n"
+    "                        derived from them (by default a frame that has both is\n"
+    "                        written once, from its assembled probe)\n"
     "      --ground-truth    the simulator's noise-free probes instead of the measured ones\n"
     "      --volume          the slices of the probe volume instead of the probe records\n"
     "      --mapping M       latlong, angular, mirror-ball or octahedral (default: each probe's own)\n"
@@ -74,6 +77,8 @@ int cmd_export_exr(int argc, char **argv)
                 return CLI_USAGE;
             else
                 sel.camera = (uint32_t)n;
+        } else if (strcmp(a, "--unassembled") == 0) {
+            sel.assembled = PSEQ_SELECT_UNASSEMBLED;
         } else if (strcmp(a, "--ground-truth") == 0) {
             sel.truth = PSEQ_SELECT_GROUND_TRUTH;
         } else if (strcmp(a, "--volume") == 0) {
@@ -143,6 +148,11 @@ int cmd_export_exr(int argc, char **argv)
             cli_progress_done();
             cli_error("%s", message);
             status = rc == PSEQ_ERR_INVALID_ARGUMENT ? CLI_USAGE : CLI_FAILED;
+        } else if (list.superseded) {
+            cli_progress_done();
+            printf("%zu probe%s written from the assembled probe of %s frame; --unassembled writes the "
+                   "imported or recorded ones instead\n",
+                   list.superseded, list.superseded == 1 ? "" : "s", list.superseded == 1 ? "its" : "each");
         }
         pseq_probe_list_free(&list);
     }
