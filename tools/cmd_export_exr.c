@@ -150,9 +150,10 @@ int cmd_export_exr(int argc, char **argv)
             status = rc == PSEQ_ERR_INVALID_ARGUMENT ? CLI_USAGE : CLI_FAILED;
         } else if (list.superseded) {
             cli_progress_done();
-            printf("%zu probe%s written from the assembled probe of %s frame; --unassembled writes the "
-                   "imported or recorded ones instead\n",
-                   list.superseded, list.superseded == 1 ? "" : "s", list.superseded == 1 ? "its" : "each");
+            printf("wrote the assembled probe of %zu frame%s that also %s an imported or recorded probe; "
+                   "--unassembled writes %s instead\n",
+                   list.superseded, list.superseded == 1 ? "" : "s", list.superseded == 1 ? "has" : "have",
+                   list.superseded == 1 ? "that" : "those");
         }
         pseq_probe_list_free(&list);
     }

@@ -70,6 +70,25 @@ $py "$check" pixels truth.101.exr 0 0.01 0.000001 || fail "ground-truth pixels"
 expect 0 "$PSEQ" export exr f.pseq -o 'slice.%d.exr' --volume --frames 100
 run exrheader slice.100.exr; grep_out "pseq:frame (type int): 100"
 
+# an imported and assembled file holds two RGB probes of each frame: the
+# assembled one (world directions, rigToWorld the identity) is written, with
+# a note, and --unassembled writes the imported one (issue 11 §4)
+for i in 0 1 2 3; do cp "$top_srcdir/tests/capture-io/data/studio-256x128.exr" "ll_000$i.exr"; done
+{
+    echo "frame,time,x,y,z,qw,qx,qy,qz"
+    for i in 0 1 2 3 4 5; do echo "$i,0.$i,0.$i,0,0,0.70710678,0,0.70710678,0"; done
+} > track.csv
+expect 0 "$PSEQ" import imported.pseq 'll_%04d.exr' --mapping latlong --tracking track.csv
+expect 0 "$PSEQ" assemble imported.pseq assembled.pseq
+expect 0 "$PSEQ" export exr assembled.pseq -o 'as.%04d.exr' --frames 2 --camera rgb
+grep_out "wrote the assembled probe of 1 frame that also has an imported or recorded probe; --unassembled"
+expect 0 "$PSEQ" export exr assembled.pseq -o 'im.%04d.exr' --frames 2 --camera rgb --unassembled
+expect 0 "$PSEQ" export exr assembled.pseq -o 'all.%04d.exr' --camera rgb
+[ "$(ls all.*.exr | wc -l)" -eq 4 ] || fail "one file per frame expected: $(ls all.*.exr)"
+rig() { $py -c "import OpenImageIO as o, sys; print(' '.join('%.3f' % abs(x) for x in o.ImageInput.open(sys.argv[1]).spec().getattribute('pseq:rigToWorld')))" "$1"; }
+[ "$(rig as.0002.exr)" = "1.000 0.000 0.000 0.000 1.000 0.000 0.000 0.000 1.000" ] || fail "as.0002.exr is not the assembled probe: $(rig as.0002.exr)"
+[ "$(rig im.0002.exr)" = "0.000 0.000 1.000 0.000 1.000 0.000 1.000 0.000 0.000" ] || fail "im.0002.exr is not the imported probe: $(rig im.0002.exr)"
+
 # bad input: one line naming the problem, nothing written
 expect 2 "$PSEQ" export exr f.pseq -o x.exr --mapping cubic; grep_err "unknown mapping 'cubic'"
 expect 2 "$PSEQ" export exr f.pseq -o x.exr --frames 5:2; grep_err "the range 5:2 is empty"
