@@ -238,7 +238,7 @@ static pseq_result_t lighting_volume(pseq_reader_t *r, const pseq_volume_t *v, c
         rc = pseq_vdb_meta_double(w, -1, "pseq:radius_m", L.radius_m);
     if (!rc)
         rc = pseq_vdb_meta_int(w, -1, "pseq:directions", L.directions);
-    if (!rc && L.error_bounded)
+    if (!rc && L.error_estimated)
         rc = pseq_vdb_meta_double(w, -1, "pseq:color_error_max", L.error_max);
     if (!rc)
         rc = pseq_vdb_finish(w);
@@ -248,7 +248,7 @@ static pseq_result_t lighting_volume(pseq_reader_t *r, const pseq_volume_t *v, c
         memcpy(rep->dims, L.dims, sizeof rep->dims);
         rep->active_voxels = L.count;
         rep->voxel_m[0] = rep->voxel_m[1] = rep->voxel_m[2] = L.voxel_m;
-        rep->error_bounded = L.error_bounded;
+        rep->error_estimated = L.error_estimated;
         rep->error_max = L.error_max;
         rep->error_mean = L.error_mean;
         rep->tolerance = L.tolerance;

@@ -1,6 +1,6 @@
 /* lighting_quadrature.c — one voxel's integral of the incident radiance and
- * its SH projection: blocks of the volume's texels with a bound on each
- * block's error, refined texel by texel where the bounds say so
+ * its SH projection: blocks of the volume's texels, refined texel by texel
+ * where a lamp may show and where the error estimate asks
  * (lighting_quadrature.h). */
 #include "lighting_quadrature.h"
 
@@ -14,7 +14,7 @@
 
 struct lighting_rules {
     size_t blocks;
-    double *block_dir;    /* [blocks][3], in refinement order (largest bound first) */
+    double *block_dir;    /* [blocks][3], in refinement order (most important first) */
     double *block_omega;  /* [blocks] */
     double *block_basis;  /* [blocks][9] */
     double *checker;      /* [blocks]: weight in the embedded rule (every other block, twice) */
@@ -24,7 +24,7 @@ struct lighting_rules {
     double *texel_dir;    /* [texels][3], block by block in refinement order */
     double *texel_omega;  /* [texels] */
     double *texel_basis;  /* [texels][9] */
-    int bounded;
+    int estimated;        /* texel blocks: the error is estimated */
 };
 
 struct lighting_scratch {
@@ -209,7 +209,7 @@ static pseq_result_t texel_rules(const pseq_volume_t *v, uint32_t width, uint32_
             }
     }
     r->first_texel[nb] = t;
-    r->bounded = 1;
+    r->estimated = 1;
     rc = PSEQ_OK;
 done:
     free(blocks);
@@ -240,9 +240,9 @@ uint32_t lighting_rules_directions(const lighting_rules_t *r)
     return (uint32_t)r->blocks;
 }
 
-int lighting_rules_bounded(const lighting_rules_t *r)
+int lighting_rules_estimated(const lighting_rules_t *r)
 {
-    return r->bounded;
+    return r->estimated;
 }
 
 void lighting_scratch_free(lighting_scratch_t **ps)
@@ -296,7 +296,7 @@ pseq_result_t lighting_integrate(const lighting_rules_t *r, lighting_scratch_t *
     if (rc)
         return rc;
     accumulate(block_rgb, r->block_omega, r->block_basis, r->blocks, 1, out->total, out->sh);
-    if (!r->bounded)
+    if (!r->estimated)
         return PSEQ_OK;
     /* Refine the blocks that may hold much light, then more, in order, while
      * the estimate exceeds the tolerance. The estimate is the difference

@@ -224,7 +224,7 @@ pseq_result_t pseq_lighting_compute(const pseq_volume_t *v, const pseq_lighting_
     }
     L->directions = lighting_rules_directions(rules);
     L->tolerance = wk.tolerance;
-    L->error_bounded = lighting_rules_bounded(rules);
+    L->error_estimated = lighting_rules_estimated(rules);
     atomic_init(&wk.next, 0);
     atomic_init(&wk.done, 0);
     atomic_init(&wk.failed, 0);

@@ -85,8 +85,8 @@ typedef struct pseq_export_vdb_report {
     uint64_t active_voxels;
     double voxel_m[3];
     /* lighting: each voxel's estimated quadrature error of `color`, relative
-     * (pseq_lighting_t), when the lookup allows one (error_bounded) */
-    int error_bounded;
+     * (pseq_lighting_t), when the lookup allows one (error_estimated) */
+    int error_estimated;
     double error_max, error_mean, tolerance;
     uint64_t above_tolerance;
 } pseq_export_vdb_report_t;

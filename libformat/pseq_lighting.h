@@ -5,8 +5,8 @@
  * lookup the caller supplies — pseq export vdb passes the renderer's
  * reprojected environment1D lookup (Eq. 5 of the paper). When the radiance
  * interpolates the volume's own texels, as environment1D does, the integral
- * is taken over blocks of those texels with a bound on each block's error,
- * refined texel by texel until each voxel's bound is within a tolerance
+ * is taken over blocks of those texels, refined texel by texel where a lamp
+ * may show and until each voxel's estimated error is within a tolerance
  * (lighting_quadrature.h says how).
  *
  * The grid is axis-aligned in the world frame with cubic voxels; voxel
@@ -39,8 +39,9 @@ typedef struct pseq_lighting_options {
     void *progress_user;
     int radiance_from_volume;       /* 1: fn interpolates the volume's texels (bilinear within a
                                        slice, linear between slices, as environment1D does), so
-                                       its texel blocks bound the error; 0: latlong rule only */
-    double tolerance;               /* bound on each voxel's relative error in `color`; 0: 0.005 */
+                                       integrate on its texel blocks; 0: the latlong rule only */
+    double tolerance;               /* refine while a voxel's estimated relative error of `color`
+                                       is larger; 0: 0.005 */
 } pseq_lighting_options_t;
 #define PSEQ_LIGHTING_OPTIONS { sizeof(pseq_lighting_options_t), 0, 0, 0, 0, 0, 0, NULL, NULL, 0, 0 }
 
@@ -55,14 +56,14 @@ typedef struct pseq_lighting {
                              when the light is the same from every direction */
     float *sh;            /* [count][9][3]: L_lm per channel */
     uint32_t directions;  /* directions of the coarse rule */
-    /* With radiance_from_volume: each voxel's bound on the error of its
+    /* With radiance_from_volume: each voxel's estimated error of its
      * `color` (|Δ| over its largest channel; lighting_quadrature.h), the
-     * largest and the mean; otherwise error_bounded is 0. */
-    int error_bounded;
+     * largest and the mean; otherwise error_estimated is 0. */
+    int error_estimated;
     double error_max, error_mean;
     double refined_mean;      /* texel blocks integrated texel by texel, per voxel */
-    uint64_t above_tolerance; /* voxels whose bound exceeds the tolerance (none unless the
-                                 texels themselves cannot reach it) */
+    uint64_t above_tolerance; /* voxels whose estimate exceeds the tolerance with every block
+                                 refined */
     double tolerance;         /* the tolerance used */
 } pseq_lighting_t;
 

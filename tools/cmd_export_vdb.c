@@ -135,7 +135,7 @@ int cmd_export_vdb(int argc, char **argv)
         cli_error("%s", message);
         return CLI_FAILED;
     }
-    if (o.lighting && rep.error_bounded) {
+    if (o.lighting && rep.error_estimated) {
         cli_progress_done();
         printf("%s: %llu voxels; estimated quadrature error of color %.2f%% at most, %.3f%% on average "
                "(tolerance %.2f%%",

@@ -291,7 +291,7 @@ int main(int argc, char **argv)
     int symmetric = fabs(-lo - L.radius_m) < 1e-6 && fabs(hi - length - L.radius_m) < 1e-6;
     printf("voxels from %.4f to %.4f m along the path (%.4f m long, radius %.4f m)\n", lo, hi, length, L.radius_m);
     double estimate = L.error_max;
-    printf("%llu voxels: error bound %.2f%% at most, %.3f%% on average; %.1f blocks refined per voxel\n",
+    printf("%llu voxels: estimated error %.2f%% at most, %.3f%% on average; %.1f blocks refined per voxel\n",
            (unsigned long long)L.count, 100 * L.error_max, 100 * L.error_mean, L.refined_mean);
     free(t);
     pseq_lighting_free(&L);
