@@ -19,16 +19,26 @@ struct lighting_rules {
     double *block_basis;  /* [blocks][9] */
     double *checker;      /* [blocks]: weight in the embedded rule (every other block, twice) */
     size_t first_refined; /* blocks refined in every voxel: those that may hold much light */
-    size_t *first_texel;  /* [blocks + 1]: where block k's samples start in the sample arrays */
-    size_t texels;        /* samples: 2 × 2 per texel */
-    double *texel_dir;    /* [texels][3], block by block in refinement order */
-    double *texel_omega;  /* [texels] */
-    double *texel_basis;  /* [texels][9] */
+    uint32_t (*rect)[4];  /* [blocks]: texels [x0, x1) × [y0, y1) */
+    uint32_t mapping, width, height;
+    size_t block_samples; /* most samples of one block: 2 × 2 per texel */
+    /* The samples of the first `cached` blocks (those every voxel refines, up
+     * to CACHED_SAMPLES), block by block; the others' are made when needed. */
+    size_t cached;
+    size_t *first_texel;  /* [cached + 1]: where block k's samples start */
+    double *texel_dir;    /* [samples][3] */
+    double *texel_omega;  /* [samples] */
+    double *texel_basis;  /* [samples][9] */
     int estimated;        /* texel blocks: the error is estimated */
 };
 
+#define CACHED_SAMPLES (1u << 18)
+
 struct lighting_scratch {
-    float *rgb; /* [blocks + texels][3] */
+    float *rgb;    /* [blocks + block_samples][3] */
+    double *dir;   /* [block_samples][3]: one block's samples beyond the cached ones */
+    double *omega;
+    double *basis;
 };
 
 void lighting_rules_free(lighting_rules_t **pr)
@@ -40,6 +50,7 @@ void lighting_rules_free(lighting_rules_t **pr)
     free(r->block_omega);
     free(r->block_basis);
     free(r->checker);
+    free(r->rect);
     free(r->first_texel);
     free(r->texel_dir);
     free(r->texel_omega);
@@ -131,6 +142,21 @@ static void texel_samples(uint32_t mapping, uint32_t w, uint32_t h, uint32_t x, 
         weight[q] = sum > 0 ? weight[q] * omega / sum : omega / 4;
 }
 
+/* The samples of block k: 2 × 2 per texel, their weights and SH basis.
+ * Returns how many. */
+static size_t block_samples(const lighting_rules_t *r, size_t k, double *dir, double *weight, double *basis)
+{
+    size_t n = 0;
+    for (uint32_t y = r->rect[k][2]; y < r->rect[k][3]; y++)
+        for (uint32_t x = r->rect[k][0]; x < r->rect[k][1]; x++, n += 4) {
+            double omega = pseq_mapping_texel_solid_angle(r->mapping, r->width, r->height, x, y);
+            texel_samples(r->mapping, r->width, r->height, x, y, omega, (double(*)[3])(dir + 3 * n), weight + n);
+            for (int q = 0; q < 4; q++)
+                pseq_sh_basis(dir + 3 * (n + q), basis + PSEQ_SH_COUNT * (n + q));
+        }
+    return n;
+}
+
 static pseq_result_t texel_rules(const pseq_volume_t *v, uint32_t width, uint32_t height, lighting_rules_t *r)
 {
     uint32_t w = v->width, h = v->height;
@@ -178,17 +204,29 @@ static pseq_result_t texel_rules(const pseq_volume_t *v, uint32_t width, uint32_
     }
     qsort(blocks, nb, sizeof *blocks, by_importance);
     r->blocks = nb;
-    r->texels = 4 * texels;
+    r->mapping = v->mapping, r->width = w, r->height = h;
+    r->block_samples = 4 * (size_t)side * side;
+    r->cached = 0;
+    for (size_t i = 0, n = 0; i < nb && i < r->first_refined; i++) {
+        n += 4 * (size_t)(blocks[i].x1 - blocks[i].x0) * (blocks[i].y1 - blocks[i].y0);
+        if (n > CACHED_SAMPLES)
+            break;
+        r->cached = i + 1;
+    }
+    size_t samples = 0;
+    for (size_t i = 0; i < r->cached; i++)
+        samples += 4 * (size_t)(blocks[i].x1 - blocks[i].x0) * (blocks[i].y1 - blocks[i].y0);
     r->block_dir = malloc(nb * 3 * sizeof *r->block_dir);
     r->block_omega = malloc(nb * sizeof *r->block_omega);
     r->block_basis = malloc(nb * PSEQ_SH_COUNT * sizeof *r->block_basis);
     r->checker = malloc(nb * sizeof *r->checker);
-    r->first_texel = malloc((nb + 1) * sizeof *r->first_texel);
-    r->texel_dir = malloc(r->texels * 3 * sizeof *r->texel_dir);
-    r->texel_omega = malloc(r->texels * sizeof *r->texel_omega);
-    r->texel_basis = malloc(r->texels * PSEQ_SH_COUNT * sizeof *r->texel_basis);
-    if (!r->block_dir || !r->block_omega || !r->block_basis || !r->checker || !r->first_texel || !r->texel_dir ||
-        !r->texel_omega || !r->texel_basis)
+    r->rect = malloc(nb * sizeof *r->rect);
+    r->first_texel = malloc((r->cached + 1) * sizeof *r->first_texel);
+    r->texel_dir = malloc((samples ? samples : 1) * 3 * sizeof *r->texel_dir);
+    r->texel_omega = malloc((samples ? samples : 1) * sizeof *r->texel_omega);
+    r->texel_basis = malloc((samples ? samples : 1) * PSEQ_SH_COUNT * sizeof *r->texel_basis);
+    if (!r->block_dir || !r->block_omega || !r->block_basis || !r->checker || !r->rect || !r->first_texel ||
+        !r->texel_dir || !r->texel_omega || !r->texel_basis)
         goto done;
     size_t t = 0;
     for (size_t i = 0; i < nb; i++) {
@@ -199,16 +237,13 @@ static pseq_result_t texel_rules(const pseq_volume_t *v, uint32_t width, uint32_
         r->block_omega[i] = b->omega;
         r->checker[i] = b->parity ? 0 : 2 * b->omega;
         pseq_sh_basis(r->block_dir + 3 * i, r->block_basis + PSEQ_SH_COUNT * i);
-        r->first_texel[i] = t;
-        for (uint32_t y = b->y0; y < b->y1; y++)
-            for (uint32_t x = b->x0; x < b->x1; x++, t += 4) {
-                texel_samples(v->mapping, w, h, x, y, omega[(size_t)y * w + x], (double(*)[3])(r->texel_dir + 3 * t),
-                              r->texel_omega + t);
-                for (int q = 0; q < 4; q++)
-                    pseq_sh_basis(r->texel_dir + 3 * (t + q), r->texel_basis + PSEQ_SH_COUNT * (t + q));
-            }
+        r->rect[i][0] = b->x0, r->rect[i][1] = b->x1, r->rect[i][2] = b->y0, r->rect[i][3] = b->y1;
+        if (i < r->cached) {
+            r->first_texel[i] = t;
+            t += block_samples(r, i, r->texel_dir + 3 * t, r->texel_omega + t, r->texel_basis + PSEQ_SH_COUNT * t);
+        }
     }
-    r->first_texel[nb] = t;
+    r->first_texel[r->cached] = t;
     r->estimated = 1;
     rc = PSEQ_OK;
 done:
@@ -250,6 +285,9 @@ void lighting_scratch_free(lighting_scratch_t **ps)
     if (!ps || !*ps)
         return;
     free((*ps)->rgb);
+    free((*ps)->dir);
+    free((*ps)->omega);
+    free((*ps)->basis);
     free(*ps);
     *ps = NULL;
 }
@@ -260,8 +298,12 @@ pseq_result_t lighting_scratch_create(const lighting_rules_t *r, lighting_scratc
     lighting_scratch_t *s = calloc(1, sizeof *s);
     if (!s)
         return PSEQ_ERR_OUT_OF_MEMORY;
-    s->rgb = malloc((r->blocks + r->texels + 1) * 3 * sizeof *s->rgb);
-    if (!s->rgb) {
+    size_t n = r->block_samples + 1;
+    s->rgb = malloc((r->blocks + n) * 3 * sizeof *s->rgb);
+    s->dir = malloc(n * 3 * sizeof *s->dir);
+    s->omega = malloc(n * sizeof *s->omega);
+    s->basis = malloc(n * PSEQ_SH_COUNT * sizeof *s->basis);
+    if (!s->rgb || !s->dir || !s->omega || !s->basis) {
         lighting_scratch_free(&s);
         return PSEQ_ERR_OUT_OF_MEMORY;
     }
@@ -308,18 +350,25 @@ pseq_result_t lighting_integrate(const lighting_rules_t *r, lighting_scratch_t *
     double change[3] = { 0 };
     for (;;) {
         for (size_t k = done; k < want; k++) {
-            size_t t0 = r->first_texel[k], t1 = r->first_texel[k + 1];
-            if ((rc = fn(user, p, r->texel_dir + 3 * t0, t1 - t0, texel_rgb)))
+            const double *dir = s->dir, *omega = s->omega, *basis = s->basis;
+            size_t n;
+            if (k < r->cached) {
+                size_t t0 = r->first_texel[k];
+                n = r->first_texel[k + 1] - t0;
+                dir = r->texel_dir + 3 * t0, omega = r->texel_omega + t0, basis = r->texel_basis + PSEQ_SH_COUNT * t0;
+            } else {
+                n = block_samples(r, k, s->dir, s->omega, s->basis);
+            }
+            if ((rc = fn(user, p, dir, n, texel_rgb)))
                 return rc;
             accumulate(block_rgb + 3 * k, r->block_omega + k, r->block_basis + PSEQ_SH_COUNT * k, 1, -1, out->total,
                        out->sh);
-            accumulate(texel_rgb, r->texel_omega + t0, r->texel_basis + PSEQ_SH_COUNT * t0, t1 - t0, 1, out->total,
-                       out->sh);
+            accumulate(texel_rgb, omega, basis, n, 1, out->total, out->sh);
             /* the embedded rule: the diagonal quarters of each texel, twice */
-            for (size_t q = t0; q < t1; q++) {
-                double wd = (q - t0) % 4 == 0 || (q - t0) % 4 == 3 ? r->texel_omega[q] : -r->texel_omega[q];
+            for (size_t q = 0; q < n; q++) {
+                double wd = q % 4 == 0 || q % 4 == 3 ? omega[q] : -omega[q];
                 for (int c = 0; c < 3; c++)
-                    change[c] += texel_rgb[3 * (q - t0) + c] * wd;
+                    change[c] += texel_rgb[3 * q + c] * wd;
             }
         }
         done = want;

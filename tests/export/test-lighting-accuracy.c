@@ -10,7 +10,8 @@
  * FILE holds an assembled probe volume with a compact near lamp (the demo's
  * simulated Fig. 9 scene). The test computes the lighting volume of FILE's
  * path at the export's defaults, finds the sharpest change of light along
- * the path (a slat's shadow edge on the lamp) and the brightest point, and
+ * the path (a slat's shadow edge on the lamp) and the brightest point away
+ * from it, and
  * requires the voxels in three layers across each — on the axis and off it
  * out to the radius — within 2% of the brute force in `color` and
  * sh_0..sh_8 (relative to the voxel's sh_0), and the export's own error
@@ -216,15 +217,15 @@ int main(int argc, char **argv)
     grid_phi = 4 * vol.width, grid_theta = grid_phi / 2;
     brute_force_all(scan, SCAN);
     grid_phi = saved_phi, grid_theta = saved_theta;
-    int edge = 1, bright = 0;
-    for (int i = 1; i < SCAN; i++) {
+    int edge = 1, bright = -1;
+    for (int i = 1; i < SCAN; i++)
         if (fabs(luminance(scan[i].color) - luminance(scan[i - 1].color)) >
             fabs(luminance(scan[edge].color) - luminance(scan[edge - 1].color)))
             edge = i;
-        if (luminance(scan[i].color) > luminance(scan[bright].color))
+    for (int i = 0; i < SCAN; i++) /* a second site, away from the first */
+        if (abs(i - edge) >= SCAN / 6 && (bright < 0 || luminance(scan[i].color) > luminance(scan[bright].color)))
             bright = i;
-    }
-    printf("shadow edge at %.3f m along the path (color %.3f to %.3f); brightest at %.3f m (%.3f)\n",
+    printf("shadow edge at %.3f m along the path (color %.3f to %.3f); brightest elsewhere at %.3f m (%.3f)\n",
            (0.1 + 0.8 * (edge - 0.5) / (SCAN - 1)) * length, luminance(scan[edge - 1].color),
            luminance(scan[edge].color), (0.1 + 0.8 * bright / (SCAN - 1)) * length, luminance(scan[bright].color));
 
@@ -247,7 +248,7 @@ int main(int argc, char **argv)
     e2[0] = along[1] * e1[2] - along[2] * e1[1];
     e2[1] = along[2] * e1[0] - along[0] * e1[2];
     e2[2] = along[0] * e1[1] - along[1] * e1[0];
-    const char *site_name[2] = { "shadow edge", "brightest" };
+    const char *site_name[2] = { "shadow edge", "brightest elsewhere" };
     double site_s[2] = { 0.1 + 0.8 * (edge - 0.5) / (SCAN - 1), 0.1 + 0.8 * (double)bright / (SCAN - 1) };
     enum { PICKED = 2 * 3 * ACROSS };
     uint64_t picked[PICKED];
