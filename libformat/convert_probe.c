@@ -19,6 +19,7 @@ static pseq_result_t rewrite(conv_t *c, size_t i, const pseq_probe_t *p)
                          "%s: probe of frame %lld is camera %u's own view of the mirror sphere: it is kept as it is, "
                          "or converted into another mapping (--mapping), not resized", c->in_path,
                          (long long)p->frame, p->camera);
+    q.camera = probe_remap_camera(p, q.mapping);
     /* Ground truth keeps its pixels: it is there to be compared against. */
     if (o->probe_pixel && !(p->flags & PSEQ_PROBE_GROUND_TRUTH))
         q.pixel_type = o->probe_pixel;

@@ -38,6 +38,7 @@ static void target_of(const pseq_export_exr_options_t *o, const pseq_probe_t *p,
         }
     }
     t->header.mapping = m;
+    t->header.camera = probe_remap_camera(p, m);
     t->header.width = w;
     t->header.height = h;
     t->remap = m != p->mapping || w != p->width || h != p->height || (o->sample_border && m == PSEQ_MAP_LATLONG);

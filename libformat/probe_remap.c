@@ -22,6 +22,12 @@ static void *resample_rows(void *arg)
     return NULL;
 }
 
+uint32_t probe_remap_camera(const pseq_probe_t *src, uint32_t dst_mapping)
+{
+    return src->mapping == PSEQ_MAP_SPHERE_VIEW && dst_mapping != PSEQ_MAP_SPHERE_VIEW ? PSEQ_NO_CAMERA
+                                                                                        : src->camera;
+}
+
 #define MAX_THREADS 16
 
 pseq_result_t probe_remap(const pseq_probe_t *src, const float *src_pixels, const pseq_sphere_view_t *view,

@@ -16,4 +16,10 @@
 pseq_result_t probe_remap(const pseq_probe_t *src, const float *src_pixels, const pseq_sphere_view_t *view,
                           const pseq_probe_t *dst, int sample_border, float *out);
 
+/* The camera field of a probe resampled out of `src` into `dst_mapping`
+ * (spec/format.md §6.7): a sphere-view probe is its camera's own image; what
+ * is resampled out of it into another mapping is no longer that image and
+ * names no camera (PSEQ_NO_CAMERA). Other probes keep theirs. */
+uint32_t probe_remap_camera(const pseq_probe_t *src, uint32_t dst_mapping);
+
 #endif /* PSEQ_PROBE_REMAP_H */

@@ -245,7 +245,9 @@ static int run(struct import_cli *c, int argc, char **argv)
         cli_fail(c->out, rc, pseq_writer_message(w));
         goto done;
     }
-    printf("%s: %zu %s probes (frames %lld..%lld)%s\n", c->out, seq.count, pseq_mapping_name(c->mapping),
+    /* Say what was stored: mirror balls become camera 0's own view (importer.c). */
+    printf("%s: %zu %s %s (frames %lld..%lld)%s\n", c->out, seq.count, pseq_mapping_name(c->mapping),
+           c->mapping == PSEQ_MAP_MIRROR_BALL ? "images stored as sphere-view probes of camera 0" : "probes",
            (long long)seq.files[0].frame, (long long)seq.files[seq.count - 1].frame,
            c->tracking_path ? ", poses from tracking" : "");
     status = CLI_OK;

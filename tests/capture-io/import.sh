@@ -56,7 +56,23 @@ expect mirror-ball 0 ""
 "$PSEQ" info "$tmp/out.pseq" > "$tmp/info"
 grep -q 'sphere (24.00, 24.00) r 22.00 px, 0.0400 m, perspective' "$tmp/info" || { echo "mirror-ball: calibration"; cat "$tmp/info"; fail=1; }
 grep -q 'probes: 1 sphere-view 48x48 half' "$tmp/info" || { echo "mirror-ball: probe"; fail=1; }
-rm -f "$tmp/out.pseq"
+# The summary says what was stored, not only what was read.
+[ "$(sed "s|$tmp/||g" "$tmp/stdout")" = "out.pseq: 1 mirror-ball images stored as sphere-view probes of camera 0 (frames 0..0)" ] ||
+    { echo "mirror-ball: summary: $(cat "$tmp/stdout")"; fail=1; }
+# Resampled out of camera 0's image, a probe is no longer that camera's
+# (spec/format.md §6.7): converted or exported into latlong it names no
+# camera, so `--camera rgb` picks it; as it is, it stays camera 0's.
+"$PSEQ" export exr "$tmp/out.pseq" -o "$tmp/x.exr" --camera rgb 2> /dev/null &&
+    { echo "mirror-ball: export --camera rgb chose camera 0's own view"; fail=1; }
+"$PSEQ" convert "$tmp/out.pseq" "$tmp/ll.pseq" --mapping latlong > /dev/null || { echo "mirror-ball: convert"; fail=1; }
+"$PSEQ" verify "$tmp/ll.pseq" > /dev/null || { echo "mirror-ball: converted file does not verify"; fail=1; }
+"$PSEQ" export exr "$tmp/ll.pseq" -o "$tmp/rgb.exr" --camera rgb 2> /dev/null && [ -f "$tmp/rgb.exr" ] ||
+    { echo "mirror-ball: export --camera rgb did not pick the converted probe"; fail=1; }
+"$PSEQ" export exr "$tmp/out.pseq" -o "$tmp/ll.exr" --camera 0 --mapping latlong 2> /dev/null || fail=1
+"$PSEQ" export exr "$tmp/out.pseq" -o "$tmp/own.exr" --camera 0 2> /dev/null || fail=1
+exrheader "$tmp/ll.exr" | grep -q 'pseq:camera' && { echo "mirror-ball: latlong export names camera 0"; fail=1; }
+exrheader "$tmp/own.exr" | grep -q 'pseq:camera (type int): 0' || { echo "mirror-ball: own view lost its camera"; fail=1; }
+rm -f "$tmp/out.pseq" "$tmp/ll.pseq" "$tmp/rgb.exr" "$tmp/ll.exr" "$tmp/own.exr"
 
 # 4. Bad images.
 oiiotool "$hdr" --resize 128x64 -o "$tmp/ll_0002.exr" 2> /dev/null
