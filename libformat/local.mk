@@ -17,6 +17,8 @@ libpseq_la_SOURCES = \
 	libformat/mapfile.c \
 	libformat/walk.c \
 	libformat/verify.c \
+	libformat/verify_sphere_view.h \
+	libformat/verify_sphere_view.c \
 	libformat/recover.c \
 	libformat/rec_layout.c \
 	libformat/rec_kv.c \

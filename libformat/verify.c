@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "internal.h"
+#include "verify_sphere_view.h"
 
 struct verify {
     const pseq_context_t *ctx;
@@ -19,6 +20,8 @@ struct verify {
     size_t seen_len, seen_cap;
     int seen_incomplete;      /* out of memory: the index comparison is skipped */
     uint64_t index_offset;    /* of the index the footer names, or UINT64_MAX */
+    sphere_view_rule_t sphere_view; /* calibrations and sphere-view probes, checked after the walk */
+    int sphere_view_incomplete;     /* out of memory: that rule is not checked */
 };
 
 static void problem(struct verify *v, uint64_t offset, uint16_t kind, pseq_result_t code, const char *fmt, ...)
@@ -97,6 +100,11 @@ static void check_content(struct verify *v, const walk_item_t *it, const uint8_t
     if (rc) {
         v->rep->bad_records++;
         problem(v, it->offset, h->kind, rc, "%s record: %s", kind_text(h->kind), msg);
+    } else if (!v->sphere_view_incomplete &&
+               sphere_view_rule_note(&v->sphere_view, v->ctx, it->offset, h->kind, &p)) {
+        problem(v, it->offset, h->kind, PSEQ_ERR_OUT_OF_MEMORY,
+                "out of memory listing calibrations and sphere-view probes: their rule is not checked");
+        v->sphere_view_incomplete = 1;
     }
     ctx_free(v->ctx, raw);
 }
@@ -123,6 +131,13 @@ static int on_record(void *user, const walk_item_t *it, const uint8_t *payload)
     return 0;
 }
 
+static void sphere_view_problem(void *user, uint64_t offset, const char *message)
+{
+    struct verify *v = user;
+    v->rep->bad_records++;
+    problem(v, offset, PSEQ_KIND_PROBE, PSEQ_ERR_CORRUPT, "probe record: %s", message);
+}
+
 static int same_entry(const pseq_record_info_t *a, const pseq_record_info_t *b)
 {
     return a->offset == b->offset && a->kind == b->kind && a->flags == b->flags && a->codec == b->codec &&
@@ -134,7 +149,7 @@ pseq_result_t verify_map(const pseq_context_t *ctx, const uint8_t *map, uint64_t
                          void *user, pseq_verify_report_t *rep)
 {
     memset(rep, 0, sizeof *rep);
-    struct verify v = { ctx, fn, user, rep, PSEQ_OK, NULL, 0, 0, 0, UINT64_MAX };
+    struct verify v = { ctx, fn, user, rep, PSEQ_OK, NULL, 0, 0, 0, UINT64_MAX, { 0 }, 0 };
     char msg[MESSAGE_SIZE];
     pseq_result_t rc = file_header_check(map, size, NULL, NULL, msg);
     if (rc) {
@@ -158,6 +173,9 @@ pseq_result_t verify_map(const pseq_context_t *ctx, const uint8_t *map, uint64_t
     rep->has_index = rc == PSEQ_OK;
 
     walk_records(ctx, map, end, 1, on_record, &v);
+    if (!v.sphere_view_incomplete)
+        sphere_view_rule_check(&v.sphere_view, sphere_view_problem, &v);
+    sphere_view_rule_free(&v.sphere_view, ctx);
 
     if (rep->has_index && !v.seen_incomplete) {
         size_t n = listed_count < v.seen_len ? listed_count : v.seen_len;

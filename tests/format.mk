@@ -36,6 +36,13 @@ tests_format_test_large_LDADD = $(TESTLIBS)
 tests_format_test_large_LDFLAGS = $(TESTLDFLAGS)
 TESTS += tests/format/test-large
 
+check_PROGRAMS += tests/format/test-verify-sphere-view
+tests_format_test_verify_sphere_view_SOURCES = tests/format/test-verify-sphere-view.c $(FORMAT_TEST_COMMON)
+tests_format_test_verify_sphere_view_CFLAGS = $(TESTCFLAGS)
+tests_format_test_verify_sphere_view_LDADD = $(TESTLIBS)
+tests_format_test_verify_sphere_view_LDFLAGS = $(TESTLDFLAGS)
+TESTS += tests/format/test-verify-sphere-view
+
 # The golden corpus: tests/files/*.pseq, regenerated on demand by `make golden`.
 check_PROGRAMS += tests/format/test-golden
 tests_format_test_golden_SOURCES = tests/format/test-golden.c

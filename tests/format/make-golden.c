@@ -132,6 +132,24 @@ static void infinite_probe(pseq_writer_t *w)
     pseq_write_probe(w, &p);
 }
 
+/* Camera 0's own view of the sphere (4x4, frame 3) with a calibration of
+ * 8x8: its view is in other pixels, so nothing says how the probe maps. */
+static void sphere_view_other_size(pseq_writer_t *w)
+{
+    pseq_camera_t cam = { 0, PSEQ_BAND_MONO, 8, 8, 16, 1, "imported" };
+    pseq_write_camera(w, &cam);
+    pseq_exposure_t one = { 1, 1, 1 };
+    pseq_calibration_t c = { .camera = 0, .valid_from_frame = 0, .width = 8, .height = 8, .exposure_count = 1,
+                             .exposures = &one, .saturation_level = 65504,
+                             .sphere = { { 4, 4 }, 4, 0.04, PSEQ_VIEW_ORTHOGRAPHIC, 0, 0 },
+                             .alignment = { 1, 0, 0, 0 } };
+    pseq_write_calibration(w, &c);
+    float px[4 * 4 * 3] = { 0 };
+    pseq_probe_t p = { 3, 0, 0, PSEQ_MAP_SPHERE_VIEW, 4, 4, 3, PSEQ_PIXEL_FLOAT, 0,
+                       { 0, 0, 0 }, { 1, 0, 0, 0 }, NAN, px };
+    pseq_write_probe(w, &p);
+}
+
 int main(int argc, char **argv)
 {
     outdir = argc > 1 ? argv[1] : ".";
@@ -228,6 +246,11 @@ int main(int argc, char **argv)
     /* A probe at x = -inf (what a tracking CSV with x = ±1e308 once gave). */
     d = write_and_read("tmp.pseq", PSEQ_CODEC_NONE, &n, infinite_probe);
     save("bad-probe-infinite-position.pseq", d, n);
+    free(d);
+
+    /* A sphere-view probe whose camera's calibration is of another size (§6.7). */
+    d = write_and_read("tmp.pseq", PSEQ_CODEC_NONE, &n, sphere_view_other_size);
+    save("bad-sphere-view-calibration-size.pseq", d, n);
     free(d);
 
     save("bad-empty.pseq", (const uint8_t *)"", 0);
