@@ -22,6 +22,8 @@ static const char usage[] =
     "\n"
     "  --size WxH           resample probes and volume slices to this size (area-correct)\n"
     "  --mapping M          resample them into latlong, octahedral, angular or mirror-ball\n"
+    "                       (a camera's sphere-view probe so resampled names no camera:\n"
+    "                       an RGB probe)\n"
     "  --spacing M          resample the volume along its axis to M metres between slices\n"
     "  --frames A:B         keep frames A to B (raw frames, probes, slices, gaps)\n"
     "  --z A:B              keep probes and slices whose axis position (metres) is in [A, B]\n"

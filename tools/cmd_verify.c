@@ -10,8 +10,10 @@ static const char usage[] =
     "usage: pseq verify [-q] FILE\n"
     "\n"
     "Check every byte of a container: the file header, each record's header and\n"
-    "payload checksums, decoding, each record's typed layout, the index against\n"
-    "the records, and the footer. Exits 0 when the file is clean; otherwise lists\n"
+    "payload checksums, decoding, each record's typed layout and values, that each\n"
+    "sphere-view probe has its camera's calibration (of its size, with a sphere)\n"
+    "in force at its frame, the index against the records, and the footer.\n"
+    "Exits 0 when the file is clean; otherwise lists\n"
     "each problem as 'OFFSET KIND: what is wrong' and exits 1.\n"
     "\n"
     "  -q, --quiet   print nothing; the exit status tells\n";
