@@ -14,9 +14,10 @@
 
 #define MODULE_NAME "pseq-oiio.so"
 
-typedef pseq_result_t (*read_fn)(const char *, uint32_t, uint32_t, pseq_raster_t *, pseq_raster_source_t *, char *);
-typedef pseq_result_t (*write_fn)(const char *, const char *, const pseq_raster_t *, int, unsigned char **, size_t *,
-                                  char *);
+typedef pseq_result_t (*read_fn)(const char *, uint32_t, uint32_t, pseq_raster_t *, pseq_raster_source_t *,
+                                 pseq_raster_attribute_t *, size_t, char *);
+typedef pseq_result_t (*write_fn)(const char *, const char *, const pseq_raster_t *, int,
+                                  const pseq_raster_attribute_t *, size_t, unsigned char **, size_t *, char *);
 
 static pthread_once_t once = PTHREAD_ONCE_INIT;
 static read_fn module_read;
@@ -71,8 +72,8 @@ static void load(void)
                  MODULE_NAME, tried_dirs, dlerror());
         return;
     }
-    module_read = (read_fn)dlsym(h, "pseq_oiio_read");
-    module_write = (write_fn)dlsym(h, "pseq_oiio_encode");
+    module_read = (read_fn)dlsym(h, "pseq_oiio_read_attributes");
+    module_write = (write_fn)dlsym(h, "pseq_oiio_encode_attributes");
     if (!module_read || !module_write)
         snprintf(load_error, sizeof load_error, "%s lacks its entry points: %s", MODULE_NAME, dlerror());
 }
@@ -99,10 +100,27 @@ pseq_result_t pseq_raster_read_source(const char *path, uint32_t want_channels, 
     pseq_raster_source_t unused;
     memset(image, 0, sizeof *image);
     pseq_result_t rc = ready(path, message);
-    return rc ? rc : module_read(path, want_channels, max_side, image, source ? source : &unused, message);
+    return rc ? rc : module_read(path, want_channels, max_side, image, source ? source : &unused, NULL, 0, message);
+}
+
+pseq_result_t pseq_raster_read_attributes(const char *path, uint32_t want_channels, uint32_t max_side,
+                                          pseq_raster_t *image, pseq_raster_attribute_t *attributes, size_t count,
+                                          char message[512])
+{
+    pseq_raster_source_t unused;
+    memset(image, 0, sizeof *image);
+    pseq_result_t rc = ready(path, message);
+    return rc ? rc : module_read(path, want_channels, max_side, image, &unused, attributes, count, message);
 }
 
 pseq_result_t pseq_raster_write(const char *path, const pseq_raster_t *image, int encoding, char message[512])
+{
+    return pseq_raster_write_attributes(path, image, encoding, NULL, 0, message);
+}
+
+pseq_result_t pseq_raster_write_attributes(const char *path, const pseq_raster_t *image, int encoding,
+                                           const pseq_raster_attribute_t *attributes, size_t count,
+                                           char message[512])
 {
     pseq_result_t rc = ready(path, message);
     pseq_output_t o;
@@ -111,7 +129,7 @@ pseq_result_t pseq_raster_write(const char *path, const pseq_raster_t *image, in
         return rc;
     unsigned char *bytes = NULL;
     size_t size = 0;
-    if ((rc = module_write(path, o.tmp, image, encoding, &bytes, &size, message))) {
+    if ((rc = module_write(path, o.tmp, image, encoding, attributes, count, &bytes, &size, message))) {
         pseq_output_abort(&o);
         return rc;
     }

@@ -32,6 +32,14 @@ typedef struct pseq_raster_source {
     int srgb_decoded;      /* the file was sRGB-encoded and its colours were decoded to linear */
 } pseq_raster_source_t;
 
+/* A string attribute of an image file's header (in an EXR, an attribute of
+ * type string): written as given; read by name, `value` the file's string or
+ * "" when the file has no string attribute of that name. */
+typedef struct pseq_raster_attribute {
+    const char *name;
+    char value[128];
+} pseq_raster_attribute_t;
+
 /* Read the first subimage of `path` as float. `want_channels` 0 keeps the
  * file's channels; 3 gives RGB (grey is replicated, alpha dropped). Colour
  * channels of integer files in sRGB (OpenImageIO's oiio:ColorSpace) are
@@ -43,6 +51,10 @@ pseq_result_t pseq_raster_read(const char *path, uint32_t want_channels, uint32_
 /* pseq_raster_read, also filling `source` (may be NULL). */
 pseq_result_t pseq_raster_read_source(const char *path, uint32_t want_channels, uint32_t max_side,
                                       pseq_raster_t *image, pseq_raster_source_t *source, char message[512]);
+/* pseq_raster_read, also filling the values of `attributes[count]` (names given). */
+pseq_result_t pseq_raster_read_attributes(const char *path, uint32_t want_channels, uint32_t max_side,
+                                          pseq_raster_t *image, pseq_raster_attribute_t *attributes, size_t count,
+                                          char message[512]);
 
 /* Output encodings for pseq_raster_write. */
 enum {
@@ -56,6 +68,11 @@ enum {
  * every write and the close are checked; the message names the path and
  * the reason. */
 pseq_result_t pseq_raster_write(const char *path, const pseq_raster_t *image, int encoding, char message[512]);
+/* pseq_raster_write, with `attributes[count]` in the file's header (formats
+ * without string metadata, such as PNG, may drop them). */
+pseq_result_t pseq_raster_write_attributes(const char *path, const pseq_raster_t *image, int encoding,
+                                           const pseq_raster_attribute_t *attributes, size_t count,
+                                           char message[512]);
 
 void pseq_raster_free(pseq_raster_t *image);
 

@@ -40,8 +40,13 @@ static float srgb_encode(float v)
     return v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1 / 2.4f) - 0.055f;
 }
 
-extern "C" PSEQ_MODULE_EXPORT pseq_result_t pseq_oiio_read(const char *path, uint32_t want_channels, uint32_t max_side,
-                                         pseq_raster_t *image, pseq_raster_source_t *source, char message[512])
+// The entry points carry "_attributes" in their names since they took the
+// attribute lists: a module built before that is refused, not called wrongly.
+extern "C" PSEQ_MODULE_EXPORT pseq_result_t pseq_oiio_read_attributes(const char *path, uint32_t want_channels,
+                                                                      uint32_t max_side, pseq_raster_t *image,
+                                                                      pseq_raster_source_t *source,
+                                                                      pseq_raster_attribute_t *attributes,
+                                                                      size_t count, char message[512])
 {
     try {
         std::memset(image, 0, sizeof *image);
@@ -55,6 +60,11 @@ extern "C" PSEQ_MODULE_EXPORT pseq_result_t pseq_oiio_read(const char *path, uin
             return say(message, PSEQ_ERR_LIMIT,
                        std::string(path) + ": image of " + std::to_string(spec.width) + "x" +
                            std::to_string(spec.height) + " exceeds the limit of " + std::to_string(max_side));
+        for (size_t i = 0; i < count; i++) {
+            const ParamValue *p = spec.find_attribute(attributes[i].name, TypeDesc::STRING);
+            std::snprintf(attributes[i].value, sizeof attributes[i].value, "%s",
+                          p ? p->get_string().c_str() : "");
+        }
         uint32_t w = (uint32_t)spec.width, h = (uint32_t)spec.height, nc = (uint32_t)spec.nchannels;
         std::vector<float> all((size_t)w * h * nc);
         if (!in->read_image(0, 0, 0, nc, TypeDesc::FLOAT, all.data()))
@@ -97,9 +107,11 @@ extern "C" PSEQ_MODULE_EXPORT pseq_result_t pseq_oiio_read(const char *path, uin
 // file `file_path` (*bytes NULL). The caller owns the temporary file, its
 // checked writes and its renaming (image_io.c, pseq_output.h): OpenImageIO's
 // own file writing let a full disk pass as success.
-extern "C" PSEQ_MODULE_EXPORT pseq_result_t pseq_oiio_encode(const char *path, const char *file_path,
-                                                             const pseq_raster_t *image, int encoding,
-                                                             unsigned char **bytes, size_t *size, char message[512])
+extern "C" PSEQ_MODULE_EXPORT pseq_result_t pseq_oiio_encode_attributes(const char *path, const char *file_path,
+                                                                        const pseq_raster_t *image, int encoding,
+                                                                        const pseq_raster_attribute_t *attributes,
+                                                                        size_t count, unsigned char **bytes,
+                                                                        size_t *size, char message[512])
 {
     *bytes = nullptr;
     *size = 0;
@@ -116,6 +128,8 @@ extern "C" PSEQ_MODULE_EXPORT pseq_result_t pseq_oiio_encode(const char *path, c
         ImageSpec spec((int)image->width, (int)image->height, (int)image->channels, type);
         if (encoding == PSEQ_RASTER_UINT8)
             spec.attribute("oiio:ColorSpace", "sRGB");
+        for (size_t i = 0; i < count; i++)
+            spec.attribute(attributes[i].name, attributes[i].value);
         std::vector<unsigned char> buffer;
         Filesystem::IOVecOutput memory(buffer);
         bool in_memory = out->supports("ioproxy") && out->set_ioproxy(&memory);

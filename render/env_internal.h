@@ -19,6 +19,7 @@ struct pseq_env_volume {
     pseq_reader_t *reader;
     pseq_payload_t payload;
     pseq_volume_t rec;
+    uint64_t payload_hash;     /* the record's stored checksum (spec/format.md §3) */
     int mapped;
     size_t slice_texels;       /* width × height */
     size_t slice_bytes;

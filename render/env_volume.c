@@ -138,6 +138,7 @@ pseq_result_t pseq_env_volume_open(pseq_env_volume_t **out, const char *path, ui
     if (info.codec != PSEQ_CODEC_NONE && !(flags & PSEQ_ENV_ALLOW_DECODE))
         return fail(v, PSEQ_ERR_UNSUPPORTED,
                     "%s: the probe volume is compressed and cannot be mapped (pseq convert --codec none)", path);
+    v->payload_hash = info.payload_hash;
     rc = pseq_reader_load(v->reader, i, &v->payload);
     if (rc)
         return fail(v, rc, "%s: %s", path, pseq_reader_message(v->reader));
@@ -172,6 +173,11 @@ const char *pseq_env_volume_message(const pseq_env_volume_t *v)
 const pseq_volume_t *pseq_env_volume_record(const pseq_env_volume_t *v)
 {
     return &v->rec;
+}
+
+uint64_t pseq_env_volume_payload_hash(const pseq_env_volume_t *v)
+{
+    return v->payload_hash;
 }
 
 int pseq_env_volume_is_mapped(const pseq_env_volume_t *v)

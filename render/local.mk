@@ -42,6 +42,8 @@ pseq_SOURCES += \
 	tools/scene_file.c \
 	tools/render_output.h \
 	tools/render_output.c \
+	tools/render_band.h \
+	tools/render_band.c \
 	tools/truth_volume.h \
 	tools/truth_volume.c \
 	tools/image_sheet.h \

@@ -44,6 +44,9 @@ void pseq_env_volume_close(pseq_env_volume_t **v);
 const char *pseq_env_volume_message(const pseq_env_volume_t *v);
 /* The parsed record: pointers into the mapped file. Borrowed. */
 const pseq_volume_t *pseq_env_volume_record(const pseq_env_volume_t *v);
+/* The volume record's stored payload checksum (XXH3-64, spec/format.md §3):
+ * an identity of the volume read without hashing its pixels. */
+uint64_t pseq_env_volume_payload_hash(const pseq_env_volume_t *v);
 /* 1 when the pixels are used in place in the mapped file, 0 when decoded. */
 int pseq_env_volume_is_mapped(const pseq_env_volume_t *v);
 /* Bytes of the volume's pixels (count × slice bytes). */

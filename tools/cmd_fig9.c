@@ -318,7 +318,7 @@ int cmd_fig9(int argc, char **argv)
     for (int i = 0; i < 3; i++) {
         char exr[PATH_MAX];
         sibling_path(o.output, names[i], ".exr", exr, sizeof exr);
-        if (write_render(exr, NULL, img[i], (uint32_t)o.width, (uint32_t)o.height, 0, TONEMAP_FILMIC, msg)) {
+        if (write_render(exr, NULL, img[i], (uint32_t)o.width, (uint32_t)o.height, 0, TONEMAP_FILMIC, NULL, 0, msg)) {
             cli_error("%s", msg);
             goto done;
         }

@@ -10,6 +10,7 @@
 #include "cli.h"
 #include "image_io.h"
 #include "render_parallel.h"
+#include "render_band.h"
 #include "render_output.h"
 #include "scene_file.h"
 
@@ -241,16 +242,33 @@ static int assemble_frame(const options_t *o, const scene_file_t *sf, const pseq
         cli_error("%s: out of memory", exr);
         return CLI_FAILED;
     }
+    /* Each band must be of this frame, size and band count, and rendered
+     * as the first band was (render_band.h). */
+    band_meta_t first, want;
+    char first_path[PATH_MAX];
     for (long long i = 0; i < o->assemble; i++) {
         char tile[PATH_MAX], unused[PATH_MAX];
         frame_paths(out, animated, frame, i, o->assemble, tile, unused);
         uint32_t y0, y1;
         band(h, i, o->assemble, &y0, &y1);
         pseq_raster_t img;
-        if (pseq_raster_read(tile, 0, 65536, &img, msg)) {
+        band_meta_t got;
+        band_meta_names(&got);
+        if (pseq_raster_read_attributes(tile, 0, 65536, &img, got.attribute, BAND_ATTRIBUTES, msg)) {
             cli_error("%s", msg);
             free(rgba);
             return CLI_FAILED;
+        }
+        band_meta_fill(&want, sf, frame, w, h, i, o->assemble);
+        if (band_meta_check(&got, tile, &want, i ? &first : NULL, first_path, msg)) {
+            cli_error("%s", msg);
+            pseq_raster_free(&img);
+            free(rgba);
+            return CLI_FAILED;
+        }
+        if (!i) {
+            first = got;
+            snprintf(first_path, sizeof first_path, "%s", tile);
         }
         if (img.width != w || img.height != y1 - y0 || img.channels != 4) {
             cli_error("%s: %ux%u with %u channels, but band %lld of %lld of a %ux%u render is %ux%u RGBA", tile,
@@ -263,7 +281,7 @@ static int assemble_frame(const options_t *o, const scene_file_t *sf, const pseq
         pseq_raster_free(&img);
     }
     int rc = CLI_OK;
-    if (write_render(exr, png, rgba, w, h, sf->exposure, sf->tonemap, msg)) {
+    if (write_render(exr, png, rgba, w, h, sf->exposure, sf->tonemap, NULL, 0, msg)) {
         cli_error("%s", msg);
         rc = CLI_FAILED;
     } else if (!o->quiet) {
@@ -395,6 +413,8 @@ int cmd_render(int argc, char **argv)
             rc = CLI_FAILED;
         }
         if (!rc) {
+            band_meta_t meta; /* a band says what it was rendered with, for --assemble */
+            band_meta_fill(&meta, &sf, f, cam.width, cam.height, o.tile, o.tiles);
             pseq_result_t r = pseq_render_frame(sf.scene, f, pseq_env_light_get(l), &ro, rgba);
             if (!o.quiet)
                 cli_progress_done();
@@ -402,7 +422,7 @@ int cmd_render(int argc, char **argv)
                 cli_error("%s: frame %lld: %s", o.scene, (long long)f, pseq_strerror(r));
                 rc = CLI_FAILED;
             } else if (write_render(exr, png[0] ? png : NULL, rgba, cam.width, y1 - y0, sf.exposure, sf.tonemap,
-                                    msg)) {
+                                    o.tiles ? meta.attribute : NULL, o.tiles ? BAND_ATTRIBUTES : 0, msg)) {
                 cli_error("%s", msg);
                 rc = CLI_FAILED;
             } else if (!o.quiet) {

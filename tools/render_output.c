@@ -34,11 +34,12 @@ void tonemap_rgb(const float in[3], double exposure, int tonemap, float out[3])
 }
 
 pseq_result_t write_render(const char *exr_path, const char *png_path, const float *rgba, uint32_t w, uint32_t h,
-                           double exposure, int tonemap, char message[512])
+                           double exposure, int tonemap, const pseq_raster_attribute_t *attributes, size_t count,
+                           char message[512])
 {
     size_t n = (size_t)w * h;
     pseq_raster_t img = { w, h, 4, (float *)rgba };
-    pseq_result_t rc = pseq_raster_write(exr_path, &img, PSEQ_RASTER_FLOAT, message);
+    pseq_result_t rc = pseq_raster_write_attributes(exr_path, &img, PSEQ_RASTER_FLOAT, attributes, count, message);
     if (rc || !png_path)
         return rc;
     float *rgb = malloc(n * 3 * sizeof *rgb);

@@ -8,6 +8,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "image_io.h"
 #include "pseq.h"
 
 enum { TONEMAP_CLAMP = 0, TONEMAP_REINHARD = 1, TONEMAP_FILMIC = 2 };
@@ -16,10 +17,12 @@ enum { TONEMAP_CLAMP = 0, TONEMAP_REINHARD = 1, TONEMAP_FILMIC = 2 };
  * after `exposure` stops. */
 void tonemap_rgb(const float in[3], double exposure, int tonemap, float out[3]);
 
-/* Write rgba [h][w][4] as `exr_path` (float RGBA) and, when png_path is not
- * NULL, a tone-mapped RGB PNG. On failure `message` (512) names the file. */
+/* Write rgba [h][w][4] as `exr_path` (float RGBA, with `attributes[count]`
+ * in its header) and, when png_path is not NULL, a tone-mapped RGB PNG. On
+ * failure `message` (512) names the file. */
 pseq_result_t write_render(const char *exr_path, const char *png_path, const float *rgba, uint32_t w, uint32_t h,
-                           double exposure, int tonemap, char message[512]);
+                           double exposure, int tonemap, const pseq_raster_attribute_t *attributes, size_t count,
+                           char message[512]);
 
 /* A blue–red heat map of relative error: value 0 → dark blue, `scale` → red. */
 void heat_rgb(double value, double scale, float out[3]);

@@ -594,6 +594,8 @@ int scene_file_load(const char *path, const char *mode_override, scene_file_t *s
     char *text = jf_slurp(&c.jf, path, SCENE_MAX_BYTES);
     if (!text)
         return -1;
+    /* strlen is the file's length: a NUL byte is no JSON, and parsing refuses it */
+    sf->bytes_hash = pseq_hash64(text, strlen(text));
     json_t *root = jf_parse(&c.jf, text);
     free(text);
     if (!root)

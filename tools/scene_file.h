@@ -15,6 +15,7 @@
 
 typedef struct scene_file {
     char path[PATH_MAX];
+    uint64_t bytes_hash;         /* XXH3-64 of the file's bytes: which scene a band was rendered from */
     pseq_render_scene_t *scene;
     pseq_env_volume_t *volume;   /* the light's volume, opened (mapped) */
     pseq_env1d_config_t light;   /* mode, probe, placement, intensity */
