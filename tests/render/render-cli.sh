@@ -81,6 +81,46 @@ done
 same "$tmp/out.0001.exr" "$tmp/farm.0001.exr" || fail "assembled bands differ from the whole render"
 [ -s "$tmp/farm.0001.png" ] || fail "assemble wrote no PNG"
 
+# each band says in its header what it was rendered with (read by exrheader,
+# not by pseq), and --assemble joins only bands of one render (issue 12)
+header=$(exrheader "$tmp/farm.0001.tile2-of-4.exr")
+for want in 'pseq:seed (type string): "7"' 'pseq:samples (type string): "4"' 'pseq:maxDepth (type string): "3"' \
+            'pseq:mode (type string): "reprojected"' 'pseq:frame (type string): "1"' \
+            'pseq:imageSize (type string): "40x30"' 'pseq:tile (type string): "2/4"' 'pseq:scene (type string): "xxh3-64:' \
+            'pseq:volume (type string): "xxh3-64:'; do
+  case "$header" in *"$want"*) ;; *) fail "band header lacks $want";; esac
+done
+# $1 what is wrong, $2 text the one line must hold; bands bad.0001.tileI-of-4.exr
+expect_refused() {
+  out=$("$PSEQ" render -q scene.json -o "$tmp/bad.exr" --frame 1 --assemble 4 2>&1 >/dev/null); st=$?
+  [ "$st" -eq 1 ] || fail "assembling $1: exit $st, expected 1 ($out)"
+  case "$out" in *"$2"*) ;; *) fail "assembling $1: message '$out' lacks '$2'";; esac
+  [ "$(printf '%s\n' "$out" | wc -l)" -eq 1 ] || fail "assembling $1: more than one line: $out"
+  # neither the image nor a temporary of it
+  ls "$tmp" | grep -q '^bad\.0001\.\(exr\|png\)' && fail "assembling $1 left files: $(ls "$tmp" | grep '^bad\.0001\.[ep]')"
+}
+good_bands() { for i in 0 1 2 3; do cp "$tmp/farm.0001.tile$i-of-4.exr" "$tmp/bad.0001.tile$i-of-4.exr"; done; }
+good_bands
+"$PSEQ" render -q scene.json -o "$tmp/bad.exr" --frame 1 --tile 2/4 --seed 8 || fail "--tile 2/4 --seed 8 exited $?"
+expect_refused "a band of another seed" "bad.0001.tile2-of-4.exr: pseq:seed is 8, but $tmp/bad.0001.tile0-of-4.exr has 7"
+good_bands
+"$PSEQ" render -q scene.json -o "$tmp/bad.exr" --frame 1 --tile 3/4 --samples 5 || fail "--tile 3/4 --samples 5 exited $?"
+expect_refused "a band of another sample count" "bad.0001.tile3-of-4.exr: pseq:samples is 5, but"
+good_bands
+{ cat scene.json; echo; } > edited.json
+"$PSEQ" render -q edited.json -o "$tmp/bad.exr" --frame 1 --tile 1/4 || fail "edited.json --tile 1/4 exited $?"
+expect_refused "a band of another scene file" "bad.0001.tile1-of-4.exr: pseq:scene is xxh3-64:"
+good_bands
+cp "$tmp/farm.0001.tile0-of-4.exr" "$tmp/bad.0001.tile1-of-4.exr"
+expect_refused "band 0 in band 1's place" "bad.0001.tile1-of-4.exr: pseq:tile is 0/4, but this assembly expects 1/4"
+good_bands
+oiiotool "$tmp/farm.0001.tile3-of-4.exr" --eraseattrib "pseq:.*" -o "$tmp/bad.0001.tile3-of-4.exr" ||
+  fail "oiiotool could not strip the band's attributes"
+expect_refused "a band without the metadata" "bad.0001.tile3-of-4.exr: no pseq:seed in its header"
+good_bands
+"$PSEQ" render -q scene.json -o "$tmp/bad.exr" --frame 1 --assemble 4 || fail "matching copied bands: exit $?"
+same "$tmp/out.0001.exr" "$tmp/bad.0001.exr" || fail "the copied matching bands differ from the whole render"
+
 # every mode and an orthographic camera render
 for mode in single nearest reprojected; do
   "$PSEQ" render -q scene.json -o "$tmp/m-$mode.exr" --mode $mode --frame 0 --size 16x12 || fail "--mode $mode"
