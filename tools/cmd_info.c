@@ -37,31 +37,41 @@ struct camera_frames {
     int64_t t_first, t_last;
 };
 
-static json_t *kv_object(pseq_reader_t *r, size_t i)
+/* Load record i's payload; on failure *why is the reader's message. */
+static pseq_result_t load(pseq_reader_t *r, size_t i, pseq_payload_t *p, const char **why)
 {
+    pseq_result_t rc = pseq_reader_load(r, i, p);
+    *why = rc ? pseq_reader_message(r) : NULL;
+    return rc;
+}
+
+/* A session or provenance record as an object of its keys, appended to
+ * `array`. The payload is loaded first, on its own, so that a damaged one
+ * is named with the reader's message (pseq_read_kv keeps no message of its
+ * own, and the reader's may be an earlier record's); a failure after that
+ * is the key–value layout's (spec/format.md §6). */
+static pseq_result_t kv_object(pseq_reader_t *r, size_t i, json_t *array, const char **why)
+{
+    pseq_payload_t p;
+    pseq_result_t rc = load(r, i, &p, why);
+    if (rc)
+        return rc;
+    pseq_payload_release(r, &p);
     pseq_kv_list_t list;
+    if ((rc = pseq_read_kv(r, i, &list)))
+        return rc;
     json_t *o = json_object();
-    if (pseq_read_kv(r, i, &list) == PSEQ_OK) {
-        for (size_t k = 0; k < list.count; k++)
-            json_object_set_new(o, list.items[k].key, json_string(list.items[k].value));
-        pseq_kv_list_free(r, &list);
-    }
-    return o;
+    for (size_t k = 0; k < list.count; k++)
+        json_object_set_new(o, list.items[k].key, json_string(list.items[k].value));
+    pseq_kv_list_free(r, &list);
+    json_array_append_new(array, o);
+    return PSEQ_OK;
 }
 
 static const char *band_name(uint32_t band)
 {
     static const char *names[] = { "mono", "red", "green", "blue" };
     return band <= PSEQ_BAND_BLUE ? names[band] : "unknown";
-}
-
-/* Everything `info` reports, gathered once as JSON; the text form is printed from it. */
-/* Record i's payload; on failure *why is the reader's message. */
-static pseq_result_t load(pseq_reader_t *r, size_t i, pseq_payload_t *p, const char **why)
-{
-    pseq_result_t rc = pseq_reader_load(r, i, p);
-    *why = rc ? pseq_reader_message(r) : NULL;
-    return rc;
 }
 
 /* A record info could not read or parse is listed, so that info never
@@ -81,6 +91,7 @@ static void note_damaged(json_t *damaged, const pseq_record_info_t *e, pseq_resu
                                              name ? name : "unknown", "problem", text));
 }
 
+/* Everything `info` reports, gathered once as JSON; the text form is printed from it. */
 static json_t *gather(pseq_reader_t *r)
 {
     json_t *root = json_object();
@@ -206,10 +217,10 @@ static json_t *gather(pseq_reader_t *r)
             }
             break;
         case PSEQ_KIND_SESSION:
-            json_array_append_new(sessions, kv_object(r, i));
+            rc = kv_object(r, i, sessions, &problem);
             break;
         case PSEQ_KIND_PROVENANCE:
-            json_array_append_new(provenance, kv_object(r, i));
+            rc = kv_object(r, i, provenance, &problem);
             break;
         case PSEQ_KIND_GAP:
             if ((rc = load(r, i, &p, &problem)) == PSEQ_OK) {

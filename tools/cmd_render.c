@@ -35,7 +35,7 @@ static const char usage[] =
     "                         OUT[.NNNN].tileI-of-N.exr (for a render farm)\n"
     "  --assemble N           join the N bands of each frame into OUT[.NNNN].exr/png;\n"
     "                         refuses bands that disagree in what they were rendered\n"
-    "                         with (their EXR headers' pseq:* attributes) or lack it\n"
+    "                         with (their EXR headers' pseq:* attributes) or lack them\n"
     "  --exposure EV          PNG exposure in stops (scene: render.exposure)\n"
     "  --tonemap T            PNG tone curve: clamp, reinhard, filmic\n"
     "  -q, --quiet            no progress or summary\n"
