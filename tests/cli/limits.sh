@@ -25,10 +25,20 @@ cat > scene.json <<'EOS'
 }
 EOS
 
+# The address-space limit that proves no big allocation is made. The
+# sanitizers reserve terabytes of shadow address space, which ulimit -v
+# forbids: there their allocator's own limit proves the same (a larger
+# allocation aborts).
+if ldd "$PSEQ" | grep -q 'libasan'; then
+  bounded() { ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}malloc_limit_mb=1500" "$@"; }
+else
+  bounded() { ( ulimit -v 1500000; exec "$@" ); }
+fi
+
 # refused WHAT CMD...: exit 1, one line with the figures, no output made
 refused() {
   what=$1; shift
-  ( ulimit -v 1500000; exec "$@" ) >out 2>err
+  bounded "$@" >out 2>err
   status=$?
   [ "$status" -eq 1 ] || { fail "$what: exited $status, expected 1: $(cat err)"; return; }
   [ "$(wc -l < err)" -eq 1 ] || fail "$what: stderr is not one line: $(cat err)"
