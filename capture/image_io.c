@@ -88,29 +88,36 @@ static pseq_result_t ready(const char *path, char message[512])
     return PSEQ_ERR_UNSUPPORTED;
 }
 
+/* The one read every entry point below is a view of. */
+static pseq_result_t read_image(const char *path, uint32_t want_channels, uint32_t max_side, pseq_raster_t *image,
+                                pseq_raster_source_t *source, pseq_raster_attribute_t *attributes, size_t count,
+                                char message[512])
+{
+    pseq_raster_source_t unused;
+    memset(image, 0, sizeof *image);
+    pseq_result_t rc = ready(path, message);
+    return rc ? rc
+              : module_read(path, want_channels, max_side, image, source ? source : &unused, attributes, count,
+                            message);
+}
+
 pseq_result_t pseq_raster_read(const char *path, uint32_t want_channels, uint32_t max_side, pseq_raster_t *image,
                                char message[512])
 {
-    return pseq_raster_read_source(path, want_channels, max_side, image, NULL, message);
+    return read_image(path, want_channels, max_side, image, NULL, NULL, 0, message);
 }
 
 pseq_result_t pseq_raster_read_source(const char *path, uint32_t want_channels, uint32_t max_side,
                                       pseq_raster_t *image, pseq_raster_source_t *source, char message[512])
 {
-    pseq_raster_source_t unused;
-    memset(image, 0, sizeof *image);
-    pseq_result_t rc = ready(path, message);
-    return rc ? rc : module_read(path, want_channels, max_side, image, source ? source : &unused, NULL, 0, message);
+    return read_image(path, want_channels, max_side, image, source, NULL, 0, message);
 }
 
 pseq_result_t pseq_raster_read_attributes(const char *path, uint32_t want_channels, uint32_t max_side,
                                           pseq_raster_t *image, pseq_raster_attribute_t *attributes, size_t count,
                                           char message[512])
 {
-    pseq_raster_source_t unused;
-    memset(image, 0, sizeof *image);
-    pseq_result_t rc = ready(path, message);
-    return rc ? rc : module_read(path, want_channels, max_side, image, &unused, attributes, count, message);
+    return read_image(path, want_channels, max_side, image, NULL, attributes, count, message);
 }
 
 pseq_result_t pseq_raster_write(const char *path, const pseq_raster_t *image, int encoding, char message[512])

@@ -57,6 +57,21 @@ int cli_fail(const char *path, pseq_result_t code, const char *message)
     return CLI_FAILED;
 }
 
+/* The folder `path` is written in: what is left of the last '/' ("."
+ * without one, "/" for "/x"). Non-zero when it does not fit in `size`. */
+static int folder_of(const char *path, char *dir, size_t size)
+{
+    const char *slash = strrchr(path, '/');
+    int n;
+    if (!slash)
+        n = snprintf(dir, size, ".");
+    else if (slash == path)
+        n = snprintf(dir, size, "/");
+    else
+        n = snprintf(dir, size, "%.*s", (int)(slash - path), path);
+    return n < 0 || (size_t)n >= size;
+}
+
 int cli_check_output(const char *path, int replace)
 {
     struct stat st;
@@ -70,19 +85,10 @@ int cli_check_output(const char *path, int replace)
             return CLI_FAILED;
         }
     }
-    /* The folder: what is left of the last '/' ("." without one, "/" for "/x"). */
     char dir[4096];
-    const char *slash = strrchr(path, '/');
-    size_t n = slash ? (size_t)(slash - path) : 0;
-    if (n >= sizeof dir) {
+    if (folder_of(path, dir, sizeof dir)) {
         cli_error("%s: path too long", path);
         return CLI_FAILED;
-    }
-    if (slash) {
-        memcpy(dir, path, n ? n : 1);
-        dir[n ? n : 1] = 0;
-    } else {
-        strcpy(dir, ".");
     }
     int e = stat(dir, &st) != 0 ? errno : S_ISDIR(st.st_mode) ? 0 : ENOTDIR;
     if (e) {
@@ -354,18 +360,6 @@ int cli_limits_option(int argc, char **argv, int *i, cli_limits_t *limits)
     return 1;
 }
 
-/* The folder `path` is written in: its directory part, or "." */
-static void folder_of(const char *path, char *dir, size_t size)
-{
-    const char *slash = strrchr(path, '/');
-    if (!slash)
-        snprintf(dir, size, ".");
-    else if (slash == path)
-        snprintf(dir, size, "/");
-    else
-        snprintf(dir, size, "%.*s", (int)(slash - path), path);
-}
-
 int cli_preflight_check(void *user, const pseq_estimate_t *e, char *why, size_t why_size)
 {
     const cli_limits_t *l = user;
@@ -385,9 +379,8 @@ int cli_preflight_check(void *user, const pseq_estimate_t *e, char *why, size_t 
     if (e->output && e->output_bytes > 0) {
         char dir[4096];
         struct statvfs fs;
-        folder_of(e->output, dir, sizeof dir);
         /* An unreadable folder is for the writer to report, naming it. */
-        if (statvfs(dir, &fs) == 0) {
+        if (!folder_of(e->output, dir, sizeof dir) && statvfs(dir, &fs) == 0) {
             double free_bytes = (double)fs.f_bavail * (double)fs.f_frsize;
             if (e->output_bytes > free_bytes) {
                 snprintf(why, why_size, "needs %s for %s; %s free on %s (--yes to try anyway)",

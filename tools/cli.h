@@ -73,8 +73,8 @@ int cli_check_distinct_all(const char *const *ins, size_t n_ins, const char *con
 enum { CLI_STALE_DERIVED, CLI_STALE_KEEP };
 int cli_check_partial(const char *out, int force, int policy);
 
-/* EXR, VDB and PNG writers write "<out>.tmp-<pid>" (or "<stem>.tmp-<pid><ext>")
- * and rename it; one that was killed leaves it behind. Such files never
+/* EXR, VDB and PNG writers write "<out>.tmp-<pid>" (or "<out>.tmp-<pid><ext>",
+ * pseq_output.h) and rename it; one that was killed leaves it behind. Such files never
  * block a run (another pid, another name), and an unfinished image is worth
  * nothing: remove those of `out` whose process is gone, one line each. */
 void cli_remove_stale_temps(const char *out);
