@@ -1,6 +1,9 @@
 # probeseq: one non-recursive Makefile; each folder keeps its part in local.mk.
 ACLOCAL_AMFLAGS = -I m4
-AM_CPPFLAGS = -I$(top_srcdir)/libformat -I$(top_srcdir)/capture -I$(top_srcdir)/render -I$(top_builddir)
+# Public headers by name ("pseq.h"); everything else by its folder
+# ("libformat/util/parallel.h", "capture/assemble.h"), so an include line
+# says which library it reaches into (tests/layout/deps.sh checks the rules).
+AM_CPPFLAGS = -I$(top_srcdir)/libformat/include/pseq -I$(top_srcdir) -I$(top_builddir)
 AM_CFLAGS = -std=c11 -D_GNU_SOURCE $(PSEQ_WARN_CFLAGS) $(PSEQ_SAN_FLAGS) $(PTHREAD_CFLAGS)
 AM_CXXFLAGS = -std=c++17 $(PSEQ_WARN_CXXFLAGS) $(PSEQ_SAN_FLAGS) $(PTHREAD_CFLAGS)
 AM_LDFLAGS = $(PSEQ_SAN_FLAGS)
@@ -33,20 +36,20 @@ AM_TESTS_ENVIRONMENT = \
 	PSEQ='$(abs_top_builddir)/pseq'; export PSEQ; \
 	top_srcdir='$(abs_top_srcdir)'; export top_srcdir; \
 	top_builddir='$(abs_top_builddir)'; export top_builddir; \
-	PSEQ_MODULE_DIR='$(abs_top_builddir)/capture/.libs'; export PSEQ_MODULE_DIR; \
+	PSEQ_MODULE_DIR='$(abs_top_builddir)/libformat/imageio/.libs:$(abs_top_builddir)/libformat/export/.libs'; export PSEQ_MODULE_DIR; \
 	PYTHON3_SYSTEM='$(PYTHON3_SYSTEM)'; export PYTHON3_SYSTEM; \
 	LSAN_OPTIONS='suppressions=$(abs_top_srcdir)/tests/lsan.supp'; export LSAN_OPTIONS;
 TEST_EXTENSIONS = .sh
 SH_LOG_COMPILER = $(SHELL)
 
-# Each area's local.mk sets the libraries it links into the pseq tool:
-# RENDER_LIBS, EXPORT_LIBS (libformat/local.mk), CAPTURE_LIBS; tools/local.mk
-# links them in that order, before libpseq.
+# Each library's local.mk sets what linking it takes: UTIL_LIBS,
+# IMAGEIO_LIBS, EXPORT_LIBS (libformat/*/local.mk), CAPTURE_LIBS,
+# RENDER_LIBS; tools/local.mk links them, then libpseq.
 
 include libformat/local.mk
-include tools/local.mk
 include capture/local.mk
 include render/local.mk
+include tools/local.mk
 include tests/local.mk
 
 EXTRA_DIST += README.md spec setup.sh .ci/run data tools/demo.sh

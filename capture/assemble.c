@@ -27,9 +27,9 @@
 
 #include "assemble_epoch.h"
 #include "assemble_inputs.h"
-#include "parallel.h"
+#include "libformat/util/parallel.h"
 #include "pseq_mapping.h"
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 #include "pseq_pixel.h"
 #include "world_map.h"
 

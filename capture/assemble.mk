@@ -2,8 +2,6 @@
 # HDR probes and a probe volume, and the calibration estimators. Included
 # from capture/local.mk; sources go into libpseq-capture.
 libpseq_capture_la_SOURCES += \
-	capture/parallel.h \
-	capture/parallel.c \
 	capture/hdr.h \
 	capture/hdr.c \
 	capture/path.h \
@@ -29,4 +27,3 @@ libpseq_capture_la_SOURCES += \
 libpseq_capture_la_CFLAGS += $(PTHREAD_CFLAGS)
 libpseq_capture_la_LIBADD += $(PTHREAD_LIBS)
 
-pseq_SOURCES += tools/cmd_assemble.c tools/cmd_calibrate.c

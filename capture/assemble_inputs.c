@@ -9,7 +9,7 @@
 #include <string.h>
 
 #include "assemble.h"
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 
 const char *asm_channel_name(int c)
 {

@@ -23,9 +23,9 @@
 
 #include "calibrate_common.h"
 #include "nelder_mead.h"
-#include "parallel.h"
+#include "libformat/util/parallel.h"
 #include "pseq_image.h"
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 
 #define DIRECTIONS 6000
 #define SCAN_DEG 10.0

@@ -50,8 +50,8 @@
 
 #include "calibrate_common.h"
 #include "nelder_mead.h"
-#include "parallel.h"
-#include "pseq_math.h"
+#include "libformat/util/parallel.h"
+#include "libformat/util/vecmath.h"
 
 #define SECTOR_ARC_PX 8.0 /* arc length of a sector */
 #define MIN_SECTORS 12

@@ -2,7 +2,7 @@
  * section 4.1, Eqs. 2 and 3). */
 #include "hdr.h"
 
-#include "parallel.h"
+#include "libformat/util/parallel.h"
 
 #include <math.h>
 #include <stdio.h>

@@ -11,7 +11,7 @@
 #include <string.h>
 
 #include "capture_message.h"
-#include "image_io.h"
+#include "libformat/imageio/image_io.h"
 #include "pseq_mapping.h"
 #include "pseq_pixel.h"
 

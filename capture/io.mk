@@ -15,10 +15,8 @@ libpseq_capture_la_CFLAGS += $(XXHASH_CFLAGS)
 libpseq_capture_la_SOURCES += \
 	capture/recorder.h \
 	capture/recorder.c
-pseq_SOURCES += tools/cmd_capture.c tools/cmd_capture.h tools/cmd_capture_record.c
 libpseq_capture_la_SOURCES += \
 	capture/image_sequence.h \
 	capture/image_sequence.c \
 	capture/importer.h \
 	capture/importer.c
-pseq_SOURCES += tools/cmd_import.c tools/metadata.h tools/metadata.c

@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 
 /* Eigenvector of the largest eigenvalue of a symmetric 3×3 matrix, by cyclic
  * Jacobi rotations (exact to rounding for 3×3, no convergence worries). */

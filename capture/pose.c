@@ -8,7 +8,7 @@
 #include <string.h>
 
 #include "capture_message.h"
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 
 #define say(message, ...) (void)capture_say(message, PSEQ_POSE_MESSAGE_SIZE, PSEQ_OK, __VA_ARGS__)
 

@@ -5,8 +5,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "json_fields.h"
-#include "pseq_math.h"
+#include "libformat/util/json_fields.h"
+#include "libformat/util/vecmath.h"
 #include "rig.h"
 
 #define RIG_MAX_FILE_BYTES (1u << 20)

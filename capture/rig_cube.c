@@ -8,9 +8,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "parallel.h"
+#include "libformat/util/parallel.h"
 #include "pseq_mapping.h"
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 
 #define MAX_SUBSAMPLES 16     /* per texel axis */
 #define WEIGHT_ONE 65535u     /* table weights are 16-bit fixed point */

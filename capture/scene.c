@@ -4,7 +4,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 #include "scene_internal.h"
 
 #define PRIMARY_TMIN 1e-9 /* spec/sim-scene.md §4 */

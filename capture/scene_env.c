@@ -5,7 +5,7 @@
 
 #include "pseq_image.h"
 #include "pseq_mapping.h"
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 #include "scene_internal.h"
 
 /* Real spherical harmonics Y_lm, l ≤ 2, of a unit vector (Ramamoorthi &

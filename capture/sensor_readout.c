@@ -2,7 +2,7 @@
  * selection of its best value (paper §3.2, §4.1; spec/rig.md §5). */
 #include <math.h>
 
-#include "rng.h"
+#include "libformat/util/rng.h"
 #include "sensor_model.h"
 
 /* Stream tags, so the fixed pattern and each frame's noise never share draws. */

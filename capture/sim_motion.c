@@ -5,8 +5,8 @@
 #include <math.h>
 #include <string.h>
 
-#include "pseq_math.h"
-#include "rng.h"
+#include "libformat/util/vecmath.h"
+#include "libformat/util/rng.h"
 
 #define TAG_TRACKING 0x545241434bull /* "TRACK" */
 

@@ -14,8 +14,8 @@
 #include <unistd.h>
 
 #include "pseq_mapping.h"
-#include "pseq_math.h"
-#include "rng.h"
+#include "libformat/util/vecmath.h"
+#include "libformat/util/rng.h"
 #include "sphere_optics.h"
 
 #define TAG_NOISE (1ull << 63) /* frame noise streams: (seed, TAG_NOISE | frame, camera, pixel) */

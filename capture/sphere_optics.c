@@ -5,7 +5,7 @@
 #include <math.h>
 
 #include "pseq_mapping.h"
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 
 static int usable(const pseq_sphere_view_t *v)
 {

@@ -13,7 +13,7 @@
 #include <unistd.h>
 
 #include "capture_message.h"
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 
 #define FIELD_MAX 64     /* longest field text: a double needs < 30 */
 #define COLUMNS_MAX 10

@@ -5,9 +5,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "parallel.h"
+#include "libformat/util/parallel.h"
 #include "pseq_mapping.h"
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 
 #if defined(__SSE2__)
 #include <emmintrin.h>

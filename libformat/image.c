@@ -4,9 +4,9 @@
 #include <float.h>
 #include <math.h>
 
-#include "geometry.h"
+#include "mapping_geometry.h"
 #include "pseq_image.h"
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 
 static inline size_t row_stride(const pseq_image_t *img)
 {

@@ -11,7 +11,6 @@ libpseq_la_SOURCES = \
 	libformat/layout.c \
 	libformat/index.c \
 	libformat/writer.c \
-	libformat/pseq_temp.h \
 	libformat/temp_registry.c \
 	libformat/reader.c \
 	libformat/mapfile.c \
@@ -32,28 +31,33 @@ libpseq_la_SOURCES = \
 	libformat/rec_any.c \
 	libformat/rec_values.c \
 	libformat/pixel.c \
-	libformat/geometry.h \
+	libformat/mapping_geometry.h \
 	libformat/mapping.c \
 	libformat/solid_angle.c \
 	libformat/sphere_view.c \
 	libformat/image.c \
-	libformat/pseq_output.h \
-	libformat/output_file.c
+	libformat/output_file.c \
+	libformat/wavelet_codec.c
 libpseq_la_CPPFLAGS = $(AM_CPPFLAGS) -DPSEQ_BUILDING_LIBRARY
 libpseq_la_CFLAGS = $(AM_CFLAGS) -fvisibility=hidden $(ZSTD_CFLAGS) $(XXHASH_CFLAGS)
 libpseq_la_LIBADD = $(ZSTD_LIBS) $(XXHASH_LIBS) -lm
 # current:revision:age — bump per libtool's rules when the ABI changes.
 libpseq_la_LDFLAGS = -version-info $(PSEQ_LT_VERSION) -no-undefined
 
+# Public headers: libformat/include/pseq/ holds them and nothing else.
 pkginclude_HEADERS += \
-	libformat/pseq.h \
-	libformat/pseq_temp.h \
-	libformat/pseq_records.h \
-	libformat/pseq_mapping.h \
-	libformat/pseq_image.h \
-	libformat/pseq_pixel.h \
-	libformat/pseq_math.h
+	libformat/include/pseq/pseq.h \
+	libformat/include/pseq/pseq_temp.h \
+	libformat/include/pseq/pseq_records.h \
+	libformat/include/pseq/pseq_mapping.h \
+	libformat/include/pseq/pseq_image.h \
+	libformat/include/pseq/pseq_pixel.h \
+	libformat/include/pseq/pseq_output.h \
+	libformat/include/pseq/pseq_codec.h
 
-# The exporters (OpenEXR, OpenVDB) live in their own library beside libpseq.
-include libformat/export.mk
-EXPORT_LIBS = libpseq-export.la $(OPENEXR_CORE_LIBS) $(ZSTD_LIBS) -ldl
+# The folders below libformat/ each build a library of their own:
+# util (never installed helpers), imageio (images through OpenImageIO),
+# export (OpenEXR, OpenVDB, convert).
+include libformat/util/local.mk
+include libformat/imageio/local.mk
+include libformat/export/local.mk

@@ -5,10 +5,10 @@
 #include <math.h>
 #include <string.h>
 
-#include "geometry.h"
+#include "mapping_geometry.h"
 #include "internal.h"
 #include "pseq_mapping.h"
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 
 const char *pseq_mapping_name(uint32_t m)
 {

@@ -14,9 +14,9 @@
  * exactly. */
 #include <math.h>
 
-#include "geometry.h"
+#include "mapping_geometry.h"
 #include "pseq_mapping.h"
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 
 /* 8-point Gauss–Legendre on [−1, 1] (Abramowitz & Stegun 25.4.30). */
 static const double GL_X[4] = { 0.1834346424956498, 0.5255324099163290, 0.7966664774136267,

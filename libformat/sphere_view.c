@@ -13,9 +13,9 @@
  * monotone and well conditioned right up to the limb. */
 #include <math.h>
 
-#include "geometry.h"
+#include "mapping_geometry.h"
 #include "pseq_mapping.h"
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 
 int geom_view_radial(const pseq_sphere_view_t *v, geom_radial_t *rad)
 {

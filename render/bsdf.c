@@ -9,7 +9,7 @@
 #include <math.h>
 
 #include "bsdf.h"
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 
 int bsdf_is_delta(const pseq_material_t *m)
 {

@@ -6,7 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "geometry.h"
+#include "primitives.h"
 
 #define BINS 12
 #define LEAF_MAX 4

@@ -3,7 +3,7 @@
  * pixels, x right and y down; pixel (x, y) covers [x, x+1)×[y, y+1). */
 #include <math.h>
 
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 #include "render_internal.h"
 
 void camera_init(camera_t *c, const pseq_camera_desc_t *d)

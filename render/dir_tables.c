@@ -13,7 +13,7 @@
 #include "dist2d.h"
 #include "render_parallel.h"
 #include "pseq_light.h"
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 
 struct pseq_dir_tables {
     pseq_dir_tables_options_t opt;

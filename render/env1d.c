@@ -8,7 +8,7 @@
 
 #include "env_internal.h"
 #include "pseq_mapping.h"
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 
 struct pseq_env1d {
     const pseq_env_volume_t *v;

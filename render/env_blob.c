@@ -14,7 +14,7 @@
 #include "env_internal.h"
 #include "pseq_env_light.h"
 #include "pseq_mapping.h"
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 
 #define BLOB 7 /* texels a side */
 

@@ -14,7 +14,7 @@
 
 #include "env_internal.h"
 #include "pseq_env_light.h"
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 
 struct pseq_env_light {
     pseq_dir_tables_t *tables;

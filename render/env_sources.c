@@ -16,7 +16,7 @@
 
 #include "pseq_env_light.h"
 #include "pseq_mapping.h"
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 #include "pseq_pixel.h"
 
 #define MAX_SCANNED 128

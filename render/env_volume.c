@@ -10,7 +10,7 @@
 
 #include "env_internal.h"
 #include "pseq_mapping.h"
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 
 static pseq_result_t fail(pseq_env_volume_t *v, pseq_result_t code, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));

@@ -10,7 +10,7 @@
 #include <math.h>
 
 #include "bsdf.h"
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 #include "render_internal.h"
 
 /* Duff et al. 2017, "Building an Orthonormal Basis, Revisited". */

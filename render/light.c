@@ -9,7 +9,7 @@
 #include <string.h>
 
 #include "pseq_light.h"
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 
 static double luminance(const float c[3])
 {

@@ -1,5 +1,6 @@
 # render/: light lookups (environment, environment1D), sampling, the renderer.
-# Library: libpseq-render (not installed); it uses libformat only.
+# Library: libpseq-render (not installed); it uses libformat and its folders
+# (util, imageio, export's headers), never capture/.
 noinst_LTLIBRARIES += libpseq-render.la
 libpseq_render_la_SOURCES = \
 	render/pseq_env.h \
@@ -16,8 +17,8 @@ libpseq_render_la_SOURCES = \
 	render/render_parallel.c \
 	render/pseq_render.h \
 	render/render_internal.h \
-	render/rng.h \
-	render/geometry.h \
+	render/sampler.h \
+	render/primitives.h \
 	render/shapes.c \
 	render/bvh.c \
 	render/bsdf.h \
@@ -31,25 +32,18 @@ libpseq_render_la_SOURCES = \
 	render/env_light.c \
 	render/env_sources.c \
 	render/env_blob.c
-libpseq_render_la_CFLAGS = $(AM_CFLAGS)
-libpseq_render_la_LIBADD = $(PTHREAD_LIBS) -lm
-RENDER_LIBS = libpseq-render.la
 
-# `pseq render` and the Fig. 9 / Fig. 7 commands (tools layer: JSON, images, simulator).
-pseq_SOURCES += \
-	tools/cmd_render.c \
-	tools/scene_file.h \
-	tools/scene_file.c \
-	tools/render_output.h \
-	tools/render_output.c \
-	tools/render_band.h \
-	tools/render_band.c \
-	tools/truth_volume.h \
-	tools/truth_volume.c \
-	tools/image_sheet.h \
-	tools/image_sheet.c \
-	tools/fig_common.h \
-	tools/fig_common.c \
-	tools/cmd_fig9.c \
-	tools/cmd_fig7.c
-pseq_CFLAGS += $(CAIRO_CFLAGS)
+# The scene file (spec/scene.md) and the lighting bake that export writes.
+libpseq_render_la_SOURCES += \
+	render/scene_file.h \
+	render/scene_file.c \
+	render/env_radiance.h \
+	render/env_radiance.c \
+	render/pseq_lighting.h \
+	render/lighting_quadrature.h \
+	render/lighting_quadrature.c \
+	render/lighting_volume.c
+libpseq_render_la_CFLAGS = $(AM_CFLAGS) $(JANSSON_CFLAGS)
+libpseq_render_la_LIBADD = $(PTHREAD_LIBS) -lm
+RENDER_LIBS = libpseq-render.la $(EXPORT_LIBS) $(IMAGEIO_LIBS) $(JANSSON_LIBS) -lm
+

@@ -11,7 +11,7 @@
 #include <string.h>
 
 #include "render_parallel.h"
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 #include "render_internal.h"
 
 #define TILE 16

@@ -4,9 +4,9 @@
 #ifndef PSEQ_RENDER_INTERNAL_H
 #define PSEQ_RENDER_INTERNAL_H
 
-#include "geometry.h"
+#include "primitives.h"
 #include "pseq_render.h"
-#include "rng.h"
+#include "sampler.h"
 
 typedef struct object {
     pseq_shape_t shape; /* mesh arrays owned below */

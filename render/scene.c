@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 #include "render_internal.h"
 
 pseq_result_t pseq_render_scene_new(pseq_render_scene_t **s)

@@ -4,8 +4,8 @@
  * (integrator.c), so intersections accept any t > 0. */
 #include <math.h>
 
-#include "geometry.h"
-#include "pseq_math.h"
+#include "primitives.h"
+#include "libformat/util/vecmath.h"
 
 static void sub3(const double a[3], const double b[3], double out[3])
 {

@@ -8,7 +8,7 @@ ACCURACY_FIXTURE = tests/accuracy/mirror_truth.c tests/accuracy/mirror_truth.h
 check_PROGRAMS += tests/accuracy/mirror-fixture
 tests_accuracy_mirror_fixture_SOURCES = tests/accuracy/mirror-fixture.c $(ACCURACY_FIXTURE)
 tests_accuracy_mirror_fixture_CFLAGS = $(TESTCFLAGS) -I$(srcdir)/capture -I$(srcdir)/render
-tests_accuracy_mirror_fixture_LDADD = libpseq-render.la $(CAPTURE_TEST_LIBS) $(PTHREAD_LIBS)
+tests_accuracy_mirror_fixture_LDADD = $(RENDER_LIBS) $(CAPTURE_TEST_LIBS) $(PTHREAD_LIBS)
 tests_accuracy_mirror_fixture_LDFLAGS = $(TESTLDFLAGS)
 nodist_EXTRA_tests_accuracy_mirror_fixture_SOURCES = tools/link-as-cxx.cc
 

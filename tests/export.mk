@@ -1,7 +1,7 @@
 # tests/export.mk: tests of export and conversion (libpseq-export, pseq
 # export, pseq convert). The fixture writer builds containers whose content
 # is known in closed form (tests/export/fixture.h).
-EXPORT_TEST_LIBS = libpseq-export.la $(OPENEXR_CORE_LIBS) $(ZSTD_LIBS) -ldl $(TESTLIBS) $(PTHREAD_LIBS)
+EXPORT_TEST_LIBS = $(EXPORT_LIBS) $(TESTLIBS) $(PTHREAD_LIBS)
 
 check_PROGRAMS += tests/export/make-fixture
 tests_export_make_fixture_SOURCES = tests/export/make-fixture.c tests/export/fixture.c tests/export/fixture.h
@@ -28,7 +28,7 @@ TESTS += tests/export/test-z-resample
 check_PROGRAMS += tests/export/test-sh
 tests_export_test_sh_SOURCES = tests/export/test-sh.c
 tests_export_test_sh_CFLAGS = $(TESTCFLAGS)
-tests_export_test_sh_LDADD = $(EXPORT_TEST_LIBS)
+tests_export_test_sh_LDADD = $(RENDER_LIBS) $(EXPORT_TEST_LIBS)
 tests_export_test_sh_LDFLAGS = $(TESTLDFLAGS)
 TESTS += tests/export/test-sh
 
@@ -96,12 +96,9 @@ EXTRA_DIST += tests/fuzz/replay-wavelet.sh tests/fuzz/corpus/wavelet
 # The lighting volume against a brute-force integral of the same radiance,
 # on a simulated capture with a compact lamp (lighting-accuracy.sh).
 check_PROGRAMS += tests/export/test-lighting-accuracy
-tests_export_test_lighting_accuracy_SOURCES = tests/export/test-lighting-accuracy.c tools/export_lookup.c \
-	tools/export_lookup.h
+tests_export_test_lighting_accuracy_SOURCES = tests/export/test-lighting-accuracy.c
 tests_export_test_lighting_accuracy_CFLAGS = $(TESTCFLAGS)
-tests_export_test_lighting_accuracy_CPPFLAGS = $(AM_CPPFLAGS) -I$(top_srcdir)/tools
-tests_export_test_lighting_accuracy_LDADD = libpseq-export.la $(RENDER_LIBS) $(OPENEXR_CORE_LIBS) $(ZSTD_LIBS) -ldl \
-	$(TESTLIBS) $(PTHREAD_LIBS)
+tests_export_test_lighting_accuracy_LDADD = $(RENDER_LIBS) $(TESTLIBS) $(PTHREAD_LIBS)
 tests_export_test_lighting_accuracy_LDFLAGS = $(TESTLDFLAGS)
 TESTS += tests/export/lighting-accuracy.sh
 EXTRA_DIST += tests/export/lighting-accuracy.sh

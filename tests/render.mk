@@ -1,6 +1,6 @@
 # tests/render.mk: tests of render/ (environment1D, sampling, the renderer)
 # and of the render commands.
-RENDER_TEST_LIBS = libpseq-render.la $(TESTLIBS) $(PTHREAD_LIBS)
+RENDER_TEST_LIBS = $(RENDER_LIBS) $(TESTLIBS) $(PTHREAD_LIBS)
 check_PROGRAMS += tests/render/test-env1d
 TESTS += tests/render/test-env1d
 noinst_HEADERS += tests/render/synth.h
@@ -48,14 +48,14 @@ tests_bench_bench_env1d_SOURCES = tests/bench/bench-env1d.cc tests/render/synth.
 tests_bench_bench_env1d_CPPFLAGS = $(AM_CPPFLAGS) -I$(top_srcdir)/tests/render
 tests_bench_bench_env1d_CFLAGS = $(AM_CFLAGS)
 tests_bench_bench_env1d_CXXFLAGS = $(AM_CXXFLAGS) $(OIIO_CFLAGS) $(IMATH_CFLAGS)
-tests_bench_bench_env1d_LDADD = libpseq-render.la libpseq.la $(OIIO_LIBS) $(PTHREAD_LIBS) -lm
+tests_bench_bench_env1d_LDADD = $(RENDER_LIBS) libpseq.la $(OIIO_LIBS) $(PTHREAD_LIBS) -lm
 tests_bench_bench_env1d_LDFLAGS = $(AM_LDFLAGS) -static
 BENCHMARKS += tests/bench/bench-render
 EXTRA_PROGRAMS += tests/bench/bench-render
 tests_bench_bench_render_SOURCES = tests/bench/bench-render.c tests/render/synth.c
 tests_bench_bench_render_CPPFLAGS = $(AM_CPPFLAGS) -I$(top_srcdir)/tests/render
 tests_bench_bench_render_CFLAGS = $(AM_CFLAGS)
-tests_bench_bench_render_LDADD = libpseq-render.la libpseq.la $(PTHREAD_LIBS) -lm
+tests_bench_bench_render_LDADD = $(RENDER_LIBS) libpseq.la $(PTHREAD_LIBS) -lm
 tests_bench_bench_render_LDFLAGS = $(AM_LDFLAGS) -static
 
 # Pre-flight limits of every command with a size option (issue 12 item 4);

@@ -5,9 +5,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "assemble.h"
+#include "capture/assemble.h"
 #include "cli.h"
-#include "image_io.h"
+#include "libformat/imageio/image_io.h"
 #include "pseq_mapping.h"
 #include "pseq_pixel.h"
 

@@ -4,9 +4,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "calibrate.h"
+#include "capture/calibrate.h"
 #include "cli.h"
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 
 static const char usage[] =
     "usage: pseq calibrate sphere    [OPTIONS] IN [OUT]\n"

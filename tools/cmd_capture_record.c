@@ -16,7 +16,7 @@
 #include "metadata.h"
 #include "pseq.h"
 #include "pseq_records.h"
-#include "recorder.h"
+#include "capture/recorder.h"
 
 static const char usage[] =
     "usage: pseq capture record OUT [--from FILE|-] [OPTIONS]\n"

@@ -12,12 +12,12 @@
 
 #include "cli.h"
 #include "cmd_capture.h"
-#include "data_path.h"
-#include "raw_stream.h"
-#include "rig.h"
-#include "scene.h"
-#include "sim_container.h"
-#include "simulate.h"
+#include "capture/data_path.h"
+#include "capture/raw_stream.h"
+#include "capture/rig.h"
+#include "capture/scene.h"
+#include "capture/sim_container.h"
+#include "capture/simulate.h"
 
 static const char usage[] =
     "usage: pseq capture simulate [OPTIONS] OUT.pseq\n"

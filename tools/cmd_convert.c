@@ -7,7 +7,7 @@
 
 #include "cli.h"
 #include "cmd_export.h"
-#include "pseq_convert.h"
+#include "libformat/export/pseq_convert.h"
 #include "pseq_mapping.h"
 #include "pseq_pixel.h"
 #include "range.h"

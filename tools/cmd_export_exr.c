@@ -7,7 +7,7 @@
 
 #include "cli.h"
 #include "cmd_export.h"
-#include "pseq_export.h"
+#include "libformat/export/pseq_export.h"
 #include "pseq_mapping.h"
 #include "range.h"
 

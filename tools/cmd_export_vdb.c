@@ -1,15 +1,15 @@
 /* cmd_export_vdb.c — `pseq export vdb FILE -o OUTPUT`: the probe volume, or
- * a world lighting volume around the path, as OpenVDB (libformat/pseq_export.h
- * does the work; the lighting volume's radiance comes from the renderer's
- * reprojected lookup, tools/export_lookup.h). */
+ * a world lighting volume around the path, as OpenVDB (libformat/export's
+ * pseq_export.h writes it; the renderer bakes the lighting volume with its
+ * reprojected lookup, render/env_radiance.h). */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "cli.h"
 #include "cmd_export.h"
-#include "export_lookup.h"
-#include "pseq_export.h"
+#include "render/env_radiance.h"
+#include "libformat/export/pseq_export.h"
 #include "range.h"
 
 static const char usage[] =
@@ -47,6 +47,7 @@ int cmd_export_vdb(int argc, char **argv)
 {
     const char *path = NULL;
     pseq_export_vdb_options_t o = PSEQ_EXPORT_VDB_OPTIONS;
+    pseq_lighting_options_t lighting = PSEQ_LIGHTING_OPTIONS;
     int cropped = 0;
     cli_limits_t limits = { 0 };
     for (int i = 1; i < argc; i++) {
@@ -77,22 +78,22 @@ int cmd_export_vdb(int argc, char **argv)
                 return CLI_USAGE;
             cropped = 1;
         } else if (strcmp(a, "--voxel") == 0) {
-            if (!(v = option_value(argc, argv, &i)) || cli_parse_double(v, a, 1e-6, 1e6, &o.lighting_options.voxel_m))
+            if (!(v = option_value(argc, argv, &i)) || cli_parse_double(v, a, 1e-6, 1e6, &lighting.voxel_m))
                 return CLI_USAGE;
         } else if (strcmp(a, "--radius") == 0) {
-            if (!(v = option_value(argc, argv, &i)) || cli_parse_double(v, a, 1e-6, 1e6, &o.lighting_options.radius_m))
+            if (!(v = option_value(argc, argv, &i)) || cli_parse_double(v, a, 1e-6, 1e6, &lighting.radius_m))
                 return CLI_USAGE;
         } else if (strcmp(a, "--directions") == 0) {
             if (!(v = option_value(argc, argv, &i)) ||
-                cli_parse_size(v, a, 1, 32768, &o.lighting_options.directions_w, &o.lighting_options.directions_h))
+                cli_parse_size(v, a, 1, 32768, &lighting.directions_w, &lighting.directions_h))
                 return CLI_USAGE;
         } else if (strcmp(a, "--tolerance") == 0) {
-            if (!(v = option_value(argc, argv, &i)) || cli_parse_double(v, a, 1e-6, 1, &o.lighting_options.tolerance))
+            if (!(v = option_value(argc, argv, &i)) || cli_parse_double(v, a, 1e-6, 1, &lighting.tolerance))
                 return CLI_USAGE;
         } else if (strcmp(a, "--threads") == 0) {
             if (!(v = option_value(argc, argv, &i)) || cli_parse_int(v, a, 1, 64, &n))
                 return CLI_USAGE;
-            o.lighting_options.threads = (uint32_t)n;
+            lighting.threads = (uint32_t)n;
         } else if (strcmp(a, "--half") == 0) {
             o.flags |= PSEQ_VDB_HALF;
         } else if (strcmp(a, "-f") == 0 || strcmp(a, "--force") == 0) {
@@ -109,7 +110,7 @@ int cmd_export_vdb(int argc, char **argv)
         return cli_usage_error("no FILE given");
     if (!o.output)
         return cli_usage_error("no output given (-o)");
-    if (!o.lighting && (o.lighting_options.tolerance > 0 || o.lighting_options.directions_w))
+    if (!o.lighting && (lighting.tolerance > 0 || lighting.directions_w))
         return cli_usage_error("--directions and --tolerance are for --lighting");
     if (o.lighting && (cropped || o.spacing_m > 0))
         return cli_usage_error("--frames, --z and --spacing are for the probe volume, not --lighting");
@@ -125,25 +126,26 @@ int cmd_export_vdb(int argc, char **argv)
         return CLI_FAILED;
     pseq_result_t rc;
     char message[512];
-    export_lookup_t *lookup = NULL;
-    if (o.lighting) {
-        if ((rc = export_lookup_open(&lookup, r, message))) {
-            cli_error("%s", message);
-            pseq_reader_close(&r);
-            return CLI_FAILED;
-        }
-        o.radiance = export_lookup_radiance;
-        o.radiance_user = lookup;
-        o.lighting_options.radiance_from_volume = 1; /* environment1D interpolates its texels */
-    }
     o.source = path;
     o.preflight = cli_preflight_check;
     o.preflight_user = &limits;
     o.progress = cmd_export_progress;
     o.progress_user = o.lighting ? "lighting volume" : "probe volume";
+    pseq_lighting_t grid = { 0 };
+    rc = PSEQ_OK;
+    if (o.lighting) {
+        /* The renderer bakes the grid (environment1D over the sphere); export writes it. */
+        lighting.preflight = o.preflight;
+        lighting.preflight_user = o.preflight_user;
+        lighting.progress = o.progress;
+        lighting.progress_user = o.progress_user;
+        rc = pseq_lighting_bake(r, &lighting, &grid, message);
+        o.lighting_grid = &grid;
+    }
     pseq_export_vdb_report_t rep;
-    rc = pseq_export_vdb(r, &o, &rep, message);
-    export_lookup_close(&lookup);
+    if (!rc)
+        rc = pseq_export_vdb(r, &o, &rep, message);
+    pseq_lighting_free(&grid);
     pseq_reader_close(&r);
     if (rc) {
         cli_progress_done();

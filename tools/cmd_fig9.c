@@ -15,8 +15,8 @@
 #include "cli.h"
 #include "fig_common.h"
 #include "image_sheet.h"
-#include "render_parallel.h"
-#include "pseq_math.h"
+#include "render/render_parallel.h"
+#include "libformat/util/vecmath.h"
 #include "render_output.h"
 
 static const char usage[] =

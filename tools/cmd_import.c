@@ -9,13 +9,13 @@
 #include <string.h>
 
 #include "cli.h"
-#include "importer.h"
+#include "capture/importer.h"
 #include "metadata.h"
 #include "pseq.h"
 #include "pseq_mapping.h"
 #include "pseq_pixel.h"
 #include "pseq_records.h"
-#include "tracking_csv.h"
+#include "capture/tracking_csv.h"
 
 static const char usage[] =
     "usage: pseq import OUT PATTERN --mapping latlong|angular|mirror-ball [OPTIONS]\n"

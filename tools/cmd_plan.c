@@ -11,8 +11,8 @@
 #include <string.h>
 
 #include "cli.h"
-#include "fig5.h"
-#include "rig.h"
+#include "capture/fig5.h"
+#include "capture/rig.h"
 
 static const char usage[] =
     "usage: pseq plan [OPTIONS]\n"

@@ -8,11 +8,11 @@
 #include <string.h>
 
 #include "cli.h"
-#include "image_io.h"
-#include "render_parallel.h"
+#include "libformat/imageio/image_io.h"
+#include "render/render_parallel.h"
 #include "render_band.h"
 #include "render_output.h"
-#include "scene_file.h"
+#include "render/scene_file.h"
 
 static const char usage[] =
     "usage: pseq render [OPTIONS] SCENE\n"

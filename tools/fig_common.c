@@ -6,13 +6,13 @@
 #include <unistd.h>
 
 #include "cli.h"
-#include "data_path.h"
+#include "capture/data_path.h"
 #include "fig_common.h"
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 #include "pseq_temp.h"
-#include "rig.h"
-#include "sim_container.h"
-#include "simulate.h"
+#include "capture/rig.h"
+#include "capture/sim_container.h"
+#include "capture/simulate.h"
 #include "truth_volume.h"
 
 static void scene_radiance(const void *ctx, const double P[3], const double d[3], float rgb[3])

@@ -8,11 +8,11 @@
 #include <limits.h>
 #include <stdint.h>
 
-#include "pseq_env.h"
-#include "pseq_env_light.h"
-#include "pseq_light.h"
-#include "pseq_render.h"
-#include "scene.h"
+#include "render/pseq_env.h"
+#include "render/pseq_env_light.h"
+#include "render/pseq_light.h"
+#include "render/pseq_render.h"
+#include "capture/scene.h"
 
 /* The scene "lit by itself": L(P, d) = pseq_scene_radiance, its emitters
  * sampled by area, direction tables along the capture path for the rest. */

@@ -7,7 +7,7 @@
 #include <unistd.h>
 
 #include "image_sheet.h"
-#include "plot.h"
+#include "capture/plot.h"
 
 static uint8_t srgb8(float v)
 {

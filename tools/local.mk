@@ -1,6 +1,6 @@
-# tools/: the pseq front end, one subcommand per file (commands.h lists them).
+# tools/: the pseq front end, one subcommand per file (commands.h lists
+# them). Argument parsing and printing only: the work is in the libraries.
 bin_PROGRAMS += pseq
-# Areas add their subcommands with `pseq_SOURCES += tools/cmd_....c` in their own local.mk.
 pseq_SOURCES = \
 	tools/pseq.c \
 	tools/commands.h \
@@ -10,13 +10,40 @@ pseq_SOURCES = \
 	tools/signals.c \
 	tools/cmd_info.c \
 	tools/cmd_verify.c \
-	tools/cmd_recover.c
-pseq_CFLAGS = $(AM_CFLAGS) $(JANSSON_CFLAGS)
-pseq_LDADD = $(RENDER_LIBS) $(EXPORT_LIBS) $(CAPTURE_LIBS) libpseq.la $(JANSSON_LIBS) $(PTHREAD_LIBS) -lm
+	tools/cmd_recover.c \
+	tools/cmd_plan.c \
+	tools/cmd_capture.h \
+	tools/cmd_capture.c \
+	tools/cmd_capture_simulate.c \
+	tools/cmd_capture_record.c \
+	tools/metadata.h \
+	tools/metadata.c \
+	tools/cmd_import.c \
+	tools/cmd_assemble.c \
+	tools/cmd_calibrate.c \
+	tools/range.h \
+	tools/range.c \
+	tools/cmd_export.h \
+	tools/cmd_export.c \
+	tools/cmd_export_exr.c \
+	tools/cmd_export_vdb.c \
+	tools/cmd_convert.c \
+	tools/cmd_render.c \
+	tools/render_output.h \
+	tools/render_output.c \
+	tools/render_band.h \
+	tools/render_band.c \
+	tools/truth_volume.h \
+	tools/truth_volume.c \
+	tools/image_sheet.h \
+	tools/image_sheet.c \
+	tools/fig_common.h \
+	tools/fig_common.c \
+	tools/cmd_fig9.c \
+	tools/cmd_fig7.c
+pseq_CFLAGS = $(AM_CFLAGS) $(JANSSON_CFLAGS) $(CAIRO_CFLAGS)
+pseq_LDADD = $(RENDER_LIBS) $(EXPORT_LIBS) $(CAPTURE_LIBS) $(IMAGEIO_LIBS) $(UTIL_LIBS) libpseq.la $(JANSSON_LIBS) $(PTHREAD_LIBS) -lm
 # Link libpseq statically into the tool so the build tree needs no wrapper.
 pseq_LDFLAGS = $(AM_LDFLAGS) -static
 # Area libraries hold C++ (OpenImageIO, OpenVDB shims): link with the C++ driver.
 nodist_EXTRA_pseq_SOURCES = tools/link-as-cxx.cc
-
-# The export and conversion commands (their library is in libformat/export.mk).
-include tools/export.mk

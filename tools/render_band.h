@@ -9,8 +9,8 @@
 
 #include <stdint.h>
 
-#include "image_io.h"
-#include "scene_file.h"
+#include "libformat/imageio/image_io.h"
+#include "render/scene_file.h"
 
 /* pseq:seed, pseq:samples, pseq:maxDepth, pseq:mode, pseq:scene,
  * pseq:volume (what was rendered: bands agree with each other in these),

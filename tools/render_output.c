@@ -4,7 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "image_io.h"
+#include "libformat/imageio/image_io.h"
 #include "render_output.h"
 
 void tonemap_rgb(const float in[3], double exposure, int tonemap, float out[3])

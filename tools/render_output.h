@@ -8,7 +8,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "image_io.h"
+#include "libformat/imageio/image_io.h"
 #include "pseq.h"
 
 enum { TONEMAP_CLAMP = 0, TONEMAP_REINHARD = 1, TONEMAP_FILMIC = 2 };

@@ -35,9 +35,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "image_io.h"
+#include "libformat/imageio/image_io.h"
 #include "mirror_truth.h"
-#include "pseq_env.h"
+#include "render/pseq_env.h"
 
 static const double PI = 3.14159265358979323846;
 

@@ -18,7 +18,7 @@
 #include <cmocka.h>
 
 #include "mirror_truth.h"
-#include "sphere_optics.h"
+#include "capture/sphere_optics.h"
 
 typedef struct rig_case {
     const char *name;

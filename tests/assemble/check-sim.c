@@ -22,10 +22,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "hdr.h"
+#include "capture/hdr.h"
 #include "pseq_image.h"
 #include "pseq_mapping.h"
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 #include "pseq_pixel.h"
 
 static pseq_reader_t *r;

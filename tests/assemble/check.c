@@ -6,7 +6,7 @@
 #include <string.h>
 
 #include "pseq_mapping.h"
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 #include "pseq_pixel.h"
 
 float *check_slice(const pseq_volume_t *v, uint32_t k)

@@ -4,7 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-#include "image_io.h"
+#include "libformat/imageio/image_io.h"
 
 int main(int argc, char **argv)
 {

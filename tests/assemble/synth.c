@@ -1,7 +1,7 @@
 /* synth.c — synthetic captures for assembly's tests (see synth.h). */
 #include "synth.h"
 
-#include "hdr.h"
+#include "capture/hdr.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -10,7 +10,7 @@
 
 #include "pseq.h"
 #include "pseq_mapping.h"
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 
 #define BLACK 8.0
 #define SATURATION 250.0

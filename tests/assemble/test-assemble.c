@@ -16,12 +16,12 @@
 
 #include <cmocka.h>
 
-#include "assemble.h"
+#include "capture/assemble.h"
 #include "check.h"
-#include "hdr.h"
+#include "capture/hdr.h"
 #include "pseq_image.h"
 #include "pseq_mapping.h"
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 #include "synth.h"
 
 static char dir[64];

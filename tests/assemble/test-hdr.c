@@ -15,9 +15,9 @@
 
 #include <cmocka.h>
 
-#include "hdr.h"
+#include "capture/hdr.h"
 #include "pseq_mapping.h"
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 #include "synth.h"
 
 typedef struct fixture {

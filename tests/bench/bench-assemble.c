@@ -16,8 +16,8 @@
 #include <unistd.h>
 #include <pthread.h>
 
-#include "assemble.h"
-#include "parallel.h"
+#include "capture/assemble.h"
+#include "libformat/util/parallel.h"
 #include "pseq_pixel.h"
 #include "synth.h"
 

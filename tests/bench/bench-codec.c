@@ -27,11 +27,11 @@
 
 #include "../export/bench_util.h"
 #include "../export/fixture.h"
-#include "pseq_env.h"
-#include "pseq_env_light.h"
-#include "pseq_math.h"
+#include "render/pseq_env.h"
+#include "render/pseq_env_light.h"
+#include "libformat/util/vecmath.h"
 #include "pseq_records.h"
-#include "pseq_render.h"
+#include "render/pseq_render.h"
 
 struct setting {
     const char *name, *options;

@@ -22,7 +22,7 @@
 #include <vector>
 
 extern "C" {
-#include "pseq_env.h"
+#include "render/pseq_env.h"
 #include "pseq_mapping.h"
 #include "synth.h"
 }

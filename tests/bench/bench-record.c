@@ -23,11 +23,11 @@
 
 #include <zstd.h>
 
-#include "image_io.h"
+#include "libformat/imageio/image_io.h"
 #include "pseq.h"
-#include "pseq_math.h"
-#include "raw_stream.h"
-#include "recorder.h"
+#include "libformat/util/vecmath.h"
+#include "capture/raw_stream.h"
+#include "capture/recorder.h"
 
 #define W 640
 #define H 512

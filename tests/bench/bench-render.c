@@ -16,11 +16,11 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "render_parallel.h"
-#include "pseq_env_light.h"
+#include "render/render_parallel.h"
+#include "render/pseq_env_light.h"
 #include "pseq_mapping.h"
-#include "pseq_math.h"
-#include "pseq_render.h"
+#include "libformat/util/vecmath.h"
+#include "render/pseq_render.h"
 #include "synth.h"
 
 static double cpu_now(void)

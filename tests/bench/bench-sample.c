@@ -10,7 +10,7 @@
 #include <time.h>
 
 #include "pseq_image.h"
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 
 #define N (1u << 20)
 #define RUNS 7

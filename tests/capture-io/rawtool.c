@@ -26,7 +26,7 @@
 
 #include "pseq.h"
 #include "pseq_records.h"
-#include "raw_stream.h"
+#include "capture/raw_stream.h"
 
 #define MAX_FAULTS 64
 

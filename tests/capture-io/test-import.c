@@ -16,12 +16,12 @@
 
 #include <cmocka.h>
 
-#include "image_io.h"
+#include "libformat/imageio/image_io.h"
 #include "import_fixture.h"
-#include "importer.h"
-#include "pseq_math.h"
+#include "capture/importer.h"
+#include "libformat/util/vecmath.h"
 #include "pseq_pixel.h"
-#include "tracking_csv.h"
+#include "capture/tracking_csv.h"
 
 static char dir[64];
 

@@ -13,7 +13,7 @@
 
 #include <cmocka.h>
 
-#include "raw_stream.h"
+#include "capture/raw_stream.h"
 
 /* A deterministic test frame: planes filled from (camera, frame). */
 struct frame {

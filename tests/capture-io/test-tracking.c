@@ -12,9 +12,9 @@
 
 #include <cmocka.h>
 
-#include "pose.h"
-#include "pseq_math.h"
-#include "tracking_csv.h"
+#include "capture/pose.h"
+#include "libformat/util/vecmath.h"
+#include "capture/tracking_csv.h"
 
 static const char header[] = "frame,time,x,y,z,qw,qx,qy,qz\n";
 

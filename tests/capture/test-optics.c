@@ -13,8 +13,8 @@
 #include <cmocka.h>
 
 #include "pseq_mapping.h"
-#include "pseq_math.h"
-#include "sphere_optics.h"
+#include "libformat/util/vecmath.h"
+#include "capture/sphere_optics.h"
 
 /* The camera ray of pixel (px, py): the camera model alone (an
  * orthographic view along −z, or a pinhole at (0, 0, d) whose image of the

@@ -13,9 +13,9 @@
 
 #include <cmocka.h>
 
-#include "pseq_math.h"
-#include "rng.h"
-#include "scene.h"
+#include "libformat/util/vecmath.h"
+#include "libformat/util/rng.h"
+#include "capture/scene.h"
 
 static pseq_scene_t *parse(const char *text)
 {

@@ -13,10 +13,10 @@
 
 #include <cmocka.h>
 
-#include "pseq_math.h"
-#include "rig.h"
-#include "rng.h"
-#include "sensor_model.h"
+#include "libformat/util/vecmath.h"
+#include "capture/rig.h"
+#include "libformat/util/rng.h"
+#include "capture/sensor_model.h"
 
 #define NEAR(a, b, tol) assert_true(fabs((a) - (b)) <= (tol))
 

@@ -16,10 +16,10 @@
 #include <cmocka.h>
 
 #include "pseq_mapping.h"
-#include "pseq_math.h"
-#include "sim_container.h"
-#include "simulate.h"
-#include "sphere_optics.h"
+#include "libformat/util/vecmath.h"
+#include "capture/sim_container.h"
+#include "capture/simulate.h"
+#include "capture/sphere_optics.h"
 
 static pseq_scene_t *scene;
 

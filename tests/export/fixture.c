@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 #include "pseq_pixel.h"
 #include "pseq_records.h"
 

@@ -14,9 +14,9 @@
 #include <cmocka.h>
 
 #include "fixture.h"
-#include "pseq_convert.h"
+#include "libformat/export/pseq_convert.h"
 #include "pseq_mapping.h"
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 #include "pseq_pixel.h"
 #include "pseq_records.h"
 

@@ -24,13 +24,13 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "export_lookup.h"
-#include "pseq_lighting.h"
+#include "render/env_radiance.h"
+#include "render/pseq_lighting.h"
 
 #define PI 3.14159265358979323846
 #define LIMIT 0.02
 
-static export_lookup_t *lookup;
+static env_radiance_t *lookup;
 static uint32_t grid_phi, grid_theta; /* brute-force cells */
 
 /* Real SH of order 2 without the Condon–Shortley phase (RH 2001, Eq. 3). */
@@ -68,7 +68,7 @@ static void brute_force(truth_t *t, uint32_t phi_cells, uint32_t theta_cells)
             dirs[3 * i + 1] = ct;
             dirs[3 * i + 2] = st * sin(phi);
         }
-        export_lookup_radiance(lookup, t->p, dirs, phi_cells, rgb);
+        env_radiance_fn(lookup, t->p, dirs, phi_cells, rgb);
         for (uint32_t i = 0; i < phi_cells; i++) {
             double y[9];
             basis(dirs + 3 * i, y);
@@ -145,7 +145,7 @@ static void lighting(const pseq_volume_t *vol, int from_volume, pseq_lighting_t 
     o.radiance_from_volume = from_volume;
     o.threads = 2;
     char message[512];
-    if (pseq_lighting_compute(vol, &o, export_lookup_radiance, lookup, L, message)) {
+    if (pseq_lighting_compute(vol, &o, env_radiance_fn, lookup, L, message)) {
         fprintf(stderr, "test-lighting-accuracy: %s\n", message);
         exit(1);
     }
@@ -176,7 +176,7 @@ int main(int argc, char **argv)
     }
     pseq_reader_t *r = NULL;
     char message[512];
-    if (pseq_reader_open(&r, argv[1], NULL, 0) || export_lookup_open(&lookup, r, message)) {
+    if (pseq_reader_open(&r, argv[1], NULL, 0) || env_radiance_open(&lookup, r, message)) {
         fprintf(stderr, "test-lighting-accuracy: %s: cannot open (%s)\n", argv[1], r ? message : "reader");
         return 1;
     }
@@ -298,7 +298,7 @@ int main(int argc, char **argv)
     pseq_lighting_free(&L);
     pseq_lighting_free(&B);
     pseq_payload_release(r, &payload);
-    export_lookup_close(&lookup);
+    env_radiance_close(&lookup);
     pseq_reader_close(&r);
     int ok = 1;
     if (!symmetric) {

@@ -11,9 +11,9 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "pseq_lighting.h"
-#include "pseq_math.h"
-#include "pseq_sh.h"
+#include "render/pseq_lighting.h"
+#include "libformat/util/vecmath.h"
+#include "libformat/export/pseq_sh.h"
 
 static void test_orthonormal(void **state)
 {

@@ -10,7 +10,7 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "z_resample.h"
+#include "libformat/export/z_resample.h"
 
 static void make_entries(pseq_volume_entry_t *e, uint32_t n, int uneven)
 {

@@ -6,7 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "raw_stream.h"
+#include "capture/raw_stream.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 

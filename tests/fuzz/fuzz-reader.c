@@ -5,7 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "internal.h"
+#include "libformat/internal.h"
 #include "pseq.h"
 #include "pseq_records.h"
 

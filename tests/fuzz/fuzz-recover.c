@@ -7,7 +7,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "internal.h"
+#include "libformat/internal.h"
 #include "pseq.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);

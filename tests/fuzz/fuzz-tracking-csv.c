@@ -5,7 +5,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 
-#include "tracking_csv.h"
+#include "capture/tracking_csv.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 

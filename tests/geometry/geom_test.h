@@ -8,7 +8,7 @@
 #include <stdint.h>
 #include <stdio.h>
 
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 
 /* SplitMix64: deterministic for a seed, printed by the tests on failure. */
 static inline uint64_t gt_next(uint64_t *s)

@@ -5,7 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "image_io.h"
+#include "libformat/imageio/image_io.h"
 
 int main(int argc, char **argv)
 {

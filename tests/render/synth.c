@@ -4,7 +4,7 @@
 #include <string.h>
 
 #include "pseq_mapping.h"
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 #include "pseq_pixel.h"
 #include "synth.h"
 

@@ -20,10 +20,10 @@
 
 #include <cmocka.h>
 
-#include "pseq_env.h"
-#include "pseq_env_light.h"
+#include "render/pseq_env.h"
+#include "render/pseq_env_light.h"
 #include "pseq_mapping.h"
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 #include "synth.h"
 
 /* Allocation counting (linked with --wrap=malloc,calloc,realloc). */

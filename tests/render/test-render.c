@@ -19,10 +19,10 @@
 
 #include <cmocka.h>
 
-#include "bsdf.h"
-#include "pseq_light.h"
-#include "pseq_math.h"
-#include "pseq_render.h"
+#include "render/bsdf.h"
+#include "render/pseq_light.h"
+#include "libformat/util/vecmath.h"
+#include "render/pseq_render.h"
 
 static void uniform_radiance(const void *ctx, const double P[3], const double d[3], float rgb[3])
 {

@@ -13,10 +13,10 @@
 
 #include <cmocka.h>
 
-#include "bsdf.h"
-#include "dist2d.h"
-#include "pseq_light.h"
-#include "pseq_math.h"
+#include "render/bsdf.h"
+#include "render/dist2d.h"
+#include "render/pseq_light.h"
+#include "libformat/util/vecmath.h"
 #include "synth.h"
 
 /* ∫ g(d) dω over the sphere by the midpoint rule on n × 2n cells. */

@@ -9,7 +9,7 @@
 #include <string.h>
 
 #include "pseq_mapping.h"
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 #include "pseq_pixel.h"
 
 struct lighting_rules {
@@ -330,7 +330,7 @@ static double largest(const double total[3])
 }
 
 pseq_result_t lighting_integrate(const lighting_rules_t *r, lighting_scratch_t *s, const double p[3],
-                                 pseq_radiance_fn fn, void *user, double tolerance, lighting_integral_t *out)
+                                 pseq_radiance_batch_fn fn, void *user, double tolerance, lighting_integral_t *out)
 {
     memset(out, 0, sizeof *out);
     float *block_rgb = s->rgb, *texel_rgb = s->rgb + 3 * r->blocks;

@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 
 struct builder {
     z_plan_t *plan;

@@ -4,7 +4,7 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 
 /* √(1/4π), √(3/4π), √(15/4π), √(5/16π), √(15/16π) */
 #define C0 0.28209479177387814

@@ -1,8 +1,8 @@
-/* export_lookup.c — the lighting volume's radiance: environment1D in its
+/* env_radiance.c — the lighting volume's radiance: environment1D in its
  * reprojected mode (render/pseq_env.h; the paper's Eq. 5 ray projection with
  * the single-viewpoint offset and trilinear interpolation) over the file's
  * probe volume, placed as recorded (the volume's world frame). */
-#include "export_lookup.h"
+#include "env_radiance.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -10,16 +10,16 @@
 
 #include "pseq_env.h"
 
-struct export_lookup {
+struct env_radiance {
     pseq_env_volume_t *volume;
     pseq_env1d_t *env;
 };
 
-pseq_result_t export_lookup_open(export_lookup_t **out, pseq_reader_t *r, char message[512])
+pseq_result_t env_radiance_open(env_radiance_t **out, pseq_reader_t *r, char message[512])
 {
     *out = NULL;
     const char *path = pseq_reader_path(r);
-    export_lookup_t *l = calloc(1, sizeof *l);
+    env_radiance_t *l = calloc(1, sizeof *l);
     if (!l) {
         snprintf(message, 512, "%s: out of memory", path);
         return PSEQ_ERR_OUT_OF_MEMORY;
@@ -32,7 +32,7 @@ pseq_result_t export_lookup_open(export_lookup_t **out, pseq_reader_t *r, char m
             snprintf(message, 512, "%s", why);
         else
             snprintf(message, 512, "%s: %s", path, why);
-        export_lookup_close(&l);
+        env_radiance_close(&l);
         return rc;
     }
     pseq_env1d_config_t config = PSEQ_ENV1D_CONFIG;
@@ -40,14 +40,14 @@ pseq_result_t export_lookup_open(export_lookup_t **out, pseq_reader_t *r, char m
     char why[256];
     if ((rc = pseq_env1d_create(&l->env, l->volume, &config, why))) {
         snprintf(message, 512, "%s: environment1D: %s", path, why);
-        export_lookup_close(&l);
+        env_radiance_close(&l);
         return rc;
     }
     *out = l;
     return PSEQ_OK;
 }
 
-void export_lookup_close(export_lookup_t **l)
+void env_radiance_close(env_radiance_t **l)
 {
     if (!l || !*l)
         return;
@@ -57,10 +57,30 @@ void export_lookup_close(export_lookup_t **l)
     *l = NULL;
 }
 
-pseq_result_t export_lookup_radiance(void *user, const double p[3], const double *dirs, size_t n, float *rgb)
+pseq_result_t env_radiance_fn(void *user, const double p[3], const double *dirs, size_t n, float *rgb)
 {
-    const export_lookup_t *l = user;
+    const env_radiance_t *l = user;
     for (size_t i = 0; i < n; i++)
         pseq_environment1d(l->env, p, dirs + 3 * i, rgb + 3 * i);
     return PSEQ_OK;
+}
+
+pseq_result_t pseq_lighting_bake(pseq_reader_t *r, const pseq_lighting_options_t *options, pseq_lighting_t *out,
+                                 char message[512])
+{
+    memset(out, 0, sizeof *out);
+    env_radiance_t *l = NULL;
+    pseq_result_t rc = env_radiance_open(&l, r, message);
+    if (rc)
+        return rc;
+    pseq_lighting_options_t o = *options;
+    o.radiance_from_volume = 1; /* environment1D interpolates the volume's texels */
+    char why[512];
+    rc = pseq_lighting_compute(pseq_env_volume_record(l->volume), &o, env_radiance_fn, l, out, why);
+    if (rc == PSEQ_ERR_LIMIT) /* the caller's own line */
+        snprintf(message, 512, "%s", why);
+    else if (rc)
+        snprintf(message, 512, "%s: %s", pseq_reader_path(r), why);
+    env_radiance_close(&l);
+    return rc;
 }

@@ -17,7 +17,7 @@
 
 #include "pseq_exr.h"
 #include "pseq_mapping.h"
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 #include "pseq_output.h"
 
 #define MESSAGE_SIZE 512

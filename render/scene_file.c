@@ -6,9 +6,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "image_io.h"
-#include "json_fields.h"
-#include "pseq_math.h"
+#include "libformat/imageio/image_io.h"
+#include "libformat/util/json_fields.h"
+#include "libformat/util/vecmath.h"
 #include "scene_file.h"
 
 #define SCENE_MAX_BYTES (64u << 20)

@@ -63,6 +63,6 @@ typedef struct lighting_integral {
  * estimated error is at most `tolerance` (relative) or every block is
  * refined. Returns fn's error, if any. */
 pseq_result_t lighting_integrate(const lighting_rules_t *rules, lighting_scratch_t *scratch, const double p[3],
-                                 pseq_radiance_fn fn, void *user, double tolerance, lighting_integral_t *out);
+                                 pseq_radiance_batch_fn fn, void *user, double tolerance, lighting_integral_t *out);
 
 #endif /* PSEQ_LIGHTING_QUADRATURE_H */

@@ -9,7 +9,7 @@
 #include <stdint.h>
 
 #include "pseq_exr.h"
-#include "pseq_lighting.h"
+#include "pseq_lighting_grid.h"
 #include "pseq_probes.h"
 #include "pseq_vdb.h"
 
@@ -71,9 +71,7 @@ typedef struct pseq_export_vdb_options {
     int64_t frame_first, frame_last; /* probe volume: slices kept */
     double z_first_m, z_last_m;
     uint32_t flags;              /* PSEQ_VDB_OVERWRITE, PSEQ_VDB_HALF */
-    pseq_lighting_options_t lighting_options;
-    pseq_radiance_fn radiance;   /* lighting: the reprojected lookup */
-    void *radiance_user;
+    const pseq_lighting_t *lighting_grid; /* lighting: the baked grid (render/pseq_lighting.h) */
     const char *source;          /* recorded in the file's metadata; may be NULL */
     pseq_progress_fn progress;
     void *progress_user;
@@ -82,7 +80,7 @@ typedef struct pseq_export_vdb_options {
 } pseq_export_vdb_options_t;
 #define PSEQ_EXPORT_VDB_OPTIONS                                                                           \
     { sizeof(pseq_export_vdb_options_t), NULL, 0, 0, INT64_MIN, INT64_MAX, -INFINITY, INFINITY, 0,     \
-      PSEQ_LIGHTING_OPTIONS, NULL, NULL, NULL, NULL, NULL, NULL, NULL }
+      NULL, NULL, NULL, NULL, NULL, NULL }
 
 /* What an export wrote, for the command's summary. */
 typedef struct pseq_export_vdb_report {

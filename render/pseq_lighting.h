@@ -1,5 +1,6 @@
 /* pseq_lighting.h — a world-space lighting volume around the capture path,
- * for Houdini and Blender (libpseq-export): per voxel the irradiance and
+ * for Houdini and Blender, baked here and written by libpseq-export
+ * (pseq_lighting_grid.h holds the grid both share): per voxel the irradiance and
  * the order-2 spherical-harmonic coefficients of the incident radiance
  * (pseq_sh.h), integrated over the sphere of directions with a radiance
  * lookup the caller supplies — pseq export vdb passes the renderer's
@@ -19,13 +20,14 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "libformat/export/pseq_lighting_grid.h"
+#include "pseq.h"
 #include "pseq_records.h"
-#include "pseq_sh.h"
 
 /* Radiance arriving at world point p from each of n unit directions dirs
  * (pointing from p towards where the light comes from): rgb[n][3]. Must be
  * safe to call from several threads at once. */
-typedef pseq_result_t (*pseq_radiance_fn)(void *user, const double p[3], const double *dirs, size_t n, float *rgb);
+typedef pseq_result_t (*pseq_radiance_batch_fn)(void *user, const double p[3], const double *dirs, size_t n, float *rgb);
 
 typedef struct pseq_lighting_options {
     size_t size;                    /* sizeof(pseq_lighting_options_t) */
@@ -42,36 +44,17 @@ typedef struct pseq_lighting_options {
                                        integrate on its texel blocks; 0: the latlong rule only */
     double tolerance;               /* refine while a voxel's estimated relative error of `color`
                                        is larger; 0: 0.005 */
+    pseq_preflight_fn preflight;    /* asked with the estimate before anything is allocated; may be NULL */
+    void *preflight_user;
 } pseq_lighting_options_t;
-#define PSEQ_LIGHTING_OPTIONS { sizeof(pseq_lighting_options_t), 0, 0, 0, 0, 0, 0, NULL, NULL, 0, 0 }
+#define PSEQ_LIGHTING_OPTIONS { sizeof(pseq_lighting_options_t), 0, 0, 0, 0, 0, 0, NULL, NULL, 0, 0, NULL, NULL }
 
-typedef struct pseq_lighting {
-    double origin[3];     /* world centre of voxel (0, 0, 0) */
-    double voxel_m, radius_m;
-    uint32_t dims[3];     /* voxels along world x, y, z */
-    uint64_t count;       /* active voxels */
-    int32_t *ijk;         /* [count][3]: their indices */
-    float *irradiance;    /* [count][3]: mean irradiance over surface orientations,
-                             (1/4)∫L dω = π·(mean radiance); the irradiance on any surface
-                             when the light is the same from every direction */
-    float *sh;            /* [count][9][3]: L_lm per channel */
-    uint32_t directions;  /* directions of the coarse rule */
-    /* With radiance_from_volume: each voxel's estimated error of its
-     * `color` (|Δ| over its largest channel; lighting_quadrature.h), the
-     * largest and the mean; otherwise error_estimated is 0. */
-    int error_estimated;
-    double error_max, error_mean;
-    double refined_mean;      /* texel blocks integrated texel by texel, per voxel */
-    uint64_t above_tolerance; /* voxels whose estimate exceeds the tolerance with every block
-                                 refined */
-    double tolerance;         /* the tolerance used */
-} pseq_lighting_t;
 
 /* Compute the lighting volume around the path of `v` (its entries'
- * positions). `message` (512 bytes) says what failed. Free with
+ * positions), asking options->preflight (when set) with the estimate of
+ * its memory first. `message` (512 bytes) says what failed. Free with
  * pseq_lighting_free. */
-pseq_result_t pseq_lighting_compute(const pseq_volume_t *v, const pseq_lighting_options_t *options, pseq_radiance_fn fn,
+pseq_result_t pseq_lighting_compute(const pseq_volume_t *v, const pseq_lighting_options_t *options, pseq_radiance_batch_fn fn,
                                     void *user, pseq_lighting_t *out, char message[512]);
-void pseq_lighting_free(pseq_lighting_t *l);
 
 #endif /* PSEQ_LIGHTING_H */

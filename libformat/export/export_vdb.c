@@ -73,22 +73,6 @@ static pseq_result_t probe_volume_preflight(const pseq_volume_t *v, const pseq_e
                          voxels * 3 * (o->flags & PSEQ_VDB_HALF ? 2 : sizeof(float)), message);
 }
 
-/* The lighting volume's estimate: per quadrature direction its vector,
- * weight and SH basis (doubles) and each thread's radiance; per active
- * voxel (at most max_voxels) its index, irradiance and SH, and the same
- * again in OpenVDB, and in the file ten Vec3f grids. */
-static pseq_result_t lighting_preflight(const pseq_export_vdb_options_t *o, char *message)
-{
-    const pseq_lighting_options_t *lo = &o->lighting_options;
-    double directions = (double)(lo->directions_w ? lo->directions_w : 64) * (lo->directions_h ? lo->directions_h : 32);
-    double threads = lo->threads ? lo->threads : 64;
-    double voxels = (double)(lo->max_voxels ? lo->max_voxels : (1u << 24));
-    double per_voxel = 3 * sizeof(int32_t) + (1 + PSEQ_SH_COUNT) * 3 * sizeof(float);
-    return ask_preflight(o, directions * ((4 + PSEQ_SH_COUNT) * sizeof(double) + threads * 3 * sizeof(float)) +
-                                2 * voxels * per_voxel,
-                         0, message);
-}
-
 /* The probe volume: voxel (i, j, k) is pixel column i, row H−1−j (so that
  * y grows upwards, as the images' v falls), slice k. */
 static pseq_result_t probe_volume(pseq_reader_t *r, const pseq_volume_t *v, const pseq_export_vdb_options_t *o,
@@ -208,22 +192,11 @@ static pseq_result_t probe_volume(pseq_reader_t *r, const pseq_volume_t *v, cons
 static pseq_result_t lighting_volume(pseq_reader_t *r, const pseq_volume_t *v, const pseq_export_vdb_options_t *o,
                                      pseq_export_vdb_report_t *rep, char *message)
 {
-    const char *path = pseq_reader_path(r);
-    if (!o->radiance)
-        return fail(message, PSEQ_ERR_INVALID_ARGUMENT, "lighting volume: no radiance lookup");
-    pseq_lighting_options_t lo = o->lighting_options;
-    if (!lo.progress) {
-        lo.progress = o->progress;
-        lo.progress_user = o->progress_user;
-    }
-    pseq_lighting_t L;
-    char why[MSG];
-    pseq_result_t rc = lighting_preflight(o, message);
-    if (rc)
-        return rc;
-    rc = pseq_lighting_compute(v, &lo, o->radiance, o->radiance_user, &L, why);
-    if (rc)
-        return fail(message, rc, "%s: %s", path, why);
+    (void)r;
+    if (!o->lighting_grid)
+        return fail(message, PSEQ_ERR_INVALID_ARGUMENT, "lighting volume: no baked grid");
+    const pseq_lighting_t L = *o->lighting_grid;
+    pseq_result_t rc;
     double s = L.voxel_m;
     pseq_vdb_grid_desc_t d = { "color", 3, PSEQ_VDB_UNKNOWN, PSEQ_VDB_VEC_INVARIANT,
                                { s, 0, 0, L.origin[0], 0, s, 0, L.origin[1], 0, 0, s, L.origin[2], 0, 0, 0, 1 } };
@@ -300,7 +273,6 @@ static pseq_result_t lighting_volume(pseq_reader_t *r, const pseq_volume_t *v, c
     }
     pseq_vdb_close(&w);
     free(values);
-    pseq_lighting_free(&L);
     return rc;
 }
 

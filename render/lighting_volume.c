@@ -11,7 +11,7 @@
 #include <unistd.h>
 
 #include "lighting_quadrature.h"
-#include "pseq_math.h"
+#include "libformat/util/vecmath.h"
 
 /* The path as a polyline of at most PATH_POINTS points: every stride-th
  * entry position and the last. Finer than the voxels in any real capture,
@@ -53,7 +53,7 @@ static double path_distance(const struct path *path, const double p[3])
 struct work {
     pseq_lighting_t *out;
     const lighting_rules_t *rules;
-    pseq_radiance_fn fn;
+    pseq_radiance_batch_fn fn;
     void *user;
     const pseq_lighting_options_t *o;
     double tolerance;
@@ -113,15 +113,25 @@ static void *compute(void *arg)
     return NULL;
 }
 
-void pseq_lighting_free(pseq_lighting_t *l)
+/* The estimate asked before the bake (pseq_estimate_t): per quadrature
+ * direction its vector, weight and SH basis (doubles) and each thread's
+ * radiance; per active voxel (at most max_voxels) its index, irradiance and
+ * SH, and the same again in OpenVDB when the grid is written. */
+static int lighting_refused(const pseq_lighting_options_t *o, char message[512])
 {
-    free(l->ijk);
-    free(l->irradiance);
-    free(l->sh);
-    memset(l, 0, sizeof *l);
+    if (!o->preflight)
+        return 0;
+    double directions = (double)(o->directions_w ? o->directions_w : 64) * (o->directions_h ? o->directions_h : 32);
+    double threads = o->threads ? o->threads : 64;
+    double voxels = (double)(o->max_voxels ? o->max_voxels : (1u << 24));
+    double per_voxel = 3 * sizeof(int32_t) + (1 + PSEQ_SH_COUNT) * 3 * sizeof(float);
+    pseq_estimate_t e = { directions * ((4 + PSEQ_SH_COUNT) * sizeof(double) + threads * 3 * sizeof(float)) +
+                              2 * voxels * per_voxel,
+                          0, NULL };
+    return o->preflight(o->preflight_user, &e, message, 512) != 0;
 }
 
-pseq_result_t pseq_lighting_compute(const pseq_volume_t *v, const pseq_lighting_options_t *o, pseq_radiance_fn fn,
+pseq_result_t pseq_lighting_compute(const pseq_volume_t *v, const pseq_lighting_options_t *o, pseq_radiance_batch_fn fn,
                                     void *user, pseq_lighting_t *L, char message[512])
 {
     memset(L, 0, sizeof *L);
@@ -130,6 +140,8 @@ pseq_result_t pseq_lighting_compute(const pseq_volume_t *v, const pseq_lighting_
         snprintf(message, 512, "lighting volume: bad arguments");
         return PSEQ_ERR_INVALID_ARGUMENT;
     }
+    if (lighting_refused(o, message))
+        return PSEQ_ERR_LIMIT;
     /* The path's bounding box. */
     double lo[3] = { INFINITY, INFINITY, INFINITY }, hi[3] = { -INFINITY, -INFINITY, -INFINITY }, length = 0;
     for (uint32_t k = 0; k < v->count; k++) {

@@ -9,7 +9,7 @@
 #include <sys/stat.h>
 
 #include "config.h"
-#include "module_load.h"
+#include "libformat/util/module_load.h"
 #include "pseq_output.h"
 #include "vdb_module.h"
 
