@@ -85,7 +85,7 @@ struct pipeline {
     size_t consumed; /* items the writer has written */
     int failed;
     pseq_result_t rc;
-    char message[PSEQ_ASSEMBLE_MESSAGE_SIZE];
+    char message[PSEQ_MESSAGE_SIZE];
     slot_t *slots;
     size_t slot_count;
     worker_t *workers;
@@ -163,7 +163,7 @@ static pseq_result_t radiance_plane(worker_t *w, const asm_frame_t *f, asm_epoch
     pseq_payload_t pl;
     pseq_result_t rc = load_reusing(w, rec, &pl);
     if (rc) {
-        snprintf(msg, PSEQ_ASSEMBLE_MESSAGE_SIZE, "frame %lld: %s camera: %s", (long long)f->frame,
+        snprintf(msg, PSEQ_MESSAGE_SIZE, "frame %lld: %s camera: %s", (long long)f->frame,
                  asm_channel_name(c), reader_why(w->reader, rc));
         return rc;
     }
@@ -198,7 +198,7 @@ static pseq_result_t radiance_plane(worker_t *w, const asm_frame_t *f, asm_epoch
     }
     pseq_payload_release(w->reader, &pl);
     if (rc)
-        snprintf(msg, PSEQ_ASSEMBLE_MESSAGE_SIZE, "frame %lld: %s camera: %s", (long long)f->frame,
+        snprintf(msg, PSEQ_MESSAGE_SIZE, "frame %lld: %s camera: %s", (long long)f->frame,
                  asm_channel_name(c), why);
     return rc;
 }
@@ -213,7 +213,7 @@ static pseq_result_t probe_planes(worker_t *w, const asm_frame_t *f, const pseq_
     w->planes[2] = w->planes[0] + 2 * n;
     pseq_result_t rc = pseq_pixels_decode(pr->pixel_type, pr->channels, pr->pixels, n, w->interleaved);
     if (rc) {
-        snprintf(msg, PSEQ_ASSEMBLE_MESSAGE_SIZE, "frame %lld: imported probe: pixels do not decode (%s)",
+        snprintf(msg, PSEQ_MESSAGE_SIZE, "frame %lld: imported probe: pixels do not decode (%s)",
                  (long long)f->frame, pseq_strerror(rc));
         return rc;
     }
@@ -251,7 +251,7 @@ static pseq_result_t assemble_item(worker_t *w, size_t item, slot_t *slot, char 
     if (imported) {
         if ((rc = pseq_reader_load(w->reader, f->probe, &probe_payload)) ||
             (rc = pseq_parse_probe(&probe_payload, &probe))) {
-            snprintf(msg, PSEQ_ASSEMBLE_MESSAGE_SIZE, "frame %lld: imported probe record %zu: %s", (long long)f->frame,
+            snprintf(msg, PSEQ_MESSAGE_SIZE, "frame %lld: imported probe record %zu: %s", (long long)f->frame,
                      f->probe, reader_why(w->reader, rc));
             pseq_payload_release(w->reader, &probe_payload);
             return rc;
@@ -260,7 +260,7 @@ static pseq_result_t assemble_item(worker_t *w, size_t item, slot_t *slot, char 
             probe.mapping != PSEQ_MAP_ANGULAR && probe.mapping != PSEQ_MAP_MIRROR_BALL &&
             probe.mapping != PSEQ_MAP_SPHERE_VIEW) {
             pseq_payload_release(w->reader, &probe_payload);
-            snprintf(msg, PSEQ_ASSEMBLE_MESSAGE_SIZE, "frame %lld: imported probe in unknown mapping %u",
+            snprintf(msg, PSEQ_MESSAGE_SIZE, "frame %lld: imported probe in unknown mapping %u",
                      (long long)f->frame, probe.mapping);
             return PSEQ_ERR_UNSUPPORTED;
         }
@@ -317,10 +317,10 @@ static pseq_result_t assemble_item(worker_t *w, size_t item, slot_t *slot, char 
             rc = pseq_pixels_encode(p->opt->pixel_type, 3, w->rendered, n, (uint8_t *)slot->encoded + t * texel_bytes);
         }
         if (rc)
-            snprintf(msg, PSEQ_ASSEMBLE_MESSAGE_SIZE, "frame %lld: encoding pixels: %s", (long long)f->frame,
+            snprintf(msg, PSEQ_MESSAGE_SIZE, "frame %lld: encoding pixels: %s", (long long)f->frame,
                      pseq_strerror(rc));
     } else if (rc == PSEQ_ERR_OUT_OF_MEMORY && !*msg) {
-        snprintf(msg, PSEQ_ASSEMBLE_MESSAGE_SIZE, "frame %lld: out of memory", (long long)f->frame);
+        snprintf(msg, PSEQ_MESSAGE_SIZE, "frame %lld: out of memory", (long long)f->frame);
     }
     pthread_mutex_lock(&p->lock);
     p->hole_texels = e->cube.ch[p->in->reference].hole_count;
@@ -333,7 +333,7 @@ static void *worker_main(void *arg)
 {
     worker_t *w = arg;
     pipeline_t *p = w->p;
-    char msg[PSEQ_ASSEMBLE_MESSAGE_SIZE];
+    char msg[PSEQ_MESSAGE_SIZE];
     pthread_mutex_lock(&p->lock);
     while (!p->failed && p->next < p->items) {
         size_t item = p->next++;
@@ -518,7 +518,7 @@ static pseq_result_t write_items(pipeline_t *p, pseq_writer_t *w, const pseq_pat
         rep->rolling_frames += slot->rolling != 0;
         rep->clamped += slot->clamped;
         if (slot->stats.bad_exponents) {
-            snprintf(msg, PSEQ_ASSEMBLE_MESSAGE_SIZE, "frame %lld: %llu exponents name no exposure (damaged frame; "
+            snprintf(msg, PSEQ_MESSAGE_SIZE, "frame %lld: %llu exponents name no exposure (damaged frame; "
                                                       "pseq verify finds it)",
                      (long long)f->frame, (unsigned long long)slot->stats.bad_exponents);
             rc = PSEQ_ERR_CORRUPT;
@@ -541,7 +541,7 @@ static pseq_result_t write_items(pipeline_t *p, pseq_writer_t *w, const pseq_pat
             pr.axis_z = plan->z[pi];
             pr.pixels = slot->encoded;
             if ((rc = pseq_write_probe(w, &pr))) {
-                snprintf(msg, PSEQ_ASSEMBLE_MESSAGE_SIZE, "%s", pseq_writer_message(w));
+                snprintf(msg, PSEQ_MESSAGE_SIZE, "%s", pseq_writer_message(w));
                 break;
             }
         }
@@ -565,7 +565,7 @@ static pseq_result_t write_items(pipeline_t *p, pseq_writer_t *w, const pseq_pat
             }
         }
         if (rc && *pseq_writer_message(w))
-            snprintf(msg, PSEQ_ASSEMBLE_MESSAGE_SIZE, "%s", pseq_writer_message(w));
+            snprintf(msg, PSEQ_MESSAGE_SIZE, "%s", pseq_writer_message(w));
         rep->frames++;
         pthread_mutex_lock(&p->lock);
         slot->state = SLOT_FREE;
@@ -628,13 +628,13 @@ static pseq_result_t run(pipeline_t *p, pseq_writer_t *w, const pseq_path_point_
         if (!wk->cube_rgb)
             rc = PSEQ_ERR_OUT_OF_MEMORY;
         else if ((rc = pseq_reader_open(&wk->reader, p->in_path, NULL, 0)))
-            snprintf(msg, PSEQ_ASSEMBLE_MESSAGE_SIZE, "%s", reader_why(wk->reader, rc));
+            snprintf(msg, PSEQ_MESSAGE_SIZE, "%s", reader_why(wk->reader, rc));
     }
     for (int t = 0; t < p->threads && !rc; t++) {
         worker_t *wk = &p->workers[t];
         wk->started = pthread_create(&wk->thread, NULL, worker_main, wk) == 0;
         if (!wk->started && t == 0) {
-            snprintf(msg, PSEQ_ASSEMBLE_MESSAGE_SIZE, "cannot start a thread");
+            snprintf(msg, PSEQ_MESSAGE_SIZE, "cannot start a thread");
             rc = PSEQ_ERR_OUT_OF_MEMORY;
         }
     }
@@ -650,7 +650,7 @@ static pseq_result_t run(pipeline_t *p, pseq_writer_t *w, const pseq_path_point_
     if (p->failed && p->rc) {
         rc = p->rc;
         if (!*msg || strcmp(msg, p->message) != 0)
-            snprintf(msg, PSEQ_ASSEMBLE_MESSAGE_SIZE, "%s", p->message);
+            snprintf(msg, PSEQ_MESSAGE_SIZE, "%s", p->message);
     }
     return rc;
 }
@@ -675,7 +675,7 @@ static void pipeline_free(pipeline_t *p)
 }
 
 pseq_result_t pseq_assemble(const char *in_path, const char *out_path, const pseq_assemble_options_t *options,
-                            pseq_assemble_report_t *report, char message[PSEQ_ASSEMBLE_MESSAGE_SIZE])
+                            pseq_assemble_report_t *report, char message[PSEQ_MESSAGE_SIZE])
 {
     double start = now_s();
     pseq_assemble_report_t local;
@@ -694,13 +694,13 @@ pseq_result_t pseq_assemble(const char *in_path, const char *out_path, const pse
     if ((o.mapping != PSEQ_MAP_LATLONG && o.mapping != PSEQ_MAP_OCTAHEDRAL) ||
         (o.pixel_type != PSEQ_PIXEL_HALF && o.pixel_type != PSEQ_PIXEL_FLOAT) || o.method < PSEQ_HDR_EQ3 ||
         o.method > PSEQ_HDR_DEBEVEC) {
-        snprintf(message, PSEQ_ASSEMBLE_MESSAGE_SIZE, "options: the volume needs latlong or octahedral, half or float");
+        snprintf(message, PSEQ_MESSAGE_SIZE, "options: the volume needs latlong or octahedral, half or float");
         return PSEQ_ERR_INVALID_ARGUMENT;
     }
     int in_place = !out_path || same_file(in_path, out_path);
     const char *dest = in_place ? in_path : out_path;
     if (!in_place && !o.overwrite && access(out_path, F_OK) == 0) {
-        snprintf(message, PSEQ_ASSEMBLE_MESSAGE_SIZE, "%s: exists (not replacing it; --force to)", out_path);
+        snprintf(message, PSEQ_MESSAGE_SIZE, "%s: exists (not replacing it; --force to)", out_path);
         return PSEQ_ERR_EXISTS;
     }
 
@@ -722,11 +722,11 @@ pseq_result_t pseq_assemble(const char *in_path, const char *out_path, const pse
 
     pseq_result_t rc = pseq_reader_open(&r, in_path, NULL, 0);
     if (rc) {
-        snprintf(message, PSEQ_ASSEMBLE_MESSAGE_SIZE, "%s: %s", in_path, reader_why(r, rc));
+        snprintf(message, PSEQ_MESSAGE_SIZE, "%s: %s", in_path, reader_why(r, rc));
         goto done;
     }
     if ((rc = asm_inputs_gather(r, o.method, &in, why))) {
-        snprintf(message, PSEQ_ASSEMBLE_MESSAGE_SIZE, "%s: %s", in_path, why);
+        snprintf(message, PSEQ_MESSAGE_SIZE, "%s: %s", in_path, why);
         goto done;
     }
 
@@ -776,12 +776,12 @@ pseq_result_t pseq_assemble(const char *in_path, const char *out_path, const pse
 
     pseq_estimate_t estimate;
     assemble_estimate(in_path, dest, &o, &in, plan.slice_count, &estimate);
-    if (o.preflight && o.preflight(o.preflight_user, &estimate, message, PSEQ_ASSEMBLE_MESSAGE_SIZE)) {
+    if (o.preflight && o.preflight(o.preflight_user, &estimate, message, PSEQ_MESSAGE_SIZE)) {
         rc = PSEQ_ERR_LIMIT;
         goto done;
     }
     if ((rc = pseq_world_map_init(&map, o.mapping, o.width, o.height))) {
-        snprintf(message, PSEQ_ASSEMBLE_MESSAGE_SIZE, "out of memory for a %ux%u map", o.width, o.height);
+        snprintf(message, PSEQ_MESSAGE_SIZE, "out of memory for a %ux%u map", o.width, o.height);
         goto done;
     }
     double texel = pseq_world_map_texel_angle(&map);
@@ -797,7 +797,7 @@ pseq_result_t pseq_assemble(const char *in_path, const char *out_path, const pse
     wo.flags = (in_place || o.overwrite) ? PSEQ_WRITE_OVERWRITE : 0;
     wo.sync = o.sync_never ? PSEQ_SYNC_NEVER : PSEQ_SYNC_AT_CLOSE;
     if ((rc = pseq_writer_open(&w, dest, NULL, &wo))) {
-        snprintf(message, PSEQ_ASSEMBLE_MESSAGE_SIZE, "%s", *pseq_writer_message(w) ? pseq_writer_message(w) : pseq_strerror(rc));
+        snprintf(message, PSEQ_MESSAGE_SIZE, "%s", *pseq_writer_message(w) ? pseq_writer_message(w) : pseq_strerror(rc));
         goto done;
     }
     size_t count = pseq_reader_count(r);
@@ -807,7 +807,7 @@ pseq_result_t pseq_assemble(const char *in_path, const char *out_path, const pse
         if (asm_superseded(&info, r, i))
             continue;
         if ((rc = pseq_writer_copy(w, r, i))) {
-            snprintf(message, PSEQ_ASSEMBLE_MESSAGE_SIZE, "%s: copying record %zu: %s", in_path, i,
+            snprintf(message, PSEQ_MESSAGE_SIZE, "%s: copying record %zu: %s", in_path, i,
                      *pseq_writer_message(w) ? pseq_writer_message(w) : pseq_strerror(rc));
             goto done;
         }
@@ -824,18 +824,18 @@ pseq_result_t pseq_assemble(const char *in_path, const char *out_path, const pse
     p.threads = o.threads;
     p.rolling_threshold_rad = ROLLING_THRESHOLD_TEXELS * texel;
     if ((rc = asm_epoch_cache_init(&p.cache, in_path, &in, rep->cube_size, o.threads, why))) {
-        snprintf(message, PSEQ_ASSEMBLE_MESSAGE_SIZE, "%s: %s", in_path, why);
+        snprintf(message, PSEQ_MESSAGE_SIZE, "%s: %s", in_path, why);
         goto done;
     }
     cache_ready = 1;
     why[0] = 0;
     if ((rc = reserve_volume(w, &p, &rep->axis, points))) {
-        snprintf(message, PSEQ_ASSEMBLE_MESSAGE_SIZE, "%s: the volume: %s", dest,
+        snprintf(message, PSEQ_MESSAGE_SIZE, "%s: the volume: %s", dest,
                  *pseq_writer_message(w) ? pseq_writer_message(w) : pseq_strerror(rc));
         goto done;
     }
     if ((rc = run(&p, w, points, rep, why))) {
-        snprintf(message, PSEQ_ASSEMBLE_MESSAGE_SIZE, "%s: %s", in_path, *why ? why : pseq_strerror(rc));
+        snprintf(message, PSEQ_MESSAGE_SIZE, "%s: %s", in_path, *why ? why : pseq_strerror(rc));
         goto done;
     }
     rep->hole_texels = p.hole_texels;
@@ -844,7 +844,7 @@ pseq_result_t pseq_assemble(const char *in_path, const char *out_path, const pse
         if (p.cache.slots[k].valid && p.cache.slots[k].cube.taps > rep->taps)
             rep->taps = p.cache.slots[k].cube.taps;
     if ((rc = pseq_writer_fill_end(w)) || (rc = write_provenance(w, &p, rep)) || (rc = pseq_writer_finish(w))) {
-        snprintf(message, PSEQ_ASSEMBLE_MESSAGE_SIZE, "%s: %s", dest,
+        snprintf(message, PSEQ_MESSAGE_SIZE, "%s: %s", dest,
                  *pseq_writer_message(w) ? pseq_writer_message(w) : pseq_strerror(rc));
         goto done;
     }
@@ -871,6 +871,6 @@ done:
     pseq_reader_close(&r);
     rep->seconds = now_s() - start;
     if (rc && !*message)
-        snprintf(message, PSEQ_ASSEMBLE_MESSAGE_SIZE, "%s: %s", in_path, pseq_strerror(rc));
+        snprintf(message, PSEQ_MESSAGE_SIZE, "%s: %s", in_path, pseq_strerror(rc));
     return rc;
 }

@@ -82,14 +82,13 @@ typedef struct pseq_assemble_report {
     double table_seconds;    /* of that, building resampling tables (once per calibration) */
 } pseq_assemble_report_t;
 
-#define PSEQ_ASSEMBLE_MESSAGE_SIZE 512
 
 /* Assemble `in_path` into `out_path`, or into `in_path` itself when out_path
  * is NULL. On failure nothing appears at the output path (an input being
  * replaced is untouched) and `message` names the file, and the frame where
  * one is at fault. `report` may be NULL. */
 pseq_result_t pseq_assemble(const char *in_path, const char *out_path, const pseq_assemble_options_t *options,
-                            pseq_assemble_report_t *report, char message[PSEQ_ASSEMBLE_MESSAGE_SIZE]);
+                            pseq_assemble_report_t *report, char message[PSEQ_MESSAGE_SIZE]);
 
 #ifdef __cplusplus
 }

@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "libformat/util/message.h"
 #include "assemble.h"
 #include "libformat/util/vecmath.h"
 
@@ -15,16 +16,6 @@ const char *asm_channel_name(int c)
 {
     static const char *names[3] = { "red", "green", "blue" };
     return c >= 0 && c < 3 ? names[c] : "?";
-}
-
-static pseq_result_t say(char *message, pseq_result_t code, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
-static pseq_result_t say(char *message, pseq_result_t code, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(message, 512, fmt, ap);
-    va_end(ap);
-    return code;
 }
 
 static const char *reader_why(pseq_reader_t *r, pseq_result_t rc)
@@ -66,18 +57,18 @@ static pseq_result_t gather_cameras(pseq_reader_t *r, asm_inputs_t *in, char *ms
         pseq_camera_t cam;
         pseq_result_t rc = pseq_read_camera(r, i, &cam);
         if (rc)
-            return say(msg, rc, "camera record %zu: %s", i, reader_why(r, rc));
+            return pseq_say(msg, PSEQ_MESSAGE_SIZE, rc, "camera record %zu: %s", i, reader_why(r, rc));
         if (cam.band == PSEQ_BAND_MONO) {
             if (mono++)
-                return say(msg, PSEQ_ERR_CORRUPT, "two monochrome cameras (ids %u and %u)", mono_id, cam.id);
+                return pseq_say(msg, PSEQ_MESSAGE_SIZE, PSEQ_ERR_CORRUPT, "two monochrome cameras (ids %u and %u)", mono_id, cam.id);
             mono_id = cam.id;
             continue;
         }
         if (cam.band < PSEQ_BAND_RED || cam.band > PSEQ_BAND_BLUE)
-            return say(msg, PSEQ_ERR_CORRUPT, "camera %u: unknown band %u", cam.id, cam.band);
+            return pseq_say(msg, PSEQ_MESSAGE_SIZE, PSEQ_ERR_CORRUPT, "camera %u: unknown band %u", cam.id, cam.band);
         int c = (int)cam.band - PSEQ_BAND_RED;
         if (have[c])
-            return say(msg, PSEQ_ERR_CORRUPT, "two %s cameras (ids %u and %u)", asm_channel_name(c), in->camera[c],
+            return pseq_say(msg, PSEQ_MESSAGE_SIZE, PSEQ_ERR_CORRUPT, "two %s cameras (ids %u and %u)", asm_channel_name(c), in->camera[c],
                        cam.id);
         have[c] = 1;
         in->camera[c] = cam.id;
@@ -85,7 +76,7 @@ static pseq_result_t gather_cameras(pseq_reader_t *r, asm_inputs_t *in, char *ms
     if (have[0] || have[1] || have[2]) {
         for (int c = 0; c < 3; c++)
             if (!have[c])
-                return say(msg, PSEQ_ERR_NOT_FOUND, "no %s camera: assembly needs red, green and blue (or one monochrome)",
+                return pseq_say(msg, PSEQ_MESSAGE_SIZE, PSEQ_ERR_NOT_FOUND, "no %s camera: assembly needs red, green and blue (or one monochrome)",
                            asm_channel_name(c));
         in->has_camera = 1;
     } else if (mono) {
@@ -129,7 +120,7 @@ static pseq_result_t gather_calibrations(pseq_reader_t *r, asm_inputs_t *in, cha
         if (!rc && (rc = pseq_parse_calibration(&p, &cal)))
             pseq_payload_release(r, &p);
         if (rc)
-            return say(msg, rc, "calibration record %zu: %s", i, reader_why(r, rc));
+            return pseq_say(msg, PSEQ_MESSAGE_SIZE, rc, "calibration record %zu: %s", i, reader_why(r, rc));
         asm_calibration_t *a = &in->cals[in->cal_count++];
         a->record = i;
         a->camera = cal.camera;
@@ -220,7 +211,7 @@ static pseq_result_t gather_frames(pseq_reader_t *r, asm_inputs_t *in, char *msg
             int c = channel_of(in, info.camera);
             if (!in->has_camera || c < 0) {
                 free(items);
-                return say(msg, PSEQ_ERR_CORRUPT, "frame %lld: raw frame from camera %u, which has no camera record",
+                return pseq_say(msg, PSEQ_MESSAGE_SIZE, PSEQ_ERR_CORRUPT, "frame %lld: raw frame from camera %u, which has no camera record",
                            (long long)info.frame, info.camera);
             }
             for (int k = mono ? 0 : c; k <= (mono ? 2 : c); k++)
@@ -230,7 +221,7 @@ static pseq_result_t gather_frames(pseq_reader_t *r, asm_inputs_t *in, char *msg
             pseq_result_t rc = probe_flags(r, i, &pr);
             if (rc) {
                 free(items);
-                return say(msg, rc, "frame %lld: probe record %zu: %s", (long long)info.frame, i, reader_why(r, rc));
+                return pseq_say(msg, PSEQ_MESSAGE_SIZE, rc, "frame %lld: probe record %zu: %s", (long long)info.frame, i, reader_why(r, rc));
             }
             if (pr.flags & PSEQ_PROBE_ASSEMBLED) {
                 in->superseded++;
@@ -251,12 +242,12 @@ static pseq_result_t gather_frames(pseq_reader_t *r, asm_inputs_t *in, char *msg
         }
         if (it->channel == 3) {
             if (f->probe != ASM_NO_RECORD)
-                rc = say(msg, PSEQ_ERR_CORRUPT, "frame %lld: two imported probes (records %zu and %zu)",
+                rc = pseq_say(msg, PSEQ_MESSAGE_SIZE, PSEQ_ERR_CORRUPT, "frame %lld: two imported probes (records %zu and %zu)",
                          (long long)f->frame, f->probe, it->record);
             f->probe = it->record;
         } else {
             if (f->raw[it->channel] != ASM_NO_RECORD && f->raw[it->channel] != it->record)
-                rc = say(msg, PSEQ_ERR_CORRUPT, "frame %lld: two raw frames from the %s camera (records %zu and %zu)",
+                rc = pseq_say(msg, PSEQ_MESSAGE_SIZE, PSEQ_ERR_CORRUPT, "frame %lld: two raw frames from the %s camera (records %zu and %zu)",
                          (long long)f->frame, asm_channel_name(it->channel), f->raw[it->channel], it->record);
             f->raw[it->channel] = it->record;
         }
@@ -275,14 +266,14 @@ static pseq_result_t gather_frames(pseq_reader_t *r, asm_inputs_t *in, char *msg
             continue;
         for (int c = 0; c < 3; c++)
             if (fr->raw[c] == ASM_NO_RECORD)
-                return say(msg, PSEQ_ERR_NOT_FOUND, "frame %lld: no raw frame from the %s camera (id %u)",
+                return pseq_say(msg, PSEQ_MESSAGE_SIZE, PSEQ_ERR_NOT_FOUND, "frame %lld: no raw frame from the %s camera (id %u)",
                            (long long)fr->frame, asm_channel_name(c), in->camera[c]);
         fr->probe = ASM_NO_RECORD;
     }
     for (size_t k = 0; k < in->frame_count; k++)
         in->imported += in->frames[k].probe != ASM_NO_RECORD;
     if (in->frame_count == 0)
-        return say(msg, PSEQ_ERR_NOT_FOUND, "no raw frames and no imported probes to assemble");
+        return pseq_say(msg, PSEQ_MESSAGE_SIZE, PSEQ_ERR_NOT_FOUND, "no raw frames and no imported probes to assemble");
     return PSEQ_OK;
 }
 
@@ -300,13 +291,13 @@ static pseq_result_t gather_row_times(pseq_reader_t *r, asm_inputs_t *in, char *
         if (!rc && (rc = pseq_parse_raw_frame(&p, &f)))
             pseq_payload_release(r, &p);
         if (rc)
-            return say(msg, rc, "raw frame record %zu: %s", i, reader_why(r, rc));
+            return pseq_say(msg, PSEQ_MESSAGE_SIZE, rc, "raw frame record %zu: %s", i, reader_why(r, rc));
         in->row_time_us[c] = f.row_time_us;
         in->row_height[c] = f.height;
         in->row_width[c] = f.width;
         pseq_payload_release(r, &p);
         if (!(f.row_time_us >= 0) || !isfinite(f.row_time_us))
-            return say(msg, PSEQ_ERR_CORRUPT, "frame %lld: %s camera: row time %g µs", (long long)f.frame,
+            return pseq_say(msg, PSEQ_MESSAGE_SIZE, PSEQ_ERR_CORRUPT, "frame %lld: %s camera: row time %g µs", (long long)f.frame,
                        asm_channel_name(c), f.row_time_us);
     }
     return PSEQ_OK;
@@ -321,7 +312,7 @@ static pseq_result_t gather_stacks(pseq_reader_t *r, asm_inputs_t *in, char *msg
         for (int c = 0; c < 3; c++) {
             size_t i;
             if (pseq_reader_find(r, PSEQ_KIND_EXPOSURE_STACK, in->camera[c], f->frame, 0, &i))
-                return say(msg, PSEQ_ERR_NOT_FOUND, "frame %lld: no exposure stack from the %s camera (Eq. 2 and "
+                return pseq_say(msg, PSEQ_MESSAGE_SIZE, PSEQ_ERR_NOT_FOUND, "frame %lld: no exposure stack from the %s camera (Eq. 2 and "
                                                     "Debevec–Malik need full stacks; simulate with stacks)",
                            (long long)f->frame, asm_channel_name(c));
             f->stack[c] = i;
@@ -348,10 +339,10 @@ static double clamp(double v, double lo, double hi)
 static pseq_result_t gather_poses(pseq_reader_t *r, asm_inputs_t *in, char *msg)
 {
     pseq_track_t track = { 0, NULL };
-    char why[PSEQ_POSE_MESSAGE_SIZE];
+    char why[PSEQ_MESSAGE_SIZE];
     pseq_result_t trc = pseq_track_load(r, &track, why);
     if (trc && trc != PSEQ_ERR_NOT_FOUND)
-        return say(msg, trc, "tracking: %s", why);
+        return pseq_say(msg, PSEQ_MESSAGE_SIZE, trc, "tracking: %s", why);
     pseq_pose_policy_t policy;
     pseq_result_t rc = pseq_pose_policy_default(track.samples, track.count, &policy);
     if (rc) {
@@ -365,7 +356,7 @@ static pseq_result_t gather_poses(pseq_reader_t *r, asm_inputs_t *in, char *msg)
             pseq_probe_t pr;
             pseq_reader_info(r, f->probe, &info);
             if ((rc = probe_flags(r, f->probe, &pr))) {
-                rc = say(msg, rc, "frame %lld: probe record %zu: %s", (long long)f->frame, f->probe, reader_why(r, rc));
+                rc = pseq_say(msg, PSEQ_MESSAGE_SIZE, rc, "frame %lld: probe record %zu: %s", (long long)f->frame, f->probe, reader_why(r, rc));
                 break;
             }
             f->time_us = pr.time_us;
@@ -375,11 +366,11 @@ static pseq_result_t gather_poses(pseq_reader_t *r, asm_inputs_t *in, char *msg)
                 memcpy(f->pose.orientation, pr.orientation, sizeof pr.orientation);
                 f->pose.quality = 1;
             } else if (track.count == 0) {
-                rc = say(msg, PSEQ_ERR_NOT_FOUND, "frame %lld: the imported probe has no pose and the file no tracking",
+                rc = pseq_say(msg, PSEQ_MESSAGE_SIZE, PSEQ_ERR_NOT_FOUND, "frame %lld: the imported probe has no pose and the file no tracking",
                          (long long)f->frame);
                 break;
             } else if ((rc = pseq_pose_at(track.samples, track.count, pr.time_us, &policy, &f->pose, why))) {
-                rc = say(msg, rc, "frame %lld: no tracking for it: %s", (long long)f->frame, why);
+                rc = pseq_say(msg, PSEQ_MESSAGE_SIZE, rc, "frame %lld: no tracking for it: %s", (long long)f->frame, why);
                 break;
             }
             memcpy(f->q_first, f->pose.orientation, sizeof f->q_first);
@@ -398,12 +389,12 @@ static pseq_result_t gather_poses(pseq_reader_t *r, asm_inputs_t *in, char *msg)
         double t0 = (double)info.time_us + 0.5 * cal->window_us;
         f->t_ref_us = t0 + f->ref_row * f->row_time_us;
         if (track.count == 0) {
-            rc = say(msg, PSEQ_ERR_NOT_FOUND, "frame %lld: the file has no tracking records (assembly needs poses)",
+            rc = pseq_say(msg, PSEQ_MESSAGE_SIZE, PSEQ_ERR_NOT_FOUND, "frame %lld: the file has no tracking records (assembly needs poses)",
                      (long long)f->frame);
             break;
         }
         if ((rc = pseq_pose_at(track.samples, track.count, llround(f->t_ref_us), &policy, &f->pose, why))) {
-            rc = say(msg, rc, "frame %lld: no tracking for it: %s", (long long)f->frame, why);
+            rc = pseq_say(msg, PSEQ_MESSAGE_SIZE, rc, "frame %lld: no tracking for it: %s", (long long)f->frame, why);
             break;
         }
         pseq_pose_t p;
@@ -447,17 +438,17 @@ pseq_result_t asm_inputs_gather(pseq_reader_t *r, int method, asm_inputs_t *in, 
         for (int c = 0; c < 3 && !rc; c++) {
             f->cal[c] = calibration_for(in, in->camera[c], f->frame);
             if (f->cal[c] < 0) {
-                rc = say(message, PSEQ_ERR_NOT_FOUND, "frame %lld: the %s camera (id %u) has no calibration for it",
+                rc = pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_NOT_FOUND, "frame %lld: the %s camera (id %u) has no calibration for it",
                          (long long)f->frame, asm_channel_name(c), in->camera[c]);
                 break;
             }
             const asm_calibration_t *cal = &in->cals[f->cal[c]];
             if (in->row_width[c] != cal->width || in->row_height[c] != cal->height)
-                rc = say(message, PSEQ_ERR_CORRUPT, "frame %lld: %s camera: frames are %ux%u, its calibration %ux%u",
+                rc = pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_CORRUPT, "frame %lld: %s camera: frames are %ux%u, its calibration %ux%u",
                          (long long)f->frame, asm_channel_name(c), in->row_width[c], in->row_height[c], cal->width,
                          cal->height);
             else if (!(cal->sphere.radius_px > 0))
-                rc = say(message, PSEQ_ERR_CORRUPT, "frame %lld: %s camera: calibration has no sphere (radius %g px)",
+                rc = pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_CORRUPT, "frame %lld: %s camera: calibration has no sphere (radius %g px)",
                          (long long)f->frame, asm_channel_name(c), cal->sphere.radius_px);
         }
     }

@@ -27,7 +27,6 @@
 extern "C" {
 #endif
 
-#define PSEQ_CALIBRATE_MESSAGE_SIZE 512
 
 typedef struct pseq_calibrate_options {
     int64_t first_frame, last_frame; /* frames to use; PSEQ_ANY_FRAME for every frame */
@@ -61,11 +60,11 @@ typedef struct pseq_calibrate_report {
 } pseq_calibrate_report_t;
 
 pseq_result_t pseq_calibrate_sphere(const char *in, const char *out, const pseq_calibrate_options_t *options,
-                                    pseq_calibrate_report_t *report, char message[PSEQ_CALIBRATE_MESSAGE_SIZE]);
+                                    pseq_calibrate_report_t *report, char message[PSEQ_MESSAGE_SIZE]);
 pseq_result_t pseq_calibrate_rotation(const char *in, const char *out, const pseq_calibrate_options_t *options,
-                                      pseq_calibrate_report_t *report, char message[PSEQ_CALIBRATE_MESSAGE_SIZE]);
+                                      pseq_calibrate_report_t *report, char message[PSEQ_MESSAGE_SIZE]);
 pseq_result_t pseq_calibrate_darkflat(const char *in, const char *out, const pseq_calibrate_options_t *options,
-                                      pseq_calibrate_report_t *report, char message[PSEQ_CALIBRATE_MESSAGE_SIZE]);
+                                      pseq_calibrate_report_t *report, char message[PSEQ_MESSAGE_SIZE]);
 
 /* Defaults: every frame, at most 8 of them, every camera, all cores. */
 void pseq_calibrate_options_default(pseq_calibrate_options_t *o);

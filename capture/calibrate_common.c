@@ -8,18 +8,9 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "libformat/util/message.h"
 #include "pseq_mapping.h"
 #include "pseq_pixel.h"
-
-static pseq_result_t say(char *message, pseq_result_t code, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
-static pseq_result_t say(char *message, pseq_result_t code, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(message, PSEQ_CALIBRATE_MESSAGE_SIZE, fmt, ap);
-    va_end(ap);
-    return code;
-}
 
 static const char *why(pseq_reader_t *r, pseq_result_t rc)
 {
@@ -90,46 +81,46 @@ static pseq_result_t choose_frames(cal_input_t *in, const pseq_calibrate_options
     }
     in->frame_count = m;
     if (m == 0)
-        return say(msg, PSEQ_ERR_NOT_FOUND, "%s: no frame that every camera recorded%s", in->path,
+        return pseq_say(msg, PSEQ_MESSAGE_SIZE, PSEQ_ERR_NOT_FOUND, "%s: no frame that every camera recorded%s", in->path,
                    o->first_frame != PSEQ_ANY_FRAME || o->last_frame != PSEQ_ANY_FRAME ? " in the range given" : "");
     return PSEQ_OK;
 }
 
 pseq_result_t cal_open(const char *path, const pseq_calibrate_options_t *o, int need_frames, cal_input_t *in,
-                       char message[PSEQ_CALIBRATE_MESSAGE_SIZE])
+                       char message[PSEQ_MESSAGE_SIZE])
 {
     memset(in, 0, sizeof *in);
     in->path = path;
     pseq_result_t rc = pseq_reader_open(&in->r, path, NULL, 0);
     if (rc)
-        return say(message, rc, "%s: %s", path, why(in->r, rc));
+        return pseq_say(message, PSEQ_MESSAGE_SIZE, rc, "%s: %s", path, why(in->r, rc));
     for (size_t i = 0; pseq_reader_find(in->r, PSEQ_KIND_CAMERA, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME, i, &i) == PSEQ_OK;
          i++) {
         pseq_camera_t cam;
         if ((rc = pseq_read_camera(in->r, i, &cam)))
-            return say(message, rc, "%s: camera record %zu: %s", path, i, why(in->r, rc));
+            return pseq_say(message, PSEQ_MESSAGE_SIZE, rc, "%s: camera record %zu: %s", path, i, why(in->r, rc));
         if (in->camera_count == CAL_MAX_CAMERAS)
-            return say(message, PSEQ_ERR_LIMIT, "%s: more than %d cameras", path, CAL_MAX_CAMERAS);
+            return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_LIMIT, "%s: more than %d cameras", path, CAL_MAX_CAMERAS);
         cal_camera_t *c = &in->cams[in->camera_count++];
         c->id = cam.id;
         c->band = cam.band;
     }
     if (in->camera_count == 0)
-        return say(message, PSEQ_ERR_NOT_FOUND, "%s: no camera records", path);
+        return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_NOT_FOUND, "%s: no camera records", path);
     if (need_frames && (rc = choose_frames(in, o, message)))
         return rc;
     int64_t at = in->frame_count ? in->frames[0] : INT64_MAX;
     for (size_t k = 0; k < in->camera_count; k++) {
         cal_camera_t *c = &in->cams[k];
         if (pseq_find_calibration(in->r, c->id, at, &c->record))
-            return say(message, PSEQ_ERR_NOT_FOUND,
+            return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_NOT_FOUND,
                        "%s: camera %u has no calibration record%s (its exposure table is needed)", path, c->id,
                        in->frame_count ? " for the frames used" : "");
         if ((rc = pseq_reader_load(in->r, c->record, &c->payload)) ||
             (rc = pseq_parse_calibration(&c->payload, &c->cal)))
-            return say(message, rc, "%s: calibration record %zu: %s", path, c->record, why(in->r, rc));
+            return pseq_say(message, PSEQ_MESSAGE_SIZE, rc, "%s: calibration record %zu: %s", path, c->record, why(in->r, rc));
         if ((rc = pseq_shading_init(&c->shading, &c->cal)))
-            return say(message, rc, "%s: camera %u: the calibration's exposure table or levels are unusable", path,
+            return pseq_say(message, PSEQ_MESSAGE_SIZE, rc, "%s: camera %u: the calibration's exposure table or levels are unusable", path,
                        c->id);
     }
     in->reference = 0;
@@ -159,12 +150,12 @@ static pseq_result_t probe_radiance(cal_input_t *in, const cal_camera_t *c, size
     pseq_probe_t pr;
     pseq_result_t rc = pseq_reader_load(in->r, i, &p);
     if (rc)
-        return say(message, rc, "%s: frame %lld: camera %u: %s", in->path, (long long)frame, c->id, why(in->r, rc));
+        return pseq_say(message, PSEQ_MESSAGE_SIZE, rc, "%s: frame %lld: camera %u: %s", in->path, (long long)frame, c->id, why(in->r, rc));
     if ((rc = pseq_parse_probe(&p, &pr))) {
-        say(message, rc, "%s: frame %lld: camera %u: probe record %zu: %s", in->path, (long long)frame, c->id, i,
+        pseq_say(message, PSEQ_MESSAGE_SIZE, rc, "%s: frame %lld: camera %u: probe record %zu: %s", in->path, (long long)frame, c->id, i,
             pseq_strerror(rc));
     } else if (pr.mapping != PSEQ_MAP_SPHERE_VIEW || pr.width != c->cal.width || pr.height != c->cal.height) {
-        rc = say(message, PSEQ_ERR_CORRUPT,
+        rc = pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_CORRUPT,
                  "%s: frame %lld: camera %u: the probe is a %ux%u %s image, not the camera's %ux%u view of the sphere",
                  in->path, (long long)frame, c->id, pr.width, pr.height, pseq_mapping_name(pr.mapping), c->cal.width,
                  c->cal.height);
@@ -172,10 +163,10 @@ static pseq_result_t probe_radiance(cal_input_t *in, const cal_camera_t *c, size
         size_t n = (size_t)pr.width * pr.height;
         float *rgb = malloc(n * pr.channels * sizeof *rgb);
         if (!rgb)
-            rc = say(message, PSEQ_ERR_OUT_OF_MEMORY, "%s: out of memory for a %ux%u probe", in->path, pr.width,
+            rc = pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_OUT_OF_MEMORY, "%s: out of memory for a %ux%u probe", in->path, pr.width,
                      pr.height);
         else if ((rc = pseq_pixels_decode(pr.pixel_type, pr.channels, pr.pixels, n, rgb)))
-            say(message, rc, "%s: frame %lld: camera %u: %s", in->path, (long long)frame, c->id, pseq_strerror(rc));
+            pseq_say(message, PSEQ_MESSAGE_SIZE, rc, "%s: frame %lld: camera %u: %s", in->path, (long long)frame, c->id, pseq_strerror(rc));
         for (size_t k = 0; !rc && k < n; k++) {
             double sum = 0;
             for (uint32_t ch = 0; ch < pr.channels; ch++)
@@ -189,13 +180,13 @@ static pseq_result_t probe_radiance(cal_input_t *in, const cal_camera_t *c, size
 }
 
 pseq_result_t cal_radiance(cal_input_t *in, size_t k, int64_t frame, float *plane,
-                           char message[PSEQ_CALIBRATE_MESSAGE_SIZE])
+                           char message[PSEQ_MESSAGE_SIZE])
 {
     const cal_camera_t *c = &in->cams[k];
     size_t i;
     pseq_result_t rc = camera_image(in, c->id, frame, &i);
     if (rc)
-        return say(message, rc, "%s: frame %lld: no raw frame or image of the sphere from camera %u", in->path,
+        return pseq_say(message, PSEQ_MESSAGE_SIZE, rc, "%s: frame %lld: no raw frame or image of the sphere from camera %u", in->path,
                    (long long)frame, c->id);
     pseq_record_info_t info;
     pseq_reader_info(in->r, i, &info);
@@ -204,12 +195,12 @@ pseq_result_t cal_radiance(cal_input_t *in, size_t k, int64_t frame, float *plan
     pseq_payload_t p;
     pseq_raw_frame_t f;
     if ((rc = pseq_reader_load(in->r, i, &p)))
-        return say(message, rc, "%s: frame %lld: camera %u: %s", in->path, (long long)frame, c->id, why(in->r, rc));
+        return pseq_say(message, PSEQ_MESSAGE_SIZE, rc, "%s: frame %lld: camera %u: %s", in->path, (long long)frame, c->id, why(in->r, rc));
     char what[256];
     if (!(rc = pseq_parse_raw_frame(&p, &f)) && !(rc = pseq_shading_check_frame(&c->shading, &f, what)))
         pseq_hdr_eq3_rows(&c->shading, &f, 0, f.height, plane, NULL);
     else if (rc)
-        say(message, rc, "%s: frame %lld: camera %u: %s", in->path, (long long)frame, c->id,
+        pseq_say(message, PSEQ_MESSAGE_SIZE, rc, "%s: frame %lld: camera %u: %s", in->path, (long long)frame, c->id,
             rc == PSEQ_ERR_CORRUPT ? what : pseq_strerror(rc));
     pseq_payload_release(in->r, &p);
     return rc;
@@ -217,11 +208,11 @@ pseq_result_t cal_radiance(cal_input_t *in, size_t k, int64_t frame, float *plan
 
 pseq_result_t cal_write(cal_input_t *in, const char *out_path, const pseq_calibration_t *updated, size_t count,
                         const pseq_calibrate_options_t *o, const char *what,
-                        char message[PSEQ_CALIBRATE_MESSAGE_SIZE])
+                        char message[PSEQ_MESSAGE_SIZE])
 {
     const char *dest = out_path ? out_path : in->path;
     if (out_path && !o->overwrite && access(out_path, F_OK) == 0)
-        return say(message, PSEQ_ERR_EXISTS, "%s: exists (not replacing it; --force to)", out_path);
+        return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_EXISTS, "%s: exists (not replacing it; --force to)", out_path);
     pseq_writer_options_t wo = PSEQ_WRITER_OPTIONS;
     wo.flags = (!out_path || o->overwrite) ? PSEQ_WRITE_OVERWRITE : 0;
     wo.sync = o->sync_never ? PSEQ_SYNC_NEVER : PSEQ_SYNC_AT_CLOSE;
@@ -259,9 +250,9 @@ pseq_result_t cal_write(cal_input_t *in, const char *out_path, const pseq_calibr
     if (!rc)
         rc = pseq_writer_finish(w);
     if (rc && input_damaged)
-        say(message, rc, "%s: %s", in->path, pseq_reader_message(in->r));
+        pseq_say(message, PSEQ_MESSAGE_SIZE, rc, "%s: %s", in->path, pseq_reader_message(in->r));
     else if (rc)
-        say(message, rc, "%s: %s", dest, *pseq_writer_message(w) ? pseq_writer_message(w) : pseq_strerror(rc));
+        pseq_say(message, PSEQ_MESSAGE_SIZE, rc, "%s: %s", dest, *pseq_writer_message(w) ? pseq_writer_message(w) : pseq_strerror(rc));
     pseq_writer_close(&w);
     return rc;
 }

@@ -36,13 +36,13 @@ typedef struct cal_input {
  * `need_frames` 0 accepts a file without raw frames. Errors name the file and
  * the camera or frame. */
 pseq_result_t cal_open(const char *path, const pseq_calibrate_options_t *o, int need_frames, cal_input_t *in,
-                       char message[PSEQ_CALIBRATE_MESSAGE_SIZE]);
+                       char message[PSEQ_MESSAGE_SIZE]);
 void cal_close(cal_input_t *in);
 
 /* Radiance (Eq. 3 after shading correction) of camera k at `frame` into
  * plane [height][width]. */
 pseq_result_t cal_radiance(cal_input_t *in, size_t k, int64_t frame, float *plane,
-                           char message[PSEQ_CALIBRATE_MESSAGE_SIZE]);
+                           char message[PSEQ_MESSAGE_SIZE]);
 
 /* Write `out_path` (or replace in->path when NULL): every record of the
  * input, except that the calibration record of each camera in `updated`
@@ -50,6 +50,6 @@ pseq_result_t cal_radiance(cal_input_t *in, size_t k, int64_t frame, float *plan
  * record saying `what` was estimated. */
 pseq_result_t cal_write(cal_input_t *in, const char *out_path, const pseq_calibration_t *updated, size_t count,
                         const pseq_calibrate_options_t *o, const char *what,
-                        char message[PSEQ_CALIBRATE_MESSAGE_SIZE]);
+                        char message[PSEQ_MESSAGE_SIZE]);
 
 #endif /* PSEQ_CALIBRATE_COMMON_H */

@@ -56,7 +56,7 @@ static pseq_result_t estimate_dark(pseq_reader_t *r, const char *path, const cal
     pseq_result_t rc = PSEQ_OK;
     if (n == 0)
         rc = PSEQ_ERR_NOT_FOUND,
-        snprintf(msg, PSEQ_CALIBRATE_MESSAGE_SIZE,
+        snprintf(msg, PSEQ_MESSAGE_SIZE,
                  "%s: no exposure stacks from camera %u (dark frames need every readout: capture them with stacks)",
                  path, c->id);
     for (size_t f = 0; f < n && !rc; f++) {
@@ -66,7 +66,7 @@ static pseq_result_t estimate_dark(pseq_reader_t *r, const char *path, const cal
             break;
         if ((rc = pseq_parse_exposure_stack(&p, &st)) || st.width != cal->width || st.height != cal->height ||
             st.exposure_count != cal->exposure_count) {
-            snprintf(msg, PSEQ_CALIBRATE_MESSAGE_SIZE,
+            snprintf(msg, PSEQ_MESSAGE_SIZE,
                      "%s: frame %lld: camera %u: the exposure stack does not match the calibration (%ux%u, %u "
                      "exposures)",
                      path, (long long)st.frame, c->id, cal->width, cal->height, cal->exposure_count);
@@ -109,7 +109,7 @@ static pseq_result_t estimate_flat(pseq_reader_t *r, const char *path, const cal
     }
     size_t n = frames_of(r, PSEQ_KIND_RAW_FRAME, c->id, o, idx, cap);
     if (n == 0) {
-        snprintf(msg, PSEQ_CALIBRATE_MESSAGE_SIZE, "%s: no raw frames from camera %u", path, c->id);
+        snprintf(msg, PSEQ_MESSAGE_SIZE, "%s: no raw frames from camera %u", path, c->id);
         rc = PSEQ_ERR_NOT_FOUND;
     }
     for (size_t f = 0; f < n && !rc; f++) {
@@ -119,7 +119,7 @@ static pseq_result_t estimate_flat(pseq_reader_t *r, const char *path, const cal
         if ((rc = pseq_reader_load(r, idx[f], &p)))
             break;
         if ((rc = pseq_parse_raw_frame(&p, &fr)) || (rc = pseq_shading_check_frame(&sh, &fr, why))) {
-            snprintf(msg, PSEQ_CALIBRATE_MESSAGE_SIZE, "%s: frame %lld: camera %u: %s", path, (long long)fr.frame,
+            snprintf(msg, PSEQ_MESSAGE_SIZE, "%s: frame %lld: camera %u: %s", path, (long long)fr.frame,
                      c->id, rc == PSEQ_ERR_CORRUPT ? why : pseq_strerror(rc));
         } else {
             pseq_hdr_eq3_rows(&sh, &fr, 0, fr.height, E, NULL);
@@ -141,7 +141,7 @@ static pseq_result_t estimate_flat(pseq_reader_t *r, const char *path, const cal
                 seen++;
             }
         if (seen < plane / 2) {
-            snprintf(msg, PSEQ_CALIBRATE_MESSAGE_SIZE,
+            snprintf(msg, PSEQ_MESSAGE_SIZE,
                      "%s: camera %u: only %zu of %zu pixels are exposed in the flat field captures", path, c->id, seen,
                      plane);
             rc = PSEQ_ERR_CORRUPT;
@@ -172,16 +172,16 @@ static double rms_change(const float *a, const float *b, size_t n, double fallba
 }
 
 pseq_result_t pseq_calibrate_darkflat(const char *in_path, const char *out, const pseq_calibrate_options_t *o,
-                                      pseq_calibrate_report_t *report, char message[PSEQ_CALIBRATE_MESSAGE_SIZE])
+                                      pseq_calibrate_report_t *report, char message[PSEQ_MESSAGE_SIZE])
 {
     memset(report, 0, sizeof *report);
     cal_input_t in;
     pseq_result_t rc = cal_open(in_path, o, 0, &in, message);
     pseq_reader_t *dark_r = NULL, *flat_r = NULL;
     if (!rc && o->dark_path && (rc = pseq_reader_open(&dark_r, o->dark_path, NULL, 0)))
-        snprintf(message, PSEQ_CALIBRATE_MESSAGE_SIZE, "%s: %s", o->dark_path, pseq_reader_message(dark_r));
+        snprintf(message, PSEQ_MESSAGE_SIZE, "%s: %s", o->dark_path, pseq_reader_message(dark_r));
     if (!rc && o->flat_path && (rc = pseq_reader_open(&flat_r, o->flat_path, NULL, 0)))
-        snprintf(message, PSEQ_CALIBRATE_MESSAGE_SIZE, "%s: %s", o->flat_path, pseq_reader_message(flat_r));
+        snprintf(message, PSEQ_MESSAGE_SIZE, "%s: %s", o->flat_path, pseq_reader_message(flat_r));
     pseq_calibration_t updated[CAL_MAX_CAMERAS];
     float *darks[CAL_MAX_CAMERAS] = { NULL }, *flats[CAL_MAX_CAMERAS] = { NULL };
     size_t n = 0;

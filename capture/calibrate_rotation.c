@@ -251,13 +251,13 @@ static void free_planes(float **planes, size_t n)
 }
 
 pseq_result_t pseq_calibrate_rotation(const char *in_path, const char *out, const pseq_calibrate_options_t *o,
-                                      pseq_calibrate_report_t *report, char message[PSEQ_CALIBRATE_MESSAGE_SIZE])
+                                      pseq_calibrate_report_t *report, char message[PSEQ_MESSAGE_SIZE])
 {
     memset(report, 0, sizeof *report);
     cal_input_t in;
     pseq_result_t rc = cal_open(in_path, o, 1, &in, message);
     if (!rc && in.camera_count < 2) {
-        snprintf(message, PSEQ_CALIBRATE_MESSAGE_SIZE, "%s: one camera: there is nothing to align", in_path);
+        snprintf(message, PSEQ_MESSAGE_SIZE, "%s: one camera: there is nothing to align", in_path);
         rc = PSEQ_ERR_NOT_FOUND;
     }
     if (rc) {

@@ -442,7 +442,7 @@ static void fit_range(void *user, size_t begin, size_t end, int thread)
 }
 
 pseq_result_t pseq_calibrate_sphere(const char *in_path, const char *out, const pseq_calibrate_options_t *o,
-                                    pseq_calibrate_report_t *report, char message[PSEQ_CALIBRATE_MESSAGE_SIZE])
+                                    pseq_calibrate_report_t *report, char message[PSEQ_MESSAGE_SIZE])
 {
     memset(report, 0, sizeof *report);
     cal_input_t in;
@@ -464,7 +464,7 @@ pseq_result_t pseq_calibrate_sphere(const char *in_path, const char *out, const 
         n++;
     }
     if (n == 0) {
-        snprintf(message, PSEQ_CALIBRATE_MESSAGE_SIZE, "%s: no camera %u", in_path, o->camera);
+        snprintf(message, PSEQ_MESSAGE_SIZE, "%s: no camera %u", in_path, o->camera);
         cal_close(&in);
         return PSEQ_ERR_NOT_FOUND;
     }
@@ -478,7 +478,7 @@ pseq_result_t pseq_calibrate_sphere(const char *in_path, const char *out, const 
         updated[j] = in.cams[jobs[j].k].cal;
         updated[j].sphere = report->camera[j].after;
         if (!rc && !isfinite(report->camera[j].score_after)) {
-            snprintf(message, PSEQ_CALIBRATE_MESSAGE_SIZE, "%s: camera %u: no outline found near (%.1f, %.1f) r %.1f px",
+            snprintf(message, PSEQ_MESSAGE_SIZE, "%s: camera %u: no outline found near (%.1f, %.1f) r %.1f px",
                      in_path, report->camera[j].camera, report->camera[j].before.center_px[0],
                      report->camera[j].before.center_px[1], report->camera[j].before.radius_px);
             rc = PSEQ_ERR_NOT_FOUND;

@@ -9,10 +9,9 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "capture_message.h"
+#include "libformat/util/message.h"
 
 #define FIRST_SEARCH 100000
-#define say(message, ...) capture_say(message, 512, __VA_ARGS__)
 
 /* One %[flags][width]d and otherwise only %%: 1; no conversion: 0; else -1. */
 static int printf_conversions(const char *p)
@@ -49,13 +48,13 @@ static pseq_result_t push(pseq_image_sequence_t *seq, size_t *cap, const char *p
         size_t grown = *cap ? *cap * 2 : 64;
         pseq_image_file_t *f = realloc(seq->files, grown * sizeof *f);
         if (!f)
-            return say(message, PSEQ_ERR_OUT_OF_MEMORY, "out of memory listing images");
+            return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_OUT_OF_MEMORY, "out of memory listing images");
         seq->files = f;
         *cap = grown;
     }
     char *copy = strdup(path);
     if (!copy)
-        return say(message, PSEQ_ERR_OUT_OF_MEMORY, "out of memory listing images");
+        return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_OUT_OF_MEMORY, "out of memory listing images");
     seq->files[seq->count].path = copy;
     seq->files[seq->count].frame = frame;
     seq->count++;
@@ -75,23 +74,23 @@ static pseq_result_t expand_printf(const char *pattern, int64_t first, size_t ma
                 break;
         }
         if (first == FIRST_SEARCH)
-            return say(message, PSEQ_ERR_NOT_FOUND, "%s: no image numbered 0 to %d", pattern, FIRST_SEARCH - 1);
+            return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_NOT_FOUND, "%s: no image numbered 0 to %d", pattern, FIRST_SEARCH - 1);
     }
     size_t cap = 0;
     for (int64_t f = first; f <= INT32_MAX; f++) {
         if ((size_t)snprintf(path, sizeof path, pattern, (int)f) >= sizeof path)
-            return say(message, PSEQ_ERR_INVALID_ARGUMENT, "%s: the pattern gives too long a name", pattern);
+            return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_INVALID_ARGUMENT, "%s: the pattern gives too long a name", pattern);
 #pragma GCC diagnostic pop
         if (!exists(path))
             break;
         if (seq->count == max_files)
-            return say(message, PSEQ_ERR_LIMIT, "%s: more than %zu images", pattern, max_files);
+            return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_LIMIT, "%s: more than %zu images", pattern, max_files);
         pseq_result_t rc = push(seq, &cap, path, f, message);
         if (rc)
             return rc;
     }
     if (seq->count == 0)
-        return say(message, PSEQ_ERR_NOT_FOUND, "%s: no image %s (the sequence starts at frame %lld)", pattern,
+        return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_NOT_FOUND, "%s: no image %s (the sequence starts at frame %lld)", pattern,
                    path, (long long)first);
     return PSEQ_OK;
 }
@@ -100,12 +99,12 @@ pseq_result_t pseq_image_sequence_expand(const char *pattern, int64_t first_fram
                                          pseq_image_sequence_t *seq, char message[512])
 {
     if (!pattern || !*pattern || !seq)
-        return say(message, PSEQ_ERR_INVALID_ARGUMENT, "no image pattern");
+        return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_INVALID_ARGUMENT, "no image pattern");
     memset(seq, 0, sizeof *seq);
     pseq_result_t rc;
     int conv = printf_conversions(pattern);
     if (conv < 0) {
-        rc = say(message, PSEQ_ERR_INVALID_ARGUMENT,
+        rc = pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_INVALID_ARGUMENT,
                  "%s: a sequence pattern takes one %%d conversion (e.g. %%04d), and %%%% for a percent sign",
                  pattern);
     } else if (conv == 1) {
@@ -117,17 +116,17 @@ pseq_result_t pseq_image_sequence_expand(const char *pattern, int64_t first_fram
         int64_t base = first_frame < 0 ? 0 : first_frame;
         rc = PSEQ_OK;
         if (grc == GLOB_NOMATCH)
-            rc = say(message, PSEQ_ERR_NOT_FOUND, "%s: no file matches", pattern);
+            rc = pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_NOT_FOUND, "%s: no file matches", pattern);
         else if (grc != 0)
-            rc = say(message, PSEQ_ERR_IO, "%s: cannot list the files", pattern);
+            rc = pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_IO, "%s: cannot list the files", pattern);
         else if (g.gl_pathc > max_files)
-            rc = say(message, PSEQ_ERR_LIMIT, "%s: more than %zu images", pattern, max_files);
+            rc = pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_LIMIT, "%s: more than %zu images", pattern, max_files);
         for (size_t i = 0; !rc && i < g.gl_pathc; i++)
             rc = push(seq, &cap, g.gl_pathv[i], base + (int64_t)i, message);
         if (grc == 0)
             globfree(&g);
     } else if (!exists(pattern)) {
-        rc = say(message, PSEQ_ERR_NOT_FOUND, "%s: no such file", pattern);
+        rc = pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_NOT_FOUND, "%s: no such file", pattern);
     } else {
         size_t cap = 0;
         rc = push(seq, &cap, pattern, first_frame < 0 ? 0 : first_frame, message);

@@ -10,7 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "capture_message.h"
+#include "libformat/util/message.h"
 #include "libformat/imageio/image_io.h"
 #include "pseq_mapping.h"
 #include "pseq_pixel.h"
@@ -18,7 +18,6 @@
 #define DEFAULT_MAX_SIDE 16384u
 #define TRACKING_BLOCK 65536u /* samples per tracking record */
 #define HALF_MAX 65504.0f
-#define say(message, ...) capture_say(message, PSEQ_IMPORT_MESSAGE_SIZE, __VA_ARGS__)
 
 /* What the first image fixes for the whole sequence. */
 struct geometry {
@@ -35,10 +34,10 @@ static pseq_result_t check_shape(const pseq_import_options_t *o, const char *pat
     g->height = h;
     g->probe_mapping = o->mapping;
     if (o->mapping == PSEQ_MAP_LATLONG && w != 2 * h)
-        return say(message, PSEQ_ERR_CORRUPT, "%s: wrong size for a latlong image: %ux%u (width must be twice the height)",
+        return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_CORRUPT, "%s: wrong size for a latlong image: %ux%u (width must be twice the height)",
                    path, w, h);
     if (o->mapping == PSEQ_MAP_ANGULAR && w != h)
-        return say(message, PSEQ_ERR_CORRUPT, "%s: wrong size for an angular map: %ux%u (it must be square)", path,
+        return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_CORRUPT, "%s: wrong size for an angular map: %ux%u (it must be square)", path,
                    w, h);
     if (o->mapping != PSEQ_MAP_MIRROR_BALL)
         return PSEQ_OK;
@@ -51,7 +50,7 @@ static pseq_result_t check_shape(const pseq_import_options_t *o, const char *pat
     /* Half a pixel of slack: an outline drawn to the image's edge. */
     if (!(v.radius_px >= 2) || v.center_px[0] - v.radius_px < -0.5 || v.center_px[1] - v.radius_px < -0.5 ||
         v.center_px[0] + v.radius_px > w + 0.5 || v.center_px[1] + v.radius_px > h + 0.5)
-        return say(message, PSEQ_ERR_CORRUPT,
+        return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_CORRUPT,
                    "%s: the sphere (centre %g,%g, radius %g px) does not lie inside the %ux%u image", path,
                    v.center_px[0], v.center_px[1], v.radius_px, w, h);
     g->view = v;
@@ -116,10 +115,10 @@ static pseq_result_t check_pixels(const float *px, uint32_t w, uint32_t h, uint3
     for (size_t i = 0; i < (size_t)w * h * 3; i++) {
         float v = px[i];
         if (!isfinite(v))
-            return say(message, PSEQ_ERR_CORRUPT, "%s: frame %lld: pixel (%zu,%zu) is not finite", path,
+            return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_CORRUPT, "%s: frame %lld: pixel (%zu,%zu) is not finite", path,
                        (long long)frame, (i / 3) % w, (i / 3) / w);
         if (pixel_type == PSEQ_PIXEL_HALF && fabsf(v) > HALF_MAX)
-            return say(message, PSEQ_ERR_CORRUPT,
+            return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_CORRUPT,
                        "%s: frame %lld: pixel (%zu,%zu) is %g, beyond half precision's 65504 (use --pixel float)", path,
                        (long long)frame, (i / 3) % w, (i / 3) / w, (double)v);
     }
@@ -133,9 +132,9 @@ static pseq_result_t import_one(pseq_writer_t *w, const pseq_import_options_t *o
     int64_t t = o->start_time_us + llround((double)(file->frame - frame0) * 1e6 / o->fps);
     pseq_pose_t pose = { { 0, 0, 0 }, { 1, 0, 0, 0 }, 1 };
     if (o->tracking) {
-        char why[PSEQ_POSE_MESSAGE_SIZE];
+        char why[PSEQ_MESSAGE_SIZE];
         if (pseq_pose_at(o->tracking, o->tracking_count, t, &o->policy, &pose, why) != PSEQ_OK)
-            return say(message, PSEQ_ERR_CORRUPT, "%s: frame %lld at %.6f s: no pose: %s", file->path,
+            return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_CORRUPT, "%s: frame %lld at %.6f s: no pose: %s", file->path,
                        (long long)file->frame, (double)t * 1e-6, why);
     }
     const float *px = img->pixels;
@@ -146,9 +145,9 @@ static pseq_result_t import_one(pseq_writer_t *w, const pseq_import_options_t *o
     if (!rc) {
         encoded = malloc(pseq_pixel_bytes(o->pixel_type, 3, count));
         if (!encoded)
-            rc = say(message, PSEQ_ERR_OUT_OF_MEMORY, "%s: out of memory", file->path);
+            rc = pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_OUT_OF_MEMORY, "%s: out of memory", file->path);
         else if ((rc = pseq_pixels_encode(o->pixel_type, 3, px, count, encoded)))
-            say(message, rc, "%s: encoding pixels: %s", file->path, pseq_strerror(rc));
+            pseq_say(message, PSEQ_MESSAGE_SIZE, rc, "%s: encoding pixels: %s", file->path, pseq_strerror(rc));
     }
     if (!rc) {
         pseq_probe_t p;
@@ -167,7 +166,7 @@ static pseq_result_t import_one(pseq_writer_t *w, const pseq_import_options_t *o
         p.axis_z = NAN;
         p.pixels = encoded;
         if ((rc = pseq_write_probe(w, &p)))
-            say(message, rc, "%s", pseq_writer_message(w));
+            pseq_say(message, PSEQ_MESSAGE_SIZE, rc, "%s", pseq_writer_message(w));
     }
     free(encoded);
     return rc;
@@ -175,20 +174,20 @@ static pseq_result_t import_one(pseq_writer_t *w, const pseq_import_options_t *o
 
 pseq_result_t pseq_import_sequence(pseq_writer_t *w, const pseq_image_sequence_t *seq,
                                    const pseq_import_options_t *o, pseq_import_progress_fn progress, void *user,
-                                   char message[PSEQ_IMPORT_MESSAGE_SIZE])
+                                   char message[PSEQ_MESSAGE_SIZE])
 {
     if (!w || !seq || seq->count == 0 || !o || o->size != sizeof *o)
-        return say(message, PSEQ_ERR_INVALID_ARGUMENT, "nothing to import");
+        return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_INVALID_ARGUMENT, "nothing to import");
     if (o->mapping != PSEQ_MAP_LATLONG && o->mapping != PSEQ_MAP_ANGULAR && o->mapping != PSEQ_MAP_MIRROR_BALL)
-        return say(message, PSEQ_ERR_INVALID_ARGUMENT, "images can be latlong, angular or mirror-ball");
+        return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_INVALID_ARGUMENT, "images can be latlong, angular or mirror-ball");
     if (o->pixel_type != PSEQ_PIXEL_HALF && o->pixel_type != PSEQ_PIXEL_FLOAT)
-        return say(message, PSEQ_ERR_INVALID_ARGUMENT, "probes are stored as half or float");
+        return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_INVALID_ARGUMENT, "probes are stored as half or float");
     if (!(o->fps > 0) || !isfinite(o->fps) || (o->tracking && o->tracking_count == 0))
-        return say(message, PSEQ_ERR_INVALID_ARGUMENT, "the image rate must be positive");
+        return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_INVALID_ARGUMENT, "the image rate must be positive");
     if (o->mapping == PSEQ_MAP_MIRROR_BALL &&
         (!(o->view.radius_m > 0) || o->view.viewing > PSEQ_VIEW_PERSPECTIVE ||
          (o->view.viewing == PSEQ_VIEW_PERSPECTIVE && !(o->view.distance_m > o->view.radius_m))))
-        return say(message, PSEQ_ERR_INVALID_ARGUMENT,
+        return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_INVALID_ARGUMENT,
                    "a mirror ball needs its physical radius, and perspective views a distance beyond it");
     uint32_t max_side = o->max_side ? o->max_side : DEFAULT_MAX_SIDE;
     struct geometry g;
@@ -200,7 +199,7 @@ pseq_result_t pseq_import_sequence(pseq_writer_t *w, const pseq_image_sequence_t
         pseq_raster_source_t src;
         char why[512];
         if ((rc = pseq_raster_read_source(file->path, 3, max_side, &img, &src, why))) {
-            say(message, rc, "%s", why); /* names the file */
+            pseq_say(message, PSEQ_MESSAGE_SIZE, rc, "%s", why); /* names the file */
             break;
         }
         if (i == 0 && src.integer_bits && o->warn) {
@@ -214,11 +213,11 @@ pseq_result_t pseq_import_sequence(pseq_writer_t *w, const pseq_image_sequence_t
         if (i == 0) {
             rc = check_shape(o, file->path, img.width, img.height, &g, message);
             if (!rc && o->mapping == PSEQ_MAP_MIRROR_BALL && (rc = write_rig(w, &g, frame0, o->pixel_type)))
-                say(message, rc, "%s", pseq_writer_message(w));
+                pseq_say(message, PSEQ_MESSAGE_SIZE, rc, "%s", pseq_writer_message(w));
             if (!rc && (rc = write_tracking(w, o)))
-                say(message, rc, "%s", pseq_writer_message(w));
+                pseq_say(message, PSEQ_MESSAGE_SIZE, rc, "%s", pseq_writer_message(w));
         } else if (img.width != g.width || img.height != g.height) {
-            rc = say(message, PSEQ_ERR_CORRUPT, "%s: frame %lld: wrong size %ux%u; the sequence's images are %ux%u (%s)",
+            rc = pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_CORRUPT, "%s: frame %lld: wrong size %ux%u; the sequence's images are %ux%u (%s)",
                      file->path, (long long)file->frame, img.width, img.height, g.width, g.height,
                      seq->files[0].path);
         }

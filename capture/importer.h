@@ -26,7 +26,6 @@
 extern "C" {
 #endif
 
-#define PSEQ_IMPORT_MESSAGE_SIZE 512
 
 typedef struct pseq_import_options {
     size_t size;            /* sizeof(pseq_import_options_t) */
@@ -58,7 +57,7 @@ typedef void (*pseq_import_progress_fn)(void *user, size_t done, size_t total);
  * code (its message then is the writer's). */
 pseq_result_t pseq_import_sequence(pseq_writer_t *w, const pseq_image_sequence_t *seq,
                                    const pseq_import_options_t *options, pseq_import_progress_fn progress,
-                                   void *user, char message[PSEQ_IMPORT_MESSAGE_SIZE]);
+                                   void *user, char message[PSEQ_MESSAGE_SIZE]);
 
 #ifdef __cplusplus
 }

@@ -2,8 +2,6 @@
 # the raw camera stream, the recorder and the importers (included from
 # capture/local.mk; sources go into libpseq-capture).
 libpseq_capture_la_SOURCES += \
-	capture/capture_message.h \
-	capture/capture_message.c \
 	capture/pose.h \
 	capture/pose.c \
 	capture/tracking_csv.h \

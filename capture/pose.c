@@ -7,10 +7,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "capture_message.h"
+#include "libformat/util/message.h"
 #include "libformat/util/vecmath.h"
 
-#define say(message, ...) (void)capture_say(message, PSEQ_POSE_MESSAGE_SIZE, PSEQ_OK, __VA_ARGS__)
 
 static int compare_i64(const void *a, const void *b)
 {
@@ -100,17 +99,17 @@ static const char *describe(const pseq_tracking_sample_t *s, char *buf, size_t s
 }
 
 pseq_result_t pseq_pose_at(const pseq_tracking_sample_t *s, size_t n, int64_t t, const pseq_pose_policy_t *policy,
-                           pseq_pose_t *pose, char message[PSEQ_POSE_MESSAGE_SIZE])
+                           pseq_pose_t *pose, char message[PSEQ_MESSAGE_SIZE])
 {
     if (!s || n == 0 || !policy || !pose) {
-        say(message, "no tracking samples");
+        pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_OK, "no tracking samples");
         return PSEQ_ERR_INVALID_ARGUMENT;
     }
     char a[64], b[64];
     double ts = (double)t * 1e-6;
     if (t < s[0].time_us) {
         if (s[0].time_us - t > policy->max_outside_us) {
-            say(message, "time %.6f s is before the tracked range (first sample: %s)", ts, describe(&s[0], a, sizeof a));
+            pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_OK, "time %.6f s is before the tracked range (first sample: %s)", ts, describe(&s[0], a, sizeof a));
             return PSEQ_ERR_NOT_FOUND;
         }
         take(&s[0], pose);
@@ -118,7 +117,7 @@ pseq_result_t pseq_pose_at(const pseq_tracking_sample_t *s, size_t n, int64_t t,
     }
     if (t >= s[n - 1].time_us) {
         if (t - s[n - 1].time_us > policy->max_outside_us) {
-            say(message, "time %.6f s is after the tracked range (last sample: %s)", ts,
+            pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_OK, "time %.6f s is after the tracked range (last sample: %s)", ts,
                 describe(&s[n - 1], a, sizeof a));
             return PSEQ_ERR_NOT_FOUND;
         }
@@ -139,7 +138,7 @@ pseq_result_t pseq_pose_at(const pseq_tracking_sample_t *s, size_t n, int64_t t,
         return PSEQ_OK;
     }
     if (is_gap(&s[lo], &s[hi], policy)) {
-        say(message, "time %.6f s lies in a tracking gap between %s and %s", ts, describe(&s[lo], a, sizeof a),
+        pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_OK, "time %.6f s lies in a tracking gap between %s and %s", ts, describe(&s[lo], a, sizeof a),
             describe(&s[hi], b, sizeof b));
         return PSEQ_ERR_NOT_FOUND;
     }
@@ -151,7 +150,7 @@ pseq_result_t pseq_pose_at(const pseq_tracking_sample_t *s, size_t n, int64_t t,
     /* Samples from a container were never checked by the CSV reader. */
     for (int k = 0; k < 3; k++)
         if (!isfinite(pose->position[k])) {
-            say(message, "time %.6f s: the position interpolated between %s and %s is not finite", ts,
+            pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_OK, "time %.6f s: the position interpolated between %s and %s is not finite", ts,
                 describe(&s[lo], a, sizeof a), describe(&s[hi], b, sizeof b));
             return PSEQ_ERR_CORRUPT;
         }
@@ -164,14 +163,14 @@ static int compare_time(const void *a, const void *b)
     return (x->time_us > y->time_us) - (x->time_us < y->time_us);
 }
 
-pseq_result_t pseq_track_load(pseq_reader_t *r, pseq_track_t *track, char message[PSEQ_POSE_MESSAGE_SIZE])
+pseq_result_t pseq_track_load(pseq_reader_t *r, pseq_track_t *track, char message[PSEQ_MESSAGE_SIZE])
 {
     if (!r || !track)
         return PSEQ_ERR_INVALID_ARGUMENT;
     memset(track, 0, sizeof *track);
     size_t records = pseq_reader_count_matching(r, PSEQ_KIND_TRACKING, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME);
     if (records == 0) {
-        say(message, "%s: no tracking records", pseq_reader_path(r));
+        pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_OK, "%s: no tracking records", pseq_reader_path(r));
         return PSEQ_ERR_NOT_FOUND;
     }
     size_t cap = 0, i = 0;
@@ -180,11 +179,11 @@ pseq_result_t pseq_track_load(pseq_reader_t *r, pseq_track_t *track, char messag
         pseq_payload_t p;
         pseq_tracking_t t;
         if ((rc = pseq_reader_load(r, i, &p))) {
-            say(message, "%s: tracking record %zu: %s", pseq_reader_path(r), i, pseq_reader_message(r));
+            pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_OK, "%s: tracking record %zu: %s", pseq_reader_path(r), i, pseq_reader_message(r));
             break;
         }
         if ((rc = pseq_parse_tracking(&p, &t))) {
-            say(message, "%s: tracking record %zu: %s", pseq_reader_path(r), i, pseq_strerror(rc));
+            pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_OK, "%s: tracking record %zu: %s", pseq_reader_path(r), i, pseq_strerror(rc));
             pseq_payload_release(r, &p);
             break;
         }
@@ -194,7 +193,7 @@ pseq_result_t pseq_track_load(pseq_reader_t *r, pseq_track_t *track, char messag
             if (!more) {
                 pseq_payload_release(r, &p);
                 rc = PSEQ_ERR_OUT_OF_MEMORY;
-                say(message, "%s: out of memory for tracking", pseq_reader_path(r));
+                pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_OK, "%s: out of memory for tracking", pseq_reader_path(r));
                 break;
             }
             track->samples = more;
@@ -209,7 +208,7 @@ pseq_result_t pseq_track_load(pseq_reader_t *r, pseq_track_t *track, char messag
         qsort(track->samples, track->count, sizeof *track->samples, compare_time);
         for (size_t k = 1; k < track->count; k++)
             if (track->samples[k].time_us == track->samples[k - 1].time_us) {
-                say(message, "%s: two tracking samples at %.6f s", pseq_reader_path(r),
+                pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_OK, "%s: two tracking samples at %.6f s", pseq_reader_path(r),
                     (double)track->samples[k].time_us * 1e-6);
                 rc = PSEQ_ERR_CORRUPT;
                 break;

@@ -18,7 +18,6 @@
 extern "C" {
 #endif
 
-#define PSEQ_POSE_MESSAGE_SIZE 256
 
 typedef struct pseq_pose {
     double position[3];    /* rig origin (sphere centre), world metres */
@@ -60,7 +59,7 @@ pseq_result_t pseq_pose_find_gap(const pseq_tracking_sample_t *samples, size_t c
  * for no samples. */
 pseq_result_t pseq_pose_at(const pseq_tracking_sample_t *samples, size_t count, int64_t time_us,
                            const pseq_pose_policy_t *policy, pseq_pose_t *pose,
-                           char message[PSEQ_POSE_MESSAGE_SIZE]);
+                           char message[PSEQ_MESSAGE_SIZE]);
 
 /* A list of samples owned by the caller: free with pseq_track_free. */
 typedef struct pseq_track {
@@ -71,7 +70,7 @@ typedef struct pseq_track {
 /* Every tracking sample of a container, merged from all its tracking records
  * into one list in time order. PSEQ_ERR_NOT_FOUND if it has none;
  * PSEQ_ERR_CORRUPT (message says where) if two samples share a time. */
-pseq_result_t pseq_track_load(pseq_reader_t *r, pseq_track_t *track, char message[PSEQ_POSE_MESSAGE_SIZE]);
+pseq_result_t pseq_track_load(pseq_reader_t *r, pseq_track_t *track, char message[PSEQ_MESSAGE_SIZE]);
 
 /* Free the samples and zero the struct; accepts NULL. */
 void pseq_track_free(pseq_track_t *track);

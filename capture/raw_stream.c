@@ -247,18 +247,6 @@ void pseq_raw_decoder_commit(pseq_raw_decoder_t *d, size_t n)
         d->end += n;
 }
 
-size_t pseq_raw_decoder_feed(pseq_raw_decoder_t *d, const void *data, size_t n)
-{
-    uint8_t *space;
-    size_t room;
-    if (!d || n == 0 || pseq_raw_decoder_space(d, &space, &room) != PSEQ_OK)
-        return 0;
-    size_t take = n < room ? n : room;
-    memcpy(space, data, take);
-    d->end += take;
-    return take;
-}
-
 void pseq_raw_decoder_end(pseq_raw_decoder_t *d)
 {
     if (d)

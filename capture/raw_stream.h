@@ -59,9 +59,6 @@ void pseq_raw_decoder_close(pseq_raw_decoder_t **d);
  * PSEQ_ERR_OUT_OF_MEMORY if the buffer could not grow. */
 pseq_result_t pseq_raw_decoder_space(pseq_raw_decoder_t *d, uint8_t **space, size_t *room);
 void pseq_raw_decoder_commit(pseq_raw_decoder_t *d, size_t n);
-/* Copy up to n bytes in (as much as fits now); returns how many were taken.
- * Call pseq_raw_decoder_next until it needs more before feeding the rest. */
-size_t pseq_raw_decoder_feed(pseq_raw_decoder_t *d, const void *data, size_t n);
 /* The input has ended: next then reports what is left (truncated frame,
  * trailing garbage) and finally PSEQ_RAW_END. */
 void pseq_raw_decoder_end(pseq_raw_decoder_t *d);

@@ -12,12 +12,11 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "capture_message.h"
+#include "libformat/util/message.h"
 #include "libformat/util/vecmath.h"
 
 #define FIELD_MAX 64     /* longest field text: a double needs < 30 */
 #define COLUMNS_MAX 10
-#define fail(message, ...) capture_say(message, PSEQ_TRACKING_MESSAGE_SIZE, __VA_ARGS__)
 
 static const char *const column_names[COLUMNS_MAX] = { "frame", "time", "x",  "y",  "z",
                                                        "qw",    "qx",   "qy", "qz", "quality" };
@@ -91,15 +90,15 @@ static pseq_result_t parse_double(struct parser *ps, const struct field *f, size
     char buf[FIELD_MAX], show[FIELD_MAX];
     char *end = NULL;
     if (!field_text(f, buf))
-        return fail(ps->message, PSEQ_ERR_CORRUPT, "%s:%zu: column %s: '%s' is not a number", ps->name, ps->line,
+        return pseq_say(ps->message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_CORRUPT, "%s:%zu: column %s: '%s' is not a number", ps->name, ps->line,
                     column_names[column], shown(f, show));
     errno = 0;
     double v = strtod(buf, &end);
     if (end == buf || *end)
-        return fail(ps->message, PSEQ_ERR_CORRUPT, "%s:%zu: column %s: '%s' is not a number", ps->name, ps->line,
+        return pseq_say(ps->message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_CORRUPT, "%s:%zu: column %s: '%s' is not a number", ps->name, ps->line,
                     column_names[column], shown(f, show));
     if (!isfinite(v))
-        return fail(ps->message, PSEQ_ERR_CORRUPT, "%s:%zu: column %s: '%s' is not finite", ps->name, ps->line,
+        return pseq_say(ps->message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_CORRUPT, "%s:%zu: column %s: '%s' is not finite", ps->name, ps->line,
                     column_names[column], buf);
     *out = v;
     return PSEQ_OK;
@@ -109,12 +108,12 @@ static pseq_result_t parse_header(struct parser *ps, const struct field *f, size
 {
     char show[FIELD_MAX];
     if (count != 9 && count != 10)
-        return fail(ps->message, PSEQ_ERR_CORRUPT,
+        return pseq_say(ps->message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_CORRUPT,
                     "%s:%zu: the header must be frame,time,x,y,z,qw,qx,qy,qz[,quality] (found %zu columns)", ps->name,
                     ps->line, count > COLUMNS_MAX ? (size_t)COLUMNS_MAX + 1 : count);
     for (size_t i = 0; i < count; i++)
         if (f[i].n != strlen(column_names[i]) || memcmp(f[i].p, column_names[i], f[i].n) != 0)
-            return fail(ps->message, PSEQ_ERR_CORRUPT, "%s:%zu: header column %zu is '%s', expected '%s'", ps->name,
+            return pseq_say(ps->message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_CORRUPT, "%s:%zu: header column %zu is '%s', expected '%s'", ps->name,
                         ps->line, i + 1, shown(&f[i], show), column_names[i]);
     ps->columns = count;
     return PSEQ_OK;
@@ -125,16 +124,16 @@ static pseq_result_t parse_sample(struct parser *ps, const struct field *f, size
 {
     char buf[FIELD_MAX], show[FIELD_MAX];
     if (count != ps->columns)
-        return fail(ps->message, PSEQ_ERR_CORRUPT, "%s:%zu: %s%zu columns, expected %zu", ps->name, ps->line,
+        return pseq_say(ps->message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_CORRUPT, "%s:%zu: %s%zu columns, expected %zu", ps->name, ps->line,
                     count > ps->columns ? "more than " : "", count > ps->columns ? ps->columns : count, ps->columns);
     char *end = NULL;
     if (!field_text(&f[0], buf))
-        return fail(ps->message, PSEQ_ERR_CORRUPT, "%s:%zu: column frame: '%s' is not a whole number", ps->name,
+        return pseq_say(ps->message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_CORRUPT, "%s:%zu: column frame: '%s' is not a whole number", ps->name,
                     ps->line, shown(&f[0], show));
     errno = 0;
     long long frame = strtoll(buf, &end, 10);
     if (end == buf || *end || errno || frame <= INT64_MIN + 1)
-        return fail(ps->message, PSEQ_ERR_CORRUPT, "%s:%zu: column frame: '%s' is not a whole number", ps->name,
+        return pseq_say(ps->message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_CORRUPT, "%s:%zu: column frame: '%s' is not a whole number", ps->name,
                     ps->line, shown(&f[0], show));
     double v[COLUMNS_MAX];
     for (size_t c = 1; c < ps->columns; c++) {
@@ -143,19 +142,19 @@ static pseq_result_t parse_sample(struct parser *ps, const struct field *f, size
             return rc;
     }
     if (fabs(v[1]) > 1e9)
-        return fail(ps->message, PSEQ_ERR_CORRUPT, "%s:%zu: time %g s is out of range (at most 1e9 s)", ps->name,
+        return pseq_say(ps->message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_CORRUPT, "%s:%zu: time %g s is out of range (at most 1e9 s)", ps->name,
                     ps->line, v[1]);
     double q[4] = { v[5], v[6], v[7], v[8] };
     double norm = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
     if (!(fabs(norm - 1) <= tolerance))
-        return fail(ps->message, PSEQ_ERR_CORRUPT,
+        return pseq_say(ps->message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_CORRUPT,
                     "%s:%zu: quaternion (%g, %g, %g, %g) has length %.6g, not 1 (tolerance %g)", ps->name, ps->line,
                     q[0], q[1], q[2], q[3], norm, tolerance);
     double quality = 1.0;
     if (ps->columns == 10) {
         quality = v[9];
         if (quality < 0 || quality > 1)
-            return fail(ps->message, PSEQ_ERR_CORRUPT, "%s:%zu: quality %g is outside 0..1", ps->name, ps->line,
+            return pseq_say(ps->message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_CORRUPT, "%s:%zu: quality %g is outside 0..1", ps->name, ps->line,
                         quality);
     }
     pseq_quat_normalize(q);
@@ -176,12 +175,12 @@ static pseq_result_t check_gaps(struct parser *ps, const pseq_track_t *t, const 
     pseq_pose_policy_t policy;
     pseq_result_t rc = pseq_pose_policy_default(t->samples, t->count, &policy);
     if (rc)
-        return fail(ps->message, rc, "%s: out of memory checking for gaps", ps->name);
+        return pseq_say(ps->message, PSEQ_MESSAGE_SIZE, rc, "%s: out of memory checking for gaps", ps->name);
     size_t i;
     if (pseq_pose_find_gap(t->samples, t->count, &policy, 0, &i) != PSEQ_OK)
         return PSEQ_OK;
     const pseq_tracking_sample_t *a = &t->samples[i - 1], *b = &t->samples[i];
-    return fail(ps->message, PSEQ_ERR_CORRUPT,
+    return pseq_say(ps->message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_CORRUPT,
                 "%s:%zu: tracking gap: frame %lld at %.6f s follows frame %lld at %.6f s (steps of up to %lld "
                 "frame%s and %.6f s are not gaps)",
                 ps->name, lines[i], (long long)b->frame, (double)b->time_us * 1e-6, (long long)a->frame,
@@ -191,7 +190,7 @@ static pseq_result_t check_gaps(struct parser *ps, const pseq_track_t *t, const 
 
 pseq_result_t pseq_tracking_csv_parse(const char *name, const char *text, size_t size,
                                       const pseq_tracking_csv_options_t *options, pseq_track_t *track,
-                                      char message[PSEQ_TRACKING_MESSAGE_SIZE])
+                                      char message[PSEQ_MESSAGE_SIZE])
 {
     pseq_tracking_csv_options_t opt = PSEQ_TRACKING_CSV_OPTIONS;
     if (options)
@@ -203,7 +202,7 @@ pseq_result_t pseq_tracking_csv_parse(const char *name, const char *text, size_t
     if (!name)
         name = "tracking";
     if (!track || (!text && size))
-        return fail(message, PSEQ_ERR_INVALID_ARGUMENT, "%s: no text to parse", name);
+        return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_INVALID_ARGUMENT, "%s: no text to parse", name);
     memset(track, 0, sizeof *track);
 
     struct parser ps = { name, message, 0, 0 };
@@ -235,7 +234,7 @@ pseq_result_t pseq_tracking_csv_parse(const char *name, const char *text, size_t
         }
         if (track->count == cap) {
             if (cap >= opt.max_samples) {
-                rc = fail(message, PSEQ_ERR_LIMIT, "%s:%zu: more than %zu samples", name, ps.line, opt.max_samples);
+                rc = pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_LIMIT, "%s:%zu: more than %zu samples", name, ps.line, opt.max_samples);
                 break;
             }
             size_t grown = cap ? cap * 2 : 256;
@@ -248,7 +247,7 @@ pseq_result_t pseq_tracking_csv_parse(const char *name, const char *text, size_t
             if (l)
                 lines = l;
             if (!s || !l) {
-                rc = fail(message, PSEQ_ERR_OUT_OF_MEMORY, "%s:%zu: out of memory", name, ps.line);
+                rc = pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_OUT_OF_MEMORY, "%s:%zu: out of memory", name, ps.line);
                 break;
             }
             cap = grown;
@@ -259,10 +258,10 @@ pseq_result_t pseq_tracking_csv_parse(const char *name, const char *text, size_t
         if (track->count > 0) {
             const pseq_tracking_sample_t *prev = s - 1;
             if (s->frame <= prev->frame)
-                rc = fail(message, PSEQ_ERR_CORRUPT, "%s:%zu: frame %lld does not follow frame %lld (line %zu)", name,
+                rc = pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_CORRUPT, "%s:%zu: frame %lld does not follow frame %lld (line %zu)", name,
                           ps.line, (long long)s->frame, (long long)prev->frame, lines[track->count - 1]);
             else if (s->time_us <= prev->time_us)
-                rc = fail(message, PSEQ_ERR_CORRUPT,
+                rc = pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_CORRUPT,
                           "%s:%zu: time %.6f s of frame %lld is not after %.6f s (line %zu): time must increase", name,
                           ps.line, (double)s->time_us * 1e-6, (long long)s->frame, (double)prev->time_us * 1e-6,
                           lines[track->count - 1]);
@@ -270,7 +269,7 @@ pseq_result_t pseq_tracking_csv_parse(const char *name, const char *text, size_t
              * step to the next sample must itself be a finite number. */
             for (int axis = 0; axis < 3 && !rc; axis++)
                 if (!isfinite(s->position[axis] - prev->position[axis]))
-                    rc = fail(message, PSEQ_ERR_CORRUPT,
+                    rc = pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_CORRUPT,
                               "%s:%zu: column %c: %g is too far from %g (line %zu) to interpolate between them", name,
                               ps.line, "xyz"[axis], s->position[axis], prev->position[axis], lines[track->count - 1]);
             if (rc)
@@ -279,10 +278,10 @@ pseq_result_t pseq_tracking_csv_parse(const char *name, const char *text, size_t
         lines[track->count++] = ps.line;
     }
     if (!rc && ps.columns == 0)
-        rc = fail(message, PSEQ_ERR_CORRUPT, "%s:%zu: no header line (frame,time,x,y,z,qw,qx,qy,qz)", name,
+        rc = pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_CORRUPT, "%s:%zu: no header line (frame,time,x,y,z,qw,qx,qy,qz)", name,
                   ps.line ? ps.line : 1);
     else if (!rc && track->count == 0)
-        rc = fail(message, PSEQ_ERR_CORRUPT, "%s:%zu: no samples after the header", name, ps.line);
+        rc = pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_CORRUPT, "%s:%zu: no samples after the header", name, ps.line);
     if (!rc && !opt.allow_gaps)
         rc = check_gaps(&ps, track, lines);
     free(lines);
@@ -292,37 +291,37 @@ pseq_result_t pseq_tracking_csv_parse(const char *name, const char *text, size_t
 }
 
 pseq_result_t pseq_tracking_csv_read(const char *path, const pseq_tracking_csv_options_t *options,
-                                     pseq_track_t *track, char message[PSEQ_TRACKING_MESSAGE_SIZE])
+                                     pseq_track_t *track, char message[PSEQ_MESSAGE_SIZE])
 {
     size_t max_bytes = options && options->max_bytes ? options->max_bytes : (size_t)2 << 30;
     if (!path || !track)
-        return fail(message, PSEQ_ERR_INVALID_ARGUMENT, "no tracking file given");
+        return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_INVALID_ARGUMENT, "no tracking file given");
     memset(track, 0, sizeof *track);
     FILE *f = fopen(path, "rb");
     if (!f)
-        return fail(message, PSEQ_ERR_IO, "%s: %s", path, strerror(errno));
+        return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_IO, "%s: %s", path, strerror(errno));
     struct stat st;
     if (fstat(fileno(f), &st) != 0 || !S_ISREG(st.st_mode)) {
         fclose(f);
-        return fail(message, PSEQ_ERR_IO, "%s: not a regular file", path);
+        return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_IO, "%s: not a regular file", path);
     }
     if ((uint64_t)st.st_size > max_bytes) {
         fclose(f);
-        return fail(message, PSEQ_ERR_LIMIT, "%s: %lld bytes, more than the limit of %zu", path,
+        return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_LIMIT, "%s: %lld bytes, more than the limit of %zu", path,
                     (long long)st.st_size, max_bytes);
     }
     size_t n = (size_t)st.st_size;
     char *text = malloc(n ? n : 1);
     if (!text) {
         fclose(f);
-        return fail(message, PSEQ_ERR_OUT_OF_MEMORY, "%s: out of memory", path);
+        return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_OUT_OF_MEMORY, "%s: out of memory", path);
     }
     size_t got = fread(text, 1, n, f);
     int bad = ferror(f);
     fclose(f);
     if (bad || got != n) {
         free(text);
-        return fail(message, PSEQ_ERR_IO, "%s: read failed", path);
+        return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_IO, "%s: read failed", path);
     }
     pseq_result_t rc = pseq_tracking_csv_parse(path, text, n, options, track, message);
     free(text);
@@ -330,10 +329,10 @@ pseq_result_t pseq_tracking_csv_read(const char *path, const pseq_tracking_csv_o
 }
 
 pseq_result_t pseq_tracking_csv_write(const char *path, const pseq_tracking_sample_t *s, size_t n,
-                                      char message[PSEQ_TRACKING_MESSAGE_SIZE])
+                                      char message[PSEQ_MESSAGE_SIZE])
 {
     if (!path || (!s && n))
-        return fail(message, PSEQ_ERR_INVALID_ARGUMENT, "nothing to write");
+        return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_INVALID_ARGUMENT, "nothing to write");
     pseq_output_t o;
     pseq_result_t rc = pseq_output_begin(&o, path, 1, 0, message);
     if (rc || (rc = pseq_output_open(&o, message)))

@@ -19,7 +19,6 @@
 extern "C" {
 #endif
 
-#define PSEQ_TRACKING_MESSAGE_SIZE 512
 
 typedef struct pseq_tracking_csv_options {
     int allow_gaps;          /* accept gaps; pseq_pose_at refuses times inside them */
@@ -36,17 +35,17 @@ typedef struct pseq_tracking_csv_options {
  * PSEQ_ERR_LIMIT or PSEQ_ERR_OUT_OF_MEMORY. */
 pseq_result_t pseq_tracking_csv_parse(const char *name, const char *text, size_t size,
                                       const pseq_tracking_csv_options_t *options, pseq_track_t *track,
-                                      char message[PSEQ_TRACKING_MESSAGE_SIZE]);
+                                      char message[PSEQ_MESSAGE_SIZE]);
 
 /* Read and parse the file at `path`; PSEQ_ERR_IO if it cannot be read. */
 pseq_result_t pseq_tracking_csv_read(const char *path, const pseq_tracking_csv_options_t *options,
-                                     pseq_track_t *track, char message[PSEQ_TRACKING_MESSAGE_SIZE]);
+                                     pseq_track_t *track, char message[PSEQ_MESSAGE_SIZE]);
 
 /* Write samples as tracking CSV (with the quality column), through a
  * temporary name and a rename so the file appears only when complete.
  * Samples without a frame number are written with their index. */
 pseq_result_t pseq_tracking_csv_write(const char *path, const pseq_tracking_sample_t *samples, size_t count,
-                                      char message[PSEQ_TRACKING_MESSAGE_SIZE]);
+                                      char message[PSEQ_MESSAGE_SIZE]);
 
 #ifdef __cplusplus
 }

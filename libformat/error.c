@@ -60,7 +60,7 @@ pseq_result_t report(char *buf, pseq_result_t code, const char *fmt, ...)
     if (buf) {
         va_list ap;
         va_start(ap, fmt);
-        vsnprintf(buf, MESSAGE_SIZE, fmt, ap);
+        vsnprintf(buf, PSEQ_MESSAGE_SIZE, fmt, ap);
         va_end(ap);
     }
     return code;

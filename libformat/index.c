@@ -38,7 +38,7 @@ pseq_result_t index_load(const pseq_context_t *ctx, const uint8_t *map, uint64_t
     *records_out = NULL;
     *count_out = 0;
     uint64_t index_offset, count;
-    char why[MESSAGE_SIZE];
+    char why[PSEQ_MESSAGE_SIZE];
     pseq_result_t rc = footer_check(map, size, &index_offset, &count, msg);
     if (rc)
         return rc;

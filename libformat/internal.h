@@ -132,8 +132,7 @@ void *ctx_calloc(const pseq_context_t *ctx, size_t n);
 void ctx_free(const pseq_context_t *ctx, void *p);
 char *ctx_strdup(const pseq_context_t *ctx, const char *s);
 
-/* Format a message into buf (size MESSAGE_SIZE) and return code. */
-#define MESSAGE_SIZE 512
+/* Format a message into buf (size PSEQ_MESSAGE_SIZE) and return code. */
 pseq_result_t report(char *buf, pseq_result_t code, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 
@@ -166,7 +165,7 @@ typedef struct walk_item {
     pseq_result_t code;     /* PSEQ_OK: intact record */
     int header_ok;          /* the header itself was intact */
     uint64_t skipped;       /* bytes passed over to reach the next record (damage) */
-    char message[MESSAGE_SIZE];
+    char message[PSEQ_MESSAGE_SIZE];
 } walk_item_t;
 
 /* Called for each record found (intact or damaged); return non-zero to stop. */
@@ -263,6 +262,5 @@ pseq_result_t writer_fail(pseq_writer_t *w, pseq_result_t code, const char *fmt,
     __attribute__((format(printf, 3, 4)));
 const pseq_context_t *reader_context(const pseq_reader_t *r);
 const pseq_context_t *writer_context(const pseq_writer_t *w);
-const uint8_t *reader_map(const pseq_reader_t *r, uint64_t *size);
 
 #endif /* PSEQ_INTERNAL_H */

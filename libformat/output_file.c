@@ -12,13 +12,13 @@
 static pseq_result_t say(char *message, pseq_result_t code, const char *path, const char *why)
 {
     /* A path too long for the message is cut; the line stays one line. */
-    if (message && snprintf(message, PSEQ_OUTPUT_MESSAGE_SIZE, "%s: %s", path, why) >= PSEQ_OUTPUT_MESSAGE_SIZE)
-        message[PSEQ_OUTPUT_MESSAGE_SIZE - 1] = 0;
+    if (message && snprintf(message, PSEQ_MESSAGE_SIZE, "%s: %s", path, why) >= PSEQ_MESSAGE_SIZE)
+        message[PSEQ_MESSAGE_SIZE - 1] = 0;
     return code;
 }
 
 pseq_result_t pseq_output_begin(pseq_output_t *o, const char *path, int overwrite, int keep_extension,
-                                char message[PSEQ_OUTPUT_MESSAGE_SIZE])
+                                char message[PSEQ_MESSAGE_SIZE])
 {
     memset(o, 0, sizeof *o);
     o->overwrite = overwrite;
@@ -36,7 +36,7 @@ pseq_result_t pseq_output_begin(pseq_output_t *o, const char *path, int overwrit
     return PSEQ_OK;
 }
 
-pseq_result_t pseq_output_open(pseq_output_t *o, char message[PSEQ_OUTPUT_MESSAGE_SIZE])
+pseq_result_t pseq_output_open(pseq_output_t *o, char message[PSEQ_MESSAGE_SIZE])
 {
     o->file = fopen(o->tmp, "wbx");
     return o->file ? PSEQ_OK : say(message, PSEQ_ERR_IO, o->path, strerror(errno));
@@ -68,7 +68,7 @@ int pseq_output_printf(pseq_output_t *o, const char *fmt, ...)
     return 0;
 }
 
-static pseq_result_t finish(pseq_output_t *o, int ok, char message[PSEQ_OUTPUT_MESSAGE_SIZE])
+static pseq_result_t finish(pseq_output_t *o, int ok, char message[PSEQ_MESSAGE_SIZE])
 {
     int e = o->error;
     if (o->file) {
@@ -98,7 +98,7 @@ static pseq_result_t finish(pseq_output_t *o, int ok, char message[PSEQ_OUTPUT_M
     return PSEQ_OK;
 }
 
-pseq_result_t pseq_output_commit(pseq_output_t *o, int ok, char message[PSEQ_OUTPUT_MESSAGE_SIZE])
+pseq_result_t pseq_output_commit(pseq_output_t *o, int ok, char message[PSEQ_MESSAGE_SIZE])
 {
     pseq_result_t rc = finish(o, ok, message);
     /* Renamed or removed by now: forgetting it earlier would let a signal

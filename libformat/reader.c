@@ -25,7 +25,7 @@ struct pseq_reader {
     pseq_record_info_t *records; /* file order */
     size_t count;
     uint32_t *sorted;            /* positions sorted by (kind, camera, frame, position) */
-    char message[MESSAGE_SIZE];
+    char message[PSEQ_MESSAGE_SIZE];
 };
 
 static pseq_result_t fail(pseq_reader_t *r, pseq_result_t code, const char *fmt, ...)
@@ -96,7 +96,7 @@ static pseq_result_t build_sorted(pseq_reader_t *r)
 
 static pseq_result_t load_index(pseq_reader_t *r)
 {
-    char msg[MESSAGE_SIZE];
+    char msg[PSEQ_MESSAGE_SIZE];
     uint64_t index_offset;
     pseq_result_t rc = index_load(&r->ctx, r->map, r->size, &r->records, &r->count, &index_offset, msg);
     return rc ? fail(r, rc, "%s", msg) : PSEQ_OK;
@@ -177,7 +177,7 @@ pseq_result_t pseq_reader_open(pseq_reader_t **out, const char *path, const pseq
     if (rc)
         return rc;
     pseq_reader_t *r = *out;
-    char msg[MESSAGE_SIZE];
+    char msg[PSEQ_MESSAGE_SIZE];
     if ((rc = map_file(path, &r->map, &r->size, msg)))
         return fail_msg(r, rc, msg);
     return open_mapped(r);
@@ -202,9 +202,9 @@ static pseq_result_t open_mapped(pseq_reader_t *r)
 {
     pseq_result_t rc;
     uint32_t flags = r->flags;
-    char msg[MESSAGE_SIZE];
+    char msg[PSEQ_MESSAGE_SIZE];
     if ((rc = file_header_check(r->map, r->size, &r->major, &r->minor, msg))) {
-        char where[MESSAGE_SIZE + 16];
+        char where[PSEQ_MESSAGE_SIZE + 16];
         snprintf(where, sizeof where, "file header: %s", msg);
         return fail_msg(r, rc, where);
     }
@@ -351,7 +351,7 @@ size_t pseq_reader_count_matching(const pseq_reader_t *r, uint16_t kind, uint32_
 static pseq_result_t check_header(pseq_reader_t *r, size_t i, const uint8_t **payload)
 {
     const pseq_record_info_t *e = &r->records[i];
-    char msg[MESSAGE_SIZE];
+    char msg[PSEQ_MESSAGE_SIZE];
     record_header_t h;
     pseq_result_t rc = record_header_decode(r->map + e->offset, &r->ctx, &h, msg);
     if (rc)
@@ -426,7 +426,7 @@ static pseq_result_t decode_into(pseq_reader_t *r, size_t i, const uint8_t *payl
         memcpy(buffer, payload, (size_t)e->raw_size);
         return PSEQ_OK;
     }
-    char msg[MESSAGE_SIZE];
+    char msg[PSEQ_MESSAGE_SIZE];
     pseq_result_t rc = zstd_decode(&r->ctx, payload, (size_t)e->stored_size, buffer, (size_t)e->raw_size, msg);
     if (rc)
         return fail(r, rc, "record %zu at offset %llu: %s", i, (unsigned long long)e->offset, msg);
@@ -569,10 +569,4 @@ pseq_result_t pseq_writer_copy(pseq_writer_t *w, pseq_reader_t *r, size_t i)
 const pseq_context_t *reader_context(const pseq_reader_t *r)
 {
     return &r->ctx;
-}
-
-const uint8_t *reader_map(const pseq_reader_t *r, uint64_t *size)
-{
-    *size = r->size;
-    return r->map;
 }

@@ -155,7 +155,7 @@ pseq_result_t pseq_parse_any(uint16_t kind, const pseq_payload_t *p, const pseq_
     pseq_result_t rc = context_init(&ctx, limits);
     if (rc || !p)
         return rc ? rc : PSEQ_ERR_INVALID_ARGUMENT;
-    char msg[MESSAGE_SIZE];
+    char msg[PSEQ_MESSAGE_SIZE];
     /* Without a header there is nothing to cross-check. */
     return typed_check(kind, NULL, p, &ctx, msg);
 }

@@ -25,7 +25,7 @@ static void tell(struct recover *rv, uint64_t offset, uint16_t kind, pseq_result
 {
     if (!rv->fn)
         return;
-    char msg[MESSAGE_SIZE];
+    char msg[PSEQ_MESSAGE_SIZE];
     va_list ap;
     va_start(ap, fmt);
     vsnprintf(msg, sizeof msg, fmt, ap);
@@ -70,7 +70,7 @@ pseq_result_t recover_map(const pseq_context_t *ctx, const uint8_t *map, uint64_
     memset(rep, 0, sizeof *rep);
     rep->input_bytes = size;
     struct recover rv = { NULL, fn, user, rep, PSEQ_OK };
-    char msg[MESSAGE_SIZE];
+    char msg[PSEQ_MESSAGE_SIZE];
     pseq_result_t rc = file_header_check(map, size, NULL, NULL, msg);
     /* A damaged file header is rewritten; only a file that is not ours at all,
      * or from another major version, is refused. */
@@ -115,7 +115,7 @@ pseq_result_t pseq_recover(const char *in_path, const char *out_path, const pseq
     memset(rep, 0, sizeof *rep);
     const uint8_t *map;
     uint64_t size;
-    char msg[MESSAGE_SIZE];
+    char msg[PSEQ_MESSAGE_SIZE];
     if ((rc = map_file(in_path, &map, &size, msg))) {
         if (fn) {
             pseq_problem_t p = { 0, 0, rc, msg };

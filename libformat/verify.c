@@ -29,7 +29,7 @@ static void problem(struct verify *v, uint64_t offset, uint16_t kind, pseq_resul
 
 static void problem(struct verify *v, uint64_t offset, uint16_t kind, pseq_result_t code, const char *fmt, ...)
 {
-    char msg[MESSAGE_SIZE];
+    char msg[PSEQ_MESSAGE_SIZE];
     va_list ap;
     va_start(ap, fmt);
     vsnprintf(msg, sizeof msg, fmt, ap);
@@ -82,7 +82,7 @@ static void check_content(struct verify *v, const walk_item_t *it, const uint8_t
         return; /* unknown kinds are skipped (§12) */
     pseq_payload_t p = { payload, (size_t)h->raw_size, NULL };
     uint8_t *raw = NULL;
-    char msg[MESSAGE_SIZE];
+    char msg[PSEQ_MESSAGE_SIZE];
     pseq_result_t rc = PSEQ_OK;
     if (h->codec == PSEQ_CODEC_ZSTD) {
         raw = ctx_alloc(v->ctx, (size_t)h->raw_size + ALIGN);
@@ -150,7 +150,7 @@ pseq_result_t verify_map(const pseq_context_t *ctx, const uint8_t *map, uint64_t
 {
     memset(rep, 0, sizeof *rep);
     struct verify v = { ctx, fn, user, rep, PSEQ_OK, NULL, 0, 0, 0, UINT64_MAX, { 0 }, 0 };
-    char msg[MESSAGE_SIZE];
+    char msg[PSEQ_MESSAGE_SIZE];
     pseq_result_t rc = file_header_check(map, size, NULL, NULL, msg);
     if (rc) {
         problem(&v, 0, 0, rc, "file header: %s", msg);
@@ -207,7 +207,7 @@ pseq_result_t pseq_verify(const char *path, const pseq_init_t *init, pseq_proble
     memset(rep, 0, sizeof *rep);
     const uint8_t *map;
     uint64_t size;
-    char msg[MESSAGE_SIZE];
+    char msg[PSEQ_MESSAGE_SIZE];
     if ((rc = map_file(path, &map, &size, msg))) {
         rep->problems = 1;
         if (fn) {

@@ -78,7 +78,7 @@ void sphere_view_rule_check(sphere_view_rule_t *rule, void (*fn)(void *user, uin
 {
     if (rule->calibration_count > 1)
         qsort(rule->calibrations, rule->calibration_count, sizeof *rule->calibrations, by_camera_frame);
-    char msg[MESSAGE_SIZE];
+    char msg[PSEQ_MESSAGE_SIZE];
     for (size_t i = 0; i < rule->probe_count; i++) {
         const sphere_view_entry_t *p = &rule->probes[i];
         const sphere_view_entry_t *c = in_force(rule, p->camera, p->frame);

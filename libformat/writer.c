@@ -57,7 +57,7 @@ struct pseq_writer {
     uint32_t since_flush;
     int failed;           /* a write failed: every later call fails */
     int finished;         /* pseq_writer_finish ran */
-    char message[MESSAGE_SIZE];
+    char message[PSEQ_MESSAGE_SIZE];
 };
 
 static pseq_result_t fail(pseq_writer_t *w, pseq_result_t code, const char *fmt, ...)

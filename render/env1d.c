@@ -247,13 +247,6 @@ void pseq_env1d_axis(const pseq_env1d_t *e, double origin[3], double direction[3
         *z_last = s * e->v->z[r->count - 1];
 }
 
-double pseq_env1d_axial(const pseq_env1d_t *e, const double P[3])
-{
-    double pv[3];
-    to_volume_point(e, P, pv);
-    return e->config.placement.scale * axial(e->v, pv);
-}
-
 /* The axis point of a slice's virtual viewpoint for the ray towards X: its
  * position plus the offset of that ray (iterated once, as σ depends on the
  * direction it gives). Volume frame. */

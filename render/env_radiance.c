@@ -4,6 +4,8 @@
  * probe volume, placed as recorded (the volume's world frame). */
 #include "env_radiance.h"
 
+#include "libformat/util/message.h"
+
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -75,12 +77,12 @@ pseq_result_t pseq_lighting_bake(pseq_reader_t *r, const pseq_lighting_options_t
         return rc;
     pseq_lighting_options_t o = *options;
     o.radiance_from_volume = 1; /* environment1D interpolates the volume's texels */
-    char why[512];
+    char why[PSEQ_MESSAGE_SIZE];
     rc = pseq_lighting_compute(pseq_env_volume_record(l->volume), &o, env_radiance_fn, l, out, why);
     if (rc == PSEQ_ERR_LIMIT) /* the caller's own line */
-        snprintf(message, 512, "%s", why);
+        pseq_say(message, PSEQ_MESSAGE_SIZE, rc, "%s", why);
     else if (rc)
-        snprintf(message, 512, "%s: %s", pseq_reader_path(r), why);
+        pseq_say(message, PSEQ_MESSAGE_SIZE, rc, "%s: %.400s", pseq_reader_path(r), why);
     env_radiance_close(&l);
     return rc;
 }

@@ -120,8 +120,6 @@ uint32_t pseq_env1d_probe_at(const pseq_env1d_t *e, const double P[3]);
  * volume's z range [z_first, z_last] in scene metres along it. */
 void pseq_env1d_axis(const pseq_env1d_t *e, double origin[3], double direction[3], double *z_first,
                      double *z_last);
-/* Axial coordinate of scene point P (scene metres along the axis). */
-double pseq_env1d_axial(const pseq_env1d_t *e, const double P[3]);
 
 /* Where environment1D shows a small light source at scene point X to a
  * point P: the scene point V (on the capture axis) from which the lookup's

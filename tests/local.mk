@@ -39,3 +39,27 @@ include tests/export.mk
 include tests/fault.mk
 include tests/accuracy.mk
 include tests/safety.mk
+include tests/layout.mk
+
+# Each library folder builds and tests on its own: `make check-libformat`
+# (libpseq, util, imageio, export), `check-capture`, `check-render`,
+# `check-tools` build that folder's libraries, the pseq tool the shell
+# tests drive, and that folder's test programs, then run only its tests.
+CHECK_libformat = tests/format/% tests/geometry/% tests/export/% tests/fuzz/% tests/layout/%
+CHECK_capture = tests/capture/% tests/capture-io/% tests/assemble/% tests/accuracy/%
+CHECK_render = tests/render/%
+CHECK_tools = tests/cli/% tests/safety/% tests/fault/%
+check-libformat:
+	$(MAKE) $(AM_MAKEFLAGS) libpseq.la libpseq-util.la libpseq-imageio.la libpseq-export.la pseq$(EXEEXT) \
+		$(filter $(CHECK_libformat),$(check_PROGRAMS) $(check_LTLIBRARIES))
+	$(MAKE) $(AM_MAKEFLAGS) check-TESTS TESTS='$(filter $(CHECK_libformat),$(TESTS))'
+check-capture:
+	$(MAKE) $(AM_MAKEFLAGS) libpseq-capture.la pseq$(EXEEXT) $(filter $(CHECK_capture),$(check_PROGRAMS))
+	$(MAKE) $(AM_MAKEFLAGS) check-TESTS TESTS='$(filter $(CHECK_capture),$(TESTS))'
+check-render:
+	$(MAKE) $(AM_MAKEFLAGS) libpseq-render.la pseq$(EXEEXT) $(filter $(CHECK_render),$(check_PROGRAMS))
+	$(MAKE) $(AM_MAKEFLAGS) check-TESTS TESTS='$(filter $(CHECK_render),$(TESTS))'
+check-tools:
+	$(MAKE) $(AM_MAKEFLAGS) pseq$(EXEEXT) $(filter $(CHECK_tools),$(check_PROGRAMS))
+	$(MAKE) $(AM_MAKEFLAGS) check-TESTS TESTS='$(filter $(CHECK_tools),$(TESTS))'
+.PHONY: check-libformat check-capture check-render check-tools

@@ -230,7 +230,7 @@ int cmd_assemble(int argc, char **argv)
     o.preflight = cli_preflight_check;
     o.preflight_user = &limits;
     pseq_assemble_report_t rep;
-    char message[PSEQ_ASSEMBLE_MESSAGE_SIZE];
+    char message[PSEQ_MESSAGE_SIZE];
     pseq_result_t rc = pseq_assemble(paths[0], paths[1], &o, &rep, message);
     cli_progress_done();
     free(command);

@@ -146,7 +146,7 @@ int cmd_calibrate(int argc, char **argv)
                        cli_check_output(out, !paths[1] || o.overwrite)))
         return CLI_FAILED;
     pseq_calibrate_report_t rep;
-    char message[PSEQ_CALIBRATE_MESSAGE_SIZE];
+    char message[PSEQ_MESSAGE_SIZE];
     o.command = "pseq calibrate";
     pseq_result_t rc = run(paths[0], paths[1], &o, &rep, message);
     if (rc) {

@@ -187,7 +187,7 @@ static void show_warning(void *user, const char *message)
 
 static int run(struct import_cli *c, int argc, char **argv)
 {
-    char message[PSEQ_IMPORT_MESSAGE_SIZE];
+    char message[PSEQ_MESSAGE_SIZE];
     pseq_track_t track = { 0, NULL };
     pseq_image_sequence_t seq = { 0, NULL };
     pseq_writer_t *w = NULL;

@@ -12,13 +12,12 @@
 #include "pseq_mapping.h"
 #include "pseq_pixel.h"
 
-#define MSG 512
 
 pseq_result_t conv_fail(conv_t *c, pseq_result_t code, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(c->message, MSG, fmt, ap);
+    vsnprintf(c->message, PSEQ_MESSAGE_SIZE, fmt, ap);
     va_end(ap);
     return code;
 }
@@ -231,7 +230,7 @@ pseq_result_t conv_preflight(conv_t *c, double memory_bytes, double output_bytes
 {
     pseq_estimate_t e = { memory_bytes, output_bytes, c->out_path };
     const pseq_convert_options_t *o = c->o;
-    return o->preflight && o->preflight(o->preflight_user, &e, c->message, MSG) ? PSEQ_ERR_LIMIT : PSEQ_OK;
+    return o->preflight && o->preflight(o->preflight_user, &e, c->message, PSEQ_MESSAGE_SIZE) ? PSEQ_ERR_LIMIT : PSEQ_OK;
 }
 
 /* The estimate before the output opens: records as they are, but probes
@@ -291,7 +290,7 @@ static int same_file(const char *a, const char *b)
 }
 
 pseq_result_t pseq_convert(const char *in, const char *out, const pseq_convert_options_t *o,
-                           pseq_convert_report_t *report, char message[MSG])
+                           pseq_convert_report_t *report, char message[PSEQ_MESSAGE_SIZE])
 {
     conv_t c = { .o = o, .message = message, .in_path = in, .out_path = out };
     message[0] = 0;

@@ -12,7 +12,6 @@
 #include "pseq_mapping.h"
 #include "pseq_pixel.h"
 
-#define MSG 512
 
 /* What one probe becomes: its header as written and whether it is resampled. */
 struct target {
@@ -102,7 +101,7 @@ static pseq_result_t fail(struct run *run, pseq_result_t code, const char *fmt, 
 {
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(run->message, MSG, fmt, ap);
+    vsnprintf(run->message, PSEQ_MESSAGE_SIZE, fmt, ap);
     va_end(ap);
     return code;
 }
@@ -230,7 +229,7 @@ static pseq_result_t make_names(struct run *run)
 }
 
 pseq_result_t pseq_export_exr(pseq_reader_t *r, const pseq_probe_list_t *list, const pseq_export_exr_options_t *o,
-                              char message[MSG])
+                              char message[PSEQ_MESSAGE_SIZE])
 {
     message[0] = 0;
     struct run run = { .r = r, .list = list, .o = o, .message = message };
@@ -264,7 +263,7 @@ pseq_result_t pseq_export_exr(pseq_reader_t *r, const pseq_probe_list_t *list, c
     /* Pre-flight: the decoded and resampled floats of the largest probe and
      * the writer's copy in the file's type; the files uncompressed. */
     pseq_estimate_t estimate = { ((double)largest_in + 2.0 * largest_out) * sizeof(float), output_bytes, o->output };
-    if (!rc && o->preflight && o->preflight(o->preflight_user, &estimate, message, MSG))
+    if (!rc && o->preflight && o->preflight(o->preflight_user, &estimate, message, PSEQ_MESSAGE_SIZE))
         rc = PSEQ_ERR_LIMIT;
     if (!rc)
         rc = make_names(&run);

@@ -7,34 +7,23 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "libformat/util/message.h"
 #include "pseq_export.h"
 #include "pseq_mapping.h"
 #include "pseq_sh.h"
 #include "volume_slices.h"
 #include "z_resample.h"
 
-#define MSG 512
 #define MAX_SLICES (1u << 20)
-
-static pseq_result_t fail(char *message, pseq_result_t code, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
-
-static pseq_result_t fail(char *message, pseq_result_t code, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(message, MSG, fmt, ap);
-    va_end(ap);
-    return code;
-}
 
 /* The writer's message (it names the file), or, with no writer (the
  * OpenVDB module did not load), the output and why. */
 static void vdb_error(char *message, pseq_result_t code, const pseq_vdb_writer_t *w, const char *output)
 {
     if (w && *pseq_vdb_message(w))
-        fail(message, code, "%s", pseq_vdb_message(w));
+        pseq_say(message, PSEQ_MESSAGE_SIZE, code, "%s", pseq_vdb_message(w));
     else
-        fail(message, code, "%s: %s", output, *pseq_vdb_message(NULL) ? pseq_vdb_message(NULL) : pseq_strerror(code));
+        pseq_say(message, PSEQ_MESSAGE_SIZE, code, "%s: %s", output, *pseq_vdb_message(NULL) ? pseq_vdb_message(NULL) : pseq_strerror(code));
 }
 
 /* Metadata every export carries, on the file and on each grid. */
@@ -58,7 +47,7 @@ static pseq_result_t ask_preflight(const pseq_export_vdb_options_t *o, double me
                                    char *message)
 {
     pseq_estimate_t e = { memory_bytes, output_bytes, o->output };
-    return o->preflight && o->preflight(o->preflight_user, &e, message, MSG) ? PSEQ_ERR_LIMIT : PSEQ_OK;
+    return o->preflight && o->preflight(o->preflight_user, &e, message, PSEQ_MESSAGE_SIZE) ? PSEQ_ERR_LIMIT : PSEQ_OK;
 }
 
 /* The probe volume's estimate: OpenVDB holds every voxel as a Vec3f in
@@ -81,7 +70,7 @@ static pseq_result_t probe_volume(pseq_reader_t *r, const pseq_volume_t *v, cons
     const char *path = pseq_reader_path(r);
     uint32_t *kept = malloc(v->count * sizeof *kept), n = 0;
     if (!kept)
-        return fail(message, PSEQ_ERR_OUT_OF_MEMORY, "%s: out of memory", path);
+        return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_OUT_OF_MEMORY, "%s: out of memory", path);
     for (uint32_t k = 0; k < v->count; k++) {
         const pseq_volume_entry_t *e = &v->entries[k];
         if (e->z >= o->z_first_m && e->z <= o->z_last_m && e->frame >= o->frame_first && e->frame <= o->frame_last)
@@ -89,7 +78,7 @@ static pseq_result_t probe_volume(pseq_reader_t *r, const pseq_volume_t *v, cons
     }
     if (n == 0) {
         free(kept);
-        return fail(message, PSEQ_ERR_NOT_FOUND, "%s: the chosen frames and positions keep no slice of the volume",
+        return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_NOT_FOUND, "%s: the chosen frames and positions keep no slice of the volume",
                     path);
     }
     /* A grid's transform is affine: z must be uniform. Slices that are not
@@ -103,7 +92,7 @@ static pseq_result_t probe_volume(pseq_reader_t *r, const pseq_volume_t *v, cons
                                    : z_plan_subset(v->entries, kept, n, &plan);
     free(kept);
     if (rc)
-        return fail(message, rc, "%s: %s planning the grid's slices", path,
+        return pseq_say(message, PSEQ_MESSAGE_SIZE, rc, "%s: %s planning the grid's slices", path,
                     rc == PSEQ_ERR_LIMIT ? "too many slices" : "out of memory");
     if ((rc = probe_volume_preflight(v, o, plan.count, message))) {
         z_plan_free(&plan);
@@ -194,7 +183,7 @@ static pseq_result_t lighting_volume(pseq_reader_t *r, const pseq_volume_t *v, c
 {
     (void)r;
     if (!o->lighting_grid)
-        return fail(message, PSEQ_ERR_INVALID_ARGUMENT, "lighting volume: no baked grid");
+        return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_INVALID_ARGUMENT, "lighting volume: no baked grid");
     const pseq_lighting_t L = *o->lighting_grid;
     pseq_result_t rc;
     double s = L.voxel_m;
@@ -277,15 +266,15 @@ static pseq_result_t lighting_volume(pseq_reader_t *r, const pseq_volume_t *v, c
 }
 
 pseq_result_t pseq_export_vdb(pseq_reader_t *r, const pseq_export_vdb_options_t *o, pseq_export_vdb_report_t *rep,
-                              char message[MSG])
+                              char message[PSEQ_MESSAGE_SIZE])
 {
     message[0] = 0;
     if (!r || !o || o->size != sizeof *o || !o->output)
-        return fail(message, PSEQ_ERR_INVALID_ARGUMENT, "export vdb: bad arguments");
+        return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_INVALID_ARGUMENT, "export vdb: bad arguments");
     const char *path = pseq_reader_path(r);
     size_t i;
     if (pseq_reader_find(r, PSEQ_KIND_VOLUME, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME, 0, &i) != PSEQ_OK)
-        return fail(message, PSEQ_ERR_NOT_FOUND,
+        return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_NOT_FOUND,
                     pseq_reader_find(r, PSEQ_KIND_VOLUME_CODED, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME, 0, &i) == PSEQ_OK
                         ? "%s: holds a coded volume only; decode it first (pseq convert --volume-codec none)"
                         : "%s: holds no probe volume (run pseq assemble first)",
@@ -294,9 +283,9 @@ pseq_result_t pseq_export_vdb(pseq_reader_t *r, const pseq_export_vdb_options_t 
     pseq_volume_t v;
     pseq_result_t rc = pseq_reader_load(r, i, &p);
     if (rc)
-        return fail(message, rc, "%s: %s", path, pseq_reader_message(r));
+        return pseq_say(message, PSEQ_MESSAGE_SIZE, rc, "%s: %s", path, pseq_reader_message(r));
     if ((rc = pseq_parse_volume(&p, &v)))
-        fail(message, rc, "%s: volume record %zu: %s", path, i, pseq_strerror(rc));
+        pseq_say(message, PSEQ_MESSAGE_SIZE, rc, "%s: volume record %zu: %s", path, i, pseq_strerror(rc));
     else
         rc = o->lighting ? lighting_volume(r, &v, o, rep, message) : probe_volume(r, &v, o, rep, message);
     pseq_payload_release(r, &p);

@@ -20,7 +20,6 @@
 #include "libformat/util/vecmath.h"
 #include "pseq_output.h"
 
-#define MESSAGE_SIZE 512
 
 struct pseq_exr_writer {
     exr_context_t ctx;
@@ -32,7 +31,7 @@ struct pseq_exr_writer {
     pseq_probe_t *parts;
     size_t next_part;   /* the part write_part expects */
     int finished, failed;
-    char message[MESSAGE_SIZE];
+    char message[PSEQ_MESSAGE_SIZE];
 };
 
 static const char *const compression_names[] = { "none", "rle", "zips", "zip", "piz",
@@ -61,7 +60,7 @@ static void on_exr_error(exr_const_context_t ctx, exr_result_t code, const char 
 {
     (void)ctx;
     if (exr_message_target && !exr_message_target[0])
-        snprintf(exr_message_target, MESSAGE_SIZE, "%s (%s)", msg ? msg : "", exr_get_error_code_as_string(code));
+        snprintf(exr_message_target, PSEQ_MESSAGE_SIZE, "%s (%s)", msg ? msg : "", exr_get_error_code_as_string(code));
 }
 
 static pseq_result_t fail(pseq_exr_writer_t *w, pseq_result_t code, const char *fmt, ...)
@@ -216,7 +215,7 @@ pseq_result_t pseq_exr_open(pseq_exr_writer_t **out, const char *path, const pse
     w->path = dup_string(path);
     if (!w->path)
         return fail(w, PSEQ_ERR_OUT_OF_MEMORY, "out of memory");
-    char said_path[PSEQ_OUTPUT_MESSAGE_SIZE];
+    char said_path[PSEQ_MESSAGE_SIZE];
     if (pseq_output_begin(&w->out, path, (w->opt.flags & PSEQ_EXR_OVERWRITE) != 0, 0, said_path))
         return fail(w, PSEQ_ERR_INVALID_ARGUMENT, "path too long");
     if (w->opt.size != sizeof(pseq_exr_options_t))
@@ -258,7 +257,7 @@ pseq_result_t pseq_exr_open(pseq_exr_writer_t **out, const char *path, const pse
     init.write_fn = write_stream;
     if (w->opt.zip_level)
         init.zip_level = w->opt.zip_level;
-    char said[MESSAGE_SIZE] = "";
+    char said[PSEQ_MESSAGE_SIZE] = "";
     exr_message_target = said;
     exr_result_t rv = exr_start_write(&w->ctx, w->out.tmp, EXR_WRITE_FILE_DIRECTLY, &init);
     if (rv) {
@@ -307,13 +306,13 @@ struct part_job {
     int turn;               /* the chunk whose turn it is to be written */
     int failed;
     exr_result_t error;
-    char message[MESSAGE_SIZE];
+    char message[PSEQ_MESSAGE_SIZE];
 };
 
 struct worker {
     struct part_job *job;
     int chunk;              /* the chunk being encoded */
-    char message[MESSAGE_SIZE];
+    char message[PSEQ_MESSAGE_SIZE];
 };
 
 /* The encoder's write step: wait for this chunk's turn so that chunks
@@ -474,7 +473,7 @@ pseq_result_t pseq_exr_finish(pseq_exr_writer_t *w)
         return fail(w, PSEQ_ERR_STATE, "the EXR writer is %s", w->finished ? "finished" : "unusable after an error");
     if (w->next_part != w->count)
         return fail(w, PSEQ_ERR_STATE, "%zu of %zu parts written", w->next_part, w->count);
-    char said[MESSAGE_SIZE] = "";
+    char said[PSEQ_MESSAGE_SIZE] = "";
     exr_message_target = said;
     exr_result_t rv = exr_finish(&w->ctx);
     exr_message_target = NULL;
@@ -504,7 +503,7 @@ void pseq_exr_close(pseq_exr_writer_t **pw)
     pseq_exr_writer_t *w = *pw;
     *pw = NULL;
     if (w->ctx) { /* unfinished: let OpenEXR free what it holds, then drop the file */
-        char ignored[MESSAGE_SIZE] = "";
+        char ignored[PSEQ_MESSAGE_SIZE] = "";
         exr_message_target = ignored;
         exr_finish(&w->ctx);
         exr_message_target = NULL;

@@ -39,7 +39,7 @@ struct pseq_vdb_writer {
     pseq_vdb_module_writer_t *m;
     pseq_output_t out;
     int committed;
-    char message[PSEQ_OUTPUT_MESSAGE_SIZE]; /* ours; else the module's */
+    char message[PSEQ_MESSAGE_SIZE]; /* ours; else the module's */
 };
 
 /* A writer exists only if the module loaded, so the other entries need not

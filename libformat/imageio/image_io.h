@@ -20,7 +20,7 @@ extern "C" {
 #endif
 
 /* A float image: `channels` interleaved floats per pixel, rows top first. */
-typedef struct pseq_image {
+typedef struct pseq_raster {
     uint32_t width, height, channels;
     float *pixels; /* malloc'd; free with pseq_raster_free */
 } pseq_raster_t;

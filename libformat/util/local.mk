@@ -5,6 +5,7 @@ noinst_LTLIBRARIES += libpseq-util.la
 libpseq_util_la_SOURCES = \
 	libformat/util/vecmath.h \
 	libformat/util/rng.h \
+	libformat/util/message.h \
 	libformat/util/module_load.h \
 	libformat/util/module_load.c \
 	libformat/util/parallel.h \

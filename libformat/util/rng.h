@@ -1,16 +1,21 @@
-/* rng.h — counter-based random numbers for the simulator: every draw is a
- * pure function of (seed, what, where), so results do not depend on how
- * work is split between threads. splitmix64 (Steele, Lea & Flood 2014,
- * "Fast splittable pseudorandom number generators") as the mixer. */
+/* rng.h — the one random-number mixer, and the counter-based generator of
+ * the simulator. SplitMix64 (Steele, Lea & Flood 2014, "Fast splittable
+ * pseudorandom number generators"): rng_mix64 is its finaliser, a bijective
+ * 64-bit mix that the renderer's sampler (render/sampler.h) hashes its
+ * streams with; rng_t is its generator, where every draw is a pure function
+ * of (seed, what, where), so results do not depend on how work is split
+ * between threads. */
 #ifndef PSEQ_RNG_H
 #define PSEQ_RNG_H
 
 #include <math.h>
 #include <stdint.h>
 
-static inline uint64_t rng_mix(uint64_t z)
+#define RNG_GOLDEN_GAMMA 0x9e3779b97f4a7c15ull /* 2^64 / φ, SplitMix64's increment */
+
+static inline uint64_t rng_mix64(uint64_t z)
 {
-    z += 0x9e3779b97f4a7c15ull;
+    z += RNG_GOLDEN_GAMMA;
     z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
     z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
     return z ^ (z >> 31);
@@ -19,7 +24,7 @@ static inline uint64_t rng_mix(uint64_t z)
 /* A key for the stream of draws belonging to one (a, b, c, d) tuple. */
 static inline uint64_t rng_key(uint64_t seed, uint64_t a, uint64_t b, uint64_t c)
 {
-    return rng_mix(rng_mix(rng_mix(rng_mix(seed) ^ a) ^ b) ^ c);
+    return rng_mix64(rng_mix64(rng_mix64(rng_mix64(seed) ^ a) ^ b) ^ c);
 }
 
 typedef struct rng {
@@ -34,13 +39,12 @@ static inline rng_t rng_stream(uint64_t key)
     return r;
 }
 
+/* SplitMix64's step: the state advances by the gamma and is mixed. */
 static inline uint64_t rng_next(rng_t *r)
 {
-    r->state += 0x9e3779b97f4a7c15ull;
     uint64_t z = r->state;
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    return z ^ (z >> 31);
+    r->state += RNG_GOLDEN_GAMMA;
+    return rng_mix64(z);
 }
 
 /* Uniform in (0, 1): never 0, so logarithms are safe. */

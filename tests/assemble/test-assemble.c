@@ -63,7 +63,7 @@ static void assemble_synth(const synth_options_t *so, pseq_assemble_options_t *a
     assert_int_equal(synth_write(in, so), PSEQ_OK);
     ao->sync_never = 1;
     ao->overwrite = 1;
-    char message[PSEQ_ASSEMBLE_MESSAGE_SIZE];
+    char message[PSEQ_MESSAGE_SIZE];
     pseq_result_t rc = pseq_assemble(in, out, ao, &res->report, message);
     if (rc)
         fail_msg("assemble %s: %s", name, message);
@@ -301,7 +301,7 @@ static void test_in_place_and_reassembly(void **state)
     pseq_assemble_options_t ao;
     memset(&ao, 0, sizeof ao);
     ao.sync_never = 1;
-    char message[PSEQ_ASSEMBLE_MESSAGE_SIZE];
+    char message[PSEQ_MESSAGE_SIZE];
     for (int round = 0; round < 2; round++) {
         pseq_assemble_report_t rep;
         pseq_result_t rc = pseq_assemble(in, NULL, &ao, &rep, message);
@@ -471,7 +471,7 @@ static void test_imported_latlong(void **state)
     ao.overwrite = 1;
     ao.width = 128;
     ao.height = 64;
-    char message[PSEQ_ASSEMBLE_MESSAGE_SIZE];
+    char message[PSEQ_MESSAGE_SIZE];
     pseq_assemble_report_t rep;
     if (pseq_assemble(in, out, &ao, &rep, message))
         fail_msg("%s", message);

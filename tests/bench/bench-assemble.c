@@ -71,7 +71,7 @@ static int run(const char *in, const char *out, int threads, pseq_assemble_repor
     o.overwrite = 1;
     o.sync_never = 1;
     o.no_rolling = 0;
-    char message[PSEQ_ASSEMBLE_MESSAGE_SIZE];
+    char message[PSEQ_MESSAGE_SIZE];
     if (pseq_assemble(in, out, &o, rep, message)) {
         fprintf(stderr, "bench-assemble: %s\n", message);
         return -1;

@@ -38,7 +38,7 @@ static void path_pose(double t, double pos[3], double q[4])
 /* Tracking at 10 Hz from 0 to 1 s (the images come at 25 fps). */
 static pseq_track_t tracking(void)
 {
-    char path[128], message[PSEQ_TRACKING_MESSAGE_SIZE];
+    char path[128], message[PSEQ_MESSAGE_SIZE];
     pseq_tracking_sample_t s[11];
     memset(s, 0, sizeof s);
     for (int i = 0; i <= 10; i++) {
@@ -69,7 +69,7 @@ static void write_sequence(const char *name, const float *px, uint32_t w, uint32
 static pseq_reader_t *import(const char *name, uint32_t mapping, const pseq_sphere_view_t *view, uint32_t pixel_type,
                              const pseq_track_t *track)
 {
-    char pattern[128], out[128], message[PSEQ_IMPORT_MESSAGE_SIZE] = "";
+    char pattern[128], out[128], message[PSEQ_MESSAGE_SIZE] = "";
     snprintf(pattern, sizeof pattern, "%s/%s_%%02d.exr", dir, name);
     snprintf(out, sizeof out, "%s/%s.pseq", dir, name);
     pseq_image_sequence_t seq;

@@ -32,7 +32,7 @@ static pseq_result_t parse(const char *body, pseq_track_t *t, char *message, int
 static void expect_error(const char *text, const char *expect)
 {
     pseq_track_t t;
-    char message[PSEQ_TRACKING_MESSAGE_SIZE] = "";
+    char message[PSEQ_MESSAGE_SIZE] = "";
     pseq_result_t rc = pseq_tracking_csv_parse("t.csv", text, strlen(text), NULL, &t, message);
     if (rc != PSEQ_ERR_CORRUPT || !strstr(message, expect))
         fail_msg("input:\n%s\ngot code %d, message '%s'; expected one containing '%s'", text, rc, message, expect);
@@ -44,7 +44,7 @@ static void test_parse_good(void **state)
 {
     (void)state;
     pseq_track_t t;
-    char message[PSEQ_TRACKING_MESSAGE_SIZE] = "";
+    char message[PSEQ_MESSAGE_SIZE] = "";
     /* CRLF line ends, a blank line, blanks around fields, a quaternion 1e-4 off unit. */
     const char *body = "0,0.0,1,2,3,1,0,0,0\r\n"
                        "1, 0.04 ,1.5,2,3,0.70710678,0,0,0.70710678\r\n"
@@ -102,7 +102,7 @@ static void test_parse_bad(void **state)
     /* A NUL inside a field is garbage, not the end of the text. */
     static const char nul[] = "frame,time,x,y,z,qw,qx,qy,qz\n0,0,0,0\0,0,1,0,0,0\n";
     pseq_track_t t;
-    char message[PSEQ_TRACKING_MESSAGE_SIZE];
+    char message[PSEQ_MESSAGE_SIZE];
     assert_int_equal(pseq_tracking_csv_parse("t.csv", nul, sizeof nul - 1, NULL, &t, message), PSEQ_ERR_CORRUPT);
     assert_non_null(strstr(message, "t.csv:2: column y"));
 }
@@ -111,7 +111,7 @@ static void test_gaps(void **state)
 {
     (void)state;
     pseq_track_t t;
-    char message[PSEQ_TRACKING_MESSAGE_SIZE] = "";
+    char message[PSEQ_MESSAGE_SIZE] = "";
     /* Frames skip 3 → 6: a gap, named by the line after it. */
     const char *skip = "0,0.00,0,0,0,1,0,0,0\n1,0.04,0,0,0,1,0,0,0\n2,0.08,0,0,0,1,0,0,0\n"
                        "3,0.12,0,0,0,1,0,0,0\n6,0.24,0,0,0,1,0,0,0\n7,0.28,0,0,0,1,0,0,0\n";
@@ -135,7 +135,7 @@ static void test_gaps(void **state)
     assert_int_equal(policy.max_frame_step, 1);
     assert_int_equal(policy.max_outside_us, 20000);
     pseq_pose_t pose;
-    char why[PSEQ_POSE_MESSAGE_SIZE] = "";
+    char why[PSEQ_MESSAGE_SIZE] = "";
     assert_int_equal(pseq_pose_at(t.samples, t.count, 180000, &policy, &pose, why), PSEQ_ERR_NOT_FOUND);
     assert_non_null(strstr(why, "time 0.180000 s lies in a tracking gap between frame 3 at 0.120000 s and frame 6"));
     assert_int_equal(pseq_pose_at(t.samples, t.count, 100000, &policy, &pose, why), PSEQ_OK);
@@ -195,7 +195,7 @@ static void test_interpolation(void **state)
     assert_true(fabs(fabs(p.orientation[0]) - 1) < 1e-12);
 
     /* Outside: held within half a step, refused beyond, with the reason. */
-    char why[PSEQ_POSE_MESSAGE_SIZE];
+    char why[PSEQ_MESSAGE_SIZE];
     assert_int_equal(pseq_pose_at(s, 3, -400000, &policy, &p, why), PSEQ_OK);
     assert_true(p.position[0] == 0.0);
     assert_int_equal(pseq_pose_at(s, 3, -600000, &policy, &p, why), PSEQ_ERR_NOT_FOUND);
@@ -226,7 +226,7 @@ static void test_round_trip(void **state)
         pseq_quat_from_axis_angle(axis, 0.07 * i, s[i].orientation);
         s[i].quality = i / 49.0;
     }
-    char message[PSEQ_TRACKING_MESSAGE_SIZE] = "";
+    char message[PSEQ_MESSAGE_SIZE] = "";
     assert_int_equal(pseq_tracking_csv_write(path, s, 50, message), PSEQ_OK);
     pseq_track_t t;
     assert_int_equal(pseq_tracking_csv_read(path, NULL, &t, message), PSEQ_OK);
@@ -256,7 +256,7 @@ static void test_limits(void **state)
     opt.max_samples = 2;
     const char *text = "frame,time,x,y,z,qw,qx,qy,qz\n0,0,0,0,0,1,0,0,0\n1,1,0,0,0,1,0,0,0\n2,2,0,0,0,1,0,0,0\n";
     pseq_track_t t;
-    char message[PSEQ_TRACKING_MESSAGE_SIZE];
+    char message[PSEQ_MESSAGE_SIZE];
     assert_int_equal(pseq_tracking_csv_parse("t.csv", text, strlen(text), &opt, &t, message), PSEQ_ERR_LIMIT);
     assert_non_null(strstr(message, "t.csv:4: more than 2 samples"));
 }

@@ -16,7 +16,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         opt.allow_gaps = allow;
         opt.max_samples = 4096;
         pseq_track_t t;
-        char message[PSEQ_TRACKING_MESSAGE_SIZE];
+        char message[PSEQ_MESSAGE_SIZE];
         if (pseq_tracking_csv_parse("fuzz.csv", (const char *)data, size, &opt, &t, message) != PSEQ_OK)
             continue;
         pseq_pose_policy_t policy;

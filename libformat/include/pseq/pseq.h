@@ -33,6 +33,10 @@ extern "C" {
 #define PSEQ_EXPORT
 #endif
 
+/* Every message buffer the libraries fill (a `char message[...]` argument,
+ * pseq_reader_message) holds one line of at most this many bytes. */
+#define PSEQ_MESSAGE_SIZE 512
+
 /* ---- Result codes. Append-only: values are never renumbered. ---- */
 typedef int32_t pseq_result_t;
 enum {

@@ -14,7 +14,6 @@
 
 #include "pseq.h"
 
-#define PSEQ_OUTPUT_MESSAGE_SIZE 512
 
 typedef struct pseq_output {
     char path[4096];  /* the destination */
@@ -30,10 +29,10 @@ typedef struct pseq_output {
  * commit or abort, one of which must follow. Creates nothing.
  * PSEQ_ERR_INVALID_ARGUMENT for a path too long, with the message. */
 PSEQ_EXPORT pseq_result_t pseq_output_begin(pseq_output_t *o, const char *path, int overwrite, int keep_extension,
-                                            char message[PSEQ_OUTPUT_MESSAGE_SIZE]);
+                                            char message[PSEQ_MESSAGE_SIZE]);
 
 /* Create the temporary and open o->file on it ("wb"). PSEQ_ERR_IO with the message. */
-PSEQ_EXPORT pseq_result_t pseq_output_open(pseq_output_t *o, char message[PSEQ_OUTPUT_MESSAGE_SIZE]);
+PSEQ_EXPORT pseq_result_t pseq_output_open(pseq_output_t *o, char message[PSEQ_MESSAGE_SIZE]);
 
 /* Append n bytes to o->file; 0, or -1 with o->error set (later calls fail
  * too). Shaped for callbacks such as cairo's write functions. */
@@ -48,7 +47,7 @@ PSEQ_EXPORT int pseq_output_printf(pseq_output_t *o, const char *fmt, ...) __att
  * replace a path that appeared meanwhile unless o->overwrite. PSEQ_OK, or
  * PSEQ_ERR_IO / PSEQ_ERR_EXISTS with the message (the message is left
  * alone when ok was 0). */
-PSEQ_EXPORT pseq_result_t pseq_output_commit(pseq_output_t *o, int ok, char message[PSEQ_OUTPUT_MESSAGE_SIZE]);
+PSEQ_EXPORT pseq_result_t pseq_output_commit(pseq_output_t *o, int ok, char message[PSEQ_MESSAGE_SIZE]);
 
 /* Give up: close o->file if open and remove the temporary. */
 PSEQ_EXPORT void pseq_output_abort(pseq_output_t *o);
