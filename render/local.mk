@@ -1,12 +1,14 @@
 # render/: light lookups (environment, environment1D), sampling, the renderer.
-# Library: libpseq-render (not installed); it uses libformat only.
-noinst_LTLIBRARIES += libpseq-render.la
+# Library: libpseq-render, installed for its lookups (pseq_env.h; the Python
+# package calls them); it uses libformat only.
+lib_LTLIBRARIES += libpseq-render.la
+pkginclude_HEADERS += render/pseq_env.h
 libpseq_render_la_SOURCES = \
-	render/pseq_env.h \
 	render/env_internal.h \
 	render/texel.h \
 	render/env_volume.c \
 	render/env1d.c \
+	render/env_batch.c \
 	render/pseq_light.h \
 	render/dist2d.h \
 	render/dist2d.c \
@@ -32,7 +34,11 @@ libpseq_render_la_SOURCES = \
 	render/env_sources.c \
 	render/env_blob.c
 libpseq_render_la_CFLAGS = $(AM_CFLAGS)
-libpseq_render_la_LIBADD = $(PTHREAD_LIBS) -lm
+libpseq_render_la_LIBADD = libpseq.la $(PTHREAD_LIBS) -lm
+# Only pseq_env.h's API is exported; the rest stays for the tool, which links
+# the library statically. current:revision:age, per libtool's rules.
+libpseq_render_la_LDFLAGS = -version-info 0:0:0 -no-undefined \
+	-export-symbols-regex '^pseq_(env_volume_|env1d_(create|destroy|config|volume|probe_at|axis|axial|apparent_viewpoint)$$|environment1d|env_mode_|ray_axis_projection$$)'
 RENDER_LIBS = libpseq-render.la
 
 # `pseq render` and the Fig. 9 / Fig. 7 commands (tools layer: JSON, images, simulator).

@@ -112,6 +112,11 @@ const pseq_env_volume_t *pseq_env1d_volume(const pseq_env1d_t *e);
  * direction d (towards where the light comes from; non-zero, need not be
  * unit), in the configured mode. Thread-safe, allocation-free. */
 void pseq_environment1d(const pseq_env1d_t *e, const double P[3], const double d[3], float rgb[3]);
+/* The same for n lookups at once: P, d and rgb are n×3 arrays (row i is
+ * lookup i); each value equals pseq_environment1d's for that row. Thread-safe,
+ * allocation-free. */
+void pseq_environment1d_batch(const pseq_env1d_t *e, size_t n, const double *P /* n×3 */,
+                              const double *d /* n×3 */, float *rgb /* n×3 */);
 
 /* The probe the single mode uses, or for the nearest mode the one nearest P. */
 uint32_t pseq_env1d_probe_at(const pseq_env1d_t *e, const double P[3]);
