@@ -47,6 +47,7 @@ include libformat/local.mk
 include tools/local.mk
 include capture/local.mk
 include render/local.mk
+include tools/python/local.mk
 include tests/local.mk
 
 EXTRA_DIST += README.md spec setup.sh .ci/run data tools/demo.sh

@@ -85,5 +85,19 @@ AS_IF([test "x$enable_fuzzing" = xyes], [
   PSEQ_SAN_FLAGS="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"])
 
 AC_PATH_PROG([PYTHON3_SYSTEM], [python3], [], [/usr/bin])
+# Where `make install` puts the Python package (tools/python/): the first
+# directory under $prefix on Debian's /usr/bin/python3's sys.path
+# (${prefix}/lib/python3.X/dist-packages for /usr/local, .../python3/dist-packages
+# for /usr), so that it imports without PYTHONPATH; --with-python-dir=DIR to choose.
+AC_ARG_WITH([python-dir], [AS_HELP_STRING([--with-python-dir=DIR], [install the Python package probeseq in DIR])],
+  [PSEQ_PYTHON_DIR=$withval], [
+  pseq_prefix=$prefix; test "x$pseq_prefix" = xNONE && pseq_prefix=$ac_default_prefix
+  pseq_site=`$PYTHON3_SYSTEM -c "import sys
+p = sys.argv[[1]].rstrip('/')
+print(next((d[[len(p):]] for d in sys.path if d.startswith(p + '/') and d.endswith('-packages')), ''))" "$pseq_prefix" 2>/dev/null`
+  AS_IF([test -n "$pseq_site"], [PSEQ_PYTHON_DIR="\${prefix}$pseq_site"],
+    [PSEQ_PYTHON_DIR="\${prefix}/lib/python3/dist-packages"
+     AC_MSG_WARN([$PYTHON3_SYSTEM searches no directory under $pseq_prefix: the Python package will need PYTHONPATH=$pseq_prefix/lib/python3/dist-packages])])])
+AC_SUBST([PSEQ_PYTHON_DIR])
 AC_CONFIG_FILES([Makefile pseq.pc])
 AC_OUTPUT

@@ -1,0 +1,30 @@
+"""probeseq — light probe sequences in Python, over the project's C libraries
+(libpseq for the container, libpseq-render for environment1D) through ctypes;
+no second implementation of the format (spec/format.md).
+
+    import probeseq
+    with probeseq.open("session.pseq") as f:
+        volume = f.volume()                      # (slices, H, W, 3), mapped
+        env = probeseq.env1d(volume, "reprojected")
+        rgb = env(points, directions)            # (N, 3) float32
+
+Reading: open(path) → File (records, session, cameras, calibrations,
+tracking, provenance, gaps, probes, raw_frames, exposure_stacks, volumes,
+verify()). Lookups: env1d(volume, mode). Writing: create(path) → Writer.
+Errors: ProbeseqError (code, message, path). The catalogue of archived
+sessions, when built, is the submodule probeseq.archive.
+"""
+from . import errors
+from ._lib import pseq as _pseq, text as _text
+from .container import File, VerifyReport, open, verify
+from .env import Env1D, env1d
+from .errors import ProbeseqError
+from .records import Calibration, Camera, ExposureStack, Gap, Probe, RawFrame, Record, SphereView
+from .volume import Volume
+from .writer import Writer, create
+
+__version__ = _text(_pseq.pseq_version_string())
+
+__all__ = ["open", "verify", "create", "env1d", "File", "Writer", "Env1D", "Volume", "VerifyReport", "Record",
+           "Camera", "Calibration", "RawFrame", "ExposureStack", "Probe", "Gap", "SphereView", "ProbeseqError",
+           "errors"]
