@@ -206,7 +206,7 @@ def tracking_from_c(t):
 class Record:
     """What the index says about one record (pseq_record_info_t)."""
     index: int
-    kind: str            # "probe", "raw-frame", ...; "kind-300" for kinds this library does not know
+    kind: str            # "probe", "raw-frame", ...; "unknown-300" for kinds this library does not know
     kind_code: int
     flags: int
     codec: int           # 0 none, 1 zstd
@@ -220,7 +220,7 @@ class Record:
 
     @classmethod
     def from_c(cls, i, r):
-        kind = text(pseq.pseq_kind_name(r.kind)) or f"kind-{r.kind}"
+        kind = text(pseq.pseq_kind_name(r.kind)) or f"unknown-{r.kind}"
         return cls(i, kind, r.kind, r.flags, r.codec, optional_camera(r.camera),
                    None if r.frame == NO_FRAME else r.frame, r.time_us, r.offset, r.stored_size, r.raw_size,
                    r.payload_hash)
