@@ -90,12 +90,9 @@ class File:
         """Close the reader. The mapping goes when the last array viewing it does."""
         if self._reader:
             pseq.pseq_reader_close(C.byref(self._reader))
-        if self._map is not None:
-            try:
-                self._map.close()
-            except BufferError:
-                pass  # volume views still use it: it is unmapped with the last of them
-            self._map = None
+        # Not mmap.close(): numpy views hold the mapping by reference only, so
+        # it is unmapped when the last of them (or this file) lets go of it.
+        self._map = None
 
     def __enter__(self):
         return self
@@ -149,6 +146,16 @@ class File:
         finally:
             pseq.pseq_payload_release(reader, C.byref(p))
 
+    def _mapped(self, record, parse):
+        """parse(payload) on record's payload used in place (pseq_reader_map):
+        type-checked, but its checksum is not computed, which would read every
+        page (verify() does)."""
+        data, size = C.c_void_p(), C.c_size_t()
+        self._check(pseq.pseq_reader_map(self._open_reader(), record.index, C.byref(data), C.byref(size)))
+        p = S.Payload(data, size, None)
+        self._check_parse(pseq.pseq_parse_any(record.kind_code, C.byref(p), C.byref(self._init)), record)
+        return parse(p)
+
     def _typed(self, record, ctype, parser, convert):
         def parse(p):
             s = ctype()
@@ -192,6 +199,8 @@ class File:
             return self._typed(record, S.Probe, pseq.pseq_parse_probe, Probe.from_c)
         if k == VOLUME:
             ordinal = [r.index for r in self.by_kind(VOLUME)].index(record.index)
+            if record.codec == 0:
+                return self._mapped(record, lambda p: plain_volume(self, record, p, ordinal))
             return self._load(record, lambda p: plain_volume(self, record, p, ordinal))
         if k == VOLUME_CODED:
             return self._load(record, lambda p: coded_volume(self, record, p, self._max_bytes))

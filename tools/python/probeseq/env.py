@@ -73,8 +73,8 @@ class Env1D:
         single = P.ndim == 1 and d.ndim == 1
         P, d = np.broadcast_arrays(P.reshape(-1, 3), d.reshape(-1, 3))
         P, d = np.ascontiguousarray(P), np.ascontiguousarray(d)
-        if not (np.isfinite(d).all() and (np.abs(d).max(axis=1, initial=1) > 0).all()):
-            raise ProbeseqError(INVALID_ARGUMENT, "directions must be finite and non-zero")
+        if not (np.isfinite(P).all() and np.isfinite(d).all() and (d != 0).any(axis=1).all()):
+            raise ProbeseqError(INVALID_ARGUMENT, "points must be finite, directions finite and non-zero")
         rgb = np.empty(P.shape, np.float32)
         render.pseq_environment1d_batch(self._env, P.shape[0], P.ctypes.data, d.ctypes.data, rgb.ctypes.data)
         return rgb[0] if single else rgb
