@@ -23,3 +23,8 @@ tests_bench_bench_python_CFLAGS = $(TESTCFLAGS) -I$(top_srcdir)/tests/render \
 tests_bench_bench_python_LDADD = $(RENDER_TEST_LIBS)
 tests_bench_bench_python_LDFLAGS = $(TESTLDFLAGS)
 EXTRA_DIST += tests/bench/bench_python.py
+
+# tests/python/install.sh asks where things install.
+print-python-dirs:
+	@echo "probeseqdir='$(probeseqdir)' libdir='$(libdir)' pkglibdir='$(pkglibdir)' includedir='$(includedir)' prefix='$(prefix)'"
+.PHONY: print-python-dirs
