@@ -11,6 +11,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "bench_util.h"
 #include "pseq_env.h"
 #include "synth.h"
 
@@ -22,12 +23,6 @@ static double cpu_now(void)
     struct timespec t;
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-static int by_value(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
 }
 
 int main(void)
@@ -80,7 +75,7 @@ int main(void)
         t_c[run] = cpu_now() - t0;
         sink += rgb[0];
     }
-    qsort(t_c, RUNS, sizeof *t_c, by_value);
+    double c_time = bench_median(t_c, RUNS);
     snprintf(command, sizeof command,
              "PYTHONPATH='%s/tools/python' PROBESEQ_LIBRARY_PATH='%s/.libs:%s/tools/python/.libs' "
              "%s '%s/tests/bench/bench_python.py' '%s' '%s' %d",
@@ -93,10 +88,10 @@ int main(void)
     }
     printf("environment1D reprojected, coherent P, %u lookups (96 probes 512x256 half), CPU time, medians of %d\n",
            LOOKUPS, RUNS);
-    printf("  C, pseq_environment1d per lookup   %7.1f ms  %6.2f M lookups/s   1.00\n", 1e3 * t_c[RUNS / 2],
-           LOOKUPS / t_c[RUNS / 2] / 1e6);
+    printf("  C, pseq_environment1d per lookup   %7.1f ms  %6.2f M lookups/s   1.00\n", 1e3 * c_time,
+           LOOKUPS / c_time / 1e6);
     printf("  Python, probeseq env1d (one call)  %7.1f ms  %6.2f M lookups/s   %.2fx the C time (target <= 1.5x)\n",
-           1e3 * t_py, LOOKUPS / t_py / 1e6, t_py / t_c[RUNS / 2]);
+           1e3 * t_py, LOOKUPS / t_py / 1e6, t_py / c_time);
     if (sink == 12345.678)
         printf(" ");
     free(P), free(d), free(rgb);

@@ -129,3 +129,16 @@ def check(code, message=None, path=None):
     """Raise ProbeseqError for a failing code, with the handle's message."""
     if code:
         raise ProbeseqError(code, message or text(pseq.pseq_strerror(code)), path)
+
+
+class Closing:
+    """close() at the end of a `with` block and when garbage-collected."""
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def __del__(self):
+        self.close()

@@ -9,7 +9,7 @@ import os
 import numpy as np
 
 from . import _structs as S
-from ._lib import check, pseq, text
+from ._lib import Closing, check, pseq, text
 from .errors import IO, NOT_FOUND, ProbeseqError
 from .records import (Calibration, Camera, ExposureStack, Gap, Probe, RawFrame, Record, tracking_from_c)
 from .volume import coded_volume, plain_volume
@@ -44,7 +44,7 @@ class _Lazy:
         return (self._read(r) for r in self._records)
 
 
-class File:
+class File(Closing):
     """An open container. `records` lists every record (the index excluded)
     in file order; the typed properties read the records of one kind. Close
     it (or use `with`); arrays handed out stay valid after closing."""
@@ -88,20 +88,11 @@ class File:
     # ---- handle ----
     def close(self):
         """Close the reader. The mapping goes when the last array viewing it does."""
-        if self._reader:
+        if getattr(self, "_reader", None):
             pseq.pseq_reader_close(C.byref(self._reader))
         # Not mmap.close(): numpy views hold the mapping by reference only, so
         # it is unmapped when the last of them (or this file) lets go of it.
         self._map = None
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
-
-    def __del__(self):
-        self.close()
 
     def __repr__(self):
         return f"<probeseq.File {self.path!r}: {len(self.records)} records>"

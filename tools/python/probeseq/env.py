@@ -7,7 +7,7 @@ import os
 import numpy as np
 
 from . import _structs as S
-from ._lib import check, render, text
+from ._lib import Closing, check, render, text
 from .errors import INVALID_ARGUMENT, UNSUPPORTED, ProbeseqError
 from .volume import Volume
 
@@ -21,7 +21,7 @@ def _rows(a, name):
     return a
 
 
-class Env1D:
+class Env1D(Closing):
     """A lookup over one probe volume in one mode: "single" (one probe for
     every point, `probe` index or the probe nearest `point`), "nearest" or
     "reprojected" (Eq. 5, viewpoint offset, trilinear). The volume is placed
@@ -89,15 +89,6 @@ class Env1D:
             render.pseq_env1d_destroy(C.byref(self._env))
         if getattr(self, "_volume", None):
             render.pseq_env_volume_close(C.byref(self._volume))
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
-
-    def __del__(self):
-        self.close()
 
 
 def env1d(volume, mode="reprojected", **options):

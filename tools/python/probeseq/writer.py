@@ -10,7 +10,7 @@ import os
 import numpy as np
 
 from . import _structs as S
-from ._lib import check, pseq, text
+from ._lib import Closing, check, pseq, text
 from .errors import INVALID_ARGUMENT, STATE, ProbeseqError
 from .records import BANDS, GAP_REASONS, NO_CAMERA, NO_FRAME, PIXEL_DTYPES, SphereView
 
@@ -42,7 +42,7 @@ def _kv_array(items):
     return (S.KV * max(len(keys), 1))(*[S.KV(k, v) for k, v in keys]), len(keys)
 
 
-class Writer:
+class Writer(Closing):
     """A container being written at `path`. Records go in the order the
     methods are called; finish() writes the index and renames the file into
     place. compress: zstd for every record but the volume (always stored
@@ -152,20 +152,14 @@ class Writer:
 
     def close(self):
         """Free the writer; an unfinished file is abandoned (nothing appears)."""
-        if self._w:
+        if getattr(self, "_w", None):
             pseq.pseq_writer_close(C.byref(self._w))
-
-    def __enter__(self):
-        return self
 
     def __exit__(self, exc_type, *exc):
         if exc_type is None and self._w:
             self.finish()
         else:
             self.close()
-
-    def __del__(self):
-        self.close()
 
 
 def create(path, **options):
