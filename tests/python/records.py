@@ -80,6 +80,12 @@ def check_file(path, info):
         h, w, _ = p.pixels.shape
         probes[f"{p.mapping} {w}x{h} {p.pixel_type}{' ground-truth' if p.ground_truth else ''}"] += 1
     same("probes", dict(probes), info.get("probes", {}))
+    for p in f.probes:
+        if p.mapping == "sphere-view":  # its view: the calibration in force (one camera here)
+            c = [c for c in cal if c["camera"] == p.camera][0]
+            same("sphere-view probe's view", (list(p.sphere.center_px), p.sphere.radius_px, p.sphere.radius_m,
+                                              p.sphere.viewing),
+                 (c["sphere_center_px"], c["sphere_radius_px"], c["sphere_radius_m"], c["viewing"]))
     volumes = []
     for v in f.volumes:
         if v.coded:

@@ -11,7 +11,8 @@ import numpy as np
 from . import _structs as S
 from ._lib import Closing, check, pseq, text
 from .errors import IO, NOT_FOUND, ProbeseqError
-from .records import (Calibration, Camera, ExposureStack, Gap, Probe, RawFrame, Record, tracking_from_c)
+from .records import (MAP_SPHERE_VIEW, Calibration, Camera, ExposureStack, Gap, Probe, RawFrame, Record, SphereView,
+                      tracking_from_c)
 from .volume import coded_volume, plain_volume
 
 # Record kinds (libformat/pseq.h, part of the format).
@@ -187,7 +188,7 @@ class File(Closing):
         if k == TRACKING:
             return self._typed(record, S.Tracking, pseq.pseq_parse_tracking, tracking_from_c)
         if k == PROBE:
-            return self._typed(record, S.Probe, pseq.pseq_parse_probe, Probe.from_c)
+            return self._typed(record, S.Probe, pseq.pseq_parse_probe, self._probe)
         if k == VOLUME:
             ordinal = [r.index for r in self.by_kind(VOLUME)].index(record.index)
             if record.codec == 0:
@@ -198,6 +199,17 @@ class File(Closing):
         if k == GAP:
             return self._typed(record, S.Gap, pseq.pseq_parse_gap, Gap.from_c)
         return self._load(record, lambda p: C.string_at(p.data, p.size))
+
+    def _probe(self, c):
+        """A Probe; a sphere-view one with the sphere view of its camera's
+        calibration in force (None when that calibration does not fit it,
+        which pseq verify refuses)."""
+        probe = Probe.from_c(c)
+        view = S.SphereView()
+        if c.mapping == MAP_SPHERE_VIEW and not pseq.pseq_probe_sphere_view(self._open_reader(), C.byref(c),
+                                                                            C.byref(view)):
+            probe.sphere = SphereView.from_c(view)
+        return probe
 
     def _exposures_at(self, camera, frame):
         """The exposure table of the calibration in force at (camera, frame), or None."""

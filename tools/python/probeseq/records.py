@@ -17,6 +17,7 @@ NO_FRAME = -(1 << 63)
 BANDS = ("mono", "red", "green", "blue")                                  # PSEQ_BAND_*
 GAP_REASONS = {1: "dropped", 2: "duplicate", 3: "out-of-order", 4: "truncated"}  # PSEQ_GAP_*
 VIEWINGS = ("orthographic", "perspective")                                # PSEQ_VIEW_*
+MAP_SPHERE_VIEW = 5                                                       # PSEQ_MAP_SPHERE_VIEW
 PROBE_GROUND_TRUTH, PROBE_ASSEMBLED = 0x1, 0x2                           # PSEQ_PROBE_*
 PIXEL_DTYPES = {1: np.float16, 2: np.float32}                            # PSEQ_PIXEL_HALF, _FLOAT
 
@@ -173,6 +174,7 @@ class Probe:
     orientation: tuple
     axis_z: float
     pixels: np.ndarray
+    sphere: Optional[SphereView] = None  # sphere-view probes: how its pixels map to directions (§6.7)
 
     @property
     def ground_truth(self):
