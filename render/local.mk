@@ -3,11 +3,11 @@
 # (util, imageio, export's headers), never capture/.
 noinst_LTLIBRARIES += libpseq-render.la
 libpseq_render_la_SOURCES = \
-	render/pseq_env.h \
 	render/env_internal.h \
 	render/texel.h \
 	render/env_volume.c \
 	render/env1d.c \
+	render/env_batch.c \
 	render/pseq_light.h \
 	render/dist2d.h \
 	render/dist2d.c \

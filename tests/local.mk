@@ -39,6 +39,7 @@ include tests/export.mk
 include tests/fault.mk
 include tests/accuracy.mk
 include tests/safety.mk
+include tests/python.mk
 include tests/layout.mk
 
 # Each library folder builds and tests on its own: `make check-libformat`
