@@ -328,16 +328,14 @@ static const char *format_bytes(double bytes, char buf[32])
     return buf;
 }
 
-int cli_limits_option(int argc, char **argv, int *i, cli_limits_t *limits)
+int cli_limits_option(int option, const char *v, cli_limits_t *limits)
 {
-    const char *a = argv[*i];
-    if (strcmp(a, "--yes") == 0) {
+    if (option == CLI_OPT_YES) {
         limits->yes = 1;
         return 1;
     }
-    if (strcmp(a, "--max-memory") != 0)
+    if (option != CLI_OPT_MAX_MEMORY)
         return 0;
-    const char *v = *i + 1 < argc ? argv[*i + 1] : NULL;
     char *end = NULL;
     errno = 0;
     double x = v ? strtod(v, &end) : -1;
@@ -356,7 +354,6 @@ int cli_limits_option(int argc, char **argv, int *i, cli_limits_t *limits)
         return -1;
     }
     limits->max_memory_bytes = x * scale;
-    (*i)++;
     return 1;
 }
 

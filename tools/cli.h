@@ -5,6 +5,7 @@
 #ifndef PSEQ_CLI_H
 #define PSEQ_CLI_H
 
+#include <getopt.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -79,8 +80,50 @@ int cli_check_partial(const char *out, int force, int policy);
  * nothing: remove those of `out` whose process is gone, one line each. */
 void cli_remove_stale_temps(const char *out);
 
-/* True when `arg` is "-h" or "--help". */
+/* True when `arg` is "-h" or "--help" (the dispatchers' first argument). */
 int cli_is_help(const char *arg);
+
+/* ---- Options ----
+ * Every command parses its options with getopt_long, through one table of
+ * `struct option` ending with CLI_OPTIONS_END. An entry whose `val` is a
+ * character is also that short option (CLI_OPTION_HELP: -h and --help);
+ * long-only entries number from CLI_OPT_COMMAND (the ids below it are the
+ * shared ones of cli.h). getopt_long accepts "--name value", "--name=value",
+ * "-x value", "-xvalue" and unambiguous abbreviations ("--fr" for
+ * "--frames"); a value is the next argument whatever it starts with, so
+ * "--z -1:2" works. */
+enum {
+    CLI_OPT_MAX_MEMORY = 256, /* CLI_LIMITS_OPTIONS */
+    CLI_OPT_YES,
+    CLI_OPT_COMMAND = 272 /* a command's own long-only options start here */
+};
+#define CLI_OPTION_HELP { "help", no_argument, NULL, 'h' }
+#define CLI_OPTIONS_END { NULL, 0, NULL, 0 }
+
+/* One walk over argv[1 .. argc-1] (argv[0] is the command). */
+typedef struct cli_options {
+    int argc;
+    char **argv;
+    const struct option *table;
+    const char *value; /* the option's value, or the positional argument */
+    char name[64];     /* the option as messages name it: "--frames", "-o" */
+    char shorts[96];   /* getopt's option string, built from the table */
+    int started, rest; /* rest: after "--", the next argument to hand out */
+} cli_options_t;
+#define CLI_OPTIONS(argc, argv, table) { (argc), (argv), (table), NULL, "", "", 0, 0 }
+
+enum { CLI_ARGUMENT = 1, CLI_BAD_OPTION = '?' };
+
+/* The next item of the command line, in the order given (positional
+ * arguments are not moved behind the options, whatever POSIXLY_CORRECT
+ * says, so "one FILE only" and the like come where they always did):
+ * an option's `val` (its value in o->value, its name in o->name);
+ * CLI_ARGUMENT for a positional argument (in o->value; "-" is one, and so
+ * is everything after "--"); -1 at the end; or CLI_BAD_OPTION after the
+ * usage error (cli_usage_error: "unknown option '--bogus'", "--size needs
+ * a value", "--json takes no value", an ambiguous abbreviation): the
+ * caller returns CLI_USAGE. */
+int cli_next_option(cli_options_t *o);
 
 /* Progress on a terminal (stderr is a tty and not quiet): a single line
  * redrawn in place. cli_progress_done ends it. Silent otherwise. */
@@ -104,10 +147,13 @@ typedef struct cli_limits {
     "                      bytes, or with k, M, G, T; default: 3/4 of physical memory)\n"                  \
     "  --yes               go on even past the memory limit or the free disk space\n"
 
-/* When argv[*i] is --max-memory SIZE or --yes: record it, step *i past its
- * value and return 1; -1 (after cli_error) for a bad or missing SIZE; 0 for
- * any other argument. */
-int cli_limits_option(int argc, char **argv, int *i, cli_limits_t *limits);
+/* The two options' entries, for a command's option table. */
+#define CLI_LIMITS_OPTIONS                                                                                 \
+    { "max-memory", required_argument, NULL, CLI_OPT_MAX_MEMORY }, { "yes", no_argument, NULL, CLI_OPT_YES }
+
+/* When `option` (cli_next_option's) is --max-memory SIZE or --yes: record
+ * it and return 1; -1 (after cli_error) for a bad SIZE; 0 for any other. */
+int cli_limits_option(int option, const char *value, cli_limits_t *limits);
 
 /* The check, as a pseq_preflight_fn (`user` is a const cli_limits_t *):
  * 0, or non-zero with one line in `why`, e.g.

@@ -121,34 +121,55 @@ int cmd_assemble(int argc, char **argv)
     const char *paths[2] = { NULL, NULL }, *png = NULL;
     int npaths = 0, quiet = 0;
     cli_limits_t limits = { 0 };
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        const char *val = i + 1 < argc ? argv[i + 1] : NULL;
+    enum {
+        OPT_MAPPING = CLI_OPT_COMMAND, OPT_SIZE, OPT_PIXEL, OPT_METHOD, OPT_DUPLICATES, OPT_MERGE_MM,
+        OPT_WARN_DEVIATION, OPT_THREADS, OPT_NO_FILL, OPT_NO_ROLLING, OPT_NO_PROBES, OPT_ZSTD, OPT_FORCE,
+        OPT_NO_SYNC, OPT_PNG
+    };
+    static const struct option options[] = {
+        CLI_OPTION_HELP,
+        { "quiet", no_argument, NULL, 'q' },
+        { "mapping", required_argument, NULL, OPT_MAPPING },
+        { "size", required_argument, NULL, OPT_SIZE },
+        { "pixel", required_argument, NULL, OPT_PIXEL },
+        { "method", required_argument, NULL, OPT_METHOD },
+        { "duplicates", required_argument, NULL, OPT_DUPLICATES },
+        { "merge-mm", required_argument, NULL, OPT_MERGE_MM },
+        { "warn-deviation", required_argument, NULL, OPT_WARN_DEVIATION },
+        { "threads", required_argument, NULL, OPT_THREADS },
+        { "no-fill", no_argument, NULL, OPT_NO_FILL },
+        { "no-rolling", no_argument, NULL, OPT_NO_ROLLING },
+        { "no-probes", no_argument, NULL, OPT_NO_PROBES },
+        { "zstd", no_argument, NULL, OPT_ZSTD },
+        { "force", no_argument, NULL, OPT_FORCE },
+        { "no-sync", no_argument, NULL, OPT_NO_SYNC },
+        { "png", required_argument, NULL, OPT_PNG },
+        CLI_LIMITS_OPTIONS,
+        CLI_OPTIONS_END
+    };
+    cli_options_t args = CLI_OPTIONS(argc, argv, options);
+    int opt;
+    while ((opt = cli_next_option(&args)) != -1) {
+        const char *val = args.value;
         long long n;
         double d;
-        int limit_option = cli_limits_option(argc, argv, &i, &limits);
-        if (limit_option < 0)
-            return CLI_USAGE;
-        if (limit_option)
-            continue;
-        if (cli_is_help(a)) {
+        int bad = 0;
+        switch (opt) {
+        case 'h':
             fputs(usage, stdout);
             return CLI_OK;
-        } else if (strcmp(a, "--mapping") == 0 && val) {
+        case OPT_MAPPING:
             if (pseq_mapping_from_name(val, &o.mapping) ||
                 (o.mapping != PSEQ_MAP_LATLONG && o.mapping != PSEQ_MAP_OCTAHEDRAL))
                 return cli_usage_error("--mapping: '%s' is not latlong or octahedral", val);
-            i++;
-        } else if (strcmp(a, "--size") == 0 && val) {
-            if (cli_parse_size(val, "--size", 1, 32768, &o.width, &o.height))
-                return CLI_USAGE;
-            i++;
-        } else if (strcmp(a, "--pixel") == 0 && val) {
+            break;
+        case OPT_SIZE: bad = cli_parse_size(val, "--size", 1, 32768, &o.width, &o.height); break;
+        case OPT_PIXEL:
             if (pseq_pixel_type_from_name(val, &o.pixel_type) ||
                 (o.pixel_type != PSEQ_PIXEL_HALF && o.pixel_type != PSEQ_PIXEL_FLOAT))
                 return cli_usage_error("--pixel: '%s' is not half or float", val);
-            i++;
-        } else if (strcmp(a, "--method") == 0 && val) {
+            break;
+        case OPT_METHOD:
             if (strcmp(val, "eq3") == 0)
                 o.method = PSEQ_HDR_EQ3;
             else if (strcmp(val, "eq2") == 0)
@@ -157,54 +178,42 @@ int cmd_assemble(int argc, char **argv)
                 o.method = PSEQ_HDR_DEBEVEC;
             else
                 return cli_usage_error("--method: '%s' is not eq3, eq2 or debevec", val);
-            i++;
-        } else if (strcmp(a, "--duplicates") == 0 && val) {
+            break;
+        case OPT_DUPLICATES:
             if (strcmp(val, "average") == 0)
                 o.duplicates = PSEQ_DUPLICATES_AVERAGE;
             else if (strcmp(val, "best") == 0)
                 o.duplicates = PSEQ_DUPLICATES_BEST;
             else
                 return cli_usage_error("--duplicates: '%s' is not average or best", val);
-            i++;
-        } else if (strcmp(a, "--merge-mm") == 0 && val) {
-            if (cli_parse_double(val, "--merge-mm", 0, 1e6, &d))
-                return CLI_USAGE;
-            o.merge_m = d * 1e-3;
-            i++;
-        } else if (strcmp(a, "--warn-deviation") == 0 && val) {
-            if (cli_parse_double(val, "--warn-deviation", 1e-9, 1e9, &d))
-                return CLI_USAGE;
-            o.warn_deviation = d;
-            i++;
-        } else if (strcmp(a, "--threads") == 0 && val) {
-            if (cli_parse_int(val, "--threads", 1, 64, &n))
-                return CLI_USAGE;
-            o.threads = (int)n;
-            i++;
-        } else if (strcmp(a, "--no-fill") == 0) {
-            o.no_fill = 1;
-        } else if (strcmp(a, "--no-rolling") == 0) {
-            o.no_rolling = 1;
-        } else if (strcmp(a, "--no-probes") == 0) {
-            o.no_probes = 1;
-        } else if (strcmp(a, "--zstd") == 0) {
-            o.probe_codec = PSEQ_CODEC_ZSTD;
-        } else if (strcmp(a, "--force") == 0) {
-            o.overwrite = 1;
-        } else if (strcmp(a, "--no-sync") == 0) {
-            o.sync_never = 1;
-        } else if (strcmp(a, "--png") == 0 && val) {
-            png = val;
-            i++;
-        } else if (strcmp(a, "-q") == 0 || strcmp(a, "--quiet") == 0) {
-            quiet = 1;
-        } else if (a[0] == '-' && a[1]) {
-            return cli_usage_error("unknown option '%s' (or it needs a value)", a);
-        } else if (npaths < 2) {
-            paths[npaths++] = a;
-        } else {
-            return cli_usage_error("at most IN and OUT");
+            break;
+        case OPT_MERGE_MM:
+            if (!(bad = cli_parse_double(val, "--merge-mm", 0, 1e6, &d)))
+                o.merge_m = d * 1e-3;
+            break;
+        case OPT_WARN_DEVIATION: bad = cli_parse_double(val, "--warn-deviation", 1e-9, 1e9, &o.warn_deviation); break;
+        case OPT_THREADS:
+            if (!(bad = cli_parse_int(val, "--threads", 1, 64, &n)))
+                o.threads = (int)n;
+            break;
+        case OPT_NO_FILL: o.no_fill = 1; break;
+        case OPT_NO_ROLLING: o.no_rolling = 1; break;
+        case OPT_NO_PROBES: o.no_probes = 1; break;
+        case OPT_ZSTD: o.probe_codec = PSEQ_CODEC_ZSTD; break;
+        case OPT_FORCE: o.overwrite = 1; break;
+        case OPT_NO_SYNC: o.sync_never = 1; break;
+        case OPT_PNG: png = val; break;
+        case 'q': quiet = 1; break;
+        case CLI_ARGUMENT:
+            if (npaths == 2)
+                return cli_usage_error("at most IN and OUT");
+            paths[npaths++] = val;
+            break;
+        default: /* --max-memory, --yes; or cli_next_option's usage error */
+            bad = cli_limits_option(opt, val, &limits) != 1;
         }
+        if (bad)
+            return CLI_USAGE;
     }
     if (npaths == 0)
         return cli_usage_error("no IN given");

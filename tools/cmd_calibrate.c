@@ -82,52 +82,67 @@ int cmd_calibrate(int argc, char **argv)
     pseq_calibrate_options_default(&o);
     const char *paths[2] = { NULL, NULL };
     int npaths = 0;
-    for (int i = 2; i < argc; i++) {
-        const char *a = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
+    enum {
+        OPT_FRAMES = CLI_OPT_COMMAND, OPT_MAX_FRAMES, OPT_CAMERA, OPT_THREADS, OPT_DARK, OPT_FLAT, OPT_DRY_RUN,
+        OPT_SEARCH, OPT_FORCE, OPT_NO_SYNC
+    };
+    static const struct option options[] = {
+        CLI_OPTION_HELP,
+        { "frames", required_argument, NULL, OPT_FRAMES },
+        { "max-frames", required_argument, NULL, OPT_MAX_FRAMES },
+        { "camera", required_argument, NULL, OPT_CAMERA },
+        { "threads", required_argument, NULL, OPT_THREADS },
+        { "dark", required_argument, NULL, OPT_DARK },
+        { "flat", required_argument, NULL, OPT_FLAT },
+        { "dry-run", no_argument, NULL, OPT_DRY_RUN },
+        { "search", no_argument, NULL, OPT_SEARCH },
+        { "force", no_argument, NULL, OPT_FORCE },
+        { "no-sync", no_argument, NULL, OPT_NO_SYNC },
+        CLI_OPTIONS_END
+    };
+    /* argv[1] is the calibration, the options follow it */
+    cli_options_t args = CLI_OPTIONS(argc - 1, argv + 1, options);
+    int opt;
+    while ((opt = cli_next_option(&args)) != -1) {
+        const char *val = args.value;
         long long n;
-        if (cli_is_help(a)) {
+        int bad = 0;
+        switch (opt) {
+        case 'h':
             fputs(usage, stdout);
             return CLI_OK;
-        } else if (strcmp(a, "--frames") == 0 && val) {
+        case OPT_FRAMES:
             if (parse_range(val, &o))
                 return cli_usage_error("--frames: '%s' is not A:B", val);
-            i++;
-        } else if (strcmp(a, "--max-frames") == 0 && val) {
-            if (cli_parse_int(val, "--max-frames", 1, 100000, &n))
-                return CLI_USAGE;
-            o.max_frames = (uint32_t)n;
-            i++;
-        } else if (strcmp(a, "--camera") == 0 && val) {
-            if (cli_parse_int(val, "--camera", 0, UINT32_MAX - 2, &n))
-                return CLI_USAGE;
-            o.camera = (uint32_t)n;
-            i++;
-        } else if (strcmp(a, "--threads") == 0 && val) {
-            if (cli_parse_int(val, "--threads", 1, 64, &n))
-                return CLI_USAGE;
-            o.threads = (int)n;
-            i++;
-        } else if (strcmp(a, "--dark") == 0 && val) {
-            o.dark_path = val;
-            i++;
-        } else if (strcmp(a, "--flat") == 0 && val) {
-            o.flat_path = val;
-            i++;
-        } else if (strcmp(a, "--dry-run") == 0) {
-            o.dry_run = 1;
-        } else if (strcmp(a, "--search") == 0) {
-            o.search = 1;
-        } else if (strcmp(a, "--force") == 0) {
-            o.overwrite = 1;
-        } else if (strcmp(a, "--no-sync") == 0) {
-            o.sync_never = 1;
-        } else if (a[0] == '-' && a[1]) {
-            return cli_usage_error("unknown option '%s' (or it needs a value)", a);
-        } else if (npaths < 2) {
-            paths[npaths++] = a;
-        } else {
-            return cli_usage_error("at most IN and OUT");
+            break;
+        case OPT_MAX_FRAMES:
+            if (!(bad = cli_parse_int(val, "--max-frames", 1, 100000, &n)))
+                o.max_frames = (uint32_t)n;
+            break;
+        case OPT_CAMERA:
+            if (!(bad = cli_parse_int(val, "--camera", 0, UINT32_MAX - 2, &n)))
+                o.camera = (uint32_t)n;
+            break;
+        case OPT_THREADS:
+            if (!(bad = cli_parse_int(val, "--threads", 1, 64, &n)))
+                o.threads = (int)n;
+            break;
+        case OPT_DARK: o.dark_path = val; break;
+        case OPT_FLAT: o.flat_path = val; break;
+        case OPT_DRY_RUN: o.dry_run = 1; break;
+        case OPT_SEARCH: o.search = 1; break;
+        case OPT_FORCE: o.overwrite = 1; break;
+        case OPT_NO_SYNC: o.sync_never = 1; break;
+        case CLI_ARGUMENT:
+            if (npaths == 2)
+                return cli_usage_error("at most IN and OUT");
+            paths[npaths++] = val;
+            break;
+        default: /* cli_next_option's usage error */
+            bad = 1;
         }
+        if (bad)
+            return CLI_USAGE;
     }
     if (npaths == 0)
         return cli_usage_error("no IN given");

@@ -136,65 +136,64 @@ static int parse_cameras(struct record_cli *c, const char *text)
     return c->camera_count ? CLI_OK : cli_usage_error("--cameras: empty list");
 }
 
+enum {
+    OPT_FROM = CLI_OPT_COMMAND, OPT_CAMERAS, OPT_SESSION, OPT_CALIBRATION, OPT_LEVEL, OPT_NO_COMPRESS, OPT_SYNC,
+    OPT_FLUSH_FRAMES, OPT_FLUSH_LOG, OPT_MAX_SIZE, OPT_FORCE
+};
+
+static const struct option options[] = {
+    CLI_OPTION_HELP,
+    { "from", required_argument, NULL, OPT_FROM },
+    { "cameras", required_argument, NULL, OPT_CAMERAS },
+    { "session", required_argument, NULL, OPT_SESSION },
+    { "calibration", required_argument, NULL, OPT_CALIBRATION },
+    { "level", required_argument, NULL, OPT_LEVEL },
+    { "no-compress", no_argument, NULL, OPT_NO_COMPRESS },
+    { "sync", no_argument, NULL, OPT_SYNC },
+    { "flush-frames", required_argument, NULL, OPT_FLUSH_FRAMES },
+    { "flush-log", required_argument, NULL, OPT_FLUSH_LOG },
+    { "max-size", required_argument, NULL, OPT_MAX_SIZE },
+    { "force", no_argument, NULL, OPT_FORCE },
+    CLI_LIMITS_OPTIONS,
+    CLI_OPTIONS_END
+};
+
 static int parse_args(struct record_cli *c, int argc, char **argv)
 {
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
-        int takes = strcmp(a, "--from") == 0 || strcmp(a, "--cameras") == 0 || strcmp(a, "--session") == 0 ||
-                    strcmp(a, "--calibration") == 0 || strcmp(a, "--level") == 0 ||
-                    strcmp(a, "--flush-frames") == 0 || strcmp(a, "--flush-log") == 0 ||
-                    strcmp(a, "--max-size") == 0;
-        if (cli_is_help(a)) {
+    cli_options_t args = CLI_OPTIONS(argc, argv, options);
+    int opt;
+    while ((opt = cli_next_option(&args)) != -1) {
+        const char *v = args.value;
+        int rc = CLI_OK;
+        switch (opt) {
+        case 'h':
             fputs(usage, stdout);
             return -1;
-        }
-        int limit_option = cli_limits_option(argc, argv, &i, &c->limits);
-        if (limit_option < 0)
-            return CLI_USAGE;
-        if (limit_option)
-            continue;
-        if (takes && !v)
-            return cli_usage_error("%s needs a value", a);
-        int rc = CLI_OK;
-        long long n;
-        if (strcmp(a, "--from") == 0) {
-            c->from = v;
-        } else if (strcmp(a, "--cameras") == 0) {
-            rc = parse_cameras(c, v);
-        } else if (strcmp(a, "--session") == 0) {
-            rc = metadata_session_arg(&c->session, v);
-        } else if (strcmp(a, "--calibration") == 0) {
-            c->calibration = v;
-        } else if (strcmp(a, "--level") == 0) {
-            rc = cli_parse_int(v, "--level", -7, 19, &c->level) ? CLI_USAGE : CLI_OK;
-        } else if (strcmp(a, "--flush-frames") == 0) {
+        case OPT_FROM: c->from = v; break;
+        case OPT_CAMERAS: rc = parse_cameras(c, v); break;
+        case OPT_SESSION: rc = metadata_session_arg(&c->session, v); break;
+        case OPT_CALIBRATION: c->calibration = v; break;
+        case OPT_LEVEL: rc = cli_parse_int(v, "--level", -7, 19, &c->level) ? CLI_USAGE : CLI_OK; break;
+        case OPT_FLUSH_FRAMES:
             rc = cli_parse_int(v, "--flush-frames", 1, 1 << 20, &c->flush_frames) ? CLI_USAGE : CLI_OK;
-        } else if (strcmp(a, "--flush-log") == 0) {
-            c->flush_log_path = v;
-        } else if (strcmp(a, "--max-size") == 0) {
-            uint32_t w, h;
-            if (cli_parse_size(v, a, 1, 65536, &w, &h))
-                return CLI_USAGE;
-            c->max_w = w;
-            c->max_h = h;
-        } else if (strcmp(a, "--no-compress") == 0) {
-            c->compress = 0;
-        } else if (strcmp(a, "--sync") == 0) {
-            c->sync = 1;
-        } else if (strcmp(a, "--force") == 0) {
-            c->force = 1;
-        } else if (a[0] == '-' && a[1]) {
-            return cli_usage_error("unknown option '%s'", a);
-        } else if (!c->out) {
-            c->out = a;
-        } else {
-            return cli_usage_error("unexpected argument '%s'", a);
+            break;
+        case OPT_FLUSH_LOG: c->flush_log_path = v; break;
+        case OPT_MAX_SIZE:
+            rc = cli_parse_size(v, "--max-size", 1, 65536, &c->max_w, &c->max_h) ? CLI_USAGE : CLI_OK;
+            break;
+        case OPT_NO_COMPRESS: c->compress = 0; break;
+        case OPT_SYNC: c->sync = 1; break;
+        case OPT_FORCE: c->force = 1; break;
+        case CLI_ARGUMENT:
+            if (c->out)
+                return cli_usage_error("unexpected argument '%s'", v);
+            c->out = v;
+            break;
+        default: /* --max-memory, --yes; or cli_next_option's usage error */
+            rc = cli_limits_option(opt, v, &c->limits) == 1 ? CLI_OK : CLI_USAGE;
         }
         if (rc)
             return rc;
-        i += takes;
-        (void)n;
     }
     if (!c->out)
         return cli_usage_error("OUT is needed");

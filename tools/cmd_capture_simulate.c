@@ -101,121 +101,110 @@ static void join_args(int argc, char **argv, char *buf, size_t size)
         used += (size_t)snprintf(buf + used, size - used, " %s", argv[i]);
 }
 
+enum {
+    OPT_FORCE = CLI_OPT_COMMAND, OPT_NO_NOISE, OPT_GLOBAL_SHUTTER, OPT_STACKS, OPT_STREAM, OPT_PACE,
+    OPT_NO_COMPRESS, OPT_SCENE, OPT_RIG, OPT_SIZE, OPT_TRUTH_SIZE, OPT_VIEW, OPT_TRUTH, OPT_DISTANCE, OPT_FRAMES,
+    OPT_LENGTH, OPT_SPEED, OPT_FPS, OPT_SPEED_VARIATION, OPT_ROLL_DEG, OPT_JITTER_MM, OPT_JITTER_DEG,
+    OPT_TRACKING_RATE, OPT_SUPERSAMPLE, OPT_SEED, OPT_THREADS, OPT_LEVEL
+};
+
+static const struct option options[] = {
+    CLI_OPTION_HELP,
+    { "quiet", no_argument, NULL, 'q' },
+    { "force", no_argument, NULL, OPT_FORCE },
+    { "no-noise", no_argument, NULL, OPT_NO_NOISE },
+    { "global-shutter", no_argument, NULL, OPT_GLOBAL_SHUTTER },
+    { "stacks", no_argument, NULL, OPT_STACKS },
+    { "stream", no_argument, NULL, OPT_STREAM },
+    { "pace", no_argument, NULL, OPT_PACE },
+    { "no-compress", no_argument, NULL, OPT_NO_COMPRESS },
+    { "scene", required_argument, NULL, OPT_SCENE },
+    { "rig", required_argument, NULL, OPT_RIG },
+    { "size", required_argument, NULL, OPT_SIZE },
+    { "truth-size", required_argument, NULL, OPT_TRUTH_SIZE },
+    { "view", required_argument, NULL, OPT_VIEW },
+    { "truth", required_argument, NULL, OPT_TRUTH },
+    { "distance", required_argument, NULL, OPT_DISTANCE },
+    { "frames", required_argument, NULL, OPT_FRAMES },
+    { "length", required_argument, NULL, OPT_LENGTH },
+    { "speed", required_argument, NULL, OPT_SPEED },
+    { "fps", required_argument, NULL, OPT_FPS },
+    { "speed-variation", required_argument, NULL, OPT_SPEED_VARIATION },
+    { "roll-deg", required_argument, NULL, OPT_ROLL_DEG },
+    { "jitter-mm", required_argument, NULL, OPT_JITTER_MM },
+    { "jitter-deg", required_argument, NULL, OPT_JITTER_DEG },
+    { "tracking-rate", required_argument, NULL, OPT_TRACKING_RATE },
+    { "supersample", required_argument, NULL, OPT_SUPERSAMPLE },
+    { "seed", required_argument, NULL, OPT_SEED },
+    { "threads", required_argument, NULL, OPT_THREADS },
+    { "level", required_argument, NULL, OPT_LEVEL },
+    CLI_LIMITS_OPTIONS,
+    CLI_OPTIONS_END
+};
+
 static int parse(int argc, char **argv, cli_opts_t *c, pseq_sim_options_t *o)
 {
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
+    cli_options_t args = CLI_OPTIONS(argc, argv, options);
+    int opt;
+    while ((opt = cli_next_option(&args)) != -1) {
+        const char *v = args.value, *a = args.name;
         long long n;
         double x;
-        if (cli_is_help(a)) {
+        int bad = 0;
+        switch (opt) {
+        case 'h':
             fputs(usage, stdout);
             return 1;
-        }
-        if (strcmp(a, "-q") == 0 || strcmp(a, "--quiet") == 0) {
-            c->quiet = 1;
-            continue;
-        }
-        if (strcmp(a, "--force") == 0) {
-            c->force = 1;
-            continue;
-        }
-        if (strcmp(a, "--no-noise") == 0) {
-            o->noise = 0;
-            continue;
-        }
-        if (strcmp(a, "--global-shutter") == 0) {
-            o->rolling_shutter = 0;
-            continue;
-        }
-        if (strcmp(a, "--stacks") == 0) {
-            o->stacks = 1;
-            continue;
-        }
-        if (strcmp(a, "--stream") == 0) {
-            c->stream = 1;
-            continue;
-        }
-        if (strcmp(a, "--pace") == 0) {
-            c->pace = 1;
-            continue;
-        }
-        if (strcmp(a, "--no-compress") == 0) {
-            c->no_compress = 1;
-            continue;
-        }
-        int limit_option = cli_limits_option(argc, argv, &i, &c->limits);
-        if (limit_option < 0)
-            return CLI_USAGE;
-        if (limit_option)
-            continue;
-        if (a[0] != '-' || !a[1]) {
+        case 'q': c->quiet = 1; break;
+        case OPT_FORCE: c->force = 1; break;
+        case OPT_NO_NOISE: o->noise = 0; break;
+        case OPT_GLOBAL_SHUTTER: o->rolling_shutter = 0; break;
+        case OPT_STACKS: o->stacks = 1; break;
+        case OPT_STREAM: c->stream = 1; break;
+        case OPT_PACE: c->pace = 1; break;
+        case OPT_NO_COMPRESS: c->no_compress = 1; break;
+        case CLI_ARGUMENT:
             if (c->out)
-                return cli_usage_error("one OUT file only ('%s' and '%s')", c->out, a);
-            c->out = a;
-            continue;
-        }
-        static const char *const valued[] = { "--scene", "--rig", "--size", "--view", "--distance", "--frames",
-                                              "--length", "--speed", "--fps", "--speed-variation", "--roll-deg",
-                                              "--jitter-mm", "--jitter-deg", "--tracking-rate", "--supersample",
-                                              "--seed", "--truth", "--truth-size", "--threads", "--level", NULL };
-        int known = 0;
-        for (const char *const *k = valued; *k; k++)
-            known |= strcmp(*k, a) == 0;
-        if (!known)
-            return cli_usage_error("unknown option '%s'", a);
-        if (i + 1 >= argc)
-            return cli_usage_error("%s needs a value", a);
-        const char *v = argv[++i];
-        int bad = 0;
-        if (strcmp(a, "--scene") == 0)
-            c->scene = v;
-        else if (strcmp(a, "--rig") == 0)
-            c->rig = v;
-        else if (strcmp(a, "--size") == 0)
-            bad = parse_size(v, a, &c->width, &c->height);
-        else if (strcmp(a, "--truth-size") == 0)
-            bad = parse_size(v, a, &o->truth_width, &o->truth_height);
-        else if (strcmp(a, "--view") == 0) {
+                return cli_usage_error("one OUT file only ('%s' and '%s')", c->out, v);
+            c->out = v;
+            break;
+        case OPT_SCENE: c->scene = v; break;
+        case OPT_RIG: c->rig = v; break;
+        case OPT_SIZE: bad = parse_size(v, a, &c->width, &c->height); break;
+        case OPT_TRUTH_SIZE: bad = parse_size(v, a, &o->truth_width, &o->truth_height); break;
+        case OPT_VIEW:
             if (strcmp(v, "orthographic") == 0)
                 c->view = PSEQ_VIEW_ORTHOGRAPHIC;
             else if (strcmp(v, "perspective") == 0)
                 c->view = PSEQ_VIEW_PERSPECTIVE;
             else
                 return cli_usage_error("--view: '%s' is not orthographic or perspective", v);
-        } else if (strcmp(a, "--truth") == 0) {
+            break;
+        case OPT_TRUTH: {
             int l = strcmp(v, "latlong") == 0, s = strcmp(v, "sensor") == 0, b = strcmp(v, "both") == 0;
             if (!l && !s && !b && strcmp(v, "none") != 0)
                 return cli_usage_error("--truth: '%s' is not latlong, sensor, both or none", v);
             o->truth_latlong = l || b;
             o->truth_sensor = s || b;
-        } else if (strcmp(a, "--distance") == 0)
-            bad = cli_parse_double(v, a, 1e-3, 1e3, &c->distance);
-        else if (strcmp(a, "--frames") == 0)
-            bad = cli_parse_int(v, a, 1, 10000000, &n) || ((o->frames = (uint32_t)n), 0);
-        else if (strcmp(a, "--length") == 0)
-            bad = cli_parse_double(v, a, 1e-6, 1e6, &o->length_m);
-        else if (strcmp(a, "--speed") == 0)
-            bad = cli_parse_double(v, a, 1e-9, 1e6, &o->speed_m_s) || ((o->frames = 0), 0);
-        else if (strcmp(a, "--fps") == 0)
-            bad = cli_parse_double(v, a, 1e-3, 1e6, &o->fps);
-        else if (strcmp(a, "--speed-variation") == 0)
-            bad = cli_parse_double(v, a, 0, 0.99, &o->speed_variation);
-        else if (strcmp(a, "--roll-deg") == 0)
-            bad = cli_parse_double(v, a, -180, 180, &o->roll_deg);
-        else if (strcmp(a, "--jitter-mm") == 0)
-            bad = cli_parse_double(v, a, 0, 1e6, &x) || ((o->jitter_m = x * 1e-3), 0);
-        else if (strcmp(a, "--jitter-deg") == 0)
-            bad = cli_parse_double(v, a, 0, 180, &o->jitter_deg);
-        else if (strcmp(a, "--tracking-rate") == 0)
-            bad = cli_parse_double(v, a, 1e-3, 1e5, &o->tracking_rate_hz);
-        else if (strcmp(a, "--supersample") == 0)
-            bad = cli_parse_int(v, a, 1, 16, &n) || ((o->supersample = (uint32_t)n), 0);
-        else if (strcmp(a, "--seed") == 0)
-            bad = cli_parse_int(v, a, 0, INT64_MAX, &n) || ((o->seed = (uint64_t)n), 0);
-        else if (strcmp(a, "--threads") == 0)
-            bad = cli_parse_int(v, a, 1, 64, &n) || ((o->threads = (uint32_t)n), 0);
-        else if (strcmp(a, "--level") == 0)
-            bad = cli_parse_int(v, a, 1, 19, &c->level);
+            break;
+        }
+        case OPT_DISTANCE: bad = cli_parse_double(v, a, 1e-3, 1e3, &c->distance); break;
+        case OPT_FRAMES: bad = cli_parse_int(v, a, 1, 10000000, &n) || ((o->frames = (uint32_t)n), 0); break;
+        case OPT_LENGTH: bad = cli_parse_double(v, a, 1e-6, 1e6, &o->length_m); break;
+        case OPT_SPEED: bad = cli_parse_double(v, a, 1e-9, 1e6, &o->speed_m_s) || ((o->frames = 0), 0); break;
+        case OPT_FPS: bad = cli_parse_double(v, a, 1e-3, 1e6, &o->fps); break;
+        case OPT_SPEED_VARIATION: bad = cli_parse_double(v, a, 0, 0.99, &o->speed_variation); break;
+        case OPT_ROLL_DEG: bad = cli_parse_double(v, a, -180, 180, &o->roll_deg); break;
+        case OPT_JITTER_MM: bad = cli_parse_double(v, a, 0, 1e6, &x) || ((o->jitter_m = x * 1e-3), 0); break;
+        case OPT_JITTER_DEG: bad = cli_parse_double(v, a, 0, 180, &o->jitter_deg); break;
+        case OPT_TRACKING_RATE: bad = cli_parse_double(v, a, 1e-3, 1e5, &o->tracking_rate_hz); break;
+        case OPT_SUPERSAMPLE: bad = cli_parse_int(v, a, 1, 16, &n) || ((o->supersample = (uint32_t)n), 0); break;
+        case OPT_SEED: bad = cli_parse_int(v, a, 0, INT64_MAX, &n) || ((o->seed = (uint64_t)n), 0); break;
+        case OPT_THREADS: bad = cli_parse_int(v, a, 1, 64, &n) || ((o->threads = (uint32_t)n), 0); break;
+        case OPT_LEVEL: bad = cli_parse_int(v, a, 1, 19, &c->level); break;
+        default: /* --max-memory, --yes; or cli_next_option's usage error */
+            bad = cli_limits_option(opt, v, &c->limits) != 1;
+        }
         if (bad)
             return CLI_USAGE;
     }

@@ -52,91 +52,98 @@ int cmd_convert(int argc, char **argv)
     pseq_convert_options_t o = PSEQ_CONVERT_OPTIONS;
     int quiet = 0;
     cli_limits_t limits = { 0 };
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i], *v;
+    enum {
+        OPT_SIZE = CLI_OPT_COMMAND, OPT_MAPPING, OPT_SPACING, OPT_FRAMES, OPT_Z, OPT_CODEC, OPT_LEVEL,
+        OPT_PROBE_PIXEL, OPT_VOLUME_PIXEL, OPT_VOLUME_CODEC, OPT_CODEC_ERROR, OPT_CODEC_STEP, OPT_CODEC_BLOCK,
+        OPT_ADAPTIVE
+    };
+    static const struct option options[] = {
+        CLI_OPTION_HELP,
+        { "force", no_argument, NULL, 'f' },
+        { "quiet", no_argument, NULL, 'q' },
+        { "size", required_argument, NULL, OPT_SIZE },
+        { "mapping", required_argument, NULL, OPT_MAPPING },
+        { "spacing", required_argument, NULL, OPT_SPACING },
+        { "frames", required_argument, NULL, OPT_FRAMES },
+        { "z", required_argument, NULL, OPT_Z },
+        { "codec", required_argument, NULL, OPT_CODEC },
+        { "level", required_argument, NULL, OPT_LEVEL },
+        { "probe-pixel", required_argument, NULL, OPT_PROBE_PIXEL },
+        { "volume-pixel", required_argument, NULL, OPT_VOLUME_PIXEL },
+        { "volume-codec", required_argument, NULL, OPT_VOLUME_CODEC },
+        { "codec-error", required_argument, NULL, OPT_CODEC_ERROR },
+        { "codec-step", required_argument, NULL, OPT_CODEC_STEP },
+        { "codec-block", required_argument, NULL, OPT_CODEC_BLOCK },
+        { "adaptive", required_argument, NULL, OPT_ADAPTIVE },
+        CLI_LIMITS_OPTIONS,
+        CLI_OPTIONS_END
+    };
+    cli_options_t args = CLI_OPTIONS(argc, argv, options);
+    int opt;
+    while ((opt = cli_next_option(&args)) != -1) {
+        const char *a = args.name, *v = args.value;
         long long n;
-        int limit_option = cli_limits_option(argc, argv, &i, &limits);
-        if (limit_option < 0)
-            return CLI_USAGE;
-        if (limit_option)
-            continue;
-        if (cli_is_help(a)) {
+        uint32_t t;
+        int bad = 0;
+        switch (opt) {
+        case 'h':
             fputs(usage, stdout);
             return CLI_OK;
-        } else if (strcmp(a, "--size") == 0) {
-            if (!(v = option_value(argc, argv, &i)) || cli_parse_size(v, a, 1, 32768, &o.width, &o.height))
-                return CLI_USAGE;
-        } else if (strcmp(a, "--mapping") == 0) {
-            if (!(v = option_value(argc, argv, &i)))
-                return CLI_USAGE;
+        case OPT_SIZE: bad = cli_parse_size(v, a, 1, 32768, &o.width, &o.height); break;
+        case OPT_MAPPING:
             if (pseq_mapping_from_name(v, &o.mapping))
                 return cli_usage_error("unknown mapping '%s' (latlong, octahedral, angular, mirror-ball)", v);
-        } else if (strcmp(a, "--spacing") == 0) {
-            if (!(v = option_value(argc, argv, &i)) || cli_parse_double(v, a, 1e-9, 1e6, &o.spacing_m))
-                return CLI_USAGE;
-        } else if (strcmp(a, "--frames") == 0) {
-            if (!(v = option_value(argc, argv, &i)) || range_parse_frames(v, a, &o.frame_first, &o.frame_last))
-                return CLI_USAGE;
-        } else if (strcmp(a, "--z") == 0) {
-            if (!(v = option_value(argc, argv, &i)) || range_parse_metres(v, a, &o.z_first_m, &o.z_last_m))
-                return CLI_USAGE;
-        } else if (strcmp(a, "--codec") == 0) {
-            if (!(v = option_value(argc, argv, &i)))
-                return CLI_USAGE;
+            break;
+        case OPT_SPACING: bad = cli_parse_double(v, a, 1e-9, 1e6, &o.spacing_m); break;
+        case OPT_FRAMES: bad = range_parse_frames(v, a, &o.frame_first, &o.frame_last); break;
+        case OPT_Z: bad = range_parse_metres(v, a, &o.z_first_m, &o.z_last_m); break;
+        case OPT_CODEC:
             if (strcmp(v, "zstd") == 0)
                 o.codec = PSEQ_CODEC_ZSTD;
             else if (strcmp(v, "none") == 0)
                 o.codec = PSEQ_CODEC_NONE;
             else
                 return cli_usage_error("unknown codec '%s' (zstd or none)", v);
-        } else if (strcmp(a, "--level") == 0) {
-            if (!(v = option_value(argc, argv, &i)) || cli_parse_int(v, a, 1, 22, &n))
-                return CLI_USAGE;
-            o.zstd_level = (int)n;
-        } else if (strcmp(a, "--probe-pixel") == 0 || strcmp(a, "--volume-pixel") == 0) {
-            uint32_t t;
-            if (!(v = option_value(argc, argv, &i)))
-                return CLI_USAGE;
+            break;
+        case OPT_LEVEL:
+            if (!(bad = cli_parse_int(v, a, 1, 22, &n)))
+                o.zstd_level = (int)n;
+            break;
+        case OPT_PROBE_PIXEL:
+        case OPT_VOLUME_PIXEL:
             if (pseq_pixel_type_from_name(v, &t))
                 return cli_usage_error("unknown pixel type '%s' (half, float, rgb9e5, rgbe)", v);
-            if (a[2] == 'v' && t != PSEQ_PIXEL_HALF && t != PSEQ_PIXEL_FLOAT)
+            if (opt == OPT_VOLUME_PIXEL && t != PSEQ_PIXEL_HALF && t != PSEQ_PIXEL_FLOAT)
                 return cli_usage_error("volume slices are half or float (renderers map them), not %s", v);
-            *(a[2] == 'v' ? &o.volume_pixel : &o.probe_pixel) = t;
-        } else if (strcmp(a, "--volume-codec") == 0) {
-            if (!(v = option_value(argc, argv, &i)))
-                return CLI_USAGE;
+            *(opt == OPT_VOLUME_PIXEL ? &o.volume_pixel : &o.probe_pixel) = t;
+            break;
+        case OPT_VOLUME_CODEC:
             if (strcmp(v, "wavelet") == 0)
                 o.volume_codec = PSEQ_VOLUME_CODEC_WAVELET;
             else if (strcmp(v, "none") == 0)
                 o.volume_codec = PSEQ_CODEC_NONE;
             else
                 return cli_usage_error("unknown volume codec '%s' (wavelet or none)", v);
-        } else if (strcmp(a, "--codec-error") == 0) {
-            if (!(v = option_value(argc, argv, &i)) || cli_parse_double(v, a, 1e-9, 0.5, &o.codec_error))
-                return CLI_USAGE;
-        } else if (strcmp(a, "--codec-step") == 0) {
-            if (!(v = option_value(argc, argv, &i)) || cli_parse_double(v, a, 1e-12, 1e12, &o.codec_step))
-                return CLI_USAGE;
-        } else if (strcmp(a, "--codec-block") == 0) {
-            if (!(v = option_value(argc, argv, &i)) || cli_parse_int(v, a, 1, 4096, &n))
-                return CLI_USAGE;
-            o.codec_block = (uint32_t)n;
-        } else if (strcmp(a, "--adaptive") == 0) {
-            if (!(v = option_value(argc, argv, &i)) || cli_parse_double(v, a, 1e-9, 0.5, &o.adaptive_error))
-                return CLI_USAGE;
-        } else if (strcmp(a, "-f") == 0 || strcmp(a, "--force") == 0) {
-            o.flags |= PSEQ_WRITE_OVERWRITE;
-        } else if (strcmp(a, "-q") == 0 || strcmp(a, "--quiet") == 0) {
-            quiet = 1;
-        } else if (a[0] == '-' && a[1]) {
-            return cli_usage_error("unknown option '%s'", a);
-        } else if (!in) {
-            in = a;
-        } else if (!out) {
-            out = a;
-        } else {
-            return cli_usage_error("IN and OUT only");
+            break;
+        case OPT_CODEC_ERROR: bad = cli_parse_double(v, a, 1e-9, 0.5, &o.codec_error); break;
+        case OPT_CODEC_STEP: bad = cli_parse_double(v, a, 1e-12, 1e12, &o.codec_step); break;
+        case OPT_CODEC_BLOCK:
+            if (!(bad = cli_parse_int(v, a, 1, 4096, &n)))
+                o.codec_block = (uint32_t)n;
+            break;
+        case OPT_ADAPTIVE: bad = cli_parse_double(v, a, 1e-9, 0.5, &o.adaptive_error); break;
+        case 'f': o.flags |= PSEQ_WRITE_OVERWRITE; break;
+        case 'q': quiet = 1; break;
+        case CLI_ARGUMENT:
+            if (in && out)
+                return cli_usage_error("IN and OUT only");
+            *(in ? &out : &in) = v;
+            break;
+        default: /* --max-memory, --yes; or cli_next_option's usage error */
+            bad = cli_limits_option(opt, v, &limits) != 1;
         }
+        if (bad)
+            return CLI_USAGE;
     }
     if (!in || !out)
         return cli_usage_error("convert needs IN and OUT");

@@ -70,83 +70,93 @@ int cmd_export_exr(int argc, char **argv)
     pseq_probe_selection_t sel = PSEQ_PROBE_SELECTION_ALL;
     int64_t frame_sets[256][2];
     cli_limits_t limits = { 0 };
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i], *v;
+    enum {
+        OPT_MULTIPART = CLI_OPT_COMMAND, OPT_FRAMES, OPT_Z, OPT_CAMERA, OPT_UNASSEMBLED, OPT_GROUND_TRUTH,
+        OPT_VOLUME, OPT_MAPPING, OPT_SIZE, OPT_SAMPLE_BORDER, OPT_FLOAT, OPT_HALF, OPT_COMPRESSION, OPT_ZIP_LEVEL,
+        OPT_THREADS
+    };
+    static const struct option options[] = {
+        CLI_OPTION_HELP,
+        { "output", required_argument, NULL, 'o' },
+        { "force", no_argument, NULL, 'f' },
+        { "multipart", no_argument, NULL, OPT_MULTIPART },
+        { "frames", required_argument, NULL, OPT_FRAMES },
+        { "z", required_argument, NULL, OPT_Z },
+        { "camera", required_argument, NULL, OPT_CAMERA },
+        { "unassembled", no_argument, NULL, OPT_UNASSEMBLED },
+        { "ground-truth", no_argument, NULL, OPT_GROUND_TRUTH },
+        { "volume", no_argument, NULL, OPT_VOLUME },
+        { "mapping", required_argument, NULL, OPT_MAPPING },
+        { "size", required_argument, NULL, OPT_SIZE },
+        { "sample-border", no_argument, NULL, OPT_SAMPLE_BORDER },
+        { "float", no_argument, NULL, OPT_FLOAT },
+        { "half", no_argument, NULL, OPT_HALF },
+        { "compression", required_argument, NULL, OPT_COMPRESSION },
+        { "zip-level", required_argument, NULL, OPT_ZIP_LEVEL },
+        { "threads", required_argument, NULL, OPT_THREADS },
+        CLI_LIMITS_OPTIONS,
+        CLI_OPTIONS_END
+    };
+    cli_options_t args = CLI_OPTIONS(argc, argv, options);
+    int opt;
+    while ((opt = cli_next_option(&args)) != -1) {
+        const char *a = args.name, *v = args.value;
         long long n;
-        int limit_option = cli_limits_option(argc, argv, &i, &limits);
-        if (limit_option < 0)
-            return CLI_USAGE;
-        if (limit_option)
-            continue;
-        if (cli_is_help(a)) {
+        int bad = 0;
+        switch (opt) {
+        case 'h':
             fputs(usage, stdout);
             return CLI_OK;
-        } else if (strcmp(a, "-o") == 0 || strcmp(a, "--output") == 0) {
-            if (!(o.output = option_value(argc, argv, &i)))
-                return CLI_USAGE;
-        } else if (strcmp(a, "--multipart") == 0) {
-            o.multipart = 1;
-        } else if (strcmp(a, "--frames") == 0) {
-            if (!(v = option_value(argc, argv, &i)) ||
-                range_parse_frame_set(v, a, frame_sets, sizeof frame_sets / sizeof frame_sets[0], &sel.frame_set_count))
-                return CLI_USAGE;
+        case 'o': o.output = v; break;
+        case OPT_MULTIPART: o.multipart = 1; break;
+        case OPT_FRAMES:
+            bad = range_parse_frame_set(v, a, frame_sets, sizeof frame_sets / sizeof frame_sets[0],
+                                        &sel.frame_set_count);
             sel.frame_sets = (const int64_t(*)[2])frame_sets;
-        } else if (strcmp(a, "--z") == 0) {
-            if (!(v = option_value(argc, argv, &i)) || range_parse_metres(v, a, &sel.z_first_m, &sel.z_last_m))
-                return CLI_USAGE;
-        } else if (strcmp(a, "--camera") == 0) {
-            if (!(v = option_value(argc, argv, &i)))
-                return CLI_USAGE;
+            break;
+        case OPT_Z: bad = range_parse_metres(v, a, &sel.z_first_m, &sel.z_last_m); break;
+        case OPT_CAMERA:
             if (strcmp(v, "rgb") == 0)
                 sel.camera = PSEQ_NO_CAMERA;
-            else if (cli_parse_int(v, a, 0, UINT32_MAX - 2, &n))
-                return CLI_USAGE;
-            else
+            else if (!(bad = cli_parse_int(v, a, 0, UINT32_MAX - 2, &n)))
                 sel.camera = (uint32_t)n;
-        } else if (strcmp(a, "--unassembled") == 0) {
-            sel.assembled = PSEQ_SELECT_UNASSEMBLED;
-        } else if (strcmp(a, "--ground-truth") == 0) {
-            sel.truth = PSEQ_SELECT_GROUND_TRUTH;
-        } else if (strcmp(a, "--volume") == 0) {
-            sel.from_volume = 1;
-        } else if (strcmp(a, "--mapping") == 0) {
-            if (!(v = option_value(argc, argv, &i)))
-                return CLI_USAGE;
+            break;
+        case OPT_UNASSEMBLED: sel.assembled = PSEQ_SELECT_UNASSEMBLED; break;
+        case OPT_GROUND_TRUTH: sel.truth = PSEQ_SELECT_GROUND_TRUTH; break;
+        case OPT_VOLUME: sel.from_volume = 1; break;
+        case OPT_MAPPING:
             if (pseq_mapping_from_name(v, &o.mapping))
                 return cli_usage_error("unknown mapping '%s' (latlong, angular, mirror-ball, octahedral)", v);
-        } else if (strcmp(a, "--size") == 0) {
-            if (!(v = option_value(argc, argv, &i)) || cli_parse_size(v, a, 1, 32768, &o.width, &o.height))
-                return CLI_USAGE;
-        } else if (strcmp(a, "--sample-border") == 0) {
-            o.sample_border = 1;
-        } else if (strcmp(a, "--float") == 0) {
-            o.exr.pixel_type = PSEQ_PIXEL_FLOAT;
-        } else if (strcmp(a, "--half") == 0) {
-            o.exr.pixel_type = PSEQ_PIXEL_HALF;
-        } else if (strcmp(a, "--compression") == 0) {
-            if (!(v = option_value(argc, argv, &i)))
-                return CLI_USAGE;
+            break;
+        case OPT_SIZE: bad = cli_parse_size(v, a, 1, 32768, &o.width, &o.height); break;
+        case OPT_SAMPLE_BORDER: o.sample_border = 1; break;
+        case OPT_FLOAT: o.exr.pixel_type = PSEQ_PIXEL_FLOAT; break;
+        case OPT_HALF: o.exr.pixel_type = PSEQ_PIXEL_HALF; break;
+        case OPT_COMPRESSION:
             if (pseq_exr_compression_from_name(v, &o.exr.compression))
                 return cli_usage_error("unknown compression '%s' (none, rle, zips, zip, piz, pxr24, b44, b44a, "
                                        "dwaa, dwab)",
                                        v);
-        } else if (strcmp(a, "--zip-level") == 0) {
-            if (!(v = option_value(argc, argv, &i)) || cli_parse_int(v, a, 1, 9, &n))
-                return CLI_USAGE;
-            o.exr.zip_level = (int)n;
-        } else if (strcmp(a, "--threads") == 0) {
-            if (!(v = option_value(argc, argv, &i)) || cli_parse_int(v, a, 1, 64, &n))
-                return CLI_USAGE;
-            o.exr.threads = (uint32_t)n;
-        } else if (strcmp(a, "-f") == 0 || strcmp(a, "--force") == 0) {
-            o.exr.flags |= PSEQ_EXR_OVERWRITE;
-        } else if (a[0] == '-' && a[1]) {
-            return cli_usage_error("unknown option '%s'", a);
-        } else if (path) {
-            return cli_usage_error("one FILE only");
-        } else {
-            path = a;
+            break;
+        case OPT_ZIP_LEVEL:
+            if (!(bad = cli_parse_int(v, a, 1, 9, &n)))
+                o.exr.zip_level = (int)n;
+            break;
+        case OPT_THREADS:
+            if (!(bad = cli_parse_int(v, a, 1, 64, &n)))
+                o.exr.threads = (uint32_t)n;
+            break;
+        case 'f': o.exr.flags |= PSEQ_EXR_OVERWRITE; break;
+        case CLI_ARGUMENT:
+            if (path)
+                return cli_usage_error("one FILE only");
+            path = v;
+            break;
+        default: /* --max-memory, --yes; or cli_next_option's usage error */
+            bad = cli_limits_option(opt, v, &limits) != 1;
         }
+        if (bad)
+            return CLI_USAGE;
     }
     if (!path)
         return cli_usage_error("no FILE given");

@@ -50,61 +50,70 @@ int cmd_export_vdb(int argc, char **argv)
     pseq_lighting_options_t lighting = PSEQ_LIGHTING_OPTIONS;
     int cropped = 0;
     cli_limits_t limits = { 0 };
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i], *v;
+    enum {
+        OPT_LIGHTING = CLI_OPT_COMMAND, OPT_SPACING, OPT_FRAMES, OPT_Z, OPT_VOXEL, OPT_RADIUS, OPT_DIRECTIONS,
+        OPT_TOLERANCE, OPT_THREADS, OPT_HALF
+    };
+    static const struct option options[] = {
+        CLI_OPTION_HELP,
+        { "output", required_argument, NULL, 'o' },
+        { "force", no_argument, NULL, 'f' },
+        { "lighting", no_argument, NULL, OPT_LIGHTING },
+        { "spacing", required_argument, NULL, OPT_SPACING },
+        { "frames", required_argument, NULL, OPT_FRAMES },
+        { "z", required_argument, NULL, OPT_Z },
+        { "voxel", required_argument, NULL, OPT_VOXEL },
+        { "radius", required_argument, NULL, OPT_RADIUS },
+        { "directions", required_argument, NULL, OPT_DIRECTIONS },
+        { "tolerance", required_argument, NULL, OPT_TOLERANCE },
+        { "threads", required_argument, NULL, OPT_THREADS },
+        { "half", no_argument, NULL, OPT_HALF },
+        CLI_LIMITS_OPTIONS,
+        CLI_OPTIONS_END
+    };
+    cli_options_t args = CLI_OPTIONS(argc, argv, options);
+    int opt;
+    while ((opt = cli_next_option(&args)) != -1) {
+        const char *a = args.name, *v = args.value;
         long long n;
-        int limit_option = cli_limits_option(argc, argv, &i, &limits);
-        if (limit_option < 0)
-            return CLI_USAGE;
-        if (limit_option)
-            continue;
-        if (cli_is_help(a)) {
+        int bad = 0;
+        switch (opt) {
+        case 'h':
             fputs(usage, stdout);
             return CLI_OK;
-        } else if (strcmp(a, "-o") == 0 || strcmp(a, "--output") == 0) {
-            if (!(o.output = option_value(argc, argv, &i)))
-                return CLI_USAGE;
-        } else if (strcmp(a, "--lighting") == 0) {
-            o.lighting = 1;
-        } else if (strcmp(a, "--spacing") == 0) {
-            if (!(v = option_value(argc, argv, &i)) || cli_parse_double(v, a, 1e-9, 1e6, &o.spacing_m))
-                return CLI_USAGE;
-        } else if (strcmp(a, "--frames") == 0) {
-            if (!(v = option_value(argc, argv, &i)) || range_parse_frames(v, a, &o.frame_first, &o.frame_last))
-                return CLI_USAGE;
+        case 'o': o.output = v; break;
+        case OPT_LIGHTING: o.lighting = 1; break;
+        case OPT_SPACING: bad = cli_parse_double(v, a, 1e-9, 1e6, &o.spacing_m); break;
+        case OPT_FRAMES:
+            bad = range_parse_frames(v, a, &o.frame_first, &o.frame_last);
             cropped = 1;
-        } else if (strcmp(a, "--z") == 0) {
-            if (!(v = option_value(argc, argv, &i)) || range_parse_metres(v, a, &o.z_first_m, &o.z_last_m))
-                return CLI_USAGE;
+            break;
+        case OPT_Z:
+            bad = range_parse_metres(v, a, &o.z_first_m, &o.z_last_m);
             cropped = 1;
-        } else if (strcmp(a, "--voxel") == 0) {
-            if (!(v = option_value(argc, argv, &i)) || cli_parse_double(v, a, 1e-6, 1e6, &lighting.voxel_m))
-                return CLI_USAGE;
-        } else if (strcmp(a, "--radius") == 0) {
-            if (!(v = option_value(argc, argv, &i)) || cli_parse_double(v, a, 1e-6, 1e6, &lighting.radius_m))
-                return CLI_USAGE;
-        } else if (strcmp(a, "--directions") == 0) {
-            if (!(v = option_value(argc, argv, &i)) ||
-                cli_parse_size(v, a, 1, 32768, &lighting.directions_w, &lighting.directions_h))
-                return CLI_USAGE;
-        } else if (strcmp(a, "--tolerance") == 0) {
-            if (!(v = option_value(argc, argv, &i)) || cli_parse_double(v, a, 1e-6, 1, &lighting.tolerance))
-                return CLI_USAGE;
-        } else if (strcmp(a, "--threads") == 0) {
-            if (!(v = option_value(argc, argv, &i)) || cli_parse_int(v, a, 1, 64, &n))
-                return CLI_USAGE;
-            lighting.threads = (uint32_t)n;
-        } else if (strcmp(a, "--half") == 0) {
-            o.flags |= PSEQ_VDB_HALF;
-        } else if (strcmp(a, "-f") == 0 || strcmp(a, "--force") == 0) {
-            o.flags |= PSEQ_VDB_OVERWRITE;
-        } else if (a[0] == '-' && a[1]) {
-            return cli_usage_error("unknown option '%s'", a);
-        } else if (path) {
-            return cli_usage_error("one FILE only");
-        } else {
-            path = a;
+            break;
+        case OPT_VOXEL: bad = cli_parse_double(v, a, 1e-6, 1e6, &lighting.voxel_m); break;
+        case OPT_RADIUS: bad = cli_parse_double(v, a, 1e-6, 1e6, &lighting.radius_m); break;
+        case OPT_DIRECTIONS:
+            bad = cli_parse_size(v, a, 1, 32768, &lighting.directions_w, &lighting.directions_h);
+            break;
+        case OPT_TOLERANCE: bad = cli_parse_double(v, a, 1e-6, 1, &lighting.tolerance); break;
+        case OPT_THREADS:
+            if (!(bad = cli_parse_int(v, a, 1, 64, &n)))
+                lighting.threads = (uint32_t)n;
+            break;
+        case OPT_HALF: o.flags |= PSEQ_VDB_HALF; break;
+        case 'f': o.flags |= PSEQ_VDB_OVERWRITE; break;
+        case CLI_ARGUMENT:
+            if (path)
+                return cli_usage_error("one FILE only");
+            path = v;
+            break;
+        default: /* --max-memory, --yes; or cli_next_option's usage error */
+            bad = cli_limits_option(opt, v, &limits) != 1;
         }
+        if (bad)
+            return CLI_USAGE;
     }
     if (!path)
         return cli_usage_error("no FILE given");

@@ -43,68 +43,32 @@ static const char usage[] =
     "  -q, --quiet           print only the figures\n";
 
 typedef struct fig7_options {
-    const char *scene, *volume, *output;
-    long long probes, supersample, frames, samples, seed, threads;
-    uint32_t pw, ph, width, height;
-    int quiet, table;
-    cli_limits_t limits;
+    fig_options_t fig;
+    long long frames;
+    int table;
 } fig7_options_t;
 
 static int parse(int argc, char **argv, fig7_options_t *o)
 {
+    enum { OPT_FRAMES = FIG_OPT_OWN, OPT_TABLE };
+    static const struct option options[] = { FIG_OPTIONS, { "frames", required_argument, NULL, OPT_FRAMES },
+                                             { "table", no_argument, NULL, OPT_TABLE }, CLI_OPTIONS_END };
     memset(o, 0, sizeof *o);
-    o->probes = 200, o->pw = 256, o->ph = 128, o->supersample = 4, o->frames = 48, o->width = 96, o->height = 72;
-    o->samples = 64, o->seed = 1, o->output = "fig7.png";
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        int bad = 0;
-        if (cli_is_help(a)) {
+    fig_options_t *f = &o->fig;
+    f->probes = 200, f->pw = 256, f->ph = 128, f->supersample = 4, f->width = 96, f->height = 72;
+    f->samples = 64, f->seed = 1, f->output = "fig7.png";
+    o->frames = 48;
+    cli_options_t args = CLI_OPTIONS(argc, argv, options);
+    int opt;
+    while ((opt = cli_next_option(&args)) != -1) {
+        if (opt == 'h') {
             fputs(usage, stdout);
             return 1;
         }
-        if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) {
-            o->quiet = 1;
-            continue;
-        }
-        if (!strcmp(a, "--table")) {
+        if (opt == OPT_TABLE)
             o->table = 1;
-            continue;
-        }
-        int limit_option = cli_limits_option(argc, argv, &i, &o->limits);
-        if (limit_option < 0)
-            return CLI_USAGE;
-        if (limit_option)
-            continue;
-        if (a[0] != '-')
-            return cli_usage_error("unexpected argument '%s'", a);
-        if (!v)
-            return cli_usage_error("%s needs a value (or is unknown)", a);
-        i++;
-        if (!strcmp(a, "--scene"))
-            o->scene = v;
-        else if (!strcmp(a, "--volume"))
-            o->volume = v;
-        else if (!strcmp(a, "-o") || !strcmp(a, "--output"))
-            o->output = v;
-        else if (!strcmp(a, "--probes"))
-            bad = cli_parse_int(v, a, 2, 100000, &o->probes);
-        else if (!strcmp(a, "--probe-size"))
-            bad = cli_parse_size(v, a, 1, 16384, &o->pw, &o->ph);
-        else if (!strcmp(a, "--supersample"))
-            bad = cli_parse_int(v, a, 1, 16, &o->supersample);
-        else if (!strcmp(a, "--frames"))
-            bad = cli_parse_int(v, a, 2, 100000, &o->frames);
-        else if (!strcmp(a, "--size"))
-            bad = cli_parse_size(v, a, 1, 16384, &o->width, &o->height);
-        else if (!strcmp(a, "--samples"))
-            bad = cli_parse_int(v, a, 1, 1 << 20, &o->samples);
-        else if (!strcmp(a, "--seed"))
-            bad = cli_parse_int(v, a, 0, 1ll << 53, &o->seed);
-        else if (!strcmp(a, "--threads"))
-            bad = cli_parse_int(v, a, 0, 4096, &o->threads);
-        else
-            return cli_usage_error("unknown option '%s'", a);
-        if (bad)
+        else if (opt == OPT_FRAMES ? cli_parse_int(args.value, args.name, 2, 100000, &o->frames) != 0
+                                   : fig_option(opt, &args, f) != 1)
             return CLI_USAGE;
     }
     return 0;
@@ -189,30 +153,30 @@ int cmd_fig7(int argc, char **argv)
     int rc = parse(argc, argv, &o);
     if (rc)
         return rc == 1 ? CLI_OK : rc;
-    if (cli_check_output(o.output, 1))
+    if (cli_check_output(o.fig.output, 1))
         return CLI_FAILED;
     char msg[512], scene_path[PATH_MAX], vol_path[PATH_MAX];
     fig_scratch_t scratch = { .dir = "" };
-    if (o.scene)
-        snprintf(scene_path, sizeof scene_path, "%s", o.scene);
+    if (o.fig.scene)
+        snprintf(scene_path, sizeof scene_path, "%s", o.fig.scene);
     else if (fig_default_scene(scene_path, msg)) {
         cli_error("%s", msg);
         return CLI_FAILED;
     }
     char sheet[PATH_MAX];
-    sibling_path(o.output, "-frames", ".png", sheet, sizeof sheet);
-    const char *ins[] = { scene_path, o.volume }, *outs[] = { o.output, sheet };
+    sibling_path(o.fig.output, "-frames", ".png", sheet, sizeof sheet);
+    const char *ins[] = { scene_path, o.fig.volume }, *outs[] = { o.fig.output, sheet };
     if ((rc = cli_check_distinct_all(ins, 2, outs, 2)) != CLI_OK)
         return rc;
-    cli_remove_stale_temps(o.output);
+    cli_remove_stale_temps(o.fig.output);
     cli_remove_stale_temps(sheet);
-    int threads = o.threads > 0 ? (int)o.threads : pseq_render_processor_count();
+    int threads = o.fig.threads > 0 ? (int)o.fig.threads : pseq_render_processor_count();
     /* Pre-flight: the render and the twelve panels kept for the sheet (RGB
      * floats), and the sheet as 8-bit RGB. */
-    fig_capture_t cap = { (uint32_t)o.probes, (uint32_t)o.pw, (uint32_t)o.ph, (uint32_t)o.supersample, threads,
-                          o.quiet };
-    double pixels = (double)o.width * o.height;
-    if (fig_preflight(&o.limits, o.volume ? NULL : &cap, NULL, o.output, pixels * (4 + 12 * 3) * sizeof(float),
+    fig_capture_t cap = { (uint32_t)o.fig.probes, (uint32_t)o.fig.pw, (uint32_t)o.fig.ph, (uint32_t)o.fig.supersample, threads,
+                          o.fig.quiet };
+    double pixels = (double)o.fig.width * o.fig.height;
+    if (fig_preflight(&o.fig.limits, o.fig.volume ? NULL : &cap, NULL, o.fig.output, pixels * (4 + 12 * 3) * sizeof(float),
                       pixels * 12 * 3))
         return CLI_FAILED;
     pseq_scene_t *scene = NULL;
@@ -228,7 +192,7 @@ int cmd_fig7(int argc, char **argv)
     fig_truth_t truth;
     memset(&truth, 0, sizeof truth);
     int64_t frames = o.frames;
-    size_t n = (size_t)o.width * o.height;
+    size_t n = (size_t)o.fig.width * o.fig.height;
     double *mean[3] = { calloc((size_t)frames, sizeof(double)), calloc((size_t)frames, sizeof(double)),
                         calloc((size_t)frames, sizeof(double)) };
     float *img = malloc(sizeof(float) * 4 * n), *keep = calloc((size_t)12 * 3 * n, sizeof(float));
@@ -236,8 +200,8 @@ int cmd_fig7(int argc, char **argv)
         cli_error("out of memory");
         goto done;
     }
-    if (o.volume) {
-        snprintf(vol_path, sizeof vol_path, "%s", o.volume);
+    if (o.fig.volume) {
+        snprintf(vol_path, sizeof vol_path, "%s", o.fig.volume);
     } else {
         if (fig_scratch_make(&scratch, "fig7", NULL))
             goto done;
@@ -254,7 +218,7 @@ int cmd_fig7(int argc, char **argv)
     fig_frame_t f;
     fig_path_frame(scene, &f);
     pseq_camera_desc_t cam0;
-    if (fig7_scene(&f, frames, (uint32_t)o.width, (uint32_t)o.height, &rs, &cam0)) {
+    if (fig7_scene(&f, frames, (uint32_t)o.fig.width, (uint32_t)o.fig.height, &rs, &cam0)) {
         cli_error("%s: cannot place the sphere on its path", scene_path);
         goto done;
     }
@@ -264,12 +228,12 @@ int cmd_fig7(int argc, char **argv)
         goto done;
     }
     pseq_render_options_t ro = PSEQ_RENDER_OPTIONS;
-    ro.samples = (uint32_t)o.samples;
+    ro.samples = (uint32_t)o.fig.samples;
     ro.max_depth = 3;
-    ro.seed = (uint64_t)o.seed;
+    ro.seed = (uint64_t)o.fig.seed;
     ro.threads = threads;
     for (int64_t fr = 0; fr < frames; fr++) {
-        if (!o.quiet)
+        if (!o.fig.quiet)
             cli_progress("frames", (uint64_t)fr, (uint64_t)frames);
         follow(rs, &cam0, &f, fr, frames);
         /* one probe per frame: the one nearest the sphere's centre (Fig. 7) */
@@ -313,7 +277,7 @@ int cmd_fig7(int argc, char **argv)
         pseq_env_light_free(&single_light);
         pseq_env1d_destroy(&single);
     }
-    if (!o.quiet)
+    if (!o.fig.quiet)
         cli_progress_done();
     double fl[3] = { flicker(mean[0], frames), flicker(mean[1], frames), flicker(mean[2], frames) };
     double dev[2] = { 0, 0 }, tm = 0;
@@ -323,7 +287,7 @@ int cmd_fig7(int argc, char **argv)
             dev[k] += (mean[k][i] - mean[2][i]) * (mean[k][i] - mean[2][i]) / frames;
     }
     printf("Fig. 7 vs Fig. 1: a sphere moving along the path, %lld frames, %ux%u, %lld samples\n",
-           (long long)frames, o.width, o.height, o.samples);
+           (long long)frames, o.fig.width, o.fig.height, o.fig.samples);
     printf("flicker (mean frame-to-frame change of its mean radiance, over the mean):\n");
     printf("  one probe per frame (Fig. 7)   %.4f   off the truth by %.4f rms\n", fl[0], tm > 0 ? sqrt(dev[0]) / tm : 0);
     printf("  spatially varying (Fig. 1)     %.4f   off the truth by %.4f rms\n", fl[1], tm > 0 ? sqrt(dev[1]) / tm : 0);
@@ -361,7 +325,7 @@ int cmd_fig7(int argc, char **argv)
                  3,
                  0,
                  0 };
-    pseq_result_t pr = plot_write(&p, o.output, NULL, msg);
+    pseq_result_t pr = plot_write(&p, o.fig.output, NULL, msg);
     free(x);
     if (pr) {
         cli_error("%s", msg);
@@ -377,13 +341,13 @@ int cmd_fig7(int argc, char **argv)
             cells[k * 4 + s].rgb = keep + 3 * ((size_t)(k * 4 + s) * n);
             cells[k * 4 + s].label = labels[k * 4 + s];
         }
-    if (sheet_write(sheet, "Fig. 7 vs Fig. 1: frames of the moving sphere", cells, 4, 3, (uint32_t)o.width,
-                    (uint32_t)o.height, msg)) {
+    if (sheet_write(sheet, "Fig. 7 vs Fig. 1: frames of the moving sphere", cells, 4, 3, (uint32_t)o.fig.width,
+                    (uint32_t)o.fig.height, msg)) {
         cli_error("%s", msg);
         goto done;
     }
-    if (!o.quiet)
-        printf("wrote %s and %s\n", o.output, sheet);
+    if (!o.fig.quiet)
+        printf("wrote %s and %s\n", o.fig.output, sheet);
     rc = CLI_OK;
 done:
     for (int k = 0; k < 3; k++)

@@ -45,68 +45,33 @@ static const char usage[] =
     "  -q, --quiet           print only the figures\n";
 
 typedef struct fig9_options {
-    const char *scene, *volume, *keep, *output;
-    long long probes, supersample, samples, seed, threads;
-    uint32_t pw, ph, width, height;
-    int quiet;
-    cli_limits_t limits;
+    fig_options_t fig;
+    const char *keep;
 } fig9_options_t;
 
 static int parse(int argc, char **argv, fig9_options_t *o)
 {
+    enum { OPT_KEEP = FIG_OPT_OWN };
+    static const struct option options[] = { FIG_OPTIONS, { "keep", required_argument, NULL, OPT_KEEP },
+                                             CLI_OPTIONS_END };
     memset(o, 0, sizeof *o);
     /* 200 probes over the 70 cm path (3.5 mm apart): the stripes' edges are
      * about that wide on the path, and interpolating in z across wider gaps
      * blurs them (spec/environment1d.md §8). The simulator integrates the lamp
      * densely whatever the supersampling, so 4x4 rays suffice for the rest. */
-    o->probes = 200, o->pw = 256, o->ph = 128, o->supersample = 4, o->width = 240, o->height = 120;
-    o->samples = 1024, o->seed = 1, o->output = "fig9.png";
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        int bad = 0;
-        if (cli_is_help(a)) {
+    fig_options_t *f = &o->fig;
+    f->probes = 200, f->pw = 256, f->ph = 128, f->supersample = 4, f->width = 240, f->height = 120;
+    f->samples = 1024, f->seed = 1, f->output = "fig9.png";
+    cli_options_t args = CLI_OPTIONS(argc, argv, options);
+    int opt;
+    while ((opt = cli_next_option(&args)) != -1) {
+        if (opt == 'h') {
             fputs(usage, stdout);
             return 1;
         }
-        if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) {
-            o->quiet = 1;
-            continue;
-        }
-        int limit_option = cli_limits_option(argc, argv, &i, &o->limits);
-        if (limit_option < 0)
-            return CLI_USAGE;
-        if (limit_option)
-            continue;
-        if (a[0] != '-')
-            return cli_usage_error("unexpected argument '%s'", a);
-        if (!v)
-            return cli_usage_error("%s needs a value (or is unknown)", a);
-        i++;
-        if (!strcmp(a, "--scene"))
-            o->scene = v;
-        else if (!strcmp(a, "--volume"))
-            o->volume = v;
-        else if (!strcmp(a, "--keep"))
-            o->keep = v;
-        else if (!strcmp(a, "-o") || !strcmp(a, "--output"))
-            o->output = v;
-        else if (!strcmp(a, "--probes"))
-            bad = cli_parse_int(v, a, 2, 100000, &o->probes);
-        else if (!strcmp(a, "--probe-size"))
-            bad = cli_parse_size(v, a, 1, 16384, &o->pw, &o->ph);
-        else if (!strcmp(a, "--supersample"))
-            bad = cli_parse_int(v, a, 1, 16, &o->supersample);
-        else if (!strcmp(a, "--size"))
-            bad = cli_parse_size(v, a, 1, 16384, &o->width, &o->height);
-        else if (!strcmp(a, "--samples"))
-            bad = cli_parse_int(v, a, 1, 1 << 20, &o->samples);
-        else if (!strcmp(a, "--seed"))
-            bad = cli_parse_int(v, a, 0, 1ll << 53, &o->seed);
-        else if (!strcmp(a, "--threads"))
-            bad = cli_parse_int(v, a, 0, 4096, &o->threads);
-        else
-            return cli_usage_error("unknown option '%s'", a);
-        if (bad)
+        if (opt == OPT_KEEP)
+            o->keep = args.value;
+        else if (fig_option(opt, &args, f) != 1)
             return CLI_USAGE;
     }
     return 0;
@@ -213,12 +178,12 @@ int cmd_fig9(int argc, char **argv)
         return rc == 1 ? CLI_OK : rc;
     char kept[PATH_MAX];
     snprintf(kept, sizeof kept, "%.4000s/sequence.pseq", o.keep ? o.keep : ".");
-    if (cli_check_output(o.output, 1) || (o.keep && cli_check_output(kept, 1)))
+    if (cli_check_output(o.fig.output, 1) || (o.keep && cli_check_output(kept, 1)))
         return CLI_FAILED;
     char msg[512], scene_path[PATH_MAX], vol_path[PATH_MAX];
     fig_scratch_t scratch = { .dir = "" };
-    if (o.scene)
-        snprintf(scene_path, sizeof scene_path, "%s", o.scene);
+    if (o.fig.scene)
+        snprintf(scene_path, sizeof scene_path, "%s", o.fig.scene);
     else if (fig_default_scene(scene_path, msg)) {
         cli_error("%s", msg);
         return CLI_FAILED;
@@ -226,21 +191,21 @@ int cmd_fig9(int argc, char **argv)
     const char *names[3] = { "-truth", "-nearest", "-reprojected" };
     {
         char exr[3][PATH_MAX];
-        const char *ins[] = { scene_path, o.volume }, *outs[] = { o.output, exr[0], exr[1], exr[2] };
+        const char *ins[] = { scene_path, o.fig.volume }, *outs[] = { o.fig.output, exr[0], exr[1], exr[2] };
         for (int i = 0; i < 3; i++)
-            sibling_path(o.output, names[i], ".exr", exr[i], sizeof exr[i]);
+            sibling_path(o.fig.output, names[i], ".exr", exr[i], sizeof exr[i]);
         if ((rc = cli_check_distinct_all(ins, 2, outs, 4)) != CLI_OK)
             return rc;
         for (int i = 0; i < 4; i++)
             cli_remove_stale_temps(outs[i]);
     }
-    int threads = o.threads > 0 ? (int)o.threads : pseq_render_processor_count();
+    int threads = o.fig.threads > 0 ? (int)o.fig.threads : pseq_render_processor_count();
     /* Pre-flight: three RGBA renders and the sheet's five RGB panels;
      * their EXR files and the PNG. */
-    fig_capture_t cap = { (uint32_t)o.probes, (uint32_t)o.pw, (uint32_t)o.ph, (uint32_t)o.supersample, threads,
-                          o.quiet };
-    double pixels = (double)o.width * o.height;
-    if (fig_preflight(&o.limits, o.volume ? NULL : &cap, o.keep, o.output, pixels * (3 * 4 + 5 * 3) * sizeof(float),
+    fig_capture_t cap = { (uint32_t)o.fig.probes, (uint32_t)o.fig.pw, (uint32_t)o.fig.ph, (uint32_t)o.fig.supersample, threads,
+                          o.fig.quiet };
+    double pixels = (double)o.fig.width * o.fig.height;
+    if (fig_preflight(&o.fig.limits, o.fig.volume ? NULL : &cap, o.keep, o.fig.output, pixels * (3 * 4 + 5 * 3) * sizeof(float),
                       pixels * (3 * 4 * sizeof(float) + 5 * 3)))
         return CLI_FAILED;
     pseq_scene_t *scene = NULL;
@@ -255,8 +220,8 @@ int cmd_fig9(int argc, char **argv)
     memset(&truth, 0, sizeof truth);
     float *img[3] = { NULL, NULL, NULL };
     /* the probe sequence */
-    if (o.volume) {
-        snprintf(vol_path, sizeof vol_path, "%s", o.volume);
+    if (o.fig.volume) {
+        snprintf(vol_path, sizeof vol_path, "%s", o.fig.volume);
     } else {
         if (fig_scratch_make(&scratch, "fig9", o.keep))
             goto done;
@@ -272,7 +237,7 @@ int cmd_fig9(int argc, char **argv)
     }
     fig_frame_t f;
     fig_path_frame(scene, &f);
-    if (fig9_scene(&f, (uint32_t)o.width, (uint32_t)o.height, &rs)) {
+    if (fig9_scene(&f, (uint32_t)o.fig.width, (uint32_t)o.fig.height, &rs)) {
         cli_error("%s: cannot place the objects along its path", scene_path);
         goto done;
     }
@@ -280,18 +245,18 @@ int cmd_fig9(int argc, char **argv)
         cli_error("%s: %s", scene_path, msg);
         goto done;
     }
-    size_t n = (size_t)o.width * o.height;
+    size_t n = (size_t)o.fig.width * o.fig.height;
     for (int i = 0; i < 3; i++)
         if (!(img[i] = malloc(sizeof(float) * 4 * n))) {
             cli_error("out of memory");
             goto done;
         }
     pseq_render_options_t ro = PSEQ_RENDER_OPTIONS;
-    ro.samples = (uint32_t)o.samples;
+    ro.samples = (uint32_t)o.fig.samples;
     ro.max_depth = 3;
-    ro.seed = (uint64_t)o.seed;
+    ro.seed = (uint64_t)o.fig.seed;
     ro.threads = threads;
-    if (render_one(rs, &truth.light, &ro, "ground truth", o.quiet, img[0]))
+    if (render_one(rs, &truth.light, &ro, "ground truth", o.fig.quiet, img[0]))
         goto done;
     static const int modes[2] = { PSEQ_ENV_NEAREST, PSEQ_ENV_REPROJECTED };
     for (int k = 0; k < 2; k++) {
@@ -301,7 +266,7 @@ int cmd_fig9(int argc, char **argv)
             cli_error("%s: %s", vol_path, msg);
             goto done;
         }
-        int bad = render_one(rs, pseq_env_light_get(l), &ro, pseq_env_mode_name(modes[k]), o.quiet, img[1 + k]);
+        int bad = render_one(rs, pseq_env_light_get(l), &ro, pseq_env_mode_name(modes[k]), o.fig.quiet, img[1 + k]);
         pseq_env_light_free(&l);
         pseq_env1d_destroy(&e);
         if (bad)
@@ -310,15 +275,15 @@ int cmd_fig9(int argc, char **argv)
     double err_near = relative_rmse(img[1], img[0], n), err_rep = relative_rmse(img[2], img[0], n);
     const pseq_volume_t *v = pseq_env_volume_record(vol);
     printf("Fig. 9: %s, %u probes %ux%u, %ux%u pixels, %lld samples\n", scene_path, v->count, v->width,
-           v->height, o.width, o.height, o.samples);
+           v->height, o.fig.width, o.fig.height, o.fig.samples);
     printf("relative RMSE against the ground truth:\n");
     printf("  nearest      %.4f\n", err_near);
     printf("  reprojected  %.4f  (%.2f of nearest)\n", err_rep, err_near > 0 ? err_rep / err_near : 0);
     /* files: the three renders and the sheet */
     for (int i = 0; i < 3; i++) {
         char exr[PATH_MAX];
-        sibling_path(o.output, names[i], ".exr", exr, sizeof exr);
-        if (write_render(exr, NULL, img[i], (uint32_t)o.width, (uint32_t)o.height, 0, TONEMAP_FILMIC, NULL, 0, msg)) {
+        sibling_path(o.fig.output, names[i], ".exr", exr, sizeof exr);
+        if (write_render(exr, NULL, img[i], (uint32_t)o.fig.width, (uint32_t)o.fig.height, 0, TONEMAP_FILMIC, NULL, 0, msg)) {
             cli_error("%s", msg);
             goto done;
         }
@@ -355,21 +320,21 @@ int cmd_fig9(int argc, char **argv)
     snprintf(l1, sizeof l1, "error: nearest, RMSE %.1f%%", 100 * err_near);
     snprintf(l2, sizeof l2, "error: reprojected, RMSE %.1f%%", 100 * err_rep);
     snprintf(title, sizeof title, "Fig. 9: %u probes, %lld spp; heat: |error| / mean radiance, red = 50%%", v->count,
-             o.samples);
+             o.fig.samples);
     sheet_cell_t cells[6] = { { disp, "ground truth (the scene itself)" },
                               { disp + 3 * n, "naive nearest probe" },
                               { disp + 6 * n, "reprojected environment1D" },
                               { NULL, NULL },
                               { disp + 9 * n, l1 },
                               { disp + 12 * n, l2 } };
-    pseq_result_t wr = sheet_write(o.output, title, cells, 3, 2, (uint32_t)o.width, (uint32_t)o.height, msg);
+    pseq_result_t wr = sheet_write(o.fig.output, title, cells, 3, 2, (uint32_t)o.fig.width, (uint32_t)o.fig.height, msg);
     free(disp);
     if (wr) {
         cli_error("%s", msg);
         goto done;
     }
-    if (!o.quiet)
-        printf("wrote %s and its three renders (EXR)\n", o.output);
+    if (!o.fig.quiet)
+        printf("wrote %s and its three renders (EXR)\n", o.fig.output);
     rc = CLI_OK;
 done:
     for (int i = 0; i < 3; i++)

@@ -75,79 +75,89 @@ static int parse_pair(const char *v, const char *what, double *a, double *b)
     return CLI_OK;
 }
 
+enum {
+    OPT_MAPPING = CLI_OPT_COMMAND, OPT_TRACKING, OPT_FPS, OPT_START_TIME, OPT_FIRST, OPT_PIXEL, OPT_VIEW,
+    OPT_DISTANCE, OPT_SPHERE_RADIUS, OPT_CENTER, OPT_RADIUS, OPT_RIM_EXCLUDE, OPT_SESSION, OPT_ALLOW_GAPS, OPT_FORCE
+};
+
+static const struct option options[] = {
+    CLI_OPTION_HELP,
+    { "mapping", required_argument, NULL, OPT_MAPPING },
+    { "tracking", required_argument, NULL, OPT_TRACKING },
+    { "fps", required_argument, NULL, OPT_FPS },
+    { "start-time", required_argument, NULL, OPT_START_TIME },
+    { "first", required_argument, NULL, OPT_FIRST },
+    { "pixel", required_argument, NULL, OPT_PIXEL },
+    { "view", required_argument, NULL, OPT_VIEW },
+    { "distance", required_argument, NULL, OPT_DISTANCE },
+    { "sphere-radius", required_argument, NULL, OPT_SPHERE_RADIUS },
+    { "center", required_argument, NULL, OPT_CENTER },
+    { "radius", required_argument, NULL, OPT_RADIUS },
+    { "rim-exclude", required_argument, NULL, OPT_RIM_EXCLUDE },
+    { "session", required_argument, NULL, OPT_SESSION },
+    { "allow-gaps", no_argument, NULL, OPT_ALLOW_GAPS },
+    { "force", no_argument, NULL, OPT_FORCE },
+    CLI_OPTIONS_END
+};
+
 static int parse_args(struct import_cli *c, int argc, char **argv)
 {
-    static const char *const valued[] = { "--mapping", "--tracking", "--fps",    "--start-time",    "--first",
-                                          "--pixel",   "--view",     "--distance", "--sphere-radius", "--center",
-                                          "--radius",  "--rim-exclude", "--session", NULL };
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        if (cli_is_help(a)) {
+    cli_options_t args = CLI_OPTIONS(argc, argv, options);
+    int opt;
+    while ((opt = cli_next_option(&args)) != -1) {
+        const char *v = args.value;
+        int bad = 0;
+        switch (opt) {
+        case 'h':
             fputs(usage, stdout);
             return -1;
-        }
-        int takes = 0;
-        for (int k = 0; valued[k]; k++)
-            takes |= strcmp(a, valued[k]) == 0;
-        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
-        if (takes && !v)
-            return cli_usage_error("%s needs a value", a);
-        int bad = 0;
-        if (strcmp(a, "--mapping") == 0) {
+        case OPT_MAPPING:
             if (pseq_mapping_from_name(v, &c->mapping) != PSEQ_OK || c->mapping == PSEQ_MAP_OCTAHEDRAL)
                 return cli_usage_error("--mapping: '%s' is not latlong, angular or mirror-ball", v);
             c->have_mapping = 1;
-        } else if (strcmp(a, "--tracking") == 0) {
-            c->tracking_path = v;
-        } else if (strcmp(a, "--fps") == 0) {
-            bad = cli_parse_double(v, "--fps", 1e-6, 1e6, &c->fps);
-        } else if (strcmp(a, "--start-time") == 0) {
+            break;
+        case OPT_TRACKING: c->tracking_path = v; break;
+        case OPT_FPS: bad = cli_parse_double(v, "--fps", 1e-6, 1e6, &c->fps); break;
+        case OPT_START_TIME:
             bad = cli_parse_double(v, "--start-time", -1e9, 1e9, &c->start_s);
             c->have_start = 1;
-        } else if (strcmp(a, "--first") == 0) {
-            bad = cli_parse_int(v, "--first", 0, INT32_MAX, &c->first);
-        } else if (strcmp(a, "--pixel") == 0) {
+            break;
+        case OPT_FIRST: bad = cli_parse_int(v, "--first", 0, INT32_MAX, &c->first); break;
+        case OPT_PIXEL:
             if (pseq_pixel_type_from_name(v, &c->pixel_type) != PSEQ_OK ||
                 (c->pixel_type != PSEQ_PIXEL_HALF && c->pixel_type != PSEQ_PIXEL_FLOAT))
                 return cli_usage_error("--pixel: '%s' is not half or float", v);
-        } else if (strcmp(a, "--view") == 0) {
+            break;
+        case OPT_VIEW:
             if (strcmp(v, "orthographic") == 0)
                 c->view.viewing = PSEQ_VIEW_ORTHOGRAPHIC;
             else if (strcmp(v, "perspective") == 0)
                 c->view.viewing = PSEQ_VIEW_PERSPECTIVE;
             else
                 return cli_usage_error("--view: '%s' is not orthographic or perspective", v);
-        } else if (strcmp(a, "--distance") == 0) {
-            bad = cli_parse_double(v, "--distance", 1e-6, 1e6, &c->view.distance_m);
-        } else if (strcmp(a, "--sphere-radius") == 0) {
-            bad = cli_parse_double(v, "--sphere-radius", 1e-6, 1e3, &c->view.radius_m);
-        } else if (strcmp(a, "--center") == 0) {
+            break;
+        case OPT_DISTANCE: bad = cli_parse_double(v, "--distance", 1e-6, 1e6, &c->view.distance_m); break;
+        case OPT_SPHERE_RADIUS: bad = cli_parse_double(v, "--sphere-radius", 1e-6, 1e3, &c->view.radius_m); break;
+        case OPT_CENTER:
             if (parse_pair(v, "--center", &c->view.center_px[0], &c->view.center_px[1]))
                 return CLI_USAGE;
             c->have_center = 1;
-        } else if (strcmp(a, "--radius") == 0) {
-            bad = cli_parse_double(v, "--radius", 2, 1e6, &c->view.radius_px);
-        } else if (strcmp(a, "--rim-exclude") == 0) {
-            bad = cli_parse_double(v, "--rim-exclude", 0, 0.5, &c->view.rim_exclude);
-        } else if (strcmp(a, "--session") == 0) {
-            if (metadata_session_arg(&c->session, v))
-                return CLI_USAGE;
-        } else if (strcmp(a, "--allow-gaps") == 0) {
-            c->allow_gaps = 1;
-        } else if (strcmp(a, "--force") == 0) {
-            c->force = 1;
-        } else if (a[0] == '-' && a[1]) {
-            return cli_usage_error("unknown option '%s'", a);
-        } else if (!c->out) {
-            c->out = a;
-        } else if (!c->pattern) {
-            c->pattern = a;
-        } else {
-            return cli_usage_error("unexpected argument '%s'", a);
+            break;
+        case OPT_RADIUS: bad = cli_parse_double(v, "--radius", 2, 1e6, &c->view.radius_px); break;
+        case OPT_RIM_EXCLUDE: bad = cli_parse_double(v, "--rim-exclude", 0, 0.5, &c->view.rim_exclude); break;
+        case OPT_SESSION: bad = metadata_session_arg(&c->session, v) != 0; break;
+        case OPT_ALLOW_GAPS: c->allow_gaps = 1; break;
+        case OPT_FORCE: c->force = 1; break;
+        case CLI_ARGUMENT:
+            if (c->out && c->pattern)
+                return cli_usage_error("unexpected argument '%s'", v);
+            *(c->out ? &c->pattern : &c->out) = v;
+            break;
+        default: /* cli_next_option's usage error */
+            bad = 1;
         }
         if (bad)
             return CLI_USAGE;
-        i += takes;
     }
     if (!c->out || !c->pattern)
         return cli_usage_error("OUT and PATTERN are needed");

@@ -375,20 +375,23 @@ static void print_text(json_t *j)
 
 int cmd_info(int argc, char **argv)
 {
+    enum { OPT_JSON = CLI_OPT_COMMAND };
+    static const struct option table[] = { CLI_OPTION_HELP, { "json", no_argument, NULL, OPT_JSON }, CLI_OPTIONS_END };
+    cli_options_t args = CLI_OPTIONS(argc, argv, table);
     const char *path = NULL;
-    int as_json = 0;
-    for (int i = 1; i < argc; i++) {
-        if (cli_is_help(argv[i])) {
+    int as_json = 0, c;
+    while ((c = cli_next_option(&args)) != -1) {
+        if (c == 'h') {
             fputs(usage, stdout);
             return CLI_OK;
-        } else if (strcmp(argv[i], "--json") == 0) {
+        } else if (c == OPT_JSON) {
             as_json = 1;
-        } else if (argv[i][0] == '-' && argv[i][1]) {
-            return cli_usage_error("unknown option '%s'", argv[i]);
+        } else if (c != CLI_ARGUMENT) {
+            return CLI_USAGE;
         } else if (path) {
             return cli_usage_error("one FILE only");
         } else {
-            path = argv[i];
+            path = args.value;
         }
     }
     if (!path)

@@ -254,48 +254,56 @@ int cmd_plan(int argc, char **argv)
     double adc_us = 0, link_gbps = 0, fps = 0;
     long long bits = 0, cameras = 0;
     int json = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *o = argv[i];
-        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
-        if (cli_is_help(o)) {
+    enum {
+        OPT_JSON = CLI_OPT_COMMAND, OPT_RIG, OPT_PLOT, OPT_SIZE, OPT_READOUTS, OPT_GAINS, OPT_PAIRS,
+        OPT_COMPARE_READOUTS, OPT_COMPARE_GAINS, OPT_ADC_US, OPT_LINK_GBPS, OPT_FPS, OPT_BITS, OPT_CAMERAS
+    };
+    static const struct option options[] = {
+        CLI_OPTION_HELP,
+        { "json", no_argument, NULL, OPT_JSON },
+        { "rig", required_argument, NULL, OPT_RIG },
+        { "plot", required_argument, NULL, OPT_PLOT },
+        { "size", required_argument, NULL, OPT_SIZE },
+        { "readouts", required_argument, NULL, OPT_READOUTS },
+        { "gains", required_argument, NULL, OPT_GAINS },
+        { "pairs", required_argument, NULL, OPT_PAIRS },
+        { "compare-readouts", required_argument, NULL, OPT_COMPARE_READOUTS },
+        { "compare-gains", required_argument, NULL, OPT_COMPARE_GAINS },
+        { "adc-us", required_argument, NULL, OPT_ADC_US },
+        { "link-gbps", required_argument, NULL, OPT_LINK_GBPS },
+        { "fps", required_argument, NULL, OPT_FPS },
+        { "bits", required_argument, NULL, OPT_BITS },
+        { "cameras", required_argument, NULL, OPT_CAMERAS },
+        CLI_OPTIONS_END
+    };
+    cli_options_t args = CLI_OPTIONS(argc, argv, options);
+    int opt;
+    while ((opt = cli_next_option(&args)) != -1) {
+        const char *v = args.value, *o = args.name;
+        int bad = 0;
+        switch (opt) {
+        case 'h':
             fputs(usage, stdout);
             return CLI_OK;
-        } else if (strcmp(o, "--json") == 0) {
-            json = 1;
-            continue;
+        case OPT_JSON: json = 1; break;
+        case OPT_RIG: rig_path = v; break;
+        case OPT_PLOT: plot = v; break;
+        case OPT_SIZE: size = v; break;
+        case OPT_READOUTS: readouts = v; break;
+        case OPT_GAINS: gains = v; break;
+        case OPT_PAIRS: pairs = v; break;
+        case OPT_COMPARE_READOUTS: cmp_readouts = v; break;
+        case OPT_COMPARE_GAINS: cmp_gains = v; break;
+        case OPT_ADC_US: bad = cli_parse_double(v, o, 1e-6, 1e6, &adc_us); break;
+        case OPT_LINK_GBPS: bad = cli_parse_double(v, o, 1e-9, 1e6, &link_gbps); break;
+        case OPT_FPS: bad = cli_parse_double(v, o, 1e-6, 1e9, &fps); break;
+        case OPT_BITS: bad = cli_parse_int(v, o, 1, 16, &bits); break;
+        case OPT_CAMERAS: bad = cli_parse_int(v, o, 1, PSEQ_RIG_MAX_CAMERAS, &cameras); break;
+        case CLI_ARGUMENT: return cli_usage_error("unexpected '%s'", v);
+        default: /* cli_next_option's usage error */
+            bad = 1;
         }
-        static const char *const valued[] = { "--rig", "--plot", "--size", "--readouts", "--gains", "--pairs",
-                                              "--compare-readouts", "--compare-gains", "--adc-us", "--link-gbps",
-                                              "--fps", "--bits", "--cameras", NULL };
-        int known = 0;
-        for (const char *const *k = valued; *k; k++)
-            known |= strcmp(*k, o) == 0;
-        if (!known)
-            return o[0] == '-' ? cli_usage_error("unknown option '%s'", o) : cli_usage_error("unexpected '%s'", o);
-        if (!v)
-            return cli_usage_error("%s needs a value", o);
-        i++;
-        if (strcmp(o, "--rig") == 0)
-            rig_path = v;
-        else if (strcmp(o, "--plot") == 0)
-            plot = v;
-        else if (strcmp(o, "--size") == 0)
-            size = v;
-        else if (strcmp(o, "--readouts") == 0)
-            readouts = v;
-        else if (strcmp(o, "--gains") == 0)
-            gains = v;
-        else if (strcmp(o, "--pairs") == 0)
-            pairs = v;
-        else if (strcmp(o, "--compare-readouts") == 0)
-            cmp_readouts = v;
-        else if (strcmp(o, "--compare-gains") == 0)
-            cmp_gains = v;
-        else if (strcmp(o, "--adc-us") == 0 ? cli_parse_double(v, o, 1e-6, 1e6, &adc_us)
-                 : strcmp(o, "--link-gbps") == 0 ? cli_parse_double(v, o, 1e-9, 1e6, &link_gbps)
-                 : strcmp(o, "--fps") == 0 ? cli_parse_double(v, o, 1e-6, 1e9, &fps)
-                 : strcmp(o, "--bits") == 0 ? cli_parse_int(v, o, 1, 16, &bits)
-                                            : cli_parse_int(v, o, 1, PSEQ_RIG_MAX_CAMERAS, &cameras))
+        if (bad)
             return CLI_USAGE;
     }
 

@@ -43,20 +43,23 @@ static void print_dropped(void *user, const pseq_problem_t *p)
 
 int cmd_recover(int argc, char **argv)
 {
+    enum { OPT_FORCE = CLI_OPT_COMMAND };
+    static const struct option table[] = { CLI_OPTION_HELP, { "force", no_argument, NULL, OPT_FORCE }, CLI_OPTIONS_END };
+    cli_options_t args = CLI_OPTIONS(argc, argv, table);
     const char *in = NULL, *out = NULL;
-    int force = 0;
-    for (int i = 1; i < argc; i++) {
-        if (cli_is_help(argv[i])) {
+    int force = 0, c;
+    while ((c = cli_next_option(&args)) != -1) {
+        if (c == 'h') {
             fputs(usage, stdout);
             return CLI_OK;
-        } else if (strcmp(argv[i], "--force") == 0) {
+        } else if (c == OPT_FORCE) {
             force = 1;
-        } else if (argv[i][0] == '-' && argv[i][1]) {
-            return cli_usage_error("unknown option '%s'", argv[i]);
+        } else if (c != CLI_ARGUMENT) {
+            return CLI_USAGE;
         } else if (!in) {
-            in = argv[i];
+            in = args.value;
         } else if (!out) {
-            out = argv[i];
+            out = args.value;
         } else {
             return cli_usage_error("too many arguments");
         }

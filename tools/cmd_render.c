@@ -80,95 +80,95 @@ static int parse_options(int argc, char **argv, options_t *o)
     memset(o, 0, sizeof *o);
     o->samples = o->depth = o->seed = o->threads = o->width = o->height = -1;
     o->tonemap = -1;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
-#define NEED()                                                                                                         \
-    do {                                                                                                               \
-        if (!v)                                                                                                        \
-            return cli_usage_error("%s needs a value", a);                                                            \
-        i++;                                                                                                           \
-    } while (0)
-        int limit_option = cli_limits_option(argc, argv, &i, &o->limits);
-        if (limit_option < 0)
-            return CLI_USAGE;
-        if (limit_option)
-            continue;
-        if (cli_is_help(a)) {
+    enum {
+        OPT_MODE = CLI_OPT_COMMAND, OPT_SAMPLES, OPT_MAX_DEPTH, OPT_SEED, OPT_THREADS, OPT_SIZE, OPT_FRAMES,
+        OPT_FRAME, OPT_TILE, OPT_ASSEMBLE, OPT_EXPOSURE, OPT_TONEMAP
+    };
+    static const struct option options[] = {
+        CLI_OPTION_HELP,
+        { "output", required_argument, NULL, 'o' },
+        { "quiet", no_argument, NULL, 'q' },
+        { "mode", required_argument, NULL, OPT_MODE },
+        { "samples", required_argument, NULL, OPT_SAMPLES },
+        { "max-depth", required_argument, NULL, OPT_MAX_DEPTH },
+        { "seed", required_argument, NULL, OPT_SEED },
+        { "threads", required_argument, NULL, OPT_THREADS },
+        { "size", required_argument, NULL, OPT_SIZE },
+        { "frames", required_argument, NULL, OPT_FRAMES },
+        { "frame", required_argument, NULL, OPT_FRAME },
+        { "tile", required_argument, NULL, OPT_TILE },
+        { "assemble", required_argument, NULL, OPT_ASSEMBLE },
+        { "exposure", required_argument, NULL, OPT_EXPOSURE },
+        { "tonemap", required_argument, NULL, OPT_TONEMAP },
+        CLI_LIMITS_OPTIONS,
+        CLI_OPTIONS_END
+    };
+    cli_options_t args = CLI_OPTIONS(argc, argv, options);
+    int opt;
+    while ((opt = cli_next_option(&args)) != -1) {
+        const char *a = args.name, *v = args.value;
+        int bad = 0;
+        switch (opt) {
+        case 'h':
             fputs(usage, stdout);
             return 1;
-        } else if (!strcmp(a, "-o") || !strcmp(a, "--output")) {
-            NEED();
-            o->output = v;
-        } else if (!strcmp(a, "--mode")) {
-            NEED();
+        case 'o': o->output = v; break;
+        case OPT_MODE: {
             int m;
             if (pseq_env_mode_from_name(v, &m))
                 return cli_usage_error("--mode: '%s' is none of single, nearest, reprojected", v);
             o->mode = v;
-        } else if (!strcmp(a, "--samples")) {
-            NEED();
-            if (cli_parse_int(v, "--samples", 1, 1 << 24, &o->samples))
-                return CLI_USAGE;
-        } else if (!strcmp(a, "--max-depth")) {
-            NEED();
-            if (cli_parse_int(v, "--max-depth", 1, 1024, &o->depth))
-                return CLI_USAGE;
-        } else if (!strcmp(a, "--seed")) {
-            NEED();
-            if (cli_parse_int(v, "--seed", 0, 1ll << 53, &o->seed))
-                return CLI_USAGE;
-        } else if (!strcmp(a, "--threads")) {
-            NEED();
-            if (cli_parse_int(v, "--threads", 0, 4096, &o->threads))
-                return CLI_USAGE;
-        } else if (!strcmp(a, "--size")) {
-            NEED();
+            break;
+        }
+        case OPT_SAMPLES: bad = cli_parse_int(v, "--samples", 1, 1 << 24, &o->samples); break;
+        case OPT_MAX_DEPTH: bad = cli_parse_int(v, "--max-depth", 1, 1024, &o->depth); break;
+        case OPT_SEED: bad = cli_parse_int(v, "--seed", 0, 1ll << 53, &o->seed); break;
+        case OPT_THREADS: bad = cli_parse_int(v, "--threads", 0, 4096, &o->threads); break;
+        case OPT_SIZE: {
             uint32_t w, h;
-            if (cli_parse_size(v, "--size", 1, 65536, &w, &h))
-                return CLI_USAGE;
-            o->width = w, o->height = h;
-        } else if (!strcmp(a, "--frames") || !strcmp(a, "--frame")) {
-            NEED();
-            if (parse_range(v, &o->first, &o->last) || (!strcmp(a, "--frame") && o->first != o->last))
-                return cli_usage_error("%s: expected %s, got '%s'", a, strcmp(a, "--frame") ? "A-B" : "N", v);
+            if (!(bad = cli_parse_size(v, "--size", 1, 65536, &w, &h)))
+                o->width = w, o->height = h;
+            break;
+        }
+        case OPT_FRAMES:
+        case OPT_FRAME:
+            if (parse_range(v, &o->first, &o->last) || (opt == OPT_FRAME && o->first != o->last))
+                return cli_usage_error("%s: expected %s, got '%s'", a, opt == OPT_FRAME ? "N" : "A-B", v);
             o->frames_given = 1;
-        } else if (!strcmp(a, "--tile")) {
-            NEED();
+            break;
+        case OPT_TILE: {
             char *slash = strchr(v, '/');
             char ibuf[32];
             if (!slash)
                 return cli_usage_error("--tile: expected I/N, got '%s'", v);
             snprintf(ibuf, sizeof ibuf, "%.*s", (int)(slash - v), v);
-            if (cli_parse_int(slash + 1, "--tile N", 1, 65536, &o->tiles) ||
-                cli_parse_int(ibuf, "--tile I", 0, o->tiles - 1, &o->tile))
-                return CLI_USAGE;
-        } else if (!strcmp(a, "--assemble")) {
-            NEED();
-            if (cli_parse_int(v, "--assemble", 1, 65536, &o->assemble))
-                return CLI_USAGE;
-        } else if (!strcmp(a, "--exposure")) {
-            NEED();
-            if (cli_parse_double(v, "--exposure", -100, 100, &o->exposure))
-                return CLI_USAGE;
+            bad = cli_parse_int(slash + 1, "--tile N", 1, 65536, &o->tiles) ||
+                  cli_parse_int(ibuf, "--tile I", 0, o->tiles - 1, &o->tile);
+            break;
+        }
+        case OPT_ASSEMBLE: bad = cli_parse_int(v, "--assemble", 1, 65536, &o->assemble); break;
+        case OPT_EXPOSURE:
+            bad = cli_parse_double(v, "--exposure", -100, 100, &o->exposure);
             o->exposure_given = 1;
-        } else if (!strcmp(a, "--tonemap")) {
-            NEED();
+            break;
+        case OPT_TONEMAP:
             o->tonemap = !strcmp(v, "clamp") ? TONEMAP_CLAMP : !strcmp(v, "reinhard") ? TONEMAP_REINHARD
                                                               : !strcmp(v, "filmic")   ? TONEMAP_FILMIC
                                                                                         : -2;
             if (o->tonemap == -2)
                 return cli_usage_error("--tonemap: '%s' is none of clamp, reinhard, filmic", v);
-        } else if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) {
-            o->quiet = 1;
-        } else if (a[0] == '-' && a[1]) {
-            return cli_usage_error("unknown option '%s'", a);
-        } else if (o->scene) {
-            return cli_usage_error("one SCENE only");
-        } else {
-            o->scene = a;
+            break;
+        case 'q': o->quiet = 1; break;
+        case CLI_ARGUMENT:
+            if (o->scene)
+                return cli_usage_error("one SCENE only");
+            o->scene = v;
+            break;
+        default: /* --max-memory, --yes; or cli_next_option's usage error */
+            bad = cli_limits_option(opt, v, &o->limits) != 1;
         }
-#undef NEED
+        if (bad)
+            return CLI_USAGE;
     }
     if (!o->scene)
         return cli_usage_error("no SCENE given");

@@ -35,20 +35,22 @@ static void print_problem(void *user, const pseq_problem_t *p)
 
 int cmd_verify(int argc, char **argv)
 {
+    static const struct option table[] = { CLI_OPTION_HELP, { "quiet", no_argument, NULL, 'q' }, CLI_OPTIONS_END };
+    cli_options_t args = CLI_OPTIONS(argc, argv, table);
     const char *path = NULL;
-    int quiet = 0;
-    for (int i = 1; i < argc; i++) {
-        if (cli_is_help(argv[i])) {
+    int quiet = 0, c;
+    while ((c = cli_next_option(&args)) != -1) {
+        if (c == 'h') {
             fputs(usage, stdout);
             return CLI_OK;
-        } else if (strcmp(argv[i], "-q") == 0 || strcmp(argv[i], "--quiet") == 0) {
+        } else if (c == 'q') {
             quiet = 1;
-        } else if (argv[i][0] == '-' && argv[i][1]) {
-            return cli_usage_error("unknown option '%s'", argv[i]);
+        } else if (c != CLI_ARGUMENT) {
+            return CLI_USAGE;
         } else if (path) {
             return cli_usage_error("one FILE only");
         } else {
-            path = argv[i];
+            path = args.value;
         }
     }
     if (!path)

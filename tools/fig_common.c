@@ -15,6 +15,28 @@
 #include "capture/simulate.h"
 #include "truth_volume.h"
 
+int fig_option(int option, const cli_options_t *args, fig_options_t *o)
+{
+    const char *a = args->name, *v = args->value;
+    int bad = 0;
+    switch (option) {
+    case 'q': o->quiet = 1; break;
+    case 'o': o->output = v; break;
+    case FIG_OPT_SCENE: o->scene = v; break;
+    case FIG_OPT_VOLUME: o->volume = v; break;
+    case FIG_OPT_PROBES: bad = cli_parse_int(v, a, 2, 100000, &o->probes); break;
+    case FIG_OPT_PROBE_SIZE: bad = cli_parse_size(v, a, 1, 16384, &o->pw, &o->ph); break;
+    case FIG_OPT_SUPERSAMPLE: bad = cli_parse_int(v, a, 1, 16, &o->supersample); break;
+    case FIG_OPT_SIZE: bad = cli_parse_size(v, a, 1, 16384, &o->width, &o->height); break;
+    case FIG_OPT_SAMPLES: bad = cli_parse_int(v, a, 1, 1 << 20, &o->samples); break;
+    case FIG_OPT_SEED: bad = cli_parse_int(v, a, 0, 1ll << 53, &o->seed); break;
+    case FIG_OPT_THREADS: bad = cli_parse_int(v, a, 0, 4096, &o->threads); break;
+    case CLI_ARGUMENT: return cli_usage_error("unexpected argument '%s'", v), -1;
+    default: return cli_limits_option(option, v, &o->limits);
+    }
+    return bad ? -1 : 1;
+}
+
 static void scene_radiance(const void *ctx, const double P[3], const double d[3], float rgb[3])
 {
     pseq_scene_radiance(ctx, P, d, rgb);

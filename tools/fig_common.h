@@ -8,11 +8,43 @@
 #include <limits.h>
 #include <stdint.h>
 
+#include "cli.h"
 #include "render/pseq_env.h"
 #include "render/pseq_env_light.h"
 #include "render/pseq_light.h"
 #include "render/pseq_render.h"
 #include "capture/scene.h"
+
+/* The options both figures take (their usage texts list them); each sets
+ * its own defaults first. */
+typedef struct fig_options {
+    const char *scene, *volume, *output;
+    long long probes, supersample, samples, seed, threads;
+    uint32_t pw, ph, width, height; /* probe size, render size */
+    int quiet;
+    cli_limits_t limits;
+} fig_options_t;
+
+enum {
+    FIG_OPT_SCENE = CLI_OPT_COMMAND, FIG_OPT_VOLUME, FIG_OPT_PROBES, FIG_OPT_PROBE_SIZE, FIG_OPT_SUPERSAMPLE,
+    FIG_OPT_SIZE, FIG_OPT_SAMPLES, FIG_OPT_SEED, FIG_OPT_THREADS,
+    FIG_OPT_OWN /* a figure's own long-only options number from here */
+};
+/* Their entries, for a figure's option table (with -h, -q and -o). */
+#define FIG_OPTIONS                                                                                                    \
+    CLI_OPTION_HELP, { "quiet", no_argument, NULL, 'q' }, { "output", required_argument, NULL, 'o' },               \
+        { "scene", required_argument, NULL, FIG_OPT_SCENE }, { "volume", required_argument, NULL, FIG_OPT_VOLUME }, \
+        { "probes", required_argument, NULL, FIG_OPT_PROBES },                                                       \
+        { "probe-size", required_argument, NULL, FIG_OPT_PROBE_SIZE },                                               \
+        { "supersample", required_argument, NULL, FIG_OPT_SUPERSAMPLE },                                             \
+        { "size", required_argument, NULL, FIG_OPT_SIZE }, { "samples", required_argument, NULL, FIG_OPT_SAMPLES },  \
+        { "seed", required_argument, NULL, FIG_OPT_SEED }, { "threads", required_argument, NULL, FIG_OPT_THREADS },  \
+        CLI_LIMITS_OPTIONS
+
+/* `option` (cli_next_option's, from `args`) when it is one of FIG_OPTIONS
+ * but -h, or a positional argument (a figure takes none): applied to `o`,
+ * 1; -1 after the usage error; 0 for any other. */
+int fig_option(int option, const cli_options_t *args, fig_options_t *o);
 
 /* The scene "lit by itself": L(P, d) = pseq_scene_radiance, its emitters
  * sampled by area, direction tables along the capture path for the rest. */

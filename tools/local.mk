@@ -6,6 +6,7 @@ pseq_SOURCES = \
 	tools/commands.h \
 	tools/cli.c \
 	tools/cli.h \
+	tools/cli_options.c \
 	tools/signals.h \
 	tools/signals.c \
 	tools/cmd_info.c \

@@ -115,15 +115,6 @@ int range_parse_metres(const char *text, const char *option, double *first, doub
     return 0;
 }
 
-const char *option_value(int argc, char **argv, int *i)
-{
-    if (*i + 1 >= argc) {
-        cli_usage_error("%s needs a value", argv[*i]);
-        return NULL;
-    }
-    return argv[++*i];
-}
-
 int open_input(const char *path, uint32_t flags, pseq_reader_t **r)
 {
     pseq_result_t rc = pseq_reader_open(r, path, NULL, flags);
