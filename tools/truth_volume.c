@@ -1,13 +1,13 @@
-/* truth_volume.c — see truth_volume.h. The axis is the line through the
- * probes' mean position along the principal direction of their spread
- * (power iteration on the covariance), oriented so that z grows with the
- * frame number; z_k is each sphere centre's coordinate along it. */
+/* truth_volume.c — see truth_volume.h. The axis is the one pseq assemble
+ * fits (capture/path.h: the principal direction of the probes' positions),
+ * oriented so that z grows with the frame number; z_k is each sphere
+ * centre's coordinate along it. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "libformat/util/vecmath.h"
+#include "capture/path.h"
 #include "pseq_records.h"
 #include "truth_volume.h"
 
@@ -28,32 +28,6 @@ static pseq_result_t say(char *m, pseq_result_t rc, const char *fmt, const char 
 {
     snprintf(m, 512, fmt, a, b);
     return rc;
-}
-
-/* Principal direction of the positions (power iteration). */
-static void principal_axis(const slice_t *s, size_t n, const double mean[3], double axis[3])
-{
-    double c[9] = { 0 };
-    for (size_t k = 0; k < n; k++) {
-        double d[3] = { s[k].position[0] - mean[0], s[k].position[1] - mean[1], s[k].position[2] - mean[2] };
-        for (int i = 0; i < 3; i++)
-            for (int j = 0; j < 3; j++)
-                c[3 * i + j] += d[i] * d[j];
-    }
-    double v[3] = { s[n - 1].position[0] - s[0].position[0], s[n - 1].position[1] - s[0].position[1],
-                    s[n - 1].position[2] - s[0].position[2] };
-    if (!(pseq_normalize3(v) > 0))
-        v[0] = 0, v[1] = 0, v[2] = 1;
-    for (int it = 0; it < 100; it++) {
-        double w[3] = { 0, 0, 0 };
-        for (int i = 0; i < 3; i++)
-            for (int j = 0; j < 3; j++)
-                w[i] += c[3 * i + j] * v[j];
-        if (!(pseq_normalize3(w) > 0))
-            break;
-        memcpy(v, w, sizeof v);
-    }
-    memcpy(axis, v, sizeof v);
 }
 
 pseq_result_t truth_volume_write(const char *in, const char *out, char message[512])
@@ -106,30 +80,27 @@ pseq_result_t truth_volume_write(const char *in, const char *out, char message[5
         rc = say(message, PSEQ_ERR_NOT_FOUND, "%s: fewer than two ground-truth latlong float probes (pseq capture simulate --truth latlong)%s", in, "");
         goto done;
     }
-    double mean[3] = { 0, 0, 0 }, axis[3];
-    for (size_t k = 0; k < n; k++)
-        for (int i = 0; i < 3; i++)
-            mean[i] += s[k].position[i] / n;
-    principal_axis(s, n, mean, axis);
-    /* z grows with the frame number */
-    {
-        size_t first = 0, last = 0;
-        for (size_t k = 1; k < n; k++) {
-            if (s[k].frame < s[first].frame)
-                first = k;
-            if (s[k].frame > s[last].frame)
-                last = k;
-        }
-        double d[3] = { s[last].position[0] - s[first].position[0], s[last].position[1] - s[first].position[1],
-                        s[last].position[2] - s[first].position[2] };
-        if (pseq_dot3(d, axis) < 0)
-            for (int i = 0; i < 3; i++)
-                axis[i] = -axis[i];
+    /* the capture axis as pseq assemble fits it (capture/path.h), the frame
+     * number standing in for the time so that z grows with it */
+    pseq_path_point_t *points = calloc(n, sizeof *points);
+    pseq_axis_t axis;
+    if (!points) {
+        rc = say(message, PSEQ_ERR_OUT_OF_MEMORY, "%s: out of memory%s", in, "");
+        goto done;
     }
     for (size_t k = 0; k < n; k++) {
-        double d[3] = { s[k].position[0] - mean[0], s[k].position[1] - mean[1], s[k].position[2] - mean[2] };
-        s[k].z = pseq_dot3(d, axis);
+        points[k].frame = s[k].frame;
+        points[k].time_us = (double)s[k].frame;
+        memcpy(points[k].position, s[k].position, sizeof points[k].position);
     }
+    rc = pseq_path_fit_axis(points, n, &axis);
+    free(points);
+    if (rc) {
+        say(message, rc, "%s: cannot fit the capture axis: %s", in, pseq_strerror(rc));
+        goto done;
+    }
+    for (size_t k = 0; k < n; k++)
+        s[k].z = pseq_axis_z(&axis, s[k].position);
     qsort(s, n, sizeof *s, by_z);
     /* probes at the same place (standing still) keep the first */
     size_t m = 0;
@@ -141,8 +112,8 @@ pseq_result_t truth_volume_write(const char *in, const char *out, char message[5
     v.channels = 3;
     v.pixel_type = PSEQ_PIXEL_FLOAT;
     v.count = (uint32_t)n;
-    memcpy(v.axis_origin, mean, sizeof mean);
-    memcpy(v.axis_direction, axis, sizeof axis);
+    memcpy(v.axis_origin, axis.origin, sizeof v.axis_origin);
+    memcpy(v.axis_direction, axis.direction, sizeof v.axis_direction);
     size_t slice = pseq_pixel_bytes(PSEQ_PIXEL_FLOAT, 3, (uint64_t)v.width * v.height);
     pixels = malloc(slice * n);
     if (!pixels) {
