@@ -44,7 +44,9 @@ libpseq_capture_la_SOURCES += \
 	capture/simulate.h \
 	capture/simulate.c \
 	capture/sim_container.h \
-	capture/sim_container.c
+	capture/sim_container.c \
+	capture/truth_volume.h \
+	capture/truth_volume.c
 libpseq_capture_la_CPPFLAGS += -DPSEQ_PKGDATADIR='"$(pkgdatadir)"' -DPSEQ_SRCDATADIR='"$(abs_top_srcdir)/data"'
 libpseq_capture_la_LIBADD += $(PTHREAD_LIBS)
 

@@ -43,6 +43,14 @@ libpseq_render_la_SOURCES += \
 	render/lighting_quadrature.h \
 	render/lighting_quadrature.c \
 	render/lighting_volume.c
+
+# Writing renders (spec/scene.md §8): float RGBA EXR and tone-mapped PNG, and
+# what a band of a tiled render was rendered with.
+libpseq_render_la_SOURCES += \
+	render/render_output.h \
+	render/render_output.c \
+	render/render_band.h \
+	render/render_band.c
 libpseq_render_la_CFLAGS = $(AM_CFLAGS) $(JANSSON_CFLAGS)
 libpseq_render_la_LIBADD = $(PTHREAD_LIBS) -lm
 RENDER_LIBS = libpseq-render.la $(EXPORT_LIBS) $(IMAGEIO_LIBS) $(JANSSON_LIBS) -lm

@@ -11,7 +11,7 @@
 #include "pseq_env.h"
 #include "pseq_env_light.h"
 #include "pseq_render.h"
-#include "tools/render_output.h"
+#include "render_output.h"
 
 typedef struct scene_file {
     char path[PATH_MAX];

@@ -17,7 +17,7 @@
 #include "image_sheet.h"
 #include "render/render_parallel.h"
 #include "libformat/util/vecmath.h"
-#include "render_output.h"
+#include "render/render_output.h"
 
 static const char usage[] =
     "usage: pseq fig9 [OPTIONS]\n"

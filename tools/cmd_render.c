@@ -10,8 +10,8 @@
 #include "cli.h"
 #include "libformat/imageio/image_io.h"
 #include "render/render_parallel.h"
-#include "render_band.h"
-#include "render_output.h"
+#include "render/render_band.h"
+#include "render/render_output.h"
 #include "render/scene_file.h"
 
 static const char usage[] =

@@ -13,7 +13,7 @@
 #include "capture/rig.h"
 #include "capture/sim_container.h"
 #include "capture/simulate.h"
-#include "truth_volume.h"
+#include "capture/truth_volume.h"
 
 int fig_option(int option, const cli_options_t *args, fig_options_t *o)
 {

@@ -71,7 +71,7 @@ int fig_simulate_volume(const char *scene_path, const fig_capture_t *c, const ch
                         char message[512]);
 /* The pre-flight check of a figure (cli_preflight): the sequence that
  * fig_simulate_volume makes, unless `c` is NULL (a volume was given) — in
- * memory the float volume (truth_volume.c), on disk the simulator's half
+ * memory the float volume (capture/truth_volume.c), on disk the simulator's half
  * latlong truth and the float volume, in `keep` or $TMPDIR — plus the
  * caller's own buffers and files (`output`). CLI_OK, or CLI_FAILED after the line. */
 int fig_preflight(const cli_limits_t *limits, const fig_capture_t *c, const char *keep, const char *output,

@@ -30,12 +30,6 @@ pseq_SOURCES = \
 	tools/cmd_export_vdb.c \
 	tools/cmd_convert.c \
 	tools/cmd_render.c \
-	tools/render_output.h \
-	tools/render_output.c \
-	tools/render_band.h \
-	tools/render_band.c \
-	tools/truth_volume.h \
-	tools/truth_volume.c \
 	tools/image_sheet.h \
 	tools/image_sheet.c \
 	tools/fig_common.h \

@@ -2,8 +2,8 @@
  * float RGBA EXR and a tone-mapped PNG beside it; side-by-side sheets and
  * error heat maps for the Fig. 9 and Fig. 7 commands. Files appear only
  * when complete (image_io writes a temporary name and renames). */
-#ifndef PSEQ_TOOLS_RENDER_OUTPUT_H
-#define PSEQ_TOOLS_RENDER_OUTPUT_H
+#ifndef PSEQ_RENDER_OUTPUT_H
+#define PSEQ_RENDER_OUTPUT_H
 
 #include <stddef.h>
 #include <stdint.h>
@@ -34,4 +34,4 @@ double relative_rmse(const float *a, const float *b, size_t pixels);
 /* "dir/name.exr" → "dir/name" + suffix + ".png" into out (PATH_MAX). */
 void sibling_path(const char *exr_path, const char *suffix, const char *ext, char *out, size_t size);
 
-#endif /* PSEQ_TOOLS_RENDER_OUTPUT_H */
+#endif /* PSEQ_RENDER_OUTPUT_H */

@@ -4,13 +4,13 @@
  * pixel depends on the scene, the light, the frame, the seed, the sample
  * count and its place, and bands differing in any of these join without a
  * visible seam into an image no render gives. */
-#ifndef PSEQ_TOOLS_RENDER_BAND_H
-#define PSEQ_TOOLS_RENDER_BAND_H
+#ifndef PSEQ_RENDER_BAND_H
+#define PSEQ_RENDER_BAND_H
 
 #include <stdint.h>
 
 #include "libformat/imageio/image_io.h"
-#include "render/scene_file.h"
+#include "scene_file.h"
 
 /* pseq:seed, pseq:samples, pseq:maxDepth, pseq:mode, pseq:scene,
  * pseq:volume (what was rendered: bands agree with each other in these),
@@ -39,4 +39,4 @@ void band_meta_names(band_meta_t *m);
 int band_meta_check(const band_meta_t *got, const char *path, const band_meta_t *want, const band_meta_t *first,
                     const char *first_path, char message[512]);
 
-#endif /* PSEQ_TOOLS_RENDER_BAND_H */
+#endif /* PSEQ_RENDER_BAND_H */

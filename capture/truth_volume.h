@@ -4,8 +4,8 @@
  * mirror sphere, so that the renders measure the lookup, not the assembly.
  * A volume assembled from the raw frames (pseq assemble) can be given
  * instead wherever one is taken. */
-#ifndef PSEQ_TOOLS_TRUTH_VOLUME_H
-#define PSEQ_TOOLS_TRUTH_VOLUME_H
+#ifndef PSEQ_TRUTH_VOLUME_H
+#define PSEQ_TRUTH_VOLUME_H
 
 #include "pseq.h"
 
@@ -16,4 +16,4 @@
  * On failure `message` (512 bytes) names the file and the problem. */
 pseq_result_t truth_volume_write(const char *in, const char *out, char message[512]);
 
-#endif /* PSEQ_TOOLS_TRUTH_VOLUME_H */
+#endif /* PSEQ_TRUTH_VOLUME_H */

@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "capture/path.h"
+#include "path.h"
 #include "pseq_records.h"
 #include "truth_volume.h"
 
