@@ -173,11 +173,10 @@ int cmd_fig7(int argc, char **argv)
     int threads = o.fig.threads > 0 ? (int)o.fig.threads : pseq_render_processor_count();
     /* Pre-flight: the render and the twelve panels kept for the sheet (RGB
      * floats), and the sheet as 8-bit RGB. */
-    fig_capture_t cap = { (uint32_t)o.fig.probes, (uint32_t)o.fig.pw, (uint32_t)o.fig.ph, (uint32_t)o.fig.supersample, threads,
-                          o.fig.quiet };
+    fig_capture_t cap = fig_capture_of(&o.fig, threads);
     double pixels = (double)o.fig.width * o.fig.height;
-    if (fig_preflight(&o.fig.limits, o.fig.volume ? NULL : &cap, NULL, o.fig.output, pixels * (4 + 12 * 3) * sizeof(float),
-                      pixels * 12 * 3))
+    if (fig_preflight(&o.fig.limits, o.fig.volume ? NULL : &cap, NULL, o.fig.output,
+                      pixels * (4 + 12 * 3) * sizeof(float), pixels * 12 * 3))
         return CLI_FAILED;
     pseq_scene_t *scene = NULL;
     if (pseq_scene_load(scene_path, &scene, msg)) {

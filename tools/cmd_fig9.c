@@ -202,11 +202,10 @@ int cmd_fig9(int argc, char **argv)
     int threads = o.fig.threads > 0 ? (int)o.fig.threads : pseq_render_processor_count();
     /* Pre-flight: three RGBA renders and the sheet's five RGB panels;
      * their EXR files and the PNG. */
-    fig_capture_t cap = { (uint32_t)o.fig.probes, (uint32_t)o.fig.pw, (uint32_t)o.fig.ph, (uint32_t)o.fig.supersample, threads,
-                          o.fig.quiet };
+    fig_capture_t cap = fig_capture_of(&o.fig, threads);
     double pixels = (double)o.fig.width * o.fig.height;
-    if (fig_preflight(&o.fig.limits, o.fig.volume ? NULL : &cap, o.keep, o.fig.output, pixels * (3 * 4 + 5 * 3) * sizeof(float),
-                      pixels * (3 * 4 * sizeof(float) + 5 * 3)))
+    if (fig_preflight(&o.fig.limits, o.fig.volume ? NULL : &cap, o.keep, o.fig.output,
+                      pixels * (3 * 4 + 5 * 3) * sizeof(float), pixels * (3 * 4 * sizeof(float) + 5 * 3)))
         return CLI_FAILED;
     pseq_scene_t *scene = NULL;
     if (pseq_scene_load(scene_path, &scene, msg)) {
@@ -283,7 +282,7 @@ int cmd_fig9(int argc, char **argv)
     for (int i = 0; i < 3; i++) {
         char exr[PATH_MAX];
         sibling_path(o.fig.output, names[i], ".exr", exr, sizeof exr);
-        if (write_render(exr, NULL, img[i], (uint32_t)o.fig.width, (uint32_t)o.fig.height, 0, TONEMAP_FILMIC, NULL, 0, msg)) {
+        if (write_render(exr, NULL, img[i], o.fig.width, o.fig.height, 0, TONEMAP_FILMIC, NULL, 0, msg)) {
             cli_error("%s", msg);
             goto done;
         }
@@ -327,7 +326,7 @@ int cmd_fig9(int argc, char **argv)
                               { NULL, NULL },
                               { disp + 9 * n, l1 },
                               { disp + 12 * n, l2 } };
-    pseq_result_t wr = sheet_write(o.fig.output, title, cells, 3, 2, (uint32_t)o.fig.width, (uint32_t)o.fig.height, msg);
+    pseq_result_t wr = sheet_write(o.fig.output, title, cells, 3, 2, o.fig.width, o.fig.height, msg);
     free(disp);
     if (wr) {
         cli_error("%s", msg);

@@ -44,7 +44,8 @@ static void print_dropped(void *user, const pseq_problem_t *p)
 int cmd_recover(int argc, char **argv)
 {
     enum { OPT_FORCE = CLI_OPT_COMMAND };
-    static const struct option table[] = { CLI_OPTION_HELP, { "force", no_argument, NULL, OPT_FORCE }, CLI_OPTIONS_END };
+    static const struct option table[] = { CLI_OPTION_HELP, { "force", no_argument, NULL, OPT_FORCE },
+                                           CLI_OPTIONS_END };
     cli_options_t args = CLI_OPTIONS(argc, argv, table);
     const char *in = NULL, *out = NULL;
     int force = 0, c;

@@ -37,6 +37,12 @@ int fig_option(int option, const cli_options_t *args, fig_options_t *o)
     return bad ? -1 : 1;
 }
 
+fig_capture_t fig_capture_of(const fig_options_t *o, int threads)
+{
+    fig_capture_t c = { (uint32_t)o->probes, o->pw, o->ph, (uint32_t)o->supersample, threads, o->quiet };
+    return c;
+}
+
 static void scene_radiance(const void *ctx, const double P[3], const double d[3], float rgb[3])
 {
     pseq_scene_radiance(ctx, P, d, rgb);

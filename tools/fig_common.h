@@ -67,6 +67,8 @@ typedef struct fig_capture {
     int threads;
     int quiet;
 } fig_capture_t;
+/* The sequence `o` asks for, simulated with `threads`. */
+fig_capture_t fig_capture_of(const fig_options_t *o, int threads);
 int fig_simulate_volume(const char *scene_path, const fig_capture_t *c, const char *sim_path, const char *volume_path,
                         char message[512]);
 /* The pre-flight check of a figure (cli_preflight): the sequence that
