@@ -199,21 +199,8 @@ int cmd_fig7(int argc, char **argv)
         cli_error("out of memory");
         goto done;
     }
-    if (o.fig.volume) {
-        snprintf(vol_path, sizeof vol_path, "%s", o.fig.volume);
-    } else {
-        if (fig_scratch_make(&scratch, "fig7", NULL))
-            goto done;
-        snprintf(vol_path, sizeof vol_path, "%s", scratch.vol);
-        if (fig_simulate_volume(scene_path, &cap, scratch.sim, vol_path, msg)) {
-            cli_error("%s", msg);
-            goto done;
-        }
-    }
-    if (pseq_env_volume_open(&vol, vol_path, 0, PSEQ_ENV_ALLOW_DECODE)) {
-        cli_error("%s", pseq_env_volume_message(vol));
+    if (fig_open_volume(&o.fig, &cap, scene_path, "fig7", NULL, &scratch, vol_path, &vol))
         goto done;
-    }
     fig_frame_t f;
     fig_path_frame(scene, &f);
     pseq_camera_desc_t cam0;
@@ -226,11 +213,7 @@ int cmd_fig7(int argc, char **argv)
         cli_error("%s: %s", scene_path, msg);
         goto done;
     }
-    pseq_render_options_t ro = PSEQ_RENDER_OPTIONS;
-    ro.samples = (uint32_t)o.fig.samples;
-    ro.max_depth = 3;
-    ro.seed = (uint64_t)o.fig.seed;
-    ro.threads = threads;
+    pseq_render_options_t ro = fig_render_options(&o.fig, threads);
     for (int64_t fr = 0; fr < frames; fr++) {
         if (!o.fig.quiet)
             cli_progress("frames", (uint64_t)fr, (uint64_t)frames);

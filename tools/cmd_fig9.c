@@ -219,21 +219,8 @@ int cmd_fig9(int argc, char **argv)
     memset(&truth, 0, sizeof truth);
     float *img[3] = { NULL, NULL, NULL };
     /* the probe sequence */
-    if (o.fig.volume) {
-        snprintf(vol_path, sizeof vol_path, "%s", o.fig.volume);
-    } else {
-        if (fig_scratch_make(&scratch, "fig9", o.keep))
-            goto done;
-        snprintf(vol_path, sizeof vol_path, "%s", scratch.vol);
-        if (fig_simulate_volume(scene_path, &cap, scratch.sim, vol_path, msg)) {
-            cli_error("%s", msg);
-            goto done;
-        }
-    }
-    if (pseq_env_volume_open(&vol, vol_path, 0, PSEQ_ENV_ALLOW_DECODE)) {
-        cli_error("%s", pseq_env_volume_message(vol));
+    if (fig_open_volume(&o.fig, &cap, scene_path, "fig9", o.keep, &scratch, vol_path, &vol))
         goto done;
-    }
     fig_frame_t f;
     fig_path_frame(scene, &f);
     if (fig9_scene(&f, (uint32_t)o.fig.width, (uint32_t)o.fig.height, &rs)) {
@@ -250,11 +237,7 @@ int cmd_fig9(int argc, char **argv)
             cli_error("out of memory");
             goto done;
         }
-    pseq_render_options_t ro = PSEQ_RENDER_OPTIONS;
-    ro.samples = (uint32_t)o.fig.samples;
-    ro.max_depth = 3;
-    ro.seed = (uint64_t)o.fig.seed;
-    ro.threads = threads;
+    pseq_render_options_t ro = fig_render_options(&o.fig, threads);
     if (render_one(rs, &truth.light, &ro, "ground truth", o.fig.quiet, img[0]))
         goto done;
     static const int modes[2] = { PSEQ_ENV_NEAREST, PSEQ_ENV_REPROJECTED };

@@ -43,6 +43,38 @@ fig_capture_t fig_capture_of(const fig_options_t *o, int threads)
     return c;
 }
 
+int fig_open_volume(const fig_options_t *o, const fig_capture_t *cap, const char *scene_path, const char *figure,
+                    const char *keep, fig_scratch_t *scratch, char *vol_path, pseq_env_volume_t **vol)
+{
+    char msg[512];
+    if (o->volume) {
+        snprintf(vol_path, PATH_MAX, "%s", o->volume);
+    } else {
+        if (fig_scratch_make(scratch, figure, keep))
+            return -1;
+        snprintf(vol_path, PATH_MAX, "%s", scratch->vol);
+        if (fig_simulate_volume(scene_path, cap, scratch->sim, vol_path, msg)) {
+            cli_error("%s", msg);
+            return -1;
+        }
+    }
+    if (pseq_env_volume_open(vol, vol_path, 0, PSEQ_ENV_ALLOW_DECODE)) {
+        cli_error("%s", pseq_env_volume_message(*vol));
+        return -1;
+    }
+    return 0;
+}
+
+pseq_render_options_t fig_render_options(const fig_options_t *o, int threads)
+{
+    pseq_render_options_t ro = PSEQ_RENDER_OPTIONS;
+    ro.samples = (uint32_t)o->samples;
+    ro.max_depth = 3;
+    ro.seed = (uint64_t)o->seed;
+    ro.threads = threads;
+    return ro;
+}
+
 static void scene_radiance(const void *ctx, const double P[3], const double d[3], float rgb[3])
 {
     pseq_scene_radiance(ctx, P, d, rgb);

@@ -67,10 +67,16 @@ typedef struct fig_capture {
     int threads;
     int quiet;
 } fig_capture_t;
-/* The sequence `o` asks for, simulated with `threads`. */
-fig_capture_t fig_capture_of(const fig_options_t *o, int threads);
 int fig_simulate_volume(const char *scene_path, const fig_capture_t *c, const char *sim_path, const char *volume_path,
                         char message[512]);
+
+/* The sequence `o` asks for, simulated with `threads`. */
+fig_capture_t fig_capture_of(const fig_options_t *o, int threads);
+
+/* The render options of both figures: `o`'s samples and seed, three path
+ * vertices (the objects are diffuse), `threads`. */
+pseq_render_options_t fig_render_options(const fig_options_t *o, int threads);
+
 /* The pre-flight check of a figure (cli_preflight): the sequence that
  * fig_simulate_volume makes, unless `c` is NULL (a volume was given) — in
  * memory the float volume (capture/truth_volume.c), on disk the simulator's half
@@ -91,6 +97,13 @@ typedef struct fig_scratch {
 } fig_scratch_t;
 int fig_scratch_make(fig_scratch_t *s, const char *figure, const char *keep);
 void fig_scratch_remove(fig_scratch_t *s);
+
+/* The probe volume a figure is lit by: `o->volume` as given, or the
+ * sequence `cap` of `scene_path` simulated into `scratch` (made by
+ * fig_scratch_make for `figure`, in `keep` if given). Opened into *vol,
+ * its path in vol_path (PATH_MAX). 0, or -1 after cli_error. */
+int fig_open_volume(const fig_options_t *o, const fig_capture_t *cap, const char *scene_path, const char *figure,
+                    const char *keep, fig_scratch_t *scratch, char *vol_path, pseq_env_volume_t **vol);
 
 /* The path of the scene as a frame: start, unit direction along, up (+y made
  * perpendicular), side = along × up, length. */
