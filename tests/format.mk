@@ -88,3 +88,7 @@ tests_bench_bench_format_LDFLAGS = $(AM_LDFLAGS) -static
 # CLI tests of info, verify, recover.
 TESTS += tests/cli/format.sh tests/cli/info-damaged.sh tests/cli/info-damaged-kv.sh tests/cli/outputs.sh
 EXTRA_DIST += tests/cli/lib.sh tests/cli/format.sh tests/cli/info-damaged.sh tests/cli/info-damaged-kv.sh tests/cli/outputs.sh tests/cli/inputs.sh tests/cli/expected/info-every-kind.txt
+
+# Every command's option parsing (getopt_long, tools/cli_options.c).
+TESTS += tests/cli/options.sh
+EXTRA_DIST += tests/cli/options.sh
