@@ -13,7 +13,67 @@
 #include "capture/rig.h"
 #include "capture/sim_container.h"
 #include "capture/simulate.h"
-#include "truth_volume.h"
+#include "capture/truth_volume.h"
+
+int fig_option(int option, const cli_options_t *args, fig_options_t *o)
+{
+    const char *a = args->name, *v = args->value;
+    int bad = 0;
+    switch (option) {
+    case 'q': o->quiet = 1; break;
+    case 'o': o->output = v; break;
+    case FIG_OPT_SCENE: o->scene = v; break;
+    case FIG_OPT_VOLUME: o->volume = v; break;
+    case FIG_OPT_PROBES: bad = cli_parse_int(v, a, 2, 100000, &o->probes); break;
+    case FIG_OPT_PROBE_SIZE: bad = cli_parse_size(v, a, 1, 16384, &o->pw, &o->ph); break;
+    case FIG_OPT_SUPERSAMPLE: bad = cli_parse_int(v, a, 1, 16, &o->supersample); break;
+    case FIG_OPT_SIZE: bad = cli_parse_size(v, a, 1, 16384, &o->width, &o->height); break;
+    case FIG_OPT_SAMPLES: bad = cli_parse_int(v, a, 1, 1 << 20, &o->samples); break;
+    case FIG_OPT_SEED: bad = cli_parse_int(v, a, 0, 1ll << 53, &o->seed); break;
+    case FIG_OPT_THREADS: bad = cli_parse_int(v, a, 0, 4096, &o->threads); break;
+    case CLI_ARGUMENT: return cli_usage_error("unexpected argument '%s'", v), -1;
+    default: return cli_limits_option(option, v, &o->limits);
+    }
+    return bad ? -1 : 1;
+}
+
+fig_capture_t fig_capture_of(const fig_options_t *o, int threads)
+{
+    fig_capture_t c = { (uint32_t)o->probes, o->pw, o->ph, (uint32_t)o->supersample, threads, o->quiet };
+    return c;
+}
+
+int fig_open_volume(const fig_options_t *o, const fig_capture_t *cap, const char *scene_path, const char *figure,
+                    const char *keep, fig_scratch_t *scratch, char *vol_path, pseq_env_volume_t **vol)
+{
+    char msg[512];
+    if (o->volume) {
+        snprintf(vol_path, PATH_MAX, "%s", o->volume);
+    } else {
+        if (fig_scratch_make(scratch, figure, keep))
+            return -1;
+        snprintf(vol_path, PATH_MAX, "%s", scratch->vol);
+        if (fig_simulate_volume(scene_path, cap, scratch->sim, vol_path, msg)) {
+            cli_error("%s", msg);
+            return -1;
+        }
+    }
+    if (pseq_env_volume_open(vol, vol_path, 0, PSEQ_ENV_ALLOW_DECODE)) {
+        cli_error("%s", pseq_env_volume_message(*vol));
+        return -1;
+    }
+    return 0;
+}
+
+pseq_render_options_t fig_render_options(const fig_options_t *o, int threads)
+{
+    pseq_render_options_t ro = PSEQ_RENDER_OPTIONS;
+    ro.samples = (uint32_t)o->samples;
+    ro.max_depth = 3;
+    ro.seed = (uint64_t)o->seed;
+    ro.threads = threads;
+    return ro;
+}
 
 static void scene_radiance(const void *ctx, const double P[3], const double d[3], float rgb[3])
 {

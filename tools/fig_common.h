@@ -8,11 +8,43 @@
 #include <limits.h>
 #include <stdint.h>
 
+#include "cli.h"
 #include "render/pseq_env.h"
 #include "render/pseq_env_light.h"
 #include "render/pseq_light.h"
 #include "render/pseq_render.h"
 #include "capture/scene.h"
+
+/* The options both figures take (their usage texts list them); each sets
+ * its own defaults first. */
+typedef struct fig_options {
+    const char *scene, *volume, *output;
+    long long probes, supersample, samples, seed, threads;
+    uint32_t pw, ph, width, height; /* probe size, render size */
+    int quiet;
+    cli_limits_t limits;
+} fig_options_t;
+
+enum {
+    FIG_OPT_SCENE = CLI_OPT_COMMAND, FIG_OPT_VOLUME, FIG_OPT_PROBES, FIG_OPT_PROBE_SIZE, FIG_OPT_SUPERSAMPLE,
+    FIG_OPT_SIZE, FIG_OPT_SAMPLES, FIG_OPT_SEED, FIG_OPT_THREADS,
+    FIG_OPT_OWN /* a figure's own long-only options number from here */
+};
+/* Their entries, for a figure's option table (with -h, -q and -o). */
+#define FIG_OPTIONS                                                                                                    \
+    CLI_OPTION_HELP, { "quiet", no_argument, NULL, 'q' }, { "output", required_argument, NULL, 'o' },               \
+        { "scene", required_argument, NULL, FIG_OPT_SCENE }, { "volume", required_argument, NULL, FIG_OPT_VOLUME }, \
+        { "probes", required_argument, NULL, FIG_OPT_PROBES },                                                       \
+        { "probe-size", required_argument, NULL, FIG_OPT_PROBE_SIZE },                                               \
+        { "supersample", required_argument, NULL, FIG_OPT_SUPERSAMPLE },                                             \
+        { "size", required_argument, NULL, FIG_OPT_SIZE }, { "samples", required_argument, NULL, FIG_OPT_SAMPLES },  \
+        { "seed", required_argument, NULL, FIG_OPT_SEED }, { "threads", required_argument, NULL, FIG_OPT_THREADS },  \
+        CLI_LIMITS_OPTIONS
+
+/* `option` (cli_next_option's, from `args`) when it is one of FIG_OPTIONS
+ * but -h, or a positional argument (a figure takes none): applied to `o`,
+ * 1; -1 after the usage error; 0 for any other. */
+int fig_option(int option, const cli_options_t *args, fig_options_t *o);
 
 /* The scene "lit by itself": L(P, d) = pseq_scene_radiance, its emitters
  * sampled by area, direction tables along the capture path for the rest. */
@@ -37,9 +69,17 @@ typedef struct fig_capture {
 } fig_capture_t;
 int fig_simulate_volume(const char *scene_path, const fig_capture_t *c, const char *sim_path, const char *volume_path,
                         char message[512]);
+
+/* The sequence `o` asks for, simulated with `threads`. */
+fig_capture_t fig_capture_of(const fig_options_t *o, int threads);
+
+/* The render options of both figures: `o`'s samples and seed, three path
+ * vertices (the objects are diffuse), `threads`. */
+pseq_render_options_t fig_render_options(const fig_options_t *o, int threads);
+
 /* The pre-flight check of a figure (cli_preflight): the sequence that
  * fig_simulate_volume makes, unless `c` is NULL (a volume was given) — in
- * memory the float volume (truth_volume.c), on disk the simulator's half
+ * memory the float volume (capture/truth_volume.c), on disk the simulator's half
  * latlong truth and the float volume, in `keep` or $TMPDIR — plus the
  * caller's own buffers and files (`output`). CLI_OK, or CLI_FAILED after the line. */
 int fig_preflight(const cli_limits_t *limits, const fig_capture_t *c, const char *keep, const char *output,
@@ -57,6 +97,13 @@ typedef struct fig_scratch {
 } fig_scratch_t;
 int fig_scratch_make(fig_scratch_t *s, const char *figure, const char *keep);
 void fig_scratch_remove(fig_scratch_t *s);
+
+/* The probe volume a figure is lit by: `o->volume` as given, or the
+ * sequence `cap` of `scene_path` simulated into `scratch` (made by
+ * fig_scratch_make for `figure`, in `keep` if given). Opened into *vol,
+ * its path in vol_path (PATH_MAX). 0, or -1 after cli_error. */
+int fig_open_volume(const fig_options_t *o, const fig_capture_t *cap, const char *scene_path, const char *figure,
+                    const char *keep, fig_scratch_t *scratch, char *vol_path, pseq_env_volume_t **vol);
 
 /* The path of the scene as a frame: start, unit direction along, up (+y made
  * perpendicular), side = along × up, length. */
