@@ -46,21 +46,18 @@ include tests/layout.mk
 # (libpseq, util, imageio, export), `check-capture`, `check-render`,
 # `check-tools` build that folder's libraries, the pseq tool the shell
 # tests drive, and that folder's test programs, then run only its tests.
-CHECK_libformat = tests/format/% tests/geometry/% tests/export/% tests/fuzz/% tests/layout/%
-CHECK_capture = tests/capture/% tests/capture-io/% tests/assemble/% tests/accuracy/%
-CHECK_render = tests/render/%
-CHECK_tools = tests/cli/% tests/safety/% tests/fault/%
+FOLDER_CHECK = progs=; tests=; \
+	for p in $(check_PROGRAMS); do for d in $$dirs; do case $$p in $$d/*) progs="$$progs $$p";; esac; done; done; \
+	for t in $(TESTS); do for d in $$dirs; do case $$t in $$d/*) tests="$$tests $$t";; esac; done; done; \
+	$(MAKE) $(AM_MAKEFLAGS) $$libs pseq$(EXEEXT) $$progs && \
+	$(MAKE) $(AM_MAKEFLAGS) check-TESTS TESTS="$$tests" check_PROGRAMS="$$progs" check_LTLIBRARIES= check_SCRIPTS=
 check-libformat:
-	$(MAKE) $(AM_MAKEFLAGS) libpseq.la libpseq-util.la libpseq-imageio.la libpseq-export.la pseq$(EXEEXT) \
-		$(filter $(CHECK_libformat),$(check_PROGRAMS) $(check_LTLIBRARIES))
-	$(MAKE) $(AM_MAKEFLAGS) check-TESTS TESTS='$(filter $(CHECK_libformat),$(TESTS))'
+	@dirs="tests/format tests/geometry tests/export tests/fuzz tests/layout"; \
+	libs="libpseq.la libpseq-util.la libpseq-imageio.la libpseq-export.la"; $(FOLDER_CHECK)
 check-capture:
-	$(MAKE) $(AM_MAKEFLAGS) libpseq-capture.la pseq$(EXEEXT) $(filter $(CHECK_capture),$(check_PROGRAMS))
-	$(MAKE) $(AM_MAKEFLAGS) check-TESTS TESTS='$(filter $(CHECK_capture),$(TESTS))'
+	@dirs="tests/capture tests/capture-io tests/assemble tests/accuracy"; libs=libpseq-capture.la; $(FOLDER_CHECK)
 check-render:
-	$(MAKE) $(AM_MAKEFLAGS) libpseq-render.la pseq$(EXEEXT) $(filter $(CHECK_render),$(check_PROGRAMS))
-	$(MAKE) $(AM_MAKEFLAGS) check-TESTS TESTS='$(filter $(CHECK_render),$(TESTS))'
+	@dirs="tests/render"; libs=libpseq-render.la; $(FOLDER_CHECK)
 check-tools:
-	$(MAKE) $(AM_MAKEFLAGS) pseq$(EXEEXT) $(filter $(CHECK_tools),$(check_PROGRAMS))
-	$(MAKE) $(AM_MAKEFLAGS) check-TESTS TESTS='$(filter $(CHECK_tools),$(TESTS))'
+	@dirs="tests/cli tests/safety tests/fault tests/python"; libs=; $(FOLDER_CHECK)
 .PHONY: check-libformat check-capture check-render check-tools
