@@ -1,6 +1,6 @@
 # probeseq: one non-recursive Makefile; each folder keeps its part in local.mk.
 ACLOCAL_AMFLAGS = -I m4
-AM_CPPFLAGS = -I$(top_srcdir)/libformat -I$(top_srcdir)/capture -I$(top_srcdir)/render -I$(top_builddir)
+AM_CPPFLAGS = -I$(top_srcdir)/libformat -I$(top_srcdir)/capture -I$(top_srcdir)/render -I$(top_srcdir)/libformat/archive -I$(top_builddir)
 AM_CFLAGS = -std=c11 -D_GNU_SOURCE $(PSEQ_WARN_CFLAGS) $(PSEQ_SAN_FLAGS) $(PTHREAD_CFLAGS)
 AM_CXXFLAGS = -std=c++17 $(PSEQ_WARN_CXXFLAGS) $(PSEQ_SAN_FLAGS) $(PTHREAD_CFLAGS)
 AM_LDFLAGS = $(PSEQ_SAN_FLAGS)
@@ -44,6 +44,7 @@ SH_LOG_COMPILER = $(SHELL)
 # links them in that order, before libpseq.
 
 include libformat/local.mk
+include libformat/archive/local.mk
 include tools/local.mk
 include capture/local.mk
 include render/local.mk

@@ -28,6 +28,9 @@ pseq_need_pkg([JANSSON], [jansson >= 2.10], [libjansson-dev])
 pseq_need_pkg([CAIRO], [cairo >= 1.14], [libcairo2-dev])
 pseq_need_pkg([CMOCKA], [cmocka >= 1.1], [libcmocka-dev])
 pseq_need_pkg([TBB], [tbb], [libtbb-dev])
+# The archive (libformat/archive/): its catalog and its fixity digests.
+pseq_need_pkg([SQLITE3], [sqlite3 >= 3.31], [libsqlite3-dev])
+pseq_need_pkg([LIBCRYPTO], [libcrypto >= 1.1], [libssl-dev])
 
 # The exporters use only OpenEXR's C core (libOpenEXRCore, "C all the way").
 pseq_save_LIBS=$LIBS

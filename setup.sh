@@ -17,7 +17,8 @@ packages="build-essential autoconf automake libtool autoconf-archive pkg-config
   libzstd-dev libxxhash-dev libopenexr-dev openexr libimath-dev
   libopenvdb-dev libopenvdb-tools python3-openvdb libboost-dev libtbb-dev
   libopenimageio-dev openimageio-tools python3-openimageio
-  libjansson-dev libcairo2-dev libcmocka-dev"
+  libjansson-dev libcairo2-dev libcmocka-dev
+  libsqlite3-dev libssl-dev"
 
 missing=""
 for p in $packages; do

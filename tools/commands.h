@@ -6,6 +6,7 @@
 PSEQ_COMMAND("info", cmd_info, "show what a container holds")
 PSEQ_COMMAND("verify", cmd_verify, "check every checksum and structural rule")
 PSEQ_COMMAND("recover", cmd_recover, "rebuild a damaged or unfinished container")
+PSEQ_COMMAND("archive", cmd_archive, "catalogue, search, scrub and export many containers (SQLite)")
 
 /* capture: sensor model, simulator, recorder, importers (capture/) */
 PSEQ_COMMAND("capture", cmd_capture, "simulate a capture rig, or record a camera host's stream")
