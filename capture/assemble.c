@@ -447,8 +447,15 @@ static pseq_result_t write_provenance(pseq_writer_t *w, const pipeline_t *p, con
         { "axis", axis },
         { "result", counts },
         { "time", when },
+        { "input_digests", NULL }, /* provenance revision 2 (spec/format.md §6.1) */
     };
-    return pseq_write_provenance(w, kv, sizeof kv / sizeof kv[0]);
+    char *digests = NULL;
+    pseq_result_t rc = pseq_input_digests(&p->in_path, 1, &digests);
+    kv[sizeof kv / sizeof kv[0] - 1].value = digests;
+    if (!rc)
+        rc = pseq_write_provenance(w, kv, sizeof kv / sizeof kv[0]);
+    free(digests);
+    return rc;
 }
 
 /* ---- the whole run ---- */

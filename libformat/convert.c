@@ -222,8 +222,17 @@ static pseq_result_t write_provenance(conv_t *c)
         { "inputs", inputs },
         { "done", done },
         { "time", when },
+        { "input_digests", NULL }, /* provenance revision 2 (spec/format.md §6.1) */
     };
-    pseq_result_t rc = pseq_write_provenance(c->w, kv, sizeof kv / sizeof kv[0]);
+    char *digests = NULL;
+    pseq_result_t rc = pseq_input_digests(&c->in_path, 1, &digests);
+    kv[sizeof kv / sizeof kv[0] - 1].value = digests;
+    if (rc) {
+        free(digests);
+        return conv_fail(c, rc, "%s: cannot read it for its digest", c->in_path);
+    }
+    rc = pseq_write_provenance(c->w, kv, sizeof kv / sizeof kv[0]);
+    free(digests);
     return rc ? conv_fail(c, rc, "%s", pseq_writer_message(c->w)) : PSEQ_OK;
 }
 

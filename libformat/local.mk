@@ -8,6 +8,7 @@ libpseq_la_SOURCES = \
 	libformat/hash.h \
 	libformat/hash.c \
 	libformat/hash_avx2.c \
+	libformat/file_digest.c \
 	libformat/layout.c \
 	libformat/index.c \
 	libformat/writer.c \

@@ -368,6 +368,16 @@ PSEQ_EXPORT pseq_result_t pseq_recover(const char *in_path, const char *out_path
                                        const pseq_init_t *init, const pseq_writer_options_t *options,
                                        pseq_problem_fn fn, void *user, pseq_recover_report_t *report);
 
+/* The digest provenance records name their inputs by (spec/format.md §6.1,
+ * key input_digests): "xxh3-128:" and the 32 hex digits of XXH3-128 over the
+ * whole file at `path`, into the caller's buffer. PSEQ_ERR_IO if it cannot
+ * be read (text is then ""). */
+#define PSEQ_FILE_DIGEST_SIZE 48
+PSEQ_EXPORT pseq_result_t pseq_file_digest(const char *path, char text[PSEQ_FILE_DIGEST_SIZE]);
+/* The value of input_digests for these inputs: one line "DIGEST PATH" each,
+ * joined by newlines. *text is malloc'ed (free it with free()); NULL on failure. */
+PSEQ_EXPORT pseq_result_t pseq_input_digests(const char *const *paths, size_t count, char **text);
+
 /* XXH3-64 (seed 0) as used by the format, for tests and tools. */
 PSEQ_EXPORT uint64_t pseq_hash64(const void *data, size_t size);
 

@@ -161,7 +161,8 @@ static int parse_args(struct import_cli *c, int argc, char **argv)
     return CLI_OK;
 }
 
-static pseq_result_t write_metadata(pseq_writer_t *w, const struct import_cli *c, int argc, char **argv)
+static pseq_result_t write_metadata(pseq_writer_t *w, const struct import_cli *c, const pseq_image_sequence_t *seq,
+                                    int argc, char **argv)
 {
     char date[32], inputs[2048];
     metadata_now(date);
@@ -169,7 +170,23 @@ static pseq_result_t write_metadata(pseq_writer_t *w, const struct import_cli *c
     pseq_result_t rc = metadata_write_session(w, defaults, 3, &c->session);
     snprintf(inputs, sizeof inputs, "%s%s%s", c->pattern, c->tracking_path ? " " : "",
              c->tracking_path ? c->tracking_path : "");
-    return rc ? rc : metadata_write_provenance(w, "pseq import", "pseq", argc, argv, inputs);
+    /* Every image and the tracking file, by digest (spec/format.md §6.1). */
+    const char **paths = malloc((seq->count + 1) * sizeof *paths);
+    char *digests = NULL;
+    if (!paths)
+        return PSEQ_ERR_OUT_OF_MEMORY;
+    size_t n = 0;
+    for (size_t k = 0; k < seq->count; k++)
+        paths[n++] = seq->files[k].path;
+    if (c->tracking_path)
+        paths[n++] = c->tracking_path;
+    if (!rc)
+        rc = pseq_input_digests(paths, n, &digests);
+    free(paths);
+    if (!rc)
+        rc = metadata_write_provenance_digests(w, "pseq import", "pseq", argc, argv, inputs, digests);
+    free(digests);
+    return rc;
 }
 
 static void show_progress(void *user, size_t done, size_t total)
@@ -230,7 +247,7 @@ static int run(struct import_cli *c, int argc, char **argv)
     if (c->force)
         wo.flags |= PSEQ_WRITE_OVERWRITE;
     pseq_result_t rc = pseq_writer_open(&w, c->out, NULL, &wo);
-    if (rc || (rc = write_metadata(w, c, argc, argv))) {
+    if (rc || (rc = write_metadata(w, c, &seq, argc, argv))) {
         cli_fail(c->out, rc, pseq_writer_message(w));
         goto done;
     }

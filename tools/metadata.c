@@ -57,6 +57,12 @@ pseq_result_t metadata_write_session(pseq_writer_t *w, const pseq_kv_t *defaults
 pseq_result_t metadata_write_provenance(pseq_writer_t *w, const char *tool, const char *command_prefix, int argc,
                                         char **argv, const char *inputs)
 {
+    return metadata_write_provenance_digests(w, tool, command_prefix, argc, argv, inputs, NULL);
+}
+
+pseq_result_t metadata_write_provenance_digests(pseq_writer_t *w, const char *tool, const char *command_prefix,
+                                                int argc, char **argv, const char *inputs, const char *digests)
+{
     char date[32], command[2048];
     metadata_now(date);
     size_t used = (size_t)snprintf(command, sizeof command, "%s", command_prefix);
@@ -66,6 +72,7 @@ pseq_result_t metadata_write_provenance(pseq_writer_t *w, const char *tool, cons
                       { "version", pseq_version_string() },
                       { "command", command },
                       { "inputs", inputs },
-                      { "time", date } };
-    return pseq_write_provenance(w, p, sizeof p / sizeof *p);
+                      { "time", date },
+                      { "input_digests", digests } }; /* provenance revision 2 (spec/format.md §6.1) */
+    return pseq_write_provenance(w, p, sizeof p / sizeof *p - !digests);
 }

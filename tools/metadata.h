@@ -32,5 +32,8 @@ pseq_result_t metadata_write_session(pseq_writer_t *w, const pseq_kv_t *defaults
 /* A provenance record: tool, version, the command line ("pseq" + argv), inputs, time. */
 pseq_result_t metadata_write_provenance(pseq_writer_t *w, const char *tool, const char *command_prefix, int argc,
                                         char **argv, const char *inputs);
+/* The same with the inputs' digests (pseq_input_digests; NULL: none). */
+pseq_result_t metadata_write_provenance_digests(pseq_writer_t *w, const char *tool, const char *command_prefix,
+                                                int argc, char **argv, const char *inputs, const char *digests);
 
 #endif /* PSEQ_TOOLS_METADATA_H */
