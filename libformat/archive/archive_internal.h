@@ -58,6 +58,9 @@ pseq_result_t archive_digest_file(pseq_archive_t *a, const char *path, int copy_
 pseq_result_t archive_catalogue(pseq_archive_t *a, const char *relative, const char *original_name,
                                 const char *added, const char *sha256, const char *xxh3_128, uint64_t size);
 
+/* The day of a session date ("2026-03-01T10:00Z" → "2026-03-01"), or ""
+ * when it is not an ISO 8601 date ("simulated"). */
+void archive_session_day(const char *date, char day[11]);
 /* Where a container with this session date, original name and digest lives
  * in the layout (spec/archive.md §2): "files/<date>/<stem>-<id>.pseq". */
 int archive_layout_path(const char *date, const char *original_name, const char *sha256, char *out, size_t size);

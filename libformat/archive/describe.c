@@ -336,7 +336,7 @@ pseq_result_t archive_catalogue(pseq_archive_t *a, const char *relative, const c
     pseq_reader_close(&r);
     if (!rc)
         rc = prepare(a,
-                     "UPDATE files SET name = ?2, date = ?3, place = ?4, rig = ?5, operator = ?6, kind = ?7, "
+                     "UPDATE files SET name = ?2, date = ?3, day = nullif(?21, ''), place = ?4, rig = ?5, operator = ?6, kind = ?7, "
                      "made_by = ?8, axis = ?9, cameras = ?10, frames = ?11, probes = ?12, time_first_us = ?13, "
                      "time_last_us = ?14, probe_width = ?15, probe_height = ?16, volume_slices = ?17, "
                      "volume_width = ?18, volume_height = ?19, path_length_m = ?20 WHERE id = ?1",
@@ -352,6 +352,9 @@ pseq_result_t archive_catalogue(pseq_archive_t *a, const char *relative, const c
         for (int i = 0; i < 10; i++)
             sqlite3_bind_int64(st, 10 + i, n[i]);
         sqlite3_bind_double(st, 20, f.path_length_m);
+        char day[11];
+        archive_session_day(k.date, day);
+        sqlite3_bind_text(st, 21, day, -1, SQLITE_TRANSIENT);
         rc = step_done(a, st);
     }
     sqlite3_finalize(st);
@@ -370,18 +373,22 @@ pseq_result_t archive_catalogue(pseq_archive_t *a, const char *relative, const c
     return rc;
 }
 
+void archive_session_day(const char *date, char day[11])
+{
+    int ok = date && strlen(date) >= 10 && date[4] == '-' && date[7] == '-';
+    for (int i = 0; ok && i < 10; i++)
+        ok = i == 4 || i == 7 || (date[i] >= '0' && date[i] <= '9');
+    snprintf(day, 11, "%.10s", ok ? date : "");
+}
+
 /* spec/archive.md §2: files/<YYYY-MM-DD of the session date, or "undated">/
  * <the original name's stem, in [A-Za-z0-9._-]>-<id>.pseq */
 int archive_layout_path(const char *date, const char *original_name, const char *sha256, char *out, size_t size)
 {
-    char day[11] = "undated", stem[200];
-    if (date && strlen(date) >= 10 && date[4] == '-' && date[7] == '-') {
-        int ok = 1;
-        for (int i = 0; i < 10; i++)
-            ok &= i == 4 || i == 7 ? 1 : date[i] >= '0' && date[i] <= '9';
-        if (ok)
-            snprintf(day, sizeof day, "%.10s", date);
-    }
+    char day[11], stem[200];
+    archive_session_day(date, day);
+    if (!*day)
+        snprintf(day, sizeof day, "undated");
     char name[256];
     base_name(original_name, name, sizeof name);
     char *dot = strrchr(name, '.');

@@ -85,11 +85,12 @@ typedef struct pseq_archive_entry {
 } pseq_archive_entry_t;
 
 /* A filter; NULL members match everything. Dates compare as text against the
- * session's `date` key (ISO 8601: "2026-03-01" or a prefix of a timestamp). */
+ * day of the session's `date` key (its "YYYY-MM-DD" when it is ISO 8601;
+ * sessions without such a date match no date filter). */
 typedef struct pseq_archive_query {
     const char *place;        /* exact */
-    const char *after;        /* date >= after */
-    const char *before;       /* date < before */
+    const char *after;        /* day >= after */
+    const char *before;       /* day < before */
     const char *rig;          /* exact */
     const char *kind;         /* "raw", "probes", "volume" */
     const char *derived_from; /* an id: entries made from it, directly or not */

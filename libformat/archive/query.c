@@ -83,8 +83,8 @@ static pseq_result_t prepare_query(pseq_archive_t *a, const pseq_archive_query_t
     FILTER(place, "place = ?")
     FILTER(rig, "rig = ?")
     FILTER(kind, "kind = ?")
-    FILTER(after, "date >= ?")
-    FILTER(before, "date < ?")
+    FILTER(after, "day >= ?")
+    FILTER(before, "day < ?")
 #undef FILTER
     if (q->derived_from) {
         n += snprintf(sql + n, sizeof sql - (size_t)n,
@@ -92,7 +92,7 @@ static pseq_result_t prepare_query(pseq_archive_t *a, const pseq_archive_query_t
                       "UNION SELECT l.child_id FROM lineage l JOIN d ON l.parent_id = d.id) SELECT id FROM d)");
         values[count++] = derived;
     }
-    snprintf(sql + n, sizeof sql - (size_t)n, " ORDER BY date, files.id");
+    snprintf(sql + n, sizeof sql - (size_t)n, " ORDER BY day, files.id");
     if (sqlite3_prepare_v2(a->db, sql, -1, st, NULL) != SQLITE_OK)
         return archive_sql_fail(a, "query");
     for (int i = 0; i < count; i++)
