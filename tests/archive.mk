@@ -1,5 +1,6 @@
 # tests/archive.mk: tests of the archive (libformat/archive/, spec/archive.md).
 TESTS += \
 	tests/archive/basic.sh \
-	tests/archive/scrub.sh
+	tests/archive/scrub.sh \
+	tests/archive/bagit.sh
 EXTRA_DIST += tests/archive/lib.sh tests/archive/check_catalog.py

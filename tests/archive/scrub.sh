@@ -6,9 +6,10 @@
 # from the files alone and keeps the old one.
 . "$top_srcdir/tests/cli/lib.sh"
 . "$top_srcdir/tests/archive/lib.sh"
-make_sessions
+make_sessions lineage
+make_probes 2 p2.pseq p3.pseq
 "$PSEQ" archive init A > /dev/null || exit 99
-"$PSEQ" archive add A sim.pseq asm.pseq conv.pseq lund.pseq kiruna.pseq > /dev/null || exit 99
+"$PSEQ" archive add A sim.pseq asm.pseq conv.pseq p2.pseq p3.pseq > /dev/null || exit 99
 expect 0 "$PSEQ" archive scrub A
 grep_out "scrub: 5 file(s), .* 0 damaged (0 record(s)), 0 missing"
 
@@ -93,6 +94,6 @@ rm -f A/catalog.sqlite A/catalog.sqlite-wal A/catalog.sqlite-shm
 expect 0 "$PSEQ" archive rebuild A
 expect 0 "$PSEQ" archive show A "$(id_of conv.pseq)"
 grep_out "made from 1: $asm asm.pseq, pseq convert (matched by digest)"
-"$PY" "$check_catalog" A "$(sha sim.pseq)" "$(sha asm.pseq)" "$(sha conv.pseq)" "$(sha lund.pseq)" \
-  "$(sha kiruna.pseq)" || fail "catalog check after rebuild"
+"$PY" "$check_catalog" A "$(sha sim.pseq)" "$(sha asm.pseq)" "$(sha conv.pseq)" "$(sha p2.pseq)" \
+  "$(sha p3.pseq)" || fail "catalog check after rebuild"
 finish
