@@ -2,5 +2,7 @@
 TESTS += \
 	tests/archive/basic.sh \
 	tests/archive/scrub.sh \
-	tests/archive/bagit.sh
+	tests/archive/bagit.sh \
+	tests/archive/concurrent.sh \
+	tests/archive/kill.sh
 EXTRA_DIST += tests/archive/lib.sh tests/archive/check_catalog.py
