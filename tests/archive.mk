@@ -4,5 +4,6 @@ TESTS += \
 	tests/archive/scrub.sh \
 	tests/archive/bagit.sh \
 	tests/archive/concurrent.sh \
-	tests/archive/kill.sh
+	tests/archive/kill.sh \
+	tests/archive/scene.sh
 EXTRA_DIST += tests/archive/lib.sh tests/archive/check_catalog.py

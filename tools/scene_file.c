@@ -8,6 +8,7 @@
 
 #include "image_io.h"
 #include "json_fields.h"
+#include "pseq_archive.h"
 #include "pseq_math.h"
 #include "scene_file.h"
 
@@ -31,6 +32,24 @@ static void resolve(const ctx_t *c, const char *name, char out[PATH_MAX])
                                           : snprintf(out, PATH_MAX, "%s/%s", c->dir, name);
     if (n >= PATH_MAX) /* too long to name: leave a path that cannot open */
         out[0] = 0;
+}
+
+/* A light's container taken from an archive by its id (spec/scene.md §2):
+ * the archive folder is relative to the scene file's, like "file". */
+static int archive_file(ctx_t *c, const char *archive, const char *id, char out[PATH_MAX])
+{
+    char dir[PATH_MAX], *path = NULL;
+    resolve(c, archive, dir);
+    pseq_archive_t *a = NULL;
+    pseq_result_t rc = pseq_archive_open(&a, dir, 0);
+    if (!rc)
+        rc = pseq_archive_resolve(a, id, &path);
+    int failed = rc ? jf_fail(&c->jf, "light.archive: %s", pseq_archive_message(a)) : 0;
+    if (!rc && snprintf(out, PATH_MAX, "%s", path) >= PATH_MAX)
+        out[0] = 0;
+    free(path);
+    pseq_archive_close(&a);
+    return failed;
 }
 
 /* Keep the name of a file the scene reads, so that no output may replace it. */
@@ -419,12 +438,15 @@ static int light(ctx_t *c, const json_t *root, const char *mode_override)
     if (!o || !json_is_object(o))
         return jf_fail(&c->jf, "light: missing (an object naming a container with a probe volume)");
     static const char *const keys[] = { "file",      "volume",    "mode",   "probe",  "near",    "near_object",
-                                        "translate", "rotate",    "scale",  "intensity", "tables", "sources", NULL };
-    const char *file, *mode = "reprojected", *near_object = NULL;
+                                        "translate", "rotate",    "scale",  "intensity", "tables", "sources",
+                                        "archive",   "id",        NULL };
+    const char *file = NULL, *mode = "reprojected", *near_object = NULL, *archive = NULL, *id = NULL;
     long long volume = 0, probe = -1, tables = 128;
     double intensity = 1;
     scene_file_t *sf = c->sf;
-    if (jf_keys(&c->jf, o, "light", keys) || jf_string(&c->jf, o, "light", "file", 1, &file) ||
+    if (jf_keys(&c->jf, o, "light", keys) || jf_string(&c->jf, o, "light", "archive", 0, &archive) ||
+        jf_string(&c->jf, o, "light", "id", !!archive, &id) ||
+        jf_string(&c->jf, o, "light", "file", !archive, &file) ||
         jf_string(&c->jf, o, "light", "mode", 0, &mode) ||
         jf_integer(&c->jf, o, "light", "volume", 0, 0, 1 << 30, &volume) ||
         jf_integer(&c->jf, o, "light", "probe", 0, 0, 1ll << 32, &probe) ||
@@ -433,6 +455,10 @@ static int light(ctx_t *c, const json_t *root, const char *mode_override)
         jf_integer(&c->jf, o, "light", "tables", 0, 1, 4096, &tables) ||
         jf_bool(&c->jf, o, "light", "sources", &sf->light_sources))
         return -1;
+    if (archive && file)
+        return jf_fail(&c->jf, "light: give either file or archive and id");
+    if (id && !archive)
+        return jf_fail(&c->jf, "light.id: names an entry of light.archive, which is missing");
     if (mode_override)
         mode = mode_override;
     pseq_env1d_config_t cfg = PSEQ_ENV1D_CONFIG;
@@ -464,7 +490,8 @@ static int light(ctx_t *c, const json_t *root, const char *mode_override)
     cfg.intensity = (float)intensity;
     /* the container */
     char full[PATH_MAX];
-    resolve(c, file, full);
+    if (archive ? archive_file(c, archive, id, full) : (resolve(c, file, full), 0))
+        return -1;
     if (remember_input(c, full))
         return -1;
     pseq_result_t rc = pseq_env_volume_open(&sf->volume, full, (uint32_t)volume, PSEQ_ENV_ALLOW_DECODE);
