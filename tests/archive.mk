@@ -5,5 +5,6 @@ TESTS += \
 	tests/archive/bagit.sh \
 	tests/archive/concurrent.sh \
 	tests/archive/kill.sh \
-	tests/archive/scene.sh
-EXTRA_DIST += tests/archive/lib.sh tests/archive/check_catalog.py
+	tests/archive/scene.sh \
+	tests/archive/python.sh
+EXTRA_DIST += tests/archive/lib.sh tests/archive/check_catalog.py tools/python/probeseq/archive.py
