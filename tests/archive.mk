@@ -8,3 +8,8 @@ TESTS += \
 	tests/archive/scene.sh \
 	tests/archive/python.sh
 EXTRA_DIST += tests/archive/lib.sh tests/archive/check_catalog.py tools/python/probeseq/archive.py
+
+# Benchmark (make bench): add and scrub against sha256sum and cat, find over
+# 100,000 synthetic sessions.
+BENCHMARKS += tests/bench/bench-archive
+dist_noinst_SCRIPTS += tests/bench/bench-archive
