@@ -336,20 +336,24 @@ static void scrub_progress(void *user, uint64_t done, uint64_t total, double sec
 
 static void scrub_damage(void *user, const pseq_archive_damage_t *d)
 {
-    (void)user;
+    char *last_id = user; /* the recover command once per file */
+    int first = strcmp(last_id, d->id) != 0;
+    snprintf(last_id, PSEQ_ARCHIVE_ID_CHARS + 1, "%s", d->id);
     if (d->offset == UINT64_MAX)
         printf("%s %s: %s\n", d->id, d->file, d->problem);
     else
         printf("%s %s: %s record at offset %llu: %s\n", d->id, d->file, d->kind, (unsigned long long)d->offset,
                d->problem);
-    printf("  recover what is left: pseq recover %s %s-recovered.pseq\n", d->file, d->id);
+    if (first)
+        printf("  recover what is left: pseq recover %s %s-recovered.pseq\n", d->file, d->id);
 }
 
 static int do_scrub(pseq_archive_t *ar, const args_t *a)
 {
     if (a->rest_count != 1)
         return cli_usage_error("'scrub' takes one archive folder");
-    pseq_archive_scrub_options_t o = { a->max_rate, a->resume, scrub_progress, scrub_damage, NULL };
+    char last_id[PSEQ_ARCHIVE_ID_CHARS + 1] = "";
+    pseq_archive_scrub_options_t o = { a->max_rate, a->resume, scrub_progress, scrub_damage, last_id };
     pseq_archive_scrub_report_t rep;
     pseq_result_t rc = pseq_archive_scrub(ar, &o, &rep);
     cli_progress_done();

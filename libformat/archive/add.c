@@ -55,15 +55,21 @@ static void remove_stale_temporaries(const pseq_archive_t *a)
     closedir(d);
 }
 
-static int sync_folder_of(const char *path)
+/* The folder `path` is in ("." for a bare name). */
+static void folder_of(const char *path, char *dir, size_t size)
 {
-    char dir[4096];
-    snprintf(dir, sizeof dir, "%s", path);
+    snprintf(dir, size, "%s", path);
     char *slash = strrchr(dir, '/');
     if (slash)
         *slash = 0;
     else
-        snprintf(dir, sizeof dir, ".");
+        snprintf(dir, size, ".");
+}
+
+static int sync_folder_of(const char *path)
+{
+    char dir[4096];
+    folder_of(path, dir, sizeof dir);
     int fd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (fd < 0)
         return -1;
@@ -147,10 +153,7 @@ static pseq_result_t find_duplicate(pseq_archive_t *a, const char *sha256, char 
 static pseq_result_t make_folder_of(pseq_archive_t *a, const char *path)
 {
     char dir[4096];
-    snprintf(dir, sizeof dir, "%s", path);
-    char *slash = strrchr(dir, '/');
-    if (slash)
-        *slash = 0;
+    folder_of(path, dir, sizeof dir);
     if (mkdir(dir, 0777) && errno != EEXIST)
         return archive_report(a, PSEQ_ERR_IO, "%s: cannot create the folder: %s", dir, strerror(errno));
     return PSEQ_OK;
