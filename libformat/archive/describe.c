@@ -75,6 +75,25 @@ static void add_volume(facts_t *f, const pseq_volume_t *v)
              v->axis_origin[1], v->axis_origin[2], v->axis_direction[0], v->axis_direction[1], v->axis_direction[2]);
 }
 
+/* The tracked path, or the first volume's sizes and axis. */
+static pseq_result_t add_payload(facts_t *f, uint16_t kind, const pseq_payload_t *p)
+{
+    pseq_tracking_t t;
+    pseq_volume_t v;
+    pseq_volume_coded_t coded;
+    pseq_result_t rc;
+    if (kind == PSEQ_KIND_TRACKING) {
+        if (!(rc = pseq_parse_tracking(p, &t)))
+            add_tracking(f, &t);
+    } else if (kind == PSEQ_KIND_VOLUME) {
+        if (!(rc = pseq_parse_volume(p, &v)))
+            add_volume(f, &v);
+    } else if (!(rc = pseq_parse_volume_coded(p, &coded))) {
+        add_volume(f, &coded.volume);
+    }
+    return rc;
+}
+
 /* The name an input is matched by when it carries no digest: its base name. */
 static void base_name(const char *path, char *out, size_t size)
 {
@@ -254,25 +273,10 @@ static pseq_result_t walk(pseq_archive_t *a, pseq_reader_t *r, const char *path,
             }
             break;
         case PSEQ_KIND_TRACKING:
-            if (!(rc = pseq_reader_load(r, i, &p))) {
-                pseq_tracking_t t;
-                if (!(rc = pseq_parse_tracking(&p, &t)))
-                    add_tracking(f, &t);
-            }
-            break;
         case PSEQ_KIND_VOLUME:
-            if (!(rc = pseq_reader_load(r, i, &p))) {
-                pseq_volume_t v;
-                if (!(rc = pseq_parse_volume(&p, &v)))
-                    add_volume(f, &v);
-            }
-            break;
         case PSEQ_KIND_VOLUME_CODED:
-            if (!(rc = pseq_reader_load(r, i, &p))) {
-                pseq_volume_coded_t v;
-                if (!(rc = pseq_parse_volume_coded(&p, &v)))
-                    add_volume(f, &v.volume);
-            }
+            if ((info.kind == PSEQ_KIND_TRACKING || !f->volume_slices) && !(rc = pseq_reader_load(r, i, &p)))
+                rc = add_payload(f, info.kind, &p);
             break;
         }
         pseq_payload_release(r, &p);
