@@ -53,5 +53,5 @@ libpseq_render_la_SOURCES += \
 	render/render_band.c
 libpseq_render_la_CFLAGS = $(AM_CFLAGS) $(JANSSON_CFLAGS)
 libpseq_render_la_LIBADD = $(PTHREAD_LIBS) -lm
-RENDER_LIBS = libpseq-render.la $(EXPORT_LIBS) $(IMAGEIO_LIBS) $(JANSSON_LIBS) -lm
+RENDER_LIBS = libpseq-render.la $(ARCHIVE_LIBS) $(EXPORT_LIBS) $(IMAGEIO_LIBS) $(JANSSON_LIBS) -lm
 

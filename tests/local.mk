@@ -41,6 +41,7 @@ include tests/accuracy.mk
 include tests/safety.mk
 include tests/python.mk
 include tests/layout.mk
+include tests/archive.mk
 
 # Each library folder builds and tests on its own: `make check-libformat`
 # (libpseq, util, imageio, export), `check-capture`, `check-render`,

@@ -12,7 +12,7 @@
 #include <unistd.h>
 
 #include "bench_util.h"
-#include "pseq_env.h"
+#include "render/pseq_env.h"
 #include "synth.h"
 
 #define LOOKUPS (1u << 20)

@@ -6,7 +6,7 @@
 #include <stdio.h>
 
 #include "pseq.h"
-#include "pseq_env.h"
+#include "render/pseq_env.h"
 #include "pseq_records.h"
 
 #define SIZE(t) printf("%s %zu\n", #t, sizeof(t))
