@@ -57,3 +57,6 @@ pkginclude_HEADERS += \
 # The exporters (OpenEXR, OpenVDB) live in their own library beside libpseq.
 include libformat/export.mk
 EXPORT_LIBS = libpseq-export.la $(OPENEXR_CORE_LIBS) $(ZSTD_LIBS) -ldl
+
+# Slurm job arrays for `pseq farm`.
+include libformat/farm/local.mk

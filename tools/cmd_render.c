@@ -11,6 +11,7 @@
 #include "image_io.h"
 #include "render_parallel.h"
 #include "render_band.h"
+#include "render_names.h"
 #include "render_output.h"
 #include "scene_file.h"
 
@@ -177,24 +178,6 @@ static int parse_options(int argc, char **argv, options_t *o)
     return 0;
 }
 
-/* Output names of one frame: OUT[.NNNN][.tileI-of-N].exr and .png. */
-static void frame_paths(const char *out, int animated, int64_t frame, long long tile, long long tiles, char *exr,
-                        char *png)
-{
-    char suffix[96] = "";
-    if (animated)
-        snprintf(suffix, sizeof suffix, ".%04lld", (long long)frame);
-    char base[PATH_MAX - 64];
-    sibling_path(out, suffix, "", base, sizeof base);
-    if (tiles) {
-        snprintf(exr, PATH_MAX, "%s.tile%lld-of-%lld.exr", base, tile, tiles);
-        png[0] = 0;
-    } else {
-        snprintf(exr, PATH_MAX, "%s.exr", base);
-        snprintf(png, PATH_MAX, "%s.png", base);
-    }
-}
-
 /* Rows of band i of n over height h: [i·h/n, (i+1)·h/n). */
 static void band(uint32_t h, long long i, long long n, uint32_t *y0, uint32_t *y1)
 {
@@ -226,11 +209,11 @@ static int assemble_frame(const options_t *o, const scene_file_t *sf, const pseq
                           int animated, int64_t frame)
 {
     char exr[PATH_MAX], png[PATH_MAX], msg[512];
-    frame_paths(out, animated, frame, 0, 0, exr, png);
+    render_frame_paths(out, animated, frame, 0, 0, exr, png);
     int distinct = check_outputs(sf, exr, png);
     for (long long i = 0; i < o->assemble && distinct == CLI_OK; i++) {
         char tile[PATH_MAX], unused[PATH_MAX];
-        frame_paths(out, animated, frame, i, o->assemble, tile, unused);
+        render_frame_paths(out, animated, frame, i, o->assemble, tile, unused);
         const char *tiles[] = { tile }, *outs[] = { exr, png };
         distinct = cli_check_distinct_all(tiles, 1, outs, 2);
     }
@@ -250,7 +233,7 @@ static int assemble_frame(const options_t *o, const scene_file_t *sf, const pseq
     char first_path[PATH_MAX];
     for (long long i = 0; i < o->assemble; i++) {
         char tile[PATH_MAX], unused[PATH_MAX];
-        frame_paths(out, animated, frame, i, o->assemble, tile, unused);
+        render_frame_paths(out, animated, frame, i, o->assemble, tile, unused);
         uint32_t y0, y1;
         band(h, i, o->assemble, &y0, &y1);
         pseq_raster_t img;
@@ -383,7 +366,7 @@ int cmd_render(int argc, char **argv)
         pseq_env1d_t *e = NULL;
         pseq_env_light_t *l = NULL;
         char exr[PATH_MAX], png[PATH_MAX];
-        frame_paths(out, animated, f, o.tile, o.tiles, exr, png);
+        render_frame_paths(out, animated, f, o.tile, o.tiles, exr, png);
         if ((rc = check_outputs(&sf, exr, png)) != CLI_OK)
             break;
         cli_remove_stale_temps(exr);

@@ -25,4 +25,7 @@ PSEQ_COMMAND("fig7", cmd_fig7, "Fig. 7 vs Fig. 1: one probe per frame vs spatial
 PSEQ_COMMAND("export", cmd_export, "write probes as OpenEXR, volumes as OpenVDB")
 PSEQ_COMMAND("convert", cmd_convert, "resample, crop and re-compress a container")
 
+/* running renders, assemblies and conversions on a Slurm cluster (libformat/farm/) */
+PSEQ_COMMAND("farm", cmd_farm, "run a render, assemblies or conversions as Slurm job arrays")
+
 /* the end-to-end demo */

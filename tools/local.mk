@@ -10,9 +10,14 @@ pseq_SOURCES = \
 	tools/signals.c \
 	tools/cmd_info.c \
 	tools/cmd_verify.c \
-	tools/cmd_recover.c
+	tools/cmd_recover.c \
+	tools/cmd_farm.c \
+	tools/farm_jobs.h \
+	tools/farm_jobs.c \
+	tools/render_names.h \
+	tools/render_names.c
 pseq_CFLAGS = $(AM_CFLAGS) $(JANSSON_CFLAGS)
-pseq_LDADD = $(RENDER_LIBS) $(EXPORT_LIBS) $(CAPTURE_LIBS) libpseq.la $(JANSSON_LIBS) $(PTHREAD_LIBS) -lm
+pseq_LDADD = $(FARM_LIBS) $(RENDER_LIBS) $(EXPORT_LIBS) $(CAPTURE_LIBS) libpseq.la $(JANSSON_LIBS) $(PTHREAD_LIBS) -lm
 # Link libpseq statically into the tool so the build tree needs no wrapper.
 pseq_LDFLAGS = $(AM_LDFLAGS) -static
 # Area libraries hold C++ (OpenImageIO, OpenVDB shims): link with the C++ driver.
