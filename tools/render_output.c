@@ -3,6 +3,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "image_io.h"
 #include "render_output.h"
@@ -39,6 +40,23 @@ pseq_result_t write_render(const char *exr_path, const char *png_path, const flo
 {
     size_t n = (size_t)w * h;
     pseq_raster_t img = { w, h, 4, (float *)rgba };
+    /* OpenImageIO stamps an EXR's capDate with the time of writing, unless
+     * given one: under SOURCE_DATE_EPOCH (reproducible-builds.org) the date
+     * is that, so two renders of a scene — on one machine, or as bands on a
+     * farm and joined — are the same bytes. */
+    pseq_raster_attribute_t stamped[16];
+    const char *epoch = getenv("SOURCE_DATE_EPOCH");
+    char *end = NULL;
+    time_t when = epoch ? (time_t)strtoll(epoch, &end, 10) : 0;
+    struct tm utc;
+    if (epoch && *epoch && !*end && count < sizeof stamped / sizeof stamped[0] && gmtime_r(&when, &utc)) {
+        if (count)
+            memcpy(stamped, attributes, count * sizeof *attributes);
+        stamped[count].name = "DateTime";
+        strftime(stamped[count].value, sizeof stamped[count].value, "%Y:%m:%d %H:%M:%S", &utc);
+        attributes = stamped;
+        count++;
+    }
     pseq_result_t rc = pseq_raster_write_attributes(exr_path, &img, PSEQ_RASTER_FLOAT, attributes, count, message);
     if (rc || !png_path)
         return rc;
