@@ -10,3 +10,11 @@ check-farm: pseq$(EXEEXT) tests/render/make-volume$(EXEEXT)
 	elif [ $$rc -eq 77 ]; then echo "FAIL: tests/farm/slurm.sh was skipped: install slurm-wlm and munge (./setup.sh)"; exit 1; \
 	else echo "FAIL: tests/farm/slurm.sh"; exit 1; fi
 .PHONY: check-farm
+
+# The farm library without a cluster (in `make check`).
+check_PROGRAMS += tests/farm/test-farm
+TESTS += tests/farm/test-farm
+tests_farm_test_farm_SOURCES = tests/farm/test-farm.c
+tests_farm_test_farm_CFLAGS = $(TESTCFLAGS)
+tests_farm_test_farm_LDADD = libpseq-farm.la $(TESTLIBS)
+tests_farm_test_farm_LDFLAGS = $(TESTLDFLAGS)
