@@ -42,7 +42,9 @@ static const char usage[] =
     "  -q, --quiet            no progress or summary\n"
     CLI_LIMITS_USAGE
     "\n"
-    "Errors name the scene file and key. Images appear only when complete.\n";
+    "Errors name the scene file and key. Images appear only when complete.\n"
+    "SOURCE_DATE_EPOCH (seconds) is the date in the EXR headers instead of now,\n"
+    "so that renders of a scene are the same bytes. On a cluster: pseq farm render.\n";
 
 typedef struct options {
     const char *scene, *output, *mode;
