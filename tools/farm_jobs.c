@@ -147,6 +147,9 @@ int farm_jobs_render(const farm_render_request_t *r, const char *pseq, int cpus,
         sibling_path(out, ".farm", "", dir, sizeof dir);
         rc = farm_begin(f, r->farm_dir ? r->farm_dir : dir, cpus);
     }
+    if (!rc && !pseq_env_volume_is_mapped(sf.volume))
+        cli_warn("%s: the probe volume is compressed: every task decodes it into memory instead of mapping it "
+                 "(pseq convert --codec none makes it mappable)", r->scene);
     size_t stage;
     if (!rc && (pseq_farm_add_stage(f, "render", &stage) || (r->tiles > 1 && pseq_farm_add_stage(f, "join", &stage))))
         rc = CLI_FAILED;

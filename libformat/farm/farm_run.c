@@ -64,6 +64,13 @@ static pseq_result_t submit(const pseq_farm_t *f, uint8_t *todo[PSEQ_FARM_MAX_ST
         pseq_result_t rc = write_script(f, s, todo[s], after, path, sizeof path, message);
         if (!rc)
             rc = farm_slurm_submit(path, result->last_job[s], message);
+        /* The stage before failed so fast that sbatch refuses a dependency
+         * on it: nothing of this stage can run now; a wait notices what is
+         * missing and resubmits it. */
+        if (rc && s && o->wait && strstr(message, "ependency")) {
+            result->last_job[s][0] = 0;
+            break;
+        }
         if (rc)
             return rc;
         result->submitted += n;
