@@ -44,7 +44,7 @@ static const char usage[] =
     "  --dry-run              print the scripts of what is missing; submit nothing\n"
     "  --wait                 follow the jobs (tasks done/running/failed) and exit 1\n"
     "                         naming what is still missing\n"
-    "  --retry N              with --wait: resubmit missing pieces up to N times\n"
+    "  --retry N              resubmit missing pieces up to N times (implies --wait)\n"
     "  --poll SECONDS         seconds between squeue polls (default 2)\n"
     "  --pseq PATH            the pseq the tasks run (default: this one)\n"
     "  -q, --quiet            no progress\n"

@@ -178,7 +178,7 @@ pseq_result_t farm_slurm_counts(char (*job_ids)[32], size_t n, pseq_farm_counts_
         free(out);
         return rc;
     }
-    for (char *l = strtok(status ? "" : out, "\n"); l; l = strtok(NULL, "\n")) {
+    for (char *l = status ? NULL : strtok(out, "\n"); l; l = strtok(NULL, "\n")) {
         char state[64];
         int completed;
         if (sscanf(l, "%*s %63s", state) != 1)
