@@ -157,8 +157,9 @@ same_as_local farm
 farm -o farm/out.exr --wait > again.txt 2>&1 || fail "a second farm render exited $?"
 grep -q 'nothing to do' again.txt || fail "a finished farm submitted again: $(cat again.txt)"
 
-# tasks run through a wrapper: the band 1 task of frames 2-3 waits to be
-# cancelled (first time), or fails (first time), before running pseq
+# tasks run through a wrapper: the first time, the band 1 task of frames
+# 2-3 fails (MODE=fail), or renders with so many samples that it is still
+# rendering when the test cancels it (MODE=kill)
 cat > slow-pseq <<EOF
 #!/bin/sh
 case "\$*" in *"--frames 2-3 "*"--tile 1/2"*)
@@ -166,7 +167,7 @@ case "\$*" in *"--frames 2-3 "*"--tile 1/2"*)
     : > "$tmp/\$MODE.once"
     [ "\$MODE" = fail ] && { echo "failing on purpose" >&2; exit 3; }
     echo "\${SLURM_ARRAY_JOB_ID}_\${SLURM_ARRAY_TASK_ID}" > "$tmp/slow.task"
-    sleep 120
+    exec "$PSEQ" "\$@" --samples 1000000
   fi ;;
 esac
 exec "$PSEQ" "\$@"
@@ -178,6 +179,7 @@ MODE=kill farm -o killed/out.exr --wait --pseq "$tmp/slow-pseq" > killed.txt 2>&
 farm_pid=$!
 n=0
 until [ -s slow.task ] || [ $n -gt 300 ]; do sleep 0.2; n=$((n + 1)); done
+sleep 1 # pseq is rendering
 [ -s slow.task ] && scancel "$(cat slow.task)" || fail "the slow task never started"
 wait $farm_pid
 status=$?
@@ -185,6 +187,9 @@ status=$?
 grep -q '^pseq farm render: frames 2-3, band 1 of 2: render task failed; its log: ' killed.txt ||
   fail "the cancelled band is not named: $(cat killed.txt)"
 # the join waits for the whole array (afterok): one failed band cancels it
+log=$(sed -n 's/^pseq farm render: frames 2-3, band 1 of 2: render task failed; its log: //p' killed.txt)
+grep -q 'stopped by SIGTERM; its temporary files are removed' "$log" 2>/dev/null ||
+  fail "the cancelled pseq did not stop on SIGTERM: $(cat "$log" 2>&1)"
 for f in 0-1 2-3; do
   grep -q "^pseq farm render: frames $f: join task did not run" killed.txt ||
     fail "frames $f are not named as not done: $(cat killed.txt)"
