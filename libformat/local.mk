@@ -58,8 +58,10 @@ pkginclude_HEADERS += \
 
 # The folders below libformat/ each build a library of their own:
 # util (never installed helpers), imageio (images through OpenImageIO),
-# export (OpenEXR, OpenVDB, convert).
+# export (OpenEXR, OpenVDB, convert), archive (the SQLite catalog),
+# farm (Slurm job arrays for `pseq farm`).
 include libformat/util/local.mk
 include libformat/imageio/local.mk
 include libformat/export/local.mk
 include libformat/archive/local.mk
+include libformat/farm/local.mk

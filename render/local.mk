@@ -50,7 +50,9 @@ libpseq_render_la_SOURCES += \
 	render/render_output.h \
 	render/render_output.c \
 	render/render_band.h \
-	render/render_band.c
+	render/render_band.c \
+	render/render_names.h \
+	render/render_names.c
 libpseq_render_la_CFLAGS = $(AM_CFLAGS) $(JANSSON_CFLAGS)
 libpseq_render_la_LIBADD = $(PTHREAD_LIBS) -lm
 RENDER_LIBS = libpseq-render.la $(ARCHIVE_LIBS) $(EXPORT_LIBS) $(IMAGEIO_LIBS) $(JANSSON_LIBS) -lm

@@ -36,9 +36,12 @@ pseq_SOURCES = \
 	tools/fig_common.c \
 	tools/cmd_fig9.c \
 	tools/cmd_fig7.c \
-	tools/cmd_archive.c
+	tools/cmd_archive.c \
+	tools/cmd_farm.c \
+	tools/farm_jobs.h \
+	tools/farm_jobs.c
 pseq_CFLAGS = $(AM_CFLAGS) $(JANSSON_CFLAGS) $(CAIRO_CFLAGS)
-pseq_LDADD = $(RENDER_LIBS) $(EXPORT_LIBS) $(CAPTURE_LIBS) $(ARCHIVE_LIBS) $(IMAGEIO_LIBS) $(UTIL_LIBS) libpseq.la $(JANSSON_LIBS) $(PTHREAD_LIBS) -lm
+pseq_LDADD = $(FARM_LIBS) $(RENDER_LIBS) $(EXPORT_LIBS) $(CAPTURE_LIBS) $(ARCHIVE_LIBS) $(IMAGEIO_LIBS) $(UTIL_LIBS) libpseq.la $(JANSSON_LIBS) $(PTHREAD_LIBS) -lm
 # Link libpseq statically into the tool so the build tree needs no wrapper.
 pseq_LDFLAGS = $(AM_LDFLAGS) -static
 # Area libraries hold C++ (OpenImageIO, OpenVDB shims): link with the C++ driver.
