@@ -30,7 +30,9 @@ libpseq_render_la_SOURCES = \
 	render/pseq_env_light.h \
 	render/env_light.c \
 	render/env_sources.c \
-	render/env_blob.c
+	render/env_blob.c \
+	render/pseq_light_export.h \
+	render/light_export.c
 libpseq_render_la_CFLAGS = $(AM_CFLAGS)
 libpseq_render_la_LIBADD = $(PTHREAD_LIBS) -lm
 RENDER_LIBS = libpseq-render.la

@@ -1,4 +1,4 @@
-/* cmd_export.c — `pseq export exr|vdb ...`: hand a container's probes to
+/* cmd_export.c — `pseq export exr|vdb|lights ...`: hand a container's probes to
  * other tools (README, "pseq export"). */
 #include <stdint.h>
 #include <stdio.h>
@@ -10,8 +10,9 @@
 static const char usage[] =
     "usage: pseq export exr FILE -o OUTPUT [options]   probes as OpenEXR images\n"
     "       pseq export vdb FILE -o OUTPUT [options]   the probe volume, or a lighting volume, as OpenVDB\n"
+    "       pseq export lights FILE -o OUT.json [--world W.exr]   compact sources as point lights, far field\n"
     "\n"
-    "'pseq export exr --help' and 'pseq export vdb --help' list the options.\n";
+    "'pseq export exr --help', 'pseq export vdb --help' and 'pseq export lights --help' list the options.\n";
 
 void cmd_export_progress(void *user, uint64_t done, uint64_t total)
 {
@@ -34,5 +35,9 @@ int cmd_export(int argc, char **argv)
         cli_command = "export vdb";
         return cmd_export_vdb(argc - 1, argv + 1);
     }
-    return cli_usage_error("unknown format '%s' (exr or vdb)", argv[1]);
+    if (strcmp(argv[1], "lights") == 0) {
+        cli_command = "export lights";
+        return cmd_export_lights(argc - 1, argv + 1);
+    }
+    return cli_usage_error("unknown format '%s' (exr, vdb or lights)", argv[1]);
 }

@@ -4,6 +4,7 @@
 
 int cmd_export_exr(int argc, char **argv);
 int cmd_export_vdb(int argc, char **argv);
+int cmd_export_lights(int argc, char **argv);
 
 /* cli_progress as a pseq_progress_fn; `user` is the label. */
 void cmd_export_progress(void *user, uint64_t done, uint64_t total);

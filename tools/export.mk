@@ -8,6 +8,7 @@ pseq_SOURCES += \
 	tools/cmd_export.c \
 	tools/cmd_export_exr.c \
 	tools/cmd_export_vdb.c \
+	tools/cmd_export_lights.c \
 	tools/cmd_convert.c \
 	tools/export_lookup.h \
 	tools/export_lookup.c
