@@ -1,0 +1,53 @@
+"""lighting_volume.py — `pseq export vdb --lighting` grids as a Volume
+object: the file stays y-up (as Houdini expects) and the object is turned
++90° about X into Blender's z-up world, so the grid lies along the capture
+path instead of standing on end.
+
+The file holds `color` (irradiance, ¼∫L dω) and `sh_0`..`sh_8`, and no
+`density` grid, so Blender's default volume material would render nothing.
+The material made here shows the irradiance: an Attribute node on `color`
+drives a Principled Volume's emission (times `scale`), with a constant
+`density` (0 by default: a pure glow that leaves the scene's light alone)."""
+import os
+
+import bpy
+
+from . import axes
+
+
+def material(scale=1.0, density=0.0):
+    m = bpy.data.materials.new("probeseq irradiance")
+    m.use_nodes = True
+    nodes, links = m.node_tree.nodes, m.node_tree.links
+    nodes.clear()
+    attribute = nodes.new("ShaderNodeAttribute")
+    attribute.attribute_name = "color"
+    attribute.attribute_type = "GEOMETRY"
+    volume = nodes.new("ShaderNodeVolumePrincipled")
+    volume.inputs["Density"].default_value = density
+    volume.inputs["Emission Strength"].default_value = scale
+    output = nodes.new("ShaderNodeOutputMaterial")
+    links.new(attribute.outputs["Color"], volume.inputs["Emission Color"])
+    links.new(volume.outputs["Volume"], output.inputs["Volume"])
+    for i, node in enumerate((attribute, volume, output)):
+        node.location = (300 * i - 300, 0)
+    return m
+
+
+def add(scene, path, scale=1.0, density=0.0, collection=None):
+    """The Volume object for the VDB at `path`; OSError naming it when the
+    file is missing or holds no `color` grid."""
+    if not os.path.exists(path):
+        raise OSError(f"{path}: no such file")
+    collection = collection or scene.collection
+    data = bpy.data.volumes.new(os.path.basename(path))
+    data.filepath = path
+    data.grids.load()
+    if "color" not in [g.name for g in data.grids]:
+        names = ", ".join(g.name for g in data.grids) or "none"
+        raise OSError(f"{path}: no 'color' grid (grids: {names}); write it with pseq export vdb --lighting")
+    obj = bpy.data.objects.new(data.name, data)
+    obj.rotation_euler = axes.Y_UP_TO_Z_UP_EULER
+    data.materials.append(material(scale, density))
+    collection.objects.link(obj)
+    return obj
