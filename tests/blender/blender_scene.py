@@ -8,7 +8,9 @@ render frames with Cycles to OUT.NNNN.exr (linear radiance, alpha = coverage).
   --addon ZIP --scene SCENE.json --out PREFIX --samples N
   --probe-per-frame LIGHTS.json PATTERN OBJECT [--mapping-deg D]
   --lights LIGHTS.json
-  --volume VDB [--top-view]   an orthographic camera looking down Blender -Z
+  --volume VDB                the lighting volume, on a black world
+  --point-pixels              sample pixel centres only (no box filter)
+  --frames A B                render only these frames
 """
 import argparse
 import json
@@ -28,6 +30,7 @@ args.add_argument("--probe-per-frame", nargs=3, metavar=("LIGHTS", "PATTERN", "O
 args.add_argument("--mapping-deg", type=float)
 args.add_argument("--lights")
 args.add_argument("--volume")
+args.add_argument("--point-pixels", action="store_true", help="sample pixel centres only")
 args.add_argument("--frames", nargs=2, type=int, help="render only these (default: the scene's)")
 a = args.parse_args(sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else [])
 
@@ -48,7 +51,8 @@ scene.cycles.use_denoising = False
 scene.cycles.max_bounces = 0  # direct light only, as max_depth 1
 scene.cycles.seed = 1
 render.film_transparent = True
-render.filter_size = 0.01  # a box pixel, as pseq render's
+scene.cycles.pixel_filter_type = "BOX"  # a box pixel, as pseq render's (spec/scene.md §5)
+scene.cycles.filter_width = 0.01 if a.point_pixels else 1.0
 cam_def = scene_file["camera"]
 render.resolution_x, render.resolution_y = cam_def["width"], cam_def["height"]
 render.resolution_percentage = 100
@@ -56,6 +60,8 @@ render.image_settings.file_format = "OPEN_EXR"
 render.image_settings.color_depth = "32"
 render.use_file_extension = True
 frames = scene_file.get("render", {}).get("frames", [0, 0])
+scene.world = bpy.data.worlds.new("black")  # the importers replace it; the factory one is grey
+scene.world.color = (0, 0, 0)
 scene.frame_start, scene.frame_end = frames
 
 
@@ -140,7 +146,6 @@ if a.lights:
 if a.volume:
     r = bpy.ops.import_scene.probeseq_lighting_volume(filepath=a.volume)
     assert r == {"FINISHED"}, r
-    scene.world = bpy.data.worlds.new("black")
     scene.cycles.volume_step_rate = 0.25  # several steps per voxel
 
 first, last = a.frames or (scene.frame_start, scene.frame_end)

@@ -7,10 +7,18 @@ The file holds `color` (irradiance, ¼∫L dω) and `sh_0`..`sh_8`, and no
 `density` grid, so Blender's default volume material would render nothing.
 The material made here shows the irradiance: an Attribute node on `color`
 drives a Principled Volume's emission (times `scale`), with a constant
-`density` (0 by default: a pure glow that leaves the scene's light alone)."""
+`density` (0 by default: a pure glow that leaves the scene's light alone).
+
+Cycles shows a grid's voxel i at index-space i + ½ where OpenVDB (and
+`pseq export vdb`, and Houdini) put its centre at i: measured in Blender
+3.4, a lighting volume seen from above matched the grid's own column sums
+(pyopenvdb) to 29 % left as it was and to 7 % moved back by half a voxel
+(tests/blender/lighting-volume.sh). The object is moved back by that half
+voxel along the grid's own axes, before the turn."""
 import os
 
 import bpy
+import mathutils
 
 from . import axes
 
@@ -47,7 +55,10 @@ def add(scene, path, scale=1.0, density=0.0, collection=None):
         names = ", ".join(g.name for g in data.grids) or "none"
         raise OSError(f"{path}: no 'color' grid (grids: {names}); write it with pseq export vdb --lighting")
     obj = bpy.data.objects.new(data.name, data)
-    obj.rotation_euler = axes.Y_UP_TO_Z_UP_EULER
+    index_to_object = data.grids["color"].matrix_object
+    half_voxel = index_to_object.to_3x3() @ mathutils.Vector((0.5, 0.5, 0.5))
+    obj.matrix_world = (mathutils.Euler(axes.Y_UP_TO_Z_UP_EULER).to_matrix().to_4x4()
+                        @ mathutils.Matrix.Translation(-half_voxel))
     data.materials.append(material(scale, density))
     collection.objects.link(obj)
     return obj
