@@ -2,13 +2,16 @@
 # with Cycles and compared with `pseq render` (skipped, 77, without blender).
 TESTS += \
 	tests/blender/probe-per-frame.sh \
-	tests/blender/lighting-volume.sh
+	tests/blender/lighting-volume.sh \
+	tests/blender/lights.sh
 EXTRA_DIST += \
 	tests/blender/common.sh \
 	tests/blender/blender_scene.py \
 	tests/blender/compare.py \
 	tests/blender/check_volume.py \
 	tests/blender/probe-per-frame.sh \
+	tests/blender/lighting-volume.sh \
+	tests/blender/lights.sh \
 	tools/blender/make-zip.sh \
 	tools/blender/probeseq_blender/__init__.py \
 	tools/blender/probeseq_blender/axes.py \

@@ -1,0 +1,85 @@
+#!/bin/sh
+# lights.sh — spatially varying light in Cycles without OSL: `pseq export
+# lights` and the add-on's point lights + far-field world, against `pseq
+# render` (reprojected environment1D) of the same scene.
+#  1. Cycles' point light, as the add-on sets it from a radiant intensity I,
+#     lights a patch at distance d with I/d² (closed form, a hand-written
+#     lights file).
+#  2. The exported source of the synthetic volume (tests/render/synth.h: a
+#     sphere of radius 1 cm and radiance 20000 at (0.25, 0.35, 0.2)) is where
+#     the field puts it, with intensity π r² L.
+#  3. A diffuse ball on a floor: relative RMSE and time of Cycles with the
+#     lights and far field, and of `pseq render --mode single` (one probe,
+#     traditional IBL), both against the reprojected render.
+set -u
+. "$top_srcdir/tests/blender/common.sh"
+cd "$tmp" || exit 1
+
+# 1. a source of intensity 1 one metre above a floor of albedo 0.8: L = 0.8/π
+cat > unit.json <<'JSON'
+{ "probeseq_lights": 1, "up": "y", "axis": { "origin": [0, 0, 0], "direction": [0, 0, 1] },
+  "slices": [ { "frame": 0, "z": 0, "position": [0, 0, 0] } ],
+  "sources": [ { "position": [0, 1, 0], "radius_m": 0.0, "intensity": [1, 0.5, 0.25] } ] }
+JSON
+cat > floor.json <<'JSON'
+{ "probeseq_render": 1,
+  "camera": { "type": "orthographic", "position": [0, 0.5, 0], "look_at": [0, 0, 0], "up": [0, 0, -1],
+              "height_m": 0.02, "width": 4, "height": 4 },
+  "light": { "file": "none.pseq" }, "materials": { "white": { "type": "diffuse", "color": [0.8, 0.8, 0.8] } },
+  "objects": [ { "type": "rectangle", "center": [0, 0, 0], "u": [0.1, 0, 0], "v": [0, 0, 0.1], "material": "white" } ] }
+JSON
+blender_render unit floor.json --samples 16 --lights unit.json || fail "blender (unit source)"
+"$py" - unit.0000.exr <<'PY' || fail "a point light of intensity I does not give I/d²"
+import math, sys
+import numpy as np, OpenImageIO as oiio
+px = np.asarray(oiio.ImageInput.open(sys.argv[1]).read_image("float"), dtype=float)[..., :3].mean(axis=(0, 1))
+want = 0.8 / math.pi * np.array([1, 0.5, 0.25])
+print("unit source: radiance", np.round(px, 4), "closed form", np.round(want, 4))
+sys.exit(0 if np.all(np.abs(px / want - 1) < 0.03) else 1)
+PY
+
+# 2. the synthetic volume's spot
+"$top_builddir/tests/render/make-volume" v.pseq 48 256x128 half spot > /dev/null || { echo "FAIL: make-volume"; exit 1; }
+"$PSEQ" export lights v.pseq -o lights.json --world far.exr || fail "export lights"
+"$py" - lights.json <<'PY' || fail "the exported source is not the field's spot"
+import json, math, sys
+s = json.load(open(sys.argv[1]))["sources"]
+print("sources:", json.dumps(s))
+want = 20000 * math.pi * 0.01 ** 2
+ok = len(s) == 1 and math.dist(s[0]["position"], (0.25, 0.35, 0.2)) < 0.01 \
+    and all(abs(c / want - 1) < 0.1 for c in s[0]["intensity"])
+print(f"intensity closed form {want:.3f} (pi r^2 L)")
+sys.exit(0 if ok else 1)
+PY
+
+# 3. the scene
+cat > scene.json <<'JSON'
+{
+  "probeseq_render": 1,
+  "camera": { "type": "perspective", "position": [0.35, 0.0, -0.3], "look_at": [0, -0.2, 0.05], "up": [0, 1, 0],
+              "fov": 55, "width": 48, "height": 36 },
+  "light": { "file": "v.pseq", "mode": "reprojected" },
+  "materials": { "white": { "type": "diffuse", "color": [0.8, 0.8, 0.8] } },
+  "objects": [
+    { "name": "ball", "type": "sphere", "center": [0, -0.2, 0.05], "radius": 0.08, "material": "white" },
+    { "type": "rectangle", "center": [0, -0.28, 0.05], "u": [0.3, 0, 0], "v": [0, 0, 0.35], "material": "white" }
+  ],
+  "render": { "samples": 256, "max_depth": 1, "seed": 1 }
+}
+JSON
+sed 's/"reprojected"/"single", "near_object": "ball"/' scene.json > single.json
+t0=$(date +%s.%N)
+"$PSEQ" render scene.json -o ref.exr > /dev/null || { echo "FAIL: pseq render"; exit 1; }
+t1=$(date +%s.%N)
+"$PSEQ" render single.json -o single.exr > /dev/null || { echo "FAIL: pseq render --mode single"; exit 1; }
+t2=$(date +%s.%N)
+blender_render cycles scene.json --samples 64 --lights lights.json || fail "blender (lights)"
+t3=$(date +%s.%N)
+set -- $(rmse cycles.0000.exr ref.exr) $(rmse single.exr ref.exr)
+echo "against pseq render (reprojected, 256 spp, $(seconds "$t0" "$t1") s):"
+echo "  Cycles, point lights + far field, 64 spp ($(seconds "$t2" "$t3") s with start-up): relative RMSE $1, mean ratio $2"
+echo "  pseq render --mode single (one probe), 256 spp ($(seconds "$t1" "$t2") s): relative RMSE $4, mean ratio $5"
+below "$1" 0.35 || fail "lights: relative RMSE $1 is not below 0.35"
+below "$1" "$(awk -v a="$4" 'BEGIN { print 0.6 * a }')" || fail "lights ($1) are not much better than one probe ($4)"
+[ "$fails" = 0 ] || { echo "$fails failure(s)"; exit 1; }
+echo "lights: ok"
