@@ -11,13 +11,15 @@ case $job in build|demo|check|distcheck) ;; *)
   echo "usage: ./setup.sh [build|demo|check|distcheck]" >&2; exit 2 ;;
 esac
 
-# Build tools, libraries, and the external programs the tests compare against.
+# Build tools, libraries, and the external programs the tests compare against
+# (blender: the add-on's tests render with Cycles, headless).
 packages="build-essential autoconf automake libtool autoconf-archive pkg-config
   clang libclang-rt-14-dev
   libzstd-dev libxxhash-dev libopenexr-dev openexr libimath-dev
   libopenvdb-dev libopenvdb-tools python3-openvdb libboost-dev libtbb-dev
   libopenimageio-dev openimageio-tools python3-openimageio
-  libjansson-dev libcairo2-dev libcmocka-dev"
+  libjansson-dev libcairo2-dev libcmocka-dev
+  blender"
 
 missing=""
 for p in $packages; do

@@ -11,12 +11,4 @@ EXTRA_DIST += \
 	tests/blender/check_volume.py \
 	tests/blender/probe-per-frame.sh \
 	tests/blender/lighting-volume.sh \
-	tests/blender/lights.sh \
-	tools/blender/make-zip.sh \
-	tools/blender/probeseq_blender/__init__.py \
-	tools/blender/probeseq_blender/axes.py \
-	tools/blender/probeseq_blender/lights_file.py \
-	tools/blender/probeseq_blender/world.py \
-	tools/blender/probeseq_blender/probe_per_frame.py \
-	tools/blender/probeseq_blender/lights.py \
-	tools/blender/probeseq_blender/lighting_volume.py
+	tests/blender/lights.sh

@@ -20,3 +20,5 @@ nodist_EXTRA_pseq_SOURCES = tools/link-as-cxx.cc
 
 # The export and conversion commands (their library is in libformat/export.mk).
 include tools/export.mk
+# The Blender add-on (a zip of Python files; its tests are tests/blender.mk).
+include tools/blender/blender.mk
