@@ -1,9 +1,12 @@
-# tests/blender.mk: the Blender add-on (tools/blender/), rendered headless
-# with Cycles and compared with `pseq render` (skipped, 77, without blender).
+# tests/blender.mk: `pseq export lights` (export-lights.sh) and the Blender
+# add-on (tools/blender/), rendered headless with Cycles and compared with
+# `pseq render` (skipped, 77, without blender).
 TESTS += \
+	tests/blender/export-lights.sh \
 	tests/blender/probe-per-frame.sh \
 	tests/blender/lighting-volume.sh \
-	tests/blender/lights.sh
+	tests/blender/lights.sh \
+	tests/blender/export-lights.sh
 EXTRA_DIST += \
 	tests/blender/common.sh \
 	tests/blender/blender_scene.py \

@@ -21,6 +21,8 @@ bl_info = {
     "category": "Import-Export",
 }
 
+import os
+
 import bpy
 from bpy.props import FloatProperty, StringProperty
 from bpy_extras.io_utils import ImportHelper
@@ -28,70 +30,69 @@ from bpy_extras.io_utils import ImportHelper
 from . import lighting_volume, lights, lights_file, probe_per_frame
 
 
-def _fail(operator, error):
-    operator.report({"ERROR"}, str(error))
-    return {"CANCELLED"}
+# What the importers raise for bad input: reported in one line, nothing made.
+INPUT_ERRORS = (lights_file.LightsFileError, OSError, ValueError, RuntimeError)
 
 
-class IMPORT_OT_probeseq_probe_per_frame(bpy.types.Operator, ImportHelper):
+class _Importer(ImportHelper):
+    """Shared by the importers: `run` does the work and returns the report;
+    bad input becomes one error line and a cancelled operator."""
+    bl_options = {"REGISTER", "UNDO"}
+
+    def execute(self, context):
+        try:
+            message = self.run(context)
+        except INPUT_ERRORS as e:
+            self.report({"ERROR"}, str(e))
+            return {"CANCELLED"}
+        self.report({"INFO"}, message)
+        return {"FINISHED"}
+
+
+class IMPORT_OT_probeseq_probe_per_frame(bpy.types.Operator, _Importer):
     """World switched every frame to the probe nearest the active object (pseq export lights JSON + exported probes)"""
     bl_idname = "import_scene.probeseq_probe_per_frame"
     bl_label = "probeseq probe per frame"
-    bl_options = {"REGISTER", "UNDO"}
     filter_glob: StringProperty(default="*.json", options={"HIDDEN"})
     pattern: StringProperty(name="Probes", description="printf pattern of the probes written by "
                             "pseq export exr --volume (relative to the JSON's folder)", default="probe.%04d.exr")
     target: StringProperty(name="Object", description="follow this object (default: the active one)")
     strength: FloatProperty(name="Strength", default=1.0, min=0.0)
 
-    def execute(self, context):
-        import os
-        try:
-            data = lights_file.load(self.filepath)
-            target = bpy.data.objects.get(self.target) if self.target else context.active_object
-            if target is None:
-                raise ValueError(f"no object {self.target!r} to follow" if self.target else "no active object to follow")
-            pattern = os.path.join(os.path.dirname(os.path.abspath(self.filepath)), self.pattern)
-            chosen = probe_per_frame.setup(context.scene, target, data, pattern, self.strength)
-        except (lights_file.LightsFileError, OSError, ValueError) as e:
-            return _fail(self, e)
-        self.report({"INFO"}, f"{len(set(chosen))} probes over {len(chosen)} frames follow {target.name}")
-        return {"FINISHED"}
+    def run(self, context):
+        data = lights_file.load(self.filepath)
+        target = bpy.data.objects.get(self.target) if self.target else context.active_object
+        if target is None:
+            raise ValueError(f"no object {self.target!r} to follow" if self.target else "no active object to follow")
+        pattern = os.path.join(os.path.dirname(os.path.abspath(self.filepath)), self.pattern)
+        chosen = probe_per_frame.setup(context.scene, target, data, pattern, self.strength)
+        return f"{len(set(chosen))} probes over {len(chosen)} frames follow {target.name}"
 
 
-class IMPORT_OT_probeseq_lights(bpy.types.Operator, ImportHelper):
+class IMPORT_OT_probeseq_lights(bpy.types.Operator, _Importer):
     """Compact sources as point lights and the far field as the world (pseq export lights --world)"""
     bl_idname = "import_scene.probeseq_lights"
     bl_label = "probeseq lights + far field"
-    bl_options = {"REGISTER", "UNDO"}
     filter_glob: StringProperty(default="*.json", options={"HIDDEN"})
 
-    def execute(self, context):
-        try:
-            data = lights_file.load(self.filepath)
-            made = lights.add(context.scene, data)
-        except (lights_file.LightsFileError, OSError, ValueError, RuntimeError) as e:
-            return _fail(self, e)
-        self.report({"INFO"}, f"{len(made)} point lights" + (", far-field world" if data.get("world") else ""))
-        return {"FINISHED"}
+    def run(self, context):
+        data = lights_file.load(self.filepath)
+        made = lights.add(context.scene, data)
+        return f"{len(made)} point lights" + (", far-field world" if data.get("world") else "")
 
 
-class IMPORT_OT_probeseq_lighting_volume(bpy.types.Operator, ImportHelper):
+class IMPORT_OT_probeseq_lighting_volume(bpy.types.Operator, _Importer):
     """pseq export vdb --lighting as a Volume object along the path, showing irradiance"""
     bl_idname = "import_scene.probeseq_lighting_volume"
     bl_label = "probeseq lighting volume"
-    bl_options = {"REGISTER", "UNDO"}
     filter_glob: StringProperty(default="*.vdb", options={"HIDDEN"})
     scale: FloatProperty(name="Emission scale", default=1.0, min=0.0)
     density: FloatProperty(name="Density", description="constant density (the file has no density grid)",
                            default=0.0, min=0.0)
 
-    def execute(self, context):
-        try:
-            lighting_volume.add(context.scene, self.filepath, self.scale, self.density)
-        except (OSError, RuntimeError) as e:
-            return _fail(self, e)
-        return {"FINISHED"}
+    def run(self, context):
+        obj = lighting_volume.add(context.scene, self.filepath, self.scale, self.density)
+        return f"{obj.name}: lighting volume along the path"
 
 
 classes = (IMPORT_OT_probeseq_probe_per_frame, IMPORT_OT_probeseq_lights, IMPORT_OT_probeseq_lighting_volume)
