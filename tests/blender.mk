@@ -5,13 +5,13 @@ TESTS += \
 	tests/blender/export-lights.sh \
 	tests/blender/probe-per-frame.sh \
 	tests/blender/lighting-volume.sh \
-	tests/blender/lights.sh \
-	tests/blender/export-lights.sh
+	tests/blender/lights.sh
 EXTRA_DIST += \
 	tests/blender/common.sh \
 	tests/blender/blender_scene.py \
 	tests/blender/compare.py \
 	tests/blender/check_volume.py \
+	tests/blender/export-lights.sh \
 	tests/blender/probe-per-frame.sh \
 	tests/blender/lighting-volume.sh \
 	tests/blender/lights.sh
