@@ -36,9 +36,22 @@ static const char usage[] =
     "      --world PATH      also write the far field as a float latlong OpenEXR\n"
     "      --world-size WxH  its size (default: the volume's slices, or 2:1 of their height)\n"
     "      --sources N       at most N sources (1..8, default 8)\n"
-    "  -f, --force           replace outputs that exist\n";
+    "  -f, --force           replace outputs that exist\n"
+    CLI_LIMITS_USAGE;
 
-enum { OPT_WORLD = 256, OPT_WORLD_SIZE, OPT_SOURCES };
+enum { OPT_WORLD = 256, OPT_WORLD_SIZE, OPT_SOURCES, OPT_MAX_MEMORY, OPT_YES };
+
+/* Before any work: the far field's buffers and file, and the per-texel
+ * tables over the volume's slices that measuring the sources needs. */
+static int preflight(const cli_limits_t *limits, const pseq_volume_t *rec, const char *world, uint32_t width,
+                     uint32_t height)
+{
+    double texels = (double)rec->width * rec->height, world_bytes = world ? 12.0 * width * height : 0;
+    pseq_estimate_t e = { .memory_bytes = 2 * world_bytes + texels * (24 + 8 + 12 + 12) +
+                                          (double)rec->count * PSEQ_LIGHT_MAX_SOURCES * 64,
+                          .output_bytes = world_bytes, .output = world };
+    return cli_preflight(limits, &e);
+}
 
 static json_t *vec3(const double v[3])
 {
@@ -155,8 +168,11 @@ int cmd_export_lights(int argc, char **argv)
     static const struct option options[] = {
         { "output", required_argument, NULL, 'o' }, { "world", required_argument, NULL, OPT_WORLD },
         { "world-size", required_argument, NULL, OPT_WORLD_SIZE }, { "sources", required_argument, NULL, OPT_SOURCES },
-        { "force", no_argument, NULL, 'f' }, { "help", no_argument, NULL, 'h' }, { NULL, 0, NULL, 0 }
+        { "force", no_argument, NULL, 'f' }, { "help", no_argument, NULL, 'h' },
+        { "max-memory", required_argument, NULL, OPT_MAX_MEMORY }, { "yes", no_argument, NULL, OPT_YES },
+        { NULL, 0, NULL, 0 }
     };
+    cli_limits_t limits = { 0 };
     const char *output = NULL, *world = NULL;
     uint32_t width = 0, height = 0;
     long long max_sources = PSEQ_LIGHT_MAX_SOURCES;
@@ -175,6 +191,14 @@ int cmd_export_lights(int argc, char **argv)
             if (cli_parse_int(optarg, "--sources", 1, PSEQ_LIGHT_MAX_SOURCES, &max_sources))
                 return CLI_USAGE;
             break;
+        case OPT_MAX_MEMORY: {
+            char *pair[] = { "--max-memory", optarg }; /* cli.c's one parser of sizes */
+            int at = 0;
+            if (cli_limits_option(2, pair, &at, &limits) < 0)
+                return CLI_USAGE;
+            break;
+        }
+        case OPT_YES: limits.yes = 1; break;
         case 'f': force = 1; break;
         case 'h': fputs(usage, stdout); return CLI_OK;
         case ':': return cli_usage_error("option '%s' needs a value", argv[optind - 1]);
@@ -218,8 +242,8 @@ int cmd_export_lights(int argc, char **argv)
     }
     pseq_exported_source_t sources[PSEQ_LIGHT_MAX_SOURCES];
     size_t n = 0;
-    int status = CLI_OK;
-    if ((rc = pseq_light_export_sources(v, sources, (size_t)max_sources, &n))) {
+    int status = preflight(&limits, rec, world, width, height);
+    if (status == CLI_OK && (rc = pseq_light_export_sources(v, sources, (size_t)max_sources, &n))) {
         cli_error("%s: compact sources: %s", path, pseq_strerror(rc));
         status = CLI_FAILED;
     }

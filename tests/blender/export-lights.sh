@@ -84,9 +84,12 @@ expect 1 "lights.json exists" "$PSEQ" export lights v.pseq -o lights.json
 expect 1 "far.exr exists" "$PSEQ" export lights v.pseq -o new.json --world far.exr
 expect 1 "/missing/x.json" "$PSEQ" export lights v.pseq -o /missing/x.json
 expect 1 "empty.pseq: has no probe volume" "$PSEQ" export lights empty.pseq -o x.json
+expect 1 "needs .* of memory; the limit is 1.0 GB" "$PSEQ" export lights v.pseq -o x.json --world x.exr \
+  --world-size 32768x16384 --max-memory 1G
+expect 2 "\-\-max-memory: '1x'" "$PSEQ" export lights v.pseq -o x.json --max-memory 1x
 printf 'junk' > junk.pseq
 expect 1 "junk.pseq: " "$PSEQ" export lights junk.pseq -o x.json
-[ ! -e x.json ] && [ ! -e new.json ] || fail "a failed run left an output"
+[ ! -e x.json ] && [ ! -e x.exr ] && [ ! -e new.json ] || fail "a failed run left an output"
 ls ./*.tmp-* 2> /dev/null && fail "temporaries left"
 "$PSEQ" export lights v.pseq -o lights.json --world far.exr -f > /dev/null || fail "--force does not replace"
 "$PSEQ" export lights --help | grep -q "usage: pseq export lights" || fail "--help"
