@@ -5,6 +5,7 @@
  * (the Blender add-on, tools/blender/). The computation is
  * render/pseq_light_export.h; this file parses, checks and writes. The JSON
  * is described in README, "Blender". */
+#include <errno.h>
 #include <getopt.h>
 #include <jansson.h>
 #include <libgen.h>
@@ -59,18 +60,18 @@ static json_t *vec3(const double v[3])
 }
 
 /* The world's name as the JSON gives it: relative to the JSON's folder when
- * they share it, else absolute. */
+ * they share it, else absolute (its folder resolved; the file may not exist yet). */
 static json_t *world_reference(const char *world, const char *json_path)
 {
-    char a[PATH_MAX], b[PATH_MAX], wd[PATH_MAX], jd[PATH_MAX];
+    char a[PATH_MAX], b[PATH_MAX], name[PATH_MAX], wd[PATH_MAX], jd[PATH_MAX];
     snprintf(a, sizeof a, "%s", world);
     snprintf(b, sizeof b, "%s", json_path);
-    char *resolved = realpath(dirname(a), wd) && realpath(dirname(b), jd) ? wd : NULL;
-    snprintf(a, sizeof a, "%s", world);
-    if (resolved && strcmp(wd, jd) == 0)
-        return json_string(basename(a));
-    char full[PATH_MAX];
-    return json_string(realpath(world, full) ? full : world);
+    snprintf(name, sizeof name, "%s", world);
+    if (!realpath(dirname(a), wd) || !realpath(dirname(b), jd))
+        return json_string(world);
+    if (strcmp(wd, jd) == 0)
+        return json_string(basename(name));
+    return json_sprintf("%s/%s", strcmp(wd, "/") ? wd : "", basename(name));
 }
 
 static int write_world(const char *path, const char *source, const pseq_env_volume_t *v,
@@ -139,23 +140,26 @@ static json_t *lights_json(const char *source, const pseq_env_volume_t *v, const
     return root;
 }
 
-static int write_json(const char *path, json_t *root, int force)
+/* The JSON written to its temporary `out`; the caller commits it (last, so
+ * that a failed world leaves no JSON naming it) or aborts it. */
+static int json_begin(pseq_output_t *out, const char *path, json_t *root, int force)
 {
     char message[PSEQ_OUTPUT_MESSAGE_SIZE];
-    pseq_output_t out;
     char *text = json_dumps(root, JSON_INDENT(2) | JSON_PRESERVE_ORDER | JSON_REAL_PRECISION(9));
     if (!text) {
         cli_error("%s: out of memory", path);
         return CLI_FAILED;
     }
-    pseq_result_t rc = pseq_output_begin(&out, path, force, 0, message);
-    if (!rc && !(rc = pseq_output_open(&out, message))) {
-        /* commit checks every write, the flush and the close */
-        pseq_output_write(&out, text, strlen(text));
-        pseq_output_write(&out, "\n", 1);
-        rc = pseq_output_commit(&out, 1, message);
-    } else if (!rc) {
-        pseq_output_abort(&out);
+    pseq_result_t rc = pseq_output_begin(out, path, force, 0, message);
+    if (!rc && (rc = pseq_output_open(out, message)))
+        pseq_output_abort(out);
+    /* a disk that fails now fails before the world is computed (the
+     * commit checks the close again) */
+    if (!rc && (pseq_output_write(out, text, strlen(text)) || pseq_output_write(out, "\n", 1) ||
+                fflush(out->file) != 0)) {
+        snprintf(message, sizeof message, "%s: %s", path, strerror(out->error ? out->error : errno));
+        pseq_output_abort(out);
+        rc = PSEQ_ERR_IO;
     }
     free(text);
     if (rc)
@@ -247,14 +251,20 @@ int cmd_export_lights(int argc, char **argv)
         cli_error("%s: compact sources: %s", path, pseq_strerror(rc));
         status = CLI_FAILED;
     }
-    if (status == CLI_OK && world)
-        status = write_world(world, path, v, sources, n, width, height, force);
     if (status == CLI_OK) {
         json_t *root = lights_json(path, v, sources, n);
         if (world)
             json_object_set_new(root, "world", world_reference(world, output));
-        status = write_json(output, root, force);
+        pseq_output_t out;
+        status = json_begin(&out, output, root, force);
         json_decref(root);
+        if (status == CLI_OK && world && (status = write_world(world, path, v, sources, n, width, height, force)))
+            pseq_output_abort(&out);
+        char message[PSEQ_OUTPUT_MESSAGE_SIZE];
+        if (status == CLI_OK && pseq_output_commit(&out, 1, message)) {
+            cli_error("%s", message);
+            status = CLI_FAILED;
+        }
     }
     if (status == CLI_OK)
         printf("%s: %zu compact source%s, %u slices%s%s\n", output, n, n == 1 ? "" : "s", rec->count,

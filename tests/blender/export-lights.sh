@@ -1,8 +1,9 @@
 #!/bin/sh
 # export-lights.sh — `pseq export lights` (no Blender needed): the JSON's
 # axis and slices, the far-field world (read with OpenImageIO) equal to the
-# mean of the exported probes wherever no source is near, bad input in one
-# line naming the file or option with exit 1 or 2, and nothing written then.
+# mean of the exported probes wherever no source is near, bad input, a
+# request too big and a full disk in one line naming the file or option
+# with exit 1 or 2, and nothing written then.
 set -u
 : "${PSEQ:?}" "${top_builddir:?}"
 py="${PYTHON3_SYSTEM:-/usr/bin/python3}"
@@ -89,6 +90,13 @@ expect 1 "needs .* of memory; the limit is 1.0 GB" "$PSEQ" export lights v.pseq 
 expect 2 "\-\-max-memory: '1x'" "$PSEQ" export lights v.pseq -o x.json --max-memory 1x
 printf 'junk' > junk.pseq
 expect 1 "junk.pseq: " "$PSEQ" export lights junk.pseq -o x.json
+# a full disk under either output: one line, neither file (tests/fault/fault.c)
+shim="$top_builddir/tests/fault/.libs/pseq-fault.so"
+for target in full.json full.exr; do
+  PSEQ_FAULT_PATH="$target*" PSEQ_FAULT_AFTER=100 LD_PRELOAD="$shim" \
+    expect 1 "$target: .*No space left on device" "$PSEQ" export lights v.pseq -o full.json --world full.exr
+  [ ! -e full.json ] && [ ! -e full.exr ] || fail "a full disk under $target left an output"
+done
 [ ! -e x.json ] && [ ! -e x.exr ] && [ ! -e new.json ] || fail "a failed run left an output"
 ls ./*.tmp-* 2> /dev/null && fail "temporaries left"
 "$PSEQ" export lights v.pseq -o lights.json --world far.exr -f > /dev/null || fail "--force does not replace"
