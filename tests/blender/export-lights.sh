@@ -93,8 +93,8 @@ expect 1 "junk.pseq: " "$PSEQ" export lights junk.pseq -o x.json
 # a full disk under either output: one line, neither file (tests/fault/fault.c)
 shim="$top_builddir/tests/fault/.libs/pseq-fault.so"
 for target in full.json full.exr; do
-  PSEQ_FAULT_PATH="$target*" PSEQ_FAULT_AFTER=100 LD_PRELOAD="$shim" \
-    expect 1 "$target: .*No space left on device" "$PSEQ" export lights v.pseq -o full.json --world full.exr
+  expect 1 "$target: .*No space left on device" env PSEQ_FAULT_PATH="$target*" PSEQ_FAULT_AFTER=100 \
+    LD_PRELOAD="$shim" "$PSEQ" export lights v.pseq -o full.json --world full.exr
   [ ! -e full.json ] && [ ! -e full.exr ] || fail "a full disk under $target left an output"
 done
 [ ! -e x.json ] && [ ! -e x.exr ] && [ ! -e new.json ] || fail "a failed run left an output"
