@@ -11,8 +11,8 @@ case $job in build|demo|check|distcheck) ;; *)
   echo "usage: ./setup.sh [build|demo|check|distcheck]" >&2; exit 2 ;;
 esac
 
-# Build tools, libraries, and the external programs the tests compare against;
-# Slurm and munge for `make check-farm` (the test starts its own daemons).
+# Build tools, libraries, and the external programs the tests compare against
+# (blender: the add-on's tests render with Cycles, headless).
 packages="build-essential autoconf automake libtool autoconf-archive pkg-config
   clang libclang-rt-14-dev
   libzstd-dev libxxhash-dev libopenexr-dev openexr libimath-dev
@@ -20,7 +20,8 @@ packages="build-essential autoconf automake libtool autoconf-archive pkg-config
   libopenimageio-dev openimageio-tools python3-openimageio
   libjansson-dev libcairo2-dev libcmocka-dev
   libsqlite3-dev libssl-dev
-  slurm-wlm slurm-client munge"
+  slurm-wlm slurm-client munge
+  blender"
 
 missing=""
 for p in $packages; do

@@ -31,7 +31,9 @@ libpseq_render_la_SOURCES = \
 	render/pseq_env_light.h \
 	render/env_light.c \
 	render/env_sources.c \
-	render/env_blob.c
+	render/env_blob.c \
+	render/pseq_light_export.h \
+	render/light_export.c
 
 # The scene file (spec/scene.md) and the lighting bake that export writes.
 libpseq_render_la_SOURCES += \

@@ -43,6 +43,7 @@ include tests/python.mk
 include tests/layout.mk
 include tests/archive.mk
 include tests/farm.mk
+include tests/blender.mk
 
 # Each library folder builds and tests on its own: `make check-libformat`
 # (libpseq, util, imageio, export), `check-capture`, `check-render`,

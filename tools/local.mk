@@ -28,6 +28,7 @@ pseq_SOURCES = \
 	tools/cmd_export.c \
 	tools/cmd_export_exr.c \
 	tools/cmd_export_vdb.c \
+	tools/cmd_export_lights.c \
 	tools/cmd_convert.c \
 	tools/cmd_render.c \
 	tools/image_sheet.h \
@@ -46,3 +47,6 @@ pseq_LDADD = $(FARM_LIBS) $(RENDER_LIBS) $(EXPORT_LIBS) $(CAPTURE_LIBS) $(ARCHIV
 pseq_LDFLAGS = $(AM_LDFLAGS) -static
 # Area libraries hold C++ (OpenImageIO, OpenVDB shims): link with the C++ driver.
 nodist_EXTRA_pseq_SOURCES = tools/link-as-cxx.cc
+
+# The Blender add-on (a zip of Python files; its tests are tests/blender.mk).
+include tools/blender/blender.mk
