@@ -22,7 +22,9 @@ struct pseq_dir_tables {
     double *omega;              /* [nv] solid angle of one cell of each row */
     float *conditional;         /* [count+1][nv][nu]; table `count` is the path-wide mean */
     float *marginal;            /* [count+1][nv] */
-    double *total;              /* [count+1] weight of each table */
+    double *total;              /* [count+1] sampling weight of each table */
+    double *power;              /* [count] ∫ Y dω at each position (the cells' means) */
+    double mean_power;          /* their mean */
     double spacing_inverse;     /* 1 / distance between table positions */
     pseq_radiance_fn radiance;
     const void *ctx;
@@ -51,38 +53,69 @@ static void cell_direction(const pseq_dir_tables_t *t, double cos_theta, double 
         d[k] = c * t->ex[k] + n * t->ey[k] + cos_theta * t->ez[k];
 }
 
+/* Luminance of the light at P from d (0 where negative or not finite). */
+static double luminance_at(const pseq_dir_tables_t *t, const double P[3], const double d[3])
+{
+    float rgb[3];
+    t->radiance(t->ctx, P, d, rgb);
+    double y = 0.2126 * rgb[0] + 0.7152 * rgb[1] + 0.0722 * rgb[2];
+    return y > 0 && isfinite(y) ? y : 0;
+}
+
+/* A cell's weight is its solid angle times the larger of its mean luminance
+ * (subsamples² stratified taps) and half the largest luminance seen at its
+ * taps and corners. The mean alone misses a source smaller than a cell
+ * whose bilinear fringe reaches into cells none of whose taps fall on it:
+ * such a cell would get a density far below its integrand, and the light's
+ * estimate a variance without bound (f/p). With the maximum the density is
+ * never far below L within a cell, at the cost of a few samples more on
+ * bright edges. Corners are shared between cells, so they are tabulated
+ * once per table. */
 static void build_one(void *ctx, size_t j, int thread)
 {
     pseq_dir_tables_t *t = ctx;
     uint32_t nu = t->opt.nu, nv = t->opt.nv, s = t->opt.subsamples;
-    double *w = malloc(sizeof *w * nu * nv);
-    if (!w) {
+    double *w = malloc(sizeof *w * nu * nv), *corner = malloc(sizeof *corner * (nu + 1) * (nv + 1));
+    if (!w || !corner) {
+        free(w);
+        free(corner);
         t->failed = 1;
         return;
     }
     double z = position(t, (uint32_t)j), P[3];
     for (int k = 0; k < 3; k++)
         P[k] = t->opt.origin[k] + z * t->opt.axis[k];
+    for (uint32_t r = 0; r <= nv; r++)
+        for (uint32_t i = 0; i <= nu; i++) {
+            double d[3];
+            cell_direction(t, t->cos_edge[r], 2 * PSEQ_PI * i / nu, d);
+            corner[(size_t)r * (nu + 1) + i] = luminance_at(t, P, d);
+        }
+    double power = 0;
     for (uint32_t r = 0; r < nv; r++)
         for (uint32_t i = 0; i < nu; i++) {
-            double acc = 0, wsum = 0;
+            const double *c0 = corner + (size_t)r * (nu + 1) + i, *c1 = c0 + nu + 1;
+            double acc = 0, wsum = 0, peak = fmax(fmax(c0[0], c0[1]), fmax(c1[0], c1[1]));
             for (uint32_t b = 0; b < s; b++) {
                 double theta = PSEQ_PI * (r + (b + 0.5) / s) / nv, st = sin(theta);
                 for (uint32_t a = 0; a < s; a++) {
                     double phi = 2 * PSEQ_PI * (i + (a + 0.5) / s) / nu, d[3];
                     cell_direction(t, cos(theta), phi, d);
-                    float rgb[3];
-                    t->radiance(t->ctx, P, d, rgb);
-                    double y = 0.2126 * rgb[0] + 0.7152 * rgb[1] + 0.0722 * rgb[2];
-                    acc += (y > 0 && isfinite(y) ? y : 0) * st;
+                    double y = luminance_at(t, P, d);
+                    acc += y * st;
                     wsum += st;
+                    peak = fmax(peak, y);
                 }
             }
-            w[(size_t)r * nu + i] = (wsum > 0 ? acc / wsum : 0) * t->omega[r];
+            double mean = wsum > 0 ? acc / wsum : 0;
+            w[(size_t)r * nu + i] = 0.5 * (mean + peak) * t->omega[r];
+            power += mean * t->omega[r];
         }
     dist2d_t d = table(t, (uint32_t)j);
     t->total[j] = dist2d_build(nu, nv, w, (float *)d.conditional, (float *)d.marginal);
+    t->power[j] = power;
     free(w);
+    free(corner);
     (void)thread;
 }
 
@@ -145,7 +178,8 @@ pseq_result_t pseq_dir_tables_build(pseq_dir_tables_t **out, const pseq_dir_tabl
     t->conditional = malloc(sizeof *t->conditional * cells * (n + 1));
     t->marginal = malloc(sizeof *t->marginal * (size_t)nv * (n + 1));
     t->total = calloc(n + 1, sizeof *t->total);
-    if (!t->cos_edge || !t->omega || !t->conditional || !t->marginal || !t->total) {
+    t->power = calloc(n, sizeof *t->power);
+    if (!t->cos_edge || !t->omega || !t->conditional || !t->marginal || !t->total || !t->power) {
         pseq_dir_tables_free(&t);
         return PSEQ_ERR_OUT_OF_MEMORY;
     }
@@ -159,6 +193,8 @@ pseq_result_t pseq_dir_tables_build(pseq_dir_tables_t **out, const pseq_dir_tabl
         pseq_dir_tables_free(&t);
         return rc ? rc : PSEQ_ERR_OUT_OF_MEMORY;
     }
+    for (uint32_t j = 0; j < n; j++)
+        t->mean_power += t->power[j] / n;
     *out = t;
     return PSEQ_OK;
 }
@@ -173,6 +209,7 @@ void pseq_dir_tables_free(pseq_dir_tables_t **pt)
     free(t->conditional);
     free(t->marginal);
     free(t->total);
+    free(t->power);
     free(t);
     *pt = NULL;
 }
@@ -253,5 +290,5 @@ double pseq_dir_tables_pdf(const pseq_dir_tables_t *t, const double P[3], const 
 
 double pseq_dir_tables_power(const pseq_dir_tables_t *t)
 {
-    return t->total[t->opt.count]; /* the path-wide table: the mean of ∫ Y dω over the positions */
+    return t->mean_power;
 }

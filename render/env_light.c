@@ -85,7 +85,9 @@ pseq_result_t pseq_env_light_create(pseq_env_light_t **out, const pseq_env1d_t *
     l->light.radiance = radiance;
     l->light.ctx = e;
     l->light.tables = l->tables;
-    if (o->find_sources) {
+    /* one probe at infinity has no parallax: its table holds exactly what
+     * every point sees, and the cones would only take samples from it */
+    if (o->find_sources && cfg->mode != PSEQ_ENV_SINGLE) {
         size_t n = 0;
         if (o->known_sources) {
             n = o->known_source_count < PSEQ_LIGHT_MAX_SOURCES ? o->known_source_count : PSEQ_LIGHT_MAX_SOURCES;
@@ -94,15 +96,11 @@ pseq_result_t pseq_env_light_create(pseq_env_light_t **out, const pseq_env1d_t *
             pseq_env_light_free(&l);
             return rc;
         }
-        /* the cones' share: the sources' power while seen over the path's mean
-         * light, within [5%, 70%], so that neither strategy starves */
-        double total = pseq_dir_tables_power(l->tables), p = 0;
-        for (size_t i = 0; i < n; i++)
-            p += l->sources[i].power;
-        double share = total > 0 ? p / total : 0.5;
+        /* the most the cones take at a point; each point gives them what its
+         * tables miss of the sources' power (light.c, cone_shares) */
         l->light.sources = l->sources;
         l->light.source_count = n;
-        l->light.source_share = n ? (share < 0.05 ? 0.05 : share > 0.7 ? 0.7 : share) : 0;
+        l->light.source_share = n ? 0.7 : 0;
         l->light.viewpoint = viewpoint;
         l->light.viewpoint_ctx = e;
         env_blob_sampler(e, &l->sampler);

@@ -98,10 +98,12 @@ int integrate_path(const integrator_t *it, const double o_in[3], const double d_
         offset(s.p, s.ng, p_off);
 
         /* next-event estimation: light sampling, weighed against the BSDF */
-        double ul[3], u0, u1;
+        /* each 2-D decision takes one stratified pair: the light's direction,
+         * the BSDF's direction, then the light's strategy and the roulette */
+        double ul[3], u0, u1, urr;
         sampler_2d(smp, &ul[0], &ul[1]);
-        sampler_2d(smp, &ul[2], &u0); /* the strategy pick, and the BSDF's first number */
-        u1 = sampler_1d(smp);
+        sampler_2d(smp, &u0, &u1);
+        sampler_2d(smp, &ul[2], &urr);
         if (can_sample && !bsdf_is_delta(m)) {
             double wi_w[3], pdf_l;
             pseq_light_prepare(light, s.p, &lp);
@@ -120,7 +122,6 @@ int integrate_path(const integrator_t *it, const double o_in[3], const double d_
         }
 
         /* continue the path by BSDF sampling */
-        double urr = sampler_1d(smp);
         bsdf_sample_t bs;
         if (!bsdf_sample(m, wo, u0, u1, &bs))
             break;

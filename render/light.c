@@ -56,15 +56,18 @@ static double sum_sources(const pseq_light_t *l)
     return sum;
 }
 
-/* The three shares (cones, emitters, tables), summing to 1 when anything samples. */
-static void shares(const pseq_light_t *l, double *cones, double *emitters, double *tables)
+/* The three shares (cones, emitters, tables), summing to 1 when anything
+ * samples; the cones' share is the point's (lp) when one is given, else the
+ * largest they may take. */
+static void shares(const pseq_light_t *l, const pseq_light_point_t *lp, double *cones, double *emitters,
+                   double *tables)
 {
     int has_cones = sum_sources(l) > 0, has_emitters = l->emitter_count && sum_emitters(l) > 0;
     int has_tables = l->tables != NULL;
     double rest = 1;
     *cones = *emitters = *tables = 0;
     if (has_cones) {
-        *cones = has_emitters || has_tables ? l->source_share : 1;
+        *cones = !(has_emitters || has_tables) ? 1 : lp ? lp->cone_share : l->source_share;
         rest -= *cones;
     }
     if (has_emitters) {
@@ -78,8 +81,53 @@ static void shares(const pseq_light_t *l, double *cones, double *emitters, doubl
 int pseq_light_can_sample(const pseq_light_t *l)
 {
     double c, e, t;
-    shares(l, &c, &e, &t);
+    shares(l, NULL, &c, &e, &t);
     return c + e + t > 0;
+}
+
+/* The cones' share at a point. Where direction tables exist the cones only
+ * supply what the tables miss. The ideal light density is Y/Φ (Φ the
+ * light's power); at the centre of source i's cone the tables give p_t, and
+ * the source as the light shows it from P carries about
+ * f_i = Y(axis)·Ω_i/Φ of the power (Ω_i = πR²/3, the tent's effective
+ * solid angle; never more than its triangulated power). Where p_t falls
+ * short of Y/Φ the cones make up the deficit D_i = f_i·(1 − p_t·Φ/Y),
+ * taken from what the tables leave, 1 − Σ(f_i − D_i): share D/(1 − M),
+ * capped at l->source_share and split by the deficits. So a source the
+ * tables resolve (one probe at infinity, a lamp as large as a cell) costs
+ * nothing, one they miss (parallax off the axis, a lamp smaller than a
+ * cell) gets its power's share, and one this point's light does not show
+ * (a source seen by other probes only) gets none. Without tables:
+ * l->source_share split by triangulated power. */
+static void cone_shares(const pseq_light_t *l, pseq_light_point_t *lp)
+{
+    size_t n = source_count(l);
+    double total = sum_sources(l);
+    lp->cone_share = total > 0 ? l->source_share : 0;
+    for (size_t i = 0; i < n; i++)
+        lp->cone_weight[i] = total > 0 ? source_power(&l->sources[i]) / total : 0;
+    double light_power = l->tables ? pseq_dir_tables_power(l->tables) : 0;
+    if (!(total > 0) || !(light_power > 0))
+        return;
+    double deficit = 0, covered = 0;
+    for (size_t i = 0; i < n; i++) {
+        const pseq_point_source_t *s = &l->sources[i];
+        float rgb[3];
+        l->radiance(l->ctx, lp->P, lp->cone_axis[i], rgb);
+        double y = luminance(rgb), R = s->radius_rad;
+        double f = fmin(source_power(s), y * PSEQ_PI * R * R / 3) / light_power, d = 0;
+        if (f > 0 && isfinite(f)) {
+            double q = pseq_dir_tables_pdf(l->tables, lp->P, lp->cone_axis[i]) * light_power / y;
+            d = q < 1 ? f * (1 - q) : 0;
+            covered += f - d;
+        }
+        lp->cone_weight[i] = d;
+        deficit += d;
+    }
+    double share = deficit > 0 ? deficit / fmax(1 - covered, 0.05) : 0;
+    lp->cone_share = share < l->source_share ? share : l->source_share;
+    for (size_t i = 0; i < n; i++)
+        lp->cone_weight[i] = deficit > 0 ? lp->cone_weight[i] / deficit : 0;
 }
 
 void pseq_light_prepare(const pseq_light_t *l, const double P[3], pseq_light_point_t *lp)
@@ -101,6 +149,7 @@ void pseq_light_prepare(const pseq_light_t *l, const double P[3], pseq_light_poi
         const pseq_source_sampler_t *ss = l->source_sampler;
         lp->exact[i] = ss && ss->prepare(ss->ctx, P, a, lp->state[i]);
     }
+    cone_shares(l, lp);
 }
 
 /* Density of uniform area sampling of emitter e, as solid angle at P, for
@@ -149,9 +198,9 @@ static double tent_pdf(double R, double cos_angle)
 
 static double cones_pdf(const pseq_light_t *l, const pseq_light_point_t *lp, const double d[3])
 {
-    double total = sum_sources(l), p = 0;
+    double p = 0;
     for (size_t i = 0; i < source_count(l); i++) {
-        double w = source_power(&l->sources[i]) / total;
+        double w = lp->cone_weight[i];
         if (!(w > 0))
             continue;
         if (lp->exact[i])
@@ -165,7 +214,7 @@ static double cones_pdf(const pseq_light_t *l, const pseq_light_point_t *lp, con
 double pseq_light_pdf_at(const pseq_light_t *l, const pseq_light_point_t *lp, const double d[3])
 {
     double sc, se, st, p = 0;
-    shares(l, &sc, &se, &st);
+    shares(l, lp, &sc, &se, &st);
     if (sc > 0)
         p += sc * cones_pdf(l, lp, d);
     if (se > 0)
@@ -196,29 +245,31 @@ static double emitter_power_v(const void *e)
     return emitter_power(e);
 }
 
-static double source_power_v(const void *s)
-{
-    return source_power(s);
-}
-
 int pseq_light_sample_at(const pseq_light_t *l, const pseq_light_point_t *lp, const double u[3], double d[3],
                          double *pdf)
 {
     double sc, se, st;
-    shares(l, &sc, &se, &st);
+    shares(l, lp, &sc, &se, &st);
     const double *P = lp->P;
     if (sc + se + st <= 0)
         return 0;
     if (u[2] < sc) {
-        double x = u[2] / sc * sum_sources(l);
-        size_t i = pick(source_count(l), source_power_v, l->sources, sizeof *l->sources, x);
+        /* the source by its weight at this point, and what is left of u[2] within it */
+        double x = u[2] / sc, below = 0, w = 0;
+        size_t i = 0, n = source_count(l), last = 0;
+        for (; i < n; i++) {
+            w = lp->cone_weight[i];
+            if (w > 0)
+                last = i;
+            if (w > 0 && x < below + w)
+                break;
+            below += w;
+        }
+        if (i == n) /* rounding at the top end */
+            i = last, w = lp->cone_weight[i], below = 1 - w;
+        double rest = w > 0 ? (x - below) / w : 0.5;
         if (lp->exact[i]) {
-            /* reuse what is left of u[2] within the picked source's share */
-            double below = 0;
-            for (size_t k = 0; k < i; k++)
-                below += source_power(&l->sources[k]);
-            double w = source_power(&l->sources[i]), r = w > 0 ? (x - below) / w : 0.5;
-            double v3[3] = { u[0], u[1], r < 0 ? 0 : r >= 1 ? 0x1.fffffffffffffp-1 : r };
+            double v3[3] = { u[0], u[1], rest < 0 ? 0 : rest >= 1 ? 0x1.fffffffffffffp-1 : rest };
             l->source_sampler->sample(l->source_sampler->ctx, lp->state[i], v3, d);
             *pdf = pseq_light_pdf_at(l, lp, d);
             return *pdf > 0;

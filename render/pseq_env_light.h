@@ -25,7 +25,8 @@ typedef struct pseq_env_light_options {
     uint32_t table_rows;    /* polar rows of each table; 0: from the volume's resolution */
     uint32_t subsamples;    /* radiance samples per cell side (default 2) */
     double global_weight;   /* share of the path-wide table; < 0: the default for the mode */
-    int find_sources;       /* aim samples at triangulated compact sources (default 1) */
+    int find_sources;       /* aim samples at triangulated compact sources (default 1; the single
+                               mode has no parallax and never does) */
     const pseq_point_source_t *known_sources; /* with find_sources: use these instead of searching */
     size_t known_source_count;
     int threads;            /* for building the tables, ≥ 1 */

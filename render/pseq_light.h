@@ -115,7 +115,10 @@ typedef struct pseq_light {
     double emitter_share;                /* probability of the emitter strategy when tables exist too */
     const pseq_point_source_t *sources;  /* [source_count ≤ PSEQ_LIGHT_MAX_SOURCES] */
     size_t source_count;
-    double source_share;                 /* probability of the source cones (split by power) */
+    double source_share;                 /* with tables: the most the cones take at a point, which
+                                            gives them what the tables miss of the sources' power
+                                            there (light.c); without: their probability, split by
+                                            power */
     pseq_viewpoint_fn viewpoint;         /* NULL: V(P) = P */
     const void *viewpoint_ctx;
     const pseq_source_sampler_t *source_sampler; /* NULL: cones only */
@@ -127,6 +130,8 @@ typedef struct pseq_light_point {
     double cone_axis[PSEQ_LIGHT_MAX_SOURCES][3];
     double cone_cos[PSEQ_LIGHT_MAX_SOURCES];
     int exact[PSEQ_LIGHT_MAX_SOURCES]; /* the source sampler took this source */
+    double cone_share;                          /* probability of the cones at this point */
+    double cone_weight[PSEQ_LIGHT_MAX_SOURCES]; /* each source's part of it, summing to 1 */
     _Alignas(16) unsigned char state[PSEQ_LIGHT_MAX_SOURCES][PSEQ_LIGHT_SOURCE_STATE];
 } pseq_light_point_t;
 void pseq_light_prepare(const pseq_light_t *l, const double P[3], pseq_light_point_t *lp);

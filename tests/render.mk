@@ -62,3 +62,10 @@ tests_bench_bench_render_LDFLAGS = $(AM_LDFLAGS) -static
 # its fixtures come from the assemble, export and render helpers.
 TESTS += tests/cli/limits.sh
 EXTRA_DIST += tests/cli/limits.sh
+BENCHMARKS += tests/bench/bench-noise
+EXTRA_PROGRAMS += tests/bench/bench-noise
+tests_bench_bench_noise_SOURCES = tests/bench/bench-noise.c tests/render/synth.c
+tests_bench_bench_noise_CPPFLAGS = $(AM_CPPFLAGS) -I$(top_srcdir)/tests/render -DPSEQ_SRCDIR='"$(abs_top_srcdir)"'
+tests_bench_bench_noise_CFLAGS = $(AM_CFLAGS)
+tests_bench_bench_noise_LDADD = libpseq-render.la libpseq.la $(PTHREAD_LIBS) -lm
+tests_bench_bench_noise_LDFLAGS = $(AM_LDFLAGS) -static
