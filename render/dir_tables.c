@@ -53,69 +53,91 @@ static void cell_direction(const pseq_dir_tables_t *t, double cos_theta, double 
         d[k] = c * t->ex[k] + n * t->ey[k] + cos_theta * t->ez[k];
 }
 
-/* Luminance of the light at P from d (0 where negative or not finite). */
-static double luminance_at(const pseq_dir_tables_t *t, const double P[3], const double d[3])
+/* Luminance y[i] of the light at Ps[i] from dirs[i] (0 where negative or
+ * not finite), through the batch lookup when the light has one. */
+static void luminances(const pseq_dir_tables_t *t, size_t n, const double *Ps, const double *dirs, float *rgb,
+                       double *y)
 {
-    float rgb[3];
-    t->radiance(t->ctx, P, d, rgb);
-    double y = 0.2126 * rgb[0] + 0.7152 * rgb[1] + 0.0722 * rgb[2];
-    return y > 0 && isfinite(y) ? y : 0;
+    if (t->opt.radiance_batch)
+        t->opt.radiance_batch(t->ctx, n, Ps, dirs, rgb);
+    else
+        for (size_t i = 0; i < n; i++)
+            t->radiance(t->ctx, Ps + 3 * i, dirs + 3 * i, rgb + 3 * i);
+    for (size_t i = 0; i < n; i++) {
+        double l = 0.2126 * rgb[3 * i] + 0.7152 * rgb[3 * i + 1] + 0.0722 * rgb[3 * i + 2];
+        y[i] = l > 0 && isfinite(l) ? l : 0;
+    }
 }
 
-/* A cell's weight is its solid angle times the larger of its mean luminance
- * (subsamples² stratified taps) and half the largest luminance seen at its
- * taps and corners. The mean alone misses a source smaller than a cell
- * whose bilinear fringe reaches into cells none of whose taps fall on it:
- * such a cell would get a density far below its integrand, and the light's
- * estimate a variance without bound (f/p). With the maximum the density is
- * never far below L within a cell, at the cost of a few samples more on
- * bright edges. Corners are shared between cells, so they are tabulated
- * once per table. */
+/* A cell's weight is its solid angle times ½(mean + peak) of its luminance:
+ * the mean over subsamples² stratified taps, the peak over those and its
+ * four corners (spec/environment1d.md §7.1). The mean alone misses a source
+ * smaller than a cell whose bilinear fringe reaches into cells none of
+ * whose taps fall on it: such a cell would get a density far below its
+ * integrand, and the light's estimate a variance without bound (f/p). With
+ * the peak the density is never far below L within a cell, at the cost of a
+ * few samples more on bright edges. Corners are shared between cells, so
+ * they are tabulated once per table; lookups go a row at a time. */
 static void build_one(void *ctx, size_t j, int thread)
 {
     pseq_dir_tables_t *t = ctx;
     uint32_t nu = t->opt.nu, nv = t->opt.nv, s = t->opt.subsamples;
+    size_t row = (size_t)nu * s * s > nu + 1 ? (size_t)nu * s * s : nu + 1; /* lookups per row at most */
     double *w = malloc(sizeof *w * nu * nv), *corner = malloc(sizeof *corner * (nu + 1) * (nv + 1));
-    if (!w || !corner) {
-        free(w);
-        free(corner);
+    double *Ps = malloc(sizeof *Ps * 3 * row), *dirs = malloc(sizeof *dirs * 3 * row), *y = malloc(sizeof *y * row);
+    float *rgb = malloc(sizeof *rgb * 3 * row);
+    if (!w || !corner || !Ps || !dirs || !y || !rgb) {
         t->failed = 1;
-        return;
+        goto done;
     }
-    double z = position(t, (uint32_t)j), P[3];
-    for (int k = 0; k < 3; k++)
-        P[k] = t->opt.origin[k] + z * t->opt.axis[k];
-    for (uint32_t r = 0; r <= nv; r++)
-        for (uint32_t i = 0; i <= nu; i++) {
-            double d[3];
-            cell_direction(t, t->cos_edge[r], 2 * PSEQ_PI * i / nu, d);
-            corner[(size_t)r * (nu + 1) + i] = luminance_at(t, P, d);
-        }
+    double z = position(t, (uint32_t)j);
+    for (size_t i = 0; i < row; i++)
+        for (int k = 0; k < 3; k++)
+            Ps[3 * i + k] = t->opt.origin[k] + z * t->opt.axis[k];
+    for (uint32_t r = 0; r <= nv; r++) {
+        for (uint32_t i = 0; i <= nu; i++)
+            cell_direction(t, t->cos_edge[r], 2 * PSEQ_PI * i / nu, dirs + 3 * i);
+        luminances(t, nu + 1, Ps, dirs, rgb, corner + (size_t)r * (nu + 1));
+    }
     double power = 0;
-    for (uint32_t r = 0; r < nv; r++)
+    for (uint32_t r = 0; r < nv; r++) {
+        /* taps in the order cell i, row b, column a */
+        for (uint32_t i = 0; i < nu; i++)
+            for (uint32_t b = 0; b < s; b++) {
+                double theta = PSEQ_PI * (r + (b + 0.5) / s) / nv;
+                for (uint32_t a = 0; a < s; a++) {
+                    double phi = 2 * PSEQ_PI * (i + (a + 0.5) / s) / nu;
+                    cell_direction(t, cos(theta), phi, dirs + 3 * (((size_t)i * s + b) * s + a));
+                }
+            }
+        luminances(t, (size_t)nu * s * s, Ps, dirs, rgb, y);
         for (uint32_t i = 0; i < nu; i++) {
             const double *c0 = corner + (size_t)r * (nu + 1) + i, *c1 = c0 + nu + 1;
             double acc = 0, wsum = 0, peak = fmax(fmax(c0[0], c0[1]), fmax(c1[0], c1[1]));
             for (uint32_t b = 0; b < s; b++) {
-                double theta = PSEQ_PI * (r + (b + 0.5) / s) / nv, st = sin(theta);
+                double st = sin(PSEQ_PI * (r + (b + 0.5) / s) / nv);
                 for (uint32_t a = 0; a < s; a++) {
-                    double phi = 2 * PSEQ_PI * (i + (a + 0.5) / s) / nu, d[3];
-                    cell_direction(t, cos(theta), phi, d);
-                    double y = luminance_at(t, P, d);
-                    acc += y * st;
+                    double yy = y[((size_t)i * s + b) * s + a];
+                    acc += yy * st;
                     wsum += st;
-                    peak = fmax(peak, y);
+                    peak = fmax(peak, yy);
                 }
             }
             double mean = wsum > 0 ? acc / wsum : 0;
             w[(size_t)r * nu + i] = 0.5 * (mean + peak) * t->omega[r];
             power += mean * t->omega[r];
         }
+    }
     dist2d_t d = table(t, (uint32_t)j);
     t->total[j] = dist2d_build(nu, nv, w, (float *)d.conditional, (float *)d.marginal);
     t->power[j] = power;
+done:
     free(w);
     free(corner);
+    free(Ps);
+    free(dirs);
+    free(y);
+    free(rgb);
     (void)thread;
 }
 

@@ -137,6 +137,11 @@ void env1d_direction_to_scene(const pseq_env1d_t *e, const double dv[3], double 
 void env1d_slices(const pseq_env1d_t *e, const double pv[3], const double dv[3], uint32_t *k0, uint32_t *k1,
                   float *t);
 
+/* env_batch.c's paths for the blend (tests run each against the scalar
+ * lookup); env_batch_best_path is what this CPU runs. */
+enum { ENV_BATCH_SCALAR = 0, ENV_BATCH_SSE2 = 1, ENV_BATCH_AVX2 = 2 };
+int env_batch_best_path(void);
+void env_batch_path(const pseq_env1d_t *e, size_t n, const double *P, const double *d, float *rgb, int path);
 /* The source sampler of env_blob.c for lookup e. */
 void env_blob_sampler(const pseq_env1d_t *e, pseq_source_sampler_t *s);
 

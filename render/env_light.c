@@ -33,6 +33,11 @@ static void radiance(const void *ctx, const double P[3], const double d[3], floa
     pseq_environment1d(ctx, P, d, rgb);
 }
 
+static void radiance_batch(const void *ctx, size_t n, const double *P, const double *d, float *rgb)
+{
+    pseq_environment1d_batch(ctx, n, P, d, rgb);
+}
+
 pseq_result_t pseq_env_light_create(pseq_env_light_t **out, const pseq_env1d_t *e, const pseq_env_light_options_t *o)
 {
     *out = NULL;
@@ -77,6 +82,7 @@ pseq_result_t pseq_env_light_create(pseq_env_light_t **out, const pseq_env1d_t *
     pseq_quat_rotate(cfg->placement.rotate, up, t.pole);
     t.global_weight = o->global_weight >= 0 ? o->global_weight : cfg->mode == PSEQ_ENV_SINGLE ? 0.0 : 0.1;
     t.threads = o->threads;
+    t.radiance_batch = radiance_batch;
     pseq_result_t rc = pseq_dir_tables_build(&l->tables, &t, radiance, e);
     if (rc) {
         free(l);

@@ -7,6 +7,7 @@ libpseq_render_la_SOURCES = \
 	render/texel.h \
 	render/env_volume.c \
 	render/env1d.c \
+	render/env_batch.c \
 	render/pseq_light.h \
 	render/dist2d.h \
 	render/dist2d.c \

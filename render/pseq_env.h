@@ -113,6 +113,14 @@ const pseq_env_volume_t *pseq_env1d_volume(const pseq_env1d_t *e);
  * unit), in the configured mode. Thread-safe, allocation-free. */
 void pseq_environment1d(const pseq_env1d_t *e, const double P[3], const double d[3], float rgb[3]);
 
+/* environment1D for n points at once: rgb[3i..3i+2] = environment1D(P[3i..],
+ * d[3i..]) bit for bit, faster for many points (the texels of the next
+ * points are fetched while the current ones are blended; SIMD blend chosen
+ * at run time). Caller allocates all three arrays (n×3 each). Thread-safe,
+ * allocation-free. */
+void pseq_environment1d_batch(const pseq_env1d_t *e, size_t n, const double *P /* n×3 */,
+                              const double *d /* n×3 */, float *rgb /* n×3 */);
+
 /* The probe the single mode uses, or for the nearest mode the one nearest P. */
 uint32_t pseq_env1d_probe_at(const pseq_env1d_t *e, const double P[3]);
 

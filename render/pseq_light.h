@@ -45,9 +45,12 @@ typedef struct pseq_dir_tables_options {
     double global_weight;     /* [0,1): share of a path-wide mean table in the mixture, so
                                  light the local tables miss is still found */
     int threads;              /* ≥ 1 */
+    /* NULL, or the radiance of n points at once (rgb[3i..] for P[3i..], d[3i..]),
+     * equal to the radiance function's: the tables are then built a row at a time */
+    void (*radiance_batch)(const void *ctx, size_t n, const double *P, const double *d, float *rgb);
 } pseq_dir_tables_options_t;
 #define PSEQ_DIR_TABLES_OPTIONS { sizeof(pseq_dir_tables_options_t), { 0, 0, 0 }, { 0, 0, 1 }, 0, 0, 1, \
-                                  64, 32, 2, { 0, 1, 0 }, 0.0, 1 }
+                                  64, 32, 2, { 0, 1, 0 }, 0.0, 1, NULL }
 
 /* Tabulate L at the table positions (the axis points origin + z·axis):
  * each cell's weight is its solid angle times its mean luminance over

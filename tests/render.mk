@@ -10,6 +10,14 @@ tests_render_test_env1d_CFLAGS = $(TESTCFLAGS)
 tests_render_test_env1d_LDADD = $(RENDER_TEST_LIBS)
 tests_render_test_env1d_LDFLAGS = $(TESTLDFLAGS) -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc
 
+check_PROGRAMS += tests/render/test-env-batch
+TESTS += tests/render/test-env-batch
+tests_render_test_env_batch_SOURCES = tests/render/test-env-batch.c tests/render/synth.c
+tests_render_test_env_batch_CPPFLAGS = $(AM_CPPFLAGS) -I$(top_srcdir)/render
+tests_render_test_env_batch_CFLAGS = $(TESTCFLAGS)
+tests_render_test_env_batch_LDADD = $(RENDER_TEST_LIBS)
+tests_render_test_env_batch_LDFLAGS = $(TESTLDFLAGS)
+
 check_PROGRAMS += tests/render/test-sampling
 TESTS += tests/render/test-sampling
 tests_render_test_sampling_SOURCES = tests/render/test-sampling.c tests/render/synth.c

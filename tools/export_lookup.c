@@ -59,8 +59,13 @@ void export_lookup_close(export_lookup_t **l)
 
 pseq_result_t export_lookup_radiance(void *user, const double p[3], const double *dirs, size_t n, float *rgb)
 {
+    /* one point, many directions: the batch lookup in blocks, the point repeated */
+    enum { BLOCK = 256 };
     const export_lookup_t *l = user;
-    for (size_t i = 0; i < n; i++)
-        pseq_environment1d(l->env, p, dirs + 3 * i, rgb + 3 * i);
+    double points[3 * BLOCK];
+    for (size_t i = 0; i < BLOCK; i++)
+        memcpy(points + 3 * i, p, 3 * sizeof *p);
+    for (size_t i = 0; i < n; i += BLOCK)
+        pseq_environment1d_batch(l->env, n - i < BLOCK ? n - i : BLOCK, points, dirs + 3 * i, rgb + 3 * i);
     return PSEQ_OK;
 }

@@ -134,6 +134,21 @@ int main(int argc, char **argv)
             diffs.push_back(std::fabs(a[1] - b[1]) / (std::fabs(b[1]) + 1e-3));
     }
     std::sort(diffs.begin(), diffs.end());
+    pseq_env1d_config_t ncfg = PSEQ_ENV1D_CONFIG;
+    ncfg.mode = PSEQ_ENV_NEAREST;
+    pseq_env1d_t *en = nullptr;
+    pseq_env1d_create(&en, v, &ncfg, msg);
+    std::vector<float> out(3 * n);
+    // the memory system's limit for random points: independent random reads
+    // of cache lines over a buffer as large as the volume (the most misses
+    // the core overlaps), and a dependent chase (one miss at a time)
+    size_t lines = pseq_env_volume_pixel_bytes(v) / 64;
+    std::vector<uint64_t> buf(lines * 8), idx(n);
+    for (size_t i = 0; i < lines; i++)
+        buf[8 * i] = (uint64_t)(synth_uniform(&seed) * lines) % lines;
+    for (size_t i = 0; i < n; i++)
+        idx[i] = (uint64_t)(synth_uniform(&seed) * lines) % lines;
+    std::vector<double> t_batch_c, t_batch_s, t_near_s, t_indep, t_chase;
     std::vector<double> t_env, t_rep_c, t_rep_s, t_oiio;
     double sink = 0;
     for (int run = 0; run < 5; run++) {
@@ -161,6 +176,26 @@ int main(int argc, char **argv)
         }
         double t4 = cpu_now();
         t_env.push_back(t1 - t0), t_rep_c.push_back(t2 - t1), t_rep_s.push_back(t3 - t2), t_oiio.push_back(t4 - t3);
+        pseq_environment1d_batch(e, n, coherent.data(), dirs.data(), out.data());
+        double t5 = cpu_now();
+        pseq_environment1d_batch(e, n, scattered.data(), dirs.data(), out.data());
+        double t6 = cpu_now();
+        for (size_t i = 0; i < n; i++) {
+            pseq_environment1d(en, &scattered[3 * i], &dirs[3 * i], rgb);
+            sink += rgb[0];
+        }
+        double t7 = cpu_now();
+        uint64_t acc = 0;
+        for (size_t i = 0; i < n; i++)
+            acc += buf[8 * idx[i]];
+        double t8 = cpu_now();
+        uint64_t at = 0;
+        for (size_t i = 0; i < n / 8; i++)
+            at = buf[8 * at];
+        double t9 = cpu_now();
+        sink += out[0] + out[3 * n - 1] + (double)(acc + at);
+        t_batch_c.push_back(t5 - t4), t_batch_s.push_back(t6 - t5), t_near_s.push_back(t7 - t6);
+        t_indep.push_back(t8 - t7), t_chase.push_back((t9 - t8) * 8);
     }
     double env = n / median(t_env), rc = n / median(t_rep_c), rs = n / median(t_rep_s), oi = n / median(t_oiio);
     const pseq_volume_t *rec = pseq_env_volume_record(v);
@@ -173,12 +208,24 @@ int main(int argc, char **argv)
     printf("  OpenImageIO TextureSystem::environment %7.2f M lookups/s   %.2fx  (bilinear, no MIP)\n", oi / 1e6,
            oi / env);
     printf("  environment1D coherent vs OpenImageIO  %.2fx\n", rc / oi);
+    double bc = n / median(t_batch_c), bs = n / median(t_batch_s), ns = n / median(t_near_s);
+    double line_ns = 1e9 * median(t_indep) / n, chase_ns = 1e9 * median(t_chase) / n;
+    printf("  pseq_environment1d_batch, coherent P   %7.2f M lookups/s   %.2fx  %.2fx OpenImageIO (target >= 2x), "
+           "%.2fx one-probe bilinear (target >= 1x)\n",
+           bc / 1e6, bc / env, bc / oi, bc / env);
+    printf("  pseq_environment1d_batch, random P     %7.2f M lookups/s   %.2fx  %.2fx nearest, random P "
+           "(%.2f M/s; target >= 0.8x)\n",
+           bs / 1e6, bs / env, bs / ns, ns / 1e6);
+    printf("  memory: a random cache line %.1f ns when independent, %.1f ns when dependent; a lookup reads 8 texels "
+           "in 2 slices (4 lines): bound %.2f M lookups/s, the batch reaches %.2f of it\n",
+           line_ns, chase_ns, 1e3 / (4 * line_ns), bs / (1e9 / (4 * line_ns)));
     printf("  values against OpenImageIO: median relative difference %.1e, 99th percentile %.1e\n",
            diffs[diffs.size() / 2], diffs[diffs.size() * 99 / 100]);
     if (sink == 12345.678)
         printf(" ");
     TextureSystem::destroy(ts);
     pseq_env1d_destroy(&e);
+    pseq_env1d_destroy(&en);
     pseq_env_volume_close(&v);
     remove(vol.c_str());
     remove(exr.c_str());
