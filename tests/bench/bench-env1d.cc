@@ -144,8 +144,15 @@ int main(int argc, char **argv)
     // the core overlaps), and a dependent chase (one miss at a time)
     size_t lines = pseq_env_volume_pixel_bytes(v) / 64;
     std::vector<uint64_t> buf(lines * 8), idx(n);
+    // the chase follows one cycle through every line (Sattolo's shuffle): a
+    // random mapping would close a short cycle that fits in the cache
+    std::vector<uint64_t> order(lines);
     for (size_t i = 0; i < lines; i++)
-        buf[8 * i] = (uint64_t)(synth_uniform(&seed) * lines) % lines;
+        order[i] = i;
+    for (size_t i = lines - 1; i > 0; i--)
+        std::swap(order[i], order[(size_t)(synth_uniform(&seed) * i) % i]);
+    for (size_t i = 0; i < lines; i++)
+        buf[8 * order[i]] = order[(i + 1) % lines];
     for (size_t i = 0; i < n; i++)
         idx[i] = (uint64_t)(synth_uniform(&seed) * lines) % lines;
     std::vector<double> t_batch_c, t_batch_s, t_near_s, t_indep, t_chase;
