@@ -103,16 +103,21 @@ static inline __m128 load_half_rgb_soft(const unsigned char *p)
     _mm_storeu_ps(out, acc);                                                                     \
     rgb[0] = out[0], rgb[1] = out[1], rgb[2] = out[2];
 
-static void fetch_sse2(const pseq_env_volume_t *v, const lane_t *l, float scale, float *rgb)
-{
-    if (v->rec.pixel_type == PSEQ_PIXEL_HALF) {
-        ENV_BATCH_BLEND(load_half_rgb_soft)
-    } else if (v->rec.pixel_type == PSEQ_PIXEL_FLOAT) {
-        ENV_BATCH_BLEND(load_float_rgb)
-    } else {
-        fetch_scalar(v, l, scale, rgb);
+/* A path's fetch: its half loader for half volumes, floats alike for all,
+ * the scalar fetch for shared-exponent texels. */
+#define ENV_BATCH_FETCH(name, attributes, load_half)                                             \
+    attributes static void name(const pseq_env_volume_t *v, const lane_t *l, float scale, float *rgb) \
+    {                                                                                            \
+        if (v->rec.pixel_type == PSEQ_PIXEL_HALF) {                                              \
+            ENV_BATCH_BLEND(load_half)                                                           \
+        } else if (v->rec.pixel_type == PSEQ_PIXEL_FLOAT) {                                      \
+            ENV_BATCH_BLEND(load_float_rgb)                                                      \
+        } else {                                                                                 \
+            fetch_scalar(v, l, scale, rgb);                                                      \
+        }                                                                                        \
     }
-}
+
+ENV_BATCH_FETCH(fetch_sse2, , load_half_rgb_soft)
 
 __attribute__((target("avx2,f16c"))) static inline __m128 load_half_rgb_f16c(const unsigned char *p)
 {
@@ -121,17 +126,7 @@ __attribute__((target("avx2,f16c"))) static inline __m128 load_half_rgb_f16c(con
     return _mm_cvtph_ps(_mm_cvtsi64_si128((long long)bits));
 }
 
-__attribute__((target("avx2,f16c"))) static void fetch_avx2(const pseq_env_volume_t *v, const lane_t *l,
-                                                              float scale, float *rgb)
-{
-    if (v->rec.pixel_type == PSEQ_PIXEL_HALF) {
-        ENV_BATCH_BLEND(load_half_rgb_f16c)
-    } else if (v->rec.pixel_type == PSEQ_PIXEL_FLOAT) {
-        ENV_BATCH_BLEND(load_float_rgb)
-    } else {
-        fetch_scalar(v, l, scale, rgb);
-    }
-}
+ENV_BATCH_FETCH(fetch_avx2, __attribute__((target("avx2,f16c"))), load_half_rgb_f16c)
 #endif
 
 static fetch_fn path_fetch(int path)
