@@ -146,10 +146,13 @@ void pseq_light_prepare(const pseq_light_t *l, const double P[3], pseq_light_poi
         if (!(pseq_normalize3(a) > 0))
             a[0] = 0, a[1] = 1, a[2] = 0;
         lp->cone_cos[i] = cos(s->radius_rad);
-        const pseq_source_sampler_t *ss = l->source_sampler;
-        lp->exact[i] = ss && ss->prepare(ss->ctx, P, a, lp->state[i]);
     }
     cone_shares(l, lp);
+    /* the exact sampler's state only for the sources this point samples */
+    const pseq_source_sampler_t *ss = l->source_sampler;
+    for (size_t i = 0; i < source_count(l); i++)
+        lp->exact[i] = ss && lp->cone_share > 0 && lp->cone_weight[i] > 0 &&
+                       ss->prepare(ss->ctx, P, lp->cone_axis[i], lp->state[i]);
 }
 
 /* Density of uniform area sampling of emitter e, as solid angle at P, for
