@@ -1,4 +1,4 @@
-/* geometry.h — what mapping.c, solid_angle.c, sphere_view.c and image.c
+/* mapping_geometry.h — what mapping.c, solid_angle.c, sphere_view.c and image.c
  * share and nothing outside libpseq sees. Never installed.
  * Truth for every formula: spec/conventions.md and spec/mirror-sphere.md. */
 #ifndef PSEQ_GEOMETRY_H

@@ -1,4 +1,4 @@
-/* geometry.h — the renderer's world-space primitives, their ray
+/* primitives.h — the renderer's world-space primitives, their ray
  * intersections, and the bounding volume hierarchy over them. Private to
  * render/. Shapes of the scene API become these primitives per frame: a box
  * six parallelograms, a cylinder a tube and two discs, a mesh triangles. */

@@ -112,8 +112,10 @@ const pseq_env_volume_t *pseq_env1d_volume(const pseq_env1d_t *e);
  * direction d (towards where the light comes from; non-zero, need not be
  * unit), in the configured mode. Thread-safe, allocation-free. */
 void pseq_environment1d(const pseq_env1d_t *e, const double P[3], const double d[3], float rgb[3]);
-/* The same for n lookups at once: P, d and rgb are n×3 arrays (row i is
- * lookup i); each value equals pseq_environment1d's for that row. Thread-safe,
+/* environment1D for n points at once: rgb[3i..3i+2] = environment1D(P[3i..],
+ * d[3i..]) bit for bit, faster for many points (the texels of the next
+ * points are fetched while the current ones are blended; SIMD blend chosen
+ * at run time). Caller allocates all three arrays (n×3 each). Thread-safe,
  * allocation-free. */
 void pseq_environment1d_batch(const pseq_env1d_t *e, size_t n, const double *P /* n×3 */,
                               const double *d /* n×3 */, float *rgb /* n×3 */);

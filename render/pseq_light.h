@@ -45,9 +45,12 @@ typedef struct pseq_dir_tables_options {
     double global_weight;     /* [0,1): share of a path-wide mean table in the mixture, so
                                  light the local tables miss is still found */
     int threads;              /* ≥ 1 */
+    /* NULL, or the radiance of n points at once (rgb[3i..] for P[3i..], d[3i..]),
+     * equal to the radiance function's: the tables are then built a row at a time */
+    void (*radiance_batch)(const void *ctx, size_t n, const double *P, const double *d, float *rgb);
 } pseq_dir_tables_options_t;
 #define PSEQ_DIR_TABLES_OPTIONS { sizeof(pseq_dir_tables_options_t), { 0, 0, 0 }, { 0, 0, 1 }, 0, 0, 1, \
-                                  64, 32, 2, { 0, 1, 0 }, 0.0, 1 }
+                                  64, 32, 2, { 0, 1, 0 }, 0.0, 1, NULL }
 
 /* Tabulate L at the table positions (the axis points origin + z·axis):
  * each cell's weight is its solid angle times its mean luminance over
@@ -115,7 +118,10 @@ typedef struct pseq_light {
     double emitter_share;                /* probability of the emitter strategy when tables exist too */
     const pseq_point_source_t *sources;  /* [source_count ≤ PSEQ_LIGHT_MAX_SOURCES] */
     size_t source_count;
-    double source_share;                 /* probability of the source cones (split by power) */
+    double source_share;                 /* with tables: the most the cones take at a point, which
+                                            gives them what the tables miss of the sources' power
+                                            there (light.c); without: their probability, split by
+                                            power */
     pseq_viewpoint_fn viewpoint;         /* NULL: V(P) = P */
     const void *viewpoint_ctx;
     const pseq_source_sampler_t *source_sampler; /* NULL: cones only */
@@ -127,6 +133,8 @@ typedef struct pseq_light_point {
     double cone_axis[PSEQ_LIGHT_MAX_SOURCES][3];
     double cone_cos[PSEQ_LIGHT_MAX_SOURCES];
     int exact[PSEQ_LIGHT_MAX_SOURCES]; /* the source sampler took this source */
+    double cone_share;                          /* probability of the cones at this point */
+    double cone_weight[PSEQ_LIGHT_MAX_SOURCES]; /* each source's part of it, summing to 1 */
     _Alignas(16) unsigned char state[PSEQ_LIGHT_MAX_SOURCES][PSEQ_LIGHT_SOURCE_STATE];
 } pseq_light_point_t;
 void pseq_light_prepare(const pseq_light_t *l, const double P[3], pseq_light_point_t *lp);

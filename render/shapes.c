@@ -1,5 +1,5 @@
 /* shapes.c — ray intersection, bounds and surface frames of the renderer's
- * primitives (geometry.h). Rays have unit directions; all arithmetic is in
+ * primitives (primitives.h). Rays have unit directions; all arithmetic is in
  * double, and callers move ray origins off the surface they leave
  * (integrator.c), so intersections accept any t > 0. */
 #include <math.h>

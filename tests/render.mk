@@ -10,6 +10,14 @@ tests_render_test_env1d_CFLAGS = $(TESTCFLAGS)
 tests_render_test_env1d_LDADD = $(RENDER_TEST_LIBS)
 tests_render_test_env1d_LDFLAGS = $(TESTLDFLAGS) -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc
 
+check_PROGRAMS += tests/render/test-env-batch
+TESTS += tests/render/test-env-batch
+tests_render_test_env_batch_SOURCES = tests/render/test-env-batch.c tests/render/synth.c
+tests_render_test_env_batch_CPPFLAGS = $(AM_CPPFLAGS) -I$(top_srcdir)/render
+tests_render_test_env_batch_CFLAGS = $(TESTCFLAGS)
+tests_render_test_env_batch_LDADD = $(RENDER_TEST_LIBS)
+tests_render_test_env_batch_LDFLAGS = $(TESTLDFLAGS)
+
 check_PROGRAMS += tests/render/test-sampling
 TESTS += tests/render/test-sampling
 tests_render_test_sampling_SOURCES = tests/render/test-sampling.c tests/render/synth.c
@@ -62,3 +70,10 @@ tests_bench_bench_render_LDFLAGS = $(AM_LDFLAGS) -static
 # its fixtures come from the assemble, export and render helpers.
 TESTS += tests/cli/limits.sh
 EXTRA_DIST += tests/cli/limits.sh
+BENCHMARKS += tests/bench/bench-noise
+EXTRA_PROGRAMS += tests/bench/bench-noise
+tests_bench_bench_noise_SOURCES = tests/bench/bench-noise.c tests/render/synth.c
+tests_bench_bench_noise_CPPFLAGS = $(AM_CPPFLAGS) -I$(top_srcdir)/tests/render -DPSEQ_SRCDIR='"$(abs_top_srcdir)"'
+tests_bench_bench_noise_CFLAGS = $(AM_CFLAGS)
+tests_bench_bench_noise_LDADD = libpseq-render.la libpseq.la $(PTHREAD_LIBS) -lm
+tests_bench_bench_noise_LDFLAGS = $(AM_LDFLAGS) -static

@@ -1,4 +1,4 @@
-/* pseq_math.h — the small vector and quaternion helpers every part of
+/* vecmath.h — the small vector and quaternion helpers every part of
  * probeseq shares, so that no module keeps its own copy. Header-only.
  * Quaternions are (w, x, y, z), unit length, and rotate v to q·v·q*. */
 #ifndef PSEQ_MATH_H
