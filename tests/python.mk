@@ -18,7 +18,7 @@ EXTRA_DIST += $(PYTHON_TESTS) tests/python/common.sh tests/python/records.py tes
 BENCHMARKS += tests/bench/bench-python
 EXTRA_PROGRAMS += tests/bench/bench-python
 tests_bench_bench_python_SOURCES = tests/bench/bench-python.c tests/render/synth.c tests/export/bench_util.c
-tests_bench_bench_python_CFLAGS = $(TESTCFLAGS) -I$(top_srcdir)/tests/render -I$(top_srcdir)/tests/export \
+tests_bench_bench_python_CFLAGS = $(TESTCFLAGS) -I$(top_srcdir)/tests/render \
 	-DPSEQ_SRCDIR='"$(abs_top_srcdir)"' -DPSEQ_BUILDDIR='"$(abs_top_builddir)"' -DPYTHON3='"$(PYTHON3_SYSTEM)"'
 tests_bench_bench_python_LDADD = $(RENDER_TEST_LIBS)
 tests_bench_bench_python_LDFLAGS = $(TESTLDFLAGS)

@@ -11,8 +11,8 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "bench_util.h"
-#include "pseq_env.h"
+#include "../export/bench_util.h"
+#include "render/pseq_env.h"
 #include "synth.h"
 
 #define LOOKUPS (1u << 20)

@@ -6,8 +6,8 @@
 #include <stdio.h>
 
 #include "pseq.h"
-#include "pseq_env.h"
 #include "pseq_records.h"
+#include "render/pseq_env.h"
 
 #define SIZE(t) printf("%s %zu\n", #t, sizeof(t))
 #define FIELD(t, f) printf("%s.%s %zu\n", #t, #f, offsetof(t, f))
@@ -187,5 +187,11 @@ int main(void)
     FIELD(pseq_exposure_t, time_s);
     FIELD(pseq_exposure_t, gain);
     FIELD(pseq_exposure_t, k);
+    SIZE(pseq_volume_block_t);
+    FIELD(pseq_volume_block_t, first_slice);
+    FIELD(pseq_volume_block_t, slice_count);
+    FIELD(pseq_volume_block_t, offset);
+    FIELD(pseq_volume_block_t, size);
+    FIELD(pseq_volume_block_t, reserved);
     return 0;
 }

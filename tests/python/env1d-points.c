@@ -7,7 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-#include "pseq_env.h"
+#include "render/pseq_env.h"
 
 int main(int argc, char **argv)
 {

@@ -1,9 +1,10 @@
 """Loading the C libraries and declaring the functions the package calls.
-libpseq (the container) and libpseq-render (the lookups) are installed shared
-libraries; the volume decoder is the module pseq-python-codec (pkglibdir).
-They are searched in PROBESEQ_LIBRARY_PATH (colon-separated folders: the
-build tree's .libs for tests), then where `make install` put them, then by
-the dynamic linker. ctypes releases the GIL for every call."""
+libpseq (the container and its wavelet codec) is the installed shared
+library; the lookups are the module pseq-python (pkglibdir: libpseq-render
+linked into it, since that library is not installed). They are searched in
+PROBESEQ_LIBRARY_PATH (colon-separated folders: the build tree's .libs for
+tests), then where `make install` put them, then by the dynamic linker.
+ctypes releases the GIL for every call."""
 import ctypes as C
 import os
 
@@ -43,7 +44,7 @@ def _declare(lib, table):
         f.restype, f.argtypes = restype, argtypes
 
 
-# libpseq first: the libraries below need it and find it loaded by its soname.
+# libpseq first: the module below needs it and finds it loaded by its soname.
 pseq = _load("libpseq.so.1")
 _declare(pseq, [
     ("pseq_strerror", _cp, [_i32]),
@@ -93,33 +94,21 @@ _declare(pseq, [
     ("pseq_write_probe", _i32, [_vp, _P(S.Probe)]),
     ("pseq_write_volume", _i32, [_vp, _P(S.Volume), C.c_int]),
     ("pseq_write_gap", _i32, [_vp, _P(S.Gap)]),
+    ("pseq_wavelet_decode", _i32, [_vp, _sz, _u32, _u32, _u32, _u32, _vp]),
 ])
 
-render = _load("libpseq-render.so.0")
+# Exactly what tools/python/local.mk exports from the module.
+render = _load("pseq-python.so")
 _declare(render, [
     ("pseq_env_volume_open", _i32, [_P(_vp), _cp, _u32, _u32]),
     ("pseq_env_volume_close", None, [_P(_vp)]),
     ("pseq_env_volume_message", _cp, [_vp]),
     ("pseq_env_mode_from_name", _i32, [_cp, _P(C.c_int)]),
-    ("pseq_env_mode_name", _cp, [C.c_int]),
     ("pseq_env1d_create", _i32, [_P(_vp), _vp, _P(S.Env1DConfig), C.c_char_p]),
     ("pseq_env1d_destroy", None, [_P(_vp)]),
-    ("pseq_environment1d", None, [_vp, _vp, _vp, _vp]),
     ("pseq_environment1d_batch", None, [_vp, _sz, _vp, _vp, _vp]),
     ("pseq_env1d_probe_at", _u32, [_vp, _vp]),
 ])
-
-_codec = None
-
-
-def codec():
-    """The volume decoder module, loaded on first use."""
-    global _codec
-    if _codec is None:
-        lib = _load("pseq-python-codec.so")
-        _declare(lib, [("pseq_python_decode_volume", _i32, [_P(S.VolumeCoded), _vp, _sz, C.c_char_p])])
-        _codec = lib
-    return _codec
 
 
 def text(b):

@@ -137,5 +137,7 @@ TRACKING_DTYPE = _np.dtype([("frame", "<i8"), ("time_us", "<i8"), ("position", "
 VOLUME_ENTRY_DTYPE = _np.dtype([("z", "<f8"), ("frame", "<i8"), ("position", "<f8", (3,)),
                                 ("orientation", "<f8", (4,))])                     # pseq_volume_entry_t
 EXPOSURE_DTYPE = _np.dtype([("time_s", "<f8"), ("gain", "<f8"), ("k", "<f8")])   # pseq_exposure_t
+VOLUME_BLOCK_DTYPE = _np.dtype([("first_slice", "<u4"), ("slice_count", "<u4"), ("offset", "<u8"),
+                                ("size", "<u8"), ("reserved", "<u8")])              # pseq_volume_block_t
 C_DTYPES = {"pseq_tracking_sample_t": TRACKING_DTYPE, "pseq_volume_entry_t": VOLUME_ENTRY_DTYPE,
-            "pseq_exposure_t": EXPOSURE_DTYPE}
+            "pseq_exposure_t": EXPOSURE_DTYPE, "pseq_volume_block_t": VOLUME_BLOCK_DTYPE}

@@ -8,7 +8,7 @@ import os
 import numpy as np
 
 from . import _structs as S
-from ._lib import codec, pseq, text
+from ._lib import pseq, text
 from .errors import LIMIT, UNSUPPORTED, ProbeseqError
 from .records import PIXEL_DTYPES, SphereView, copy_array, mapping_name, pixel_type_name
 
@@ -67,10 +67,10 @@ def plain_volume(file, record, payload, ordinal):
 
 
 def coded_volume(file, record, payload, max_bytes):
-    """A volume-coded record decoded, block by block, by libpseq-export's
-    wavelet codec (spec/format.md §6.10.1) into float32 slices; the size is
-    checked against the reader's record limit and this machine's memory
-    before anything is allocated."""
+    """A volume-coded record decoded, block by block, by libpseq's wavelet
+    codec (pseq_codec.h; spec/format.md §6.10.1) into float32 slices; the
+    size is checked against the reader's record limit and this machine's
+    memory before anything is allocated."""
     cv = S.VolumeCoded()
     file._check_parse(pseq.pseq_parse_volume_coded(C.byref(payload), C.byref(cv)), record)
     g = cv.volume
@@ -82,9 +82,16 @@ def coded_volume(file, record, payload, max_bytes):
         raise ProbeseqError(LIMIT, f"record {record.index}: the decoded volume would take {need} bytes, more "
                             f"than the limit of {limit}", file.path)
     pixels = np.empty(shape, np.float32)
-    message = C.create_string_buffer(256)
-    rc = codec().pseq_python_decode_volume(C.byref(cv), pixels.ctypes.data, floats, message)
-    if rc:
-        raise ProbeseqError(rc, f"record {record.index} (volume-coded): {text(message.value)}", file.path)
+    # pseq_parse_volume_coded checked the codec and that the blocks cover
+    # the slices in order and lie inside the data, so each decodes into
+    # its own slices.
+    blocks = copy_array(cv.blocks, S.VOLUME_BLOCK_DTYPE, (cv.block_count,))
+    for b, block in enumerate(blocks):
+        first, count = int(block["first_slice"]), int(block["slice_count"])
+        rc = pseq.pseq_wavelet_decode((cv.data or 0) + int(block["offset"]), int(block["size"]), g.width,
+                                      g.height, g.channels, count, pixels[first:first + count].ctypes.data)
+        if rc:
+            raise ProbeseqError(rc, f"record {record.index} (volume-coded): block {b} (slices {first}-"
+                                f"{first + count - 1}): {text(pseq.pseq_strerror(rc))}", file.path)
     return Volume(file, record, g, pixels, False, coded=True, error=cv.error)
 
