@@ -1,6 +1,7 @@
 #!/bin/sh
 # `make install DESTDIR=...` puts the package where /usr/bin/python3 looks
-# under the prefix, with the libraries it loads, and the installed package
+# under the prefix, with the libraries it loads (libpseq in libdir, the
+# module pseq-python in pkglibdir), and the installed package
 # imports (from DESTDIR: PYTHONPATH and PROBESEQ_LIBRARY_PATH point into it)
 # and reads a container.
 . "$top_srcdir/tests/python/common.sh"
@@ -11,8 +12,16 @@ eval "$(make -s -C "$top_builddir" --no-print-directory print-python-dirs)"
 [ -f "$dest$probeseqdir/__init__.py" ] || fail "no package in $probeseqdir"
 [ -f "$dest$probeseqdir/_install.py" ] || fail "no _install.py"
 grep -q "\"$libdir\"" "$dest$probeseqdir/_install.py" || fail "_install.py does not name $libdir"
-[ -f "$dest$libdir/libpseq-render.so.0" ] || fail "libpseq-render.so.0 not installed"
-[ -f "$dest$includedir/pseq/pseq_env.h" ] || fail "pseq_env.h not installed"
+[ -f "$dest$libdir/libpseq.so.1" ] || fail "libpseq.so.1 not installed"
+[ -f "$dest$pkglibdir/pseq-python.so" ] || fail "pseq-python.so not installed in $pkglibdir"
+# the lookups' module carries libpseq-render inside it: that library and its
+# convenience libraries are never installed, and the module exports only
+# environment1D's calls
+for f in "$dest$libdir"/libpseq-render* "$dest$libdir"/libpseq-util* "$dest$pkglibdir"/pseq-python-codec*; do
+  [ ! -e "$f" ] || fail "$f installed"
+done
+exported=$(nm -D --defined-only "$dest$pkglibdir/pseq-python.so" | awk '$2 == "T" { print $3 }' | grep -v '^pseq_env' | grep -v '^pseq_environment1d')
+[ -z "$exported" ] || fail "pseq-python.so exports more than environment1D: $exported"
 # Debian's python3 searches the folder the package went to (unless installed elsewhere on purpose)
 case "$probeseqdir" in
   */dist-packages/*|*/site-packages/*)

@@ -1,6 +1,6 @@
 """probeseq — light probe sequences in Python, over the project's C libraries
-(libpseq for the container, libpseq-render for environment1D) through ctypes;
-no second implementation of the format (spec/format.md).
+(libpseq for the container, the module pseq-python for environment1D)
+through ctypes; no second implementation of the format (spec/format.md).
 
     import probeseq
     with probeseq.open("session.pseq") as f:

@@ -1,6 +1,7 @@
 """environment1D (spec/environment1d.md; the paper's §5.3–5.4) over a probe
 volume, vectorised: arrays of points and directions in, radiance out, in one
-call into libpseq-render's pseq_environment1d_batch (the GIL released)."""
+call into pseq_environment1d_batch (libpseq-render, in the module
+pseq-python; the GIL released)."""
 import ctypes as C
 import os
 
