@@ -11,7 +11,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "bench_util.h"
+#include "../export/bench_util.h"
 #include "render/pseq_env.h"
 #include "synth.h"
 
