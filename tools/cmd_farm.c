@@ -267,7 +267,7 @@ int cmd_farm(int argc, char **argv)
     } else if (!rc) {
         pseq_farm_run_options_t ro = { o.wait, (int)o.retry, o.poll_s, on_submitted, on_progress, &o };
         pseq_farm_result_t result;
-        char message[PSEQ_FARM_MESSAGE_SIZE];
+        char message[PSEQ_MESSAGE_SIZE];
         if (pseq_farm_run(&f, &ro, &result, message)) {
             cli_error("%s", message);
             rc = CLI_FAILED;

@@ -18,7 +18,7 @@
  * made in a writable folder; checked now, before any work. */
 static int farm_begin(pseq_farm_t *f, const char *dir, int cpus)
 {
-    char message[PSEQ_FARM_MESSAGE_SIZE];
+    char message[PSEQ_MESSAGE_SIZE];
     if (pseq_farm_init(f, dir, message)) {
         cli_error("%s", message);
         return CLI_FAILED;

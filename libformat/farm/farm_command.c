@@ -14,17 +14,6 @@
 
 extern char **environ;
 
-pseq_result_t farm_say(char *message, pseq_result_t code, const char *fmt, ...)
-{
-    if (message) {
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(message, PSEQ_FARM_MESSAGE_SIZE, fmt, ap);
-        va_end(ap);
-    }
-    return code;
-}
-
 const char *farm_first_line(const char *text, char *line, size_t size)
 {
     size_t n = strcspn(text, "\n");

@@ -1,14 +1,12 @@
-/* farm_internal.h — what the files of libformat/farm share: the one message
- * helper and running a Slurm client. Never installed. */
+/* farm_internal.h — what the files of libformat/farm share: running a Slurm
+ * client (messages go through libformat/util/message.h). Never installed. */
 #ifndef PSEQ_FARM_INTERNAL_H
 #define PSEQ_FARM_INTERNAL_H
 
 #include <stddef.h>
 
-#include "libformat/farm/pseq_farm.h"
-
-/* Format one line into message[PSEQ_FARM_MESSAGE_SIZE] (when not NULL); returns code. */
-pseq_result_t farm_say(char *message, pseq_result_t code, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+#include "libformat/util/message.h"
+#include "pseq_farm.h"
 
 /* Run argv (argv[0] found on PATH) with stdin from /dev/null and stdout and
  * stderr both read into out[size] (NUL-terminated, cut past size). Returns
@@ -21,10 +19,10 @@ int farm_command(const char *const *argv, char *out, size_t size);
 const char *farm_first_line(const char *text, char *line, size_t size);
 
 /* The submission and follow-up of farm_run.c. */
-pseq_result_t farm_slurm_submit(const char *script, char job_id[32], char message[PSEQ_FARM_MESSAGE_SIZE]);
+pseq_result_t farm_slurm_submit(const char *script, char job_id[32], char message[PSEQ_MESSAGE_SIZE]);
 /* Counts of the tasks of job_ids[n] (terminal ones included while the
  * controller remembers them); *active is the number not yet ended. */
 pseq_result_t farm_slurm_counts(char (*job_ids)[32], size_t n, pseq_farm_counts_t *counts, size_t *active,
-                                char message[PSEQ_FARM_MESSAGE_SIZE]);
+                                char message[PSEQ_MESSAGE_SIZE]);
 
 #endif /* PSEQ_FARM_INTERNAL_H */

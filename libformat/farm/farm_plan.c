@@ -10,16 +10,16 @@
 
 #include "libformat/farm/farm_internal.h"
 
-pseq_result_t pseq_farm_init(pseq_farm_t *f, const char *dir, char message[PSEQ_FARM_MESSAGE_SIZE])
+pseq_result_t pseq_farm_init(pseq_farm_t *f, const char *dir, char message[PSEQ_MESSAGE_SIZE])
 {
     memset(f, 0, sizeof *f);
     f->cpus_per_task = 1;
     if (!getcwd(f->workdir, sizeof f->workdir))
-        return farm_say(message, PSEQ_ERR_IO, "the current folder: %s", strerror(errno));
+        return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_IO, "the current folder: %s", strerror(errno));
     int n = dir[0] == '/' ? snprintf(f->dir, sizeof f->dir, "%s", dir)
                           : snprintf(f->dir, sizeof f->dir, "%s/%s", f->workdir, dir);
     if (n < 0 || (size_t)n >= sizeof f->dir)
-        return farm_say(message, PSEQ_ERR_INVALID_ARGUMENT, "%s: path too long", dir);
+        return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_INVALID_ARGUMENT, "%s: path too long", dir);
     while (n > 1 && f->dir[n - 1] == '/')
         f->dir[--n] = 0;
     /* One name for every job of this farm, whatever the spelling of dir, so

@@ -11,22 +11,22 @@
 #include "libformat/farm/farm_internal.h"
 #include "pseq_output.h"
 
-static pseq_result_t make_folder(const char *path, char message[PSEQ_FARM_MESSAGE_SIZE])
+static pseq_result_t make_folder(const char *path, char message[PSEQ_MESSAGE_SIZE])
 {
     struct stat st;
     if (mkdir(path, 0777) == 0 || (errno == EEXIST && stat(path, &st) == 0 && S_ISDIR(st.st_mode)))
         return PSEQ_OK;
-    return farm_say(message, PSEQ_ERR_IO, "%s: %s", path, errno == EEXIST ? "not a folder" : strerror(errno));
+    return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_IO, "%s: %s", path, errno == EEXIST ? "not a folder" : strerror(errno));
 }
 
 /* DIR/STAGE.sbatch, appearing only when complete. */
 static pseq_result_t write_script(const pseq_farm_t *f, size_t stage, const uint8_t *todo, const char *after,
-                                  char *path, size_t size, char message[PSEQ_FARM_MESSAGE_SIZE])
+                                  char *path, size_t size, char message[PSEQ_MESSAGE_SIZE])
 {
     snprintf(path, size, "%s/%s.sbatch", f->dir, f->stage[stage].name);
     char *script = pseq_farm_script(f, stage, todo, after);
     if (!script)
-        return farm_say(message, PSEQ_ERR_OUT_OF_MEMORY, "%s: out of memory", path);
+        return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_OUT_OF_MEMORY, "%s: out of memory", path);
     pseq_output_t o;
     pseq_result_t rc = pseq_output_begin(&o, path, 1, 0, message);
     if (!rc)
@@ -36,7 +36,7 @@ static pseq_result_t write_script(const pseq_farm_t *f, size_t stage, const uint
     else
         pseq_output_abort(&o);
     if (rc && !message[0])
-        farm_say(message, rc, "%s: %s", path, pseq_strerror(rc));
+        pseq_say(message, PSEQ_MESSAGE_SIZE, rc, "%s: %s", path, pseq_strerror(rc));
     free(script);
     return rc;
 }
@@ -51,7 +51,7 @@ static size_t marked(const uint8_t *todo, size_t n)
 
 static pseq_result_t submit(const pseq_farm_t *f, uint8_t *todo[PSEQ_FARM_MAX_STAGES], int attempt,
                             const pseq_farm_run_options_t *o, pseq_farm_result_t *result,
-                            char message[PSEQ_FARM_MESSAGE_SIZE])
+                            char message[PSEQ_MESSAGE_SIZE])
 {
     const char *after = "";
     for (size_t s = 0; s < f->stages; s++) {
@@ -90,7 +90,7 @@ static void pause_s(double seconds)
 
 /* Poll until no task of the attempt's jobs is pending or running. */
 static pseq_result_t follow(const pseq_farm_t *f, int attempt, const pseq_farm_run_options_t *o,
-                            pseq_farm_result_t *result, char message[PSEQ_FARM_MESSAGE_SIZE])
+                            pseq_farm_result_t *result, char message[PSEQ_MESSAGE_SIZE])
 {
     pseq_farm_counts_t last = { (size_t)-1, 0, 0, 0 };
     for (;;) {
@@ -109,14 +109,14 @@ static pseq_result_t follow(const pseq_farm_t *f, int attempt, const pseq_farm_r
 }
 
 pseq_result_t pseq_farm_run(pseq_farm_t *f, const pseq_farm_run_options_t *o, pseq_farm_result_t *result,
-                            char message[PSEQ_FARM_MESSAGE_SIZE])
+                            char message[PSEQ_MESSAGE_SIZE])
 {
     memset(result, 0, sizeof *result);
     uint8_t *todo[PSEQ_FARM_MAX_STAGES] = { 0 };
     pseq_result_t rc = PSEQ_OK;
     for (size_t s = 0; s < f->stages && !rc; s++)
         if (!(todo[s] = malloc(f->stage[s].count ? f->stage[s].count : 1)))
-            rc = farm_say(message, PSEQ_ERR_OUT_OF_MEMORY, "%s: out of memory", f->dir);
+            rc = pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_OUT_OF_MEMORY, "%s: out of memory", f->dir);
     if (rc || !pseq_farm_todo(f, todo) || (rc = pseq_farm_check_cluster(f, message)))
         goto done;
     char logs[4200];

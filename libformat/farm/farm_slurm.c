@@ -12,16 +12,16 @@
 
 /* Run a client into a fresh buffer (*out, free it). Its exit status, or -1
  * after the message when it could not be run. */
-static int run(const char *const *argv, char **out, char message[PSEQ_FARM_MESSAGE_SIZE])
+static int run(const char *const *argv, char **out, char message[PSEQ_MESSAGE_SIZE])
 {
     *out = malloc(OUTPUT_SIZE);
     if (!*out) {
-        farm_say(message, PSEQ_ERR_OUT_OF_MEMORY, "%s: out of memory", argv[0]);
+        pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_OUT_OF_MEMORY, "%s: out of memory", argv[0]);
         return -1;
     }
     int status = farm_command(argv, *out, OUTPUT_SIZE);
     if (status < 0)
-        farm_say(message, PSEQ_ERR_IO, "%s: %s (is Slurm's client installed? Debian: slurm-client)", argv[0],
+        pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_IO, "%s: %s (is Slurm's client installed? Debian: slurm-client)", argv[0],
                  strerror(errno));
     return status;
 }
@@ -36,7 +36,7 @@ static int has_word(const char *list, const char *name)
     return 0;
 }
 
-static pseq_result_t check_partition(const char *partition, char message[PSEQ_FARM_MESSAGE_SIZE])
+static pseq_result_t check_partition(const char *partition, char message[PSEQ_MESSAGE_SIZE])
 {
     const char *argv[] = { "sinfo", "--noheader", "--format=%R", NULL };
     char *out, line[300];
@@ -47,13 +47,13 @@ static pseq_result_t check_partition(const char *partition, char message[PSEQ_FA
     }
     pseq_result_t rc = PSEQ_OK;
     if (status != 0)
-        rc = farm_say(message, PSEQ_ERR_IO, "the Slurm controller does not answer: %s",
+        rc = pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_IO, "the Slurm controller does not answer: %s",
                       farm_first_line(out, line, sizeof line));
     else if (partition[0] && !has_word(out, partition)) {
         for (char *c = out; *c; c++)
             if (*c == '\n')
                 *c = c[1] ? ' ' : 0;
-        rc = farm_say(message, PSEQ_ERR_NOT_FOUND, "partition '%s' does not exist (the cluster has: %s)", partition,
+        rc = pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_NOT_FOUND, "partition '%s' does not exist (the cluster has: %s)", partition,
                       out);
     }
     free(out);
@@ -61,7 +61,7 @@ static pseq_result_t check_partition(const char *partition, char message[PSEQ_FA
 }
 
 /* This farm's jobs still queued or running, by name, as "12 13" into ids. */
-static pseq_result_t active_jobs(const pseq_farm_t *f, char *ids, size_t size, char message[PSEQ_FARM_MESSAGE_SIZE])
+static pseq_result_t active_jobs(const pseq_farm_t *f, char *ids, size_t size, char message[PSEQ_MESSAGE_SIZE])
 {
     char name[96], *out, line[300];
     snprintf(name, sizeof name, "--name=%s", f->job_name);
@@ -69,7 +69,7 @@ static pseq_result_t active_jobs(const pseq_farm_t *f, char *ids, size_t size, c
     int status = run(argv, &out, message);
     if (status != 0) {
         if (status > 0)
-            farm_say(message, PSEQ_ERR_IO, "squeue: %s", farm_first_line(out, line, sizeof line));
+            pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_IO, "squeue: %s", farm_first_line(out, line, sizeof line));
         free(out);
         return PSEQ_ERR_IO;
     }
@@ -86,7 +86,7 @@ static pseq_result_t active_jobs(const pseq_farm_t *f, char *ids, size_t size, c
 static long max_array_size(void)
 {
     const char *argv[] = { "scontrol", "show", "config", NULL };
-    char *out, message[PSEQ_FARM_MESSAGE_SIZE];
+    char *out, message[PSEQ_MESSAGE_SIZE];
     long max = 1001;
     if (run(argv, &out, message) == 0) {
         const char *p = strstr(out, "MaxArraySize");
@@ -97,7 +97,7 @@ static long max_array_size(void)
     return max;
 }
 
-pseq_result_t pseq_farm_check_cluster(const pseq_farm_t *f, char message[PSEQ_FARM_MESSAGE_SIZE])
+pseq_result_t pseq_farm_check_cluster(const pseq_farm_t *f, char message[PSEQ_MESSAGE_SIZE])
 {
     pseq_result_t rc = check_partition(f->partition, message);
     if (rc)
@@ -106,7 +106,7 @@ pseq_result_t pseq_farm_check_cluster(const pseq_farm_t *f, char message[PSEQ_FA
     if ((rc = active_jobs(f, ids, sizeof ids, message)))
         return rc;
     if (ids[0])
-        return farm_say(message, PSEQ_ERR_STATE,
+        return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_STATE,
                         "%s: jobs %s of this farm are still queued or running; wait for them or scancel them",
                         f->dir, ids);
     size_t largest = 0;
@@ -115,13 +115,13 @@ pseq_result_t pseq_farm_check_cluster(const pseq_farm_t *f, char message[PSEQ_FA
             largest = f->stage[s].count;
     long max = max_array_size();
     if (max > 0 && largest > (size_t)max)
-        return farm_say(message, PSEQ_ERR_LIMIT,
+        return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_LIMIT,
                         "%zu tasks in one job array, but the cluster's MaxArraySize is %ld: use larger pieces",
                         largest, max);
     return PSEQ_OK;
 }
 
-pseq_result_t farm_slurm_submit(const char *script, char job_id[32], char message[PSEQ_FARM_MESSAGE_SIZE])
+pseq_result_t farm_slurm_submit(const char *script, char job_id[32], char message[PSEQ_MESSAGE_SIZE])
 {
     const char *argv[] = { "sbatch", "--parsable", script, NULL };
     char *out, line[300];
@@ -135,7 +135,7 @@ pseq_result_t farm_slurm_submit(const char *script, char job_id[32], char messag
     long id = strtol(out, &end, 10);
     pseq_result_t rc = PSEQ_OK;
     if (status != 0 || id <= 0 || (*end && *end != ';' && *end != '\n'))
-        rc = farm_say(message, PSEQ_ERR_IO, "sbatch %s: %s", script, farm_first_line(out, line, sizeof line));
+        rc = pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_IO, "sbatch %s: %s", script, farm_first_line(out, line, sizeof line));
     else
         snprintf(job_id, 32, "%ld", id);
     free(out);
@@ -156,7 +156,7 @@ static int ended(const char *state, int *completed)
 }
 
 pseq_result_t farm_slurm_counts(char (*job_ids)[32], size_t n, pseq_farm_counts_t *counts, size_t *active,
-                                char message[PSEQ_FARM_MESSAGE_SIZE])
+                                char message[PSEQ_MESSAGE_SIZE])
 {
     char jobs[40 * PSEQ_FARM_MAX_STAGES + 16] = "--jobs=", *out, line[300];
     for (size_t i = 0; i < n; i++)
@@ -174,7 +174,7 @@ pseq_result_t farm_slurm_counts(char (*job_ids)[32], size_t n, pseq_farm_counts_
     }
     /* Jobs the controller has forgotten (MinJobAge) have ended: "Invalid job id". */
     if (status != 0 && !strstr(out, "Invalid job id")) {
-        pseq_result_t rc = farm_say(message, PSEQ_ERR_IO, "squeue: %s", farm_first_line(out, line, sizeof line));
+        pseq_result_t rc = pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_IO, "squeue: %s", farm_first_line(out, line, sizeof line));
         free(out);
         return rc;
     }

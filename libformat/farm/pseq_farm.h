@@ -14,7 +14,7 @@
  *
  * The library writes the batch scripts and runs Slurm's own clients (sinfo,
  * scontrol, sbatch, squeue): it knows nothing of what the tasks compute.
- * Never installed. Messages are one line (PSEQ_FARM_MESSAGE_SIZE). */
+ * Never installed. Messages are one line (PSEQ_MESSAGE_SIZE). */
 #ifndef PSEQ_FARM_H
 #define PSEQ_FARM_H
 
@@ -23,7 +23,6 @@
 
 #include "pseq.h"
 
-#define PSEQ_FARM_MESSAGE_SIZE 512
 #define PSEQ_FARM_MAX_STAGES 2
 
 typedef struct pseq_farm_task {
@@ -55,7 +54,7 @@ typedef struct pseq_farm {
  * the current folder, which is where the tasks will run). Creates nothing.
  * PSEQ_ERR_INVALID_ARGUMENT (path too long) or PSEQ_ERR_IO (no current
  * folder) with the message. */
-pseq_result_t pseq_farm_init(pseq_farm_t *f, const char *dir, char message[PSEQ_FARM_MESSAGE_SIZE]);
+pseq_result_t pseq_farm_init(pseq_farm_t *f, const char *dir, char message[PSEQ_MESSAGE_SIZE]);
 
 /* Append a stage named `name`; its index in *stage. PSEQ_ERR_LIMIT past
  * PSEQ_FARM_MAX_STAGES. */
@@ -99,7 +98,7 @@ char *pseq_farm_script(const pseq_farm_t *f, size_t stage, const uint8_t *todo, 
  * task index fits the cluster's MaxArraySize. One line in `message`:
  * PSEQ_ERR_IO (unreachable), PSEQ_ERR_NOT_FOUND (partition),
  * PSEQ_ERR_STATE (jobs still active), PSEQ_ERR_LIMIT (array too large). */
-pseq_result_t pseq_farm_check_cluster(const pseq_farm_t *f, char message[PSEQ_FARM_MESSAGE_SIZE]);
+pseq_result_t pseq_farm_check_cluster(const pseq_farm_t *f, char message[PSEQ_MESSAGE_SIZE]);
 
 /* How the tasks of one submission stand, as squeue reports them. */
 typedef struct pseq_farm_counts {
@@ -137,7 +136,7 @@ typedef struct pseq_farm_result {
  * (a script could not be written, sbatch or squeue failed), with the
  * message. */
 pseq_result_t pseq_farm_run(pseq_farm_t *f, const pseq_farm_run_options_t *options, pseq_farm_result_t *result,
-                            char message[PSEQ_FARM_MESSAGE_SIZE]);
+                            char message[PSEQ_MESSAGE_SIZE]);
 
 /* The log file of task `index` of job `job_id` of `stage` (path, PATH_MAX). */
 void pseq_farm_log_path(const pseq_farm_t *f, size_t stage, const char *job_id, size_t index, char *path,

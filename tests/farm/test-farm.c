@@ -43,7 +43,7 @@ static void test_array_spec(void **state)
  * both frames) and one join per frame, reading that frame's two bands. */
 static void two_stage_farm(pseq_farm_t *f)
 {
-    char message[PSEQ_FARM_MESSAGE_SIZE];
+    char message[PSEQ_MESSAGE_SIZE];
     assert_int_equal(chdir(folder), 0);
     assert_int_equal(pseq_farm_init(f, "farm", message), PSEQ_OK);
     size_t render, join;
@@ -117,7 +117,7 @@ static void test_script(void **state)
 {
     (void)state;
     pseq_farm_t f;
-    char message[PSEQ_FARM_MESSAGE_SIZE];
+    char message[PSEQ_MESSAGE_SIZE];
     assert_int_equal(chdir(folder), 0);
     assert_int_equal(pseq_farm_init(&f, "farm", message), PSEQ_OK);
     snprintf(f.partition, sizeof f.partition, "gpu");
