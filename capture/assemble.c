@@ -2,12 +2,16 @@
  * stream frames in volume order through worker threads, write probes and
  * the volume, replace the output only when complete.
  *
- * Threads: `threads` workers each take the next frame of the plan, assemble
- * it (decode, Eq. 3, first-stage table, hole fill, rotation into the world
- * frame, pixel encoding) into one of a ring of slots; the calling thread
- * writes the slots in plan order: each probe as a record, and its slice
- * into the volume record reserved before the first frame. The ring has
- * 2·threads slots, which is what bounds memory.
+ * Threads: one parallel-for over the frames of the plan, taken in plan
+ * order (pseq_parallel_for_dynamic, `threads` threads, the caller's among
+ * them). Each thread assembles a frame (decode, Eq. 3, first-stage table,
+ * hole fill, rotation into the world frame, pixel encoding) into one of a
+ * ring of slots, then, if no other thread is writing, becomes the writer
+ * and writes every slot that is next in plan order: each probe as a
+ * record, and its slice into the volume record reserved before the first
+ * frame. The ring has 2·threads slots, which is what bounds memory; a frame
+ * waits for its slot only when the ring is full, and the frame the writer
+ * waits for is always being assembled, so the loop cannot stall.
  *
  * Every stage streams its data from memory once (a frame's tables and
  * planes are far larger than the caches), so the stages avoid passes: the
@@ -56,8 +60,6 @@ typedef struct pipeline pipeline_t;
 
 typedef struct worker {
     pipeline_t *p;
-    pthread_t thread;
-    int started;
     pseq_reader_t *reader;
     float *planes[3];
     size_t plane_floats;
@@ -81,27 +83,40 @@ struct pipeline {
     size_t out_texels, encoded_bytes;
     pthread_mutex_t lock;
     pthread_cond_t cond;
-    size_t next;     /* the next item a worker takes */
     size_t consumed; /* items the writer has written */
+    int writing;     /* a thread is the writer (write_ready) */
     int failed;
     pseq_result_t rc;
     char message[PSEQ_ASSEMBLE_MESSAGE_SIZE];
     slot_t *slots;
     size_t slot_count;
-    worker_t *workers;
+    worker_t *workers; /* [threads]: each thread's reader and buffers */
     int threads;
     uint64_t hole_texels;
+    /* The writer's state, used by one thread at a time (write_ready). */
+    pseq_writer_t *out;
+    const pseq_path_point_t *points;
+    pseq_assemble_report_t *rep;
+    float *acc, *probe;    /* a merged slice's sum, and one probe decoded */
+    void *acc_encoded;     /* the merged slice encoded */
+    size_t slice;          /* the slice of the item being written */
 };
 
-static void pipeline_fail(pipeline_t *p, pseq_result_t rc, const char *message)
+/* The first failure stops the loop; called with p->lock held. */
+static void pipeline_fail_locked(pipeline_t *p, pseq_result_t rc, const char *message)
 {
-    pthread_mutex_lock(&p->lock);
     if (!p->failed) {
         p->failed = 1;
         p->rc = rc;
         snprintf(p->message, sizeof p->message, "%s", message);
     }
     pthread_cond_broadcast(&p->cond);
+}
+
+static void pipeline_fail(pipeline_t *p, pseq_result_t rc, const char *message)
+{
+    pthread_mutex_lock(&p->lock);
+    pipeline_fail_locked(p, rc, message);
     pthread_mutex_unlock(&p->lock);
 }
 
@@ -329,37 +344,43 @@ static pseq_result_t assemble_item(worker_t *w, size_t item, slot_t *slot, char 
     return rc;
 }
 
-static void *worker_main(void *arg)
+static void write_ready(pipeline_t *p);
+
+/* The loop's body (pseq_parallel_for_dynamic): frames [begin, end) of the
+ * plan on thread `thread`, each assembled into its slot of the ring and then
+ * handed to the writer. */
+static void assemble_items(void *arg, size_t begin, size_t end, int thread)
 {
-    worker_t *w = arg;
-    pipeline_t *p = w->p;
+    pipeline_t *p = arg;
+    worker_t *w = &p->workers[thread];
     char msg[PSEQ_ASSEMBLE_MESSAGE_SIZE];
-    pthread_mutex_lock(&p->lock);
-    while (!p->failed && p->next < p->items) {
-        size_t item = p->next++;
+    for (size_t item = begin; item < end; item++) {
         slot_t *slot = &p->slots[item % p->slot_count];
+        pthread_mutex_lock(&p->lock);
         /* The slot is this item's once the item S places earlier is
          * written; waiting on the slot alone would let a later item take it. */
         while (!p->failed && !(item < p->consumed + p->slot_count && slot->state == SLOT_FREE))
             pthread_cond_wait(&p->cond, &p->lock);
-        if (p->failed)
-            break;
-        slot->state = SLOT_BUSY;
-        slot->item = item;
+        int failed = p->failed;
+        if (!failed) {
+            slot->state = SLOT_BUSY;
+            slot->item = item;
+        }
         pthread_mutex_unlock(&p->lock);
+        if (failed)
+            return;
         msg[0] = 0;
         pseq_result_t rc = assemble_item(w, item, slot, msg);
         if (rc) {
             pipeline_fail(p, rc, msg);
-            pthread_mutex_lock(&p->lock);
-            break;
+            return;
         }
         pthread_mutex_lock(&p->lock);
         slot->state = SLOT_READY;
         pthread_cond_broadcast(&p->cond);
+        pthread_mutex_unlock(&p->lock);
+        write_ready(p);
     }
-    pthread_mutex_unlock(&p->lock);
-    return NULL;
 }
 
 /* ---- output ---- */
@@ -481,104 +502,113 @@ static void warn(const pseq_assemble_options_t *o, const char *fmt, ...)
     o->warn(o->user, buf);
 }
 
-/* The writer's side of the ring: probes in plan order, and the volume's
- * slices into its reserved record. */
-static pseq_result_t write_items(pipeline_t *p, pseq_writer_t *w, const pseq_path_point_t *points,
-                                 pseq_assemble_report_t *rep, char *msg)
+/* Item k, the next in plan order, from its slot: its probe record, and its
+ * share of its slice of the volume's reserved record. */
+static pseq_result_t write_item(pipeline_t *p, size_t k, const slot_t *slot, char *msg)
 {
     const pseq_path_plan_t *plan = p->plan;
     const pseq_assemble_options_t *o = p->opt;
-    /* Probes within the merge distance become one slice: the weighted mean
-     * of their pixels as stored (decoded), so a slice is what its probes
-     * read back as. */
-    float *acc = malloc(p->out_texels * 3 * sizeof *acc);
-    float *probe = malloc(p->out_texels * 3 * sizeof *probe);
-    void *acc_encoded = malloc(p->encoded_bytes);
-    if (!acc || !probe || !acc_encoded) {
-        free(acc);
-        free(probe);
-        free(acc_encoded);
-        return PSEQ_ERR_OUT_OF_MEMORY;
+    pseq_assemble_report_t *rep = p->rep;
+    pseq_writer_t *w = p->out;
+    size_t pi = plan->order[k];
+    const asm_frame_t *f = &p->in->frames[pi];
+    rep->saturated += slot->stats.saturated;
+    rep->bad_exponents += slot->stats.bad_exponents;
+    rep->rolling_frames += slot->rolling != 0;
+    rep->clamped += slot->clamped;
+    if (slot->stats.bad_exponents) {
+        snprintf(msg, PSEQ_ASSEMBLE_MESSAGE_SIZE, "frame %lld: %llu exponents name no exposure (damaged frame; "
+                                                  "pseq verify finds it)",
+                 (long long)f->frame, (unsigned long long)slot->stats.bad_exponents);
+        return PSEQ_ERR_CORRUPT;
     }
     pseq_result_t rc = PSEQ_OK;
-    size_t s = 0;
-    for (size_t k = 0; k < p->items && !rc; k++) {
-        slot_t *slot = &p->slots[k % p->slot_count];
-        pthread_mutex_lock(&p->lock);
-        while (!p->failed && !(slot->state == SLOT_READY && slot->item == k))
-            pthread_cond_wait(&p->cond, &p->lock);
-        int failed = p->failed;
-        pthread_mutex_unlock(&p->lock);
-        if (failed)
-            break;
-        size_t pi = plan->order[k];
-        const asm_frame_t *f = &p->in->frames[pi];
-        rep->saturated += slot->stats.saturated;
-        rep->bad_exponents += slot->stats.bad_exponents;
-        rep->rolling_frames += slot->rolling != 0;
-        rep->clamped += slot->clamped;
-        if (slot->stats.bad_exponents) {
-            snprintf(msg, PSEQ_ASSEMBLE_MESSAGE_SIZE, "frame %lld: %llu exponents name no exposure (damaged frame; "
-                                                      "pseq verify finds it)",
-                     (long long)f->frame, (unsigned long long)slot->stats.bad_exponents);
-            rc = PSEQ_ERR_CORRUPT;
-            break;
-        }
-        if (!o->no_probes) {
-            pseq_probe_t pr;
-            memset(&pr, 0, sizeof pr);
-            pr.frame = f->frame;
-            pr.time_us = llround(f->t_ref_us);
-            pr.camera = PSEQ_NO_CAMERA;
-            pr.mapping = p->map->mapping;
-            pr.width = p->map->width;
-            pr.height = p->map->height;
-            pr.channels = 3;
-            pr.pixel_type = o->pixel_type;
-            pr.flags = PSEQ_PROBE_ASSEMBLED;
-            memcpy(pr.position, f->pose.position, sizeof pr.position);
-            pr.orientation[0] = 1; /* pixels are in world directions */
-            pr.axis_z = plan->z[pi];
-            pr.pixels = slot->encoded;
-            if ((rc = pseq_write_probe(w, &pr))) {
-                snprintf(msg, PSEQ_ASSEMBLE_MESSAGE_SIZE, "%s", pseq_writer_message(w));
-                break;
-            }
-        }
-        /* The slice this probe belongs to (plan order is slice order). */
-        while (k >= plan->slices[s].first + plan->slices[s].count)
-            s++;
-        const pseq_slice_t *sl = &plan->slices[s];
-        if (sl->count == 1) {
-            rc = pseq_writer_fill(w, slot->encoded, p->encoded_bytes);
-        } else {
-            float wgt = (float)pseq_path_weight(plan, points, o->duplicates, sl, pi);
-            if (k == sl->first)
-                memset(acc, 0, p->out_texels * 3 * sizeof *acc);
-            rc = pseq_pixels_decode(o->pixel_type, 3, slot->encoded, p->out_texels, probe);
-            for (size_t i = 0; i < 3 * p->out_texels && !rc; i++)
-                acc[i] += wgt * probe[i];
-            if (!rc && k + 1 == sl->first + sl->count) {
-                rc = pseq_pixels_encode(o->pixel_type, 3, acc, p->out_texels, acc_encoded);
-                if (!rc)
-                    rc = pseq_writer_fill(w, acc_encoded, p->encoded_bytes);
-            }
-        }
-        if (rc && *pseq_writer_message(w))
+    if (!o->no_probes) {
+        pseq_probe_t pr;
+        memset(&pr, 0, sizeof pr);
+        pr.frame = f->frame;
+        pr.time_us = llround(f->t_ref_us);
+        pr.camera = PSEQ_NO_CAMERA;
+        pr.mapping = p->map->mapping;
+        pr.width = p->map->width;
+        pr.height = p->map->height;
+        pr.channels = 3;
+        pr.pixel_type = o->pixel_type;
+        pr.flags = PSEQ_PROBE_ASSEMBLED;
+        memcpy(pr.position, f->pose.position, sizeof pr.position);
+        pr.orientation[0] = 1; /* pixels are in world directions */
+        pr.axis_z = plan->z[pi];
+        pr.pixels = slot->encoded;
+        if ((rc = pseq_write_probe(w, &pr))) {
             snprintf(msg, PSEQ_ASSEMBLE_MESSAGE_SIZE, "%s", pseq_writer_message(w));
-        rep->frames++;
+            return rc;
+        }
+    }
+    /* Probes within the merge distance become one slice: the weighted mean
+     * of their pixels as stored (decoded), so a slice is what its probes
+     * read back as. The slice this probe belongs to (plan order is slice
+     * order): */
+    while (k >= plan->slices[p->slice].first + plan->slices[p->slice].count)
+        p->slice++;
+    const pseq_slice_t *sl = &plan->slices[p->slice];
+    if (sl->count == 1) {
+        rc = pseq_writer_fill(w, slot->encoded, p->encoded_bytes);
+    } else {
+        float wgt = (float)pseq_path_weight(plan, p->points, o->duplicates, sl, pi);
+        if (k == sl->first)
+            memset(p->acc, 0, p->out_texels * 3 * sizeof *p->acc);
+        rc = pseq_pixels_decode(o->pixel_type, 3, slot->encoded, p->out_texels, p->probe);
+        for (size_t i = 0; i < 3 * p->out_texels && !rc; i++)
+            p->acc[i] += wgt * p->probe[i];
+        if (!rc && k + 1 == sl->first + sl->count) {
+            rc = pseq_pixels_encode(o->pixel_type, 3, p->acc, p->out_texels, p->acc_encoded);
+            if (!rc)
+                rc = pseq_writer_fill(w, p->acc_encoded, p->encoded_bytes);
+        }
+    }
+    if (rc && *pseq_writer_message(w))
+        snprintf(msg, PSEQ_ASSEMBLE_MESSAGE_SIZE, "%s", pseq_writer_message(w));
+    rep->frames++;
+    return rc;
+}
+
+/* The writer's side of the ring: unless another thread is the writer, this
+ * one becomes it and writes every slot that is next in plan order, freeing
+ * each for the frame S places later. A slot made ready meanwhile is seen by
+ * the writer's next look, under the lock, so none is left behind. */
+static void write_ready(pipeline_t *p)
+{
+    char msg[PSEQ_ASSEMBLE_MESSAGE_SIZE];
+    pthread_mutex_lock(&p->lock);
+    if (p->writing) {
+        pthread_mutex_unlock(&p->lock);
+        return;
+    }
+    p->writing = 1;
+    for (;;) {
+        size_t k = p->consumed;
+        slot_t *slot = &p->slots[k % p->slot_count];
+        if (p->failed || k == p->items || !(slot->state == SLOT_READY && slot->item == k))
+            break;
+        pthread_mutex_unlock(&p->lock);
+        msg[0] = 0;
+        pseq_result_t rc = write_item(p, k, slot, msg);
         pthread_mutex_lock(&p->lock);
+        if (rc) {
+            pipeline_fail_locked(p, rc, *msg ? msg : pseq_strerror(rc));
+            break;
+        }
         slot->state = SLOT_FREE;
         p->consumed = k + 1;
         pthread_cond_broadcast(&p->cond);
-        pthread_mutex_unlock(&p->lock);
-        if (o->progress)
-            o->progress(o->user, k + 1, p->items);
+        if (p->opt->progress) {
+            pthread_mutex_unlock(&p->lock);
+            p->opt->progress(p->opt->user, k + 1, p->items);
+            pthread_mutex_lock(&p->lock);
+        }
     }
-    free(acc);
-    free(probe);
-    free(acc_encoded);
-    return rc;
+    p->writing = 0;
+    pthread_mutex_unlock(&p->lock);
 }
 
 /* The pre-flight estimate (pseq_estimate_t): per output texel, the map's
@@ -610,7 +640,10 @@ static pseq_result_t run(pipeline_t *p, pseq_writer_t *w, const pseq_path_point_
     p->slot_count = 2 * (size_t)p->threads;
     p->slots = calloc(p->slot_count, sizeof *p->slots);
     p->workers = calloc((size_t)p->threads, sizeof *p->workers);
-    if (!p->slots || !p->workers)
+    p->acc = malloc(p->out_texels * 3 * sizeof *p->acc);
+    p->probe = malloc(p->out_texels * 3 * sizeof *p->probe);
+    p->acc_encoded = malloc(p->encoded_bytes);
+    if (!p->slots || !p->workers || !p->acc || !p->probe || !p->acc_encoded)
         return PSEQ_ERR_OUT_OF_MEMORY;
     for (size_t k = 0; k < p->slot_count; k++) {
         p->slots[k].encoded = malloc(p->encoded_bytes);
@@ -630,29 +663,19 @@ static pseq_result_t run(pipeline_t *p, pseq_writer_t *w, const pseq_path_point_
         else if ((rc = pseq_reader_open(&wk->reader, p->in_path, NULL, 0)))
             snprintf(msg, PSEQ_ASSEMBLE_MESSAGE_SIZE, "%s", reader_why(wk->reader, rc));
     }
-    for (int t = 0; t < p->threads && !rc; t++) {
-        worker_t *wk = &p->workers[t];
-        wk->started = pthread_create(&wk->thread, NULL, worker_main, wk) == 0;
-        if (!wk->started && t == 0) {
-            snprintf(msg, PSEQ_ASSEMBLE_MESSAGE_SIZE, "cannot start a thread");
-            rc = PSEQ_ERR_OUT_OF_MEMORY;
-        }
-    }
-    double t0 = now_s();
-    if (!rc)
-        rc = write_items(p, w, points, rep, msg);
     if (rc)
-        pipeline_fail(p, rc, msg);
-    for (int t = 0; t < p->threads; t++)
-        if (p->workers[t].started)
-            pthread_join(p->workers[t].thread, NULL);
+        return rc;
+    p->out = w;
+    p->points = points;
+    p->rep = rep;
+    double t0 = now_s();
+    pseq_parallel_for_dynamic(p->threads, p->items, 1, assemble_items, p);
     rep->frame_seconds = now_s() - t0;
-    if (p->failed && p->rc) {
-        rc = p->rc;
-        if (!*msg || strcmp(msg, p->message) != 0)
-            snprintf(msg, PSEQ_ASSEMBLE_MESSAGE_SIZE, "%s", p->message);
+    if (p->failed) {
+        snprintf(msg, PSEQ_ASSEMBLE_MESSAGE_SIZE, "%s", p->message);
+        return p->rc;
     }
-    return rc;
+    return PSEQ_OK;
 }
 
 static void pipeline_free(pipeline_t *p)
@@ -672,6 +695,9 @@ static void pipeline_free(pipeline_t *p)
         }
     free(p->workers);
     free(p->slots);
+    free(p->acc);
+    free(p->probe);
+    free(p->acc_encoded);
 }
 
 pseq_result_t pseq_assemble(const char *in_path, const char *out_path, const pseq_assemble_options_t *options,
@@ -687,8 +713,7 @@ pseq_result_t pseq_assemble(const char *in_path, const char *out_path, const pse
         o.mapping = PSEQ_MAP_LATLONG;
     if (!o.pixel_type)
         o.pixel_type = PSEQ_PIXEL_HALF;
-    if (o.threads <= 0)
-        o.threads = pseq_cpu_count();
+    o.threads = pseq_thread_count(o.threads);
     if (!(o.warn_deviation > 0))
         o.warn_deviation = 0.05;
     if ((o.mapping != PSEQ_MAP_LATLONG && o.mapping != PSEQ_MAP_OCTAHEDRAL) ||

@@ -40,7 +40,7 @@ typedef struct pseq_assemble_options {
     uint32_t width, height; /* 0: from the sphere's size in the image */
     uint32_t pixel_type;    /* PSEQ_PIXEL_HALF (default if 0) or PSEQ_PIXEL_FLOAT */
     int method;             /* PSEQ_HDR_* */
-    int threads;            /* 0: every online core */
+    int threads;            /* 0: every core this process may use (pseq_cpu_count) */
     int no_fill;            /* leave the blind spot behind the sphere at 0 */
     int no_rolling;         /* no per-row rolling-shutter correction */
     int no_probes;          /* write the volume only, no per-frame probe records */
@@ -51,7 +51,8 @@ typedef struct pseq_assemble_options {
     int overwrite;          /* an existing output path may be replaced */
     int sync_never;         /* skip fsync (tests, scratch files) */
     const char *command;    /* the command line, for provenance (may be NULL) */
-    /* Progress over frames and warnings; both may be NULL. */
+    /* Progress over frames and warnings; both may be NULL. Progress comes
+     * in order, one call at a time, from whichever of the threads writes. */
     void (*progress)(void *user, uint64_t done, uint64_t total);
     void (*warn)(void *user, const char *message);
     void *user;

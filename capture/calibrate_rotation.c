@@ -291,7 +291,7 @@ pseq_result_t pseq_calibrate_rotation(const char *in_path, const char *out, cons
             rc = sample_reference(&j->fit, ref_planes);
     }
     if (!rc)
-        pseq_parallel_for(o->threads > 0 ? o->threads : pseq_cpu_count(), n, fit_range, jobs);
+        pseq_parallel_for(pseq_thread_count(o->threads), n, fit_range, jobs);
     pseq_calibration_t updated[CAL_MAX_CAMERAS];
     for (size_t j = 0; j < n; j++) {
         updated[j] = jobs[j].fit.cam->cal;

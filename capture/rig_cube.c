@@ -522,15 +522,15 @@ pseq_result_t pseq_rig_cube_build(pseq_rig_cube_t *cube, uint32_t n, const pseq_
     cube->texels = 6 * (size_t)cube->side * cube->side;
     if (threads < 1)
         threads = 1;
-    if (threads > 64)
-        threads = 64;
+    if (threads > PSEQ_MAX_THREADS)
+        threads = PSEQ_MAX_THREADS;
     int ref = 1;
     for (int c = 0; c < 3; c++)
         if (src[c].is_reference)
             ref = c;
     pseq_result_t rc = PSEQ_OK;
     for (int c = 0; c < 3 && !rc; c++) {
-        piece_t pieces[64];
+        piece_t pieces[PSEQ_MAX_THREADS];
         memset(pieces, 0, sizeof pieces);
         int want_row = c == ref && src[c].from_sphere;
         build_t b = { cube, &src[c], want_row, pieces, threads };

@@ -6,20 +6,17 @@
 #include "simulate.h"
 
 #include <math.h>
-#include <pthread.h>
-#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
+#include "libformat/util/parallel.h"
 #include "pseq_mapping.h"
 #include "libformat/util/vecmath.h"
 #include "libformat/util/rng.h"
 #include "sphere_optics.h"
 
 #define TAG_NOISE (1ull << 63) /* frame noise streams: (seed, TAG_NOISE | frame, camera, pixel) */
-#define MAX_THREADS 64
 #define MAX_EMITTERS 8
 #define EMITTER_DENSITY 128 /* samples per pixel width where a lamp may be */
 #define EMITTER_MARGIN 0.25 /* pixels (or texels) of room around a lamp's image */
@@ -49,8 +46,6 @@ struct pseq_sim {
     pseq_sim_frame_t out;
     /* the frame being computed */
     uint32_t cur;
-    atomic_uint next_task;
-    uint32_t task_count;
 };
 
 void pseq_sim_options_default(pseq_sim_options_t *o)
@@ -378,14 +373,13 @@ static void truth_row(pseq_sim_t *s, uint32_t y)
     }
 }
 
-static void *worker(void *arg)
+/* Tasks: every camera's sensor rows, then the latlong truth's rows. */
+static void simulate_rows(void *arg, size_t begin, size_t end, int thread)
 {
     pseq_sim_t *s = arg;
     const uint32_t h = s->rig.sensor.height, cams = s->rig.camera_count;
-    for (;;) {
-        uint32_t t = atomic_fetch_add(&s->next_task, 1);
-        if (t >= s->task_count)
-            return NULL;
+    (void)thread;
+    for (uint32_t t = (uint32_t)begin; t < end; t++) {
         if (t < cams * h)
             camera_row(s, t / h, t % h);
         else
@@ -447,17 +441,8 @@ pseq_result_t pseq_sim_frame(pseq_sim_t *s, uint32_t f, pseq_sim_frame_t **out)
         return PSEQ_ERR_INVALID_ARGUMENT;
     const pseq_sensor_config_t *sc = &s->rig.sensor;
     s->cur = f;
-    atomic_store(&s->next_task, 0);
-    s->task_count = s->rig.camera_count * sc->height + (s->latlong ? s->truth_h : 0);
-    uint32_t nt = s->opt.threads;
-    pthread_t th[MAX_THREADS];
-    uint32_t started = 0;
-    for (; started + 1 < nt; started++)
-        if (pthread_create(&th[started], NULL, worker, s) != 0)
-            break; /* fewer threads: the work still gets done below */
-    worker(s);
-    for (uint32_t i = 0; i < started; i++)
-        pthread_join(th[i], NULL);
+    size_t tasks = (size_t)s->rig.camera_count * sc->height + (s->latlong ? s->truth_h : 0);
+    pseq_parallel_for_dynamic((int)s->opt.threads, tasks, 1, simulate_rows, s);
 
     pseq_sim_frame_t *o = &s->out;
     o->frame = f;
@@ -567,12 +552,7 @@ pseq_result_t pseq_sim_create(const pseq_rig_t *rig, const pseq_scene_t *scene, 
     }
     s->row_s = s->frame_s / sc->height;
     s->integration_s = s->timing.integration_s;
-    if (s->opt.threads == 0) {
-        long n = sysconf(_SC_NPROCESSORS_ONLN);
-        s->opt.threads = n > 0 ? (uint32_t)n : 1;
-    }
-    if (s->opt.threads > MAX_THREADS)
-        s->opt.threads = MAX_THREADS;
+    s->opt.threads = (uint32_t)pseq_thread_count(s->opt.threads);
 
     /* The path: the scene's, or as long as asked along its direction. */
     double start[3], end[3];

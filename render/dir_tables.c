@@ -11,7 +11,7 @@
 #include <string.h>
 
 #include "dist2d.h"
-#include "render_parallel.h"
+#include "libformat/util/parallel.h"
 #include "pseq_light.h"
 #include "libformat/util/vecmath.h"
 
@@ -51,9 +51,8 @@ static void cell_direction(const pseq_dir_tables_t *t, double cos_theta, double 
         d[k] = c * t->ex[k] + n * t->ey[k] + cos_theta * t->ez[k];
 }
 
-static void build_one(void *ctx, size_t j, int thread)
+static void build_one(pseq_dir_tables_t *t, size_t j)
 {
-    pseq_dir_tables_t *t = ctx;
     uint32_t nu = t->opt.nu, nv = t->opt.nv, s = t->opt.subsamples;
     double *w = malloc(sizeof *w * nu * nv);
     if (!w) {
@@ -83,7 +82,13 @@ static void build_one(void *ctx, size_t j, int thread)
     dist2d_t d = table(t, (uint32_t)j);
     t->total[j] = dist2d_build(nu, nv, w, (float *)d.conditional, (float *)d.marginal);
     free(w);
+}
+
+static void build_range(void *ctx, size_t begin, size_t end, int thread)
+{
     (void)thread;
+    for (size_t j = begin; j < end; j++)
+        build_one(ctx, j);
 }
 
 /* The path-wide mean, from the stored tables in order (deterministic). */
@@ -154,10 +159,10 @@ pseq_result_t pseq_dir_tables_build(pseq_dir_tables_t **out, const pseq_dir_tabl
     for (uint32_t r = 0; r < nv; r++)
         t->omega[r] = 2 * PSEQ_PI / nu * (t->cos_edge[r] - t->cos_edge[r + 1]);
     t->spacing_inverse = n > 1 ? (n - 1) / (o->z_last - o->z_first) : 0;
-    pseq_result_t rc = pseq_render_parallel_for(n, o->threads, build_one, t);
-    if (rc || t->failed || !build_global(t)) {
+    pseq_parallel_for_dynamic(o->threads, n, 1, build_range, t);
+    if (t->failed || !build_global(t)) {
         pseq_dir_tables_free(&t);
-        return rc ? rc : PSEQ_ERR_OUT_OF_MEMORY;
+        return PSEQ_ERR_OUT_OF_MEMORY;
     }
     *out = t;
     return PSEQ_OK;

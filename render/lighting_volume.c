@@ -3,14 +3,13 @@
 #include "pseq_lighting.h"
 
 #include <math.h>
-#include <pthread.h>
 #include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "lighting_quadrature.h"
+#include "libformat/util/parallel.h"
 #include "libformat/util/vecmath.h"
 
 /* The path as a polyline of at most PATH_POINTS points: every stride-th
@@ -60,57 +59,54 @@ struct work {
     uint64_t count;
     float *error;           /* [count]: each voxel's estimated error, summarised at the end */
     uint32_t *refined;      /* [count]: blocks it refined */
-    atomic_uint_fast64_t next, done;
+    lighting_scratch_t *scratch[PSEQ_MAX_THREADS]; /* each thread's, made on its first batch */
+    atomic_uint_fast64_t done;
     atomic_int failed;
     pseq_result_t error_code;
 };
 
+/* Voxels handed to a thread at a time: few enough to balance the load,
+ * enough to keep the counter and the progress report cheap. */
 #define BATCH 16
 
-static void *compute(void *arg)
+static void compute(void *arg, size_t start, size_t end, int thread)
 {
     struct work *wk = arg;
     pseq_lighting_t *L = wk->out;
-    lighting_scratch_t *scratch = NULL;
-    pseq_result_t rc = lighting_scratch_create(wk->rules, &scratch);
+    if (atomic_load(&wk->failed))
+        return;
+    pseq_result_t rc = wk->scratch[thread] ? PSEQ_OK : lighting_scratch_create(wk->rules, &wk->scratch[thread]);
     if (rc) {
         wk->error_code = rc;
         atomic_store(&wk->failed, 1);
-        return NULL;
+        return;
     }
-    for (;;) {
-        uint64_t start = atomic_fetch_add(&wk->next, BATCH);
-        if (start >= wk->count || atomic_load(&wk->failed))
-            break;
-        uint64_t end = start + BATCH < wk->count ? start + BATCH : wk->count;
-        for (uint64_t q = start; q < end; q++) {
-            const int32_t *ijk = L->ijk + 3 * q;
-            double p[3];
-            for (int a = 0; a < 3; a++)
-                p[a] = L->origin[a] + L->voxel_m * ijk[a];
-            lighting_integral_t in;
-            rc = lighting_integrate(wk->rules, scratch, p, wk->fn, wk->user, wk->tolerance, &in);
-            if (rc) {
-                wk->error_code = rc;
-                atomic_store(&wk->failed, 1);
-                break;
-            }
-            for (int c = 0; c < 3; c++) {
-                /* Mean of E(n) over normals: ∫max(0, n·ω) dn = π for every ω,
-                 * so it is (π/4π)·∫L dω. */
-                L->irradiance[3 * q + c] = (float)(in.total[c] / 4);
-                for (int i = 0; i < PSEQ_SH_COUNT; i++)
-                    L->sh[(PSEQ_SH_COUNT * q + i) * 3 + c] = (float)in.sh[i][c];
-            }
-            wk->error[q] = (float)in.error;
-            wk->refined[q] = in.refined;
+    lighting_scratch_t *scratch = wk->scratch[thread];
+    for (uint64_t q = start; q < end; q++) {
+        const int32_t *ijk = L->ijk + 3 * q;
+        double p[3];
+        for (int a = 0; a < 3; a++)
+            p[a] = L->origin[a] + L->voxel_m * ijk[a];
+        lighting_integral_t in;
+        rc = lighting_integrate(wk->rules, scratch, p, wk->fn, wk->user, wk->tolerance, &in);
+        if (rc) {
+            wk->error_code = rc;
+            atomic_store(&wk->failed, 1);
+            return;
         }
-        uint64_t done = atomic_fetch_add(&wk->done, end - start) + (end - start);
-        if (wk->o->progress && (done == wk->count || done % 256 < BATCH))
-            wk->o->progress(wk->o->progress_user, done, wk->count);
+        for (int c = 0; c < 3; c++) {
+            /* Mean of E(n) over normals: ∫max(0, n·ω) dn = π for every ω,
+             * so it is (π/4π)·∫L dω. */
+            L->irradiance[3 * q + c] = (float)(in.total[c] / 4);
+            for (int i = 0; i < PSEQ_SH_COUNT; i++)
+                L->sh[(PSEQ_SH_COUNT * q + i) * 3 + c] = (float)in.sh[i][c];
+        }
+        wk->error[q] = (float)in.error;
+        wk->refined[q] = in.refined;
     }
-    lighting_scratch_free(&scratch);
-    return NULL;
+    uint64_t done = atomic_fetch_add(&wk->done, end - start) + (end - start);
+    if (wk->o->progress && (done == wk->count || done % 256 < BATCH))
+        wk->o->progress(wk->o->progress_user, done, wk->count);
 }
 
 /* The estimate asked before the bake (pseq_estimate_t): per quadrature
@@ -237,19 +233,11 @@ pseq_result_t pseq_lighting_compute(const pseq_volume_t *v, const pseq_lighting_
     L->directions = lighting_rules_directions(rules);
     L->tolerance = wk.tolerance;
     L->error_estimated = lighting_rules_estimated(rules);
-    atomic_init(&wk.next, 0);
     atomic_init(&wk.done, 0);
     atomic_init(&wk.failed, 0);
-    long threads = o->threads ? (long)o->threads : sysconf(_SC_NPROCESSORS_ONLN);
-    threads = threads < 1 ? 1 : threads > 64 ? 64 : threads;
-    pthread_t tid[64];
-    long started = 0;
-    for (long t = 1; t < threads; t++, started++)
-        if (pthread_create(&tid[t], NULL, compute, &wk) != 0)
-            break;
-    compute(&wk);
-    for (long t = 1; t <= started; t++)
-        pthread_join(tid[t], NULL);
+    pseq_parallel_for_dynamic(pseq_thread_count(o->threads), active, BATCH, compute, &wk);
+    for (int t = 0; t < PSEQ_MAX_THREADS; t++)
+        lighting_scratch_free(&wk.scratch[t]);
     lighting_rules_free(&rules);
     if (atomic_load(&wk.failed)) {
         free(wk.error);

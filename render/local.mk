@@ -13,8 +13,6 @@ libpseq_render_la_SOURCES = \
 	render/dist2d.c \
 	render/dir_tables.c \
 	render/light.c \
-	render/render_parallel.h \
-	render/render_parallel.c \
 	render/pseq_render.h \
 	render/render_internal.h \
 	render/sampler.h \

@@ -10,7 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "render_parallel.h"
+#include "libformat/util/parallel.h"
 #include "libformat/util/vecmath.h"
 #include "render_internal.h"
 
@@ -56,10 +56,8 @@ static void backplate(const job_t *j, double px, double py, const double o[3], c
     }
 }
 
-static void render_tile(void *ctx, size_t index, int thread)
+static void render_tile(job_t *j, size_t index)
 {
-    job_t *j = ctx;
-    (void)thread;
     if (atomic_load(&j->cancelled) || (j->opt->cancel && *j->opt->cancel)) {
         atomic_store(&j->cancelled, 1);
         return;
@@ -100,6 +98,13 @@ static void render_tile(void *ctx, size_t index, int thread)
     }
 }
 
+static void render_tiles(void *ctx, size_t begin, size_t end, int thread)
+{
+    (void)thread;
+    for (size_t index = begin; index < end; index++)
+        render_tile(ctx, index);
+}
+
 pseq_result_t pseq_render_frame(const pseq_render_scene_t *s, int64_t frame, const pseq_light_t *light,
                                 const pseq_render_options_t *opt, float *rgba)
 {
@@ -135,11 +140,11 @@ pseq_result_t pseq_render_frame(const pseq_render_scene_t *s, int64_t frame, con
     j->tiles_x = (j->x1 - j->x0 + TILE - 1) / TILE;
     j->tiles = (size_t)j->tiles_x * ((j->y1 - j->y0 + TILE - 1) / TILE);
     pthread_mutex_init(&j->lock, NULL);
-    pseq_result_t rc = pseq_render_parallel_for(j->tiles, opt->threads, render_tile, j);
+    /* Tiles one at a time: their cost varies with what they see. */
+    pseq_parallel_for_dynamic(opt->threads, j->tiles, 1, render_tiles, j);
     pthread_mutex_destroy(&j->lock);
     frame_geometry_free(&g);
-    if (!rc && atomic_load(&j->cancelled))
-        rc = PSEQ_ERR_STATE;
+    pseq_result_t rc = atomic_load(&j->cancelled) ? PSEQ_ERR_STATE : PSEQ_OK;
     free(j);
     return rc;
 }

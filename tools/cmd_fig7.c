@@ -15,7 +15,7 @@
 #include "cli.h"
 #include "fig_common.h"
 #include "image_sheet.h"
-#include "render/render_parallel.h"
+#include "libformat/util/parallel.h"
 #include "capture/plot.h"
 #include "render_output.h"
 
@@ -206,7 +206,7 @@ int cmd_fig7(int argc, char **argv)
         return rc;
     cli_remove_stale_temps(o.output);
     cli_remove_stale_temps(sheet);
-    int threads = o.threads > 0 ? (int)o.threads : pseq_render_processor_count();
+    int threads = o.threads > 0 ? (int)o.threads : pseq_cpu_count();
     /* Pre-flight: the render and the twelve panels kept for the sheet (RGB
      * floats), and the sheet as 8-bit RGB. */
     fig_capture_t cap = { (uint32_t)o.probes, (uint32_t)o.pw, (uint32_t)o.ph, (uint32_t)o.supersample, threads,

@@ -15,7 +15,7 @@
 #include "cli.h"
 #include "fig_common.h"
 #include "image_sheet.h"
-#include "render/render_parallel.h"
+#include "libformat/util/parallel.h"
 #include "libformat/util/vecmath.h"
 #include "render_output.h"
 
@@ -234,7 +234,7 @@ int cmd_fig9(int argc, char **argv)
         for (int i = 0; i < 4; i++)
             cli_remove_stale_temps(outs[i]);
     }
-    int threads = o.threads > 0 ? (int)o.threads : pseq_render_processor_count();
+    int threads = o.threads > 0 ? (int)o.threads : pseq_cpu_count();
     /* Pre-flight: three RGBA renders and the sheet's five RGB panels;
      * their EXR files and the PNG. */
     fig_capture_t cap = { (uint32_t)o.probes, (uint32_t)o.pw, (uint32_t)o.ph, (uint32_t)o.supersample, threads,

@@ -9,7 +9,7 @@
 
 #include "cli.h"
 #include "libformat/imageio/image_io.h"
-#include "render/render_parallel.h"
+#include "libformat/util/parallel.h"
 #include "render_band.h"
 #include "render_output.h"
 #include "render/scene_file.h"
@@ -342,7 +342,7 @@ int cmd_render(int argc, char **argv)
         if (o.threads >= 0)
             ro->threads = (int)o.threads;
         if (ro->threads == 0)
-            ro->threads = pseq_render_processor_count();
+            ro->threads = pseq_cpu_count();
         if (o.exposure_given)
             sf.exposure = o.exposure;
         if (o.tonemap >= 0)

@@ -8,7 +8,6 @@
 #include <openexr.h>
 #include <pthread.h>
 #include <stdarg.h>
-#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -17,6 +16,7 @@
 
 #include "pseq_exr.h"
 #include "pseq_mapping.h"
+#include "libformat/util/parallel.h"
 #include "libformat/util/vecmath.h"
 #include "pseq_output.h"
 
@@ -292,7 +292,22 @@ pseq_result_t pseq_exr_open(pseq_exr_writer_t **out, const char *path, const pse
     return PSEQ_OK;
 }
 
-/* ---- pixels: chunks compressed in parallel, written in order ---- */
+/* ---- pixels: chunks compressed in parallel, written in order ----
+ *
+ * One parallel-for over the part's chunks, handed out in increasing y
+ * (pseq_parallel_for_dynamic). Each thread keeps one encoding pipeline for
+ * all its chunks; the pipeline's write step waits for its chunk's turn, so
+ * the file is what a single thread would write. No deadlock: the chunk
+ * whose turn it is was handed out before any chunk waiting for it, to a
+ * thread that is encoding it. */
+
+struct worker {
+    struct part_job *job;
+    int chunk;              /* the chunk being encoded */
+    int started;            /* enc is initialised */
+    exr_encode_pipeline_t enc;
+    char message[MESSAGE_SIZE];
+};
 
 struct part_job {
     pseq_exr_writer_t *w;
@@ -301,19 +316,13 @@ struct part_job {
     uint32_t width, channels, bytes_per_value;
     uint16_t user_type;
     int lines_per_chunk, chunks;
-    atomic_int next_chunk;  /* the next chunk a worker takes */
     pthread_mutex_t lock;
     pthread_cond_t turn_changed;
     int turn;               /* the chunk whose turn it is to be written */
     int failed;
     exr_result_t error;
     char message[MESSAGE_SIZE];
-};
-
-struct worker {
-    struct part_job *job;
-    int chunk;              /* the chunk being encoded */
-    char message[MESSAGE_SIZE];
+    struct worker workers[PSEQ_MAX_THREADS]; /* one per thread of the loop */
 };
 
 /* The encoder's write step: wait for this chunk's turn so that chunks
@@ -363,59 +372,51 @@ static void job_fail(struct part_job *job, exr_result_t rv, const char *message)
     pthread_mutex_unlock(&job->lock);
 }
 
-static void *encode_chunks(void *arg)
+static int job_failed(struct part_job *job)
 {
-    struct worker *wk = arg;
-    struct part_job *job = wk->job;
-    exr_context_t ctx = job->w->ctx;
-    exr_encode_pipeline_t enc = EXR_ENCODE_PIPELINE_INITIALIZER;
-    int started = 0;
-    exr_message_target = wk->message;
-    for (;;) {
-        int k = atomic_fetch_add(&job->next_chunk, 1);
-        if (k >= job->chunks)
-            break;
-        wk->chunk = k;
-        exr_chunk_info_t ci;
-        exr_result_t rv = exr_write_scanline_chunk_info(ctx, job->part, k * job->lines_per_chunk, &ci);
-        if (!rv)
-            rv = started ? exr_encoding_update(ctx, job->part, &ci, &enc)
-                         : exr_encoding_initialize(ctx, job->part, &ci, &enc);
-        if (!rv) {
-            point_channels(job, &enc);
-            if (!started)
-                rv = exr_encoding_choose_default_routines(ctx, job->part, &enc);
-            started = 1;
-        }
-        if (!rv) {
-            enc.yield_until_ready_fn = NULL;
-            enc.write_fn = write_in_order;
-            enc.encoding_user_data = wk;
-            rv = exr_encoding_run(ctx, job->part, &enc);
-        }
-        if (rv) {
-            job_fail(job, rv, wk->message);
-            /* Let the chunks queued behind this one go. */
-            break;
-        }
-    }
-    if (started)
-        exr_encoding_destroy(ctx, &enc);
-    exr_message_target = NULL;
-    return NULL;
+    pthread_mutex_lock(&job->lock);
+    int failed = job->failed;
+    pthread_mutex_unlock(&job->lock);
+    return failed;
 }
 
-static uint32_t thread_count(const pseq_exr_writer_t *w, int chunks)
+static void encode_chunks(void *arg, size_t begin, size_t end, int thread)
 {
-    long n = w->opt.threads ? (long)w->opt.threads : sysconf(_SC_NPROCESSORS_ONLN);
-    if (n < 1)
-        n = 1;
-    if (n > 64)
-        n = 64;
+    struct part_job *job = arg;
+    struct worker *wk = &job->workers[thread];
+    exr_context_t ctx = job->w->ctx;
+    exr_encode_pipeline_t *enc = &wk->enc;
+    exr_message_target = wk->message;
+    /* After a failure the chunks still to come are let go. */
+    for (size_t k = begin; k < end && !job_failed(job); k++) {
+        wk->chunk = (int)k;
+        exr_chunk_info_t ci;
+        exr_result_t rv = exr_write_scanline_chunk_info(ctx, job->part, wk->chunk * job->lines_per_chunk, &ci);
+        if (!rv)
+            rv = wk->started ? exr_encoding_update(ctx, job->part, &ci, enc)
+                             : exr_encoding_initialize(ctx, job->part, &ci, enc);
+        if (!rv) {
+            point_channels(job, enc);
+            if (!wk->started)
+                rv = exr_encoding_choose_default_routines(ctx, job->part, enc);
+            wk->started = 1;
+        }
+        if (!rv) {
+            enc->yield_until_ready_fn = NULL;
+            enc->write_fn = write_in_order;
+            enc->encoding_user_data = wk;
+            rv = exr_encoding_run(ctx, job->part, enc);
+        }
+        if (rv)
+            job_fail(job, rv, wk->message);
+    }
+    exr_message_target = NULL;
+}
+
+static int thread_count(const pseq_exr_writer_t *w)
+{
     /* Uncompressed chunks are single scanlines: copying, not worth a thread. */
-    if (w->opt.compression == PSEQ_EXR_NONE)
-        n = 1;
-    return (uint32_t)(n < chunks ? n : chunks);
+    return w->opt.compression == PSEQ_EXR_NONE ? 1 : pseq_thread_count(w->opt.threads);
 }
 
 pseq_result_t pseq_exr_write_part(pseq_exr_writer_t *w, size_t part, const void *pixels, uint32_t pixel_type)
@@ -438,24 +439,16 @@ pseq_result_t pseq_exr_write_part(pseq_exr_writer_t *w, size_t part, const void 
     if (rv)
         return fail_exr(w, rv, "scanlines per chunk", NULL);
     job.chunks = (int)((p->height + (uint32_t)job.lines_per_chunk - 1) / (uint32_t)job.lines_per_chunk);
-    atomic_init(&job.next_chunk, 0);
+    for (int t = 0; t < PSEQ_MAX_THREADS; t++) {
+        job.workers[t].job = &job;
+        job.workers[t].enc = (exr_encode_pipeline_t)EXR_ENCODE_PIPELINE_INITIALIZER;
+    }
     pthread_mutex_init(&job.lock, NULL);
     pthread_cond_init(&job.turn_changed, NULL);
-
-    uint32_t n = thread_count(w, job.chunks);
-    struct worker workers[64];
-    pthread_t threads[64];
-    uint32_t started = 0;
-    for (uint32_t t = 0; t < n; t++) {
-        workers[t] = (struct worker){ .job = &job };
-        if (t > 0 && pthread_create(&threads[t], NULL, encode_chunks, &workers[t]) == 0)
-            started = t;
-        else if (t > 0)
-            break; /* fewer threads; the remaining work is shared by the rest */
-    }
-    encode_chunks(&workers[0]);
-    for (uint32_t t = 1; t <= started; t++)
-        pthread_join(threads[t], NULL);
+    pseq_parallel_for_dynamic(thread_count(w), (size_t)job.chunks, 1, encode_chunks, &job);
+    for (int t = 0; t < PSEQ_MAX_THREADS; t++)
+        if (job.workers[t].started)
+            exr_encoding_destroy(w->ctx, &job.workers[t].enc);
     pthread_mutex_destroy(&job.lock);
     pthread_cond_destroy(&job.turn_changed);
     if (job.failed)

@@ -16,7 +16,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "render/render_parallel.h"
+#include "libformat/util/parallel.h"
 #include "render/pseq_env_light.h"
 #include "pseq_mapping.h"
 #include "libformat/util/vecmath.h"
@@ -132,7 +132,7 @@ int main(int argc, char **argv)
         return 1;
     }
     double volume_mb = pseq_env_volume_pixel_bytes(v) / (1024.0 * 1024.0);
-    int threads = pseq_render_processor_count();
+    int threads = pseq_cpu_count();
     double t[2][3], build[2];
     size_t table_bytes[2];
     for (int mode = 0; mode < 2; mode++) {
