@@ -2,7 +2,6 @@
  * pseq-vdb.so (vdb_writer.cc) on the first pseq_vdb_open and forwards every
  * call to its table (vdb_module.h). Loading OpenVDB costs every command
  * that links it ~60 ms at start-up; this way only VDB exports pay. */
-#include <dlfcn.h>
 #include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -19,18 +18,10 @@ static char load_error[1024];
 
 static void load(void)
 {
-    void *h = pseq_module_open(PSEQ_VDB_MODULE_NAME, "libformat/.libs", PSEQ_MODULE_INSTALL_DIR, load_error,
-                               sizeof load_error);
-    if (!h)
-        return;
-    const pseq_vdb_ops_t *t = dlsym(h, PSEQ_VDB_MODULE_SYMBOL);
-    if (!t || t->size != sizeof(pseq_vdb_ops_t) || t->version != PSEQ_VDB_MODULE_VERSION) {
-        snprintf(load_error, sizeof load_error, "%s: %s", PSEQ_VDB_MODULE_NAME,
-                 t ? "built for another version of libpseq-export" : "no " PSEQ_VDB_MODULE_SYMBOL);
-        dlclose(h);
-        return;
-    }
-    ops = t;
+    static const pseq_module_spec_t spec = { PSEQ_VDB_MODULE_NAME, PSEQ_VDB_MODULE_SYMBOL, sizeof(pseq_vdb_ops_t),
+                                             PSEQ_VDB_MODULE_VERSION, "libformat/export/.libs",
+                                             PSEQ_MODULE_INSTALL_DIR };
+    ops = pseq_module_load(&spec, load_error, sizeof load_error);
 }
 
 /* The C side of a writer: the module's writer, and the temporary file it

@@ -18,6 +18,7 @@
 
 typedef struct pseq_vdb_module_writer pseq_vdb_module_writer_t;
 
+/* Size and version first, as every module table (module_load.h). */
 typedef struct pseq_vdb_ops {
     size_t size;      /* sizeof(pseq_vdb_ops_t) of the module's build: checked on load */
     uint32_t version; /* PSEQ_VDB_MODULE_VERSION of the module's build: checked on load */

@@ -1,9 +1,8 @@
-// image_io_oiio.cc — the module pseq-oiio.so: OpenImageIO behind the C
-// functions that image_io.c loads with dlopen (image_io.h). Every entry point
-// catches all exceptions and returns a result code.
-#include "image_io.h"
-
-#define PSEQ_MODULE_EXPORT __attribute__((visibility("default")))
+// image_io_oiio.cc — the module pseq-oiio.so: OpenImageIO behind the table
+// of entry points (oiio_module.h) that image_io.c loads with dlopen
+// (module_load.h). Every entry point catches all exceptions and returns a
+// result code.
+#include "oiio_module.h"
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
@@ -40,13 +39,9 @@ static float srgb_encode(float v)
     return v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1 / 2.4f) - 0.055f;
 }
 
-// The entry points carry "_attributes" in their names since they took the
-// attribute lists: a module built before that is refused, not called wrongly.
-extern "C" PSEQ_MODULE_EXPORT pseq_result_t pseq_oiio_read_attributes(const char *path, uint32_t want_channels,
-                                                                      uint32_t max_side, pseq_raster_t *image,
-                                                                      pseq_raster_source_t *source,
-                                                                      pseq_raster_attribute_t *attributes,
-                                                                      size_t count, char message[512])
+static pseq_result_t oiio_read(const char *path, uint32_t want_channels, uint32_t max_side, pseq_raster_t *image,
+                               pseq_raster_source_t *source, pseq_raster_attribute_t *attributes, size_t count,
+                               char message[512])
 {
     try {
         std::memset(image, 0, sizeof *image);
@@ -102,16 +97,12 @@ extern "C" PSEQ_MODULE_EXPORT pseq_result_t pseq_oiio_read_attributes(const char
     }
 }
 
-// Encode `image` in the format `path`'s extension names: into memory (*bytes,
-// malloc'ed, *size) when the format's writer takes an IOProxy, else into the
-// file `file_path` (*bytes NULL). The caller owns the temporary file, its
-// checked writes and its renaming (image_io.c, pseq_output.h): OpenImageIO's
-// own file writing let a full disk pass as success.
-extern "C" PSEQ_MODULE_EXPORT pseq_result_t pseq_oiio_encode_attributes(const char *path, const char *file_path,
-                                                                        const pseq_raster_t *image, int encoding,
-                                                                        const pseq_raster_attribute_t *attributes,
-                                                                        size_t count, unsigned char **bytes,
-                                                                        size_t *size, char message[512])
+// oiio_module.h's encode. The caller owns the temporary file, its checked
+// writes and its renaming (image_io.c, pseq_output.h): OpenImageIO's own file
+// writing let a full disk pass as success.
+static pseq_result_t oiio_encode(const char *path, const char *file_path, const pseq_raster_t *image, int encoding,
+                                 const pseq_raster_attribute_t *attributes, size_t count, unsigned char **bytes,
+                                 size_t *size, char message[512])
 {
     *bytes = nullptr;
     *size = 0;
@@ -161,3 +152,9 @@ extern "C" PSEQ_MODULE_EXPORT pseq_result_t pseq_oiio_encode_attributes(const ch
         return say(message, PSEQ_ERR_IO, std::string(path) + ": unknown error writing the image");
     }
 }
+
+// The module's one entry point (oiio_module.h): image_io.c finds it with
+// dlsym and checks its size and version before any call.
+extern "C" __attribute__((visibility("default"))) const pseq_oiio_ops_t pseq_oiio_module_ops = {
+    sizeof(pseq_oiio_ops_t), PSEQ_OIIO_MODULE_VERSION, oiio_read, oiio_encode,
+};
