@@ -39,3 +39,4 @@ include tests/export.mk
 include tests/fault.mk
 include tests/accuracy.mk
 include tests/safety.mk
+include tests/util.mk
