@@ -28,7 +28,7 @@ typedef struct pseq_sim_options {
     uint32_t supersample;      /* s: s×s rays per pixel and truth texel (>= 1) */
     int noise;                 /* shot, read and fixed-pattern noise (0: ideal sensor, no FPN) */
     uint64_t seed;
-    uint32_t threads;          /* 0: one per online CPU */
+    uint32_t threads;          /* 0: one per usable CPU (pseq_cpu_count) */
     int rolling_shutter;       /* rows exposed one time slot apart (0: all rows at the frame's mid time) */
     double jitter_m, jitter_deg;  /* tracker noise */
     double speed_variation;    /* 0 <= a < 1 */

@@ -35,7 +35,7 @@ typedef struct pseq_lighting_options {
     double radius_m;                /* how far around the path; 0: 8 voxels */
     uint32_t directions_w, directions_h; /* the coarse rule: texel blocks of about this many over
                                        the sphere, or the latlong rule; 0: 64×32 */
-    uint32_t threads;               /* 0: one per online core */
+    uint32_t threads;               /* 0: one per usable core (pseq_cpu_count) */
     uint64_t max_voxels;            /* refuse grids with more active voxels; 0: 2^24 */
     void (*progress)(void *user, uint64_t done, uint64_t total);
     void *progress_user;

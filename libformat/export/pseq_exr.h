@@ -59,7 +59,7 @@ typedef struct pseq_exr_options {
     uint32_t pixel_type;  /* channel type in the file: PSEQ_PIXEL_HALF or _FLOAT */
     int compression;      /* PSEQ_EXR_* */
     int zip_level;        /* 1..9 for zip/zips; 0: OpenEXR's default */
-    uint32_t threads;     /* chunk-compressing threads; 0: one per online core */
+    uint32_t threads;     /* chunk-compressing threads; 0: one per usable core (pseq_cpu_count) */
     uint32_t flags;       /* PSEQ_EXR_* flags */
     const char *comments; /* written as "comments" in every part; may be NULL */
 } pseq_exr_options_t;

@@ -5,8 +5,9 @@
  * OpenImageIO (C++, and some 260 shared libraries) lives in a module,
  * pseq-oiio.so (image_io_oiio.cc), that image_io.c loads on the first call,
  * so that commands which never touch an image file start in milliseconds.
- * The module is found in $PSEQ_MODULE_DIR, next to the running program in a
- * build tree, or in the installed package library folder. */
+ * The module and its table of entry points (oiio_module.h) are found and
+ * checked by libformat/util/module_load.h: in $PSEQ_MODULE_DIR, in the build
+ * tree of the running program, or in the installed package library folder. */
 #ifndef PSEQ_IMAGE_IO_H
 #define PSEQ_IMAGE_IO_H
 
