@@ -118,7 +118,7 @@ static int lighting_refused(const pseq_lighting_options_t *o, char message[512])
     if (!o->preflight)
         return 0;
     double directions = (double)(o->directions_w ? o->directions_w : 64) * (o->directions_h ? o->directions_h : 32);
-    double threads = o->threads ? o->threads : 64;
+    double threads = o->threads ? o->threads : PSEQ_MAX_THREADS; /* at most this many scratch sets */
     double voxels = (double)(o->max_voxels ? o->max_voxels : (1u << 24));
     double per_voxel = 3 * sizeof(int32_t) + (1 + PSEQ_SH_COUNT) * 3 * sizeof(float);
     pseq_estimate_t e = { directions * ((4 + PSEQ_SH_COUNT) * sizeof(double) + threads * 3 * sizeof(float)) +
