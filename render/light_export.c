@@ -23,7 +23,7 @@
 #include "pseq_mapping.h"
 #include "libformat/util/vecmath.h"
 #include "pseq_pixel.h"
-#include "render_parallel.h"
+#include "libformat/util/parallel.h"
 
 /* Each slice's view of each source: the cone axis and its cosine. */
 typedef struct cones {
@@ -135,10 +135,8 @@ typedef struct far_job {
     float *rgb;
 } far_job_t;
 
-static void far_field_row(void *ctx, size_t y, int thread)
+static void far_field_row(const far_job_t *j, size_t y)
 {
-    (void)thread;
-    const far_job_t *j = ctx;
     uint32_t slices = pseq_env_volume_record(j->v)->count;
     for (uint32_t x = 0; x < j->width; x++) {
         double d[3], sum[3] = { 0, 0, 0 }, darkest = INFINITY;
@@ -163,11 +161,19 @@ static void far_field_row(void *ctx, size_t y, int thread)
     }
 }
 
+static void far_field_rows(void *ctx, size_t begin, size_t end, int thread)
+{
+    (void)thread;
+    for (size_t y = begin; y < end; y++)
+        far_field_row(ctx, y);
+}
+
 static pseq_result_t far_field(const pseq_env_volume_t *v, const cones_t *cones, uint32_t mapping, uint32_t width,
                                uint32_t height, float *rgb)
 {
     far_job_t job = { v, cones, mapping, width, height, rgb };
-    return pseq_render_parallel_for(height, pseq_render_processor_count(), far_field_row, &job);
+    pseq_parallel_for_dynamic(pseq_cpu_count(), height, 1, far_field_rows, &job);
+    return PSEQ_OK;
 }
 
 /* What each source adds to each slice, Φ_k, over the slice's own texels

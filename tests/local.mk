@@ -44,6 +44,7 @@ include tests/layout.mk
 include tests/archive.mk
 include tests/farm.mk
 include tests/blender.mk
+include tests/util.mk
 
 # Each library folder builds and tests on its own: `make check-libformat`
 # (libpseq, util, imageio, export), `check-capture`, `check-render`,
@@ -55,7 +56,7 @@ FOLDER_CHECK = progs=; tests=; \
 	$(MAKE) $(AM_MAKEFLAGS) $$libs pseq$(EXEEXT) $$progs && \
 	$(MAKE) $(AM_MAKEFLAGS) check-TESTS TESTS="$$tests" check_PROGRAMS="$$progs" check_LTLIBRARIES= check_SCRIPTS=
 check-libformat:
-	@dirs="tests/format tests/geometry tests/export tests/fuzz tests/layout"; \
+	@dirs="tests/format tests/geometry tests/export tests/fuzz tests/layout tests/util"; \
 	libs="libpseq.la libpseq-util.la libpseq-imageio.la libpseq-export.la"; $(FOLDER_CHECK)
 check-capture:
 	@dirs="tests/capture tests/capture-io tests/assemble tests/accuracy"; libs=libpseq-capture.la; $(FOLDER_CHECK)

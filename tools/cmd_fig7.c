@@ -15,7 +15,7 @@
 #include "cli.h"
 #include "fig_common.h"
 #include "image_sheet.h"
-#include "render/render_parallel.h"
+#include "libformat/util/parallel.h"
 #include "capture/plot.h"
 #include "render/render_output.h"
 
@@ -170,7 +170,7 @@ int cmd_fig7(int argc, char **argv)
         return rc;
     cli_remove_stale_temps(o.fig.output);
     cli_remove_stale_temps(sheet);
-    int threads = o.fig.threads > 0 ? (int)o.fig.threads : pseq_render_processor_count();
+    int threads = o.fig.threads > 0 ? (int)o.fig.threads : pseq_cpu_count();
     /* Pre-flight: the render and the twelve panels kept for the sheet (RGB
      * floats), and the sheet as 8-bit RGB. */
     fig_capture_t cap = fig_capture_of(&o.fig, threads);

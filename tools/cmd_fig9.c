@@ -15,7 +15,7 @@
 #include "cli.h"
 #include "fig_common.h"
 #include "image_sheet.h"
-#include "render/render_parallel.h"
+#include "libformat/util/parallel.h"
 #include "libformat/util/vecmath.h"
 #include "render/render_output.h"
 
@@ -199,7 +199,7 @@ int cmd_fig9(int argc, char **argv)
         for (int i = 0; i < 4; i++)
             cli_remove_stale_temps(outs[i]);
     }
-    int threads = o.fig.threads > 0 ? (int)o.fig.threads : pseq_render_processor_count();
+    int threads = o.fig.threads > 0 ? (int)o.fig.threads : pseq_cpu_count();
     /* Pre-flight: three RGBA renders and the sheet's five RGB panels;
      * their EXR files and the PNG. */
     fig_capture_t cap = fig_capture_of(&o.fig, threads);

@@ -34,7 +34,7 @@
 #include "render/pseq_env_light.h"
 #include "libformat/util/vecmath.h"
 #include "render/pseq_render.h"
-#include "render/render_parallel.h"
+#include "libformat/util/parallel.h"
 #include "synth.h"
 
 #ifndef PSEQ_SRCDIR
@@ -70,7 +70,7 @@ static int light_open(light_setup_t *ls, const pseq_env_volume_t *v, int mode, i
         return 0;
     }
     pseq_env_light_options_t lo = PSEQ_ENV_LIGHT_OPTIONS;
-    lo.threads = pseq_render_processor_count();
+    lo.threads = pseq_cpu_count();
     lo.find_sources = sources;
     double t0 = cpu_now();
     if (pseq_env_light_create(&ls->l, ls->e, &lo)) {
@@ -94,7 +94,7 @@ static double render(const pseq_render_scene_t *s, const pseq_light_t *l, uint32
     o.samples = spp;
     o.max_depth = 4;
     o.seed = seed;
-    o.threads = pseq_render_processor_count();
+    o.threads = pseq_cpu_count();
     double t0 = cpu_now();
     if (pseq_render_frame(s, 0, l, &o, rgba)) {
         fprintf(stderr, "bench-noise: render failed\n");
@@ -355,7 +355,7 @@ int main(int argc, char **argv)
         return 1;
     }
     int have_demo = access(demo, R_OK) == 0 && pseq_env_volume_open(&dv, demo, 0, 0) == PSEQ_OK;
-    printf("bench-noise: CPU times, %d threads\n", pseq_render_processor_count());
+    printf("bench-noise: CPU times, %d threads\n", pseq_cpu_count());
     if (have_demo)
         bench_sphere(dv, "the demo's volume", spp);
     else

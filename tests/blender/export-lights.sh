@@ -77,7 +77,7 @@ PY
 expect 2 "no FILE given" "$PSEQ" export lights
 expect 2 "no output given (-o)" "$PSEQ" export lights v.pseq
 expect 2 "unknown option '--bogus'" "$PSEQ" export lights --bogus v.pseq -o x.json
-expect 2 "option '--world' needs a value" "$PSEQ" export lights v.pseq -o x.json --world
+expect 2 "--world needs a value" "$PSEQ" export lights v.pseq -o x.json --world
 expect 2 "\-\-sources: '9'" "$PSEQ" export lights v.pseq -o x.json --sources 9
 expect 2 "\-\-world and -o name the same file" "$PSEQ" export lights v.pseq -o x.json --world x.json
 expect 2 "is the input v.pseq" "$PSEQ" export lights v.pseq -o v.pseq -f

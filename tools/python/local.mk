@@ -28,10 +28,10 @@ tools/python/probeseq/_install.py: Makefile
 # declares in _lib.py; libpseq stays the shared library it loads first.
 pkglib_LTLIBRARIES += tools/python/pseq-python.la
 tools_python_pseq_python_la_SOURCES =
-# Each convenience library once: libtool links every mention of one whole
-# into a shared object, and $(RENDER_LIBS) names libpseq-util.la twice.
-first_of_each = $(if $(1),$(firstword $(1)) $(call first_of_each,$(filter-out $(firstword $(1)),$(1))))
-tools_python_pseq_python_la_LIBADD = $(call first_of_each,$(RENDER_LIBS) libpseq.la)
-tools_python_pseq_python_la_DEPENDENCIES = $(filter %.la,$(tools_python_pseq_python_la_LIBADD))
+# Each convenience library named once: libtool links every mention of one
+# whole into a shared object (RENDER_LIBS names libpseq-util.la twice).
+tools_python_pseq_python_la_LIBADD = libpseq-render.la libpseq-archive.la libpseq-export.la libpseq-imageio.la \
+	libpseq-util.la libpseq.la $(SQLITE3_LIBS) $(LIBCRYPTO_LIBS) $(XXHASH_LIBS) $(OPENEXR_CORE_LIBS) $(ZSTD_LIBS) \
+	$(JANSSON_LIBS) $(PTHREAD_LIBS) -ldl -lm
 tools_python_pseq_python_la_LDFLAGS = -module -avoid-version -shared -no-undefined \
 	-export-symbols-regex '^(pseq_env_volume_(open|close|message)|pseq_env_mode_from_name|pseq_env1d_(create|destroy|probe_at)|pseq_environment1d_batch)$$'
