@@ -11,7 +11,7 @@ tests_python_env1d_points_LDFLAGS = $(TESTLDFLAGS)
 PYTHON_TESTS = tests/python/abi.sh tests/python/records.sh tests/python/zero-copy.sh tests/python/lookups.sh \
 	tests/python/roundtrip.sh tests/python/golden.sh tests/python/install.sh
 TESTS += $(PYTHON_TESTS)
-EXTRA_DIST += $(PYTHON_TESTS) tests/python/common.sh tests/python/records.py tests/python/zero_copy.py \
+EXTRA_DIST += $(PYTHON_TESTS) tests/python/common.sh tests/python/env.sh tests/python/records.py tests/python/zero_copy.py \
 	tests/python/lookups.py tests/python/roundtrip.py tests/python/golden.py
 
 # make bench: 10^6 vectorised lookups from Python against the same in C.

@@ -9,7 +9,8 @@ make_sessions
 "$PSEQ" archive add A sim.pseq asm.pseq conv.pseq lund.pseq kiruna.pseq > /dev/null || exit 99
 "$PSEQ" archive find A --json > all.json || exit 99
 "$PSEQ" archive find A --derived-from "$(id_of sim.pseq)" --json > derived.json || exit 99
-PYTHONPATH="$top_srcdir/tools/python" PROBESEQ_LIBRARY_PATH="$top_builddir/.libs:$top_builddir/tools/python/.libs" "$PY" - <<'PY' || fail "probeseq.archive"
+. "$top_srcdir/tests/python/env.sh"
+"$PY" - <<'PY' || fail "probeseq.archive"
 import hashlib, json, shutil, sqlite3
 from probeseq import archive
 

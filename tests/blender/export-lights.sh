@@ -90,9 +90,12 @@ expect 1 "needs .* of memory; the limit is 1.0 GB" "$PSEQ" export lights v.pseq 
 expect 2 "\-\-max-memory: '1x'" "$PSEQ" export lights v.pseq -o x.json --max-memory 1x
 printf 'junk' > junk.pseq
 expect 1 "junk.pseq: " "$PSEQ" export lights junk.pseq -o x.json
-# a full disk under either output: one line, neither file (tests/fault/fault.c)
+# a full disk under either output: one line, neither file (tests/fault/fault.c;
+# a preload cannot come before a sanitizer build's runtime, as full-disk.sh says)
 shim="$top_builddir/tests/fault/.libs/pseq-fault.so"
-for target in full.json full.exr; do
+faults="full.json full.exr"
+ldd "$PSEQ" | grep -q 'libasan\|libubsan' && { echo "sanitizer build: the full-disk part skipped"; faults=; }
+for target in $faults; do
   expect 1 "$target: .*No space left on device" env PSEQ_FAULT_PATH="$target*" PSEQ_FAULT_AFTER=100 \
     LD_PRELOAD="$shim" "$PSEQ" export lights v.pseq -o full.json --world full.exr
   [ ! -e full.json ] && [ ! -e full.exr ] || fail "a full disk under $target left an output"

@@ -30,7 +30,12 @@ cat > scene.json <<'JSON'
 }
 JSON
 start=$(date +%s.%N)
-"$PSEQ" render scene.json -o ref.exr > /dev/null || { echo "FAIL: pseq render"; exit 1; }
+# Under --enable-sanitizers, GCC 12's LeakSanitizer crashes walking this
+# render's dynamic TLS once glibc has resized the DTV ("Tracer caught signal
+# 11", DTLS at a bogus address; with use_tls=0 it reports only glib's and
+# _dl_resize_dtv's TLS blocks): leak checking is off for this one command.
+ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0" \
+  "$PSEQ" render scene.json -o ref.exr > /dev/null || { echo "FAIL: pseq render"; exit 1; }
 mid=$(date +%s.%N)
 blender_render turn90 scene.json --samples 64 --probe-per-frame lights.json 'probes/probe.%04d.exr' ball || fail "blender (+90°)"
 end=$(date +%s.%N)
