@@ -48,13 +48,16 @@ intact() {
 }
 signum() { case $1 in INT) echo 2 ;; TERM) echo 15 ;; esac; }
 
-# interrupted NAME "OUTPUTS" CMD...: a timed full run makes the outputs;
+# interrupted NAME "OUTPUTS" CMD...: full runs make the outputs and time it;
 # then SIGINT at 15% of its time, SIGTERM at 60%, and each once a
 # temporary file appears; then a re-run.
 interrupted() {
   name=$1 outputs=$2; shift 2
-  t0=$(now_ms)
   "$@" > out 2> err || { fail "$name: the first run failed: $(cat err)"; return; }
+  # timed on a second, warm run: a cold first run can take several times as
+  # long, and signals timed by it would then come after the end
+  t0=$(now_ms)
+  "$@" > out 2> err || { fail "$name: the second run failed: $(cat err)"; return; }
   ms=$(($(now_ms) - t0))
   sums $outputs > before.sums
   stopped=0
