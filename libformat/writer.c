@@ -346,9 +346,16 @@ pseq_result_t pseq_writer_open(pseq_writer_t **out, const char *path, const pseq
     int flags = O_WRONLY | O_CREAT | O_CLOEXEC | O_EXCL;
     if (in_place && (w->opt.flags & PSEQ_WRITE_OVERWRITE))
         flags = (flags & ~O_EXCL) | O_TRUNC;
+    /* Registered before it is created, so that a signal between the two
+     * cannot leave it behind; only when absent, so that a signal can never
+     * remove another process's .partial (open then fails with EEXIST). */
+    if (!in_place && access(w->write_path, F_OK) != 0)
+        w->temp_ticket = pseq_temp_register(w->write_path);
     w->fd = open(w->write_path, flags, 0666);
     if (w->fd < 0) {
         int why = errno;
+        pseq_temp_forget(w->temp_ticket);
+        w->temp_ticket = -1;
         if (why == EEXIST && pseq_temp_state(w->write_path, 0) == PSEQ_TEMP_LIVE)
             return fail(w, PSEQ_ERR_EXISTS, "%s is being written by a running process (it holds the file's lock)",
                         w->write_path);
@@ -362,11 +369,10 @@ pseq_result_t pseq_writer_open(pseq_writer_t **out, const char *path, const pseq
     if (!in_place) {
         /* Locked, so that a later run knows a .partial nobody holds is stale;
          * on a second descriptor, so that the lock outlasts close() until the
-         * rename. Registered, so that a signal removes it. */
+         * rename. */
         w->lock_fd = fcntl(w->fd, F_DUPFD_CLOEXEC, 0);
         if (w->lock_fd >= 0)
             pseq_temp_lock(w->lock_fd);
-        w->temp_ticket = pseq_temp_register(w->write_path);
     }
 
     /* File header (§2). */
