@@ -4,12 +4,10 @@
  * probe volume, placed as recorded (the volume's world frame). */
 #include "env_radiance.h"
 
-#include "libformat/util/message.h"
-
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "libformat/util/message.h"
 #include "pseq_env.h"
 
 struct env_radiance {
@@ -23,17 +21,16 @@ pseq_result_t env_radiance_open(env_radiance_t **out, pseq_reader_t *r, char mes
     const char *path = pseq_reader_path(r);
     env_radiance_t *l = calloc(1, sizeof *l);
     if (!l) {
-        snprintf(message, 512, "%s: out of memory", path);
-        return PSEQ_ERR_OUT_OF_MEMORY;
+        return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_OUT_OF_MEMORY, "%s: out of memory", path);
     }
     /* A compressed volume cannot be mapped; it is decoded for the lookup. */
     pseq_result_t rc = pseq_env_volume_open(&l->volume, path, 0, PSEQ_ENV_ALLOW_DECODE);
     if (rc) {
         const char *why = *pseq_env_volume_message(l->volume) ? pseq_env_volume_message(l->volume) : pseq_strerror(rc);
         if (strstr(why, path)) /* its messages name the file already */
-            snprintf(message, 512, "%s", why);
+            pseq_say(message, PSEQ_MESSAGE_SIZE, rc, "%s", why);
         else
-            snprintf(message, 512, "%s: %s", path, why);
+            pseq_say(message, PSEQ_MESSAGE_SIZE, rc, "%s: %s", path, why);
         env_radiance_close(&l);
         return rc;
     }
@@ -41,7 +38,7 @@ pseq_result_t env_radiance_open(env_radiance_t **out, pseq_reader_t *r, char mes
     config.mode = PSEQ_ENV_REPROJECTED;
     char why[256];
     if ((rc = pseq_env1d_create(&l->env, l->volume, &config, why))) {
-        snprintf(message, 512, "%s: environment1D: %s", path, why);
+        pseq_say(message, PSEQ_MESSAGE_SIZE, rc, "%s: environment1D: %s", path, why);
         env_radiance_close(&l);
         return rc;
     }

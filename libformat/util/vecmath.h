@@ -1,8 +1,8 @@
 /* vecmath.h — the small vector and quaternion helpers every part of
  * probeseq shares, so that no module keeps its own copy. Header-only.
  * Quaternions are (w, x, y, z), unit length, and rotate v to q·v·q*. */
-#ifndef PSEQ_MATH_H
-#define PSEQ_MATH_H
+#ifndef PSEQ_UTIL_VECMATH_H
+#define PSEQ_UTIL_VECMATH_H
 
 #include <math.h>
 
@@ -139,4 +139,4 @@ static inline void pseq_quat_to_matrix(const double q[4], double m[9])
     m[8] = 1 - 2 * (x * x + y * y);
 }
 
-#endif /* PSEQ_MATH_H */
+#endif /* PSEQ_UTIL_VECMATH_H */
