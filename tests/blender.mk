@@ -2,6 +2,7 @@
 # add-on (tools/blender/), rendered headless with Cycles and compared with
 # `pseq render` (skipped, 77, without blender).
 TESTS += \
+	tests/blender/far-field.sh \
 	tests/blender/export-lights.sh \
 	tests/blender/probe-per-frame.sh \
 	tests/blender/lighting-volume.sh \
@@ -11,6 +12,8 @@ EXTRA_DIST += \
 	tests/blender/blender_scene.py \
 	tests/blender/compare.py \
 	tests/blender/check_volume.py \
+	tests/blender/far_field.py \
+	tests/blender/far-field.sh \
 	tests/blender/export-lights.sh \
 	tests/blender/probe-per-frame.sh \
 	tests/blender/lighting-volume.sh \

@@ -9,6 +9,10 @@ render frames with Cycles to OUT.NNNN.exr (linear radiance, alpha = coverage).
   --probe-per-frame LIGHTS.json PATTERN OBJECT [--mapping-deg D]
   --lights LIGHTS.json
   --volume VDB                the lighting volume, on a black world
+  --bake PSEQ                 after --lights: the far field baked into every
+                              object's vertices (the add-on's far-field bake)
+  --subdivide N               rectangles as N×N-cell grids (vertices for --bake),
+                              their normals towards the camera
   --point-pixels              sample pixel centres only (no box filter)
   --frames A B                render only these frames
 """
@@ -17,6 +21,7 @@ import json
 import math
 import os
 import sys
+import time
 
 import bpy
 import mathutils
@@ -30,6 +35,8 @@ args.add_argument("--probe-per-frame", nargs=3, metavar=("LIGHTS", "PATTERN", "O
 args.add_argument("--mapping-deg", type=float)
 args.add_argument("--lights")
 args.add_argument("--volume")
+args.add_argument("--bake")
+args.add_argument("--subdivide", type=int, default=1)
 args.add_argument("--point-pixels", action="store_true", help="sample pixel centres only")
 args.add_argument("--frames", nargs=2, type=int, help="render only these (default: the scene's)")
 a = args.parse_args(sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else [])
@@ -91,8 +98,14 @@ for i, o in enumerate(scene_file.get("objects", [])):
         bpy.ops.object.shade_smooth()
     elif o["type"] == "rectangle":
         c, u, v = (vec(o[k]) for k in ("center", "u", "v"))
+        if u.cross(v).dot(vec(scene_file["camera"]["position"]) - c) < 0:
+            u, v = v, u  # the side the camera sees is the front (the bake's hemisphere)
+        n = a.subdivide
         mesh = bpy.data.meshes.new(name)
-        mesh.from_pydata([c - u - v, c + u - v, c + u + v, c - u + v], [], [(0, 1, 2, 3)])
+        grid = [c + u * (2 * i / n - 1) + v * (2 * j / n - 1) for j in range(n + 1) for i in range(n + 1)]
+        cells = [(j * (n + 1) + i, j * (n + 1) + i + 1, (j + 1) * (n + 1) + i + 1, (j + 1) * (n + 1) + i)
+                 for j in range(n) for i in range(n)]
+        mesh.from_pydata(grid, [], cells)
         bpy.context.collection.objects.link(bpy.data.objects.new(name, mesh))
         bpy.context.view_layer.objects.active = bpy.data.objects[name]
     else:
@@ -143,6 +156,14 @@ if a.probe_per_frame:
 if a.lights:
     r = bpy.ops.import_scene.probeseq_lights(filepath=a.lights)
     assert r == {"FINISHED"}, r
+if a.bake:
+    for o in bpy.data.objects:
+        o.select_set(o.type == "MESH")
+    t0 = time.time()
+    r = bpy.ops.import_scene.probeseq_far_field_bake(filepath=os.path.abspath(a.bake),
+                                                     lights=os.path.abspath(a.lights) if a.lights else "")
+    assert r == {"FINISHED"}, r
+    print(f"blender_scene.py: bake {time.time() - t0:.1f} s")
 if a.volume:
     r = bpy.ops.import_scene.probeseq_lighting_volume(filepath=a.volume)
     assert r == {"FINISHED"}, r

@@ -9,8 +9,11 @@
 #     sphere of radius 1 cm and radiance 20000 at (0.25, 0.35, 0.2)) is where
 #     the field puts it, with intensity π r² L.
 #  3. A diffuse ball on a floor: relative RMSE and time of Cycles with the
-#     lights and far field, and of `pseq render --mode single` (one probe,
-#     traditional IBL), both against the reprojected render.
+#     lights and far field, of the same with the add-on's far-field bake
+#     (tools/blender/probeseq_blender/bake.py: the far field's irradiance
+#     and the sources' tint per vertex, from environment1D), and of `pseq
+#     render --mode single` (one probe, traditional IBL), all against the
+#     reprojected render.
 set -u
 . "$top_srcdir/tests/blender/common.sh"
 cd "$tmp" || exit 1
@@ -75,11 +78,19 @@ t1=$(date +%s.%N)
 t2=$(date +%s.%N)
 blender_render cycles scene.json --samples 64 --lights lights.json || fail "blender (lights)"
 t3=$(date +%s.%N)
-set -- $(rmse cycles.0000.exr ref.exr) $(rmse single.exr ref.exr)
+(. "$top_srcdir/tests/python/env.sh" && blender_render baked scene.json --samples 64 --lights lights.json \
+  --bake v.pseq --subdivide 64) || fail "blender (lights + bake)"
+t4=$(date +%s.%N)
+bake_s=$(sed -n 's/^blender_scene.py: bake \([0-9.]*\) s$/\1/p' baked.log)
+set -- $(rmse cycles.0000.exr ref.exr) $(rmse single.exr ref.exr) $(rmse baked.0000.exr ref.exr)
 echo "against pseq render (reprojected, 256 spp, $(seconds "$t0" "$t1") s):"
 echo "  Cycles, point lights + far field, 64 spp ($(seconds "$t2" "$t3") s with start-up): relative RMSE $1, mean ratio $2"
+echo "  Cycles, the same + far-field bake (5331 vertices, 256 directions), 64 spp ($(seconds "$t3" "$t4") s with" \
+  "start-up, bake ${bake_s:-?} s): relative RMSE $7, mean ratio $8"
 echo "  pseq render --mode single (one probe), 256 spp ($(seconds "$t1" "$t2") s): relative RMSE $4, mean ratio $5"
 below "$1" 0.35 || fail "lights: relative RMSE $1 is not below 0.35"
 below "$1" "$(awk -v a="$4" 'BEGIN { print 0.6 * a }')" || fail "lights ($1) are not much better than one probe ($4)"
+below "$7" 0.15 || fail "lights + bake: relative RMSE $7 is not below 0.15"
+below "$7" "$(awk -v a="$1" 'BEGIN { print 0.5 * a }')" || fail "the bake ($7) does not halve the error of lights alone ($1)"
 [ "$fails" = 0 ] || { echo "$fails failure(s)"; exit 1; }
 echo "lights: ok"

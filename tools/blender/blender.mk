@@ -8,7 +8,9 @@ BLENDER_ADDON_FILES = \
 	tools/blender/probeseq_blender/world.py \
 	tools/blender/probeseq_blender/probe_per_frame.py \
 	tools/blender/probeseq_blender/lights.py \
-	tools/blender/probeseq_blender/lighting_volume.py
+	tools/blender/probeseq_blender/lighting_volume.py \
+	tools/blender/probeseq_blender/far_field.py \
+	tools/blender/probeseq_blender/bake.py
 EXTRA_DIST += tools/blender/make-zip.sh $(BLENDER_ADDON_FILES)
 probeseq_blender.zip: $(srcdir)/tools/blender/make-zip.sh $(BLENDER_ADDON_FILES:%=$(srcdir)/%)
 	$(AM_V_GEN)$(SHELL) $(srcdir)/tools/blender/make-zip.sh $@

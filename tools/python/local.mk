@@ -34,4 +34,4 @@ tools_python_pseq_python_la_LIBADD = libpseq-render.la libpseq-archive.la libpse
 	libpseq-util.la libpseq.la $(SQLITE3_LIBS) $(LIBCRYPTO_LIBS) $(XXHASH_LIBS) $(OPENEXR_CORE_LIBS) $(ZSTD_LIBS) \
 	$(JANSSON_LIBS) $(PTHREAD_LIBS) -ldl -lm
 tools_python_pseq_python_la_LDFLAGS = -module -avoid-version -shared -no-undefined \
-	-export-symbols-regex '^(pseq_env_volume_(open|close|message)|pseq_env_mode_from_name|pseq_env1d_(create|destroy|probe_at)|pseq_environment1d_batch)$$'
+	-export-symbols-regex '^(pseq_env_volume_(open|close|message)|pseq_env_mode_from_name|pseq_env1d_(create|destroy|probe_at|apparent_viewpoint)|pseq_environment1d_batch)$$'

@@ -8,6 +8,9 @@ File > Import > probeseq:
     world (lights.py), Cycles' stand-in for environment1D.
   - Lighting volume: `pseq export vdb --lighting` as a Volume object along
     the path (lighting_volume.py).
+  - Far-field bake (.pseq): the far field's irradiance, environment1D at each
+    vertex of the selected static diffuse objects, as a colour attribute
+    their materials emit (bake.py; needs the probeseq Python package).
 Scripts can call the modules' functions directly. No bpy import happens in
 axes.py and lights_file.py."""
 
@@ -24,10 +27,10 @@ bl_info = {
 import os
 
 import bpy
-from bpy.props import FloatProperty, StringProperty
+from bpy.props import FloatProperty, IntProperty, StringProperty
 from bpy_extras.io_utils import ImportHelper
 
-from . import lighting_volume, lights, lights_file, probe_per_frame
+from . import bake, lighting_volume, lights, lights_file, probe_per_frame
 
 
 # What the importers raise for bad input: reported in one line, nothing made.
@@ -95,7 +98,27 @@ class IMPORT_OT_probeseq_lighting_volume(bpy.types.Operator, _Importer):
         return f"{obj.name}: lighting volume along the path"
 
 
-classes = (IMPORT_OT_probeseq_probe_per_frame, IMPORT_OT_probeseq_lights, IMPORT_OT_probeseq_lighting_volume)
+class IMPORT_OT_probeseq_far_field_bake(bpy.types.Operator, _Importer):
+    """Bake the far field's irradiance (environment1D, sources removed) into the selected static diffuse objects' vertices"""
+    bl_idname = "import_scene.probeseq_far_field_bake"
+    bl_label = "probeseq far-field bake (selected)"
+    filter_glob: StringProperty(default="*.pseq", options={"HIDDEN"})
+    lights: StringProperty(name="Lights", description="the pseq export lights JSON whose sources are Blender "
+                           "lights (their images are left out of the bake)")
+    directions: IntProperty(name="Directions", description="hemisphere directions per vertex", default=256,
+                            min=1, max=65536)
+
+    def run(self, context):
+        sources = lights_file.load(self.lights)["sources"] if self.lights else []
+        try:
+            count, left = bake.bake(context.scene, context.selected_objects, self.filepath, sources, self.directions)
+        except ImportError as e:
+            raise RuntimeError(f"the far-field bake needs the probeseq Python package (README, 'Python'): {e}")
+        return f"{count} vertices baked ({100 * left:.2f} % of directions left to the {len(sources)} lights)"
+
+
+classes = (IMPORT_OT_probeseq_probe_per_frame, IMPORT_OT_probeseq_lights, IMPORT_OT_probeseq_lighting_volume,
+           IMPORT_OT_probeseq_far_field_bake)
 
 
 def menu(self, context):

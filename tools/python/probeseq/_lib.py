@@ -108,6 +108,7 @@ _declare(render, [
     ("pseq_env1d_destroy", None, [_P(_vp)]),
     ("pseq_environment1d_batch", None, [_vp, _sz, _vp, _vp, _vp]),
     ("pseq_env1d_probe_at", _u32, [_vp, _vp]),
+    ("pseq_env1d_apparent_viewpoint", None, [_vp, _vp, _vp, _vp]),
 ])
 
 

@@ -85,6 +85,24 @@ class Env1D(Closing):
         P = np.ascontiguousarray(_rows(P, "point").reshape(3))
         return render.pseq_env1d_probe_at(self._env, P.ctypes.data)
 
+    def apparent_viewpoint(self, P, X):
+        """Where the lookup from each point P shows a small light source at
+        scene point X: the point V (on the capture axis) whose view of X it
+        returns, so the source appears in direction X − V from P
+        (pseq_env1d_apparent_viewpoint). P N×3 (or 3), X 3; V like P."""
+        if not self._env:
+            raise ProbeseqError(INVALID_ARGUMENT, "the lookup is closed", self.path)
+        P = _rows(P, "points")
+        single = P.ndim == 1
+        P = np.ascontiguousarray(P.reshape(-1, 3))
+        X = np.ascontiguousarray(_rows(X, "source").reshape(3))
+        if not (np.isfinite(P).all() and np.isfinite(X).all()):
+            raise ProbeseqError(INVALID_ARGUMENT, "points and the source must be finite")
+        V = np.empty_like(P)
+        for i in range(len(P)):
+            render.pseq_env1d_apparent_viewpoint(self._env, P[i].ctypes.data, X.ctypes.data, V[i].ctypes.data)
+        return V[0] if single else V
+
     def close(self):
         if getattr(self, "_env", None):
             render.pseq_env1d_destroy(C.byref(self._env))
