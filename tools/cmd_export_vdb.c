@@ -39,6 +39,9 @@ static const char usage[] =
     "      --tolerance E     lighting: refine each voxel until its estimated error of\n"
     "                        'color' is at most E (relative; default 0.005)\n"
     "      --threads N       lighting: threads (default: one per core)\n"
+    "      --density D       lighting: also a float grid 'density' of D (per metre) in\n"
+    "                        every active voxel, so that default volume materials\n"
+    "                        (Blender's Principled Volume, Houdini's) render it\n"
     "      --half            store values as half floats\n"
     "  -f, --force           replace OUTPUT if it exists\n"
     CLI_LIMITS_USAGE;
@@ -52,7 +55,7 @@ int cmd_export_vdb(int argc, char **argv)
     cli_limits_t limits = { 0 };
     enum {
         OPT_LIGHTING = CLI_OPT_COMMAND, OPT_SPACING, OPT_FRAMES, OPT_Z, OPT_VOXEL, OPT_RADIUS, OPT_DIRECTIONS,
-        OPT_TOLERANCE, OPT_THREADS, OPT_HALF
+        OPT_TOLERANCE, OPT_THREADS, OPT_HALF, OPT_DENSITY
     };
     static const struct option options[] = {
         CLI_OPTION_HELP,
@@ -68,6 +71,7 @@ int cmd_export_vdb(int argc, char **argv)
         { "tolerance", required_argument, NULL, OPT_TOLERANCE },
         { "threads", required_argument, NULL, OPT_THREADS },
         { "half", no_argument, NULL, OPT_HALF },
+        { "density", required_argument, NULL, OPT_DENSITY },
         CLI_LIMITS_OPTIONS,
         CLI_OPTIONS_END
     };
@@ -103,6 +107,7 @@ int cmd_export_vdb(int argc, char **argv)
                 lighting.threads = (uint32_t)n;
             break;
         case OPT_HALF: o.flags |= PSEQ_VDB_HALF; break;
+        case OPT_DENSITY: bad = cli_parse_double(v, a, 1e-9, 1e6, &o.density); break;
         case 'f': o.flags |= PSEQ_VDB_OVERWRITE; break;
         case CLI_ARGUMENT:
             if (path)
@@ -121,6 +126,8 @@ int cmd_export_vdb(int argc, char **argv)
         return cli_usage_error("no output given (-o)");
     if (!o.lighting && (lighting.tolerance > 0 || lighting.directions_w))
         return cli_usage_error("--directions and --tolerance are for --lighting");
+    if (!o.lighting && o.density > 0)
+        return cli_usage_error("--density is for --lighting");
     if (o.lighting && (cropped || o.spacing_m > 0))
         return cli_usage_error("--frames, --z and --spacing are for the probe volume, not --lighting");
     if (cli_check_output(o.output, (o.flags & PSEQ_VDB_OVERWRITE) != 0))

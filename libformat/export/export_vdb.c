@@ -176,8 +176,36 @@ static pseq_result_t probe_volume(pseq_reader_t *r, const pseq_volume_t *v, cons
     return rc;
 }
 
+/* The optional `density` grid of the lighting volume: a float fog volume
+ * (OpenVDB's GRID_FOG_VOLUME class, as Blender and Houdini expect a density
+ * to be) on the same transform and active voxels as `color`, each voxel
+ * o->density. Blender's default volume material (Principled Volume, its
+ * Density Attribute "density") and Houdini's default volume shader render
+ * nothing without one. `values` has room for L->count × 3 floats. */
+static pseq_result_t density_grid(pseq_vdb_writer_t *w, const pseq_lighting_t *L, const pseq_volume_t *v,
+                                  const pseq_export_vdb_options_t *o, float *values)
+{
+    double s = L->voxel_m;
+    pseq_vdb_grid_desc_t d = { "density", 1, PSEQ_VDB_FOG_VOLUME, PSEQ_VDB_VEC_INVARIANT,
+                               { s, 0, 0, L->origin[0], 0, s, 0, L->origin[1], 0, 0, s, L->origin[2], 0, 0, 0, 1 } };
+    int grid;
+    pseq_result_t rc = pseq_vdb_add_grid(w, &d, &grid);
+    if (!rc)
+        rc = common_meta(w, grid, v, o->source);
+    if (!rc)
+        rc = pseq_vdb_meta_string(w, grid, "pseq:content",
+                                  "constant density (per metre) in the active voxels, pseq export vdb --density: "
+                                  "for default volume shaders, not measured");
+    for (uint64_t q = 0; q < L->count; q++)
+        values[q] = (float)o->density;
+    if (!rc)
+        rc = pseq_vdb_set_voxels(w, grid, L->ijk, values, L->count);
+    return rc;
+}
+
 /* The lighting volume: irradiance as `color`, the SH coefficients as
- * sh_0 .. sh_8, all Vec3f, invariant, in world metres. */
+ * sh_0 .. sh_8, all Vec3f, invariant, in world metres; with o->density,
+ * also `density` (density_grid). */
 static pseq_result_t lighting_volume(pseq_reader_t *r, const pseq_volume_t *v, const pseq_export_vdb_options_t *o,
                                      pseq_export_vdb_report_t *rep, char *message)
 {
@@ -226,6 +254,8 @@ static pseq_result_t lighting_volume(pseq_reader_t *r, const pseq_volume_t *v, c
                 rc = pseq_vdb_set_voxels(w, grids[g], L.ijk, values, L.count);
         }
     }
+    if (!rc && o->density > 0)
+        rc = density_grid(w, &L, v, o, values);
     if (!rc)
         rc = common_meta(w, -1, v, o->source);
     if (!rc)

@@ -77,10 +77,13 @@ typedef struct pseq_export_vdb_options {
     void *progress_user;
     pseq_preflight_fn preflight; /* asked with the estimate before the grid is built; may be NULL */
     void *preflight_user;
+    double density;              /* lighting: > 0 adds a float grid `density` of this value (per metre)
+                                    in every active voxel, so that Blender's and Houdini's default
+                                    volume shaders render the volume; 0: no density grid */
 } pseq_export_vdb_options_t;
 #define PSEQ_EXPORT_VDB_OPTIONS                                                                           \
     { sizeof(pseq_export_vdb_options_t), NULL, 0, 0, INT64_MIN, INT64_MAX, -INFINITY, INFINITY, 0,     \
-      NULL, NULL, NULL, NULL, NULL, NULL }
+      NULL, NULL, NULL, NULL, NULL, NULL, 0 }
 
 /* What an export wrote, for the command's summary. */
 typedef struct pseq_export_vdb_report {

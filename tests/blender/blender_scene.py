@@ -9,6 +9,9 @@ render frames with Cycles to OUT.NNNN.exr (linear radiance, alpha = coverage).
   --probe-per-frame LIGHTS.json PATTERN OBJECT [--mapping-deg D]
   --lights LIGHTS.json
   --volume VDB                the lighting volume, on a black world
+  --absorb                    with --volume: its material made absorbing only (no
+                              emission or scattering) against a white world, the
+                              film opaque, so each pixel is the transmittance
   --bake PSEQ                 after --lights: the far field baked into every
                               object's vertices (the add-on's far-field bake)
   --subdivide N               rectangles as N×N-cell grids (vertices for --bake),
@@ -36,6 +39,7 @@ args.add_argument("--mapping-deg", type=float)
 args.add_argument("--lights")
 args.add_argument("--volume")
 args.add_argument("--bake")
+args.add_argument("--absorb", action="store_true")
 args.add_argument("--subdivide", type=int, default=1)
 args.add_argument("--point-pixels", action="store_true", help="sample pixel centres only")
 args.add_argument("--frames", nargs=2, type=int, help="render only these (default: the scene's)")
@@ -168,6 +172,14 @@ if a.volume:
     r = bpy.ops.import_scene.probeseq_lighting_volume(filepath=a.volume)
     assert r == {"FINISHED"}, r
     scene.cycles.volume_step_rate = 0.25  # several steps per voxel
+    if a.absorb:
+        for n in bpy.data.materials["probeseq irradiance"].node_tree.nodes:
+            if n.type == "PRINCIPLED_VOLUME":
+                n.inputs["Emission Strength"].default_value = 0.0
+                n.inputs["Color"].default_value = (0, 0, 0, 1)  # scattering albedo 0
+                n.inputs["Absorption Color"].default_value = (0, 0, 0, 1)
+        render.film_transparent = False
+        scene.world.color = (1, 1, 1)
 
 first, last = a.frames or (scene.frame_start, scene.frame_end)
 for f in range(first, last + 1):

@@ -90,8 +90,8 @@ class IMPORT_OT_probeseq_lighting_volume(bpy.types.Operator, _Importer):
     bl_label = "probeseq lighting volume"
     filter_glob: StringProperty(default="*.vdb", options={"HIDDEN"})
     scale: FloatProperty(name="Emission scale", default=1.0, min=0.0)
-    density: FloatProperty(name="Density", description="constant density (the file has no density grid)",
-                           default=0.0, min=0.0)
+    density: FloatProperty(name="Density", description="constant density per metre; 0: the file's density grid "
+                           "(pseq export vdb --density) if it has one, else none", default=0.0, min=0.0)
 
     def run(self, context):
         obj = lighting_volume.add(context.scene, self.filepath, self.scale, self.density)

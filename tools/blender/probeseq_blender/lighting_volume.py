@@ -3,11 +3,15 @@ object: the file stays y-up (as Houdini expects) and the object is turned
 +90° about X into Blender's z-up world, so the grid lies along the capture
 path instead of standing on end.
 
-The file holds `color` (irradiance, ¼∫L dω) and `sh_0`..`sh_8`, and no
-`density` grid, so Blender's default volume material would render nothing.
-The material made here shows the irradiance: an Attribute node on `color`
-drives a Principled Volume's emission (times `scale`), with a constant
-`density` (0 by default: a pure glow that leaves the scene's light alone).
+The file holds `color` (irradiance, ¼∫L dω) and `sh_0`..`sh_8`, and with
+`pseq export vdb --density D` a float grid `density` (D in every active
+voxel); without one, Blender's default volume material (a Principled Volume
+reading the attribute "density") renders nothing. The material made here
+shows the irradiance: an Attribute node on `color` drives a Principled
+Volume's emission (times `scale`). Its density is the file's `density` grid
+when there is one and no constant is asked for, else the constant `density`
+(0 by default without a grid: a pure glow that leaves the scene's light
+alone).
 
 Cycles shows a grid's voxel i at index-space i + ½ where OpenVDB (and
 `pseq export vdb`, and Houdini) put its centre at i: measured in Blender
@@ -23,7 +27,9 @@ import mathutils
 from . import axes
 
 
-def material(scale=1.0, density=0.0):
+def material(scale=1.0, density=0.0, density_grid=False):
+    """density_grid: take the density from the file's `density` grid
+    (Density 1 × the attribute), unless a constant density > 0 is given."""
     m = bpy.data.materials.new("probeseq irradiance")
     m.use_nodes = True
     nodes, links = m.node_tree.nodes, m.node_tree.links
@@ -32,7 +38,11 @@ def material(scale=1.0, density=0.0):
     attribute.attribute_name = "color"
     attribute.attribute_type = "GEOMETRY"
     volume = nodes.new("ShaderNodeVolumePrincipled")
-    volume.inputs["Density"].default_value = density
+    use_grid = density_grid and not density > 0
+    volume.inputs["Density"].default_value = 1.0 if use_grid else density
+    # an empty attribute name makes the density the constant itself; a
+    # missing grid named here would read as 0
+    volume.inputs["Density Attribute"].default_value = "density" if use_grid else ""
     volume.inputs["Emission Strength"].default_value = scale
     output = nodes.new("ShaderNodeOutputMaterial")
     links.new(attribute.outputs["Color"], volume.inputs["Emission Color"])
@@ -59,6 +69,6 @@ def add(scene, path, scale=1.0, density=0.0, collection=None):
     half_voxel = index_to_object.to_3x3() @ mathutils.Vector((0.5, 0.5, 0.5))
     obj.matrix_world = (mathutils.Euler(axes.Y_UP_TO_Z_UP_EULER).to_matrix().to_4x4()
                         @ mathutils.Matrix.Translation(-half_voxel))
-    data.materials.append(material(scale, density))
+    data.materials.append(material(scale, density, "density" in [g.name for g in data.grids]))
     collection.objects.link(obj)
     return obj
