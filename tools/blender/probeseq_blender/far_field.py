@@ -110,19 +110,23 @@ def irradiance(points, normals, lookup, visible=None, sources=(), margin=0.0, di
     return out, left_out / max(1, len(points) * m)
 
 
-def cone_directions(axis, half_angle, k):
-    """k directions uniform in solid angle inside a cone about unit `axis`
-    (3,) of half-angle `half_angle` (stratified in cos θ and φ); (k², 3) and
-    the cone's solid angle 2π(1 − cos half_angle)."""
+def cone_directions(axes, half_angles, k):
+    """About k directions per cone, uniform in solid angle inside cones about
+    unit axes (N×3) of half-angles (N) (stratified in cos θ and φ): (N, k', 3)
+    and each cone's solid angle 2π(1 − cos half_angle) (N)."""
     k = max(1, int(round(math.sqrt(k))))
     u1, u2 = np.meshgrid((np.arange(k) + 0.5) / k, (np.arange(k) + 0.5) / k, indexing="ij")
-    c = 1 - u1.ravel() * (1 - math.cos(half_angle))
-    r, phi = np.sqrt(np.maximum(0.0, 1 - c * c)), 2 * np.pi * u2.ravel()
-    local = np.stack([r * np.cos(phi), r * np.sin(phi), c], axis=1)
-    return hemisphere(axis[None, :], local)[0], 2 * np.pi * (1 - math.cos(half_angle))
+    one_minus = 1 - np.cos(np.asarray(half_angles, dtype=np.float64))
+    c = 1 - u1.ravel()[None, :] * one_minus[:, None]
+    r, phi = np.sqrt(np.maximum(0.0, 1 - c * c)), 2 * np.pi * u2.ravel()[None, :]
+    axes = np.asarray(axes, dtype=np.float64)
+    t, bt = frames(axes)
+    d = ((r * np.cos(phi))[..., None] * t[:, None, :] + (r * np.sin(phi))[..., None] * bt[:, None, :]
+         + c[..., None] * axes[:, None, :])
+    return d, 2 * np.pi * one_minus
 
 
-def source_tint(points, normals, lookup, sources, margin, viewpoint=None, far=None, directions=256):
+def source_tint(points, normals, lookup, sources, margin, viewpoint=None, far=None, directions=256, chunk=4096):
     """Per point the ratio (N×3) of the light environment1D shows from the
     compact sources to what Blender's point lights give (lights.py), both
     without occlusion:
@@ -138,19 +142,24 @@ def source_tint(points, normals, lookup, sources, margin, viewpoint=None, far=No
     of a near source). Where no light reaches P (denominator 0), k = 1."""
     points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
     normals = np.asarray(normals, dtype=np.float64).reshape(-1, 3)
-    far = np.zeros_like(points) if far is None else np.asarray(far, dtype=np.float64)
+    far = np.zeros_like(points) if far is None else np.asarray(far, dtype=np.float64).reshape(-1, 3)
+    if len(points) > chunk:  # bounded memory: chunk × directions lookups at a time
+        return np.concatenate([source_tint(points[b:b + chunk], normals[b:b + chunk], lookup, sources, margin,
+                                           viewpoint, far[b:b + chunk], directions, chunk)
+                               for b in range(0, len(points), chunk)])
     shown, lamp = np.zeros_like(points), np.zeros_like(points)
     for s in sources:
         X = np.asarray(s["position"], dtype=np.float64)
         V = viewpoint(points, X) if viewpoint is not None else points
-        for i in range(len(points)):
-            v = X - V[i]
-            dist = np.linalg.norm(v)
-            half = min(math.pi, math.asin(min(1.0, s.get("radius_m", 0.0) / max(dist, 1e-12))) + margin)
-            d, omega = cone_directions(v / max(dist, 1e-12), half, directions)
-            L = np.asarray(lookup(np.broadcast_to(points[i], d.shape), d), dtype=np.float64)
-            cos = np.maximum(0.0, d @ normals[i])
-            shown[i] += omega / len(d) * ((L - far[i]) * cos[:, None]).sum(axis=0)
+        v = X[None, :] - V
+        dist = np.maximum(np.linalg.norm(v, axis=1), 1e-12)
+        half = np.minimum(np.pi, np.arcsin(np.minimum(1.0, s.get("radius_m", 0.0) / dist)) + margin)
+        d, omega = cone_directions(v / dist[:, None], half, directions)
+        k = d.shape[1]
+        L = np.asarray(lookup(np.repeat(points, k, axis=0), d.reshape(-1, 3)), dtype=np.float64)
+        L = L.reshape(len(points), k, 3)
+        cos = np.maximum(0.0, np.einsum("nkc,nc->nk", d, normals))
+        shown += (omega / k)[:, None] * np.einsum("nkc,nk->nc", L - far[:, None, :], cos)
         u = X[None, :] - points
         d2 = np.maximum(np.einsum("nk,nk->n", u, u), 1e-24)
         cos = np.maximum(0.0, np.einsum("nk,nk->n", u, normals) / np.sqrt(d2))
