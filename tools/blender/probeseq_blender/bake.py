@@ -102,10 +102,30 @@ def _surface_bsdf(material):
     return None, None
 
 
+def _albedo_times(tree, colour, name, location):
+    """A Multiply node: what feeds socket `colour` (its link or its value)
+    times the colour attribute `name`; returns the node."""
+    attribute = tree.nodes.new("ShaderNodeAttribute")
+    attribute.attribute_type = "GEOMETRY"
+    attribute.attribute_name = name
+    multiply = tree.nodes.new("ShaderNodeMixRGB")
+    multiply.blend_type = "MULTIPLY"
+    multiply.inputs["Fac"].default_value = 1.0
+    if colour.links:
+        tree.links.new(colour.links[0].from_socket, multiply.inputs["Color1"])
+    else:
+        multiply.inputs["Color1"].default_value = colour.default_value
+    tree.links.new(attribute.outputs["Color"], multiply.inputs["Color2"])
+    attribute.location = (location[0] - 200, location[1])
+    multiply.location = location
+    return multiply
+
+
 def shade(material):
-    """Add Emission = albedo × E / π to a material (once): the albedo is
-    whatever feeds its Diffuse or Principled BSDF's colour (a texture keeps
-    working), E the ATTRIBUTE colour."""
+    """Make a material show the bake (once): Emission = albedo × E / π
+    added to its BSDF (E the ATTRIBUTE colour), and the BSDF's colour
+    multiplied by the TINT colour. The albedo is whatever feeds its Diffuse
+    or Principled BSDF's colour (a texture keeps working)."""
     if not material.use_nodes:
         material.use_nodes = True
     tree = material.node_tree
@@ -115,49 +135,26 @@ def shade(material):
     if output is None or bsdf is None or bsdf.type not in ("BSDF_DIFFUSE", "BSDF_PRINCIPLED"):
         raise ValueError(f"material {material.name!r}: the bake needs a Diffuse or Principled BSDF on the output")
     colour = bsdf.inputs["Color" if bsdf.type == "BSDF_DIFFUSE" else "Base Color"]
-    nodes, links = tree.nodes, tree.links
-    attribute = nodes.new("ShaderNodeAttribute")
-    attribute.attribute_type = "GEOMETRY"
-    attribute.attribute_name = ATTRIBUTE
-    multiply = nodes.new("ShaderNodeMixRGB")
-    multiply.blend_type = "MULTIPLY"
-    multiply.inputs["Fac"].default_value = 1.0
-    if colour.links:
-        links.new(colour.links[0].from_socket, multiply.inputs["Color1"])
-    else:
-        multiply.inputs["Color1"].default_value = colour.default_value
-    links.new(attribute.outputs["Color"], multiply.inputs["Color2"])
-    emission = nodes.new("ShaderNodeEmission")
+    x, y = bsdf.location
+    far = _albedo_times(tree, colour, ATTRIBUTE, (x, y - 300))
+    emission = tree.nodes.new("ShaderNodeEmission")
     emission.label = EMISSION_LABEL
     emission.inputs["Strength"].default_value = 1.0 / math.pi
-    links.new(multiply.outputs["Color"], emission.inputs["Color"])
+    emission.location = (x + 200, y - 300)
+    tree.links.new(far.outputs["Color"], emission.inputs["Color"])
     # the lamps' light through the BSDF, scaled to what environment1D shows
     # of the sources here (far_field.source_tint)
-    tint = nodes.new("ShaderNodeAttribute")
-    tint.attribute_type = "GEOMETRY"
-    tint.attribute_name = TINT
-    tinted = nodes.new("ShaderNodeMixRGB")
-    tinted.blend_type = "MULTIPLY"
-    tinted.inputs["Fac"].default_value = 1.0
-    if colour.links:
-        links.new(colour.links[0].from_socket, tinted.inputs["Color1"])
-    else:
-        tinted.inputs["Color1"].default_value = colour.default_value
-    links.new(tint.outputs["Color"], tinted.inputs["Color2"])
-    links.new(tinted.outputs["Color"], colour)
-    add = nodes.new("ShaderNodeAddShader")
-    links.new(bsdf.outputs[0], add.inputs[0])
-    links.new(emission.outputs["Emission"], add.inputs[1])
-    links.new(add.outputs["Shader"], output.inputs["Surface"])
+    tinted = _albedo_times(tree, colour, TINT, (x - 250, y))
+    tree.links.new(tinted.outputs["Color"], colour)
+    add = tree.nodes.new("ShaderNodeAddShader")
+    add.location = (x + 300, y)
+    tree.links.new(bsdf.outputs[0], add.inputs[0])
+    tree.links.new(emission.outputs["Emission"], add.inputs[1])
+    tree.links.new(add.outputs["Shader"], output.inputs["Surface"])
     # not a light: with the world's diffuse visibility off, the bake is the
     # far field's only way in; sampling these surfaces as lamps would only
     # add noise to direct light (they still light others through bounces)
     material.cycles.sample_as_light = False
-    x, y = bsdf.location
-    for i, node in enumerate((attribute, multiply, emission)):
-        node.location = (x - 200 + 200 * i, y - 300)
-    tint.location, tinted.location = (x - 500, y), (x - 250, y)
-    add.location = (x + 300, y)
 
 
 def bake(scene, objects, volume_path, sources=(), directions=256, offset=1e-4):
