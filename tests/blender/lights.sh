@@ -93,9 +93,9 @@ below "$1" "$(awk -v a="$4" 'BEGIN { print 0.6 * a }')" || fail "lights ($1) are
 below "$7" 0.15 || fail "lights + bake: relative RMSE $7 is not below 0.15"
 below "$7" "$(awk -v a="$1" 'BEGIN { print 0.5 * a }')" || fail "the bake ($7) does not halve the error of lights alone ($1)"
 
-# 4. the bake on a file that is not a probe container: one line naming it,
-#    the operator cancelled, the scene as it was (no attribute, the world
-#    still lighting diffuse surfaces)
+# 4. the bake on a file that is not a probe container, and on an object
+#    without a material: one line naming it, the operator cancelled, the
+#    scene as it was (no attribute, the world still lighting diffuse surfaces)
 printf 'not a container' > bad.pseq
 cat > bad_bake.py <<'PY'
 import os, sys
@@ -103,20 +103,34 @@ import bpy
 bpy.ops.preferences.addon_install(filepath=sys.argv[-1], overwrite=True)
 bpy.ops.preferences.addon_enable(module="probeseq_blender")
 bpy.ops.mesh.primitive_plane_add()
-bpy.context.scene.world = bpy.data.worlds.new("w")
-try:
-    r = bpy.ops.import_scene.probeseq_far_field_bake(filepath=os.path.abspath("bad.pseq"))
-except RuntimeError as e:  # the operator's ERROR report, raised in background mode
-    print("bad_bake: error:", str(e).strip().splitlines()[-1])
-    r = {"CANCELLED"}
 plane = bpy.context.active_object
-untouched = "probeseq_far_irradiance" not in plane.data.color_attributes and bpy.context.scene.world.cycles_visibility.diffuse
-print("bad_bake:", r, "untouched" if untouched else "CHANGED")
+bpy.context.scene.world = bpy.data.worlds.new("w")
+
+
+def bake(path, what):
+    try:
+        r = bpy.ops.import_scene.probeseq_far_field_bake(filepath=os.path.abspath(path))
+    except RuntimeError as e:  # the operator's ERROR report, raised in background mode
+        print(f"bad_bake: {what}: error:", str(e).strip().splitlines()[-1])
+        r = {"CANCELLED"}
+    untouched = ("probeseq_far_irradiance" not in plane.data.color_attributes
+                 and bpy.context.scene.world.cycles_visibility.diffuse)
+    print(f"bad_bake: {what}:", r, "untouched" if untouched else "CHANGED")
+
+
+bake("v.pseq", "no material")
+material = bpy.data.materials.new("m")
+material.use_nodes = True  # a Principled BSDF
+plane.data.materials.append(material)
+bake("bad.pseq", "bad file")
 PY
 (. "$top_srcdir/tests/python/env.sh" && "$BLENDER" -b --factory-startup --python bad_bake.py -- "$tmp/probeseq_blender.zip") \
   > bad.log 2>&1
 grep '^bad_bake' bad.log
-grep -q "^bad_bake: error: .*bad.pseq" bad.log && grep -q "^bad_bake: {'CANCELLED'} untouched" bad.log ||
+grep -q "^bad_bake: bad file: error: .*bad.pseq" bad.log && grep -q "^bad_bake: bad file: {'CANCELLED'} untouched" bad.log ||
   fail "a bad volume file: no one-line error naming it, or the scene was changed"
+grep -q "^bad_bake: no material: error: .*'Plane' has no material" bad.log &&
+  grep -q "^bad_bake: no material: {'CANCELLED'} untouched" bad.log ||
+  fail "an object without a material: no one-line error naming it, or the scene was changed"
 [ "$fails" = 0 ] || { echo "$fails failure(s)"; exit 1; }
 echo "lights: ok"

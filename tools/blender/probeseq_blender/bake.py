@@ -93,13 +93,19 @@ def _store(mesh, name, rgb):
 
 
 def _surface_bsdf(material):
-    """The BSDF node feeding the material output's Surface, or None."""
-    tree = material.node_tree
-    for node in tree.nodes:
+    """The active output node and the Diffuse or Principled BSDF feeding
+    its Surface (None for anything else)."""
+    for node in material.node_tree.nodes:
         if node.type == "OUTPUT_MATERIAL" and node.is_active_output:
             links = node.inputs["Surface"].links
-            return (node, links[0].from_node) if links else (node, None)
+            bsdf = links[0].from_node if links else None
+            return node, bsdf if bsdf is not None and bsdf.type in ("BSDF_DIFFUSE", "BSDF_PRINCIPLED") else None
     return None, None
+
+
+def _shaded(material):
+    """Has shade() already made this material show the bake?"""
+    return any(n.label == EMISSION_LABEL for n in material.node_tree.nodes)
 
 
 def _albedo_times(tree, colour, name, location):
@@ -129,10 +135,10 @@ def shade(material):
     if not material.use_nodes:
         material.use_nodes = True
     tree = material.node_tree
-    if any(n.label == EMISSION_LABEL for n in tree.nodes):
+    if _shaded(material):
         return
     output, bsdf = _surface_bsdf(material)
-    if output is None or bsdf is None or bsdf.type not in ("BSDF_DIFFUSE", "BSDF_PRINCIPLED"):
+    if bsdf is None:
         raise ValueError(f"material {material.name!r}: the bake needs a Diffuse or Principled BSDF on the output")
     colour = bsdf.inputs["Color" if bsdf.type == "BSDF_DIFFUSE" else "Base Color"]
     x, y = bsdf.location
@@ -168,6 +174,14 @@ def bake(scene, objects, volume_path, sources=(), directions=256, offset=1e-4):
     meshes = [o for o in objects if o.type == "MESH"]
     if not meshes:
         raise ValueError("no mesh objects to bake")
+    for obj in meshes:  # before anything changes: every baked object must show the bake
+        materials = [slot.material for slot in obj.material_slots if slot.material]
+        if not materials:
+            raise ValueError(f"object {obj.name!r} has no material to show the bake")
+        for m in materials:
+            if m.use_nodes and not _shaded(m) and _surface_bsdf(m)[1] is None:
+                raise ValueError(f"material {m.name!r} of {obj.name!r}: the bake needs a Diffuse or Principled "
+                                 "BSDF on the output")
     try:  # the library's one-line message, as the other importers' errors
         with probeseq.open(volume_path) as f:
             v = f.volume()
