@@ -13,7 +13,8 @@ render frames with Cycles to OUT.NNNN.exr (linear radiance, alpha = coverage).
                               emission or scattering) against a white world, the
                               film opaque, so each pixel is the transmittance
   --bake PSEQ                 after --lights: the far field baked into every
-                              object's vertices (the add-on's far-field bake)
+                              object's vertices (the add-on's far-field bake; its
+                              emission seen by the camera only: direct light)
   --subdivide N               rectangles as N×N-cell grids (vertices for --bake),
                               their normals towards the camera
   --point-pixels              sample pixel centres only (no box filter)
@@ -165,7 +166,8 @@ if a.bake:
         o.select_set(o.type == "MESH")
     t0 = time.time()
     r = bpy.ops.import_scene.probeseq_far_field_bake(filepath=os.path.abspath(a.bake),
-                                                     lights=os.path.abspath(a.lights) if a.lights else "")
+                                                     lights=os.path.abspath(a.lights) if a.lights else "",
+                                                     lights_others=False)  # direct light only
     assert r == {"FINISHED"}, r
     print(f"blender_scene.py: bake {time.time() - t0:.1f} s")
 if a.volume:

@@ -8,7 +8,8 @@ Blender:
   4. a compact source of radius r at distance D, radiance Ls over the far
      field L: the mask leaves out about its cone, E stays π L, and the tint
      is ∫cone (Ls − L) cos dω / (I cos θ / D²) with I = (Ls − L) π r², 1 to
-     the cone's discretisation (small source: within 5 %)."""
+     the cone's discretisation (small source: within 5 %), also on a far
+     field that is brighter around the source than on average."""
 import importlib.util
 import math
 import os
@@ -61,9 +62,20 @@ source = {"position": X.tolist(), "radius_m": r, "intensity": [(Ls - L) * math.p
 E, share = ff.irradiance(np.zeros(3), [0, 0, 1.0], sky, sources=[source], margin=0.01, directions=4096)
 check("4a. far field with the source left out", E, math.pi * L, 0.01)
 print(f"    directions left out: {100 * share:.3f} %")
-k = ff.source_tint(np.zeros((1, 3)), [[0, 0, 1.0]], sky, [source], 0.01, far=np.full((1, 3), L), directions=4096)
+k = ff.source_tint(np.zeros((1, 3)), [[0, 0, 1.0]], sky, [source], 0.01, directions=4096)
 check("4b. tint of a source the lookup shows as the point light gives", k, 1.0, 0.05)
 k2 = ff.source_tint(np.zeros((1, 3)), [[0, 0, 1.0]], lambda p, d: 2 * sky(p, d) - L, [source], 0.01,
-                    far=np.full((1, 3), L), directions=4096)
+                    directions=4096)
 check("4c. a source the lookup shows twice as bright", k2, 2.0, 0.05)
+
+
+def graded(p, d):  # the source on a far field that is 1 + 3·max(0, ω_x): brighter around it than on average
+    d = d / np.linalg.norm(d, axis=1)[:, None]
+    base = 1 + 3 * np.maximum(0.0, d[:, 0])
+    inside = (d @ u) >= math.cos(math.asin(r / D))
+    return np.where(inside, base + (Ls - L), base)[:, None] * np.ones(3)
+
+
+k3 = ff.source_tint(np.zeros((1, 3)), [[0, 0, 1.0]], graded, [source], 0.01, directions=4096)
+check("4d. the same source on a graded far field (the background taken around it)", k3, 1.0, 0.05)
 sys.exit(1 if fails else 0)

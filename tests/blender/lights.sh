@@ -14,6 +14,9 @@
 #     and the sources' tint per vertex, from environment1D), and of `pseq
 #     render --mode single` (one probe, traditional IBL), all against the
 #     reprojected render.
+#  4. A far field that changes along the path (no sources): one world
+#     against the bake.
+#  5. The bake's errors.
 set -u
 . "$top_srcdir/tests/blender/common.sh"
 cd "$tmp" || exit 1
@@ -90,10 +93,36 @@ echo "  Cycles, the same + far-field bake (5331 vertices, 256 directions), 64 sp
 echo "  pseq render --mode single (one probe), 256 spp ($(seconds "$t1" "$t2") s): relative RMSE $4, mean ratio $5"
 below "$1" 0.35 || fail "lights: relative RMSE $1 is not below 0.35"
 below "$1" "$(awk -v a="$4" 'BEGIN { print 0.6 * a }')" || fail "lights ($1) are not much better than one probe ($4)"
-below "$7" 0.15 || fail "lights + bake: relative RMSE $7 is not below 0.15"
+below "$7" 0.12 || fail "lights + bake: relative RMSE $7 is not below 0.12"
 below "$7" "$(awk -v a="$1" 'BEGIN { print 0.5 * a }')" || fail "the bake ($7) does not halve the error of lights alone ($1)"
 
-# 4. the bake on a file that is not a probe container, and on an object
+# 4. the far field's own variation along the path: a volume (written with
+#    the probeseq package, 33 slices over 1.2 m) whose sky brightens from
+#    0.3 to 2.3 along the axis, no compact source. One world (the slices'
+#    mean) cannot follow it; the bake's per-vertex irradiance does.
+(. "$top_srcdir/tests/python/env.sh" && "$py" - <<'PY') || fail "writing the ramp volume"
+import numpy as np, probeseq
+z = np.linspace(-0.6, 0.6, 33)
+b = 0.3 + 2.0 * (z - z[0]) / (z[-1] - z[0])
+pixels = (b[:, None, None, None] * np.array([1.0, 0.8, 0.6]) * np.ones((33, 32, 64, 3))).astype(np.float32)
+with probeseq.create("ramp.pseq", sync=False) as w:
+    w.volume(pixels, z, axis_origin=(0, 0, 0), axis_direction=(0, 0, 1),
+             sphere=probeseq.SphereView((16, 16), 15, 0.025, "orthographic", 0, 0.02))
+PY
+sed 's/"v.pseq"/"ramp.pseq"/' scene.json > ramp.json
+"$PSEQ" export lights ramp.pseq -o ramp-lights.json --world ramp-far.exr > /dev/null || fail "export lights (ramp)"
+"$PSEQ" render ramp.json -o ramp-ref.exr > /dev/null || fail "pseq render (ramp)"
+blender_render ramp-world ramp.json --samples 64 --lights ramp-lights.json || fail "blender (ramp, world)"
+(. "$top_srcdir/tests/python/env.sh" && blender_render ramp-baked ramp.json --samples 64 --lights ramp-lights.json \
+  --bake ramp.pseq --subdivide 64) || fail "blender (ramp, bake)"
+set -- $(rmse ramp-world.0000.exr ramp-ref.exr) $(rmse ramp-baked.0000.exr ramp-ref.exr)
+echo "a sky brightening along the path, against pseq render (reprojected, 256 spp):"
+echo "  Cycles, far field as one world, 64 spp: relative RMSE $1, mean ratio $2"
+echo "  Cycles, far-field bake, 64 spp: relative RMSE $4, mean ratio $5"
+below "$4" 0.05 || fail "ramp + bake: relative RMSE $4 is not below 0.05"
+below "$4" "$(awk -v a="$1" 'BEGIN { print 0.25 * a }')" || fail "the bake ($4) is not 4x better than one world ($1)"
+
+# 5. the bake on a file that is not a probe container, and on an object
 #    without a material: one line naming it, the operator cancelled, the
 #    scene as it was (no attribute, the world still lighting diffuse surfaces)
 printf 'not a container' > bad.pseq

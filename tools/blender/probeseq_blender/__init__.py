@@ -27,7 +27,7 @@ bl_info = {
 import os
 
 import bpy
-from bpy.props import FloatProperty, IntProperty, StringProperty
+from bpy.props import BoolProperty, FloatProperty, IntProperty, StringProperty
 from bpy_extras.io_utils import ImportHelper
 
 from . import bake, lighting_volume, lights, lights_file, probe_per_frame
@@ -107,11 +107,16 @@ class IMPORT_OT_probeseq_far_field_bake(bpy.types.Operator, _Importer):
                            "lights (their images are left out of the bake)")
     directions: IntProperty(name="Directions", description="hemisphere directions per vertex", default=256,
                             min=1, max=65536)
+    source_directions: IntProperty(name="Source directions", description="directions per vertex inside each "
+                                   "source's cone (its tint)", default=1024, min=16, max=65536)
+    lights_others: BoolProperty(name="Emission lights others", description="other surfaces see the baked far "
+                                "field (its first bounce); off: only the camera does", default=True)
 
     def run(self, context):
         sources = lights_file.load(self.lights)["sources"] if self.lights else []
         try:
-            count, left = bake.bake(context.scene, context.selected_objects, self.filepath, sources, self.directions)
+            count, left = bake.bake(context.scene, context.selected_objects, self.filepath, sources, self.directions,
+                                    self.source_directions, self.lights_others)
         except ImportError as e:
             raise RuntimeError(f"the far-field bake needs the probeseq Python package (README, 'Python'): {e}")
         return f"{count} vertices baked ({100 * left:.2f} % of directions left to the {len(sources)} lights)"

@@ -10,10 +10,15 @@ The scheme, so that nothing lights a surface twice (README, "Blender"):
   - the far field reaches baked objects only through the bake: each baked
     material gains Emission = albedo × E / π (the radiance a Lambertian
     surface of that albedo sends under irradiance E), added to its BSDF;
+    by default other surfaces see it (the far field's first bounce), or
+    only the camera (lights_others off: for direct light alone);
+  - the point lights' strength follows environment1D's view of the
+    sources along the path: the BSDF's colour is multiplied by the
+    per-vertex TINT (far_field.source_tint);
   - the world stops lighting diffuse surfaces (its Diffuse ray visibility
     off), so the far-field world and the bake cannot both light one
     object. The camera and glossy rays still see the world.
-E is baked with the scene's occlusion (a BVH over every mesh in the scene),
+E (ATTRIBUTE) is baked with the scene's occlusion (a BVH over every mesh in the scene),
 so the floor under a ball is as dark as the ball makes it.
 
 What it cannot do: objects that move or deform (the bake is for one pose),
@@ -127,7 +132,7 @@ def _albedo_times(tree, colour, name, location):
     return multiply
 
 
-def shade(material):
+def shade(material, lights_others=True):
     """Make a material show the bake (once): Emission = albedo × E / π
     added to its BSDF (E the ATTRIBUTE colour), and the BSDF's colour
     multiplied by the TINT colour. The albedo is whatever feeds its Diffuse
@@ -148,6 +153,16 @@ def shade(material):
     emission.inputs["Strength"].default_value = 1.0 / math.pi
     emission.location = (x + 200, y - 300)
     tree.links.new(far.outputs["Color"], emission.inputs["Color"])
+    if not lights_others:
+        # seen by camera rays only: no light for other surfaces (a comparison
+        # with direct light alone, pseq render's max_depth 1)
+        path = tree.nodes.new("ShaderNodeLightPath")
+        strength = tree.nodes.new("ShaderNodeMath")
+        strength.operation = "MULTIPLY"
+        strength.inputs[1].default_value = 1.0 / math.pi
+        path.location, strength.location = (x - 200, y - 550), (x, y - 550)
+        tree.links.new(path.outputs["Is Camera Ray"], strength.inputs[0])
+        tree.links.new(strength.outputs[0], emission.inputs["Strength"])
     # the lamps' light through the BSDF, scaled to what environment1D shows
     # of the sources here (far_field.source_tint)
     tinted = _albedo_times(tree, colour, TINT, (x - 250, y))
@@ -157,16 +172,22 @@ def shade(material):
     tree.links.new(bsdf.outputs[0], add.inputs[0])
     tree.links.new(emission.outputs["Emission"], add.inputs[1])
     tree.links.new(add.outputs["Shader"], output.inputs["Surface"])
-    # not a light: with the world's diffuse visibility off, the bake is the
-    # far field's only way in; sampling these surfaces as lamps would only
-    # add noise to direct light (they still light others through bounces)
+    # not sampled as a light (that would only add noise to the lamps'
+    # direct light); with lights_others, rays that meet the surface still
+    # take its emission, even at Cycles' max_bounces 0 (measured: 3 % more
+    # light on the floor by the ball than pseq render's max_depth 1)
     material.cycles.sample_as_light = False
 
 
-def bake(scene, objects, volume_path, sources=(), directions=256, offset=1e-4):
+def bake(scene, objects, volume_path, sources=(), directions=256, source_directions=1024, lights_others=True,
+         offset=1e-4):
     """Bake the far field's irradiance into ATTRIBUTE of each mesh in
     `objects`, shade their materials and turn the world's diffuse visibility
-    off. sources: `pseq export lights` sources (y-up). Returns
+    off. sources: `pseq export lights` sources (y-up); directions per vertex
+    for the far field and inside each source's cone (far_field.py);
+    lights_others: the emission lights other surfaces too (their first
+    bounce of the far field, right for renders with bounces) or only shows
+    to the camera. Returns
     (vertices baked, share of directions left out for the sources)."""
     import probeseq  # the package (README, "Python"); only the bake needs it
 
@@ -198,13 +219,12 @@ def bake(scene, objects, volume_path, sources=(), directions=256, offset=1e-4):
             n = np.stack([no[:, 0], no[:, 2], -no[:, 1]], axis=1)
             E, share = far_field.irradiance(P, n, env.lookup, _visible(tree, offset), sources, 2 * texel, directions,
                                             viewpoint=env.apparent_viewpoint)
-            k = far_field.source_tint(P, n, env.lookup, sources, 2 * texel, env.apparent_viewpoint, E / math.pi,
-                                      directions)
+            k = far_field.source_tint(P, n, env.lookup, sources, 2 * texel, env.apparent_viewpoint, source_directions, 256)
             for name, value in ((ATTRIBUTE, E), (TINT, k)):
                 _store(obj.data, name, value)
             for slot in obj.material_slots:
                 if slot.material:
-                    shade(slot.material)
+                    shade(slot.material, lights_others)
             count += len(E)
             left += share * len(E)
     finally:

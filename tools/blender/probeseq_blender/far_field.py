@@ -110,42 +110,45 @@ def irradiance(points, normals, lookup, visible=None, sources=(), margin=0.0, di
     return out, left_out / max(1, len(points) * m)
 
 
-def cone_directions(axes, half_angles, k):
-    """About k directions per cone, uniform in solid angle inside cones about
-    unit axes (N×3) of half-angles (N) (stratified in cos θ and φ): (N, k', 3)
-    and each cone's solid angle 2π(1 − cos half_angle) (N)."""
-    k = max(1, int(round(math.sqrt(k))))
-    u1, u2 = np.meshgrid((np.arange(k) + 0.5) / k, (np.arange(k) + 0.5) / k, indexing="ij")
-    one_minus = 1 - np.cos(np.asarray(half_angles, dtype=np.float64))
-    c = 1 - u1.ravel()[None, :] * one_minus[:, None]
+def cone_directions(axes, lo, hi, rings, spokes):
+    """Directions uniform in solid angle between polar angles lo and hi (N
+    each, radians) about unit axes (N×3): a stratified grid of `rings` in
+    cos θ by `spokes` in φ, cell centres; (N, rings·spokes, 3) and each
+    band's solid angle 2π(cos lo − cos hi) (N)."""
+    u1, u2 = np.meshgrid((np.arange(rings) + 0.5) / rings, (np.arange(spokes) + 0.5) / spokes, indexing="ij")
+    c_lo, c_hi = np.cos(np.asarray(lo, dtype=np.float64)), np.cos(np.asarray(hi, dtype=np.float64))
+    c = c_lo[:, None] - u1.ravel()[None, :] * (c_lo - c_hi)[:, None]
     r, phi = np.sqrt(np.maximum(0.0, 1 - c * c)), 2 * np.pi * u2.ravel()[None, :]
     axes = np.asarray(axes, dtype=np.float64)
     t, bt = frames(axes)
     d = ((r * np.cos(phi))[..., None] * t[:, None, :] + (r * np.sin(phi))[..., None] * bt[:, None, :]
          + c[..., None] * axes[:, None, :])
-    return d, 2 * np.pi * one_minus
+    return d, 2 * np.pi * (c_lo - c_hi)
 
 
-def source_tint(points, normals, lookup, sources, margin, viewpoint=None, far=None, directions=256, chunk=4096):
+def source_tint(points, normals, lookup, sources, margin, viewpoint=None, directions=256, chunk=4096):
     """Per point the ratio (N×3) of the light environment1D shows from the
     compact sources to what Blender's point lights give (lights.py), both
     without occlusion:
 
-        k(P) = Σ_s ∫_cone_s (L(P, ω) − L_far) (n·ω)⁺ dω  /  Σ_s I_s (n·u_s)⁺ / |X_s − P|²
+        k(P) = Σ_s ∫_cone_s (L(P, ω) − B_s) (n·ω)⁺ dω  /  Σ_s I_s (n·u_s)⁺ / |X_s − P|²
 
-    the cone as in source_mask, L_far the far field's mean radiance at P
-    (far: N×3 = E/π of the hemisphere bake, or 0), u_s the unit X_s − P.
-    Cycles' point light gives the second, with its own exact shadows; a
-    material whose BSDF colour is scaled by k then shows the first, the
-    lookup's view of the source as it varies along the path (a projector
-    that is brighter seen from one end, the reprojection's own rendition
-    of a near source). Where no light reaches P (denominator 0), k = 1."""
+    the cone as in source_mask, u_s the unit X_s − P, and B_s the far field
+    just around the source: the mean of the lookup over a ring one `margin`
+    wide outside the cone (the local background, as `pseq export lights`
+    measures I against the far field at the source's own texels; the
+    hemisphere's mean would add or take away the difference between the
+    sky there and everywhere else, times the cone). Cycles' point light
+    gives the denominator, with its own exact shadows; a material whose
+    BSDF colour is scaled by k then shows the numerator, the lookup's view
+    of the source as it varies along the path (a projector that is
+    brighter seen from one end, the reprojection's own rendition of a near
+    source). Where no light reaches P (denominator 0), k = 1."""
     points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
     normals = np.asarray(normals, dtype=np.float64).reshape(-1, 3)
-    far = np.zeros_like(points) if far is None else np.asarray(far, dtype=np.float64).reshape(-1, 3)
     if len(points) > chunk:  # bounded memory: chunk × directions lookups at a time
         return np.concatenate([source_tint(points[b:b + chunk], normals[b:b + chunk], lookup, sources, margin,
-                                           viewpoint, far[b:b + chunk], directions, chunk)
+                                           viewpoint, directions, chunk)
                                for b in range(0, len(points), chunk)])
     shown, lamp = np.zeros_like(points), np.zeros_like(points)
     for s in sources:
@@ -153,13 +156,20 @@ def source_tint(points, normals, lookup, sources, margin, viewpoint=None, far=No
         V = viewpoint(points, X) if viewpoint is not None else points
         v = X[None, :] - V
         dist = np.maximum(np.linalg.norm(v, axis=1), 1e-12)
+        axis = v / dist[:, None]
         half = np.minimum(np.pi, np.arcsin(np.minimum(1.0, s.get("radius_m", 0.0) / dist)) + margin)
-        d, omega = cone_directions(v / dist[:, None], half, directions)
+        # the source's image is peaked: many rings inside the cone; the
+        # background is smooth: a few in the ring around it
+        rings = max(4, int(round(directions / 16)))
+        d, omega = cone_directions(axis, np.zeros(len(points)), half, rings, 16)
+        ring_d, _ = cone_directions(axis, half, np.minimum(np.pi, half + margin), 2, 16)
+        both = np.concatenate([d, ring_d], axis=1)
+        L = np.asarray(lookup(np.repeat(points, both.shape[1], axis=0), both.reshape(-1, 3)), dtype=np.float64)
+        L = L.reshape(len(points), both.shape[1], 3)
         k = d.shape[1]
-        L = np.asarray(lookup(np.repeat(points, k, axis=0), d.reshape(-1, 3)), dtype=np.float64)
-        L = L.reshape(len(points), k, 3)
+        background = L[:, k:].mean(axis=1)
         cos = np.maximum(0.0, np.einsum("nkc,nc->nk", d, normals))
-        shown += (omega / k)[:, None] * np.einsum("nkc,nk->nc", L - far[:, None, :], cos)
+        shown += (omega / k)[:, None] * np.einsum("nkc,nk->nc", L[:, :k] - background[:, None, :], cos)
         u = X[None, :] - points
         d2 = np.maximum(np.einsum("nk,nk->n", u, u), 1e-24)
         cos = np.maximum(0.0, np.einsum("nk,nk->n", u, normals) / np.sqrt(d2))
@@ -168,4 +178,3 @@ def source_tint(points, normals, lookup, sources, margin, viewpoint=None, far=No
     lit = lamp > 1e-6 * max(1e-30, lamp.max())
     tint[lit] = np.maximum(0.0, shown[lit]) / lamp[lit]
     return tint
-
