@@ -28,7 +28,8 @@ fails = 0
 def check(what, got, want, tol):
     global fails
     ok = np.all(np.abs(np.asarray(got) / want - 1) < tol)
-    print(f"{what}: {np.round(np.asarray(got, dtype=float).ravel()[:3], 5)} closed form {want:.5f} {'ok' if ok else 'FAIL'}")
+    got = np.round(np.asarray(got, dtype=float).ravel()[:3], 5)
+    print(f"{what}: {got} closed form {want:.5f} {'ok' if ok else 'FAIL'}")
     fails += not ok
 
 

@@ -99,7 +99,7 @@ class IMPORT_OT_probeseq_lighting_volume(bpy.types.Operator, _Importer):
 
 
 class IMPORT_OT_probeseq_far_field_bake(bpy.types.Operator, _Importer):
-    """Bake the far field's irradiance (environment1D, sources removed) into the selected static diffuse objects' vertices"""
+    """Bake environment1D's far field and sources' tint into the selected static diffuse objects' vertices"""
     bl_idname = "import_scene.probeseq_far_field_bake"
     bl_label = "probeseq far-field bake (selected)"
     filter_glob: StringProperty(default="*.pseq", options={"HIDDEN"})

@@ -1,8 +1,10 @@
 """bake.py — the path's variation that point lights and one world cannot
 carry, put where it can be: the far field's irradiance at each vertex of
 static diffuse objects, computed with environment1D (far_field.py, through
-the probeseq Python package's batch lookup), stored as the colour attribute
-ATTRIBUTE and shown by their materials.
+the probeseq Python package's batch lookup), stored as the colour
+attributes ATTRIBUTE and TINT and shown by their materials. Run it after the
+lights import (lights.py): a world made later would light diffuse surfaces
+again.
 
 The scheme, so that nothing lights a surface twice (README, "Blender"):
   - point lights (lights.py) light every surface through its BSDF, with
@@ -18,8 +20,8 @@ The scheme, so that nothing lights a surface twice (README, "Blender"):
   - the world stops lighting diffuse surfaces (its Diffuse ray visibility
     off), so the far-field world and the bake cannot both light one
     object. The camera and glossy rays still see the world.
-E (ATTRIBUTE) is baked with the scene's occlusion (a BVH over every mesh in the scene),
-so the floor under a ball is as dark as the ball makes it.
+E (ATTRIBUTE) is baked with the scene's occlusion (a BVH over every mesh in
+the scene), so the floor under a ball is as dark as the ball makes it.
 
 What it cannot do: objects that move or deform (the bake is for one pose),
 glossy or transmissive light from the far field (those see the one world),
@@ -219,7 +221,8 @@ def bake(scene, objects, volume_path, sources=(), directions=256, source_directi
             n = np.stack([no[:, 0], no[:, 2], -no[:, 1]], axis=1)
             E, share = far_field.irradiance(P, n, env.lookup, _visible(tree, offset), sources, 2 * texel, directions,
                                             viewpoint=env.apparent_viewpoint)
-            k = far_field.source_tint(P, n, env.lookup, sources, 2 * texel, env.apparent_viewpoint, source_directions, 256)
+            k = far_field.source_tint(P, n, env.lookup, sources, 2 * texel, env.apparent_viewpoint,
+                                      source_directions, chunk=256)
             for name, value in ((ATTRIBUTE, E), (TINT, k)):
                 _store(obj.data, name, value)
             for slot in obj.material_slots:
