@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "env_internal.h"
+#include "env_position.h"
 #include "pseq_mapping.h"
 #include "libformat/util/vecmath.h"
 
@@ -201,7 +202,7 @@ void pseq_environment1d(const pseq_env1d_t *e, const double P[3], const double d
     pseq_normalize3(dv);
     double u, w;
     texel_footprint_t f;
-    pseq_mapping_position(v->rec.mapping, dv, &u, &w);
+    env_position(v->rec.mapping, dv, &u, &w);
     texel_footprint(v->rec.mapping, v->rec.width, v->rec.height, u, w, &f);
     float s = e->config.intensity;
     uint32_t k0, k1;

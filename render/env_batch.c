@@ -17,6 +17,7 @@
 #include <string.h>
 
 #include "env_internal.h"
+#include "env_position.h"
 #include "pseq_mapping.h"
 #include "libformat/util/vecmath.h"
 
@@ -39,7 +40,7 @@ static void bracket(const pseq_env1d_t *e, const pseq_env_volume_t *v, const dou
 {
     double pv[3], dv[3], u, w;
     env1d_to_volume(e, P, d, pv, dv);
-    pseq_mapping_position(v->rec.mapping, dv, &u, &w);
+    env_position(v->rec.mapping, dv, &u, &w);
     texel_footprint(v->rec.mapping, v->rec.width, v->rec.height, u, w, &l->f);
     env1d_slices(e, pv, dv, &l->k0, &l->k1, &l->t);
 }
@@ -119,14 +120,56 @@ static inline __m128 load_half_rgb_soft(const unsigned char *p)
 
 ENV_BATCH_FETCH(fetch_sse2, , load_half_rgb_soft)
 
-__attribute__((target("avx2,f16c"))) static inline __m128 load_half_rgb_f16c(const unsigned char *p)
+/* Four halves at p (an RGB texel and the next texel's first channel, which
+ * is masked off), read whole: assembling the 6 bytes in memory instead
+ * would stall the load on store forwarding. Only where 8 bytes are left in
+ * the volume (end8 = its end − 8); the last texel goes the slow way. */
+__attribute__((target("avx2,f16c"))) static inline __m128i load_half4(const unsigned char *p,
+                                                                      const unsigned char *end8)
 {
+    if (__builtin_expect(p <= end8, 1))
+        return _mm_loadl_epi64((const __m128i *)(const void *)p);
     uint64_t bits = 0;
     memcpy(&bits, p, 6);
-    return _mm_cvtph_ps(_mm_cvtsi64_si128((long long)bits));
+    return _mm_cvtsi64_si128((long long)bits);
 }
 
-ENV_BATCH_FETCH(fetch_avx2, __attribute__((target("avx2,f16c"))), load_half_rgb_f16c)
+/* AVX2 + F16C: both slices' texels of a tap in one register (slice k0 in the
+ * low half, k1 in the high), converted at once; per lane the same
+ * r += a·p + c·q as the scalar fetch, in its order. */
+__attribute__((target("avx2,f16c"))) static void fetch_half_avx2(const pseq_env_volume_t *v, const lane_t *l,
+                                                                 float scale, float *rgb)
+{
+    const unsigned char *b0 = v->pixels + (size_t)l->k0 * v->slice_bytes;
+    const unsigned char *b1 = v->pixels + (size_t)l->k1 * v->slice_bytes;
+    const unsigned char *end8 = v->pixels + v->slice_bytes * v->rec.count - 8;
+    const __m128i rgb_only = _mm_set_epi32(0x0000ffff, (int)0xffffffff, 0x0000ffff, (int)0xffffffff);
+    float w0 = (1 - l->t) * scale, w1 = l->t * scale;
+    __m128 acc = _mm_setzero_ps();
+    for (int i = 0; i < 4; i++) {
+        __m128i h = _mm_unpacklo_epi64(load_half4(b0 + l->f.index[i] * 6, end8),
+                                       load_half4(b1 + l->f.index[i] * 6, end8));
+        __m256 pq = _mm256_cvtph_ps(_mm_and_si128(h, rgb_only));
+        __m256 ac = _mm256_set_m128(_mm_set1_ps(l->f.weight[i] * w1), _mm_set1_ps(l->f.weight[i] * w0));
+        __m256 m = _mm256_mul_ps(ac, pq);
+        acc = _mm_add_ps(acc, _mm_add_ps(_mm256_castps256_ps128(m), _mm256_extractf128_ps(m, 1)));
+    }
+    float out[4];
+    _mm_storeu_ps(out, acc);
+    rgb[0] = out[0], rgb[1] = out[1], rgb[2] = out[2];
+}
+
+__attribute__((target("avx2,f16c"))) static void fetch_avx2(const pseq_env_volume_t *v, const lane_t *l,
+                                                            float scale, float *rgb)
+{
+    if (v->rec.pixel_type == PSEQ_PIXEL_HALF) {
+        fetch_half_avx2(v, l, scale, rgb);
+    } else if (v->rec.pixel_type == PSEQ_PIXEL_FLOAT) {
+        ENV_BATCH_BLEND(load_float_rgb)
+    } else {
+        fetch_scalar(v, l, scale, rgb);
+    }
+}
 #endif
 
 static fetch_fn path_fetch(int path)

@@ -5,6 +5,7 @@ noinst_LTLIBRARIES += libpseq-render.la
 libpseq_render_la_SOURCES = \
 	render/env_internal.h \
 	render/texel.h \
+	render/env_position.h \
 	render/env_volume.c \
 	render/env1d.c \
 	render/env_batch.c \

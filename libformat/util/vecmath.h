@@ -139,4 +139,70 @@ static inline void pseq_quat_to_matrix(const double q[4], double m[9])
     m[8] = 1 - 2 * (x * x + y * y);
 }
 
+/* ---- fast (u, v) of a direction for the hot paths of lookups (libformat's
+ * pseq_image_lookup, render's environment1D). pseq_mapping_position stays
+ * exact (libm atan2); these agree with it to the bound below.
+ *
+ * atan(t) on [0, 1] as t·P(t²), P of degree 8 fitted minimax (Lawson's
+ * iteration; |error| < 6e-9 rad, a 1e-5 of a pixel even at 16384 columns;
+ * measured in tests/render/test-env-position). Estrin's scheme: the same
+ * polynomial with a quarter of Horner's dependency chain, which is what a
+ * lookup waits on. render/env_batch.c evaluates the same operations in SIMD
+ * lanes, in this order, so its lanes return these bits exactly: keep both
+ * in step. */
+static inline double pseq_atan01_fast(double t)
+{
+    double t2 = t * t, t4 = t2 * t2, t8 = t4 * t4;
+    double p01 = 0.9999998863818209 - 0.33332597022106575 * t2;
+    double p23 = 0.19985906674998108 - 0.1416122856916221 * t2;
+    double p45 = 0.10498943810111847 - 0.07234852713128975 * t2;
+    double p67 = 0.0397811693375975 - 0.014401324527608644 * t2;
+    double p03 = p01 + p23 * t4, p47 = p45 + p67 * t4;
+    return t * (p03 + t8 * (p47 + t8 * 0.002456716153295596));
+}
+
+/* atan2 without branches: on random directions every quadrant test would
+ * be a mispredicted jump. Agrees with atan2 on signed zeros' quadrants. */
+static inline double pseq_atan2_fast(double y, double x)
+{
+    double ax = fabs(x), ay = fabs(y);
+    /* ternaries compile to maxsd/minsd; fmax/fmin are libm calls at -O2 */
+    double mx = ax > ay ? ax : ay, mn = ax > ay ? ay : ax;
+    double a = pseq_atan01_fast(mx > 0 ? mn / mx : 0.0);
+    double swap = (double)(ay > ax);
+    a = swap * (0.5 * PSEQ_PI) + (1 - 2 * swap) * a; /* octant: π/2 − a */
+    a = (double)signbit(x) * PSEQ_PI + copysign(a, x); /* x < 0: π − a */
+    return copysign(a, y);
+}
+
+/* Latlong (u, v) of a non-zero finite direction, as mapping.c computes it
+ * (spec/conventions.md §4.1); d need not be unit. */
+static inline void pseq_latlong_position_fast(const double d[3], double *u, double *v)
+{
+    double h = sqrt(d[0] * d[0] + d[2] * d[2]);
+    *u = 0.5 - pseq_atan2_fast(d[0], d[2]) * (0.5 / PSEQ_PI);
+    *v = 0.5 - pseq_atan2_fast(d[1], h) * (1.0 / PSEQ_PI);
+}
+
+/* Equal-area octahedral (u, v) of a non-zero finite direction, as mapping.c
+ * computes it (spec/conventions.md §4.2); d need not be unit. */
+static inline void pseq_octahedral_position_fast(const double d[3], double *u, double *v)
+{
+    double n2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    double inv = 1.0 / sqrt(n2);
+    double x = fabs(d[0]) * inv, y = fabs(d[1]) * inv, z = fabs(d[2]) * inv;
+    double r = sqrt((x * x + y * y) / (1.0 + z));
+    double mx = x > y ? x : y, mn = x > y ? y : x;
+    double phi = pseq_atan01_fast(mx > 0 ? mn / mx : 0.0) * (2 / PSEQ_PI);
+    double flip = (double)(x < y);
+    phi = flip + (1 - 2 * flip) * phi;
+    double bb = phi * r, aa = r - bb;
+    /* lower hemisphere: (aa, bb) → (1 − bb, 1 − aa), branch-free */
+    double k = (double)signbit(d[2]) * (1.0 - aa - bb);
+    aa += k;
+    bb += k;
+    *u = 0.5 * (copysign(aa, d[0]) + 1.0);
+    *v = 0.5 * (1.0 - copysign(bb, d[1]));
+}
+
 #endif /* PSEQ_UTIL_VECMATH_H */
