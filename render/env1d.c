@@ -333,6 +333,13 @@ void env1d_to_volume(const pseq_env1d_t *e, const double P[3], const double d[3]
     }
 }
 
+void env1d_frame(const pseq_env1d_t *e, const double **rot, const double **translate, double *inv_scale)
+{
+    *rot = e->rot;
+    *translate = e->config.placement.translate;
+    *inv_scale = e->inv_scale;
+}
+
 void env1d_direction_to_scene(const pseq_env1d_t *e, const double dv[3], double ds[3])
 {
     const double *m = e->rot;

@@ -6,16 +6,20 @@
  * core waits for each miss in turn. The batch works in blocks of
  * ENV_BATCH_BLOCK points, software-pipelined: it brackets block b + 1
  * (volume frame, mapping position, footprint, slices — the arithmetic of
- * env1d.c, unchanged) and prefetches its texels while it blends block b,
- * so up to 2 × 8 × ENV_BATCH_BLOCK misses are in flight instead of 8.
+ * env1d.c) and prefetches its texels while it blends block b, so up to
+ * 2 × 8 × ENV_BATCH_BLOCK misses are in flight instead of 8. 64 points a
+ * block measured faster than 16 (bench-env1d, coherent and random alike).
  *
- * The blend runs in SIMD lanes over RGB: AVX2 machines take F16C for the
- * half → float conversion, others SSE2 with the exact scalar conversion
+ * On AVX2 machines the bracketing of latlong volumes runs four lookups at a
+ * time in lanes (env_batch_avx2.c); the blend runs in SIMD lanes over RGB:
+ * AVX2 machines take F16C for the half → float conversion (both slices of a
+ * tap in one register), others SSE2 with the exact scalar conversion
  * (env_half); chosen once at run time. Every path does the scalar path's
  * float operations in its order (no FMA), so all return bit for bit what
  * pseq_environment1d returns (tests/render/test-env-batch). */
 #include <string.h>
 
+#include "env_batch.h"
 #include "env_internal.h"
 #include "env_position.h"
 #include "pseq_mapping.h"
@@ -26,13 +30,9 @@
 #define ENV_BATCH_X86 1
 #endif
 
-#define ENV_BATCH_BLOCK 16
+#define ENV_BATCH_BLOCK 64
 
-typedef struct lane {
-    texel_footprint_t f;
-    uint32_t k0, k1;
-    float t;
-} lane_t;
+typedef env_lane_t lane_t;
 
 /* What pseq_environment1d computes before its fetch. */
 static void bracket(const pseq_env1d_t *e, const pseq_env_volume_t *v, const double P[3], const double d[3],
@@ -201,6 +201,7 @@ void env_batch_path(const pseq_env1d_t *e, size_t n, const double *P, const doub
     const pseq_env_volume_t *v = pseq_env1d_volume(e);
     float scale = pseq_env1d_config(e)->intensity;
     fetch_fn fetch = path_fetch(path);
+    int lanes4 = path == ENV_BATCH_AVX2 && env_bracket4_avx2_applies(v);
     lane_t lanes[2][ENV_BATCH_BLOCK];
     size_t blocks = (n + ENV_BATCH_BLOCK - 1) / ENV_BATCH_BLOCK;
     for (size_t b = 0; b <= blocks; b++) {
@@ -209,14 +210,20 @@ void env_batch_path(const pseq_env1d_t *e, size_t n, const double *P, const doub
         size_t first = b * ENV_BATCH_BLOCK, count = b < blocks ? n - first : 0;
         if (count > ENV_BATCH_BLOCK)
             count = ENV_BATCH_BLOCK;
-        for (size_t j = 0; j < count; j++)
+        size_t j = 0;
+        if (lanes4) /* four at a time in AVX2 lanes; a group they cannot take, one at a time */
+            for (; j + 4 <= count; j += 4)
+                if (!env_bracket4_avx2(e, P + 3 * (first + j), d + 3 * (first + j), &next[j]))
+                    for (size_t i = j; i < j + 4; i++)
+                        bracket(e, v, P + 3 * (first + i), d + 3 * (first + i), &next[i]);
+        for (; j < count; j++)
             bracket(e, v, P + 3 * (first + j), d + 3 * (first + j), &next[j]);
         prefetch(v, next, count);
         if (b == 0)
             continue;
         size_t prev = (b - 1) * ENV_BATCH_BLOCK, m = n - prev < ENV_BATCH_BLOCK ? n - prev : ENV_BATCH_BLOCK;
-        for (size_t j = 0; j < m; j++)
-            fetch(v, &cur[j], scale, rgb + 3 * (prev + j));
+        for (size_t i = 0; i < m; i++)
+            fetch(v, &cur[i], scale, rgb + 3 * (prev + i));
     }
 }
 

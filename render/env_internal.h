@@ -136,6 +136,8 @@ void env1d_to_volume(const pseq_env1d_t *e, const double P[3], const double d[3]
 void env1d_direction_to_scene(const pseq_env1d_t *e, const double dv[3], double ds[3]);
 void env1d_slices(const pseq_env1d_t *e, const double pv[3], const double dv[3], uint32_t *k0, uint32_t *k1,
                   float *t);
+/* The placement env1d_to_volume applies (x_v = Rᵀ(x − T)·inv_scale, R row-major). */
+void env1d_frame(const pseq_env1d_t *e, const double **rot, const double **translate, double *inv_scale);
 
 /* env_batch.c's paths for the blend (tests run each against the scalar
  * lookup); env_batch_best_path is what this CPU runs. */

@@ -8,7 +8,9 @@ libpseq_render_la_SOURCES = \
 	render/env_position.h \
 	render/env_volume.c \
 	render/env1d.c \
+	render/env_batch.h \
 	render/env_batch.c \
+	render/env_batch_avx2.c \
 	render/pseq_light.h \
 	render/dist2d.h \
 	render/dist2d.c \

@@ -3,7 +3,9 @@
  * pseq_environment1d returns, point by point: random points inside and
  * outside the path, random directions, every mode, float and half volumes,
  * latlong and octahedral, identity and rotated placement, a batch length
- * that is no multiple of the block, and n = 0. A path the CPU lacks is
+ * that is no multiple of the block, and n = 0; among the directions the
+ * poles, the axis, signed zeros and zero, infinite and NaN ones (the AVX2
+ * bracketing hands a group of four holding one back to the scalar path). A path the CPU lacks is
  * skipped (and says so). */
 #include <math.h>
 #include <setjmp.h>
@@ -71,8 +73,18 @@ static void check_volume(uint32_t mapping, uint32_t pixel_type)
                     P[3 * i + k] = (synth_uniform(&rng) - 0.5) * (k == 2 ? 1.2 : 0.3); /* beyond the ends too */
                     d[3 * i + k] = synth_uniform(&rng) - 0.5;
                 }
-                pseq_environment1d(e, P + 3 * i, d + 3 * i, want + 3 * i);
             }
+            /* directions the lanes must hand back or treat as the scalar
+             * path does: the poles and the axis (atan2 of zeros, the ray
+             * parallel to the axis), signed zeros, a zero, an infinite and a
+             * NaN direction, some in the middle of a group of four */
+            static const double edge[][3] = { { 0, 1, 0 },  { 0, -1, 0 }, { 0, 0, 1 },  { 0, 0, -1 },
+                                              { -0.0, 1, 0 }, { 1, 0, -0.0 }, { 0, 0, 0 }, { INFINITY, 0, 1 },
+                                              { NAN, 0, 1 }, { 1e-300, 0, 0 }, { -1, -0.0, 0 } };
+            for (size_t k = 0; k < sizeof edge / sizeof edge[0]; k++)
+                memcpy(d + 3 * (5 + 3 * k), edge[k], sizeof edge[k]);
+            for (size_t i = 0; i < POINTS; i++)
+                pseq_environment1d(e, P + 3 * i, d + 3 * i, want + 3 * i);
             for (int p = ENV_BATCH_SCALAR; p <= ENV_BATCH_AVX2; p++) {
                 if (!cpu_has(p)) {
                     printf("# path %d: not on this CPU, skipped\n", p);
@@ -81,7 +93,7 @@ static void check_volume(uint32_t mapping, uint32_t pixel_type)
                 memset(got, 0xff, sizeof *got * 3 * POINTS);
                 env_batch_path(e, POINTS, P, d, got, p);
                 for (size_t i = 0; i < 3 * POINTS; i++)
-                    if (memcmp(&got[i], &want[i], sizeof *got)) {
+                    if (memcmp(&got[i], &want[i], sizeof *got) && !(isnan(got[i]) && isnan(want[i]))) {
                         fprintf(stderr, "mapping %u type %u mode %d placed %d path %d: value %zu: %.9g != %.9g\n",
                                 mapping, pixel_type, mode, placed, p, i, got[i], want[i]);
                         fail();
@@ -89,7 +101,8 @@ static void check_volume(uint32_t mapping, uint32_t pixel_type)
             }
             memset(got, 0xff, sizeof *got * 3 * POINTS);
             pseq_environment1d_batch(e, POINTS, P, d, got);
-            assert_memory_equal(got, want, sizeof *got * 3 * POINTS);
+            for (size_t i = 0; i < 3 * POINTS; i++)
+                assert_true(memcmp(&got[i], &want[i], sizeof *got) == 0 || (isnan(got[i]) && isnan(want[i])));
             float untouched = -7;
             pseq_environment1d_batch(e, 0, P, d, &untouched);
             assert_true(untouched == -7);
