@@ -18,6 +18,7 @@
 
 #include "env_batch.h"
 #include "env_internal.h"
+#include "env_position.h"
 #include "libformat/util/vecmath.h"
 
 #if defined(__x86_64__) || defined(__i386__)
@@ -84,6 +85,24 @@ AVX2 static inline __m256d clamp01(__m256d x)
     return _mm256_min_pd(set1(1.0), _mm256_max_pd(_mm256_setzero_pd(), x));
 }
 
+/* env_position for latlong: pseq_latlong_position_fast, clamped. */
+AVX2 static inline void latlong_position4(const __m256d d[3], __m256d *u, __m256d *v)
+{
+    __m256d h = _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(d[0], d[0]), _mm256_mul_pd(d[2], d[2])));
+    *u = clamp01(_mm256_sub_pd(set1(0.5), _mm256_mul_pd(atan2_4(d[0], d[2]), set1(0.5 / PSEQ_PI))));
+    *v = clamp01(_mm256_sub_pd(set1(0.5), _mm256_mul_pd(atan2_4(d[1], h), set1(1.0 / PSEQ_PI))));
+}
+
+AVX2 void env_latlong_position4_avx2(const double *d, double u[4], double v[4])
+{
+    __m256d dd[3], uu, vv;
+    for (int k = 0; k < 3; k++)
+        dd[k] = _mm256_set_pd(d[9 + k], d[6 + k], d[3 + k], d[k]);
+    latlong_position4(dd, &uu, &vv);
+    _mm256_storeu_pd(u, uu);
+    _mm256_storeu_pd(v, vv);
+}
+
 AVX2 static inline __m256d dot4(const __m256d a[3], const __m256d b[3])
 {
     return _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(a[0], b[0]), _mm256_mul_pd(a[1], b[1])),
@@ -144,11 +163,8 @@ AVX2 int env_bracket4_avx2(const pseq_env1d_t *e, const double *P, const double 
     __m256d n = _mm256_sqrt_pd(n2);
     for (int k = 0; k < 3; k++)
         dv[k] = _mm256_div_pd(dv[k], n);
-    /* pseq_latlong_position_fast, clamped */
-    __m256d h = _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(dv[0], dv[0]), _mm256_mul_pd(dv[2], dv[2])));
-    __m256d u = _mm256_sub_pd(set1(0.5), _mm256_mul_pd(atan2_4(dv[0], dv[2]), set1(0.5 / PSEQ_PI)));
-    __m256d w = _mm256_sub_pd(set1(0.5), _mm256_mul_pd(atan2_4(dv[1], h), set1(1.0 / PSEQ_PI)));
-    u = clamp01(u), w = clamp01(w);
+    __m256d u, w;
+    latlong_position4(dv, &u, &w);
     /* texel_footprint (latlong) */
     uint32_t width = v->rec.width, height = v->rec.height;
     __m256d x = _mm256_sub_pd(_mm256_mul_pd(u, set1((double)width)), set1(0.5));
@@ -240,6 +256,12 @@ int env_bracket4_avx2(const pseq_env1d_t *e, const double *P, const double *d, e
 {
     (void)e, (void)P, (void)d, (void)out;
     return 0;
+}
+
+void env_latlong_position4_avx2(const double *d, double u[4], double v[4])
+{
+    for (int i = 0; i < 4; i++)
+        env_position(PSEQ_MAP_LATLONG, d + 3 * i, &u[i], &v[i]);
 }
 
 #endif

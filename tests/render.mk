@@ -18,6 +18,13 @@ tests_render_test_env_batch_CFLAGS = $(TESTCFLAGS)
 tests_render_test_env_batch_LDADD = $(RENDER_TEST_LIBS)
 tests_render_test_env_batch_LDFLAGS = $(TESTLDFLAGS)
 
+check_PROGRAMS += tests/render/test-env-position
+TESTS += tests/render/test-env-position
+tests_render_test_env_position_SOURCES = tests/render/test-env-position.c
+tests_render_test_env_position_CFLAGS = $(TESTCFLAGS)
+tests_render_test_env_position_LDADD = $(RENDER_TEST_LIBS)
+tests_render_test_env_position_LDFLAGS = $(TESTLDFLAGS)
+
 check_PROGRAMS += tests/render/test-sampling
 TESTS += tests/render/test-sampling
 tests_render_test_sampling_SOURCES = tests/render/test-sampling.c tests/render/synth.c
