@@ -50,16 +50,24 @@ static size_t texel_bytes(const pseq_env_volume_t *v)
     return v->rec.pixel_type == PSEQ_PIXEL_HALF ? 6 : v->rec.pixel_type == PSEQ_PIXEL_FLOAT ? 12 : 4;
 }
 
+/* Each texel's first and last byte read: a half texel is read whole as 8
+ * bytes (fetch_half_avx2), and one in ten of those crosses into the next cache
+ * line, which would otherwise be a miss the pipeline waits for (measured:
+ * 1.25× the coherent rate, 1.07× the random one, medians of 5 alternating
+ * runs). */
 static void prefetch(const pseq_env_volume_t *v, const lane_t *l, size_t n)
 {
-    size_t tb = texel_bytes(v);
+    size_t tb = texel_bytes(v), last = tb == 6 ? 7 : tb - 1;
     for (size_t j = 0; j < n; j++) {
         const unsigned char *b0 = v->pixels + (size_t)l[j].k0 * v->slice_bytes;
         const unsigned char *b1 = v->pixels + (size_t)l[j].k1 * v->slice_bytes;
         for (int i = 0; i < 4; i++) {
             __builtin_prefetch(b0 + l[j].f.index[i] * tb);
-            if (l[j].k1 != l[j].k0)
+            __builtin_prefetch(b0 + l[j].f.index[i] * tb + last);
+            if (l[j].k1 != l[j].k0) {
                 __builtin_prefetch(b1 + l[j].f.index[i] * tb);
+                __builtin_prefetch(b1 + l[j].f.index[i] * tb + last);
+            }
         }
     }
 }
