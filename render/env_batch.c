@@ -16,7 +16,9 @@
  * tap in one register), others SSE2 with the exact scalar conversion
  * (env_half); chosen once at run time. Every path does the scalar path's
  * float operations in its order (no FMA), so all return bit for bit what
- * pseq_environment1d returns (tests/render/test-env-batch). */
+ * pseq_environment1d returns (tests/render/test-env-batch), but for a NaN
+ * texel's payload: F16C quiets signalling NaNs, env_half keeps them (all
+ * 64 Ki halves compared: only those 1022 differ). */
 #include <string.h>
 
 #include "env_batch.h"
