@@ -5,7 +5,8 @@
  * latlong and octahedral, identity and rotated placement, a batch length
  * that is no multiple of the block, and n = 0; among the directions the
  * poles, the axis, signed zeros and zero, infinite and NaN ones (the AVX2
- * bracketing hands a group of four holding one back to the scalar path). A path the CPU lacks is
+ * bracketing hands a group of four holding one back to the scalar path);
+ * and a volume with cameras that turn along the path and uneven spacing. A path the CPU lacks is
  * skipped (and says so). */
 #include <math.h>
 #include <setjmp.h>
@@ -33,10 +34,28 @@ static int cpu_has(int path)
     return path <= env_batch_best_path();
 }
 
-static void check_volume(uint32_t mapping, uint32_t pixel_type)
+/* A volume whose probes' cameras turn a little along the path and whose
+ * slice positions are taken as unevenly spaced: the per-slice search of
+ * reprojected_bracket and env_bracket's bisection, which the batch's lanes
+ * leave to each lookup. Set in the opened volume itself (both paths read
+ * it alike); the directions stay unit and the positions unchanged. */
+static void vary_cameras(pseq_env_volume_t *v)
+{
+    for (uint32_t k = 0; k < v->rec.count; k++) {
+        double a = 0.02 * k, *c = v->camera[k];
+        double x = c[0] * cos(a) + c[2] * sin(a), z = -c[0] * sin(a) + c[2] * cos(a);
+        c[0] = x, c[2] = z;
+        pseq_normalize3(c);
+        v->camera_axial[k] = pseq_dot3(c, v->rec.axis_direction);
+    }
+    v->uniform_camera = 0;
+    v->uniform_spacing = 0;
+}
+
+static void check_volume(uint32_t mapping, uint32_t pixel_type, int varied)
 {
     char path[600];
-    snprintf(path, sizeof path, "%s/v-%u-%u.pseq", tmpdir, mapping, pixel_type);
+    snprintf(path, sizeof path, "%s/v-%u-%u-%d.pseq", tmpdir, mapping, pixel_type, varied);
     synth_field_t f;
     synth_field_default(&f);
     f.spot[0] = 0.2, f.spot[1] = 0.3, f.spot_radius = 0.02; /* a bright spot: large values in half */
@@ -48,6 +67,8 @@ static void check_volume(uint32_t mapping, uint32_t pixel_type)
     assert_int_equal(synth_write_volume(path, &f, &c), PSEQ_OK);
     pseq_env_volume_t *v = NULL;
     assert_int_equal(pseq_env_volume_open(&v, path, 0, 0), PSEQ_OK);
+    if (varied)
+        vary_cameras(v);
     double *P = malloc(sizeof *P * 3 * POINTS), *d = malloc(sizeof *d * 3 * POINTS);
     float *want = malloc(sizeof *want * 3 * POINTS), *got = malloc(sizeof *got * 3 * POINTS);
     assert_non_null(P), assert_non_null(d), assert_non_null(want), assert_non_null(got);
@@ -116,25 +137,31 @@ static void check_volume(uint32_t mapping, uint32_t pixel_type)
 static void test_latlong_float(void **state)
 {
     (void)state;
-    check_volume(PSEQ_MAP_LATLONG, PSEQ_PIXEL_FLOAT);
+    check_volume(PSEQ_MAP_LATLONG, PSEQ_PIXEL_FLOAT, 0);
 }
 
 static void test_latlong_half(void **state)
 {
     (void)state;
-    check_volume(PSEQ_MAP_LATLONG, PSEQ_PIXEL_HALF);
+    check_volume(PSEQ_MAP_LATLONG, PSEQ_PIXEL_HALF, 0);
 }
 
 static void test_octahedral_half(void **state)
 {
     (void)state;
-    check_volume(PSEQ_MAP_OCTAHEDRAL, PSEQ_PIXEL_HALF);
+    check_volume(PSEQ_MAP_OCTAHEDRAL, PSEQ_PIXEL_HALF, 0);
 }
 
 static void test_shared_exponent(void **state)
 {
     (void)state;
-    check_volume(PSEQ_MAP_LATLONG, PSEQ_PIXEL_RGB9E5);
+    check_volume(PSEQ_MAP_LATLONG, PSEQ_PIXEL_RGB9E5, 0);
+}
+
+static void test_varied_cameras(void **state)
+{
+    (void)state;
+    check_volume(PSEQ_MAP_LATLONG, PSEQ_PIXEL_HALF, 1);
 }
 
 int main(void)
@@ -148,6 +175,7 @@ int main(void)
         cmocka_unit_test(test_latlong_half),
         cmocka_unit_test(test_octahedral_half),
         cmocka_unit_test(test_shared_exponent),
+        cmocka_unit_test(test_varied_cameras),
     };
     int rc = cmocka_run_group_tests(tests, NULL, NULL);
     rmdir(tmpdir);
