@@ -8,13 +8,14 @@
  * (volume frame, mapping position, footprint, slices — the arithmetic of
  * env1d.c) and prefetches its texels while it blends block b, so up to
  * 2 × 8 × ENV_BATCH_BLOCK misses are in flight instead of 8. 64 points a
- * block measured faster than 16 (bench-env1d, coherent and random alike).
+ * block measured faster than 8, 16 or 32 (bench-env1d's volume and points,
+ * the batch alone, coherent and random alike).
  *
- * On AVX2 machines the bracketing of latlong volumes runs four lookups at a
- * time in lanes (env_batch_avx2.c); the blend runs in SIMD lanes over RGB:
- * AVX2 machines take F16C for the half → float conversion (both slices of a
- * tap in one register), others SSE2 with the exact scalar conversion
- * (env_half); chosen once at run time. Every path does the scalar path's
+ * On AVX2 machines the bracketing of latlong and octahedral volumes runs
+ * four lookups at a time in lanes (env_batch_avx2.c). The blend runs in
+ * SIMD lanes over RGB: AVX2 machines take F16C for the half → float
+ * conversion (both slices of a tap in one register), others SSE2 with the
+ * exact scalar conversion (env_half); chosen once at run time. Every path does the scalar path's
  * float operations in its order (no FMA), so all return bit for bit what
  * pseq_environment1d returns (tests/render/test-env-batch), but for a NaN
  * texel's payload: F16C quiets signalling NaNs, env_half keeps them (all

@@ -18,8 +18,8 @@ typedef struct env_lane {
     float t;
 } env_lane_t;
 
-/* The lookups env_bracket4_avx2 takes in lanes: latlong volumes (the other
- * mappings are bracketed one at a time). */
+/* The lookups env_bracket4_avx2 takes in lanes: latlong and octahedral
+ * volumes (the other mappings are bracketed one at a time). */
 int env_bracket4_avx2_applies(const pseq_env_volume_t *v);
 
 /* Brackets lookups i = 0..3 of (P + 3i, d + 3i) into out[i], bit for bit as
@@ -27,8 +27,9 @@ int env_bracket4_avx2_applies(const pseq_env_volume_t *v);
  * or not finite, which the scalar path handles. Only on a CPU with AVX2. */
 int env_bracket4_avx2(const pseq_env1d_t *e, const double *P, const double *d, env_lane_t out[4]);
 
-/* env_position (latlong) of the unit directions d + 3i, i = 0..3, in the
- * lanes env_bracket4_avx2 uses (tests hold it to the scalar bits). */
-void env_latlong_position4_avx2(const double *d, double u[4], double v[4]);
+/* env_position (latlong or octahedral) of the unit directions d + 3i,
+ * i = 0..3, in the lanes env_bracket4_avx2 uses (tests hold it to the
+ * scalar bits). */
+void env_position4_avx2(uint32_t mapping, const double *d, double u[4], double v[4]);
 
 #endif /* PSEQ_RENDER_ENV_BATCH_H */

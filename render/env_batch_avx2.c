@@ -1,18 +1,20 @@
 /* env_batch_avx2.c — the bracketing of pseq_environment1d_batch in AVX2
  * lanes, four lookups at a time (spec/environment1d.md §4–§5): placement,
- * direction → latlong (u, v) with vecmath.h's polynomial atan2, the
- * bilinear footprint, and for reprojected lookups with one camera direction
- * the ray's axis projection and σ, leaving only the slice search itself
- * (env_bracket) to each lookup.
+ * direction → latlong or octahedral (u, v) with vecmath.h's polynomial
+ * atan, the bilinear footprint with its borders, and for reprojected
+ * lookups with one camera direction the ray's axis projection and σ,
+ * leaving only the slice search itself (env_bracket) to each lookup.
  *
- * Profiled (perf record on bench-env1d's coherent batch) this arithmetic was
- * over half of a lookup, the texel wrap's integer division alone a tenth.
+ * Profiled (perf record on bench-env1d's coherent batch, the blend's stall
+ * fixed) this arithmetic done one lookup at a time was over half of a
+ * lookup; the footprint's wrap took an integer division per tap.
  * Each lane performs the scalar path's double operations in its order —
  * products and sums as written there, IEEE division and square root, no FMA
  * (not enabled by this target, and -std=c11 does not contract) — so a lane
  * returns the bits one lookup at a time returns (tests/render/
- * test-env-batch). Keep this file in step with env1d.c, env_position.h,
- * vecmath.h's pseq_latlong_position_fast and texel.h's texel_footprint. */
+ * test-env-batch, test-env-position). Keep this file in step with env1d.c,
+ * env_position.h, vecmath.h's pseq_*_position_fast and texel.h's
+ * texel_footprint. */
 #include <float.h>
 #include <string.h>
 
@@ -28,7 +30,7 @@
 
 int env_bracket4_avx2_applies(const pseq_env_volume_t *v)
 {
-    return v->rec.mapping == PSEQ_MAP_LATLONG;
+    return v->rec.mapping == PSEQ_MAP_LATLONG || v->rec.mapping == PSEQ_MAP_OCTAHEDRAL;
 }
 
 AVX2 static inline __m256d set1(double x)
@@ -85,6 +87,12 @@ AVX2 static inline __m256d clamp01(__m256d x)
     return _mm256_min_pd(set1(1.0), _mm256_max_pd(_mm256_setzero_pd(), x));
 }
 
+AVX2 static inline __m256d dot4(const __m256d a[3], const __m256d b[3])
+{
+    return _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(a[0], b[0]), _mm256_mul_pd(a[1], b[1])),
+                         _mm256_mul_pd(a[2], b[2]));
+}
+
 /* env_position for latlong: pseq_latlong_position_fast, clamped. */
 AVX2 static inline void latlong_position4(const __m256d d[3], __m256d *u, __m256d *v)
 {
@@ -93,21 +101,41 @@ AVX2 static inline void latlong_position4(const __m256d d[3], __m256d *u, __m256
     *v = clamp01(_mm256_sub_pd(set1(0.5), _mm256_mul_pd(atan2_4(d[1], h), set1(1.0 / PSEQ_PI))));
 }
 
-AVX2 void env_latlong_position4_avx2(const double *d, double u[4], double v[4])
+/* env_position for octahedral: pseq_octahedral_position_fast, clamped. */
+AVX2 static inline void octahedral_position4(const __m256d d[3], __m256d *u, __m256d *v)
+{
+    const __m256d sign = set1(-0.0), one = set1(1.0);
+    __m256d inv = _mm256_div_pd(one, _mm256_sqrt_pd(dot4(d, d)));
+    __m256d x = _mm256_mul_pd(_mm256_andnot_pd(sign, d[0]), inv), y = _mm256_mul_pd(_mm256_andnot_pd(sign, d[1]), inv);
+    __m256d z = _mm256_mul_pd(_mm256_andnot_pd(sign, d[2]), inv);
+    __m256d r = _mm256_sqrt_pd(
+        _mm256_div_pd(_mm256_add_pd(_mm256_mul_pd(x, x), _mm256_mul_pd(y, y)), _mm256_add_pd(one, z)));
+    __m256d mx = _mm256_max_pd(x, y), mn = _mm256_min_pd(y, x);
+    __m256d t = _mm256_and_pd(_mm256_div_pd(mn, mx), _mm256_cmp_pd(mx, _mm256_setzero_pd(), _CMP_GT_OQ));
+    __m256d phi = _mm256_mul_pd(atan01_4(t), set1(2 / PSEQ_PI));
+    __m256d flip = _mm256_and_pd(_mm256_cmp_pd(x, y, _CMP_LT_OQ), one);
+    phi = _mm256_add_pd(flip, _mm256_mul_pd(_mm256_sub_pd(one, _mm256_mul_pd(set1(2.0), flip)), phi));
+    __m256d bb = _mm256_mul_pd(phi, r), aa = _mm256_sub_pd(r, bb);
+    /* lower hemisphere: (aa, bb) → (1 − bb, 1 − aa) */
+    __m256d k = _mm256_mul_pd(signbit4(d[2]), _mm256_sub_pd(_mm256_sub_pd(one, aa), bb));
+    aa = _mm256_add_pd(aa, k), bb = _mm256_add_pd(bb, k);
+    *u = clamp01(_mm256_mul_pd(set1(0.5), _mm256_add_pd(copysign4(aa, d[0]), one)));
+    *v = clamp01(_mm256_mul_pd(set1(0.5), _mm256_sub_pd(one, copysign4(bb, d[1]))));
+}
+
+AVX2 void env_position4_avx2(uint32_t mapping, const double *d, double u[4], double v[4])
 {
     __m256d dd[3], uu, vv;
     for (int k = 0; k < 3; k++)
         dd[k] = _mm256_set_pd(d[9 + k], d[6 + k], d[3 + k], d[k]);
-    latlong_position4(dd, &uu, &vv);
+    if (mapping == PSEQ_MAP_LATLONG)
+        latlong_position4(dd, &uu, &vv);
+    else
+        octahedral_position4(dd, &uu, &vv);
     _mm256_storeu_pd(u, uu);
     _mm256_storeu_pd(v, vv);
 }
 
-AVX2 static inline __m256d dot4(const __m256d a[3], const __m256d b[3])
-{
-    return _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(a[0], b[0]), _mm256_mul_pd(a[1], b[1])),
-                         _mm256_mul_pd(a[2], b[2]));
-}
 
 /* texel_footprint's latlong rows: a tap beyond a pole is the edge row, half
  * a turn round (shift: W/2 for even W, added to that tap's column). */
@@ -128,6 +156,23 @@ AVX2 static inline __m128i wrap_column(__m128i x, int32_t w)
     __m128i W = _mm_set1_epi32(w);
     x = _mm_add_epi32(x, _mm_and_si128(_mm_cmpgt_epi32(_mm_setzero_si128(), x), W));
     return _mm_sub_epi32(x, _mm_andnot_si128(_mm_cmpgt_epi32(W, x), W));
+}
+
+/* texel_fold_octahedral on four taps: across a vertical edge, then a
+ * horizontal one (from the first fold's result), then clamped. */
+AVX2 static inline void fold_octahedral(__m128i *x, __m128i *y, int32_t w, int32_t h)
+{
+    __m128i zero = _mm_setzero_si128(), m1 = _mm_set1_epi32(-1);
+    __m128i lx = _mm_cmpgt_epi32(zero, *x), gx = _mm_cmpgt_epi32(*x, _mm_set1_epi32(w - 1));
+    __m128i xa = _mm_blendv_epi8(*x, _mm_sub_epi32(m1, *x), lx);
+    xa = _mm_blendv_epi8(xa, _mm_sub_epi32(_mm_set1_epi32(2 * w - 1), *x), gx);
+    __m128i ya = _mm_blendv_epi8(*y, _mm_sub_epi32(_mm_set1_epi32(h - 1), *y), _mm_or_si128(lx, gx));
+    __m128i ly = _mm_cmpgt_epi32(zero, ya), gy = _mm_cmpgt_epi32(ya, _mm_set1_epi32(h - 1));
+    __m128i yb = _mm_blendv_epi8(ya, _mm_sub_epi32(m1, ya), ly);
+    yb = _mm_blendv_epi8(yb, _mm_sub_epi32(_mm_set1_epi32(2 * h - 1), ya), gy);
+    __m128i xb = _mm_blendv_epi8(xa, _mm_sub_epi32(_mm_set1_epi32(w - 1), xa), _mm_or_si128(ly, gy));
+    *x = _mm_min_epi32(_mm_max_epi32(xb, zero), _mm_set1_epi32(w - 1));
+    *y = _mm_min_epi32(_mm_max_epi32(yb, zero), _mm_set1_epi32(h - 1));
 }
 
 AVX2 int env_bracket4_avx2(const pseq_env1d_t *e, const double *P, const double *d, env_lane_t out[4])
@@ -163,9 +208,13 @@ AVX2 int env_bracket4_avx2(const pseq_env1d_t *e, const double *P, const double 
     __m256d n = _mm256_sqrt_pd(n2);
     for (int k = 0; k < 3; k++)
         dv[k] = _mm256_div_pd(dv[k], n);
+    int latlong = v->rec.mapping == PSEQ_MAP_LATLONG;
     __m256d u, w;
-    latlong_position4(dv, &u, &w);
-    /* texel_footprint (latlong) */
+    if (latlong)
+        latlong_position4(dv, &u, &w);
+    else
+        octahedral_position4(dv, &u, &w);
+    /* texel_footprint */
     uint32_t width = v->rec.width, height = v->rec.height;
     __m256d x = _mm256_sub_pd(_mm256_mul_pd(u, set1((double)width)), set1(0.5));
     __m256d y = _mm256_sub_pd(_mm256_mul_pd(w, set1((double)height)), set1(0.5));
@@ -175,14 +224,19 @@ AVX2 int env_bracket4_avx2(const pseq_env1d_t *e, const double *P, const double 
     __m128 wt[4] = { _mm_mul_ps(gx, gy), _mm_mul_ps(fx, gy), _mm_mul_ps(gx, fy), _mm_mul_ps(fx, fy) };
     __m128i x0 = _mm256_cvttpd_epi32(xf), y0 = _mm256_cvttpd_epi32(yf);
     __m128i x1 = _mm_add_epi32(x0, _mm_set1_epi32(1)), y1 = _mm_add_epi32(y0, _mm_set1_epi32(1));
-    int32_t half_turn = width & 1 ? 0 : (int32_t)(width / 2);
-    __m128i s0, s1;
-    __m128i r0 = fold_row(y0, (int32_t)height, half_turn, &s0), r1 = fold_row(y1, (int32_t)height, half_turn, &s1);
-    __m128i cols[4] = { wrap_column(_mm_add_epi32(x0, s0), (int32_t)width),
-                        wrap_column(_mm_add_epi32(x1, s0), (int32_t)width),
-                        wrap_column(_mm_add_epi32(x0, s1), (int32_t)width),
-                        wrap_column(_mm_add_epi32(x1, s1), (int32_t)width) };
-    __m128i rows[4] = { r0, r0, r1, r1 };
+    __m128i cols[4] = { x0, x1, x0, x1 }, rows[4] = { y0, y0, y1, y1 };
+    if (latlong) {
+        int32_t half_turn = width & 1 ? 0 : (int32_t)(width / 2);
+        __m128i s0, s1;
+        rows[0] = rows[1] = fold_row(y0, (int32_t)height, half_turn, &s0);
+        rows[2] = rows[3] = fold_row(y1, (int32_t)height, half_turn, &s1);
+        __m128i shift[4] = { s0, s0, s1, s1 };
+        for (int t = 0; t < 4; t++)
+            cols[t] = wrap_column(_mm_add_epi32(cols[t], shift[t]), (int32_t)width);
+    } else {
+        for (int t = 0; t < 4; t++)
+            fold_octahedral(&cols[t], &rows[t], (int32_t)width, (int32_t)height);
+    }
     for (int t = 0; t < 4; t++) {
         /* index = row·W + column, in 64 bits */
         __m256i idx = _mm256_add_epi64(_mm256_mul_epu32(_mm256_cvtepu32_epi64(rows[t]), _mm256_set1_epi64x(width)),
@@ -258,10 +312,10 @@ int env_bracket4_avx2(const pseq_env1d_t *e, const double *P, const double *d, e
     return 0;
 }
 
-void env_latlong_position4_avx2(const double *d, double u[4], double v[4])
+void env_position4_avx2(uint32_t mapping, const double *d, double u[4], double v[4])
 {
     for (int i = 0; i < 4; i++)
-        env_position(PSEQ_MAP_LATLONG, d + 3 * i, &u[i], &v[i]);
+        env_position(mapping, d + 3 * i, &u[i], &v[i]);
 }
 
 #endif

@@ -4,7 +4,7 @@
  * atan polynomial on a fine grid of [0, 1], latlong and equal-area
  * octahedral positions of random and special directions, each within the
  * error bound vecmath.h states (and which this test prints as measured);
- * and env_batch_avx2.c's latlong lanes bit for bit against the scalar
+ * and env_batch_avx2.c's latlong and octahedral lanes bit for bit against the scalar
  * position on the same directions (skipped, and said so, without AVX2). */
 #include <math.h>
 #include <setjmp.h>
@@ -138,9 +138,8 @@ static void test_octahedral(void **state)
     check_mapping(PSEQ_MAP_OCTAHEDRAL, "octahedral");
 }
 
-static void test_lanes_equal_scalar(void **state)
+static void check_lanes(uint32_t mapping)
 {
-    (void)state;
     if (env_batch_best_path() < ENV_BATCH_AVX2) {
         printf("# no AVX2 on this CPU: the lanes are not run, skipped\n");
         skip();
@@ -149,10 +148,10 @@ static void test_lanes_equal_scalar(void **state)
         double d[12], u[4], v[4];
         for (int k = 0; k < 4; k++)
             direction(i + (size_t)k, d + 3 * k);
-        env_latlong_position4_avx2(d, u, v);
+        env_position4_avx2(mapping, d, u, v);
         for (int k = 0; k < 4; k++) {
             double su, sv;
-            env_position(PSEQ_MAP_LATLONG, d + 3 * k, &su, &sv);
+            env_position(mapping, d + 3 * k, &su, &sv);
             if (memcmp(&su, &u[k], sizeof su) || memcmp(&sv, &v[k], sizeof sv)) {
                 fprintf(stderr, "direction %zu (%.17g %.17g %.17g): lanes (%.17g, %.17g), scalar (%.17g, %.17g)\n",
                         i + (size_t)k, d[3 * k], d[3 * k + 1], d[3 * k + 2], u[k], v[k], su, sv);
@@ -160,6 +159,13 @@ static void test_lanes_equal_scalar(void **state)
             }
         }
     }
+}
+
+static void test_lanes_equal_scalar(void **state)
+{
+    (void)state;
+    check_lanes(PSEQ_MAP_LATLONG);
+    check_lanes(PSEQ_MAP_OCTAHEDRAL);
 }
 
 int main(void)
