@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "env_internal.h"
+#include "env_position.h"
 #include "pseq_mapping.h"
 #include "libformat/util/vecmath.h"
 
@@ -201,7 +202,7 @@ void pseq_environment1d(const pseq_env1d_t *e, const double P[3], const double d
     pseq_normalize3(dv);
     double u, w;
     texel_footprint_t f;
-    pseq_mapping_position(v->rec.mapping, dv, &u, &w);
+    env_position(v->rec.mapping, dv, &u, &w);
     texel_footprint(v->rec.mapping, v->rec.width, v->rec.height, u, w, &f);
     float s = e->config.intensity;
     uint32_t k0, k1;
@@ -330,6 +331,13 @@ void env1d_to_volume(const pseq_env1d_t *e, const double P[3], const double d[3]
         to_volume_direction(e, d, dv);
         pseq_normalize3(dv);
     }
+}
+
+void env1d_frame(const pseq_env1d_t *e, const double **rot, const double **translate, double *inv_scale)
+{
+    *rot = e->rot;
+    *translate = e->config.placement.translate;
+    *inv_scale = e->inv_scale;
 }
 
 void env1d_direction_to_scene(const pseq_env1d_t *e, const double dv[3], double ds[3])

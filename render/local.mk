@@ -5,9 +5,12 @@ noinst_LTLIBRARIES += libpseq-render.la
 libpseq_render_la_SOURCES = \
 	render/env_internal.h \
 	render/texel.h \
+	render/env_position.h \
 	render/env_volume.c \
 	render/env1d.c \
+	render/env_batch.h \
 	render/env_batch.c \
+	render/env_batch_avx2.c \
 	render/pseq_light.h \
 	render/dist2d.h \
 	render/dist2d.c \
