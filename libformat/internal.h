@@ -226,6 +226,7 @@ pseq_result_t values_raw_frame(const pseq_raw_frame_t *f, char *msg);
 pseq_result_t values_tracking(const pseq_tracking_t *t, char *msg);
 pseq_result_t values_probe(const pseq_probe_t *p, char *msg);
 pseq_result_t values_volume(const pseq_volume_t *v, char *msg);
+pseq_result_t values_light_tables(const pseq_light_tables_t *t, char *msg); /* rec_light_tables.c */
 
 /* Map a whole file read-only (size 0: *map NULL); message names the problem. */
 pseq_result_t map_file(const char *path, const uint8_t **map, uint64_t *size, char *msg);

@@ -29,6 +29,7 @@ libpseq_la_SOURCES = \
 	libformat/rec_probe.c \
 	libformat/rec_gap.c \
 	libformat/rec_volume_coded.c \
+	libformat/rec_light_tables.c \
 	libformat/rec_any.c \
 	libformat/rec_values.c \
 	libformat/pixel.c \

@@ -127,6 +127,13 @@ pseq_result_t typed_check(uint16_t kind, const record_header_t *h, const pseq_pa
             return rc;
         break;
     }
+    case PSEQ_KIND_LIGHT_TABLES: {
+        pseq_light_tables_t t;
+        if (!(rc = pseq_parse_light_tables(p, &t)) && !(rc = side_ok(ctx, t.nu, t.nv)) &&
+            !(rc = t.count > ctx->max_items ? PSEQ_ERR_LIMIT : PSEQ_OK) && (rc = values_light_tables(&t, msg)))
+            return rc;
+        break;
+    }
     case PSEQ_KIND_GAP: {
         pseq_gap_t g;
         if (!(rc = pseq_parse_gap(p, &g))) {

@@ -13,6 +13,7 @@
 #include "dist2d.h"
 #include "libformat/util/parallel.h"
 #include "pseq_light.h"
+#include "pseq_records.h"
 #include "libformat/util/vecmath.h"
 
 struct pseq_dir_tables {
@@ -24,6 +25,7 @@ struct pseq_dir_tables {
     float *marginal;            /* [count+1][nv] */
     double *total;              /* [count+1] sampling weight of each table */
     double *power;              /* [count] ∫ Y dω at each position (the cells' means) */
+    int borrowed;               /* the four arrays above point into a stored record (read only) */
     double mean_power;          /* their mean */
     double spacing_inverse;     /* 1 / distance between table positions */
     pseq_radiance_fn radiance;
@@ -179,34 +181,35 @@ static int frame_from_pole(const double pole[3], double ex[3], double ey[3], dou
     return 1;
 }
 
-pseq_result_t pseq_dir_tables_build(pseq_dir_tables_t **out, const pseq_dir_tables_options_t *o,
-                                    pseq_radiance_fn radiance, const void *ctx)
+static int options_ok(const pseq_dir_tables_options_t *o)
 {
-    *out = NULL;
-    if (!o || o->size < sizeof *o || !radiance || o->count < 1 || o->nu < 2 || o->nv < 1 || o->subsamples < 1 ||
-        o->nu > 8192 || o->nv > 4096 || o->subsamples > 64 || !(o->global_weight >= 0 && o->global_weight < 1) ||
-        !isfinite(o->z_first) || !isfinite(o->z_last) || (o->count > 1 && !(o->z_last > o->z_first)))
-        return PSEQ_ERR_INVALID_ARGUMENT;
+    return o && o->size >= sizeof *o && o->count >= 1 && o->nu >= 2 && o->nv >= 1 && o->subsamples >= 1 &&
+           o->nu <= 8192 && o->nv <= 4096 && o->subsamples <= 64 && o->global_weight >= 0 && o->global_weight < 1 &&
+           isfinite(o->z_first) && isfinite(o->z_last) && (o->count < 2 || o->z_last > o->z_first);
+}
+
+/* Everything but the tables' contents: the options (axis made unit), the
+ * cell frame and the per-row geometry. Shared by building and loading, so
+ * both sample with bit-equal numbers. */
+static pseq_result_t tables_new(pseq_dir_tables_t **out, const pseq_dir_tables_options_t *o, int normalize_axis,
+                                pseq_radiance_fn radiance, const void *ctx)
+{
     pseq_dir_tables_t *t = calloc(1, sizeof *t);
     if (!t)
         return PSEQ_ERR_OUT_OF_MEMORY;
     t->opt = *o;
     t->radiance = radiance;
     t->ctx = ctx;
-    pseq_normalize3(t->opt.axis);
+    if (normalize_axis)
+        pseq_normalize3(t->opt.axis);
     if (!frame_from_pole(o->pole, t->ex, t->ey, t->ez) || !(pseq_length3(t->opt.axis) > 0)) {
         free(t);
         return PSEQ_ERR_INVALID_ARGUMENT;
     }
     uint32_t nu = o->nu, nv = o->nv, n = o->count;
-    size_t cells = (size_t)nu * nv;
     t->cos_edge = malloc(sizeof *t->cos_edge * (nv + 1));
     t->omega = malloc(sizeof *t->omega * nv);
-    t->conditional = malloc(sizeof *t->conditional * cells * (n + 1));
-    t->marginal = malloc(sizeof *t->marginal * (size_t)nv * (n + 1));
-    t->total = calloc(n + 1, sizeof *t->total);
-    t->power = calloc(n, sizeof *t->power);
-    if (!t->cos_edge || !t->omega || !t->conditional || !t->marginal || !t->total || !t->power) {
+    if (!t->cos_edge || !t->omega) {
         pseq_dir_tables_free(&t);
         return PSEQ_ERR_OUT_OF_MEMORY;
     }
@@ -215,15 +218,97 @@ pseq_result_t pseq_dir_tables_build(pseq_dir_tables_t **out, const pseq_dir_tabl
     for (uint32_t r = 0; r < nv; r++)
         t->omega[r] = 2 * PSEQ_PI / nu * (t->cos_edge[r] - t->cos_edge[r + 1]);
     t->spacing_inverse = n > 1 ? (n - 1) / (o->z_last - o->z_first) : 0;
+    *out = t;
+    return PSEQ_OK;
+}
+
+static void finish_power(pseq_dir_tables_t *t)
+{
+    t->mean_power = 0;
+    for (uint32_t j = 0; j < t->opt.count; j++)
+        t->mean_power += t->power[j] / t->opt.count;
+}
+
+pseq_result_t pseq_dir_tables_build(pseq_dir_tables_t **out, const pseq_dir_tables_options_t *o,
+                                    pseq_radiance_fn radiance, const void *ctx)
+{
+    *out = NULL;
+    if (!options_ok(o) || !radiance)
+        return PSEQ_ERR_INVALID_ARGUMENT;
+    pseq_dir_tables_t *t;
+    pseq_result_t rc = tables_new(&t, o, 1, radiance, ctx);
+    if (rc)
+        return rc;
+    uint32_t n = o->count;
+    size_t cells = (size_t)o->nu * o->nv;
+    t->conditional = malloc(sizeof *t->conditional * cells * (n + 1));
+    t->marginal = malloc(sizeof *t->marginal * (size_t)o->nv * (n + 1));
+    t->total = calloc(n + 1, sizeof *t->total);
+    t->power = calloc(n, sizeof *t->power);
+    if (!t->conditional || !t->marginal || !t->total || !t->power) {
+        pseq_dir_tables_free(&t);
+        return PSEQ_ERR_OUT_OF_MEMORY;
+    }
     pseq_parallel_for_dynamic(o->threads, n, 1, build_range, t);
     if (t->failed || !build_global(t)) {
         pseq_dir_tables_free(&t);
         return PSEQ_ERR_OUT_OF_MEMORY;
     }
-    for (uint32_t j = 0; j < n; j++)
-        t->mean_power += t->power[j] / n;
+    finish_power(t);
     *out = t;
     return PSEQ_OK;
+}
+
+pseq_result_t pseq_dir_tables_from_record(pseq_dir_tables_t **out, const pseq_light_tables_t *rec,
+                                          pseq_radiance_fn radiance, const void *ctx)
+{
+    *out = NULL;
+    if (!rec || !radiance)
+        return PSEQ_ERR_INVALID_ARGUMENT;
+    pseq_dir_tables_options_t o = PSEQ_DIR_TABLES_OPTIONS;
+    memcpy(o.origin, rec->origin, sizeof o.origin);
+    memcpy(o.axis, rec->axis, sizeof o.axis);
+    memcpy(o.pole, rec->pole, sizeof o.pole);
+    o.z_first = rec->z_first;
+    o.z_last = rec->z_last;
+    o.count = rec->count;
+    o.nu = rec->nu;
+    o.nv = rec->nv;
+    o.subsamples = rec->subsamples;
+    o.global_weight = rec->global_weight;
+    if (!options_ok(&o))
+        return PSEQ_ERR_CORRUPT;
+    pseq_dir_tables_t *t;
+    /* the stored axis is the one the builder made unit: used as it is */
+    pseq_result_t rc = tables_new(&t, &o, 0, radiance, ctx);
+    if (rc)
+        return rc == PSEQ_ERR_INVALID_ARGUMENT ? PSEQ_ERR_CORRUPT : rc;
+    t->borrowed = 1;
+    t->conditional = (float *)rec->conditional;
+    t->marginal = (float *)rec->marginal;
+    t->total = (double *)rec->total;
+    t->power = (double *)rec->power;
+    finish_power(t);
+    *out = t;
+    return PSEQ_OK;
+}
+
+void pseq_dir_tables_describe(const pseq_dir_tables_t *t, pseq_light_tables_t *rec)
+{
+    memcpy(rec->origin, t->opt.origin, sizeof rec->origin);
+    memcpy(rec->axis, t->opt.axis, sizeof rec->axis);
+    memcpy(rec->pole, t->opt.pole, sizeof rec->pole);
+    rec->z_first = t->opt.z_first;
+    rec->z_last = t->opt.z_last;
+    rec->count = t->opt.count;
+    rec->nu = t->opt.nu;
+    rec->nv = t->opt.nv;
+    rec->subsamples = t->opt.subsamples;
+    rec->global_weight = t->opt.global_weight;
+    rec->conditional = t->conditional;
+    rec->marginal = t->marginal;
+    rec->total = t->total;
+    rec->power = t->power;
 }
 
 void pseq_dir_tables_free(pseq_dir_tables_t **pt)
@@ -233,10 +318,12 @@ void pseq_dir_tables_free(pseq_dir_tables_t **pt)
     pseq_dir_tables_t *t = *pt;
     free(t->cos_edge);
     free(t->omega);
-    free(t->conditional);
-    free(t->marginal);
-    free(t->total);
-    free(t->power);
+    if (!t->borrowed) {
+        free(t->conditional);
+        free(t->marginal);
+        free(t->total);
+        free(t->power);
+    }
     free(t);
     *pt = NULL;
 }

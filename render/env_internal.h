@@ -145,6 +145,21 @@ void env_batch_path(const pseq_env1d_t *e, size_t n, const double *P, const doub
 /* The source sampler of env_blob.c for lookup e. */
 void env_blob_sampler(const pseq_env1d_t *e, pseq_source_sampler_t *s);
 
+/* env_light_store.c: the light-tables record of a light (spec/format.md
+ * §6.11). The version names what the builder makes (dir_tables.c,
+ * env_sources.c, environment1D itself): bump it whenever their output
+ * changes for the same volume and options, so older records are rebuilt. */
+#define ENV_LIGHT_TABLES_VERSION 1
+uint64_t env_light_key(const pseq_env1d_t *e, const pseq_dir_tables_options_t *t, int sources);
+/* 1 with the matching record of the volume's file parsed into *rec (arrays
+ * in *payload, to release with env_light_release); 0 when there is none,
+ * *stale saying whether light-tables records were there but none matched
+ * (another volume or options, another version, or damaged). Reads through
+ * the volume's reader: not from several threads at once. */
+int env_light_find_stored(const pseq_env1d_t *e, const pseq_dir_tables_options_t *t, int sources, uint64_t key,
+                          pseq_payload_t *payload, pseq_light_tables_t *rec, int *stale);
+void env_light_release(const pseq_env1d_t *e, pseq_payload_t *payload);
+
 /* σ of a probe whose camera direction makes cos θ = cos_theta with the ray. */
 static inline double env_offset_from_cos(const struct pseq_env_volume *v, double cos_theta)
 {

@@ -9,6 +9,7 @@
  * path-wide mean table keeps every direction that is bright anywhere along
  * the path reachable; BSDF sampling and MIS cover the rest. */
 #include <math.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -17,11 +18,23 @@
 #include "libformat/util/vecmath.h"
 
 struct pseq_env_light {
+    const pseq_env1d_t *e;
     pseq_dir_tables_t *tables;
     pseq_source_sampler_t sampler;
     pseq_point_source_t sources[PSEQ_LIGHT_MAX_SOURCES];
     pseq_light_t light;
+    int searched;            /* sources were looked for (not given, not the single mode) */
+    int known;               /* the caller gave the sources */
+    uint64_t key;            /* of the light-tables record (env_light_store.c) */
+    int origin;              /* PSEQ_ENV_LIGHT_BUILT etc. */
+    pseq_payload_t stored;   /* the record mapped, when origin is PSEQ_ENV_LIGHT_STORED */
 };
+
+/* The stored sources are read as pseq_point_source_t in place. */
+_Static_assert(sizeof(pseq_point_source_t) == sizeof(pseq_light_source_t), "source layout");
+_Static_assert(offsetof(pseq_point_source_t, radius_rad) == offsetof(pseq_light_source_t, radius_rad),
+               "source layout");
+_Static_assert(offsetof(pseq_point_source_t, power) == offsetof(pseq_light_source_t, power), "source layout");
 
 static void viewpoint(const void *ctx, const double P[3], const double X[3], double V[3])
 {
@@ -83,22 +96,44 @@ pseq_result_t pseq_env_light_create(pseq_env_light_t **out, const pseq_env1d_t *
     t.global_weight = o->global_weight >= 0 ? o->global_weight : cfg->mode == PSEQ_ENV_SINGLE ? 0.0 : 0.1;
     t.threads = o->threads;
     t.radiance_batch = radiance_batch;
-    pseq_result_t rc = pseq_dir_tables_build(&l->tables, &t, radiance, e);
-    if (rc) {
-        free(l);
-        return rc;
+    l->e = e;
+    /* one probe at infinity has no parallax: its table holds exactly what
+     * every point sees, and the cones would only take samples from it */
+    int with_sources = o->find_sources && cfg->mode != PSEQ_ENV_SINGLE;
+    l->known = with_sources && o->known_sources;
+    l->searched = with_sources && !l->known;
+    l->key = env_light_key(e, &t, l->searched);
+    /* the tables and sources a light-tables record of the volume's file
+     * holds for exactly this volume and these options (spec/format.md §6.11) */
+    pseq_light_tables_t rec;
+    int stale = 0;
+    size_t n = 0;
+    pseq_result_t rc;
+    if (o->use_stored && !l->known && env_light_find_stored(e, &t, l->searched, l->key, &l->stored, &rec, &stale)) {
+        if ((rc = pseq_dir_tables_from_record(&l->tables, &rec, radiance, e))) {
+            env_light_release(e, &l->stored);
+            free(l);
+            return rc;
+        }
+        l->origin = PSEQ_ENV_LIGHT_STORED;
+        n = rec.source_count;
+        memcpy(l->sources, rec.sources, n * sizeof *l->sources);
+    } else {
+        l->origin = stale ? PSEQ_ENV_LIGHT_REBUILT : PSEQ_ENV_LIGHT_BUILT;
+        if ((rc = pseq_dir_tables_build(&l->tables, &t, radiance, e))) {
+            free(l);
+            return rc;
+        }
     }
     l->light.radiance = radiance;
     l->light.ctx = e;
     l->light.tables = l->tables;
-    /* one probe at infinity has no parallax: its table holds exactly what
-     * every point sees, and the cones would only take samples from it */
-    if (o->find_sources && cfg->mode != PSEQ_ENV_SINGLE) {
-        size_t n = 0;
-        if (o->known_sources) {
+    if (with_sources) {
+        if (l->known) {
             n = o->known_source_count < PSEQ_LIGHT_MAX_SOURCES ? o->known_source_count : PSEQ_LIGHT_MAX_SOURCES;
             memcpy(l->sources, o->known_sources, n * sizeof *l->sources);
-        } else if ((rc = pseq_env1d_find_sources(e, l->sources, PSEQ_LIGHT_MAX_SOURCES, &n))) {
+        } else if (l->origin != PSEQ_ENV_LIGHT_STORED &&
+                   (rc = pseq_env1d_find_sources(e, l->sources, PSEQ_LIGHT_MAX_SOURCES, &n))) {
             pseq_env_light_free(&l);
             return rc;
         }
@@ -120,9 +155,32 @@ void pseq_env_light_free(pseq_env_light_t **l)
 {
     if (l && *l) {
         pseq_dir_tables_free(&(*l)->tables);
+        if ((*l)->origin == PSEQ_ENV_LIGHT_STORED)
+            env_light_release((*l)->e, &(*l)->stored);
         free(*l);
         *l = NULL;
     }
+}
+
+int pseq_env_light_origin(const pseq_env_light_t *l)
+{
+    return l->origin;
+}
+
+pseq_result_t pseq_env_light_write(const pseq_env_light_t *l, pseq_writer_t *w)
+{
+    if (!l || !w || l->known)
+        return PSEQ_ERR_INVALID_ARGUMENT;
+    pseq_light_tables_t rec;
+    memset(&rec, 0, sizeof rec);
+    pseq_dir_tables_describe(l->tables, &rec);
+    rec.version = ENV_LIGHT_TABLES_VERSION;
+    rec.flags = l->searched ? PSEQ_LIGHT_TABLES_SOURCES_SEARCHED : 0;
+    rec.volume_hash = pseq_env_volume_payload_hash(pseq_env1d_volume(l->e));
+    rec.key = l->key;
+    rec.source_count = (uint32_t)l->light.source_count;
+    rec.sources = (const pseq_light_source_t *)(const void *)l->sources;
+    return pseq_write_light_tables(w, &rec);
 }
 
 const pseq_light_t *pseq_env_light_get(const pseq_env_light_t *l)

@@ -28,6 +28,7 @@ libpseq_render_la_SOURCES = \
 	render/obj.c \
 	render/pseq_env_light.h \
 	render/env_light.c \
+	render/env_light_store.c \
 	render/env_sources.c \
 	render/env_blob.c \
 	render/pseq_light_export.h \

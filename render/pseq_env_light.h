@@ -30,19 +30,40 @@ typedef struct pseq_env_light_options {
     const pseq_point_source_t *known_sources; /* with find_sources: use these instead of searching */
     size_t known_source_count;
     int threads;            /* for building the tables, ≥ 1 */
+    int use_stored;         /* map the tables and sources from a light-tables record of the volume's
+                               file made for this volume and these options, if there is one, instead
+                               of building them (default 1; never with known_sources) */
 } pseq_env_light_options_t;
 #define PSEQ_ENV_LIGHT_OPTIONS { .size = sizeof(pseq_env_light_options_t), .max_tables = 128, .table_rows = 0, \
-                                 .subsamples = 2, .global_weight = -1.0, .find_sources = 1, .threads = 1 }
+                                 .subsamples = 2, .global_weight = -1.0, .find_sources = 1, .threads = 1, \
+                                 .use_stored = 1 }
+
+/* Where a light's tables came from (pseq_env_light_origin). */
+enum {
+    PSEQ_ENV_LIGHT_BUILT = 0,   /* built: the file holds no light-tables record */
+    PSEQ_ENV_LIGHT_STORED = 1,  /* mapped from a light-tables record of the volume's file */
+    PSEQ_ENV_LIGHT_REBUILT = 2  /* built: the file's light-tables records are stale (another volume,
+                                   other options or another builder version) or damaged */
+};
 
 /* Find up to `max` compact near sources in the volume of lookup e and
  * place them in scene space by triangulation across the probes
  * (spec/environment1d.md §7.2). Sources at infinity are not reported. */
 pseq_result_t pseq_env1d_find_sources(const pseq_env1d_t *e, pseq_point_source_t *out, size_t max, size_t *found);
 
-/* PSEQ_ERR_INVALID_ARGUMENT for bad options, PSEQ_ERR_OUT_OF_MEMORY. */
+/* PSEQ_ERR_INVALID_ARGUMENT for bad options, PSEQ_ERR_OUT_OF_MEMORY. With
+ * use_stored it reads the volume's file (the lookup's volume reader): do not
+ * create lights of one volume from several threads at once. A light from a
+ * record samples bit for bit as the light the record was written from. */
 pseq_result_t pseq_env_light_create(pseq_env_light_t **l, const pseq_env1d_t *e,
                                     const pseq_env_light_options_t *options);
 void pseq_env_light_free(pseq_env_light_t **l);
+/* PSEQ_ENV_LIGHT_BUILT, _STORED or _REBUILT. */
+int pseq_env_light_origin(const pseq_env_light_t *l);
+/* Append l's tables and sources as a light-tables record (spec/format.md
+ * §6.11) keyed by its volume and options, for later lights to map.
+ * PSEQ_ERR_INVALID_ARGUMENT for a light given known_sources. */
+pseq_result_t pseq_env_light_write(const pseq_env_light_t *l, pseq_writer_t *w);
 /* The light, borrowed from l. */
 const pseq_light_t *pseq_env_light_get(const pseq_env_light_t *l);
 /* Bytes of its tables. */

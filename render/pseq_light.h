@@ -22,6 +22,7 @@
 #include <stdint.h>
 
 #include "pseq.h"
+#include "pseq_records.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -59,6 +60,15 @@ typedef struct pseq_dir_tables_options {
 pseq_result_t pseq_dir_tables_build(pseq_dir_tables_t **t, const pseq_dir_tables_options_t *options,
                                     pseq_radiance_fn radiance, const void *ctx);
 void pseq_dir_tables_free(pseq_dir_tables_t **t);
+/* Tables over a stored light-tables record's arrays (spec/format.md §6.11),
+ * borrowed: keep the record's payload alive while they live. They sample
+ * and report densities bit for bit as the tables the record was described
+ * from. PSEQ_ERR_CORRUPT for dimensions or geometry no builder makes. */
+pseq_result_t pseq_dir_tables_from_record(pseq_dir_tables_t **t, const pseq_light_tables_t *record,
+                                          pseq_radiance_fn radiance, const void *ctx);
+/* Fill the table fields of a light-tables record (geometry, dimensions and
+ * the arrays, borrowed from t) to store t. */
+void pseq_dir_tables_describe(const pseq_dir_tables_t *t, pseq_light_tables_t *record);
 /* Mean over the positions of ∫ Y dω (luminance times solid angle). */
 double pseq_dir_tables_power(const pseq_dir_tables_t *t);
 /* Bytes the tables hold. */

@@ -25,6 +25,13 @@ tests_render_test_sampling_CFLAGS = $(TESTCFLAGS)
 tests_render_test_sampling_LDADD = $(RENDER_TEST_LIBS)
 tests_render_test_sampling_LDFLAGS = $(TESTLDFLAGS)
 
+check_PROGRAMS += tests/render/test-light-tables
+TESTS += tests/render/test-light-tables
+tests_render_test_light_tables_SOURCES = tests/render/test-light-tables.c tests/render/synth.c
+tests_render_test_light_tables_CFLAGS = $(TESTCFLAGS)
+tests_render_test_light_tables_LDADD = $(RENDER_TEST_LIBS)
+tests_render_test_light_tables_LDFLAGS = $(TESTLDFLAGS)
+
 check_PROGRAMS += tests/render/test-render
 TESTS += tests/render/test-render
 tests_render_test_render_SOURCES = tests/render/test-render.c

@@ -272,6 +272,46 @@ typedef struct pseq_volume_coded {
 PSEQ_EXPORT pseq_result_t pseq_write_volume_coded(pseq_writer_t *w, const pseq_volume_coded_t *v);
 PSEQ_EXPORT pseq_result_t pseq_parse_volume_coded(const pseq_payload_t *p, pseq_volume_coded_t *v);
 
+/* ---- light-tables: a volume's light sampling set-up, built once. ----
+ * What a renderer derives from a probe volume alone to sample it as a light
+ * (spec/environment1d.md §7): direction tables (piecewise-constant 2-D
+ * distributions over a latitude-longitude grid of cells about `pole`) at
+ * `count` positions along the axis plus one path-wide table, and the compact
+ * sources triangulated from the probes. Keyed by the volume record's payload
+ * hash and by a hash of the lookup and table options, so a renderer uses a
+ * record only for the volume and options it was built from
+ * (spec/format.md §6.11). libpseq checks the layout and the numbers; what
+ * the key covers is the builder's (render/env_light.c). */
+typedef struct pseq_light_source {
+    double position[3];     /* scene metres */
+    double radius_rad;      /* angular radius seen from the light's viewpoint, (0, π/2) */
+    double power;           /* ∫ Y dω it adds, ≥ 0 */
+} pseq_light_source_t;      /* 40 bytes, the file layout */
+#define PSEQ_LIGHT_TABLES_SOURCES_SEARCHED 0x1u /* sources were looked for (source_count may be 0) */
+typedef struct pseq_light_tables {
+    uint32_t version;       /* of the builder that made them; another version is rebuilt */
+    uint32_t flags;         /* PSEQ_LIGHT_TABLES_* */
+    uint64_t volume_hash;   /* payload_hash of the volume record they were built from */
+    uint64_t key;           /* the builder's hash of the lookup and table options */
+    uint32_t count;         /* table positions along the axis, ≥ 1 */
+    uint32_t nu, nv;        /* cells in azimuth (≥ 2) and polar angle (≥ 1) */
+    uint32_t subsamples;    /* radiance taps per cell side the builder used */
+    double origin[3];       /* axis point of z = 0 */
+    double axis[3];         /* unit axis direction */
+    double z_first, z_last; /* positions spread evenly over [z_first, z_last] */
+    double pole[3];         /* unit polar axis of the cells */
+    double global_weight;   /* [0, 1): share of the path-wide table */
+    uint32_t source_count;  /* ≤ 64 */
+    const float *conditional;            /* [count + 1][nv][nu] CDFs within rows; table `count` is path-wide */
+    const float *marginal;               /* [count + 1][nv] CDFs over rows */
+    const double *total;                 /* [count + 1] sampling weight of each table, ≥ 0 */
+    const double *power;                 /* [count] ∫ Y dω at each position, ≥ 0 */
+    const pseq_light_source_t *sources;  /* [source_count] */
+} pseq_light_tables_t;
+/* Written uncompressed, so that renderers map the tables in place. */
+PSEQ_EXPORT pseq_result_t pseq_write_light_tables(pseq_writer_t *w, const pseq_light_tables_t *t);
+PSEQ_EXPORT pseq_result_t pseq_parse_light_tables(const pseq_payload_t *p, pseq_light_tables_t *t);
+
 /* ---- gap: frames a recorder did not receive as expected. ---- */
 enum {
     PSEQ_GAP_DROPPED = 1,      /* frame numbers skipped */
