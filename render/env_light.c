@@ -167,6 +167,11 @@ int pseq_env_light_origin(const pseq_env_light_t *l)
     return l->origin;
 }
 
+uint64_t pseq_env_light_key(const pseq_env_light_t *l)
+{
+    return l->key;
+}
+
 pseq_result_t pseq_env_light_write(const pseq_env_light_t *l, pseq_writer_t *w)
 {
     if (!l || !w || l->known)

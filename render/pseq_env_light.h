@@ -60,6 +60,8 @@ pseq_result_t pseq_env_light_create(pseq_env_light_t **l, const pseq_env1d_t *e,
 void pseq_env_light_free(pseq_env_light_t **l);
 /* PSEQ_ENV_LIGHT_BUILT, _STORED or _REBUILT. */
 int pseq_env_light_origin(const pseq_env_light_t *l);
+/* The key of its light-tables record: equal for lights of equal set-up. */
+uint64_t pseq_env_light_key(const pseq_env_light_t *l);
 /* Append l's tables and sources as a light-tables record (spec/format.md
  * §6.11) keyed by its volume and options, for later lights to map.
  * PSEQ_ERR_INVALID_ARGUMENT for a light given known_sources. */

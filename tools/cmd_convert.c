@@ -10,6 +10,7 @@
 #include "libformat/export/pseq_convert.h"
 #include "pseq_mapping.h"
 #include "pseq_pixel.h"
+#include "light_tables.h"
 #include "range.h"
 
 static const char usage[] =
@@ -41,6 +42,11 @@ static const char usage[] =
     "  --codec-block N      wavelet: slices per independently decodable block (default 16)\n"
     "  --adaptive E         keep only the volume slices needed for lookups between them to stay\n"
     "                       within relative RMSE E of the full volume\n"
+    "  --light-tables[=SCENE]  store the light's set-up (direction tables and triangulated\n"
+    "                       sources) in OUT, so renders map it instead of building it: for\n"
+    "                       SCENE's lights (its volume must be IN's), else for the default\n"
+    "                       light (reprojected); every other record is copied as it is, stale\n"
+    "                       light tables are left out. Not with the options above\n"
     "  -f, --force          replace OUT if it exists, and remove a stale OUT.partial\n"
     "                       (one no running process holds: left by a killed run)\n"
     CLI_LIMITS_USAGE
@@ -50,12 +56,13 @@ int cmd_convert(int argc, char **argv)
 {
     const char *in = NULL, *out = NULL;
     pseq_convert_options_t o = PSEQ_CONVERT_OPTIONS;
-    int quiet = 0;
+    int quiet = 0, light_tables = 0, transforms = 0;
+    const char *light_scene = NULL;
     cli_limits_t limits = { 0 };
     enum {
         OPT_SIZE = CLI_OPT_COMMAND, OPT_MAPPING, OPT_SPACING, OPT_FRAMES, OPT_Z, OPT_CODEC, OPT_LEVEL,
         OPT_PROBE_PIXEL, OPT_VOLUME_PIXEL, OPT_VOLUME_CODEC, OPT_CODEC_ERROR, OPT_CODEC_STEP, OPT_CODEC_BLOCK,
-        OPT_ADAPTIVE
+        OPT_ADAPTIVE, OPT_LIGHT_TABLES
     };
     static const struct option options[] = {
         CLI_OPTION_HELP,
@@ -75,6 +82,7 @@ int cmd_convert(int argc, char **argv)
         { "codec-step", required_argument, NULL, OPT_CODEC_STEP },
         { "codec-block", required_argument, NULL, OPT_CODEC_BLOCK },
         { "adaptive", required_argument, NULL, OPT_ADAPTIVE },
+        { "light-tables", optional_argument, NULL, OPT_LIGHT_TABLES },
         CLI_LIMITS_OPTIONS,
         CLI_OPTIONS_END
     };
@@ -132,6 +140,10 @@ int cmd_convert(int argc, char **argv)
                 o.codec_block = (uint32_t)n;
             break;
         case OPT_ADAPTIVE: bad = cli_parse_double(v, a, 1e-9, 0.5, &o.adaptive_error); break;
+        case OPT_LIGHT_TABLES:
+            light_tables = 1;
+            light_scene = v;
+            break;
         case 'f': o.flags |= PSEQ_WRITE_OVERWRITE; break;
         case 'q': quiet = 1; break;
         case CLI_ARGUMENT:
@@ -144,9 +156,12 @@ int cmd_convert(int argc, char **argv)
         }
         if (bad)
             return CLI_USAGE;
+        transforms += opt >= OPT_SIZE && opt <= OPT_ADAPTIVE;
     }
     if (!in || !out)
         return cli_usage_error("convert needs IN and OUT");
+    if (light_tables && transforms)
+        return cli_usage_error("--light-tables copies IN's records as they are: convert first, then add the tables");
     if (o.zstd_level && o.codec == PSEQ_CONVERT_KEEP_CODEC)
         o.codec = PSEQ_CODEC_ZSTD;
     if (o.zstd_level && o.codec == PSEQ_CODEC_NONE)
@@ -163,6 +178,8 @@ int cmd_convert(int argc, char **argv)
     if (cli_check_partial(out, (o.flags & PSEQ_WRITE_OVERWRITE) != 0, CLI_STALE_DERIVED) != CLI_OK ||
         cli_check_output(out, (o.flags & PSEQ_WRITE_OVERWRITE) != 0))
         return CLI_FAILED;
+    if (light_tables)
+        return light_tables_convert(in, out, light_scene, o.flags, quiet, argc, argv);
     char *command = cli_command_line(argc, argv);
     o.command = command;
     o.progress = cmd_export_progress;

@@ -364,6 +364,7 @@ int cmd_render(int argc, char **argv)
     }
     if (!pseq_env_volume_is_mapped(sf.volume) && !o.quiet)
         cli_warn("%s: the probe volume is compressed: decoded into memory instead of mapped", o.scene);
+    int stale_said = 0;
     for (int64_t f = first; f <= last && !rc; f++) {
         pseq_env1d_t *e = NULL;
         pseq_env_light_t *l = NULL;
@@ -379,6 +380,10 @@ int cmd_render(int argc, char **argv)
             rc = CLI_FAILED;
             break;
         }
+        /* stale tables are never used (spec/environment1d.md §7.3): say so once */
+        if (pseq_env_light_origin(l) == PSEQ_ENV_LIGHT_REBUILT && !o.quiet && !stale_said++)
+            cli_warn("%s: the light tables stored with its volume are for another volume or other light options: "
+                     "built anew (pseq convert --light-tables stores new ones)", o.scene);
         pseq_render_options_t ro = sf.render;
         uint32_t y0 = 0, y1 = cam.height;
         if (o.tiles) {

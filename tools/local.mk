@@ -30,6 +30,8 @@ pseq_SOURCES = \
 	tools/cmd_export_vdb.c \
 	tools/cmd_export_lights.c \
 	tools/cmd_convert.c \
+	tools/light_tables.h \
+	tools/light_tables.c \
 	tools/cmd_render.c \
 	tools/image_sheet.h \
 	tools/image_sheet.c \
