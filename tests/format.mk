@@ -8,6 +8,13 @@ tests_format_test_records_LDADD = $(TESTLIBS) $(XXHASH_LIBS)
 tests_format_test_records_LDFLAGS = $(TESTLDFLAGS)
 TESTS += tests/format/test-records
 
+check_PROGRAMS += tests/format/test-light-tables
+tests_format_test_light_tables_SOURCES = tests/format/test-light-tables.c $(FORMAT_TEST_COMMON)
+tests_format_test_light_tables_CFLAGS = $(TESTCFLAGS)
+tests_format_test_light_tables_LDADD = $(TESTLIBS)
+tests_format_test_light_tables_LDFLAGS = $(TESTLDFLAGS)
+TESTS += tests/format/test-light-tables
+
 check_PROGRAMS += tests/format/test-damage
 tests_format_test_damage_SOURCES = tests/format/test-damage.c $(FORMAT_TEST_COMMON)
 tests_format_test_damage_CFLAGS = $(TESTCFLAGS)
