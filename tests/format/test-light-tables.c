@@ -57,14 +57,20 @@ static pseq_light_tables_t sample(void)
     return t;
 }
 
-static const char *write_sample(const char *name)
+static pseq_writer_t *scratch_writer(const char *path)
 {
-    const char *path = fixture_path(name);
     pseq_writer_options_t wo = PSEQ_WRITER_OPTIONS;
     wo.sync = PSEQ_SYNC_NEVER;
     wo.flags = PSEQ_WRITE_OVERWRITE;
     pseq_writer_t *w = NULL;
     assert_int_equal(pseq_writer_open(&w, path, NULL, &wo), PSEQ_OK);
+    return w;
+}
+
+static const char *write_sample(const char *name)
+{
+    const char *path = fixture_path(name);
+    pseq_writer_t *w = scratch_writer(path);
     pseq_light_tables_t t = sample();
     assert_int_equal(pseq_write_light_tables(w, &t), PSEQ_OK);
     assert_int_equal(pseq_writer_finish(w), PSEQ_OK);
@@ -229,12 +235,7 @@ static void test_hostile(void **state)
 static void test_writer_refuses(void **state)
 {
     (void)state;
-    const char *path = fixture_path("refused.pseq");
-    pseq_writer_options_t wo = PSEQ_WRITER_OPTIONS;
-    wo.sync = PSEQ_SYNC_NEVER;
-    wo.flags = PSEQ_WRITE_OVERWRITE;
-    pseq_writer_t *w = NULL;
-    assert_int_equal(pseq_writer_open(&w, path, NULL, &wo), PSEQ_OK);
+    pseq_writer_t *w = scratch_writer(fixture_path("refused.pseq"));
     pseq_light_tables_t t = sample();
     t.axis[2] = 0.5;
     assert_int_equal(pseq_write_light_tables(w, &t), PSEQ_ERR_INVALID_ARGUMENT);
