@@ -5,8 +5,10 @@
  * plus the scene's own (target ≤ 1.1× volume + scene), the volume being
  * mapped, not copied. The light's set-up (tables, sources) is timed when
  * first built and when mapped from the light-tables record that first build
- * stored (issue 14: ≤ 1.3× including set-up once stored). The volume is written by a child process so that its
- * making does not count. Times are CPU time; medians of three runs.
+ * stored (issue 14: ≤ 1.3× including set-up once stored). The two lights'
+ * renders alternate; figures are medians of five runs. The volume is
+ * written by a child process so that its making does not count. Times are
+ * CPU time.
  * Usage: bench-render [PROBES [WIDTHxHEIGHT [SAMPLES]]] (default 160 512x256 64). */
 #include <math.h>
 #include <stdio.h>
@@ -135,12 +137,15 @@ int main(int argc, char **argv)
     }
     double volume_mb = pseq_env_volume_pixel_bytes(v) / (1024.0 * 1024.0);
     int threads = pseq_cpu_count();
-    double t[2][3], build[2], write_s = 0;
-    size_t table_bytes[2];
-    /* pass 0 builds each light from the volume and stores both in a copy of
-     * the file (the first build); pass 1 maps them from that copy, as every
-     * later render, frame or farm task does (spec/environment1d.md §7.3) */
-    double load[2][3], ts[2][3];
+    /* pass 0 builds each light from the volume (the first build) and
+     * stores both in a copy of the file; pass 1 maps them from that copy,
+     * as every later render, frame or farm task does (spec/environment1d.md
+     * §7.4). In each pass the two lights' renders alternate, so that the
+     * machine's load shifts both alike: each run gives one ratio, and the
+     * figures are medians over the runs. */
+    enum { RUNS = 5 };
+    double setup[2][2], render_s[2][2][RUNS], ratio[2][RUNS], with_setup[2][RUNS], write_s = 0;
+    size_t table_bytes = 0;
     char stored[640];
     snprintf(stored, sizeof stored, "%s/stored.pseq", dir);
     pseq_writer_t *wr = NULL;
@@ -154,53 +159,57 @@ int main(int argc, char **argv)
     for (size_t i = 0; i < pseq_reader_count(r); i++)
         pseq_writer_copy(wr, r, i);
     pseq_reader_close(&r);
-    int same = 1;
+    int from_record = 1;
+    pseq_render_options_t o = PSEQ_RENDER_OPTIONS;
+    o.samples = spp;
+    o.max_depth = 4;
+    o.threads = threads;
     for (int pass = 0; pass < 2; pass++) {
         pseq_env_volume_t *pv = v;
         if (pass == 1 && pseq_env_volume_open(&pv, stored, 0, 0)) {
             fprintf(stderr, "bench-render: %s\n", pseq_env_volume_message(pv));
             return 1;
         }
+        pseq_env1d_t *e[2] = { NULL, NULL };
+        pseq_env_light_t *l[2] = { NULL, NULL };
         for (int mode = 0; mode < 2; mode++) {
             pseq_env1d_config_t cfg = PSEQ_ENV1D_CONFIG;
             cfg.mode = mode == 0 ? PSEQ_ENV_SINGLE : PSEQ_ENV_REPROJECTED;
             cfg.probe = c.count / 2;
-            pseq_env1d_t *e = NULL;
             char msg[256];
-            pseq_env1d_create(&e, pv, &cfg, msg);
+            pseq_env1d_create(&e[mode], pv, &cfg, msg);
             pseq_env_light_options_t lo = PSEQ_ENV_LIGHT_OPTIONS;
             lo.threads = threads;
-            pseq_env_light_t *l = NULL;
-            for (int run = 0; run < (pass ? 3 : 1); run++) {
-                if (l)
-                    pseq_env_light_free(&l);
-                double t0 = cpu_now();
-                pseq_env_light_create(&l, e, &lo);
-                (pass ? load[mode] : build)[pass ? run : mode] = cpu_now() - t0;
-            }
+            double t0 = cpu_now();
+            pseq_env_light_create(&l[mode], e[mode], &lo);
+            setup[pass][mode] = cpu_now() - t0;
             if (pass == 0) {
-                table_bytes[mode] = pseq_env_light_bytes(l);
-                double t0 = cpu_now();
-                pseq_env_light_write(l, wr);
+                table_bytes = pseq_env_light_bytes(l[mode]);
+                t0 = cpu_now();
+                pseq_env_light_write(l[mode], wr);
                 write_s += cpu_now() - t0;
             } else {
-                qsort(load[mode], 3, sizeof load[mode][0], cmp);
-                same &= pseq_env_light_origin(l) == PSEQ_ENV_LIGHT_STORED;
+                from_record &= pseq_env_light_origin(l[mode]) == PSEQ_ENV_LIGHT_STORED;
             }
-            pseq_render_options_t o = PSEQ_RENDER_OPTIONS;
-            o.samples = spp;
-            o.max_depth = 4;
-            o.threads = threads;
-            double *times = pass ? ts[mode] : t[mode];
-            for (int run = 0; run < 3; run++) {
-                double a = cpu_now();
-                pseq_render_frame(scene, 0, pseq_env_light_get(l), &o, img);
-                times[run] = cpu_now() - a;
-            }
-            qsort(times, 3, sizeof times[0], cmp);
-            pseq_env_light_free(&l);
-            pseq_env1d_destroy(&e);
         }
+        for (int run = 0; run < RUNS; run++) {
+            for (int k = 0; k < 2; k++) {
+                int mode = (run + k) % 2; /* alternate which goes first */
+                double a = cpu_now();
+                pseq_render_frame(scene, 0, pseq_env_light_get(l[mode]), &o, img);
+                render_s[pass][mode][run] = cpu_now() - a;
+            }
+            ratio[pass][run] = render_s[pass][1][run] / render_s[pass][0][run];
+            with_setup[pass][run] =
+                (render_s[pass][1][run] + setup[pass][1]) / (render_s[pass][0][run] + setup[pass][0]);
+        }
+        for (int mode = 0; mode < 2; mode++) {
+            pseq_env_light_free(&l[mode]);
+            pseq_env1d_destroy(&e[mode]);
+            qsort(render_s[pass][mode], RUNS, sizeof(double), cmp);
+        }
+        qsort(ratio[pass], RUNS, sizeof(double), cmp);
+        qsort(with_setup[pass], RUNS, sizeof(double), cmp);
         if (pass == 0) {
             double t0 = cpu_now();
             if (pseq_writer_finish(wr)) {
@@ -217,19 +226,21 @@ int main(int argc, char **argv)
         }
     }
     double peak = peak_mb();
-    printf("volume: %u probes %ux%u half, %.1f MiB mapped; render %ux%u, %u samples, %d threads, CPU time\n", c.count,
-           c.width, c.height, volume_mb, w, h, spp, threads);
-    printf("  single probe:        light %.2f s, render %.2f s (median of 3)\n", build[0], t[0][1]);
-    printf("  spatially varying:   light %.2f s, render %.2f s   %.2fx the single-probe render\n", build[1], t[1][1],
-           t[1][1] / t[0][1]);
-    printf("  first build, with the light's set-up: %.2fx (storing both lights' tables: %.3f s)\n",
-           (t[1][1] + build[1]) / (t[0][1] + build[0]), write_s);
-    printf("  tables stored:       light %.4f s and %.4f s (medians of 3), renders %.2f s and %.2f s%s\n", load[0][1],
-           load[1][1], ts[0][1], ts[1][1], same ? "" : " (NOT from the record)");
-    printf("  spatially varying vs single probe with the stored set-up: %.2fx (target <= 1.3x)\n",
-           (ts[1][1] + load[1][1]) / (ts[0][1] + load[0][1]));
+    int m = RUNS / 2;
+    printf("volume: %u probes %ux%u half, %.1f MiB mapped; render %ux%u, %u samples, %d threads, CPU time, "
+           "medians of %d alternating runs\n",
+           c.count, c.width, c.height, volume_mb, w, h, spp, threads, RUNS);
+    for (int pass = 0; pass < 2; pass++) {
+        printf("  %s: light set-up %.4f s single, %.4f s spatially varying; renders %.2f s, %.2f s\n",
+               pass ? "tables stored (mapped)" : "first build           ", setup[pass][0], setup[pass][1],
+               render_s[pass][0][m], render_s[pass][1][m]);
+        printf("    spatially varying vs single probe: %.2fx the render, %.2fx with the light's set-up%s\n",
+               ratio[pass][m], with_setup[pass][m], pass ? " (target <= 1.3x)" : "");
+    }
+    printf("  storing both lights' tables: %.3f s%s\n", write_s,
+           from_record ? "" : "; the second pass did NOT map them from the record");
     printf("  peak memory: %.1f MiB above the scene's %.1f MiB = %.3fx the volume (target <= 1.1x); tables %.1f MiB\n",
-           peak - base, base, (peak - base) / volume_mb, table_bytes[1] / (1024.0 * 1024.0));
+           peak - base, base, (peak - base) / volume_mb, table_bytes / (1024.0 * 1024.0));
     pseq_env_volume_close(&v);
     pseq_render_scene_free(&scene);
     free(img);
