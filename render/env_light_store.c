@@ -70,7 +70,8 @@ int env_light_find_stored(const pseq_env1d_t *e, const pseq_dir_tables_options_t
     if (!r)
         return 0;
     size_t i = 0;
-    while (pseq_reader_find(r, PSEQ_KIND_LIGHT_TABLES, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME, i, &i) == PSEQ_OK) {
+    /* the records are neither per camera nor per frame: an exact search (O(log n)) */
+    while (pseq_reader_find(r, PSEQ_KIND_LIGHT_TABLES, PSEQ_NO_CAMERA, PSEQ_NO_FRAME, i, &i) == PSEQ_OK) {
         pseq_payload_t p;
         memset(&p, 0, sizeof p);
         /* load verifies the payload hash; parse_any the layout and every

@@ -91,8 +91,8 @@ static void lit_close(lit_t *x)
     pseq_env_volume_close(&x->v);
 }
 
-/* OUT = every record of IN (verbatim) and the light-tables record of l. */
-static void store(const char *in, const char *out, const pseq_env_light_t *l)
+/* OUT = every record of IN (verbatim) and the light-tables records of l[n]. */
+static void store_all(const char *in, const char *out, pseq_env_light_t *const *l, size_t n)
 {
     pseq_reader_t *r = NULL;
     assert_int_equal(pseq_reader_open(&r, in, NULL, 0), PSEQ_OK);
@@ -103,10 +103,16 @@ static void store(const char *in, const char *out, const pseq_env_light_t *l)
     assert_int_equal(pseq_writer_open(&w, out, NULL, &wo), PSEQ_OK);
     for (size_t i = 0; i < pseq_reader_count(r); i++)
         assert_int_equal(pseq_writer_copy(w, r, i), PSEQ_OK);
-    assert_int_equal(pseq_env_light_write(l, w), PSEQ_OK);
+    for (size_t i = 0; i < n; i++)
+        assert_int_equal(pseq_env_light_write(l[i], w), PSEQ_OK);
     assert_int_equal(pseq_writer_finish(w), PSEQ_OK);
     pseq_writer_close(&w);
     pseq_reader_close(&r);
+}
+
+static void store(const char *in, const char *out, pseq_env_light_t *l)
+{
+    store_all(in, out, &l, 1);
 }
 
 static float *render(const pseq_env_light_t *l)
@@ -237,6 +243,31 @@ static void test_stale_is_rebuilt(void **state)
     lit_close(&built);
 }
 
+/* Records of several lights in one file: each light maps its own. */
+static void test_several_lights(void **state)
+{
+    (void)state;
+    char stored[600];
+    path_in_tmp(stored, sizeof stored, "several.pseq");
+    pseq_env_light_options_t lo = PSEQ_ENV_LIGHT_OPTIONS;
+    lit_t built[3];
+    pseq_env_light_t *l[3];
+    for (int mode = 0; mode < 3; mode++) {
+        lit_open(&built[mode], plain, mode, &lo);
+        l[mode] = built[mode].l;
+    }
+    store_all(plain, stored, l, 3);
+    for (int mode = 2; mode >= 0; mode--) {
+        lit_t x;
+        lit_open(&x, stored, mode, &lo);
+        assert_int_equal(pseq_env_light_origin(x.l), PSEQ_ENV_LIGHT_STORED);
+        same_sampling(pseq_env_light_get(built[mode].l), pseq_env_light_get(x.l));
+        lit_close(&x);
+    }
+    for (int mode = 0; mode < 3; mode++)
+        lit_close(&built[mode]);
+}
+
 /* One byte of the stored tables changed in the file: the record fails its
  * checksum and is not used. */
 static void test_damaged_is_rebuilt(void **state)
@@ -297,6 +328,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_stored_equals_built),
         cmocka_unit_test(test_stale_is_rebuilt),
+        cmocka_unit_test(test_several_lights),
         cmocka_unit_test(test_damaged_is_rebuilt),
         cmocka_unit_test(test_known_sources_not_stored),
     };
