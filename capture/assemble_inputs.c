@@ -39,7 +39,9 @@ static pseq_result_t probe_flags(pseq_reader_t *r, size_t i, pseq_probe_t *probe
 
 int asm_superseded(const pseq_record_info_t *info, pseq_reader_t *r, size_t index)
 {
-    if (info->kind == PSEQ_KIND_VOLUME)
+    /* light tables are derived from the volume alone (spec/format.md §6.11):
+     * they go with the volume they were made from */
+    if (info->kind == PSEQ_KIND_VOLUME || info->kind == PSEQ_KIND_LIGHT_TABLES)
         return 1;
     if (info->kind != PSEQ_KIND_PROBE || (info->flags & PSEQ_RECORD_GROUND_TRUTH))
         return 0;
@@ -228,7 +230,7 @@ static pseq_result_t gather_frames(pseq_reader_t *r, asm_inputs_t *in, char *msg
                 continue;
             }
             items[n++] = (item_t){ info.frame, 3, i }; /* channel 3: an imported RGB probe */
-        } else if (info.kind == PSEQ_KIND_VOLUME) {
+        } else if (info.kind == PSEQ_KIND_VOLUME || info.kind == PSEQ_KIND_LIGHT_TABLES) {
             in->superseded++;
         }
     }

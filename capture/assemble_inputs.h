@@ -51,7 +51,7 @@ typedef struct asm_inputs {
     size_t frame_count;
     asm_frame_t *frames;   /* in frame order */
     size_t imported;       /* frames that are imported probes */
-    size_t superseded;     /* earlier assembly output (assembled probes, volumes) */
+    size_t superseded;     /* earlier assembly output (assembled probes, volumes, light tables) */
 } asm_inputs_t;
 
 /* Gather and check. `method` is PSEQ_HDR_* (stacks are required for Eq. 2

@@ -7,6 +7,7 @@
 
 #include "capture/assemble.h"
 #include "cli.h"
+#include "light_tables.h"
 #include "libformat/imageio/image_io.h"
 #include "pseq_mapping.h"
 #include "pseq_pixel.h"
@@ -41,6 +42,9 @@ static const char usage[] =
     "                      (one no running process holds: left by a killed run)\n"
     "  --no-sync           skip the fsync before the final rename\n"
     "  --png FILE          also write up to 8 slices of the volume, tone-mapped, as a PNG\n"
+    "  --light-tables[=SCENE]  then store the light's set-up (direction tables, sources)\n"
+    "                      in OUT for SCENE's lights or the default one, so renders map it\n"
+    "                      (as pseq convert --light-tables; OUT is complete without it)\n"
     CLI_LIMITS_USAGE
     "  -q, --quiet         no summary on stdout\n";
 
@@ -118,13 +122,13 @@ int cmd_assemble(int argc, char **argv)
 {
     pseq_assemble_options_t o;
     memset(&o, 0, sizeof o);
-    const char *paths[2] = { NULL, NULL }, *png = NULL;
-    int npaths = 0, quiet = 0;
+    const char *paths[2] = { NULL, NULL }, *png = NULL, *light_scene = NULL;
+    int npaths = 0, quiet = 0, light_tables = 0;
     cli_limits_t limits = { 0 };
     enum {
         OPT_MAPPING = CLI_OPT_COMMAND, OPT_SIZE, OPT_PIXEL, OPT_METHOD, OPT_DUPLICATES, OPT_MERGE_MM,
         OPT_WARN_DEVIATION, OPT_THREADS, OPT_NO_FILL, OPT_NO_ROLLING, OPT_NO_PROBES, OPT_ZSTD, OPT_FORCE,
-        OPT_NO_SYNC, OPT_PNG
+        OPT_NO_SYNC, OPT_PNG, OPT_LIGHT_TABLES
     };
     static const struct option options[] = {
         CLI_OPTION_HELP,
@@ -144,6 +148,7 @@ int cmd_assemble(int argc, char **argv)
         { "force", no_argument, NULL, OPT_FORCE },
         { "no-sync", no_argument, NULL, OPT_NO_SYNC },
         { "png", required_argument, NULL, OPT_PNG },
+        { "light-tables", optional_argument, NULL, OPT_LIGHT_TABLES },
         CLI_LIMITS_OPTIONS,
         CLI_OPTIONS_END
     };
@@ -199,6 +204,10 @@ int cmd_assemble(int argc, char **argv)
         case OPT_NO_FILL: o.no_fill = 1; break;
         case OPT_NO_ROLLING: o.no_rolling = 1; break;
         case OPT_NO_PROBES: o.no_probes = 1; break;
+        case OPT_LIGHT_TABLES:
+            light_tables = 1;
+            light_scene = val;
+            break;
         case OPT_ZSTD: o.probe_codec = PSEQ_CODEC_ZSTD; break;
         case OPT_FORCE: o.overwrite = 1; break;
         case OPT_NO_SYNC: o.sync_never = 1; break;
@@ -249,6 +258,10 @@ int cmd_assemble(int argc, char **argv)
     }
     const char *out = paths[1] ? paths[1] : paths[0];
     if (png && write_preview(out, png) != CLI_OK)
+        return CLI_FAILED;
+    /* the light's set-up of the volume just made, stored with it: OUT is
+     * rewritten once more, beside itself, and renamed over itself */
+    if (light_tables && light_tables_convert(out, out, light_scene, PSEQ_WRITE_OVERWRITE, quiet, NULL, argc, argv))
         return CLI_FAILED;
     if (!quiet) {
         printf("%s: %llu probes, %llu volume slices, %s %ux%u %s\n", out, (unsigned long long)rep.frames,

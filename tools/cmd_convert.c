@@ -179,7 +179,7 @@ int cmd_convert(int argc, char **argv)
         cli_check_output(out, (o.flags & PSEQ_WRITE_OVERWRITE) != 0))
         return CLI_FAILED;
     if (light_tables)
-        return light_tables_convert(in, out, light_scene, o.flags, quiet, argc, argv);
+        return light_tables_convert(in, out, light_scene, o.flags, quiet, "pseq convert", argc, argv);
     char *command = cli_command_line(argc, argv);
     o.command = command;
     o.progress = cmd_export_progress;

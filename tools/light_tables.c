@@ -1,7 +1,8 @@
-/* light_tables.c — `pseq convert IN OUT --light-tables[=SCENE]`: OUT is IN
- * with the light-tables records (spec/format.md §6.11) of a light built
- * once, so that every later render, frame or farm task maps the light's
- * set-up instead of building it (spec/environment1d.md §7.3). */
+/* light_tables.c — `pseq convert IN OUT --light-tables[=SCENE]` and `pseq
+ * assemble --light-tables[=SCENE]`: OUT is IN with the light-tables records
+ * (spec/format.md §6.11) of a light built once, so that every later render,
+ * frame or farm task maps the light's set-up instead of building it
+ * (spec/environment1d.md §7.4). */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -139,8 +140,8 @@ static int make_lights(const char *in, const char *scene, pseq_env_volume_t *v, 
     return 0;
 }
 
-int light_tables_convert(const char *in, const char *out, const char *scene, uint32_t flags, int quiet, int argc,
-                         char **argv)
+int light_tables_convert(const char *in, const char *out, const char *scene, uint32_t flags, int quiet,
+                         const char *tool, int argc, char **argv)
 {
     pseq_env_volume_t *v = NULL;
     pseq_reader_t *r = NULL;
@@ -179,7 +180,7 @@ int light_tables_convert(const char *in, const char *out, const char *scene, uin
             goto done;
         }
     uint64_t tables_bytes = pseq_writer_bytes(w) - tables_from;
-    if (metadata_write_provenance(w, "pseq convert", "pseq", argc, argv, in) || pseq_writer_finish(w)) {
+    if ((tool && metadata_write_provenance(w, tool, "pseq", argc, argv, in)) || pseq_writer_finish(w)) {
         cli_error("%s: %s", out, pseq_writer_message(w));
         goto done;
     }

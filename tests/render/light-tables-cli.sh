@@ -3,7 +3,8 @@
 # OUT holds IN's records and the light's set-up, verifies, and renders the
 # bit-identical image of IN (the render that builds the tables); IN is not
 # modified; a volume changed after the tables were stored gets them rebuilt
-# with a note, never used; mixing with other conversions, a scene of another
+# with a note, never used; `pseq assemble --light-tables` stores them at
+# assembly and a re-assembly drops them with the old volume; mixing with other conversions, a scene of another
 # volume and an unwritable OUT are one-line errors.
 set -u
 : "${PSEQ:?}" "${top_builddir:?}"
@@ -66,6 +67,14 @@ write_scene small.json small.pseq
 "$PSEQ" render small.json -o small.exr > /dev/null 2> small.err || fail "render of a changed volume exited $?"
 grep -q "light tables stored with its volume are for another volume" small.err ||
   fail "stale tables were not reported: $(cat small.err)"
+
+# at assembly: OUT complete with its light tables; re-assembling replaces them with the volume
+"$top_builddir/tests/assemble/make-synth" cap.pseq --size 32 --frames 4 || fail "make-synth failed"
+"$PSEQ" assemble -q cap.pseq asm.pseq --light-tables 2> /dev/null || fail "assemble --light-tables exited $?"
+"$PSEQ" verify asm.pseq > /dev/null || fail "assembled tables do not verify"
+"$PSEQ" info asm.pseq | grep -q "light-tables  *1" || fail "assemble --light-tables stored no light-tables record"
+"$PSEQ" assemble -q asm.pseq 2> /dev/null || fail "re-assembly exited $?"
+"$PSEQ" info asm.pseq | grep -q "^  light-tables " && fail "re-assembly kept the old volume's light tables"
 
 # errors: one line, the right exit code, no output
 "$PSEQ" convert light.pseq x.pseq --light-tables --size 8x8 2> err.txt; st=$?
