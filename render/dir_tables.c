@@ -372,6 +372,8 @@ void pseq_dir_tables_sample(const pseq_dir_tables_t *t, const double P[3], const
     double phi = 2 * PSEQ_PI * (i + fu) / t->opt.nu;
     double ct = t->cos_edge[r] + fv * (t->cos_edge[r + 1] - t->cos_edge[r]);
     cell_direction(t, ct, phi, d);
+    if (!pdf) /* the caller weighs d by a mixture density of its own (light.c) */
+        return;
     *pdf = pseq_dir_tables_pdf(t, P, d);
     if (!(*pdf > 0)) /* a sample on a cell edge rounded into an empty neighbour */
         *pdf = dist2d_prob(&dist, i, r) / t->omega[r];

@@ -302,10 +302,11 @@ int pseq_light_sample_at(const pseq_light_t *l, const pseq_light_point_t *lp, co
             return 0; /* P is behind the emitter: no light this way */
         d[0] = s[0], d[1] = s[1], d[2] = s[2];
     } else {
-        double v[3] = { u[0], u[1], (u[2] - sc - se) / st }, p;
+        double v[3] = { u[0], u[1], (u[2] - sc - se) / st };
         if (v[2] >= 1)
             v[2] = 0x1.fffffffffffffp-1;
-        pseq_dir_tables_sample(l->tables, P, v, d, &p);
+        /* the mixture's density below covers the tables' own */
+        pseq_dir_tables_sample(l->tables, P, v, d, NULL);
     }
     *pdf = pseq_light_pdf_at(l, lp, d);
     return *pdf > 0;

@@ -75,7 +75,8 @@ double pseq_dir_tables_power(const pseq_dir_tables_t *t);
 size_t pseq_dir_tables_bytes(const pseq_dir_tables_t *t);
 
 /* Sample a unit direction for point P from u[0..2] in [0,1); *pdf is its
- * solid-angle density (> 0). */
+ * solid-angle density (> 0), or pdf NULL when the caller needs none (its
+ * evaluation is about as costly as the sample). */
 void pseq_dir_tables_sample(const pseq_dir_tables_t *t, const double P[3], const double u[3], double d[3],
                             double *pdf);
 /* The solid-angle density with which pseq_dir_tables_sample returns unit d at P. */
