@@ -32,6 +32,13 @@ tests_render_test_sampling_CFLAGS = $(TESTCFLAGS)
 tests_render_test_sampling_LDADD = $(RENDER_TEST_LIBS)
 tests_render_test_sampling_LDFLAGS = $(TESTLDFLAGS)
 
+check_PROGRAMS += tests/render/test-light-tables
+TESTS += tests/render/test-light-tables
+tests_render_test_light_tables_SOURCES = tests/render/test-light-tables.c tests/render/synth.c
+tests_render_test_light_tables_CFLAGS = $(TESTCFLAGS)
+tests_render_test_light_tables_LDADD = $(RENDER_TEST_LIBS)
+tests_render_test_light_tables_LDFLAGS = $(TESTLDFLAGS)
+
 check_PROGRAMS += tests/render/test-render
 TESTS += tests/render/test-render
 tests_render_test_render_SOURCES = tests/render/test-render.c
@@ -47,6 +54,8 @@ tests_render_make_volume_LDADD = $(TESTLIBS)
 tests_render_make_volume_LDFLAGS = $(TESTLDFLAGS)
 TESTS += tests/render/render-cli.sh
 EXTRA_DIST += tests/render/render-cli.sh
+TESTS += tests/render/light-tables-cli.sh
+EXTRA_DIST += tests/render/light-tables-cli.sh
 check_PROGRAMS += tests/render/image-equal
 tests_render_image_equal_SOURCES = tests/render/image-equal.c
 tests_render_image_equal_CFLAGS = $(TESTCFLAGS)
