@@ -212,6 +212,11 @@ typedef struct layout_part {
 uint64_t layout_place(uint64_t fixed, layout_part_t *parts, size_t count, int aligned);
 pseq_result_t layout_append(pseq_writer_t *w, const pseq_record_header_t *h, const uint8_t *fixed,
                             uint64_t fixed_size, const layout_part_t *parts, size_t count);
+/* The payload as a gather list: the fixed part, then each part after the
+ * zeros that align it; `spans` holds LAYOUT_MAX_SPANS(count). Returns how many. */
+#define LAYOUT_MAX_SPANS(count) (1 + 2 * (count))
+size_t layout_spans(const uint8_t *fixed, uint64_t fixed_size, const layout_part_t *parts, size_t count,
+                    pseq_span_t *spans);
 
 /* Check a record's payload against its kind's typed layout, and the record
  * header's camera/frame/time against the payload (rec_any.c). */
@@ -262,5 +267,11 @@ pseq_result_t writer_fail(pseq_writer_t *w, pseq_result_t code, const char *fmt,
     __attribute__((format(printf, 3, 4)));
 const pseq_context_t *reader_context(const pseq_reader_t *r);
 const pseq_context_t *writer_context(const pseq_writer_t *w);
+/* A zstd encoder that allocates through ctx (ZSTD_CCtx; free with ZSTD_freeCCtx). */
+struct ZSTD_CCtx_s *writer_cctx_new(const pseq_context_t *ctx);
+/* Mark e's record as refused (a typed stager's bad argument): appending it fails with `what`. */
+pseq_result_t encoded_refuse(pseq_encoded_t *e, pseq_result_t rc, const char *what);
+/* The codec and zstd level records take by default (pseq_writer_set_codec). */
+void writer_default_codec(const pseq_writer_t *w, int *codec, int *zstd_level);
 
 #endif /* PSEQ_INTERNAL_H */

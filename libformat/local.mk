@@ -12,6 +12,7 @@ libpseq_la_SOURCES = \
 	libformat/layout.c \
 	libformat/index.c \
 	libformat/writer.c \
+	libformat/encoded.c \
 	libformat/temp_registry.c \
 	libformat/reader.c \
 	libformat/mapfile.c \

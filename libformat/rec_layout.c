@@ -38,13 +38,10 @@ uint64_t layout_place(uint64_t fixed, layout_part_t *parts, size_t count, int al
     return at;
 }
 
-pseq_result_t layout_append(pseq_writer_t *w, const pseq_record_header_t *h, const uint8_t *fixed,
-                            uint64_t fixed_size, const layout_part_t *parts, size_t count)
+size_t layout_spans(const uint8_t *fixed, uint64_t fixed_size, const layout_part_t *parts, size_t count,
+                    pseq_span_t *spans)
 {
-    pseq_span_t spans[1 + 2 * 8];
     size_t n = 0;
-    if (count > 8)
-        return PSEQ_ERR_INVALID_ARGUMENT;
     spans[n++] = (pseq_span_t){ fixed, (size_t)fixed_size };
     uint64_t at = fixed_size;
     for (size_t i = 0; i < count; i++) {
@@ -53,5 +50,14 @@ pseq_result_t layout_append(pseq_writer_t *w, const pseq_record_header_t *h, con
         spans[n++] = (pseq_span_t){ parts[i].data, (size_t)parts[i].size };
         at = parts[i].offset + parts[i].size;
     }
-    return pseq_writer_append(w, h, spans, n);
+    return n;
+}
+
+pseq_result_t layout_append(pseq_writer_t *w, const pseq_record_header_t *h, const uint8_t *fixed,
+                            uint64_t fixed_size, const layout_part_t *parts, size_t count)
+{
+    pseq_span_t spans[LAYOUT_MAX_SPANS(8)];
+    if (count > 8)
+        return PSEQ_ERR_INVALID_ARGUMENT;
+    return pseq_writer_append(w, h, spans, layout_spans(fixed, fixed_size, parts, count, spans));
 }

@@ -40,18 +40,18 @@ void pseq_exponent_unpack_row(const uint8_t *row, uint32_t width, uint32_t bits,
         e[width - 1] = (uint8_t)(row[pairs] & 0xFu);
 }
 
-pseq_result_t pseq_write_raw_frame(pseq_writer_t *w, const pseq_raw_frame_t *fr)
+/* The record of frame `fr` (§6.4): its header, fixed part and two regions. */
+static int raw_frame_layout(const pseq_raw_frame_t *fr, pseq_record_header_t *h, uint8_t f[RAW_FIXED],
+                            layout_part_t parts[2])
 {
-    if (!w || !fr || !fr->mantissa || !fr->exponent || fr->width == 0 || fr->height == 0 ||
+    if (!fr || !fr->mantissa || !fr->exponent || fr->width == 0 || fr->height == 0 ||
         (fr->exponent_bits != 4 && fr->exponent_bits != 8) || fr->exposure_count == 0 ||
         fr->exposure_count > (1u << fr->exponent_bits) || fr->camera == PSEQ_NO_CAMERA)
-        return PSEQ_ERR_INVALID_ARGUMENT;
-    layout_part_t parts[2] = {
-        { fr->mantissa, (uint64_t)fr->width * fr->height, 0 },
-        { fr->exponent, (uint64_t)pseq_exponent_stride(fr->width, fr->exponent_bits) * fr->height, 0 },
-    };
+        return 0;
+    parts[0] = (layout_part_t){ fr->mantissa, (uint64_t)fr->width * fr->height, 0 };
+    parts[1] = (layout_part_t){ fr->exponent, (uint64_t)pseq_exponent_stride(fr->width, fr->exponent_bits) * fr->height, 0 };
     layout_place(RAW_FIXED, parts, 2, 1);
-    uint8_t f[RAW_FIXED] = { 0 };
+    memset(f, 0, RAW_FIXED);
     wr32(f + 0, RAW_FIXED);
     wr32(f + 4, fr->camera);
     wri64(f + 8, fr->frame);
@@ -63,11 +63,34 @@ pseq_result_t pseq_write_raw_frame(pseq_writer_t *w, const pseq_raw_frame_t *fr)
     wrf64(f + 40, fr->row_time_us);
     wr64(f + 48, parts[0].offset);
     wr64(f + 56, parts[1].offset);
-    pseq_record_header_t h = PSEQ_RECORD_HEADER(PSEQ_KIND_RAW_FRAME);
-    h.camera = fr->camera;
-    h.frame = fr->frame;
-    h.time_us = fr->time_us;
+    *h = (pseq_record_header_t)PSEQ_RECORD_HEADER(PSEQ_KIND_RAW_FRAME);
+    h->camera = fr->camera;
+    h->frame = fr->frame;
+    h->time_us = fr->time_us;
+    return 1;
+}
+
+pseq_result_t pseq_write_raw_frame(pseq_writer_t *w, const pseq_raw_frame_t *fr)
+{
+    pseq_record_header_t h;
+    uint8_t f[RAW_FIXED];
+    layout_part_t parts[2];
+    if (!w || !raw_frame_layout(fr, &h, f, parts))
+        return PSEQ_ERR_INVALID_ARGUMENT;
     return layout_append(w, &h, f, sizeof f, parts, 2);
+}
+
+pseq_result_t pseq_stage_raw_frame(pseq_encoded_t *e, const pseq_raw_frame_t *fr)
+{
+    pseq_record_header_t h;
+    uint8_t f[RAW_FIXED];
+    layout_part_t parts[2];
+    pseq_span_t spans[LAYOUT_MAX_SPANS(2)];
+    if (!e)
+        return PSEQ_ERR_INVALID_ARGUMENT;
+    if (!raw_frame_layout(fr, &h, f, parts))
+        return encoded_refuse(e, PSEQ_ERR_INVALID_ARGUMENT, "not a raw frame the format can carry");
+    return pseq_encoded_stage(e, &h, spans, layout_spans(f, sizeof f, parts, 2, spans));
 }
 
 pseq_result_t pseq_parse_raw_frame(const pseq_payload_t *p, pseq_raw_frame_t *fr)

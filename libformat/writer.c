@@ -860,6 +860,18 @@ const pseq_context_t *writer_context(const pseq_writer_t *w)
     return &w->ctx;
 }
 
+struct ZSTD_CCtx_s *writer_cctx_new(const pseq_context_t *ctx)
+{
+    ZSTD_customMem mem = { zstd_alloc, zstd_free, (void *)ctx };
+    return ZSTD_createCCtx_advanced(mem);
+}
+
+void writer_default_codec(const pseq_writer_t *w, int *codec, int *zstd_level)
+{
+    *codec = w->opt.codec;
+    *zstd_level = w->opt.zstd_level;
+}
+
 const char *pseq_writer_message(const pseq_writer_t *w)
 {
     return w ? w->message : "";

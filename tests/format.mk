@@ -8,6 +8,13 @@ tests_format_test_records_LDADD = $(TESTLIBS) $(XXHASH_LIBS)
 tests_format_test_records_LDFLAGS = $(TESTLDFLAGS)
 TESTS += tests/format/test-records
 
+check_PROGRAMS += tests/format/test-encoded
+tests_format_test_encoded_SOURCES = tests/format/test-encoded.c $(FORMAT_TEST_COMMON)
+tests_format_test_encoded_CFLAGS = $(TESTCFLAGS)
+tests_format_test_encoded_LDADD = $(TESTLIBS)
+tests_format_test_encoded_LDFLAGS = $(TESTLDFLAGS)
+TESTS += tests/format/test-encoded
+
 check_PROGRAMS += tests/format/test-damage
 tests_format_test_damage_SOURCES = tests/format/test-damage.c $(FORMAT_TEST_COMMON)
 tests_format_test_damage_CFLAGS = $(TESTCFLAGS)

@@ -250,6 +250,39 @@ PSEQ_EXPORT void pseq_writer_close(pseq_writer_t **w);
 /* The message behind the last error, with values; "" if none. Borrowed. */
 PSEQ_EXPORT const char *pseq_writer_message(const pseq_writer_t *w);
 
+/* ---- Records encoded away from the writer ----
+ * A record's payload staged (copied), compressed and hashed apart from the
+ * writer, then appended when the caller chooses: `pseq capture record`
+ * compresses frames on a pool of threads while one thread appends them in
+ * arrival order. The stored bytes are those pseq_writer_append would store
+ * (spec/format.md §3); zstd is kept only where it makes the payload smaller
+ * (else the record is stored with codec none), as for small records.
+ *
+ * A pseq_encoded_t holds one record and keeps its buffer and zstd context
+ * for the next. Its calls may run on any thread, one at a time per
+ * pseq_encoded_t; it only reads the writer when opened (allocator, limits,
+ * default codec and level at that moment) and when appended. */
+typedef struct pseq_encoded pseq_encoded_t;
+PSEQ_EXPORT pseq_result_t pseq_encoded_open(pseq_encoded_t **e, const pseq_writer_t *w);
+PSEQ_EXPORT void pseq_encoded_close(pseq_encoded_t **e);
+/* Copy the record's header and payload (the concatenation of `parts`; data
+ * NULL: zeros) in; `h`'s codec -1 and level 0 take the writer's defaults.
+ * PSEQ_ERR_INVALID_ARGUMENT, PSEQ_ERR_LIMIT (larger than max_record_bytes),
+ * PSEQ_ERR_OUT_OF_MEMORY. */
+PSEQ_EXPORT pseq_result_t pseq_encoded_stage(pseq_encoded_t *e, const pseq_record_header_t *h,
+                                             const pseq_span_t *parts, size_t part_count);
+/* Compress (per the codec) and hash the staged payload. PSEQ_ERR_STATE if
+ * nothing is staged; PSEQ_ERR_COMPRESS. */
+PSEQ_EXPORT pseq_result_t pseq_encoded_compress(pseq_encoded_t *e);
+/* Append the compressed record; `e` keeps it (it may be appended again,
+ * to another writer). PSEQ_ERR_STATE if not compressed; else as
+ * pseq_writer_append. */
+PSEQ_EXPORT pseq_result_t pseq_writer_append_encoded(pseq_writer_t *w, const pseq_encoded_t *e);
+/* Payload bytes as stored: compressed or not (after pseq_encoded_compress). */
+PSEQ_EXPORT uint64_t pseq_encoded_stored_size(const pseq_encoded_t *e);
+/* The message behind the last error; "" if none. Borrowed. */
+PSEQ_EXPORT const char *pseq_encoded_message(const pseq_encoded_t *e);
+
 /* ================================ Reader ================================ */
 typedef struct pseq_reader pseq_reader_t;
 

@@ -125,6 +125,10 @@ PSEQ_EXPORT void pseq_exponent_unpack_row(const uint8_t *row, uint32_t width, ui
  * only in pseq_verify (it is O(pixels)). */
 PSEQ_EXPORT pseq_result_t pseq_write_raw_frame(pseq_writer_t *w, const pseq_raw_frame_t *f);
 PSEQ_EXPORT pseq_result_t pseq_parse_raw_frame(const pseq_payload_t *p, pseq_raw_frame_t *f);
+/* Stage a raw frame's record in `e` (pseq.h, "Records encoded away from the
+ * writer"): the same record as pseq_write_raw_frame, to be compressed and
+ * appended later. */
+PSEQ_EXPORT pseq_result_t pseq_stage_raw_frame(pseq_encoded_t *e, const pseq_raw_frame_t *f);
 
 /* ---- exposure stack: all N readouts of a frame (Eq. 2 path, tests). ---- */
 typedef struct pseq_exposure_stack {
