@@ -12,7 +12,9 @@ libpseq_capture_la_SOURCES += \
 libpseq_capture_la_CFLAGS += $(XXHASH_CFLAGS)
 libpseq_capture_la_SOURCES += \
 	capture/recorder.h \
-	capture/recorder.c
+	capture/recorder.c \
+	capture/record_pipeline.h \
+	capture/record_pipeline.c
 libpseq_capture_la_SOURCES += \
 	capture/image_sequence.h \
 	capture/image_sequence.c \

@@ -1,5 +1,6 @@
 /* recorder.c — raw stream events into container records, with gap records
- * for every irregularity and the flush policy of recorder.h. */
+ * for every irregularity and the flush policy of recorder.h; frames go
+ * through the ring of record_pipeline.h. */
 #include "recorder.h"
 
 #include <errno.h>
@@ -12,6 +13,8 @@
 #include <unistd.h>
 
 #include "pseq_records.h"
+#include "libformat/util/parallel.h"
+#include "record_pipeline.h"
 
 #define DEFAULT_SPAN ((int64_t)1 << 24)
 
@@ -31,6 +34,8 @@ struct camera {
 
 struct pseq_recorder {
     pseq_writer_t *w;
+    record_pipeline_t *pipe; /* every raw frame goes through it; other records wait for it to drain */
+    int threads;             /* compressing threads in pseq_recorder_run, the reading one included */
     pseq_recorder_options_t opt;
     pseq_recorder_report_fn report;
     void *user;
@@ -124,6 +129,12 @@ pseq_result_t pseq_recorder_open(pseq_recorder_t **out, pseq_writer_t *w, const 
         add_camera(r, options->cameras[i], 1);
     }
     r->discovering = options->camera_count == 0;
+    /* One frame more than threads: each can compress one while the reading thread stages the next. */
+    r->threads = pseq_thread_count(r->opt.threads);
+    if (record_pipeline_open(&r->pipe, w, (size_t)r->threads + 1)) {
+        free(r);
+        return PSEQ_ERR_OUT_OF_MEMORY;
+    }
     *out = r;
     return PSEQ_OK;
 }
@@ -132,6 +143,7 @@ void pseq_recorder_close(pseq_recorder_t **pr)
 {
     if (!pr || !*pr)
         return;
+    record_pipeline_close(&(*pr)->pipe);
     for (size_t i = 0; i < (*pr)->ncams; i++)
         free((*pr)->cams[i].seen);
     free(*pr);
@@ -151,29 +163,59 @@ static uint32_t flush_frames(const pseq_recorder_t *r)
     return r->stats.cameras ? 2 * r->stats.cameras : 2;
 }
 
-pseq_result_t pseq_recorder_flush(pseq_recorder_t *r)
+/* Take the flushes the ring has run into the stats; tick if there were any. */
+static void note_flushes(pseq_recorder_t *r)
 {
-    if (!r)
-        return PSEQ_ERR_INVALID_ARGUMENT;
+    uint64_t flushes, frames_flushed;
+    record_pipeline_progress(r->pipe, &flushes, &frames_flushed);
+    if (flushes == r->stats.flushes)
+        return;
+    r->stats.flushes = flushes;
+    r->stats.frames_flushed = frames_flushed;
+    if (r->tick)
+        r->tick(r->tick_user, &r->stats);
+}
+
+/* The policy's flush: right after the last record so far is appended
+ * (record_pipeline.h), without waiting for it. */
+static pseq_result_t flush_after(pseq_recorder_t *r)
+{
     if (!r->dirty)
         return PSEQ_OK;
-    pseq_result_t rc = pseq_writer_flush(r->w);
+    pseq_result_t rc = record_pipeline_flush_after(r->pipe);
     if (rc)
         return rc;
     r->dirty = 0;
     r->since_flush = 0;
-    r->stats.flushes++;
-    r->stats.frames_flushed = r->stats.frames;
-    if (r->tick)
-        r->tick(r->tick_user, &r->stats);
+    note_flushes(r);
     return PSEQ_OK;
+}
+
+pseq_result_t pseq_recorder_flush(pseq_recorder_t *r)
+{
+    if (!r)
+        return PSEQ_ERR_INVALID_ARGUMENT;
+    pseq_result_t rc = flush_after(r);
+    if (!rc)
+        rc = record_pipeline_drain(r->pipe);
+    note_flushes(r);
+    return rc;
+}
+
+/* A record other than a frame goes after the frames before it: the ring
+ * drains first, and the writer is ours until the next frame. */
+static pseq_result_t writer_ready(pseq_recorder_t *r)
+{
+    return record_pipeline_drain(r->pipe);
 }
 
 static pseq_result_t write_gap(pseq_recorder_t *r, uint32_t camera, uint32_t reason, int64_t first, int64_t count,
                                int64_t time_us)
 {
     pseq_gap_t g = { camera, reason, first, count, time_us };
-    pseq_result_t rc = pseq_write_gap(r->w, &g);
+    pseq_result_t rc = writer_ready(r);
+    if (!rc)
+        rc = pseq_write_gap(r->w, &g);
     if (rc)
         return rc;
     r->dirty = 1;
@@ -315,7 +357,9 @@ static pseq_result_t write_camera(pseq_recorder_t *r, struct camera *c, const ps
         snprintf(rec.name, sizeof rec.name, "camera %u", c->id);
     else
         snprintf(rec.name, sizeof rec.name, "%s", band_name(band));
-    pseq_result_t rc = pseq_write_camera(r->w, &rec);
+    pseq_result_t rc = writer_ready(r);
+    if (!rc)
+        rc = pseq_write_camera(r->w, &rec);
     if (rc)
         return rc;
     c->recorded = 1;
@@ -337,7 +381,7 @@ static pseq_result_t close_discovery(pseq_recorder_t *r)
             r->stats.frame_sets++;
             complete = 1;
         }
-    return complete ? pseq_recorder_flush(r) : PSEQ_OK;
+    return complete ? flush_after(r) : PSEQ_OK;
 }
 
 /* Frame f of a known camera will not be stored but is accounted for by a gap
@@ -424,7 +468,7 @@ static pseq_result_t take_frame(pseq_recorder_t *r, const pseq_raw_frame_t *f, u
                 return rc;
         }
     }
-    if ((rc = pseq_write_raw_frame(r->w, f)))
+    if ((rc = record_pipeline_frame(r->pipe, f)))
         return rc;
     if ((rc = mark_seen(c, f->frame)))
         return rc;
@@ -441,10 +485,10 @@ static pseq_result_t take_frame(pseq_recorder_t *r, const pseq_raw_frame_t *f, u
         r->stats.last_frame = f->frame;
     if (!r->discovering && set_complete(r, f->frame)) {
         r->stats.frame_sets++;
-        return pseq_recorder_flush(r);
+        return flush_after(r);
     }
     if (r->since_flush >= flush_frames(r))
-        return pseq_recorder_flush(r);
+        return flush_after(r);
     return PSEQ_OK;
 }
 
@@ -508,24 +552,25 @@ pseq_result_t pseq_recorder_finish(pseq_recorder_t *r)
     return pseq_recorder_flush(r);
 }
 
-pseq_result_t pseq_recorder_run(pseq_recorder_t *r, int fd, volatile sig_atomic_t *stop, pseq_recorder_tick_fn tick,
-                                void *tick_user)
-{
-    if (!r || fd < 0)
-        return PSEQ_ERR_INVALID_ARGUMENT;
+/* What pseq_recorder_run's threads share. */
+struct run {
+    pseq_recorder_t *r;
     pseq_raw_decoder_t *d;
-    pseq_result_t rc = pseq_raw_decoder_open(&d, &r->opt.limits);
-    if (rc)
-        return rc;
-    r->tick = tick;
-    r->tick_user = tick_user;
-#ifdef F_SETPIPE_SZ
-    /* A larger pipe absorbs the camera host's bursts and halves the reads; not a pipe: no-op. */
-    (void)fcntl(fd, F_SETPIPE_SZ, 1 << 20);
-#endif
+    int fd;
+    volatile sig_atomic_t *stop;
+    pseq_result_t rc;
+    int saved_errno;
+};
+
+/* The reading thread: input to events to records, until the end or a stop. */
+static pseq_result_t read_loop(struct run *u)
+{
+    pseq_recorder_t *r = u->r;
+    pseq_raw_decoder_t *d = u->d;
+    pseq_result_t rc = PSEQ_OK;
     int ended = 0;
     for (;;) {
-        if (!ended && stop && *stop) {
+        if (!ended && u->stop && *u->stop) {
             /* Stopped: what is already buffered is still decoded and stored. */
             pseq_raw_decoder_end(d);
             ended = 1;
@@ -544,20 +589,26 @@ pseq_result_t pseq_recorder_run(pseq_recorder_t *r, int fd, volatile sig_atomic_
         size_t room;
         if ((rc = pseq_raw_decoder_space(d, &space, &room)))
             break;
-        struct pollfd p = { fd, POLLIN, 0 };
-        int ready = poll(&p, 1, r->opt.idle_flush_ms);
+        /* The ring's flushes wake the poll, so ticks follow them while input is slow. */
+        struct pollfd p[2] = { { u->fd, POLLIN, 0 }, { record_pipeline_wake_fd(r->pipe), POLLIN, 0 } };
+        int ready = poll(p, p[1].fd >= 0 ? 2 : 1, r->opt.idle_flush_ms);
+        if (ready > 0 && (p[1].revents & POLLIN)) {
+            note_flushes(r);
+            if (!(p[0].revents & (POLLIN | POLLHUP | POLLERR)))
+                continue;
+        }
         if (ready == 0) { /* the input paused: make what we have durable */
             if ((rc = pseq_recorder_flush(r)))
                 break;
-            if (tick)
-                tick(tick_user, &r->stats);
+            if (r->tick)
+                r->tick(r->tick_user, &r->stats);
             continue;
         }
         if (ready < 0 && errno != EINTR) {
             rc = PSEQ_ERR_IO;
             break;
         }
-        ssize_t n = ready < 0 ? -1 : read(fd, space, room);
+        ssize_t n = ready < 0 ? -1 : read(u->fd, space, room);
         if (n < 0) {
             if (errno == EINTR || errno == EAGAIN)
                 continue;
@@ -572,11 +623,54 @@ pseq_result_t pseq_recorder_run(pseq_recorder_t *r, int fd, volatile sig_atomic_
         pseq_raw_decoder_commit(d, (size_t)n);
         r->stats.bytes_in += (uint64_t)n;
     }
-    int saved = errno;
+    return rc;
+}
+
+/* Piece 0 is the reading thread (the caller's); the others compress. */
+static void run_role(void *user, size_t begin, size_t end, int thread)
+{
+    struct run *u = user;
+    (void)end;
+    (void)thread;
+    if (begin != 0) {
+        record_pipeline_work(u->r->pipe);
+        return;
+    }
+    u->rc = read_loop(u);
+    u->saved_errno = errno;
+    /* The frames still in the ring are compressed by every thread before they go. */
+    pseq_result_t rc = record_pipeline_drain(u->r->pipe);
+    if (!u->rc)
+        u->rc = rc;
+    record_pipeline_stop(u->r->pipe);
+}
+
+pseq_result_t pseq_recorder_run(pseq_recorder_t *r, int fd, volatile sig_atomic_t *stop, pseq_recorder_tick_fn tick,
+                                void *tick_user)
+{
+    if (!r || fd < 0)
+        return PSEQ_ERR_INVALID_ARGUMENT;
+    pseq_raw_decoder_t *d;
+    pseq_result_t rc = pseq_raw_decoder_open(&d, &r->opt.limits);
+    if (rc)
+        return rc;
+    r->tick = tick;
+    r->tick_user = tick_user;
+#ifdef F_SETPIPE_SZ
+    /* A larger pipe absorbs the camera host's bursts and halves the reads; not a pipe: no-op. */
+    (void)fcntl(fd, F_SETPIPE_SZ, 1 << 20);
+#endif
+    struct run u = { r, d, fd, stop, PSEQ_OK, 0 };
+    /* A worker that cannot start runs after the reading thread has stopped
+     * them, and returns at once: the reading thread never waits on one. */
+    record_pipeline_start(r->pipe);
+    pseq_parallel_for(r->threads, (size_t)r->threads, run_role, &u);
+    rc = u.rc;
     pseq_raw_decoder_close(&d);
+    note_flushes(r);
     if (!rc)
         rc = pseq_recorder_finish(r);
     r->tick = NULL;
-    errno = saved;
+    errno = u.saved_errno;
     return rc;
 }

@@ -17,7 +17,14 @@
  *     so durability does not wait on a camera that dropped a frame,
  *   - when the input pauses for `idle_flush_ms`, and at the end.
  * After a flush returns, a killed recorder leaves a .partial file from which
- * `pseq recover` restores every record appended so far. */
+ * `pseq recover` restores every record appended so far.
+ *
+ * Frames are compressed on a ring of frames (record_pipeline.h) by every
+ * thread while pseq_recorder_run's thread reads and parses; they are
+ * appended in arrival order, and each flush of the policy runs right after
+ * the record it follows is appended, before any later one. A gap or camera
+ * record waits for the frames before it. stats.flushes and frames_flushed
+ * count the flushes that have run (so a tick reports only what is durable). */
 #ifndef PSEQ_RECORDER_H
 #define PSEQ_RECORDER_H
 
@@ -42,8 +49,10 @@ typedef struct pseq_recorder_options {
     int idle_flush_ms;       /* pseq_recorder_run: flush after this long without input; 0: 100 */
     int64_t max_frame_span;  /* most frame numbers one camera may span; 0: 2^24 (memory: 1 byte each) */
     pseq_raw_decoder_limits_t limits; /* largest frame accepted (pseq_recorder_run) */
+    int threads;             /* pseq_recorder_run: threads compressing frames, the reading one included
+                                (record_pipeline.h); 1: the reading thread alone; 0: one per core */
 } pseq_recorder_options_t;
-#define PSEQ_RECORDER_OPTIONS { sizeof(pseq_recorder_options_t), NULL, 0, 0, 0, 0, { 0, 0 } }
+#define PSEQ_RECORDER_OPTIONS { sizeof(pseq_recorder_options_t), NULL, 0, 0, 0, 0, { 0, 0 }, 0 }
 
 /* Problems are told one line at a time, without the stream's name:
  * "frame 17 camera 2: unknown camera id (...)". Errors are data the recorder

@@ -17,6 +17,7 @@
 #include "pseq.h"
 #include "pseq_records.h"
 #include "capture/recorder.h"
+#include "libformat/util/parallel.h"
 
 static const char usage[] =
     "usage: pseq capture record OUT [--from FILE|-] [OPTIONS]\n"
@@ -41,6 +42,9 @@ static const char usage[] =
     "  --level N            zstd level for frames, -7..19 (default -3: about 20x the\n"
     "                       rig's real time on one core; 1 stores 15% smaller at ~13x)\n"
     "  --no-compress        store frames uncompressed\n"
+    "  --threads N          threads compressing frames, the one reading the stream\n"
+    "                       included (default: every core); frames are stored in the\n"
+    "                       order they arrive whatever N\n"
     "  --sync               fsync at every flush (survives power loss; slower)\n"
     "  --flush-frames N     flush after N frames at the latest (default: 2 per camera)\n"
     "  --flush-log FILE     after every flush append 'flushed FRAMES BYTES' to FILE\n"
@@ -59,7 +63,7 @@ struct record_cli {
     uint32_t cameras[PSEQ_RECORDER_MAX_CAMERAS];
     size_t camera_count;
     metadata_session_t session;
-    long long level, flush_frames;
+    long long level, flush_frames, threads;
     int compress, sync, force;
     uint32_t max_w, max_h;
     cli_limits_t limits;
@@ -138,7 +142,7 @@ static int parse_cameras(struct record_cli *c, const char *text)
 
 enum {
     OPT_FROM = CLI_OPT_COMMAND, OPT_CAMERAS, OPT_SESSION, OPT_CALIBRATION, OPT_LEVEL, OPT_NO_COMPRESS, OPT_SYNC,
-    OPT_FLUSH_FRAMES, OPT_FLUSH_LOG, OPT_MAX_SIZE, OPT_FORCE
+    OPT_FLUSH_FRAMES, OPT_FLUSH_LOG, OPT_MAX_SIZE, OPT_FORCE, OPT_THREADS
 };
 
 static const struct option options[] = {
@@ -154,6 +158,7 @@ static const struct option options[] = {
     { "flush-log", required_argument, NULL, OPT_FLUSH_LOG },
     { "max-size", required_argument, NULL, OPT_MAX_SIZE },
     { "force", no_argument, NULL, OPT_FORCE },
+    { "threads", required_argument, NULL, OPT_THREADS },
     CLI_LIMITS_OPTIONS,
     CLI_OPTIONS_END
 };
@@ -182,6 +187,7 @@ static int parse_args(struct record_cli *c, int argc, char **argv)
             rc = cli_parse_size(v, "--max-size", 1, 65536, &c->max_w, &c->max_h) ? CLI_USAGE : CLI_OK;
             break;
         case OPT_NO_COMPRESS: c->compress = 0; break;
+        case OPT_THREADS: rc = cli_parse_int(v, "--threads", 1, 64, &c->threads) ? CLI_USAGE : CLI_OK; break;
         case OPT_SYNC: c->sync = 1; break;
         case OPT_FORCE: c->force = 1; break;
         case CLI_ARGUMENT:
@@ -248,10 +254,11 @@ static pseq_result_t copy_calibration(pseq_writer_t *w, const char *path, int *f
 static int record(struct record_cli *c, int argc, char **argv)
 {
     /* Pre-flight: the largest frame --max-size admits, in the decoder's
-     * buffer and once more per camera in the frame set being gathered
-     * (a stream's length, so the output's, is not known before it ends). */
+     * buffer and twice in each slot of the recorder's ring of threads + 1
+     * frames (staged, and room for its compressed form; recorder.c). A
+     * stream's length, so the output's, is not known before it ends. */
     double frame = (double)pseq_raw_stream_frame_bytes(c->max_w ? c->max_w : 8192, c->max_h ? c->max_h : 8192, 8);
-    pseq_estimate_t e = { frame * (1.0 + (c->camera_count ? (double)c->camera_count : 3)), 0, NULL };
+    pseq_estimate_t e = { frame * (1.0 + 2.0 * (pseq_thread_count(c->threads) + 1)), 0, NULL };
     if (cli_check_output(c->out, c->force) || cli_preflight(&c->limits, &e))
         return CLI_FAILED;
     int fd = STDIN_FILENO;
@@ -290,6 +297,7 @@ static int record(struct record_cli *c, int argc, char **argv)
     ro.cameras = c->camera_count ? c->cameras : NULL;
     ro.camera_count = c->camera_count;
     ro.flush_frames = (uint32_t)c->flush_frames;
+    ro.threads = (int)c->threads;
     ro.limits.max_width = c->max_w;
     ro.limits.max_height = c->max_h;
     if ((rc = pseq_recorder_open(&rec, w, &ro, report, c))) {

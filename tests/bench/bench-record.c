@@ -1,15 +1,17 @@
 /* bench-record.c — sustained ingest of `pseq capture record` (the recorder
  * loop of capture/recorder.c: read from a pipe, decode, compress, append,
- * flush per frame set) on one core, against the real-time rate of the
- * paper's rig: 3 cameras × 640×512 at 25 frame sets per second.
+ * flush per frame set), on one thread and on every core
+ * (capture/record_pipeline.c), against the real-time rate of the paper's
+ * rig: 3 cameras × 640×512 at 25 frame sets per second.
  *
  * The frames are sensor-like: a real HDR environment (the test data's
  * studio latlong) seen in an orthographic mirror ball, exposed at 8 times
  * 2 µs·4.07^j, with shot and read noise, each pixel keeping its highest
  * unsaturated exposure (mantissa 8 bits, exponent 4 bits). A child process
- * feeds the stream through a pipe as fast as it can; the recorder process is
- * single-threaded. Prints medians of several runs per zstd level and the
- * ratio to real time (target ≥ 20×). */
+ * feeds the stream through a pipe as fast as it can. Prints medians of
+ * several runs per zstd level, one thread and every core alternating, and
+ * the ratio to real time (target ≥ 20× at level 1 by wall clock); then
+ * where one thread's time goes, each step timed alone in memory. */
 #include <math.h>
 #include <signal.h>
 #include <stdint.h>
@@ -19,11 +21,13 @@
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <time.h>
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <zstd.h>
 
 #include "libformat/imageio/image_io.h"
+#include "libformat/util/parallel.h"
 #include "pseq.h"
 #include "libformat/util/vecmath.h"
 #include "capture/raw_stream.h"
@@ -136,7 +140,8 @@ static void feed(int fd, uint8_t *planes[DISTINCT][CAMERAS])
     _exit(0);
 }
 
-static int run_once(const char *dir, int codec, int level, uint8_t *planes[DISTINCT][CAMERAS], struct result *res)
+static int run_once(const char *dir, int codec, int level, int threads, uint8_t *planes[DISTINCT][CAMERAS],
+                    struct result *res)
 {
     char path[512];
     snprintf(path, sizeof path, "%s/bench.pseq", dir);
@@ -156,7 +161,9 @@ static int run_once(const char *dir, int codec, int level, uint8_t *planes[DISTI
     wo.sync = PSEQ_SYNC_NEVER; /* the final fsync of a long capture is not ingest */
     pseq_writer_t *w = NULL;
     pseq_recorder_t *rec = NULL;
-    int bad = pseq_writer_open(&w, path, NULL, &wo) || pseq_recorder_open(&rec, w, NULL, NULL, NULL) ||
+    pseq_recorder_options_t ro = PSEQ_RECORDER_OPTIONS;
+    ro.threads = threads;
+    int bad = pseq_writer_open(&w, path, NULL, &wo) || pseq_recorder_open(&rec, w, &ro, NULL, NULL) ||
               pseq_recorder_run(rec, fds[0], NULL, NULL, NULL);
     double t1 = now_s(), c1 = cpu_s();
     pseq_recorder_stats_t st;
@@ -201,6 +208,129 @@ static double zstd_alone_cpu(int level, uint8_t *planes[DISTINCT][CAMERAS])
     return per_set;
 }
 
+/* Where one thread's time goes per frame set, each step alone (CPU ms):
+ * the pipe (a reader that only reads the child's stream), parsing with its
+ * checksums (the decoder over the stream in memory) and the checksums alone,
+ * the copy out of the decoder's buffer (staging), compression (and the hash
+ * of what it made), and appending the compressed records with a flush per
+ * set. */
+struct steps {
+    double pipe, parse, checksum, copy, compress, append;
+};
+
+static void time_steps(const char *dir, int level, uint8_t *planes[DISTINCT][CAMERAS], struct steps *t)
+{
+    memset(t, 0, sizeof *t);
+    const size_t n = W * H + W / 2 * H, fb = pseq_raw_stream_frame_bytes(W, H, 4);
+    /* The pipe. */
+    int fds[2];
+    if (pipe(fds) == 0) {
+        pid_t child = fork();
+        if (child == 0) {
+            close(fds[0]);
+            feed(fds[1], planes);
+        }
+        close(fds[1]);
+#ifdef F_SETPIPE_SZ
+        (void)fcntl(fds[0], F_SETPIPE_SZ, 1 << 20);
+#endif
+        static uint8_t sink[1 << 20];
+        double c0 = cpu_s();
+        while (read(fds[0], sink, sizeof sink) > 0) {
+        }
+        t->pipe = (cpu_s() - c0) / SETS_PER_RUN;
+        close(fds[0]);
+        waitpid(child, NULL, 0);
+    }
+    /* Parse and checksums: the decoder over DISTINCT sets in memory, fed as the recorder feeds it. */
+    uint8_t *stream = malloc(DISTINCT * CAMERAS * fb);
+    for (int k = 0; k < DISTINCT * CAMERAS; k++) {
+        uint8_t *p = planes[k / CAMERAS][k % CAMERAS];
+        pseq_raw_frame_t f = { (uint32_t)(k % CAMERAS), k / CAMERAS, 0, W, H, 8, 4, 9.6, p, p + W * H };
+        pseq_raw_stream_encode(&f, PSEQ_BAND_RED + (uint32_t)(k % CAMERAS), stream + (size_t)k * fb, fb);
+    }
+    const int rounds = 10;
+    pseq_raw_decoder_t *d = NULL;
+    pseq_raw_decoder_open(&d, NULL);
+    double c0 = cpu_s();
+    size_t frames = 0;
+    for (int r = 0; r < rounds; r++) {
+        size_t at = 0, total = DISTINCT * CAMERAS * fb;
+        for (;;) {
+            pseq_raw_event_t ev;
+            int type = pseq_raw_decoder_next(d, &ev);
+            frames += type == PSEQ_RAW_FRAME;
+            if (type != PSEQ_RAW_NEED_MORE)
+                continue;
+            if (at == total)
+                break;
+            uint8_t *space;
+            size_t room;
+            pseq_raw_decoder_space(d, &space, &room);
+            size_t take = total - at < room ? total - at : room;
+            memcpy(space, stream + at, take); /* what read() does out of the pipe, counted under "pipe" */
+            pseq_raw_decoder_commit(d, take);
+            at += take;
+        }
+    }
+    double fed = cpu_s() - c0;
+    /* Less the copies into the decoder's buffer (in the recorder, read() makes them: "pipe"). */
+    uint8_t *scratch = malloc(fb);
+    c0 = cpu_s();
+    for (int r = 0; r < rounds; r++)
+        for (int k = 0; k < DISTINCT * CAMERAS; k++) {
+            memcpy(scratch, stream + (size_t)k * fb, fb);
+            __asm__ __volatile__("" : : "r"(scratch) : "memory");
+        }
+    double copies = cpu_s() - c0;
+    free(scratch);
+    t->parse = (fed - copies) / ((double)frames / CAMERAS);
+    pseq_raw_decoder_close(&d);
+    uint64_t sum = 0;
+    c0 = cpu_s();
+    for (int r = 0; r < rounds; r++)
+        for (int k = 0; k < DISTINCT * CAMERAS; k++)
+            sum += pseq_hash64(planes[k / CAMERAS][k % CAMERAS], n);
+    t->checksum = (cpu_s() - c0) / (rounds * DISTINCT) + (double)(sum & 1) * 1e-30;
+    free(stream);
+    /* Copy, compress, append: with the recorder's encoder. */
+    char path[512];
+    snprintf(path, sizeof path, "%s/steps.pseq", dir);
+    pseq_writer_options_t wo = PSEQ_WRITER_OPTIONS;
+    wo.zstd_level = level;
+    wo.sync = PSEQ_SYNC_NEVER;
+    pseq_writer_t *w = NULL;
+    pseq_encoded_t *e[DISTINCT * CAMERAS] = { 0 };
+    if (pseq_writer_open(&w, path, NULL, &wo) == PSEQ_OK) {
+        for (int k = 0; k < DISTINCT * CAMERAS; k++)
+            pseq_encoded_open(&e[k], w);
+        double copy = 0, comp = 0;
+        for (int r = 0; r < 3; r++)
+            for (int k = 0; k < DISTINCT * CAMERAS; k++) {
+                uint8_t *p = planes[k / CAMERAS][k % CAMERAS];
+                pseq_raw_frame_t f = { (uint32_t)(k % CAMERAS), k / CAMERAS, 0, W, H, 8, 4, 9.6, p, p + W * H };
+                double a = cpu_s();
+                pseq_stage_raw_frame(e[k], &f);
+                double b = cpu_s();
+                pseq_encoded_compress(e[k]);
+                copy += b - a;
+                comp += cpu_s() - b;
+            }
+        t->copy = copy / (3 * DISTINCT);
+        t->compress = comp / (3 * DISTINCT);
+        c0 = cpu_s();
+        for (int set = 0; set < SETS_PER_RUN; set++) {
+            for (int c = 0; c < CAMERAS; c++)
+                pseq_writer_append_encoded(w, e[(set % DISTINCT) * CAMERAS + c]);
+            pseq_writer_flush(w);
+        }
+        t->append = (cpu_s() - c0) / SETS_PER_RUN;
+        for (int k = 0; k < DISTINCT * CAMERAS; k++)
+            pseq_encoded_close(&e[k]);
+    }
+    pseq_writer_close(&w); /* unfinished: the .partial is removed */
+}
+
 int main(int argc, char **argv)
 {
     /* bench-record [--stream FILE] [ENV.exr]: --stream writes the workload as a
@@ -242,14 +372,18 @@ int main(int argc, char **argv)
     snprintf(dir, sizeof dir, "%s/bench-record-XXXXXX", base);
     if (!mkdtemp(dir))
         return 1;
+    const int cores = pseq_cpu_count();
     const double raw_mb = SETS_PER_RUN * CAMERAS * (double)pseq_raw_stream_frame_bytes(W, H, 4) / 1e6;
     printf("bench-record: %d frame sets of %d x %dx%d (4-bit exponents) per run, %.0f MB; median of %d runs\n",
            SETS_PER_RUN, CAMERAS, W, H, raw_mb, RUNS);
     printf("real time: %.0f frame sets/s = %.1f MB/s. Ratios to it: by wall clock (the machine may be\n"
-           "shared), and per CPU-second of the recorder process (one core's worth), beside zstd alone\n"
-           "compressing the same planes in memory (the same run's baseline).\n",
-           REAL_TIME_FPS, raw_mb / SETS_PER_RUN * REAL_TIME_FPS);
-    printf("%-18s %9s %9s %9s %9s %6s\n", "codec", "sets/s", "x wall", "x CPU", "x zstd", "ratio");
+           "shared), and per CPU-second of the recorder process (all its threads), beside zstd alone\n"
+           "compressing the same planes in memory on one thread (the same run's baseline). Threads: 1,\n"
+           "the reading thread alone; %d, every core (runs of the two alternate). 'x 1 thr': wall-clock\n"
+           "speed-up over one thread.\n",
+           REAL_TIME_FPS, raw_mb / SETS_PER_RUN * REAL_TIME_FPS, cores);
+    printf("%-18s %3s %9s %9s %9s %9s %6s %8s\n", "codec", "thr", "sets/s", "x wall", "x CPU", "x zstd", "ratio",
+           "x 1 thr");
     struct {
         const char *name;
         int codec, level;
@@ -257,25 +391,48 @@ int main(int argc, char **argv)
                     { "zstd -3 (default)", PSEQ_CODEC_ZSTD, -3 },
                     { "zstd -1", PSEQ_CODEC_ZSTD, -1 },
                     { "zstd 1", PSEQ_CODEC_ZSTD, 1 } };
+    const int thread_counts[2] = { 1, cores };
     int bad = 0;
     for (size_t k = 0; k < sizeof configs / sizeof *configs && !bad; k++) {
-        double fps[RUNS], cpu_fps[RUNS], ratio = 0;
-        for (int r = 0; r < RUNS && !bad; r++) {
-            struct result res = { 0, 0, 0, 0 };
-            bad = run_once(dir, configs[k].codec, configs[k].level, planes, &res);
-            fps[r] = SETS_PER_RUN / res.wall;
-            cpu_fps[r] = SETS_PER_RUN / res.cpu;
-            ratio = (double)res.bytes_in / (double)res.bytes_out;
-        }
+        double fps[2][RUNS], cpu_fps[2][RUNS], ratio = 0;
+        for (int r = 0; r < RUNS && !bad; r++)
+            for (int m = 0; m < 2 && !bad; m++) {
+                struct result res = { 0, 0, 0, 0 };
+                bad = run_once(dir, configs[k].codec, configs[k].level, thread_counts[m], planes, &res);
+                fps[m][r] = SETS_PER_RUN / res.wall;
+                cpu_fps[m][r] = SETS_PER_RUN / res.cpu;
+                ratio = (double)res.bytes_in / (double)res.bytes_out;
+            }
         if (bad)
             break;
-        qsort(fps, RUNS, sizeof *fps, cmp_double);
-        qsort(cpu_fps, RUNS, sizeof *cpu_fps, cmp_double);
         char alone[16] = "-";
         if (configs[k].codec == PSEQ_CODEC_ZSTD)
             snprintf(alone, sizeof alone, "%.1f", 1.0 / zstd_alone_cpu(configs[k].level, planes) / REAL_TIME_FPS);
-        printf("%-18s %9.1f %9.1f %9.1f %9s %6.2f\n", configs[k].name, fps[RUNS / 2], fps[RUNS / 2] / REAL_TIME_FPS,
-               cpu_fps[RUNS / 2] / REAL_TIME_FPS, alone, ratio);
+        double one = 0;
+        for (int m = 0; m < 2; m++) {
+            qsort(fps[m], RUNS, sizeof *fps[m], cmp_double);
+            qsort(cpu_fps[m], RUNS, sizeof *cpu_fps[m], cmp_double);
+            double f = fps[m][RUNS / 2];
+            if (m == 0)
+                one = f;
+            printf("%-18s %3d %9.1f %9.1f %9.1f %9s %6.2f %8.2f\n", m ? "" : configs[k].name, thread_counts[m], f,
+                   f / REAL_TIME_FPS, cpu_fps[m][RUNS / 2] / REAL_TIME_FPS, alone, ratio, f / one);
+        }
+    }
+    if (!bad) {
+        printf("\nwhere one thread's time goes, CPU ms per frame set (each step alone, in memory; 20x real\n"
+               "time leaves %.1f ms of wall clock per set, %.1f ms of CPU on %d cores):\n",
+               1000 / (20 * REAL_TIME_FPS), cores * 1000 / (20 * REAL_TIME_FPS), cores);
+        printf("%-8s %6s %13s %9s %6s %9s %7s %6s\n", "level", "pipe", "parse+checks", "(checks)", "copy", "compress",
+               "append", "sum");
+        static const int levels[] = { -3, 1 };
+        for (int k = 0; k < 2; k++) {
+            struct steps t;
+            time_steps(dir, levels[k], planes, &t);
+            printf("%-8d %6.2f %13.2f %9.2f %6.2f %9.2f %7.2f %6.2f\n", levels[k], 1e3 * t.pipe, 1e3 * t.parse,
+                   1e3 * t.checksum, 1e3 * t.copy, 1e3 * t.compress, 1e3 * t.append,
+                   1e3 * (t.pipe + t.parse + t.copy + t.compress + t.append));
+        }
     }
     rmdir(dir);
     for (int s = 0; s < DISTINCT; s++)

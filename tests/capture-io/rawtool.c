@@ -13,8 +13,9 @@
  * --cut (only half of it, then the stream goes on), --end-inside (half of it,
  * then the stream ends), --wrong-size, --unknown ID:FRAME (a frame from camera ID).
  * check only: --flushed K (the first K frames in stream order must be there),
- * --all (every frame must be there). Every raw frame in FILE must equal the
- * generated one. */
+ * --all (every frame must be there), --list (a line per raw frame too, so
+ * that every record is listed in file order). Every raw frame in FILE must
+ * equal the generated one. */
 #include <errno.h>
 #include <signal.h>
 #include <stdint.h>
@@ -49,6 +50,7 @@ struct config {
     int nfaults;
     long long flushed;
     int all;
+    int list;
 };
 
 /* The planes of (camera, frame): a smooth pattern plus noise, exponents < N. */
@@ -233,6 +235,8 @@ static int check(const struct config *c, const char *path)
                 bad = 1;
             }
             pseq_payload_release(r, &p);
+            if (c->list)
+                printf("frame %lld camera %u\n", (long long)f.frame, f.camera);
             frames++;
         } else if (info.kind == PSEQ_KIND_GAP) {
             pseq_gap_t g;
@@ -317,6 +321,9 @@ int main(int argc, char **argv)
             c.flushed = atoll(v);
         else if (strcmp(a, "--all") == 0) {
             c.all = 1;
+            continue;
+        } else if (strcmp(a, "--list") == 0) {
+            c.list = 1;
             continue;
         } else
             bad = 1;

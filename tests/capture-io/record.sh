@@ -58,6 +58,28 @@ cmp -s "$tmp/check" "$tmp/want" || { echo "pipe: contents differ"; diff "$tmp/wa
 "$PSEQ" capture record "$tmp/file.pseq" --from "$tmp/stream.raw" --level 3 > /dev/null 2> "$tmp/err" || { cat "$tmp/err"; fail=1; }
 "$RAWTOOL" check "$tmp/file.pseq" --frames 5 --cameras 1 --bits 8 --first 1000 --all > /dev/null || fail=1
 
+# 2b. Frames compressed on 1 thread and on 4: every record in stream order.
+# The clean stream's frames are frame-major, cameras in id order (as sent),
+# each camera's record before its first frame;
+# a stream with every kind of fault gives the same records, in the same
+# order, the same messages and exit status on both.
+"$RAWTOOL" gen --frames 40 --size 160x120 > "$tmp/clean.raw"
+{ f=0; while [ $f -lt 40 ]; do for c in 0 1 2; do [ $f -gt 0 ] || echo "camera $c"; echo "frame $f camera $c"; done; f=$((f + 1)); done; } > "$tmp/want-order"
+"$RAWTOOL" gen --frames 30 --size 96x64 --drop 1:5 --dup 2:3 --late 0:9 --garbage 1:11 --corrupt 2:14 --cut 0:17 \
+    --wrong-size 2:20 --unknown 7:22 --drop 0:25 --end-inside 1:29 > "$tmp/faults.raw"
+for t in 1 4; do
+    "$PSEQ" capture record "$tmp/t$t.pseq" --from "$tmp/clean.raw" --threads $t > /dev/null 2>&1 || { echo "threads $t: clean stream failed"; fail=1; }
+    "$RAWTOOL" check "$tmp/t$t.pseq" --frames 40 --size 160x120 --all --list | sed -n 's/^\(camera [0-9]*\).*/\1/; /^camera\|^frame [0-9]* camera/p' > "$tmp/order$t"
+    cmp -s "$tmp/order$t" "$tmp/want-order" || { echo "threads $t: records not in stream order"; diff "$tmp/want-order" "$tmp/order$t" | head -5; fail=1; }
+    "$PSEQ" capture record "$tmp/f$t.pseq" --from "$tmp/faults.raw" --threads $t > /dev/null 2> "$tmp/ferr$t"
+    echo "exit $?" >> "$tmp/ferr$t"
+    "$RAWTOOL" check "$tmp/f$t.pseq" --frames 30 --size 96x64 --list > "$tmp/flist$t" || { echo "threads $t: faulty stream's frames differ"; fail=1; }
+    "$PSEQ" verify "$tmp/f$t.pseq" > /dev/null || { echo "threads $t: pseq verify failed"; fail=1; }
+done
+grep -q '^gap' "$tmp/flist1" && grep -q '^frame' "$tmp/flist1" || { echo "threads: no gaps or frames listed"; fail=1; }
+cmp -s "$tmp/flist1" "$tmp/flist4" || { echo "threads 1 and 4: records differ"; diff "$tmp/flist1" "$tmp/flist4" | head -5; fail=1; }
+cmp -s "$tmp/ferr1" "$tmp/ferr4" || { echo "threads 1 and 4: messages differ"; diff "$tmp/ferr1" "$tmp/ferr4"; fail=1; }
+
 # 3. Irregular but intact streams: warnings, gaps, exit 0.
 printf 'pseq capture record: stdin: warning: camera 1: frame 5 dropped\n' > "$tmp/want-err"
 printf 'gap camera 1 dropped frame 5 count 1\n' > "$tmp/want-gaps"
