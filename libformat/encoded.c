@@ -114,13 +114,7 @@ pseq_result_t pseq_encoded_stage(pseq_encoded_t *e, const pseq_record_header_t *
         at += parts[i].size;
     }
     memset(e->buf + at, 0, (size_t)(pad64(total) - total));
-    memset(&e->h, 0, sizeof e->h);
-    e->h.kind = h->kind;
-    e->h.flags = h->flags;
-    e->h.codec = (uint8_t)codec;
-    e->h.camera = h->camera;
-    e->h.frame = h->frame;
-    e->h.time_us = h->time_us;
+    e->h = record_header_start(h, codec);
     e->h.raw_size = total;
     e->level = h->zstd_level ? h->zstd_level : e->zstd_level;
     e->state = STAGED;

@@ -145,6 +145,14 @@ typedef struct record_header {
     uint64_t stored_size, raw_size, payload_hash;
 } record_header_t;
 
+/* A record's header as a caller asks for it (sizes and hash still to come). */
+static inline record_header_t record_header_start(const pseq_record_header_t *h, int codec)
+{
+    record_header_t r = { .kind = h->kind, .flags = h->flags, .codec = (uint8_t)codec, .camera = h->camera,
+                          .frame = h->frame, .time_us = h->time_us };
+    return r;
+}
+
 /* Decode and check the 64 bytes at p: magic, header hash, reserved bytes,
  * codec, sizes against limits. On failure writes a message (without offset). */
 pseq_result_t record_header_decode(const uint8_t *p, const pseq_context_t *ctx, record_header_t *h,

@@ -450,13 +450,7 @@ pseq_result_t pseq_writer_begin(pseq_writer_t *w, const pseq_record_header_t *h)
     if (codec != PSEQ_CODEC_NONE && codec != PSEQ_CODEC_ZSTD)
         return fail(w, PSEQ_ERR_INVALID_ARGUMENT, "unknown codec %d", codec);
 
-    memset(&w->rec, 0, sizeof w->rec);
-    w->rec.kind = h->kind;
-    w->rec.flags = h->flags;
-    w->rec.codec = (uint8_t)codec;
-    w->rec.camera = h->camera;
-    w->rec.frame = h->frame;
-    w->rec.time_us = h->time_us;
+    w->rec = record_header_start(h, codec);
     w->rec_offset = position(w);
     w->rec_zstd = codec == PSEQ_CODEC_ZSTD;
     hash_reset(w->hash);
