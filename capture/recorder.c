@@ -6,6 +6,8 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <poll.h>
+#include <pthread.h>
+#include <signal.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -633,7 +635,13 @@ static void run_role(void *user, size_t begin, size_t end, int thread)
     (void)end;
     (void)thread;
     if (begin != 0) {
+        /* Signals go to the reading thread, whose poll() they must interrupt
+         * (a stop request); restored, as this may be the caller's thread. */
+        sigset_t all, old;
+        sigfillset(&all);
+        pthread_sigmask(SIG_BLOCK, &all, &old);
         record_pipeline_work(u->r->pipe);
+        pthread_sigmask(SIG_SETMASK, &old, NULL);
         return;
     }
     u->rc = read_loop(u);
