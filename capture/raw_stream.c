@@ -258,6 +258,36 @@ uint64_t pseq_raw_decoder_offset(const pseq_raw_decoder_t *d)
     return d ? d->base + d->end : 0;
 }
 
+pseq_result_t pseq_raw_decoder_swap(pseq_raw_decoder_t *d, uint8_t *fresh, size_t fresh_cap, uint8_t **taken,
+                                    size_t *taken_cap)
+{
+    if (!d || !taken || !taken_cap || (!fresh && fresh_cap))
+        return PSEQ_ERR_INVALID_ARGUMENT;
+    if (d->release == 0) /* the frame just returned is release bytes at start */
+        return PSEQ_ERR_STATE;
+    size_t after = d->start + d->release, rest = d->end - after;
+    /* Keep the decoder's capacity: it has grown to hold the stream's frames. */
+    size_t want = d->cap > rest ? d->cap : rest;
+    if (!fresh || fresh_cap < want) {
+        uint8_t *grown = realloc(fresh, want);
+        if (!grown) {
+            free(fresh);
+            return PSEQ_ERR_OUT_OF_MEMORY;
+        }
+        fresh = grown;
+        fresh_cap = want;
+    }
+    memcpy(fresh, d->buf + after, rest);
+    *taken = d->buf;
+    *taken_cap = d->cap;
+    d->buf = fresh;
+    d->cap = fresh_cap;
+    d->base += after;
+    d->start = d->release = 0;
+    d->end = rest;
+    return PSEQ_OK;
+}
+
 /* Drop n bytes at start as skipped, except those owned by a reported frame. */
 static void skip(pseq_raw_decoder_t *d, size_t n)
 {

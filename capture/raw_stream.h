@@ -87,6 +87,19 @@ typedef struct pseq_raw_event {
 /* The next event from the bytes committed so far. Returns the event type. */
 int pseq_raw_decoder_next(pseq_raw_decoder_t *d, pseq_raw_event_t *ev);
 
+/* Right after a PSEQ_RAW_FRAME event (before any other call on `d`): hand
+ * the buffer that holds the frame to the caller, its planes where the event
+ * says, and go on with `fresh` instead (malloc'd, `fresh_cap` bytes; NULL:
+ * one is allocated); the bytes after the frame move into it (it grows if
+ * need be). The caller owns *taken (*taken_cap bytes, 64 of them before the
+ * mantissa: the frame's header) and frees it with free(), or gives it back
+ * as a later `fresh`: the recorder compresses frames where they were read,
+ * with no copy. PSEQ_ERR_STATE if the last event was no frame (`fresh` is
+ * then the caller's still); PSEQ_ERR_OUT_OF_MEMORY (`fresh` freed, the
+ * decoder unchanged). */
+pseq_result_t pseq_raw_decoder_swap(pseq_raw_decoder_t *d, uint8_t *fresh, size_t fresh_cap, uint8_t **taken,
+                                    size_t *taken_cap);
+
 /* Stream bytes committed so far. */
 uint64_t pseq_raw_decoder_offset(const pseq_raw_decoder_t *d);
 

@@ -14,6 +14,8 @@ enum { FREE, QUEUED, BUSY, DONE };
 
 struct slot {
     pseq_encoded_t *e;
+    uint8_t *buf;    /* a decoder's buffer holding the frame staged in place, or NULL */
+    size_t cap;
     int state;
     int flush_after; /* flush the writer right after appending this frame */
 };
@@ -144,7 +146,26 @@ static int help(record_pipeline_t *p)
     return 0;
 }
 
-pseq_result_t record_pipeline_frame(record_pipeline_t *p, const pseq_raw_frame_t *f)
+/* Stage f in slot s without a copy: the frame's stream header is the 64
+ * bytes before its mantissa, in d's buffer, which the slot then takes. */
+static int stage_in_place(struct slot *s, const pseq_raw_frame_t *f, pseq_raw_decoder_t *d)
+{
+    uint8_t *fixed = (uint8_t *)f->mantissa - PSEQ_RAW_HEADER_SIZE; /* the decoder's own, writable memory */
+    if (pseq_stage_raw_frame_in_place(s->e, f, fixed) != PSEQ_OK)
+        return 0;
+    uint8_t *taken;
+    size_t cap;
+    if (pseq_raw_decoder_swap(d, s->buf, s->cap, &taken, &cap) != PSEQ_OK) {
+        s->buf = NULL; /* freed by the decoder; the planes are where they were: copy them */
+        s->cap = 0;
+        return 0;
+    }
+    s->buf = taken;
+    s->cap = cap;
+    return 1;
+}
+
+pseq_result_t record_pipeline_frame(record_pipeline_t *p, const pseq_raw_frame_t *f, pseq_raw_decoder_t *d)
 {
     if (!p || !f)
         return PSEQ_ERR_INVALID_ARGUMENT;
@@ -159,8 +180,10 @@ pseq_result_t record_pipeline_frame(record_pipeline_t *p, const pseq_raw_frame_t
     }
     struct slot *s = at(p, p->tail);
     pthread_mutex_unlock(&p->mu);
-    /* The slot is not in the ring yet: staging (the copy out of the decoder) needs no lock. */
-    int staged = pseq_stage_raw_frame(s->e, f) == PSEQ_OK;
+    /* The slot is not in the ring yet: staging needs no lock. */
+    int staged = d && stage_in_place(s, f, d);
+    if (!staged)
+        staged = pseq_stage_raw_frame(s->e, f) == PSEQ_OK;
     pthread_mutex_lock(&p->mu);
     s->state = staged ? QUEUED : DONE; /* not staged: appending reports why, in order */
     s->flush_after = 0;
@@ -262,8 +285,10 @@ void record_pipeline_close(record_pipeline_t **pp)
     record_pipeline_t *p = *pp;
     if (p->ring) {
         record_pipeline_drain(p);
-        for (size_t i = 0; i < p->depth; i++)
+        for (size_t i = 0; i < p->depth; i++) {
             pseq_encoded_close(&p->ring[i].e);
+            free(p->ring[i].buf);
+        }
     }
     for (int i = 0; i < 2; i++)
         if (p->wake[i] >= 0)

@@ -23,6 +23,7 @@
 
 #include "pseq.h"
 #include "pseq_records.h"
+#include "raw_stream.h"
 
 typedef struct record_pipeline record_pipeline_t;
 
@@ -31,9 +32,13 @@ pseq_result_t record_pipeline_open(record_pipeline_t **p, pseq_writer_t *w, size
 /* Drains first; accepts NULL. */
 void record_pipeline_close(record_pipeline_t **p);
 
-/* Queue frame `f` (its planes are copied). Returns the first failure of any
- * earlier frame or flush (the writer's message says why), else PSEQ_OK. */
-pseq_result_t record_pipeline_frame(record_pipeline_t *p, const pseq_raw_frame_t *f);
+/* Queue frame `f`. With `d`, f is the frame `d` has just returned: where
+ * its planes lie as the record's (pseq_stage_raw_frame_in_place) the slot
+ * takes d's buffer, trading it for its own (pseq_raw_decoder_swap), and
+ * nothing is copied; else (or with d NULL) the planes are copied. Returns
+ * the first failure of any earlier frame or flush (the writer's message
+ * says why), else PSEQ_OK. */
+pseq_result_t record_pipeline_frame(record_pipeline_t *p, const pseq_raw_frame_t *f, pseq_raw_decoder_t *d);
 
 /* Flush the writer right after the last frame queued is appended (at once
  * if every frame is); returns without waiting. */

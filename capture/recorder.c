@@ -37,6 +37,7 @@ struct camera {
 struct pseq_recorder {
     pseq_writer_t *w;
     record_pipeline_t *pipe; /* every raw frame goes through it; other records wait for it to drain */
+    pseq_raw_decoder_t *d;   /* pseq_recorder_run's: its frames are staged without a copy */
     int threads;             /* compressing threads in pseq_recorder_run, the reading one included */
     pseq_recorder_options_t opt;
     pseq_recorder_report_fn report;
@@ -470,7 +471,7 @@ static pseq_result_t take_frame(pseq_recorder_t *r, const pseq_raw_frame_t *f, u
                 return rc;
         }
     }
-    if ((rc = record_pipeline_frame(r->pipe, f)))
+    if ((rc = record_pipeline_frame(r->pipe, f, r->d)))
         return rc;
     if ((rc = mark_seen(c, f->frame)))
         return rc;
@@ -669,11 +670,13 @@ pseq_result_t pseq_recorder_run(pseq_recorder_t *r, int fd, volatile sig_atomic_
     (void)fcntl(fd, F_SETPIPE_SZ, 1 << 20);
 #endif
     struct run u = { r, d, fd, stop, PSEQ_OK, 0 };
+    r->d = d;
     /* A worker that cannot start runs after the reading thread has stopped
      * them, and returns at once: the reading thread never waits on one. */
     record_pipeline_start(r->pipe);
     pseq_parallel_for(r->threads, (size_t)r->threads, run_role, &u);
     rc = u.rc;
+    r->d = NULL;
     pseq_raw_decoder_close(&d);
     note_flushes(r);
     if (!rc)

@@ -10,6 +10,7 @@ struct pseq_encoded {
     int codec, zstd_level;   /* the writer's defaults when opened */
     ZSTD_CCtx *zstd;
     uint8_t *buf;            /* the staged payload, then room for its compressed form */
+    const uint8_t *src;      /* STAGED: the payload (buf, or the caller's memory lent) */
     size_t cap;
     record_header_t h;
     int level;               /* this record's zstd level */
@@ -72,21 +73,12 @@ pseq_result_t encoded_refuse(pseq_encoded_t *e, pseq_result_t rc, const char *wh
     return failed(e, report(e->message, rc, "%s", what));
 }
 
-pseq_result_t pseq_encoded_stage(pseq_encoded_t *e, const pseq_record_header_t *h, const pseq_span_t *parts,
-                                 size_t part_count)
+/* What staging needs, copied or lent: checks, room, the header. */
+static pseq_result_t prepare(pseq_encoded_t *e, const pseq_record_header_t *h, uint64_t total)
 {
-    if (!e)
-        return PSEQ_ERR_INVALID_ARGUMENT;
-    e->state = EMPTY;
-    e->message[0] = 0;
-    if (!h || h->kind == 0 || (!parts && part_count))
-        return failed(e, report(e->message, PSEQ_ERR_INVALID_ARGUMENT, "no record header or parts, or kind 0"));
     int codec = h->codec < 0 ? e->codec : h->codec;
     if (codec != PSEQ_CODEC_NONE && codec != PSEQ_CODEC_ZSTD)
         return failed(e, report(e->message, PSEQ_ERR_INVALID_ARGUMENT, "unknown codec %d", codec));
-    uint64_t total = 0;
-    for (size_t i = 0; i < part_count; i++)
-        total += parts[i].size;
     if (total > e->ctx.max_record_bytes)
         return failed(e, report(e->message, PSEQ_ERR_LIMIT, "record larger than the limit of %llu bytes",
                       (unsigned long long)e->ctx.max_record_bytes));
@@ -105,6 +97,27 @@ pseq_result_t pseq_encoded_stage(pseq_encoded_t *e, const pseq_record_header_t *
         e->buf = grown;
         e->cap = (size_t)need;
     }
+    e->h = record_header_start(h, codec);
+    e->h.raw_size = total;
+    e->level = h->zstd_level ? h->zstd_level : e->zstd_level;
+    return PSEQ_OK;
+}
+
+pseq_result_t pseq_encoded_stage(pseq_encoded_t *e, const pseq_record_header_t *h, const pseq_span_t *parts,
+                                 size_t part_count)
+{
+    if (!e)
+        return PSEQ_ERR_INVALID_ARGUMENT;
+    e->state = EMPTY;
+    e->message[0] = 0;
+    if (!h || h->kind == 0 || (!parts && part_count))
+        return failed(e, report(e->message, PSEQ_ERR_INVALID_ARGUMENT, "no record header or parts, or kind 0"));
+    uint64_t total = 0;
+    for (size_t i = 0; i < part_count; i++)
+        total += parts[i].size;
+    pseq_result_t rc = prepare(e, h, total);
+    if (rc)
+        return rc;
     size_t at = 0;
     for (size_t i = 0; i < part_count; i++) {
         if (parts[i].data)
@@ -114,9 +127,24 @@ pseq_result_t pseq_encoded_stage(pseq_encoded_t *e, const pseq_record_header_t *
         at += parts[i].size;
     }
     memset(e->buf + at, 0, (size_t)(pad64(total) - total));
-    e->h = record_header_start(h, codec);
-    e->h.raw_size = total;
-    e->level = h->zstd_level ? h->zstd_level : e->zstd_level;
+    e->src = e->buf;
+    e->state = STAGED;
+    return PSEQ_OK;
+}
+
+pseq_result_t pseq_encoded_stage_lent(pseq_encoded_t *e, const pseq_record_header_t *h, const void *payload,
+                                      size_t size)
+{
+    if (!e)
+        return PSEQ_ERR_INVALID_ARGUMENT;
+    e->state = EMPTY;
+    e->message[0] = 0;
+    if (!h || h->kind == 0 || (!payload && size))
+        return failed(e, report(e->message, PSEQ_ERR_INVALID_ARGUMENT, "no record header or payload, or kind 0"));
+    pseq_result_t rc = prepare(e, h, size);
+    if (rc)
+        return rc;
+    e->src = payload;
     e->state = STAGED;
     return PSEQ_OK;
 }
@@ -143,7 +171,7 @@ pseq_result_t pseq_encoded_compress(pseq_encoded_t *e)
         ZSTD_CCtx_reset(e->zstd, ZSTD_reset_session_and_parameters);
         size_t n = ZSTD_CCtx_setParameter(e->zstd, ZSTD_c_compressionLevel, e->level);
         if (!ZSTD_isError(n))
-            n = ZSTD_compress2(e->zstd, packed, bound, e->buf, total);
+            n = ZSTD_compress2(e->zstd, packed, bound, e->src, total);
         if (ZSTD_isError(n))
             return failed(e, report(e->message, PSEQ_ERR_COMPRESS, "zstd: %s", ZSTD_getErrorName(n)));
         if (n < total) {
@@ -153,6 +181,10 @@ pseq_result_t pseq_encoded_compress(pseq_encoded_t *e)
         } else {
             e->h.codec = PSEQ_CODEC_NONE; /* zstd did not make it smaller: nothing grows */
         }
+    }
+    if (e->stored == e->buf && e->src != e->buf) { /* stored as it is: out of the lent memory, padded */
+        memcpy(e->buf, e->src, total);
+        memset(e->buf + total, 0, (size_t)(pad64(total) - total));
     }
     e->h.payload_hash = payload_hash(e->stored, e->h.stored_size);
     e->state = READY;

@@ -93,6 +93,23 @@ pseq_result_t pseq_stage_raw_frame(pseq_encoded_t *e, const pseq_raw_frame_t *fr
     return pseq_encoded_stage(e, &h, spans, layout_spans(f, sizeof f, parts, 2, spans));
 }
 
+pseq_result_t pseq_stage_raw_frame_in_place(pseq_encoded_t *e, const pseq_raw_frame_t *fr, uint8_t *fixed)
+{
+    pseq_record_header_t h;
+    uint8_t f[RAW_FIXED];
+    layout_part_t parts[2];
+    if (!e || !fixed)
+        return PSEQ_ERR_INVALID_ARGUMENT;
+    if (!raw_frame_layout(fr, &h, f, parts))
+        return encoded_refuse(e, PSEQ_ERR_INVALID_ARGUMENT, "not a raw frame the format can carry");
+    /* Where the layout puts both planes right after the fixed part, it is the stream's. */
+    if (fr->mantissa != fixed + RAW_FIXED || parts[0].offset != RAW_FIXED ||
+        fr->exponent != fr->mantissa + parts[0].size || parts[1].offset != RAW_FIXED + parts[0].size)
+        return PSEQ_ERR_UNSUPPORTED;
+    memcpy(fixed, f, RAW_FIXED);
+    return pseq_encoded_stage_lent(e, &h, fixed, (size_t)(parts[1].offset + parts[1].size));
+}
+
 pseq_result_t pseq_parse_raw_frame(const pseq_payload_t *p, pseq_raw_frame_t *fr)
 {
     uint32_t fixed;

@@ -211,11 +211,12 @@ static double zstd_alone_cpu(int level, uint8_t *planes[DISTINCT][CAMERAS])
 /* Where one thread's time goes per frame set, each step alone (CPU ms):
  * the pipe (a reader that only reads the child's stream), parsing with its
  * checksums (the decoder over the stream in memory) and the checksums alone,
- * the copy out of the decoder's buffer (staging), compression (and the hash
- * of what it made), and appending the compressed records with a flush per
- * set. */
+ * staging (the recorder stages 640x512 frames where they were read: no
+ * copy; "(copy)" is what a copy out of the decoder's buffer would cost),
+ * compression (and the hash of what it made), and appending the compressed
+ * records with a flush per set. */
 struct steps {
-    double pipe, parse, checksum, copy, compress, append;
+    double pipe, parse, checksum, stage, copy, compress, append;
 };
 
 static void time_steps(const char *dir, int level, uint8_t *planes[DISTINCT][CAMERAS], struct steps *t)
@@ -304,19 +305,29 @@ static void time_steps(const char *dir, int level, uint8_t *planes[DISTINCT][CAM
     if (pseq_writer_open(&w, path, NULL, &wo) == PSEQ_OK) {
         for (int k = 0; k < DISTINCT * CAMERAS; k++)
             pseq_encoded_open(&e[k], w);
-        double copy = 0, comp = 0;
+        double copy = 0, stage = 0, comp = 0;
+        uint8_t *wire = malloc(DISTINCT * CAMERAS * fb);
         for (int r = 0; r < 3; r++)
             for (int k = 0; k < DISTINCT * CAMERAS; k++) {
-                uint8_t *p = planes[k / CAMERAS][k % CAMERAS];
+                uint8_t *p = planes[k / CAMERAS][k % CAMERAS], *at = wire + (size_t)k * fb;
                 pseq_raw_frame_t f = { (uint32_t)(k % CAMERAS), k / CAMERAS, 0, W, H, 8, 4, 9.6, p, p + W * H };
                 double a = cpu_s();
                 pseq_stage_raw_frame(e[k], &f);
                 double b = cpu_s();
+                memcpy(at + PSEQ_RAW_HEADER_SIZE, p, n); /* as the decoder holds it (not timed) */
+                f.mantissa = at + PSEQ_RAW_HEADER_SIZE;
+                f.exponent = f.mantissa + W * H;
+                double c = cpu_s();
+                pseq_stage_raw_frame_in_place(e[k], &f, at);
+                double c2 = cpu_s();
                 pseq_encoded_compress(e[k]);
                 copy += b - a;
-                comp += cpu_s() - b;
+                stage += c2 - c;
+                comp += cpu_s() - c2;
             }
+        free(wire);
         t->copy = copy / (3 * DISTINCT);
+        t->stage = stage / (3 * DISTINCT);
         t->compress = comp / (3 * DISTINCT);
         c0 = cpu_s();
         for (int set = 0; set < SETS_PER_RUN; set++) {
@@ -423,15 +434,15 @@ int main(int argc, char **argv)
         printf("\nwhere one thread's time goes, CPU ms per frame set (each step alone, in memory; 20x real\n"
                "time leaves %.1f ms of wall clock per set, %.1f ms of CPU on %d cores):\n",
                1000 / (20 * REAL_TIME_FPS), cores * 1000 / (20 * REAL_TIME_FPS), cores);
-        printf("%-8s %6s %13s %9s %6s %9s %7s %6s\n", "level", "pipe", "parse+checks", "(checks)", "copy", "compress",
-               "append", "sum");
+        printf("%-8s %6s %13s %9s %6s %7s %9s %7s %6s\n", "level", "pipe", "parse+checks", "(checks)", "stage", "(copy)",
+               "compress", "append", "sum");
         static const int levels[] = { -3, 1 };
         for (int k = 0; k < 2; k++) {
             struct steps t;
             time_steps(dir, levels[k], planes, &t);
-            printf("%-8d %6.2f %13.2f %9.2f %6.2f %9.2f %7.2f %6.2f\n", levels[k], 1e3 * t.pipe, 1e3 * t.parse,
-                   1e3 * t.checksum, 1e3 * t.copy, 1e3 * t.compress, 1e3 * t.append,
-                   1e3 * (t.pipe + t.parse + t.copy + t.compress + t.append));
+            printf("%-8d %6.2f %13.2f %9.2f %6.2f %7.2f %9.2f %7.2f %6.2f\n", levels[k], 1e3 * t.pipe, 1e3 * t.parse,
+                   1e3 * t.checksum, 1e3 * t.stage, 1e3 * t.copy, 1e3 * t.compress, 1e3 * t.append,
+                   1e3 * (t.pipe + t.parse + t.stage + t.compress + t.append));
         }
     }
     rmdir(dir);

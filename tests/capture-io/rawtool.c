@@ -288,7 +288,7 @@ static int parse_fault(struct config *c, int kind, const char *v)
 
 int main(int argc, char **argv)
 {
-    struct config c = { 3, 64, 48, 4, 10, 0, 1, 0, { { 0, 0, 0 } }, 0, 0, 0 };
+    struct config c = { 3, 64, 48, 4, 10, 0, 1, 0, { { 0, 0, 0 } }, 0, 0, 0, 0 };
     if (argc < 2)
         return 2;
     const char *path = NULL;

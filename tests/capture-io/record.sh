@@ -62,10 +62,11 @@ cmp -s "$tmp/check" "$tmp/want" || { echo "pipe: contents differ"; diff "$tmp/wa
 # The clean stream's frames are frame-major, cameras in id order (as sent),
 # each camera's record before its first frame;
 # a stream with every kind of fault gives the same records, in the same
-# order, the same messages and exit status on both.
+# order, the same messages and exit status on both. (160x120 frames are
+# compressed where they were read, 97x61 ones copied first: record_pipeline.h.)
 "$RAWTOOL" gen --frames 40 --size 160x120 > "$tmp/clean.raw"
 { f=0; while [ $f -lt 40 ]; do for c in 0 1 2; do [ $f -gt 0 ] || echo "camera $c"; echo "frame $f camera $c"; done; f=$((f + 1)); done; } > "$tmp/want-order"
-"$RAWTOOL" gen --frames 30 --size 96x64 --drop 1:5 --dup 2:3 --late 0:9 --garbage 1:11 --corrupt 2:14 --cut 0:17 \
+"$RAWTOOL" gen --frames 30 --size 97x61 --drop 1:5 --dup 2:3 --late 0:9 --garbage 1:11 --corrupt 2:14 --cut 0:17 \
     --wrong-size 2:20 --unknown 7:22 --drop 0:25 --end-inside 1:29 > "$tmp/faults.raw"
 for t in 1 4; do
     "$PSEQ" capture record "$tmp/t$t.pseq" --from "$tmp/clean.raw" --threads $t > /dev/null 2>&1 || { echo "threads $t: clean stream failed"; fail=1; }
@@ -73,7 +74,7 @@ for t in 1 4; do
     cmp -s "$tmp/order$t" "$tmp/want-order" || { echo "threads $t: records not in stream order"; diff "$tmp/want-order" "$tmp/order$t" | head -5; fail=1; }
     "$PSEQ" capture record "$tmp/f$t.pseq" --from "$tmp/faults.raw" --threads $t > /dev/null 2> "$tmp/ferr$t"
     echo "exit $?" >> "$tmp/ferr$t"
-    "$RAWTOOL" check "$tmp/f$t.pseq" --frames 30 --size 96x64 --list > "$tmp/flist$t" || { echo "threads $t: faulty stream's frames differ"; fail=1; }
+    "$RAWTOOL" check "$tmp/f$t.pseq" --frames 30 --size 97x61 --list > "$tmp/flist$t" || { echo "threads $t: faulty stream's frames differ"; fail=1; }
     "$PSEQ" verify "$tmp/f$t.pseq" > /dev/null || { echo "threads $t: pseq verify failed"; fail=1; }
 done
 grep -q '^gap' "$tmp/flist1" && grep -q '^frame' "$tmp/flist1" || { echo "threads: no gaps or frames listed"; fail=1; }

@@ -1,7 +1,8 @@
 /* test-raw-stream.c — the raw camera stream (capture/raw_stream.c): the
  * spec's test vector, round trips in chunks of every size, resynchronisation
  * after garbage, damaged, cut-short and truncated frames, frames over the
- * limits (never buffered), and a pipe. */
+ * limits (never buffered), a pipe, and all of it with the buffer traded
+ * after every frame. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -84,6 +85,11 @@ struct seen {
     uint64_t plane_hash;
 };
 
+/* Set: after every frame the decoder's buffer is traded for a fresh one
+ * (pseq_raw_decoder_swap, as the recorder does), and the old one is checked
+ * to hold the frame and then spoilt, so a decoder still using it fails. */
+static int swap_buffers;
+
 static size_t decode_all(const struct bytes *b, size_t chunk, uint32_t max_side, struct seen *out, size_t max,
                          size_t *peak_room)
 {
@@ -130,6 +136,22 @@ static size_t decode_all(const struct bytes *b, size_t chunk, uint32_t max_side,
             assert_int_equal(ev.band, PSEQ_BAND_RED);
             s->plane_hash = pseq_hash64(ev.frame.mantissa, ev.payload_bytes);
             assert_ptr_equal(ev.frame.exponent, ev.frame.mantissa + (size_t)ev.frame.width * ev.frame.height);
+            if (swap_buffers) {
+                uint8_t *taken;
+                size_t cap;
+                assert_int_equal(pseq_raw_decoder_swap(d, malloc(16), 16, &taken, &cap), PSEQ_OK);
+                assert_true(ev.frame.mantissa - PSEQ_RAW_HEADER_SIZE >= taken &&
+                            ev.frame.mantissa + ev.payload_bytes <= taken + cap);
+                assert_true(pseq_hash64(ev.frame.mantissa, ev.payload_bytes) == s->plane_hash);
+                memset(taken, 0xA5, cap);
+                free(taken);
+            }
+        } else if (swap_buffers) {
+            uint8_t *taken = NULL, *fresh = malloc(16);
+            size_t cap = 0;
+            assert_int_equal(pseq_raw_decoder_swap(d, fresh, 16, &taken, &cap), PSEQ_ERR_STATE);
+            assert_null(taken);
+            free(fresh);
         }
     }
     pseq_raw_decoder_close(&d);
@@ -205,6 +227,14 @@ static void test_round_trip_chunks(void **state)
     free(b.p);
 }
 
+/* The same events when the buffer is traded after every frame. */
+static void test_round_trip_swapping(void **state)
+{
+    swap_buffers = 1;
+    test_round_trip_chunks(state);
+    swap_buffers = 0;
+}
+
 static void test_damage(void **state)
 {
     (void)state;
@@ -268,6 +298,13 @@ static void test_damage(void **state)
     for (int i = 0; i < 6; i++)
         free(fr[i].planes);
     free(b.p);
+}
+
+static void test_damage_swapping(void **state)
+{
+    swap_buffers = 1;
+    test_damage(state);
+    swap_buffers = 0;
 }
 
 static void test_limits(void **state)
@@ -349,7 +386,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_vector), cmocka_unit_test(test_round_trip_chunks), cmocka_unit_test(test_damage),
-        cmocka_unit_test(test_limits), cmocka_unit_test(test_pipe),
+        cmocka_unit_test(test_limits), cmocka_unit_test(test_pipe), cmocka_unit_test(test_round_trip_swapping),
+        cmocka_unit_test(test_damage_swapping),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

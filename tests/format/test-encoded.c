@@ -164,6 +164,61 @@ static void test_append_order_is_callers(void **state)
     }
 }
 
+/* Planes as the raw stream lays them (a 64-byte header, then both planes)
+ * are staged where they lie, and the record is the one a copy makes. */
+static void test_raw_frame_in_place(void **state)
+{
+    (void)state;
+    const char *path = fixture_path("in-place.pseq");
+    pseq_writer_t *w = NULL;
+    assert_int_equal(pseq_writer_open(&w, path, NULL, NULL), PSEQ_OK);
+    pseq_encoded_t *e = NULL;
+    assert_int_equal(pseq_encoded_open(&e, w), PSEQ_OK);
+    struct planes p[2] = { make_planes(64, 48, 0, 8), make_planes(640, 512, 1, 9) };
+    for (int k = 0; k < 2; k++) {
+        size_t m = (size_t)p[k].w * p[k].h, x = (size_t)(p[k].w + 1) / 2 * p[k].h;
+        uint8_t *wire = malloc(64 + m + x);
+        memset(wire, 0xEE, 64); /* a stream header, to be overwritten */
+        memcpy(wire + 64, p[k].m, m);
+        memcpy(wire + 64 + m, p[k].e, x);
+        pseq_raw_frame_t f = frame_of(&p[k], 1, k);
+        f.mantissa = wire + 64;
+        f.exponent = wire + 64 + m;
+        assert_int_equal(pseq_stage_raw_frame_in_place(e, &f, wire + 1), PSEQ_ERR_UNSUPPORTED);
+        assert_int_equal(pseq_stage_raw_frame_in_place(e, &f, wire), PSEQ_OK);
+        assert_int_equal(pseq_encoded_compress(e), PSEQ_OK);
+        assert_int_equal(pseq_writer_append_encoded(w, e), PSEQ_OK);
+        assert_memory_equal(wire + 64, p[k].m, m); /* the planes are only read */
+        assert_memory_equal(wire + 64 + m, p[k].e, x);
+        free(wire);
+    }
+    /* Planes that do not lie as the record's: a copy must be staged. */
+    struct planes odd = make_planes(FIX_W, FIX_H, 0, 10);
+    uint8_t room[64];
+    pseq_raw_frame_t f = frame_of(&odd, 1, 5);
+    assert_int_equal(pseq_stage_raw_frame_in_place(e, &f, room), PSEQ_ERR_UNSUPPORTED);
+    assert_int_equal(pseq_writer_finish(w), PSEQ_OK);
+    pseq_writer_close(&w);
+    pseq_encoded_close(&e);
+    assert_int_equal(pseq_verify(path, NULL, show_problem, NULL, NULL), PSEQ_OK);
+    pseq_reader_t *r = NULL;
+    assert_int_equal(pseq_reader_open(&r, path, NULL, 0), PSEQ_OK);
+    assert_int_equal(pseq_reader_count(r), 2);
+    expect_frame(r, 0, &p[0], 1, 0, PSEQ_CODEC_ZSTD);
+    pseq_record_info_t b;
+    assert_int_equal(pseq_reader_info(r, 1, &b), PSEQ_OK);
+    /* Noise over 16 exposures does not shrink: stored as it is, copied out of the lent memory. */
+    assert_int_equal(b.codec, PSEQ_CODEC_NONE);
+    expect_frame(r, 1, &p[1], 1, 1, PSEQ_CODEC_NONE);
+    pseq_reader_close(&r);
+    for (int k = 0; k < 2; k++) {
+        free(p[k].m);
+        free(p[k].e);
+    }
+    free(odd.m);
+    free(odd.e);
+}
+
 /* Any record: parts gathered (NULL: zeros), the header's own codec. */
 static void test_generic_record(void **state)
 {
@@ -258,6 +313,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_raw_frames_round_trip),
         cmocka_unit_test(test_append_order_is_callers),
+        cmocka_unit_test(test_raw_frame_in_place),
         cmocka_unit_test(test_generic_record),
         cmocka_unit_test(test_refusals),
     };

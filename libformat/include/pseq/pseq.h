@@ -271,6 +271,11 @@ PSEQ_EXPORT void pseq_encoded_close(pseq_encoded_t **e);
  * PSEQ_ERR_OUT_OF_MEMORY. */
 PSEQ_EXPORT pseq_result_t pseq_encoded_stage(pseq_encoded_t *e, const pseq_record_header_t *h,
                                              const pseq_span_t *parts, size_t part_count);
+/* As pseq_encoded_stage, without the copy: the payload is the `size` bytes
+ * at `payload`, lent until pseq_encoded_compress returns (unchanged till
+ * then). */
+PSEQ_EXPORT pseq_result_t pseq_encoded_stage_lent(pseq_encoded_t *e, const pseq_record_header_t *h,
+                                                  const void *payload, size_t size);
 /* Compress (per the codec) and hash the staged payload. PSEQ_ERR_STATE if
  * nothing is staged; PSEQ_ERR_COMPRESS. */
 PSEQ_EXPORT pseq_result_t pseq_encoded_compress(pseq_encoded_t *e);

@@ -129,6 +129,15 @@ PSEQ_EXPORT pseq_result_t pseq_parse_raw_frame(const pseq_payload_t *p, pseq_raw
  * writer"): the same record as pseq_write_raw_frame, to be compressed and
  * appended later. */
 PSEQ_EXPORT pseq_result_t pseq_stage_raw_frame(pseq_encoded_t *e, const pseq_raw_frame_t *f);
+/* The same without a copy where f's planes lie as the raw camera stream
+ * carries them: the exponent plane right after the mantissa plane, whose
+ * size is a multiple of 64, and `fixed` the 64 writable bytes right before
+ * the mantissa. The record's payload is then those 64 bytes (overwritten
+ * with its fixed part) and both planes where they are (§6.4's layout),
+ * lent until pseq_encoded_compress returns. PSEQ_ERR_UNSUPPORTED where the
+ * planes do not lie so (nothing is staged: stage a copy). */
+PSEQ_EXPORT pseq_result_t pseq_stage_raw_frame_in_place(pseq_encoded_t *e, const pseq_raw_frame_t *f,
+                                                        uint8_t *fixed);
 
 /* ---- exposure stack: all N readouts of a frame (Eq. 2 path, tests). ---- */
 typedef struct pseq_exposure_stack {
