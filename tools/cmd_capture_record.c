@@ -254,11 +254,12 @@ static pseq_result_t copy_calibration(pseq_writer_t *w, const char *path, int *f
 static int record(struct record_cli *c, int argc, char **argv)
 {
     /* Pre-flight: the largest frame --max-size admits, in the decoder's
-     * buffer and twice in each slot of the recorder's ring of threads + 1
-     * frames (staged, and room for its compressed form; recorder.c). A
-     * stream's length, so the output's, is not known before it ends. */
+     * buffer and three times in each slot of the recorder's ring of
+     * threads + 1 frames (the decoder's buffer it took, room for a copy and
+     * for the compressed form; record_pipeline.c). A stream's length, so
+     * the output's, is not known before it ends. */
     double frame = (double)pseq_raw_stream_frame_bytes(c->max_w ? c->max_w : 8192, c->max_h ? c->max_h : 8192, 8);
-    pseq_estimate_t e = { frame * (1.0 + 2.0 * (pseq_thread_count(c->threads) + 1)), 0, NULL };
+    pseq_estimate_t e = { frame * (1.0 + 3.0 * (pseq_thread_count(c->threads) + 1)), 0, NULL };
     if (cli_check_output(c->out, c->force) || cli_preflight(&c->limits, &e))
         return CLI_FAILED;
     int fd = STDIN_FILENO;
