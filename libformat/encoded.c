@@ -73,9 +73,13 @@ pseq_result_t encoded_refuse(pseq_encoded_t *e, pseq_result_t rc, const char *wh
     return failed(e, report(e->message, rc, "%s", what));
 }
 
-/* What staging needs, copied or lent: checks, room, the header. */
-static pseq_result_t prepare(pseq_encoded_t *e, const pseq_record_header_t *h, uint64_t total)
+/* What staging needs, copied or lent: checks (`given`: the payload is), room, the header. */
+static pseq_result_t prepare(pseq_encoded_t *e, const pseq_record_header_t *h, int given, uint64_t total)
 {
+    e->state = EMPTY;
+    e->message[0] = 0;
+    if (!h || h->kind == 0 || !given)
+        return failed(e, report(e->message, PSEQ_ERR_INVALID_ARGUMENT, "no record header or payload, or kind 0"));
     int codec = h->codec < 0 ? e->codec : h->codec;
     if (codec != PSEQ_CODEC_NONE && codec != PSEQ_CODEC_ZSTD)
         return failed(e, report(e->message, PSEQ_ERR_INVALID_ARGUMENT, "unknown codec %d", codec));
@@ -108,14 +112,10 @@ pseq_result_t pseq_encoded_stage(pseq_encoded_t *e, const pseq_record_header_t *
 {
     if (!e)
         return PSEQ_ERR_INVALID_ARGUMENT;
-    e->state = EMPTY;
-    e->message[0] = 0;
-    if (!h || h->kind == 0 || (!parts && part_count))
-        return failed(e, report(e->message, PSEQ_ERR_INVALID_ARGUMENT, "no record header or parts, or kind 0"));
     uint64_t total = 0;
-    for (size_t i = 0; i < part_count; i++)
+    for (size_t i = 0; parts && i < part_count; i++)
         total += parts[i].size;
-    pseq_result_t rc = prepare(e, h, total);
+    pseq_result_t rc = prepare(e, h, parts || !part_count, total);
     if (rc)
         return rc;
     size_t at = 0;
@@ -137,11 +137,7 @@ pseq_result_t pseq_encoded_stage_lent(pseq_encoded_t *e, const pseq_record_heade
 {
     if (!e)
         return PSEQ_ERR_INVALID_ARGUMENT;
-    e->state = EMPTY;
-    e->message[0] = 0;
-    if (!h || h->kind == 0 || (!payload && size))
-        return failed(e, report(e->message, PSEQ_ERR_INVALID_ARGUMENT, "no record header or payload, or kind 0"));
-    pseq_result_t rc = prepare(e, h, size);
+    pseq_result_t rc = prepare(e, h, payload || !size, size);
     if (rc)
         return rc;
     e->src = payload;
