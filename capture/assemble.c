@@ -435,7 +435,7 @@ static pseq_result_t reserve_volume(pseq_writer_t *w, const pipeline_t *p, const
     if (f0->cal[c] >= 0)
         v.sphere = p->in->cals[f0->cal[c]].sphere;
     v.entries = entries;
-    pseq_result_t rc = pseq_write_volume_reserve(w, &v);
+    pseq_result_t rc = p->opt->probe_set ? pseq_write_probe_set_reserve(w, &v) : pseq_write_volume_reserve(w, &v);
     free(entries);
     return rc;
 }
@@ -794,12 +794,17 @@ pseq_result_t pseq_assemble(const char *in_path, const char *out_path, const pse
         memcpy(points[k].orientation, f->pose.orientation, sizeof points[k].orientation);
         points[k].quality = f->pose.quality;
     }
+    /* A probe set keeps every frame (passes may meet the same z) and
+     * assumes no line, so only the 1D volume warns about the path's shape. */
     if ((rc = pseq_path_fit_axis(points, in.frame_count, &rep->axis)) ||
-        (rc = pseq_path_plan(points, in.frame_count, &rep->axis, o.merge_m, o.duplicates, &plan)))
+        (rc = o.probe_set ? pseq_path_plan_each(points, in.frame_count, &rep->axis, &plan)
+                          : pseq_path_plan(points, in.frame_count, &rep->axis, o.merge_m, o.duplicates, &plan)))
         goto done;
     rep->merge_m = plan.merge_m;
     rep->slices = plan.slice_count;
-    if (rep->axis.degenerate && in.frame_count > 1)
+    if (o.probe_set)
+        ; /* no principal axis required */
+    else if (rep->axis.degenerate && in.frame_count > 1)
         warn(&o, "%s: the probes never move: the volume has one slice", in_path);
     else if (pseq_axis_is_poor(&rep->axis, o.warn_deviation))
         warn(&o, "%s: the path is far from a line: RMS deviation %.3f m (max %.3f m) over %.3f m; the 1D volume "

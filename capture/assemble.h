@@ -8,6 +8,8 @@
  * verbatim) except earlier assembly output, plus one probe record per frame
  * (flag PSEQ_PROBE_ASSEMBLED, world directions, identity orientation), one
  * volume record (codec none, so renderers map it) and a provenance record.
+ * With `probe_set` the volume record is a probe-set record instead (kind 13,
+ * spec/format.md §6.11): one entry per frame, for paths that are not lines.
  * It appears at its path only when complete; when it replaces the input, the
  * input stays as it was until the final rename.
  *
@@ -44,6 +46,8 @@ typedef struct pseq_assemble_options {
     int no_fill;            /* leave the blind spot behind the sphere at 0 */
     int no_rolling;         /* no per-row rolling-shutter correction */
     int no_probes;          /* write the volume only, no per-frame probe records */
+    int probe_set;          /* write a probe set (spec/format.md §6.11) instead of the 1D volume: every
+                               frame its own entry, nothing merged, any path (no line assumed) */
     int duplicates;         /* PSEQ_DUPLICATES_* (path.h) */
     double merge_m;         /* near-duplicate distance along the axis; <= 0: automatic */
     double warn_deviation;  /* warn when RMS deviation > this fraction of the extent; <= 0: 0.05 */

@@ -39,7 +39,7 @@ static pseq_result_t probe_flags(pseq_reader_t *r, size_t i, pseq_probe_t *probe
 
 int asm_superseded(const pseq_record_info_t *info, pseq_reader_t *r, size_t index)
 {
-    if (info->kind == PSEQ_KIND_VOLUME)
+    if (info->kind == PSEQ_KIND_VOLUME || info->kind == PSEQ_KIND_PROBE_SET)
         return 1;
     if (info->kind != PSEQ_KIND_PROBE || (info->flags & PSEQ_RECORD_GROUND_TRUTH))
         return 0;

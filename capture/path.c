@@ -158,8 +158,9 @@ double pseq_path_weight(const pseq_path_plan_t *plan, const pseq_path_point_t *p
     return quality_weight(&points[point]) / sum;
 }
 
-pseq_result_t pseq_path_plan(const pseq_path_point_t *pts, size_t n, const pseq_axis_t *axis, double merge_m,
-                             int duplicates, pseq_path_plan_t *plan)
+/* The plan; merge 0 keeps every probe as its own slice (a probe set). */
+static pseq_result_t plan_build(const pseq_path_point_t *pts, size_t n, const pseq_axis_t *axis, double merge_m,
+                                int duplicates, int merge, pseq_path_plan_t *plan)
 {
     memset(plan, 0, sizeof *plan);
     if (!pts || n == 0 || !axis)
@@ -178,16 +179,18 @@ pseq_result_t pseq_path_plan(const pseq_path_point_t *pts, size_t n, const pseq_
     }
     struct sort_ctx ctx = { plan->z, pts };
     qsort_r(plan->order, n, sizeof *plan->order, by_z, &ctx);
-    if (!(merge_m > 0))
+    if (!merge)
+        merge_m = -1; /* below any z difference: runs of one */
+    else if (!(merge_m > 0))
         merge_m = n > 1 ? 0.25 * axis->extent_m / (double)(n - 1) : 0;
-    plan->merge_m = merge_m;
+    plan->merge_m = merge ? merge_m : 0;
 
     for (size_t i = 0; i < n;) {
         double z0 = plan->z[plan->order[i]];
         size_t j = i + 1;
         /* A slice: probes within merge_m of its first; z must also differ
          * from the previous slice's in double precision. */
-        while (j < n && (plan->z[plan->order[j]] - z0 <= merge_m || plan->z[plan->order[j]] == z0))
+        while (merge && j < n && (plan->z[plan->order[j]] - z0 <= merge_m || plan->z[plan->order[j]] == z0))
             j++;
         pseq_slice_t *s = &plan->slices[plan->slice_count++];
         s->first = i;
@@ -209,11 +212,24 @@ pseq_result_t pseq_path_plan(const pseq_path_point_t *pts, size_t n, const pseq_
         i = j;
     }
     /* Weighted means stay inside each run and runs are disjoint in z, so z
-     * increases; guard against rounding making two means equal. */
-    for (size_t k = 1; k < plan->slice_count; k++)
+     * increases; guard against rounding making two means equal. (A probe
+     * set's z need only be non-decreasing: passes cross, spec/format.md §6.11.) */
+    for (size_t k = 1; merge && k < plan->slice_count; k++)
         if (!(plan->slices[k].z > plan->slices[k - 1].z))
             plan->slices[k].z = nextafter(plan->slices[k - 1].z, INFINITY);
     return PSEQ_OK;
+}
+
+pseq_result_t pseq_path_plan(const pseq_path_point_t *pts, size_t n, const pseq_axis_t *axis, double merge_m,
+                             int duplicates, pseq_path_plan_t *plan)
+{
+    return plan_build(pts, n, axis, merge_m, duplicates, 1, plan);
+}
+
+pseq_result_t pseq_path_plan_each(const pseq_path_point_t *pts, size_t n, const pseq_axis_t *axis,
+                                  pseq_path_plan_t *plan)
+{
+    return plan_build(pts, n, axis, 0, PSEQ_DUPLICATES_AVERAGE, 0, plan);
 }
 
 void pseq_path_plan_free(pseq_path_plan_t *plan)

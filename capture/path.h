@@ -76,6 +76,11 @@ typedef struct pseq_path_plan {
  * Returns PSEQ_ERR_OUT_OF_MEMORY or PSEQ_OK. Free with pseq_path_plan_free. */
 pseq_result_t pseq_path_plan(const pseq_path_point_t *points, size_t count, const pseq_axis_t *axis,
                              double merge_m, int duplicates, pseq_path_plan_t *plan);
+/* A probe set's plan (spec/format.md §6.11): the points ordered by z as
+ * above, each its own slice (nothing merged: two passes may meet the same
+ * z), slice z non-decreasing. */
+pseq_result_t pseq_path_plan_each(const pseq_path_point_t *points, size_t count, const pseq_axis_t *axis,
+                                  pseq_path_plan_t *plan);
 void pseq_path_plan_free(pseq_path_plan_t *plan);
 
 /* Weight of point `i` within its slice: 1/(used members' quality sum)·quality

@@ -226,6 +226,8 @@ pseq_result_t values_raw_frame(const pseq_raw_frame_t *f, char *msg);
 pseq_result_t values_tracking(const pseq_tracking_t *t, char *msg);
 pseq_result_t values_probe(const pseq_probe_t *p, char *msg);
 pseq_result_t values_volume(const pseq_volume_t *v, char *msg);
+/* A probe set's numbers (§6.11): as a volume's, but z only non-decreasing. */
+pseq_result_t values_probe_set(const pseq_volume_t *v, char *msg);
 
 /* Map a whole file read-only (size 0: *map NULL); message names the problem. */
 pseq_result_t map_file(const char *path, const uint8_t **map, uint64_t *size, char *msg);
@@ -245,6 +247,13 @@ pseq_result_t recover_map(const pseq_context_t *ctx, const uint8_t *map, uint64_
 void volume_geometry_encode(const pseq_volume_t *v, uint8_t f[128]);
 pseq_result_t volume_geometry_decode(const uint8_t *d, pseq_volume_t *v);
 int volume_entries_ok(const pseq_volume_t *v);
+/* strict: z strictly increasing (volume, §6.8); else non-decreasing (probe set, §6.11). */
+int volume_entries_ordered(const pseq_volume_t *v, int strict);
+/* The volume codec for record kind `kind` (PSEQ_KIND_VOLUME or
+ * PSEQ_KIND_PROBE_SET, §6.11: the same bytes, z only non-decreasing). */
+pseq_result_t volume_kind_write(pseq_writer_t *w, const pseq_volume_t *v, int codec, uint16_t kind);
+pseq_result_t volume_kind_start(pseq_writer_t *w, const pseq_volume_t *v, int codec, int reserve, uint16_t kind);
+pseq_result_t volume_kind_parse(const pseq_payload_t *p, pseq_volume_t *v, int strict);
 
 /* Writer internals used by recover and copy. */
 pseq_result_t writer_append_stored(pseq_writer_t *w, const record_header_t *h, const uint8_t *stored);

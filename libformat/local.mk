@@ -27,6 +27,7 @@ libpseq_la_SOURCES = \
 	libformat/rec_raw_frame.c \
 	libformat/rec_tracking.c \
 	libformat/rec_probe.c \
+	libformat/rec_probe_set.c \
 	libformat/rec_gap.c \
 	libformat/rec_volume_coded.c \
 	libformat/rec_any.c \

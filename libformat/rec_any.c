@@ -120,6 +120,13 @@ pseq_result_t typed_check(uint16_t kind, const record_header_t *h, const pseq_pa
             return rc;
         break;
     }
+    case PSEQ_KIND_PROBE_SET: {
+        pseq_probe_set_t v;
+        if (!(rc = pseq_parse_probe_set(p, &v)) && !(rc = side_ok(ctx, v.width, v.height)) &&
+            (rc = values_probe_set(&v, msg)))
+            return rc;
+        break;
+    }
     case PSEQ_KIND_VOLUME_CODED: {
         pseq_volume_coded_t v;
         if (!(rc = pseq_parse_volume_coded(p, &v)) && !(rc = side_ok(ctx, v.volume.width, v.volume.height)) &&

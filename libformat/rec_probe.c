@@ -1,4 +1,6 @@
-/* rec_probe.c — probe records and probe volumes (spec/format.md §6.7, §6.8). */
+/* rec_probe.c — probe records and probe volumes (spec/format.md §6.7, §6.8);
+ * the volume's codec also serves probe sets (§6.11, rec_probe_set.c), whose
+ * payload differs only in its kind and in allowing equal z. */
 #include <math.h>
 
 #include "internal.h"
@@ -162,25 +164,32 @@ pseq_result_t volume_geometry_decode(const uint8_t *d, pseq_volume_t *v)
 
 int volume_entries_ok(const pseq_volume_t *v)
 {
+    return volume_entries_ordered(v, 1);
+}
+
+int volume_entries_ordered(const pseq_volume_t *v, int strict)
+{
     double len = sqrt(v->axis_direction[0] * v->axis_direction[0] + v->axis_direction[1] * v->axis_direction[1] +
                       v->axis_direction[2] * v->axis_direction[2]);
     if (!(fabs(len - 1) < 1e-6))
         return 0;
     for (uint32_t k = 0; k < v->count; k++)
-        if (!isfinite(v->entries[k].z) || (k > 0 && !(v->entries[k].z > v->entries[k - 1].z)))
+        if (!isfinite(v->entries[k].z) ||
+            (k > 0 && !(strict ? v->entries[k].z > v->entries[k - 1].z : v->entries[k].z >= v->entries[k - 1].z)))
             return 0;
     return 1;
 }
 
 /* The fixed part of a volume record (§6.8) for `v`, with the places of its
  * two regions; shared by the one-shot and the streaming writer. */
-static pseq_result_t volume_fixed(const pseq_volume_t *v, uint8_t f[VOLUME_FIXED], layout_part_t parts[2])
+static pseq_result_t volume_fixed(const pseq_volume_t *v, uint8_t f[VOLUME_FIXED], layout_part_t parts[2],
+                                  int strict)
 {
     if (!v || !v->entries || v->count == 0 || v->width == 0 || v->height == 0 || !valid_mapping(v->mapping) ||
         !valid_pixels(v->pixel_type, v->channels))
         return PSEQ_ERR_INVALID_ARGUMENT;
     for (uint32_t k = 1; k < v->count; k++)
-        if (!(v->entries[k].z > v->entries[k - 1].z))
+        if (!(strict ? v->entries[k].z > v->entries[k - 1].z : v->entries[k].z >= v->entries[k - 1].z))
             return PSEQ_ERR_INVALID_ARGUMENT;
     parts[0] = (layout_part_t){ v->entries, (uint64_t)v->count * ENTRY_BYTES, 0 };
     parts[1] = (layout_part_t){ v->pixels, (uint64_t)pseq_volume_slice_bytes(v) * v->count, 0 };
@@ -193,23 +202,28 @@ static pseq_result_t volume_fixed(const pseq_volume_t *v, uint8_t f[VOLUME_FIXED
     return PSEQ_OK;
 }
 
-static pseq_record_header_t volume_header(int codec)
+static pseq_record_header_t volume_header(int codec, uint16_t kind)
 {
-    pseq_record_header_t h = PSEQ_RECORD_HEADER(PSEQ_KIND_VOLUME);
+    pseq_record_header_t h = PSEQ_RECORD_HEADER(kind);
     h.codec = codec < 0 ? PSEQ_CODEC_NONE : codec;
     return h;
 }
 
 pseq_result_t pseq_write_volume(pseq_writer_t *w, const pseq_volume_t *v, int codec)
 {
+    return volume_kind_write(w, v, codec, PSEQ_KIND_VOLUME);
+}
+
+pseq_result_t volume_kind_write(pseq_writer_t *w, const pseq_volume_t *v, int codec, uint16_t kind)
+{
     uint8_t f[VOLUME_FIXED];
     layout_part_t parts[2];
     if (!w || !v || !v->pixels)
         return PSEQ_ERR_INVALID_ARGUMENT;
-    pseq_result_t rc = volume_fixed(v, f, parts);
+    pseq_result_t rc = volume_fixed(v, f, parts, kind == PSEQ_KIND_VOLUME);
     if (rc)
         return rc;
-    pseq_record_header_t h = volume_header(codec);
+    pseq_record_header_t h = volume_header(codec, kind);
     return layout_append(w, &h, f, sizeof f, parts, 2);
 }
 
@@ -228,16 +242,16 @@ static pseq_result_t volume_head(pseq_writer_t *w, const uint8_t f[VOLUME_FIXED]
 
 /* A volume record opened (streamed with pseq_writer_put) or reserved
  * (filled with pseq_writer_fill), everything up to its pixels written. */
-static pseq_result_t volume_start(pseq_writer_t *w, const pseq_volume_t *v, int codec, int reserve)
+pseq_result_t volume_kind_start(pseq_writer_t *w, const pseq_volume_t *v, int codec, int reserve, uint16_t kind)
 {
     uint8_t f[VOLUME_FIXED];
     layout_part_t parts[2];
     if (!w)
         return PSEQ_ERR_INVALID_ARGUMENT;
-    pseq_result_t rc = volume_fixed(v, f, parts);
+    pseq_result_t rc = volume_fixed(v, f, parts, kind == PSEQ_KIND_VOLUME);
     if (rc)
         return rc;
-    pseq_record_header_t h = volume_header(codec);
+    pseq_record_header_t h = volume_header(codec, kind);
     uint64_t size = parts[1].offset + parts[1].size;
     if (reserve) {
         if ((rc = pseq_writer_reserve(w, &h, size)))
@@ -254,12 +268,12 @@ static pseq_result_t volume_start(pseq_writer_t *w, const pseq_volume_t *v, int 
  * pseq_writer_put, the pixel region being the last region of the payload. */
 pseq_result_t pseq_write_volume_begin(pseq_writer_t *w, const pseq_volume_t *v, int codec)
 {
-    return volume_start(w, v, codec, 0);
+    return volume_kind_start(w, v, codec, 0, PSEQ_KIND_VOLUME);
 }
 
 pseq_result_t pseq_write_volume_reserve(pseq_writer_t *w, const pseq_volume_t *v)
 {
-    return volume_start(w, v, PSEQ_CODEC_NONE, 1);
+    return volume_kind_start(w, v, PSEQ_CODEC_NONE, 1, PSEQ_KIND_VOLUME);
 }
 
 pseq_result_t pseq_write_volume_end(pseq_writer_t *w, const pseq_volume_t *v)
@@ -268,7 +282,7 @@ pseq_result_t pseq_write_volume_end(pseq_writer_t *w, const pseq_volume_t *v)
     layout_part_t parts[2];
     if (!w)
         return PSEQ_ERR_INVALID_ARGUMENT;
-    pseq_result_t rc = volume_fixed(v, f, parts);
+    pseq_result_t rc = volume_fixed(v, f, parts, 1);
     if (rc)
         return rc;
     uint64_t want = parts[1].offset + parts[1].size, have = writer_open_size(w);
@@ -279,6 +293,11 @@ pseq_result_t pseq_write_volume_end(pseq_writer_t *w, const pseq_volume_t *v)
 }
 
 pseq_result_t pseq_parse_volume(const pseq_payload_t *p, pseq_volume_t *v)
+{
+    return volume_kind_parse(p, v, 1);
+}
+
+pseq_result_t volume_kind_parse(const pseq_payload_t *p, pseq_volume_t *v, int strict)
 {
     uint32_t fixed;
     if (!v)
@@ -300,5 +319,5 @@ pseq_result_t pseq_parse_volume(const pseq_payload_t *p, pseq_volume_t *v)
         return PSEQ_ERR_CORRUPT;
     v->entries = (const pseq_volume_entry_t *)(const void *)(d + e_off);
     v->pixels = d + px_off;
-    return volume_entries_ok(v) ? PSEQ_OK : PSEQ_ERR_CORRUPT;
+    return volume_entries_ordered(v, strict) ? PSEQ_OK : PSEQ_ERR_CORRUPT;
 }

@@ -113,7 +113,7 @@ pseq_result_t values_probe(const pseq_probe_t *p, char *msg)
     return rc;
 }
 
-pseq_result_t values_volume(const pseq_volume_t *v, char *msg)
+static pseq_result_t values_entries(const pseq_volume_t *v, int strict, char *msg)
 {
     if (!all_finite(v->axis_origin, 3) || !unit_vector(v->axis_direction))
         return report(msg, PSEQ_ERR_CORRUPT, "axis origin (%g, %g, %g) or direction (%g, %g, %g) is not finite and unit",
@@ -121,11 +121,22 @@ pseq_result_t values_volume(const pseq_volume_t *v, char *msg)
                       v->axis_direction[1], v->axis_direction[2]);
     for (uint32_t k = 0; k < v->count; k++) {
         const pseq_volume_entry_t *e = &v->entries[k];
-        if (!isfinite(e->z) || (k > 0 && !(e->z > v->entries[k - 1].z)))
-            return report(msg, PSEQ_ERR_CORRUPT, "entry %u: z %g is not finite and after the previous entry's", k, e->z);
+        if (!isfinite(e->z) || (k > 0 && !(strict ? e->z > v->entries[k - 1].z : e->z >= v->entries[k - 1].z)))
+            return report(msg, PSEQ_ERR_CORRUPT, "entry %u: z %g is not finite and %s the previous entry's", k, e->z,
+                          strict ? "after" : "at or after");
         pseq_result_t rc = pose_check("entry", k, e->position, e->orientation, msg);
         if (rc)
             return rc;
     }
     return sphere_check(&v->sphere, msg);
+}
+
+pseq_result_t values_volume(const pseq_volume_t *v, char *msg)
+{
+    return values_entries(v, 1, msg);
+}
+
+pseq_result_t values_probe_set(const pseq_volume_t *v, char *msg)
+{
+    return values_entries(v, 0, msg);
 }

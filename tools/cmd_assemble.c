@@ -36,6 +36,8 @@ static const char usage[] =
     "  --no-fill           leave the blind spot behind the sphere black\n"
     "  --no-rolling        no per-row rolling-shutter correction\n"
     "  --no-probes         write only the volume, no per-frame probes\n"
+    "  --probe-set         write a probe set (any path: passes, grids, handheld) for\n"
+    "                      `pseq render --mode lightfield` instead of the 1D volume\n"
     "  --zstd              compress the probe records (the volume is never compressed)\n"
     "  --force             replace OUT if it exists, and remove a stale OUT.partial\n"
     "                      (one no running process holds: left by a killed run)\n"
@@ -124,7 +126,7 @@ int cmd_assemble(int argc, char **argv)
     enum {
         OPT_MAPPING = CLI_OPT_COMMAND, OPT_SIZE, OPT_PIXEL, OPT_METHOD, OPT_DUPLICATES, OPT_MERGE_MM,
         OPT_WARN_DEVIATION, OPT_THREADS, OPT_NO_FILL, OPT_NO_ROLLING, OPT_NO_PROBES, OPT_ZSTD, OPT_FORCE,
-        OPT_NO_SYNC, OPT_PNG
+        OPT_NO_SYNC, OPT_PNG, OPT_PROBE_SET
     };
     static const struct option options[] = {
         CLI_OPTION_HELP,
@@ -140,6 +142,7 @@ int cmd_assemble(int argc, char **argv)
         { "no-fill", no_argument, NULL, OPT_NO_FILL },
         { "no-rolling", no_argument, NULL, OPT_NO_ROLLING },
         { "no-probes", no_argument, NULL, OPT_NO_PROBES },
+        { "probe-set", no_argument, NULL, OPT_PROBE_SET },
         { "zstd", no_argument, NULL, OPT_ZSTD },
         { "force", no_argument, NULL, OPT_FORCE },
         { "no-sync", no_argument, NULL, OPT_NO_SYNC },
@@ -199,6 +202,7 @@ int cmd_assemble(int argc, char **argv)
         case OPT_NO_FILL: o.no_fill = 1; break;
         case OPT_NO_ROLLING: o.no_rolling = 1; break;
         case OPT_NO_PROBES: o.no_probes = 1; break;
+        case OPT_PROBE_SET: o.probe_set = 1; break;
         case OPT_ZSTD: o.probe_codec = PSEQ_CODEC_ZSTD; break;
         case OPT_FORCE: o.overwrite = 1; break;
         case OPT_NO_SYNC: o.sync_never = 1; break;
@@ -251,9 +255,9 @@ int cmd_assemble(int argc, char **argv)
     if (png && write_preview(out, png) != CLI_OK)
         return CLI_FAILED;
     if (!quiet) {
-        printf("%s: %llu probes, %llu volume slices, %s %ux%u %s\n", out, (unsigned long long)rep.frames,
-               (unsigned long long)rep.slices, pseq_mapping_name(rep.mapping), rep.width, rep.height,
-               pseq_pixel_type_name(rep.pixel_type));
+        printf("%s: %llu probes, %llu %s, %s %ux%u %s\n", out, (unsigned long long)rep.frames,
+               (unsigned long long)rep.slices, o.probe_set ? "probe-set entries" : "volume slices",
+               pseq_mapping_name(rep.mapping), rep.width, rep.height, pseq_pixel_type_name(rep.pixel_type));
         printf("axis: origin (%.4f, %.4f, %.4f) m, direction (%.4f, %.4f, %.4f), length %.4f m\n",
                rep.axis.origin[0], rep.axis.origin[1], rep.axis.origin[2], rep.axis.direction[0],
                rep.axis.direction[1], rep.axis.direction[2], rep.axis.extent_m);

@@ -272,6 +272,22 @@ typedef struct pseq_volume_coded {
 PSEQ_EXPORT pseq_result_t pseq_write_volume_coded(pseq_writer_t *w, const pseq_volume_coded_t *v);
 PSEQ_EXPORT pseq_result_t pseq_parse_volume_coded(const pseq_payload_t *p, pseq_volume_coded_t *v);
 
+/* ---- probe set: probes at arbitrary positions and orientations (§6.11). ----
+ * The payload is a volume's (§6.8) under its own kind: the same fixed part,
+ * entries and slices, but entries need not lie on the axis (several passes,
+ * a grid, a handheld path) and their z, the coordinate along the set's
+ * principal axis, need only be non-decreasing (passes cross). Lookups build
+ * their spatial index when they open it (render/pseq_env3d.h). */
+typedef pseq_volume_t pseq_probe_set_t;
+/* Written with codec none (renderers map it); PSEQ_ERR_INVALID_ARGUMENT for
+ * z decreasing or the volume writer's other refusals. */
+PSEQ_EXPORT pseq_result_t pseq_write_probe_set(pseq_writer_t *w, const pseq_probe_set_t *s);
+/* Reserved as pseq_write_volume_reserve is: slices filled in entry order with
+ * pseq_writer_fill, completed with pseq_writer_fill_end. */
+PSEQ_EXPORT pseq_result_t pseq_write_probe_set_reserve(pseq_writer_t *w, const pseq_probe_set_t *s);
+/* Layout checks as pseq_parse_volume, z non-decreasing; pointers into p. */
+PSEQ_EXPORT pseq_result_t pseq_parse_probe_set(const pseq_payload_t *p, pseq_probe_set_t *s);
+
 /* ---- gap: frames a recorder did not receive as expected. ---- */
 enum {
     PSEQ_GAP_DROPPED = 1,      /* frame numbers skipped */
