@@ -33,6 +33,7 @@ struct pseq_env_volume {
     int uniform_spacing;       /* z_k = z_0 + k·dz to 1e-9 of the range */
     double dz_inverse;
     double offset_g[ENV_OFFSET_TABLE + 1];
+    int probe_set;             /* a probe set (kind 13): entries lie anywhere, not on the axis */
     char message[512];
 };
 
@@ -128,6 +129,12 @@ static inline void env_texel(const struct pseq_env_volume *v, uint32_t k, size_t
         break;
     }
 }
+
+/* pseq_env_volume_open for record kind `kind`: PSEQ_KIND_VOLUME, or
+ * PSEQ_KIND_PROBE_SET (env_lightfield.c), whose z may repeat, so that a
+ * probe set gets the same camera directions, offset table and texel access. */
+pseq_result_t env_volume_open_kind(pseq_env_volume_t **v, const char *path, uint32_t which, uint32_t flags,
+                                   uint16_t kind);
 
 /* What env_blob.c needs of a lookup (env1d.c): P and d in the volume's frame,
  * a volume-frame direction back in the scene, and the slices (k0, k1, weight

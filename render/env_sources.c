@@ -14,6 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "env_internal.h"
 #include "pseq_env_light.h"
 #include "pseq_mapping.h"
 #include "libformat/util/vecmath.h"
@@ -186,8 +187,9 @@ static size_t collect_spots(const scan_t *s, candidate_t *c, size_t nc, double r
                     pseq_quat_rotate(q, cam, cam);
                 }
                 zv += sigma * pseq_dot3(cam, s->rec->axis_direction);
-                for (int i = 0; i < 3; i++)
-                    r->V[i] = s->rec->axis_origin[i] + zv * s->rec->axis_direction[i];
+                for (int i = 0; i < 3; i++) /* a probe set's probes lie off the axis: their own places */
+                    r->V[i] = v->probe_set ? s->rec->entries[k].position[i] + sigma * cam[i]
+                                           : s->rec->axis_origin[i] + zv * s->rec->axis_direction[i];
                 r->inlier = 1;
             }
         }

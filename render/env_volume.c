@@ -104,6 +104,14 @@ static pseq_result_t prepare(pseq_env_volume_t *v)
 
 pseq_result_t pseq_env_volume_open(pseq_env_volume_t **out, const char *path, uint32_t which, uint32_t flags)
 {
+    return env_volume_open_kind(out, path, which, flags, PSEQ_KIND_VOLUME);
+}
+
+pseq_result_t env_volume_open_kind(pseq_env_volume_t **out, const char *path, uint32_t which, uint32_t flags,
+                                   uint16_t kind)
+{
+    int set = kind == PSEQ_KIND_PROBE_SET;
+    const char *what = set ? "probe set" : "probe volume";
     if (!out)
         return PSEQ_ERR_INVALID_ARGUMENT;
     pseq_env_volume_t *v = calloc(1, sizeof *v);
@@ -121,11 +129,10 @@ pseq_result_t pseq_env_volume_open(pseq_env_volume_t **out, const char *path, ui
     }
     size_t i = 0, start = 0;
     for (uint32_t n = 0;; n++, start = i + 1) {
-        rc = pseq_reader_find(v->reader, PSEQ_KIND_VOLUME, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME, start, &i);
+        rc = pseq_reader_find(v->reader, kind, PSEQ_ANY_CAMERA, PSEQ_ANY_FRAME, start, &i);
         if (rc == PSEQ_ERR_NOT_FOUND)
-            return fail(v, rc, which ? "%s: has no probe volume number %u (counting from 0)"
-                                     : "%s: has no probe volume (run pseq assemble)%.0u",
-                        path, which);
+            return which ? fail(v, rc, "%s: has no %s number %u (counting from 0)", path, what, which)
+                         : fail(v, rc, "%s: has no %s (run pseq assemble%s)", path, what, set ? " --probe-set" : "");
         if (rc)
             return fail(v, rc, "%s: %s", path, pseq_reader_message(v->reader));
         if (n == which)
@@ -137,15 +144,16 @@ pseq_result_t pseq_env_volume_open(pseq_env_volume_t **out, const char *path, ui
         return fail(v, rc, "%s: %s", path, pseq_reader_message(v->reader));
     if (info.codec != PSEQ_CODEC_NONE && !(flags & PSEQ_ENV_ALLOW_DECODE))
         return fail(v, PSEQ_ERR_UNSUPPORTED,
-                    "%s: the probe volume is compressed and cannot be mapped (pseq convert --codec none)", path);
+                    "%s: the %s is compressed and cannot be mapped (pseq convert --codec none)", path, what);
     v->payload_hash = info.payload_hash;
     rc = pseq_reader_load(v->reader, i, &v->payload);
     if (rc)
         return fail(v, rc, "%s: %s", path, pseq_reader_message(v->reader));
     v->mapped = v->payload.owned == NULL;
-    rc = pseq_parse_volume(&v->payload, &v->rec);
+    v->probe_set = set;
+    rc = set ? pseq_parse_probe_set(&v->payload, &v->rec) : pseq_parse_volume(&v->payload, &v->rec);
     if (rc)
-        return fail(v, rc, "%s: probe volume record %zu: %s", path, i, pseq_strerror(rc));
+        return fail(v, rc, "%s: %s record %zu: %s", path, what, i, pseq_strerror(rc));
     return prepare(v);
 }
 

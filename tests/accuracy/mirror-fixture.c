@@ -19,6 +19,8 @@
  *                             from the file's probe volume (render/pseq_env.h,
  *                             --mode reprojected|nearest|single), as a latlong
  *                             image, each texel averaged like truth-at's
+ *   env3d FILE.pseq X Y Z OUT.exr   the same from the file's probe set
+ *                             (render/pseq_env3d.h, environment3D)
  *   rmse A.exr B.exr          relative RMSE of A against B
  *
  * Options: --view orthographic|perspective, --size WxH, --center X,Y,
@@ -27,7 +29,8 @@
  * --env analytic|target|FILE.exr (target: a checker all round, for calibration), --near (lamp and slats), --supersample N,
  * --cone DEG (compare: only directions within DEG of world +z, the camera's
  * side), --max-texels T, --max-rmse E (compare: exit 1 beyond them),
- * --mode M (env1d).
+ * --mode M (env1d), --passes N and --pass-spacing M (render: N parallel passes
+ * of --frames frames each, pass j at world x = j·M, all from z0 to z1).
  * Images are read and written with the project's image reader (OpenImageIO);
  * no geometry of libpseq is used. */
 #include <math.h>
@@ -38,6 +41,7 @@
 #include "libformat/imageio/image_io.h"
 #include "mirror_truth.h"
 #include "render/pseq_env.h"
+#include "render/pseq_env3d.h"
 
 static const double PI = 3.14159265358979323846;
 
@@ -51,6 +55,10 @@ typedef struct options {
     uint32_t out_w, out_h;
     const char *mode;
     int reproject;
+    int passes;
+    double pass_spacing;
+    double focus, k;
+    int lamp_focus, no_sources;
 } options_t;
 
 static int die(const char *fmt, const char *what)
@@ -79,10 +87,15 @@ static int parse(int argc, char **argv, int i, options_t *o, char **pos, int *np
     o->out_w = 192;
     o->out_h = 96;
     o->mode = "reprojected";
+    o->passes = 1;
     int have_centre = 0, have_radius = 0;
     *npos = 0;
     for (; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (strcmp(a, "--lamp-focus") == 0 || strcmp(a, "--no-sources") == 0) {
+            *(a[2] == 'l' ? &o->lamp_focus : &o->no_sources) = 1;
+            continue;
+        }
         if (strcmp(a, "--near") == 0 || strcmp(a, "--reproject") == 0) {
             *(a[2] == 'n' ? &o->near : &o->reproject) = 1;
             continue;
@@ -134,6 +147,14 @@ static int parse(int argc, char **argv, int i, options_t *o, char **pos, int *np
             o->max_rmse = atof(v);
         else if (strcmp(a, "--mode") == 0)
             o->mode = v;
+        else if (strcmp(a, "--passes") == 0)
+            o->passes = atoi(v) > 0 ? atoi(v) : 1;
+        else if (strcmp(a, "--focus") == 0)
+            o->focus = atof(v);
+        else if (strcmp(a, "--k") == 0)
+            o->k = atof(v);
+        else if (strcmp(a, "--pass-spacing") == 0)
+            o->pass_spacing = atof(v);
         else
             return die("unknown option %s", a);
     }
@@ -179,11 +200,14 @@ static int write_image(const char *path, float *px, uint32_t w, uint32_t h)
     return 0;
 }
 
-/* Frame k's pose: along world z from z0 to z1, rolled about the path. */
+/* Frame k's pose: along world z from z0 to z1, rolled about the path; pass
+ * k / frames at x = pass · pass_spacing. */
 static void pose(const options_t *o, int k, double pos[3], double q[4])
 {
+    int pass = k / o->frames;
+    k %= o->frames;
     double s = o->frames > 1 ? (double)k / (o->frames - 1) : 0;
-    pos[0] = 0;
+    pos[0] = pass * o->pass_spacing;
     pos[1] = 0;
     pos[2] = o->z0 + s * (o->z1 - o->z0);
     double roll = (o->roll + k * o->roll_step) * PI / 180;
@@ -212,7 +236,7 @@ static int cmd_render(const options_t *o, const char *dir)
     fprintf(csv, "frame,time,x,y,z,qw,qx,qy,qz\n");
     float *px = malloc((size_t)o->cam.width * o->cam.height * 3 * sizeof *px);
     int rc = px ? 0 : 1;
-    for (int k = 0; k < o->frames && !rc; k++) {
+    for (int k = 0; k < o->frames * o->passes && !rc; k++) {
         double pos[3], q[4];
         pose(o, k, pos, q);
         fprintf(csv, "%d,%.6f,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", k, k / 25.0, pos[0], pos[1], pos[2], q[0],
@@ -389,6 +413,20 @@ static int cmd_truth_at(const options_t *o, char **pos)
     return rc;
 }
 
+typedef void (*lookup_fn)(const void *ctx, const double P[3], const double d[3], float rgb[3]);
+
+static void lookup_1d(const void *ctx, const double P[3], const double d[3], float rgb[3])
+{
+    pseq_environment1d(ctx, P, d, rgb);
+}
+
+static void lookup_3d(const void *ctx, const double P[3], const double d[3], float rgb[3])
+{
+    pseq_environment3d(ctx, P, d, rgb);
+}
+
+static int sample_lookup(const options_t *o, char **pos, lookup_fn lookup, const void *env);
+
 static int cmd_env1d(const options_t *o, char **pos)
 {
     pseq_env_volume_t *vol = NULL;
@@ -401,6 +439,47 @@ static int cmd_env1d(const options_t *o, char **pos)
         pseq_env_volume_close(&vol);
         return 1;
     }
+    int rc = sample_lookup(o, pos, lookup_1d, env);
+    pseq_env1d_destroy(&env);
+    pseq_env_volume_close(&vol);
+    return rc;
+}
+
+static int cmd_env3d(const options_t *o, char **pos)
+{
+    pseq_env3d_t *env = NULL;
+    pseq_env3d_config_t cfg = PSEQ_ENV3D_CONFIG;
+    cfg.focus_m = o->focus;
+    pseq_env3d_source_t lamp;
+    if (o->lamp_focus) { /* the near field's lamp as the lookup's source proxy */
+        truth_near_t n;
+        truth_near_default(&n);
+        memcpy(lamp.position, n.lamp_centre, sizeof lamp.position);
+        lamp.radius_m = n.lamp_radius;
+        cfg.sources = &lamp;
+        cfg.source_count = 1;
+    }
+    if (o->k > 0)
+        cfg.k = (uint32_t)o->k;
+    cfg.find_sources = !o->no_sources;
+    if (pseq_env3d_open(&env, pos[0], 0, 0, &cfg)) {
+        fprintf(stderr, "mirror-fixture: %s\n", pseq_env3d_message(env));
+        pseq_env3d_close(&env);
+        return 1;
+    }
+    size_t ns;
+    const pseq_env3d_source_t *src = pseq_env3d_sources(env, &ns);
+    for (size_t k = 0; getenv("MIRROR_FIXTURE_VERBOSE") && k < ns; k++)
+        printf("source %zu: (%.4f, %.4f, %.4f) radius %.4f m\n", k, src[k].position[0], src[k].position[1],
+               src[k].position[2], src[k].radius_m);
+    int rc = sample_lookup(o, pos, lookup_3d, env);
+    pseq_env3d_close(&env);
+    return rc;
+}
+
+/* What `lookup` returns at the point pos[1..3], into the latlong pos[4]. */
+static int sample_lookup(const options_t *o, char **pos, lookup_fn lookup, const void *env)
+{
     double at[3] = { atof(pos[1]), atof(pos[2]), atof(pos[3]) };
     uint32_t w = o->out_w, h = o->out_h;
     float *px = malloc((size_t)w * h * 3 * sizeof *px);
@@ -414,7 +493,7 @@ static int cmd_env1d(const options_t *o, char **pos)
                     float rgb[3];
                     latlong_dir(u, v, d);
                     double wt = cos(PI * (0.5 - v));
-                    pseq_environment1d(env, at, d, rgb);
+                    lookup(env, at, d, rgb);
                     for (int c = 0; c < 3; c++)
                         sum[c] += wt * rgb[c];
                     wsum += wt;
@@ -424,8 +503,6 @@ static int cmd_env1d(const options_t *o, char **pos)
         }
     int rc = px ? write_image(pos[4], px, w, h) : 1;
     free(px);
-    pseq_env1d_destroy(&env);
-    pseq_env_volume_close(&vol);
     return rc;
 }
 
@@ -476,6 +553,8 @@ int main(int argc, char **argv)
         rc = cmd_truth_at(&o, pos);
     else if (strcmp(cmd, "env1d") == 0 && npos == 5)
         rc = cmd_env1d(&o, pos);
+    else if (strcmp(cmd, "env3d") == 0 && npos == 5)
+        rc = cmd_env3d(&o, pos);
     else if (strcmp(cmd, "rmse") == 0 && npos == 2)
         rc = cmd_rmse(&o, pos);
     else
