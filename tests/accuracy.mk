@@ -21,6 +21,9 @@ EXTRA_DIST += tests/accuracy/calibrate-import.sh
 TESTS += tests/accuracy/env1d.sh
 EXTRA_DIST += tests/accuracy/env1d.sh
 
+TESTS += tests/accuracy/env3d.sh
+EXTRA_DIST += tests/accuracy/env3d.sh
+
 check_PROGRAMS += tests/accuracy/test-sim-optics
 TESTS += tests/accuracy/test-sim-optics
 tests_accuracy_test_sim_optics_SOURCES = tests/accuracy/test-sim-optics.c $(ACCURACY_FIXTURE)
