@@ -82,14 +82,15 @@ pseq_result_t pseq_env_light_create(pseq_env_light_t **out, const pseq_env1d_t *
     pseq_quat_rotate(cfg->placement.rotate, up, t.pole);
     t.global_weight = o->global_weight >= 0 ? o->global_weight : cfg->mode == PSEQ_ENV_SINGLE ? 0.0 : 0.1;
     t.threads = o->threads;
-    t.radiance_batch = radiance_batch;
-    pseq_result_t rc = pseq_dir_tables_build(&l->tables, &t, radiance, e);
+    t.radiance_batch = o->radiance ? NULL : radiance_batch;
+    const void *ctx = o->radiance ? o->radiance_ctx : (const void *)e;
+    pseq_result_t rc = pseq_dir_tables_build(&l->tables, &t, o->radiance ? o->radiance : radiance, ctx);
     if (rc) {
         free(l);
         return rc;
     }
-    l->light.radiance = radiance;
-    l->light.ctx = e;
+    l->light.radiance = o->radiance ? o->radiance : radiance;
+    l->light.ctx = ctx;
     l->light.tables = l->tables;
     /* one probe at infinity has no parallax: its table holds exactly what
      * every point sees, and the cones would only take samples from it */

@@ -30,9 +30,16 @@ typedef struct pseq_env_light_options {
     const pseq_point_source_t *known_sources; /* with find_sources: use these instead of searching */
     size_t known_source_count;
     int threads;            /* for building the tables, ≥ 1 */
+    /* Radiance from another lookup over the same probes (environment3D of
+     * a probe set, pseq_env3d.h) instead of environment1D: tables and the
+     * light's radiance use it; the lookup e still places the tables and
+     * aims at sources. NULL: environment1D. */
+    void (*radiance)(const void *ctx, const double P[3], const double d[3], float rgb[3]);
+    const void *radiance_ctx;
 } pseq_env_light_options_t;
 #define PSEQ_ENV_LIGHT_OPTIONS { .size = sizeof(pseq_env_light_options_t), .max_tables = 128, .table_rows = 0, \
-                                 .subsamples = 2, .global_weight = -1.0, .find_sources = 1, .threads = 1 }
+                                 .subsamples = 2, .global_weight = -1.0, .find_sources = 1, .threads = 1, \
+                                 .radiance = NULL, .radiance_ctx = NULL }
 
 /* Find up to `max` compact near sources in the volume of lookup e and
  * place them in scene space by triangulation across the probes

@@ -24,7 +24,7 @@ void band_meta_fill(band_meta_t *m, const scene_file_t *sf, int64_t frame, uint3
     snprintf(a[0].value, sizeof a[0].value, "%llu", (unsigned long long)sf->render.seed);
     snprintf(a[1].value, sizeof a[1].value, "%u", sf->render.samples);
     snprintf(a[2].value, sizeof a[2].value, "%u", sf->render.max_depth);
-    snprintf(a[3].value, sizeof a[3].value, "%s", pseq_env_mode_name(sf->light.mode));
+    snprintf(a[3].value, sizeof a[3].value, "%s", sf->lightfield ? "lightfield" : pseq_env_mode_name(sf->light.mode));
     /* the scene by its bytes, the volume by its record's stored checksum
      * (spec/format.md §3): neither needs more than the file's header read */
     snprintf(a[4].value, sizeof a[4].value, "xxh3-64:%016llx", (unsigned long long)sf->bytes_hash);

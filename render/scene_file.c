@@ -10,6 +10,7 @@
 #include "libformat/imageio/image_io.h"
 #include "libformat/util/json_fields.h"
 #include "libformat/util/vecmath.h"
+#include "env_internal.h"
 #include "scene_file.h"
 
 #define SCENE_MAX_BYTES (64u << 20)
@@ -462,8 +463,11 @@ static int light(ctx_t *c, const json_t *root, const char *mode_override)
     if (mode_override)
         mode = mode_override;
     pseq_env1d_config_t cfg = PSEQ_ENV1D_CONFIG;
-    if (pseq_env_mode_from_name(mode, &cfg.mode))
-        return jf_fail(&c->jf, "light.mode: '%s' is none of single, nearest, reprojected", mode);
+    int lightfield = strcmp(mode, "lightfield") == 0;
+    if (lightfield)
+        cfg.mode = PSEQ_ENV_REPROJECTED;
+    else if (pseq_env_mode_from_name(mode, &cfg.mode))
+        return jf_fail(&c->jf, "light.mode: '%s' is none of single, nearest, reprojected, lightfield", mode);
     int nsel = (probe >= 0) + !!json_object_get(o, "near") + !!near_object;
     if (nsel && cfg.mode != PSEQ_ENV_SINGLE && !mode_override)
         return jf_fail(&c->jf, "light: probe, near and near_object choose the probe of mode 'single'");
@@ -494,12 +498,22 @@ static int light(ctx_t *c, const json_t *root, const char *mode_override)
         return -1;
     if (remember_input(c, full))
         return -1;
-    pseq_result_t rc = pseq_env_volume_open(&sf->volume, full, (uint32_t)volume, PSEQ_ENV_ALLOW_DECODE);
+    /* lightfield reads the probe set (kind 13, spec/environment3d.md), the
+     * other modes the 1D volume */
+    pseq_result_t rc = env_volume_open_kind(&sf->volume, full, (uint32_t)volume, PSEQ_ENV_ALLOW_DECODE,
+                                            lightfield ? PSEQ_KIND_PROBE_SET : PSEQ_KIND_VOLUME);
     if (rc) {
         if (rc == PSEQ_ERR_NOT_FOUND)
-            return jf_fail(&c->jf, "light.file: %s (mode '%s' needs a probe volume)", pseq_env_volume_message(sf->volume),
-                           mode);
+            return jf_fail(&c->jf, "light.file: %s (mode '%s' needs a %s)", pseq_env_volume_message(sf->volume), mode,
+                           lightfield ? "probe set" : "probe volume");
         return jf_fail(&c->jf, "light.file: %s", pseq_env_volume_message(sf->volume));
+    }
+    if (lightfield) {
+        pseq_env3d_config_t lc = PSEQ_ENV3D_CONFIG;
+        lc.placement = cfg.placement;
+        lc.intensity = cfg.intensity;
+        if (pseq_env3d_open(&sf->lightfield, full, (uint32_t)volume, PSEQ_ENV_ALLOW_DECODE, &lc))
+            return jf_fail(&c->jf, "light.file: %s", pseq_env3d_message(sf->lightfield));
     }
     const pseq_volume_t *vol = pseq_env_volume_record(sf->volume);
     if (probe >= 0) {
@@ -673,6 +687,7 @@ void scene_file_free(scene_file_t *sf)
 {
     pseq_render_scene_free(&sf->scene);
     pseq_env_volume_close(&sf->volume);
+    pseq_env3d_close(&sf->lightfield);
     for (size_t i = 0; i < sf->object_count; i++)
         free(sf->object_names[i]);
     free(sf->object_names);
@@ -683,6 +698,11 @@ void scene_file_free(scene_file_t *sf)
     free(sf->inputs);
     sf->inputs = NULL;
     sf->input_count = 0;
+}
+
+static void lightfield_radiance(const void *ctx, const double P[3], const double d[3], float rgb[3])
+{
+    pseq_environment3d(ctx, P, d, rgb);
 }
 
 int scene_file_frame_light(const scene_file_t *sf, int64_t frame, int threads, pseq_env1d_t **e, pseq_env_light_t **l,
@@ -709,6 +729,10 @@ int scene_file_frame_light(const scene_file_t *sf, int64_t frame, int threads, p
     lo.max_tables = sf->light_tables;
     lo.find_sources = sf->light_sources;
     lo.threads = threads;
+    if (sf->lightfield) {
+        lo.radiance = lightfield_radiance;
+        lo.radiance_ctx = sf->lightfield;
+    }
     pseq_result_t rc = pseq_env_light_create(l, *e, &lo);
     if (rc) {
         snprintf(message, 512, "%.400s: light: %s", sf->path, pseq_strerror(rc));

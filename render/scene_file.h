@@ -9,6 +9,7 @@
 #include <stdint.h>
 
 #include "pseq_env.h"
+#include "pseq_env3d.h"
 #include "pseq_env_light.h"
 #include "pseq_render.h"
 #include "render_output.h"
@@ -19,6 +20,9 @@ typedef struct scene_file {
     pseq_render_scene_t *scene;
     pseq_env_volume_t *volume;   /* the light's volume, opened (mapped) */
     pseq_env1d_config_t light;   /* mode, probe, placement, intensity */
+    pseq_env3d_t *lightfield;    /* mode "lightfield": environment3D over the file's probe set, whose
+                                    volume view `volume` is (kind 13); light.mode is then reprojected,
+                                    for the tables' placement and source aiming */
     int probe_near_object;       /* single mode: object index whose centre picks the probe per frame, or -1 */
     int probe_near_look_at;      /* single mode with neither probe nor near given */
     pseq_camera_desc_t camera;

@@ -8,6 +8,13 @@ tests_format_test_records_LDADD = $(TESTLIBS) $(XXHASH_LIBS)
 tests_format_test_records_LDFLAGS = $(TESTLDFLAGS)
 TESTS += tests/format/test-records
 
+check_PROGRAMS += tests/format/test-probe-set
+tests_format_test_probe_set_SOURCES = tests/format/test-probe-set.c $(FORMAT_TEST_COMMON)
+tests_format_test_probe_set_CFLAGS = $(TESTCFLAGS)
+tests_format_test_probe_set_LDADD = $(TESTLIBS)
+tests_format_test_probe_set_LDFLAGS = $(TESTLDFLAGS)
+TESTS += tests/format/test-probe-set
+
 check_PROGRAMS += tests/format/test-damage
 tests_format_test_damage_SOURCES = tests/format/test-damage.c $(FORMAT_TEST_COMMON)
 tests_format_test_damage_CFLAGS = $(TESTCFLAGS)

@@ -20,11 +20,13 @@ static const char usage[] =
     "\n"
     "Render the scene file SCENE (spec/scene.md): synthetic objects lit by a\n"
     "probe volume through environment1D, in the light's mode (single,\n"
-    "nearest or reprojected). Writes OUT.exr (float RGBA: radiance and\n"
+    "nearest or reprojected), or a probe set through environment3D (lightfield,\n"
+    "from pseq assemble --probe-set). Writes OUT.exr (float RGBA: radiance and\n"
     "coverage) and OUT.png (tone-mapped); animations write OUT.NNNN.exr/png.\n"
     "\n"
     "  -o, --output FILE.exr  output (default: the scene's \"output\")\n"
-    "  --mode MODE            override the light's mode: single, nearest, reprojected\n"
+    "  --mode MODE            override the light's mode: single, nearest, reprojected,\n"
+    "                         lightfield\n"
     "  --samples N            samples per pixel (scene: render.samples)\n"
     "  --max-depth N          path vertices (scene: render.max_depth)\n"
     "  --seed N               random seed; output is the same for a seed\n"
@@ -118,8 +120,8 @@ static int parse_options(int argc, char **argv, options_t *o)
         case 'o': o->output = v; break;
         case OPT_MODE: {
             int m;
-            if (pseq_env_mode_from_name(v, &m))
-                return cli_usage_error("--mode: '%s' is none of single, nearest, reprojected", v);
+            if (strcmp(v, "lightfield") != 0 && pseq_env_mode_from_name(v, &m))
+                return cli_usage_error("--mode: '%s' is none of single, nearest, reprojected, lightfield", v);
             o->mode = v;
             break;
         }
@@ -414,7 +416,7 @@ int cmd_render(int argc, char **argv)
                 rc = CLI_FAILED;
             } else if (!o.quiet) {
                 printf("%s%s%s: frame %lld, %ux%u, %u samples, %s light\n", exr, png[0] ? ", " : "", png,
-                       (long long)f, cam.width, y1 - y0, ro.samples, pseq_env_mode_name(sf.light.mode));
+                       (long long)f, cam.width, y1 - y0, ro.samples, sf.lightfield ? "lightfield" : pseq_env_mode_name(sf.light.mode));
             }
         }
         free(rgba);
