@@ -10,6 +10,13 @@ tests_render_test_env1d_CFLAGS = $(TESTCFLAGS)
 tests_render_test_env1d_LDADD = $(RENDER_TEST_LIBS)
 tests_render_test_env1d_LDFLAGS = $(TESTLDFLAGS) -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc
 
+check_PROGRAMS += tests/render/test-env3d
+TESTS += tests/render/test-env3d
+tests_render_test_env3d_SOURCES = tests/render/test-env3d.c tests/render/synth.c
+tests_render_test_env3d_CFLAGS = $(TESTCFLAGS)
+tests_render_test_env3d_LDADD = $(RENDER_TEST_LIBS)
+tests_render_test_env3d_LDFLAGS = $(TESTLDFLAGS)
+
 check_PROGRAMS += tests/render/test-env-batch
 TESTS += tests/render/test-env-batch
 tests_render_test_env_batch_SOURCES = tests/render/test-env-batch.c tests/render/synth.c

@@ -220,6 +220,70 @@ pseq_result_t synth_write_volume(const char *path, const synth_field_t *f, const
     return rc;
 }
 
+pseq_result_t synth_write_passes(const char *path, const synth_field_t *f, const synth_capture_t *c, uint32_t passes,
+                                 double spacing_m, int probe_set)
+{
+    size_t texels = (size_t)c->width * c->height, n = (size_t)c->count * passes;
+    size_t slice_bytes = pseq_pixel_bytes(c->pixel_type, 3, texels);
+    unsigned char *pixels = malloc(slice_bytes * n);
+    float *one = malloc(texels * 3 * sizeof *one);
+    pseq_volume_entry_t *entries = calloc(n, sizeof *entries);
+    pseq_result_t rc = PSEQ_ERR_OUT_OF_MEMORY;
+    if (!pixels || !entries || !one)
+        goto done;
+    double step = c->count > 1 ? (c->z_last - c->z_first) / (c->count - 1) : 0;
+    for (size_t i = 0; i < n; i++) {
+        uint32_t k = (uint32_t)(i / passes), j = (uint32_t)(i % passes);
+        synth_capture_t one_probe = *c;
+        one_probe.count = 1;
+        one_probe.z_first = one_probe.z_last = 0;
+        double z = synth_probe_z(c, k) + step * j / passes;
+        for (int a = 0; a < 3; a++)
+            one_probe.origin[a] = c->origin[a] + z * c->axis[a];
+        one_probe.origin[0] += spacing_m * j;
+        entries[i].z = z;
+        entries[i].frame = (int64_t)i;
+        memcpy(entries[i].position, one_probe.origin, sizeof entries[i].position);
+        memcpy(entries[i].orientation, c->orientation, sizeof entries[i].orientation);
+        if ((rc = synth_capture_pixels(f, &one_probe, one)) ||
+            (rc = pseq_pixels_encode(c->pixel_type, 3, one, texels, pixels + i * slice_bytes)))
+            goto done;
+    }
+    pseq_volume_t v;
+    memset(&v, 0, sizeof v);
+    v.mapping = c->mapping;
+    v.width = c->width;
+    v.height = c->height;
+    v.channels = 3;
+    v.pixel_type = c->pixel_type;
+    v.count = (uint32_t)n;
+    memcpy(v.axis_origin, c->origin, sizeof v.axis_origin);
+    v.axis_origin[0] += 0.5 * spacing_m * (passes - 1); /* the principal axis runs between the passes */
+    memcpy(v.axis_direction, c->axis, sizeof v.axis_direction);
+    v.sphere.radius_m = c->radius_m;
+    v.sphere.radius_px = 256;
+    v.sphere.center_px[0] = v.sphere.center_px[1] = 256;
+    v.sphere.viewing = c->viewing;
+    v.sphere.distance_m = c->distance_m;
+    v.entries = entries;
+    v.pixels = pixels;
+    pseq_writer_options_t wo = PSEQ_WRITER_OPTIONS;
+    wo.flags = PSEQ_WRITE_OVERWRITE;
+    wo.sync = PSEQ_SYNC_NEVER;
+    pseq_writer_t *w = NULL;
+    rc = pseq_writer_open(&w, path, NULL, &wo);
+    if (!rc)
+        rc = probe_set ? pseq_write_probe_set(w, &v) : pseq_write_volume(w, &v, PSEQ_CODEC_NONE);
+    if (!rc)
+        rc = pseq_writer_finish(w);
+    pseq_writer_close(&w);
+done:
+    free(pixels);
+    free(entries);
+    free(one);
+    return rc;
+}
+
 double synth_uniform(uint64_t *s)
 {
     *s ^= *s >> 12;

@@ -67,6 +67,14 @@ pseq_result_t synth_write_pixels(const char *path, const synth_capture_t *c, con
  * sphere into that direction. Returns PSEQ_OK or a libpseq code. */
 pseq_result_t synth_write_volume(const char *path, const synth_field_t *f, const synth_capture_t *c);
 
+/* `passes` parallel passes of c->count probes each, pass j displaced by
+ * j·spacing_m along world x and by j/passes of a step along the axis (so
+ * that every z differs), each probe captured where it is; written ordered
+ * by z as a 1D volume (probe_set 0: what pseq assemble makes of such a
+ * path) or as a probe set (1, spec/format.md §6.11). */
+pseq_result_t synth_write_passes(const char *path, const synth_field_t *f, const synth_capture_t *c, uint32_t passes,
+                                 double spacing_m, int probe_set);
+
 /* Uniform [0,1) from a 64-bit state (xorshift*). */
 double synth_uniform(uint64_t *state);
 

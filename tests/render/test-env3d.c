@@ -1,0 +1,184 @@
+/* test-env3d.c — environment3D (render/pseq_env3d.h) against the synthetic
+ * light field of synth.h, whose radiance along every ray is known in closed
+ * form (the independent truth):
+ * - one pass written as a probe set is the 1D case: every lookup equals
+ *   environment1D's reprojected one bit for bit (the fallback);
+ * - two passes 0.1 m apart in the plane y = 0 inside a tube whose walls are
+ *   0.3 m away, with a bright spot on the ceiling: at random points between
+ *   and around the passes and random directions, environment3D over the
+ *   probe set must have a smaller RMSE against the field than environment1D
+ *   reprojected over the same probes as a 1D volume (the ratio is printed);
+ * - the open refuses a file without a probe set and a bad configuration. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "render/pseq_env.h"
+#include "render/pseq_env3d.h"
+#include "synth.h"
+
+static char dir[4096];
+
+static const char *path_of(const char *name)
+{
+    static char p[2][4200];
+    static int which;
+    which ^= 1;
+    snprintf(p[which], sizeof p[which], "%s/%s", dir, name);
+    return p[which];
+}
+
+static void random_dir(uint64_t *s, double d[3])
+{
+    double z = 2 * synth_uniform(s) - 1, a = 2 * 3.14159265358979323846 * synth_uniform(s), r = sqrt(1 - z * z);
+    d[0] = r * cos(a), d[1] = r * sin(a), d[2] = z;
+}
+
+static void test_fallback_is_1d(void **state)
+{
+    (void)state;
+    synth_field_t f;
+    synth_field_default(&f);
+    synth_capture_t c;
+    synth_capture_default(&c);
+    c.count = 17;
+    c.width = 32, c.height = 16;
+    assert_int_equal(synth_write_volume(path_of("one-1d.pseq"), &f, &c), PSEQ_OK);
+    assert_int_equal(synth_write_passes(path_of("one-set.pseq"), &f, &c, 1, 0, 1), PSEQ_OK);
+    pseq_env_volume_t *v = NULL;
+    pseq_env1d_t *e1 = NULL;
+    pseq_env3d_t *e3 = NULL;
+    pseq_env1d_config_t c1 = PSEQ_ENV1D_CONFIG;
+    pseq_env3d_config_t c3 = PSEQ_ENV3D_CONFIG;
+    char why[256];
+    assert_int_equal(pseq_env_volume_open(&v, path_of("one-1d.pseq"), 0, 0), PSEQ_OK);
+    assert_int_equal(pseq_env1d_create(&e1, v, &c1, why), PSEQ_OK);
+    assert_int_equal(pseq_env3d_open(&e3, path_of("one-set.pseq"), 0, 0, &c3), PSEQ_OK);
+    assert_true(pseq_env3d_is_single_path(e3));
+    uint64_t s = 7;
+    for (int i = 0; i < 2000; i++) {
+        double P[3] = { 0.3 * synth_uniform(&s) - 0.15, 0.3 * synth_uniform(&s) - 0.15, 0.8 * synth_uniform(&s) - 0.4 }, d[3];
+        random_dir(&s, d);
+        float a[3], b[3];
+        pseq_environment1d(e1, P, d, a);
+        pseq_environment3d(e3, P, d, b);
+        if (memcmp(a, b, sizeof a))
+            fail_msg("lookup %d: environment3D (%g %g %g) != environment1D (%g %g %g)", i, b[0], b[1], b[2], a[0], a[1],
+                     a[2]);
+    }
+    /* never falling back, the one-line set is still a light field of one pass */
+    pseq_env3d_close(&e3);
+    c3.line_tolerance_m = -1;
+    assert_int_equal(pseq_env3d_open(&e3, path_of("one-set.pseq"), 0, 0, &c3), PSEQ_OK);
+    assert_false(pseq_env3d_is_single_path(e3));
+    pseq_env3d_close(&e3);
+    pseq_env1d_destroy(&e1);
+    pseq_env_volume_close(&v);
+}
+
+static void test_two_passes_beat_1d(void **state)
+{
+    (void)state;
+    synth_field_t f;
+    synth_field_default(&f);
+    f.half = 0.3;
+    f.spot[0] = 0.0, f.spot[1] = 0.3, f.spot[2] = 0.02;
+    f.spot_radius = 0.02;
+    f.spot_rgb[0] = f.spot_rgb[1] = f.spot_rgb[2] = 40;
+    synth_capture_t c;
+    synth_capture_default(&c);
+    c.count = 41;
+    c.z_first = -0.2, c.z_last = 0.2;
+    c.width = 96, c.height = 48;
+    c.origin[0] = -0.05;
+    assert_int_equal(synth_write_passes(path_of("two-1d.pseq"), &f, &c, 2, 0.1, 0), PSEQ_OK);
+    assert_int_equal(synth_write_passes(path_of("two-set.pseq"), &f, &c, 2, 0.1, 1), PSEQ_OK);
+    pseq_env_volume_t *v = NULL;
+    pseq_env1d_t *e1 = NULL;
+    pseq_env3d_t *e3 = NULL;
+    pseq_env1d_config_t c1 = PSEQ_ENV1D_CONFIG;
+    pseq_env3d_config_t c3 = PSEQ_ENV3D_CONFIG;
+    char why[256];
+    assert_int_equal(pseq_env_volume_open(&v, path_of("two-1d.pseq"), 0, 0), PSEQ_OK);
+    assert_int_equal(pseq_env1d_create(&e1, v, &c1, why), PSEQ_OK);
+    assert_int_equal(pseq_env3d_open(&e3, path_of("two-set.pseq"), 0, 0, &c3), PSEQ_OK);
+    assert_false(pseq_env3d_is_single_path(e3));
+    size_t ns;
+    const pseq_env3d_source_t *src = pseq_env3d_sources(e3, &ns);
+    for (size_t k = 0; k < ns; k++)
+        printf("source %zu at (%.4f, %.4f, %.4f), radius %.4f m (the spot: (0, 0.3, 0.02), 0.02 m)\n", k,
+               src[k].position[0], src[k].position[1], src[k].position[2], src[k].radius_m);
+    uint64_t s = 11;
+    double err1 = 0, err3 = 0, ref = 0;
+    for (int i = 0; i < 20000; i++) {
+        double P[3] = { 0.14 * synth_uniform(&s) - 0.07, 0.02 * synth_uniform(&s) - 0.01, 0.2 * synth_uniform(&s) - 0.1 },
+               d[3];
+        random_dir(&s, d);
+        float a[3], b[3], t[3];
+        synth_radiance(&f, P, d, t);
+        pseq_environment1d(e1, P, d, a);
+        pseq_environment3d(e3, P, d, b);
+        for (int k = 0; k < 3; k++) {
+            err1 += (a[k] - t[k]) * (a[k] - t[k]);
+            err3 += (b[k] - t[k]) * (b[k] - t[k]);
+            ref += t[k] * t[k];
+        }
+    }
+    double r1 = sqrt(err1 / ref), r3 = sqrt(err3 / ref);
+    printf("two passes 0.1 m apart, walls 0.3 m away: relative RMSE environment3D %.4f, environment1D %.4f, "
+           "ratio %.3f\n", r3, r1, r3 / r1);
+    assert_true(r3 < r1);
+    pseq_env3d_close(&e3);
+    pseq_env1d_destroy(&e1);
+    pseq_env_volume_close(&v);
+}
+
+static void test_refusals(void **state)
+{
+    (void)state;
+    synth_field_t f;
+    synth_field_default(&f);
+    synth_capture_t c;
+    synth_capture_default(&c);
+    c.count = 3, c.width = 8, c.height = 4;
+    assert_int_equal(synth_write_volume(path_of("only-volume.pseq"), &f, &c), PSEQ_OK);
+    pseq_env3d_t *e = NULL;
+    pseq_env3d_config_t cfg = PSEQ_ENV3D_CONFIG;
+    assert_int_equal(pseq_env3d_open(&e, path_of("only-volume.pseq"), 0, 0, &cfg), PSEQ_ERR_NOT_FOUND);
+    assert_non_null(strstr(pseq_env3d_message(e), "has no probe set"));
+    pseq_env3d_close(&e);
+    assert_null(e);
+    cfg.k = 0;
+    assert_int_equal(pseq_env3d_open(&e, path_of("only-volume.pseq"), 0, 0, &cfg), PSEQ_ERR_INVALID_ARGUMENT);
+    pseq_env3d_close(&e);
+    cfg.k = 3;
+    cfg.focus_m = -1;
+    assert_int_equal(pseq_env3d_open(&e, path_of("only-volume.pseq"), 0, 0, &cfg), PSEQ_ERR_INVALID_ARGUMENT);
+    pseq_env3d_close(&e);
+    pseq_env3d_close(NULL);
+}
+
+int main(void)
+{
+    const char *t = getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp";
+    snprintf(dir, sizeof dir, "%s/test-env3d-XXXXXX", t);
+    if (!mkdtemp(dir))
+        return 1;
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_fallback_is_1d),
+        cmocka_unit_test(test_two_passes_beat_1d),
+        cmocka_unit_test(test_refusals),
+    };
+    int rc = cmocka_run_group_tests(tests, NULL, NULL);
+    char cmd[4200];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    if (system(cmd) != 0)
+        rc = rc ? rc : 1;
+    return rc;
+}
