@@ -283,13 +283,15 @@ static inline double line_distance2(const double P[3], const double d[3], const 
     return r > 0 ? r : 0;
 }
 
-/* §3: probe i's penalty for the ray (P, d), and the direction it is read in. */
+/* §3: probe i's penalty for the ray (P, d), and the direction it is read in.
+ * `shifted`: every camera has one direction, so every viewpoint is its sphere
+ * centre plus the same σ·a, and P arrives shifted by −σ·a instead. */
 static inline double penalty_of(const pseq_env3d_t *e, uint32_t i, const double P[3], const double d[3],
-                                double focus, double dir[3])
+                                double focus, int shifted, double dir[3])
 {
     const pseq_env_volume_t *v = e->vol;
     const double *a = v->camera[i], *c = v->rec.entries[i].position;
-    double sigma = env_offset_from_cos(v, pseq_dot3(d, a));
+    double sigma = shifted ? 0 : env_offset_from_cos(v, pseq_dot3(d, a));
     double V[3] = { c[0] + sigma * a[0], c[1] + sigma * a[1], c[2] + sigma * a[2] };
     double rho = sqrt(line_distance2(P, d, V));
     if (!(focus > 0)) {
@@ -317,9 +319,18 @@ void pseq_environment3d(const pseq_env3d_t *e, const double P[3], const double d
     /* §3: no viewpoint lies further than σ_max from its sphere centre, σ
      * growing with the angle between d and the camera direction, which is
      * at most angle(d, mean) + cone. */
-    double cm = pseq_dot3(dv, v->camera_mean);
-    double theta = acos(cm > 1 ? 1 : cm < -1 ? -1 : cm) + e->cone_rad;
-    double sigma_max = env_offset_from_cos(v, cos(theta < PSEQ_PI ? theta : PSEQ_PI));
+    double cm = pseq_dot3(dv, v->camera_mean), sigma_max, qv[3];
+    int shifted = v->uniform_camera;
+    if (shifted) { /* one camera direction: the search runs on P − σ·a, exactly */
+        double sigma = env_offset_from_cos(v, cm);
+        for (int k = 0; k < 3; k++)
+            qv[k] = pv[k] - sigma * v->camera_mean[k];
+        sigma_max = 0;
+    } else {
+        double theta = acos(cm > 1 ? 1 : cm < -1 ? -1 : cm) + e->cone_rad;
+        sigma_max = env_offset_from_cos(v, cos(theta < PSEQ_PI ? theta : PSEQ_PI));
+        memcpy(qv, pv, sizeof qv);
+    }
     /* §3: the focus, at the closest approach to a source the line passes
      * near in front of P, else the configured one (0: parallel rays) */
     double focus = e->config.focus_m, nearest = INFINITY;
@@ -334,29 +345,34 @@ void pseq_environment3d(const pseq_env3d_t *e, const double P[3], const double d
     b.n = 0;
     b.cap = e->config.k + 1 < v->rec.count ? e->config.k + 1 : v->rec.count;
     int32_t stack[STACK_DEPTH];
+    double stack_d2[STACK_DEPTH]; /* each node's squared distance from the line, found when pushed */
     int top = 0;
-    stack[top++] = 0;
+    stack[top] = 0;
+    stack_d2[top++] = line_distance2(qv, dv, e->balls[0].centre);
     while (top > 0) {
-        const ball_t *n = &e->balls[stack[--top]];
-        double lower = sqrt(line_distance2(pv, dv, n->centre)) - n->radius - sigma_max;
+        top--;
+        const ball_t *n = &e->balls[stack[top]];
+        double lower = sqrt(stack_d2[top]) - n->radius - sigma_max;
         if (lower >= worst(&b))
             continue;
         if (n->child[0] < 0) {
             for (uint32_t k = n->first; k < n->first + n->count; k++) {
                 double dir[3];
                 uint32_t i = e->perm[k];
-                offer(&b, penalty_of(e, i, pv, dv, focus, dir), i, dir);
+                offer(&b, penalty_of(e, i, qv, dv, focus, shifted, dir), i, dir);
             }
             continue;
         }
         /* the nearer child last, so it is searched first */
         const ball_t *l = &e->balls[n->child[0]], *r = &e->balls[n->child[1]];
-        int near_left = line_distance2(pv, dv, l->centre) < line_distance2(pv, dv, r->centre);
-        if (top + 2 > STACK_DEPTH) { /* cannot happen for a median-split tree of < 2^60 probes */
+        double dl = line_distance2(qv, dv, l->centre), dr = line_distance2(qv, dv, r->centre);
+        int near_left = dl < dr;
+        if (top + 2 > STACK_DEPTH) /* cannot happen for a median-split tree of < 2^60 probes */
             continue;
-        }
-        stack[top++] = near_left ? n->child[1] : n->child[0];
-        stack[top++] = near_left ? n->child[0] : n->child[1];
+        stack[top] = near_left ? n->child[1] : n->child[0];
+        stack_d2[top++] = near_left ? dr : dl;
+        stack[top] = near_left ? n->child[0] : n->child[1];
+        stack_d2[top++] = near_left ? dl : dr;
     }
     /* §5: unstructured-lumigraph weights, w_i = (1 − p_i/p_t)/p_i with p_t
      * the (k+1)-th penalty, normalised; a viewpoint on the line takes all. */
