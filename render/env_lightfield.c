@@ -293,11 +293,12 @@ static inline double penalty_of(const pseq_env3d_t *e, uint32_t i, const double 
     const double *a = v->camera[i], *c = v->rec.entries[i].position;
     double sigma = shifted ? 0 : env_offset_from_cos(v, pseq_dot3(d, a));
     double V[3] = { c[0] + sigma * a[0], c[1] + sigma * a[1], c[2] + sigma * a[2] };
-    double rho = sqrt(line_distance2(P, d, V));
-    if (!(focus > 0)) {
+    double rho2 = line_distance2(P, d, V);
+    if (!(focus > 0)) { /* the penalty is ρ alone: ranked by ρ², rooted for the weights */
         memcpy(dir, d, 3 * sizeof *dir);
-        return rho;
+        return rho2;
     }
+    double rho = sqrt(rho2);
     /* read the direction from V towards the focus point Q = P + f·d */
     for (int k = 0; k < 3; k++)
         dir[k] = P[k] + focus * d[k] - V[k];
@@ -341,6 +342,7 @@ void pseq_environment3d(const pseq_env3d_t *e, const double P[3], const double d
         if (u > 0 && r2 <= cap * cap && u < nearest)
             nearest = focus = u;
     }
+    int squared = !(focus > 0); /* penalties held as ρ² (penalty_of) */
     best_t b;
     b.n = 0;
     b.cap = e->config.k + 1 < v->rec.count ? e->config.k + 1 : v->rec.count;
@@ -352,8 +354,8 @@ void pseq_environment3d(const pseq_env3d_t *e, const double P[3], const double d
     while (top > 0) {
         top--;
         const ball_t *n = &e->balls[stack[top]];
-        double lower = sqrt(stack_d2[top]) - n->radius - sigma_max;
-        if (lower >= worst(&b))
+        double lower = sqrt(stack_d2[top]) - n->radius - sigma_max, w = worst(&b);
+        if (lower > 0 && (squared ? lower * lower >= w : lower >= w))
             continue;
         if (n->child[0] < 0) {
             for (uint32_t k = n->first; k < n->first + n->count; k++) {
@@ -376,6 +378,9 @@ void pseq_environment3d(const pseq_env3d_t *e, const double P[3], const double d
     }
     /* §5: unstructured-lumigraph weights, w_i = (1 − p_i/p_t)/p_i with p_t
      * the (k+1)-th penalty, normalised; a viewpoint on the line takes all. */
+    if (squared)
+        for (uint32_t j = 0; j < b.n; j++)
+            b.penalty[j] = sqrt(b.penalty[j]);
     uint32_t used = b.n > e->config.k ? e->config.k : b.n;
     double threshold = b.n > used ? b.penalty[used] : b.penalty[b.n - 1] * 2 + 1e-6;
     double w[PSEQ_ENV3D_MAX_K], sum = 0;

@@ -41,7 +41,7 @@ typedef struct pseq_env3d_source {
 
 typedef struct pseq_env3d_config {
     size_t size;                /* sizeof(pseq_env3d_config_t) */
-    uint32_t k;                 /* viewpoints blended, 1..PSEQ_ENV3D_MAX_K (default 3) */
+    uint32_t k;                 /* viewpoints blended, 1..PSEQ_ENV3D_MAX_K (default 2) */
     double angular_weight_m;    /* metres of positional penalty per radian of angle (default 0.05) */
     double focus_m;             /* > 0: probes read the direction towards P + focus·d; 0: parallel rays */
     double line_tolerance_m;    /* a set within this of its axis is one path (fall back to 1D);
@@ -60,7 +60,7 @@ typedef struct pseq_env3d_config {
     int find_sources;           /* with no sources given: triangulate the set's compact sources at open
                                    (pseq_env1d_find_sources over the probes' own positions; default 1) */
 } pseq_env3d_config_t;
-#define PSEQ_ENV3D_CONFIG { sizeof(pseq_env3d_config_t), 3, 0.05, 0, 0, PSEQ_PLACEMENT_IDENTITY, 1.0f, NULL, 0, 2.0, 1 }
+#define PSEQ_ENV3D_CONFIG { sizeof(pseq_env3d_config_t), 2, 0.05, 0, 0, PSEQ_PLACEMENT_IDENTITY, 1.0f, NULL, 0, 2.0, 1 }
 
 typedef struct pseq_env3d pseq_env3d_t;
 
