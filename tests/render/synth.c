@@ -157,6 +157,40 @@ void synth_probe_center(const synth_capture_t *c, uint32_t k, double C[3])
         C[i] = c->origin[i] + z * c->axis[i];
 }
 
+/* One record of `n` entries and encoded slices: a volume, or a probe set. */
+static pseq_result_t write_record(const char *path, const synth_capture_t *c, const double axis_origin[3], size_t n,
+                                  const pseq_volume_entry_t *entries, const unsigned char *pixels, int probe_set)
+{
+    pseq_volume_t v;
+    memset(&v, 0, sizeof v);
+    v.mapping = c->mapping;
+    v.width = c->width;
+    v.height = c->height;
+    v.channels = 3;
+    v.pixel_type = c->pixel_type;
+    v.count = (uint32_t)n;
+    memcpy(v.axis_origin, axis_origin, sizeof v.axis_origin);
+    memcpy(v.axis_direction, c->axis, sizeof v.axis_direction);
+    v.sphere.radius_m = c->radius_m;
+    v.sphere.radius_px = 256;
+    v.sphere.center_px[0] = v.sphere.center_px[1] = 256;
+    v.sphere.viewing = c->viewing;
+    v.sphere.distance_m = c->distance_m;
+    v.entries = entries;
+    v.pixels = pixels;
+    pseq_writer_options_t wo = PSEQ_WRITER_OPTIONS;
+    wo.flags = PSEQ_WRITE_OVERWRITE;
+    wo.sync = PSEQ_SYNC_NEVER;
+    pseq_writer_t *w = NULL;
+    pseq_result_t rc = pseq_writer_open(&w, path, NULL, &wo);
+    if (!rc)
+        rc = probe_set ? pseq_write_probe_set(w, &v) : pseq_write_volume(w, &v, PSEQ_CODEC_NONE);
+    if (!rc)
+        rc = pseq_writer_finish(w);
+    pseq_writer_close(&w);
+    return rc;
+}
+
 pseq_result_t synth_write_pixels(const char *path, const synth_capture_t *c, const float *src)
 {
     size_t texels = (size_t)c->width * c->height, n = c->count;
@@ -175,33 +209,7 @@ pseq_result_t synth_write_pixels(const char *path, const synth_capture_t *c, con
         if (rc)
             goto done;
     }
-    pseq_volume_t v;
-    memset(&v, 0, sizeof v);
-    v.mapping = c->mapping;
-    v.width = c->width;
-    v.height = c->height;
-    v.channels = 3;
-    v.pixel_type = c->pixel_type;
-    v.count = c->count;
-    memcpy(v.axis_origin, c->origin, sizeof v.axis_origin);
-    memcpy(v.axis_direction, c->axis, sizeof v.axis_direction);
-    v.sphere.radius_m = c->radius_m;
-    v.sphere.radius_px = 256;
-    v.sphere.center_px[0] = v.sphere.center_px[1] = 256;
-    v.sphere.viewing = c->viewing;
-    v.sphere.distance_m = c->distance_m;
-    v.entries = entries;
-    v.pixels = pixels;
-    pseq_writer_options_t wo = PSEQ_WRITER_OPTIONS;
-    wo.flags = PSEQ_WRITE_OVERWRITE;
-    wo.sync = PSEQ_SYNC_NEVER;
-    pseq_writer_t *w = NULL;
-    rc = pseq_writer_open(&w, path, NULL, &wo);
-    if (!rc)
-        rc = pseq_write_volume(w, &v, PSEQ_CODEC_NONE);
-    if (!rc)
-        rc = pseq_writer_finish(w);
-    pseq_writer_close(&w);
+    rc = write_record(path, c, c->origin, n, entries, pixels, 0);
 done:
     free(pixels);
     free(entries);
@@ -249,34 +257,8 @@ pseq_result_t synth_write_passes(const char *path, const synth_field_t *f, const
             (rc = pseq_pixels_encode(c->pixel_type, 3, one, texels, pixels + i * slice_bytes)))
             goto done;
     }
-    pseq_volume_t v;
-    memset(&v, 0, sizeof v);
-    v.mapping = c->mapping;
-    v.width = c->width;
-    v.height = c->height;
-    v.channels = 3;
-    v.pixel_type = c->pixel_type;
-    v.count = (uint32_t)n;
-    memcpy(v.axis_origin, c->origin, sizeof v.axis_origin);
-    v.axis_origin[0] += 0.5 * spacing_m * (passes - 1); /* the principal axis runs between the passes */
-    memcpy(v.axis_direction, c->axis, sizeof v.axis_direction);
-    v.sphere.radius_m = c->radius_m;
-    v.sphere.radius_px = 256;
-    v.sphere.center_px[0] = v.sphere.center_px[1] = 256;
-    v.sphere.viewing = c->viewing;
-    v.sphere.distance_m = c->distance_m;
-    v.entries = entries;
-    v.pixels = pixels;
-    pseq_writer_options_t wo = PSEQ_WRITER_OPTIONS;
-    wo.flags = PSEQ_WRITE_OVERWRITE;
-    wo.sync = PSEQ_SYNC_NEVER;
-    pseq_writer_t *w = NULL;
-    rc = pseq_writer_open(&w, path, NULL, &wo);
-    if (!rc)
-        rc = probe_set ? pseq_write_probe_set(w, &v) : pseq_write_volume(w, &v, PSEQ_CODEC_NONE);
-    if (!rc)
-        rc = pseq_writer_finish(w);
-    pseq_writer_close(&w);
+    double axis_origin[3] = { c->origin[0] + 0.5 * spacing_m * (passes - 1), c->origin[1], c->origin[2] };
+    rc = write_record(path, c, axis_origin, n, entries, pixels, probe_set); /* the axis runs between the passes */
 done:
     free(pixels);
     free(entries);
