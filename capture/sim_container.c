@@ -72,6 +72,9 @@ size_t pseq_sim_session_kv(const pseq_sim_t *sim, const pseq_sim_output_t *out, 
     put(&b, "sim.path_length_m", "%.9g", m->length_m);
     put(&b, "sim.speed_variation", "%.9g", o->speed_variation);
     put(&b, "sim.roll_deg", "%.9g", o->roll_deg);
+    put(&b, "sim.passes", "%u%s", m->passes, m->serpentine ? " serpentine" : "");
+    put(&b, "sim.pass_spacing_m", "%.9g", m->pass_spacing_m);
+    put(&b, "sim.wobble", "%.9g m %.9g deg", o->wobble_m, o->wobble_deg);
     put(&b, "sim.tracking_jitter_m", "%.9g", o->jitter_m);
     put(&b, "sim.tracking_jitter_deg", "%.9g", o->jitter_deg);
     put(&b, "sim.tracking_rate_hz", "%.9g", o->tracking_rate_hz);

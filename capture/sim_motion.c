@@ -9,6 +9,7 @@
 #include "libformat/util/rng.h"
 
 #define TAG_TRACKING 0x545241434bull /* "TRACK" */
+#define TAG_WOBBLE 0x574f42424c45ull  /* "WOBBLE" */
 
 void sim_motion_init(sim_motion_t *m, const double start[3], const double end[3], double t0_s, double duration_s,
                      double speed_variation, double roll_deg)
@@ -59,6 +60,43 @@ void sim_motion_init(sim_motion_t *m, const double start[3], const double end[3]
     pseq_quat_normalize(m->base);
 }
 
+void sim_motion_freeform(sim_motion_t *m, uint32_t frames, uint32_t passes, double spacing_m, int serpentine,
+                         double wobble_m, double wobble_deg, uint64_t seed)
+{
+    if (passes < 1)
+        passes = 1;
+    m->passes = passes;
+    m->frames_per_pass = frames / passes;
+    m->frame_s = frames > 1 ? m->duration_s / (frames - 1) : 0;
+    m->pass_spacing_m = spacing_m;
+    m->serpentine = serpentine;
+    static const double x[3] = { 1, 0, 0 };
+    pseq_quat_rotate(m->base, x, m->lateral); /* rig +x at the start: horizontal, across the path */
+    pseq_normalize3(m->lateral);
+    /* each pass spans its own frames: the speed profile and roll repeat per pass */
+    double pass_s = m->frames_per_pass > 1 ? (m->frames_per_pass - 1) * m->frame_s : 0;
+    if (passes > 1) {
+        m->duration_s = pass_s;
+        m->speed_period_s = pass_s > 0 ? pass_s / 2 : 1;
+        m->roll_period_s = pass_s > 0 ? pass_s : 1;
+    }
+    m->wobble_m = wobble_m;
+    m->wobble_rad = wobble_deg * PSEQ_PI / 180;
+    /* a hand's sway: periods of 0.4 to 2 s, phases at random */
+    rng_t r = rng_stream(rng_key(seed, TAG_WOBBLE, 0, 0));
+    for (int k = 0; k < 12; k++) {
+        m->wobble_freq[k] = 2 * PSEQ_PI / (0.4 + 1.6 * rng_uniform(&r));
+        m->wobble_phase[k] = 2 * PSEQ_PI * rng_uniform(&r);
+    }
+}
+
+/* Component k (0..5) of the wobble at time t: two sines, unit RMS. */
+static double wobble(const sim_motion_t *m, int k, double t)
+{
+    return sin(m->wobble_freq[2 * k] * t + m->wobble_phase[2 * k]) +
+           sin(m->wobble_freq[2 * k + 1] * t + m->wobble_phase[2 * k + 1]);
+}
+
 /* Distance along the path at τ = t − t0 before normalisation: the integral
  * of v0·(1 + a·sin(2πτ/P)). */
 static double travelled(const sim_motion_t *m, double tau)
@@ -70,15 +108,42 @@ static double travelled(const sim_motion_t *m, double tau)
 void sim_motion_pose(const sim_motion_t *m, double t_s, double position[3], double orientation[4], double *along_m)
 {
     double tau = t_s - m->t0_s, along = 0;
+    uint32_t pass = 0;
+    if (m->passes > 1 && m->frame_s > 0) {
+        /* §3.1: pass j holds frames j·F/N … (j+1)·F/N − 1; it changes half a
+         * frame after its last frame's mid time */
+        double span = m->frames_per_pass * m->frame_s, j = floor((tau + 0.5 * m->frame_s) / span);
+        pass = j < 0 ? 0 : j >= m->passes ? m->passes - 1 : (uint32_t)j;
+        tau -= pass * span;
+    }
+    int back = m->serpentine && (pass & 1);
     if (m->duration_s > 0)
         along = m->length_m * travelled(m, tau) / travelled(m, m->duration_s);
+    if (back)
+        along = m->length_m - along;
     if (position)
         for (int k = 0; k < 3; k++)
-            position[k] = m->start[k] + along * m->direction[k];
+            position[k] = m->start[k] + along * m->direction[k] + pass * m->pass_spacing_m * m->lateral[k] +
+                          (m->wobble_m > 0 ? m->wobble_m * wobble(m, k, t_s) : 0);
     if (orientation) {
-        double roll = m->roll_rad * sin(2 * PSEQ_PI * tau / m->roll_period_s), qr[4];
+        double roll = m->roll_rad * sin(2 * PSEQ_PI * tau / m->roll_period_s), qr[4], q[4];
         pseq_quat_from_axis_angle(m->direction, roll, qr);
-        pseq_quat_mul(qr, m->base, orientation);
+        pseq_quat_mul(qr, m->base, q);
+        if (back) { /* facing the way back: a half turn about world up */
+            static const double up[3] = { 0, 1, 0 };
+            double turn[4];
+            pseq_quat_from_axis_angle(up, PSEQ_PI, turn);
+            pseq_quat_mul(turn, q, q);
+        }
+        if (m->wobble_rad > 0) {
+            double axis[3] = { wobble(m, 3, t_s), wobble(m, 4, t_s), wobble(m, 5, t_s) }, qw[4];
+            double angle = m->wobble_rad * pseq_normalize3(axis) / sqrt(3.0); /* RMS wobble_rad */
+            if (angle > 0) {
+                pseq_quat_from_axis_angle(axis, angle, qw);
+                pseq_quat_mul(qw, q, q);
+            }
+        }
+        memcpy(orientation, q, sizeof q);
         pseq_quat_normalize(orientation);
     }
     if (along_m)

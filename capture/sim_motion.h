@@ -19,11 +19,30 @@ typedef struct sim_motion {
     double speed_period_s;
     double roll_rad;        /* roll(τ) = roll_rad · sin(2πτ/roll_period) */
     double roll_period_s;
+    /* Free-form paths (spec/simulator.md §3.1): the line is covered `passes`
+     * times, pass j displaced by j·pass_spacing_m along `lateral` (rig +x at
+     * the start, horizontal), each pass taking frames_per_pass frames of
+     * frame_s; serpentine passes alternate direction. Handheld wobble: a
+     * smooth seeded displacement (wobble_m per axis) and rotation (wobble_rad)
+     * added to the pose. */
+    uint32_t passes, frames_per_pass;
+    double frame_s, pass_spacing_m, lateral[3];
+    int serpentine;
+    double wobble_m, wobble_rad;
+    double wobble_phase[12], wobble_freq[12]; /* per component: 2 sines (rad, rad/s) */
 } sim_motion_t;
 
 /* Set up a motion from `start` to `end` over [t0, t0 + duration]. */
 void sim_motion_init(sim_motion_t *m, const double start[3], const double end[3], double t0_s, double duration_s,
                      double speed_variation, double roll_deg);
+
+/* Make `m` (set up by sim_motion_init over `frames` frames) a free-form
+ * path: `passes` (>= 1, dividing frames) parallel passes `spacing_m` apart,
+ * serpentine or all in one direction, and handheld wobble of `wobble_m`
+ * (per axis) and `wobble_deg`, drawn from `seed`. The length and duration
+ * are each pass's. */
+void sim_motion_freeform(sim_motion_t *m, uint32_t frames, uint32_t passes, double spacing_m, int serpentine,
+                         double wobble_m, double wobble_deg, uint64_t seed);
 
 /* The true pose at time t (seconds): sphere centre, rig → world quaternion,
  * and distance travelled along the path (any of them may be NULL). */

@@ -485,6 +485,11 @@ static int check_options(const pseq_sim_options_t *o, char *message)
         bad = "tracking jitter: must be finite and >= 0";
     else if (!(fabs(o->roll_deg) <= 180))
         bad = "roll: must be within 180 degrees";
+    else if (o->passes > 1 && (o->frames == 0 || o->frames % o->passes || o->frames / o->passes < 2))
+        bad = "passes: need a number of frames that they divide, at least 2 a pass";
+    else if (!(fabs(o->pass_spacing_m) <= 1e3 && o->wobble_m >= 0 && o->wobble_m <= 1 && o->wobble_deg >= 0 &&
+               o->wobble_deg <= 90))
+        bad = "pass spacing within 1 km, wobble 0 to 1 m and 0 to 90 degrees";
     else if (!(o->tracking_rate_hz >= 0 && o->tracking_rate_hz <= 1e5))
         bad = "tracking rate: must be 0 (one sample per frame) to 100000 Hz";
     else if (o->truth_width > 16384 || o->truth_height > 8192)
@@ -591,6 +596,8 @@ pseq_result_t pseq_sim_create(const pseq_rig_t *rig, const pseq_scene_t *scene, 
     }
     sim_motion_init(&s->motion, start, end, frame_mid_time(s, 0), (s->frames - 1) * s->frame_s,
                     opt->speed_variation, opt->roll_deg);
+    sim_motion_freeform(&s->motion, s->frames, opt->passes, opt->pass_spacing_m, opt->serpentine, opt->wobble_m,
+                        opt->wobble_deg, opt->seed);
 
     s->emitter_count = (uint32_t)pseq_scene_emitter_count(scene);
     if (s->emitter_count > MAX_EMITTERS)

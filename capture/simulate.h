@@ -33,6 +33,11 @@ typedef struct pseq_sim_options {
     double jitter_m, jitter_deg;  /* tracker noise */
     double speed_variation;    /* 0 <= a < 1 */
     double roll_deg;           /* roll amplitude about the path */
+    uint32_t passes;           /* free-form paths (spec/simulator.md §3.1): parallel passes over the
+                                  path (0 or 1: one), each frames/passes frames */
+    double pass_spacing_m;     /* between passes, across the path (horizontal) */
+    int serpentine;            /* passes alternate direction */
+    double wobble_m, wobble_deg; /* handheld sway of the true pose (rms per axis; rms angle) */
     double tracking_rate_hz;   /* 0: one sample per frame at its mid time */
     int stacks;                /* also keep every readout (exposure stacks) */
     int truth_latlong;         /* RGB latlong truth per frame, world frame */

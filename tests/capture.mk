@@ -4,6 +4,14 @@
 CAPTURE_TESTLIBS = $(CAPTURE_LIBS) $(TESTLIBS) $(PTHREAD_LIBS)
 CAPTURE_TESTCFLAGS = $(TESTCFLAGS) $(JANSSON_CFLAGS)
 
+check_PROGRAMS += tests/capture/test-sim-freeform
+TESTS += tests/capture/test-sim-freeform
+tests_capture_test_sim_freeform_SOURCES = tests/capture/test-sim-freeform.c
+nodist_EXTRA_tests_capture_test_sim_freeform_SOURCES = tools/link-as-cxx.cc
+tests_capture_test_sim_freeform_CFLAGS = $(CAPTURE_TESTCFLAGS)
+tests_capture_test_sim_freeform_LDADD = $(CAPTURE_TESTLIBS)
+tests_capture_test_sim_freeform_LDFLAGS = $(TESTLDFLAGS)
+
 check_PROGRAMS += tests/capture/test-sensor
 tests_capture_test_sensor_SOURCES = tests/capture/test-sensor.c
 nodist_EXTRA_tests_capture_test_sensor_SOURCES = tools/link-as-cxx.cc

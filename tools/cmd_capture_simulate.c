@@ -43,6 +43,10 @@ static const char usage[] =
     "  --global-shutter      expose all rows at the frame's mid time\n"
     "  --speed-variation A   speed varies by a fraction A (0 <= A < 1) along the path\n"
     "  --roll-deg D          roll about the path, amplitude in degrees\n"
+    "  --passes N            N parallel passes over the path (frames divisible by N)\n"
+    "  --pass-spacing-mm X   between passes, across the path (horizontal)\n"
+    "  --serpentine          passes alternate direction (a serpentine over a plane)\n"
+    "  --wobble-mm X, --wobble-deg X  handheld sway of the pose (rms)\n"
     "  --jitter-mm X         tracker position noise (rms per axis)\n"
     "  --jitter-deg X        tracker orientation noise (rms)\n"
     "  --tracking-rate HZ    tracker samples per second (one per frame)\n"
@@ -105,7 +109,8 @@ enum {
     OPT_FORCE = CLI_OPT_COMMAND, OPT_NO_NOISE, OPT_GLOBAL_SHUTTER, OPT_STACKS, OPT_STREAM, OPT_PACE,
     OPT_NO_COMPRESS, OPT_SCENE, OPT_RIG, OPT_SIZE, OPT_TRUTH_SIZE, OPT_VIEW, OPT_TRUTH, OPT_DISTANCE, OPT_FRAMES,
     OPT_LENGTH, OPT_SPEED, OPT_FPS, OPT_SPEED_VARIATION, OPT_ROLL_DEG, OPT_JITTER_MM, OPT_JITTER_DEG,
-    OPT_TRACKING_RATE, OPT_SUPERSAMPLE, OPT_SEED, OPT_THREADS, OPT_LEVEL
+    OPT_TRACKING_RATE, OPT_SUPERSAMPLE, OPT_SEED, OPT_THREADS, OPT_LEVEL, OPT_PASSES, OPT_PASS_SPACING_MM,
+    OPT_SERPENTINE, OPT_WOBBLE_MM, OPT_WOBBLE_DEG
 };
 
 static const struct option options[] = {
@@ -131,6 +136,11 @@ static const struct option options[] = {
     { "fps", required_argument, NULL, OPT_FPS },
     { "speed-variation", required_argument, NULL, OPT_SPEED_VARIATION },
     { "roll-deg", required_argument, NULL, OPT_ROLL_DEG },
+    { "passes", required_argument, NULL, OPT_PASSES },
+    { "pass-spacing-mm", required_argument, NULL, OPT_PASS_SPACING_MM },
+    { "serpentine", no_argument, NULL, OPT_SERPENTINE },
+    { "wobble-mm", required_argument, NULL, OPT_WOBBLE_MM },
+    { "wobble-deg", required_argument, NULL, OPT_WOBBLE_DEG },
     { "jitter-mm", required_argument, NULL, OPT_JITTER_MM },
     { "jitter-deg", required_argument, NULL, OPT_JITTER_DEG },
     { "tracking-rate", required_argument, NULL, OPT_TRACKING_RATE },
@@ -195,6 +205,13 @@ static int parse(int argc, char **argv, cli_opts_t *c, pseq_sim_options_t *o)
         case OPT_FPS: bad = cli_parse_double(v, a, 1e-3, 1e6, &o->fps); break;
         case OPT_SPEED_VARIATION: bad = cli_parse_double(v, a, 0, 0.99, &o->speed_variation); break;
         case OPT_ROLL_DEG: bad = cli_parse_double(v, a, -180, 180, &o->roll_deg); break;
+        case OPT_PASSES: bad = cli_parse_int(v, a, 1, 1000, &n) || ((o->passes = (uint32_t)n), 0); break;
+        case OPT_PASS_SPACING_MM:
+            bad = cli_parse_double(v, a, -1e6, 1e6, &x) || ((o->pass_spacing_m = x * 1e-3), 0);
+            break;
+        case OPT_SERPENTINE: o->serpentine = 1; break;
+        case OPT_WOBBLE_MM: bad = cli_parse_double(v, a, 0, 1000, &x) || ((o->wobble_m = x * 1e-3), 0); break;
+        case OPT_WOBBLE_DEG: bad = cli_parse_double(v, a, 0, 90, &o->wobble_deg); break;
         case OPT_JITTER_MM: bad = cli_parse_double(v, a, 0, 1e6, &x) || ((o->jitter_m = x * 1e-3), 0); break;
         case OPT_JITTER_DEG: bad = cli_parse_double(v, a, 0, 180, &o->jitter_deg); break;
         case OPT_TRACKING_RATE: bad = cli_parse_double(v, a, 1e-3, 1e5, &o->tracking_rate_hz); break;
