@@ -56,8 +56,8 @@ nodist_EXTRA_tests_assemble_check_sim_SOURCES = tools/link-as-cxx.cc
 
 # CLI tests: bad input and a good run on synthetic captures; the simulator's
 # ground truth against assembly.
-TESTS += tests/assemble/cli.sh tests/assemble/sim.sh tests/assemble/calibrate.sh
-EXTRA_DIST += tests/assemble/cli.sh tests/assemble/sim.sh tests/assemble/calibrate.sh tests/assemble/env-only.json
+TESTS += tests/assemble/cli.sh tests/assemble/sim.sh tests/assemble/calibrate.sh tests/assemble/probe-set.sh
+EXTRA_DIST += tests/assemble/cli.sh tests/assemble/sim.sh tests/assemble/calibrate.sh tests/assemble/env-only.json tests/assemble/probe-set.sh
 
 # Copies a container with spoiled calibration (the estimators' tests).
 check_PROGRAMS += tests/assemble/perturb-calib
