@@ -24,6 +24,16 @@ EXTRA_DIST += tests/accuracy/env1d.sh
 TESTS += tests/accuracy/env3d.sh
 EXTRA_DIST += tests/accuracy/env3d.sh
 
+# environment3D against the simulator's scene radiance (tests/files/lightfield-lamp.json)
+check_PROGRAMS += tests/accuracy/sim-lookup
+tests_accuracy_sim_lookup_SOURCES = tests/accuracy/sim-lookup.c
+tests_accuracy_sim_lookup_CFLAGS = $(TESTCFLAGS) $(JANSSON_CFLAGS)
+tests_accuracy_sim_lookup_LDADD = $(RENDER_LIBS) $(CAPTURE_TEST_LIBS) $(PTHREAD_LIBS)
+tests_accuracy_sim_lookup_LDFLAGS = $(TESTLDFLAGS)
+nodist_EXTRA_tests_accuracy_sim_lookup_SOURCES = tools/link-as-cxx.cc
+TESTS += tests/accuracy/sim-lightfield.sh
+EXTRA_DIST += tests/accuracy/sim-lightfield.sh tests/files/lightfield-lamp.json
+
 check_PROGRAMS += tests/accuracy/test-sim-optics
 TESTS += tests/accuracy/test-sim-optics
 tests_accuracy_test_sim_optics_SOURCES = tests/accuracy/test-sim-optics.c $(ACCURACY_FIXTURE)
