@@ -40,6 +40,20 @@ static void random_dir(uint64_t *s, double d[3])
     d[0] = r * cos(a), d[1] = r * sin(a), d[2] = z;
 }
 
+/* NAME-1d.pseq as environment1D reprojected and NAME-set.pseq as
+ * environment3D, both with the default configurations. */
+static void open_pair(const char *name, pseq_env_volume_t **v, pseq_env1d_t **e1, pseq_env3d_t **e3)
+{
+    char a[64], b[64], why[256];
+    snprintf(a, sizeof a, "%s-1d.pseq", name);
+    snprintf(b, sizeof b, "%s-set.pseq", name);
+    pseq_env1d_config_t c1 = PSEQ_ENV1D_CONFIG;
+    pseq_env3d_config_t c3 = PSEQ_ENV3D_CONFIG;
+    assert_int_equal(pseq_env_volume_open(v, path_of(a), 0, 0), PSEQ_OK);
+    assert_int_equal(pseq_env1d_create(e1, *v, &c1, why), PSEQ_OK);
+    assert_int_equal(pseq_env3d_open(e3, path_of(b), 0, 0, &c3), PSEQ_OK);
+}
+
 static void test_fallback_is_1d(void **state)
 {
     (void)state;
@@ -54,12 +68,8 @@ static void test_fallback_is_1d(void **state)
     pseq_env_volume_t *v = NULL;
     pseq_env1d_t *e1 = NULL;
     pseq_env3d_t *e3 = NULL;
-    pseq_env1d_config_t c1 = PSEQ_ENV1D_CONFIG;
     pseq_env3d_config_t c3 = PSEQ_ENV3D_CONFIG;
-    char why[256];
-    assert_int_equal(pseq_env_volume_open(&v, path_of("one-1d.pseq"), 0, 0), PSEQ_OK);
-    assert_int_equal(pseq_env1d_create(&e1, v, &c1, why), PSEQ_OK);
-    assert_int_equal(pseq_env3d_open(&e3, path_of("one-set.pseq"), 0, 0, &c3), PSEQ_OK);
+    open_pair("one", &v, &e1, &e3);
     assert_true(pseq_env3d_is_single_path(e3));
     uint64_t s = 7;
     for (int i = 0; i < 2000; i++) {
@@ -102,12 +112,7 @@ static void test_two_passes_beat_1d(void **state)
     pseq_env_volume_t *v = NULL;
     pseq_env1d_t *e1 = NULL;
     pseq_env3d_t *e3 = NULL;
-    pseq_env1d_config_t c1 = PSEQ_ENV1D_CONFIG;
-    pseq_env3d_config_t c3 = PSEQ_ENV3D_CONFIG;
-    char why[256];
-    assert_int_equal(pseq_env_volume_open(&v, path_of("two-1d.pseq"), 0, 0), PSEQ_OK);
-    assert_int_equal(pseq_env1d_create(&e1, v, &c1, why), PSEQ_OK);
-    assert_int_equal(pseq_env3d_open(&e3, path_of("two-set.pseq"), 0, 0, &c3), PSEQ_OK);
+    open_pair("two", &v, &e1, &e3);
     assert_false(pseq_env3d_is_single_path(e3));
     size_t ns;
     const pseq_env3d_source_t *src = pseq_env3d_sources(e3, &ns);
