@@ -41,7 +41,8 @@ int asm_superseded(const pseq_record_info_t *info, pseq_reader_t *r, size_t inde
 {
     /* light tables are derived from the volume alone (spec/format.md §6.11):
      * they go with the volume they were made from */
-    if (info->kind == PSEQ_KIND_VOLUME || info->kind == PSEQ_KIND_LIGHT_TABLES)
+    if (info->kind == PSEQ_KIND_VOLUME || info->kind == PSEQ_KIND_LIGHT_TABLES ||
+        info->kind == PSEQ_KIND_PROBE_SET)
         return 1;
     if (info->kind != PSEQ_KIND_PROBE || (info->flags & PSEQ_RECORD_GROUND_TRUTH))
         return 0;

@@ -25,6 +25,7 @@ struct pseq_env_light {
     pseq_light_t light;
     int searched;            /* sources were looked for (not given, not the single mode) */
     int known;               /* the caller gave the sources */
+    int other_lookup;        /* radiance from another lookup (a probe set's), not environment1D */
     uint64_t key;            /* of the light-tables record (env_light_store.c) */
     int origin;              /* PSEQ_ENV_LIGHT_BUILT etc. */
     pseq_payload_t stored;   /* the record mapped, when origin is PSEQ_ENV_LIGHT_STORED */
@@ -95,8 +96,11 @@ pseq_result_t pseq_env_light_create(pseq_env_light_t **out, const pseq_env1d_t *
     pseq_quat_rotate(cfg->placement.rotate, up, t.pole);
     t.global_weight = o->global_weight >= 0 ? o->global_weight : cfg->mode == PSEQ_ENV_SINGLE ? 0.0 : 0.1;
     t.threads = o->threads;
-    t.radiance_batch = radiance_batch;
+    t.radiance_batch = o->radiance ? NULL : radiance_batch;
+    pseq_radiance_fn fn = o->radiance ? o->radiance : radiance;
+    const void *ctx = o->radiance ? o->radiance_ctx : (const void *)e;
     l->e = e;
+    l->other_lookup = o->radiance != NULL;
     /* one probe at infinity has no parallax: its table holds exactly what
      * every point sees, and the cones would only take samples from it */
     int with_sources = o->find_sources && cfg->mode != PSEQ_ENV_SINGLE;
@@ -109,8 +113,10 @@ pseq_result_t pseq_env_light_create(pseq_env_light_t **out, const pseq_env1d_t *
     int stale = 0;
     size_t n = 0;
     pseq_result_t rc;
-    if (o->use_stored && !l->known && env_light_find_stored(e, &t, l->searched, l->key, &l->stored, &rec, &stale)) {
-        if ((rc = pseq_dir_tables_from_record(&l->tables, &rec, radiance, e))) {
+    /* a record holds environment1D's tables, not another lookup's (a probe set's) */
+    if (o->use_stored && !l->other_lookup && !l->known &&
+        env_light_find_stored(e, &t, l->searched, l->key, &l->stored, &rec, &stale)) {
+        if ((rc = pseq_dir_tables_from_record(&l->tables, &rec, fn, ctx))) {
             env_light_release(e, &l->stored);
             free(l);
             return rc;
@@ -120,13 +126,13 @@ pseq_result_t pseq_env_light_create(pseq_env_light_t **out, const pseq_env1d_t *
         memcpy(l->sources, rec.sources, n * sizeof *l->sources);
     } else {
         l->origin = stale ? PSEQ_ENV_LIGHT_REBUILT : PSEQ_ENV_LIGHT_BUILT;
-        if ((rc = pseq_dir_tables_build(&l->tables, &t, radiance, e))) {
+        if ((rc = pseq_dir_tables_build(&l->tables, &t, fn, ctx))) {
             free(l);
             return rc;
         }
     }
-    l->light.radiance = radiance;
-    l->light.ctx = e;
+    l->light.radiance = fn;
+    l->light.ctx = ctx;
     l->light.tables = l->tables;
     if (with_sources) {
         if (l->known) {
@@ -174,7 +180,7 @@ uint64_t pseq_env_light_key(const pseq_env_light_t *l)
 
 pseq_result_t pseq_env_light_write(const pseq_env_light_t *l, pseq_writer_t *w)
 {
-    if (!l || !w || l->known)
+    if (!l || !w || l->known || l->other_lookup)
         return PSEQ_ERR_INVALID_ARGUMENT;
     pseq_light_tables_t rec;
     memset(&rec, 0, sizeof rec);

@@ -11,6 +11,8 @@ libpseq_render_la_SOURCES = \
 	render/env_batch.h \
 	render/env_batch.c \
 	render/env_batch_avx2.c \
+	render/pseq_env3d.h \
+	render/env_lightfield.c \
 	render/pseq_light.h \
 	render/dist2d.h \
 	render/dist2d.c \

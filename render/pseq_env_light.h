@@ -30,13 +30,19 @@ typedef struct pseq_env_light_options {
     const pseq_point_source_t *known_sources; /* with find_sources: use these instead of searching */
     size_t known_source_count;
     int threads;            /* for building the tables, ≥ 1 */
+    /* Radiance from another lookup over the same probes (environment3D of
+     * a probe set, pseq_env3d.h) instead of environment1D: tables and the
+     * light's radiance use it; the lookup e still places the tables and
+     * aims at sources. NULL: environment1D. */
+    void (*radiance)(const void *ctx, const double P[3], const double d[3], float rgb[3]);
+    const void *radiance_ctx;
     int use_stored;         /* map the tables and sources from a light-tables record of the volume's
                                file made for this volume and these options, if there is one, instead
                                of building them (default 1; never with known_sources) */
 } pseq_env_light_options_t;
 #define PSEQ_ENV_LIGHT_OPTIONS { .size = sizeof(pseq_env_light_options_t), .max_tables = 128, .table_rows = 0, \
                                  .subsamples = 2, .global_weight = -1.0, .find_sources = 1, .threads = 1, \
-                                 .use_stored = 1 }
+                                 .use_stored = 1, .radiance = NULL, .radiance_ctx = NULL }
 
 /* Where a light's tables came from (pseq_env_light_origin). */
 enum {
@@ -64,7 +70,7 @@ int pseq_env_light_origin(const pseq_env_light_t *l);
 uint64_t pseq_env_light_key(const pseq_env_light_t *l);
 /* Append l's tables and sources as a light-tables record (spec/format.md
  * §6.11) keyed by its volume and options, for later lights to map.
- * PSEQ_ERR_INVALID_ARGUMENT for a light given known_sources. */
+ * PSEQ_ERR_INVALID_ARGUMENT for a light given known_sources or another lookup. */
 pseq_result_t pseq_env_light_write(const pseq_env_light_t *l, pseq_writer_t *w);
 /* The light, borrowed from l. */
 const pseq_light_t *pseq_env_light_get(const pseq_env_light_t *l);

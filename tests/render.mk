@@ -10,6 +10,13 @@ tests_render_test_env1d_CFLAGS = $(TESTCFLAGS)
 tests_render_test_env1d_LDADD = $(RENDER_TEST_LIBS)
 tests_render_test_env1d_LDFLAGS = $(TESTLDFLAGS) -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc
 
+check_PROGRAMS += tests/render/test-env3d
+TESTS += tests/render/test-env3d
+tests_render_test_env3d_SOURCES = tests/render/test-env3d.c tests/render/synth.c
+tests_render_test_env3d_CFLAGS = $(TESTCFLAGS)
+tests_render_test_env3d_LDADD = $(RENDER_TEST_LIBS)
+tests_render_test_env3d_LDFLAGS = $(TESTLDFLAGS)
+
 check_PROGRAMS += tests/render/test-env-batch
 TESTS += tests/render/test-env-batch
 tests_render_test_env_batch_SOURCES = tests/render/test-env-batch.c tests/render/synth.c
@@ -56,6 +63,8 @@ TESTS += tests/render/render-cli.sh
 EXTRA_DIST += tests/render/render-cli.sh
 TESTS += tests/render/light-tables-cli.sh
 EXTRA_DIST += tests/render/light-tables-cli.sh
+TESTS += tests/render/render-lightfield.sh
+EXTRA_DIST += tests/render/render-lightfield.sh
 check_PROGRAMS += tests/render/image-equal
 tests_render_image_equal_SOURCES = tests/render/image-equal.c
 tests_render_image_equal_CFLAGS = $(TESTCFLAGS)
@@ -74,6 +83,13 @@ tests_bench_bench_env1d_CFLAGS = $(AM_CFLAGS)
 tests_bench_bench_env1d_CXXFLAGS = $(AM_CXXFLAGS) $(OIIO_CFLAGS) $(IMATH_CFLAGS)
 tests_bench_bench_env1d_LDADD = $(RENDER_LIBS) libpseq.la $(OIIO_LIBS) $(PTHREAD_LIBS) -lm
 tests_bench_bench_env1d_LDFLAGS = $(AM_LDFLAGS) -static
+BENCHMARKS += tests/bench/bench-env3d
+EXTRA_PROGRAMS += tests/bench/bench-env3d
+tests_bench_bench_env3d_SOURCES = tests/bench/bench-env3d.c tests/render/synth.c
+tests_bench_bench_env3d_CPPFLAGS = $(AM_CPPFLAGS) -I$(top_srcdir)/tests/render
+tests_bench_bench_env3d_CFLAGS = $(AM_CFLAGS)
+tests_bench_bench_env3d_LDADD = $(RENDER_LIBS) libpseq.la $(PTHREAD_LIBS) -lm
+tests_bench_bench_env3d_LDFLAGS = $(AM_LDFLAGS) -static
 BENCHMARKS += tests/bench/bench-render
 EXTRA_PROGRAMS += tests/bench/bench-render
 tests_bench_bench_render_SOURCES = tests/bench/bench-render.c tests/render/synth.c
