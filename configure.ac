@@ -62,6 +62,31 @@ CXXFLAGS=$pseq_save_CXXFLAGS
 AC_LANG_POP([C++])
 AC_SUBST([OPENVDB_LIBS], ["-lopenvdb $TBB_LIBS $IMATH_LIBS"])
 
+# Ceres Solver (with Eigen) for `pseq track`'s bundle adjustment (capture/track_solver.cc):
+# optional. Debian's libceres-dev ships no pkg-config file: check by a link test.
+# Without it everything else builds and `pseq track` says what to install.
+PKG_CHECK_MODULES([EIGEN3], [eigen3 >= 3.3], [pseq_have_eigen=yes], [pseq_have_eigen=no])
+pseq_have_ceres=no
+AS_IF([test "x$pseq_have_eigen" = xyes], [
+  AC_LANG_PUSH([C++])
+  pseq_save_LIBS=$LIBS
+  pseq_save_CXXFLAGS=$CXXFLAGS
+  LIBS="-lceres -lglog $LIBS"
+  CXXFLAGS="$CXXFLAGS $EIGEN3_CFLAGS"
+  AC_MSG_CHECKING([for Ceres Solver])
+  AC_LINK_IFELSE([AC_LANG_PROGRAM([[#include <ceres/ceres.h>]], [[ceres::Problem problem;]])],
+    [pseq_have_ceres=yes])
+  AC_MSG_RESULT([$pseq_have_ceres])
+  LIBS=$pseq_save_LIBS
+  CXXFLAGS=$pseq_save_CXXFLAGS
+  AC_LANG_POP([C++])])
+AS_IF([test "x$pseq_have_ceres" = xyes],
+  [AC_DEFINE([HAVE_CERES], [1], [Ceres Solver is available: pseq track works])
+   AC_SUBST([CERES_CFLAGS], ["$EIGEN3_CFLAGS"])
+   AC_SUBST([CERES_LIBS], ["-lceres -lglog"])],
+  [AC_MSG_WARN([Ceres Solver not found: pseq track will be unavailable (apt-get install libceres-dev)])])
+AM_CONDITIONAL([HAVE_CERES], [test "x$pseq_have_ceres" = xyes])
+
 # Switches.
 AC_ARG_ENABLE([werror], [AS_HELP_STRING([--enable-werror], [treat compiler warnings as errors])])
 AC_ARG_ENABLE([sanitizers], [AS_HELP_STRING([--enable-sanitizers], [build with AddressSanitizer and UndefinedBehaviorSanitizer])])

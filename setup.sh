@@ -20,6 +20,7 @@ packages="build-essential autoconf automake libtool autoconf-archive pkg-config
   libopenimageio-dev openimageio-tools python3-openimageio
   libjansson-dev libcairo2-dev libcmocka-dev
   libsqlite3-dev libssl-dev
+  libceres-dev libeigen3-dev
   slurm-wlm slurm-client munge
   blender"
 

@@ -56,3 +56,4 @@ hdridir = $(pkgdatadir)/hdri
 dist_hdri_DATA = data/hdri/studio.exr data/hdri/README.md
 
 include capture/assemble.mk
+include capture/track.mk

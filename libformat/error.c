@@ -50,6 +50,7 @@ const char *pseq_kind_name(uint16_t kind)
     case PSEQ_KIND_PROVENANCE: return "provenance";
     case PSEQ_KIND_GAP: return "gap";
     case PSEQ_KIND_VOLUME_CODED: return "volume-coded";
+    case PSEQ_KIND_TRACKING_UNCERTAINTY: return "tracking-uncertainty";
     case PSEQ_KIND_INDEX: return "index";
     }
     return NULL;

@@ -224,6 +224,7 @@ pseq_result_t values_camera(const pseq_camera_t *c, char *msg);
 pseq_result_t values_calibration(const pseq_calibration_t *c, char *msg);
 pseq_result_t values_raw_frame(const pseq_raw_frame_t *f, char *msg);
 pseq_result_t values_tracking(const pseq_tracking_t *t, char *msg);
+pseq_result_t values_tracking_uncertainty(const pseq_tracking_uncertainty_list_t *t, char *msg);
 pseq_result_t values_probe(const pseq_probe_t *p, char *msg);
 pseq_result_t values_volume(const pseq_volume_t *v, char *msg);
 

@@ -26,6 +26,7 @@ libpseq_la_SOURCES = \
 	libformat/rec_calibration.c \
 	libformat/rec_raw_frame.c \
 	libformat/rec_tracking.c \
+	libformat/rec_tracking_uncertainty.c \
 	libformat/rec_probe.c \
 	libformat/rec_gap.c \
 	libformat/rec_volume_coded.c \

@@ -102,6 +102,19 @@ pseq_result_t typed_check(uint16_t kind, const record_header_t *h, const pseq_pa
         }
         break;
     }
+    case PSEQ_KIND_TRACKING_UNCERTAINTY: {
+        pseq_tracking_uncertainty_list_t t;
+        if (!(rc = pseq_parse_tracking_uncertainty(p, &t))) {
+            if (t.count > ctx->max_items)
+                rc = PSEQ_ERR_LIMIT;
+            frame = t.samples[0].frame;
+            time_us = t.samples[0].time_us;
+            check_time = 1;
+            if (!rc && (rc = values_tracking_uncertainty(&t, msg)))
+                return rc;
+        }
+        break;
+    }
     case PSEQ_KIND_PROBE: {
         pseq_probe_t pr;
         if (!(rc = pseq_parse_probe(p, &pr)) && !(rc = side_ok(ctx, pr.width, pr.height))) {

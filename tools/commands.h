@@ -16,6 +16,7 @@ PSEQ_COMMAND("import", cmd_import, "store existing HDR probe images and tracking
 /* assembly and calibration (capture/) */
 PSEQ_COMMAND("assemble", cmd_assemble, "assemble raw frames into HDR probes and a probe volume")
 PSEQ_COMMAND("calibrate", cmd_calibrate, "estimate the sphere, channel rotations, dark and flat from captures")
+PSEQ_COMMAND("track", cmd_track, "estimate each frame's pose from the probe images (landmarks, bundle adjustment)")
 
 /* rendering (render/) */
 PSEQ_COMMAND("render", cmd_render, "render a scene lit by a probe volume (environment1D)")

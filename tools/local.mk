@@ -22,6 +22,7 @@ pseq_SOURCES = \
 	tools/cmd_import.c \
 	tools/cmd_assemble.c \
 	tools/cmd_calibrate.c \
+	tools/cmd_track.c \
 	tools/range.h \
 	tools/range.c \
 	tools/cmd_export.h \
@@ -42,7 +43,7 @@ pseq_SOURCES = \
 	tools/farm_jobs.h \
 	tools/farm_jobs.c
 pseq_CFLAGS = $(AM_CFLAGS) $(JANSSON_CFLAGS) $(CAIRO_CFLAGS)
-pseq_LDADD = $(FARM_LIBS) $(RENDER_LIBS) $(EXPORT_LIBS) $(CAPTURE_LIBS) $(ARCHIVE_LIBS) $(IMAGEIO_LIBS) $(UTIL_LIBS) libpseq.la $(JANSSON_LIBS) $(PTHREAD_LIBS) -lm
+pseq_LDADD = $(FARM_LIBS) $(RENDER_LIBS) $(EXPORT_LIBS) $(TRACK_LIBS) $(CAPTURE_LIBS) $(ARCHIVE_LIBS) $(IMAGEIO_LIBS) $(UTIL_LIBS) libpseq.la $(JANSSON_LIBS) $(PTHREAD_LIBS) -lm
 # Link libpseq statically into the tool so the build tree needs no wrapper.
 pseq_LDFLAGS = $(AM_LDFLAGS) -static
 # Area libraries hold C++ (OpenImageIO, OpenVDB shims): link with the C++ driver.

@@ -98,6 +98,7 @@ enum {
     PSEQ_KIND_PROVENANCE = 9,
     PSEQ_KIND_GAP = 10,
     PSEQ_KIND_VOLUME_CODED = 11, /* a probe volume stored by a transform codec (§6.10) */
+    PSEQ_KIND_TRACKING_UNCERTAINTY = 15, /* per-sample covariance of estimated tracking (§6.11) */
     PSEQ_KIND_INDEX = 255
 };
 /* "raw-frame" etc., or NULL for a kind this library does not know. */

@@ -155,6 +155,27 @@ PSEQ_EXPORT pseq_result_t pseq_write_tracking(pseq_writer_t *w, const pseq_track
                                               size_t count);
 PSEQ_EXPORT pseq_result_t pseq_parse_tracking(const pseq_payload_t *p, pseq_tracking_t *t);
 
+/* ---- tracking-uncertainty (15): how well estimated tracking (pseq track)
+ * knows each sample; the samples pair with the tracking samples of the same
+ * frame and time. ---- */
+typedef struct pseq_tracking_uncertainty {
+    int64_t frame;            /* as the tracking sample's */
+    int64_t time_us;
+    double position_cov[6];   /* m², world axes: xx xy xz yy yz zz */
+    double rotation_cov[6];   /* rad², of the rotation vector of a small turn in world axes (same order) */
+    double rms_rad;           /* RMS angular residual of the frame's landmark sightings */
+    uint32_t sightings;       /* landmark sightings the estimate used */
+    uint32_t reserved;        /* 0 */
+} pseq_tracking_uncertainty_t; /* 128 bytes, the file layout */
+typedef struct pseq_tracking_uncertainty_list {
+    size_t count;
+    const pseq_tracking_uncertainty_t *samples; /* [count], in time order */
+} pseq_tracking_uncertainty_list_t;
+PSEQ_EXPORT pseq_result_t pseq_write_tracking_uncertainty(pseq_writer_t *w, const pseq_tracking_uncertainty_t *samples,
+                                                          size_t count);
+PSEQ_EXPORT pseq_result_t pseq_parse_tracking_uncertainty(const pseq_payload_t *p,
+                                                          pseq_tracking_uncertainty_list_t *t);
+
 /* ---- probe: one assembled HDR light probe. ---- */
 enum {
     PSEQ_MAP_LATLONG = 1,     /* OpenEXR envmap latlong orientation */

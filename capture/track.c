@@ -1,0 +1,375 @@
+/* track.c — `pseq track`: from a session's raw frames to tracking records
+ * (spec/tracking.md). Detection and association in C, the bundle adjustment
+ * in track_solver.cc, the world anchor (§5) and the output here. */
+#include "track.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "pseq_records.h"
+#include "calibrate_common.h"
+#include "track_solver.h"
+#include "libformat/util/message.h"
+#include "libformat/util/vecmath.h"
+
+#define TRACK_MAX_BLOBS 64
+
+void pseq_track_options_default(pseq_track_options_t *o)
+{
+    memset(o, 0, sizeof *o);
+    o->up[1] = 1;
+    o->travel_rig[2] = 1;
+    o->smooth_m = 0.002;
+    o->turn_deg = 2;
+    pseq_detect_options_default(&o->detect);
+    pseq_associate_options_default(&o->associate);
+}
+
+static int by_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* The rotation (unit quaternion) that turns unit vector a onto unit vector b
+ * by the smallest angle. */
+static void quat_between(const double a[3], const double b[3], double q[4])
+{
+    double axis[3];
+    pseq_cross3(a, b, axis);
+    double s = pseq_length3(axis), c = pseq_dot3(a, b);
+    if (s < 1e-12) {
+        double any[3] = { 1, 0, 0 };
+        if (fabs(a[0]) > 0.9)
+            any[0] = 0, any[1] = 1;
+        pseq_cross3(a, any, axis);
+        s = pseq_length3(axis);
+        if (c > 0) {
+            q[0] = 1, q[1] = q[2] = q[3] = 0;
+            return;
+        }
+    }
+    for (int k = 0; k < 3; k++)
+        axis[k] /= s;
+    pseq_quat_from_axis_angle(axis, atan2(s, c), q);
+}
+
+/* Σ' = M Σ Mᵀ for a symmetric 3×3 held as xx xy xz yy yz zz, times `scale`. */
+static void rotate_cov(const double m[9], const double in[6], double scale, double out[6])
+{
+    double S[9] = { in[0], in[1], in[2], in[1], in[3], in[4], in[2], in[4], in[5] }, T[9], U[9];
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) {
+            T[3 * i + j] = 0;
+            for (int k = 0; k < 3; k++)
+                T[3 * i + j] += m[3 * i + k] * S[3 * k + j];
+        }
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) {
+            U[3 * i + j] = 0;
+            for (int k = 0; k < 3; k++)
+                U[3 * i + j] += T[3 * i + k] * m[3 * j + k];
+        }
+    out[0] = scale * U[0], out[1] = scale * U[1], out[2] = scale * U[2];
+    out[3] = scale * U[4], out[4] = scale * U[5], out[5] = scale * U[8];
+}
+
+typedef struct frame_data {
+    int64_t frame;
+    int64_t time_us;      /* the instant the pose stands for (§1) */
+    size_t blob_count;
+    pseq_blob_t *blobs;
+    uint32_t *landmark;
+} frame_data_t;
+
+/* Detection over every frame of the reference camera (§2). */
+static pseq_result_t detect_all(cal_input_t *in, const pseq_track_options_t *o, frame_data_t *fd, char *msg)
+{
+    const cal_camera_t *c = &in->cams[in->reference];
+    float *plane = malloc((size_t)c->cal.width * c->cal.height * sizeof *plane);
+    if (!plane)
+        return PSEQ_ERR_OUT_OF_MEMORY;
+    /* A row integrates its exposures one after another; the pose stands for
+     * the middle of the integration of the row through the sphere's centre,
+     * as assembly takes it (capture/assemble_inputs.c). */
+    double window = 0;
+    for (uint32_t j = 0; j < c->cal.exposure_count; j++) {
+        int seen = 0;
+        for (uint32_t k = 0; k < j; k++)
+            seen |= c->cal.exposures[k].time_s == c->cal.exposures[j].time_s;
+        if (!seen)
+            window += c->cal.exposures[j].time_s;
+    }
+    double ref_row = c->cal.sphere.center_px[1] - 0.5;
+    pseq_result_t rc = PSEQ_OK;
+    for (size_t f = 0; f < in->frame_count && !rc; f++) {
+        fd[f].frame = in->frames[f];
+        size_t i;
+        if ((rc = pseq_reader_find(in->r, PSEQ_KIND_RAW_FRAME, c->id, in->frames[f], 0, &i))) {
+            rc = pseq_say(msg, PSEQ_MESSAGE_SIZE, rc, "%s: frame %lld: no raw frame of camera %u", in->path,
+                          (long long)in->frames[f], c->id);
+            break;
+        }
+        pseq_payload_t p;
+        pseq_raw_frame_t raw;
+        if ((rc = pseq_reader_load(in->r, i, &p)))
+            break;
+        if ((rc = pseq_parse_raw_frame(&p, &raw))) {
+            pseq_payload_release(in->r, &p);
+            rc = pseq_say(msg, PSEQ_MESSAGE_SIZE, rc, "%s: frame %lld: raw frame record %zu: %s", in->path,
+                          (long long)in->frames[f], i, pseq_strerror(rc));
+            break;
+        }
+        double row_time = raw.row_time_us;
+        int64_t t0 = raw.time_us;
+        pseq_payload_release(in->r, &p);
+        fd[f].time_us = llround((double)t0 + 0.5 * window * 1e6 + ref_row * row_time);
+        if ((rc = cal_radiance(in, (size_t)in->reference, in->frames[f], plane, msg)))
+            break;
+        fd[f].blobs = malloc(TRACK_MAX_BLOBS * sizeof *fd[f].blobs);
+        fd[f].landmark = malloc(TRACK_MAX_BLOBS * sizeof *fd[f].landmark);
+        if (!fd[f].blobs || !fd[f].landmark) {
+            rc = PSEQ_ERR_OUT_OF_MEMORY;
+            break;
+        }
+        rc = pseq_detect_blobs(plane, c->cal.width, c->cal.height, &c->cal.sphere, &o->detect, fd[f].blobs,
+                               TRACK_MAX_BLOBS, &fd[f].blob_count);
+    }
+    free(plane);
+    return rc;
+}
+
+/* Write OUT: every record of IN but its tracking (kinds 6 and 15), then the
+ * estimated tracking, its uncertainty and a provenance record (§6). */
+static pseq_result_t write_out(cal_input_t *in, const char *out, const pseq_track_options_t *o,
+                               const pseq_tracking_sample_t *samples, const pseq_tracking_uncertainty_t *unc,
+                               size_t count, char *msg)
+{
+    pseq_writer_options_t wo = PSEQ_WRITER_OPTIONS;
+    wo.flags = o->overwrite ? PSEQ_WRITE_OVERWRITE : 0;
+    wo.sync = o->sync_never ? PSEQ_SYNC_NEVER : PSEQ_SYNC_AT_CLOSE;
+    pseq_writer_t *w = NULL;
+    pseq_result_t rc = pseq_writer_open(&w, out, NULL, &wo);
+    size_t n = pseq_reader_count(in->r);
+    int input_damaged = 0;
+    for (size_t i = 0; i < n && !rc; i++) {
+        pseq_record_info_t info;
+        pseq_reader_info(in->r, i, &info);
+        if (info.kind == PSEQ_KIND_TRACKING || info.kind == PSEQ_KIND_TRACKING_UNCERTAINTY)
+            continue;
+        rc = pseq_writer_copy(w, in->r, i);
+        input_damaged = rc && !*pseq_writer_message(w);
+    }
+    if (!rc)
+        rc = pseq_write_tracking(w, samples, count);
+    if (!rc)
+        rc = pseq_write_tracking_uncertainty(w, unc, count);
+    if (!rc) {
+        char when[64], opts[256];
+        time_t now = time(NULL);
+        struct tm tm;
+        gmtime_r(&now, &tm);
+        strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", &tm);
+        snprintf(opts, sizeof opts, "anchor=%s smooth_m=%g turn_deg=%g threshold=%g",
+                 o->have_start && o->have_end ? "start,end" : "length", o->smooth_m, o->turn_deg, o->detect.threshold);
+        pseq_kv_t kv[] = {
+            { "tool", "pseq track" },
+            { "version", pseq_version_string() },
+            { "command", o->command ? o->command : "pseq track" },
+            { "options", opts },
+            { "inputs", in->path },
+            { "time", when },
+        };
+        rc = pseq_write_provenance(w, kv, sizeof kv / sizeof kv[0]);
+    }
+    if (!rc)
+        rc = pseq_writer_finish(w);
+    if (rc && input_damaged)
+        pseq_say(msg, PSEQ_MESSAGE_SIZE, rc, "%s: %s", in->path, pseq_reader_message(in->r));
+    else if (rc)
+        pseq_say(msg, PSEQ_MESSAGE_SIZE, rc, "%s: %s", out, *pseq_writer_message(w) ? pseq_writer_message(w) : pseq_strerror(rc));
+    pseq_writer_close(&w);
+    return rc;
+}
+
+pseq_result_t pseq_track_session(const char *in_path, const char *out, const pseq_track_options_t *o,
+                                 pseq_track_report_t *report, char message[PSEQ_MESSAGE_SIZE])
+{
+    pseq_track_report_t rep;
+    memset(&rep, 0, sizeof rep);
+    message[0] = 0;
+    int points = o->have_start && o->have_end;
+    double chord_m = 0, e[3] = { 0, 0, 0 };
+    if (points) {
+        for (int k = 0; k < 3; k++)
+            e[k] = o->end[k] - o->start[k];
+        chord_m = pseq_normalize3(e);
+        if (!(chord_m > 0))
+            return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_INVALID_ARGUMENT, "the first and last positions are the same point");
+    } else if (o->length_m > 0)
+        chord_m = o->length_m;
+    else
+        return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_INVALID_ARGUMENT,
+                        "the scale is unknown: give the first and last positions, or the path's length");
+
+    pseq_calibrate_options_t co;
+    pseq_calibrate_options_default(&co);
+    co.max_frames = UINT32_MAX;
+    cal_input_t in;
+    pseq_result_t rc = cal_open(in_path, &co, 1, &in, message);
+    if (rc) {
+        cal_close(&in);
+        return rc;
+    }
+    size_t F = in.frame_count;
+    frame_data_t *fd = calloc(F, sizeof *fd);
+    pseq_tracker_obs_t *obs = NULL;
+    pseq_tracker_frame_t *est = calloc(F, sizeof *est);
+    double *time_s = calloc(F, sizeof *time_s), (*lms)[4] = NULL;
+    pseq_tracking_sample_t *samples = calloc(F, sizeof *samples);
+    pseq_tracking_uncertainty_t *unc = calloc(F, sizeof *unc);
+    const pseq_blob_t **bl = calloc(F, sizeof *bl);
+    size_t *counts = calloc(F, sizeof *counts);
+    uint32_t **ids = calloc(F, sizeof *ids);
+    double *sig_mm = calloc(F, sizeof *sig_mm), *sig_deg = calloc(F, sizeof *sig_deg);
+    if (!fd || !est || !time_s || !samples || !unc || !bl || !counts || !ids || !sig_mm || !sig_deg) {
+        rc = PSEQ_ERR_OUT_OF_MEMORY;
+        goto done;
+    }
+    if (F < 2) {
+        rc = pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_NOT_FOUND, "%s: tracking needs at least two frames", in_path);
+        goto done;
+    }
+    if ((rc = detect_all(&in, o, fd, message)))
+        goto done;
+    for (size_t f = 0; f < F; f++) {
+        bl[f] = fd[f].blobs;
+        counts[f] = fd[f].blob_count;
+        ids[f] = fd[f].landmark;
+        time_s[f] = (double)(fd[f].time_us - fd[0].time_us) * 1e-6;
+        rep.sightings += fd[f].blob_count;
+    }
+    if ((rc = pseq_associate(bl, counts, F, &o->associate, ids, &rep.landmarks)))
+        goto done;
+    if (getenv("PSEQ_TRACK_DEBUG"))
+        for (size_t f = 0; f < F; f++)
+            for (size_t k = 0; k < fd[f].blob_count; k++)
+                fprintf(stderr, "blob f=%zu l=%u dir=%.5f,%.5f,%.5f flux=%.4g px=%u ext=%.3f sig=%.5f\n", f, ids[f][k],
+                        fd[f].blobs[k].direction[0], fd[f].blobs[k].direction[1], fd[f].blobs[k].direction[2],
+                        fd[f].blobs[k].flux, fd[f].blobs[k].pixels, fd[f].blobs[k].extent_rad * 180 / M_PI,
+                        fd[f].blobs[k].sigma_rad);
+    obs = calloc(rep.sightings ? rep.sightings : 1, sizeof *obs);
+    lms = calloc(rep.landmarks ? rep.landmarks : 1, sizeof *lms);
+    if (!obs || !lms) {
+        rc = PSEQ_ERR_OUT_OF_MEMORY;
+        goto done;
+    }
+    size_t m = 0;
+    for (size_t f = 0; f < F; f++)
+        for (size_t b = 0; b < fd[f].blob_count; b++) {
+            pseq_tracker_obs_t *s = &obs[m++];
+            s->frame = (uint32_t)f;
+            s->landmark = ids[f][b];
+            memcpy(s->origin, fd[f].blobs[b].origin, sizeof s->origin);
+            memcpy(s->direction, fd[f].blobs[b].direction, sizeof s->direction);
+            s->sigma_rad = fd[f].blobs[b].sigma_rad;
+        }
+    pseq_tracker_problem_t pb = {
+        .frame_count = F, .landmark_count = rep.landmarks, .obs_count = m, .obs = obs, .time_s = time_s,
+        .chord_m = chord_m, .smooth_accel = o->smooth_m / chord_m, .smooth_turn_rad = o->turn_deg * M_PI / 180,
+        .threads = o->threads,
+    };
+    memcpy(pb.travel_rig0, o->travel_rig, sizeof pb.travel_rig0);
+    pseq_tracker_report_t tr;
+    char why[PSEQ_MESSAGE_SIZE];
+    if ((rc = pseq_tracker_solve(&pb, est, lms, &tr, why))) {
+        rc = pseq_say(message, PSEQ_MESSAGE_SIZE, rc, "%s: %s", in_path, why);
+        goto done;
+    }
+    rep.outliers = tr.outliers;
+    rep.rms_deg = tr.final_rms_rad * 180 / M_PI;
+    rep.covariance_ok = tr.covariance_ok;
+    rep.frames = F;
+    for (size_t l = 0; l < rep.landmarks; l++)
+        rep.near_landmarks += lms[l][3] > 1e-3;
+
+    /* The world anchor (§5): scale, then the turn that lays the estimated
+     * chord on the known one with the first frame level, then the start. */
+    double scale, A[4] = { 1, 0, 0, 0 }, start[3] = { 0, 0, 0 };
+    if (o->have_start)
+        memcpy(start, o->start, sizeof start);
+    if (points) {
+        double c[3];
+        memcpy(c, est[F - 1].position, sizeof c);
+        scale = chord_m / pseq_normalize3(c);
+        double A1[4], A2[4], u[3], y[3] = { 0, 1, 0 }, r0[3];
+        quat_between(c, e, A1);
+        pseq_quat_rotate(est[0].orientation, y, r0);
+        pseq_quat_rotate(A1, r0, u);
+        double up[3], un[3];
+        memcpy(up, o->up, sizeof up);
+        for (int k = 0; k < 3; k++) {
+            un[k] = u[k] - pseq_dot3(u, e) * e[k];
+            up[k] = o->up[k] - pseq_dot3(o->up, e) * e[k];
+        }
+        double x[3];
+        pseq_cross3(un, up, x);
+        pseq_quat_from_axis_angle(e, atan2(pseq_dot3(e, x), pseq_dot3(un, up)), A2);
+        pseq_quat_mul(A2, A1, A);
+    } else {
+        double arc = 0;
+        for (size_t f = 1; f < F; f++) {
+            double d[3];
+            for (int k = 0; k < 3; k++)
+                d[k] = est[f].position[k] - est[f - 1].position[k];
+            arc += pseq_length3(d);
+        }
+        scale = o->length_m / arc;
+    }
+    rep.scale_m = scale;
+    double M[9];
+    pseq_quat_to_matrix(A, M);
+    for (size_t f = 0; f < F; f++) {
+        pseq_tracking_sample_t *s = &samples[f];
+        double p[3];
+        pseq_quat_rotate(A, est[f].position, p);
+        s->frame = fd[f].frame;
+        s->time_us = fd[f].time_us;
+        for (int k = 0; k < 3; k++)
+            s->position[k] = start[k] + scale * p[k];
+        pseq_quat_mul(A, est[f].orientation, s->orientation);
+        pseq_quat_normalize(s->orientation);
+        pseq_tracking_uncertainty_t *u = &unc[f];
+        u->frame = s->frame;
+        u->time_us = s->time_us;
+        rotate_cov(M, est[f].position_cov, scale * scale, u->position_cov);
+        rotate_cov(M, est[f].rotation_cov, 1, u->rotation_cov);
+        u->rms_rad = est[f].rms_rad;
+        u->sightings = est[f].sightings;
+        sig_mm[f] = 1e3 * sqrt(fmax(0, u->position_cov[0] + u->position_cov[3] + u->position_cov[5]));
+        sig_deg[f] = 180 / M_PI * sqrt(fmax(0, u->rotation_cov[0] + u->rotation_cov[3] + u->rotation_cov[5]));
+        /* As the simulator's tracker (spec/simulator.md §3). */
+        s->quality = 1 / (1 + sig_mm[f] / 1 + sig_deg[f] / 0.1);
+    }
+    qsort(sig_mm, F, sizeof *sig_mm, by_double);
+    qsort(sig_deg, F, sizeof *sig_deg, by_double);
+    rep.median_sigma_mm = sig_mm[F / 2];
+    rep.median_sigma_deg = sig_deg[F / 2];
+    if (out)
+        rc = write_out(&in, out, o, samples, unc, F, message);
+done:
+    if (rc == PSEQ_ERR_OUT_OF_MEMORY && !*message)
+        pseq_say(message, PSEQ_MESSAGE_SIZE, rc, "%s: out of memory", in_path);
+    if (fd)
+        for (size_t f = 0; f < F; f++)
+            free(fd[f].blobs), free(fd[f].landmark);
+    free(fd), free(obs), free(est), free(time_s), free(lms), free(samples), free(unc), free(bl), free(counts);
+    free(ids), free(sig_mm), free(sig_deg);
+    cal_close(&in);
+    if (report)
+        *report = rep;
+    return rc;
+}

@@ -1,0 +1,50 @@
+/* track.h — `pseq track`: every frame's pose estimated from the probe
+ * images themselves (spec/tracking.md): landmarks detected in the reference
+ * camera's image of the sphere (track_detect.c), linked across frames
+ * (track_associate.c), a bundle adjustment over Ceres (track_solver.cc),
+ * then placed in the world by what the user knows: the first and last
+ * positions (two known points), or the path's length. The output is the
+ * input with its tracking replaced: tracking records (kind 6) and their
+ * uncertainty (kind 15). */
+#ifndef PSEQ_TRACK_H
+#define PSEQ_TRACK_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "pseq.h"
+#include "track_associate.h"
+#include "track_detect.h"
+
+typedef struct pseq_track_options {
+    int have_start, have_end;
+    double start[3], end[3];   /* world positions of the first and last frames' sphere centres */
+    double length_m;           /* or the path's length (scale only); 0: not given */
+    double up[3];              /* world up: the first frame's rig +y is taken as level (default 0,1,0) */
+    double travel_rig[3];      /* the direction of travel in the rig frame, a first guess (default +z) */
+    double smooth_m;           /* σ of the motion prior's change of velocity per frame, metres (0.002) */
+    double turn_deg;           /* σ of the turn between frames (2°) */
+    pseq_detect_options_t detect;
+    pseq_associate_options_t associate;
+    int threads;
+    int overwrite;
+    int sync_never;
+    const char *command;       /* for provenance */
+} pseq_track_options_t;
+
+typedef struct pseq_track_report {
+    size_t frames, landmarks, sightings, outliers;
+    size_t near_landmarks;         /* of them, at a finite distance */
+    double rms_deg;                /* RMS angular residual of the solve */
+    double median_sigma_mm, median_sigma_deg; /* per-frame uncertainty, medians over frames */
+    int covariance_ok;
+    double scale_m;                /* metres per solver unit (the chord) */
+} pseq_track_report_t;
+
+void pseq_track_options_default(pseq_track_options_t *o);
+
+/* Track `in` and write `out` (refused if it is `in`). Errors name the file. */
+pseq_result_t pseq_track_session(const char *in, const char *out, const pseq_track_options_t *o,
+                                 pseq_track_report_t *report, char message[PSEQ_MESSAGE_SIZE]);
+
+#endif /* PSEQ_TRACK_H */

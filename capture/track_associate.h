@@ -1,0 +1,28 @@
+/* track_associate.h — which blobs of successive frames are the same
+ * landmark (spec/tracking.md §3): each blob is linked to the landmark last
+ * seen nearest to its direction in the rig frame, within a gate, with a
+ * similar flux; the rest start new landmarks. */
+#ifndef PSEQ_TRACK_ASSOCIATE_H
+#define PSEQ_TRACK_ASSOCIATE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "pseq.h"
+#include "track_detect.h"
+
+typedef struct pseq_associate_options {
+    double gate_deg;       /* largest move of a landmark between sightings (default 4) */
+    double flux_ratio;     /* largest change of flux between sightings (default 4) */
+    uint32_t max_missing;  /* frames a landmark may go unseen and still be linked (default 8) */
+} pseq_associate_options_t;
+
+void pseq_associate_options_default(pseq_associate_options_t *o);
+
+/* blobs[f][0..counts[f]) are frame f's, f in 0..frame_count; landmark_of[f]
+ * (same shape) receives each blob's landmark id, *landmark_count the number of
+ * ids. PSEQ_ERR_OUT_OF_MEMORY. */
+pseq_result_t pseq_associate(const pseq_blob_t *const *blobs, const size_t *counts, size_t frame_count,
+                             const pseq_associate_options_t *o, uint32_t **landmark_of, size_t *landmark_count);
+
+#endif /* PSEQ_TRACK_ASSOCIATE_H */

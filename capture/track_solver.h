@@ -1,0 +1,76 @@
+/* track_solver.h — the bundle adjustment behind `pseq track`: every frame's
+ * pose and every landmark's position from the directions in which the probes
+ * see the landmarks (spec/tracking.md §4). C interface to a C++ shim over
+ * Ceres Solver (track_solver.cc); without Ceres (configure found none) the
+ * solve returns PSEQ_ERR_UNSUPPORTED and says what to install.
+ *
+ * Units: the solve fixes the gauge itself — frame 0 at the origin with the
+ * identity orientation, and the chord from the first to the last frame one
+ * unit long — so its results are a similarity transform away from the
+ * world; the caller anchors them (track.c). Landmarks are homogeneous points
+ * (x, y, z, w) on the unit 3-sphere, so lamps in the room (w > 0) and
+ * distant lights (w = 0) are one kind of parameter. */
+#ifndef PSEQ_TRACK_SOLVER_H
+#define PSEQ_TRACK_SOLVER_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "pseq.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* One sighting of a landmark by one frame, in that frame's rig coordinates. */
+typedef struct pseq_tracker_obs {
+    uint32_t frame;       /* index into the frames, 0..frame_count-1 */
+    uint32_t landmark;    /* 0..landmark_count-1 */
+    double origin[3];     /* where the ray leaves the sphere (metres, rig frame): the mirror's parallax */
+    double direction[3];  /* unit direction the ray travels to the landmark (rig frame) */
+    double sigma_rad;     /* its angular standard deviation */
+} pseq_tracker_obs_t;
+
+typedef struct pseq_tracker_problem {
+    size_t frame_count, landmark_count, obs_count;
+    const pseq_tracker_obs_t *obs;
+    const double *time_s;       /* [frame_count] each frame's time (increasing) */
+    double travel_rig0[3];      /* initial guess: the direction of travel in frame 0's rig frame */
+    double chord_m;             /* the chord's length in metres (for origin offsets in solver units); > 0 */
+    double smooth_accel;        /* weight of the motion prior: σ of the position's second difference
+                                   per frame, in chords (0: none) */
+    double smooth_turn_rad;     /* σ of the orientation's change between frames beyond the
+                                   neighbours' mean (0: none) */
+    int max_iterations;         /* 0: 200 */
+    int threads;                /* 0: 1 */
+} pseq_tracker_problem_t;
+
+typedef struct pseq_tracker_frame {
+    double position[3];       /* solver units (chords), frame 0's rig frame */
+    double orientation[4];    /* unit quaternion (w, x, y, z), rig → solver frame */
+    double position_cov[6];   /* xx xy xz yy yz zz, chords² */
+    double rotation_cov[6];   /* of the rotation vector of a small left (solver-frame) turn, rad² */
+    double rms_rad;           /* RMS angular residual of its sightings after the solve */
+    uint32_t sightings;       /* sightings it kept (outliers dropped) */
+} pseq_tracker_frame_t;
+
+typedef struct pseq_tracker_report {
+    int iterations;
+    double initial_rms_rad, final_rms_rad; /* over every kept sighting */
+    size_t outliers;                       /* sightings dropped between the passes */
+    int covariance_ok;                     /* 0: the covariances could not be computed (left 0) */
+} pseq_tracker_report_t;
+
+/* Solve. `frames` receives frame_count poses, `landmarks` (may be NULL)
+ * landmark_count homogeneous points. PSEQ_ERR_INVALID_ARGUMENT for an
+ * unusable problem (fewer than 2 frames, a sighting naming no frame or
+ * landmark); PSEQ_ERR_UNSUPPORTED without Ceres; PSEQ_ERR_FAILED (any C++
+ * exception, or no convergence) with `message`. */
+pseq_result_t pseq_tracker_solve(const pseq_tracker_problem_t *problem, pseq_tracker_frame_t *frames,
+                                 double (*landmarks)[4], pseq_tracker_report_t *report,
+                                 char message[PSEQ_MESSAGE_SIZE]);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* PSEQ_TRACK_SOLVER_H */
