@@ -142,6 +142,85 @@ static pseq_result_t detect_all(cal_input_t *in, const pseq_track_options_t *o, 
     return rc;
 }
 
+/* The angle (radians) between sighting s and where landmark X would be seen
+ * from the sighting's frame as solved (track_solver.h's bearing model). */
+static double sighting_error(const pseq_tracker_obs_t *s, const pseq_tracker_frame_t *f, const double X[4],
+                             double chord_m)
+{
+    double world[3], rig[3], qc[4];
+    for (int k = 0; k < 3; k++)
+        world[k] = X[k] - X[3] * f->position[k];
+    pseq_quat_conjugate(f->orientation, qc);
+    pseq_quat_rotate(qc, world, rig);
+    for (int k = 0; k < 3; k++)
+        rig[k] -= X[3] * s->origin[k] / chord_m;
+    if (!(pseq_normalize3(rig) > 0))
+        return M_PI;
+    double c = pseq_dot3(rig, s->direction);
+    return acos(c > 1 ? 1 : c < -1 ? -1 : c);
+}
+
+/* §3.2: a landmark lost and found again under a new id (a lamp behind the
+ * bars of a grating, or one that left the usable disc for a while) is the
+ * same point in the solution: merge a landmark into an earlier one that no
+ * frame saw together with it when the earlier one's solved point explains its
+ * sightings, RMS within 3σ. Returns how many were merged; ids are renumbered. */
+static size_t merge_landmarks(pseq_tracker_obs_t *obs, size_t n_obs, size_t frames, const pseq_tracker_frame_t *est,
+                              double (*X)[4], size_t count, double chord_m)
+{
+    if (count < 2)
+        return 0;
+    uint32_t *into = malloc(count * sizeof *into);
+    uint8_t *seen = calloc(count * frames, 1);
+    if (!into || !seen) {
+        free(into), free(seen);
+        return 0;
+    }
+    for (size_t s = 0; s < n_obs; s++)
+        seen[obs[s].landmark * frames + obs[s].frame] = 1;
+    size_t merged = 0;
+    for (size_t b = 0; b < count; b++) {
+        into[b] = (uint32_t)b;
+        for (size_t a = 0; a < b && into[b] == b; a++) {
+            if (into[a] != a)
+                continue;
+            int together = 0;
+            for (size_t f = 0; f < frames && !together; f++)
+                together = seen[a * frames + f] && seen[b * frames + f];
+            if (together)
+                continue;
+            double sum = 0;
+            size_t n = 0;
+            for (size_t s = 0; s < n_obs; s++)
+                if (obs[s].landmark == b) {
+                    double e = sighting_error(&obs[s], &est[obs[s].frame], X[a], chord_m) / obs[s].sigma_rad;
+                    sum += e * e;
+                    n++;
+                }
+            if (n && sqrt(sum / (double)n) < 3) {
+                into[b] = (uint32_t)a;
+                merged++;
+                for (size_t f = 0; f < frames; f++)
+                    seen[a * frames + f] |= seen[b * frames + f];
+            }
+        }
+    }
+    if (merged) {
+        uint32_t *id = malloc(count * sizeof *id), next = 0;
+        if (!id) {
+            free(into), free(seen);
+            return 0;
+        }
+        for (size_t l = 0; l < count; l++)
+            id[l] = into[l] == l ? next++ : id[into[l]];
+        for (size_t s = 0; s < n_obs; s++)
+            obs[s].landmark = id[obs[s].landmark];
+        free(id);
+    }
+    free(into), free(seen);
+    return merged;
+}
+
 /* Write OUT: every record of IN but its tracking (kinds 6 and 15), then the
  * estimated tracking, its uncertainty and a provenance record (§6). */
 static pseq_result_t write_out(cal_input_t *in, const char *out, const pseq_track_options_t *o,
@@ -280,14 +359,22 @@ pseq_result_t pseq_track_session(const char *in_path, const char *out, const pse
     pseq_tracker_problem_t pb = {
         .frame_count = F, .landmark_count = rep.landmarks, .obs_count = m, .obs = obs, .time_s = time_s,
         .chord_m = chord_m, .smooth_accel = o->smooth_m / chord_m, .smooth_turn_rad = o->turn_deg * M_PI / 180,
+        .along_axis_rad = o->along_axis_deg * M_PI / 180,
         .threads = o->threads,
     };
     memcpy(pb.travel_rig0, o->travel_rig, sizeof pb.travel_rig0);
     pseq_tracker_report_t tr;
     char why[PSEQ_MESSAGE_SIZE];
-    if ((rc = pseq_tracker_solve(&pb, est, lms, &tr, why))) {
-        rc = pseq_say(message, PSEQ_MESSAGE_SIZE, rc, "%s: %s", in_path, why);
-        goto done;
+    for (int round = 0; round < 3; round++) {
+        if ((rc = pseq_tracker_solve(&pb, est, lms, &tr, why))) {
+            rc = pseq_say(message, PSEQ_MESSAGE_SIZE, rc, "%s: %s", in_path, why);
+            goto done;
+        }
+        size_t merged = merge_landmarks(obs, m, F, est, lms, rep.landmarks, chord_m);
+        if (!merged)
+            break;
+        rep.landmarks -= merged;
+        pb.landmark_count = rep.landmarks;
     }
     rep.outliers = tr.outliers;
     rep.rms_deg = tr.final_rms_rad * 180 / M_PI;

@@ -24,6 +24,7 @@ typedef struct pseq_track_options {
     double travel_rig[3];      /* the direction of travel in the rig frame, a first guess (default +z) */
     double smooth_m;           /* σ of the motion prior's change of velocity per frame, metres (0.002) */
     double turn_deg;           /* σ of the turn between frames (2°) */
+    double along_axis_deg;     /* σ of a prior that the rig travels along travel_rig (0: none) */
     pseq_detect_options_t detect;
     pseq_associate_options_t associate;
     int threads;

@@ -10,12 +10,13 @@
 void pseq_associate_options_default(pseq_associate_options_t *o)
 {
     o->gate_deg = 4;
-    o->flux_ratio = 4;
-    o->max_missing = 8;
+    o->flux_ratio = 100;
+    o->max_missing = 30;
 }
 
 typedef struct live {
     double direction[3], flux;
+    double step[3];      /* change of direction per frame between its last two sightings */
     size_t last_frame;
 } live_t;
 
@@ -53,10 +54,16 @@ pseq_result_t pseq_associate(const pseq_blob_t *const *blobs, const size_t *coun
             for (size_t l = 0; l < n_lm; l++) {
                 if (f - lm[l].last_frame > o->max_missing + 1)
                     continue;
-                double c = pseq_dot3(blobs[f][b].direction, lm[l].direction);
+                /* Predicted where its drift across the sphere would take
+                 * it; the gate widens by a tenth of itself per frame unseen. */
+                double gap = (double)(f - lm[l].last_frame), pred[3];
+                for (int k = 0; k < 3; k++)
+                    pred[k] = lm[l].direction[k] + gap * lm[l].step[k];
+                pseq_normalize3(pred);
+                double c = pseq_dot3(blobs[f][b].direction, pred);
                 double a = acos(c > 1 ? 1 : c < -1 ? -1 : c);
                 double ratio = blobs[f][b].flux / lm[l].flux;
-                if (a > gate || ratio > o->flux_ratio || ratio < 1 / o->flux_ratio)
+                if (a > gate * (1 + 0.1 * (gap - 1)) || ratio > o->flux_ratio || ratio < 1 / o->flux_ratio)
                     continue;
                 if (np == pcap) {
                     pcap = pcap ? 2 * pcap : 64;
@@ -79,9 +86,12 @@ pseq_result_t pseq_associate(const pseq_blob_t *const *blobs, const size_t *coun
         }
         for (size_t b = 0; b < nb && !rc; b++) {
             uint32_t l;
-            if (used_b[b])
+            if (used_b[b]) {
                 l = landmark_of[f][b];
-            else {
+                double gap = (double)(f - lm[l].last_frame);
+                for (int k = 0; k < 3; k++)
+                    lm[l].step[k] = (blobs[f][b].direction[k] - lm[l].direction[k]) / gap;
+            } else {
                 if (n_lm == cap) {
                     cap = cap ? 2 * cap : 32;
                     live_t *g = realloc(lm, cap * sizeof *lm);
@@ -93,6 +103,7 @@ pseq_result_t pseq_associate(const pseq_blob_t *const *blobs, const size_t *coun
                 }
                 l = (uint32_t)n_lm++;
                 landmark_of[f][b] = l;
+                lm[l].step[0] = lm[l].step[1] = lm[l].step[2] = 0;
             }
             for (int k = 0; k < 3; k++)
                 lm[l].direction[k] = blobs[f][b].direction[k];

@@ -13,8 +13,8 @@
 
 typedef struct pseq_associate_options {
     double gate_deg;       /* largest move of a landmark between sightings (default 4) */
-    double flux_ratio;     /* largest change of flux between sightings (default 4) */
-    uint32_t max_missing;  /* frames a landmark may go unseen and still be linked (default 8) */
+    double flux_ratio;     /* largest change of flux between sightings (default 100: a lamp behind a grating dims and brightens as the bars pass it) */
+    uint32_t max_missing;  /* frames a landmark may go unseen and still be linked (default 30) */
 } pseq_associate_options_t;
 
 void pseq_associate_options_default(pseq_associate_options_t *o);

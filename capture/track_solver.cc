@@ -75,6 +75,28 @@ struct Turn {
     }
 };
 
+// Heading prior (§4.2): the rig travels along its own axis `a` (the paper's
+// rig points its optical axis along the path, §5.3): the cross product of
+// the unit velocity (central difference) with the axis turned into the
+// solver frame, over σ.
+struct Heading {
+    double a[3], inv_sigma;
+    template <typename T>
+    bool operator()(const T *q, const T *pm, const T *pp, T *r) const
+    {
+        T v[3] = { pp[0] - pm[0], pp[1] - pm[1], pp[2] - pm[2] };
+        T n = ceres::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+        if (!(n > T(1e-15)))
+            return false;
+        T ax[3] = { T(a[0]), T(a[1]), T(a[2]) }, w[3];
+        ceres::UnitQuaternionRotatePoint(q, ax, w);
+        r[0] = (v[1] * w[2] - v[2] * w[1]) / n * T(inv_sigma);
+        r[1] = (v[2] * w[0] - v[0] * w[2]) / n * T(inv_sigma);
+        r[2] = (v[0] * w[1] - v[1] * w[0]) / n * T(inv_sigma);
+        return true;
+    }
+};
+
 // Scale gauge (§4.3): the chord from frame 0 (held at the origin) to the
 // last frame is one unit long.
 struct Chord {
@@ -262,6 +284,18 @@ struct Solver {
             for (size_t i = 0; i + 1 < F; i++)
                 problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Turn, 3, 4, 4>(new Turn{ 1 / pb.smooth_turn_rad }),
                                          nullptr, &q[4 * i], &q[4 * (i + 1)]);
+        if (pb.along_axis_rad > 0) {
+            V3 a = vec(pb.travel_rig0);
+            if (!(a.norm() > 0))
+                a = V3(0, 0, 1);
+            a.normalize();
+            for (size_t i = 0; i < F; i++) {
+                size_t lo = i ? i - 1 : 0, hi = i + 1 < F ? i + 1 : F - 1;
+                Heading *f = new Heading{ { a[0], a[1], a[2] }, 1 / pb.along_axis_rad };
+                problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Heading, 3, 4, 3, 3>(f), nullptr, &q[4 * i],
+                                         &p[3 * lo], &p[3 * hi]);
+            }
+        }
         problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Chord, 1, 3>(new Chord), nullptr, &p[3 * (F - 1)]);
         for (size_t i = 0; i < F; i++) {
             if (problem.HasParameterBlock(&q[4 * i]))

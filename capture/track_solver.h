@@ -39,8 +39,9 @@ typedef struct pseq_tracker_problem {
     double chord_m;             /* the chord's length in metres (for origin offsets in solver units); > 0 */
     double smooth_accel;        /* weight of the motion prior: σ of the position's second difference
                                    per frame, in chords (0: none) */
-    double smooth_turn_rad;     /* σ of the orientation's change between frames beyond the
-                                   neighbours' mean (0: none) */
+    double smooth_turn_rad;     /* σ of the orientation's change between frames (0: none) */
+    double along_axis_rad;      /* σ of the angle between the velocity and the rig axis travel_rig0
+                                   (0: no such prior; spec/tracking.md §4.2) */
     int max_iterations;         /* 0: 200 */
     int threads;                /* 0: 1 */
 } pseq_tracker_problem_t;

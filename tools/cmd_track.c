@@ -31,6 +31,9 @@ static const char usage[] =
     "  --smooth M       motion prior: σ of the change of velocity per frame, metres\n"
     "                   (0.002; 0 for none)\n"
     "  --turn DEG       σ of the turn between frames (2; 0 for none)\n"
+    "  --along-axis DEG the rig travels along its --travel axis, within DEG (a prior;\n"
+    "                   off by default): needed where fewer than two lamps in the\n"
+    "                   room are seen at once, as in the paper's Fig. 9 scene\n"
     "Detection:\n"
     "  --threshold K    a landmark is brighter than K × the image's median (30)\n"
     "  --max-extent DEG larger bright regions are not landmarks (12)\n"
@@ -59,7 +62,7 @@ int cmd_track(int argc, char **argv)
     const char *paths[2] = { NULL, NULL };
     int npaths = 0, quiet = 0;
     enum {
-        OPT_START = CLI_OPT_COMMAND, OPT_END, OPT_LENGTH, OPT_UP, OPT_TRAVEL, OPT_SMOOTH, OPT_TURN, OPT_THRESHOLD,
+        OPT_START = CLI_OPT_COMMAND, OPT_END, OPT_LENGTH, OPT_UP, OPT_TRAVEL, OPT_SMOOTH, OPT_TURN, OPT_ALONG, OPT_THRESHOLD,
         OPT_MAX_EXTENT, OPT_GATE, OPT_THREADS, OPT_FORCE, OPT_NO_SYNC
     };
     static const struct option options[] = {
@@ -71,6 +74,7 @@ int cmd_track(int argc, char **argv)
         { "travel", required_argument, NULL, OPT_TRAVEL },
         { "smooth", required_argument, NULL, OPT_SMOOTH },
         { "turn", required_argument, NULL, OPT_TURN },
+        { "along-axis", required_argument, NULL, OPT_ALONG },
         { "threshold", required_argument, NULL, OPT_THRESHOLD },
         { "max-extent", required_argument, NULL, OPT_MAX_EXTENT },
         { "gate", required_argument, NULL, OPT_GATE },
@@ -98,6 +102,7 @@ int cmd_track(int argc, char **argv)
         case OPT_TRAVEL: bad = parse_vec(v, a, o.travel_rig); break;
         case OPT_SMOOTH: bad = cli_parse_double(v, a, 0, 10, &o.smooth_m); break;
         case OPT_TURN: bad = cli_parse_double(v, a, 0, 180, &o.turn_deg); break;
+        case OPT_ALONG: bad = cli_parse_double(v, a, 0, 90, &o.along_axis_deg); break;
         case OPT_THRESHOLD: bad = cli_parse_double(v, a, 1, 1e9, &o.detect.threshold); break;
         case OPT_MAX_EXTENT: bad = cli_parse_double(v, a, 0.01, 90, &o.detect.max_extent_deg); break;
         case OPT_GATE: bad = cli_parse_double(v, a, 0.01, 90, &o.associate.gate_deg); break;
