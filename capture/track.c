@@ -22,7 +22,7 @@ void pseq_track_options_default(pseq_track_options_t *o)
     memset(o, 0, sizeof *o);
     o->up[1] = 1;
     o->travel_rig[2] = 1;
-    o->smooth_m = 0.002;
+    o->smooth_m = 0.01;
     o->turn_deg = 2;
     pseq_detect_options_default(&o->detect);
     pseq_associate_options_default(&o->associate);

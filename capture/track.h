@@ -22,7 +22,7 @@ typedef struct pseq_track_options {
     double length_m;           /* or the path's length (scale only); 0: not given */
     double up[3];              /* world up: the first frame's rig +y is taken as level (default 0,1,0) */
     double travel_rig[3];      /* the direction of travel in the rig frame, a first guess (default +z) */
-    double smooth_m;           /* σ of the motion prior's change of velocity per frame, metres (0.002) */
+    double smooth_m;           /* σ of the motion prior's change of velocity per frame, metres (0.01) */
     double turn_deg;           /* σ of the turn between frames (2°) */
     double along_axis_deg;     /* σ of a prior that the rig travels along travel_rig (0: none) */
     pseq_detect_options_t detect;

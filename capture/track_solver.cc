@@ -405,7 +405,7 @@ pseq_result_t run(const pseq_tracker_problem_t *pb, pseq_tracker_frame_t *frames
     // Covariances (§4.6): Ceres' inverse of JᵀJ at the solution (SVD, so
     // that a direction the data leave free shows as no information instead
     // of failing), scaled by the reduced χ² so that they follow the
-    // residuals actually seen rather than the assumed σ.
+    // residuals actually seen rather than the assumed σ of the sightings.
     ceres::Problem problem;
     S.build(problem);
     double chi2 = 0, dof = 0;
@@ -415,9 +415,9 @@ pseq_result_t run(const pseq_tracker_problem_t *pb, pseq_tracker_frame_t *frames
             chi2 += e * e;
             dof += 2;
         }
-    dof -= 6.0 * (double)(pb->frame_count - 1);
-    for (size_t l = 0; l < pb->landmark_count; l++)
-        dof -= S.seen[l] >= 2 ? 3 : 0;
+    // The mean squared residual per degree of freedom of the sightings
+    // (two per sighting), the parameters not subtracted: the priors add
+    // information the count of unknowns would not show.
     double factor = dof > 0 ? chi2 / dof : 1;
     ceres::Covariance::Options co;
     co.algorithm_type = ceres::DENSE_SVD;

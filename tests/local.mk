@@ -33,6 +33,7 @@ include tests/format.mk
 include tests/geometry.mk
 include tests/capture.mk
 include tests/capture-io.mk
+include tests/track.mk
 include tests/assemble.mk
 include tests/render.mk
 include tests/export.mk
@@ -59,7 +60,7 @@ check-libformat:
 	@dirs="tests/format tests/geometry tests/export tests/fuzz tests/layout tests/util"; \
 	libs="libpseq.la libpseq-util.la libpseq-imageio.la libpseq-export.la"; $(FOLDER_CHECK)
 check-capture:
-	@dirs="tests/capture tests/capture-io tests/assemble tests/accuracy"; libs=libpseq-capture.la; $(FOLDER_CHECK)
+	@dirs="tests/capture tests/capture-io tests/assemble tests/accuracy tests/track"; libs="libpseq-capture.la libpseq-track.la"; $(FOLDER_CHECK)
 check-render:
 	@dirs="tests/render"; libs=libpseq-render.la; $(FOLDER_CHECK)
 check-tools:

@@ -92,6 +92,53 @@ static void note_damaged(json_t *damaged, const pseq_record_info_t *e, pseq_resu
 }
 
 /* Everything `info` reports, gathered once as JSON; the text form is printed from it. */
+static int by_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* Per-sample 1-σ figures of tracking-uncertainty records (spec/format.md
+ * §6.11): the root of the trace of each covariance, in mm and degrees. */
+struct uncertainty {
+    double *mm, *deg;
+    size_t count, cap;
+};
+
+static void add_uncertainty(struct uncertainty *u, const pseq_tracking_uncertainty_list_t *t)
+{
+    if (u->count + t->count > u->cap) {
+        size_t cap = (u->count + t->count) * 2;
+        double *mm = realloc(u->mm, cap * sizeof *mm);
+        if (!mm)
+            return;
+        u->mm = mm;
+        double *deg = realloc(u->deg, cap * sizeof *deg);
+        if (!deg)
+            return;
+        u->deg = deg;
+        u->cap = cap;
+    }
+    for (size_t i = 0; i < t->count; i++) {
+        const pseq_tracking_uncertainty_t *s = &t->samples[i];
+        u->mm[u->count] = 1e3 * sqrt(fmax(0, s->position_cov[0] + s->position_cov[3] + s->position_cov[5]));
+        u->deg[u->count++] = 180 / M_PI * sqrt(fmax(0, s->rotation_cov[0] + s->rotation_cov[3] + s->rotation_cov[5]));
+    }
+}
+
+static json_t *uncertainty_json(struct uncertainty *u)
+{
+    if (!u->count)
+        return json_null();
+    qsort(u->mm, u->count, sizeof *u->mm, by_double);
+    qsort(u->deg, u->count, sizeof *u->deg, by_double);
+    json_t *j = json_pack("{s:I,s:f,s:f,s:f,s:f}", "samples", (json_int_t)u->count, "median_position_mm",
+                          u->mm[u->count / 2], "max_position_mm", u->mm[u->count - 1], "median_rotation_deg",
+                          u->deg[u->count / 2], "max_rotation_deg", u->deg[u->count - 1]);
+    free(u->mm), free(u->deg);
+    return j;
+}
+
 static json_t *gather(pseq_reader_t *r)
 {
     json_t *root = json_object();
@@ -108,6 +155,7 @@ static json_t *gather(pseq_reader_t *r)
     struct camera_frames frames[64];
     size_t frame_cams = 0;
     uint64_t stored = 0, raw = 0, tracking_samples = 0, ground_truth = 0;
+    struct uncertainty unc = { NULL, NULL, 0, 0 };
     json_t *cameras = json_array(), *calibrations = json_array(), *volumes = json_array();
     json_t *sessions = json_array(), *provenance = json_array(), *gaps = json_array();
     json_t *probe_maps = json_object(), *damaged = json_array();
@@ -180,6 +228,14 @@ static json_t *gather(pseq_reader_t *r)
                 pseq_tracking_t t;
                 if ((rc = pseq_parse_tracking(&p, &t)) == PSEQ_OK)
                     tracking_samples += t.count;
+                pseq_payload_release(r, &p);
+            }
+            break;
+        case PSEQ_KIND_TRACKING_UNCERTAINTY:
+            if ((rc = load(r, i, &p, &problem)) == PSEQ_OK) {
+                pseq_tracking_uncertainty_list_t t;
+                if ((rc = pseq_parse_tracking_uncertainty(&p, &t)) == PSEQ_OK)
+                    add_uncertainty(&unc, &t);
                 pseq_payload_release(r, &p);
             }
             break;
@@ -265,6 +321,7 @@ static json_t *gather(pseq_reader_t *r)
     json_object_set_new(root, "raw_frames", fr);
     json_object_set_new(root, "calibration", calibrations);
     json_object_set_new(root, "tracking_samples", json_integer((json_int_t)tracking_samples));
+    json_object_set_new(root, "tracking_uncertainty", uncertainty_json(&unc));
     json_object_set_new(root, "probes", probe_maps);
     json_object_set_new(root, "volumes", volumes);
     json_object_set_new(root, "gaps", gaps);
@@ -344,6 +401,15 @@ static void print_text(json_t *j)
     long long ts = (long long)json_integer_value(json_object_get(j, "tracking_samples"));
     if (ts)
         printf("tracking: %lld samples\n", ts);
+    json_t *tu = json_object_get(j, "tracking_uncertainty");
+    if (json_is_object(tu))
+        printf("tracking uncertainty: %lld samples, 1-σ position %.3f mm (median; max %.3f), orientation %.4f° "
+               "(median; max %.4f)\n",
+               (long long)json_integer_value(json_object_get(tu, "samples")),
+               json_real_value(json_object_get(tu, "median_position_mm")),
+               json_real_value(json_object_get(tu, "max_position_mm")),
+               json_real_value(json_object_get(tu, "median_rotation_deg")),
+               json_real_value(json_object_get(tu, "max_rotation_deg")));
     json_object_foreach(json_object_get(j, "probes"), key, v)
         printf("probes: %lld %s\n", (long long)json_integer_value(v), key);
     json_array_foreach(json_object_get(j, "volumes"), i, v)

@@ -29,8 +29,23 @@ def main(truth_path, est_path):
         d = abs(float(np.dot(a["orientation"], b["orientation"])))
         da.append(np.degrees(2 * np.arccos(min(1.0, d))))
     dp, da = np.array(dp), np.array(da)
-    print("frames=%d pos_rms_mm=%.3f pos_max_mm=%.3f rot_rms_deg=%.4f rot_max_deg=%.4f" %
-          (len(frames), np.sqrt(np.mean(dp ** 2)), dp.max(), np.sqrt(np.mean(da ** 2)), da.max()))
+    # What knowing only the two end points gives: constant speed from the
+    # first position to the last, in time, and no turn — the figure an
+    # estimate has to beat for its images to have told it anything.
+    t0, t1 = truth[frames[0]], truth[frames[-1]]
+    span = float(t1["time_us"] - t0["time_us"])
+    naive = []
+    for f in frames:
+        a = truth[f]
+        s = float(a["time_us"] - t0["time_us"]) / span
+        guess = (1 - s) * np.asarray(t0["position"]) + s * np.asarray(t1["position"])
+        naive.append(1e3 * np.linalg.norm(np.asarray(a["position"]) - guess))
+    naive = np.array(naive)
+    rot0 = [np.degrees(2 * np.arccos(min(1.0, abs(float(truth[f]["orientation"][0]))))) for f in frames]
+    print("frames=%d pos_rms_mm=%.3f pos_max_mm=%.3f rot_rms_deg=%.4f rot_max_deg=%.4f "
+          "naive_pos_rms_mm=%.3f naive_rot_rms_deg=%.4f" %
+          (len(frames), np.sqrt(np.mean(dp ** 2)), dp.max(), np.sqrt(np.mean(da ** 2)), da.max(),
+           np.sqrt(np.mean(naive ** 2)), np.sqrt(np.mean(np.square(rot0)))))
 
 
 if __name__ == "__main__":

@@ -1,0 +1,13 @@
+# tests/track.mk: `pseq track` (capture/track*, spec/tracking.md): the solver
+# against bearings computed in the test from known poses and points, and the
+# command on simulated sessions against the simulator's true tracking.
+check_PROGRAMS += tests/track/test-track-solver
+tests_track_test_track_solver_SOURCES = tests/track/test-track-solver.c
+nodist_EXTRA_tests_track_test_track_solver_SOURCES = tools/link-as-cxx.cc
+tests_track_test_track_solver_CFLAGS = $(TESTCFLAGS)
+tests_track_test_track_solver_LDADD = $(TRACK_LIBS) $(CAPTURE_LIBS) $(TESTLIBS) $(PTHREAD_LIBS)
+tests_track_test_track_solver_LDFLAGS = $(TESTLDFLAGS)
+TESTS += tests/track/test-track-solver
+
+TESTS += tests/track/track.sh
+EXTRA_DIST += tests/track/track.sh tests/track/track_errors.py tests/track/render_diff.py tests/track/lamps-scene.json

@@ -1,0 +1,214 @@
+/* test-track-solver.c — the bundle adjustment of pseq track
+ * (capture/track_solver.cc) against a problem whose answer the test knows:
+ * poses and landmark points chosen here, in the solver's own gauge (frame 0
+ * at the origin, unturned; the chord from the first to the last frame one
+ * unit long), and the bearings they give computed here by the model of
+ * spec/tracking.md §4.1, with noise. The solver must find the poses back to
+ * within what the noise allows, drop sightings made wrong on purpose, and
+ * refuse problems it cannot solve. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "capture/track_solver.h"
+
+#define FRAMES 24
+#define NEAR 6
+#define FAR 2
+#define LANDMARKS (NEAR + FAR)
+#define SIGMA 1e-3
+
+static uint64_t state = 88172645463325252ull;
+static double uniform(void) /* xorshift64: noise independent of the code under test */
+{
+    state ^= state << 13, state ^= state >> 7, state ^= state << 17;
+    return (double)(state >> 11) / 9007199254740992.0;
+}
+static double gauss(void)
+{
+    double u = uniform(), v = uniform();
+    return sqrt(-2 * log(u > 1e-300 ? u : 1e-300)) * cos(2 * M_PI * v);
+}
+
+/* Rotation about axis (unit) by angle as (w, x, y, z), and v rotated by q⁻¹. */
+static void quat(const double axis[3], double angle, double q[4])
+{
+    q[0] = cos(angle / 2);
+    for (int k = 0; k < 3; k++)
+        q[k + 1] = sin(angle / 2) * axis[k];
+}
+static void matrix(const double q[4], double m[3][3])
+{
+    double w = q[0], x = q[1], y = q[2], z = q[3];
+    double r[3][3] = { { 1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y) },
+                       { 2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x) },
+                       { 2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y) } };
+    memcpy(m, r, sizeof r);
+}
+
+typedef struct truth {
+    double p[FRAMES][3], q[FRAMES][4], X[LANDMARKS][4];
+    double time_s[FRAMES];
+    pseq_tracker_obs_t obs[FRAMES * LANDMARKS];
+    size_t n_obs;
+} truth_t;
+
+/* A gently curving path with a roll and a yaw that vary; lamps around it
+ * one to two chords away; two lights at infinity. */
+static void make(truth_t *t)
+{
+    memset(t, 0, sizeof *t);
+    double raw[FRAMES][3];
+    for (int i = 0; i < FRAMES; i++) {
+        double s = (double)i / (FRAMES - 1);
+        raw[i][0] = 0.08 * sin(M_PI * s);
+        raw[i][1] = 0.03 * sin(2 * M_PI * s);
+        raw[i][2] = s + 0.05 * sin(2 * M_PI * s); /* the speed varies */
+        t->time_s[i] = 0.04 * i;
+    }
+    double c = sqrt(raw[FRAMES - 1][0] * raw[FRAMES - 1][0] + raw[FRAMES - 1][1] * raw[FRAMES - 1][1] +
+                    raw[FRAMES - 1][2] * raw[FRAMES - 1][2]);
+    for (int i = 0; i < FRAMES; i++) {
+        for (int k = 0; k < 3; k++)
+            t->p[i][k] = raw[i][k] / c;
+        double s = (double)i / (FRAMES - 1), roll[4], yaw[4];
+        quat((double[3]){ 0, 0, 1 }, 0.1 * sin(2 * M_PI * s), roll);
+        quat((double[3]){ 0, 1, 0 }, 0.05 * sin(M_PI * s), yaw);
+        /* q = yaw · roll, identity at frame 0 */
+        t->q[i][0] = yaw[0] * roll[0] - yaw[1] * roll[1] - yaw[2] * roll[2] - yaw[3] * roll[3];
+        t->q[i][1] = yaw[0] * roll[1] + yaw[1] * roll[0] + yaw[2] * roll[3] - yaw[3] * roll[2];
+        t->q[i][2] = yaw[0] * roll[2] - yaw[1] * roll[3] + yaw[2] * roll[0] + yaw[3] * roll[1];
+        t->q[i][3] = yaw[0] * roll[3] + yaw[1] * roll[2] - yaw[2] * roll[1] + yaw[3] * roll[0];
+    }
+    static const double lamps[NEAR][3] = { { -1.0, 0.8, 0.3 }, { 1.1, 0.9, -0.2 }, { 0.2, 1.6, 0.9 },
+                                           { -0.4, 0.5, 2.0 }, { 0.9, -0.3, 1.4 }, { -1.3, 1.2, 1.1 } };
+    for (int l = 0; l < NEAR; l++) {
+        double n = sqrt(lamps[l][0] * lamps[l][0] + lamps[l][1] * lamps[l][1] + lamps[l][2] * lamps[l][2] + 1);
+        for (int k = 0; k < 3; k++)
+            t->X[l][k] = lamps[l][k] / n;
+        t->X[l][3] = 1 / n;
+    }
+    static const double far[FAR][3] = { { -0.6, 0.8, 0 }, { 0.48, 0.6, 0.64 } };
+    for (int l = 0; l < FAR; l++)
+        memcpy(t->X[NEAR + l], far[l], sizeof far[l]);
+    /* Bearings: v = Rᵀ(X_xyz − w·p) − w·o, o a point on a 2.5 cm sphere (in
+     * chords of 0.7 m), normalised, plus noise of SIGMA per axis across it. */
+    for (int i = 0; i < FRAMES; i++) {
+        double R[3][3];
+        matrix(t->q[i], R);
+        for (int l = 0; l < LANDMARKS; l++) {
+            if (l == 2 && i % 3 == 1)
+                continue; /* seen in two frames of three, like a lamp behind a grating */
+            pseq_tracker_obs_t *o = &t->obs[t->n_obs++];
+            o->frame = (uint32_t)i;
+            o->landmark = (uint32_t)l;
+            o->sigma_rad = SIGMA;
+            double w[3], v[3];
+            for (int k = 0; k < 3; k++)
+                w[k] = t->X[l][k] - t->X[l][3] * t->p[i][k];
+            for (int k = 0; k < 3; k++)
+                v[k] = R[0][k] * w[0] + R[1][k] * w[1] + R[2][k] * w[2];
+            double n = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+            for (int k = 0; k < 3; k++)
+                o->origin[k] = 0.025 * v[k] / n; /* the metres the solver gets; the model divides by chord_m */
+            for (int k = 0; k < 3; k++)
+                v[k] -= t->X[l][3] * o->origin[k] / 0.7;
+            n = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+            for (int k = 0; k < 3; k++)
+                o->direction[k] = v[k] / n + SIGMA * gauss();
+            n = sqrt(o->direction[0] * o->direction[0] + o->direction[1] * o->direction[1] +
+                     o->direction[2] * o->direction[2]);
+            for (int k = 0; k < 3; k++)
+                o->direction[k] /= n;
+        }
+    }
+}
+
+static void solve_and_check(truth_t *t, double max_pos, double max_deg, size_t min_outliers)
+{
+    pseq_tracker_problem_t pb = { .frame_count = FRAMES, .landmark_count = LANDMARKS, .obs_count = t->n_obs,
+                                  .obs = t->obs, .time_s = t->time_s, .travel_rig0 = { 0, 0, 1 }, .chord_m = 0.7 };
+    pseq_tracker_frame_t est[FRAMES];
+    double lms[LANDMARKS][4];
+    pseq_tracker_report_t rep;
+    char msg[PSEQ_MESSAGE_SIZE] = "";
+    assert_int_equal(pseq_tracker_solve(&pb, est, lms, &rep, msg), PSEQ_OK);
+    double worst_p = 0, worst_a = 0;
+    for (int i = 0; i < FRAMES; i++) {
+        double d2 = 0;
+        for (int k = 0; k < 3; k++)
+            d2 += (est[i].position[k] - t->p[i][k]) * (est[i].position[k] - t->p[i][k]);
+        double dot = fabs(est[i].orientation[0] * t->q[i][0] + est[i].orientation[1] * t->q[i][1] +
+                          est[i].orientation[2] * t->q[i][2] + est[i].orientation[3] * t->q[i][3]);
+        worst_p = fmax(worst_p, sqrt(d2));
+        worst_a = fmax(worst_a, 2 * acos(dot > 1 ? 1 : dot) * 180 / M_PI);
+    }
+    print_message("worst position error %.5f chords, orientation %.4f°, rms %.2e rad, %zu outliers\n", worst_p,
+                  worst_a, rep.final_rms_rad, rep.outliers);
+    assert_true(worst_p < max_pos);
+    assert_true(worst_a < max_deg);
+    assert_true(rep.outliers >= min_outliers);
+    assert_true(rep.covariance_ok);
+    /* The reported uncertainty is of the size of the errors seen: within a
+     * factor of ten of the worst frame's. */
+    double sig = sqrt(est[FRAMES / 2].position_cov[0] + est[FRAMES / 2].position_cov[3] +
+                      est[FRAMES / 2].position_cov[5]);
+    assert_true(sig > worst_p / 30 && sig < worst_p * 10);
+}
+
+/* Noise of 1 mrad: the poses come back to a few thousandths of the chord and
+ * a tenth of a degree. */
+static void test_recovers_poses(void **st)
+{
+    (void)st;
+    static truth_t t;
+    make(&t);
+    solve_and_check(&t, 0.01, 0.25, 0);
+}
+
+/* Three sightings turned by 5° (a wrong association): dropped, and the
+ * answer is as good. */
+static void test_drops_outliers(void **st)
+{
+    (void)st;
+    static truth_t t;
+    make(&t);
+    for (size_t s = 5; s < 35; s += 10) {
+        pseq_tracker_obs_t *o = &t.obs[s];
+        double a = 5 * M_PI / 180, x = o->direction[0], z = o->direction[2];
+        o->direction[0] = cos(a) * x + sin(a) * z;
+        o->direction[2] = -sin(a) * x + cos(a) * z;
+    }
+    solve_and_check(&t, 0.01, 0.25, 3);
+}
+
+static void test_refuses(void **st)
+{
+    (void)st;
+    static truth_t t;
+    make(&t);
+    pseq_tracker_frame_t est[FRAMES];
+    char msg[PSEQ_MESSAGE_SIZE];
+    pseq_tracker_problem_t pb = { .frame_count = 1, .landmark_count = LANDMARKS, .obs_count = t.n_obs,
+                                  .obs = t.obs, .time_s = t.time_s, .chord_m = 0.7 };
+    assert_int_equal(pseq_tracker_solve(&pb, est, NULL, NULL, msg), PSEQ_ERR_INVALID_ARGUMENT);
+    pb.frame_count = FRAMES;
+    t.obs[3].landmark = LANDMARKS; /* names no landmark */
+    assert_int_equal(pseq_tracker_solve(&pb, est, NULL, NULL, msg), PSEQ_ERR_INVALID_ARGUMENT);
+    assert_true(strlen(msg) > 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_recovers_poses),
+        cmocka_unit_test(test_drops_outliers),
+        cmocka_unit_test(test_refuses),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,74 @@
+#!/bin/sh
+# pseq track on simulated sessions (spec/tracking.md §7). The truth is the
+# simulator's own tracking record of each frame (spec/simulator.md §3), which
+# pseq track never reads (it replaces it); tests/track/track_errors.py
+# compares frame by frame and also prints what the two end points alone give
+# (constant speed between them, no turn), which every estimate must beat by a
+# wide margin. Thresholds: the figures measured when this was written
+# (README, "Tracking from the probe images") with a margin of about 2×.
+set -u
+tmp=$(mktemp -d) || exit 1
+trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+PSEQ_DATA_DIR="$top_srcdir/data"; export PSEQ_DATA_DIR
+. "$top_srcdir/tests/python/env.sh"
+py=${PYTHON3_SYSTEM:-/usr/bin/python3}
+ends="--start 0,0,-0.35 --end 0,0,0.35"
+sim="--frames 40 --supersample 1 --roll-deg 5 --speed-variation 0.5 --threads 2 -q --truth-size 64x32"
+
+"$PSEQ" track --help | grep -q 'usage: pseq track' || fail "--help"
+if ! grep -q '^#define HAVE_CERES 1' "$top_builddir/config.h"; then
+    "$PSEQ" capture simulate --size 32 --frames 3 --supersample 1 -q "$tmp/n.pseq" || fail "simulate"
+    "$PSEQ" track $ends "$tmp/n.pseq" "$tmp/n-t.pseq" 2> "$tmp/err" && fail "track without Ceres succeeded"
+    grep -q 'libceres-dev' "$tmp/err" || fail "without Ceres the message names libceres-dev: $(cat "$tmp/err")"
+    echo "pseq track: built without Ceres Solver, only its refusal tested"
+    exit 0
+fi
+
+# value KEY LINE: the number after KEY= in LINE
+value() { echo "$2" | tr ' ' '\n' | sed -n "s/^$1=//p"; }
+# below A B: A < B (floating point)
+below() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a < b) }'; }
+
+check() { # NAME TRUTH ESTIMATE MAX_POS_MM MAX_ROT_DEG
+    line=$("$py" "$top_srcdir/tests/track/track_errors.py" "$2" "$3") || fail "$1: comparing"
+    echo "$1: $line"
+    pos=$(value pos_rms_mm "$line"); rot=$(value rot_rms_deg "$line")
+    npos=$(value naive_pos_rms_mm "$line"); nrot=$(value naive_rot_rms_deg "$line")
+    below "$pos" "$4" || fail "$1: position error $pos mm RMS (at most $4)"
+    below "$rot" "$5" || fail "$1: orientation error $rot° RMS (at most $5)"
+    below "$pos" "$(awk -v n="$npos" 'BEGIN { print n / 2 }')" || fail "$1: $pos mm is not half the end points' $npos mm"
+    below "$rot" "$(awk -v n="$nrot" 'BEGIN { print n / 3 }')" || fail "$1: $rot° is not a third of the end points' $nrot°"
+}
+
+# 1. The paper's Fig. 9 scene: one lamp (behind a grating, seen in two
+# frames of three) and the studio's soft boxes; the heading prior supplies
+# what a single lamp cannot (spec/tracking.md §4.2). Measured: 6.7 mm, 0.22°.
+"$PSEQ" capture simulate $sim --size 256 "$tmp/fig9.pseq" || fail "simulate fig9"
+sum_before=$(cksum < "$tmp/fig9.pseq")
+"$PSEQ" track $ends --along-axis 1 "$tmp/fig9.pseq" "$tmp/fig9-t.pseq" > "$tmp/out" || fail "track fig9"
+grep -q 'frames tracked from' "$tmp/out" || fail "summary: $(cat "$tmp/out")"
+[ "$(cksum < "$tmp/fig9.pseq")" = "$sum_before" ] || fail "the input changed"
+"$PSEQ" verify "$tmp/fig9-t.pseq" > /dev/null || fail "verify the output"
+"$PSEQ" info "$tmp/fig9-t.pseq" > "$tmp/info" || fail "info"
+grep -q 'tracking-uncertainty  *1 ' "$tmp/info" || fail "info lists no tracking-uncertainty record"
+grep -q 'tracking uncertainty: 40 samples' "$tmp/info" || fail "info does not show the uncertainty"
+check fig9 "$tmp/fig9.pseq" "$tmp/fig9-t.pseq" 14 0.5
+
+# 2. Four lamps around the path, no heading prior: position and orientation
+# from the lamps' parallax alone. Measured: 5.4 mm, 0.53°.
+"$PSEQ" capture simulate $sim --size 128 --scene "$top_srcdir/tests/track/lamps-scene.json" "$tmp/lamps.pseq" ||
+    fail "simulate lamps"
+"$PSEQ" track $ends "$tmp/lamps.pseq" "$tmp/lamps-t.pseq" > /dev/null || fail "track lamps"
+check lamps "$tmp/lamps.pseq" "$tmp/lamps-t.pseq" 11 1.1
+
+# 3. Refusals: one line, a non-zero exit, no output.
+"$PSEQ" track "$tmp/fig9.pseq" "$tmp/x.pseq" 2> "$tmp/err" && fail "no scale accepted"
+grep -q 'scale' "$tmp/err" || fail "no scale: $(cat "$tmp/err")"
+"$PSEQ" track $ends "$tmp/fig9.pseq" "$tmp/fig9.pseq" 2> /dev/null && fail "OUT = IN accepted"
+"$PSEQ" track $ends "$tmp/fig9.pseq" "$tmp/fig9-t.pseq" 2> /dev/null && fail "an existing OUT replaced without --force"
+"$PSEQ" track $ends --start 0,0 "$tmp/fig9.pseq" "$tmp/x.pseq" 2> /dev/null && fail "a bad vector accepted"
+"$PSEQ" track --start 0,0,0 --end 0,0,0 "$tmp/fig9.pseq" "$tmp/x.pseq" 2> "$tmp/err" && fail "equal end points accepted"
+[ -e "$tmp/x.pseq" ] && fail "a refused run left an output"
+[ "$(cksum < "$tmp/fig9.pseq")" = "$sum_before" ] || fail "the input changed"
+exit 0
