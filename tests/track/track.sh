@@ -55,6 +55,21 @@ grep -q 'tracking-uncertainty  *1 ' "$tmp/info" || fail "info lists no tracking-
 grep -q 'tracking uncertainty: 40 samples' "$tmp/info" || fail "info does not show the uncertainty"
 check fig9 "$tmp/fig9.pseq" "$tmp/fig9-t.pseq" 14 0.5
 
+# The render error of volumes built from the estimated and from the true
+# poses: `pseq fig9 --volume` renders the scene's objects lit by each and
+# grades both against the ground truth (the scene's own radiance). Measured:
+# 0.493 (estimated) against 0.399 (true), 60x30 pixels, 256 samples.
+for v in fig9 fig9-t; do
+    "$PSEQ" assemble -q --threads 2 --no-probes --size 128x64 "$tmp/$v.pseq" "$tmp/vol-$v.pseq" || fail "assemble $v"
+    "$PSEQ" fig9 -q --volume "$tmp/vol-$v.pseq" --size 60x30 --samples 256 --threads 2 -o "$tmp/r-$v.png" > /dev/null ||
+        fail "fig9 $v"
+done
+line=$("$py" "$top_srcdir/tests/track/render_diff.py" "$tmp/r-fig9-reprojected.exr" "$tmp/r-fig9-t-reprojected.exr" \
+       "$tmp/r-fig9-truth.exr") || fail "comparing renders"
+echo "fig9 render: $line"
+t=$(value true_vs_truth "$line"); e=$(value est_vs_truth "$line")
+below "$e" "$(awk -v t="$t" 'BEGIN { print 1.5 * t }')" || fail "render error $e with estimated poses, over 1.5 × $t (true poses)"
+
 # 2. Four lamps around the path, no heading prior: position and orientation
 # from the lamps' parallax alone. Measured: 5.4 mm, 0.53°.
 "$PSEQ" capture simulate $sim --size 128 --scene "$top_srcdir/tests/track/lamps-scene.json" "$tmp/lamps.pseq" ||
