@@ -29,7 +29,7 @@ static const char usage[] =
     "  --up X,Y,Z       world up; the first frame's rig +y is taken as level (0,1,0)\n"
     "  --travel X,Y,Z   first guess of the direction of travel, rig frame (0,0,1)\n"
     "  --smooth M       motion prior: σ of the change of velocity per frame, metres\n"
-    "                   (0.002; 0 for none)\n"
+    "                   (0.01; 0 for none)\n"
     "  --turn DEG       σ of the turn between frames (2; 0 for none)\n"
     "  --along-axis DEG the rig travels along its --travel axis, within DEG (a prior;\n"
     "                   off by default): needed where fewer than two lamps in the\n"
