@@ -77,6 +77,12 @@ below "$e" "$(awk -v t="$t" 'BEGIN { print 1.5 * t }')" || fail "render error $e
 "$PSEQ" track $ends "$tmp/lamps.pseq" "$tmp/lamps-t.pseq" > /dev/null || fail "track lamps"
 check lamps "$tmp/lamps.pseq" "$tmp/lamps-t.pseq" 11 1.1
 
+# Scale from the path's length alone: the world is then the first frame's rig
+# frame placed at --start, which the simulator's first frame is (level,
+# looking along the path). Measured: 7.3 mm, 0.48°.
+"$PSEQ" track -q --length 0.7 --start 0,0,-0.35 "$tmp/lamps.pseq" "$tmp/lamps-l.pseq" || fail "track lamps --length"
+check lamps-length "$tmp/lamps.pseq" "$tmp/lamps-l.pseq" 15 1.1
+
 # 3. Refusals: one line, a non-zero exit, no output.
 "$PSEQ" track "$tmp/fig9.pseq" "$tmp/x.pseq" 2> "$tmp/err" && fail "no scale accepted"
 grep -q 'scale' "$tmp/err" || fail "no scale: $(cat "$tmp/err")"
