@@ -92,3 +92,10 @@ EXTRA_DIST += tests/cli/lib.sh tests/cli/format.sh tests/cli/info-damaged.sh tes
 # Every command's option parsing (getopt_long, tools/cli_options.c).
 TESTS += tests/cli/options.sh
 EXTRA_DIST += tests/cli/options.sh
+
+check_PROGRAMS += tests/format/test-tracking-uncertainty
+tests_format_test_tracking_uncertainty_SOURCES = tests/format/test-tracking-uncertainty.c $(FORMAT_TEST_COMMON)
+tests_format_test_tracking_uncertainty_CFLAGS = $(TESTCFLAGS)
+tests_format_test_tracking_uncertainty_LDADD = $(TESTLIBS)
+tests_format_test_tracking_uncertainty_LDFLAGS = $(TESTLDFLAGS)
+TESTS += tests/format/test-tracking-uncertainty
