@@ -115,8 +115,11 @@ static pseq_result_t detect_all(cal_input_t *in, const pseq_track_options_t *o, 
         }
         pseq_payload_t p;
         pseq_raw_frame_t raw;
-        if ((rc = pseq_reader_load(in->r, i, &p)))
+        if ((rc = pseq_reader_load(in->r, i, &p))) {
+            rc = pseq_say(msg, PSEQ_MESSAGE_SIZE, rc, "%s: frame %lld: raw frame record %zu: %s", in->path,
+                          (long long)in->frames[f], i, pseq_reader_message(in->r));
             break;
+        }
         if ((rc = pseq_parse_raw_frame(&p, &raw))) {
             pseq_payload_release(in->r, &p);
             rc = pseq_say(msg, PSEQ_MESSAGE_SIZE, rc, "%s: frame %lld: raw frame record %zu: %s", in->path,
@@ -252,8 +255,9 @@ static pseq_result_t write_out(cal_input_t *in, const char *out, const pseq_trac
         struct tm tm;
         gmtime_r(&now, &tm);
         strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", &tm);
-        snprintf(opts, sizeof opts, "anchor=%s smooth_m=%g turn_deg=%g threshold=%g",
-                 o->have_start && o->have_end ? "start,end" : "length", o->smooth_m, o->turn_deg, o->detect.threshold);
+        snprintf(opts, sizeof opts, "anchor=%s smooth_m=%g turn_deg=%g along_axis_deg=%g threshold=%g gate_deg=%g",
+                 o->have_start && o->have_end ? "start,end" : "length", o->smooth_m, o->turn_deg, o->along_axis_deg,
+                 o->detect.threshold, o->associate.gate_deg);
         pseq_kv_t kv[] = {
             { "tool", "pseq track" },
             { "version", pseq_version_string() },
@@ -333,13 +337,6 @@ pseq_result_t pseq_track_session(const char *in_path, const char *out, const pse
     }
     if ((rc = pseq_associate(bl, counts, F, &o->associate, ids, &rep.landmarks)))
         goto done;
-    if (getenv("PSEQ_TRACK_DEBUG"))
-        for (size_t f = 0; f < F; f++)
-            for (size_t k = 0; k < fd[f].blob_count; k++)
-                fprintf(stderr, "blob f=%zu l=%u dir=%.5f,%.5f,%.5f flux=%.4g px=%u ext=%.3f sig=%.5f\n", f, ids[f][k],
-                        fd[f].blobs[k].direction[0], fd[f].blobs[k].direction[1], fd[f].blobs[k].direction[2],
-                        fd[f].blobs[k].flux, fd[f].blobs[k].pixels, fd[f].blobs[k].extent_rad * 180 / M_PI,
-                        fd[f].blobs[k].sigma_rad);
     obs = calloc(rep.sightings ? rep.sightings : 1, sizeof *obs);
     lms = calloc(rep.landmarks ? rep.landmarks : 1, sizeof *lms);
     if (!obs || !lms) {

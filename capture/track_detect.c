@@ -75,7 +75,7 @@ pseq_result_t pseq_detect_blobs(const float *L, uint32_t width, uint32_t height,
         size_t top = 0;
         stack[top++] = (uint32_t)seed;
         state[seed] = 3;
-        double w_sum = 0, dir[3] = { 0, 0, 0 }, org[3] = { 0, 0, 0 }, omega = 0, row = 0, pix_omega = 0;
+        double w_sum = 0, dir[3] = { 0, 0, 0 }, org[3] = { 0, 0, 0 }, omega = 0, row = 0;
         uint32_t pixels = 0;
         int at_rim = 0;
         while (top) {
@@ -90,7 +90,6 @@ pseq_result_t pseq_detect_blobs(const float *L, uint32_t width, uint32_t height,
                 w_sum += w;
                 row += w * (y + 0.5);
                 omega += a;
-                pix_omega += a;
                 pixels++;
             }
             for (int dy = -1; dy <= 1; dy++)
@@ -131,7 +130,7 @@ pseq_result_t pseq_detect_blobs(const float *L, uint32_t width, uint32_t height,
         /* §2.3: a compact source's centroid is good to a fraction of a pixel;
          * an extended one's moves as its outline crosses pixels and the
          * threshold, in proportion to its size. */
-        double pixel_rad = sqrt(pix_omega / pixels);
+        double pixel_rad = sqrt(omega / pixels);
         b->sigma_rad = 0.3 * pixel_rad + 0.05 * b->extent_rad;
     }
     free(state), free(stack);
