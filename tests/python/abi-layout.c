@@ -120,6 +120,9 @@ int main(void)
     SIZE(pseq_tracking_t);
     FIELD(pseq_tracking_t, count);
     FIELD(pseq_tracking_t, samples);
+    SIZE(pseq_tracking_uncertainty_list_t);
+    FIELD(pseq_tracking_uncertainty_list_t, count);
+    FIELD(pseq_tracking_uncertainty_list_t, samples);
     SIZE(pseq_probe_t);
     FIELD(pseq_probe_t, frame);
     FIELD(pseq_probe_t, time_us);
@@ -178,6 +181,14 @@ int main(void)
     FIELD(pseq_tracking_sample_t, position);
     FIELD(pseq_tracking_sample_t, orientation);
     FIELD(pseq_tracking_sample_t, quality);
+    SIZE(pseq_tracking_uncertainty_t);
+    FIELD(pseq_tracking_uncertainty_t, frame);
+    FIELD(pseq_tracking_uncertainty_t, time_us);
+    FIELD(pseq_tracking_uncertainty_t, position_cov);
+    FIELD(pseq_tracking_uncertainty_t, rotation_cov);
+    FIELD(pseq_tracking_uncertainty_t, rms_rad);
+    FIELD(pseq_tracking_uncertainty_t, sightings);
+    FIELD(pseq_tracking_uncertainty_t, reserved);
     SIZE(pseq_volume_entry_t);
     FIELD(pseq_volume_entry_t, z);
     FIELD(pseq_volume_entry_t, frame);

@@ -53,6 +53,15 @@ grep -q 'frames tracked from' "$tmp/out" || fail "summary: $(cat "$tmp/out")"
 "$PSEQ" info "$tmp/fig9-t.pseq" > "$tmp/info" || fail "info"
 grep -q 'tracking-uncertainty  *1 ' "$tmp/info" || fail "info lists no tracking-uncertainty record"
 grep -q 'tracking uncertainty: 40 samples' "$tmp/info" || fail "info does not show the uncertainty"
+"$py" - "$tmp/fig9-t.pseq" <<'PY' || fail "the Python package's view of the uncertainty"
+import sys
+import probeseq
+c = probeseq.open(sys.argv[1])
+u, t = c.tracking_uncertainty, c.tracking
+assert len(u) == len(t) == 40, (len(u), len(t))
+assert (u["frame"] == t["frame"]).all() and (u["time_us"] == t["time_us"]).all()
+assert (u["position_cov"][:, [0, 3, 5]] >= 0).all() and (u["sightings"] >= 2).all()
+PY
 check fig9 "$tmp/fig9.pseq" "$tmp/fig9-t.pseq" 14 0.5
 
 # The render error of volumes built from the estimated and from the true

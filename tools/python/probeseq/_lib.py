@@ -70,6 +70,7 @@ _declare(pseq, [
     ("pseq_exponent_stride", _sz, [_u32, _u32]),
     ("pseq_parse_exposure_stack", _i32, [_P(S.Payload), _P(S.ExposureStack)]),
     ("pseq_parse_tracking", _i32, [_P(S.Payload), _P(S.Tracking)]),
+    ("pseq_parse_tracking_uncertainty", _i32, [_P(S.Payload), _P(S.TrackingUncertaintyList)]),
     ("pseq_parse_probe", _i32, [_P(S.Payload), _P(S.Probe)]),
     ("pseq_probe_sphere_view", _i32, [_vp, _P(S.Probe), _P(S.SphereView)]),
     ("pseq_pixel_bytes", _sz, [_u32, _u32, _u64]),

@@ -87,6 +87,10 @@ class Tracking(C.Structure):
     _fields_ = [("count", C.c_size_t), ("samples", C.c_void_p)]
 
 
+class TrackingUncertaintyList(C.Structure):
+    _fields_ = [("count", C.c_size_t), ("samples", C.c_void_p)]
+
+
 class Probe(C.Structure):
     _fields_ = [("frame", C.c_int64), ("time_us", C.c_int64), ("camera", C.c_uint32), ("mapping", C.c_uint32),
                 ("width", C.c_uint32), ("height", C.c_uint32), ("channels", C.c_uint32),
@@ -125,7 +129,8 @@ C_NAMES = {"pseq_init_t": Init, "pseq_record_info_t": RecordInfo, "pseq_writer_o
            "pseq_payload_t": Payload, "pseq_problem_t": Problem, "pseq_verify_report_t": VerifyReport,
            "pseq_kv_t": KV, "pseq_kv_list_t": KVList, "pseq_camera_t": Camera, "pseq_exposure_t": Exposure,
            "pseq_sphere_view_t": SphereView, "pseq_calibration_t": Calibration, "pseq_raw_frame_t": RawFrame,
-           "pseq_exposure_stack_t": ExposureStack, "pseq_tracking_t": Tracking, "pseq_probe_t": Probe,
+           "pseq_exposure_stack_t": ExposureStack, "pseq_tracking_t": Tracking,
+           "pseq_tracking_uncertainty_list_t": TrackingUncertaintyList, "pseq_probe_t": Probe,
            "pseq_volume_t": Volume, "pseq_volume_coded_t": VolumeCoded, "pseq_gap_t": Gap,
            "pseq_placement_t": Placement, "pseq_env1d_config_t": Env1DConfig}
 
@@ -134,10 +139,13 @@ import numpy as _np  # noqa: E402
 
 TRACKING_DTYPE = _np.dtype([("frame", "<i8"), ("time_us", "<i8"), ("position", "<f8", (3,)),
                             ("orientation", "<f8", (4,)), ("quality", "<f8")])     # pseq_tracking_sample_t
+TRACKING_UNCERTAINTY_DTYPE = _np.dtype([("frame", "<i8"), ("time_us", "<i8"), ("position_cov", "<f8", (6,)),
+                                        ("rotation_cov", "<f8", (6,)), ("rms_rad", "<f8"), ("sightings", "<u4"),
+                                        ("reserved", "<u4")])               # pseq_tracking_uncertainty_t
 VOLUME_ENTRY_DTYPE = _np.dtype([("z", "<f8"), ("frame", "<i8"), ("position", "<f8", (3,)),
                                 ("orientation", "<f8", (4,))])                     # pseq_volume_entry_t
 EXPOSURE_DTYPE = _np.dtype([("time_s", "<f8"), ("gain", "<f8"), ("k", "<f8")])   # pseq_exposure_t
 VOLUME_BLOCK_DTYPE = _np.dtype([("first_slice", "<u4"), ("slice_count", "<u4"), ("offset", "<u8"),
                                 ("size", "<u8"), ("reserved", "<u8")])              # pseq_volume_block_t
-C_DTYPES = {"pseq_tracking_sample_t": TRACKING_DTYPE, "pseq_volume_entry_t": VOLUME_ENTRY_DTYPE,
+C_DTYPES = {"pseq_tracking_sample_t": TRACKING_DTYPE, "pseq_tracking_uncertainty_t": TRACKING_UNCERTAINTY_DTYPE, "pseq_volume_entry_t": VOLUME_ENTRY_DTYPE,
             "pseq_exposure_t": EXPOSURE_DTYPE, "pseq_volume_block_t": VOLUME_BLOCK_DTYPE}

@@ -12,12 +12,13 @@ from . import _structs as S
 from ._lib import Closing, check, pseq, text
 from .errors import IO, NOT_FOUND, ProbeseqError
 from .records import (MAP_SPHERE_VIEW, Calibration, Camera, ExposureStack, Gap, Probe, RawFrame, Record, SphereView,
-                      tracking_from_c)
+                      tracking_from_c, tracking_uncertainty_from_c)
 from .volume import coded_volume, plain_volume
 
 # Record kinds (libformat/pseq.h, part of the format).
 SESSION, CAMERA, CALIBRATION, RAW_FRAME, EXPOSURE_STACK, TRACKING, PROBE, VOLUME, PROVENANCE, GAP, \
     VOLUME_CODED = range(1, 12)
+TRACKING_UNCERTAINTY = 15
 OPEN_SCAN, OPEN_NO_VERIFY = 0x1, 0x2
 DEFAULT_MAX_RECORD_BYTES = 64 << 30  # pseq_init_t's default
 
@@ -187,6 +188,9 @@ class File(Closing):
             return self._typed(record, S.ExposureStack, pseq.pseq_parse_exposure_stack, ExposureStack.from_c)
         if k == TRACKING:
             return self._typed(record, S.Tracking, pseq.pseq_parse_tracking, tracking_from_c)
+        if k == TRACKING_UNCERTAINTY:
+            return self._typed(record, S.TrackingUncertaintyList, pseq.pseq_parse_tracking_uncertainty,
+                               tracking_uncertainty_from_c)
         if k == PROBE:
             return self._typed(record, S.Probe, pseq.pseq_parse_probe, self._probe)
         if k == VOLUME:
@@ -257,6 +261,14 @@ class File(Closing):
         array: frame, time_us, position (3), orientation (w, x, y, z), quality."""
         blocks = self._all(TRACKING)
         return np.concatenate(blocks) if blocks else np.empty(0, S.TRACKING_DTYPE)
+
+    @property
+    def tracking_uncertainty(self):
+        """Every tracking-uncertainty sample (pseq track's, spec/format.md
+        section 6.11), in record order: frame, time_us, position_cov (6: m²,
+        xx xy xz yy yz zz), rotation_cov (6: rad²), rms_rad, sightings, reserved."""
+        blocks = self._all(TRACKING_UNCERTAINTY)
+        return np.concatenate(blocks) if blocks else np.empty(0, S.TRACKING_UNCERTAINTY_DTYPE)
 
     @property
     def probes(self):

@@ -204,6 +204,10 @@ def tracking_from_c(t):
     return copy_array(t.samples, S.TRACKING_DTYPE, (t.count,))
 
 
+def tracking_uncertainty_from_c(t):
+    return copy_array(t.samples, S.TRACKING_UNCERTAINTY_DTYPE, (t.count,))
+
+
 @dataclass
 class Record:
     """What the index says about one record (pseq_record_info_t)."""
