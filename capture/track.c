@@ -78,6 +78,7 @@ static void rotate_cov(const double m[9], const double in[6], double scale, doub
 }
 
 typedef struct frame_data {
+    double centre_row, row_time_s; /* the sphere centre's image row and the rolling shutter's row time */
     int64_t frame;
     int64_t time_us;      /* the instant the pose stands for (§1) */
     size_t blob_count;
@@ -130,6 +131,8 @@ static pseq_result_t detect_all(cal_input_t *in, const pseq_track_options_t *o, 
         int64_t t0 = raw.time_us;
         pseq_payload_release(in->r, &p);
         fd[f].time_us = llround((double)t0 + 0.5 * window * 1e6 + ref_row * row_time);
+        fd[f].centre_row = c->cal.sphere.center_px[1];
+        fd[f].row_time_s = o->rolling ? row_time * 1e-6 : 0;
         if ((rc = cal_radiance(in, (size_t)in->reference, in->frames[f], plane, msg)))
             break;
         fd[f].blobs = malloc(TRACK_MAX_BLOBS * sizeof *fd[f].blobs);
@@ -352,6 +355,8 @@ pseq_result_t pseq_track_session(const char *in_path, const char *out, const pse
             memcpy(s->origin, fd[f].blobs[b].origin, sizeof s->origin);
             memcpy(s->direction, fd[f].blobs[b].direction, sizeof s->direction);
             s->sigma_rad = fd[f].blobs[b].sigma_rad;
+            /* blob rows are pixel-centre coordinates, as the centre's */
+            s->dt_s = (fd[f].blobs[b].row - fd[f].centre_row) * fd[f].row_time_s;
         }
     pseq_tracker_problem_t pb = {
         .frame_count = F, .landmark_count = rep.landmarks, .obs_count = m, .obs = obs, .time_s = time_s,

@@ -27,6 +27,7 @@ typedef struct pseq_track_options {
     double along_axis_deg;     /* σ of a prior that the rig travels along travel_rig (0: none) */
     pseq_detect_options_t detect;
     pseq_associate_options_t associate;
+    int rolling;               /* 1: each sighting at its row's time; 0 (default): at the frame's time */
     int threads;
     int overwrite;
     int sync_never;

@@ -45,6 +45,30 @@ struct Bearing {
     }
 };
 
+// The same seen at a time between frame i (weight 1 − a) and its neighbour
+// j (weight a): the rolling shutter exposes each row at its own time.
+// Position interpolated linearly, orientation by normalised linear
+// interpolation (within a frame's turn, nlerp and slerp differ by far less
+// than the sightings' noise).
+struct BearingBetween {
+    Bearing b;
+    double a;
+    template <typename T>
+    bool operator()(const T *qi, const T *pi, const T *qj, const T *pj, const T *X, T *r) const
+    {
+        T s = qi[0] * qj[0] + qi[1] * qj[1] + qi[2] * qj[2] + qi[3] * qj[3] < T(0) ? T(-1) : T(1);
+        T q[4], p[3];
+        for (int k = 0; k < 4; k++)
+            q[k] = T(1 - a) * qi[k] + T(a) * s * qj[k];
+        T n = ceres::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+        for (int k = 0; k < 4; k++)
+            q[k] /= n;
+        for (int k = 0; k < 3; k++)
+            p[k] = T(1 - a) * pi[k] + T(a) * pj[k];
+        return b(q, p, X, r);
+    }
+};
+
 // Motion prior (§4.2): the change of velocity between neighbouring frames,
 // (p₊ − p)/h₁ − (p − p₋)/h₀, scaled by the mean step, over σ.
 struct Smooth {
@@ -239,15 +263,29 @@ struct Solver {
         }
     }
 
+    // The neighbouring frame a sighting's time leans towards, and how far
+    // (0: the frame's own pose).
+    size_t neighbour(const pseq_tracker_obs_t &o, double *a) const
+    {
+        size_t i = o.frame, j = o.dt_s > 0 ? i + 1 : i > 0 ? i - 1 : i;
+        *a = 0;
+        if (o.dt_s == 0 || j >= pb.frame_count || j == i)
+            return i;
+        double h = std::fabs(pb.time_s[j] - pb.time_s[i]);
+        *a = h > 0 ? std::fmin(1.0, std::fabs(o.dt_s) / h) : 0;
+        return j;
+    }
+
     double residual_norm(size_t s)
     {
         const pseq_tracker_obs_t &o = pb.obs[s];
-        Bearing f;
+        BearingBetween f;
         for (int k = 0; k < 3; k++)
-            f.o[k] = o.origin[k] * unit, f.d[k] = o.direction[k];
-        f.inv_sigma = 1;
+            f.b.o[k] = o.origin[k] * unit, f.b.d[k] = o.direction[k];
+        f.b.inv_sigma = 1;
+        size_t j = neighbour(o, &f.a);
         double r[3];
-        if (!f(&q[4 * o.frame], &p[3 * o.frame], &X[4 * o.landmark], r))
+        if (!f(&q[4 * o.frame], &p[3 * o.frame], &q[4 * j], &p[3 * j], &X[4 * o.landmark], r))
             return INFINITY;
         return std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
     }
@@ -264,12 +302,26 @@ struct Solver {
             const pseq_tracker_obs_t &o = pb.obs[s];
             if (!keep[s] || seen[o.landmark] < 2)
                 continue;
-            Bearing *f = new Bearing;
-            for (int k = 0; k < 3; k++)
-                f->o[k] = o.origin[k] * unit, f->d[k] = o.direction[k];
-            f->inv_sigma = 1 / o.sigma_rad;
-            problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Bearing, 3, 4, 3, 4>(f),
-                                     new ceres::HuberLoss(3.0), &q[4 * o.frame], &p[3 * o.frame], &X[4 * o.landmark]);
+            double a;
+            size_t j = neighbour(o, &a);
+            if (j == o.frame) {
+                Bearing *f = new Bearing;
+                for (int k = 0; k < 3; k++)
+                    f->o[k] = o.origin[k] * unit, f->d[k] = o.direction[k];
+                f->inv_sigma = 1 / o.sigma_rad;
+                problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Bearing, 3, 4, 3, 4>(f),
+                                         new ceres::HuberLoss(3.0), &q[4 * o.frame], &p[3 * o.frame],
+                                         &X[4 * o.landmark]);
+            } else {
+                BearingBetween *f = new BearingBetween;
+                for (int k = 0; k < 3; k++)
+                    f->b.o[k] = o.origin[k] * unit, f->b.d[k] = o.direction[k];
+                f->b.inv_sigma = 1 / o.sigma_rad;
+                f->a = a;
+                problem.AddResidualBlock(new ceres::AutoDiffCostFunction<BearingBetween, 3, 4, 3, 4, 3, 4>(f),
+                                         new ceres::HuberLoss(3.0), &q[4 * o.frame], &p[3 * o.frame], &q[4 * j],
+                                         &p[3 * j], &X[4 * o.landmark]);
+            }
         }
         if (pb.smooth_accel > 0)
             for (size_t i = 1; i + 1 < F; i++) {

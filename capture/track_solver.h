@@ -29,6 +29,8 @@ typedef struct pseq_tracker_obs {
     double origin[3];     /* where the ray leaves the sphere (metres, rig frame): the mirror's parallax */
     double direction[3];  /* unit direction the ray travels to the landmark (rig frame) */
     double sigma_rad;     /* its angular standard deviation */
+    double dt_s;          /* when it was seen, from the frame's time (the rolling shutter's row): the pose
+                             is interpolated towards the neighbouring frame on that side (§4.1) */
 } pseq_tracker_obs_t;
 
 typedef struct pseq_tracker_problem {

@@ -34,6 +34,8 @@ static const char usage[] =
     "  --along-axis DEG the rig travels along its --travel axis, within DEG (a prior;\n"
     "                   off by default): needed where fewer than two lamps in the\n"
     "                   room are seen at once, as in the paper's Fig. 9 scene\n"
+    "  --rolling        take each sighting at the time its row was exposed (the rolling\n"
+    "                   shutter) rather than at its frame's time\n"
     "Detection:\n"
     "  --threshold K    a landmark is brighter than K × the image's median (30)\n"
     "  --max-extent DEG larger bright regions are not landmarks (12)\n"
@@ -63,7 +65,7 @@ int cmd_track(int argc, char **argv)
     int npaths = 0, quiet = 0;
     enum {
         OPT_START = CLI_OPT_COMMAND, OPT_END, OPT_LENGTH, OPT_UP, OPT_TRAVEL, OPT_SMOOTH, OPT_TURN, OPT_ALONG, OPT_THRESHOLD,
-        OPT_MAX_EXTENT, OPT_GATE, OPT_THREADS, OPT_FORCE, OPT_NO_SYNC
+        OPT_MAX_EXTENT, OPT_GATE, OPT_ROLLING, OPT_THREADS, OPT_FORCE, OPT_NO_SYNC
     };
     static const struct option options[] = {
         CLI_OPTION_HELP,
@@ -78,6 +80,7 @@ int cmd_track(int argc, char **argv)
         { "threshold", required_argument, NULL, OPT_THRESHOLD },
         { "max-extent", required_argument, NULL, OPT_MAX_EXTENT },
         { "gate", required_argument, NULL, OPT_GATE },
+        { "rolling", no_argument, NULL, OPT_ROLLING },
         { "threads", required_argument, NULL, OPT_THREADS },
         { "force", no_argument, NULL, OPT_FORCE },
         { "no-sync", no_argument, NULL, OPT_NO_SYNC },
@@ -110,6 +113,7 @@ int cmd_track(int argc, char **argv)
             if (!(bad = cli_parse_int(v, a, 1, 64, &n)))
                 o.threads = (int)n;
             break;
+        case OPT_ROLLING: o.rolling = 1; break;
         case OPT_FORCE: o.overwrite = 1; break;
         case OPT_NO_SYNC: o.sync_never = 1; break;
         case CLI_ARGUMENT:

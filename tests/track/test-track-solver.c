@@ -60,7 +60,10 @@ typedef struct truth {
 
 /* A gently curving path with a roll and a yaw that vary; lamps around it
  * one to two chords away; two lights at infinity. */
-static void make(truth_t *t)
+/* With `rolling`, sighting k of a frame is made at a time between the frame
+ * and a neighbour (a fraction up to ±0.45 of the step), from the pose
+ * interpolated there: what the rolling shutter does. */
+static void make_at(truth_t *t, int rolling)
 {
     memset(t, 0, sizeof *t);
     double raw[FRAMES][3];
@@ -99,8 +102,6 @@ static void make(truth_t *t)
     /* Bearings: v = Rᵀ(X_xyz − w·p) − w·o, o a point on a 2.5 cm sphere (in
      * chords of 0.7 m), normalised, plus noise of SIGMA per axis across it. */
     for (int i = 0; i < FRAMES; i++) {
-        double R[3][3];
-        matrix(t->q[i], R);
         for (int l = 0; l < LANDMARKS; l++) {
             if (l == 2 && i % 3 == 1)
                 continue; /* seen in two frames of three, like a lamp behind a grating */
@@ -108,9 +109,23 @@ static void make(truth_t *t)
             o->frame = (uint32_t)i;
             o->landmark = (uint32_t)l;
             o->sigma_rad = SIGMA;
+            double a = rolling ? 0.45 * sin(1.7 * l + i) : 0, q[4], pos[3], R[3][3];
+            int j = a > 0 ? i + 1 : i - 1;
+            if (j < 0 || j >= FRAMES)
+                a = 0, j = i;
+            double fa = fabs(a), sgn = t->q[i][0] * t->q[j][0] + t->q[i][1] * t->q[j][1] + t->q[i][2] * t->q[j][2] +
+                                                t->q[i][3] * t->q[j][3] < 0 ? -1 : 1, qn = 0;
+            for (int k = 0; k < 4; k++)
+                q[k] = (1 - fa) * t->q[i][k] + fa * sgn * t->q[j][k], qn += q[k] * q[k];
+            for (int k = 0; k < 4; k++)
+                q[k] /= sqrt(qn);
+            for (int k = 0; k < 3; k++)
+                pos[k] = (1 - fa) * t->p[i][k] + fa * t->p[j][k];
+            o->dt_s = a * (t->time_s[1] - t->time_s[0]);
+            matrix(q, R);
             double w[3], v[3];
             for (int k = 0; k < 3; k++)
-                w[k] = t->X[l][k] - t->X[l][3] * t->p[i][k];
+                w[k] = t->X[l][k] - t->X[l][3] * pos[k];
             for (int k = 0; k < 3; k++)
                 v[k] = R[0][k] * w[0] + R[1][k] * w[1] + R[2][k] * w[2];
             double n = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
@@ -128,6 +143,13 @@ static void make(truth_t *t)
         }
     }
 }
+
+static void make(truth_t *t)
+{
+    make_at(t, 0);
+}
+
+static double solve_worst(truth_t *t, double *worst_deg, pseq_tracker_frame_t *est, pseq_tracker_report_t *rep);
 
 static void solve_and_check(truth_t *t, double max_pos, double max_deg, size_t min_outliers)
 {
@@ -171,6 +193,27 @@ static void test_recovers_poses(void **st)
     solve_and_check(&t, 0.01, 0.25, 0);
 }
 
+/* Sightings made between frames (the rolling shutter) and said so: found
+ * back as well as sightings at the frames' times. The same sightings taken
+ * as made at the frames' times are worse by far: the interpolation is what
+ * does it. */
+static void test_rolling_shutter(void **st)
+{
+    (void)st;
+    static truth_t t;
+    make_at(&t, 1);
+    solve_and_check(&t, 0.015, 0.5, 0); /* each pose now rests partly on its neighbours' sightings */
+    pseq_tracker_frame_t est[FRAMES];
+    pseq_tracker_report_t rep;
+    double with_deg, without_deg;
+    double with = solve_worst(&t, &with_deg, est, &rep);
+    for (size_t s = 0; s < t.n_obs; s++)
+        t.obs[s].dt_s = 0;
+    double without = solve_worst(&t, &without_deg, est, &rep);
+    print_message("rolling: worst %.5f chords with the sightings' times, %.5f without\n", with, without);
+    assert_true(without > 2 * with);
+}
+
 /* Three sightings turned by 5° (a wrong association): dropped, and the
  * answer is as good. */
 static void test_drops_outliers(void **st)
@@ -185,6 +228,26 @@ static void test_drops_outliers(void **st)
         o->direction[2] = -sin(a) * x + cos(a) * z;
     }
     solve_and_check(&t, 0.01, 0.25, 3);
+}
+
+static double solve_worst(truth_t *t, double *worst_deg, pseq_tracker_frame_t *est, pseq_tracker_report_t *rep)
+{
+    pseq_tracker_problem_t pb = { .frame_count = FRAMES, .landmark_count = LANDMARKS, .obs_count = t->n_obs,
+                                  .obs = t->obs, .time_s = t->time_s, .travel_rig0 = { 0, 0, 1 }, .chord_m = 0.7 };
+    char msg[PSEQ_MESSAGE_SIZE] = "";
+    assert_int_equal(pseq_tracker_solve(&pb, est, NULL, rep, msg), PSEQ_OK);
+    double worst = 0;
+    *worst_deg = 0;
+    for (int i = 0; i < FRAMES; i++) {
+        double d2 = 0;
+        for (int k = 0; k < 3; k++)
+            d2 += (est[i].position[k] - t->p[i][k]) * (est[i].position[k] - t->p[i][k]);
+        double dot = fabs(est[i].orientation[0] * t->q[i][0] + est[i].orientation[1] * t->q[i][1] +
+                          est[i].orientation[2] * t->q[i][2] + est[i].orientation[3] * t->q[i][3]);
+        worst = fmax(worst, sqrt(d2));
+        *worst_deg = fmax(*worst_deg, 2 * acos(dot > 1 ? 1 : dot) * 180 / M_PI);
+    }
+    return worst;
 }
 
 static void test_refuses(void **st)
@@ -208,6 +271,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_recovers_poses),
         cmocka_unit_test(test_drops_outliers),
+        cmocka_unit_test(test_rolling_shutter),
         cmocka_unit_test(test_refuses),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
