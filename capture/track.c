@@ -340,6 +340,24 @@ pseq_result_t pseq_track_session(const char *in_path, const char *out, const pse
     }
     if ((rc = pseq_associate(bl, counts, F, &o->associate, ids, &rep.landmarks)))
         goto done;
+    {
+        /* Nothing to solve without a landmark seen twice (§4). */
+        size_t *per = calloc(rep.landmarks ? rep.landmarks : 1, sizeof *per), usable = 0;
+        if (!per) {
+            rc = PSEQ_ERR_OUT_OF_MEMORY;
+            goto done;
+        }
+        for (size_t f = 0; f < F; f++)
+            for (size_t b = 0; b < fd[f].blob_count; b++)
+                usable += ++per[ids[f][b]] == 2;
+        free(per);
+        if (!usable) {
+            rc = pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_NOT_FOUND,
+                          "%s: no landmark seen in two frames (%zu bright regions in all; a lower --threshold?)",
+                          in_path, rep.sightings);
+            goto done;
+        }
+    }
     obs = calloc(rep.sightings ? rep.sightings : 1, sizeof *obs);
     lms = calloc(rep.landmarks ? rep.landmarks : 1, sizeof *lms);
     if (!obs || !lms) {

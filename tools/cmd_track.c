@@ -150,6 +150,9 @@ int cmd_track(int argc, char **argv)
         cli_error("%s", message);
         return CLI_FAILED;
     }
+    if (rep.near_landmarks == 0)
+        cli_warn("%s: no landmark at a finite distance: the positions rest on the motion prior alone "
+                 "(see their uncertainty)", paths[0]);
     if (!quiet)
         printf("%s: %zu frames tracked from %zu landmarks (%zu near, %zu sightings, %zu dropped as outliers); "
                "residual %.4f° RMS; uncertainty per frame (median) %.3f mm, %.4f°%s\n",

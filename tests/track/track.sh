@@ -99,6 +99,8 @@ grep -q 'scale' "$tmp/err" || fail "no scale: $(cat "$tmp/err")"
 "$PSEQ" track $ends "$tmp/fig9.pseq" "$tmp/fig9-t.pseq" 2> /dev/null && fail "an existing OUT replaced without --force"
 "$PSEQ" track $ends --start 0,0 "$tmp/fig9.pseq" "$tmp/x.pseq" 2> /dev/null && fail "a bad vector accepted"
 "$PSEQ" track --start 0,0,0 --end 0,0,0 "$tmp/fig9.pseq" "$tmp/x.pseq" 2> "$tmp/err" && fail "equal end points accepted"
+"$PSEQ" track $ends --threshold 1e9 "$tmp/fig9.pseq" "$tmp/x.pseq" 2> "$tmp/err" && fail "no landmarks accepted"
+grep -q 'no landmark seen in two frames' "$tmp/err" || fail "no landmarks: $(cat "$tmp/err")"
 [ -e "$tmp/x.pseq" ] && fail "a refused run left an output"
 [ "$(cksum < "$tmp/fig9.pseq")" = "$sum_before" ] || fail "the input changed"
 exit 0
