@@ -65,7 +65,11 @@ AC_SUBST([OPENVDB_LIBS], ["-lopenvdb $TBB_LIBS $IMATH_LIBS"])
 # Ceres Solver (with Eigen) for `pseq track`'s bundle adjustment (capture/track_solver.cc):
 # optional. Debian's libceres-dev ships no pkg-config file: check by a link test.
 # Without it everything else builds and `pseq track` says what to install.
-PKG_CHECK_MODULES([EIGEN3], [eigen3 >= 3.3], [pseq_have_eigen=yes], [pseq_have_eigen=no])
+AC_ARG_WITH([ceres], [AS_HELP_STRING([--without-ceres], [build without Ceres Solver (pseq track then refuses)])],
+  [], [with_ceres=check])
+pseq_have_eigen=no
+AS_IF([test "x$with_ceres" != xno],
+  [PKG_CHECK_MODULES([EIGEN3], [eigen3 >= 3.3], [pseq_have_eigen=yes], [pseq_have_eigen=no])])
 pseq_have_ceres=no
 AS_IF([test "x$pseq_have_eigen" = xyes], [
   AC_LANG_PUSH([C++])
@@ -84,7 +88,8 @@ AS_IF([test "x$pseq_have_ceres" = xyes],
   [AC_DEFINE([HAVE_CERES], [1], [Ceres Solver is available: pseq track works])
    AC_SUBST([CERES_CFLAGS], ["$EIGEN3_CFLAGS"])
    AC_SUBST([CERES_LIBS], ["-lceres -lglog"])],
-  [AC_MSG_WARN([Ceres Solver not found: pseq track will be unavailable (apt-get install libceres-dev)])])
+  [AS_IF([test "x$with_ceres" = xyes], [AC_MSG_ERROR([--with-ceres: Ceres Solver not found (apt-get install libceres-dev)])])
+   AC_MSG_WARN([building without Ceres Solver: pseq track will be unavailable (apt-get install libceres-dev)])])
 AM_CONDITIONAL([HAVE_CERES], [test "x$pseq_have_ceres" = xyes])
 
 # Switches.
