@@ -52,6 +52,7 @@ const char *pseq_kind_name(uint16_t kind)
     case PSEQ_KIND_VOLUME_CODED: return "volume-coded";
     case PSEQ_KIND_LIGHT_TABLES: return "light-tables";
     case PSEQ_KIND_PROBE_SET: return "probe-set";
+    case PSEQ_KIND_TRACKING_UNCERTAINTY: return "tracking-uncertainty";
     case PSEQ_KIND_INDEX: return "index";
     }
     return NULL;
