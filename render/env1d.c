@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "depth_proxy.h"
 #include "env_internal.h"
 #include "pseq_mapping.h"
 #include "libformat/util/vecmath.h"
@@ -17,18 +18,19 @@ struct pseq_env1d {
     double rot[9];       /* R, volume → scene (row-major) */
     double inv_scale;
     uint32_t single;     /* the slice of single mode */
+    env_depth_proxy_t *proxy; /* depth mode: estimated at create (depth_proxy.c) */
 };
 
-static const char *const mode_names[] = { "single", "nearest", "reprojected" };
+static const char *const mode_names[] = { "single", "nearest", "reprojected", "depth" };
 
 const char *pseq_env_mode_name(int mode)
 {
-    return mode >= 0 && mode <= PSEQ_ENV_REPROJECTED ? mode_names[mode] : NULL;
+    return mode >= 0 && mode <= PSEQ_ENV_DEPTH ? mode_names[mode] : NULL;
 }
 
 pseq_result_t pseq_env_mode_from_name(const char *name, int *mode)
 {
-    for (int i = 0; i <= PSEQ_ENV_REPROJECTED; i++)
+    for (int i = 0; i <= PSEQ_ENV_DEPTH; i++)
         if (name && strcmp(name, mode_names[i]) == 0) {
             *mode = i;
             return PSEQ_OK;
@@ -111,6 +113,14 @@ pseq_result_t pseq_env1d_create(pseq_env1d_t **out, const pseq_env_volume_t *v, 
         to_volume_point(e, cfg->point, pv);
         e->single = env_nearest(v, axial(v, pv));
     }
+    if (cfg->mode == PSEQ_ENV_DEPTH) {
+        pseq_result_t rc = env_depth_proxy_build(v, 0, &e->proxy);
+        if (rc) {
+            snprintf(message, 256, "cannot estimate the depth proxy: %s", pseq_strerror(rc));
+            free(e);
+            return rc;
+        }
+    }
     *out = e;
     return PSEQ_OK;
 #undef BAD
@@ -119,6 +129,7 @@ pseq_result_t pseq_env1d_create(pseq_env1d_t **out, const pseq_env_volume_t *v, 
 void pseq_env1d_destroy(pseq_env1d_t **e)
 {
     if (e && *e) {
+        env_depth_proxy_free(&(*e)->proxy);
         free(*e);
         *e = NULL;
     }
@@ -199,6 +210,12 @@ void pseq_environment1d(const pseq_env1d_t *e, const double P[3], const double d
         to_volume_direction(e, d, dv);
     }
     pseq_normalize3(dv);
+    if (e->config.mode == PSEQ_ENV_DEPTH) { /* the ray (A, u) of the data that sees Q (depth-proxy.md §3) */
+        double A[3], uu[3];
+        env_depth_ray(e->proxy, v->rec.axis_origin, v->rec.axis_direction, pv, dv, A, uu);
+        memcpy(pv, A, sizeof pv);
+        memcpy(dv, uu, sizeof dv);
+    }
     double u, w;
     texel_footprint_t f;
     pseq_mapping_position(v->rec.mapping, dv, &u, &w);
@@ -219,6 +236,20 @@ void pseq_environment1d(const pseq_env1d_t *e, const double P[3], const double d
         break;
     }
     env_fetch2(v, k0, k1, t, &f, s, rgb);
+}
+
+double pseq_env1d_proxy_distance(const pseq_env1d_t *e, const double P[3], const double d[3])
+{
+    if (e->config.mode != PSEQ_ENV_DEPTH)
+        return INFINITY;
+    double pv[3], dv[3], A[3], u[3];
+    to_volume_point(e, P, pv);
+    to_volume_direction(e, d, dv);
+    if (!(pseq_normalize3(dv) > 0))
+        return INFINITY;
+    double t = env_depth_ray(e->proxy, e->v->rec.axis_origin, e->v->rec.axis_direction, pv, dv, A, u);
+    double n = sqrt(pseq_dot3(d, d));
+    return t * e->config.placement.scale / n;
 }
 
 uint32_t pseq_env1d_probe_at(const pseq_env1d_t *e, const double P[3])

@@ -179,6 +179,11 @@ void env_batch_path(const pseq_env1d_t *e, size_t n, const double *P, const doub
 
 void pseq_environment1d_batch(const pseq_env1d_t *e, size_t n, const double *P, const double *d, float *rgb)
 {
+    if (pseq_env1d_config(e)->mode == PSEQ_ENV_DEPTH) { /* the proxy's ray first: one at a time */
+        for (size_t i = 0; i < n; i++)
+            pseq_environment1d(e, P + 3 * i, d + 3 * i, rgb + 3 * i);
+        return;
+    }
     static int best = -1; /* a benign race: every thread computes the same value */
     int path = __atomic_load_n(&best, __ATOMIC_RELAXED);
     if (path < 0) {

@@ -8,6 +8,8 @@ libpseq_render_la_SOURCES = \
 	render/env_volume.c \
 	render/env1d.c \
 	render/env_batch.c \
+	render/depth_proxy.h \
+	render/depth_proxy.c \
 	render/pseq_light.h \
 	render/dist2d.h \
 	render/dist2d.c \

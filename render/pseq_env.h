@@ -68,9 +68,11 @@ double pseq_env_volume_offset(const pseq_env_volume_t *v, uint32_t k, const doub
 enum {
     PSEQ_ENV_SINGLE = 0,     /* one probe for every point: traditional IBL (5.1) */
     PSEQ_ENV_NEAREST = 1,    /* the probe nearest the point's projection on the axis (naive, 5.4) */
-    PSEQ_ENV_REPROJECTED = 2 /* ray projection (Eq. 5) + viewpoint offset + trilinear (5.3–5.4) */
+    PSEQ_ENV_REPROJECTED = 2, /* ray projection (Eq. 5) + viewpoint offset + trilinear (5.3–5.4) */
+    PSEQ_ENV_DEPTH = 3        /* reprojected along the ray to where the query ray meets a depth
+                                 proxy estimated from parallax (spec/depth-proxy.md) */
 };
-/* "single", "nearest", "reprojected"; NULL if unknown. */
+/* "single", "nearest", "reprojected", "depth"; NULL if unknown. */
 const char *pseq_env_mode_name(int mode);
 /* PSEQ_ERR_UNSUPPORTED if `name` is none of the above. */
 pseq_result_t pseq_env_mode_from_name(const char *name, int *mode);
@@ -119,6 +121,12 @@ void pseq_environment1d(const pseq_env1d_t *e, const double P[3], const double d
  * allocation-free. */
 void pseq_environment1d_batch(const pseq_env1d_t *e, size_t n, const double *P /* n×3 */,
                               const double *d /* n×3 */, float *rgb /* n×3 */);
+
+/* The depth mode (spec/depth-proxy.md §3): the distance t from P along d
+ * (scene units, d need not be unit) to the point Q where the ray meets the
+ * lookup's depth proxy, INFINITY where the proxy is far (no parallax seen)
+ * or the mode is not `depth`. */
+double pseq_env1d_proxy_distance(const pseq_env1d_t *e, const double P[3], const double d[3]);
 
 /* The probe the single mode uses, or for the nearest mode the one nearest P. */
 uint32_t pseq_env1d_probe_at(const pseq_env1d_t *e, const double P[3]);

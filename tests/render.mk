@@ -10,6 +10,13 @@ tests_render_test_env1d_CFLAGS = $(TESTCFLAGS)
 tests_render_test_env1d_LDADD = $(RENDER_TEST_LIBS)
 tests_render_test_env1d_LDFLAGS = $(TESTLDFLAGS) -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc
 
+check_PROGRAMS += tests/render/test-env-depth
+TESTS += tests/render/test-env-depth
+tests_render_test_env_depth_SOURCES = tests/render/test-env-depth.c tests/render/synth.c
+tests_render_test_env_depth_CFLAGS = $(TESTCFLAGS)
+tests_render_test_env_depth_LDADD = $(RENDER_TEST_LIBS)
+tests_render_test_env_depth_LDFLAGS = $(TESTLDFLAGS)
+
 check_PROGRAMS += tests/render/test-env-batch
 TESTS += tests/render/test-env-batch
 tests_render_test_env_batch_SOURCES = tests/render/test-env-batch.c tests/render/synth.c

@@ -1,0 +1,243 @@
+/* depth_proxy.c — the depth proxy of a probe volume from parallax along its
+ * path: a plane sweep over inverse depth (spec/depth-proxy.md §2), and the
+ * query ray of the `depth` mode (§3). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "depth_proxy.h"
+#include "env_internal.h"
+#include "pseq_mapping.h"
+#include "libformat/util/parallel.h"
+#include "libformat/util/vecmath.h"
+
+#define PROXY_SLICES 16    /* proxy slices along the path (§2.1) */
+#define PROXY_DOWN 4       /* volume texels per proxy cell side */
+#define PROXY_SUB 3        /* sample directions per cell side */
+#define PROXY_LAMBDAS 33   /* candidate inverse depths 0 .. PROXY_LAMBDA_MAX */
+#define PROXY_LAMBDA_MAX 10.0 /* 1/m: nearest surface 10 cm from the path */
+#define PROXY_BASELINE 0.15   /* baseline as a fraction of the path's length */
+
+typedef struct build {
+    const pseq_env_volume_t *v;
+    env_depth_proxy_t *p;
+    uint32_t *ref;       /* [count] reference slice of each proxy slice */
+    uint32_t (*nb)[2];   /* [count] its two neighbours */
+    double eps;          /* luminance floor of the log cost */
+} build_t;
+
+static double luminance(const float c[3])
+{
+    return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
+}
+
+/* The axis point from which slice k saw direction u: its virtual viewpoint
+ * (environment1d.md §3), taken on the axis. */
+static void viewpoint(const pseq_env_volume_t *v, uint32_t k, const double u[3], double V[3])
+{
+    double a = v->z[k] + env_offset_from_cos(v, pseq_dot3(u, v->camera[k])) * v->camera_axial[k];
+    for (int i = 0; i < 3; i++)
+        V[i] = v->rec.axis_origin[i] + a * v->rec.axis_direction[i];
+}
+
+/* §2.2: for each cell of a row, the cost of each candidate λ is the summed
+ * difference of log luminance between the reference slice's view of the
+ * cell's sample directions and the neighbours' views of the points at
+ * depth 1/λ along them; the cell takes the minimum if it stands out. */
+static void build_rows(void *user, size_t begin, size_t end, int thread)
+{
+    (void)thread;
+    build_t *b = user;
+    const pseq_env_volume_t *v = b->v;
+    env_depth_proxy_t *p = b->p;
+    enum { NS = PROXY_SUB * PROXY_SUB };
+    for (size_t row = begin; row < end; row++) {
+        uint32_t j = (uint32_t)(row / p->height), y = (uint32_t)(row % p->height);
+        uint32_t k = b->ref[j];
+        for (uint32_t x = 0; x < p->width; x++) {
+            double u[NS][3], V[NS][3], ref[NS];
+            int ns = 0;
+            for (int sy = 0; sy < PROXY_SUB; sy++)
+                for (int sx = 0; sx < PROXY_SUB; sx++) {
+                    double uu = (x + (sx + 0.5) / PROXY_SUB) / p->width, vv = (y + (sy + 0.5) / PROXY_SUB) / p->height;
+                    if (!pseq_mapping_direction(p->mapping, uu, vv, u[ns]))
+                        continue;
+                    pseq_normalize3(u[ns]);
+                    float c[3];
+                    pseq_env_volume_environment(v, k, u[ns], c);
+                    ref[ns] = log(b->eps + luminance(c));
+                    viewpoint(v, k, u[ns], V[ns]);
+                    ns++;
+                }
+            double cost[PROXY_LAMBDAS];
+            for (int i = 0; i < PROXY_LAMBDAS; i++) {
+                double lambda = PROXY_LAMBDA_MAX * i / (PROXY_LAMBDAS - 1), sum = 0;
+                for (int s = 0; s < ns; s++)
+                    for (int n = 0; n < 2; n++) {
+                        double X[3], w[3];
+                        uint32_t kn = b->nb[j][n];
+                        if (i == 0) { /* at infinity every probe sees u itself */
+                            memcpy(w, u[s], sizeof w);
+                        } else {
+                            for (int c = 0; c < 3; c++)
+                                X[c] = V[s][c] + u[s][c] / lambda;
+                            double Vn[3];
+                            viewpoint(v, kn, u[s], Vn);
+                            for (int c = 0; c < 3; c++)
+                                w[c] = X[c] - Vn[c];
+                        }
+                        float c[3];
+                        pseq_env_volume_environment(v, kn, w, c);
+                        sum += fabs(log(b->eps + luminance(c)) - ref[s]);
+                    }
+                cost[i] = sum;
+            }
+            int best = 0;
+            for (int i = 1; i < PROXY_LAMBDAS; i++)
+                if (cost[i] < cost[best])
+                    best = i;
+            double lambda = 0, terms = 2.0 * (ns > 0 ? ns : 1);
+            /* a minimum away from infinity by more than 1% in luminance per
+             * term and 20% of the cost at infinity; textureless cells (flat
+             * cost) stay far, where the lookup is plain reprojection */
+            if (best > 0 && (cost[0] - cost[best]) / terms > 0.01 && cost[best] < 0.8 * cost[0]) {
+                double off = 0;
+                if (best < PROXY_LAMBDAS - 1) { /* parabola through the minimum and its neighbours */
+                    double a = cost[best - 1], c0 = cost[best], c1 = cost[best + 1], den = a - 2 * c0 + c1;
+                    if (den > 0)
+                        off = 0.5 * (a - c1) / den;
+                }
+                lambda = PROXY_LAMBDA_MAX * (best + off) / (PROXY_LAMBDAS - 1);
+            }
+            p->inverse[((size_t)j * p->height + y) * p->width + x] = (float)lambda;
+        }
+    }
+}
+
+/* The slice nearest axial position z, clamped into the volume. */
+static uint32_t slice_near(const pseq_env_volume_t *v, double z)
+{
+    return env_nearest(v, z);
+}
+
+pseq_result_t env_depth_proxy_build(const pseq_env_volume_t *v, int threads, env_depth_proxy_t **out)
+{
+    *out = NULL;
+    const pseq_volume_t *r = &v->rec;
+    env_depth_proxy_t *p = calloc(1, sizeof *p);
+    if (!p)
+        return PSEQ_ERR_OUT_OF_MEMORY;
+    p->count = r->count < PROXY_SLICES ? r->count : PROXY_SLICES;
+    p->width = r->width / PROXY_DOWN > 8 ? r->width / PROXY_DOWN : 8;
+    p->height = r->height / PROXY_DOWN > 4 ? r->height / PROXY_DOWN : 4;
+    p->mapping = r->mapping;
+    build_t b = { v, p, NULL, NULL, 0 };
+    p->z = calloc(p->count, sizeof *p->z);
+    p->inverse = calloc((size_t)p->count * p->width * p->height, sizeof *p->inverse);
+    b.ref = calloc(p->count, sizeof *b.ref);
+    b.nb = calloc(p->count, sizeof *b.nb);
+    if (!p->z || !p->inverse || !b.ref || !b.nb) {
+        free(b.ref);
+        free(b.nb);
+        env_depth_proxy_free(&p);
+        return PSEQ_ERR_OUT_OF_MEMORY;
+    }
+    double z0 = v->z[0], z1 = v->z[r->count - 1], base = PROXY_BASELINE * (z1 - z0);
+    for (uint32_t j = 0; j < p->count; j++) {
+        uint32_t k = p->count > 1 ? (uint32_t)llround((double)j * (r->count - 1) / (p->count - 1)) : 0;
+        b.ref[j] = k;
+        p->z[j] = v->z[k];
+        /* neighbours a baseline either side; near an end, both on the inside */
+        double lo = v->z[k] - base, hi = v->z[k] + base;
+        if (lo < z0)
+            lo = v->z[k] + 2 * base;
+        if (hi > z1)
+            hi = v->z[k] - 2 * base;
+        b.nb[j][0] = slice_near(v, lo);
+        b.nb[j][1] = slice_near(v, hi);
+    }
+    /* the log cost's floor: 1% of the mean luminance of the middle slice */
+    double mean = 0;
+    uint32_t mid = r->count / 2, nmean = 0;
+    for (size_t i = 0; i < v->slice_texels; i += 7, nmean++) {
+        float c[3];
+        env_texel(v, mid, i, c);
+        mean += luminance(c);
+    }
+    b.eps = 0.01 * (nmean ? mean / nmean : 1) + 1e-12;
+    pseq_parallel_for_dynamic(threads > 0 ? threads : pseq_cpu_count(), (size_t)p->count * p->height, 1,
+                              build_rows, &b);
+    free(b.ref);
+    free(b.nb);
+    *out = p;
+    return PSEQ_OK;
+}
+
+void env_depth_proxy_free(env_depth_proxy_t **p)
+{
+    if (p && *p) {
+        free((*p)->z);
+        free((*p)->inverse);
+        free(*p);
+        *p = NULL;
+    }
+}
+
+double env_depth_proxy_inverse(const env_depth_proxy_t *p, double z, const double u[3])
+{
+    uint32_t j0 = 0, j1 = 0;
+    double t = 0;
+    if (p->count > 1 && z > p->z[0]) {
+        if (z >= p->z[p->count - 1]) {
+            j0 = j1 = p->count - 1;
+        } else {
+            while (j0 + 2 < p->count && p->z[j0 + 1] <= z)
+                j0++;
+            j1 = j0 + 1;
+            t = (z - p->z[j0]) / (p->z[j1] - p->z[j0]);
+        }
+    }
+    double mu, mv;
+    texel_footprint_t f;
+    pseq_mapping_position(p->mapping, u, &mu, &mv);
+    texel_footprint(p->mapping, p->width, p->height, mu, mv, &f);
+    size_t cells = (size_t)p->width * p->height;
+    const float *a = p->inverse + j0 * cells, *b = p->inverse + j1 * cells;
+    double l = 0;
+    for (int i = 0; i < 4; i++)
+        l += f.weight[i] * ((1 - t) * a[f.index[i]] + t * b[f.index[i]]);
+    return l;
+}
+
+/* The far root t ≥ 0 of |P + t·d − A| = r (d unit): where the ray leaves
+ * the sphere of radius r about A; the point nearest A if it never reaches it. */
+static double sphere_exit(const double w[3], const double d[3], double r)
+{
+    double b = pseq_dot3(w, d), c = pseq_dot3(w, w) - r * r, disc = b * b - c;
+    double t = disc >= 0 ? -b + sqrt(disc) : -b;
+    return t > 0 ? t : 0;
+}
+
+double env_depth_ray(const env_depth_proxy_t *p, const double origin[3], const double axis[3], const double P[3],
+                     const double d[3], double A[3], double u[3])
+{
+    double zp = pseq_ray_axis_projection(origin, axis, P, d);
+    for (int i = 0; i < 3; i++)
+        A[i] = origin[i] + zp * axis[i];
+    memcpy(u, d, 3 * sizeof *u);
+    double w[3] = { P[0] - A[0], P[1] - A[1], P[2] - A[2] };
+    double lambda = env_depth_proxy_inverse(p, zp, d), t = INFINITY;
+    /* §3: Q on the ray with |Q − A|·λ(dir(Q − A)) = 1, by fixed-point
+     * iteration from λ(d); two steps (the proxy is smooth at its cells'
+     * scale, and the first already moves u most of the way) */
+    for (int it = 0; it < 2 && lambda > 1e-6; it++) {
+        t = sphere_exit(w, d, 1 / lambda);
+        double q[3] = { w[0] + t * d[0], w[1] + t * d[1], w[2] + t * d[2] };
+        if (!(pseq_normalize3(q) > 0))
+            break;
+        memcpy(u, q, sizeof q);
+        if (it == 0)
+            lambda = env_depth_proxy_inverse(p, zp, u);
+    }
+    return t;
+}

@@ -1,0 +1,39 @@
+/* depth_proxy.h — a per-direction depth proxy of a probe volume, estimated
+ * from parallax along the path (spec/depth-proxy.md §2), and the ray it
+ * gives the `depth` mode of environment1D (§3). Private to render/. */
+#ifndef PSEQ_RENDER_DEPTH_PROXY_H
+#define PSEQ_RENDER_DEPTH_PROXY_H
+
+#include <stdint.h>
+
+#include "pseq.h"
+#include "pseq_env.h"
+
+/* Inverse depths λ = 1/r (1/metres, 0: far or unknown) on a coarse map in
+ * the volume's own mapping at `count` positions along the axis. */
+typedef struct env_depth_proxy {
+    uint32_t count;  /* proxy slices */
+    uint32_t width, height;
+    uint32_t mapping;
+    double *z;       /* [count] axial positions of the proxy slices (metres) */
+    float *inverse;  /* [count][height][width] λ */
+} env_depth_proxy_t;
+
+/* Estimate the proxy of volume v by a plane sweep over inverse depth
+ * (§2), with `threads` threads (0: all processors). */
+pseq_result_t env_depth_proxy_build(const pseq_env_volume_t *v, int threads, env_depth_proxy_t **out);
+void env_depth_proxy_free(env_depth_proxy_t **p);
+
+/* λ at axial position z for direction u (unit, volume frame): bilinear in
+ * direction, linear in z between proxy slices, clamped at the ends. */
+double env_depth_proxy_inverse(const env_depth_proxy_t *p, double z, const double u[3]);
+
+/* §3: the ray of the volume's data that stands for the query ray (P, d)
+ * (volume frame, d unit): the axis point A = A(z_proj) and the direction
+ * from A to the point Q where P + t·d meets the proxy surface. Returns the
+ * distance t from P to Q (INFINITY where the proxy is far: then A is A(z_proj)
+ * and the direction d itself). */
+double env_depth_ray(const env_depth_proxy_t *p, const double origin[3], const double axis[3],
+                     const double P[3], const double d[3], double A[3], double u[3]);
+
+#endif /* PSEQ_RENDER_DEPTH_PROXY_H */
