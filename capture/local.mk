@@ -51,7 +51,7 @@ libpseq_capture_la_CPPFLAGS += -DPSEQ_PKGDATADIR='"$(pkgdatadir)"' -DPSEQ_SRCDAT
 libpseq_capture_la_LIBADD += $(PTHREAD_LIBS)
 
 # Data the simulator reads at run time: the default scene and its environment.
-dist_pkgdata_DATA = data/sim-scene.json
+dist_pkgdata_DATA = data/sim-scene.json data/offplane-scene.json
 hdridir = $(pkgdatadir)/hdri
 dist_hdri_DATA = data/hdri/studio.exr data/hdri/README.md
 

@@ -14,15 +14,17 @@
 #define PROXY_SLICES 16    /* proxy slices along the path (§2.1) */
 #define PROXY_DOWN 4       /* volume texels per proxy cell side */
 #define PROXY_SUB 3        /* sample directions per cell side */
-#define PROXY_LAMBDAS 33   /* candidate inverse depths 0 .. PROXY_LAMBDA_MAX */
-#define PROXY_LAMBDA_MAX 10.0 /* 1/m: nearest surface 10 cm from the path */
-#define PROXY_BASELINE 0.15   /* baseline as a fraction of the path's length */
+#define PROXY_LAMBDAS 41   /* candidate inverse depths 0 .. PROXY_LAMBDA_MAX */
+#define PROXY_LAMBDA_MAX 5.0  /* 1/m: nearest surface 20 cm from the path */
+#define PROXY_BASELINE 0.15   /* longest baseline as a fraction of the path's length */
+#define PROXY_TRUNCATE 0.5    /* the most one term of the cost counts (log luminance) */
+#define PROXY_NEIGHBOURS 6    /* at ±1/4, ±1/2, ±1 of it (multi-baseline, §2.2) */
 
 typedef struct build {
     const pseq_env_volume_t *v;
     env_depth_proxy_t *p;
     uint32_t *ref;       /* [count] reference slice of each proxy slice */
-    uint32_t (*nb)[2];   /* [count] its two neighbours */
+    uint32_t (*nb)[PROXY_NEIGHBOURS]; /* [count] its neighbours */
     double eps;          /* luminance floor of the log cost */
 } build_t;
 
@@ -73,7 +75,7 @@ static void build_rows(void *user, size_t begin, size_t end, int thread)
             for (int i = 0; i < PROXY_LAMBDAS; i++) {
                 double lambda = PROXY_LAMBDA_MAX * i / (PROXY_LAMBDAS - 1), sum = 0;
                 for (int s = 0; s < ns; s++)
-                    for (int n = 0; n < 2; n++) {
+                    for (int n = 0; n < PROXY_NEIGHBOURS; n++) {
                         double X[3], w[3];
                         uint32_t kn = b->nb[j][n];
                         if (i == 0) { /* at infinity every probe sees u itself */
@@ -88,7 +90,10 @@ static void build_rows(void *user, size_t begin, size_t end, int thread)
                         }
                         float c[3];
                         pseq_env_volume_environment(v, kn, w, c);
-                        sum += fabs(log(b->eps + luminance(c)) - ref[s]);
+                        /* truncated (a lamp seen through a slit in one view and
+                         * not the next is one mismatch, not thirteen) */
+                        double diff = fabs(log(b->eps + luminance(c)) - ref[s]);
+                        sum += diff < PROXY_TRUNCATE ? diff : PROXY_TRUNCATE;
                     }
                 cost[i] = sum;
             }
@@ -96,7 +101,7 @@ static void build_rows(void *user, size_t begin, size_t end, int thread)
             for (int i = 1; i < PROXY_LAMBDAS; i++)
                 if (cost[i] < cost[best])
                     best = i;
-            double lambda = 0, terms = 2.0 * (ns > 0 ? ns : 1);
+            double lambda = 0, terms = (double)PROXY_NEIGHBOURS * (ns > 0 ? ns : 1);
             /* a minimum away from infinity by more than 1% in luminance per
              * term and 20% of the cost at infinity; textureless cells (flat
              * cost) stay far, where the lookup is plain reprojection */
@@ -147,14 +152,18 @@ pseq_result_t env_depth_proxy_build(const pseq_env_volume_t *v, int threads, env
         uint32_t k = p->count > 1 ? (uint32_t)llround((double)j * (r->count - 1) / (p->count - 1)) : 0;
         b.ref[j] = k;
         p->z[j] = v->z[k];
-        /* neighbours a baseline either side; near an end, both on the inside */
-        double lo = v->z[k] - base, hi = v->z[k] + base;
-        if (lo < z0)
-            lo = v->z[k] + 2 * base;
-        if (hi > z1)
-            hi = v->z[k] - 2 * base;
-        b.nb[j][0] = slice_near(v, lo);
-        b.nb[j][1] = slice_near(v, hi);
+        /* neighbours at three baselines either side (several baselines
+         * keep a periodic pattern, such as slats, from matching itself one
+         * period off: Okutomi & Kanade 1993); near an end, mirrored inside */
+        for (int m = 0; m < 3; m++) {
+            double bm = base / (1 << (2 - m)), lo = v->z[k] - bm, hi = v->z[k] + bm;
+            if (lo < z0)
+                lo = v->z[k] + 2 * bm;
+            if (hi > z1)
+                hi = v->z[k] - 2 * bm;
+            b.nb[j][2 * m] = slice_near(v, lo);
+            b.nb[j][2 * m + 1] = slice_near(v, hi);
+        }
     }
     /* the log cost's floor: 1% of the mean luminance of the middle slice */
     double mean = 0;

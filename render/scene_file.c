@@ -463,7 +463,7 @@ static int light(ctx_t *c, const json_t *root, const char *mode_override)
         mode = mode_override;
     pseq_env1d_config_t cfg = PSEQ_ENV1D_CONFIG;
     if (pseq_env_mode_from_name(mode, &cfg.mode))
-        return jf_fail(&c->jf, "light.mode: '%s' is none of single, nearest, reprojected", mode);
+        return jf_fail(&c->jf, "light.mode: '%s' is none of single, nearest, reprojected, depth", mode);
     int nsel = (probe >= 0) + !!json_object_get(o, "near") + !!near_object;
     if (nsel && cfg.mode != PSEQ_ENV_SINGLE && !mode_override)
         return jf_fail(&c->jf, "light: probe, near and near_object choose the probe of mode 'single'");

@@ -39,21 +39,23 @@ static const char usage[] =
     "  --seed N              random seed (1)\n"
     "  --threads N           threads (0: all processors)\n"
     "  --keep DIR            keep the simulated containers in DIR\n"
+    "  --depth               also render with the depth mode (spec/depth-proxy.md)\n"
     "  -o, --output FILE.png the sheet (fig9.png); FILE-truth.exr, -nearest.exr and\n"
-    "                        -reprojected.exr hold the renders\n"
+    "                        -reprojected.exr (-depth.exr) hold the renders\n"
     CLI_LIMITS_USAGE
     "  -q, --quiet           print only the figures\n";
 
 typedef struct fig9_options {
     fig_options_t fig;
     const char *keep;
+    int depth; /* --depth: a fourth render, in the depth mode */
 } fig9_options_t;
 
 static int parse(int argc, char **argv, fig9_options_t *o)
 {
-    enum { OPT_KEEP = FIG_OPT_OWN };
+    enum { OPT_KEEP = FIG_OPT_OWN, OPT_DEPTH };
     static const struct option options[] = { FIG_OPTIONS, { "keep", required_argument, NULL, OPT_KEEP },
-                                             CLI_OPTIONS_END };
+                                             { "depth", no_argument, NULL, OPT_DEPTH }, CLI_OPTIONS_END };
     memset(o, 0, sizeof *o);
     /* 200 probes over the 70 cm path (3.5 mm apart): the stripes' edges are
      * about that wide on the path, and interpolating in z across wider gaps
@@ -71,6 +73,8 @@ static int parse(int argc, char **argv, fig9_options_t *o)
         }
         if (opt == OPT_KEEP)
             o->keep = args.value;
+        else if (opt == OPT_DEPTH)
+            o->depth = 1;
         else if (fig_option(opt, &args, f) != 1)
             return CLI_USAGE;
     }
@@ -188,15 +192,16 @@ int cmd_fig9(int argc, char **argv)
         cli_error("%s", msg);
         return CLI_FAILED;
     }
-    const char *names[3] = { "-truth", "-nearest", "-reprojected" };
+    const char *names[4] = { "-truth", "-nearest", "-reprojected", "-depth" };
+    int nimg = o.depth ? 4 : 3; /* truth and the methods */
     {
-        char exr[3][PATH_MAX];
-        const char *ins[] = { scene_path, o.fig.volume }, *outs[] = { o.fig.output, exr[0], exr[1], exr[2] };
-        for (int i = 0; i < 3; i++)
+        char exr[4][PATH_MAX];
+        const char *ins[] = { scene_path, o.fig.volume }, *outs[] = { o.fig.output, exr[0], exr[1], exr[2], exr[3] };
+        for (int i = 0; i < nimg; i++)
             sibling_path(o.fig.output, names[i], ".exr", exr[i], sizeof exr[i]);
-        if ((rc = cli_check_distinct_all(ins, 2, outs, 4)) != CLI_OK)
+        if ((rc = cli_check_distinct_all(ins, 2, outs, nimg + 1)) != CLI_OK)
             return rc;
-        for (int i = 0; i < 4; i++)
+        for (int i = 0; i < nimg + 1; i++)
             cli_remove_stale_temps(outs[i]);
     }
     int threads = o.fig.threads > 0 ? (int)o.fig.threads : pseq_cpu_count();
@@ -205,7 +210,8 @@ int cmd_fig9(int argc, char **argv)
     fig_capture_t cap = fig_capture_of(&o.fig, threads);
     double pixels = (double)o.fig.width * o.fig.height;
     if (fig_preflight(&o.fig.limits, o.fig.volume ? NULL : &cap, o.keep, o.fig.output,
-                      pixels * (3 * 4 + 5 * 3) * sizeof(float), pixels * (3 * 4 * sizeof(float) + 5 * 3)))
+                      pixels * (nimg * 4 + (2 * nimg - 1) * 3) * sizeof(float),
+                      pixels * (nimg * 4 * sizeof(float) + (2 * nimg - 1) * 3)))
         return CLI_FAILED;
     pseq_scene_t *scene = NULL;
     if (pseq_scene_load(scene_path, &scene, msg)) {
@@ -217,7 +223,7 @@ int cmd_fig9(int argc, char **argv)
     pseq_render_scene_t *rs = NULL;
     fig_truth_t truth;
     memset(&truth, 0, sizeof truth);
-    float *img[3] = { NULL, NULL, NULL };
+    float *img[4] = { NULL, NULL, NULL, NULL };
     /* the probe sequence */
     if (fig_open_volume(&o.fig, &cap, scene_path, "fig9", o.keep, &scratch, vol_path, &vol))
         goto done;
@@ -232,7 +238,7 @@ int cmd_fig9(int argc, char **argv)
         goto done;
     }
     size_t n = (size_t)o.fig.width * o.fig.height;
-    for (int i = 0; i < 3; i++)
+    for (int i = 0; i < nimg; i++)
         if (!(img[i] = malloc(sizeof(float) * 4 * n))) {
             cli_error("out of memory");
             goto done;
@@ -240,8 +246,8 @@ int cmd_fig9(int argc, char **argv)
     pseq_render_options_t ro = fig_render_options(&o.fig, threads);
     if (render_one(rs, &truth.light, &ro, "ground truth", o.fig.quiet, img[0]))
         goto done;
-    static const int modes[2] = { PSEQ_ENV_NEAREST, PSEQ_ENV_REPROJECTED };
-    for (int k = 0; k < 2; k++) {
+    static const int modes[3] = { PSEQ_ENV_NEAREST, PSEQ_ENV_REPROJECTED, PSEQ_ENV_DEPTH };
+    for (int k = 0; k < nimg - 1; k++) {
         pseq_env1d_t *e = NULL;
         pseq_env_light_t *l = NULL;
         if (fig_volume_light(vol, modes[k], threads, &e, &l, msg)) {
@@ -261,8 +267,11 @@ int cmd_fig9(int argc, char **argv)
     printf("relative RMSE against the ground truth:\n");
     printf("  nearest      %.4f\n", err_near);
     printf("  reprojected  %.4f  (%.2f of nearest)\n", err_rep, err_near > 0 ? err_rep / err_near : 0);
-    /* files: the three renders and the sheet */
-    for (int i = 0; i < 3; i++) {
+    double err_depth = o.depth ? relative_rmse(img[3], img[0], n) : 0;
+    if (o.depth)
+        printf("  depth        %.4f  (%.2f of reprojected)\n", err_depth, err_rep > 0 ? err_depth / err_rep : 0);
+    /* files: the renders and the sheet */
+    for (int i = 0; i < nimg; i++) {
         char exr[PATH_MAX];
         sibling_path(o.fig.output, names[i], ".exr", exr, sizeof exr);
         if (write_render(exr, NULL, img[i], o.fig.width, o.fig.height, 0, TONEMAP_FILMIC, NULL, 0, msg)) {
@@ -281,45 +290,56 @@ int cmd_fig9(int argc, char **argv)
         }
     mean = covered ? mean / covered : 1;
     double exposure = mean > 0 ? log2(0.18 / mean) : 0;
-    float *disp = malloc(sizeof(float) * 3 * n * 5);
+    /* panels: the renders, then the methods' error maps */
+    float *disp = malloc(sizeof(float) * 3 * n * (2 * nimg - 1));
     if (!disp) {
         cli_error("out of memory");
         goto done;
     }
-    for (int k = 0; k < 3; k++)
+    for (int k = 0; k < nimg; k++)
         for (size_t i = 0; i < n; i++)
             tonemap_rgb(img[k] + 4 * i, exposure, TONEMAP_FILMIC, disp + 3 * (k * n + i));
-    for (int k = 0; k < 2; k++)
+    for (int k = 0; k < nimg - 1; k++)
         for (size_t i = 0; i < n; i++) {
             double e = 0;
             for (int c = 0; c < 3; c++) {
                 double d = img[1 + k][4 * i + c] - img[0][4 * i + c];
                 e += d * d;
             }
-            heat_rgb(sqrt(e / 3) / mean, 0.5, disp + 3 * ((3 + k) * n + i));
+            heat_rgb(sqrt(e / 3) / mean, 0.5, disp + 3 * ((nimg + k) * n + i));
         }
-    char l1[96], l2[96], title[256];
+    char l1[96], l2[96], l3[96], title[256];
     snprintf(l1, sizeof l1, "error: nearest, RMSE %.1f%%", 100 * err_near);
     snprintf(l2, sizeof l2, "error: reprojected, RMSE %.1f%%", 100 * err_rep);
+    snprintf(l3, sizeof l3, "error: depth, RMSE %.1f%%", 100 * err_depth);
     snprintf(title, sizeof title, "Fig. 9: %u probes, %lld spp; heat: |error| / mean radiance, red = 50%%", v->count,
              o.fig.samples);
-    sheet_cell_t cells[6] = { { disp, "ground truth (the scene itself)" },
-                              { disp + 3 * n, "naive nearest probe" },
-                              { disp + 6 * n, "reprojected environment1D" },
-                              { NULL, NULL },
-                              { disp + 9 * n, l1 },
-                              { disp + 12 * n, l2 } };
-    pseq_result_t wr = sheet_write(o.fig.output, title, cells, 3, 2, o.fig.width, o.fig.height, msg);
+    sheet_cell_t cells3[6] = { { disp, "ground truth (the scene itself)" },
+                               { disp + 3 * n, "naive nearest probe" },
+                               { disp + 6 * n, "reprojected environment1D" },
+                               { NULL, NULL },
+                               { disp + 9 * n, l1 },
+                               { disp + 12 * n, l2 } };
+    sheet_cell_t cells4[8] = { { disp, "ground truth (the scene itself)" },
+                               { disp + 3 * n, "naive nearest probe" },
+                               { disp + 6 * n, "reprojected environment1D" },
+                               { disp + 9 * n, "depth proxy" },
+                               { NULL, NULL },
+                               { disp + 12 * n, l1 },
+                               { disp + 15 * n, l2 },
+                               { disp + 18 * n, l3 } };
+    pseq_result_t wr = sheet_write(o.fig.output, title, o.depth ? cells4 : cells3, nimg, 2, o.fig.width,
+                                   o.fig.height, msg);
     free(disp);
     if (wr) {
         cli_error("%s", msg);
         goto done;
     }
     if (!o.fig.quiet)
-        printf("wrote %s and its three renders (EXR)\n", o.fig.output);
+        printf("wrote %s and its %d renders (EXR)\n", o.fig.output, nimg);
     rc = CLI_OK;
 done:
-    for (int i = 0; i < 3; i++)
+    for (int i = 0; i < 4; i++)
         free(img[i]);
     fig_truth_free(&truth);
     pseq_render_scene_free(&rs);

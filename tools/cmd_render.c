@@ -20,11 +20,11 @@ static const char usage[] =
     "\n"
     "Render the scene file SCENE (spec/scene.md): synthetic objects lit by a\n"
     "probe volume through environment1D, in the light's mode (single,\n"
-    "nearest or reprojected). Writes OUT.exr (float RGBA: radiance and\n"
+    "nearest, reprojected or depth). Writes OUT.exr (float RGBA: radiance and\n"
     "coverage) and OUT.png (tone-mapped); animations write OUT.NNNN.exr/png.\n"
     "\n"
     "  -o, --output FILE.exr  output (default: the scene's \"output\")\n"
-    "  --mode MODE            override the light's mode: single, nearest, reprojected\n"
+    "  --mode MODE            override the light's mode: single, nearest, reprojected, depth\n"
     "  --samples N            samples per pixel (scene: render.samples)\n"
     "  --max-depth N          path vertices (scene: render.max_depth)\n"
     "  --seed N               random seed; output is the same for a seed\n"
@@ -119,7 +119,7 @@ static int parse_options(int argc, char **argv, options_t *o)
         case OPT_MODE: {
             int m;
             if (pseq_env_mode_from_name(v, &m))
-                return cli_usage_error("--mode: '%s' is none of single, nearest, reprojected", v);
+                return cli_usage_error("--mode: '%s' is none of single, nearest, reprojected, depth", v);
             o->mode = v;
             break;
         }

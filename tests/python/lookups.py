@@ -24,7 +24,7 @@ for dtype in (np.float32, np.float16):
         w.volume(pixels, z, axis_origin=(0, 0, 0), axis_direction=(0, 0, 1), sphere=sphere)
     with probeseq.open(name) as f:
         volume = f.volume()
-        for mode in ("single", "nearest", "reprojected"):
+        for mode in ("single", "nearest", "reprojected", "depth"):
             env = probeseq.env1d(volume, mode, probe=2)
             got = env(P, d)
             subprocess.run([points_tool, name, mode, "2", "in.bin", "out.bin"], check=True)

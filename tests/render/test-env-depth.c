@@ -99,8 +99,8 @@ static void test_proxy_distance(void **state)
     qsort(rel, N, sizeof *rel, by_value);
     printf("proxy distance from the path: relative error median %.3f, 80th percentile %.3f; %d of %d far\n",
            rel[N / 2], rel[4 * N / 5], far, N);
-    assert_true(rel[N / 2] < 0.08);
-    assert_true(rel[4 * N / 5] < 0.2);
+    assert_true(rel[N / 2] < 0.04);
+    assert_true(rel[4 * N / 5] < 0.08);
     /* the other modes have no proxy */
     pseq_env1d_t *r = make_lookup(PSEQ_ENV_REPROJECTED);
     double P[3] = { 0, 0, 0 }, d[3] = { 1, 0, 0 };
@@ -142,7 +142,7 @@ static void test_off_path(void **state)
         e_rep = sqrt(e_rep / norm);
         printf("%.1f m off the path: relative RMSE depth %.4f, reprojected %.4f (%.2f)\n", off, e_dep, e_rep,
                e_dep / e_rep);
-        assert_true(e_dep < 0.6 * e_rep);
+        assert_true(e_dep < 0.5 * e_rep);
     }
     pseq_env1d_destroy(&dep);
     pseq_env1d_destroy(&rep);

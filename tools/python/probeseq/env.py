@@ -24,8 +24,10 @@ def _rows(a, name):
 
 class Env1D(Closing):
     """A lookup over one probe volume in one mode: "single" (one probe for
-    every point, `probe` index or the probe nearest `point`), "nearest" or
-    "reprojected" (Eq. 5, viewpoint offset, trilinear). The volume is placed
+    every point, `probe` index or the probe nearest `point`), "nearest",
+    "reprojected" (Eq. 5, viewpoint offset, trilinear) or "depth"
+    (reprojected along the ray to a depth proxy estimated from parallax,
+    spec/depth-proxy.md; estimated when the lookup is made). The volume is placed
     in the scene by translate, rotate (unit quaternion w, x, y, z) and scale;
     intensity multiplies radiance. Call it with points P and directions d
     (N×3, or 3 for one; broadcast against each other): radiance (N×3 float32)
@@ -44,7 +46,7 @@ class Env1D(Closing):
         self._volume, self._env = C.c_void_p(), C.c_void_p()
         mode_code = C.c_int()
         if render.pseq_env_mode_from_name(str(mode).encode(), C.byref(mode_code)):
-            raise ProbeseqError(UNSUPPORTED, f"unknown mode {mode!r}: single, nearest or reprojected")
+            raise ProbeseqError(UNSUPPORTED, f"unknown mode {mode!r}: single, nearest, reprojected or depth")
         rc = render.pseq_env_volume_open(C.byref(self._volume), os.fsencode(path), which, ENV_ALLOW_DECODE)
         if rc:
             message = text(render.pseq_env_volume_message(self._volume))
