@@ -18,6 +18,7 @@
 #define PROXY_LAMBDA_MAX 5.0  /* 1/m: nearest surface 20 cm from the path */
 #define PROXY_BASELINE 0.15   /* longest baseline as a fraction of the path's length */
 #define PROXY_TRUNCATE 0.5    /* the most one term of the cost counts (log luminance) */
+#define PROXY_UNIQUE 0.7      /* the minimum's cost at most this of any other local minimum's */
 #define PROXY_NEIGHBOURS 6    /* at ±1/4, ±1/2, ±1 of it (multi-baseline, §2.2) */
 
 typedef struct build {
@@ -101,11 +102,20 @@ static void build_rows(void *user, size_t begin, size_t end, int thread)
             for (int i = 1; i < PROXY_LAMBDAS; i++)
                 if (cost[i] < cost[best])
                     best = i;
-            double lambda = 0, terms = (double)PROXY_NEIGHBOURS * (ns > 0 ? ns : 1);
+            double lambda = -1, terms = (double)PROXY_NEIGHBOURS * (ns > 0 ? ns : 1);
             /* a minimum away from infinity by more than 1% in luminance per
              * term and 20% of the cost at infinity; textureless cells (flat
              * cost) stay far, where the lookup is plain reprojection */
-            if (best > 0 && (cost[0] - cost[best]) / terms > 0.01 && cost[best] < 0.8 * cost[0]) {
+            /* the best local minimum elsewhere (beyond two steps): a pattern
+             * that matches itself at another depth too (slats near the
+             * probes' resolution, a lamp seen through them) is ambiguous */
+            double second = INFINITY;
+            for (int i = 0; i < PROXY_LAMBDAS; i++)
+                if (abs(i - best) > 2 && (i == 0 || cost[i] <= cost[i - 1]) &&
+                    (i == PROXY_LAMBDAS - 1 || cost[i] <= cost[i + 1]) && cost[i] < second)
+                    second = cost[i];
+            if (best > 0 && (cost[0] - cost[best]) / terms > 0.01 && cost[best] < 0.8 * cost[0] &&
+                cost[best] < PROXY_UNIQUE * second) {
                 double off = 0;
                 if (best < PROXY_LAMBDAS - 1) { /* parabola through the minimum and its neighbours */
                     double a = cost[best - 1], c0 = cost[best], c1 = cost[best + 1], den = a - 2 * c0 + c1;
@@ -113,6 +123,8 @@ static void build_rows(void *user, size_t begin, size_t end, int thread)
                         off = 0.5 * (a - c1) / den;
                 }
                 lambda = PROXY_LAMBDA_MAX * (best + off) / (PROXY_LAMBDAS - 1);
+            } else if (best == 0 && cost[0] < PROXY_UNIQUE * second) {
+                lambda = 0; /* far: the views agree where they look alike */
             }
             p->inverse[((size_t)j * p->height + y) * p->width + x] = (float)lambda;
         }
@@ -182,6 +194,34 @@ pseq_result_t env_depth_proxy_build(const pseq_env_volume_t *v, int threads, env
     return PSEQ_OK;
 }
 
+void env_depth_proxy_add_source(env_depth_proxy_t *p, const pseq_env_volume_t *v, const double X[3], double radius)
+{
+    /* a cell's half diagonal, in radians, at the map's finest (the equator
+     * of a latlong map, the centre of an octahedral one) */
+    double cell = 2 * PSEQ_PI / p->width * (p->mapping == PSEQ_MAP_LATLONG ? 1.0 : 0.5) * 0.7071;
+    for (uint32_t j = 0; j < p->count; j++) {
+        double A[3], w[3];
+        for (int i = 0; i < 3; i++)
+            A[i] = v->rec.axis_origin[i] + p->z[j] * v->rec.axis_direction[i];
+        for (int i = 0; i < 3; i++)
+            w[i] = X[i] - A[i];
+        double r = pseq_normalize3(w);
+        if (!(r > 0))
+            continue;
+        float lambda = (float)(1 / r);
+        double reach = cos(radius + cell);
+        for (uint32_t y = 0; y < p->height; y++)
+            for (uint32_t x = 0; x < p->width; x++) {
+                double u[3];
+                if (!pseq_mapping_direction(p->mapping, (x + 0.5) / p->width, (y + 0.5) / p->height, u))
+                    continue;
+                pseq_normalize3(u);
+                if (pseq_dot3(u, w) >= reach)
+                    p->inverse[((size_t)j * p->height + y) * p->width + x] = lambda;
+            }
+    }
+}
+
 void env_depth_proxy_free(env_depth_proxy_t **p)
 {
     if (p && *p) {
@@ -212,10 +252,19 @@ double env_depth_proxy_inverse(const env_depth_proxy_t *p, double z, const doubl
     texel_footprint(p->mapping, p->width, p->height, mu, mv, &f);
     size_t cells = (size_t)p->width * p->height;
     const float *a = p->inverse + j0 * cells, *b = p->inverse + j1 * cells;
-    double l = 0;
-    for (int i = 0; i < 4; i++)
-        l += f.weight[i] * ((1 - t) * a[f.index[i]] + t * b[f.index[i]]);
-    return l;
+    /* unknown cells (< 0) are left out and the others' weights
+     * renormalised: unknown is not far, and blending it in as λ = 0 would
+     * put the surface at twice its distance halfway to it */
+    double l = 0, known = 0;
+    for (int i = 0; i < 4; i++) {
+        float x = a[f.index[i]], y = b[f.index[i]];
+        double wx = f.weight[i] * (1 - t), wy = f.weight[i] * t;
+        if (x >= 0)
+            l += wx * x, known += wx;
+        if (y >= 0)
+            l += wy * y, known += wy;
+    }
+    return known > 1e-6 ? l / known : 0;
 }
 
 /* The far root t ≥ 0 of |P + t·d − A| = r (d unit): where the ray leaves

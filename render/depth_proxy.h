@@ -9,7 +9,7 @@
 #include "pseq.h"
 #include "pseq_env.h"
 
-/* Inverse depths λ = 1/r (1/metres, 0: far or unknown) on a coarse map in
+/* Inverse depths λ = 1/r (1/metres; 0: far; < 0: unknown) on a coarse map in
  * the volume's own mapping at `count` positions along the axis. */
 typedef struct env_depth_proxy {
     uint32_t count;  /* proxy slices */
@@ -23,6 +23,11 @@ typedef struct env_depth_proxy {
  * (§2), with `threads` threads (0: all processors). */
 pseq_result_t env_depth_proxy_build(const pseq_env_volume_t *v, int threads, env_depth_proxy_t **out);
 void env_depth_proxy_free(env_depth_proxy_t **p);
+
+/* §2.3: a compact source triangulated at X (volume frame) with angular
+ * radius `radius` sets the cells its image covers, in every proxy slice,
+ * to its own inverse distance. */
+void env_depth_proxy_add_source(env_depth_proxy_t *p, const pseq_env_volume_t *v, const double X[3], double radius);
 
 /* λ at axial position z for direction u (unit, volume frame): bilinear in
  * direction, linear in z between proxy slices, clamped at the ends. */

@@ -8,6 +8,7 @@
 
 #include "depth_proxy.h"
 #include "env_internal.h"
+#include "pseq_env_light.h"
 #include "pseq_mapping.h"
 #include "libformat/util/vecmath.h"
 
@@ -120,6 +121,16 @@ pseq_result_t pseq_env1d_create(pseq_env1d_t **out, const pseq_env_volume_t *v, 
             free(e);
             return rc;
         }
+        /* compact sources: the sweep cannot place a lamp seen through slats
+         * (depth-proxy.md §2.3); their triangulation can */
+        pseq_point_source_t src[PSEQ_LIGHT_MAX_SOURCES];
+        size_t found = 0;
+        if (pseq_env1d_find_sources(e, src, PSEQ_LIGHT_MAX_SOURCES, &found) == PSEQ_OK)
+            for (size_t i = 0; i < found; i++) {
+                double X[3];
+                to_volume_point(e, src[i].position, X);
+                env_depth_proxy_add_source(e->proxy, v, X, src[i].radius_rad);
+            }
     }
     *out = e;
     return PSEQ_OK;
@@ -248,8 +259,7 @@ double pseq_env1d_proxy_distance(const pseq_env1d_t *e, const double P[3], const
     if (!(pseq_normalize3(dv) > 0))
         return INFINITY;
     double t = env_depth_ray(e->proxy, e->v->rec.axis_origin, e->v->rec.axis_direction, pv, dv, A, u);
-    double n = sqrt(pseq_dot3(d, d));
-    return t * e->config.placement.scale / n;
+    return t * e->config.placement.scale; /* along the unit direction, volume → scene */
 }
 
 uint32_t pseq_env1d_probe_at(const pseq_env1d_t *e, const double P[3])
@@ -309,12 +319,33 @@ static double fixed_point_gap(const pseq_env_volume_t *v, const double P[3], con
     return pseq_ray_axis_projection(v->rec.axis_origin, v->rec.axis_direction, P, u) - a;
 }
 
+int env1d_depth_ray(const pseq_env1d_t *e, const double pv[3], const double dv[3], double A[3], double u[3])
+{
+    if (e->config.mode != PSEQ_ENV_DEPTH)
+        return 0;
+    env_depth_ray(e->proxy, e->v->rec.axis_origin, e->v->rec.axis_direction, pv, dv, A, u);
+    return 1;
+}
+
 void pseq_env1d_apparent_viewpoint(const pseq_env1d_t *e, const double P[3], const double X[3], double V[3])
 {
     const pseq_env_volume_t *v = e->v;
     double pv[3], xv[3];
     to_volume_point(e, P, pv);
     to_volume_point(e, X, xv);
+    if (e->config.mode == PSEQ_ENV_DEPTH) {
+        /* where the proxy holds the source (depth-proxy.md §2.3) the depth
+         * lookup shows it from P where it is: V = P. Otherwise as reprojected. */
+        double d0[3] = { xv[0] - pv[0], xv[1] - pv[1], xv[2] - pv[2] }, A[3], u[3];
+        if (pseq_normalize3(d0) > 0) {
+            env_depth_ray(e->proxy, v->rec.axis_origin, v->rec.axis_direction, pv, d0, A, u);
+            double w[3] = { xv[0] - A[0], xv[1] - A[1], xv[2] - A[2] };
+            if (pseq_normalize3(w) > 0 && pseq_dot3(w, u) > cos(1e-3)) {
+                memcpy(V, P, 3 * sizeof *V);
+                return;
+            }
+        }
+    }
     uint32_t n = v->rec.count;
     double a;
     if (e->config.mode == PSEQ_ENV_SINGLE) {

@@ -23,6 +23,8 @@ typedef struct blob {
     float t;
     int32_t x0, y0; /* the window's first texel; x of latlong windows may lie off the image (it wraps) */
     double total;
+    int rotated;   /* depth mode: query directions d are read at R·d */
+    float rot[9];  /* R (row-major), volume frame */
     float w[BLOB * BLOB];
     float cdf[BLOB * BLOB];
 } blob_t;
@@ -42,6 +44,28 @@ static int blob_prepare(const void *ctx, const double P[3], const double axis[3]
     blob_t *b = state;
     double pv[3], dv[3], u, w;
     env1d_to_volume(e, P, axis, pv, dv);
+    double A[3], u0[3];
+    b->rotated = env1d_depth_ray(e, pv, dv, A, u0);
+    if (b->rotated) {
+        /* the depth lookup reads direction d at u(d); near the cone's axis
+         * that is the rotation R taking the axis to u0 (Rodrigues), exact in
+         * solid angle, so sampling and density stay consistent */
+        double k[3], c = pseq_dot3(dv, u0), R[9];
+        pseq_cross3(dv, u0, k);
+        double s2 = pseq_dot3(k, k), f = s2 > 1e-24 ? (1 - c) / s2 : 0;
+        double K[9] = { 0, -k[2], k[1], k[2], 0, -k[0], -k[1], k[0], 0 };
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++) {
+                double kk = 0;
+                for (int m = 0; m < 3; m++)
+                    kk += K[3 * i + m] * K[3 * m + j];
+                R[3 * i + j] = (i == j) + K[3 * i + j] + f * kk;
+            }
+        for (int i = 0; i < 9; i++)
+            b->rot[i] = (float)R[i];
+        memcpy(pv, A, sizeof A);
+        memcpy(dv, u0, sizeof u0);
+    }
     env1d_slices(e, pv, dv, &b->k0, &b->k1, &b->t);
     pseq_mapping_position(r->mapping, dv, &u, &w);
     int32_t W = (int32_t)r->width, H = (int32_t)r->height;
@@ -91,6 +115,12 @@ static void blob_sample(const void *ctx, const void *state, const double u[3], d
     if (r->mapping == PSEQ_MAP_LATLONG)
         uu -= floor(uu);
     pseq_mapping_direction(r->mapping, uu, vv, dv);
+    if (b->rotated) { /* back from where the data is read to the query direction: Rᵀ */
+        const float *m = b->rot;
+        double q[3] = { m[0] * dv[0] + m[3] * dv[1] + m[6] * dv[2], m[1] * dv[0] + m[4] * dv[1] + m[7] * dv[2],
+                        m[2] * dv[0] + m[5] * dv[1] + m[8] * dv[2] };
+        memcpy(dv, q, sizeof q);
+    }
     env1d_direction_to_scene(e, dv, d);
     pseq_normalize3(d);
 }
@@ -102,6 +132,12 @@ static double blob_pdf(const void *ctx, const void *state, const double d[3])
     const blob_t *b = state;
     double dv[3], u, w;
     env1d_to_volume(e, NULL, d, NULL, dv);
+    if (b->rotated) {
+        const float *m = b->rot;
+        double q[3] = { m[0] * dv[0] + m[1] * dv[1] + m[2] * dv[2], m[3] * dv[0] + m[4] * dv[1] + m[5] * dv[2],
+                        m[6] * dv[0] + m[7] * dv[1] + m[8] * dv[2] };
+        memcpy(dv, q, sizeof q);
+    }
     pseq_mapping_position(r->mapping, dv, &u, &w);
     /* position relative to the window's first texel centre, in texels */
     double p = u * r->width - (b->x0 + 0.5), q = w * r->height - (b->y0 + 0.5);

@@ -137,6 +137,11 @@ void env1d_direction_to_scene(const pseq_env1d_t *e, const double dv[3], double 
 void env1d_slices(const pseq_env1d_t *e, const double pv[3], const double dv[3], uint32_t *k0, uint32_t *k1,
                   float *t);
 
+/* The depth mode's ray of the data for (pv, dv) (volume frame, dv unit):
+ * the axis point A and direction u the lookup reads (depth-proxy.md §3).
+ * Returns 0 (A, u untouched) in the other modes. */
+int env1d_depth_ray(const pseq_env1d_t *e, const double pv[3], const double dv[3], double A[3], double u[3]);
+
 /* env_batch.c's paths for the blend (tests run each against the scalar
  * lookup); env_batch_best_path is what this CPU runs. */
 enum { ENV_BATCH_SCALAR = 0, ENV_BATCH_SSE2 = 1, ENV_BATCH_AVX2 = 2 };
