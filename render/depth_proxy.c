@@ -198,6 +198,18 @@ void env_depth_proxy_add_source(env_depth_proxy_t *p, const pseq_env_volume_t *v
 {
     /* a cell's half diagonal, in radians, at the map's finest (the equator
      * of a latlong map, the centre of an octahedral one) */
+    if (p->sources < sizeof p->source / sizeof p->source[0]) {
+        /* its radius in metres: the angular radius (which holds the image's
+         * blur, one texel more) at its distance from the middle of the path */
+        double A[3], w[3], zm = 0.5 * (v->z[0] + v->z[v->rec.count - 1]);
+        for (int i = 0; i < 3; i++) {
+            A[i] = v->rec.axis_origin[i] + zm * v->rec.axis_direction[i];
+            w[i] = X[i] - A[i];
+        }
+        double *q = p->source[p->sources++];
+        memcpy(q, X, 3 * sizeof *q);
+        q[3] = radius * sqrt(pseq_dot3(w, w));
+    }
     double cell = 2 * PSEQ_PI / p->width * (p->mapping == PSEQ_MAP_LATLONG ? 1.0 : 0.5) * 0.7071;
     for (uint32_t j = 0; j < p->count; j++) {
         double A[3], w[3];
@@ -296,6 +308,19 @@ double env_depth_ray(const env_depth_proxy_t *p, const double origin[3], const d
         memcpy(u, q, sizeof q);
         if (it == 0)
             lambda = env_depth_proxy_inverse(p, zp, u);
+    }
+    /* §3: a compact source the ray passes (within its radius) before the
+     * proxy's surface is what it meets: Q is the ray's point nearest it */
+    for (uint32_t i = 0; i < p->sources; i++) {
+        const double *X = p->source[i];
+        double x[3] = { X[0] - P[0], X[1] - P[1], X[2] - P[2] }, tc = pseq_dot3(x, d);
+        if (!(tc > 0 && tc < t) || pseq_dot3(x, x) - tc * tc > X[3] * X[3])
+            continue;
+        double q[3] = { w[0] + tc * d[0], w[1] + tc * d[1], w[2] + tc * d[2] };
+        if (pseq_normalize3(q) > 0) {
+            t = tc;
+            memcpy(u, q, sizeof q);
+        }
     }
     return t;
 }

@@ -17,6 +17,8 @@ typedef struct env_depth_proxy {
     uint32_t mapping;
     double *z;       /* [count] axial positions of the proxy slices (metres) */
     float *inverse;  /* [count][height][width] λ */
+    uint32_t sources; /* compact sources (§2.3): centre and radius, metres */
+    double source[8][4];
 } env_depth_proxy_t;
 
 /* Estimate the proxy of volume v by a plane sweep over inverse depth

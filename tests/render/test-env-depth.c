@@ -189,6 +189,57 @@ static void test_batch(void **state)
     pseq_env1d_destroy(&dep);
 }
 
+/* A small bright sphere beside the path (test-env1d's): triangulated, it
+ * sets the proxy where its image is, so from points off the path the depth
+ * lookup shows it where it is, along X − P, and the light aims there. */
+static void test_compact_source(void **state)
+{
+    (void)state;
+    synth_capture_t c;
+    synth_capture_default(&c);
+    c.count = 48;
+    c.width = 256;
+    c.height = 128;
+    synth_field_t f;
+    synth_field_default(&f);
+    double X[3] = { 0.2, 0.3, 0.15 };
+    memcpy(f.spot, X, sizeof X);
+    f.spot_radius = 0.008;
+    f.spot_rgb[0] = f.spot_rgb[1] = f.spot_rgb[2] = 20000;
+    char path[512];
+    snprintf(path, sizeof path, "%s/spot.pseq", tmpdir);
+    assert_int_equal(synth_write_volume(path, &f, &c), PSEQ_OK);
+    pseq_env_volume_t *v = NULL;
+    assert_int_equal(pseq_env_volume_open(&v, path, 0, 0), PSEQ_OK);
+    pseq_env_volume_t *keep = volume;
+    volume = v;
+    pseq_env1d_t *dep = make_lookup(PSEQ_ENV_DEPTH), *rep = make_lookup(PSEQ_ENV_REPROJECTED);
+    uint64_t seed = 3;
+    int tries = 200, seen_dep = 0, seen_rep = 0, at_p = 0;
+    for (int k = 0; k < tries; k++) {
+        double P[3] = { 0.3 * (synth_uniform(&seed) - 0.5), 0.3 * (synth_uniform(&seed) - 0.5),
+                        0.5 * (synth_uniform(&seed) - 0.5) }, d[3], V[3];
+        for (int i = 0; i < 3; i++)
+            d[i] = X[i] - P[i];
+        float a[3], b[3];
+        pseq_environment1d(dep, P, d, a);
+        pseq_environment1d(rep, P, d, b);
+        seen_dep += a[1] > 200;
+        seen_rep += b[1] > 200;
+        pseq_env1d_apparent_viewpoint(dep, P, X, V);
+        at_p += V[0] == P[0] && V[1] == P[1] && V[2] == P[2];
+    }
+    printf("the source along X - P from %d off-axis points: depth shows it from %d, reprojected from %d; "
+           "apparent viewpoint P for %d\n", tries, seen_dep, seen_rep, at_p);
+    assert_true(seen_dep >= tries * 9 / 10);
+    assert_true(seen_rep < seen_dep / 2);
+    assert_true(at_p >= tries * 9 / 10);
+    pseq_env1d_destroy(&dep);
+    pseq_env1d_destroy(&rep);
+    volume = keep;
+    pseq_env_volume_close(&v);
+}
+
 static int setup(void **state)
 {
     (void)state;
@@ -222,6 +273,7 @@ int main(void)
         cmocka_unit_test(test_off_path),
         cmocka_unit_test(test_on_path),
         cmocka_unit_test(test_batch),
+        cmocka_unit_test(test_compact_source),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
