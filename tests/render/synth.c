@@ -62,6 +62,18 @@ void synth_radiance(const synth_field_t *f, const double P[3], const double din[
                                    shade);
 }
 
+void synth_spot_default(synth_field_t *f, synth_capture_t *c)
+{
+    synth_field_default(f);
+    f->spot[0] = 0.2, f->spot[1] = 0.3, f->spot[2] = 0.15;
+    f->spot_radius = 0.008;
+    f->spot_rgb[0] = f->spot_rgb[1] = f->spot_rgb[2] = 20000;
+    synth_capture_default(c);
+    c->count = 48;
+    c->width = 256;
+    c->height = 128;
+}
+
 void synth_capture_default(synth_capture_t *c)
 {
     memset(c, 0, sizeof *c);

@@ -67,6 +67,11 @@ pseq_result_t synth_write_pixels(const char *path, const synth_capture_t *c, con
  * sphere into that direction. Returns PSEQ_OK or a libpseq code. */
 pseq_result_t synth_write_volume(const char *path, const synth_field_t *f, const synth_capture_t *c);
 
+/* The field and capture of the compact-source tests: the default field
+ * with a bright sphere (radius 8 mm, radiance 20000) at (0.2, 0.3, 0.15),
+ * 48 probes of 256×128. */
+void synth_spot_default(synth_field_t *f, synth_capture_t *c);
+
 /* Uniform [0,1) from a 64-bit state (xorshift*). */
 double synth_uniform(uint64_t *state);
 

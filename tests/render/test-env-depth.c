@@ -196,16 +196,9 @@ static void test_compact_source(void **state)
 {
     (void)state;
     synth_capture_t c;
-    synth_capture_default(&c);
-    c.count = 48;
-    c.width = 256;
-    c.height = 128;
     synth_field_t f;
-    synth_field_default(&f);
-    double X[3] = { 0.2, 0.3, 0.15 };
-    memcpy(f.spot, X, sizeof X);
-    f.spot_radius = 0.008;
-    f.spot_rgb[0] = f.spot_rgb[1] = f.spot_rgb[2] = 20000;
+    synth_spot_default(&f, &c);
+    const double *X = f.spot;
     char path[512];
     snprintf(path, sizeof path, "%s/spot.pseq", tmpdir);
     assert_int_equal(synth_write_volume(path, &f, &c), PSEQ_OK);
