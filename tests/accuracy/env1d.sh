@@ -10,7 +10,8 @@
 #   the path point nearest its ray (Eq. 5) — the reprojected lookup must beat
 #   the nearest probe, and perspective must be no worse than 1.2×
 #   orthographic. The RMSE against the physical radiance at the point (what
-#   the method itself cannot reach) is printed too.
+#   the method itself cannot reach) is printed too, and the depth mode's
+#   (spec/depth-proxy.md), which must stay within 1.2x reprojected's.
 # shellcheck source=common.sh
 . "${top_srcdir:?}/tests/accuracy/common.sh"
 R=0.025
@@ -58,8 +59,14 @@ for view in ortho persp; do
             "$FIXTURE" env1d "$tmp/$view-near-a.pseq" $at "$tmp/near.exr" --mode nearest || fail=1
         rep=$(rmse "$tmp/rep.exr" "$tmp/ideal-$p.exr") nst=$(rmse "$tmp/near.exr" "$tmp/ideal-$p.exr")
         phys=$(rmse "$tmp/rep.exr" "$tmp/truth-$p.exr")
-        printf '%-6s near field at (%s): RMSE against the ideal method: reprojected %s, nearest %s; against the physical radiance %s\n' \
-            "$view" "$p" "$rep" "$nst" "$phys"
+        "$FIXTURE" env1d "$tmp/$view-near-a.pseq" $at "$tmp/depth.exr" --mode depth || fail=1
+        dphys=$(rmse "$tmp/depth.exr" "$tmp/truth-$p.exr")
+        printf '%-6s near field at (%s): RMSE against the ideal method: reprojected %s, nearest %s; against the physical radiance %s (depth mode %s)\n' \
+            "$view" "$p" "$rep" "$nst" "$phys" "$dphys"
+        # the depth mode (spec/depth-proxy.md): measured 1.05-1.16x reprojected here (slats the
+        # sweep cannot resolve; README), so this guards against regressions, not the issue's target
+        awk -v a="$dphys" -v b="$phys" 'BEGIN { exit !(a <= 1.2 * b) }' ||
+            { echo "$view ($p): depth mode $dphys more than 1.2 times reprojected $phys against the physical radiance"; fail=1; }
         echo "$view $p $rep" >> "$tmp/figures"
         awk -v a="$rep" -v b="$nst" 'BEGIN { exit !(a < b) }' ||
             { echo "$view ($p): reprojected no better than nearest"; fail=1; }
