@@ -122,7 +122,7 @@ good_bands
 same "$tmp/out.0001.exr" "$tmp/bad.0001.exr" || fail "the copied matching bands differ from the whole render"
 
 # every mode and an orthographic camera render
-for mode in single nearest reprojected; do
+for mode in single nearest reprojected depth; do
   "$PSEQ" render -q scene.json -o "$tmp/m-$mode.exr" --mode $mode --frame 0 --size 16x12 || fail "--mode $mode"
 done
 write_scene "$tmp/ortho.json" orthographic '"mode": "single", "near_object": "ball"' ""
