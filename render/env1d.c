@@ -6,8 +6,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "depth_proxy.h"
 #include "env_internal.h"
 #include "env_position.h"
+#include "pseq_env_light.h"
 #include "pseq_mapping.h"
 #include "libformat/util/vecmath.h"
 
@@ -18,18 +20,19 @@ struct pseq_env1d {
     double rot[9];       /* R, volume → scene (row-major) */
     double inv_scale;
     uint32_t single;     /* the slice of single mode */
+    env_depth_proxy_t *proxy; /* depth mode: estimated at create (depth_proxy.c) */
 };
 
-static const char *const mode_names[] = { "single", "nearest", "reprojected" };
+static const char *const mode_names[] = { "single", "nearest", "reprojected", "depth" };
 
 const char *pseq_env_mode_name(int mode)
 {
-    return mode >= 0 && mode <= PSEQ_ENV_REPROJECTED ? mode_names[mode] : NULL;
+    return mode >= 0 && mode <= PSEQ_ENV_DEPTH ? mode_names[mode] : NULL;
 }
 
 pseq_result_t pseq_env_mode_from_name(const char *name, int *mode)
 {
-    for (int i = 0; i <= PSEQ_ENV_REPROJECTED; i++)
+    for (int i = 0; i <= PSEQ_ENV_DEPTH; i++)
         if (name && strcmp(name, mode_names[i]) == 0) {
             *mode = i;
             return PSEQ_OK;
@@ -112,6 +115,24 @@ pseq_result_t pseq_env1d_create(pseq_env1d_t **out, const pseq_env_volume_t *v, 
         to_volume_point(e, cfg->point, pv);
         e->single = env_nearest(v, axial(v, pv));
     }
+    if (cfg->mode == PSEQ_ENV_DEPTH) {
+        pseq_result_t rc = env_depth_proxy_build(v, 0, &e->proxy);
+        if (rc) {
+            snprintf(message, 256, "cannot estimate the depth proxy: %s", pseq_strerror(rc));
+            free(e);
+            return rc;
+        }
+        /* compact sources: the sweep cannot place a lamp seen through slats
+         * (depth-proxy.md §2.3); their triangulation can */
+        pseq_point_source_t src[PSEQ_LIGHT_MAX_SOURCES];
+        size_t found = 0;
+        if (pseq_env1d_find_sources(e, src, PSEQ_LIGHT_MAX_SOURCES, &found) == PSEQ_OK)
+            for (size_t i = 0; i < found; i++) {
+                double X[3];
+                to_volume_point(e, src[i].position, X);
+                env_depth_proxy_add_source(e->proxy, v, X, src[i].radius_rad);
+            }
+    }
     *out = e;
     return PSEQ_OK;
 #undef BAD
@@ -120,6 +141,7 @@ pseq_result_t pseq_env1d_create(pseq_env1d_t **out, const pseq_env_volume_t *v, 
 void pseq_env1d_destroy(pseq_env1d_t **e)
 {
     if (e && *e) {
+        env_depth_proxy_free(&(*e)->proxy);
         free(*e);
         *e = NULL;
     }
@@ -200,6 +222,12 @@ void pseq_environment1d(const pseq_env1d_t *e, const double P[3], const double d
         to_volume_direction(e, d, dv);
     }
     pseq_normalize3(dv);
+    if (e->config.mode == PSEQ_ENV_DEPTH) { /* the ray (A, u) of the data that sees Q (depth-proxy.md §3) */
+        double A[3], uu[3];
+        env_depth_ray(e->proxy, v->rec.axis_origin, v->rec.axis_direction, pv, dv, A, uu);
+        memcpy(pv, A, sizeof pv);
+        memcpy(dv, uu, sizeof dv);
+    }
     double u, w;
     texel_footprint_t f;
     env_position(v->rec.mapping, dv, &u, &w);
@@ -220,6 +248,19 @@ void pseq_environment1d(const pseq_env1d_t *e, const double P[3], const double d
         break;
     }
     env_fetch2(v, k0, k1, t, &f, s, rgb);
+}
+
+double pseq_env1d_proxy_distance(const pseq_env1d_t *e, const double P[3], const double d[3])
+{
+    if (e->config.mode != PSEQ_ENV_DEPTH)
+        return INFINITY;
+    double pv[3], dv[3], A[3], u[3];
+    to_volume_point(e, P, pv);
+    to_volume_direction(e, d, dv);
+    if (!(pseq_normalize3(dv) > 0))
+        return INFINITY;
+    double t = env_depth_ray(e->proxy, e->v->rec.axis_origin, e->v->rec.axis_direction, pv, dv, A, u);
+    return t * e->config.placement.scale; /* along the unit direction, volume → scene */
 }
 
 uint32_t pseq_env1d_probe_at(const pseq_env1d_t *e, const double P[3])
@@ -279,12 +320,33 @@ static double fixed_point_gap(const pseq_env_volume_t *v, const double P[3], con
     return pseq_ray_axis_projection(v->rec.axis_origin, v->rec.axis_direction, P, u) - a;
 }
 
+int env1d_depth_ray(const pseq_env1d_t *e, const double pv[3], const double dv[3], double A[3], double u[3])
+{
+    if (e->config.mode != PSEQ_ENV_DEPTH)
+        return 0;
+    env_depth_ray(e->proxy, e->v->rec.axis_origin, e->v->rec.axis_direction, pv, dv, A, u);
+    return 1;
+}
+
 void pseq_env1d_apparent_viewpoint(const pseq_env1d_t *e, const double P[3], const double X[3], double V[3])
 {
     const pseq_env_volume_t *v = e->v;
     double pv[3], xv[3];
     to_volume_point(e, P, pv);
     to_volume_point(e, X, xv);
+    if (e->config.mode == PSEQ_ENV_DEPTH) {
+        /* where the proxy holds the source (depth-proxy.md §2.3) the depth
+         * lookup shows it from P where it is: V = P. Otherwise as reprojected. */
+        double d0[3] = { xv[0] - pv[0], xv[1] - pv[1], xv[2] - pv[2] }, A[3], u[3];
+        if (pseq_normalize3(d0) > 0) {
+            env_depth_ray(e->proxy, v->rec.axis_origin, v->rec.axis_direction, pv, d0, A, u);
+            double w[3] = { xv[0] - A[0], xv[1] - A[1], xv[2] - A[2] };
+            if (pseq_normalize3(w) > 0 && pseq_dot3(w, u) > cos(1e-3)) {
+                memcpy(V, P, 3 * sizeof *V);
+                return;
+            }
+        }
+    }
     uint32_t n = v->rec.count;
     double a;
     if (e->config.mode == PSEQ_ENV_SINGLE) {

@@ -146,6 +146,11 @@ void env1d_slices(const pseq_env1d_t *e, const double pv[3], const double dv[3],
 /* The placement env1d_to_volume applies (x_v = Rᵀ(x − T)·inv_scale, R row-major). */
 void env1d_frame(const pseq_env1d_t *e, const double **rot, const double **translate, double *inv_scale);
 
+/* The depth mode's ray of the data for (pv, dv) (volume frame, dv unit):
+ * the axis point A and direction u the lookup reads (depth-proxy.md §3).
+ * Returns 0 (A, u untouched) in the other modes. */
+int env1d_depth_ray(const pseq_env1d_t *e, const double pv[3], const double dv[3], double A[3], double u[3]);
+
 /* env_batch.c's paths for the blend (tests run each against the scalar
  * lookup); env_batch_best_path is what this CPU runs. */
 enum { ENV_BATCH_SCALAR = 0, ENV_BATCH_SSE2 = 1, ENV_BATCH_AVX2 = 2 };

@@ -13,6 +13,8 @@ libpseq_render_la_SOURCES = \
 	render/env_batch_avx2.c \
 	render/pseq_env3d.h \
 	render/env_lightfield.c \
+	render/depth_proxy.h \
+	render/depth_proxy.c \
 	render/pseq_light.h \
 	render/dist2d.h \
 	render/dist2d.c \

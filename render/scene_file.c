@@ -467,7 +467,7 @@ static int light(ctx_t *c, const json_t *root, const char *mode_override)
     if (lightfield)
         cfg.mode = PSEQ_ENV_REPROJECTED;
     else if (pseq_env_mode_from_name(mode, &cfg.mode))
-        return jf_fail(&c->jf, "light.mode: '%s' is none of single, nearest, reprojected, lightfield", mode);
+        return jf_fail(&c->jf, "light.mode: '%s' is none of single, nearest, reprojected, depth, lightfield", mode);
     int nsel = (probe >= 0) + !!json_object_get(o, "near") + !!near_object;
     if (nsel && cfg.mode != PSEQ_ENV_SINGLE && !mode_override)
         return jf_fail(&c->jf, "light: probe, near and near_object choose the probe of mode 'single'");

@@ -74,6 +74,10 @@ pseq_result_t synth_write_volume(const char *path, const synth_field_t *f, const
  * path) or as a probe set (1, spec/format.md §6.12). */
 pseq_result_t synth_write_passes(const char *path, const synth_field_t *f, const synth_capture_t *c, uint32_t passes,
                                  double spacing_m, int probe_set);
+/* The field and capture of the compact-source tests: the default field
+ * with a bright sphere (radius 8 mm, radiance 20000) at (0.2, 0.3, 0.15),
+ * 48 probes of 256×128. */
+void synth_spot_default(synth_field_t *f, synth_capture_t *c);
 
 /* Uniform [0,1) from a 64-bit state (xorshift*). */
 double synth_uniform(uint64_t *state);
