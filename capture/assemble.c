@@ -36,6 +36,7 @@
 #include "libformat/util/vecmath.h"
 #include "pseq_pixel.h"
 #include "world_map.h"
+#include "libformat/util/utc_time.h"
 
 /* Rolling correction is worth its cost once the rig turns by more than a
  * twentieth of an output texel during a frame. */
@@ -455,10 +456,7 @@ static pseq_result_t write_provenance(pseq_writer_t *w, const pipeline_t *p, con
              rep->axis.direction[1], rep->axis.direction[2], rep->axis.extent_m, rep->axis.rms_deviation_m);
     snprintf(counts, sizeof counts, "frames=%llu slices=%llu saturated_pixels=%llu",
              (unsigned long long)rep->frames, (unsigned long long)rep->slices, (unsigned long long)rep->saturated);
-    time_t now = time(NULL);
-    struct tm tm;
-    gmtime_r(&now, &tm);
-    strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", &tm);
+    pseq_utc_now(when);
     pseq_kv_t kv[] = {
         { "tool", "pseq assemble" },
         { "version", pseq_version_string() },

@@ -11,6 +11,7 @@
 #include "libformat/util/message.h"
 #include "pseq_mapping.h"
 #include "pseq_pixel.h"
+#include "libformat/util/utc_time.h"
 
 static const char *why(pseq_reader_t *r, pseq_result_t rc)
 {
@@ -233,10 +234,7 @@ pseq_result_t cal_write(cal_input_t *in, const char *out_path, const pseq_calibr
     }
     if (!rc) {
         char when[64];
-        time_t now = time(NULL);
-        struct tm tm;
-        gmtime_r(&now, &tm);
-        strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", &tm);
+        pseq_utc_now(when);
         pseq_kv_t kv[] = {
             { "tool", "pseq calibrate" },
             { "version", pseq_version_string() },

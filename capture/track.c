@@ -14,6 +14,7 @@
 #include "track_solver.h"
 #include "libformat/util/message.h"
 #include "libformat/util/vecmath.h"
+#include "libformat/util/utc_time.h"
 
 #define TRACK_MAX_BLOBS 64
 
@@ -254,10 +255,7 @@ static pseq_result_t write_out(cal_input_t *in, const char *out, const pseq_trac
         rc = pseq_write_tracking_uncertainty(w, unc, count);
     if (!rc) {
         char when[64], opts[256];
-        time_t now = time(NULL);
-        struct tm tm;
-        gmtime_r(&now, &tm);
-        strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", &tm);
+        pseq_utc_now(when);
         snprintf(opts, sizeof opts, "anchor=%s smooth_m=%g turn_deg=%g along_axis_deg=%g threshold=%g gate_deg=%g",
                  o->have_start && o->have_end ? "start,end" : "length", o->smooth_m, o->turn_deg, o->along_axis_deg,
                  o->detect.threshold, o->associate.gate_deg);

@@ -18,6 +18,7 @@
 #include "pseq_records.h"
 #include "capture/recorder.h"
 #include "libformat/util/parallel.h"
+#include "libformat/util/utc_time.h"
 
 static const char usage[] =
     "usage: pseq capture record OUT [--from FILE|-] [OPTIONS]\n"
@@ -210,7 +211,7 @@ static int parse_args(struct record_cli *c, int argc, char **argv)
 static pseq_result_t write_metadata(pseq_writer_t *w, const struct record_cli *c, int argc, char **argv)
 {
     char date[32], name[256];
-    metadata_now(date);
+    pseq_utc_now(date);
     const char *base = strrchr(c->out, '/');
     snprintf(name, sizeof name, "%s", base ? base + 1 : c->out);
     char *dot = strrchr(name, '.');

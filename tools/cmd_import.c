@@ -16,6 +16,7 @@
 #include "pseq_pixel.h"
 #include "pseq_records.h"
 #include "capture/tracking_csv.h"
+#include "libformat/util/utc_time.h"
 
 static const char usage[] =
     "usage: pseq import OUT PATTERN --mapping latlong|angular|mirror-ball [OPTIONS]\n"
@@ -175,7 +176,7 @@ static pseq_result_t write_metadata(pseq_writer_t *w, const struct import_cli *c
                                     int argc, char **argv)
 {
     char date[32], inputs[2048];
-    metadata_now(date);
+    pseq_utc_now(date);
     const pseq_kv_t defaults[] = { { "date", date }, { "software", pseq_version_string() }, { "rig", "imported probes" } };
     pseq_result_t rc = metadata_write_session(w, defaults, 3, &c->session);
     snprintf(inputs, sizeof inputs, "%s%s%s", c->pattern, c->tracking_path ? " " : "",

@@ -7,6 +7,7 @@
 #include <time.h>
 
 #include "cli.h"
+#include "libformat/util/utc_time.h"
 
 int metadata_session_arg(metadata_session_t *s, const char *text)
 {
@@ -27,14 +28,6 @@ void metadata_free(metadata_session_t *s)
     for (size_t i = 0; i < s->count; i++)
         free((char *)s->items[i].key);
     s->count = 0;
-}
-
-void metadata_now(char buf[32])
-{
-    time_t t = time(NULL);
-    struct tm tm;
-    gmtime_r(&t, &tm);
-    strftime(buf, 32, "%Y-%m-%dT%H:%M:%SZ", &tm);
 }
 
 pseq_result_t metadata_write_session(pseq_writer_t *w, const pseq_kv_t *defaults, size_t default_count,
@@ -64,7 +57,7 @@ pseq_result_t metadata_write_provenance_digests(pseq_writer_t *w, const char *to
                                                 int argc, char **argv, const char *inputs, const char *digests)
 {
     char date[32], command[2048];
-    metadata_now(date);
+    pseq_utc_now(date);
     size_t used = (size_t)snprintf(command, sizeof command, "%s", command_prefix);
     for (int i = 0; i < argc && used < sizeof command; i++)
         used += (size_t)snprintf(command + used, sizeof command - used, " %s", argv[i]);

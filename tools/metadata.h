@@ -21,9 +21,6 @@ typedef struct metadata_session {
 int metadata_session_arg(metadata_session_t *s, const char *text);
 void metadata_free(metadata_session_t *s);
 
-/* "2026-01-31T12:00:00Z", now, UTC. */
-void metadata_now(char buf[32]);
-
 /* A session record: each default whose key the user did not give, then the
  * user's entries. */
 pseq_result_t metadata_write_session(pseq_writer_t *w, const pseq_kv_t *defaults, size_t default_count,

@@ -16,6 +16,7 @@
 
 #include "archive_internal.h"
 #include "pseq_records.h"
+#include "libformat/util/utc_time.h"
 
 /* The first problem pseq_verify found, to name the damaged record. */
 typedef struct first_problem {
@@ -188,7 +189,7 @@ static pseq_result_t commit(pseq_archive_t *a, const char *file, const char *tmp
             rc = archive_report(a, PSEQ_ERR_IO, "%s: fsync of its folder: %s", final, strerror(errno));
     }
     const char *slash = strrchr(file, '/');
-    archive_now(now);
+    pseq_utc_now(now);
     if (!rc)
         rc = archive_catalogue(a, relative, slash ? slash + 1 : file, now, sha256, xxh3, bytes);
     if (!rc)

@@ -65,9 +65,6 @@ void archive_session_day(const char *date, char day[11]);
  * in the layout (spec/archive.md §2): "files/<date>/<stem>-<id>.pseq". */
 int archive_layout_path(const char *date, const char *original_name, const char *sha256, char *out, size_t size);
 
-/* The current UTC time as ISO 8601 ("2026-12-18T17:49:00Z"). */
-void archive_now(char out[32]);
-
 /* The entry columns in pseq_archive_entry_t order, and their reading from a
  * statement whose first columns are those (query.c). */
 extern const char archive_entry_columns[];

@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "archive_internal.h"
+#include "libformat/util/utc_time.h"
 
 typedef struct bag {
     pseq_archive_t *a;
@@ -154,7 +155,7 @@ pseq_result_t pseq_archive_export_bagit(pseq_archive_t *a, const char *const *id
         b.rc = archive_report(a, PSEQ_ERR_IO, "%s/manifest-sha256.txt: %s", b.root, strerror(errno));
     if (!b.rc) {
         char day[32], head[512];
-        archive_now(day);
+        pseq_utc_now(day);
         day[10] = 0;
         snprintf(head, sizeof head,
                  "Bagging-Date: %s\nPayload-Oxum: %llu.%llu\nBag-Software-Agent: %s\n"

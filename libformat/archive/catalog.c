@@ -89,14 +89,6 @@ int archive_path(const pseq_archive_t *a, const char *relative, char *out, size_
     return n < 0 || (size_t)n >= size ? -1 : 0;
 }
 
-void archive_now(char out[32])
-{
-    time_t t = time(NULL);
-    struct tm tm;
-    gmtime_r(&t, &tm);
-    strftime(out, 32, "%Y-%m-%dT%H:%M:%SZ", &tm);
-}
-
 pseq_archive_t *archive_new(const char *dir)
 {
     pseq_archive_t *a = calloc(1, sizeof *a);

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "archive_internal.h"
+#include "libformat/util/utc_time.h"
 
 /* files/<day>/<stem>-<id>.pseq → the original name "<stem>.pseq". */
 static int original_name_of(const char *file, char *out, size_t size)
@@ -38,9 +39,7 @@ static pseq_result_t add_file(pseq_archive_t *a, const char *day, const char *fi
     pseq_result_t rc = archive_digest_file(a, path, -1, 0, sha256, xxh3, &bytes, NULL, NULL);
     if (rc)
         return rc;
-    struct tm tm;
-    gmtime_r(&st.st_mtime, &tm);
-    strftime(added, sizeof added, "%Y-%m-%dT%H:%M:%SZ", &tm);
+    pseq_utc_format(st.st_mtime, added);
     if ((rc = archive_exec(a, "SAVEPOINT one_file")))
         return rc;
     rc = archive_catalogue(a, relative, original, added, sha256, xxh3, bytes);
@@ -84,7 +83,7 @@ static pseq_result_t keep_old(pseq_archive_t *a, const char *catalog, char *kept
     char stamp[32];
     if (strlen(catalog) + 40 > size)
         return archive_report(a, PSEQ_ERR_INVALID_ARGUMENT, "%s: path too long", catalog);
-    archive_now(stamp);
+    pseq_utc_now(stamp);
     snprintf(kept, size, "%s.old-%s", catalog, stamp);
     if (rename(catalog, kept))
         return archive_report(a, PSEQ_ERR_IO, "%s: cannot keep it aside: %s", catalog, strerror(errno));

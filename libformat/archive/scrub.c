@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "archive_internal.h"
+#include "libformat/util/utc_time.h"
 
 typedef struct scrub {
     pseq_archive_t *a;
@@ -110,7 +111,7 @@ static pseq_result_t scrub_file(scrub_t *s, const char *sha256, uint64_t size)
 {
     pseq_archive_t *a = s->a;
     s->findings = 0;
-    archive_now(s->now);
+    pseq_utc_now(s->now);
     /* Findings are written as they come, each its own commit (they are rare);
      * the file is read outside any transaction, so adds go on meanwhile. */
     pseq_result_t rc = PSEQ_OK;
@@ -187,7 +188,7 @@ static pseq_result_t start_run(pseq_archive_t *a, int resume, sqlite3_int64 *run
     }
     sqlite3_finalize(st);
     char now[32];
-    archive_now(now);
+    pseq_utc_now(now);
     if (sqlite3_prepare_v2(a->db, "INSERT INTO scrub_runs (started) VALUES (?1)", -1, &st, NULL) != SQLITE_OK)
         return archive_sql_fail(a, "scrub run");
     sqlite3_bind_text(st, 1, now, -1, SQLITE_TRANSIENT);
@@ -264,7 +265,7 @@ pseq_result_t pseq_archive_scrub(pseq_archive_t *a, const pseq_archive_scrub_opt
     sqlite3_finalize(next), sqlite3_finalize(mark), sqlite3_finalize(s.finding);
     if (!rc) {
         char sql[128], now[32];
-        archive_now(now);
+        pseq_utc_now(now);
         snprintf(sql, sizeof sql, "UPDATE scrub_runs SET finished = '%s' WHERE run = %lld", now, (long long)run);
         rc = archive_exec(a, sql);
     }

@@ -11,6 +11,7 @@
 #include "convert_internal.h"
 #include "pseq_mapping.h"
 #include "pseq_pixel.h"
+#include "libformat/util/utc_time.h"
 
 
 pseq_result_t conv_fail(conv_t *c, pseq_result_t code, const char *fmt, ...)
@@ -208,10 +209,7 @@ static pseq_result_t write_provenance(conv_t *c)
              (unsigned long long)c->rep.copied, (unsigned long long)c->rep.rewritten,
              (unsigned long long)c->rep.dropped, (unsigned long long)c->rep.probes_out,
              (unsigned long long)c->rep.slices_in, (unsigned long long)c->rep.slices_out);
-    time_t now = time(NULL);
-    struct tm tm;
-    gmtime_r(&now, &tm);
-    strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", &tm);
+    pseq_utc_now(when);
     snprintf(inputs, sizeof inputs, "%s (%llu bytes)", c->in_path, (unsigned long long)c->rep.bytes_in);
     pseq_kv_t kv[] = {
         { "tool", "pseq convert" },

@@ -6,6 +6,7 @@ libpseq_util_la_SOURCES = \
 	libformat/util/vecmath.h \
 	libformat/util/rng.h \
 	libformat/util/message.h \
+	libformat/util/utc_time.h \
 	libformat/util/module_load.h \
 	libformat/util/module_load.c \
 	libformat/util/parallel.h \
