@@ -50,14 +50,16 @@ include tests/util.mk
 # Each library folder builds and tests on its own: `make check-libformat`
 # (libpseq, util, imageio, export), `check-capture`, `check-render`,
 # `check-tools` build that folder's libraries, the pseq tool the shell
-# tests drive, and that folder's test programs, then run only its tests.
-FOLDER_CHECK = progs=; tests=; \
+# tests drive, and that folder's test programs (and `extra`, programs of
+# another folder its tests run), then run only its tests.
+FOLDER_CHECK = progs=$$extra; tests=; \
 	for p in $(check_PROGRAMS); do for d in $$dirs; do case $$p in $$d/*) progs="$$progs $$p";; esac; done; done; \
 	for t in $(TESTS); do for d in $$dirs; do case $$t in $$d/*) tests="$$tests $$t";; esac; done; done; \
 	$(MAKE) $(AM_MAKEFLAGS) $$libs pseq$(EXEEXT) $$progs && \
 	$(MAKE) $(AM_MAKEFLAGS) check-TESTS TESTS="$$tests" check_PROGRAMS="$$progs" check_LTLIBRARIES= check_SCRIPTS=
 check-libformat:
 	@dirs="tests/format tests/geometry tests/export tests/fuzz tests/layout tests/util"; \
+	extra=tests/bench/bench-codec; \
 	libs="libpseq.la libpseq-util.la libpseq-imageio.la libpseq-export.la"; $(FOLDER_CHECK)
 check-capture:
 	@dirs="tests/capture tests/capture-io tests/assemble tests/accuracy tests/track"; libs="libpseq-capture.la libpseq-track.la"; $(FOLDER_CHECK)
