@@ -107,5 +107,5 @@ EXTRA_PROGRAMS += tests/bench/bench-noise
 tests_bench_bench_noise_SOURCES = tests/bench/bench-noise.c tests/render/synth.c
 tests_bench_bench_noise_CPPFLAGS = $(AM_CPPFLAGS) -I$(top_srcdir)/tests/render -DPSEQ_SRCDIR='"$(abs_top_srcdir)"'
 tests_bench_bench_noise_CFLAGS = $(AM_CFLAGS)
-tests_bench_bench_noise_LDADD = libpseq-render.la libpseq.la $(PTHREAD_LIBS) -lm
+tests_bench_bench_noise_LDADD = $(RENDER_LIBS) libpseq.la $(PTHREAD_LIBS) -lm
 tests_bench_bench_noise_LDFLAGS = $(AM_LDFLAGS) -static
