@@ -21,6 +21,7 @@ struct pseq_dir_tables {
     double ex[3], ey[3], ez[3]; /* cell frame: ez the pole */
     double *cos_edge;           /* [nv+1] cos of each row's polar edges, decreasing */
     double *omega;              /* [nv] solid angle of one cell of each row */
+    double *edge_cs;            /* [nu+1][2] cos, sin of each column's first azimuth (2π·i/nu) */
     float *conditional;         /* [count+1][nv][nu]; table `count` is the path-wide mean */
     float *marginal;            /* [count+1][nv] */
     double *total;              /* [count+1] sampling weight of each table */
@@ -209,7 +210,8 @@ static pseq_result_t tables_new(pseq_dir_tables_t **out, const pseq_dir_tables_o
     uint32_t nu = o->nu, nv = o->nv, n = o->count;
     t->cos_edge = malloc(sizeof *t->cos_edge * (nv + 1));
     t->omega = malloc(sizeof *t->omega * nv);
-    if (!t->cos_edge || !t->omega) {
+    t->edge_cs = malloc(sizeof *t->edge_cs * 2 * ((size_t)nu + 1));
+    if (!t->cos_edge || !t->omega || !t->edge_cs) {
         pseq_dir_tables_free(&t);
         return PSEQ_ERR_OUT_OF_MEMORY;
     }
@@ -217,6 +219,11 @@ static pseq_result_t tables_new(pseq_dir_tables_t **out, const pseq_dir_tables_o
         t->cos_edge[r] = r == 0 ? 1.0 : r == nv ? -1.0 : cos(PSEQ_PI * r / nv);
     for (uint32_t r = 0; r < nv; r++)
         t->omega[r] = 2 * PSEQ_PI / nu * (t->cos_edge[r] - t->cos_edge[r + 1]);
+    for (uint32_t i = 0; i <= nu; i++) {
+        double phi = 2 * PSEQ_PI * (i % nu) / nu;
+        t->edge_cs[2 * i] = cos(phi);
+        t->edge_cs[2 * i + 1] = sin(phi);
+    }
     t->spacing_inverse = n > 1 ? (n - 1) / (o->z_last - o->z_first) : 0;
     *out = t;
     return PSEQ_OK;
@@ -318,6 +325,7 @@ void pseq_dir_tables_free(pseq_dir_tables_t **pt)
     pseq_dir_tables_t *t = *pt;
     free(t->cos_edge);
     free(t->omega);
+    free(t->edge_cs);
     if (!t->borrowed) {
         free(t->conditional);
         free(t->marginal);
@@ -357,6 +365,19 @@ static void around(const pseq_dir_tables_t *t, const double P[3], uint32_t *j0, 
     *tz = x - a;
 }
 
+/* The density of cell (i, r) of the tables' mixture about P (j0, j1, tz from
+ * around()), per steradian: §7 of spec/environment1d.md, the z-interpolated
+ * pair plus the path-wide mean, each cell uniform in solid angle. */
+static double cell_pdf(const pseq_dir_tables_t *t, uint32_t j0, uint32_t j1, double tz, uint32_t i, uint32_t r)
+{
+    double g = t->opt.global_weight;
+    dist2d_t a = table(t, j0), b = table(t, j1), c = table(t, t->opt.count);
+    double p = (1 - g) * ((1 - tz) * dist2d_prob(&a, i, r) + (tz > 0 ? tz * dist2d_prob(&b, i, r) : 0));
+    if (g > 0)
+        p += g * dist2d_prob(&c, i, r);
+    return p / t->omega[r];
+}
+
 void pseq_dir_tables_sample(const pseq_dir_tables_t *t, const double P[3], const double u[3], double d[3],
                             double *pdf)
 {
@@ -372,36 +393,67 @@ void pseq_dir_tables_sample(const pseq_dir_tables_t *t, const double P[3], const
     double phi = 2 * PSEQ_PI * (i + fu) / t->opt.nu;
     double ct = t->cos_edge[r] + fv * (t->cos_edge[r + 1] - t->cos_edge[r]);
     cell_direction(t, ct, phi, d);
-    if (!pdf) /* the caller weighs d by a mixture density of its own (light.c) */
-        return;
-    *pdf = pseq_dir_tables_pdf(t, P, d);
-    if (!(*pdf > 0)) /* a sample on a cell edge rounded into an empty neighbour */
-        *pdf = dist2d_prob(&dist, i, r) / t->omega[r];
+    /* the density of the cell drawn: what pseq_dir_tables_pdf(d) returns
+     * but where d rounds onto a neighbour's edge, and without finding the
+     * cell again (> 0: the cell had probability in the table drawn from) */
+    if (pdf)
+        *pdf = cell_pdf(t, j0, j1, tz, i, r);
+}
+
+/* The cell of unit d: row r holds cos_edge[r] ≥ lz > cos_edge[r+1], column
+ * i the azimuths [2π·i/nu, 2π·(i+1)/nu). A guess from pseq_atan2_fast
+ * (|error| < 6e-9 rad, far below a cell) is corrected by one comparison
+ * each side against the exact edges, so the cell is decided by the edges
+ * themselves, not by the polynomial (and without libm's acos and atan2). */
+static void cell_of(const pseq_dir_tables_t *t, const double d[3], uint32_t *ci, uint32_t *cr)
+{
+    double lx = pseq_dot3(d, t->ex), ly = pseq_dot3(d, t->ey), lz = pseq_dot3(d, t->ez);
+    uint32_t nv = t->opt.nv, nu = t->opt.nu;
+    double theta = pseq_atan2_fast(sqrt(lx * lx + ly * ly), lz); /* [0, π] */
+    uint32_t r = (uint32_t)(theta * (nv / PSEQ_PI));
+    if (r >= nv)
+        r = nv - 1;
+    if (r > 0 && lz > t->cos_edge[r])
+        r--;
+    else if (r + 1 < nv && lz <= t->cos_edge[r + 1])
+        r++;
+    double phi = pseq_atan2_fast(ly, lx);
+    if (phi < 0)
+        phi += 2 * PSEQ_PI;
+    uint32_t i = (uint32_t)(phi * (nu / (2 * PSEQ_PI)));
+    if (i >= nu)
+        i = nu - 1;
+    /* sin(φ − φ_edge)·|l|: negative before the edge; the pole (lx = ly = 0) stays put */
+    const double *e0 = t->edge_cs + 2 * i, *e1 = e0 + 2;
+    if (e0[0] * ly - e0[1] * lx < 0)
+        i = i ? i - 1 : nu - 1;
+    else if (e1[0] * ly - e1[1] * lx > 0)
+        i = i + 1 < nu ? i + 1 : 0;
+    *ci = i;
+    *cr = r;
 }
 
 double pseq_dir_tables_pdf(const pseq_dir_tables_t *t, const double P[3], const double d[3])
 {
-    double lx = pseq_dot3(d, t->ex), ly = pseq_dot3(d, t->ey), lz = pseq_dot3(d, t->ez);
-    double theta = acos(lz > 1 ? 1 : lz < -1 ? -1 : lz);
-    uint32_t nv = t->opt.nv, nu = t->opt.nu;
-    uint32_t r = (uint32_t)(theta / PSEQ_PI * nv);
-    if (r >= nv)
-        r = nv - 1;
-    double phi = atan2(ly, lx);
-    if (phi < 0)
-        phi += 2 * PSEQ_PI;
-    uint32_t i = (uint32_t)(phi / (2 * PSEQ_PI) * nu);
-    if (i >= nu)
-        i = nu - 1;
+    uint32_t i, r, j0, j1;
+    double tz;
+    cell_of(t, d, &i, &r);
+    around(t, P, &j0, &j1, &tz);
+    return cell_pdf(t, j0, j1, tz, i, r);
+}
+
+void pseq_dir_tables_prefetch(const pseq_dir_tables_t *t, const double P[3])
+{
+    if (t->opt.count < 2)
+        return;
     uint32_t j0, j1;
     double tz;
     around(t, P, &j0, &j1, &tz);
-    double g = t->opt.global_weight;
-    dist2d_t a = table(t, j0), b = table(t, j1), c = table(t, t->opt.count);
-    double p = (1 - g) * ((1 - tz) * dist2d_prob(&a, i, r) + (tz > 0 ? tz * dist2d_prob(&b, i, r) : 0));
-    if (g > 0)
-        p += g * dist2d_prob(&c, i, r);
-    return p / t->omega[r];
+    /* sampling starts with the marginal of j0 or j1 (the path-wide mean's is
+     * read by every sample and stays in cache) */
+    const char *m0 = (const char *)table(t, j0).marginal, *m1 = (const char *)table(t, j1).marginal;
+    for (size_t b = 0; b < t->opt.nv * sizeof(float); b += 64)
+        __builtin_prefetch(m0 + b), __builtin_prefetch(m1 + b);
 }
 
 double pseq_dir_tables_power(const pseq_dir_tables_t *t)

@@ -68,11 +68,27 @@ static uint32_t pick(const float *cdf, uint32_t n, double u, double *p, double *
     return i;
 }
 
+/* Ask for every cache line of cdf[0..n) at once. A binary search's loads
+ * depend on each other, so lines missing from cache arrive one after
+ * another; fetched together they arrive in about the time of one. This
+ * matters where many tables share the cache (a probe volume's, one per
+ * position: spec/environment1d.md §7), not for one table that stays in it. */
+static void prefetch_cdf(const float *cdf, uint32_t n)
+{
+    const char *p = (const char *)cdf, *end = (const char *)(cdf + n);
+    for (; p < end; p += 64)
+        __builtin_prefetch(p);
+    __builtin_prefetch(end - 1);
+}
+
 double dist2d_sample(const dist2d_t *d, double u0, double u1, uint32_t *i, uint32_t *j, double *fu, double *fv)
 {
     double pv, pu;
+    prefetch_cdf(d->marginal, d->nv);
     *j = pick(d->marginal, d->nv, u1, &pv, fv);
-    *i = pick(d->conditional + (size_t)*j * d->nu, d->nu, u0, &pu, fu);
+    const float *row = d->conditional + (size_t)*j * d->nu;
+    prefetch_cdf(row, d->nu);
+    *i = pick(row, d->nu, u0, &pu, fu);
     return pv * pu;
 }
 

@@ -132,6 +132,9 @@ static void cone_shares(const pseq_light_t *l, pseq_light_point_t *lp)
 
 void pseq_light_prepare(const pseq_light_t *l, const double P[3], pseq_light_point_t *lp)
 {
+    /* the cones' work below hides the fetch of the tables sampling reads */
+    if (l->tables)
+        pseq_dir_tables_prefetch(l->tables, P);
     memcpy(lp->P, P, sizeof lp->P);
     for (size_t i = 0; i < source_count(l); i++) {
         const pseq_point_source_t *s = &l->sources[i];
@@ -214,17 +217,27 @@ static double cones_pdf(const pseq_light_t *l, const pseq_light_point_t *lp, con
     return p;
 }
 
-double pseq_light_pdf_at(const pseq_light_t *l, const pseq_light_point_t *lp, const double d[3])
+/* The mixture's density for d from the shares; tables_pdf ≥ 0 is the
+ * tables' own density when the caller knows it (it drew d from them),
+ * < 0 to evaluate it. */
+static double mixture_pdf(const pseq_light_t *l, const pseq_light_point_t *lp, double sc, double se, double st,
+                          const double d[3], double tables_pdf)
 {
-    double sc, se, st, p = 0;
-    shares(l, lp, &sc, &se, &st);
+    double p = 0;
     if (sc > 0)
         p += sc * cones_pdf(l, lp, d);
     if (se > 0)
         p += se * emitters_pdf(l, lp->P, d);
     if (st > 0)
-        p += st * pseq_dir_tables_pdf(l->tables, lp->P, d);
+        p += st * (tables_pdf >= 0 ? tables_pdf : pseq_dir_tables_pdf(l->tables, lp->P, d));
     return p;
+}
+
+double pseq_light_pdf_at(const pseq_light_t *l, const pseq_light_point_t *lp, const double d[3])
+{
+    double sc, se, st;
+    shares(l, lp, &sc, &se, &st);
+    return mixture_pdf(l, lp, sc, se, st, d, -1);
 }
 
 /* Pick index i with probability power_i / total, from x in [0, total). */
@@ -254,6 +267,7 @@ int pseq_light_sample_at(const pseq_light_t *l, const pseq_light_point_t *lp, co
     double sc, se, st;
     shares(l, lp, &sc, &se, &st);
     const double *P = lp->P;
+    double tables_pdf = -1; /* unknown unless the tables drew d */
     if (sc + se + st <= 0)
         return 0;
     if (u[2] < sc) {
@@ -274,7 +288,7 @@ int pseq_light_sample_at(const pseq_light_t *l, const pseq_light_point_t *lp, co
         if (lp->exact[i]) {
             double v3[3] = { u[0], u[1], rest < 0 ? 0 : rest >= 1 ? 0x1.fffffffffffffp-1 : rest };
             l->source_sampler->sample(l->source_sampler->ctx, lp->state[i], v3, d);
-            *pdf = pseq_light_pdf_at(l, lp, d);
+            *pdf = mixture_pdf(l, lp, sc, se, st, d, -1);
             return *pdf > 0;
         }
         /* a tent about the axis (tent_pdf): the inverse of the radial CDF
@@ -305,10 +319,11 @@ int pseq_light_sample_at(const pseq_light_t *l, const pseq_light_point_t *lp, co
         double v[3] = { u[0], u[1], (u[2] - sc - se) / st };
         if (v[2] >= 1)
             v[2] = 0x1.fffffffffffffp-1;
-        /* the mixture's density below covers the tables' own */
-        pseq_dir_tables_sample(l->tables, P, v, d, NULL);
+        /* the tables' density of the cell drawn, which the mixture below adds
+         * to the other strategies' (they must be evaluated for d anyway) */
+        pseq_dir_tables_sample(l->tables, P, v, d, &tables_pdf);
     }
-    *pdf = pseq_light_pdf_at(l, lp, d);
+    *pdf = mixture_pdf(l, lp, sc, se, st, d, tables_pdf);
     return *pdf > 0;
 }
 

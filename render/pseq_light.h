@@ -81,6 +81,10 @@ void pseq_dir_tables_sample(const pseq_dir_tables_t *t, const double P[3], const
                             double *pdf);
 /* The solid-angle density with which pseq_dir_tables_sample returns unit d at P. */
 double pseq_dir_tables_pdf(const pseq_dir_tables_t *t, const double P[3], const double d[3]);
+/* A hint, no effect on any result: start fetching into cache the marginals
+ * that sampling at P reads first, so that work done in between hides the
+ * memory's latency. Nothing for one table (it stays in cache). */
+void pseq_dir_tables_prefetch(const pseq_dir_tables_t *t, const double P[3]);
 
 /* ---- rectangle emitters ---- */
 typedef struct pseq_rect_emitter {

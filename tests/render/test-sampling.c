@@ -135,7 +135,11 @@ static void test_dir_tables(void **state)
     double zs[3] = { -0.7, 0.13, 0.5 }; /* beyond the end, between tables, on one */
     for (int k = 0; k < 3; k++) {
         pdf_ctx_t c = { t, NULL, NULL, { 0.05, -0.02, zs[k] } };
-        double norm = integrate_sphere(tables_pdf, &c, 400);
+        /* 800 rows: the 32 cell rows' edges fall on quadrature strip edges,
+         * so the midpoint rule is exact for the piecewise-constant density;
+         * at 400 the midpoints lay on cell edges and the figure turned on
+         * which side rounding put them (±3e-3) */
+        double norm = integrate_sphere(tables_pdf, &c, 800);
         printf("tables at z %.2f: integral of pdf %.6f\n", zs[k], norm);
         assert_true(fabs(norm - 1) < 2e-3);
         /* E[L/pdf] = ∫L dω, and the density follows the lobe (low variance) */
