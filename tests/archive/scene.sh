@@ -25,7 +25,13 @@ JSON
 scene by-file.json '"file": "light.pseq"'
 scene by-id.json "\"archive\": \"A\", \"id\": \"$(echo "$id" | cut -c1-8)\""
 expect 0 "$PSEQ" render by-file.json -o by-file.exr
+# Under --enable-sanitizers, GCC 12's LeakSanitizer crashes walking the
+# dynamic TLS of a render that opened the archive ("Tracer caught signal 11",
+# as in tests/blender/probe-per-frame.sh): leak checking is off for it alone.
+asan_saved=${ASAN_OPTIONS-}
+ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0"; export ASAN_OPTIONS
 expect 0 "$PSEQ" render by-id.json -o by-id.exr
+ASAN_OPTIONS=$asan_saved
 idiff -fail 0 -warn 0 by-file.exr by-id.exr > idiff.out 2>&1 || fail "the archived light renders differently: $(cat idiff.out)"
 scene bad.json '"archive": "A", "id": "abcdef"'
 expect 1 "$PSEQ" render bad.json -o bad.exr
