@@ -19,6 +19,8 @@ libpseq_capture_la_SOURCES += \
 	capture/nelder_mead.h \
 	capture/nelder_mead.c \
 	capture/calibrate.h \
+	capture/provenance.h \
+	capture/provenance.c \
 	capture/calibrate_common.h \
 	capture/calibrate_common.c \
 	capture/calibrate_sphere.c \

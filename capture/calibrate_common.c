@@ -11,7 +11,7 @@
 #include "libformat/util/message.h"
 #include "pseq_mapping.h"
 #include "pseq_pixel.h"
-#include "libformat/util/utc_time.h"
+#include "provenance.h"
 
 static const char *why(pseq_reader_t *r, pseq_result_t rc)
 {
@@ -232,19 +232,8 @@ pseq_result_t cal_write(cal_input_t *in, const char *out_path, const pseq_calibr
         rc = replaced >= 0 ? pseq_write_calibration(w, &updated[replaced]) : pseq_writer_copy(w, in->r, i);
         input_damaged = rc && replaced < 0 && !*pseq_writer_message(w);
     }
-    if (!rc) {
-        char when[64];
-        pseq_utc_now(when);
-        pseq_kv_t kv[] = {
-            { "tool", "pseq calibrate" },
-            { "version", pseq_version_string() },
-            { "command", o->command ? o->command : "pseq calibrate" },
-            { "options", what },
-            { "inputs", in->path },
-            { "time", when },
-        };
-        rc = pseq_write_provenance(w, kv, sizeof kv / sizeof kv[0]);
-    }
+    if (!rc)
+        rc = capture_write_provenance(w, "pseq calibrate", o->command, what, in->path);
     if (!rc)
         rc = pseq_writer_finish(w);
     if (rc && input_damaged)

@@ -14,7 +14,7 @@
 #include "track_solver.h"
 #include "libformat/util/message.h"
 #include "libformat/util/vecmath.h"
-#include "libformat/util/utc_time.h"
+#include "provenance.h"
 
 #define TRACK_MAX_BLOBS 64
 
@@ -254,20 +254,11 @@ static pseq_result_t write_out(cal_input_t *in, const char *out, const pseq_trac
     if (!rc)
         rc = pseq_write_tracking_uncertainty(w, unc, count);
     if (!rc) {
-        char when[64], opts[256];
-        pseq_utc_now(when);
+        char opts[256];
         snprintf(opts, sizeof opts, "anchor=%s smooth_m=%g turn_deg=%g along_axis_deg=%g threshold=%g gate_deg=%g",
                  o->have_start && o->have_end ? "start,end" : "length", o->smooth_m, o->turn_deg, o->along_axis_deg,
                  o->detect.threshold, o->associate.gate_deg);
-        pseq_kv_t kv[] = {
-            { "tool", "pseq track" },
-            { "version", pseq_version_string() },
-            { "command", o->command ? o->command : "pseq track" },
-            { "options", opts },
-            { "inputs", in->path },
-            { "time", when },
-        };
-        rc = pseq_write_provenance(w, kv, sizeof kv / sizeof kv[0]);
+        rc = capture_write_provenance(w, "pseq track", o->command, opts, in->path);
     }
     if (!rc)
         rc = pseq_writer_finish(w);

@@ -60,6 +60,14 @@ sphere "$tmp/persp.pseq" persp-sphere 3,-2,2
 "$T/perturb-calib" "$tmp/room.pseq" "$tmp/room-rot.pseq" --no-alignment || bad "perturb"
 "$PSEQ" calibrate rotation --no-sync "$tmp/room-rot.pseq" "$tmp/room-rot-est.pseq" || bad "calibrate rotation"
 "$T/check-calib" rotation "$tmp/room.pseq" "$tmp/room-rot-est.pseq" 0.25 || bad "rotation (room): not within 0.25 px"
+# its provenance names the input by content (spec/format.md §6.1, revision 2)
+"$PSEQ" info --json "$tmp/room-rot-est.pseq" > "$tmp/info.json" || bad "info of the calibrated file"
+/usr/bin/python3 - "$tmp/info.json" "$tmp/room-rot.pseq" <<'PY' || bad "calibrate's provenance: no input_digests line for its input"
+import json, re, sys
+prov = [p for p in json.load(open(sys.argv[1]))["provenance"] if p.get("tool") == "pseq calibrate"]
+lines = prov[-1]["input_digests"].split("\n") if prov and "input_digests" in prov[-1] else []
+sys.exit(0 if lines == [l for l in lines if re.fullmatch(r"xxh3-128:[0-9a-f]{32} " + re.escape(sys.argv[2]), l)] and len(lines) == 1 else 1)
+PY
 sim --size 128 --frames 6 "$tmp/fig9.pseq"
 "$T/perturb-calib" "$tmp/fig9.pseq" "$tmp/fig9-rot.pseq" --no-alignment || bad "perturb"
 "$PSEQ" calibrate rotation --no-sync "$tmp/fig9-rot.pseq" "$tmp/fig9-rot-est.pseq" || bad "calibrate rotation (fig9)"
