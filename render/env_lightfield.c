@@ -413,3 +413,9 @@ void pseq_environment3d(const pseq_env3d_t *e, const double P[3], const double d
     }
     rgb[0] = acc[0], rgb[1] = acc[1], rgb[2] = acc[2];
 }
+
+void pseq_environment3d_batch(const pseq_env3d_t *e, size_t n, const double *P, const double *d, float *rgb)
+{
+    for (size_t i = 0; i < n; i++)
+        pseq_environment3d(e, P + 3 * i, d + 3 * i, rgb + 3 * i);
+}

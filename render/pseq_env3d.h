@@ -86,6 +86,10 @@ const pseq_env3d_source_t *pseq_env3d_sources(const pseq_env3d_t *e, size_t *cou
 /* environment3D(P, d): radiance arriving at scene point P from scene
  * direction d (non-zero, need not be unit). Thread-safe, allocation-free. */
 void pseq_environment3d(const pseq_env3d_t *e, const double P[3], const double d[3], float rgb[3]);
+/* n lookups in one call (P, d: n×3 doubles; rgb: n×3 floats), each exactly
+ * pseq_environment3d's result: one entry point for callers that cross a
+ * language boundary once per batch (the Python package). */
+void pseq_environment3d_batch(const pseq_env3d_t *e, size_t n, const double *P, const double *d, float *rgb);
 
 #ifdef __cplusplus
 }

@@ -8,6 +8,7 @@
 #include "pseq.h"
 #include "pseq_records.h"
 #include "render/pseq_env.h"
+#include "render/pseq_env3d.h"
 
 #define SIZE(t) printf("%s %zu\n", #t, sizeof(t))
 #define FIELD(t, f) printf("%s.%s %zu\n", #t, #f, offsetof(t, f))
@@ -175,6 +176,21 @@ int main(void)
     FIELD(pseq_env1d_config_t, point);
     FIELD(pseq_env1d_config_t, placement);
     FIELD(pseq_env1d_config_t, intensity);
+    SIZE(pseq_env3d_source_t);
+    FIELD(pseq_env3d_source_t, position);
+    FIELD(pseq_env3d_source_t, radius_m);
+    SIZE(pseq_env3d_config_t);
+    FIELD(pseq_env3d_config_t, size);
+    FIELD(pseq_env3d_config_t, k);
+    FIELD(pseq_env3d_config_t, angular_weight_m);
+    FIELD(pseq_env3d_config_t, focus_m);
+    FIELD(pseq_env3d_config_t, line_tolerance_m);
+    FIELD(pseq_env3d_config_t, placement);
+    FIELD(pseq_env3d_config_t, intensity);
+    FIELD(pseq_env3d_config_t, sources);
+    FIELD(pseq_env3d_config_t, source_count);
+    FIELD(pseq_env3d_config_t, focus_capture);
+    FIELD(pseq_env3d_config_t, find_sources);
     SIZE(pseq_tracking_sample_t);
     FIELD(pseq_tracking_sample_t, frame);
     FIELD(pseq_tracking_sample_t, time_us);

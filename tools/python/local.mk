@@ -1,6 +1,6 @@
 # tools/python/: the Python package `probeseq`, ctypes over the installed
 # libpseq (the container and its wavelet codec) and the module pseq-python
-# (environment1D's lookups). Installed in $(PSEQ_PYTHON_DIR) (configure:
+# (environment1D's and environment3D's lookups). Installed in $(PSEQ_PYTHON_DIR) (configure:
 # where /usr/bin/python3 looks under the prefix); tests use it from the
 # source tree.
 probeseqdir = $(PSEQ_PYTHON_DIR)/probeseq
@@ -13,6 +13,7 @@ dist_probeseq_DATA = \
 	tools/python/probeseq/records.py \
 	tools/python/probeseq/volume.py \
 	tools/python/probeseq/env.py \
+	tools/python/probeseq/env3d.py \
 	tools/python/probeseq/writer.py
 # Where the installed package finds its libraries (PROBESEQ_LIBRARY_PATH overrides).
 nodist_probeseq_DATA = tools/python/probeseq/_install.py
@@ -34,4 +35,4 @@ tools_python_pseq_python_la_LIBADD = libpseq-render.la libpseq-archive.la libpse
 	libpseq-util.la libpseq.la $(SQLITE3_LIBS) $(LIBCRYPTO_LIBS) $(XXHASH_LIBS) $(OPENEXR_CORE_LIBS) $(ZSTD_LIBS) \
 	$(JANSSON_LIBS) $(PTHREAD_LIBS) -ldl -lm
 tools_python_pseq_python_la_LDFLAGS = -module -avoid-version -shared -no-undefined \
-	-export-symbols-regex '^(pseq_env_volume_(open|close|message)|pseq_env_mode_from_name|pseq_env1d_(create|destroy|probe_at|apparent_viewpoint)|pseq_environment1d_batch)$$'
+	-export-symbols-regex '^(pseq_env_volume_(open|close|message)|pseq_env_mode_from_name|pseq_env1d_(create|destroy|probe_at|apparent_viewpoint)|pseq_environment1d_batch|pseq_env3d_(open|close|message|is_single_path)|pseq_environment3d_batch)$$'

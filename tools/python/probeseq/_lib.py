@@ -81,6 +81,7 @@ _declare(pseq, [
     ("pseq_mapping_from_name", _i32, [_cp, _P(_u32)]),
     ("pseq_parse_volume", _i32, [_P(S.Payload), _P(S.Volume)]),
     ("pseq_volume_slice_bytes", _sz, [_P(S.Volume)]),
+    ("pseq_parse_probe_set", _i32, [_P(S.Payload), _P(S.Volume)]),
     ("pseq_parse_volume_coded", _i32, [_P(S.Payload), _P(S.VolumeCoded)]),
     ("pseq_parse_gap", _i32, [_P(S.Payload), _P(S.Gap)]),
     ("pseq_verify", _i32, [_cp, _P(S.Init), S.ProblemFn, _vp, _P(S.VerifyReport)]),
@@ -94,6 +95,7 @@ _declare(pseq, [
     ("pseq_write_tracking", _i32, [_vp, _vp, _sz]),
     ("pseq_write_probe", _i32, [_vp, _P(S.Probe)]),
     ("pseq_write_volume", _i32, [_vp, _P(S.Volume), C.c_int]),
+    ("pseq_write_probe_set", _i32, [_vp, _P(S.Volume)]),
     ("pseq_write_gap", _i32, [_vp, _P(S.Gap)]),
     ("pseq_wavelet_decode", _i32, [_vp, _sz, _u32, _u32, _u32, _u32, _vp]),
 ])
@@ -110,6 +112,11 @@ _declare(render, [
     ("pseq_environment1d_batch", None, [_vp, _sz, _vp, _vp, _vp]),
     ("pseq_env1d_probe_at", _u32, [_vp, _vp]),
     ("pseq_env1d_apparent_viewpoint", None, [_vp, _vp, _vp, _vp]),
+    ("pseq_env3d_open", _i32, [_P(_vp), _cp, _u32, _u32, _P(S.Env3DConfig)]),
+    ("pseq_env3d_close", None, [_P(_vp)]),
+    ("pseq_env3d_message", _cp, [_vp]),
+    ("pseq_env3d_is_single_path", C.c_int, [_vp]),
+    ("pseq_environment3d_batch", None, [_vp, _sz, _vp, _vp, _vp]),
 ])
 
 

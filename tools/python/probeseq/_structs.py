@@ -124,6 +124,17 @@ class Env1DConfig(C.Structure):
                 ("point", c_double3), ("placement", Placement), ("intensity", C.c_float)]
 
 
+class Env3DSource(C.Structure):
+    _fields_ = [("position", c_double3), ("radius_m", C.c_double)]
+
+
+class Env3DConfig(C.Structure):
+    _fields_ = [("size", C.c_size_t), ("k", C.c_uint32), ("angular_weight_m", C.c_double), ("focus_m", C.c_double),
+                ("line_tolerance_m", C.c_double), ("placement", Placement), ("intensity", C.c_float),
+                ("sources", C.POINTER(Env3DSource)), ("source_count", C.c_size_t), ("focus_capture", C.c_double),
+                ("find_sources", C.c_int)]
+
+
 # The C structs compared by tests/python/abi.sh, by their C names.
 C_NAMES = {"pseq_init_t": Init, "pseq_record_info_t": RecordInfo, "pseq_writer_options_t": WriterOptions,
            "pseq_payload_t": Payload, "pseq_problem_t": Problem, "pseq_verify_report_t": VerifyReport,
@@ -132,7 +143,8 @@ C_NAMES = {"pseq_init_t": Init, "pseq_record_info_t": RecordInfo, "pseq_writer_o
            "pseq_exposure_stack_t": ExposureStack, "pseq_tracking_t": Tracking,
            "pseq_tracking_uncertainty_list_t": TrackingUncertaintyList, "pseq_probe_t": Probe,
            "pseq_volume_t": Volume, "pseq_volume_coded_t": VolumeCoded, "pseq_gap_t": Gap,
-           "pseq_placement_t": Placement, "pseq_env1d_config_t": Env1DConfig}
+           "pseq_placement_t": Placement, "pseq_env1d_config_t": Env1DConfig,
+           "pseq_env3d_source_t": Env3DSource, "pseq_env3d_config_t": Env3DConfig}
 
 # numpy views of the C arrays the records hand out (pseq_records.h).
 import numpy as _np  # noqa: E402

@@ -18,7 +18,7 @@ from .volume import coded_volume, plain_volume
 # Record kinds (libformat/pseq.h, part of the format).
 SESSION, CAMERA, CALIBRATION, RAW_FRAME, EXPOSURE_STACK, TRACKING, PROBE, VOLUME, PROVENANCE, GAP, \
     VOLUME_CODED = range(1, 12)
-TRACKING_UNCERTAINTY = 15
+PROBE_SET, TRACKING_UNCERTAINTY = 13, 15
 OPEN_SCAN, OPEN_NO_VERIFY = 0x1, 0x2
 DEFAULT_MAX_RECORD_BYTES = 64 << 30  # pseq_init_t's default
 
@@ -198,6 +198,10 @@ class File(Closing):
             if record.codec == 0:
                 return self._mapped(record, lambda p: plain_volume(self, record, p, ordinal))
             return self._load(record, lambda p: plain_volume(self, record, p, ordinal))
+        if k == PROBE_SET:
+            ordinal = [r.index for r in self.by_kind(PROBE_SET)].index(record.index)
+            parse = self._mapped if record.codec == 0 else self._load
+            return parse(record, lambda p: plain_volume(self, record, p, ordinal, probe_set=True))
         if k == VOLUME_CODED:
             return self._load(record, lambda p: coded_volume(self, record, p, self._max_bytes))
         if k == GAP:
@@ -295,6 +299,19 @@ class File(Closing):
             raise ProbeseqError(NOT_FOUND, f"has no probe volume number {which} (counting from 0)" if which
                                 else "has no probe volume (run pseq assemble)", self.path)
         return volumes[which]
+
+    @property
+    def probe_sets(self):
+        """Every probe set (kind 13, for environment3D), in file order."""
+        return _Lazy(self.by_kind(PROBE_SET), self.read)
+
+    def probe_set(self, which=0):
+        """The which-th probe set (0: the first)."""
+        sets = self.probe_sets
+        if which >= len(sets):
+            raise ProbeseqError(NOT_FOUND, f"has no probe set number {which} (counting from 0)" if which
+                                else "has no probe set (run pseq assemble --probe-set)", self.path)
+        return sets[which]
 
     def verify(self):
         """Check every byte of the file (pseq_verify): a VerifyReport."""

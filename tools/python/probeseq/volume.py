@@ -49,11 +49,26 @@ class Volume:
                 f"{self.pixel_type}, {how}>")
 
 
-def plain_volume(file, record, payload, ordinal):
-    """A volume record (pseq_volume_t): mapped in place when it is stored
-    uncompressed, else copied out of the payload the reader decoded."""
+class ProbeSet(Volume):
+    """A probe-set record (spec/format.md §6.12): a volume's payload whose
+    probes lie anywhere (entries' positions and orientations), for
+    environment3D (probeseq.env3d). Same attributes as Volume; z is each
+    position's coordinate along the set's principal axis (non-decreasing),
+    ordinal counts probe sets as pseq_env3d_open does."""
+
+    def __repr__(self):
+        return (f"<probeseq.ProbeSet {self.count} probes {self.width}x{self.height} {self.mapping} "
+                f"{self.pixel_type}, {'mapped' if self.mapped else 'decoded'}>")
+
+
+def plain_volume(file, record, payload, ordinal, probe_set=False):
+    """A volume record (pseq_volume_t), or with probe_set a probe-set record
+    (the same layout, parsed by pseq_parse_probe_set): mapped in place when
+    it is stored uncompressed, else copied out of the payload the reader
+    decoded."""
     v = S.Volume()
-    file._check_parse(pseq.pseq_parse_volume(C.byref(payload), C.byref(v)), record)
+    parse, Kind = (pseq.pseq_parse_probe_set, ProbeSet) if probe_set else (pseq.pseq_parse_volume, Volume)
+    file._check_parse(parse(C.byref(payload), C.byref(v)), record)
     shape = (v.count, v.height, v.width, v.channels)
     dtype = PIXEL_DTYPES.get(v.pixel_type)
     if dtype is None:
@@ -62,8 +77,8 @@ def plain_volume(file, record, payload, ordinal):
     if not payload.owned and file._map is not None:
         offset = v.pixels - file._address
         pixels = np.ndarray(shape, dtype, buffer=file._map, offset=offset)
-        return Volume(file, record, v, pixels, True, ordinal=ordinal)
-    return Volume(file, record, v, copy_array(v.pixels, dtype, shape), False, ordinal=ordinal)
+        return Kind(file, record, v, pixels, True, ordinal=ordinal)
+    return Kind(file, record, v, copy_array(v.pixels, dtype, shape), False, ordinal=ordinal)
 
 
 def coded_volume(file, record, payload, max_bytes):

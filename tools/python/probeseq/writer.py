@@ -110,8 +110,17 @@ class Writer(Closing):
                     S.c_double4(*orientation), float(axis_z), a.ctypes.data)
         self._check(pseq.pseq_write_probe(self._handle(), C.byref(p)))
 
+    def probe_set(self, pixels, z, positions, *, mapping="latlong", axis_origin=(0, 0, 0),
+                  axis_direction=(0, 0, 1), frames=None, orientations=None, sphere=None):
+        """A probe set (spec/format.md §6.12): K slices as volume's, probes at
+        any positions (K×3) and orientations, z their coordinate along the
+        principal axis axis_origin + z·axis_direction (non-decreasing)."""
+        self.volume(pixels, z, mapping=mapping, axis_origin=axis_origin, axis_direction=axis_direction,
+                    frames=frames, positions=positions, orientations=orientations, sphere=sphere,
+                    _write=pseq.pseq_write_probe_set)
+
     def volume(self, pixels, z, *, mapping="latlong", axis_origin=(0, 0, 0), axis_direction=(0, 0, 1),
-               frames=None, positions=None, orientations=None, sphere=None):
+               frames=None, positions=None, orientations=None, sphere=None, _write=None):
         """A probe volume from K×H×W×3 float16 or float32 slices (directions
         in the world frame) at strictly increasing axis positions z (K,
         metres). positions default to axis_origin + z·axis_direction,
@@ -129,7 +138,10 @@ class Writer(Closing):
         v = S.Volume(_code(pseq.pseq_mapping_from_name, mapping, "mapping"), a.shape[2], a.shape[1], a.shape[3],
                      _PIXEL_TYPES[a.dtype], k, S.c_double3(*axis_origin), S.c_double3(*axis_direction), view,
                      entries.ctypes.data, a.ctypes.data)
-        self._check(pseq.pseq_write_volume(self._handle(), C.byref(v), CODEC_NONE))
+        if _write:
+            self._check(_write(self._handle(), C.byref(v)))
+        else:
+            self._check(pseq.pseq_write_volume(self._handle(), C.byref(v), CODEC_NONE))
 
     def gap(self, camera, reason, first_frame, count, time_us=0):
         code = {v: k for k, v in GAP_REASONS.items()}.get(reason)
