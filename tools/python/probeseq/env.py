@@ -22,6 +22,23 @@ def _rows(a, name):
     return a
 
 
+def batch(function, handle, P, d, path):
+    """Radiance (N×3 float32; 3 for a single point and direction) from a C
+    batch lookup `function`(handle, n, P, d, rgb), P and d checked and
+    broadcast to contiguous N×3 doubles first."""
+    if not handle:
+        raise ProbeseqError(INVALID_ARGUMENT, "the lookup is closed", path)
+    P, d = _rows(P, "points"), _rows(d, "directions")
+    single = P.ndim == 1 and d.ndim == 1
+    P, d = np.broadcast_arrays(P.reshape(-1, 3), d.reshape(-1, 3))
+    P, d = np.ascontiguousarray(P), np.ascontiguousarray(d)
+    if not (np.isfinite(P).all() and np.isfinite(d).all() and (d != 0).any(axis=1).all()):
+        raise ProbeseqError(INVALID_ARGUMENT, "points must be finite, directions finite and non-zero")
+    rgb = np.empty(P.shape, np.float32)
+    function(handle, P.shape[0], P.ctypes.data, d.ctypes.data, rgb.ctypes.data)
+    return rgb[0] if single else rgb
+
+
 class Env1D(Closing):
     """A lookup over one probe volume in one mode: "single" (one probe for
     every point, `probe` index or the probe nearest `point`), "nearest",
@@ -70,17 +87,7 @@ class Env1D(Closing):
 
     def lookup(self, P, d):
         """Radiance (N×3 float32; 3 for a single point and direction)."""
-        if not self._env:
-            raise ProbeseqError(INVALID_ARGUMENT, "the lookup is closed", self.path)
-        P, d = _rows(P, "points"), _rows(d, "directions")
-        single = P.ndim == 1 and d.ndim == 1
-        P, d = np.broadcast_arrays(P.reshape(-1, 3), d.reshape(-1, 3))
-        P, d = np.ascontiguousarray(P), np.ascontiguousarray(d)
-        if not (np.isfinite(P).all() and np.isfinite(d).all() and (d != 0).any(axis=1).all()):
-            raise ProbeseqError(INVALID_ARGUMENT, "points must be finite, directions finite and non-zero")
-        rgb = np.empty(P.shape, np.float32)
-        render.pseq_environment1d_batch(self._env, P.shape[0], P.ctypes.data, d.ctypes.data, rgb.ctypes.data)
-        return rgb[0] if single else rgb
+        return batch(render.pseq_environment1d_batch, self._env, P, d, self.path)
 
     def probe_at(self, P):
         """The slice the single mode uses, or for the nearest mode the one nearest P."""

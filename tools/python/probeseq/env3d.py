@@ -9,8 +9,7 @@ import numpy as np
 
 from . import _structs as S
 from ._lib import Closing, check, render, text
-from .env import ENV_ALLOW_DECODE, _rows
-from .errors import INVALID_ARGUMENT, ProbeseqError
+from .env import ENV_ALLOW_DECODE, batch
 from .volume import ProbeSet
 
 
@@ -60,17 +59,7 @@ class Env3D(Closing):
 
     def lookup(self, P, d):
         """Radiance (N×3 float32; 3 for a single point and direction)."""
-        if not self._env:
-            raise ProbeseqError(INVALID_ARGUMENT, "the lookup is closed", self.path)
-        P, d = _rows(P, "points"), _rows(d, "directions")
-        single = P.ndim == 1 and d.ndim == 1
-        P, d = np.broadcast_arrays(P.reshape(-1, 3), d.reshape(-1, 3))
-        P, d = np.ascontiguousarray(P), np.ascontiguousarray(d)
-        if not (np.isfinite(P).all() and np.isfinite(d).all() and (d != 0).any(axis=1).all()):
-            raise ProbeseqError(INVALID_ARGUMENT, "points must be finite, directions finite and non-zero")
-        rgb = np.empty(P.shape, np.float32)
-        render.pseq_environment3d_batch(self._env, P.shape[0], P.ctypes.data, d.ctypes.data, rgb.ctypes.data)
-        return rgb[0] if single else rgb
+        return batch(render.pseq_environment3d_batch, self._env, P, d, self.path)
 
     def close(self):
         if getattr(self, "_env", None):
