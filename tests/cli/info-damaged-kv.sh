@@ -4,27 +4,12 @@
 # and exit 0. Like every other damaged record it must be named on stderr
 # and in the JSON "damaged" array, the rest still reported, exit 1.
 . "$top_srcdir/tests/cli/lib.sh"
-# Damage one byte of the payload of the first record of KIND (spec/format.md
-# §3: records follow the 64-byte file header, each a 64-byte header with kind
-# at byte 4 and stored_size at byte 32, then the payload padded to 64 bytes),
-# found by walking the file here rather than with pseq.
-damage() { # $1 file, $2 kind number; prints the record's offset
-  "${PYTHON3_SYSTEM:-python3}" - "$1" "$2" <<'PY'
-import struct, sys
-path, kind = sys.argv[1], int(sys.argv[2])
-data = bytearray(open(path, "rb").read())
-at = 64
-while at + 64 <= len(data) and data[at:at + 4] == b"PREC":
-    k, = struct.unpack_from("<H", data, at + 4)
-    size, = struct.unpack_from("<Q", data, at + 32)
-    if k == kind and size > 0:
-        data[at + 64] ^= 0xFF
-        open(path, "wb").write(data)
-        print(at)
-        sys.exit(0)
-    at += 64 + (size + 63) // 64 * 64
-sys.exit("no record of kind %d in %s" % (kind, path))
-PY
+# Damage one byte of the payload of the first record of KIND; prints the
+# record's offset (record_offset, lib.sh).
+damage() { # $1 file, $2 kind number
+  at=$(record_offset "$1" "$2") || return 1
+  printf '\377' | dd of="$1" bs=1 seek=$((at + 64)) conv=notrunc 2> /dev/null
+  echo "$at"
 }
 for record in session:1 provenance:9; do
   name=${record%:*}

@@ -44,6 +44,28 @@ expect_stderr_line() {
 grep_out() { grep -q -- "$1" out || fail "stdout lacks '$1': $(head -c 400 out)"; }
 grep_err() { grep -q -- "$1" err || fail "stderr lacks '$1': $(cat err)"; }
 
+# record_offset FILE KIND: the offset of FILE's first record of kind number
+# KIND with a payload, found by walking the file here rather than with pseq
+# (spec/format.md §3: records follow the 64-byte file header, each a 64-byte
+# header with kind at byte 4 and stored_size at byte 32, then the payload
+# padded to 64 bytes). Fails when there is none.
+record_offset() {
+  "${PYTHON3_SYSTEM:-python3}" - "$1" "$2" <<'PY'
+import struct, sys
+path, kind = sys.argv[1], int(sys.argv[2])
+data = open(path, "rb").read()
+at = 64
+while at + 64 <= len(data) and data[at:at + 4] == b"PREC":
+    k, = struct.unpack_from("<H", data, at + 4)
+    size, = struct.unpack_from("<Q", data, at + 32)
+    if k == kind and size > 0:
+        print(at)
+        sys.exit(0)
+    at += 64 + (size + 63) // 64 * 64
+sys.exit("no record of kind %d in %s" % (kind, path))
+PY
+}
+
 finish() {
   [ "$failures" -eq 0 ] || { echo "$failures failure(s)" >&2; exit 1; }
   exit 0

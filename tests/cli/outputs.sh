@@ -53,7 +53,10 @@ expect 1 "$PSEQ" convert dvol.pseq taken.pseq; expect_stderr_line "pseq convert:
 cmp -s vol.pseq taken.pseq || fail "convert changed an existing output"
 
 # damage named against the input
-damage sim.pseq dsim.pseq 105000  # the tracking record
+# the tracking record (kind 6): its offset depends on the session's text,
+# which names the data folder, so it is found rather than assumed
+tracking_at=$(record_offset sim.pseq 6) || exit 99
+damage sim.pseq dsim.pseq $((tracking_at + 64 + 8))
 expect 1 "$PSEQ" verify dsim.pseq; grep_out "offset [0-9]* tracking: tracking record: payload checksum"
 expect 1 "$PSEQ" convert dsim.pseq o.pseq; grep_err "^pseq convert: dsim.pseq: tracking record"
 expect 1 "$PSEQ" calibrate rotation dsim.pseq o.pseq; grep_err "^pseq calibrate rotation: dsim.pseq: tracking record"
