@@ -1,5 +1,6 @@
 /* output_file.c — outputs that appear only when complete (pseq_output.h). */
 #include <errno.h>
+#include <fcntl.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
@@ -68,9 +69,43 @@ int pseq_output_printf(pseq_output_t *o, const char *fmt, ...)
     return 0;
 }
 
+/* The temporary's bytes on the disk before it takes the destination's name:
+ * a rename is durable before the data it names, so without this a power cut
+ * can leave a complete-looking name on an empty or short file. A library
+ * that wrote the temporary itself (OpenEXR, OpenVDB) closed it already: it
+ * is opened again for the sync. 0 or an errno. */
+static int sync_temporary(pseq_output_t *o)
+{
+    if (o->file)
+        return fflush(o->file) != 0 || fsync(fileno(o->file)) != 0 ? (errno ? errno : EIO) : 0;
+    int fd = open(o->tmp, O_WRONLY | O_CLOEXEC);
+    if (fd < 0)
+        return errno;
+    int e = fsync(fd) != 0 ? errno : 0;
+    if (close(fd) != 0 && !e)
+        e = errno;
+    return e;
+}
+
+void pseq_output_sync_folder(const char *path)
+{
+    char dir[sizeof ((pseq_output_t *)0)->path];
+    const char *slash = strrchr(path, '/');
+    size_t n = slash ? (slash == path ? 1 : (size_t)(slash - path)) : 1;
+    memcpy(dir, slash ? path : ".", n);
+    dir[n] = 0;
+    int fd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd >= 0) {
+        fsync(fd);
+        close(fd);
+    }
+}
+
 static pseq_result_t finish(pseq_output_t *o, int ok, char message[PSEQ_MESSAGE_SIZE])
 {
     int e = o->error;
+    if (ok && !e)
+        e = sync_temporary(o);
     if (o->file) {
         /* Every write went through pseq_output_write or _printf, which keep
          * the first errno; fclose flushes the rest and closes. */
@@ -95,6 +130,7 @@ static pseq_result_t finish(pseq_output_t *o, int ok, char message[PSEQ_MESSAGE_
         unlink(o->tmp);
         return say(message, PSEQ_ERR_IO, o->path, strerror(e));
     }
+    pseq_output_sync_folder(o->path);
     return PSEQ_OK;
 }
 

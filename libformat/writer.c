@@ -15,6 +15,7 @@
 
 #include "hash.h"
 #include "internal.h"
+#include "pseq_output.h"
 #include "pseq_temp.h"
 
 #define BUFFER_SIZE (4u << 20)  /* bytes collected before one write() */
@@ -913,28 +914,6 @@ static pseq_result_t write_index_and_footer(pseq_writer_t *w)
     return PSEQ_OK;
 }
 
-static void fsync_directory(const char *path)
-{
-    char dir[4096];
-    const char *slash = strrchr(path, '/');
-    if (!slash) {
-        strcpy(dir, ".");
-    } else {
-        size_t n = (size_t)(slash - path);
-        if (n == 0)
-            n = 1;
-        if (n >= sizeof dir)
-            return;
-        memcpy(dir, path, n);
-        dir[n] = 0;
-    }
-    int fd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-    if (fd >= 0) {
-        fsync(fd);
-        close(fd);
-    }
-}
-
 pseq_result_t pseq_writer_finish(pseq_writer_t *w)
 {
     pseq_result_t rc = check_usable(w);
@@ -960,7 +939,7 @@ pseq_result_t pseq_writer_finish(pseq_writer_t *w)
         else if (rename(w->write_path, w->path) != 0)
             rc = fail(w, PSEQ_ERR_IO, "rename %s to %s: %s", w->write_path, w->path, strerror(errno));
         else if (w->opt.sync != PSEQ_SYNC_NEVER)
-            fsync_directory(w->path);
+            pseq_output_sync_folder(w->path);
     }
     if (rc && !in_place)
         unlink(w->write_path);

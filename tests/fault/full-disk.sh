@@ -47,7 +47,6 @@ fault_case() {
     on=${fault%%_*} rest=${fault#*_}; n=${rest%%_*} rest=${rest#*_}; e=${rest%%_*}
     case $n in half) n=$((size / 2)) ;; last) n=$((size - 1)) ;; esac
     case $e in ENOSPC) reason="No space left on device" ;; *) reason="Input/output error" ;; esac
-    case $fault:$out in fsync*:*.pseq) ;; fsync*) continue ;; esac  # only the container's writer syncs
     case $fault in *fresh) rm -f "$out" ;; *) cp "before/$out" "$out" ;; esac
     rm -f log
     run env PSEQ_FAULT_PATH="$pattern" PSEQ_FAULT_AFTER=$n PSEQ_FAULT_ON=$on PSEQ_FAULT_ERRNO=$e \

@@ -1,8 +1,9 @@
 /* pseq_output.h — an output file that appears only when complete: written
  * under a temporary name beside its destination (PATH.tmp-PID, or
  * PATH.tmp-PID.EXT where a library picks the format by the extension) and
- * renamed into place only when every write, the flush and the close
- * succeeded; removed otherwise. One copy for every writer of the project
+ * renamed into place only when every write, the flush, the fsync and the
+ * close succeeded (then the folder is synced too); removed otherwise. One
+ * copy for every writer of the project
  * that is not the container's (libformat/writer.c keeps its .partial, locked
  * and registered the same way).
  * Not installed. Messages are one line, "PATH: reason" (strerror). */
@@ -41,13 +42,19 @@ PSEQ_EXPORT int pseq_output_write(pseq_output_t *o, const void *data, size_t n);
 /* The same for formatted text. */
 PSEQ_EXPORT int pseq_output_printf(pseq_output_t *o, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
-/* Finish: close o->file if open (its earlier writes, the flush and the
- * close are all checked), then rename the temporary into place — unless
- * `ok` is 0 or a check failed, when the temporary is removed. Refuses to
- * replace a path that appeared meanwhile unless o->overwrite. PSEQ_OK, or
- * PSEQ_ERR_IO / PSEQ_ERR_EXISTS with the message (the message is left
- * alone when ok was 0). */
+/* Finish: sync the temporary to the disk and close o->file if open (its
+ * earlier writes, the flush, the fsync and the close are all checked; a
+ * temporary some library wrote and closed is synced too), then rename the
+ * temporary into place — unless `ok` is 0 or a check failed, when the
+ * temporary is removed. Refuses to replace a path that appeared meanwhile
+ * unless o->overwrite. PSEQ_OK, or PSEQ_ERR_IO / PSEQ_ERR_EXISTS with the
+ * message (the message is left alone when ok was 0). */
 PSEQ_EXPORT pseq_result_t pseq_output_commit(pseq_output_t *o, int ok, char message[PSEQ_MESSAGE_SIZE]);
+
+/* fsync the folder holding path, so a name just renamed into it survives a
+ * power cut (best effort: a folder that cannot be opened is left alone).
+ * The container's writer uses it too. */
+PSEQ_EXPORT void pseq_output_sync_folder(const char *path);
 
 /* Give up: close o->file if open and remove the temporary. */
 PSEQ_EXPORT void pseq_output_abort(pseq_output_t *o);
