@@ -133,6 +133,7 @@ pseq_result_t pseq_env_light_create(pseq_env_light_t **out, const pseq_env1d_t *
     }
     l->light.radiance = fn;
     l->light.ctx = ctx;
+    l->light.radiance_batch = t.radiance_batch;
     l->light.tables = l->tables;
     if (with_sources) {
         if (l->known) {

@@ -6,7 +6,9 @@
  * leave the scene after a specular bounce take the light at full weight.
  * Russian roulette from the fourth vertex keeps the estimate unbiased.
  * Synthetic objects shadow and reflect each other; the light is what
- * arrives from outside them (environment1D(P, d) or any radiance field). */
+ * arrives from outside them (environment1D(P, d) or any radiance field).
+ * The light's radiance only multiplies a contribution, so its lookups may
+ * be queued and made later in a batch (lookup_queue.h). */
 #include <math.h>
 
 #include "bsdf.h"
@@ -56,7 +58,8 @@ static void offset(const double p[3], const double ng[3], double out[3])
         out[i] = p[i] + eps * ng[i];
 }
 
-int integrate_path(const integrator_t *it, const double o_in[3], const double d_in[3], sampler_t *smp, double L[3])
+int integrate_path(const integrator_t *it, const double o_in[3], const double d_in[3], sampler_t *smp, double L[3],
+                   lookup_queue_t *queue)
 {
     const pseq_light_t *light = it->light;
     const bvh_t *bvh = &it->geometry->bvh;
@@ -71,9 +74,14 @@ int integrate_path(const integrator_t *it, const double o_in[3], const double d_
         if (!bvh_intersect(bvh, o, d, INFINITY, &h)) {
             if (depth == 0)
                 return 0;
+            double w = prev_delta || !can_sample ? 1 : power_heuristic(prev_pdf, pseq_light_pdf_at(light, &lp, d));
+            if (queue) { /* (β·w)·L, as below */
+                double a[3] = { beta[0] * w, beta[1] * w, beta[2] * w };
+                lookup_queue_push(queue, prev_p, d, a, 1);
+                break;
+            }
             float le[3];
             light->radiance(light->ctx, prev_p, d, le);
-            double w = prev_delta || !can_sample ? 1 : power_heuristic(prev_pdf, pseq_light_pdf_at(light, &lp, d));
             for (int i = 0; i < 3; i++)
                 L[i] += beta[i] * w * le[i];
             break;
@@ -112,11 +120,16 @@ int integrate_path(const integrator_t *it, const double o_in[3], const double d_
                 to_local(t, b, s.ns, wi_w, wi);
                 bsdf_eval(m, wo, wi, f, &pdf_b);
                 if ((f[0] > 0 || f[1] > 0 || f[2] > 0) && !bvh_occluded(bvh, p_off, wi_w, INFINITY)) {
-                    float le[3];
-                    light->radiance(light->ctx, s.p, wi_w, le);
                     double w = power_heuristic(pdf_l, pdf_b) * wi[2] / pdf_l;
-                    for (int i = 0; i < 3; i++)
-                        L[i] += beta[i] * f[i] * le[i] * w;
+                    if (queue) { /* ((β·f)·L)·w, as below */
+                        double a[3] = { beta[0] * f[0], beta[1] * f[1], beta[2] * f[2] };
+                        lookup_queue_push(queue, s.p, wi_w, a, w);
+                    } else {
+                        float le[3];
+                        light->radiance(light->ctx, s.p, wi_w, le);
+                        for (int i = 0; i < 3; i++)
+                            L[i] += beta[i] * f[i] * le[i] * w;
+                    }
                 }
             }
         }

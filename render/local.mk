@@ -29,6 +29,8 @@ libpseq_render_la_SOURCES = \
 	render/bsdf.h \
 	render/bsdf.c \
 	render/camera.c \
+	render/lookup_queue.h \
+	render/lookup_queue.c \
 	render/integrator.c \
 	render/scene.c \
 	render/render_frame.c \

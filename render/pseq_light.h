@@ -140,6 +140,11 @@ typedef struct pseq_light {
     pseq_viewpoint_fn viewpoint;         /* NULL: V(P) = P */
     const void *viewpoint_ctx;
     const pseq_source_sampler_t *source_sampler; /* NULL: cones only */
+    /* NULL, or the radiance of n points at once with the same ctx
+     * (rgb[3i..] for P[3i..], d[3i..]), bit for bit the radiance function's:
+     * the renderer then looks up a tile's light in batches. Whoever replaces
+     * radiance replaces (or clears) this too. */
+    void (*radiance_batch)(const void *ctx, size_t n, const double *P, const double *d, float *rgb);
 } pseq_light_t;
 
 /* What sampling needs at one shading point, computed once for it. */

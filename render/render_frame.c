@@ -3,7 +3,9 @@
  * random stream keyed by (seed, frame, pixel, sample) and each pixel's sum
  * runs over its samples in order, so a pixel's value never depends on the
  * region, the tiling or the threads: regions assemble bit-exactly into the
- * whole image (spec/scene.md §8). */
+ * whole image (spec/scene.md §8). A tile's light lookups wait in a queue
+ * and are made a batch at a time (lookup_queue.h); its samples are then
+ * finished in their order, so the pixels are those of direct lookups. */
 #include <math.h>
 #include <pthread.h>
 #include <stdatomic.h>
@@ -56,6 +58,44 @@ static void backplate(const job_t *j, double px, double py, const double o[3], c
     }
 }
 
+/* A camera sample whose light lookups wait in the tile's queue: its pixel,
+ * its first lookup and its value without them (the backplate's image). */
+typedef struct pending {
+    uint32_t pixel; /* in the tile, row-major */
+    size_t first;
+    double L[3];
+} pending_t;
+
+typedef struct tile_sums {
+    double sum[TILE * TILE][3];
+    double covered[TILE * TILE];
+} tile_sums_t;
+
+/* A sample's value into its pixel's sum (samples in their order). */
+static void add_sample(tile_sums_t *t, uint32_t pixel, const double L[3])
+{
+    for (int i = 0; i < 3; i++)
+        if (isfinite(L[i])) /* a NaN or ∞ sample would poison the pixel: count it as 0 */
+            t->sum[pixel][i] += L[i];
+}
+
+/* Look up the queue's light and finish its samples, in the order they were
+ * taken, so each pixel's sum is the one direct lookups give bit for bit. */
+static void flush(const job_t *j, lookup_queue_t *q, pending_t *p, size_t *n, tile_sums_t *t)
+{
+    lookup_queue_evaluate(q, j->it.light);
+    for (size_t k = 0; k < *n; k++) {
+        lookup_queue_add(q, p[k].first, k + 1 < *n ? p[k + 1].first : q->count, p[k].L);
+        add_sample(t, p[k].pixel, p[k].L);
+    }
+    q->count = 0;
+    *n = 0;
+}
+
+/* Lookups queued for a batch: enough that the batch's pipeline (blocks of
+ * 64, env_batch.c) runs full, few enough to stay in L2 (≈ 100 B each). */
+#define QUEUE_LOOKUPS 1024
+
 static void render_tile(job_t *j, size_t index)
 {
     if (atomic_load(&j->cancelled) || (j->opt->cancel && *j->opt->cancel)) {
@@ -66,29 +106,55 @@ static void render_tile(job_t *j, size_t index)
     uint32_t xa = j->x0 + tx * TILE, ya = j->y0 + ty * TILE;
     uint32_t xb = xa + TILE < j->x1 ? xa + TILE : j->x1, yb = ya + TILE < j->y1 ? ya + TILE : j->y1;
     uint32_t width = j->camera.desc.width, spp = j->opt->samples;
+    /* a path queues at most one lookup per vertex and one where it leaves */
+    size_t per_path = (size_t)j->opt->max_depth + 1, room = per_path > QUEUE_LOOKUPS / 2 ? 2 * per_path : QUEUE_LOOKUPS;
+    lookup_queue_t queue, *q = &queue;
+    pending_t *pend = malloc(sizeof *pend * room);
+    tile_sums_t tile = { { { 0 } }, { 0 } }, *sums = &tile;
+    if (!pend || !lookup_queue_init(q, room))
+        q = NULL; /* out of memory: one lookup at a time, the same image */
+    size_t pending = 0;
+    int environment = j->scene->backplate == PSEQ_BACKPLATE_ENVIRONMENT;
     for (uint32_t y = ya; y < yb; y++)
         for (uint32_t x = xa; x < xb; x++) {
-            double sum[3] = { 0, 0, 0 }, covered = 0;
+            uint32_t in_tile = (y - ya) * TILE + (x - xa);
             uint64_t pixel = (uint64_t)y * width + x;
             for (uint32_t s = 0; s < spp; s++) {
+                if (q && (q->count + per_path > q->capacity || pending == room))
+                    flush(j, q, pend, &pending, sums);
                 sampler_t smp;
                 sampler_start(&smp, j->opt->seed, j->frame, pixel, s, spp);
                 double jx, jy, o[3], d[3], L[3];
                 sampler_2d(&smp, &jx, &jy);
                 double px = x + jx, py = y + jy;
                 camera_ray(&j->camera, px, py, o, d);
-                if (integrate_path(&j->it, o, d, &smp, L))
-                    covered += 1;
-                else
+                size_t first = q ? q->count : 0;
+                if (integrate_path(&j->it, o, d, &smp, L, q)) {
+                    sums->covered[in_tile] += 1;
+                } else if (q && environment) { /* the light itself: (1·L)·1 = L */
+                    L[0] = L[1] = L[2] = 0;
+                    lookup_queue_push(q, o, d, (double[3]){ 1, 1, 1 }, 1);
+                } else {
                     backplate(j, px, py, o, d, L);
-                for (int i = 0; i < 3; i++)
-                    if (isfinite(L[i])) /* a NaN or ∞ sample would poison the pixel: count it as 0 */
-                        sum[i] += L[i];
+                }
+                if (q)
+                    pend[pending++] = (pending_t){ in_tile, first, { L[0], L[1], L[2] } };
+                else
+                    add_sample(sums, in_tile, L);
             }
+        }
+    if (q) {
+        flush(j, q, pend, &pending, sums);
+        lookup_queue_free(q);
+    }
+    free(pend);
+    for (uint32_t y = ya; y < yb; y++)
+        for (uint32_t x = xa; x < xb; x++) {
+            uint32_t in_tile = (y - ya) * TILE + (x - xa);
             float *out = j->rgba + 4 * ((size_t)(y - j->y0) * (j->x1 - j->x0) + (x - j->x0));
             for (int i = 0; i < 3; i++)
-                out[i] = (float)(sum[i] / spp);
-            out[3] = (float)(covered / spp);
+                out[i] = (float)(sums->sum[in_tile][i] / spp);
+            out[3] = (float)(sums->covered[in_tile] / spp);
         }
     if (j->opt->progress) {
         pthread_mutex_lock(&j->lock);

@@ -4,6 +4,7 @@
 #ifndef PSEQ_RENDER_INTERNAL_H
 #define PSEQ_RENDER_INTERNAL_H
 
+#include "lookup_queue.h"
 #include "primitives.h"
 #include "pseq_render.h"
 #include "sampler.h"
@@ -53,13 +54,16 @@ void camera_init(camera_t *c, const pseq_camera_desc_t *d);
 void camera_ray(const camera_t *c, double px, double py, double o[3], double dir[3]);
 
 /* One path from o along unit d. Returns 1 if the camera ray met an object;
- * otherwise leaves rgb untouched (the caller shows the backplate). */
+ * otherwise leaves rgb untouched (the caller shows the backplate). With a
+ * queue, the light's lookups are queued there instead (lookup_queue.h),
+ * rgb holding the rest (nothing, today); the queue needs room for max_depth + 1. */
 typedef struct integrator {
     const pseq_render_scene_t *scene;
     const frame_geometry_t *geometry;
     const pseq_light_t *light;
     uint32_t max_depth;
 } integrator_t;
-int integrate_path(const integrator_t *it, const double o[3], const double d[3], sampler_t *smp, double rgb[3]);
+int integrate_path(const integrator_t *it, const double o[3], const double d[3], sampler_t *smp, double rgb[3],
+                   lookup_queue_t *queue);
 
 #endif /* PSEQ_RENDER_INTERNAL_H */

@@ -59,6 +59,14 @@ tests_render_test_render_CFLAGS = $(TESTCFLAGS)
 tests_render_test_render_LDADD = $(RENDER_TEST_LIBS)
 tests_render_test_render_LDFLAGS = $(TESTLDFLAGS)
 
+# the renderer's deferred, batched light lookups against direct ones, bit for bit
+check_PROGRAMS += tests/render/test-lookup-queue
+TESTS += tests/render/test-lookup-queue
+tests_render_test_lookup_queue_SOURCES = tests/render/test-lookup-queue.c
+tests_render_test_lookup_queue_CFLAGS = $(TESTCFLAGS)
+tests_render_test_lookup_queue_LDADD = $(RENDER_TEST_LIBS)
+tests_render_test_lookup_queue_LDFLAGS = $(TESTLDFLAGS)
+
 # the CLI: tests/render/make-volume writes the synthetic volumes it renders
 check_PROGRAMS += tests/render/make-volume
 tests_render_make_volume_SOURCES = tests/render/make-volume.c tests/render/synth.c
