@@ -62,7 +62,7 @@ tests_render_test_render_LDFLAGS = $(TESTLDFLAGS)
 # the renderer's deferred, batched light lookups against direct ones, bit for bit
 check_PROGRAMS += tests/render/test-lookup-queue
 TESTS += tests/render/test-lookup-queue
-tests_render_test_lookup_queue_SOURCES = tests/render/test-lookup-queue.c
+tests_render_test_lookup_queue_SOURCES = tests/render/test-lookup-queue.c tests/render/stage_scene.c tests/render/stage_scene.h
 tests_render_test_lookup_queue_CFLAGS = $(TESTCFLAGS)
 tests_render_test_lookup_queue_LDADD = $(RENDER_TEST_LIBS)
 tests_render_test_lookup_queue_LDFLAGS = $(TESTLDFLAGS)
@@ -113,7 +113,7 @@ tests_bench_bench_env_depth_LDADD = $(RENDER_LIBS) libpseq.la $(PTHREAD_LIBS) -l
 tests_bench_bench_env_depth_LDFLAGS = $(AM_LDFLAGS) -static
 BENCHMARKS += tests/bench/bench-render
 EXTRA_PROGRAMS += tests/bench/bench-render
-tests_bench_bench_render_SOURCES = tests/bench/bench-render.c tests/render/synth.c
+tests_bench_bench_render_SOURCES = tests/bench/bench-render.c tests/render/synth.c tests/render/stage_scene.c tests/render/stage_scene.h
 tests_bench_bench_render_CPPFLAGS = $(AM_CPPFLAGS) -I$(top_srcdir)/tests/render
 tests_bench_bench_render_CFLAGS = $(AM_CFLAGS)
 tests_bench_bench_render_LDADD = $(RENDER_LIBS) libpseq.la $(PTHREAD_LIBS) -lm

@@ -25,6 +25,7 @@
 #include "pseq_mapping.h"
 #include "libformat/util/vecmath.h"
 #include "render/pseq_render.h"
+#include "stage_scene.h"
 #include "synth.h"
 
 static double cpu_now(void)
@@ -72,35 +73,6 @@ static int write_volume(const char *path, const synth_capture_t *c)
     return rc;
 }
 
-static pseq_render_scene_t *make_scene(uint32_t w, uint32_t h)
-{
-    pseq_render_scene_t *s = NULL;
-    pseq_render_scene_new(&s);
-    pseq_material_t mats[3] = { { PSEQ_MATERIAL_DIFFUSE, { 0.7f, 0.7f, 0.7f }, 0 },
-                                { PSEQ_MATERIAL_GLOSSY, { 0.9f, 0.8f, 0.5f }, 0.2f },
-                                { PSEQ_MATERIAL_MIRROR, { 0.9f, 0.9f, 0.9f }, 0 } };
-    uint32_t id[3];
-    for (int i = 0; i < 3; i++)
-        pseq_render_scene_add_material(s, &mats[i], &id[i]);
-    pseq_shape_t stage = { 0 };
-    stage.type = PSEQ_SHAPE_RECTANGLE;
-    stage.center[1] = -0.05;
-    stage.half_u[0] = 0.1;
-    stage.half_v[2] = 0.33;
-    pseq_render_scene_add_object(s, &stage, NULL, id[0], NULL, 0, NULL);
-    for (int k = 0; k < 3; k++) {
-        pseq_shape_t b = { 0 };
-        b.type = PSEQ_SHAPE_SPHERE;
-        b.center[1] = -0.01;
-        b.center[2] = -0.2 + 0.2 * k;
-        b.radius = 0.04;
-        pseq_render_scene_add_object(s, &b, NULL, id[k], NULL, 0, NULL);
-    }
-    pseq_camera_desc_t cam = { PSEQ_CAMERA_PERSPECTIVE, { 0.45, 0.15, 0 }, { 0, -0.03, 0 }, { 0, 1, 0 }, 55, 0, w, h };
-    pseq_render_scene_set_camera(s, &cam);
-    return s;
-}
-
 int main(int argc, char **argv)
 {
     synth_capture_t c;
@@ -127,7 +99,7 @@ int main(int argc, char **argv)
         return 1;
     }
     uint32_t w = 160, h = 120;
-    pseq_render_scene_t *scene = make_scene(w, h);
+    pseq_render_scene_t *scene = stage_scene_new(w, h);
     float *img = malloc(sizeof *img * 4 * w * h);
     double base = peak_mb();
     pseq_env_volume_t *v = NULL;

@@ -22,6 +22,7 @@
 #include "render/pseq_light.h"
 #include "render/pseq_render.h"
 #include "render/render_internal.h"
+#include "stage_scene.h"
 
 /* A light that varies with P along z and with d, with a small bright spot. */
 static void field(const void *ctx, const double P[3], const double d[3], float rgb[3])
@@ -46,32 +47,11 @@ static void field_batch(const void *ctx, size_t n, const double *P, const double
         field(ctx, P + 3 * i, d + 3 * i, rgb + 3 * i);
 }
 
+/* bench-render's stage, lit by the environment behind it too (the backplate's lookups queue as well). */
 static pseq_render_scene_t *scene_new(uint32_t w, uint32_t h)
 {
-    pseq_render_scene_t *s = NULL;
-    assert_int_equal(pseq_render_scene_new(&s), PSEQ_OK);
-    pseq_material_t mats[3] = { { PSEQ_MATERIAL_DIFFUSE, { 0.7f, 0.7f, 0.7f }, 0 },
-                                { PSEQ_MATERIAL_GLOSSY, { 0.9f, 0.8f, 0.5f }, 0.2f },
-                                { PSEQ_MATERIAL_MIRROR, { 0.9f, 0.9f, 0.9f }, 0 } };
-    uint32_t id[3];
-    for (int i = 0; i < 3; i++)
-        assert_int_equal(pseq_render_scene_add_material(s, &mats[i], &id[i]), PSEQ_OK);
-    pseq_shape_t stage = { 0 };
-    stage.type = PSEQ_SHAPE_RECTANGLE;
-    stage.center[1] = -0.05;
-    stage.half_u[0] = 0.1;
-    stage.half_v[2] = 0.33;
-    assert_int_equal(pseq_render_scene_add_object(s, &stage, NULL, id[0], NULL, 0, NULL), PSEQ_OK);
-    for (int k = 0; k < 3; k++) {
-        pseq_shape_t b = { 0 };
-        b.type = PSEQ_SHAPE_SPHERE;
-        b.center[1] = -0.01;
-        b.center[2] = -0.2 + 0.2 * k;
-        b.radius = 0.04;
-        assert_int_equal(pseq_render_scene_add_object(s, &b, NULL, id[k], NULL, 0, NULL), PSEQ_OK);
-    }
-    pseq_camera_desc_t cam = { PSEQ_CAMERA_PERSPECTIVE, { 0.45, 0.15, 0 }, { 0, -0.03, 0 }, { 0, 1, 0 }, 55, 0, w, h };
-    assert_int_equal(pseq_render_scene_set_camera(s, &cam), PSEQ_OK);
+    pseq_render_scene_t *s = stage_scene_new(w, h);
+    assert_non_null(s);
     assert_int_equal(pseq_render_scene_set_backplate(s, PSEQ_BACKPLATE_ENVIRONMENT, NULL, 0, 0), PSEQ_OK);
     return s;
 }
