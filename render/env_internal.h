@@ -163,7 +163,7 @@ void env_blob_sampler(const pseq_env1d_t *e, pseq_source_sampler_t *s);
  * §6.11). The version names what the builder makes (dir_tables.c,
  * env_sources.c, environment1D itself): bump it whenever their output
  * changes for the same volume and options, so older records are rebuilt. */
-#define ENV_LIGHT_TABLES_VERSION 1
+#define ENV_LIGHT_TABLES_VERSION 2
 uint64_t env_light_key(const pseq_env1d_t *e, const pseq_dir_tables_options_t *t, int sources);
 /* 1 with the matching record of the volume's file parsed into *rec (arrays
  * in *payload, to release with env_light_release); 0 when there is none,

@@ -67,22 +67,31 @@ pseq_result_t pseq_env_light_create(pseq_env_light_t **out, const pseq_env1d_t *
     pseq_env1d_axis(e, t.origin, t.axis, &t.z_first, &t.z_last);
     t.count = cfg->mode == PSEQ_ENV_SINGLE || vol->count < 2 ? 1 : vol->count < o->max_tables ? vol->count
                                                                                                 : o->max_tables;
-    /* cells about as fine as the volume's texels, with subsamples² taps each */
-    uint32_t rows = o->table_rows;
+    /* cells of half a texel where the budget allows (latlong volumes of up
+     * to 256 rows), so that a cell's density follows the bilinear lookup's
+     * detail within each texel, not its mean over 2×2 texels (issue 14, on
+     * one probe at 64 samples: relative RMS 0.045 → 0.027, and 0.030 → 0.017
+     * with a small lamp); else about as fine as the volume's texels.
+     * subsamples² taps per cell either way. */
+    uint32_t rows = o->table_rows, coarse = rows;
     if (!rows) {
         double latlong_rows = vol->mapping == PSEQ_MAP_LATLONG ? vol->height : 0.63 * vol->height;
-        rows = (uint32_t)(latlong_rows / o->subsamples);
-        rows = rows < 8 ? 8 : rows > 256 ? 256 : rows;
+        coarse = (uint32_t)(latlong_rows / o->subsamples);
+        coarse = coarse < 8 ? 8 : coarse > 256 ? 256 : coarse;
+        int fine = vol->mapping == PSEQ_MAP_LATLONG && vol->height <= 256 && 2 * vol->height > coarse;
+        rows = fine ? 2 * vol->height : coarse;
     }
     /* the tables stay within 5% of the volume's pixels (at least 2 MiB), so
-     * the mapped volume remains nearly all a render holds: fewer positions
-     * first (not below 16), then coarser cells */
+     * the mapped volume remains nearly all a render holds: the fine cells go
+     * first, then positions (not below 16), then coarser cells */
     double budget = fmax(2.0 * (1 << 20), 0.05 * (double)pseq_env_volume_pixel_bytes(pseq_env1d_volume(e)));
     for (;;) {
         double bytes = 4.0 * (2.0 * rows * rows + rows) * (t.count + 1);
         if (bytes <= budget)
             break;
-        if (t.count > 16)
+        if (rows > coarse)
+            rows = coarse;
+        else if (t.count > 16)
             t.count = t.count / 2 > 16 ? t.count / 2 : 16;
         else if (rows > 8)
             rows /= 2;

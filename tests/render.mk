@@ -122,3 +122,10 @@ tests_bench_bench_noise_CPPFLAGS = $(AM_CPPFLAGS) -I$(top_srcdir)/tests/render -
 tests_bench_bench_noise_CFLAGS = $(AM_CFLAGS)
 tests_bench_bench_noise_LDADD = $(RENDER_LIBS) libpseq.la $(PTHREAD_LIBS) -lm
 tests_bench_bench_noise_LDFLAGS = $(AM_LDFLAGS) -static
+# The sphere's noise by pseq and by Blender's Cycles in one run (issue 14):
+# `make bench-noise-cycles` (needs blender and ./setup.sh demo's volume).
+dist_noinst_SCRIPTS += tests/bench/bench-noise-cycles.sh
+EXTRA_DIST += tests/blender/noise_sphere.py
+bench-noise-cycles: tests/bench/bench-noise pseq$(EXEEXT)
+	$(top_srcdir)/tests/bench/bench-noise-cycles.sh
+.PHONY: bench-noise-cycles

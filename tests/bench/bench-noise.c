@@ -9,7 +9,11 @@
  *    own camera rays with the sphere and integrates albedo/π·∫ L(ω) cos dω by
  *    deterministic quadrature over a grid 3× finer than the probe's texels
  *    (L is what the renderer's light returns; no sampling code is involved).
- *    The issue's figure: Cycles gets 0.040 here at 64 samples.
+ *    `--cycles IMG.exr` (tests/bench/bench-noise-cycles.sh makes them: the
+ *    same sphere by Blender's Cycles under the same latlong exported) prints
+ *    each image's relative RMS against the same reference, so pseq and
+ *    Cycles are measured in one run. The single mode takes no source cones
+ *    (one probe at infinity has no parallax), so there is one row.
  *  - demo: the demo's objects and camera (demo/scene.json) under the demo's
  *    volume (`./setup.sh demo` makes it; skipped without it).
  *  - lamp: a diffuse sphere and a floor near a small bright lamp (a light
@@ -21,8 +25,8 @@
  * Relative RMS = sqrt(Σ (Y − Y_ref)² / Σ Y_ref²) over the pixels that show an
  * object (luminance Y). Equal time scales each mode's figure to the single
  * mode's render time: noise ∝ 1/√samples ∝ 1/√time. Times are CPU time.
- * Usage: bench-noise [SAMPLES [REF [DEMO_VOLUME]]] (default 64 16
- * $srcdir/demo/probes.pseq). */
+ * Usage: bench-noise [--sphere] [--cycles IMG.exr]... [SAMPLES [REF [DEMO_VOLUME]]]
+ * (default 64 16 $srcdir/demo/probes.pseq); --sphere: the sphere scenes only. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -31,6 +35,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "libformat/imageio/image_io.h"
 #include "render/pseq_env_light.h"
 #include "libformat/util/vecmath.h"
 #include "render/pseq_render.h"
@@ -185,7 +190,46 @@ static void sphere_reference(const pseq_env1d_t *e, const double C[3], double al
     free(weight);
 }
 
-static void bench_sphere(const pseq_env_volume_t *v, const char *what, uint32_t spp)
+/* Sum of luminance over the mask: the mean ratio of two images says how far
+ * apart their expectations are (bias), apart from the noise. */
+static double masked_sum(const float *img, const unsigned char *mask, size_t pixels)
+{
+    double sum = 0;
+    for (size_t i = 0; i < pixels; i++)
+        if (mask[i])
+            sum += luminance(img + 4 * i);
+    return sum;
+}
+
+/* Another renderer's image of the sphere (RGB(A), SPHERE_PX square) against
+ * the reference. */
+static void compare_image(const char *path, const float *ref, const unsigned char *mask, size_t pixels)
+{
+    pseq_raster_t r = { 0 };
+    char msg[512];
+    if (pseq_raster_read(path, 3, 4096, &r, msg)) {
+        fprintf(stderr, "bench-noise: %s\n", msg);
+        exit(1);
+    }
+    if ((size_t)r.width * r.height != pixels || r.width != SPHERE_PX) {
+        fprintf(stderr, "bench-noise: %s: %ux%u, not the sphere's %dx%d\n", path, r.width, r.height, SPHERE_PX,
+                SPHERE_PX);
+        exit(1);
+    }
+    float *img = malloc(sizeof *img * 4 * pixels);
+    if (!img)
+        exit(1);
+    for (size_t i = 0; i < pixels; i++) {
+        memcpy(img + 4 * i, r.pixels + 3 * i, 3 * sizeof *img);
+        img[4 * i + 3] = 1;
+    }
+    printf("  %s: relative RMS %.4f, mean ratio %.4f\n", path, relative_rms(img, ref, mask, pixels),
+           masked_sum(img, mask, pixels) / masked_sum(ref, mask, pixels));
+    free(img);
+    pseq_raster_free(&r);
+}
+
+static void bench_sphere(const pseq_env_volume_t *v, const char *what, uint32_t spp, char **cycles, int ncycles)
 {
     const pseq_volume_t *rec = pseq_env_volume_record(v);
     pseq_render_scene_t *s = NULL;
@@ -211,26 +255,25 @@ static void bench_sphere(const pseq_env_volume_t *v, const char *what, uint32_t 
     if (!img || !ref || !mask)
         exit(1);
     printf("sphere (%s): one diffuse sphere, single probe, exact reference by quadrature; %u samples\n", what, spp);
-    for (int sources = 1; sources >= 0; sources--) {
-        light_setup_t ls = { 0 };
-        if (!light_open(&ls, v, PSEQ_ENV_SINGLE, sources))
-            exit(1);
-        if (sources)
-            sphere_reference(ls.e, C, white.color[0], 3 * rec->height, ref, mask);
-        double t = render(s, pseq_env_light_get(ls.l), spp, 1, img);
-        double noise = relative_rms(img, ref, mask, pixels);
-        /* the reference's own error: a converged render should come out near 0 */
-        printf("  single, sources %-3s  relative RMS %.4f   render %.2f s, light set-up %.2f s\n",
-               sources ? "on" : "off", noise, t, ls.build_s);
-        if (sources) {
-            float *conv = malloc(sizeof *conv * 4 * pixels);
-            render(s, pseq_env_light_get(ls.l), spp * 64, 2, conv);
-            printf("  (check of the reference: a %u-sample render is %.4f from it)\n", spp * 64,
-                   relative_rms(conv, ref, mask, pixels));
-            free(conv);
-        }
-        light_close(&ls);
-    }
+    light_setup_t ls = { 0 };
+    if (!light_open(&ls, v, PSEQ_ENV_SINGLE, 1))
+        exit(1);
+    sphere_reference(ls.e, C, white.color[0], 3 * rec->height, ref, mask);
+    double t = render(s, pseq_env_light_get(ls.l), spp, 1, img);
+    double noise = relative_rms(img, ref, mask, pixels);
+    printf("  pseq render, single: relative RMS %.4f   render %.2f s, light set-up %.2f s\n", noise, t, ls.build_s);
+    /* the reference's own error and the estimator's bias: a converged
+     * render should come out near 0, its mean ratio near 1 */
+    float *conv = malloc(sizeof *conv * 4 * pixels);
+    if (!conv)
+        exit(1);
+    render(s, pseq_env_light_get(ls.l), spp * 64, 2, conv);
+    printf("  (check of the reference: a %u-sample render is %.4f from it, mean ratio %.4f)\n", spp * 64,
+           relative_rms(conv, ref, mask, pixels), masked_sum(conv, mask, pixels) / masked_sum(ref, mask, pixels));
+    free(conv);
+    light_close(&ls);
+    for (int i = 0; i < ncycles; i++)
+        compare_image(cycles[i], ref, mask, pixels);
     free(img), free(ref), free(mask);
     pseq_render_scene_free(&s);
 }
@@ -331,6 +374,19 @@ static pseq_render_scene_t *lamp_scene(uint32_t w, uint32_t h)
 
 int main(int argc, char **argv)
 {
+    char *cycles[8];
+    int ncycles = 0, sphere_only = 0, a = 1;
+    for (; a < argc && argv[a][0] == '-' && argv[a][1] == '-'; a++) {
+        if (strcmp(argv[a], "--sphere") == 0)
+            sphere_only = 1;
+        else if (strcmp(argv[a], "--cycles") == 0 && a + 1 < argc && ncycles < 8)
+            cycles[ncycles++] = argv[++a];
+        else {
+            fprintf(stderr, "usage: bench-noise [--sphere] [--cycles IMG.exr]... [SAMPLES [REF [DEMO_VOLUME]]]\n");
+            return 2;
+        }
+    }
+    argc -= a - 1, argv += a - 1;
     uint32_t spp = argc > 1 ? (uint32_t)atoi(argv[1]) : 64, ref = argc > 2 ? (uint32_t)atoi(argv[2]) : 16;
     const char *demo = argc > 3 ? argv[3] : PSEQ_SRCDIR "/demo/probes.pseq";
     if (spp < 1 || ref < 1)
@@ -355,20 +411,26 @@ int main(int argc, char **argv)
         return 1;
     }
     int have_demo = access(demo, R_OK) == 0 && pseq_env_volume_open(&dv, demo, 0, 0) == PSEQ_OK;
+    setvbuf(stdout, NULL, _IOLBF, 0); /* rows as they come, also into a pipe */
     printf("bench-noise: CPU times, %d threads\n", pseq_cpu_count());
     if (have_demo)
-        bench_sphere(dv, "the demo's volume", spp);
-    else
+        bench_sphere(dv, "the demo's volume", spp, cycles, ncycles);
+    else if (ncycles) {
+        fprintf(stderr, "bench-noise: --cycles needs the demo volume %s\n", demo);
+        return 1;
+    } else
         printf("(no %s: run ./setup.sh demo for the demo scene)\n", demo);
-    bench_sphere(lamp, "the lamp volume", spp);
-    if (have_demo) {
+    bench_sphere(lamp, "the lamp volume", spp, NULL, 0);
+    if (have_demo && !sphere_only) {
         pseq_render_scene_t *s = demo_scene(160, 100);
         bench_modes("demo", dv, s, 160, 100, spp, ref);
         pseq_render_scene_free(&s);
     }
-    pseq_render_scene_t *s = lamp_scene(128, 96);
-    bench_modes("lamp", lamp, s, 128, 96, spp, ref);
-    pseq_render_scene_free(&s);
+    if (!sphere_only) {
+        pseq_render_scene_t *s = lamp_scene(128, 96);
+        bench_modes("lamp", lamp, s, 128, 96, spp, ref);
+        pseq_render_scene_free(&s);
+    }
     pseq_env_volume_close(&dv);
     pseq_env_volume_close(&lamp);
     remove(path);

@@ -7,6 +7,8 @@
  *    captured by brute-force mirror-sphere ray tracing, with nearest and
  *    "no offset" as the failures it must beat;
  *  - border addressing of latlong and octahedral slices;
+ *  - the single mode's light tables: a density, unbiased, and their variance
+ *    per sample against tables of the old, coarser cells;
  *  - placement, bad input, no allocation, thread safety. */
 #include <math.h>
 #include <pthread.h>
@@ -596,6 +598,82 @@ static void test_find_sources(void **state)
     pseq_env_volume_close(&v);
 }
 
+/* One probe's light (the single mode, traditional IBL) on a latlong volume
+ * with a small bright source: the default tables (cells of half a texel,
+ * spec/environment1d.md §7.1) are a density (integral 1 by quadrature,
+ * sampling and density agree), E[L/p] is ∫L dω, and their relative variance
+ * per sample of L/p, ∫L²/p dω / (∫L dω)² − 1 by quadrature, is well below
+ * that of tables of 2×2 texels a cell (the default before issue 14). */
+static double single_light_check(const pseq_env1d_t *e, uint32_t rows, const double P[3], uint64_t *seed)
+{
+    pseq_env_light_options_t lo = PSEQ_ENV_LIGHT_OPTIONS;
+    lo.table_rows = rows;
+    pseq_env_light_t *el = NULL;
+    assert_int_equal(pseq_env_light_create(&el, e, &lo), PSEQ_OK);
+    const pseq_light_t *L = pseq_env_light_get(el);
+    pseq_light_point_t lp;
+    pseq_light_prepare(L, P, &lp);
+    int m = 1024;
+    double norm = 0, truth = 0, second = 0;
+    for (int j = 0; j < m; j++) {
+        double t0 = PSEQ_PI * j / m, t1 = PSEQ_PI * (j + 1) / m, tm = 0.5 * (t0 + t1);
+        double om = (cos(t0) - cos(t1)) * PSEQ_PI / m;
+        for (int i = 0; i < 2 * m; i++) {
+            double ph = PSEQ_PI * (i + 0.5) / m, d[3] = { sin(tm) * cos(ph), cos(tm), sin(tm) * sin(ph) };
+            double p = pseq_light_pdf_at(L, &lp, d);
+            float rgb[3];
+            pseq_environment1d(e, P, d, rgb);
+            double y = 0.2126 * rgb[0] + 0.7152 * rgb[1] + 0.0722 * rgb[2];
+            norm += p * om;
+            truth += y * om;
+            second += y > 0 ? (p > 0 ? y * y / p * om : INFINITY) : 0;
+        }
+    }
+    double sum = 0, sum2 = 0;
+    int samples = 50000, bad = 0;
+    for (int i = 0; i < samples; i++) {
+        double u[3] = { synth_uniform(seed), synth_uniform(seed), synth_uniform(seed) }, d[3], pdf, x = 0;
+        if (pseq_light_sample_at(L, &lp, u, d, &pdf)) {
+            bad += fabs(pdf - pseq_light_pdf_at(L, &lp, d)) > 1e-6 * pdf;
+            float rgb[3];
+            pseq_environment1d(e, P, d, rgb);
+            x = (0.2126 * rgb[0] + 0.7152 * rgb[1] + 0.0722 * rgb[2]) / pdf;
+        }
+        sum += x;
+        sum2 += x * x;
+    }
+    double mean = sum / samples, sd = sqrt((sum2 / samples - mean * mean) / samples);
+    double var = second / (truth * truth) - 1;
+    printf("  single, %s rows: integral %.4f, E[L/p] %.4f ± %.4f, quadrature %.4f, relative variance per "
+           "sample %.4f\n", rows ? "coarse" : "default", norm, mean, sd, truth, var);
+    assert_int_equal(bad, 0);
+    assert_true(fabs(norm - 1) < 0.01);
+    assert_true(fabs(mean - truth) < 4 * sd + 0.005 * truth);
+    pseq_env_light_free(&el);
+    return var;
+}
+
+static void test_single_light_tables(void **state)
+{
+    (void)state;
+    synth_capture_t c;
+    synth_field_t f;
+    synth_spot_default(&f, &c);
+    c.count = 8;
+    char path[512];
+    path_in_tmp(path, sizeof path, "single.pseq");
+    assert_int_equal(synth_write_volume(path, &f, &c), PSEQ_OK);
+    pseq_env_volume_t *v = open_volume(path);
+    pseq_env1d_t *e = make_lookup(v, PSEQ_ENV_SINGLE);
+    uint64_t seed = 11;
+    double P[3] = { 0.02, -0.03, 0.05 };
+    double fine = single_light_check(e, 0, P, &seed);
+    double coarse = single_light_check(e, c.height / 2, P, &seed);
+    assert_true(fine < 0.5 * coarse);
+    pseq_env1d_destroy(&e);
+    pseq_env_volume_close(&v);
+}
+
 static void test_bad_input(void **state)
 {
     (void)state;
@@ -646,6 +724,7 @@ int main(void)
         cmocka_unit_test(test_placement),
         cmocka_unit_test(test_no_allocation_and_threads),
         cmocka_unit_test(test_find_sources),
+        cmocka_unit_test(test_single_light_tables),
         cmocka_unit_test(test_bad_input),
     };
     int rc = cmocka_run_group_tests(tests, NULL, NULL);
