@@ -10,9 +10,11 @@
  *    deterministic quadrature over a grid 3× finer than the probe's texels
  *    (L is what the renderer's light returns; no sampling code is involved).
  *    `--cycles IMG.exr` (tests/bench/bench-noise-cycles.sh makes them: the
- *    same sphere by Blender's Cycles under the same latlong exported) prints
- *    each image's relative RMS against the same reference, so pseq and
- *    Cycles are measured in one run. The single mode takes no source cones
+ *    same sphere by Blender's Cycles under the same latlong exported, one
+ *    per seed) prints each image's relative RMS against the same reference
+ *    and their median, so pseq and Cycles are measured in one run;
+ *    `--converged IMG.exr` Cycles' converged render (its bias). `--seeds N`:
+ *    pseq's sphere renders with seeds 1..N, and their median. The single mode takes no source cones
  *    (one probe at infinity has no parallax), so there is one row.
  *  - demo: the demo's objects and camera (demo/scene.json) under the demo's
  *    volume (`./setup.sh demo` makes it; skipped without it).
@@ -25,7 +27,8 @@
  * Relative RMS = sqrt(Σ (Y − Y_ref)² / Σ Y_ref²) over the pixels that show an
  * object (luminance Y). Equal time scales each mode's figure to the single
  * mode's render time: noise ∝ 1/√samples ∝ 1/√time. Times are CPU time.
- * Usage: bench-noise [--sphere] [--cycles IMG.exr]... [SAMPLES [REF [DEMO_VOLUME]]]
+ * Usage: bench-noise [--sphere] [--seeds N] [--cycles IMG.exr]... [--converged IMG.exr]...
+ *                    [SAMPLES [REF [DEMO_VOLUME]]]
  * (default 64 16 $srcdir/demo/probes.pseq); --sphere: the sphere scenes only. */
 #include <math.h>
 #include <stdio.h>
@@ -201,9 +204,19 @@ static double masked_sum(const float *img, const unsigned char *mask, size_t pix
     return sum;
 }
 
+static double median(double *x, int n)
+{
+    for (int i = 1; i < n; i++)
+        for (int j = i; j > 0 && x[j] < x[j - 1]; j--) {
+            double t = x[j];
+            x[j] = x[j - 1], x[j - 1] = t;
+        }
+    return n % 2 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
+}
+
 /* Another renderer's image of the sphere (RGB(A), SPHERE_PX square) against
- * the reference. */
-static void compare_image(const char *path, const float *ref, const unsigned char *mask, size_t pixels)
+ * the reference: its relative RMS (printed with the mean ratio). */
+static double compare_image(const char *path, const float *ref, const unsigned char *mask, size_t pixels)
 {
     pseq_raster_t r = { 0 };
     char msg[512];
@@ -223,13 +236,23 @@ static void compare_image(const char *path, const float *ref, const unsigned cha
         memcpy(img + 4 * i, r.pixels + 3 * i, 3 * sizeof *img);
         img[4 * i + 3] = 1;
     }
-    printf("  %s: relative RMS %.4f, mean ratio %.4f\n", path, relative_rms(img, ref, mask, pixels),
+    double rms = relative_rms(img, ref, mask, pixels);
+    printf("  %s: relative RMS %.4f, mean ratio %.4f\n", path, rms,
            masked_sum(img, mask, pixels) / masked_sum(ref, mask, pixels));
     free(img);
     pseq_raster_free(&r);
+    return rms;
 }
 
-static void bench_sphere(const pseq_env_volume_t *v, const char *what, uint32_t spp, char **cycles, int ncycles)
+/* What the sphere bench compares: seeds of pseq's render, other renderers'
+ * images at the same samples (their median printed) and converged ones. */
+typedef struct sphere_opts {
+    int seeds;
+    char *cycles[16], *converged[4];
+    int ncycles, nconverged;
+} sphere_opts_t;
+
+static void bench_sphere(const pseq_env_volume_t *v, const char *what, uint32_t spp, const sphere_opts_t *so)
 {
     const pseq_volume_t *rec = pseq_env_volume_record(v);
     pseq_render_scene_t *s = NULL;
@@ -259,9 +282,16 @@ static void bench_sphere(const pseq_env_volume_t *v, const char *what, uint32_t 
     if (!light_open(&ls, v, PSEQ_ENV_SINGLE, 1))
         exit(1);
     sphere_reference(ls.e, C, white.color[0], 3 * rec->height, ref, mask);
-    double t = render(s, pseq_env_light_get(ls.l), spp, 1, img);
-    double noise = relative_rms(img, ref, mask, pixels);
-    printf("  pseq render, single: relative RMS %.4f   render %.2f s, light set-up %.2f s\n", noise, t, ls.build_s);
+    double noise[16], t = 0;
+    int seeds = so->seeds < 1 ? 1 : so->seeds > 16 ? 16 : so->seeds;
+    printf("  pseq render, single, seed 1..%d: relative RMS", seeds);
+    for (int k = 0; k < seeds; k++) {
+        t += render(s, pseq_env_light_get(ls.l), spp, 1 + k, img);
+        noise[k] = relative_rms(img, ref, mask, pixels);
+        printf(" %.4f", noise[k]);
+    }
+    printf("\n  pseq render, single: relative RMS %.4f (median)   render %.2f s, light set-up %.2f s\n",
+           median(noise, seeds), t / seeds, ls.build_s);
     /* the reference's own error and the estimator's bias: a converged
      * render should come out near 0, its mean ratio near 1 */
     float *conv = malloc(sizeof *conv * 4 * pixels);
@@ -272,8 +302,14 @@ static void bench_sphere(const pseq_env_volume_t *v, const char *what, uint32_t 
            relative_rms(conv, ref, mask, pixels), masked_sum(conv, mask, pixels) / masked_sum(ref, mask, pixels));
     free(conv);
     light_close(&ls);
-    for (int i = 0; i < ncycles; i++)
-        compare_image(cycles[i], ref, mask, pixels);
+    double other[16];
+    for (int i = 0; i < so->ncycles; i++)
+        other[i] = compare_image(so->cycles[i], ref, mask, pixels);
+    if (so->ncycles)
+        printf("  Cycles, %d seeds: relative RMS %.4f (median); pseq / Cycles %.3f\n", so->ncycles,
+               median(other, so->ncycles), median(noise, seeds) / median(other, so->ncycles));
+    for (int i = 0; i < so->nconverged; i++)
+        compare_image(so->converged[i], ref, mask, pixels);
     free(img), free(ref), free(mask);
     pseq_render_scene_free(&s);
 }
@@ -374,15 +410,20 @@ static pseq_render_scene_t *lamp_scene(uint32_t w, uint32_t h)
 
 int main(int argc, char **argv)
 {
-    char *cycles[8];
-    int ncycles = 0, sphere_only = 0, a = 1;
+    sphere_opts_t so = { .seeds = 1 };
+    int sphere_only = 0, a = 1;
     for (; a < argc && argv[a][0] == '-' && argv[a][1] == '-'; a++) {
         if (strcmp(argv[a], "--sphere") == 0)
             sphere_only = 1;
-        else if (strcmp(argv[a], "--cycles") == 0 && a + 1 < argc && ncycles < 8)
-            cycles[ncycles++] = argv[++a];
+        else if (strcmp(argv[a], "--seeds") == 0 && a + 1 < argc)
+            so.seeds = atoi(argv[++a]);
+        else if (strcmp(argv[a], "--cycles") == 0 && a + 1 < argc && so.ncycles < 16)
+            so.cycles[so.ncycles++] = argv[++a];
+        else if (strcmp(argv[a], "--converged") == 0 && a + 1 < argc && so.nconverged < 4)
+            so.converged[so.nconverged++] = argv[++a];
         else {
-            fprintf(stderr, "usage: bench-noise [--sphere] [--cycles IMG.exr]... [SAMPLES [REF [DEMO_VOLUME]]]\n");
+            fprintf(stderr, "usage: bench-noise [--sphere] [--seeds N] [--cycles IMG.exr]... [--converged IMG.exr]... "
+                            "[SAMPLES [REF [DEMO_VOLUME]]]\n");
             return 2;
         }
     }
@@ -414,13 +455,14 @@ int main(int argc, char **argv)
     setvbuf(stdout, NULL, _IOLBF, 0); /* rows as they come, also into a pipe */
     printf("bench-noise: CPU times, %d threads\n", pseq_cpu_count());
     if (have_demo)
-        bench_sphere(dv, "the demo's volume", spp, cycles, ncycles);
-    else if (ncycles) {
+        bench_sphere(dv, "the demo's volume", spp, &so);
+    else if (so.ncycles || so.nconverged) {
         fprintf(stderr, "bench-noise: --cycles needs the demo volume %s\n", demo);
         return 1;
     } else
         printf("(no %s: run ./setup.sh demo for the demo scene)\n", demo);
-    bench_sphere(lamp, "the lamp volume", spp, NULL, 0);
+    sphere_opts_t lamp_opts = { .seeds = so.seeds };
+    bench_sphere(lamp, "the lamp volume", spp, &lamp_opts);
     if (have_demo && !sphere_only) {
         pseq_render_scene_t *s = demo_scene(160, 100);
         bench_modes("demo", dv, s, 160, 100, spp, ref);

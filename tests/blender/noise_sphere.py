@@ -5,11 +5,11 @@ issue 14 (tests/bench/bench-noise-cycles.sh).
 
   --tools DIR     tools/blender of the tree (the add-on's world shader, axes)
   --world EXR     the latlong (`pseq export exr --volume --float`)
-  --out PREFIX    writes PREFIX.exr (linear radiance, alpha = coverage)
+  --out PREFIX    writes PREFIX.S.exr for each seed S (linear radiance, alpha = coverage)
   --samples N     Cycles samples per pixel (adaptive sampling off: exactly N)
   --px N --view M --radius R   image side, orthographic view height and sphere
                   radius in metres (bench-noise's SPHERE_PX, SPHERE_VIEW, SPHERE_R)
-  --seed S
+  --seeds N       renders with seeds 1..N (one start-up for all)
 
 The scene is bench-noise's: a Lambertian sphere (albedo 0.75) at the origin,
 an orthographic camera 1 m along probeseq's +z looking down -z with +y up,
@@ -35,7 +35,7 @@ args.add_argument("--samples", type=int, default=64)
 args.add_argument("--px", type=int, default=64)
 args.add_argument("--view", type=float, default=0.12)
 args.add_argument("--radius", type=float, default=0.05)
-args.add_argument("--seed", type=int, default=1)
+args.add_argument("--seeds", type=int, default=1)
 a = args.parse_args(sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else [])
 
 sys.path.insert(0, a.tools)
@@ -53,7 +53,6 @@ cy.samples = a.samples
 cy.use_adaptive_sampling = False  # equal samples in every pixel
 cy.use_denoising = False
 cy.max_bounces = 0
-cy.seed = a.seed
 cy.pixel_filter_type = "BOX"
 cy.filter_width = 1.0
 render.film_transparent = True
@@ -94,8 +93,10 @@ cam_obj.matrix_world = mathutils.Matrix((
     (0, 0, 0, 1)))
 
 world.build(scene, world.load_image(a.world))
-render.filepath = a.out + ".exr"
 render.use_file_extension = False
-bpy.ops.render.render(write_still=True)
-print(f"noise_sphere.py: wrote {render.filepath}, {a.samples} samples, map "
-      f"{scene.world.cycles.sampling_method if hasattr(scene.world, 'cycles') else '?'}")
+for seed in range(1, a.seeds + 1):
+    cy.seed = seed
+    render.filepath = f"{a.out}.{seed}.exr"
+    bpy.ops.render.render(write_still=True)
+    print(f"noise_sphere.py: wrote {render.filepath}, {a.samples} samples, world map "
+          f"{scene.world.cycles.sampling_method}")
