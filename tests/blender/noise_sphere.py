@@ -21,11 +21,9 @@ faces, smooth) that its facets move no normal by more than 1e-4 rad.
 Cycles' defaults stand for everything that decides its noise: the world's
 importance map (automatic resolution), MIS, its sampling pattern."""
 import argparse
-import math
 import sys
 
 import bpy
-import mathutils
 
 args = argparse.ArgumentParser()
 args.add_argument("--tools", required=True)
@@ -82,15 +80,10 @@ cam.clip_start, cam.clip_end = 0.01, 10
 cam_obj = bpy.data.objects.new("camera", cam)
 scene.collection.objects.link(cam_obj)
 scene.camera = cam_obj
-position = mathutils.Vector(axes.to_blender((0, 0, 1)))
-forward = mathutils.Vector(axes.to_blender((0, 0, -1)))
-up = mathutils.Vector(axes.to_blender((0, 1, 0)))
-right = forward.cross(up)
-cam_obj.matrix_world = mathutils.Matrix((
-    (right.x, up.x, -forward.x, position.x),
-    (right.y, up.y, -forward.y, position.y),
-    (right.z, up.z, -forward.z, position.z),
-    (0, 0, 0, 1)))
+# probeseq's camera looks down -z with +y up, as Blender's own camera does in
+# its local frame: the y-up to z-up turn stands it in Blender's world
+cam_obj.location = axes.to_blender((0, 0, 1))
+cam_obj.rotation_euler = axes.Y_UP_TO_Z_UP_EULER
 
 world.build(scene, world.load_image(a.world))
 render.use_file_extension = False
