@@ -186,6 +186,7 @@ pseq_result_t env_depth_proxy_build(const pseq_env_volume_t *v, int threads, env
         mean += luminance(c);
     }
     b.eps = 0.01 * (nmean ? mean / nmean : 1) + 1e-12;
+    p->eps = b.eps;
     pseq_parallel_for_dynamic(threads > 0 ? threads : pseq_cpu_count(), (size_t)p->count * p->height, 1,
                               build_rows, &b);
     free(b.ref);
@@ -198,6 +199,7 @@ void env_depth_proxy_add_source(env_depth_proxy_t *p, const pseq_env_volume_t *v
 {
     /* a cell's half diagonal, in radians, at the map's finest (the equator
      * of a latlong map, the centre of an octahedral one) */
+    int added = 0;
     if (p->sources < sizeof p->source / sizeof p->source[0]) {
         /* its radius in metres: the angular radius (which holds the image's
          * blur, one texel more) at its distance from the middle of the path */
@@ -206,9 +208,12 @@ void env_depth_proxy_add_source(env_depth_proxy_t *p, const pseq_env_volume_t *v
             A[i] = v->rec.axis_origin[i] + zm * v->rec.axis_direction[i];
             w[i] = X[i] - A[i];
         }
-        double *q = p->source[p->sources++];
+        double *q = p->source[p->sources];
         memcpy(q, X, 3 * sizeof *q);
         q[3] = radius * sqrt(pseq_dot3(w, w));
+        p->bars_fit[p->sources] = -2;
+        p->has_bars[p->sources++] = 0;
+        added = 1;
     }
     double cell = 2 * PSEQ_PI / p->width * (p->mapping == PSEQ_MAP_LATLONG ? 1.0 : 0.5) * 0.7071;
     for (uint32_t j = 0; j < p->count; j++) {
@@ -232,6 +237,8 @@ void env_depth_proxy_add_source(env_depth_proxy_t *p, const pseq_env_volume_t *v
                     p->inverse[((size_t)j * p->height + y) * p->width + x] = lambda;
             }
     }
+    if (added)
+        env_depth_fit_bars(p, v, p->sources - 1);
 }
 
 void env_depth_proxy_free(env_depth_proxy_t **p)
@@ -294,6 +301,7 @@ double env_depth_ray(const env_depth_proxy_t *p, const double origin[3], const d
     double zp = pseq_ray_axis_projection(origin, axis, P, d);
     for (int i = 0; i < 3; i++)
         A[i] = origin[i] + zp * axis[i];
+    const double A0[3] = { A[0], A[1], A[2] };
     memcpy(u, d, 3 * sizeof *u);
     double w[3] = { P[0] - A[0], P[1] - A[1], P[2] - A[2] };
     double lambda = env_depth_proxy_inverse(p, zp, d), t = INFINITY;
@@ -314,12 +322,24 @@ double env_depth_ray(const env_depth_proxy_t *p, const double origin[3], const d
     for (uint32_t i = 0; i < p->sources; i++) {
         const double *X = p->source[i];
         double x[3] = { X[0] - P[0], X[1] - P[1], X[2] - P[2] }, tc = pseq_dot3(x, d);
-        if (!(tc > 0 && tc < t) || pseq_dot3(x, x) - tc * tc > X[3] * X[3])
+        /* §3.2: behind bars, the source as seen from the axis point that
+         * shares P's visibility of it (the same shadow plane); its whole
+         * image, out to where A's parallel ray could still see it */
+        double zb = env_depth_bars_axial(p, i, origin, axis, P), Ai[3];
+        double reach = X[3];
+        /* the proxy holds the source's own depth about its image, so the
+         * surface the fixed point found may lie just before the source */
+        if (!(tc > 0 && tc - reach < t) || pseq_dot3(x, x) - tc * tc > reach * reach)
             continue;
-        double q[3] = { w[0] + tc * d[0], w[1] + tc * d[1], w[2] + tc * d[2] };
+        double q[3];
+        for (int c = 0; c < 3; c++) {
+            Ai[c] = isnan(zb) ? A0[c] : origin[c] + zb * axis[c];
+            q[c] = P[c] + tc * d[c] - Ai[c];
+        }
         if (pseq_normalize3(q) > 0) {
             t = tc;
             memcpy(u, q, sizeof q);
+            memcpy(A, Ai, sizeof Ai);
         }
     }
     return t;

@@ -19,6 +19,14 @@ typedef struct env_depth_proxy {
     float *inverse;  /* [count][height][width] λ */
     uint32_t sources; /* compact sources (§2.3): centre and radius, metres */
     double source[8][4];
+    /* §2.4: the occluder layer in front of each source, where one was
+     * found: the direction of its bars (unit, across the source's line of
+     * sight); the lamp's visibility is constant on the planes through the
+     * source that contain it */
+    int has_bars[8];
+    double bars[8][3];
+    double bars_fit[8]; /* the fit's correlation (−2: none tried) */
+    double eps;       /* luminance floor of the log costs (§2.2) */
 } env_depth_proxy_t;
 
 /* Estimate the proxy of volume v by a plane sweep over inverse depth
@@ -30,6 +38,17 @@ void env_depth_proxy_free(env_depth_proxy_t **p);
  * radius `radius` sets the cells its image covers, in every proxy slice,
  * to its own inverse distance. */
 void env_depth_proxy_add_source(env_depth_proxy_t *p, const pseq_env_volume_t *v, const double X[3], double radius);
+
+/* §2.4: fit the bar direction of an occluder in front of source i (the
+ * last one added) from the probes: its visibility along the path against
+ * the light the proxy's surfaces show. Sets has_bars[i] when it fits. */
+void env_depth_fit_bars(env_depth_proxy_t *p, const pseq_env_volume_t *v, uint32_t i);
+
+/* §3.2: the axis position whose view of source i shares its visibility
+ * with P (on the plane through P and the source containing the bars), or
+ * NAN when source i has no bars or the plane misses the path. */
+double env_depth_bars_axial(const env_depth_proxy_t *p, uint32_t i, const double origin[3], const double axis[3],
+                            const double P[3]);
 
 /* λ at axial position z for direction u (unit, volume frame): bilinear in
  * direction, linear in z between proxy slices, clamped at the ends. */

@@ -15,6 +15,7 @@ libpseq_render_la_SOURCES = \
 	render/env_lightfield.c \
 	render/depth_proxy.h \
 	render/depth_proxy.c \
+	render/depth_occluder.c \
 	render/pseq_light.h \
 	render/dist2d.h \
 	render/dist2d.c \
