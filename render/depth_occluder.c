@@ -1,5 +1,5 @@
 /* depth_occluder.c — the occluder layer in front of a compact source
- * (spec/depth-proxy.md §2.4, §3.2): a lamp seen through bars is two layers,
+ * (spec/depth-proxy.md §2.4, §3 step 2): a lamp seen through bars is two layers,
  * its radiance at the lamp and its visibility at the bars. A 1-D capture
  * sees the visibility only along the path; bars make it constant on planes
  * through the lamp that contain them, so the direction of the bars carries
@@ -18,7 +18,7 @@
 #define BARS_STEPS 180     /* candidate bar directions over half a turn (1°) */
 #define BARS_MIN_RANGE 0.7 /* ln: the lamp's visibility along the path must vary by 2× */
 #define BARS_MIN_SAMPLES 200
-#define BARS_MIN_CORR 0.5  /* Pearson correlation the best direction must reach */
+#define BARS_MIN_CORR 0.3  /* Pearson correlation the best direction must reach (§2.4) */
 #define BARS_MIN_SLANT 0.1 /* |n·e|: planes nearly along the path meet it nowhere useful */
 #define BARS_AWAY 0.35     /* rad: surface samples this far from the source's direction */
 
@@ -106,9 +106,18 @@ void env_depth_fit_bars(env_depth_proxy_t *p, const pseq_env_volume_t *v, uint32
     /* the lamp as each slice sees it: its reading towards X, ln */
     double lo = INFINITY, hi = -INFINITY;
     for (uint32_t k = 0; k < n; k++) {
-        double w[3];
+        /* from its virtual viewpoint for that direction (iterated once, as
+         * the viewpoint depends on the direction) */
+        double w[3], V[3];
         for (int c = 0; c < 3; c++)
             w[c] = X[c] - (o[c] + v->z[k] * e[c]);
+        for (int it = 0; it < 2; it++) {
+            pseq_normalize3(w);
+            env_depth_viewpoint(v, k, w, V);
+            for (int c = 0; c < 3; c++)
+                w[c] = X[c] - V[c];
+        }
+        pseq_normalize3(w);
         float rgb[3];
         pseq_env_volume_environment(v, k, w, rgb);
         vis[k] = log(p->eps + luminance(rgb));
@@ -159,19 +168,37 @@ void env_depth_fit_bars(env_depth_proxy_t *p, const pseq_env_volume_t *v, uint32
     pseq_normalize3(e1);
     pseq_cross3(w0, e1, e2);
     fit_t fit = { v, vis, F, Y, m, { e1[0], e1[1], e1[2] }, { e2[0], e2[1], e2[2] }, X };
-    double best = -2, best_theta = 0;
+    double best = -2, best_theta = 0, coarse[BARS_STEPS];
+    int at = 0;
     for (int s = 0; s < BARS_STEPS; s++) { /* 1° */
-        double theta = PSEQ_PI * s / BARS_STEPS, r = correlation(&fit, theta);
+        double theta = PSEQ_PI * s / BARS_STEPS, r = coarse[s] = correlation(&fit, theta);
         if (r > best)
-            best = r, best_theta = theta;
+            best = r, best_theta = theta, at = s;
     }
-    double centre = best_theta, step = PSEQ_PI / BARS_STEPS;
-    for (int s = -20; s <= 20; s++) { /* then 0.05° about the best */
-        double theta = centre + step * s / 20, r = correlation(&fit, theta);
-        if (r > best)
-            best = r, best_theta = theta;
+    /* it must stand out: twice any correlation more than 15° away (a
+     * pattern the path saw that bars do not explain fits no direction) */
+    double other = 0;
+    for (int s = 0; s < BARS_STEPS; s++) {
+        int gap = abs(s - at);
+        if (gap > BARS_STEPS / 2)
+            gap = BARS_STEPS - gap;
+        if (gap * 180 / BARS_STEPS > 15)
+            other = fmax(other, coarse[s]);
     }
-    if (best >= BARS_MIN_CORR) {
+    /* then the peak's centroid over ±5° at 0.25° (above 70% of its
+     * height): the correlation is noisy at fine steps, its peak is not */
+    enum { FINE = 20 };
+    double centre = best_theta, step = PSEQ_PI / BARS_STEPS / 4, r[2 * FINE + 1], top = best;
+    for (int s = -FINE; s <= FINE; s++)
+        top = fmax(top, r[s + FINE] = correlation(&fit, centre + step * s));
+    double sw = 0, st = 0;
+    for (int s = -FINE; s <= FINE; s++)
+        if (r[s + FINE] > 0.7 * top)
+            sw += r[s + FINE] - 0.7 * top, st += (r[s + FINE] - 0.7 * top) * s;
+    best = top;
+    if (sw > 0)
+        best_theta = centre + step * st / sw;
+    if (best >= BARS_MIN_CORR && best > 2 * other) {
         for (int c = 0; c < 3; c++)
             p->bars[i][c] = cos(best_theta) * e1[c] + sin(best_theta) * e2[c];
         p->has_bars[i] = 1;

@@ -36,7 +36,7 @@ static double luminance(const float c[3])
 
 /* The axis point from which slice k saw direction u: its virtual viewpoint
  * (environment1d.md §3), taken on the axis. */
-static void viewpoint(const pseq_env_volume_t *v, uint32_t k, const double u[3], double V[3])
+void env_depth_viewpoint(const pseq_env_volume_t *v, uint32_t k, const double u[3], double V[3])
 {
     double a = v->z[k] + env_offset_from_cos(v, pseq_dot3(u, v->camera[k])) * v->camera_axial[k];
     for (int i = 0; i < 3; i++)
@@ -69,7 +69,7 @@ static void build_rows(void *user, size_t begin, size_t end, int thread)
                     float c[3];
                     pseq_env_volume_environment(v, k, u[ns], c);
                     ref[ns] = log(b->eps + luminance(c));
-                    viewpoint(v, k, u[ns], V[ns]);
+                    env_depth_viewpoint(v, k, u[ns], V[ns]);
                     ns++;
                 }
             double cost[PROXY_LAMBDAS];
@@ -85,7 +85,7 @@ static void build_rows(void *user, size_t begin, size_t end, int thread)
                             for (int c = 0; c < 3; c++)
                                 X[c] = V[s][c] + u[s][c] / lambda;
                             double Vn[3];
-                            viewpoint(v, kn, u[s], Vn);
+                            env_depth_viewpoint(v, kn, u[s], Vn);
                             for (int c = 0; c < 3; c++)
                                 w[c] = X[c] - Vn[c];
                         }
@@ -322,16 +322,13 @@ double env_depth_ray(const env_depth_proxy_t *p, const double origin[3], const d
     for (uint32_t i = 0; i < p->sources; i++) {
         const double *X = p->source[i];
         double x[3] = { X[0] - P[0], X[1] - P[1], X[2] - P[2] }, tc = pseq_dot3(x, d);
-        /* §3.2: behind bars, the source as seen from the axis point that
-         * shares P's visibility of it (the same shadow plane); its whole
-         * image, out to where A's parallel ray could still see it */
-        double zb = env_depth_bars_axial(p, i, origin, axis, P), Ai[3];
-        double reach = X[3];
         /* the proxy holds the source's own depth about its image, so the
          * surface the fixed point found may lie just before the source */
-        if (!(tc > 0 && tc - reach < t) || pseq_dot3(x, x) - tc * tc > reach * reach)
+        if (!(tc > 0 && tc - X[3] < t) || pseq_dot3(x, x) - tc * tc > X[3] * X[3])
             continue;
-        double q[3];
+        /* §3 step 2: behind bars, the source as seen from the axis point that
+         * shares P's visibility of it (the same shadow plane) */
+        double zb = env_depth_bars_axial(p, i, origin, axis, P), Ai[3], q[3];
         for (int c = 0; c < 3; c++) {
             Ai[c] = isnan(zb) ? A0[c] : origin[c] + zb * axis[c];
             q[c] = P[c] + tc * d[c] - Ai[c];

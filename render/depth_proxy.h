@@ -39,12 +39,16 @@ void env_depth_proxy_free(env_depth_proxy_t **p);
  * to its own inverse distance. */
 void env_depth_proxy_add_source(env_depth_proxy_t *p, const pseq_env_volume_t *v, const double X[3], double radius);
 
+/* §1: the axis point from which slice k saw direction u (unit): its
+ * virtual viewpoint (environment1d.md §3), taken on the axis. */
+void env_depth_viewpoint(const pseq_env_volume_t *v, uint32_t k, const double u[3], double V[3]);
+
 /* §2.4: fit the bar direction of an occluder in front of source i (the
  * last one added) from the probes: its visibility along the path against
  * the light the proxy's surfaces show. Sets has_bars[i] when it fits. */
 void env_depth_fit_bars(env_depth_proxy_t *p, const pseq_env_volume_t *v, uint32_t i);
 
-/* §3.2: the axis position whose view of source i shares its visibility
+/* §3 step 2: the axis position whose view of source i shares its visibility
  * with P (on the plane through P and the source containing the bars), or
  * NAN when source i has no bars or the plane misses the path. */
 double env_depth_bars_axial(const env_depth_proxy_t *p, uint32_t i, const double origin[3], const double axis[3],

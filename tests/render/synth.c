@@ -32,6 +32,23 @@ static int spot_hit(const synth_field_t *f, const double P[3], const double d[3]
     return 1;
 }
 
+/* Where the ray Y0 + t·dir (t in (0, tmax)) crosses the bars' plane: 1 open,
+ * 0 on a bar, −1 no crossing. */
+static int bars_open(const synth_field_t *f, const double Y0[3], const double dir[3], double tmax)
+{
+    double o[3] = { Y0[0] - f->spot[0], Y0[1] - f->spot[1], Y0[2] - f->spot[2] };
+    double dn = pseq_dot3(dir, f->bars_normal);
+    if (dn == 0)
+        return -1;
+    double t = (f->bars_distance - pseq_dot3(o, f->bars_normal)) / dn;
+    if (!(t > 0 && t < tmax))
+        return -1;
+    double y[3] = { o[0] + t * dir[0], o[1] + t * dir[1], o[2] + t * dir[2] }, across[3];
+    pseq_cross3(f->bars_normal, f->bars_along, across);
+    double phase = pseq_dot3(y, across) / f->bars_period;
+    return phase - floor(phase) < 0.5;
+}
+
 void synth_radiance(const synth_field_t *f, const double P[3], const double din[3], float rgb[3])
 {
     double d[3] = { din[0], din[1], din[2] };
@@ -47,7 +64,10 @@ void synth_radiance(const synth_field_t *f, const double P[3], const double din[
             }
         }
     if (spot_hit(f, P, d, &ts) && ts < t) {
-        memcpy(rgb, f->spot_rgb, 3 * sizeof *rgb);
+        if (f->bars_period > 0 && bars_open(f, P, d, ts) == 0)
+            rgb[0] = rgb[1] = rgb[2] = f->bars_rgb;
+        else
+            memcpy(rgb, f->spot_rgb, 3 * sizeof *rgb);
         return;
     }
     if (wall < 0) {
@@ -57,9 +77,15 @@ void synth_radiance(const synth_field_t *f, const double P[3], const double din[
     double h[3] = { P[0] + t * d[0], P[1] + t * d[1], P[2] + t * d[2] };
     double across = wall < 2 ? h[1] : h[0];
     double phase = 1.3 * wall, shade = 0.8 + 0.2 * cos(PSEQ_PI * across / f->half);
+    double lit = 1;
+    if (f->bars_period > 0) { /* the spot's light through the gaps, beyond the plane */
+        double l[3] = { f->spot[0] - h[0], f->spot[1] - h[1], f->spot[2] - h[2] };
+        double r = pseq_normalize3(l);
+        lit += f->bars_gain * (bars_open(f, h, l, r) == 1);
+    }
     for (int c = 0; c < 3; c++)
-        rgb[c] = (float)(0.5 + 0.5 * (1 + f->contrast * sin(2 * PSEQ_PI * h[2] / f->period_z + phase + 0.7 * c)) *
-                                   shade);
+        rgb[c] = (float)(lit * (0.5 + 0.5 * (1 + f->contrast * sin(2 * PSEQ_PI * h[2] / f->period_z + phase + 0.7 * c)) *
+                                          shade));
 }
 
 void synth_spot_default(synth_field_t *f, synth_capture_t *c)

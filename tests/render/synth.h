@@ -22,6 +22,14 @@ typedef struct synth_field {
     double spot[3];    /* optional bright spot on a wall (a "projector" lens): centre, */
     double spot_radius;/* radius (0: none), */
     float spot_rgb[3]; /* and radiance */
+    /* optional bars in front of the spot (a projector's grating): the plane
+     * (Y − spot)·bars_normal = bars_distance, bars along bars_along (unit,
+     * in the plane), period bars_period (0: none), half open. A ray to the
+     * spot crossing a bar sees the bar (radiance bars_rgb); the walls beyond
+     * the plane are lit by the spot's centre through the gaps, their
+     * radiance times 1 + bars_gain. */
+    double bars_normal[3], bars_along[3], bars_distance, bars_period, bars_gain;
+    float bars_rgb;
 } synth_field_t;
 
 /* A default field: half 0.5 m, period 0.25 m, contrast 0.6, no spot. */

@@ -233,6 +233,87 @@ static void test_compact_source(void **state)
     pseq_env_volume_close(&v);
 }
 
+/* The spot behind bars (synth.h): from points off the path the lamp's
+ * visibility is decided at the bars, which the path saw only along one line.
+ * The depth mode fits the bars' direction from the lit stripes on the walls
+ * and reads the spot from the axis point on P's shadow plane
+ * (spec/depth-proxy.md §2.4, §3 step 2). Truth: the field's own rays (synth.c
+ * traces the bars), summed over a cone about the spot as a light sampler
+ * would integrate it; reprojected is the failure it must beat. */
+static void test_spot_behind_bars(void **state)
+{
+    (void)state;
+    synth_capture_t c;
+    synth_field_t f;
+    synth_spot_default(&f, &c);
+    c.count = 96;
+    f.spot_radius = 0.015; /* 1.7 texels: single-ray texels do not lose it */
+    const double *X = f.spot;
+    /* a grating 10 cm in front of the spot, facing the axis, bars at 45°
+     * to the path: 4 cm period, the walls lit 3× through it */
+    double n[3] = { -X[0], -X[1], 0 }, z[3] = { 0, 0, 1 }, t2[3];
+    pseq_normalize3(n);
+    pseq_cross3(n, z, t2);
+    for (int i = 0; i < 3; i++) {
+        f.bars_normal[i] = n[i];
+        f.bars_along[i] = (z[i] + t2[i]) / sqrt(2);
+    }
+    f.bars_distance = 0.1, f.bars_period = 0.04, f.bars_gain = 2, f.bars_rgb = 0.05f;
+    char path[512];
+    snprintf(path, sizeof path, "%s/bars.pseq", tmpdir);
+    assert_int_equal(synth_write_volume(path, &f, &c), PSEQ_OK);
+    pseq_env_volume_t *v = NULL;
+    assert_int_equal(pseq_env_volume_open(&v, path, 0, 0), PSEQ_OK);
+    pseq_env_volume_t *keep = volume;
+    volume = v;
+    pseq_env1d_t *dep = make_lookup(PSEQ_ENV_DEPTH), *rep = make_lookup(PSEQ_ENV_REPROJECTED);
+    uint64_t seed = 9;
+    enum { POINTS = 120, N = 21 };
+    double e_dep = 0, e_rep = 0, norm = 0, light[POINTS], most = 0;
+    for (int k = 0; k < POINTS; k++) {
+        /* within 5 cm of the path, like Fig. 9's objects */
+        double P[3] = { 0.1 * (synth_uniform(&seed) - 0.5), 0.1 * (synth_uniform(&seed) - 0.5),
+                        0.4 * (synth_uniform(&seed) - 0.5) }, w[3], e1[3], e2[3];
+        for (int i = 0; i < 3; i++)
+            w[i] = X[i] - P[i];
+        double r = pseq_normalize3(w), half = 3 * f.spot_radius / r; /* the spot and its blur */
+        pseq_cross3(w, z, e1);
+        pseq_normalize3(e1);
+        pseq_cross3(w, e1, e2);
+        double T = 0, D = 0, R = 0;
+        for (int a = 0; a < N; a++)
+            for (int b = 0; b < N; b++) {
+                double x = half * (2.0 * a / (N - 1) - 1), y = half * (2.0 * b / (N - 1) - 1), d[3];
+                for (int i = 0; i < 3; i++)
+                    d[i] = w[i] + x * e1[i] + y * e2[i];
+                pseq_normalize3(d);
+                float t[3], p[3], q[3];
+                synth_radiance(&f, P, d, t);
+                pseq_environment1d(dep, P, d, p);
+                pseq_environment1d(rep, P, d, q);
+                T += t[1], D += p[1], R += q[1];
+            }
+        light[k] = T;
+        most = fmax(most, T);
+        e_dep += (D - T) * (D - T);
+        e_rep += (R - T) * (R - T);
+        norm += T * T;
+    }
+    int lit = 0;
+    for (int k = 0; k < POINTS; k++)
+        lit += light[k] > 0.5 * most;
+    e_dep = sqrt(e_dep / norm);
+    e_rep = sqrt(e_rep / norm);
+    printf("the spot behind bars from %d points off the path (%d see more than half of it): relative RMSE of its light, "
+           "depth %.3f, reprojected %.3f (%.2f)\n", POINTS, lit, e_dep, e_rep, e_dep / e_rep);
+    assert_true(lit > POINTS / 5 && lit < POINTS * 4 / 5); /* the bars do cut it */
+    assert_true(e_dep < 0.5 * e_rep);
+    pseq_env1d_destroy(&dep);
+    pseq_env1d_destroy(&rep);
+    volume = keep;
+    pseq_env_volume_close(&v);
+}
+
 static int setup(void **state)
 {
     (void)state;
@@ -267,6 +348,7 @@ int main(void)
         cmocka_unit_test(test_on_path),
         cmocka_unit_test(test_batch),
         cmocka_unit_test(test_compact_source),
+        cmocka_unit_test(test_spot_behind_bars),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
