@@ -161,11 +161,11 @@ void env_depth_fit_bars(env_depth_proxy_t *p, const pseq_env_volume_t *v, uint32
     for (int c = 0; c < 3; c++)
         w0[c] = X[c] - (o[c] + zm * e[c]);
     pseq_normalize3(w0);
-    double ref[3] = { 1, 0, 0 };
-    if (fabs(w0[0]) > 0.9)
-        ref[0] = 0, ref[1] = 1;
-    pseq_cross3(w0, ref, e1);
-    pseq_normalize3(e1);
+    /* e₁ across both the path and the line of sight (a source on the
+     * axis's line has no bars the path could tell apart: no fit) */
+    pseq_cross3(e, w0, e1);
+    if (!(pseq_normalize3(e1) > 1e-3))
+        goto done;
     pseq_cross3(w0, e1, e2);
     fit_t fit = { v, vis, F, Y, m, { e1[0], e1[1], e1[2] }, { e2[0], e2[1], e2[2] }, X };
     double best = -2, best_theta = 0, coarse[BARS_STEPS];

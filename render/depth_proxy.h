@@ -43,8 +43,8 @@ void env_depth_proxy_add_source(env_depth_proxy_t *p, const pseq_env_volume_t *v
  * virtual viewpoint (environment1d.md §3), taken on the axis. */
 void env_depth_viewpoint(const pseq_env_volume_t *v, uint32_t k, const double u[3], double V[3]);
 
-/* §2.4: fit the bar direction of an occluder in front of source i (the
- * last one added) from the probes: its visibility along the path against
+/* §2.4: fit the bar direction of an occluder in front of source i (called
+ * by env_depth_proxy_add_source for the source it adds) from the probes: its visibility along the path against
  * the light the proxy's surfaces show. Sets has_bars[i] when it fits. */
 void env_depth_fit_bars(env_depth_proxy_t *p, const pseq_env_volume_t *v, uint32_t i);
 
@@ -62,7 +62,8 @@ double env_depth_proxy_inverse(const env_depth_proxy_t *p, double z, const doubl
  * (volume frame, d unit): the axis point A = A(z_proj) and the direction
  * from A to the point Q where P + t·d meets the proxy surface. Returns the
  * distance t from P to Q (INFINITY where the proxy is far: then A is A(z_proj)
- * and the direction d itself). */
+ * and the direction d itself). For a ray at a source with bars (§2.4), A is
+ * the axis point on P's shadow plane instead (§3 step 2). */
 double env_depth_ray(const env_depth_proxy_t *p, const double origin[3], const double axis[3],
                      const double P[3], const double d[3], double A[3], double u[3]);
 

@@ -189,6 +189,17 @@ static void test_batch(void **state)
     pseq_env1d_destroy(&dep);
 }
 
+/* The field captured into tmpdir/NAME.pseq, opened. */
+static pseq_env_volume_t *capture_volume(const char *name, const synth_field_t *f, const synth_capture_t *c)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s.pseq", tmpdir, name);
+    assert_int_equal(synth_write_volume(path, f, c), PSEQ_OK);
+    pseq_env_volume_t *v = NULL;
+    assert_int_equal(pseq_env_volume_open(&v, path, 0, 0), PSEQ_OK);
+    return v;
+}
+
 /* A small bright sphere beside the path (test-env1d's): triangulated, it
  * sets the proxy where its image is, so from points off the path the depth
  * lookup shows it where it is, along X − P, and the light aims there. */
@@ -199,13 +210,7 @@ static void test_compact_source(void **state)
     synth_field_t f;
     synth_spot_default(&f, &c);
     const double *X = f.spot;
-    char path[512];
-    snprintf(path, sizeof path, "%s/spot.pseq", tmpdir);
-    assert_int_equal(synth_write_volume(path, &f, &c), PSEQ_OK);
-    pseq_env_volume_t *v = NULL;
-    assert_int_equal(pseq_env_volume_open(&v, path, 0, 0), PSEQ_OK);
-    pseq_env_volume_t *keep = volume;
-    volume = v;
+    pseq_env_volume_t *keep = volume, *v = volume = capture_volume("spot", &f, &c);
     pseq_env1d_t *dep = make_lookup(PSEQ_ENV_DEPTH), *rep = make_lookup(PSEQ_ENV_REPROJECTED);
     uint64_t seed = 3;
     int tries = 200, seen_dep = 0, seen_rep = 0, at_p = 0;
@@ -259,13 +264,7 @@ static void test_spot_behind_bars(void **state)
         f.bars_along[i] = (z[i] + t2[i]) / sqrt(2);
     }
     f.bars_distance = 0.1, f.bars_period = 0.04, f.bars_gain = 2, f.bars_rgb = 0.05f;
-    char path[512];
-    snprintf(path, sizeof path, "%s/bars.pseq", tmpdir);
-    assert_int_equal(synth_write_volume(path, &f, &c), PSEQ_OK);
-    pseq_env_volume_t *v = NULL;
-    assert_int_equal(pseq_env_volume_open(&v, path, 0, 0), PSEQ_OK);
-    pseq_env_volume_t *keep = volume;
-    volume = v;
+    pseq_env_volume_t *keep = volume, *v = volume = capture_volume("bars", &f, &c);
     pseq_env1d_t *dep = make_lookup(PSEQ_ENV_DEPTH), *rep = make_lookup(PSEQ_ENV_REPROJECTED);
     uint64_t seed = 9;
     enum { POINTS = 120, N = 21 };
