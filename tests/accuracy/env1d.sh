@@ -64,7 +64,8 @@ for view in ortho persp; do
         printf '%-6s near field at (%s): RMSE against the ideal method: reprojected %s, nearest %s; against the physical radiance %s (depth mode %s)\n' \
             "$view" "$p" "$rep" "$nst" "$phys" "$dphys"
         # the depth mode (spec/depth-proxy.md): measured 1.05-1.16x reprojected here (slats the
-        # sweep cannot resolve; README), so this guards against regressions, not the target
+        # sweep cannot resolve, and a lamp that lights no surface, so no bars to fit: §2.4;
+        # README), so this guards against regressions, not the target
         awk -v a="$dphys" -v b="$phys" 'BEGIN { exit !(a <= 1.2 * b) }' ||
             { echo "$view ($p): depth mode $dphys more than 1.2 times reprojected $phys against the physical radiance"; fail=1; }
         echo "$view $p $rep" >> "$tmp/figures"
