@@ -197,9 +197,7 @@ pseq_result_t env_depth_proxy_build(const pseq_env_volume_t *v, int threads, env
 
 void env_depth_proxy_add_source(env_depth_proxy_t *p, const pseq_env_volume_t *v, const double X[3], double radius)
 {
-    /* a cell's half diagonal, in radians, at the map's finest (the equator
-     * of a latlong map, the centre of an octahedral one) */
-    int added = 0;
+    int added = 0; /* kept for §3 (full: the cells only) */
     if (p->sources < sizeof p->source / sizeof p->source[0]) {
         /* its radius in metres: the angular radius (which holds the image's
          * blur, one texel more) at its distance from the middle of the path */
@@ -215,6 +213,8 @@ void env_depth_proxy_add_source(env_depth_proxy_t *p, const pseq_env_volume_t *v
         p->has_bars[p->sources++] = 0;
         added = 1;
     }
+    /* a cell's half diagonal, in radians, at the map's finest (the equator
+     * of a latlong map, the centre of an octahedral one) */
     double cell = 2 * PSEQ_PI / p->width * (p->mapping == PSEQ_MAP_LATLONG ? 1.0 : 0.5) * 0.7071;
     for (uint32_t j = 0; j < p->count; j++) {
         double A[3], w[3];
