@@ -36,7 +36,7 @@ static double luminance(const float c[3])
 
 /* The axis point from which slice k saw direction u: its virtual viewpoint
  * (environment1d.md §3), taken on the axis. */
-static void viewpoint(const pseq_env_volume_t *v, uint32_t k, const double u[3], double V[3])
+void env_depth_viewpoint(const pseq_env_volume_t *v, uint32_t k, const double u[3], double V[3])
 {
     double a = v->z[k] + env_offset_from_cos(v, pseq_dot3(u, v->camera[k])) * v->camera_axial[k];
     for (int i = 0; i < 3; i++)
@@ -69,7 +69,7 @@ static void build_rows(void *user, size_t begin, size_t end, int thread)
                     float c[3];
                     pseq_env_volume_environment(v, k, u[ns], c);
                     ref[ns] = log(b->eps + luminance(c));
-                    viewpoint(v, k, u[ns], V[ns]);
+                    env_depth_viewpoint(v, k, u[ns], V[ns]);
                     ns++;
                 }
             double cost[PROXY_LAMBDAS];
@@ -85,7 +85,7 @@ static void build_rows(void *user, size_t begin, size_t end, int thread)
                             for (int c = 0; c < 3; c++)
                                 X[c] = V[s][c] + u[s][c] / lambda;
                             double Vn[3];
-                            viewpoint(v, kn, u[s], Vn);
+                            env_depth_viewpoint(v, kn, u[s], Vn);
                             for (int c = 0; c < 3; c++)
                                 w[c] = X[c] - Vn[c];
                         }
@@ -186,6 +186,7 @@ pseq_result_t env_depth_proxy_build(const pseq_env_volume_t *v, int threads, env
         mean += luminance(c);
     }
     b.eps = 0.01 * (nmean ? mean / nmean : 1) + 1e-12;
+    p->eps = b.eps;
     pseq_parallel_for_dynamic(threads > 0 ? threads : pseq_cpu_count(), (size_t)p->count * p->height, 1,
                               build_rows, &b);
     free(b.ref);
@@ -196,8 +197,7 @@ pseq_result_t env_depth_proxy_build(const pseq_env_volume_t *v, int threads, env
 
 void env_depth_proxy_add_source(env_depth_proxy_t *p, const pseq_env_volume_t *v, const double X[3], double radius)
 {
-    /* a cell's half diagonal, in radians, at the map's finest (the equator
-     * of a latlong map, the centre of an octahedral one) */
+    int added = 0; /* kept for §3 (full: the cells only) */
     if (p->sources < sizeof p->source / sizeof p->source[0]) {
         /* its radius in metres: the angular radius (which holds the image's
          * blur, one texel more) at its distance from the middle of the path */
@@ -206,10 +206,15 @@ void env_depth_proxy_add_source(env_depth_proxy_t *p, const pseq_env_volume_t *v
             A[i] = v->rec.axis_origin[i] + zm * v->rec.axis_direction[i];
             w[i] = X[i] - A[i];
         }
-        double *q = p->source[p->sources++];
+        double *q = p->source[p->sources];
         memcpy(q, X, 3 * sizeof *q);
         q[3] = radius * sqrt(pseq_dot3(w, w));
+        p->bars_fit[p->sources] = -2;
+        p->has_bars[p->sources++] = 0;
+        added = 1;
     }
+    /* a cell's half diagonal, in radians, at the map's finest (the equator
+     * of a latlong map, the centre of an octahedral one) */
     double cell = 2 * PSEQ_PI / p->width * (p->mapping == PSEQ_MAP_LATLONG ? 1.0 : 0.5) * 0.7071;
     for (uint32_t j = 0; j < p->count; j++) {
         double A[3], w[3];
@@ -232,6 +237,8 @@ void env_depth_proxy_add_source(env_depth_proxy_t *p, const pseq_env_volume_t *v
                     p->inverse[((size_t)j * p->height + y) * p->width + x] = lambda;
             }
     }
+    if (added)
+        env_depth_fit_bars(p, v, p->sources - 1);
 }
 
 void env_depth_proxy_free(env_depth_proxy_t **p)
@@ -294,6 +301,7 @@ double env_depth_ray(const env_depth_proxy_t *p, const double origin[3], const d
     double zp = pseq_ray_axis_projection(origin, axis, P, d);
     for (int i = 0; i < 3; i++)
         A[i] = origin[i] + zp * axis[i];
+    const double A0[3] = { A[0], A[1], A[2] };
     memcpy(u, d, 3 * sizeof *u);
     double w[3] = { P[0] - A[0], P[1] - A[1], P[2] - A[2] };
     double lambda = env_depth_proxy_inverse(p, zp, d), t = INFINITY;
@@ -314,12 +322,21 @@ double env_depth_ray(const env_depth_proxy_t *p, const double origin[3], const d
     for (uint32_t i = 0; i < p->sources; i++) {
         const double *X = p->source[i];
         double x[3] = { X[0] - P[0], X[1] - P[1], X[2] - P[2] }, tc = pseq_dot3(x, d);
-        if (!(tc > 0 && tc < t) || pseq_dot3(x, x) - tc * tc > X[3] * X[3])
+        /* the proxy holds the source's own depth about its image, so the
+         * surface the fixed point found may lie just before the source */
+        if (!(tc > 0 && tc - X[3] < t) || pseq_dot3(x, x) - tc * tc > X[3] * X[3])
             continue;
-        double q[3] = { w[0] + tc * d[0], w[1] + tc * d[1], w[2] + tc * d[2] };
+        /* §3 step 2: behind bars, the source as seen from the axis point that
+         * shares P's visibility of it (the same shadow plane) */
+        double zb = env_depth_bars_axial(p, i, origin, axis, P), Ai[3], q[3];
+        for (int c = 0; c < 3; c++) {
+            Ai[c] = isnan(zb) ? A0[c] : origin[c] + zb * axis[c];
+            q[c] = P[c] + tc * d[c] - Ai[c];
+        }
         if (pseq_normalize3(q) > 0) {
             t = tc;
             memcpy(u, q, sizeof q);
+            memcpy(A, Ai, sizeof Ai);
         }
     }
     return t;
