@@ -22,11 +22,6 @@
 #define BARS_MIN_SLANT 0.1 /* |n·e|: planes nearly along the path meet it nowhere useful */
 #define BARS_AWAY 0.35     /* rad: surface samples this far from the source's direction */
 
-static double luminance(const float c[3])
-{
-    return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
-}
-
 /* The axial position where the plane through F and X containing b meets
  * the axis (origin o, direction e), NAN if it runs (nearly) along it. */
 static double plane_axial(const double o[3], const double e[3], const double b[3], const double X[3],
@@ -120,7 +115,7 @@ void env_depth_fit_bars(env_depth_proxy_t *p, const pseq_env_volume_t *v, uint32
         pseq_normalize3(w);
         float rgb[3];
         pseq_env_volume_environment(v, k, w, rgb);
-        vis[k] = log(p->eps + luminance(rgb));
+        vis[k] = log(p->eps + pseq_luminance(rgb));
         lo = fmin(lo, vis[k]);
         hi = fmax(hi, vis[k]);
     }
@@ -151,7 +146,7 @@ void env_depth_fit_bars(env_depth_proxy_t *p, const pseq_env_volume_t *v, uint32
                 pseq_env_volume_environment(v, k, u, rgb);
                 for (int c = 0; c < 3; c++)
                     F[m][c] = A[c] + u[c] / l;
-                Y[m++] = log(p->eps + luminance(rgb));
+                Y[m++] = log(p->eps + pseq_luminance(rgb));
             }
     }
     /* candidate bar directions b(θ) across the line of sight from the

@@ -29,11 +29,6 @@ typedef struct build {
     double eps;          /* luminance floor of the log cost */
 } build_t;
 
-static double luminance(const float c[3])
-{
-    return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
-}
-
 /* The axis point from which slice k saw direction u: its virtual viewpoint
  * (environment1d.md §3), taken on the axis. */
 void env_depth_viewpoint(const pseq_env_volume_t *v, uint32_t k, const double u[3], double V[3])
@@ -68,7 +63,7 @@ static void build_rows(void *user, size_t begin, size_t end, int thread)
                     pseq_normalize3(u[ns]);
                     float c[3];
                     pseq_env_volume_environment(v, k, u[ns], c);
-                    ref[ns] = log(b->eps + luminance(c));
+                    ref[ns] = log(b->eps + pseq_luminance(c));
                     env_depth_viewpoint(v, k, u[ns], V[ns]);
                     ns++;
                 }
@@ -93,7 +88,7 @@ static void build_rows(void *user, size_t begin, size_t end, int thread)
                         pseq_env_volume_environment(v, kn, w, c);
                         /* truncated (a lamp seen through a slit in one view and
                          * not the next is one mismatch, not thirteen) */
-                        double diff = fabs(log(b->eps + luminance(c)) - ref[s]);
+                        double diff = fabs(log(b->eps + pseq_luminance(c)) - ref[s]);
                         sum += diff < PROXY_TRUNCATE ? diff : PROXY_TRUNCATE;
                     }
                 cost[i] = sum;
@@ -183,7 +178,7 @@ pseq_result_t env_depth_proxy_build(const pseq_env_volume_t *v, int threads, env
     for (size_t i = 0; i < v->slice_texels; i += 7, nmean++) {
         float c[3];
         env_texel(v, mid, i, c);
-        mean += luminance(c);
+        mean += pseq_luminance(c);
     }
     b.eps = 0.01 * (nmean ? mean / nmean : 1) + 1e-12;
     p->eps = b.eps;

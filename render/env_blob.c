@@ -31,11 +31,6 @@ typedef struct blob {
 
 _Static_assert(sizeof(blob_t) <= PSEQ_LIGHT_SOURCE_STATE, "blob state must fit the light point");
 
-static double luminance(const float c[3])
-{
-    return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
-}
-
 static int blob_prepare(const void *ctx, const double P[3], const double axis[3], void *state)
 {
     const pseq_env1d_t *e = ctx;
@@ -84,7 +79,7 @@ static int blob_prepare(const void *ctx, const double P[3], const double axis[3]
             float c0[3], c1[3];
             env_texel(v, b->k0, index, c0);
             env_texel(v, b->k1, index, c1);
-            double y = (1 - b->t) * luminance(c0) + b->t * luminance(c1);
+            double y = (1 - b->t) * pseq_luminance(c0) + b->t * pseq_luminance(c1);
             b->w[j * BLOB + i] = (float)(y > 0 && isfinite(y) ? y : 0);
             acc += b->w[j * BLOB + i];
             b->cdf[j * BLOB + i] = (float)acc;

@@ -48,11 +48,6 @@ typedef struct scan {
     double texel_angle;
 } scan_t;
 
-static double luminance(const float *c)
-{
-    return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
-}
-
 /* Decode slice k's luminance into y[texels]. */
 static int slice_luminance(const scan_t *s, uint32_t k, float *rgb, float *y)
 {
@@ -62,7 +57,7 @@ static int slice_luminance(const scan_t *s, uint32_t k, float *rgb, float *y)
                            rgb))
         return 0;
     for (size_t i = 0; i < texels; i++) {
-        double l = luminance(rgb + 3 * i);
+        double l = pseq_luminance(rgb + 3 * i);
         y[i] = (float)(l > 0 && isfinite(l) ? l : 0);
     }
     return 1;

@@ -11,11 +11,6 @@
 #include "pseq_light.h"
 #include "libformat/util/vecmath.h"
 
-static double luminance(const float c[3])
-{
-    return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
-}
-
 static double rect_area(const pseq_rect_emitter_t *e)
 {
     double c[3];
@@ -26,7 +21,7 @@ static double rect_area(const pseq_rect_emitter_t *e)
 /* Choice weights: area × luminance, so brighter, larger emitters get more samples. */
 static double emitter_power(const pseq_rect_emitter_t *e)
 {
-    double p = rect_area(e) * luminance(e->radiance);
+    double p = rect_area(e) * pseq_luminance(e->radiance);
     return p > 0 && isfinite(p) ? p : 0;
 }
 
@@ -114,7 +109,7 @@ static void cone_shares(const pseq_light_t *l, pseq_light_point_t *lp)
         const pseq_point_source_t *s = &l->sources[i];
         float rgb[3];
         l->radiance(l->ctx, lp->P, lp->cone_axis[i], rgb);
-        double y = luminance(rgb), R = s->radius_rad;
+        double y = pseq_luminance(rgb), R = s->radius_rad;
         double f = fmin(source_power(s), y * PSEQ_PI * R * R / 3) / light_power, d = 0;
         if (f > 0 && isfinite(f)) {
             double q = pseq_dir_tables_pdf(l->tables, lp->P, lp->cone_axis[i]) * light_power / y;

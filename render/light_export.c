@@ -34,11 +34,6 @@ typedef struct cones {
     double *distance; /* [slices][count] |X − V_k| */
 } cones_t;
 
-static double luminance(const float *c)
-{
-    return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
-}
-
 /* A slice's view of one source: rgb of what it adds (×d² once measured), and d. */
 typedef struct view {
     double rgb[3];
@@ -150,8 +145,8 @@ static void far_field_row(const far_job_t *j, size_t y)
                 for (int i = 0; i < 3; i++)
                     sum[i] += c[i];
                 clear++;
-            } else if (luminance(c) < darkest) {
-                darkest = luminance(c);
+            } else if (pseq_luminance(c) < darkest) {
+                darkest = pseq_luminance(c);
                 memcpy(dark_rgb, c, sizeof dark_rgb);
             }
         }

@@ -25,6 +25,14 @@ static inline void pseq_cross3(const double a[3], const double b[3], double out[
     out[2] = z;
 }
 
+/* Relative luminance of linear Rec. 709 RGB (ITU-R BT.709 primaries): the
+ * one weighting of colour to brightness that light sampling, the proxies
+ * and the sources use. */
+static inline double pseq_luminance(const float c[3])
+{
+    return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
+}
+
 static inline double pseq_length3(const double a[3])
 {
     return sqrt(pseq_dot3(a, a));
