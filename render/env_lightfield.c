@@ -1,9 +1,11 @@
 /* env_lightfield.c — environment3D(P, d) over a probe set (record kind 13):
- * the k captured viewpoints nearest the ray's line, found through a ball
- * tree over the probes' positions built at open, blended with
- * unstructured-lumigraph weights; one-line sets fall back to environment1D.
- * Every step is derived in spec/environment3d.md; section numbers below
- * refer to it. */
+ * the ray's line crosses the capture plane (the probes' principal plane) at
+ * X; the nearest probe to X in each quadrant about it, found through a k-d
+ * tree built at open, is blended bilinearly (along the passes on each side
+ * of X, then across them), each probe read along d or, near a triangulated
+ * compact source, towards the line's closest approach to it. One-line sets
+ * fall back to environment1D. Every step is derived in
+ * spec/environment3d.md; section numbers below refer to it. */
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -19,12 +21,11 @@
 #define LEAF_SIZE 4
 #define STACK_DEPTH 64
 
-typedef struct ball {
-    double centre[3];
-    double radius;      /* every member's sphere centre lies within it */
+typedef struct node {
+    double lo[2], hi[2]; /* the box of its members' (s, t) */
     uint32_t first, count; /* members perm[first .. first + count − 1] */
     int32_t child[2];   /* −1 for a leaf */
-} ball_t;
+} node_t;
 
 struct pseq_env3d {
     pseq_env_volume_t *vol;
@@ -32,9 +33,14 @@ struct pseq_env3d {
     pseq_env3d_config_t config;
     int single;
     uint32_t *perm;
-    ball_t *balls;
-    uint32_t ball_count;
-    double cone_rad;       /* largest angle of a camera direction from their mean (§3 bound) */
+    node_t *nodes;
+    uint32_t node_count;
+    double centroid[3];    /* §2: the capture plane: through the centroid of the sphere centres, */
+    double axis_s[3];      /* spanned by the record's principal axis (s) */
+    double axis_t[3];      /* and the widest direction across it (t), */
+    double normal[3];      /* normal s × t */
+    double (*st)[3];       /* [count] each centre's (s, t, 0) in that plane: what the tree indexes */
+    double lo[2], hi[2];   /* the box of the (s, t) */
     pseq_env3d_source_t sources[PSEQ_ENV3D_MAX_SOURCES]; /* volume frame */
     pseq_env3d_source_t scene_sources[PSEQ_ENV3D_MAX_SOURCES];
     size_t source_count;
@@ -54,7 +60,7 @@ static pseq_result_t fail(pseq_env3d_t *e, pseq_result_t code, const char *fmt, 
 
 static const double *position(const pseq_env3d_t *e, uint32_t i)
 {
-    return e->vol->rec.entries[i].position;
+    return e->st[i];
 }
 
 struct by_axis {
@@ -69,41 +75,31 @@ static int compare_axis(const void *a, const void *b, void *user)
     return (x > y) - (x < y);
 }
 
-/* §2: split at the median of the longest side of the members' box. */
+/* §2: a k-d tree over the (s, t): each node the box of its members, split
+ * at the median of the box's longer side. */
 static int32_t build(pseq_env3d_t *e, uint32_t first, uint32_t count)
 {
-    int32_t id = (int32_t)e->ball_count++;
-    ball_t *b = &e->balls[id];
-    double lo[3] = { INFINITY, INFINITY, INFINITY }, hi[3] = { -INFINITY, -INFINITY, -INFINITY };
+    int32_t id = (int32_t)e->node_count++;
+    node_t *b = &e->nodes[id];
+    double lo[2] = { INFINITY, INFINITY }, hi[2] = { -INFINITY, -INFINITY };
     for (uint32_t k = first; k < first + count; k++)
-        for (int i = 0; i < 3; i++) {
+        for (int i = 0; i < 2; i++) {
             lo[i] = fmin(lo[i], position(e, e->perm[k])[i]);
             hi[i] = fmax(hi[i], position(e, e->perm[k])[i]);
         }
-    double r2 = 0;
-    for (int i = 0; i < 3; i++)
-        b->centre[i] = 0.5 * (lo[i] + hi[i]);
-    for (uint32_t k = first; k < first + count; k++) {
-        const double *p = position(e, e->perm[k]);
-        double w[3] = { p[0] - b->centre[0], p[1] - b->centre[1], p[2] - b->centre[2] };
-        r2 = fmax(r2, pseq_dot3(w, w));
-    }
-    b->radius = sqrt(r2) * (1 + 1e-12);
+    memcpy(b->lo, lo, sizeof lo);
+    memcpy(b->hi, hi, sizeof hi);
     b->first = first;
     b->count = count;
     b->child[0] = b->child[1] = -1;
     if (count <= LEAF_SIZE)
         return id;
-    int axis = 0;
-    for (int i = 1; i < 3; i++)
-        if (hi[i] - lo[i] > hi[axis] - lo[axis])
-            axis = i;
-    struct by_axis c = { e, axis };
+    struct by_axis c = { e, hi[1] - lo[1] > hi[0] - lo[0] };
     qsort_r(e->perm + first, count, sizeof *e->perm, compare_axis, &c);
     uint32_t half = count / 2;
     int32_t left = build(e, first, half), right = build(e, first + half, count - half);
-    e->balls[id].child[0] = left; /* e->balls does not move: allocated for 2n */
-    e->balls[id].child[1] = right;
+    e->nodes[id].child[0] = left; /* e->nodes does not move: allocated for 2n */
+    e->nodes[id].child[1] = right;
     return id;
 }
 
@@ -129,6 +125,62 @@ static int one_line(const pseq_env_volume_t *v, double tolerance)
             return 0;
     }
     return 1;
+}
+
+/* §2: the plane the lookups cross. s is the record's principal axis; t the
+ * principal direction of the centres' spread across it, in closed form from
+ * their 2×2 covariance in any basis (p, q) perpendicular to s:
+ * angle ½·atan2(2·C_pq, C_pp − C_qq). */
+static pseq_result_t capture_plane(pseq_env3d_t *e)
+{
+    const pseq_volume_t *r = &e->vol->rec;
+    uint32_t n = r->count;
+    memset(e->centroid, 0, sizeof e->centroid);
+    for (uint32_t i = 0; i < n; i++)
+        for (int k = 0; k < 3; k++)
+            e->centroid[k] += r->entries[i].position[k] / n;
+    memcpy(e->axis_s, r->axis_direction, sizeof e->axis_s);
+    pseq_normalize3(e->axis_s);
+    /* p: the world axis least along s, made perpendicular to it; q = s × p */
+    int m = 0;
+    for (int k = 1; k < 3; k++)
+        if (fabs(e->axis_s[k]) < fabs(e->axis_s[m]))
+            m = k;
+    double p[3] = { 0, 0, 0 }, q[3];
+    p[m] = 1;
+    double ps = pseq_dot3(p, e->axis_s);
+    for (int k = 0; k < 3; k++)
+        p[k] -= ps * e->axis_s[k];
+    pseq_normalize3(p);
+    pseq_cross3(e->axis_s, p, q);
+    double cpp = 0, cqq = 0, cpq = 0;
+    for (uint32_t i = 0; i < n; i++) {
+        const double *c = r->entries[i].position;
+        double w[3] = { c[0] - e->centroid[0], c[1] - e->centroid[1], c[2] - e->centroid[2] };
+        double a = pseq_dot3(w, p), b = pseq_dot3(w, q);
+        cpp += a * a, cqq += b * b, cpq += a * b;
+    }
+    double angle = 0.5 * atan2(2 * cpq, cpp - cqq);
+    for (int k = 0; k < 3; k++)
+        e->axis_t[k] = cos(angle) * p[k] + sin(angle) * q[k];
+    pseq_normalize3(e->axis_t);
+    pseq_cross3(e->axis_s, e->axis_t, e->normal);
+    pseq_normalize3(e->normal);
+    e->st = malloc(sizeof *e->st * n);
+    if (!e->st)
+        return PSEQ_ERR_OUT_OF_MEMORY;
+    for (uint32_t i = 0; i < n; i++) {
+        const double *c = r->entries[i].position;
+        double w[3] = { c[0] - e->centroid[0], c[1] - e->centroid[1], c[2] - e->centroid[2] };
+        e->st[i][0] = pseq_dot3(w, e->axis_s);
+        e->st[i][1] = pseq_dot3(w, e->axis_t);
+        e->st[i][2] = 0;
+    }
+    e->lo[0] = e->lo[1] = INFINITY, e->hi[0] = e->hi[1] = -INFINITY;
+    for (uint32_t i = 0; i < n; i++)
+        for (int k = 0; k < 2; k++)
+            e->lo[k] = fmin(e->lo[k], e->st[i][k]), e->hi[k] = fmax(e->hi[k], e->st[i][k]);
+    return PSEQ_OK;
 }
 
 pseq_result_t pseq_env3d_open(pseq_env3d_t **out, const char *path, uint32_t which, uint32_t flags,
@@ -196,14 +248,11 @@ pseq_result_t pseq_env3d_open(pseq_env3d_t **out, const char *path, uint32_t whi
     }
     const pseq_env_volume_t *v = e->vol;
     uint32_t n = v->rec.count;
-    e->cone_rad = 0;
-    for (uint32_t k = 0; k < n; k++) {
-        double c = pseq_dot3(v->camera[k], v->camera_mean);
-        e->cone_rad = fmax(e->cone_rad, acos(c > 1 ? 1 : c < -1 ? -1 : c));
-    }
+    if ((rc = capture_plane(e)))
+        return fail(e, rc, "out of memory");
     e->perm = malloc(sizeof *e->perm * n);
-    e->balls = malloc(sizeof *e->balls * 2 * (size_t)n);
-    if (!e->perm || !e->balls)
+    e->nodes = malloc(sizeof *e->nodes * 2 * (size_t)n);
+    if (!e->perm || !e->nodes)
         return fail(e, PSEQ_ERR_OUT_OF_MEMORY, "out of memory");
     for (uint32_t k = 0; k < n; k++)
         e->perm[k] = k;
@@ -219,7 +268,8 @@ void pseq_env3d_close(pseq_env3d_t **pe)
     pseq_env1d_destroy(&e->line);
     pseq_env_volume_close(&e->vol);
     free(e->perm);
-    free(e->balls);
+    free(e->nodes);
+    free(e->st);
     free(e);
     *pe = NULL;
 }
@@ -245,36 +295,6 @@ int pseq_env3d_is_single_path(const pseq_env3d_t *e)
     return e->single;
 }
 
-/* The k + 1 best so far, by penalty ascending (§5 needs the (k+1)-th as
- * the threshold). */
-typedef struct best {
-    uint32_t n, cap;
-    double penalty[PSEQ_ENV3D_MAX_K + 1];
-    uint32_t probe[PSEQ_ENV3D_MAX_K + 1];
-    double dir[PSEQ_ENV3D_MAX_K + 1][3];
-} best_t;
-
-static inline double worst(const best_t *b)
-{
-    return b->n < b->cap ? INFINITY : b->penalty[b->n - 1];
-}
-
-static inline void offer(best_t *b, double penalty, uint32_t probe, const double dir[3])
-{
-    if (!(penalty < worst(b)))
-        return;
-    uint32_t i = b->n < b->cap ? b->n++ : b->n - 1;
-    while (i > 0 && b->penalty[i - 1] > penalty) {
-        b->penalty[i] = b->penalty[i - 1];
-        b->probe[i] = b->probe[i - 1];
-        memcpy(b->dir[i], b->dir[i - 1], sizeof b->dir[i]);
-        i--;
-    }
-    b->penalty[i] = penalty;
-    b->probe[i] = probe;
-    memcpy(b->dir[i], dir, sizeof b->dir[i]);
-}
-
 /* Squared distance of point X from the line P + u·d (d unit). */
 static inline double line_distance2(const double P[3], const double d[3], const double X[3])
 {
@@ -283,29 +303,79 @@ static inline double line_distance2(const double P[3], const double d[3], const 
     return r > 0 ? r : 0;
 }
 
-/* §3: probe i's penalty for the ray (P, d), and the direction it is read in.
- * `shifted`: every camera has one direction, so every viewpoint is its sphere
- * centre plus the same σ·a, and P arrives shifted by −σ·a instead. */
-static inline double penalty_of(const pseq_env3d_t *e, uint32_t i, const double P[3], const double d[3],
-                                double focus, int shifted, double dir[3])
+/* Squared distance from (xs, xt) to the part of box [lo, hi] in quadrant q
+ * about it (s side q & 1, t side q >> 1), or INFINITY if it has none. */
+static inline double quadrant_distance2(const node_t *n, double xs, double xt, int q)
 {
-    const pseq_env_volume_t *v = e->vol;
-    const double *a = v->camera[i], *c = v->rec.entries[i].position;
-    double sigma = shifted ? 0 : env_offset_from_cos(v, pseq_dot3(d, a));
-    double V[3] = { c[0] + sigma * a[0], c[1] + sigma * a[1], c[2] + sigma * a[2] };
-    double rho2 = line_distance2(P, d, V);
-    if (!(focus > 0)) { /* the penalty is ρ alone: ranked by ρ², rooted for the weights */
-        memcpy(dir, d, 3 * sizeof *dir);
-        return rho2;
+    double slo = n->lo[0], shi = n->hi[0], tlo = n->lo[1], thi = n->hi[1];
+    if (q & 1 ? !(shi > xs) : slo > xs)
+        return INFINITY;
+    if (q & 2 ? !(thi > xt) : tlo > xt)
+        return INFINITY;
+    double ds = q & 1 ? fmax(slo - xs, 0) : fmax(xs - shi, 0), dt = q & 2 ? fmax(tlo - xt, 0) : fmax(xt - thi, 0);
+    return ds * ds + dt * dt;
+}
+
+/* §3: the nearest probe to the crossing point X in each quadrant about it,
+ * in the capture plane's (s, t) coordinates: quadrant q = [s_i > s_X] +
+ * 2·[t_i > t_X]. A node is searched only while the part of its box in some
+ * quadrant is nearer than that quadrant's best; the nearer child first. */
+static void quadrant_nearest(const pseq_env3d_t *e, double xs, double xt, uint32_t probe[4], double best[4])
+{
+    for (int q = 0; q < 4; q++)
+        best[q] = INFINITY, probe[q] = UINT32_MAX;
+    int32_t stack[STACK_DEPTH];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+        const node_t *n = &e->nodes[stack[--top]];
+        int wanted = 0;
+        for (int q = 0; q < 4 && !wanted; q++)
+            wanted = quadrant_distance2(n, xs, xt, q) < best[q];
+        if (!wanted)
+            continue;
+        if (n->child[0] < 0) {
+            for (uint32_t k = n->first; k < n->first + n->count; k++) {
+                uint32_t i = e->perm[k];
+                double a = e->st[i][0] - xs, b = e->st[i][1] - xt, d2 = a * a + b * b;
+                int q = (a > 0) + 2 * (b > 0);
+                if (d2 < best[q])
+                    best[q] = d2, probe[q] = i;
+            }
+            continue;
+        }
+        if (top + 2 > STACK_DEPTH) /* cannot happen for a median-split tree of < 2^60 probes */
+            continue;
+        const node_t *l = &e->nodes[n->child[0]], *r = &e->nodes[n->child[1]];
+        /* the child whose box X is nearer is pushed last, so searched first */
+        double dl = fmax(fmax(l->lo[0] - xs, xs - l->hi[0]), 0) + fmax(fmax(l->lo[1] - xt, xt - l->hi[1]), 0);
+        double dr = fmax(fmax(r->lo[0] - xs, xs - r->hi[0]), 0) + fmax(fmax(r->lo[1] - xt, xt - r->hi[1]), 0);
+        int left_first = dl <= dr;
+        stack[top++] = left_first ? n->child[1] : n->child[0];
+        stack[top++] = left_first ? n->child[0] : n->child[1];
     }
-    double rho = sqrt(rho2);
-    /* read the direction from V towards the focus point Q = P + f·d */
-    for (int k = 0; k < 3; k++)
-        dir[k] = P[k] + focus * d[k] - V[k];
-    if (!(pseq_normalize3(dir) > 0))
-        memcpy(dir, d, 3 * sizeof *dir);
-    double cosang = pseq_dot3(dir, d);
-    return rho + e->config.angular_weight_m * acos(cosang > 1 ? 1 : cosang < -1 ? -1 : cosang);
+}
+
+/* §5: one side of X (quadrants lo and hi along s): linear along s between
+ * its two probes, or the one there is. Returns 0 when the side is empty;
+ * else the probes, the weight tau of the second, and the side's t at X. */
+static int side_sample(const pseq_env3d_t *e, const uint32_t probe[4], int lo, int hi, double xs, uint32_t *a,
+                       uint32_t *b, double *tau, double *t_side)
+{
+    uint32_t pa = probe[lo], pb = probe[hi];
+    if (pa == UINT32_MAX && pb == UINT32_MAX)
+        return 0;
+    if (pa == UINT32_MAX || pb == UINT32_MAX) {
+        *a = *b = pa == UINT32_MAX ? pb : pa;
+        *tau = 0;
+        *t_side = e->st[*a][1];
+        return 1;
+    }
+    double sa = e->st[pa][0], sb = e->st[pb][0], f = sb > sa ? (xs - sa) / (sb - sa) : 0;
+    f = f < 0 ? 0 : f > 1 ? 1 : f;
+    *a = pa, *b = pb, *tau = f;
+    *t_side = e->st[pa][1] + f * (e->st[pb][1] - e->st[pa][1]);
+    return 1;
 }
 
 void pseq_environment3d(const pseq_env3d_t *e, const double P[3], const double d[3], float rgb[3])
@@ -317,98 +387,123 @@ void pseq_environment3d(const pseq_env3d_t *e, const double P[3], const double d
     const pseq_env_volume_t *v = e->vol;
     double pv[3], dv[3];
     env1d_to_volume(e->line, P, d, pv, dv);
-    /* §3: no viewpoint lies further than σ_max from its sphere centre, σ
-     * growing with the angle between d and the camera direction, which is
-     * at most angle(d, mean) + cone. */
-    double cm = pseq_dot3(dv, v->camera_mean), sigma_max, qv[3];
-    int shifted = v->uniform_camera;
-    if (shifted) { /* one camera direction: the search runs on P − σ·a, exactly */
-        double sigma = env_offset_from_cos(v, cm);
-        for (int k = 0; k < 3; k++)
-            qv[k] = pv[k] - sigma * v->camera_mean[k];
-        sigma_max = 0;
-    } else {
-        double theta = acos(cm > 1 ? 1 : cm < -1 ? -1 : cm) + e->cone_rad;
-        sigma_max = env_offset_from_cos(v, cos(theta < PSEQ_PI ? theta : PSEQ_PI));
-        memcpy(qv, pv, sizeof qv);
+    /* §3: the viewpoints are the sphere centres moved by σ along the camera
+     * (exactly the same σ·a for all when the cameras share a direction):
+     * the ray's line, moved back by σ·a, meets the plane of the centres at X */
+    double sigma = env_offset_from_cos(v, pseq_dot3(dv, v->camera_mean)), qv[3];
+    for (int k = 0; k < 3; k++)
+        qv[k] = pv[k] - sigma * v->camera_mean[k];
+    double w0[3] = { e->centroid[0] - qv[0], e->centroid[1] - qv[1], e->centroid[2] - qv[2] };
+    double dn = pseq_dot3(dv, e->normal);
+    /* a ray in the plane: its point nearest the centroid (§3) */
+    double u = fabs(dn) > 1e-9 ? pseq_dot3(w0, e->normal) / dn : pseq_dot3(w0, dv);
+    double X[3] = { qv[0] + u * dv[0] - e->centroid[0], qv[1] + u * dv[1] - e->centroid[1],
+                    qv[2] + u * dv[2] - e->centroid[2] };
+    double xs = pseq_dot3(X, e->axis_s), xt = pseq_dot3(X, e->axis_t);
+    /* §3: a crossing outside the captured area reads its edge, as
+     * environment1D clamps to the path's ends (and keeps the search local) */
+    xs = xs < e->lo[0] ? e->lo[0] : xs > e->hi[0] ? e->hi[0] : xs;
+    xt = xt < e->lo[1] ? e->lo[1] : xt > e->hi[1] ? e->hi[1] : xt;
+    uint32_t probe[4], pick[4];
+    int side[4];
+    double best[4], pw[4];
+    quadrant_nearest(e, xs, xt, probe, best);
+    uint32_t used = 0;
+    if (e->config.k < 2) { /* k = 1: the nearest probe alone */
+        int q = 0;
+        for (int j = 1; j < 4; j++)
+            if (best[j] < best[q])
+                q = j;
+        pick[0] = probe[q], pw[0] = 1, side[0] = 0, used = 1;
+    } else { /* §5: bilinear, along s on each side of X, then across t */
+        uint32_t a0, b0, a1, b1;
+        double tau0, tau1, t0, t1;
+        int lo = side_sample(e, probe, 0, 1, xs, &a0, &b0, &tau0, &t0);
+        int hi = side_sample(e, probe, 2, 3, xs, &a1, &b1, &tau1, &t1);
+        double up = !lo ? 1 : !hi ? 0 : (xt - t0) / (t1 - t0);
+        up = up < 0 ? 0 : up > 1 ? 1 : up;
+        uint32_t cand[4] = { a0, b0, a1, b1 };
+        double cw[4] = { (1 - up) * (1 - tau0), (1 - up) * tau0, up * (1 - tau1), up * tau1 };
+        for (int j = lo ? 0 : 2; j < (hi ? 4 : 2); j++)
+            if (cw[j] > 0) /* only the probes that count are read */
+                side[used] = j >> 1, pick[used] = cand[j], pw[used++] = cw[j];
     }
-    /* §3: the focus, at the closest approach to a source the line passes
-     * near in front of P, else the configured one (0: parallel rays) */
-    double focus = e->config.focus_m, nearest = INFINITY;
+    /* the parallel footprint is known now: start every probe's texels on
+     * their way from memory while the focus is worked out (the lookup is
+     * bound by these loads, one slice per probe) */
+    texel_footprint_t parallel, f;
+    {
+        double tu, tv;
+        pseq_mapping_position(v->rec.mapping, dv, &tu, &tv);
+        texel_footprint(v->rec.mapping, v->rec.width, v->rec.height, tu, tv, &parallel);
+        size_t texel = v->slice_bytes / v->slice_texels;
+        for (uint32_t j = 0; j < used; j++) {
+            const unsigned char *b = v->pixels + (size_t)pick[j] * v->slice_bytes;
+            __builtin_prefetch(b + parallel.index[0] * texel);
+            __builtin_prefetch(b + parallel.index[3] * texel);
+        }
+    }
+    /* each blended probe's viewpoint V = c + σ(d)·a, and the farthest one's
+     * distance from the line */
+    double V[4][3], reach2 = 0;
+    for (uint32_t j = 0; j < used; j++) {
+        const double *a = v->camera[pick[j]], *c = v->rec.entries[pick[j]].position;
+        double sj = v->uniform_camera ? sigma : env_offset_from_cos(v, pseq_dot3(dv, a));
+        for (int k = 0; k < 3; k++)
+            V[j][k] = c[k] + sj * a[k];
+        reach2 = fmax(reach2, line_distance2(pv, dv, V[j]));
+    }
+    /* §4: the focus, at the closest approach to a source the line passes
+     * near (within focus_capture radii) in front of P, else the configured
+     * one (0: parallel rays). A viewpoint whose own parallel ray would pass
+     * near a source the line misses is focused too, on the line's closest
+     * approach to it: read parallel it would see the source where the ray
+     * does not (a ghost of it across the passes). */
+    double focus = e->config.focus_m, nearest = INFINITY, pfocus[4] = { -1, -1, -1, -1 };
+    double reach = sqrt(reach2);
     for (size_t k = 0; k < e->source_count; k++) {
         const pseq_env3d_source_t *src = &e->sources[k];
         double w[3] = { src->position[0] - pv[0], src->position[1] - pv[1], src->position[2] - pv[2] };
-        double u = pseq_dot3(w, dv), r2 = pseq_dot3(w, w) - u * u, cap = e->config.focus_capture * src->radius_m;
-        if (u > 0 && r2 <= cap * cap && u < nearest)
-            nearest = focus = u;
+        double a = pseq_dot3(w, dv), r2 = pseq_dot3(w, w) - a * a;
+        double cap = e->config.focus_capture * src->radius_m;
+        if (!(a > 0))
+            continue;
+        if (r2 <= cap * cap && a < nearest)
+            nearest = focus = a;
+        if (r2 > (cap + reach) * (cap + reach)) /* no viewpoint's parallel ray comes nearer */
+            continue;
+        for (uint32_t j = 0; j < used; j++)
+            if (line_distance2(V[j], dv, src->position) <= cap * cap && (pfocus[j] < 0 || a < pfocus[j]))
+                pfocus[j] = a;
     }
-    int squared = !(focus > 0); /* penalties held as ρ² (penalty_of) */
-    best_t b;
-    b.n = 0;
-    b.cap = e->config.k + 1 < v->rec.count ? e->config.k + 1 : v->rec.count;
-    int32_t stack[STACK_DEPTH];
-    double stack_d2[STACK_DEPTH]; /* each node's squared distance from the line, found when pushed */
-    int top = 0;
-    stack[top] = 0;
-    stack_d2[top++] = line_distance2(qv, dv, e->balls[0].centre);
-    while (top > 0) {
-        top--;
-        const ball_t *n = &e->balls[stack[top]];
-        double lower = sqrt(stack_d2[top]) - n->radius - sigma_max, w = worst(&b);
-        if (lower > 0 && (squared ? lower * lower >= w : lower >= w))
-            continue;
-        if (n->child[0] < 0) {
-            for (uint32_t k = n->first; k < n->first + n->count; k++) {
-                double dir[3];
-                uint32_t i = e->perm[k];
-                offer(&b, penalty_of(e, i, qv, dv, focus, shifted, dir), i, dir);
-            }
-            continue;
-        }
-        /* the nearer child last, so it is searched first */
-        const ball_t *l = &e->balls[n->child[0]], *r = &e->balls[n->child[1]];
-        double dl = line_distance2(qv, dv, l->centre), dr = line_distance2(qv, dv, r->centre);
-        int near_left = dl < dr;
-        if (top + 2 > STACK_DEPTH) /* cannot happen for a median-split tree of < 2^60 probes */
-            continue;
-        stack[top] = near_left ? n->child[1] : n->child[0];
-        stack_d2[top++] = near_left ? dr : dl;
-        stack[top] = near_left ? n->child[0] : n->child[1];
-        stack_d2[top++] = near_left ? dl : dr;
-    }
-    /* §5: unstructured-lumigraph weights, w_i = (1 − p_i/p_t)/p_i with p_t
-     * the (k+1)-th penalty, normalised; a viewpoint on the line takes all. */
-    if (squared)
-        for (uint32_t j = 0; j < b.n; j++)
-            b.penalty[j] = sqrt(b.penalty[j]);
-    uint32_t used = b.n > e->config.k ? e->config.k : b.n;
-    double threshold = b.n > used ? b.penalty[used] : b.penalty[b.n - 1] * 2 + 1e-6;
-    double w[PSEQ_ENV3D_MAX_K], sum = 0;
-    const double eps = 1e-9;
+    float s = e->config.intensity, acc[3] = { 0, 0, 0 };
     for (uint32_t j = 0; j < used; j++) {
-        w[j] = threshold > 0 ? (1 - b.penalty[j] / threshold) / (b.penalty[j] + eps) : 1;
-        if (!(w[j] > 0))
-            w[j] = 0;
-        sum += w[j];
-    }
-    if (!(sum > 0)) { /* every penalty equal: the first alone */
-        w[0] = sum = 1;
-        used = 1;
-    }
-    float s = e->config.intensity / (float)sum, acc[3] = { 0, 0, 0 };
-    texel_footprint_t f;
-    double u, t;
-    if (!(focus > 0)) {
-        pseq_mapping_position(v->rec.mapping, dv, &u, &t);
-        texel_footprint(v->rec.mapping, v->rec.width, v->rec.height, u, t, &f);
-    }
-    for (uint32_t j = 0; j < used; j++) {
-        if (focus > 0) {
-            pseq_mapping_position(v->rec.mapping, b.dir[j], &u, &t);
-            texel_footprint(v->rec.mapping, v->rec.width, v->rec.height, u, t, &f);
-        }
+        double fj = nearest < INFINITY ? focus : pfocus[j] > 0 ? pfocus[j] : focus;
+        double tu, tv;
         float c[3];
-        env_fetch2(v, b.probe[j], b.probe[j], 0.0f, &f, (float)w[j] * s, c);
+        if (fj > 0) {
+            /* read the direction from this probe's own viewpoint towards
+             * the focus point Q = P + f·d */
+            double dir[3];
+            for (int k = 0; k < 3; k++)
+                dir[k] = pv[k] + fj * dv[k] - V[j][k];
+            if (!(pseq_normalize3(dir) > 0))
+                memcpy(dir, dv, sizeof dir);
+            pseq_mapping_position(v->rec.mapping, dir, &tu, &tv);
+            texel_footprint(v->rec.mapping, v->rec.width, v->rec.height, tu, tv, &f);
+            env_fetch2(v, pick[j], pick[j], 0.0f, &f, (float)pw[j] * s, c);
+        } else {
+            double fn = j + 1 < used && side[j + 1] == side[j]
+                            ? (nearest < INFINITY ? focus : pfocus[j + 1] > 0 ? pfocus[j + 1] : focus)
+                            : 1;
+            if (!(fn > 0)) { /* the side's two probes read alike: one blend of both */
+                double sum = pw[j] + pw[j + 1];
+                env_fetch2(v, pick[j], pick[j + 1], (float)(pw[j + 1] / sum), &parallel, (float)sum * s, c);
+                j++;
+            } else {
+                env_fetch2(v, pick[j], pick[j], 0.0f, &parallel, (float)pw[j] * s, c);
+            }
+        }
         acc[0] += c[0], acc[1] += c[1], acc[2] += c[2];
     }
     rgb[0] = acc[0], rgb[1] = acc[1], rgb[2] = acc[2];

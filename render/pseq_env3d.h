@@ -5,13 +5,16 @@
  * For a ray (P, d) each captured probe i saw direction d along the line
  * through its virtual viewpoint V_i = c_i + σ_i(d)·a_i (c_i its sphere
  * centre, a_i its camera direction, σ_i the single-viewpoint offset of
- * spec/mirror-sphere.md §3). The viewpoints nearest the ray's line in ray
- * space are blended with unstructured-lumigraph weights (Buehler et al.
- * 2001): a positional penalty (the distance of V_i from the line) and an
- * angular one (the angle between d and the direction read from probe i,
- * non-zero only with a focus distance). A set whose probes lie on one line
- * falls back to environment1D's reprojected mode. Derivation and weights:
- * spec/environment3d.md.
+ * spec/mirror-sphere.md §3). The ray's line crosses the capture plane (the
+ * plane of the V_i) at X, as in two-plane light-field rendering (Levoy and
+ * Hanrahan 1996); the nearest probe to X in each quadrant about it is
+ * blended bilinearly: along the record's principal axis on each side of X,
+ * then across it (between two passes). Each is read along d, or, when the
+ * line or that probe's parallel ray passes near a compact source, towards
+ * the line's closest approach to the source (focusing on the source as
+ * unstructured lumigraph rendering does on its proxy, Buehler et al. 2001).
+ * A set whose probes lie on one line falls back to environment1D's
+ * reprojected mode. Derivation: spec/environment3d.md.
  *
  * Ownership and threads: a pseq_env3d_t owns its reader and mapping and
  * borrows nothing; an opened lookup is immutable, every lookup thread-safe
@@ -41,8 +44,10 @@ typedef struct pseq_env3d_source {
 
 typedef struct pseq_env3d_config {
     size_t size;                /* sizeof(pseq_env3d_config_t) */
-    uint32_t k;                 /* viewpoints blended, 1..PSEQ_ENV3D_MAX_K (default 2) */
-    double angular_weight_m;    /* metres of positional penalty per radian of angle (default 0.05) */
+    uint32_t k;                 /* 1: the probe nearest the crossing alone; 2..PSEQ_ENV3D_MAX_K: the
+                                   bilinear blend of up to four (default 2) */
+    double angular_weight_m;    /* unused since the bilinear blend (the unstructured-lumigraph
+                                   weights had it); still checked finite and >= 0 */
     double focus_m;             /* > 0: probes read the direction towards P + focus·d; 0: parallel rays */
     double line_tolerance_m;    /* a set within this of its axis is one path (fall back to 1D);
                                    0: a quarter of the mean spacing along the axis, at least 1 mm;

@@ -6,7 +6,7 @@
 #   y = 0, the fixture's lamp 0.3 m above that plane behind its slats;
 #   relative RMSE at points on, between and beside the passes, pooled over
 #   the points as sqrt(mean of squares). The lightfield must beat 1D
-#   reprojected over the two-pass 1D volume by ENV3D_MAX_RATIO (0.6 by
+#   reprojected over the two-pass 1D volume by ENV3D_MAX_RATIO (0.5 by
 #   default; the target of 1/3 is printed next to the figure);
 # - inside it: one pass assembled as a probe set is the 1D case, and the
 #   lookup must return environment1D's values (RMSE between them 0) and be
@@ -18,7 +18,7 @@
 . "${top_srcdir:?}/tests/accuracy/common.sh"
 R=0.025
 SIZE=${ENV3D_SIZE:-128}
-MAX_RATIO=${ENV3D_MAX_RATIO:-0.6}
+MAX_RATIO=${ENV3D_MAX_RATIO:-0.5}
 PATH_Z="--z0 -0.15 --z1 0.15"
 POINTS="0.0,0.0,0.05 0.025,0.0,-0.05 0.05,0.0,0.0 0.075,0.0,0.05 0.1,0.0,-0.05"
 assembly=$((SIZE * 3 / 2))x$((SIZE * 3 / 4))

@@ -8,6 +8,10 @@
  *   and around the passes and random directions, environment3D over the
  *   probe set must have a smaller RMSE against the field than environment1D
  *   reprojected over the same probes as a 1D volume (the ratio is printed);
+ * - between two passes the blend is bilinear in the capture plane: over a
+ *   set whose probes each hold one colour, linear in the probe's position,
+ *   every lookup returns that linear function at the point where the ray's
+ *   line crosses the plane of the passes, computed here in closed form;
  * - the open refuses a file without a probe set and a bad configuration. */
 #include <math.h>
 #include <setjmp.h>
@@ -144,6 +148,94 @@ static void test_two_passes_beat_1d(void **state)
     pseq_env_volume_close(&v);
 }
 
+/* Two passes at x = 0 and x = 0.1 in the plane y = 0, 21 probes each over
+ * z in [−0.2, 0.2] (the second pass offset by half a step), every texel of
+ * probe i the colour linear(position_i); a sphere of 1 µm so that the
+ * viewpoint offset σ is nil and the viewpoints are the centres. */
+static void linear_colour(const double p[3], float rgb[3])
+{
+    rgb[0] = (float)(1 + 3 * p[0] + 2 * p[2]);
+    rgb[1] = (float)(2 - 5 * p[0] + p[2]);
+    rgb[2] = (float)(0.5 + p[2]);
+}
+
+static void write_linear_set(const char *path)
+{
+    enum { PER = 21, W = 16, H = 8 };
+    pseq_volume_entry_t entries[2 * PER];
+    static float pixels[2 * PER][H * W * 3];
+    for (int i = 0; i < 2 * PER; i++) {
+        int k = i / 2, j = i % 2; /* entries in z order */
+        double z = -0.2 + 0.02 * k + 0.01 * j;
+        memset(&entries[i], 0, sizeof entries[i]);
+        entries[i].z = z;
+        entries[i].frame = j * PER + k;
+        entries[i].position[0] = 0.1 * j, entries[i].position[2] = z;
+        entries[i].orientation[0] = 1;
+        float c[3];
+        linear_colour(entries[i].position, c);
+        for (int t = 0; t < W * H; t++)
+            memcpy(&pixels[i][3 * t], c, sizeof c);
+    }
+    pseq_volume_t v;
+    memset(&v, 0, sizeof v);
+    v.mapping = PSEQ_MAP_LATLONG;
+    v.width = W, v.height = H, v.channels = 3;
+    v.pixel_type = PSEQ_PIXEL_FLOAT;
+    v.count = 2 * PER;
+    v.axis_origin[0] = 0.05;
+    v.axis_direction[2] = 1;
+    v.sphere.radius_m = 1e-6;
+    v.sphere.radius_px = 256;
+    v.sphere.center_px[0] = v.sphere.center_px[1] = 256;
+    v.sphere.viewing = PSEQ_VIEW_ORTHOGRAPHIC;
+    v.sphere.distance_m = 0.5;
+    v.entries = entries;
+    v.pixels = pixels;
+    pseq_writer_options_t wo = PSEQ_WRITER_OPTIONS;
+    wo.flags = PSEQ_WRITE_OVERWRITE;
+    wo.sync = PSEQ_SYNC_NEVER;
+    pseq_writer_t *w = NULL;
+    assert_int_equal(pseq_writer_open(&w, path, NULL, &wo), PSEQ_OK);
+    assert_int_equal(pseq_write_probe_set(w, &v), PSEQ_OK);
+    assert_int_equal(pseq_writer_finish(w), PSEQ_OK);
+    pseq_writer_close(&w);
+}
+
+static void test_bilinear_across_passes(void **state)
+{
+    (void)state;
+    write_linear_set(path_of("linear-set.pseq"));
+    pseq_env3d_t *e = NULL;
+    pseq_env3d_config_t cfg = PSEQ_ENV3D_CONFIG;
+    cfg.find_sources = 0;
+    assert_int_equal(pseq_env3d_open(&e, path_of("linear-set.pseq"), 0, 0, &cfg), PSEQ_OK);
+    assert_false(pseq_env3d_is_single_path(e));
+    uint64_t s = 5;
+    int checked = 0;
+    double worst = 0;
+    for (int i = 0; i < 20000; i++) {
+        double P[3] = { 0.1 * synth_uniform(&s), 0.2 * synth_uniform(&s) - 0.1, 0.3 * synth_uniform(&s) - 0.15 }, d[3];
+        random_dir(&s, d);
+        if (fabs(d[1]) < 0.2)
+            continue;
+        /* where the line P + u·d meets y = 0; inside the passes' extent */
+        double u = -P[1] / d[1], X[3] = { P[0] + u * d[0], 0, P[2] + u * d[2] };
+        if (X[0] < 0 || X[0] > 0.1 || X[2] < -0.19 || X[2] > 0.19)
+            continue;
+        float want[3], got[3];
+        linear_colour(X, want);
+        pseq_environment3d(e, P, d, got);
+        for (int k = 0; k < 3; k++)
+            worst = fmax(worst, fabs(got[k] - want[k]));
+        checked++;
+    }
+    printf("bilinear across two passes: %d lookups, largest difference from the linear field %.2g\n", checked, worst);
+    assert_true(checked > 2000);
+    assert_true(worst < 1e-4);
+    pseq_env3d_close(&e);
+}
+
 static void test_refusals(void **state)
 {
     (void)state;
@@ -178,6 +270,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_fallback_is_1d),
         cmocka_unit_test(test_two_passes_beat_1d),
+        cmocka_unit_test(test_bilinear_across_passes),
         cmocka_unit_test(test_refusals),
     };
     int rc = cmocka_run_group_tests(tests, NULL, NULL);
