@@ -18,7 +18,7 @@
 #include "pseq_mapping.h"
 #include "libformat/util/vecmath.h"
 
-#define LEAF_SIZE 4
+#define LEAF_SIZE 16
 #define STACK_DEPTH 64
 
 typedef struct node {
@@ -103,7 +103,7 @@ static int32_t build(pseq_env3d_t *e, uint32_t first, uint32_t count)
     return id;
 }
 
-/* §4: is the set one path? Every position within the tolerance of the
+/* §6: is the set one path? Every position within the tolerance of the
  * record's axis and z strictly increasing, so environment1D applies. */
 static int one_line(const pseq_env_volume_t *v, double tolerance)
 {
@@ -220,7 +220,7 @@ pseq_result_t pseq_env3d_open(pseq_env3d_t **out, const char *path, uint32_t whi
     const pseq_env3d_source_t *given = cfg->sources;
     size_t given_count = cfg->source_count;
     if (!given_count && cfg->find_sources && !e->single) {
-        /* §3.1: triangulated from the probes' own viewpoints; the angular
+        /* §4.1: triangulated from the probes' own viewpoints; the angular
          * radius seen from the set becomes metres at the mean distance */
         pseq_point_source_t found[PSEQ_ENV3D_MAX_SOURCES];
         size_t nf = 0;
@@ -303,19 +303,6 @@ static inline double line_distance2(const double P[3], const double d[3], const 
     return r > 0 ? r : 0;
 }
 
-/* Squared distance from (xs, xt) to the part of box [lo, hi] in quadrant q
- * about it (s side q & 1, t side q >> 1), or INFINITY if it has none. */
-static inline double quadrant_distance2(const node_t *n, double xs, double xt, int q)
-{
-    double slo = n->lo[0], shi = n->hi[0], tlo = n->lo[1], thi = n->hi[1];
-    if (q & 1 ? !(shi > xs) : slo > xs)
-        return INFINITY;
-    if (q & 2 ? !(thi > xt) : tlo > xt)
-        return INFINITY;
-    double ds = q & 1 ? fmax(slo - xs, 0) : fmax(xs - shi, 0), dt = q & 2 ? fmax(tlo - xt, 0) : fmax(xt - thi, 0);
-    return ds * ds + dt * dt;
-}
-
 /* §3: the nearest probe to the crossing point X in each quadrant about it,
  * in the capture plane's (s, t) coordinates: quadrant q = [s_i > s_X] +
  * 2·[t_i > t_X]. A node is searched only while the part of its box in some
@@ -329,10 +316,14 @@ static void quadrant_nearest(const pseq_env3d_t *e, double xs, double xt, uint32
     stack[top++] = 0;
     while (top > 0) {
         const node_t *n = &e->nodes[stack[--top]];
-        int wanted = 0;
-        for (int q = 0; q < 4 && !wanted; q++)
-            wanted = quadrant_distance2(n, xs, xt, q) < best[q];
-        if (!wanted)
+        /* squared distances from X to the box's parts below and above it in
+         * s and in t (INFINITY: the box has no such part) */
+        double s0 = xs - n->hi[0], s1 = n->lo[0] - xs, t0 = xt - n->hi[1], t1 = n->lo[1] - xt;
+        s0 = n->lo[0] > xs ? INFINITY : s0 > 0 ? s0 * s0 : 0;
+        s1 = !(n->hi[0] > xs) ? INFINITY : s1 > 0 ? s1 * s1 : 0;
+        t0 = n->lo[1] > xt ? INFINITY : t0 > 0 ? t0 * t0 : 0;
+        t1 = !(n->hi[1] > xt) ? INFINITY : t1 > 0 ? t1 * t1 : 0;
+        if (!(s0 + t0 < best[0] || s1 + t0 < best[1] || s0 + t1 < best[2] || s1 + t1 < best[3]))
             continue;
         if (n->child[0] < 0) {
             for (uint32_t k = n->first; k < n->first + n->count; k++) {

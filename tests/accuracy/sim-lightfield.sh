@@ -6,11 +6,11 @@
 # volume and the probe set; tests/accuracy/sim-lookup compares both lookups
 # with the scene's radiance field pseq_scene_radiance (which no lookup
 # reads) at five points on, between and beside the passes. The pooled
-# lightfield error must be within SIM_LF_MAX_RATIO (0.7) of 1D reprojected's;
+# lightfield error must be within SIM_LF_MAX_RATIO (0.6) of 1D reprojected's;
 # the target of 1/3 is printed next to the figure.
 # shellcheck source=common.sh
 . "${top_srcdir:?}/tests/accuracy/common.sh"
-MAX_RATIO=${SIM_LF_MAX_RATIO:-0.7}
+MAX_RATIO=${SIM_LF_MAX_RATIO:-0.6}
 SCENE="$top_srcdir/tests/files/lightfield-lamp.json"
 "$PSEQ" capture simulate "$tmp/sim.pseq" --scene "$SCENE" --frames 122 --passes 2 --pass-spacing-mm 100 \
     --size 128x128 --supersample 2 --truth-size 16x8 --no-noise > /dev/null 2>&1 &&
