@@ -14,9 +14,10 @@ from .volume import ProbeSet
 
 
 class Env3D(Closing):
-    """The light-field lookup over one probe set: for a ray (P, d) the k
-    captured viewpoints nearest its line, blended with unstructured-lumigraph
-    weights (angular_weight_m metres of penalty per radian), focused at
+    """The light-field lookup over one probe set: for a ray (P, d) the probes
+    nearest the point where its line crosses the capture plane, one in each
+    quadrant about it, blended bilinearly (k=1: the nearest alone;
+    angular_weight_m is not used), focused at
     focus_m (0: parallel rays) or at a compact source (`sources`: rows of x,
     y, z, radius in metres, scene frame; None: found from the set when
     find_sources). A set on one line (within line_tolerance_m; 0: automatic,
