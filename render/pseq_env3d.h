@@ -57,7 +57,7 @@ typedef struct pseq_env3d_config {
     /* A proxy of compact near sources (the issue's "triangulating ... compact
      * sources"): a ray whose line passes within `focus_capture` radii of
      * one, in front of P, is focused at its closest approach to that
-     * source's centre instead of at focus_m (spec/environment3d.md §3).
+     * source's centre instead of at focus_m (spec/environment3d.md §4).
      * Scene frame; copied at open. */
     const pseq_env3d_source_t *sources;
     size_t source_count;        /* ≤ PSEQ_ENV3D_MAX_SOURCES */
