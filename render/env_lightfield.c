@@ -405,7 +405,8 @@ void pseq_environment3d(const pseq_env3d_t *e, const double P[3], const double d
         for (int j = 1; j < 4; j++)
             if (best[j] < best[q])
                 q = j;
-        pick[0] = probe[q], pw[0] = 1, side[0] = 0, used = 1;
+        if (probe[q] != UINT32_MAX) /* none only for a NaN ray: black */
+            pick[0] = probe[q], pw[0] = 1, side[0] = 0, used = 1;
     } else { /* §5: bilinear, along s on each side of X, then across t */
         uint32_t a0, b0, a1, b1;
         double tau0, tau1, t0, t1;

@@ -234,6 +234,19 @@ static void test_bilinear_across_passes(void **state)
     assert_true(checked > 2000);
     assert_true(worst < 1e-4);
     pseq_env3d_close(&e);
+    /* k = 1 reads the nearest of the four alone: the colour of that probe;
+     * a NaN ray finds no probe and is black, in either mode */
+    cfg.k = 1;
+    assert_int_equal(pseq_env3d_open(&e, path_of("linear-set.pseq"), 0, 0, &cfg), PSEQ_OK);
+    double P[3] = { 0.003, 0.05, 0.021 }, up[3] = { 0, 1, 0 }, bad[3] = { NAN, 0, 0 }, c[3] = { 0, 0, 0.02 };
+    float want[3], got[3];
+    linear_colour(c, want);
+    pseq_environment3d(e, P, up, got);
+    for (int k = 0; k < 3; k++)
+        assert_true(fabs(got[k] - want[k]) < 1e-5);
+    pseq_environment3d(e, P, bad, got);
+    assert_true(got[0] == 0 && got[1] == 0 && got[2] == 0);
+    pseq_env3d_close(&e);
 }
 
 static void test_refusals(void **state)
