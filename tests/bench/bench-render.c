@@ -8,7 +8,9 @@
  * stored (issue 14: ≤ 1.3× including set-up once stored). The two lights'
  * renders alternate; figures are medians of five runs. The volume is
  * written by a child process so that its making does not count. Times are
- * CPU time.
+ * CPU time. The peak memory of one render is measured in a fresh process
+ * (--peak, below); the timing process's own, holding both lights, is
+ * printed beside it.
  * Usage: bench-render [PROBES [WIDTHxHEIGHT [SAMPLES]]] (default 160 512x256 64). */
 #include <math.h>
 #include <stdio.h>
@@ -48,6 +50,46 @@ static double peak_mb(void)
     return ru.ru_maxrss / 1024.0; /* kB on Linux */
 }
 
+/* `bench-render --peak FILE`: what one render holds — FILE's volume
+ * mapped, one spatially varying light with its tables mapped from FILE's
+ * record, one render — printed as a ratio to the volume's pixel bytes. Run
+ * as a fresh process (exec'd by main), so that the figure is one render's
+ * and nothing of the timing runs' (which hold both lights at once). */
+static int one_render_peak(const char *path, int spp)
+{
+    uint32_t w = 160, h = 120;
+    pseq_render_scene_t *scene = stage_scene_new(w, h);
+    float *img = malloc(sizeof *img * 4 * w * h);
+    double base = peak_mb();
+    pseq_env_volume_t *v = NULL;
+    pseq_env1d_t *e = NULL;
+    pseq_env_light_t *l = NULL;
+    pseq_env1d_config_t cfg = PSEQ_ENV1D_CONFIG;
+    cfg.mode = PSEQ_ENV_REPROJECTED;
+    pseq_env_light_options_t lo = PSEQ_ENV_LIGHT_OPTIONS;
+    pseq_render_options_t o = PSEQ_RENDER_OPTIONS;
+    o.samples = spp;
+    o.max_depth = 4;
+    o.threads = lo.threads = pseq_cpu_count();
+    char msg[256];
+    if (!scene || !img || pseq_env_volume_open(&v, path, 0, 0) || pseq_env1d_create(&e, v, &cfg, msg) ||
+        pseq_env_light_create(&l, e, &lo) || pseq_render_frame(scene, 0, pseq_env_light_get(l), &o, img)) {
+        fprintf(stderr, "bench-render --peak: %s: cannot render\n", path);
+        return 1;
+    }
+    double volume_mb = pseq_env_volume_pixel_bytes(v) / (1024.0 * 1024.0), peak = peak_mb();
+    printf("  peak memory, one spatially varying render (tables mapped): %.1f MiB above the scene's %.1f MiB = "
+           "%.3fx the volume (target <= 1.1x)%s\n",
+           peak - base, base, (peak - base) / volume_mb,
+           pseq_env_light_origin(l) == PSEQ_ENV_LIGHT_STORED ? "" : "; the tables were NOT mapped");
+    pseq_env_light_free(&l);
+    pseq_env1d_destroy(&e);
+    pseq_env_volume_close(&v);
+    pseq_render_scene_free(&scene);
+    free(img);
+    return 0;
+}
+
 /* A light field with stripes along the path and a small bright spot. */
 static int write_volume(const char *path, const synth_capture_t *c)
 {
@@ -75,6 +117,8 @@ static int write_volume(const char *path, const synth_capture_t *c)
 
 int main(int argc, char **argv)
 {
+    if (argc == 4 && !strcmp(argv[1], "--peak"))
+        return one_render_peak(argv[2], atoi(argv[3]));
     synth_capture_t c;
     synth_capture_default(&c);
     c.count = argc > 1 ? (uint32_t)atoi(argv[1]) : 160;
@@ -211,8 +255,18 @@ int main(int argc, char **argv)
     }
     printf("  storing both lights' tables: %.3f s%s\n", write_s,
            from_record ? "" : "; the second pass did NOT map them from the record");
-    printf("  peak memory: %.1f MiB above the scene's %.1f MiB = %.3fx the volume (target <= 1.1x); tables %.1f MiB\n",
+    printf("  peak memory, both lights held for the runs above: %.1f MiB above the scene's %.1f MiB = %.3fx the volume; "
+           "tables %.1f MiB\n",
            peak - base, base, (peak - base) / volume_mb, table_bytes / (1024.0 * 1024.0));
+    fflush(stdout);
+    char samples[32];
+    snprintf(samples, sizeof samples, "%u", spp);
+    child = fork();
+    if (child == 0) {
+        execl("/proc/self/exe", "bench-render", "--peak", stored, samples, (char *)NULL);
+        _exit(127);
+    }
+    waitpid(child, &status, 0);
     pseq_env_volume_close(&v);
     pseq_render_scene_free(&scene);
     free(img);
