@@ -35,49 +35,6 @@ static int by_double(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-/* The rotation (unit quaternion) that turns unit vector a onto unit vector b
- * by the smallest angle. */
-static void quat_between(const double a[3], const double b[3], double q[4])
-{
-    double axis[3];
-    pseq_cross3(a, b, axis);
-    double s = pseq_length3(axis), c = pseq_dot3(a, b);
-    if (s < 1e-12) {
-        double any[3] = { 1, 0, 0 };
-        if (fabs(a[0]) > 0.9)
-            any[0] = 0, any[1] = 1;
-        pseq_cross3(a, any, axis);
-        s = pseq_length3(axis);
-        if (c > 0) {
-            q[0] = 1, q[1] = q[2] = q[3] = 0;
-            return;
-        }
-    }
-    for (int k = 0; k < 3; k++)
-        axis[k] /= s;
-    pseq_quat_from_axis_angle(axis, atan2(s, c), q);
-}
-
-/* Σ' = M Σ Mᵀ for a symmetric 3×3 held as xx xy xz yy yz zz, times `scale`. */
-static void rotate_cov(const double m[9], const double in[6], double scale, double out[6])
-{
-    double S[9] = { in[0], in[1], in[2], in[1], in[3], in[4], in[2], in[4], in[5] }, T[9], U[9];
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++) {
-            T[3 * i + j] = 0;
-            for (int k = 0; k < 3; k++)
-                T[3 * i + j] += m[3 * i + k] * S[3 * k + j];
-        }
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++) {
-            U[3 * i + j] = 0;
-            for (int k = 0; k < 3; k++)
-                U[3 * i + j] += T[3 * i + k] * m[3 * j + k];
-        }
-    out[0] = scale * U[0], out[1] = scale * U[1], out[2] = scale * U[2];
-    out[3] = scale * U[4], out[4] = scale * U[5], out[5] = scale * U[8];
-}
-
 typedef struct frame_data {
     double centre_row, row_time_s; /* the sphere centre's image row and the rolling shutter's row time */
     int64_t frame;
@@ -276,7 +233,7 @@ pseq_result_t pseq_track_session(const char *in_path, const char *out, const pse
     pseq_track_report_t rep;
     memset(&rep, 0, sizeof rep);
     message[0] = 0;
-    int points = o->have_start && o->have_end;
+    int points = o->have_start && o->have_end, by_sphere = !points && !(o->length_m > 0);
     double chord_m = 0, e[3] = { 0, 0, 0 };
     if (points) {
         for (int k = 0; k < 3; k++)
@@ -286,9 +243,11 @@ pseq_result_t pseq_track_session(const char *in_path, const char *out, const pse
             return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_INVALID_ARGUMENT, "the first and last positions are the same point");
     } else if (o->length_m > 0)
         chord_m = o->length_m;
+    else if (o->sphere_scale)
+        chord_m = 1; /* a first guess: the mirror's parallax fits it (§5.1) */
     else
         return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_INVALID_ARGUMENT,
-                        "the scale is unknown: give the first and last positions, or the path's length");
+                        "the scale is unknown: give the first and last positions, the path's length, or --sphere-scale");
 
     pseq_calibrate_options_t co;
     pseq_calibrate_options_default(&co);
@@ -300,6 +259,8 @@ pseq_result_t pseq_track_session(const char *in_path, const char *out, const pse
         return rc;
     }
     size_t F = in.frame_count;
+    double radius_m = in.cams[in.reference].cal.sphere.radius_m;
+    double radius_ratio = o->sphere_radius_mm > 0 && radius_m > 0 ? 1e-3 * o->sphere_radius_mm / radius_m : 1;
     frame_data_t *fd = calloc(F, sizeof *fd);
     pseq_tracker_obs_t *obs = NULL;
     pseq_tracker_frame_t *est = calloc(F, sizeof *est);
@@ -359,7 +320,10 @@ pseq_result_t pseq_track_session(const char *in_path, const char *out, const pse
             pseq_tracker_obs_t *s = &obs[m++];
             s->frame = (uint32_t)f;
             s->landmark = ids[f][b];
-            memcpy(s->origin, fd[f].blobs[b].origin, sizeof s->origin);
+            /* The origins are where the rays leave the sphere, metres from its
+             * centre: a known radius other than the calibration's scales them. */
+            for (int k = 0; k < 3; k++)
+                s->origin[k] = fd[f].blobs[b].origin[k] * radius_ratio;
             memcpy(s->direction, fd[f].blobs[b].direction, sizeof s->direction);
             s->sigma_rad = fd[f].blobs[b].sigma_rad;
             /* blob rows are pixel-centre coordinates, as the centre's */
@@ -369,9 +333,13 @@ pseq_result_t pseq_track_session(const char *in_path, const char *out, const pse
         .frame_count = F, .landmark_count = rep.landmarks, .obs_count = m, .obs = obs, .time_s = time_s,
         .chord_m = chord_m, .smooth_accel = o->smooth_m / chord_m, .smooth_turn_rad = o->turn_deg * M_PI / 180,
         .along_axis_rad = o->along_axis_deg * M_PI / 180,
+        .anchor = points ? PSEQ_TRACKER_ANCHOR_POINTS : by_sphere ? PSEQ_TRACKER_ANCHOR_NONE : PSEQ_TRACKER_ANCHOR_LENGTH,
+        .fit_scale = o->sphere_scale,
         .threads = o->threads,
     };
     memcpy(pb.travel_rig0, o->travel_rig, sizeof pb.travel_rig0);
+    memcpy(pb.anchor_dir, e, sizeof pb.anchor_dir);
+    memcpy(pb.anchor_up, o->up, sizeof pb.anchor_up);
     pseq_tracker_report_t tr;
     char why[PSEQ_MESSAGE_SIZE];
     for (int round = 0; round < 3; round++) {
@@ -392,57 +360,33 @@ pseq_result_t pseq_track_session(const char *in_path, const char *out, const pse
     for (size_t l = 0; l < rep.landmarks; l++)
         rep.near_landmarks += lms[l][3] > 1e-3;
 
-    /* The world anchor (§5): scale, then the turn that lays the estimated
-     * chord on the known one with the first frame level, then the start. */
-    double scale, A[4] = { 1, 0, 0, 0 }, start[3] = { 0, 0, 0 };
+    /* The world anchor (§5): the solver has turned the solution into the
+     * world's axes (two known points) or left it in frame 0's rig frame;
+     * here the scale and the start. */
+    double scale, start[3] = { 0, 0, 0 };
     if (o->have_start)
         memcpy(start, o->start, sizeof start);
-    if (points) {
-        double c[3];
-        memcpy(c, est[F - 1].position, sizeof c);
-        scale = chord_m / pseq_normalize3(c);
-        double A1[4], A2[4], u[3], y[3] = { 0, 1, 0 }, r0[3];
-        quat_between(c, e, A1);
-        pseq_quat_rotate(est[0].orientation, y, r0);
-        pseq_quat_rotate(A1, r0, u);
-        double up[3], un[3];
-        memcpy(up, o->up, sizeof up);
-        for (int k = 0; k < 3; k++) {
-            un[k] = u[k] - pseq_dot3(u, e) * e[k];
-            up[k] = o->up[k] - pseq_dot3(o->up, e) * e[k];
-        }
-        double x[3];
-        pseq_cross3(un, up, x);
-        pseq_quat_from_axis_angle(e, atan2(pseq_dot3(e, x), pseq_dot3(un, up)), A2);
-        pseq_quat_mul(A2, A1, A);
-    } else {
-        double arc = 0;
-        for (size_t f = 1; f < F; f++) {
-            double d[3];
-            for (int k = 0; k < 3; k++)
-                d[k] = est[f].position[k] - est[f - 1].position[k];
-            arc += pseq_length3(d);
-        }
-        scale = o->length_m / arc;
-    }
+    rep.sphere_unit_m = o->sphere_scale ? tr.unit_m : 0;
+    rep.sphere_unit_sigma_m = o->sphere_scale ? tr.unit_sigma_m : 0;
+    rep.sigma_scale = tr.sigma_scale;
+    rep.prior_sigma_scale = tr.prior_sigma_scale;
+    scale = by_sphere ? tr.unit_m : chord_m;
     rep.scale_m = scale;
-    double M[9];
-    pseq_quat_to_matrix(A, M);
     for (size_t f = 0; f < F; f++) {
         pseq_tracking_sample_t *s = &samples[f];
-        double p[3];
-        pseq_quat_rotate(A, est[f].position, p);
         s->frame = fd[f].frame;
         s->time_us = fd[f].time_us;
         for (int k = 0; k < 3; k++)
-            s->position[k] = start[k] + scale * p[k];
-        pseq_quat_mul(A, est[f].orientation, s->orientation);
+            s->position[k] = start[k] + scale * est[f].position[k];
+        memcpy(s->orientation, est[f].orientation, sizeof s->orientation);
         pseq_quat_normalize(s->orientation);
         pseq_tracking_uncertainty_t *u = &unc[f];
         u->frame = s->frame;
         u->time_us = s->time_us;
-        rotate_cov(M, est[f].position_cov, scale * scale, u->position_cov);
-        rotate_cov(M, est[f].rotation_cov, 1, u->rotation_cov);
+        for (int k = 0; k < 6; k++) {
+            u->position_cov[k] = scale * scale * est[f].position_cov[k];
+            u->rotation_cov[k] = est[f].rotation_cov[k];
+        }
         u->rms_rad = est[f].rms_rad;
         u->sightings = est[f].sightings;
         sig_mm[f] = 1e3 * sqrt(fmax(0, u->position_cov[0] + u->position_cov[3] + u->position_cov[5]));

@@ -20,6 +20,9 @@ typedef struct pseq_track_options {
     int have_start, have_end;
     double start[3], end[3];   /* world positions of the first and last frames' sphere centres */
     double length_m;           /* or the path's length (scale only); 0: not given */
+    int sphere_scale;          /* 1: fit the scale from the mirror's own parallax (spec/tracking.md §5.1): the
+                                  scale itself without points or a length, else a check of theirs */
+    double sphere_radius_mm;   /* the sphere's known radius (0: the calibration's) */
     double up[3];              /* world up: the first frame's rig +y is taken as level (default 0,1,0) */
     double travel_rig[3];      /* the direction of travel in the rig frame, a first guess (default +z) */
     double smooth_m;           /* σ of the motion prior's change of velocity per frame, metres (0.01) */
@@ -40,7 +43,10 @@ typedef struct pseq_track_report {
     double rms_deg;                /* RMS angular residual of the solve */
     double median_sigma_mm, median_sigma_deg; /* per-frame uncertainty, medians over frames */
     int covariance_ok;
-    double scale_m;                /* metres per solver unit (the chord) */
+    double scale_m;                /* metres per solver unit (the chord, or the path's length) */
+    double sphere_unit_m, sphere_unit_sigma_m; /* with sphere_scale: that unit as the mirror's parallax
+                                                  gives it, ± 1σ */
+    double sigma_scale, prior_sigma_scale; /* the sightings' and the priors' σ per assumed (§4.6) */
 } pseq_track_report_t;
 
 void pseq_track_options_default(pseq_track_options_t *o);

@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <new>
@@ -21,26 +22,26 @@ namespace {
 
 // Bearing residual (spec/tracking.md §4.1): the landmark X = (x, y, z, w)
 // seen from a frame at (q, p) along the ray that leaves the sphere at
-// `origin` (rig frame): v = R(q)ᵀ·(X_xyz − w·p) − w·origin, whose direction
-// should be the sighting's. Residual (v/|v| − d)/σ, three components of
-// which two are independent; its norm is the angle (radians) over σ for
-// small errors.
+// `origin` (metres, rig frame; k solver units per metre): v = R(q)ᵀ·(X_xyz −
+// w·p) − w·k·origin, whose direction should be the sighting's. Residual
+// (v/|v| − d)/σ, three components of which two are independent; its norm is
+// the angle (radians) over σ for small errors.
 struct Bearing {
     double o[3], d[3], inv_sigma;
     template <typename T>
-    bool operator()(const T *q, const T *p, const T *X, T *r) const
+    bool operator()(const T *q, const T *p, const T *X, const T *k, T *r) const
     {
         T world[3] = { X[0] - X[3] * p[0], X[1] - X[3] * p[1], X[2] - X[3] * p[2] };
         T qc[4] = { q[0], -q[1], -q[2], -q[3] };
         T rig[3];
         ceres::UnitQuaternionRotatePoint(qc, world, rig);
-        for (int k = 0; k < 3; k++)
-            rig[k] -= X[3] * T(o[k]);
+        for (int c = 0; c < 3; c++)
+            rig[c] -= X[3] * k[0] * T(o[c]);
         T n = ceres::sqrt(rig[0] * rig[0] + rig[1] * rig[1] + rig[2] * rig[2]);
         if (!(n > T(1e-12)))
             return false;
-        for (int k = 0; k < 3; k++)
-            r[k] = (rig[k] / n - T(d[k])) * T(inv_sigma);
+        for (int c = 0; c < 3; c++)
+            r[c] = (rig[c] / n - T(d[c])) * T(inv_sigma);
         return true;
     }
 };
@@ -54,7 +55,7 @@ struct BearingBetween {
     Bearing b;
     double a;
     template <typename T>
-    bool operator()(const T *qi, const T *pi, const T *qj, const T *pj, const T *X, T *r) const
+    bool operator()(const T *qi, const T *pi, const T *qj, const T *pj, const T *X, const T *k, T *r) const
     {
         T s = qi[0] * qj[0] + qi[1] * qj[1] + qi[2] * qj[2] + qi[3] * qj[3] < T(0) ? T(-1) : T(1);
         T q[4], p[3];
@@ -65,7 +66,7 @@ struct BearingBetween {
             q[k] /= n;
         for (int k = 0; k < 3; k++)
             p[k] = T(1 - a) * pi[k] + T(a) * pj[k];
-        return b(q, p, X, r);
+        return b(q, p, X, k, r);
     }
 };
 
@@ -132,6 +133,39 @@ struct Chord {
     }
 };
 
+// Level (§4.3, two known points): frame 0's rig +y lies in the plane of the
+// chord and up, i.e. has no component along their normal n.
+struct Level {
+    double n[3];
+    template <typename T>
+    bool operator()(const T *q, T *r) const
+    {
+        T y[3] = { T(0), T(1), T(0) }, w[3];
+        ceres::UnitQuaternionRotatePoint(q, y, w);
+        r[0] = (w[0] * T(n[0]) + w[1] * T(n[1]) + w[2] * T(n[2])) * T(1e4);
+        return true;
+    }
+};
+
+// Length gauge (§4.3, a known path length): the sum of the steps between
+// frames is one unit. One parameter block per frame.
+struct Arc {
+    int frames;
+    template <typename T>
+    bool operator()(T const *const *p, T *r) const
+    {
+        T sum(0);
+        for (int i = 1; i < frames; i++) {
+            T d2(1e-30);
+            for (int c = 0; c < 3; c++)
+                d2 += (p[i][c] - p[i - 1][c]) * (p[i][c] - p[i - 1][c]);
+            sum += ceres::sqrt(d2);
+        }
+        r[0] = (sum - T(1)) * T(1e4);
+        return true;
+    }
+};
+
 typedef Eigen::Matrix3d M3;
 typedef Eigen::Vector3d V3;
 
@@ -155,14 +189,20 @@ struct Solver {
     std::vector<double> q, p, X; // 4F, 3F, 4L
     std::vector<char> keep;      // per sighting
     std::vector<int> seen;       // sightings per landmark
-    double unit;                 // metres → solver units
+    double k;                    // solver units per metre of the origins: a parameter with fit_scale
+    int gauge;                   // PSEQ_TRACKER_ANCHOR_*: the gauge build() fixes (§4.3)
+    double level_n[3];           // ANCHOR_POINTS: the normal of the plane frame 0's rig +y stays in
+    double weight;               // multiplies every sighting's 1/σ (the covariance's, §4.6)
+    int robust;                  // Huber loss on the sightings
+    std::vector<ceres::ResidualBlockId> sight_ids, prior_ids, gauge_ids; // of the last build()
+    double prior_weight;         // multiplies every prior's 1/σ (the covariance's, §4.6)
 
     explicit Solver(const pseq_tracker_problem_t &b)
         : pb(b), q(4 * b.frame_count), p(3 * b.frame_count), X(4 * b.landmark_count),
-          keep(b.obs_count, 1), seen(b.landmark_count, 0), unit(1 / b.chord_m)
+          keep(b.obs_count, 1), seen(b.landmark_count, 0), k(1 / b.chord_m), gauge(PSEQ_TRACKER_ANCHOR_NONE),
+          level_n{ 0, 0, 0 }, weight(1), robust(1), prior_weight(1)
     {
     }
-
     // Initial orientations (§4.4): each frame turned from an earlier one by
     // the rotation (Kabsch's SVD solution of Wahba's problem) that best maps
     // the landmarks both see; distant lights dominate, as their directions do
@@ -235,7 +275,7 @@ struct Solver {
                     continue;
                 const pseq_tracker_obs_t &o = pb.obs[s];
                 M3 R = to_matrix(&q[4 * o.frame]);
-                V3 d = R * vec(o.direction), c = vec(&p[3 * o.frame]) + R * (vec(o.origin) * unit);
+                V3 d = R * vec(o.direction), c = vec(&p[3 * o.frame]) + R * (vec(o.origin) * k);
                 M3 P = M3::Identity() - d * d.transpose();
                 A += P;
                 b += P * c;
@@ -280,20 +320,21 @@ struct Solver {
     {
         const pseq_tracker_obs_t &o = pb.obs[s];
         BearingBetween f;
-        for (int k = 0; k < 3; k++)
-            f.b.o[k] = o.origin[k] * unit, f.b.d[k] = o.direction[k];
+        for (int c = 0; c < 3; c++)
+            f.b.o[c] = o.origin[c], f.b.d[c] = o.direction[c];
         f.b.inv_sigma = 1;
         size_t j = neighbour(o, &f.a);
         double r[3];
-        if (!f(&q[4 * o.frame], &p[3 * o.frame], &q[4 * j], &p[3 * j], &X[4 * o.landmark], r))
+        if (!f(&q[4 * o.frame], &p[3 * o.frame], &q[4 * j], &p[3 * j], &X[4 * o.landmark], &k, r))
             return INFINITY;
         return std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
     }
 
-    // One solve over the kept sightings; returns Ceres' summary.
+    // The problem over the kept sightings, the priors and the gauge.
     void build(ceres::Problem &problem)
     {
         size_t F = pb.frame_count;
+        sight_ids.clear(), prior_ids.clear(), gauge_ids.clear();
         std::fill(seen.begin(), seen.end(), 0);
         for (size_t s = 0; s < pb.obs_count; s++)
             if (keep[s])
@@ -304,23 +345,24 @@ struct Solver {
                 continue;
             double a;
             size_t j = neighbour(o, &a);
+            ceres::LossFunction *loss = robust ? new ceres::HuberLoss(3.0) : nullptr;
             if (j == o.frame) {
                 Bearing *f = new Bearing;
-                for (int k = 0; k < 3; k++)
-                    f->o[k] = o.origin[k] * unit, f->d[k] = o.direction[k];
-                f->inv_sigma = 1 / o.sigma_rad;
-                problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Bearing, 3, 4, 3, 4>(f),
-                                         new ceres::HuberLoss(3.0), &q[4 * o.frame], &p[3 * o.frame],
-                                         &X[4 * o.landmark]);
+                for (int c = 0; c < 3; c++)
+                    f->o[c] = o.origin[c], f->d[c] = o.direction[c];
+                f->inv_sigma = weight / o.sigma_rad;
+                sight_ids.push_back(problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Bearing, 3, 4, 3, 4, 1>(f),
+                                                             loss, &q[4 * o.frame], &p[3 * o.frame],
+                                                             &X[4 * o.landmark], &k));
             } else {
                 BearingBetween *f = new BearingBetween;
-                for (int k = 0; k < 3; k++)
-                    f->b.o[k] = o.origin[k] * unit, f->b.d[k] = o.direction[k];
-                f->b.inv_sigma = 1 / o.sigma_rad;
+                for (int c = 0; c < 3; c++)
+                    f->b.o[c] = o.origin[c], f->b.d[c] = o.direction[c];
+                f->b.inv_sigma = weight / o.sigma_rad;
                 f->a = a;
-                problem.AddResidualBlock(new ceres::AutoDiffCostFunction<BearingBetween, 3, 4, 3, 4, 3, 4>(f),
-                                         new ceres::HuberLoss(3.0), &q[4 * o.frame], &p[3 * o.frame], &q[4 * j],
-                                         &p[3 * j], &X[4 * o.landmark]);
+                sight_ids.push_back(problem.AddResidualBlock(
+                    new ceres::AutoDiffCostFunction<BearingBetween, 3, 4, 3, 4, 3, 4, 1>(f), loss, &q[4 * o.frame],
+                    &p[3 * o.frame], &q[4 * j], &p[3 * j], &X[4 * o.landmark], &k));
             }
         }
         if (pb.smooth_accel > 0)
@@ -328,14 +370,14 @@ struct Solver {
                 double h0 = pb.time_s[i] - pb.time_s[i - 1], h1 = pb.time_s[i + 1] - pb.time_s[i];
                 if (!(h0 > 0 && h1 > 0))
                     continue;
-                Smooth *f = new Smooth{ 1 / h0, 1 / h1, 0.5 * (h0 + h1) / pb.smooth_accel };
-                problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Smooth, 3, 3, 3, 3>(f), nullptr,
-                                         &p[3 * (i - 1)], &p[3 * i], &p[3 * (i + 1)]);
+                Smooth *f = new Smooth{ 1 / h0, 1 / h1, prior_weight * 0.5 * (h0 + h1) / pb.smooth_accel };
+                prior_ids.push_back(problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Smooth, 3, 3, 3, 3>(f), nullptr,
+                                         &p[3 * (i - 1)], &p[3 * i], &p[3 * (i + 1)]));
             }
         if (pb.smooth_turn_rad > 0)
             for (size_t i = 0; i + 1 < F; i++)
-                problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Turn, 3, 4, 4>(new Turn{ 1 / pb.smooth_turn_rad }),
-                                         nullptr, &q[4 * i], &q[4 * (i + 1)]);
+                prior_ids.push_back(problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Turn, 3, 4, 4>(new Turn{ prior_weight / pb.smooth_turn_rad }),
+                                         nullptr, &q[4 * i], &q[4 * (i + 1)]));
         if (pb.along_axis_rad > 0) {
             V3 a = vec(pb.travel_rig0);
             if (!(a.norm() > 0))
@@ -343,12 +385,29 @@ struct Solver {
             a.normalize();
             for (size_t i = 0; i < F; i++) {
                 size_t lo = i ? i - 1 : 0, hi = i + 1 < F ? i + 1 : F - 1;
-                Heading *f = new Heading{ { a[0], a[1], a[2] }, 1 / pb.along_axis_rad };
-                problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Heading, 3, 4, 3, 3>(f), nullptr, &q[4 * i],
-                                         &p[3 * lo], &p[3 * hi]);
+                Heading *f = new Heading{ { a[0], a[1], a[2] }, prior_weight / pb.along_axis_rad };
+                prior_ids.push_back(problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Heading, 3, 4, 3, 3>(f), nullptr, &q[4 * i],
+                                         &p[3 * lo], &p[3 * hi]));
             }
         }
-        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Chord, 1, 3>(new Chord), nullptr, &p[3 * (F - 1)]);
+        // The gauge (§4.3).
+        if (gauge == PSEQ_TRACKER_ANCHOR_NONE)
+            gauge_ids.push_back(problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Chord, 1, 3>(new Chord), nullptr, &p[3 * (F - 1)]));
+        else if (gauge == PSEQ_TRACKER_ANCHOR_POINTS)
+            gauge_ids.push_back(problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Level, 1, 4>(
+                                         new Level{ { level_n[0], level_n[1], level_n[2] } }),
+                                     nullptr, &q[0]));
+        else {
+            ceres::DynamicAutoDiffCostFunction<Arc, 8> *f =
+                new ceres::DynamicAutoDiffCostFunction<Arc, 8>(new Arc{ (int)F });
+            std::vector<double *> blocks;
+            for (size_t i = 0; i < F; i++) {
+                f->AddParameterBlock(3);
+                blocks.push_back(&p[3 * i]);
+            }
+            f->SetNumResiduals(1);
+            gauge_ids.push_back(problem.AddResidualBlock(f, nullptr, blocks));
+        }
         for (size_t i = 0; i < F; i++) {
             if (problem.HasParameterBlock(&q[4 * i]))
                 problem.SetManifold(&q[4 * i], new ceres::QuaternionManifold);
@@ -356,11 +415,72 @@ struct Solver {
         for (size_t l = 0; l < pb.landmark_count; l++)
             if (problem.HasParameterBlock(&X[4 * l]))
                 problem.SetManifold(&X[4 * l], new ceres::SphereManifold<4>);
-        // The gauge (§4.3): frame 0 at the origin, unturned.
-        if (problem.HasParameterBlock(&q[0]))
-            problem.SetParameterBlockConstant(&q[0]);
         if (problem.HasParameterBlock(&p[0]))
             problem.SetParameterBlockConstant(&p[0]);
+        if (gauge != PSEQ_TRACKER_ANCHOR_POINTS && problem.HasParameterBlock(&q[0]))
+            problem.SetParameterBlockConstant(&q[0]);
+        if (gauge == PSEQ_TRACKER_ANCHOR_POINTS && problem.HasParameterBlock(&p[3 * (F - 1)]))
+            problem.SetParameterBlockConstant(&p[3 * (F - 1)]);
+        if (problem.HasParameterBlock(&k)) {
+            if (pb.fit_scale)
+                problem.SetParameterLowerBound(&k, 0, 1e-3 / pb.chord_m);
+            else
+                problem.SetParameterBlockConstant(&k);
+        }
+    }
+
+    // Place the solution as the anchor asks (§5) — a similarity transform,
+    // under which the sightings' fit and the priors do not change — and fix
+    // the gauge there, so that the covariances are of the anchored poses:
+    // two known points pin the first and last positions, not frame 0's
+    // orientation (only its roll, by the level rule).
+    void anchor()
+    {
+        size_t F = pb.frame_count;
+        if (pb.anchor == PSEQ_TRACKER_ANCHOR_POINTS) {
+            V3 c = vec(&p[3 * (F - 1)]), e = vec(pb.anchor_dir), up = vec(pb.anchor_up);
+            double len = c.norm();
+            e.normalize();
+            Eigen::Quaterniond A1 = Eigen::Quaterniond::FromTwoVectors(c / len, e);
+            V3 y0 = A1 * (to_matrix(&q[0]) * V3(0, 1, 0));
+            V3 un = y0 - y0.dot(e) * e, upn = up - up.dot(e) * e;
+            double ang = std::atan2(e.dot(un.cross(upn)), un.dot(upn));
+            Eigen::Quaterniond A = Eigen::Quaterniond(Eigen::AngleAxisd(ang, e)) * A1;
+            M3 R = A.toRotationMatrix();
+            for (size_t i = 0; i < F; i++) {
+                V3 pi = R * vec(&p[3 * i]) / len;
+                for (int c2 = 0; c2 < 3; c2++)
+                    p[3 * i + c2] = pi[c2];
+                Eigen::Quaterniond qi = A * Eigen::Quaterniond(q[4 * i], q[4 * i + 1], q[4 * i + 2], q[4 * i + 3]);
+                qi.normalize();
+                q[4 * i] = qi.w(), q[4 * i + 1] = qi.x(), q[4 * i + 2] = qi.y(), q[4 * i + 3] = qi.z();
+            }
+            for (size_t l = 0; l < pb.landmark_count; l++) {
+                double *x = &X[4 * l];
+                V3 xl = R * vec(x) / len;
+                double n = std::sqrt(xl.squaredNorm() + x[3] * x[3]);
+                x[0] = xl[0] / n, x[1] = xl[1] / n, x[2] = xl[2] / n, x[3] /= n;
+            }
+            for (int c2 = 0; c2 < 3; c2++)
+                p[3 * (F - 1) + c2] = e[c2];
+            k = pb.fit_scale ? k / len : 1 / pb.chord_m;
+            V3 n = e.cross(upn).normalized();
+            level_n[0] = n[0], level_n[1] = n[1], level_n[2] = n[2];
+        } else if (pb.anchor == PSEQ_TRACKER_ANCHOR_LENGTH) {
+            double arc = 0;
+            for (size_t i = 1; i < F; i++)
+                arc += (vec(&p[3 * i]) - vec(&p[3 * (i - 1)])).norm();
+            for (size_t i = 0; i < 3 * F; i++)
+                p[i] /= arc;
+            for (size_t l = 0; l < pb.landmark_count; l++) {
+                double *x = &X[4 * l];
+                double n = std::sqrt((x[0] * x[0] + x[1] * x[1] + x[2] * x[2]) / (arc * arc) + x[3] * x[3]);
+                x[0] /= arc * n, x[1] /= arc * n, x[2] /= arc * n, x[3] /= n;
+            }
+            // The unit is now the path's length, which is what chord_m gives here.
+            k = pb.fit_scale ? k / arc : 1 / pb.chord_m;
+        }
+        gauge = pb.anchor;
     }
 
     int solve(ceres::Problem &problem)
@@ -393,6 +513,66 @@ struct Solver {
             }
         }
         return n ? std::sqrt(sum / (double)n) : 0;
+    }
+
+    // Variance factors of the sightings and of the priors (their σ are s
+    // times the assumed), by variance-component estimation (§4.6; Förstner
+    // 1979, Koch 1999 §3.6): s_g² = χ²_g / r_g for each group g, with r_g =
+    // n_g − w_g·tr(A_g N⁺) its redundancy (n_g its residuals, A_g = J_gᵀJ_g,
+    // N = Σ w_g A_g + the gauge's, w_g = 1/s_g²), iterated. A sighting that
+    // alone fixes a pose (one lamp and the heading prior fix a frame's place
+    // along the path) shows no residual whatever its error: its redundancy,
+    // not its count, is what the residuals measure. The gauge is not a group:
+    // it is exact.
+    void variance_factors(ceres::Problem &problem, double chi2_s, double n_s, double chi2_p, double n_p,
+                          double *s2_s, double *s2_p)
+    {
+        *s2_s = *s2_p = 1;
+        std::vector<double *> all, blocks;
+        problem.GetParameterBlocks(&all);
+        for (double *b : all)
+            if (!problem.IsParameterBlockConstant(b))
+                blocks.push_back(b);
+        ceres::Problem::EvaluateOptions eo;
+        eo.parameter_blocks = blocks;
+        eo.apply_loss_function = false;
+        ceres::CRSMatrix J[3];
+        const std::vector<ceres::ResidualBlockId> *ids[3] = { &sight_ids, &prior_ids, &gauge_ids };
+        int n = 0;
+        for (const double *b : blocks)
+            n += problem.ParameterBlockTangentSize(b);
+        Eigen::MatrixXd A[3];
+        for (int g = 0; g < 3; g++) {
+            A[g] = Eigen::MatrixXd::Zero(n, n);
+            if (ids[g]->empty())
+                continue;
+            eo.residual_blocks = *ids[g];
+            if (!problem.Evaluate(eo, nullptr, nullptr, nullptr, &J[g]))
+                return;
+            for (int r = 0; r < J[g].num_rows; r++)
+                for (int a = J[g].rows[r]; a < J[g].rows[r + 1]; a++)
+                    for (int b = J[g].rows[r]; b < J[g].rows[r + 1]; b++)
+                        A[g](J[g].cols[a], J[g].cols[b]) += J[g].values[a] * J[g].values[b];
+        }
+        double ws = 1, wp = 1;
+        for (int it = 0; it < 30; it++) {
+            Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(ws * A[0] + wp * A[1] + A[2]);
+            const Eigen::VectorXd &lam = es.eigenvalues();
+            double cut = 1e-12 * lam.cwiseAbs().maxCoeff();
+            Eigen::VectorXd inv = lam.unaryExpr([cut](double l) { return l > cut ? 1 / l : 0.0; });
+            const Eigen::MatrixXd &V = es.eigenvectors();
+            // tr(A N⁺) = Σ_j inv_j · v_jᵀ A v_j
+            double hs = ws * ((V.transpose() * A[0] * V).diagonal().cwiseProduct(inv)).sum();
+            double hp = wp * ((V.transpose() * A[1] * V).diagonal().cwiseProduct(inv)).sum();
+            double rs = n_s - hs, rp = n_p - hp;
+            double ns2 = rs > 1 ? chi2_s / rs : *s2_s, np2 = rp > 1 ? chi2_p / rp : *s2_p;
+            if (!(ns2 > 0) || !std::isfinite(ns2) || !(np2 > 0) || !std::isfinite(np2))
+                break;
+            int done = std::fabs(ns2 - *s2_s) < 1e-4 * *s2_s && std::fabs(np2 - *s2_p) < 1e-4 * *s2_p;
+            *s2_s = ns2, *s2_p = np2, ws = 1 / ns2, wp = 1 / np2;
+            if (done)
+                break;
+        }
     }
 };
 
@@ -449,6 +629,18 @@ pseq_result_t run(const pseq_tracker_problem_t *pb, pseq_tracker_frame_t *frames
         if (rep.outliers == 0)
             break;
     }
+    // Into the anchor's frame and gauge (§4.3, §5), and solved there (it is
+    // already the optimum up to the gauge; with a known length the unit of
+    // the origins is now right).
+    S.anchor();
+    if (pb->anchor != PSEQ_TRACKER_ANCHOR_NONE) {
+        ceres::Problem problem;
+        S.build(problem);
+        int it = S.solve(problem);
+        if (it < 0)
+            return say(message, PSEQ_ERR_INVALID_ARGUMENT, "the bundle adjustment found no usable solution in the anchor's frame");
+        iterations += it;
+    }
     rep.iterations = iterations;
     std::vector<double> sq(pb->frame_count, 0);
     std::vector<uint32_t> cnt(pb->frame_count, 0);
@@ -456,34 +648,65 @@ pseq_result_t run(const pseq_tracker_problem_t *pb, pseq_tracker_frame_t *frames
 
     // Covariances (§4.6): Ceres' inverse of JᵀJ at the solution (SVD, so
     // that a direction the data leave free shows as no information instead
-    // of failing), scaled by the reduced χ² so that they follow the
-    // residuals actually seen rather than the assumed σ of the sightings.
-    ceres::Problem problem;
-    S.build(problem);
-    double chi2 = 0, dof = 0;
+    // of failing), of the plain least-squares problem (the outliers are
+    // gone; the Huber loss would make it depend on where the residuals
+    // fall), in the anchor's gauge, with the σ of the sightings and of the
+    // priors as their residuals show them (variance_factors).
+    double chi2 = 0, nres = 0;
     for (size_t s = 0; s < pb->obs_count; s++)
         if (S.keep[s] && S.seen[pb->obs[s].landmark] >= 2) {
             double e = S.residual_norm(s) / pb->obs[s].sigma_rad;
             chi2 += e * e;
-            dof += 2;
+            nres += 2; // three components, two independent (a direction)
         }
-    // The mean squared residual per degree of freedom of the sightings
-    // (two per sighting), the parameters not subtracted: the priors add
-    // information the count of unknowns would not show.
-    double factor = dof > 0 ? chi2 / dof : 1;
+    S.robust = 0;
+    double s2_s, s2_p;
+    {
+        ceres::Problem unit;
+        S.build(unit);
+        // χ² of the priors at their stated σ: the whole cost less the sightings'.
+        double cost = 0;
+        unit.Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, nullptr);
+        int n_p = 0;
+        for (ceres::ResidualBlockId id : S.prior_ids)
+            n_p += unit.GetCostFunctionForResidualBlock(id)->num_residuals();
+        S.variance_factors(unit, chi2, nres, 2 * cost - chi2, n_p, &s2_s, &s2_p);
+        rep.sigma_scale = std::sqrt(s2_s);
+        rep.prior_sigma_scale = std::sqrt(s2_p);
+    }
+    // The covariance of the problem with the σ as estimated.
+    S.weight = 1 / std::sqrt(s2_s);
+    S.prior_weight = 1 / std::sqrt(s2_p);
+    ceres::Problem problem;
+    S.build(problem);
     ceres::Covariance::Options co;
     co.algorithm_type = ceres::DENSE_SVD;
     co.null_space_rank = -1;
+    co.apply_loss_function = false;
     co.num_threads = pb->threads > 0 ? pb->threads : 1;
     ceres::Covariance cov(co);
     std::vector<std::pair<const double *, const double *>> blocks;
-    for (size_t i = 1; i < pb->frame_count; i++) {
-        if (problem.HasParameterBlock(&S.p[3 * i]))
+    int have_k = pb->fit_scale && problem.HasParameterBlock(&S.k);
+    // Only when the scale is the fitted one are the positions in metres p/k.
+    int by_k = have_k && pb->anchor == PSEQ_TRACKER_ANCHOR_NONE;
+    for (size_t i = 0; i < pb->frame_count; i++) {
+        if (problem.HasParameterBlock(&S.p[3 * i]) && !problem.IsParameterBlockConstant(&S.p[3 * i])) {
             blocks.push_back({ &S.p[3 * i], &S.p[3 * i] });
-        if (problem.HasParameterBlock(&S.q[4 * i]))
+            if (by_k)
+                blocks.push_back({ &S.p[3 * i], &S.k });
+        }
+        if (problem.HasParameterBlock(&S.q[4 * i]) && !problem.IsParameterBlockConstant(&S.q[4 * i]))
             blocks.push_back({ &S.q[4 * i], &S.q[4 * i] });
     }
+    if (have_k)
+        blocks.push_back({ &S.k, &S.k });
     rep.covariance_ok = cov.Compute(blocks, &problem);
+    double kk = 0;
+    if (!(rep.covariance_ok && have_k && cov.GetCovarianceBlock(&S.k, &S.k, &kk)))
+        kk = 0;
+    rep.unit_m = 1 / S.k;
+    // σ of 1/k: σ_k / k².
+    rep.unit_sigma_m = rep.covariance_ok ? std::sqrt(std::fmax(0, kk)) / (S.k * S.k) : 0;
 
     for (size_t i = 0; i < pb->frame_count; i++) {
         pseq_tracker_frame_t &f = frames[i];
@@ -492,22 +715,34 @@ pseq_result_t run(const pseq_tracker_problem_t *pb, pseq_tracker_frame_t *frames
         std::memcpy(f.orientation, &S.q[4 * i], sizeof f.orientation);
         double n = std::sqrt(f.orientation[0] * f.orientation[0] + f.orientation[1] * f.orientation[1] +
                              f.orientation[2] * f.orientation[2] + f.orientation[3] * f.orientation[3]);
-        for (int k = 0; k < 4; k++)
-            f.orientation[k] /= n;
+        for (int c = 0; c < 4; c++)
+            f.orientation[c] /= n;
         f.sightings = cnt[i];
         f.rms_rad = cnt[i] ? std::sqrt(sq[i] / cnt[i]) : 0;
-        if (!rep.covariance_ok || i == 0)
+        if (!rep.covariance_ok)
             continue;
         double c[9];
         static const int up[6][2] = { { 0, 0 }, { 0, 1 }, { 0, 2 }, { 1, 1 }, { 1, 2 }, { 2, 2 } };
-        if (problem.HasParameterBlock(&S.p[3 * i]) && cov.GetCovarianceBlock(&S.p[3 * i], &S.p[3 * i], c))
-            for (int k = 0; k < 6; k++)
-                f.position_cov[k] = factor * c[3 * up[k][0] + up[k][1]];
+        if (problem.HasParameterBlock(&S.p[3 * i]) && !problem.IsParameterBlockConstant(&S.p[3 * i]) &&
+            cov.GetCovarianceBlock(&S.p[3 * i], &S.p[3 * i], c)) {
+            if (by_k) {
+                // The position in metres is p/k: Σ of p/k, times k² to stay
+                // in solver units: Σ_pp − (Σ_pk pᵀ + p Σ_kp)/k + p pᵀ σ_k²/k².
+                double pk[3];
+                if (cov.GetCovarianceBlock(&S.p[3 * i], &S.k, pk))
+                    for (int a = 0; a < 3; a++)
+                        for (int b = 0; b < 3; b++)
+                            c[3 * a + b] += -(pk[a] * f.position[b] + f.position[a] * pk[b]) / S.k +
+                                            f.position[a] * f.position[b] * kk / (S.k * S.k);
+            }
+            for (int m = 0; m < 6; m++)
+                f.position_cov[m] = c[3 * up[m][0] + up[m][1]];
+        }
         // Ceres' quaternion tangent δ turns by 2|δ|: the rotation vector is 2δ.
-        if (problem.HasParameterBlock(&S.q[4 * i]) &&
+        if (problem.HasParameterBlock(&S.q[4 * i]) && !problem.IsParameterBlockConstant(&S.q[4 * i]) &&
             cov.GetCovarianceBlockInTangentSpace(&S.q[4 * i], &S.q[4 * i], c))
-            for (int k = 0; k < 6; k++)
-                f.rotation_cov[k] = 4 * factor * c[3 * up[k][0] + up[k][1]];
+            for (int m = 0; m < 6; m++)
+                f.rotation_cov[m] = 4 * c[3 * up[m][0] + up[m][1]];
     }
     if (landmarks)
         for (size_t l = 0; l < pb->landmark_count; l++)

@@ -33,6 +33,15 @@ typedef struct pseq_tracker_obs {
                              is interpolated towards the neighbouring frame on that side (§4.1) */
 } pseq_tracker_obs_t;
 
+/* How the solution is placed before it is returned (spec/tracking.md §4.3,
+ * §5), and so the gauge its covariances are in. */
+enum {
+    PSEQ_TRACKER_ANCHOR_NONE = 0,   /* frame 0's rig frame; the chord from the first to the last frame one unit */
+    PSEQ_TRACKER_ANCHOR_POINTS = 1, /* two known points: the chord one unit along anchor_dir (the frame of the
+                                       output), frame 0's rig +y level in the plane of anchor_dir and anchor_up */
+    PSEQ_TRACKER_ANCHOR_LENGTH = 2, /* frame 0's rig frame; the path's length (sum of steps) one unit */
+};
+
 typedef struct pseq_tracker_problem {
     size_t frame_count, landmark_count, obs_count;
     const pseq_tracker_obs_t *obs;
@@ -44,14 +53,21 @@ typedef struct pseq_tracker_problem {
     double smooth_turn_rad;     /* σ of the orientation's change between frames (0: none) */
     double along_axis_rad;      /* σ of the angle between the velocity and the rig axis travel_rig0
                                    (0: no such prior; spec/tracking.md §4.2) */
+    int anchor;                 /* PSEQ_TRACKER_ANCHOR_* */
+    double anchor_dir[3];       /* ANCHOR_POINTS: unit direction from the first to the last position */
+    double anchor_up[3];        /* ANCHOR_POINTS: up, not along anchor_dir */
+    int fit_scale;              /* 1: metres per solver unit is a parameter, fitted from the mirror's own
+                                   parallax (the origins, in metres from the sphere's known radius: §5.1),
+                                   chord_m its first guess */
     int max_iterations;         /* 0: 200 */
     int threads;                /* 0: 1 */
 } pseq_tracker_problem_t;
 
 typedef struct pseq_tracker_frame {
-    double position[3];       /* solver units (chords), frame 0's rig frame */
-    double orientation[4];    /* unit quaternion (w, x, y, z), rig → solver frame */
-    double position_cov[6];   /* xx xy xz yy yz zz, chords² */
+    double position[3];       /* solver units, in the anchor's frame */
+    double orientation[4];    /* unit quaternion (w, x, y, z), rig → anchor's frame */
+    double position_cov[6];   /* xx xy xz yy yz zz, solver units² (with fit_scale, the scale's part
+                                 included: of position / scale, times the scale²) */
     double rotation_cov[6];   /* of the rotation vector of a small left (solver-frame) turn, rad² */
     double rms_rad;           /* RMS angular residual of its sightings after the solve */
     uint32_t sightings;       /* sightings it kept (outliers dropped) */
@@ -62,6 +78,10 @@ typedef struct pseq_tracker_report {
     double initial_rms_rad, final_rms_rad; /* over every kept sighting */
     size_t outliers;                       /* sightings dropped between the passes */
     int covariance_ok;                     /* 0: the covariances could not be computed (left 0) */
+    double unit_m, unit_sigma_m;           /* metres per solver unit: chord_m, or fitted (fit_scale) ± 1σ
+                                              (0 when the covariance failed) */
+    double sigma_scale, prior_sigma_scale; /* the sightings' and the priors' σ as their residuals show
+                                              them, per assumed σ (variance components, §4.6) */
 } pseq_tracker_report_t;
 
 /* Solve. `frames` receives frame_count poses, `landmarks` (may be NULL)
