@@ -233,7 +233,7 @@ pseq_result_t pseq_track_session(const char *in_path, const char *out, const pse
     pseq_track_report_t rep;
     memset(&rep, 0, sizeof rep);
     message[0] = 0;
-    int points = o->have_start && o->have_end, by_sphere = !points && !(o->length_m > 0);
+    int points = o->have_start && o->have_end;
     double chord_m = 0, e[3] = { 0, 0, 0 };
     if (points) {
         for (int k = 0; k < 3; k++)
@@ -243,11 +243,10 @@ pseq_result_t pseq_track_session(const char *in_path, const char *out, const pse
             return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_INVALID_ARGUMENT, "the first and last positions are the same point");
     } else if (o->length_m > 0)
         chord_m = o->length_m;
-    else if (o->sphere_scale)
-        chord_m = 1; /* a first guess: the mirror's parallax fits it (§5.1) */
     else
         return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_INVALID_ARGUMENT,
-                        "the scale is unknown: give the first and last positions, the path's length, or --sphere-scale");
+                        "the scale is unknown: give the first and last positions, or the path's length (the sphere's "
+                        "radius does not fix it: spec/tracking.md §5.1)");
 
     pseq_calibrate_options_t co;
     pseq_calibrate_options_default(&co);
@@ -333,7 +332,7 @@ pseq_result_t pseq_track_session(const char *in_path, const char *out, const pse
         .frame_count = F, .landmark_count = rep.landmarks, .obs_count = m, .obs = obs, .time_s = time_s,
         .chord_m = chord_m, .smooth_accel = o->smooth_m / chord_m, .smooth_turn_rad = o->turn_deg * M_PI / 180,
         .along_axis_rad = o->along_axis_deg * M_PI / 180,
-        .anchor = points ? PSEQ_TRACKER_ANCHOR_POINTS : by_sphere ? PSEQ_TRACKER_ANCHOR_NONE : PSEQ_TRACKER_ANCHOR_LENGTH,
+        .anchor = points ? PSEQ_TRACKER_ANCHOR_POINTS : PSEQ_TRACKER_ANCHOR_LENGTH,
         .fit_scale = o->sphere_scale,
         .threads = o->threads,
     };
@@ -366,11 +365,11 @@ pseq_result_t pseq_track_session(const char *in_path, const char *out, const pse
     double scale, start[3] = { 0, 0, 0 };
     if (o->have_start)
         memcpy(start, o->start, sizeof start);
-    rep.sphere_unit_m = o->sphere_scale ? tr.unit_m : 0;
+    rep.sphere_unit_m = o->sphere_scale ? tr.unit_fit_m : 0;
     rep.sphere_unit_sigma_m = o->sphere_scale ? tr.unit_sigma_m : 0;
     rep.sigma_scale = tr.sigma_scale;
     rep.prior_sigma_scale = tr.prior_sigma_scale;
-    scale = by_sphere ? tr.unit_m : chord_m;
+    scale = chord_m;
     rep.scale_m = scale;
     for (size_t f = 0; f < F; f++) {
         pseq_tracking_sample_t *s = &samples[f];

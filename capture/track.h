@@ -20,8 +20,7 @@ typedef struct pseq_track_options {
     int have_start, have_end;
     double start[3], end[3];   /* world positions of the first and last frames' sphere centres */
     double length_m;           /* or the path's length (scale only); 0: not given */
-    int sphere_scale;          /* 1: fit the scale from the mirror's own parallax (spec/tracking.md §5.1): the
-                                  scale itself without points or a length, else a check of theirs */
+    int sphere_scale;          /* 1: check the scale against the mirror's own parallax (spec/tracking.md §5.1) */
     double sphere_radius_mm;   /* the sphere's known radius (0: the calibration's) */
     double up[3];              /* world up: the first frame's rig +y is taken as level (default 0,1,0) */
     double travel_rig[3];      /* the direction of travel in the rig frame, a first guess (default +z) */
@@ -45,7 +44,7 @@ typedef struct pseq_track_report {
     int covariance_ok;
     double scale_m;                /* metres per solver unit (the chord, or the path's length) */
     double sphere_unit_m, sphere_unit_sigma_m; /* with sphere_scale: that unit as the mirror's parallax
-                                                  gives it, ± 1σ */
+                                                  fits it (0: no fit), and the σ its information leaves */
     double sigma_scale, prior_sigma_scale; /* the sightings' and the priors' σ per assumed (§4.6) */
 } pseq_track_report_t;
 

@@ -189,9 +189,10 @@ struct Solver {
     std::vector<double> q, p, X; // 4F, 3F, 4L
     std::vector<char> keep;      // per sighting
     std::vector<int> seen;       // sightings per landmark
-    double k;                    // solver units per metre of the origins: a parameter with fit_scale
+    double k;                    // solver units per metre of the origins: 1/chord_m unless free_k
     int gauge;                   // PSEQ_TRACKER_ANCHOR_*: the gauge build() fixes (§4.3)
     double level_n[3];           // ANCHOR_POINTS: the normal of the plane frame 0's rig +y stays in
+    int free_k;                  // k a parameter (the sphere's check, §5.1)
     double weight;               // multiplies every sighting's 1/σ (the covariance's, §4.6)
     int robust;                  // Huber loss on the sightings
     std::vector<ceres::ResidualBlockId> sight_ids, prior_ids, gauge_ids; // of the last build()
@@ -200,7 +201,7 @@ struct Solver {
     explicit Solver(const pseq_tracker_problem_t &b)
         : pb(b), q(4 * b.frame_count), p(3 * b.frame_count), X(4 * b.landmark_count),
           keep(b.obs_count, 1), seen(b.landmark_count, 0), k(1 / b.chord_m), gauge(PSEQ_TRACKER_ANCHOR_NONE),
-          level_n{ 0, 0, 0 }, weight(1), robust(1), prior_weight(1)
+          level_n{ 0, 0, 0 }, free_k(0), weight(1), robust(1), prior_weight(1)
     {
     }
     // Initial orientations (§4.4): each frame turned from an earlier one by
@@ -422,7 +423,7 @@ struct Solver {
         if (gauge == PSEQ_TRACKER_ANCHOR_POINTS && problem.HasParameterBlock(&p[3 * (F - 1)]))
             problem.SetParameterBlockConstant(&p[3 * (F - 1)]);
         if (problem.HasParameterBlock(&k)) {
-            if (pb.fit_scale)
+            if (free_k)
                 problem.SetParameterLowerBound(&k, 0, 1e-3 / pb.chord_m);
             else
                 problem.SetParameterBlockConstant(&k);
@@ -463,7 +464,7 @@ struct Solver {
             }
             for (int c2 = 0; c2 < 3; c2++)
                 p[3 * (F - 1) + c2] = e[c2];
-            k = pb.fit_scale ? k / len : 1 / pb.chord_m;
+            k = 1 / pb.chord_m;
             V3 n = e.cross(upn).normalized();
             level_n[0] = n[0], level_n[1] = n[1], level_n[2] = n[2];
         } else if (pb.anchor == PSEQ_TRACKER_ANCHOR_LENGTH) {
@@ -478,7 +479,7 @@ struct Solver {
                 x[0] /= arc * n, x[1] /= arc * n, x[2] /= arc * n, x[3] /= n;
             }
             // The unit is now the path's length, which is what chord_m gives here.
-            k = pb.fit_scale ? k / arc : 1 / pb.chord_m;
+            k = 1 / pb.chord_m;
         }
         gauge = pb.anchor;
     }
@@ -686,28 +687,13 @@ pseq_result_t run(const pseq_tracker_problem_t *pb, pseq_tracker_frame_t *frames
     co.num_threads = pb->threads > 0 ? pb->threads : 1;
     ceres::Covariance cov(co);
     std::vector<std::pair<const double *, const double *>> blocks;
-    int have_k = pb->fit_scale && problem.HasParameterBlock(&S.k);
-    // Only when the scale is the fitted one are the positions in metres p/k.
-    int by_k = have_k && pb->anchor == PSEQ_TRACKER_ANCHOR_NONE;
     for (size_t i = 0; i < pb->frame_count; i++) {
-        if (problem.HasParameterBlock(&S.p[3 * i]) && !problem.IsParameterBlockConstant(&S.p[3 * i])) {
+        if (problem.HasParameterBlock(&S.p[3 * i]) && !problem.IsParameterBlockConstant(&S.p[3 * i]))
             blocks.push_back({ &S.p[3 * i], &S.p[3 * i] });
-            if (by_k)
-                blocks.push_back({ &S.p[3 * i], &S.k });
-        }
         if (problem.HasParameterBlock(&S.q[4 * i]) && !problem.IsParameterBlockConstant(&S.q[4 * i]))
             blocks.push_back({ &S.q[4 * i], &S.q[4 * i] });
     }
-    if (have_k)
-        blocks.push_back({ &S.k, &S.k });
     rep.covariance_ok = cov.Compute(blocks, &problem);
-    double kk = 0;
-    if (!(rep.covariance_ok && have_k && cov.GetCovarianceBlock(&S.k, &S.k, &kk)))
-        kk = 0;
-    rep.unit_m = 1 / S.k;
-    // σ of 1/k: σ_k / k².
-    rep.unit_sigma_m = rep.covariance_ok ? std::sqrt(std::fmax(0, kk)) / (S.k * S.k) : 0;
-
     for (size_t i = 0; i < pb->frame_count; i++) {
         pseq_tracker_frame_t &f = frames[i];
         std::memset(&f, 0, sizeof f);
@@ -725,16 +711,6 @@ pseq_result_t run(const pseq_tracker_problem_t *pb, pseq_tracker_frame_t *frames
         static const int up[6][2] = { { 0, 0 }, { 0, 1 }, { 0, 2 }, { 1, 1 }, { 1, 2 }, { 2, 2 } };
         if (problem.HasParameterBlock(&S.p[3 * i]) && !problem.IsParameterBlockConstant(&S.p[3 * i]) &&
             cov.GetCovarianceBlock(&S.p[3 * i], &S.p[3 * i], c)) {
-            if (by_k) {
-                // The position in metres is p/k: Σ of p/k, times k² to stay
-                // in solver units: Σ_pp − (Σ_pk pᵀ + p Σ_kp)/k + p pᵀ σ_k²/k².
-                double pk[3];
-                if (cov.GetCovarianceBlock(&S.p[3 * i], &S.k, pk))
-                    for (int a = 0; a < 3; a++)
-                        for (int b = 0; b < 3; b++)
-                            c[3 * a + b] += -(pk[a] * f.position[b] + f.position[a] * pk[b]) / S.k +
-                                            f.position[a] * f.position[b] * kk / (S.k * S.k);
-            }
             for (int m = 0; m < 6; m++)
                 f.position_cov[m] = c[3 * up[m][0] + up[m][1]];
         }
@@ -747,6 +723,34 @@ pseq_result_t run(const pseq_tracker_problem_t *pb, pseq_tracker_frame_t *frames
     if (landmarks)
         for (size_t l = 0; l < pb->landmark_count; l++)
             std::memcpy(landmarks[l], &S.X[4 * l], sizeof landmarks[l]);
+    // The sphere's check (§5.1): how well the mirror's own parallax — the
+    // origins, metres from the sphere's known radius — fixes the metres per
+    // unit: its σ with the poses as solved (the information the sightings
+    // hold about it), and the value it takes when it is fitted as well.
+    rep.unit_m = pb->chord_m;
+    if (pb->fit_scale) {
+        S.free_k = 1;
+        ceres::Problem kp;
+        S.build(kp);
+        ceres::Covariance kcov(co);
+        std::vector<std::pair<const double *, const double *>> kb = { { &S.k, &S.k } };
+        double kk = 0;
+        if (kp.HasParameterBlock(&S.k) && kcov.Compute(kb, &kp) && kcov.GetCovarianceBlock(&S.k, &S.k, &kk))
+            rep.unit_sigma_m = std::sqrt(std::fmax(0, kk)) * pb->chord_m * pb->chord_m;
+        // The scale is a shallow valley across the poses: solve again until
+        // it stays (Levenberg–Marquardt stops on the cost's small change).
+        S.robust = 1;
+        for (int r = 0; r < 20; r++) {
+            double before = S.k;
+            ceres::Problem fp;
+            S.build(fp);
+            if (S.solve(fp) < 0)
+                break;
+            rep.unit_fit_m = 1 / S.k;
+            if (std::fabs(S.k - before) < 1e-4 * before)
+                break;
+        }
+    }
     if (report)
         *report = rep;
     return PSEQ_OK;

@@ -56,9 +56,9 @@ typedef struct pseq_tracker_problem {
     int anchor;                 /* PSEQ_TRACKER_ANCHOR_* */
     double anchor_dir[3];       /* ANCHOR_POINTS: unit direction from the first to the last position */
     double anchor_up[3];        /* ANCHOR_POINTS: up, not along anchor_dir */
-    int fit_scale;              /* 1: metres per solver unit is a parameter, fitted from the mirror's own
-                                   parallax (the origins, in metres from the sphere's known radius: §5.1),
-                                   chord_m its first guess */
+    int fit_scale;              /* 1: also check the scale against the mirror's own parallax (the origins,
+                                   in metres from the sphere's known radius: §5.1); the poses returned are
+                                   those at chord_m */
     int max_iterations;         /* 0: 200 */
     int threads;                /* 0: 1 */
 } pseq_tracker_problem_t;
@@ -66,8 +66,7 @@ typedef struct pseq_tracker_problem {
 typedef struct pseq_tracker_frame {
     double position[3];       /* solver units, in the anchor's frame */
     double orientation[4];    /* unit quaternion (w, x, y, z), rig → anchor's frame */
-    double position_cov[6];   /* xx xy xz yy yz zz, solver units² (with fit_scale, the scale's part
-                                 included: of position / scale, times the scale²) */
+    double position_cov[6];   /* xx xy xz yy yz zz, solver units² */
     double rotation_cov[6];   /* of the rotation vector of a small left (solver-frame) turn, rad² */
     double rms_rad;           /* RMS angular residual of its sightings after the solve */
     uint32_t sightings;       /* sightings it kept (outliers dropped) */
@@ -78,8 +77,9 @@ typedef struct pseq_tracker_report {
     double initial_rms_rad, final_rms_rad; /* over every kept sighting */
     size_t outliers;                       /* sightings dropped between the passes */
     int covariance_ok;                     /* 0: the covariances could not be computed (left 0) */
-    double unit_m, unit_sigma_m;           /* metres per solver unit: chord_m, or fitted (fit_scale) ± 1σ
-                                              (0 when the covariance failed) */
+    double unit_m;                         /* metres per solver unit: chord_m */
+    double unit_sigma_m, unit_fit_m;       /* fit_scale: the σ the mirror's parallax alone leaves on it,
+                                              and its value fitted from that parallax (0: not found) */
     double sigma_scale, prior_sigma_scale; /* the sightings' and the priors' σ as their residuals show
                                               them, per assumed σ (variance components, §4.6) */
 } pseq_tracker_report_t;

@@ -25,6 +25,10 @@ static const char usage[] =
     "                   the path's direction (two known points)\n"
     "  --length M       the path's length in metres (scale only; the world is then\n"
     "                   the first frame's rig frame, at --start or the origin)\n"
+    "  --sphere-scale   also print the scale the mirror's own parallax (the sphere's\n"
+    "                   known radius) gives, and its σ: a check of the above, not a\n"
+    "                   scale of its own (spec/tracking.md §5.1)\n"
+    "  --sphere-radius-mm R  the sphere's radius, if not the calibration's\n"
     "Assumptions:\n"
     "  --up X,Y,Z       world up; the first frame's rig +y is taken as level (0,1,0)\n"
     "  --travel X,Y,Z   first guess of the direction of travel, rig frame (0,0,1)\n"
@@ -65,13 +69,15 @@ int cmd_track(int argc, char **argv)
     int npaths = 0, quiet = 0;
     enum {
         OPT_START = CLI_OPT_COMMAND, OPT_END, OPT_LENGTH, OPT_UP, OPT_TRAVEL, OPT_SMOOTH, OPT_TURN, OPT_ALONG, OPT_THRESHOLD,
-        OPT_MAX_EXTENT, OPT_GATE, OPT_ROLLING, OPT_THREADS, OPT_FORCE, OPT_NO_SYNC
+        OPT_MAX_EXTENT, OPT_GATE, OPT_ROLLING, OPT_THREADS, OPT_FORCE, OPT_NO_SYNC, OPT_SPHERE_SCALE, OPT_SPHERE_RADIUS
     };
     static const struct option options[] = {
         CLI_OPTION_HELP,
         { "start", required_argument, NULL, OPT_START },
         { "end", required_argument, NULL, OPT_END },
         { "length", required_argument, NULL, OPT_LENGTH },
+        { "sphere-scale", no_argument, NULL, OPT_SPHERE_SCALE },
+        { "sphere-radius-mm", required_argument, NULL, OPT_SPHERE_RADIUS },
         { "up", required_argument, NULL, OPT_UP },
         { "travel", required_argument, NULL, OPT_TRAVEL },
         { "smooth", required_argument, NULL, OPT_SMOOTH },
@@ -101,6 +107,8 @@ int cmd_track(int argc, char **argv)
         case OPT_START: bad = parse_vec(v, a, o.start), o.have_start = 1; break;
         case OPT_END: bad = parse_vec(v, a, o.end), o.have_end = 1; break;
         case OPT_LENGTH: bad = cli_parse_double(v, a, 1e-6, 1e6, &o.length_m); break;
+        case OPT_SPHERE_SCALE: o.sphere_scale = 1; break;
+        case OPT_SPHERE_RADIUS: bad = cli_parse_double(v, a, 0.1, 1e4, &o.sphere_radius_mm); break;
         case OPT_UP: bad = parse_vec(v, a, o.up); break;
         case OPT_TRAVEL: bad = parse_vec(v, a, o.travel_rig); break;
         case OPT_SMOOTH: bad = cli_parse_double(v, a, 0, 10, &o.smooth_m); break;
@@ -132,7 +140,10 @@ int cmd_track(int argc, char **argv)
     if (o.have_start != o.have_end && !(o.have_start && o.length_m > 0))
         return cli_usage_error("--start and --end go together (or --start with --length)");
     if (!(o.have_start && o.have_end) && !(o.length_m > 0))
-        return cli_usage_error("the scale is unknown: give --start and --end, or --length");
+        return cli_usage_error("the scale is unknown: give --start and --end, or --length (the sphere's radius "
+                               "does not fix it: spec/tracking.md §5.1)");
+    if (o.sphere_radius_mm > 0 && !o.sphere_scale)
+        return cli_usage_error("--sphere-radius-mm goes with --sphere-scale");
     if (o.have_start && o.have_end && o.length_m > 0)
         return cli_usage_error("--length or --start/--end, not both");
     if (cli_check_distinct(paths[0], paths[1]) != CLI_OK)
@@ -158,5 +169,12 @@ int cmd_track(int argc, char **argv)
                "residual %.4f° RMS; uncertainty per frame (median) %.3f mm, %.4f°%s\n",
                paths[1], rep.frames, rep.landmarks, rep.near_landmarks, rep.sightings, rep.outliers, rep.rms_deg,
                rep.median_sigma_mm, rep.median_sigma_deg, rep.covariance_ok ? "" : " (covariance unavailable)");
+    if (o.sphere_scale && !quiet) {
+        /* §5.1: the scale the mirror's parallax gives, against the one used. */
+        double sd = rep.sphere_unit_sigma_m;
+        printf("%s: sphere check: the mirror's parallax fits %.4g m per %s (given %.4g), its information alone "
+               "±%.3g m (%.0f %%)\n", paths[1], rep.sphere_unit_m, o.length_m > 0 ? "path length" : "chord",
+               rep.scale_m, sd, 100 * sd / rep.scale_m);
+    }
     return CLI_OK;
 }

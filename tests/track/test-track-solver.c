@@ -250,6 +250,126 @@ static double solve_worst(truth_t *t, double *worst_deg, pseq_tracker_frame_t *e
     return worst;
 }
 
+/* The reported covariance against the errors seen (spec/tracking.md §4.6),
+ * in the gauge of two known points: over sessions that differ only in their
+ * noise, the RMS position and orientation errors are within a factor of 1.4
+ * of what the covariances say (sqrt of the mean trace), and so is the
+ * sightings' σ the solver estimates. The truth's frame is the anchor's: its
+ * chord is one unit along its own direction and frame 0 is level. */
+static void test_covariance_matches_errors(void **st)
+{
+    (void)st;
+    static truth_t t;
+    double e2p = 0, e2a = 0, tp = 0, ta = 0, s_sum = 0;
+    const int runs = 6;
+    for (int run = 0; run < runs; run++) {
+        state = 0x9e3779b97f4a7c15ull * (uint64_t)(run + 1);
+        make(&t);
+        pseq_tracker_problem_t pb = { .frame_count = FRAMES, .landmark_count = LANDMARKS, .obs_count = t.n_obs,
+                                      .obs = t.obs, .time_s = t.time_s, .travel_rig0 = { 0, 0, 1 }, .chord_m = 0.7,
+                                      .anchor = PSEQ_TRACKER_ANCHOR_POINTS, .anchor_up = { 0, 1, 0 } };
+        memcpy(pb.anchor_dir, t.p[FRAMES - 1], sizeof pb.anchor_dir);
+        pseq_tracker_frame_t est[FRAMES];
+        pseq_tracker_report_t rep;
+        char msg[PSEQ_MESSAGE_SIZE] = "";
+        assert_int_equal(pseq_tracker_solve(&pb, est, NULL, &rep, msg), PSEQ_OK);
+        assert_true(rep.covariance_ok);
+        s_sum += rep.sigma_scale;
+        for (int i = 0; i < FRAMES; i++) {
+            for (int k = 0; k < 3; k++)
+                e2p += (est[i].position[k] - t.p[i][k]) * (est[i].position[k] - t.p[i][k]);
+            double dot = fabs(est[i].orientation[0] * t.q[i][0] + est[i].orientation[1] * t.q[i][1] +
+                              est[i].orientation[2] * t.q[i][2] + est[i].orientation[3] * t.q[i][3]);
+            double a = 2 * acos(dot > 1 ? 1 : dot);
+            e2a += a * a;
+            tp += est[i].position_cov[0] + est[i].position_cov[3] + est[i].position_cov[5];
+            ta += est[i].rotation_cov[0] + est[i].rotation_cov[3] + est[i].rotation_cov[5];
+        }
+        /* the anchor's gauge: the first and last positions are the known ones */
+        assert_true(fabs(est[FRAMES - 1].position[0] - t.p[FRAMES - 1][0]) < 1e-9);
+        assert_true(est[0].position_cov[0] == 0 && est[FRAMES - 1].position_cov[3] == 0);
+        assert_true(est[0].rotation_cov[0] > 0); /* frame 0's orientation is not known */
+    }
+    double rp = sqrt(e2p / tp), ra = sqrt(e2a / ta);
+    print_message("real / reported: position %.3f, orientation %.3f; sightings' σ estimated %.3f × the true\n", rp, ra,
+                  s_sum / runs);
+    assert_true(rp > 1 / 1.4 && rp < 1.4);
+    assert_true(ra > 1 / 1.4 && ra < 1.4);
+    assert_true(fabs(s_sum / runs - 1) < 0.1);
+}
+
+/* Every sighting of t made again as a mirror sphere of `radius` metres
+ * (the chord 0.7 m) makes it: the ray leaves the sphere at the point whose
+ * normal bisects the ray and the view from the camera (orthographic, along
+ * rig +z), found by iterating on the ray's direction; noise `noise` rad. */
+static void mirror_bearings(truth_t *t, double radius, double noise)
+{
+    for (size_t s = 0; s < t->n_obs; s++) {
+        pseq_tracker_obs_t *o = &t->obs[s];
+        const double *X = t->X[o->landmark], *p = t->p[o->frame];
+        double R[3][3], w[3], c[3], d[3] = { 0, 0, 1 };
+        matrix(t->q[o->frame], R);
+        for (int k = 0; k < 3; k++)
+            w[k] = X[k] - X[3] * p[k];
+        for (int k = 0; k < 3; k++)
+            c[k] = R[0][k] * w[0] + R[1][k] * w[1] + R[2][k] * w[2];
+        double cn = sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+        for (int k = 0; k < 3; k++)
+            d[k] = c[k] / cn;
+        for (int it = 0; it < 50; it++) {
+            double nrm[3] = { d[0], d[1], d[2] - 1 }, nn = sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
+            for (int k = 0; k < 3; k++)
+                o->origin[k] = radius * nrm[k] / nn;
+            double v[3], n = 0;
+            for (int k = 0; k < 3; k++)
+                v[k] = c[k] - X[3] * o->origin[k] / 0.7, n += v[k] * v[k];
+            for (int k = 0; k < 3; k++)
+                d[k] = v[k] / sqrt(n);
+        }
+        double n = 0;
+        for (int k = 0; k < 3; k++)
+            o->direction[k] = d[k] + noise * gauss(), n += o->direction[k] * o->direction[k];
+        for (int k = 0; k < 3; k++)
+            o->direction[k] /= sqrt(n);
+        o->sigma_rad = noise;
+    }
+}
+
+/* The sphere's check of the scale (§5.1). The mirror's parallax (the
+ * origins' spread, over the landmarks' distances) is what fixes it: on the
+ * rig's 2.5 cm sphere with bearings good to 1 mrad (and no error of the
+ * model) it fixes the scale to no better than a tenth (measured: 29 %), in
+ * agreement with the fit; on a 0.3 m sphere with bearings
+ * good to 10 µrad the fit finds the true scale, from a given scale 7 %
+ * off, within 3 of the σ it reports. */
+static void test_sphere_scale_check(void **st)
+{
+    (void)st;
+    static truth_t t;
+    state = 88172645463325252ull;
+    make(&t);
+    mirror_bearings(&t, 0.025, SIGMA);
+    pseq_tracker_problem_t pb = { .frame_count = FRAMES, .landmark_count = LANDMARKS, .obs_count = t.n_obs,
+                                  .obs = t.obs, .time_s = t.time_s, .travel_rig0 = { 0, 0, 1 }, .chord_m = 0.7,
+                                  .anchor = PSEQ_TRACKER_ANCHOR_POINTS, .anchor_up = { 0, 1, 0 }, .fit_scale = 1 };
+    memcpy(pb.anchor_dir, t.p[FRAMES - 1], sizeof pb.anchor_dir);
+    pseq_tracker_frame_t est[FRAMES];
+    pseq_tracker_report_t rep;
+    char msg[PSEQ_MESSAGE_SIZE] = "";
+    assert_int_equal(pseq_tracker_solve(&pb, est, NULL, &rep, msg), PSEQ_OK);
+    print_message("2.5 cm sphere, 1 mrad: fitted %.4g m per chord (true 0.7) ± %.3g\n", rep.unit_fit_m,
+                  rep.unit_sigma_m);
+    assert_true(rep.unit_sigma_m > 0.1 * pb.chord_m); /* measured: 0.2 m, 29 % */
+    assert_true(fabs(rep.unit_fit_m - 0.7) < 3 * rep.unit_sigma_m);
+    mirror_bearings(&t, 0.3, 1e-5);
+    pb.chord_m = 0.65;
+    assert_int_equal(pseq_tracker_solve(&pb, est, NULL, &rep, msg), PSEQ_OK);
+    print_message("0.3 m sphere, 10 µrad: fitted %.4f m per chord (true 0.7) ± %.4f\n", rep.unit_fit_m, rep.unit_sigma_m);
+    assert_true(rep.unit_sigma_m > 0 && rep.unit_sigma_m < 0.1);
+    assert_true(fabs(rep.unit_fit_m - 0.7) < 3 * rep.unit_sigma_m);
+    assert_true(fabs(rep.unit_fit_m - 0.7) < 0.5 * 0.05); /* moved at least half-way from the guess */
+}
+
 static void test_refuses(void **st)
 {
     (void)st;
@@ -272,6 +392,8 @@ int main(void)
         cmocka_unit_test(test_recovers_poses),
         cmocka_unit_test(test_drops_outliers),
         cmocka_unit_test(test_rolling_shutter),
+        cmocka_unit_test(test_covariance_matches_errors),
+        cmocka_unit_test(test_sphere_scale_check),
         cmocka_unit_test(test_refuses),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -39,6 +39,14 @@ check() { # NAME TRUTH ESTIMATE MAX_POS_MM MAX_ROT_DEG
     below "$rot" "$5" || fail "$1: orientation error $rot° RMS (at most $5)"
     below "$pos" "$(awk -v n="$npos" 'BEGIN { print n / 2 }')" || fail "$1: $pos mm is not half the end points' $npos mm"
     below "$rot" "$(awk -v n="$nrot" 'BEGIN { print n / 3 }')" || fail "$1: $rot° is not a third of the end points' $nrot°"
+    # The reported uncertainty agrees with the errors seen within 2× either
+    # way (spec/tracking.md §4.6): real / reported, position and orientation.
+    for pair in "$pos $(value reported_pos_mm "$line")" "$rot $(value reported_rot_deg "$line")"; do
+        set -- "$1" $pair
+        r=$(awk -v a="$2" -v b="$3" 'BEGIN { print a / b }')
+        echo "$1: real / reported $r"
+        below 0.5 "$r" && below "$r" 2 || fail "$1: error $2 against reported $3: not within 2× (spec/tracking.md §4.6)"
+    done
 }
 
 # 1. The paper's Fig. 9 scene: one lamp (behind a grating, seen in two
@@ -92,9 +100,21 @@ check lamps "$tmp/lamps.pseq" "$tmp/lamps-t.pseq" 11 1.1
 "$PSEQ" track -q --length 0.7 --start 0,0,-0.35 "$tmp/lamps.pseq" "$tmp/lamps-l.pseq" || fail "track lamps --length"
 check lamps-length "$tmp/lamps.pseq" "$tmp/lamps-l.pseq" 15 1.1
 
+# The sphere's check of the scale (spec/tracking.md §5.1): printed, the
+# poses those of the given scale. The mirror's parallax alone leaves the
+# scale undetermined here (measured: ±2.9 m on 0.7 m, the fit at its bound).
+"$PSEQ" track $ends --sphere-scale "$tmp/lamps.pseq" "$tmp/lamps-s.pseq" > "$tmp/out" || fail "track --sphere-scale"
+cat "$tmp/out"
+grep -q 'sphere check: the mirror.s parallax fits' "$tmp/out" || fail "--sphere-scale: $(cat "$tmp/out")"
+line=$("$py" "$top_srcdir/tests/track/track_errors.py" "$tmp/lamps-t.pseq" "$tmp/lamps-s.pseq") || fail "comparing"
+below "$(value pos_max_mm "$line")" 0.001 || fail "--sphere-scale changed the poses: $line"
+"$PSEQ" track $ends --sphere-radius-mm 25 "$tmp/lamps.pseq" "$tmp/x.pseq" 2> /dev/null &&
+    fail "--sphere-radius-mm without --sphere-scale accepted"
+
 # 3. Refusals: one line, a non-zero exit, no output.
 "$PSEQ" track "$tmp/fig9.pseq" "$tmp/x.pseq" 2> "$tmp/err" && fail "no scale accepted"
 grep -q 'scale' "$tmp/err" || fail "no scale: $(cat "$tmp/err")"
+"$PSEQ" track --sphere-scale "$tmp/fig9.pseq" "$tmp/x.pseq" 2> /dev/null && fail "the sphere alone taken as the scale"
 "$PSEQ" track $ends "$tmp/fig9.pseq" "$tmp/fig9.pseq" 2> /dev/null && fail "OUT = IN accepted"
 "$PSEQ" track $ends "$tmp/fig9.pseq" "$tmp/fig9-t.pseq" 2> /dev/null && fail "an existing OUT replaced without --force"
 "$PSEQ" track $ends --start 0,0 "$tmp/fig9.pseq" "$tmp/x.pseq" 2> /dev/null && fail "a bad vector accepted"
