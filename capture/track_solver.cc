@@ -498,6 +498,14 @@ struct Solver {
         return summary.IsSolutionUsable() ? (int)summary.iterations.size() : -1;
     }
 
+    // A fresh problem from the current state, solved: its iterations, or −1.
+    int solve_fresh()
+    {
+        ceres::Problem problem;
+        build(problem);
+        return solve(problem);
+    }
+
     double rms(std::vector<double> *per_frame, std::vector<uint32_t> *count)
     {
         double sum = 0;
@@ -613,9 +621,7 @@ pseq_result_t run(const pseq_tracker_problem_t *pb, pseq_tracker_frame_t *frames
     // 5σ off (a wrong association, a reflection of a lamp in a surface).
     int iterations = 0;
     for (int pass = 0; pass < 2; pass++) {
-        ceres::Problem problem;
-        S.build(problem);
-        int it = S.solve(problem);
+        int it = S.solve_fresh();
         if (it < 0)
             return say(message, PSEQ_ERR_INVALID_ARGUMENT, "the bundle adjustment found no usable solution: the sightings do not determine the poses");
         iterations += it;
@@ -635,9 +641,7 @@ pseq_result_t run(const pseq_tracker_problem_t *pb, pseq_tracker_frame_t *frames
     // the origins is now right).
     S.anchor();
     if (pb->anchor != PSEQ_TRACKER_ANCHOR_NONE) {
-        ceres::Problem problem;
-        S.build(problem);
-        int it = S.solve(problem);
+        int it = S.solve_fresh();
         if (it < 0)
             return say(message, PSEQ_ERR_INVALID_ARGUMENT, "the bundle adjustment found no usable solution in the anchor's frame");
         iterations += it;
@@ -737,19 +741,9 @@ pseq_result_t run(const pseq_tracker_problem_t *pb, pseq_tracker_frame_t *frames
         double kk = 0;
         if (kp.HasParameterBlock(&S.k) && kcov.Compute(kb, &kp) && kcov.GetCovarianceBlock(&S.k, &S.k, &kk))
             rep.unit_sigma_m = std::sqrt(std::fmax(0, kk)) * pb->chord_m * pb->chord_m;
-        // The scale is a shallow valley across the poses: solve again until
-        // it stays (Levenberg–Marquardt stops on the cost's small change).
         S.robust = 1;
-        for (int r = 0; r < 20; r++) {
-            double before = S.k;
-            ceres::Problem fp;
-            S.build(fp);
-            if (S.solve(fp) < 0)
-                break;
+        if (S.solve_fresh() >= 0)
             rep.unit_fit_m = 1 / S.k;
-            if (std::fabs(S.k - before) < 1e-4 * before)
-                break;
-        }
     }
     if (report)
         *report = rep;
