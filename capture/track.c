@@ -212,9 +212,11 @@ static pseq_result_t write_out(cal_input_t *in, const char *out, const pseq_trac
         rc = pseq_write_tracking_uncertainty(w, unc, count);
     if (!rc) {
         char opts[256];
-        snprintf(opts, sizeof opts, "anchor=%s smooth_m=%g turn_deg=%g along_axis_deg=%g threshold=%g gate_deg=%g",
+        snprintf(opts, sizeof opts,
+                 "anchor=%s smooth_m=%g turn_deg=%g along_axis_deg=%g threshold=%g gate_deg=%g sphere_scale=%d "
+                 "sphere_radius_mm=%g",
                  o->have_start && o->have_end ? "start,end" : "length", o->smooth_m, o->turn_deg, o->along_axis_deg,
-                 o->detect.threshold, o->associate.gate_deg);
+                 o->detect.threshold, o->associate.gate_deg, o->sphere_scale, o->sphere_radius_mm);
         rc = capture_write_provenance(w, "pseq track", o->command, opts, in->path);
     }
     if (!rc)

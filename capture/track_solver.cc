@@ -564,7 +564,9 @@ struct Solver {
                         A[g](J[g].cols[a], J[g].cols[b]) += J[g].values[a] * J[g].values[b];
         }
         double ws = 1, wp = 1;
-        for (int it = 0; it < 30; it++) {
+        // Each round is a dense eigendecomposition of N, O(n³) as the
+        // covariance's own SVD; the factors settle to 0.1 % in a few.
+        for (int it = 0; it < 10; it++) {
             Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(ws * A[0] + wp * A[1] + A[2]);
             const Eigen::VectorXd &lam = es.eigenvalues();
             double cut = 1e-12 * lam.cwiseAbs().maxCoeff();
@@ -577,7 +579,7 @@ struct Solver {
             double ns2 = rs > 1 ? chi2_s / rs : *s2_s, np2 = rp > 1 ? chi2_p / rp : *s2_p;
             if (!(ns2 > 0) || !std::isfinite(ns2) || !(np2 > 0) || !std::isfinite(np2))
                 break;
-            int done = std::fabs(ns2 - *s2_s) < 1e-4 * *s2_s && std::fabs(np2 - *s2_p) < 1e-4 * *s2_p;
+            int done = std::fabs(ns2 - *s2_s) < 1e-3 * *s2_s && std::fabs(np2 - *s2_p) < 1e-3 * *s2_p;
             *s2_s = ns2, *s2_p = np2, ws = 1 / ns2, wp = 1 / np2;
             if (done)
                 break;
