@@ -9,13 +9,7 @@
 # truth of the poses is the simulator's tracking record; the two known
 # points are its first and last positions. Measured figures in
 # spec/tracking.md §7; thresholds about 2× them.
-set -u
-tmp=$(mktemp -d) || exit 1
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
-PSEQ_DATA_DIR="$top_srcdir/data"; export PSEQ_DATA_DIR
-. "$top_srcdir/tests/python/env.sh"
-py=${PYTHON3_SYSTEM:-/usr/bin/python3}
+. "$top_srcdir/tests/track/lib.sh"
 if ! grep -q '^#define HAVE_CERES 1' "$top_builddir/config.h"; then
     echo "pseq track: built without Ceres Solver (tests/track/track.sh tests the refusal)"
     exit 77

@@ -6,13 +6,7 @@
 # (constant speed between them, no turn), which every estimate must beat by a
 # wide margin. Thresholds: the figures measured when this was written
 # (README, "Tracking from the probe images") with a margin of about 2×.
-set -u
-tmp=$(mktemp -d) || exit 1
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
-PSEQ_DATA_DIR="$top_srcdir/data"; export PSEQ_DATA_DIR
-. "$top_srcdir/tests/python/env.sh"
-py=${PYTHON3_SYSTEM:-/usr/bin/python3}
+. "$top_srcdir/tests/track/lib.sh"
 ends="--start 0,0,-0.35 --end 0,0,0.35"
 sim="--frames 40 --supersample 1 --roll-deg 5 --speed-variation 0.5 --threads 2 -q --truth-size 64x32"
 
