@@ -7,6 +7,7 @@
 
 #include "depth_proxy.h"
 #include "env_internal.h"
+#include "env_position.h"
 #include "pseq_mapping.h"
 #include "libformat/util/parallel.h"
 #include "libformat/util/vecmath.h"
@@ -262,7 +263,7 @@ double env_depth_proxy_inverse(const env_depth_proxy_t *p, double z, const doubl
     }
     double mu, mv;
     texel_footprint_t f;
-    pseq_mapping_position(p->mapping, u, &mu, &mv);
+    env_position(p->mapping, u, &mu, &mv); /* the lookup's own polynomial (env_position.h) */
     texel_footprint(p->mapping, p->width, p->height, mu, mv, &f);
     size_t cells = (size_t)p->width * p->height;
     const float *a = p->inverse + j0 * cells, *b = p->inverse + j1 * cells;
