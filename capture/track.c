@@ -185,6 +185,42 @@ static size_t merge_landmarks(pseq_tracker_obs_t *obs, size_t n_obs, size_t fram
     return merged;
 }
 
+/* §4.7: the poses on the two sides of a cut between frames i and i + 1 are
+ * tied together by the sightings only through landmarks seen on both sides
+ * (first seen at or before i, last after i); with fewer than two, only the
+ * motion priors join them, and the solve (and its covariance, which takes
+ * the priors at their word) says nothing about how the pieces lie: a pass
+ * change the association does not follow. The cut with the fewest such
+ * landmarks: *frame its i, the return value their count. */
+static size_t weakest_cut(const pseq_tracker_obs_t *obs, size_t n_obs, size_t frames, size_t landmarks,
+                          size_t *frame)
+{
+    size_t *first = malloc((landmarks ? landmarks : 1) * sizeof *first);
+    size_t *last = malloc((landmarks ? landmarks : 1) * sizeof *last);
+    size_t best = SIZE_MAX;
+    *frame = 0;
+    if (!first || !last) {
+        free(first), free(last);
+        return SIZE_MAX;
+    }
+    for (size_t l = 0; l < landmarks; l++)
+        first[l] = SIZE_MAX, last[l] = 0;
+    for (size_t s = 0; s < n_obs; s++) {
+        size_t l = obs[s].landmark, f = obs[s].frame;
+        first[l] = f < first[l] ? f : first[l];
+        last[l] = f > last[l] ? f : last[l];
+    }
+    for (size_t i = 0; i + 1 < frames; i++) {
+        size_t n = 0;
+        for (size_t l = 0; l < landmarks; l++)
+            n += first[l] <= i && last[l] > i;
+        if (n < best)
+            best = n, *frame = i;
+    }
+    free(first), free(last);
+    return best;
+}
+
 /* Write OUT: every record of IN but its tracking (kinds 6 and 15), then the
  * estimated tracking, its uncertainty and a provenance record (§6). */
 static pseq_result_t write_out(cal_input_t *in, const char *out, const pseq_track_options_t *o,
@@ -353,6 +389,17 @@ pseq_result_t pseq_track_session(const char *in_path, const char *out, const pse
             break;
         rep.landmarks -= merged;
         pb.landmark_count = rep.landmarks;
+    }
+    {
+        size_t cut, tie = weakest_cut(obs, m, F, rep.landmarks, &cut);
+        if (tie < 2) {
+            rc = pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_NOT_FOUND,
+                          "%s: %zu landmark%s seen both up to frame %lld and after it (fewer than two): the sightings do "
+                          "not tie the two parts of the path together, only the motion priors do (a pass change? "
+                          "spec/tracking.md §4.7); not tracked",
+                          in_path, tie, tie == 1 ? "" : "s", (long long)fd[cut].frame);
+            goto done;
+        }
     }
     rep.outliers = tr.outliers;
     rep.rms_deg = tr.final_rms_rad * 180 / M_PI;

@@ -9,5 +9,5 @@ tests_track_test_track_solver_LDADD = $(TRACK_LIBS) $(CAPTURE_LIBS) $(TESTLIBS) 
 tests_track_test_track_solver_LDFLAGS = $(TESTLDFLAGS)
 TESTS += tests/track/test-track-solver
 
-TESTS += tests/track/track.sh tests/track/track-freeform.sh
-EXTRA_DIST += tests/track/lib.sh tests/track/track.sh tests/track/track-freeform.sh tests/track/track_errors.py tests/track/render_diff.py tests/track/lamps-scene.json
+TESTS += tests/track/track.sh tests/track/track-freeform.sh tests/track/track-twopass.sh
+EXTRA_DIST += tests/track/lib.sh tests/track/track.sh tests/track/track-freeform.sh tests/track/track-twopass.sh tests/track/track_errors.py tests/track/render_diff.py tests/track/lamps-scene.json
