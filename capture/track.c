@@ -221,6 +221,38 @@ static size_t weakest_cut(const pseq_tracker_obs_t *obs, size_t n_obs, size_t fr
     return best;
 }
 
+/* §3.3: at a jump (between frames f − 1 and f), how many lamps tie the two
+ * sides: landmarks seen on both whose directions, turned into the solver
+ * frame by the solved orientations, move more than 1° from their first
+ * sighting's (the rays of a distant light stay parallel: it ties the
+ * orientations only). */
+static size_t lamps_across(const pseq_tracker_obs_t *obs, size_t n_obs, const pseq_tracker_frame_t *est,
+                           size_t landmarks, size_t f)
+{
+    size_t n = 0;
+    for (size_t l = 0; l < landmarks; l++) {
+        int before = 0, after = 0;
+        double lo[3] = { 0, 0, 0 }, spread = 0;
+        int have = 0;
+        for (size_t s = 0; s < n_obs; s++) {
+            if (obs[s].landmark != l)
+                continue;
+            before |= obs[s].frame < f;
+            after |= obs[s].frame >= f;
+            double d[3];
+            pseq_quat_rotate(est[obs[s].frame].orientation, obs[s].direction, d);
+            if (!have)
+                memcpy(lo, d, sizeof d), have = 1;
+            else {
+                double c = pseq_dot3(lo, d);
+                spread = fmax(spread, acos(c > 1 ? 1 : c < -1 ? -1 : c));
+            }
+        }
+        n += before && after && spread > M_PI / 180;
+    }
+    return n;
+}
+
 /* Write OUT: every record of IN but its tracking (kinds 6 and 15), then the
  * estimated tracking, its uncertainty and a provenance record (§6). */
 static pseq_result_t write_out(cal_input_t *in, const char *out, const pseq_track_options_t *o,
@@ -308,7 +340,9 @@ pseq_result_t pseq_track_session(const char *in_path, const char *out, const pse
     size_t *counts = calloc(F, sizeof *counts);
     uint32_t **ids = calloc(F, sizeof *ids);
     double *sig_mm = calloc(F, sizeof *sig_mm), *sig_deg = calloc(F, sizeof *sig_deg);
-    if (!fd || !est || !time_s || !samples || !unc || !bl || !counts || !ids || !sig_mm || !sig_deg) {
+    uint8_t *motion = calloc(F ? F : 1, 1), *turned = calloc(F ? F : 1, 1);
+    if (!fd || !est || !time_s || !samples || !unc || !bl || !counts || !ids || !sig_mm || !sig_deg || !motion ||
+        !turned) {
         rc = PSEQ_ERR_OUT_OF_MEMORY;
         goto done;
     }
@@ -325,8 +359,10 @@ pseq_result_t pseq_track_session(const char *in_path, const char *out, const pse
         time_s[f] = (double)(fd[f].time_us - fd[0].time_us) * 1e-6;
         rep.sightings += fd[f].blob_count;
     }
-    if ((rc = pseq_associate(bl, counts, F, &o->associate, ids, &rep.landmarks)))
+    if ((rc = pseq_associate(bl, counts, F, &o->associate, ids, &rep.landmarks, motion)))
         goto done;
+    for (size_t f = 0; f < F; f++)
+        rep.turns += turned[f] = motion[f] == PSEQ_ASSOCIATE_TURN;
     {
         /* Nothing to solve without a landmark seen twice (§4). */
         size_t *per = calloc(rep.landmarks ? rep.landmarks : 1, sizeof *per), usable = 0;
@@ -372,6 +408,7 @@ pseq_result_t pseq_track_session(const char *in_path, const char *out, const pse
         .along_axis_rad = o->along_axis_deg * M_PI / 180,
         .anchor = points ? PSEQ_TRACKER_ANCHOR_POINTS : PSEQ_TRACKER_ANCHOR_LENGTH,
         .fit_scale = o->sphere_scale,
+        .turned = turned,
         .threads = o->threads,
     };
     memcpy(pb.travel_rig0, o->travel_rig, sizeof pb.travel_rig0);
@@ -389,6 +426,17 @@ pseq_result_t pseq_track_session(const char *in_path, const char *out, const pse
             break;
         rep.landmarks -= merged;
         pb.landmark_count = rep.landmarks;
+    }
+    for (size_t f = 1; f < F; f++) {
+        size_t tie;
+        if (motion[f] == PSEQ_ASSOCIATE_JUMP && (tie = lamps_across(obs, m, est, rep.landmarks, f)) < 2) {
+            rc = pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_NOT_FOUND,
+                          "%s: at frame %lld the lamps jump across the image, and %zu lamp%s seen both before and "
+                          "after it (fewer than two): the rig moved further between two frames than the "
+                          "association follows (a pass that starts over? spec/tracking.md §3.3); not tracked",
+                          in_path, (long long)fd[f].frame, tie, tie == 1 ? " is" : "s are");
+            goto done;
+        }
     }
     {
         size_t cut, tie = weakest_cut(obs, m, F, rep.landmarks, &cut);
@@ -441,6 +489,10 @@ pseq_result_t pseq_track_session(const char *in_path, const char *out, const pse
         sig_deg[f] = 180 / M_PI * sqrt(fmax(0, u->rotation_cov[0] + u->rotation_cov[3] + u->rotation_cov[5]));
         /* As the simulator's tracker (spec/simulator.md §3). */
         s->quality = 1 / (1 + sig_mm[f] / 1 + sig_deg[f] / 0.1);
+        if (f)
+            rep.path_m += scale * pseq_length3((double[3]){ est[f].position[0] - est[f - 1].position[0],
+                                                            est[f].position[1] - est[f - 1].position[1],
+                                                            est[f].position[2] - est[f - 1].position[2] });
     }
     qsort(sig_mm, F, sizeof *sig_mm, by_double);
     qsort(sig_deg, F, sizeof *sig_deg, by_double);
@@ -455,7 +507,7 @@ done:
         for (size_t f = 0; f < F; f++)
             free(fd[f].blobs), free(fd[f].landmark);
     free(fd), free(obs), free(est), free(time_s), free(lms), free(samples), free(unc), free(bl), free(counts);
-    free(ids), free(sig_mm), free(sig_deg);
+    free(ids), free(sig_mm), free(sig_deg), free(motion), free(turned);
     cal_close(&in);
     if (report)
         *report = rep;

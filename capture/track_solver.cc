@@ -8,6 +8,7 @@
 #include <ceres/rotation.h>
 
 #include <Eigen/Dense>
+#include <Eigen/Sparse>
 #include <glog/logging.h>
 
 #include <cmath>
@@ -206,48 +207,76 @@ struct Solver {
     }
     // Initial orientations (§4.4): each frame turned from an earlier one by
     // the rotation (Kabsch's SVD solution of Wahba's problem) that best maps
-    // the landmarks both see; distant lights dominate, as their directions do
-    // not move with the rig.
+    // the landmarks both see. Distant lights should rule it, as their
+    // directions do not move with the rig, while a lamp's parallax would turn
+    // the frames with it and the chain add that up: so each rotation is
+    // reweighted (iteratively reweighted least squares, ten rounds), every
+    // landmark by 1/(r² + (0.1°)²), r its angle off the last round's rotation
+    // (at first, off the earlier frame's orientation: between frames the rig
+    // turns less than a lamp's parallax moves it).
     void init_orientations(std::vector<std::vector<size_t>> &by_frame)
     {
         size_t F = pb.frame_count;
+        const double floor = 0.1 * M_PI / 180;
         for (size_t i = 0; i < F; i++)
             q[4 * i] = 1, q[4 * i + 1] = q[4 * i + 2] = q[4 * i + 3] = 0;
+        std::vector<V3> from, to;
         for (size_t i = 1; i < F; i++) {
             std::memcpy(&q[4 * i], &q[4 * (i - 1)], 4 * sizeof(double));
             for (size_t back = 1; back <= 10 && back <= i; back++) {
                 size_t j = i - back;
-                M3 H = M3::Zero();
-                int shared = 0;
-                V3 first(0, 0, 0);
-                int spread = 0;
                 M3 Rj = to_matrix(&q[4 * j]);
+                from.clear(), to.clear();
+                int spread = 0;
                 for (size_t a : by_frame[i])
                     for (size_t b : by_frame[j])
                         if (pb.obs[a].landmark == pb.obs[b].landmark) {
-                            V3 di = vec(pb.obs[a].direction), wj = Rj * vec(pb.obs[b].direction);
-                            H += di * wj.transpose();
-                            if (!shared)
-                                first = di;
-                            else if (first.cross(di).norm() > 0.05)
-                                spread = 1;
-                            shared++;
+                            from.push_back(vec(pb.obs[a].direction));
+                            to.push_back(Rj * vec(pb.obs[b].direction));
+                            spread |= from[0].cross(from.back()).norm() > 0.05;
                         }
-                if (shared < 2 || !spread)
+                if (from.size() < 2 || !spread)
                     continue;
-                Eigen::JacobiSVD<M3> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
-                M3 U = svd.matrixU(), V = svd.matrixV();
-                M3 D = M3::Identity();
-                D(2, 2) = (V * U.transpose()).determinant() < 0 ? -1 : 1;
-                to_quat(V * D * U.transpose(), &q[4 * i]);
+                // The first weights take the frames as turned alike (the
+                // directions' own change), unless a turn lies between them.
+                bool turn = false;
+                for (size_t t = j; t < i; t++)
+                    turn |= across_turn(t);
+                std::vector<double> w(from.size(), 1);
+                if (!turn)
+                    for (size_t n = 0; n < from.size(); n++) {
+                        double r = (Rj * from[n]).cross(to[n]).norm();
+                        w[n] = 1 / (r * r + floor * floor);
+                    }
+                M3 R = M3::Identity();
+                for (int round = 0; round < 10; round++) {
+                    M3 H = M3::Zero();
+                    for (size_t n = 0; n < from.size(); n++)
+                        H += w[n] * from[n] * to[n].transpose();
+                    Eigen::JacobiSVD<M3> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+                    M3 U = svd.matrixU(), V = svd.matrixV();
+                    M3 D = M3::Identity();
+                    D(2, 2) = (V * U.transpose()).determinant() < 0 ? -1 : 1;
+                    R = V * D * U.transpose();
+                    for (size_t n = 0; n < from.size(); n++) {
+                        double r = (R * from[n]).cross(to[n]).norm();
+                        w[n] = 1 / (r * r + floor * floor);
+                    }
+                }
+                to_quat(R, &q[4 * i]);
                 break;
             }
         }
     }
 
-    // Initial positions: along the guessed direction of travel, in
-    // proportion to time, the chord one unit long.
-    void init_positions()
+    // Initial positions (§4.4): along the guessed direction of travel, in
+    // proportion to time, the chord one unit long. A path with a turn
+    // (`turned`) may come back on itself and its passes lie side by side,
+    // which no walk can guess: there the positions are solved from the
+    // lamps (place_by_lamps), the path one unit long, and the first solve
+    // holds that length (the gauge of a known length) instead of the chord,
+    // which a first guess cannot know.
+    void init_positions(const std::vector<std::vector<size_t>> &by_landmark)
     {
         size_t F = pb.frame_count;
         V3 u = vec(pb.travel_rig0);
@@ -257,9 +286,125 @@ struct Solver {
         double t0 = pb.time_s[0], t1 = pb.time_s[F - 1];
         for (size_t i = 0; i < F; i++) {
             double s = t1 > t0 ? (pb.time_s[i] - t0) / (t1 - t0) : (double)i / (double)(F - 1);
-            for (int k = 0; k < 3; k++)
-                p[3 * i + k] = s * u[k];
+            for (int c = 0; c < 3; c++)
+                p[3 * i + c] = s * u[c];
         }
+        bool any_turn = false;
+        for (size_t i = 0; i + 1 < F; i++)
+            any_turn |= across_turn(i);
+        if (!any_turn)
+            return;
+        // The unit is the path's length now, in metres unknown until the
+        // anchor (§5): the mirror's parallax (the origins, millimetres) is
+        // left out until then.
+        double k_was = k;
+        k = 0;
+        if (place_by_lamps(by_landmark, u))
+            gauge = PSEQ_TRACKER_ANCHOR_LENGTH;
+        else
+            k = k_was;
+    }
+
+    // The positions, the orientations being known, from every sighting of a
+    // lamp (a landmark whose directions turned into the solver frame spread
+    // over more than 2°): its point X lies on the sighting's ray,
+    // [R·d]×·(X − p − R·o·k) = 0, linear in the positions and the points;
+    // with the motion prior where it holds (not across a turn), p_0 = 0 and
+    // the rig's progress along its own travel axis, Σ (p_{i+1} − p_i)·R_i·u,
+    // one unit, the least-squares solution (sparse normal equations). Then
+    // scaled to a path one unit long. False (positions untouched) when the
+    // lamps and priors leave it undetermined.
+    bool place_by_lamps(const std::vector<std::vector<size_t>> &by_landmark, const V3 &u)
+    {
+        size_t F = pb.frame_count;
+        std::vector<long> col(pb.landmark_count, -1);
+        long n = 3 * (long)(F - 1);
+        for (size_t l = 0; l < pb.landmark_count; l++) {
+            std::vector<V3> dirs;
+            for (size_t s : by_landmark[l])
+                dirs.push_back(to_matrix(&q[4 * pb.obs[s].frame]) * vec(pb.obs[s].direction));
+            double spread = 0;
+            for (size_t a = 0; a < dirs.size(); a++)
+                for (size_t c = a + 1; c < dirs.size(); c++)
+                    spread = std::fmax(spread, std::acos(std::fmin(1.0, dirs[a].dot(dirs[c]))));
+            if (spread > 2 * M_PI / 180)
+                col[l] = n, n += 3;
+        }
+        std::vector<Eigen::Triplet<double>> t;
+        std::vector<double> rhs;
+        long row = 0;
+        auto put = [&](long r, long c, double v) {
+            if (c >= 0 && v != 0)
+                t.emplace_back((int)r, (int)c, v);
+        };
+        auto pcol = [](size_t i) { return i ? 3 * (long)(i - 1) : -1L; }; // p_0 = 0 is no unknown
+        for (size_t s = 0; s < pb.obs_count; s++) {
+            const pseq_tracker_obs_t &o = pb.obs[s];
+            if (col[o.landmark] < 0)
+                continue;
+            M3 R = to_matrix(&q[4 * o.frame]);
+            V3 d = R * vec(o.direction), off = R * vec(o.origin) * k;
+            M3 D;
+            D << 0, -d[2], d[1], d[2], 0, -d[0], -d[1], d[0], 0;
+            D /= o.sigma_rad;
+            V3 b = D * off;
+            for (int r = 0; r < 3; r++) {
+                for (int c = 0; c < 3; c++) {
+                    put(row + r, col[o.landmark] + c, D(r, c));
+                    if (pcol(o.frame) >= 0)
+                        put(row + r, pcol(o.frame) + c, -D(r, c));
+                }
+                rhs.push_back(b[r]);
+            }
+            row += 3;
+        }
+        if (pb.smooth_accel > 0)
+            for (size_t i = 1; i + 1 < F; i++) {
+                double h0 = pb.time_s[i] - pb.time_s[i - 1], h1 = pb.time_s[i + 1] - pb.time_s[i];
+                if (!(h0 > 0 && h1 > 0) || across_turn(i - 1) || across_turn(i))
+                    continue;
+                double w = 0.5 * (h0 + h1) / pb.smooth_accel;
+                for (int c = 0; c < 3; c++) {
+                    if (pcol(i - 1) >= 0)
+                        put(row, pcol(i - 1) + c, w / h0);
+                    put(row, pcol(i) + c, -w * (1 / h0 + 1 / h1));
+                    put(row, pcol(i + 1) + c, w / h1);
+                    rhs.push_back(0);
+                    row++;
+                }
+            }
+        const double progress_weight = 1e4;
+        for (size_t i = 0; i + 1 < F; i++) {
+            V3 v = to_matrix(&q[4 * i]) * u * progress_weight;
+            for (int c = 0; c < 3; c++) {
+                put(row, pcol(i + 1) + c, v[c]);
+                if (pcol(i) >= 0)
+                    put(row, pcol(i) + c, -v[c]);
+            }
+        }
+        rhs.push_back(progress_weight);
+        row++;
+        Eigen::SparseMatrix<double> A(row, n);
+        A.setFromTriplets(t.begin(), t.end());
+        Eigen::Map<Eigen::VectorXd> y(rhs.data(), (long)rhs.size());
+        Eigen::SparseMatrix<double> N = A.transpose() * A;
+        Eigen::VectorXd g = A.transpose() * y;
+        Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(N);
+        if (ldlt.info() != Eigen::Success)
+            return false;
+        Eigen::VectorXd x = ldlt.solve(g);
+        if (ldlt.info() != Eigen::Success || !x.allFinite())
+            return false;
+        double arc = 0;
+        for (size_t i = 1; i < F; i++)
+            arc += (x.segment<3>(pcol(i)) - (i > 1 ? V3(x.segment<3>(pcol(i - 1))) : V3(0, 0, 0))).norm();
+        if (!(arc > 0) || !std::isfinite(arc))
+            return false;
+        for (size_t i = 1; i < F; i++)
+            for (int c = 0; c < 3; c++)
+                p[3 * i + c] = x[pcol(i) + c] / arc;
+        p[0] = p[1] = p[2] = 0;
+        return true;
     }
 
     // Initial landmarks: the point nearest to all its rays (least squares),
@@ -304,13 +449,18 @@ struct Solver {
         }
     }
 
+    // Whether the rig turned between frames i and i + 1 (the problem's
+    // `turned`): the priors and interpolation that assume smooth motion stop
+    // there.
+    bool across_turn(size_t i) const { return pb.turned && i + 1 < pb.frame_count && pb.turned[i + 1]; }
+
     // The neighbouring frame a sighting's time leans towards, and how far
     // (0: the frame's own pose).
     size_t neighbour(const pseq_tracker_obs_t &o, double *a) const
     {
         size_t i = o.frame, j = o.dt_s > 0 ? i + 1 : i > 0 ? i - 1 : i;
         *a = 0;
-        if (o.dt_s == 0 || j >= pb.frame_count || j == i)
+        if (o.dt_s == 0 || j >= pb.frame_count || j == i || across_turn(i < j ? i : j))
             return i;
         double h = std::fabs(pb.time_s[j] - pb.time_s[i]);
         *a = h > 0 ? std::fmin(1.0, std::fabs(o.dt_s) / h) : 0;
@@ -369,7 +519,7 @@ struct Solver {
         if (pb.smooth_accel > 0)
             for (size_t i = 1; i + 1 < F; i++) {
                 double h0 = pb.time_s[i] - pb.time_s[i - 1], h1 = pb.time_s[i + 1] - pb.time_s[i];
-                if (!(h0 > 0 && h1 > 0))
+                if (!(h0 > 0 && h1 > 0) || across_turn(i - 1) || across_turn(i))
                     continue;
                 Smooth *f = new Smooth{ 1 / h0, 1 / h1, prior_weight * 0.5 * (h0 + h1) / pb.smooth_accel };
                 prior_ids.push_back(problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Smooth, 3, 3, 3, 3>(f), nullptr,
@@ -377,15 +527,18 @@ struct Solver {
             }
         if (pb.smooth_turn_rad > 0)
             for (size_t i = 0; i + 1 < F; i++)
-                prior_ids.push_back(problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Turn, 3, 4, 4>(new Turn{ prior_weight / pb.smooth_turn_rad }),
-                                         nullptr, &q[4 * i], &q[4 * (i + 1)]));
+                if (!across_turn(i))
+                    prior_ids.push_back(problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Turn, 3, 4, 4>(new Turn{ prior_weight / pb.smooth_turn_rad }),
+                                             nullptr, &q[4 * i], &q[4 * (i + 1)]));
         if (pb.along_axis_rad > 0) {
             V3 a = vec(pb.travel_rig0);
             if (!(a.norm() > 0))
                 a = V3(0, 0, 1);
             a.normalize();
             for (size_t i = 0; i < F; i++) {
-                size_t lo = i ? i - 1 : 0, hi = i + 1 < F ? i + 1 : F - 1;
+                size_t lo = i && !across_turn(i - 1) ? i - 1 : i, hi = i + 1 < F && !across_turn(i) ? i + 1 : i;
+                if (lo == hi)
+                    continue;
                 Heading *f = new Heading{ { a[0], a[1], a[2] }, prior_weight / pb.along_axis_rad };
                 prior_ids.push_back(problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Heading, 3, 4, 3, 3>(f), nullptr, &q[4 * i],
                                          &p[3 * lo], &p[3 * hi]));
@@ -479,6 +632,18 @@ struct Solver {
                 x[0] /= arc * n, x[1] /= arc * n, x[2] /= arc * n, x[3] /= n;
             }
             // The unit is now the path's length, which is what chord_m gives here.
+            k = 1 / pb.chord_m;
+        } else if (gauge != PSEQ_TRACKER_ANCHOR_NONE) {
+            // Solved with the path's length as the unit (a path with a turn,
+            // init_positions): back to the chord.
+            double len = vec(&p[3 * (F - 1)]).norm();
+            for (size_t i = 0; i < 3 * F; i++)
+                p[i] /= len;
+            for (size_t l = 0; l < pb.landmark_count; l++) {
+                double *x = &X[4 * l];
+                double n = std::sqrt((x[0] * x[0] + x[1] * x[1] + x[2] * x[2]) / (len * len) + x[3] * x[3]);
+                x[0] /= len * n, x[1] /= len * n, x[2] /= len * n, x[3] /= n;
+            }
             k = 1 / pb.chord_m;
         }
         gauge = pb.anchor;
@@ -613,7 +778,7 @@ pseq_result_t run(const pseq_tracker_problem_t *pb, pseq_tracker_frame_t *frames
         by_landmark[pb->obs[s].landmark].push_back(s);
     }
     S.init_orientations(by_frame);
-    S.init_positions();
+    S.init_positions(by_landmark);
     S.init_landmarks(by_landmark);
     pseq_tracker_report_t rep{};
     std::fill(S.seen.begin(), S.seen.end(), 2);
@@ -641,8 +806,9 @@ pseq_result_t run(const pseq_tracker_problem_t *pb, pseq_tracker_frame_t *frames
     // Into the anchor's frame and gauge (§4.3, §5), and solved there (it is
     // already the optimum up to the gauge; with a known length the unit of
     // the origins is now right).
+    int solved_gauge = S.gauge;
     S.anchor();
-    if (pb->anchor != PSEQ_TRACKER_ANCHOR_NONE) {
+    if (pb->anchor != PSEQ_TRACKER_ANCHOR_NONE || solved_gauge != PSEQ_TRACKER_ANCHOR_NONE) {
         int it = S.solve_fresh();
         if (it < 0)
             return say(message, PSEQ_ERR_INVALID_ARGUMENT, "the bundle adjustment found no usable solution in the anchor's frame");

@@ -59,6 +59,11 @@ typedef struct pseq_tracker_problem {
     int fit_scale;              /* 1: also check the scale against the mirror's own parallax (the origins,
                                    in metres from the sphere's known radius: §5.1); the poses returned are
                                    those at chord_m */
+    const uint8_t *turned;      /* [frame_count] or NULL: 1 at frame i when the rig turned between frames
+                                   i − 1 and i faster than the priors allow (a pass change: the
+                                   association's §3.3): no motion, turn or heading prior and no
+                                   rolling-shutter interpolation across it, and the first guess of the
+                                   positions walks each frame's heading (§4.4) */
     int max_iterations;         /* 0: 200 */
     int threads;                /* 0: 1 */
 } pseq_tracker_problem_t;

@@ -7,6 +7,7 @@
 
 #include "capture/track.h"
 #include "cli.h"
+#include "libformat/util/vecmath.h"
 
 static const char usage[] =
     "usage: pseq track [OPTIONS] (--start X,Y,Z --end X,Y,Z | --length M) IN OUT\n"
@@ -164,10 +165,25 @@ int cmd_track(int argc, char **argv)
     if (rep.near_landmarks == 0)
         cli_warn("%s: no landmark at a finite distance: the positions rest on the motion prior alone "
                  "(see their uncertainty)", paths[0]);
+    /* §5: two known points fix the path's heading through their chord; an
+     * error where the ends are placed turns the whole path by about
+     * error/chord (a serpentine's ends lie side by side). */
+    double chord = o.have_start && o.have_end ? pseq_length3((double[3]){ o.end[0] - o.start[0], o.end[1] - o.start[1],
+                                                                         o.end[2] - o.start[2] })
+                                              : 0;
+    if (chord > 0 && rep.path_m > 3 * chord)
+        cli_warn("%s: the known points are %.3g m apart on a %.3g m path: its heading rests on their chord, and an "
+                 "error at its ends turns all of it (see the orientations' uncertainty); --length, or points "
+                 "farther apart, anchor it better (spec/tracking.md §5)",
+                 paths[0], chord, rep.path_m);
+    char turns[48] = "";
+    if (rep.turns)
+        snprintf(turns, sizeof turns, ", %zu turn%s bridged", rep.turns, rep.turns == 1 ? "" : "s");
     if (!quiet)
-        printf("%s: %zu frames tracked from %zu landmarks (%zu near, %zu sightings, %zu dropped as outliers); "
+        printf("%s: %zu frames tracked from %zu landmarks (%zu near, %zu sightings, %zu dropped as outliers%s); "
                "residual %.4f° RMS; uncertainty per frame (median) %.3f mm, %.4f°%s\n",
-               paths[1], rep.frames, rep.landmarks, rep.near_landmarks, rep.sightings, rep.outliers, rep.rms_deg,
+               paths[1], rep.frames, rep.landmarks, rep.near_landmarks, rep.sightings, rep.outliers,
+               turns, rep.rms_deg,
                rep.median_sigma_mm, rep.median_sigma_deg, rep.covariance_ok ? "" : " (covariance unavailable)");
     if (o.sphere_scale && !quiet) {
         /* §5.1: the scale the mirror's parallax gives, against the one used. */
