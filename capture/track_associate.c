@@ -229,8 +229,9 @@ pseq_result_t pseq_associate(const pseq_blob_t *const *blobs, const size_t *coun
         }
         /* §3.3: most of last frame's landmarks and of this frame's blobs
          * unlinked — the rig turned between them faster than the gate
-         * follows (a pass change). Where one rotation carries at least three
-         * of them onto blobs, and more than the links found, the live
+         * follows (a pass change). Where one rotation carries most of them
+         * (at least three: with two, any pair as far apart fits one) onto
+         * blobs, and more than the links found, the live
          * landmarks are turned by it and the frame linked again, with twice
          * the gate for the jump in position that came with the turn. */
         size_t seen_last = 0;
@@ -241,7 +242,7 @@ pseq_result_t pseq_associate(const pseq_blob_t *const *blobs, const size_t *coun
         int turn = 0;
         if (f > 0 && fewer >= 3 && 2 * linked < fewer) {
             size_t carried = fit_turn(&k, blobs[f], nb, f, 2 * gate, o, R);
-            if (carried >= 3 && carried > linked) {
+            if (carried >= 3 && 2 * carried > fewer && carried > linked) {
                 for (size_t l = 0; l < k.n_lm; l++) {
                     double d[3];
                     rotate(R, k.lm[l].direction, d);

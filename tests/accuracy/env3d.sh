@@ -6,19 +6,19 @@
 #   y = 0, the fixture's lamp 0.3 m above that plane behind its slats;
 #   relative RMSE at points on, between and beside the passes, pooled over
 #   the points as sqrt(mean of squares). The lightfield must beat 1D
-#   reprojected over the two-pass 1D volume by ENV3D_MAX_RATIO (0.5 by
-#   default; the target of 1/3 is printed next to the figure);
+#   reprojected over the two-pass 1D volume by ENV3D_MAX_RATIO: the issue's
+#   target of 1/3 at 256 px and above (measured 0.23), 0.5 below;
 # - inside it: one pass assembled as a probe set is the 1D case, and the
 #   lookup must return environment1D's values (RMSE between them 0) and be
 #   no worse against the truth.
-# ENV3D_SIZE (mirror-ball pixels, default 128) sets the capture resolution:
-# the error of both methods has a floor from it (256 for the figure in the
-# README; about 4 times the time).
+# ENV3D_SIZE (mirror-ball pixels, default 256) sets the capture resolution:
+# the error of both methods has a floor from it (at 128 px the ratio is
+# 0.44: spec/environment3d.md §7; half the time).
 # shellcheck source=common.sh
 . "${top_srcdir:?}/tests/accuracy/common.sh"
 R=0.025
-SIZE=${ENV3D_SIZE:-128}
-MAX_RATIO=${ENV3D_MAX_RATIO:-0.5}
+SIZE=${ENV3D_SIZE:-256}
+if [ "$SIZE" -ge 256 ]; then MAX_RATIO=${ENV3D_MAX_RATIO:-0.333}; else MAX_RATIO=${ENV3D_MAX_RATIO:-0.5}; fi
 PATH_Z="--z0 -0.15 --z1 0.15"
 POINTS="0.0,0.0,0.05 0.025,0.0,-0.05 0.05,0.0,0.0 0.075,0.0,0.05 0.1,0.0,-0.05"
 assembly=$((SIZE * 3 / 2))x$((SIZE * 3 / 4))

@@ -24,8 +24,6 @@ if ! grep -q '^#define HAVE_CERES 1' "$top_builddir/config.h"; then
     echo "pseq track: built without Ceres Solver (tests/track/track.sh tests the refusal)"
     exit 77
 fi
-value() { echo "$2" | tr ' ' '\n' | sed -n "s/^$1=//p"; }
-below() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a < b) }'; }
 scene="$top_srcdir/tests/track/lamps-scene.json"
 simulate() {
     "$PSEQ" capture simulate "$tmp/$1.pseq" --scene "$scene" --frames 40 --passes 2 --pass-spacing-mm 100 $2 \
@@ -85,7 +83,6 @@ for v in s t; do
     "$top_builddir/tests/accuracy/sim-lookup" "$scene" "$tmp/1d-s.pseq" "$tmp/set-$v.pseq" $points > "$tmp/l-$v" ||
         fail "sim-lookup $v"
 done
-pooled() { awk '{ s += $3 * $3; n++ } END { if (n != 4) exit 1; printf "%.4f", sqrt(s / n) }' "$1"; }
 lt=$(pooled "$tmp/l-s") && le=$(pooled "$tmp/l-t") || fail "lookups missing"
 echo "serpentine lightfield: relative RMSE against the scene's radiance, pooled over 4 points: true poses $lt, estimated $le"
 below "$le" "$(awk -v t="$lt" 'BEGIN { print 1.25 * t }')" || fail "lightfield error $le with estimated poses, over 1.25 × $lt"

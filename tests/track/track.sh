@@ -20,9 +20,7 @@ if ! grep -q '^#define HAVE_CERES 1' "$top_builddir/config.h"; then
 fi
 
 # value KEY LINE: the number after KEY= in LINE
-value() { echo "$2" | tr ' ' '\n' | sed -n "s/^$1=//p"; }
 # below A B: A < B (floating point)
-below() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a < b) }'; }
 
 check() { # NAME TRUTH ESTIMATE MAX_POS_MM MAX_ROT_DEG
     line=$("$py" "$top_srcdir/tests/track/track_errors.py" "$2" "$3") || fail "$1: comparing"
