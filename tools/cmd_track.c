@@ -172,7 +172,7 @@ int cmd_track(int argc, char **argv)
     double chord = o.have_start && o.have_end ? pseq_length3((double[3]){ o.end[0] - o.start[0], o.end[1] - o.start[1],
                                                                          o.end[2] - o.start[2] })
                                               : 0;
-    if (chord > 0 && rep.path_m > 3 * chord)
+    if (chord > 0 && rep.path_m > 5 * chord)
         cli_warn("%s: the known points are %.3g m apart on a %.3g m path: its heading rests on their chord, and an "
                  "error at its ends turns all of it (see the orientations' uncertainty); --length, or points "
                  "farther apart, anchor it better (spec/tracking.md §5)",

@@ -50,18 +50,20 @@ if capture two "--frames 61 --passes 2 --pass-spacing 0.1"; then
         # shellcheck disable=SC2086
         "$FIXTURE" truth-at $at "$tmp/truth.exr" --near &&
             "$FIXTURE" env1d "$tmp/two-1d.pseq" $at "$tmp/rep.exr" --mode reprojected &&
+            "$FIXTURE" env1d "$tmp/two-1d.pseq" $at "$tmp/near.exr" --mode nearest &&
             "$FIXTURE" env3d "$tmp/two-set.pseq" $at "$tmp/lf.exr" || { fail=1; continue; }
         rep=$(rmse "$tmp/rep.exr" "$tmp/truth.exr") lf=$(rmse "$tmp/lf.exr" "$tmp/truth.exr")
-        printf 'two passes at (%s): relative RMSE against the physical radiance: lightfield %s, 1D reprojected %s\n' \
-            "$p" "$lf" "$rep"
-        echo "$lf $rep" >> "$tmp/two"
+        near=$(rmse "$tmp/near.exr" "$tmp/truth.exr")
+        printf 'two passes at (%s): relative RMSE against the physical radiance: lightfield %s, 1D reprojected %s, nearest %s\n' \
+            "$p" "$lf" "$rep" "$near"
+        echo "$lf $rep $near" >> "$tmp/two"
     done
     awk -v max="$MAX_RATIO" -v size="$SIZE" '
-        { lf += $1 * $1; rep += $2 * $2; n++ }
+        { lf += $1 * $1; rep += $2 * $2; near += $3 * $3; n++ }
         END {
             if (n < 5) { print "two passes: points missing"; exit 1 }
-            lf = sqrt(lf / n); rep = sqrt(rep / n); r = lf / rep
-            printf "two passes, %d px, pooled over %d points: lightfield %.4f, 1D reprojected %.4f: ratio %.3f (issue target 0.333, test limit %s)\n", size, n, lf, rep, r, max
+            lf = sqrt(lf / n); rep = sqrt(rep / n); near = sqrt(near / n); r = lf / rep
+            printf "two passes, %d px, pooled over %d points: lightfield %.4f, 1D reprojected %.4f, nearest %.4f: ratio %.3f (issue target 0.333, test limit %s)\n", size, n, lf, rep, near, r, max
             exit !(r <= max)
         }' "$tmp/two" || { echo "two passes: lightfield not within $MAX_RATIO of 1D reprojected"; fail=1; }
 fi

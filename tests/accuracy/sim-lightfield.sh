@@ -29,11 +29,11 @@ assembly=$((SIZE * 3 / 2))x$((SIZE * 3 / 4))
     { echo "sim-lookup failed"; exit 1; }
 cat "$tmp/out"
 awk -v max="$MAX_RATIO" '
-    { lf += $3 * $3; rep += $5 * $5; n++ }
+    { lf += $3 * $3; rep += $5 * $5; near += $7 * $7; n++ }
     END {
         if (n != 5) { print "points missing"; exit 1 }
-        lf = sqrt(lf / n); rep = sqrt(rep / n); r = lf / rep
-        printf "simulated two passes, pooled over %d points: lightfield %.4f, 1D reprojected %.4f: ratio %.3f (issue target 0.333, test limit %s)\n", n, lf, rep, r, max
+        lf = sqrt(lf / n); rep = sqrt(rep / n); near = sqrt(near / n); r = lf / rep
+        printf "simulated two passes, pooled over %d points: lightfield %.4f, 1D reprojected %.4f, nearest %.4f: ratio %.3f (issue target 0.333, test limit %s)\n", n, lf, rep, near, r, max
         exit !(r <= max)
     }' "$tmp/out" || { echo "lightfield not within $MAX_RATIO of 1D reprojected"; fail=1; }
 exit $fail
