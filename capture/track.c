@@ -11,6 +11,7 @@
 
 #include "pseq_records.h"
 #include "calibrate_common.h"
+#include "track_bridge.h"
 #include "track_solver.h"
 #include "libformat/util/message.h"
 #include "libformat/util/vecmath.h"
@@ -124,6 +125,65 @@ static double sighting_error(const pseq_tracker_obs_t *s, const pseq_tracker_fra
     return acos(c > 1 ? 1 : c < -1 ? -1 : c);
 }
 
+/* Landmark l becomes into[l] (into[l] ≤ l, into[into[l]] = into[l]), and
+ * the ids left are numbered 0, 1, … in order. 0 when out of memory (nothing
+ * changed). */
+static int renumber(pseq_tracker_obs_t *obs, size_t n_obs, size_t count, const uint32_t *into)
+{
+    uint32_t *id = malloc((count ? count : 1) * sizeof *id), next = 0;
+    if (!id)
+        return 0;
+    for (size_t l = 0; l < count; l++)
+        id[l] = into[l] == l ? next++ : id[into[l]];
+    for (size_t s = 0; s < n_obs; s++)
+        obs[s].landmark = id[obs[s].landmark];
+    free(id);
+    return 1;
+}
+
+/* §3.4: every jump the association marked, bridged where the lamps' solved
+ * places on its two sides match (track_bridge.c): the second side's lamps
+ * take the first side's ids, and the jump becomes a break in the motion
+ * (turned: no prior across it, positions started from the lamps, §4.4).
+ * Returns how many were bridged; *count is the landmarks left. */
+static size_t bridge_jumps(pseq_tracker_problem_t *pb, pseq_tracker_obs_t *obs, const uint8_t *motion,
+                           uint8_t *turned, size_t *count)
+{
+    size_t F = pb->frame_count, bridged = 0, from = 0;
+    for (size_t f = 1; f < F; f++) {
+        if (motion[f] != PSEQ_ASSOCIATE_JUMP)
+            continue;
+        size_t to = f + 1;
+        while (to < F && motion[to] != PSEQ_ASSOCIATE_JUMP)
+            to++;
+        if (pseq_bridge_jump(pb, obs, from, f, to)) {
+            turned[f] = 1;
+            bridged++;
+        }
+        from = f;
+    }
+    if (!bridged)
+        return 0;
+    /* the second sides' old lamp ids are now unused: number the rest again */
+    uint32_t *into = malloc((*count ? *count : 1) * sizeof *into);
+    uint8_t *used = calloc(*count ? *count : 1, 1);
+    if (into && used) {
+        for (size_t s = 0; s < pb->obs_count; s++)
+            used[obs[s].landmark] = 1;
+        uint32_t last = 0;
+        for (size_t l = 0; l < *count; l++)
+            into[l] = used[l] ? (uint32_t)(last = (uint32_t)l) : last;
+        size_t left = 0;
+        for (size_t l = 0; l < *count; l++)
+            left += used[l];
+        if (renumber(obs, pb->obs_count, *count, into))
+            *count = left;
+    }
+    free(into), free(used);
+    pb->landmark_count = *count;
+    return bridged;
+}
+
 /* §3.2: a landmark lost and found again under a new id (a lamp behind the
  * bars of a grating, or one that left the usable disc for a while) is the
  * same point in the solution: merge a landmark into an earlier one that no
@@ -169,18 +229,8 @@ static size_t merge_landmarks(pseq_tracker_obs_t *obs, size_t n_obs, size_t fram
             }
         }
     }
-    if (merged) {
-        uint32_t *id = malloc(count * sizeof *id), next = 0;
-        if (!id) {
-            free(into), free(seen);
-            return 0;
-        }
-        for (size_t l = 0; l < count; l++)
-            id[l] = into[l] == l ? next++ : id[into[l]];
-        for (size_t s = 0; s < n_obs; s++)
-            obs[s].landmark = id[obs[s].landmark];
-        free(id);
-    }
+    if (merged && !renumber(obs, n_obs, count, into))
+        merged = 0;
     free(into), free(seen);
     return merged;
 }
@@ -414,6 +464,7 @@ pseq_result_t pseq_track_session(const char *in_path, const char *out, const pse
     memcpy(pb.travel_rig0, o->travel_rig, sizeof pb.travel_rig0);
     memcpy(pb.anchor_dir, e, sizeof pb.anchor_dir);
     memcpy(pb.anchor_up, o->up, sizeof pb.anchor_up);
+    rep.jumps = bridge_jumps(&pb, obs, motion, turned, &rep.landmarks);
     pseq_tracker_report_t tr;
     char why[PSEQ_MESSAGE_SIZE];
     for (int round = 0; round < 3; round++) {

@@ -40,6 +40,7 @@ typedef struct pseq_track_report {
     size_t frames, landmarks, sightings, outliers;
     size_t near_landmarks;         /* of them, at a finite distance */
     size_t turns;                  /* turns between frames the association bridged (spec/tracking.md §3.3) */
+    size_t jumps;                  /* jumps bridged by the lamps' solved places (§3.4) */
     double path_m;                 /* the estimated path's length (the sum of its steps), metres */
     double rms_deg;                /* RMS angular residual of the solve */
     double median_sigma_mm, median_sigma_deg; /* per-frame uncertainty, medians over frames */

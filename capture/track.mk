@@ -11,6 +11,8 @@ libpseq_track_la_SOURCES = \
 	capture/track_detect.c \
 	capture/track_associate.h \
 	capture/track_associate.c \
+	capture/track_bridge.h \
+	capture/track_bridge.c \
 	capture/track_solver.h
 libpseq_track_la_CPPFLAGS = $(AM_CPPFLAGS)
 libpseq_track_la_CFLAGS = $(AM_CFLAGS)

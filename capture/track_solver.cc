@@ -936,3 +936,18 @@ extern "C" pseq_result_t pseq_tracker_solve(const pseq_tracker_problem_t *proble
         return say(message, PSEQ_ERR_INVALID_ARGUMENT, "bundle adjustment: an unknown exception");
     }
 }
+
+extern "C" int pseq_tracker_rotation(const double (*from)[3], const double (*to)[3], size_t n, double q[4])
+{
+    // Kabsch's SVD solution of Wahba's problem, as the start of §4.4.
+    if (n < 2)
+        return 0;
+    M3 H = M3::Zero();
+    for (size_t i = 0; i < n; i++)
+        H += vec(from[i]) * vec(to[i]).transpose();
+    Eigen::JacobiSVD<M3> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    M3 U = svd.matrixU(), V = svd.matrixV(), D = M3::Identity();
+    D(2, 2) = (V * U.transpose()).determinant() < 0 ? -1 : 1;
+    to_quat(V * D * U.transpose(), q);
+    return std::isfinite(q[0]);
+}

@@ -98,6 +98,11 @@ pseq_result_t pseq_tracker_solve(const pseq_tracker_problem_t *problem, pseq_tra
                                  double (*landmarks)[4], pseq_tracker_report_t *report,
                                  char message[PSEQ_MESSAGE_SIZE]);
 
+/* The rotation q (unit quaternion) that best takes the unit vectors
+ * from[0..n) to to[0..n) (Kabsch's SVD solution of Wahba's problem). 0 when
+ * n < 2 or without Ceres (and Eigen). */
+int pseq_tracker_rotation(const double (*from)[3], const double (*to)[3], size_t n, double q[4]);
+
 #ifdef __cplusplus
 }
 #endif

@@ -12,3 +12,9 @@ pseq_result_t pseq_tracker_solve(const pseq_tracker_problem_t *problem, pseq_tra
     return pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_UNSUPPORTED,
                     "this pseq was built without Ceres Solver: install libceres-dev, then ./configure and make");
 }
+
+int pseq_tracker_rotation(const double (*from)[3], const double (*to)[3], size_t n, double q[4])
+{
+    (void)from, (void)to, (void)n, (void)q;
+    return 0;
+}

@@ -177,9 +177,12 @@ int cmd_track(int argc, char **argv)
                  "error at its ends turns all of it (see the orientations' uncertainty); --length, or points "
                  "farther apart, anchor it better (spec/tracking.md §5)",
                  paths[0], chord, rep.path_m);
-    char turns[48] = "";
+    char turns[96] = "";
     if (rep.turns)
         snprintf(turns, sizeof turns, ", %zu turn%s bridged", rep.turns, rep.turns == 1 ? "" : "s");
+    if (rep.jumps)
+        snprintf(turns + strlen(turns), sizeof turns - strlen(turns), ", %zu jump%s bridged", rep.jumps,
+                 rep.jumps == 1 ? "" : "s");
     if (!quiet)
         printf("%s: %zu frames tracked from %zu landmarks (%zu near, %zu sightings, %zu dropped as outliers%s); "
                "residual %.4f° RMS; uncertainty per frame (median) %.3f mm, %.4f°%s\n",

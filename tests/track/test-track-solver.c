@@ -5,7 +5,8 @@
  * unit long), and the bearings they give computed here by the model of
  * spec/tracking.md §4.1, with noise. The solver must find the poses back to
  * within what the noise allows, drop sightings made wrong on purpose, and
- * refuse problems it cannot solve. */
+ * refuse problems it cannot solve; the bridge across a jump
+ * (capture/track_bridge.c) must match a raster's lamps to their true ids. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -15,6 +16,7 @@
 
 #include <cmocka.h>
 
+#include "capture/track_bridge.h"
 #include "capture/track_solver.h"
 
 #define FRAMES 24
@@ -58,6 +60,31 @@ typedef struct truth {
     size_t n_obs;
 } truth_t;
 
+/* The sighting of landmark X from a rig at pos (chords) turned by q:
+ * v = Rᵀ(X_xyz − w·pos) − w·o, o a point on a 2.5 cm sphere (in chords of
+ * 0.7 m), normalised, plus noise of SIGMA per axis across it. */
+static void bearing(const double pos[3], const double q[4], const double X[4], pseq_tracker_obs_t *o)
+{
+    double R[3][3], w[3], v[3];
+    matrix(q, R);
+    for (int k = 0; k < 3; k++)
+        w[k] = X[k] - X[3] * pos[k];
+    for (int k = 0; k < 3; k++)
+        v[k] = R[0][k] * w[0] + R[1][k] * w[1] + R[2][k] * w[2];
+    double n = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    for (int k = 0; k < 3; k++)
+        o->origin[k] = 0.025 * v[k] / n; /* the metres the solver gets; the model divides by chord_m */
+    for (int k = 0; k < 3; k++)
+        v[k] -= X[3] * o->origin[k] / 0.7;
+    n = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    for (int k = 0; k < 3; k++)
+        o->direction[k] = v[k] / n + SIGMA * gauss();
+    n = sqrt(o->direction[0] * o->direction[0] + o->direction[1] * o->direction[1] +
+             o->direction[2] * o->direction[2]);
+    for (int k = 0; k < 3; k++)
+        o->direction[k] /= n;
+}
+
 /* A gently curving path with a roll and a yaw that vary; lamps around it
  * one to two chords away; two lights at infinity. */
 /* With `rolling`, sighting k of a frame is made at a time between the frame
@@ -99,8 +126,7 @@ static void make_at(truth_t *t, int rolling)
     static const double far[FAR][3] = { { -0.6, 0.8, 0 }, { 0.48, 0.6, 0.64 } };
     for (int l = 0; l < FAR; l++)
         memcpy(t->X[NEAR + l], far[l], sizeof far[l]);
-    /* Bearings: v = Rᵀ(X_xyz − w·p) − w·o, o a point on a 2.5 cm sphere (in
-     * chords of 0.7 m), normalised, plus noise of SIGMA per axis across it. */
+    /* Bearings (bearing()), from the pose at the sighting's time. */
     for (int i = 0; i < FRAMES; i++) {
         for (int l = 0; l < LANDMARKS; l++) {
             if (l == 2 && i % 3 == 1)
@@ -109,7 +135,7 @@ static void make_at(truth_t *t, int rolling)
             o->frame = (uint32_t)i;
             o->landmark = (uint32_t)l;
             o->sigma_rad = SIGMA;
-            double a = rolling ? 0.45 * sin(1.7 * l + i) : 0, q[4], pos[3], R[3][3];
+            double a = rolling ? 0.45 * sin(1.7 * l + i) : 0, q[4], pos[3];
             int j = a > 0 ? i + 1 : i - 1;
             if (j < 0 || j >= FRAMES)
                 a = 0, j = i;
@@ -122,24 +148,7 @@ static void make_at(truth_t *t, int rolling)
             for (int k = 0; k < 3; k++)
                 pos[k] = (1 - fa) * t->p[i][k] + fa * t->p[j][k];
             o->dt_s = a * (t->time_s[1] - t->time_s[0]);
-            matrix(q, R);
-            double w[3], v[3];
-            for (int k = 0; k < 3; k++)
-                w[k] = t->X[l][k] - t->X[l][3] * pos[k];
-            for (int k = 0; k < 3; k++)
-                v[k] = R[0][k] * w[0] + R[1][k] * w[1] + R[2][k] * w[2];
-            double n = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-            for (int k = 0; k < 3; k++)
-                o->origin[k] = 0.025 * v[k] / n; /* the metres the solver gets; the model divides by chord_m */
-            for (int k = 0; k < 3; k++)
-                v[k] -= t->X[l][3] * o->origin[k] / 0.7;
-            n = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-            for (int k = 0; k < 3; k++)
-                o->direction[k] = v[k] / n + SIGMA * gauss();
-            n = sqrt(o->direction[0] * o->direction[0] + o->direction[1] * o->direction[1] +
-                     o->direction[2] * o->direction[2]);
-            for (int k = 0; k < 3; k++)
-                o->direction[k] /= n;
+            bearing(pos, q, t->X[l], o);
         }
     }
 }
@@ -386,6 +395,69 @@ static void test_refuses(void **st)
     assert_true(strlen(msg) > 0);
 }
 
+/* A raster (spec/tracking.md §3.4): the first half of the frames along z,
+ * the second half along z again 0.15 chords to the side, started over; the
+ * second half's lamps under new ids (as the association gives them after a
+ * jump), the distant lights under their own. With `other_room`, the second
+ * half's lamps are other points, which no similarity maps onto the first's. */
+static void make_raster(truth_t *t, int other_room, uint32_t *true_id)
+{
+    make(t); /* the landmarks */
+    t->n_obs = 0;
+    int half = FRAMES / 2;
+    for (int i = 0; i < FRAMES; i++) {
+        int side = i >= half, j = i - side * half;
+        double pos[3] = { 0.15 * side, 0.02 * sin(j), 0.8 * j / (half - 1) }, q[4];
+        quat((double[3]){ 0, 0, 1 }, 0.05 * sin(0.7 * i), q);
+        for (int l = 0; l < LANDMARKS; l++) {
+            double X[4];
+            memcpy(X, t->X[l], sizeof X);
+            if (side && other_room && l < NEAR) {
+                double moved[3] = { X[0] / X[3] + 0.3 * sin(3.0 * l), X[1] / X[3] + 0.4 * cos(2.0 * l),
+                                    X[2] / X[3] + 0.2 * l },
+                       n = sqrt(moved[0] * moved[0] + moved[1] * moved[1] + moved[2] * moved[2] + 1);
+                for (int k = 0; k < 3; k++)
+                    X[k] = moved[k] / n;
+                X[3] = 1 / n;
+            }
+            pseq_tracker_obs_t *o = &t->obs[t->n_obs];
+            o->frame = (uint32_t)i;
+            o->landmark = (uint32_t)(side && l < NEAR ? LANDMARKS + l : l);
+            o->sigma_rad = SIGMA;
+            true_id[t->n_obs++] = (uint32_t)l;
+            bearing(pos, q, X, o);
+        }
+    }
+}
+
+/* The bridge matches every lamp of the second half to the first's, and
+ * renames their sightings to the true ids; another room is not matched,
+ * and nothing is renamed. */
+static void test_bridges_a_raster(void **st)
+{
+    (void)st;
+    static truth_t t;
+    static uint32_t true_id[FRAMES * LANDMARKS];
+    for (int other = 0; other < 2; other++) {
+        make_raster(&t, other, true_id);
+        pseq_tracker_problem_t pb = { .frame_count = FRAMES, .landmark_count = LANDMARKS + NEAR,
+                                      .obs_count = t.n_obs, .obs = t.obs, .time_s = t.time_s,
+                                      .travel_rig0 = { 0, 0, 1 }, .chord_m = 0.7 };
+        static pseq_tracker_obs_t before[FRAMES * LANDMARKS];
+        memcpy(before, t.obs, sizeof before);
+        size_t matched = pseq_bridge_jump(&pb, t.obs, 0, FRAMES / 2, FRAMES);
+        print_message("%s: %zu lamps matched\n", other ? "another room" : "the same room", matched);
+        if (!other) {
+            assert_int_equal(matched, NEAR);
+            for (size_t s = 0; s < t.n_obs; s++)
+                assert_int_equal(t.obs[s].landmark, true_id[s]);
+        } else {
+            assert_int_equal(matched, 0);
+            assert_memory_equal(t.obs, before, t.n_obs * sizeof *t.obs);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -395,6 +467,7 @@ int main(void)
         cmocka_unit_test(test_covariance_matches_errors),
         cmocka_unit_test(test_sphere_scale_check),
         cmocka_unit_test(test_refuses),
+        cmocka_unit_test(test_bridges_a_raster),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

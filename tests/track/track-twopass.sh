@@ -14,11 +14,11 @@
 #   0.1 m apart, it must warn that the heading rests on that short chord and
 #   not claim more than it knows (reported at least a third of the error).
 # - a raster (no --serpentine): the rig starts the second pass over, 0.7 m
-#   back, between two frames; no landmark at a finite distance is seen on
-#   both sides, so nothing ties the passes: pseq track must refuse it — one
-#   line naming the session and the frame, non-zero exit, no output, the
-#   input unchanged — instead of writing a path 230 mm wrong with a reported
-#   16 mm (what it did before the check).
+#   back, between two frames; the lamps jump across the image and start new
+#   landmarks. Each side is solved alone and the lamps matched by their
+#   solved places (§3.4): with its ends (0.71 m apart) as the known points it
+#   must track as the serpentine does. Before §3.4 it was refused, and
+#   before that tracked 230 mm wrong with a reported 16 mm.
 . "$top_srcdir/tests/track/lib.sh"
 if ! grep -q '^#define HAVE_CERES 1' "$top_builddir/config.h"; then
     echo "pseq track: built without Ceres Solver (tests/track/track.sh tests the refusal)"
@@ -87,13 +87,26 @@ lt=$(pooled "$tmp/l-s") && le=$(pooled "$tmp/l-t") || fail "lookups missing"
 echo "serpentine lightfield: relative RMSE against the scene's radiance, pooled over 4 points: true poses $lt, estimated $le"
 below "$le" "$(awk -v t="$lt" 'BEGIN { print 1.25 * t }')" || fail "lightfield error $le with estimated poses, over 1.25 × $lt"
 
-cp "$tmp/raster.pseq" "$tmp/before.pseq"
-if "$PSEQ" track -q $by_ends "$tmp/raster.pseq" "$tmp/r.pseq" 2> "$tmp/err"; then
-    fail "pseq track tracked a raster whose passes no lamp ties together"
-fi
-cat "$tmp/err"
-[ "$(wc -l < "$tmp/err")" -eq 1 ] || fail "not one line of error"
-grep -q "raster.pseq: at frame 20 the lamps jump across the image" "$tmp/err" || fail "the error does not name the jump (frame 20)"
-[ ! -e "$tmp/r.pseq" ] && [ ! -e "$tmp/r.pseq.partial" ] || fail "an output was written"
-cmp -s "$tmp/raster.pseq" "$tmp/before.pseq" || fail "the input was modified"
+ends=$("$py" - "$tmp/raster.pseq" <<'PY'
+import sys
+import probeseq
+t = probeseq.open(sys.argv[1]).tracking
+print("--start %.6f,%.6f,%.6f --end %.6f,%.6f,%.6f" % (*t["position"][0], *t["position"][-1]))
+PY
+) || fail "reading the raster's end points"
+"$PSEQ" track $ends "$tmp/raster.pseq" "$tmp/r.pseq" > "$tmp/out" 2> "$tmp/err" || { cat "$tmp/err"; fail "track the raster"; }
+cat "$tmp/out" "$tmp/err"
+grep -q "1 jump bridged" "$tmp/out" || fail "the raster's jump was not bridged"
+[ ! -s "$tmp/err" ] || fail "pseq track warned on the raster"
+line=$("$py" "$top_srcdir/tests/track/track_errors.py" "$tmp/raster.pseq" "$tmp/r.pseq") || fail "comparing"
+echo "raster: $line"
+pos=$(value pos_rms_mm "$line"); rot=$(value rot_rms_deg "$line")
+below "$pos" 15 || fail "raster: position error $pos mm RMS (at most 15)"
+below "$rot" 1.1 || fail "raster: orientation error $rot° RMS (at most 1.1)"
+for pair in "$pos $(value reported_pos_mm "$line")" "$rot $(value reported_rot_deg "$line")"; do
+    set -- $pair
+    r=$(awk -v a="$1" -v b="$2" 'BEGIN { print a / b }')
+    echo "raster: real / reported $r"
+    below 0.5 "$r" && below "$r" 2 || fail "raster: error $1 against reported $2: not within 2×"
+done
 exit 0
