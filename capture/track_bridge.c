@@ -100,7 +100,8 @@ size_t pseq_bridge_jump(const pseq_tracker_problem_t *pb, pseq_tracker_obs_t *ob
 {
     side_t A = { 0 }, B = { 0 };
     size_t L = pb->landmark_count, matched = 0;
-    uint32_t *rename = NULL;
+    uint32_t *rename = NULL, *trial = NULL; /* the best renaming so far, and the hypothesis' */
+    uint8_t *taken = NULL;                  /* A's lamps the hypothesis has used */
     double (*da)[3] = NULL, (*db)[3] = NULL;
     if (!solve_side(pb, from, jump, &A) || !solve_side(pb, jump, to, &B))
         goto done;
@@ -108,7 +109,9 @@ size_t pseq_bridge_jump(const pseq_tracker_problem_t *pb, pseq_tracker_obs_t *ob
      * distant lights keep their ids across a jump: §3.3): B's frame to A's. */
     da = malloc((L ? L : 1) * sizeof *da), db = malloc((L ? L : 1) * sizeof *db);
     rename = malloc((L ? L : 1) * sizeof *rename);
-    if (!da || !db || !rename)
+    trial = malloc((L ? L : 1) * sizeof *trial);
+    taken = malloc(L ? L : 1);
+    if (!da || !db || !rename || !trial || !taken)
         goto done;
     size_t shared = 0;
     for (size_t l = 0; l < L; l++)
@@ -155,15 +158,10 @@ size_t pseq_bridge_jump(const pseq_tracker_problem_t *pb, pseq_tracker_obs_t *ob
                     for (int k = 0; k < 3; k++)
                         t[k] = pa1[k] - s * rp[k];
                     /* carry every lamp of B; nearest lamp of A within the tolerance */
-                    uint32_t *try_ = malloc(L * sizeof *try_);
-                    uint8_t *taken = calloc(L, 1);
-                    if (!try_ || !taken) {
-                        free(try_), free(taken);
-                        goto done;
-                    }
+                    memset(taken, 0, L);
                     size_t n = 0;
                     for (size_t b = 0; b < L; b++) {
-                        try_[b] = (uint32_t)b;
+                        trial[b] = (uint32_t)b;
                         if (!B.lamp[b] || A.seen[b])
                             continue;
                         double pbb[3], m[3];
@@ -182,13 +180,12 @@ size_t pseq_bridge_jump(const pseq_tracker_problem_t *pb, pseq_tracker_obs_t *ob
                                 nd = pseq_length3(d), near = a;
                         }
                         if (near != SIZE_MAX)
-                            try_[b] = (uint32_t)near, taken[near] = 1, n++;
+                            trial[b] = (uint32_t)near, taken[near] = 1, n++;
                     }
                     if (n > best) {
                         best = n;
-                        memcpy(rename, try_, L * sizeof *rename);
+                        memcpy(rename, trial, L * sizeof *rename);
                     }
-                    free(try_), free(taken);
                 }
         }
     /* Most of the smaller side's lamps, and at least two (with two, the
@@ -205,6 +202,6 @@ size_t pseq_bridge_jump(const pseq_tracker_problem_t *pb, pseq_tracker_obs_t *ob
     }
 done:
     side_free(&A), side_free(&B);
-    free(rename), free(da), free(db);
+    free(rename), free(trial), free(taken), free(da), free(db);
     return matched;
 }

@@ -1,7 +1,7 @@
 # lib.sh — what the pseq track shell tests share (sourced): a temporary
 # folder removed on exit, fail, the data folder, and the Python that has
-# the probeseq package (tests/python/env.sh); value, below and pooled,
-# the figures the tests read.
+# the probeseq package (tests/python/env.sh); value, below, pooled and
+# reported_within_2x, on the figures the tests read.
 set -u
 tmp=$(mktemp -d) || exit 1
 trap 'rm -rf "$tmp"' EXIT
@@ -15,3 +15,15 @@ below() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a < b) }'; }
 # pooled FILE: the lightfield error of sim-lookup's lines pooled as
 # sqrt(mean of squares) over four points
 pooled() { awk '{ s += $3 * $3; n++ } END { if (n != 4) exit 1; printf "%.4f", sqrt(s / n) }' "$1"; }
+# reported_within_2x NAME LINE: the reported uncertainty of a track_errors.py
+# line agrees with its errors within 2× either way (spec/tracking.md §4.6):
+# real / reported, position and orientation.
+reported_within_2x() {
+    for pair in "$(value pos_rms_mm "$2") $(value reported_pos_mm "$2")" \
+        "$(value rot_rms_deg "$2") $(value reported_rot_deg "$2")"; do
+        set -- "$1" $pair
+        r=$(awk -v a="$2" -v b="$3" 'BEGIN { print a / b }')
+        echo "$1: real / reported $r"
+        below 0.5 "$r" && below "$r" 2 || fail "$1: error $2 against reported $3: not within 2× (spec/tracking.md §4.6)"
+    done
+}

@@ -33,12 +33,7 @@ below "$pos" 16 || fail "position error $pos mm RMS (at most 16)"
 below "$rot" 1.7 || fail "orientation error $rot° RMS (at most 1.7)"
 below "$pos" "$(awk -v n="$(value naive_pos_rms_mm "$line")" 'BEGIN { print n / 2 }')" ||
     fail "$pos mm is not half what the end points alone give"
-for pair in "$pos $(value reported_pos_mm "$line")" "$rot $(value reported_rot_deg "$line")"; do
-    set -- $pair
-    r=$(awk -v a="$1" -v b="$2" 'BEGIN { print a / b }')
-    echo "wobble: real / reported $r"
-    below 0.5 "$r" && below "$r" 2 || fail "error $1 against reported $2: not within 2×"
-done
+reported_within_2x wobble "$line"
 
 # Probe sets (and the 1D volumes sim-lookup also reads) from both
 # trackings; environment3D at points on and beside the path.

@@ -53,12 +53,7 @@ echo "serpentine, --length: $line"
 pos=$(value pos_rms_mm "$line"); rot=$(value rot_rms_deg "$line")
 below "$pos" 18 || fail "position error $pos mm RMS (at most 18)"
 below "$rot" 1.2 || fail "orientation error $rot° RMS (at most 1.2)"
-for pair in "$pos $(value reported_pos_mm "$line")" "$rot $(value reported_rot_deg "$line")"; do
-    set -- $pair
-    r=$(awk -v a="$1" -v b="$2" 'BEGIN { print a / b }')
-    echo "serpentine: real / reported $r"
-    below 0.5 "$r" && below "$r" 2 || fail "error $1 against reported $2: not within 2×"
-done
+reported_within_2x serpentine "$line"
 
 "$PSEQ" track -q $by_ends "$tmp/serp.pseq" "$tmp/e.pseq" 2> "$tmp/err" || fail "track --start --end"
 cat "$tmp/err"
@@ -103,10 +98,5 @@ echo "raster: $line"
 pos=$(value pos_rms_mm "$line"); rot=$(value rot_rms_deg "$line")
 below "$pos" 15 || fail "raster: position error $pos mm RMS (at most 15)"
 below "$rot" 1.1 || fail "raster: orientation error $rot° RMS (at most 1.1)"
-for pair in "$pos $(value reported_pos_mm "$line")" "$rot $(value reported_rot_deg "$line")"; do
-    set -- $pair
-    r=$(awk -v a="$1" -v b="$2" 'BEGIN { print a / b }')
-    echo "raster: real / reported $r"
-    below 0.5 "$r" && below "$r" 2 || fail "raster: error $1 against reported $2: not within 2×"
-done
+reported_within_2x raster "$line"
 exit 0

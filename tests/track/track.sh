@@ -31,14 +31,7 @@ check() { # NAME TRUTH ESTIMATE MAX_POS_MM MAX_ROT_DEG
     below "$rot" "$5" || fail "$1: orientation error $rot° RMS (at most $5)"
     below "$pos" "$(awk -v n="$npos" 'BEGIN { print n / 2 }')" || fail "$1: $pos mm is not half the end points' $npos mm"
     below "$rot" "$(awk -v n="$nrot" 'BEGIN { print n / 3 }')" || fail "$1: $rot° is not a third of the end points' $nrot°"
-    # The reported uncertainty agrees with the errors seen within 2× either
-    # way (spec/tracking.md §4.6): real / reported, position and orientation.
-    for pair in "$pos $(value reported_pos_mm "$line")" "$rot $(value reported_rot_deg "$line")"; do
-        set -- "$1" $pair
-        r=$(awk -v a="$2" -v b="$3" 'BEGIN { print a / b }')
-        echo "$1: real / reported $r"
-        below 0.5 "$r" && below "$r" 2 || fail "$1: error $2 against reported $3: not within 2× (spec/tracking.md §4.6)"
-    done
+    reported_within_2x "$1" "$line"
 }
 
 # 1. The paper's Fig. 9 scene: one lamp (behind a grating, seen in two
