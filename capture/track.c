@@ -271,35 +271,21 @@ static size_t weakest_cut(const pseq_tracker_obs_t *obs, size_t n_obs, size_t fr
     return best;
 }
 
-/* §3.3: at a jump (between frames f − 1 and f), how many lamps tie the two
- * sides: landmarks seen on both whose directions, turned into the solver
- * frame by the solved orientations, move more than 1° from their first
- * sighting's (the rays of a distant light stay parallel: it ties the
- * orientations only). */
+/* §3.4: at a jump (between frames f − 1 and f), how many lamps
+ * (pseq_lamp_flags) are seen on both sides; SIZE_MAX when out of memory. */
 static size_t lamps_across(const pseq_tracker_obs_t *obs, size_t n_obs, const pseq_tracker_frame_t *est,
                            size_t landmarks, size_t f)
 {
-    size_t n = 0;
-    for (size_t l = 0; l < landmarks; l++) {
-        int before = 0, after = 0;
-        double lo[3] = { 0, 0, 0 }, spread = 0;
-        int have = 0;
-        for (size_t s = 0; s < n_obs; s++) {
-            if (obs[s].landmark != l)
-                continue;
-            before |= obs[s].frame < f;
-            after |= obs[s].frame >= f;
-            double d[3];
-            pseq_quat_rotate(est[obs[s].frame].orientation, obs[s].direction, d);
-            if (!have)
-                memcpy(lo, d, sizeof d), have = 1;
-            else {
-                double c = pseq_dot3(lo, d);
-                spread = fmax(spread, acos(c > 1 ? 1 : c < -1 ? -1 : c));
-            }
-        }
-        n += before && after && spread > M_PI / 180;
+    uint8_t *lamp = malloc(landmarks ? landmarks : 1), *side = calloc(landmarks ? landmarks : 1, 1);
+    size_t n = SIZE_MAX;
+    if (lamp && side && pseq_lamp_flags(obs, n_obs, est, landmarks, lamp)) {
+        for (size_t s = 0; s < n_obs; s++)
+            side[obs[s].landmark] |= obs[s].frame < f ? 1 : 2;
+        n = 0;
+        for (size_t l = 0; l < landmarks; l++)
+            n += lamp[l] && side[l] == 3;
     }
+    free(lamp), free(side);
     return n;
 }
 
@@ -479,12 +465,19 @@ pseq_result_t pseq_track_session(const char *in_path, const char *out, const pse
         pb.landmark_count = rep.landmarks;
     }
     for (size_t f = 1; f < F; f++) {
-        size_t tie;
-        if (motion[f] == PSEQ_ASSOCIATE_JUMP && (tie = lamps_across(obs, m, est, rep.landmarks, f)) < 2) {
+        if (motion[f] != PSEQ_ASSOCIATE_JUMP)
+            continue;
+        size_t tie = lamps_across(obs, m, est, rep.landmarks, f);
+        if (tie == SIZE_MAX) {
+            rc = PSEQ_ERR_OUT_OF_MEMORY;
+            goto done;
+        }
+        if (tie < 2) {
             rc = pseq_say(message, PSEQ_MESSAGE_SIZE, PSEQ_ERR_NOT_FOUND,
                           "%s: at frame %lld the lamps jump across the image, and %zu lamp%s seen both before and "
                           "after it (fewer than two): the rig moved further between two frames than the "
-                          "association follows (a pass that starts over? spec/tracking.md §3.3); not tracked",
+                          "association follows, and the lamps on its two sides do not match (a pass that starts "
+                          "over elsewhere? spec/tracking.md §3.4); not tracked",
                           in_path, (long long)fd[f].frame, tie, tie == 1 ? " is" : "s are");
             goto done;
         }

@@ -9,6 +9,29 @@
 
 #include "libformat/util/vecmath.h"
 
+int pseq_lamp_flags(const pseq_tracker_obs_t *obs, size_t n_obs, const pseq_tracker_frame_t *frames,
+                    size_t landmarks, uint8_t *lamp)
+{
+    double (*first)[3] = calloc(landmarks ? landmarks : 1, sizeof *first);
+    uint8_t *have = calloc(landmarks ? landmarks : 1, 1);
+    if (!first || !have) {
+        free(first), free(have);
+        return 0;
+    }
+    memset(lamp, 0, landmarks);
+    for (size_t s = 0; s < n_obs; s++) {
+        double d[3];
+        pseq_quat_rotate(frames[obs[s].frame].orientation, obs[s].direction, d);
+        uint32_t l = obs[s].landmark;
+        if (!have[l])
+            memcpy(first[l], d, sizeof d), have[l] = 1;
+        else if (pseq_dot3(first[l], d) < cos(M_PI / 180))
+            lamp[l] = 1;
+    }
+    free(first), free(have);
+    return 1;
+}
+
 /* One side solved alone: its landmarks' homogeneous points in its own frame
  * (its first frame's rig frame, its path one unit long), by the ids of the
  * whole problem; seen[l] = 1 for the landmarks it sees. */
@@ -60,24 +83,14 @@ static int solve_side(const pseq_tracker_problem_t *pb, size_t a, size_t b, side
     char msg[PSEQ_MESSAGE_SIZE];
     if (pseq_tracker_solve(&sub, frames, X, &rep, msg))
         goto done;
-    /* A lamp: its directions, turned by the solved orientations, move more
-     * than 1° from its first sighting's (a distant light's stay put). */
-    double (*first)[3] = calloc(nl ? nl : 1, sizeof *first);
-    uint8_t *have = calloc(nl ? nl : 1, 1);
-    if (!first || !have) {
-        free(first), free(have);
+    uint8_t *lamp = calloc(nl ? nl : 1, 1);
+    if (!lamp || !pseq_lamp_flags(obs, n, frames, nl, lamp)) {
+        free(lamp);
         goto done;
     }
-    for (size_t s = 0; s < n; s++) {
-        double d[3];
-        pseq_quat_rotate(frames[obs[s].frame].orientation, obs[s].direction, d);
-        uint32_t l = obs[s].landmark;
-        if (!have[l])
-            memcpy(first[l], d, sizeof d), have[l] = 1;
-        else if (pseq_dot3(first[l], d) < cos(M_PI / 180))
-            out->lamp[back[l]] = 1;
-    }
-    free(first), free(have);
+    for (size_t l = 0; l < nl; l++)
+        out->lamp[back[l]] = lamp[l];
+    free(lamp);
     for (size_t l = 0; l < nl; l++) {
         memcpy(out->X[back[l]], X[l], sizeof X[l]);
         out->seen[back[l]] = 1;

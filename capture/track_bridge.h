@@ -7,6 +7,7 @@
 #define PSEQ_TRACK_BRIDGE_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #include "track_solver.h"
 
@@ -19,5 +20,13 @@
  * (nothing changed) or a side could not be solved. */
 size_t pseq_bridge_jump(const pseq_tracker_problem_t *pb, pseq_tracker_obs_t *obs, size_t from, size_t jump,
                         size_t to);
+
+/* lamp[l] = 1 for the landmarks (0..landmarks) that are lamps in the room
+ * by the solved `frames` (§3.4): their sightings' directions, turned into
+ * the solver frame, move more than 1° from their first sighting's (the rays
+ * of a distant light stay parallel: it ties orientations only). 0 when out
+ * of memory. */
+int pseq_lamp_flags(const pseq_tracker_obs_t *obs, size_t n_obs, const pseq_tracker_frame_t *frames,
+                    size_t landmarks, uint8_t *lamp);
 
 #endif /* PSEQ_TRACK_BRIDGE_H */
