@@ -11,11 +11,13 @@
 #include <Eigen/Sparse>
 #include <glog/logging.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <exception>
+#include <memory>
 #include <new>
 #include <vector>
 
@@ -715,31 +717,30 @@ struct Solver {
         int n = 0;
         for (const double *b : blocks)
             n += problem.ParameterBlockTangentSize(b);
-        Eigen::MatrixXd A[3];
+        typedef Eigen::SparseMatrix<double> SpM;
+        SpM Jg[3], A[3];
         for (int g = 0; g < 3; g++) {
-            A[g] = Eigen::MatrixXd::Zero(n, n);
-            if (ids[g]->empty())
-                continue;
-            eo.residual_blocks = *ids[g];
-            if (!problem.Evaluate(eo, nullptr, nullptr, nullptr, &J[g]))
-                return;
-            for (int r = 0; r < J[g].num_rows; r++)
-                for (int a = J[g].rows[r]; a < J[g].rows[r + 1]; a++)
-                    for (int b = J[g].rows[r]; b < J[g].rows[r + 1]; b++)
-                        A[g](J[g].cols[a], J[g].cols[b]) += J[g].values[a] * J[g].values[b];
+            Jg[g].resize(0, n);
+            if (!ids[g]->empty()) {
+                eo.residual_blocks = *ids[g];
+                if (!problem.Evaluate(eo, nullptr, nullptr, nullptr, &J[g]))
+                    return;
+                std::vector<Eigen::Triplet<double>> t;
+                for (int r = 0; r < J[g].num_rows; r++)
+                    for (int a = J[g].rows[r]; a < J[g].rows[r + 1]; a++)
+                        t.emplace_back(r, J[g].cols[a], J[g].values[a]);
+                Jg[g].resize(J[g].num_rows, n);
+                Jg[g].setFromTriplets(t.begin(), t.end());
+            }
+            A[g] = SpM(Jg[g].transpose()) * Jg[g];
         }
         double ws = 1, wp = 1;
-        // Each round is a dense eigendecomposition of N, O(n³) as the
-        // covariance's own SVD; the factors settle to 0.1 % in a few.
+        // The factors settle to 0.1 % in a few rounds. Each needs the
+        // redundancies, so tr(A_g N⁻¹).
         for (int it = 0; it < 10; it++) {
-            Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(ws * A[0] + wp * A[1] + A[2]);
-            const Eigen::VectorXd &lam = es.eigenvalues();
-            double cut = 1e-12 * lam.cwiseAbs().maxCoeff();
-            Eigen::VectorXd inv = lam.unaryExpr([cut](double l) { return l > cut ? 1 / l : 0.0; });
-            const Eigen::MatrixXd &V = es.eigenvectors();
-            // tr(A N⁺) = Σ_j inv_j · v_jᵀ A v_j
-            double hs = ws * ((V.transpose() * A[0] * V).diagonal().cwiseProduct(inv)).sum();
-            double hp = wp * ((V.transpose() * A[1] * V).diagonal().cwiseProduct(inv)).sum();
+            double hs, hp;
+            if (!redundancy_sparse(A, Jg, ws, wp, n, &hs, &hp))
+                redundancy_dense(A, ws, wp, &hs, &hp);
             double rs = n_s - hs, rp = n_p - hp;
             double ns2 = rs > 1 ? chi2_s / rs : *s2_s, np2 = rp > 1 ? chi2_p / rp : *s2_p;
             if (!(ns2 > 0) || !std::isfinite(ns2) || !(np2 > 0) || !std::isfinite(np2))
@@ -749,6 +750,58 @@ struct Solver {
             if (done)
                 break;
         }
+    }
+
+    // w_s·tr(A_s N⁻¹) and w_p·tr(A_p N⁻¹), N = w_s A_s + w_p A_p + A_gauge.
+    // N is sparse — a frame couples only to its neighbours (the priors) and
+    // to the landmarks it sees — so it is factored (sparse LDLᵀ) and the
+    // priors' and the gauge's traces are taken from solves against their
+    // Jacobians' rows (tr(A N⁻¹) = Σ_r J_r N⁻¹ J_rᵀ), in chunks of columns;
+    // the sightings' follows from Σ_g w_g tr(A_g N⁻¹) = tr(I) = n. One solve
+    // per prior residual instead of an O(n³) dense eigendecomposition (on 200
+    // frames 50 s became a second). False when N is singular (a direction
+    // the data leave free): then the dense pseudo-inverse.
+    static bool redundancy_sparse(const Eigen::SparseMatrix<double> A[3], const Eigen::SparseMatrix<double> Jg[3],
+                                  double ws, double wp, int n, double *hs, double *hp)
+    {
+        Eigen::SparseMatrix<double> N = ws * A[0] + wp * A[1] + A[2];
+        Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(N);
+        if (ldlt.info() != Eigen::Success)
+            return false;
+        const Eigen::VectorXd &D = ldlt.vectorD();
+        if (D.size() != n || !(D.minCoeff() > 1e-12 * D.cwiseAbs().maxCoeff()))
+            return false;
+        double tr[2] = { 0, 0 };
+        const int chunk = 256;
+        for (int g = 1; g < 3; g++) {
+            Eigen::SparseMatrix<double> Jt = Jg[g].transpose();
+            for (int c0 = 0; c0 < Jt.cols(); c0 += chunk) {
+                int nc = std::min(chunk, (int)Jt.cols() - c0);
+                Eigen::MatrixXd B = Eigen::MatrixXd(Jt.middleCols(c0, nc));
+                Eigen::MatrixXd X = ldlt.solve(B);
+                if (ldlt.info() != Eigen::Success)
+                    return false;
+                tr[g - 1] += B.cwiseProduct(X).sum();
+            }
+        }
+        *hp = wp * tr[0];
+        *hs = n - *hp - tr[1];
+        return std::isfinite(*hs) && std::isfinite(*hp);
+    }
+
+    // The same by the pseudo-inverse from a dense eigendecomposition of N:
+    // tr(A N⁺) = Σ_j inv_j · v_jᵀ A v_j, eigenvalues under 1e-12 of the
+    // largest taken as zero. O(n³).
+    static void redundancy_dense(const Eigen::SparseMatrix<double> A[3], double ws, double wp, double *hs, double *hp)
+    {
+        Eigen::MatrixXd As(A[0]), Ap(A[1]), Ag(A[2]);
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(ws * As + wp * Ap + Ag);
+        const Eigen::VectorXd &lam = es.eigenvalues();
+        double cut = 1e-12 * lam.cwiseAbs().maxCoeff();
+        Eigen::VectorXd inv = lam.unaryExpr([cut](double l) { return l > cut ? 1 / l : 0.0; });
+        const Eigen::MatrixXd &V = es.eigenvectors();
+        *hs = ws * ((V.transpose() * As * V).diagonal().cwiseProduct(inv)).sum();
+        *hp = wp * ((V.transpose() * Ap * V).diagonal().cwiseProduct(inv)).sum();
     }
 };
 
@@ -852,12 +905,6 @@ pseq_result_t run(const pseq_tracker_problem_t *pb, pseq_tracker_frame_t *frames
     S.prior_weight = 1 / std::sqrt(s2_p);
     ceres::Problem problem;
     S.build(problem);
-    ceres::Covariance::Options co;
-    co.algorithm_type = ceres::DENSE_SVD;
-    co.null_space_rank = -1;
-    co.apply_loss_function = false;
-    co.num_threads = pb->threads > 0 ? pb->threads : 1;
-    ceres::Covariance cov(co);
     std::vector<std::pair<const double *, const double *>> blocks;
     for (size_t i = 0; i < pb->frame_count; i++) {
         if (problem.HasParameterBlock(&S.p[3 * i]) && !problem.IsParameterBlockConstant(&S.p[3 * i]))
@@ -865,7 +912,22 @@ pseq_result_t run(const pseq_tracker_problem_t *pb, pseq_tracker_frame_t *frames
         if (problem.HasParameterBlock(&S.q[4 * i]) && !problem.IsParameterBlockConstant(&S.q[4 * i]))
             blocks.push_back({ &S.q[4 * i], &S.q[4 * i] });
     }
-    rep.covariance_ok = cov.Compute(blocks, &problem);
+    // Sparse QR first (the Jacobian is sparse: its cost grows with the
+    // frames, not their cube); a Jacobian the data leave rank-deficient
+    // makes it fail, and then the SVD's pseudo-inverse shows the free
+    // directions as no information.
+    ceres::Covariance::Options co;
+    co.apply_loss_function = false;
+    co.num_threads = pb->threads > 0 ? pb->threads : 1;
+    co.algorithm_type = ceres::SPARSE_QR;
+    std::unique_ptr<ceres::Covariance> cov(new ceres::Covariance(co));
+    rep.covariance_ok = cov->Compute(blocks, &problem);
+    if (!rep.covariance_ok) {
+        co.algorithm_type = ceres::DENSE_SVD;
+        co.null_space_rank = -1;
+        cov.reset(new ceres::Covariance(co));
+        rep.covariance_ok = cov->Compute(blocks, &problem);
+    }
     for (size_t i = 0; i < pb->frame_count; i++) {
         pseq_tracker_frame_t &f = frames[i];
         std::memset(&f, 0, sizeof f);
@@ -882,13 +944,13 @@ pseq_result_t run(const pseq_tracker_problem_t *pb, pseq_tracker_frame_t *frames
         double c[9];
         static const int up[6][2] = { { 0, 0 }, { 0, 1 }, { 0, 2 }, { 1, 1 }, { 1, 2 }, { 2, 2 } };
         if (problem.HasParameterBlock(&S.p[3 * i]) && !problem.IsParameterBlockConstant(&S.p[3 * i]) &&
-            cov.GetCovarianceBlock(&S.p[3 * i], &S.p[3 * i], c)) {
+            cov->GetCovarianceBlock(&S.p[3 * i], &S.p[3 * i], c)) {
             for (int m = 0; m < 6; m++)
                 f.position_cov[m] = c[3 * up[m][0] + up[m][1]];
         }
         // Ceres' quaternion tangent δ turns by 2|δ|: the rotation vector is 2δ.
         if (problem.HasParameterBlock(&S.q[4 * i]) && !problem.IsParameterBlockConstant(&S.q[4 * i]) &&
-            cov.GetCovarianceBlockInTangentSpace(&S.q[4 * i], &S.q[4 * i], c))
+            cov->GetCovarianceBlockInTangentSpace(&S.q[4 * i], &S.q[4 * i], c))
             for (int m = 0; m < 6; m++)
                 f.rotation_cov[m] = 4 * c[3 * up[m][0] + up[m][1]];
     }
