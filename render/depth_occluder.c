@@ -91,6 +91,7 @@ void env_depth_fit_bars(env_depth_proxy_t *p, const pseq_env_volume_t *v, uint32
     const double *X = p->source[i], *o = v->rec.axis_origin, *e = v->rec.axis_direction;
     uint32_t n = v->rec.count;
     p->has_bars[i] = 0;
+    p->occluded[i] = 0;
     if (n < 8)
         return;
     double *vis = malloc(n * sizeof *vis);
@@ -121,6 +122,7 @@ void env_depth_fit_bars(env_depth_proxy_t *p, const pseq_env_volume_t *v, uint32
     }
     if (hi - lo < BARS_MIN_RANGE) /* no occluder the path saw */
         goto done;
+    p->occluded[i] = 1;
     /* surface points of the proxy and the light they show, away from the
      * source's own image (whose cells hold the source's depth) */
     size_t m = 0;

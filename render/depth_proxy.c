@@ -21,6 +21,8 @@
 #define PROXY_TRUNCATE 0.5    /* the most one term of the cost counts (log luminance) */
 #define PROXY_UNIQUE 0.7      /* the minimum's cost at most this of any other local minimum's */
 #define PROXY_NEIGHBOURS 6    /* at ±1/4, ±1/2, ±1 of it (multi-baseline, §2.2) */
+#define PROXY_SAMPLE_MISFIT 0.25 /* a sample's mean term at the cell's depth beyond which that depth does not hold for it (§2.2 step 5) */
+#define PROXY_MISFITS 2       /* samples of a cell that may misfit before the cell is unsupported */
 
 typedef struct build {
     const pseq_env_volume_t *v;
@@ -68,10 +70,11 @@ static void build_rows(void *user, size_t begin, size_t end, int thread)
                     env_depth_viewpoint(v, k, u[ns], V[ns]);
                     ns++;
                 }
-            double cost[PROXY_LAMBDAS];
+            double cost[PROXY_LAMBDAS], scost[PROXY_LAMBDAS][NS];
             for (int i = 0; i < PROXY_LAMBDAS; i++) {
                 double lambda = PROXY_LAMBDA_MAX * i / (PROXY_LAMBDAS - 1), sum = 0;
-                for (int s = 0; s < ns; s++)
+                for (int s = 0; s < ns; s++) {
+                    double ssum = 0;
                     for (int n = 0; n < PROXY_NEIGHBOURS; n++) {
                         double X[3], w[3];
                         uint32_t kn = b->nb[j][n];
@@ -90,8 +93,11 @@ static void build_rows(void *user, size_t begin, size_t end, int thread)
                         /* truncated (a lamp seen through a slit in one view and
                          * not the next is one mismatch, not thirteen) */
                         double diff = fabs(log(b->eps + pseq_luminance(c)) - ref[s]);
-                        sum += diff < PROXY_TRUNCATE ? diff : PROXY_TRUNCATE;
+                        ssum += diff < PROXY_TRUNCATE ? diff : PROXY_TRUNCATE;
                     }
+                    scost[i][s] = ssum;
+                    sum += ssum;
+                }
                 cost[i] = sum;
             }
             int best = 0;
@@ -119,6 +125,16 @@ static void build_rows(void *user, size_t begin, size_t end, int thread)
                         off = 0.5 * (a - c1) / den;
                 }
                 lambda = PROXY_LAMBDA_MAX * (best + off) / (PROXY_LAMBDAS - 1);
+                /* §2.2 step 5: the depth must hold for the cell's samples one
+                 * by one, not only on the whole: a cell across a slat and a gap
+                 * takes the slat's depth, and the far light seen through the
+                 * gap, read along the slat's parallax, would come from another
+                 * direction. Where it misfits, the lookup is reprojected's. */
+                int misfits = 0;
+                for (int s = 0; s < ns; s++)
+                    misfits += scost[best][s] > PROXY_SAMPLE_MISFIT * PROXY_NEIGHBOURS;
+                if (misfits > PROXY_MISFITS)
+                    lambda = ENV_DEPTH_UNSUPPORTED;
             } else if (best == 0 && cost[0] < PROXY_UNIQUE * second) {
                 lambda = 0; /* far: the views agree where they look alike */
             }
@@ -191,6 +207,9 @@ pseq_result_t env_depth_proxy_build(const pseq_env_volume_t *v, int threads, env
     return PSEQ_OK;
 }
 
+static void set_source_cells(env_depth_proxy_t *p, const pseq_env_volume_t *v, const double X[3], double radius,
+                             int unsupported);
+
 void env_depth_proxy_add_source(env_depth_proxy_t *p, const pseq_env_volume_t *v, const double X[3], double radius)
 {
     int added = 0; /* kept for §3 (full: the cells only) */
@@ -209,6 +228,20 @@ void env_depth_proxy_add_source(env_depth_proxy_t *p, const pseq_env_volume_t *v
         p->has_bars[p->sources++] = 0;
         added = 1;
     }
+    set_source_cells(p, v, X, radius, 0);
+    if (added) {
+        uint32_t i = p->sources - 1;
+        env_depth_fit_bars(p, v, i);
+        if (p->occluded[i] && !p->has_bars[i]) /* §2.4 step 6 */
+            set_source_cells(p, v, X, radius, 1);
+    }
+}
+
+/* §2.3: the cells about source X's image in every slice take its inverse
+ * distance, or the unsupported mark (§2.4 step 6). */
+static void set_source_cells(env_depth_proxy_t *p, const pseq_env_volume_t *v, const double X[3], double radius,
+                             int unsupported)
+{
     /* a cell's half diagonal, in radians, at the map's finest (the equator
      * of a latlong map, the centre of an octahedral one) */
     double cell = 2 * PSEQ_PI / p->width * (p->mapping == PSEQ_MAP_LATLONG ? 1.0 : 0.5) * 0.7071;
@@ -221,7 +254,7 @@ void env_depth_proxy_add_source(env_depth_proxy_t *p, const pseq_env_volume_t *v
         double r = pseq_normalize3(w);
         if (!(r > 0))
             continue;
-        float lambda = (float)(1 / r);
+        float lambda = unsupported ? ENV_DEPTH_UNSUPPORTED : (float)(1 / r);
         double reach = cos(radius + cell);
         for (uint32_t y = 0; y < p->height; y++)
             for (uint32_t x = 0; x < p->width; x++) {
@@ -233,8 +266,6 @@ void env_depth_proxy_add_source(env_depth_proxy_t *p, const pseq_env_volume_t *v
                     p->inverse[((size_t)j * p->height + y) * p->width + x] = lambda;
             }
     }
-    if (added)
-        env_depth_fit_bars(p, v, p->sources - 1);
 }
 
 void env_depth_proxy_free(env_depth_proxy_t **p)
@@ -274,6 +305,10 @@ double env_depth_proxy_inverse(const env_depth_proxy_t *p, double z, const doubl
     for (int i = 0; i < 4; i++) {
         float x = a[f.index[i]], y = b[f.index[i]];
         double wx = f.weight[i] * (1 - t), wy = f.weight[i] * t;
+        /* a tap whose depth the probes do not support (§2.2 step 5): far,
+         * so that the lookup is reprojected's exactly */
+        if ((x <= ENV_DEPTH_UNSUPPORTED && wx > 0) || (y <= ENV_DEPTH_UNSUPPORTED && wy > 0))
+            return -1;
         if (x >= 0)
             l += wx * x, known += wx;
         if (y >= 0)
@@ -310,13 +345,28 @@ double env_depth_ray(const env_depth_proxy_t *p, const double origin[3], const d
         if (!(pseq_normalize3(q) > 0))
             break;
         memcpy(u, q, sizeof q);
-        if (it == 0)
+        if (it == 0) {
             lambda = env_depth_proxy_inverse(p, zp, u);
+            /* no surface where the first step moved to (the proxy far or
+             * unsupported there: a depth edge, a slat's against the sky
+             * through its gap): the fixed point has nothing to settle on,
+             * and the lookup is reprojected's (§3 step 2) */
+            if (lambda <= 1e-6) {
+                lambda = -1;
+                break;
+            }
+        }
+    }
+    if (lambda < 0) {
+        t = INFINITY;
+        memcpy(u, d, 3 * sizeof *u);
     }
     /* §3: a compact source the ray passes (within its radius) before the
      * proxy's surface is what it meets: Q is the ray's point nearest it */
     for (uint32_t i = 0; i < p->sources; i++) {
         const double *X = p->source[i];
+        if (p->occluded[i] && !p->has_bars[i]) /* §2.4 step 6: P's visibility of it unknown */
+            continue;
         double x[3] = { X[0] - P[0], X[1] - P[1], X[2] - P[2] }, tc = pseq_dot3(x, d);
         /* the proxy holds the source's own depth about its image, so the
          * surface the fixed point found may lie just before the source */

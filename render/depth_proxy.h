@@ -9,7 +9,11 @@
 #include "pseq.h"
 #include "pseq_env.h"
 
-/* Inverse depths λ = 1/r (1/metres; 0: far; < 0: unknown) on a coarse map in
+/* A cell whose depth its own samples do not bear out (§2.2 step 5): the
+ * lookup is reprojected's there. */
+#define ENV_DEPTH_UNSUPPORTED (-2.0f)
+
+/* Inverse depths λ = 1/r (1/metres; 0: far; −1: unknown; −2: unsupported) on a coarse map in
  * the volume's own mapping at `count` positions along the axis. */
 typedef struct env_depth_proxy {
     uint32_t count;  /* proxy slices */
@@ -26,6 +30,10 @@ typedef struct env_depth_proxy {
     int has_bars[8];
     double bars[8][3];
     double bars_fit[8]; /* the fit's correlation (−2: none tried) */
+    /* the path saw the source's light vary (an occluder, §2.4 step 1); with
+     * no bars fitted, P's visibility of it is unknown: the source's cells are
+     * unsupported and its rays are reprojected's (§2.4 step 6) */
+    int occluded[8];
     double eps;       /* luminance floor of the log costs (§2.2) */
 } env_depth_proxy_t;
 
