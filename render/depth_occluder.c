@@ -86,6 +86,27 @@ static double correlation(const fit_t *f, double theta)
     return vx > 0 && vy > 0 ? cov / sqrt(vx * vy) : -2;
 }
 
+/* The mean luminance slice k shows within angle rho of w (unit): 5 × 5
+ * directions across the cone. */
+static double cone_mean(const pseq_env_volume_t *v, uint32_t k, const double w[3], double rho)
+{
+    double a[3] = { fabs(w[0]) < 0.9 ? 1 : 0, fabs(w[0]) < 0.9 ? 0 : 1, 0 }, e1[3], e2[3], sum = 0;
+    pseq_cross3(w, a, e1);
+    pseq_normalize3(e1);
+    pseq_cross3(w, e1, e2);
+    for (int y = -2; y <= 2; y++)
+        for (int x = -2; x <= 2; x++) {
+            double u[3];
+            for (int c = 0; c < 3; c++)
+                u[c] = w[c] + rho * 0.5 * (x * e1[c] + y * e2[c]);
+            pseq_normalize3(u);
+            float rgb[3];
+            pseq_env_volume_environment(v, k, u, rgb);
+            sum += pseq_luminance(rgb);
+        }
+    return sum / 25;
+}
+
 void env_depth_fit_bars(env_depth_proxy_t *p, const pseq_env_volume_t *v, uint32_t i)
 {
     const double *X = p->source[i], *o = v->rec.axis_origin, *e = v->rec.axis_direction;
@@ -94,10 +115,10 @@ void env_depth_fit_bars(env_depth_proxy_t *p, const pseq_env_volume_t *v, uint32
     p->occluded[i] = 0;
     if (n < 8)
         return;
-    double *vis = malloc(n * sizeof *vis);
+    double *vis = malloc(n * sizeof *vis), *cone = malloc(n * sizeof *cone);
     size_t cells = (size_t)p->count * p->width * p->height;
     double (*F)[3] = malloc(cells * sizeof *F), *Y = malloc(cells * sizeof *Y);
-    if (!vis || !F || !Y)
+    if (!vis || !cone || !F || !Y)
         goto done;
     /* the lamp as each slice sees it: its reading towards X, ln */
     double lo = INFINITY, hi = -INFINITY;
@@ -113,16 +134,22 @@ void env_depth_fit_bars(env_depth_proxy_t *p, const pseq_env_volume_t *v, uint32
             for (int c = 0; c < 3; c++)
                 w[c] = X[c] - V[c];
         }
-        pseq_normalize3(w);
+        double dist = pseq_normalize3(w);
         float rgb[3];
         pseq_env_volume_environment(v, k, w, rgb);
         vis[k] = log(p->eps + pseq_luminance(rgb));
         lo = fmin(lo, vis[k]);
         hi = fmax(hi, vis[k]);
+        cone[k] = log(p->eps + cone_mean(v, k, w, 2 * X[3] / dist + 2 * PSEQ_PI / v->rec.width));
     }
+    /* step 6: occluded when the light of the source's whole cone (its image
+     * and blur: not its centre's reading, which also varies with a
+     * sub-texel image's phase) varies along the path by 2×, between its
+     * 10th and 90th percentiles (a stray slice is not an occluder) */
+    double cone_lo = env_percentile(cone, n, 0.1);
+    p->occluded[i] = env_percentile(cone, n, 0.9) - cone_lo >= BARS_MIN_RANGE;
     if (hi - lo < BARS_MIN_RANGE) /* no occluder the path saw */
         goto done;
-    p->occluded[i] = 1;
     /* surface points of the proxy and the light they show, away from the
      * source's own image (whose cells hold the source's depth) */
     size_t m = 0;
@@ -203,6 +230,7 @@ void env_depth_fit_bars(env_depth_proxy_t *p, const pseq_env_volume_t *v, uint32
     p->bars_fit[i] = best;
 done:
     free(vis);
+    free(cone);
     free(F);
     free(Y);
 }

@@ -237,4 +237,8 @@ static inline uint32_t env_nearest(const struct pseq_env_volume *v, double z)
     return t > 0.5f ? k1 : k0;
 }
 
+/* The q-quantile (0..1, nearest rank) of x[0..n), n > 0; sorts x
+ * (env_sources.c). */
+double env_percentile(double *x, size_t n, double q);
+
 #endif /* PSEQ_RENDER_ENV_INTERNAL_H */

@@ -124,7 +124,7 @@ static int by_double(const void *a, const void *b)
     return x < y ? -1 : x > y;
 }
 
-static double percentile(double *x, size_t n, double q)
+double env_percentile(double *x, size_t n, double q)
 {
     qsort(x, n, sizeof *x, by_double);
     size_t i = (size_t)(q * (n - 1) + 0.5);
@@ -284,7 +284,7 @@ enough:;
             if (!tmp)
                 break;
             memcpy(tmp, res, n * sizeof *tmp);
-            double med = percentile(tmp, n, 0.5);
+            double med = env_percentile(tmp, n, 0.5);
             free(tmp);
             double limit = fmax(3 * med, 2 * s.texel_angle);
             for (size_t k = 0; k < n; k++)
@@ -306,7 +306,7 @@ enough:;
                 }
         /* a source needs several consistent views with a real baseline */
         int accepted = ok && inliers >= 3 && inliers * 4 >= n;
-        double radius = accepted ? percentile(radii, inliers, 0.9) + s.texel_angle : 0;
+        double radius = accepted ? env_percentile(radii, inliers, 0.9) + s.texel_angle : 0;
         free(radii);
         if (accepted) {
             pseq_point_source_t *src = &out[(*found)++];

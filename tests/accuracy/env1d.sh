@@ -11,7 +11,7 @@
 #   the nearest probe, and perspective must be no worse than 1.2×
 #   orthographic. The RMSE against the physical radiance at the point (what
 #   the method itself cannot reach) is printed too, and the depth mode's
-#   (spec/depth-proxy.md), which must stay within 1.2x reprojected's.
+#   (spec/depth-proxy.md), which must be no worse than reprojected's (issue 18).
 # shellcheck source=common.sh
 . "${top_srcdir:?}/tests/accuracy/common.sh"
 R=0.025
@@ -63,11 +63,12 @@ for view in ortho persp; do
         dphys=$(rmse "$tmp/depth.exr" "$tmp/truth-$p.exr")
         printf '%-6s near field at (%s): RMSE against the ideal method: reprojected %s, nearest %s; against the physical radiance %s (depth mode %s)\n' \
             "$view" "$p" "$rep" "$nst" "$phys" "$dphys"
-        # the depth mode (spec/depth-proxy.md): measured 1.05-1.16x reprojected here (slats the
-        # sweep cannot resolve, and a lamp that lights no surface, so no bars to fit: §2.4;
-        # README), so this guards against regressions, not the issue's target
-        awk -v a="$dphys" -v b="$phys" 'BEGIN { exit !(a <= 1.2 * b) }' ||
-            { echo "$view ($p): depth mode $dphys more than 1.2 times reprojected $phys against the physical radiance"; fail=1; }
+        # the depth mode (spec/depth-proxy.md): no worse than reprojected, the issue's target
+        # inside what the probes support. Here the lamp lights no surface (no bars to fit, §2.4
+        # step 6) and cells across a slat and a gap misfit (§2.2 step 5): reprojected's answer
+        # there; the gains are where the proxy has evidence (README: 0.997-0.998x)
+        awk -v a="$dphys" -v b="$phys" 'BEGIN { exit !(a <= b) }' ||
+            { echo "$view ($p): depth mode $dphys worse than reprojected $phys against the physical radiance"; fail=1; }
         echo "$view $p $rep" >> "$tmp/figures"
         awk -v a="$rep" -v b="$nst" 'BEGIN { exit !(a < b) }' ||
             { echo "$view ($p): reprojected no better than nearest"; fail=1; }
