@@ -21,8 +21,6 @@
 #define PROXY_TRUNCATE 0.5    /* the most one term of the cost counts (log luminance) */
 #define PROXY_UNIQUE 0.7      /* the minimum's cost at most this of any other local minimum's */
 #define PROXY_NEIGHBOURS 6    /* at ±1/4, ±1/2, ±1 of it (multi-baseline, §2.2) */
-#define PROXY_SAMPLE_MISFIT 0.25 /* a sample's mean term at the cell's depth beyond which that depth does not hold for it (§2.2 step 5) */
-#define PROXY_MISFITS 2       /* samples of a cell that may misfit before the cell is unsupported */
 
 typedef struct build {
     const pseq_env_volume_t *v;
@@ -70,11 +68,10 @@ static void build_rows(void *user, size_t begin, size_t end, int thread)
                     env_depth_viewpoint(v, k, u[ns], V[ns]);
                     ns++;
                 }
-            double cost[PROXY_LAMBDAS], scost[PROXY_LAMBDAS][NS];
+            double cost[PROXY_LAMBDAS];
             for (int i = 0; i < PROXY_LAMBDAS; i++) {
                 double lambda = PROXY_LAMBDA_MAX * i / (PROXY_LAMBDAS - 1), sum = 0;
-                for (int s = 0; s < ns; s++) {
-                    double ssum = 0;
+                for (int s = 0; s < ns; s++)
                     for (int n = 0; n < PROXY_NEIGHBOURS; n++) {
                         double X[3], w[3];
                         uint32_t kn = b->nb[j][n];
@@ -93,11 +90,8 @@ static void build_rows(void *user, size_t begin, size_t end, int thread)
                         /* truncated (a lamp seen through a slit in one view and
                          * not the next is one mismatch, not thirteen) */
                         double diff = fabs(log(b->eps + pseq_luminance(c)) - ref[s]);
-                        ssum += diff < PROXY_TRUNCATE ? diff : PROXY_TRUNCATE;
+                        sum += diff < PROXY_TRUNCATE ? diff : PROXY_TRUNCATE;
                     }
-                    scost[i][s] = ssum;
-                    sum += ssum;
-                }
                 cost[i] = sum;
             }
             int best = 0;
@@ -125,16 +119,6 @@ static void build_rows(void *user, size_t begin, size_t end, int thread)
                         off = 0.5 * (a - c1) / den;
                 }
                 lambda = PROXY_LAMBDA_MAX * (best + off) / (PROXY_LAMBDAS - 1);
-                /* §2.2 step 5: the depth must hold for the cell's samples one
-                 * by one, not only on the whole: a cell across a slat and a gap
-                 * takes the slat's depth, and the far light seen through the
-                 * gap, read along the slat's parallax, would come from another
-                 * direction. Where it misfits, the lookup is reprojected's. */
-                int misfits = 0;
-                for (int s = 0; s < ns; s++)
-                    misfits += scost[best][s] > PROXY_SAMPLE_MISFIT * PROXY_NEIGHBOURS;
-                if (misfits > PROXY_MISFITS)
-                    lambda = ENV_DEPTH_UNSUPPORTED;
             } else if (best == 0 && cost[0] < PROXY_UNIQUE * second) {
                 lambda = 0; /* far: the views agree where they look alike */
             }
@@ -305,8 +289,9 @@ double env_depth_proxy_inverse(const env_depth_proxy_t *p, double z, const doubl
     for (int i = 0; i < 4; i++) {
         float x = a[f.index[i]], y = b[f.index[i]];
         double wx = f.weight[i] * (1 - t), wy = f.weight[i] * t;
-        /* a tap whose depth the probes do not support (§2.2 step 5): far,
-         * so that the lookup is reprojected's exactly */
+        /* a tap whose depth the probes do not support (a source's image
+         * behind an occluder no bars explain, §2.4 step 6): the lookup is
+         * reprojected's exactly */
         if ((x <= ENV_DEPTH_UNSUPPORTED && wx > 0) || (y <= ENV_DEPTH_UNSUPPORTED && wy > 0))
             return -1;
         if (x >= 0)

@@ -9,8 +9,9 @@
 #include "pseq.h"
 #include "pseq_env.h"
 
-/* A cell whose depth its own samples do not bear out (§2.2 step 5): the
- * lookup is reprojected's there. */
+/* A cell whose depth the probes do not support (a source's image behind an
+ * occluder no bars explain, spec/depth-proxy.md §2.4 step 6): the lookup
+ * is reprojected's there. */
 #define ENV_DEPTH_UNSUPPORTED (-2.0f)
 
 /* Inverse depths λ = 1/r (1/metres; 0: far; −1: unknown; −2: unsupported) on a coarse map in

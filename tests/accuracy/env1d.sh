@@ -63,10 +63,9 @@ for view in ortho persp; do
         dphys=$(rmse "$tmp/depth.exr" "$tmp/truth-$p.exr")
         printf '%-6s near field at (%s): RMSE against the ideal method: reprojected %s, nearest %s; against the physical radiance %s (depth mode %s)\n' \
             "$view" "$p" "$rep" "$nst" "$phys" "$dphys"
-        # the depth mode (spec/depth-proxy.md): no worse than reprojected, the target
-        # inside what the probes support. Here the lamp lights no surface (no bars to fit, §2.4
-        # step 6) and cells across a slat and a gap misfit (§2.2 step 5): reprojected's answer
-        # there; the gains are where the proxy has evidence (README: 0.997-0.998x)
+        # the depth mode (spec/depth-proxy.md): no worse than reprojected, the target.
+        # Here the lamp lights no surface (no bars to fit: its cone is reprojected's, §2.4 step 6)
+        # and rays stepping off a slat onto the sky are reprojected's (§3 step 2); README: 0.97-0.98x
         awk -v a="$dphys" -v b="$phys" 'BEGIN { exit !(a <= b) }' ||
             { echo "$view ($p): depth mode $dphys worse than reprojected $phys against the physical radiance"; fail=1; }
         echo "$view $p $rep" >> "$tmp/figures"
