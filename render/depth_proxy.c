@@ -191,6 +191,9 @@ pseq_result_t env_depth_proxy_build(const pseq_env_volume_t *v, int threads, env
     return PSEQ_OK;
 }
 
+static void set_source_cells(env_depth_proxy_t *p, const pseq_env_volume_t *v, const double X[3], double radius,
+                             int unsupported);
+
 void env_depth_proxy_add_source(env_depth_proxy_t *p, const pseq_env_volume_t *v, const double X[3], double radius)
 {
     int added = 0; /* kept for §3 (full: the cells only) */
@@ -209,6 +212,20 @@ void env_depth_proxy_add_source(env_depth_proxy_t *p, const pseq_env_volume_t *v
         p->has_bars[p->sources++] = 0;
         added = 1;
     }
+    set_source_cells(p, v, X, radius, 0);
+    if (added) {
+        uint32_t i = p->sources - 1;
+        env_depth_fit_bars(p, v, i);
+        if (p->occluded[i] && !p->has_bars[i]) /* §2.4 step 6 */
+            set_source_cells(p, v, X, radius, 1);
+    }
+}
+
+/* §2.3: the cells about source X's image in every slice take its inverse
+ * distance, or the unsupported mark (§2.4 step 6). */
+static void set_source_cells(env_depth_proxy_t *p, const pseq_env_volume_t *v, const double X[3], double radius,
+                             int unsupported)
+{
     /* a cell's half diagonal, in radians, at the map's finest (the equator
      * of a latlong map, the centre of an octahedral one) */
     double cell = 2 * PSEQ_PI / p->width * (p->mapping == PSEQ_MAP_LATLONG ? 1.0 : 0.5) * 0.7071;
@@ -221,7 +238,7 @@ void env_depth_proxy_add_source(env_depth_proxy_t *p, const pseq_env_volume_t *v
         double r = pseq_normalize3(w);
         if (!(r > 0))
             continue;
-        float lambda = (float)(1 / r);
+        float lambda = unsupported ? ENV_DEPTH_UNSUPPORTED : (float)(1 / r);
         double reach = cos(radius + cell);
         for (uint32_t y = 0; y < p->height; y++)
             for (uint32_t x = 0; x < p->width; x++) {
@@ -233,8 +250,6 @@ void env_depth_proxy_add_source(env_depth_proxy_t *p, const pseq_env_volume_t *v
                     p->inverse[((size_t)j * p->height + y) * p->width + x] = lambda;
             }
     }
-    if (added)
-        env_depth_fit_bars(p, v, p->sources - 1);
 }
 
 void env_depth_proxy_free(env_depth_proxy_t **p)
@@ -274,6 +289,11 @@ double env_depth_proxy_inverse(const env_depth_proxy_t *p, double z, const doubl
     for (int i = 0; i < 4; i++) {
         float x = a[f.index[i]], y = b[f.index[i]];
         double wx = f.weight[i] * (1 - t), wy = f.weight[i] * t;
+        /* a tap whose depth the probes do not support (a source's image
+         * behind an occluder no bars explain, §2.4 step 6): the lookup is
+         * reprojected's exactly */
+        if ((x <= ENV_DEPTH_UNSUPPORTED && wx > 0) || (y <= ENV_DEPTH_UNSUPPORTED && wy > 0))
+            return -1;
         if (x >= 0)
             l += wx * x, known += wx;
         if (y >= 0)
@@ -310,13 +330,28 @@ double env_depth_ray(const env_depth_proxy_t *p, const double origin[3], const d
         if (!(pseq_normalize3(q) > 0))
             break;
         memcpy(u, q, sizeof q);
-        if (it == 0)
+        if (it == 0) {
             lambda = env_depth_proxy_inverse(p, zp, u);
+            /* no surface where the first step moved to (the proxy far or
+             * unsupported there: a depth edge, a slat's against the sky
+             * through its gap): the fixed point has nothing to settle on,
+             * and the lookup is reprojected's (§3 step 2) */
+            if (lambda <= 1e-6) {
+                lambda = -1;
+                break;
+            }
+        }
+    }
+    if (lambda < 0) {
+        t = INFINITY;
+        memcpy(u, d, 3 * sizeof *u);
     }
     /* §3: a compact source the ray passes (within its radius) before the
      * proxy's surface is what it meets: Q is the ray's point nearest it */
     for (uint32_t i = 0; i < p->sources; i++) {
         const double *X = p->source[i];
+        if (p->occluded[i] && !p->has_bars[i]) /* §2.4 step 6: P's visibility of it unknown */
+            continue;
         double x[3] = { X[0] - P[0], X[1] - P[1], X[2] - P[2] }, tc = pseq_dot3(x, d);
         /* the proxy holds the source's own depth about its image, so the
          * surface the fixed point found may lie just before the source */
