@@ -10,6 +10,7 @@
 #include "fig_common.h"
 #include "libformat/util/vecmath.h"
 #include "pseq_temp.h"
+#include "signals.h"
 #include "capture/rig.h"
 #include "capture/sim_container.h"
 #include "capture/simulate.h"
@@ -251,19 +252,26 @@ int fig_scratch_make(fig_scratch_t *s, const char *figure, const char *keep)
         snprintf(s->dir, sizeof s->dir, "%s", keep);
     } else {
         snprintf(s->dir, sizeof s->dir, "%s/pseq-%s-XXXXXX", getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp", figure);
+        /* the folder's name is known once it exists: no signal between
+         * making it and registering it (it would be left behind) */
+        sigset_t was;
+        signals_hold(&was);
         if (!mkdtemp(s->dir)) {
+            signals_release(&was);
             cli_error("%s: cannot make a temporary folder", s->dir);
             s->dir[0] = 0;
             return -1;
         }
-    }
-    snprintf(s->sim, sizeof s->sim, "%.4000s/sequence.pseq", s->dir);
-    snprintf(s->vol, sizeof s->vol, "%.4000s/volume.pseq", s->dir);
-    if (!keep) {
+        snprintf(s->sim, sizeof s->sim, "%.4000s/sequence.pseq", s->dir);
+        snprintf(s->vol, sizeof s->vol, "%.4000s/volume.pseq", s->dir);
         const char *paths[3] = { s->dir, s->sim, s->vol };
         for (int i = 0; i < 3; i++)
             s->tickets[i] = pseq_temp_register(paths[i]);
+        signals_release(&was);
+        return 0;
     }
+    snprintf(s->sim, sizeof s->sim, "%.4000s/sequence.pseq", s->dir);
+    snprintf(s->vol, sizeof s->vol, "%.4000s/volume.pseq", s->dir);
     return 0;
 }
 

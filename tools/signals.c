@@ -7,6 +7,7 @@
  * async-signal-safe: write, strlen, unlink, rmdir, _exit. */
 #include "signals.h"
 
+#include <pthread.h>
 #include <signal.h>
 #include <string.h>
 #include <unistd.h>
@@ -53,4 +54,18 @@ void signals_install(void)
         if (sigaction(handled[k], NULL, &old) == 0 && old.sa_handler != SIG_IGN)
             sigaction(handled[k], &sa, NULL);
     }
+}
+
+void signals_hold(sigset_t *was)
+{
+    sigset_t block;
+    sigemptyset(&block);
+    for (size_t k = 0; k < HANDLED; k++)
+        sigaddset(&block, handled[k]);
+    pthread_sigmask(SIG_BLOCK, &block, was);
+}
+
+void signals_release(const sigset_t *was)
+{
+    pthread_sigmask(SIG_SETMASK, was, NULL);
 }
