@@ -1,4 +1,4 @@
-/* test-track-associate.c — the association of pass-to-frame sightings into
+/* test-track-associate.c — the association of sightings from frame to frame into
  * landmarks (capture/track_associate.c, spec/tracking.md §3) on blobs the
  * test makes itself: lamps at points and lights at infinity, seen from a rig
  * whose path and orientation the test chooses, each blob's direction the
@@ -30,6 +30,10 @@ typedef struct session {
     pseq_blob_t blobs[FRAMES][LIGHTS];
     size_t counts[FRAMES];
     int light[FRAMES][LIGHTS]; /* which light each blob is */
+    /* what pseq_associate made of it */
+    uint32_t ids[FRAMES][LIGHTS];
+    size_t count;
+    uint8_t motion[FRAMES];
 } session_t;
 
 /* Frame f's pose: along z from −0.35 to 0.35 over each pass of FRAMES / 2;
@@ -65,19 +69,19 @@ static void make(session_t *s, int serpentine)
     }
 }
 
-static void associate(session_t *s, uint32_t ids[FRAMES][LIGHTS], size_t *count, uint8_t motion[FRAMES])
+static void associate(session_t *s)
 {
     const pseq_blob_t *bl[FRAMES];
     uint32_t *id[FRAMES];
     for (int f = 0; f < FRAMES; f++)
-        bl[f] = s->blobs[f], id[f] = ids[f];
+        bl[f] = s->blobs[f], id[f] = s->ids[f];
     pseq_associate_options_t o;
     pseq_associate_options_default(&o);
-    assert_int_equal(pseq_associate(bl, s->counts, FRAMES, &o, id, count, motion), PSEQ_OK);
+    assert_int_equal(pseq_associate(bl, s->counts, FRAMES, &o, id, &s->count, s->motion), PSEQ_OK);
 }
 
 /* Whether every light has one id over the frames from..to−1, and no two share one. */
-static int one_id_each(const session_t *s, uint32_t ids[FRAMES][LIGHTS], int from, int to)
+static int one_id_each(const session_t *s, int from, int to)
 {
     uint32_t of[LIGHTS];
     for (int l = 0; l < LIGHTS; l++)
@@ -86,8 +90,8 @@ static int one_id_each(const session_t *s, uint32_t ids[FRAMES][LIGHTS], int fro
         for (int n = 0; n < LIGHTS; n++) {
             int l = s->light[f][n];
             if (of[l] == UINT32_MAX)
-                of[l] = ids[f][n];
-            else if (of[l] != ids[f][n])
+                of[l] = s->ids[f][n];
+            else if (of[l] != s->ids[f][n])
                 return 0;
         }
     for (int a = 0; a < LIGHTS; a++)
@@ -102,13 +106,10 @@ static void test_one_pass(void **st)
     (void)st;
     static session_t s;
     make(&s, 1);
-    uint32_t ids[FRAMES][LIGHTS];
-    size_t count;
-    uint8_t motion[FRAMES];
-    associate(&s, ids, &count, motion);
-    assert_true(one_id_each(&s, ids, 0, FRAMES / 2));
+    associate(&s);
+    assert_true(one_id_each(&s, 0, FRAMES / 2));
     for (int f = 0; f < FRAMES / 2; f++)
-        assert_int_equal(motion[f], 0);
+        assert_int_equal(s.motion[f], 0);
 }
 
 /* The half turn: every light keeps its id across it, the frame is marked as
@@ -118,14 +119,11 @@ static void test_serpentine_turn(void **st)
     (void)st;
     static session_t s;
     make(&s, 1);
-    uint32_t ids[FRAMES][LIGHTS];
-    size_t count;
-    uint8_t motion[FRAMES];
-    associate(&s, ids, &count, motion);
-    assert_true(one_id_each(&s, ids, 0, FRAMES));
-    assert_int_equal(count, LIGHTS);
+    associate(&s);
+    assert_true(one_id_each(&s, 0, FRAMES));
+    assert_int_equal(s.count, LIGHTS);
     for (int f = 0; f < FRAMES; f++)
-        assert_int_equal(motion[f], f == FRAMES / 2 ? PSEQ_ASSOCIATE_TURN : 0);
+        assert_int_equal(s.motion[f], f == FRAMES / 2 ? PSEQ_ASSOCIATE_TURN : 0);
 }
 
 /* Blobs that no rotation of the last frame's explains (the second pass's
@@ -151,13 +149,10 @@ static void test_no_false_turn(void **st)
     for (int f = FRAMES / 2; f < FRAMES; f++)
         for (int n = 0; n < LIGHTS; n++)
             memcpy(s.blobs[f][n].direction, other[s.light[f][n]], sizeof other[0]);
-    uint32_t ids[FRAMES][LIGHTS];
-    size_t count;
-    uint8_t motion[FRAMES];
-    associate(&s, ids, &count, motion);
-    assert_int_equal(motion[FRAMES / 2], PSEQ_ASSOCIATE_JUMP);
-    assert_true(one_id_each(&s, ids, FRAMES / 2, FRAMES));
-    assert_true(count >= LIGHTS + LIGHTS / 2);
+    associate(&s);
+    assert_int_equal(s.motion[FRAMES / 2], PSEQ_ASSOCIATE_JUMP);
+    assert_true(one_id_each(&s, FRAMES / 2, FRAMES));
+    assert_true(s.count >= LIGHTS + LIGHTS / 2);
 }
 
 /* A raster: the second pass starts 0.7 m back without turning. The distant
@@ -168,15 +163,12 @@ static void test_raster_jump(void **st)
     (void)st;
     static session_t s;
     make(&s, 0);
-    uint32_t ids[FRAMES][LIGHTS];
-    size_t count;
-    uint8_t motion[FRAMES];
-    associate(&s, ids, &count, motion);
-    assert_int_equal(count, LIGHTS + LAMPS);
-    assert_true(one_id_each(&s, ids, 0, FRAMES / 2));
-    assert_true(one_id_each(&s, ids, FRAMES / 2, FRAMES));
+    associate(&s);
+    assert_int_equal(s.count, LIGHTS + LAMPS);
+    assert_true(one_id_each(&s, 0, FRAMES / 2));
+    assert_true(one_id_each(&s, FRAMES / 2, FRAMES));
     for (int f = 0; f < FRAMES; f++)
-        assert_int_equal(motion[f], f == FRAMES / 2 ? PSEQ_ASSOCIATE_JUMP : 0);
+        assert_int_equal(s.motion[f], f == FRAMES / 2 ? PSEQ_ASSOCIATE_JUMP : 0);
 }
 
 int main(void)
