@@ -626,29 +626,29 @@ struct Solver {
             double arc = 0;
             for (size_t i = 1; i < F; i++)
                 arc += (vec(&p[3 * i]) - vec(&p[3 * (i - 1)])).norm();
-            for (size_t i = 0; i < 3 * F; i++)
-                p[i] /= arc;
-            for (size_t l = 0; l < pb.landmark_count; l++) {
-                double *x = &X[4 * l];
-                double n = std::sqrt((x[0] * x[0] + x[1] * x[1] + x[2] * x[2]) / (arc * arc) + x[3] * x[3]);
-                x[0] /= arc * n, x[1] /= arc * n, x[2] /= arc * n, x[3] /= n;
-            }
             // The unit is now the path's length, which is what chord_m gives here.
-            k = 1 / pb.chord_m;
+            rescale(arc);
         } else if (gauge != PSEQ_TRACKER_ANCHOR_NONE) {
             // Solved with the path's length as the unit (a path with a turn,
             // init_positions): back to the chord.
-            double len = vec(&p[3 * (F - 1)]).norm();
-            for (size_t i = 0; i < 3 * F; i++)
-                p[i] /= len;
-            for (size_t l = 0; l < pb.landmark_count; l++) {
-                double *x = &X[4 * l];
-                double n = std::sqrt((x[0] * x[0] + x[1] * x[1] + x[2] * x[2]) / (len * len) + x[3] * x[3]);
-                x[0] /= len * n, x[1] /= len * n, x[2] /= len * n, x[3] /= n;
-            }
-            k = 1 / pb.chord_m;
+            rescale(vec(&p[3 * (F - 1)]).norm());
         }
         gauge = pb.anchor;
+    }
+
+    // The solution with `unit` old units as the new unit (positions and
+    // landmarks, the homogeneous points kept on the unit 3-sphere), and the
+    // origins' units per metre from the chord (§4.1).
+    void rescale(double unit)
+    {
+        for (size_t i = 0; i < 3 * pb.frame_count; i++)
+            p[i] /= unit;
+        for (size_t l = 0; l < pb.landmark_count; l++) {
+            double *x = &X[4 * l];
+            double n = std::sqrt((x[0] * x[0] + x[1] * x[1] + x[2] * x[2]) / (unit * unit) + x[3] * x[3]);
+            x[0] /= unit * n, x[1] /= unit * n, x[2] /= unit * n, x[3] /= n;
+        }
+        k = 1 / pb.chord_m;
     }
 
     int solve(ceres::Problem &problem)
