@@ -1,7 +1,8 @@
 # lib.sh — what the pseq track shell tests share (sourced): a temporary
 # folder removed on exit, fail, the data folder, and the Python that has
-# the probeseq package (tests/python/env.sh); value, below, pooled and
-# reported_within_2x, on the figures the tests read.
+# the probeseq package (tests/python/env.sh); value, below, pooled,
+# reported_within_2x, true_ends and track_errors, on the figures the tests
+# read.
 set -u
 tmp=$(mktemp -d) || exit 1
 trap 'rm -rf "$tmp"' EXIT
@@ -26,4 +27,24 @@ reported_within_2x() {
         echo "$1: real / reported $r"
         below 0.5 "$r" && below "$r" 2 || fail "$1: error $2 against reported $3: not within 2× (spec/tracking.md §4.6)"
     done
+}
+# true_ends FILE: "--start P --end Q", the first and last positions of
+# FILE's own (the simulator's true) tracking, as pseq track takes them
+true_ends() {
+    "$py" - "$1" <<'PY'
+import sys
+import probeseq
+t = probeseq.open(sys.argv[1]).tracking
+print("--start %.6f,%.6f,%.6f --end %.6f,%.6f,%.6f" % (*t["position"][0], *t["position"][-1]))
+PY
+}
+# track_errors NAME TRUTH ESTIMATE MAX_POS_MM MAX_ROT_DEG: ESTIMATE's poses
+# against TRUTH's (track_errors.py, its figures in $line), RMS within the
+# bounds, and the reported uncertainty within 2× of the errors.
+track_errors() {
+    line=$("$py" "$top_srcdir/tests/track/track_errors.py" "$2" "$3") || fail "$1: comparing"
+    echo "$1: $line"
+    below "$(value pos_rms_mm "$line")" "$4" || fail "$1: position error $(value pos_rms_mm "$line") mm RMS (at most $4)"
+    below "$(value rot_rms_deg "$line")" "$5" || fail "$1: orientation error $(value rot_rms_deg "$line")° RMS (at most $5)"
+    reported_within_2x "$1" "$line"
 }

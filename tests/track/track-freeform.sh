@@ -18,22 +18,12 @@ scene="$top_srcdir/tests/track/lamps-scene.json"
 
 "$PSEQ" capture simulate "$tmp/s.pseq" --scene "$scene" --frames 40 --wobble-mm 10 --wobble-deg 1 --size 128 \
     --supersample 1 --truth-size 16x8 --threads 2 -q || fail "simulate"
-ends=$("$py" - "$tmp/s.pseq" <<'PY'
-import sys
-import probeseq
-t = probeseq.open(sys.argv[1]).tracking
-print("--start %.6f,%.6f,%.6f --end %.6f,%.6f,%.6f" % (*t["position"][0], *t["position"][-1]))
-PY
-) || fail "reading the true end points"
+ends=$(true_ends "$tmp/s.pseq") || fail "reading the true end points"
 "$PSEQ" track -q $ends "$tmp/s.pseq" "$tmp/t.pseq" || fail "track"
-line=$("$py" "$top_srcdir/tests/track/track_errors.py" "$tmp/s.pseq" "$tmp/t.pseq") || fail "comparing"
-echo "wobble: $line"
-pos=$(value pos_rms_mm "$line"); rot=$(value rot_rms_deg "$line")
-below "$pos" 16 || fail "position error $pos mm RMS (at most 16)"
-below "$rot" 1.7 || fail "orientation error $rot° RMS (at most 1.7)"
+track_errors wobble "$tmp/s.pseq" "$tmp/t.pseq" 16 1.7
+pos=$(value pos_rms_mm "$line")
 below "$pos" "$(awk -v n="$(value naive_pos_rms_mm "$line")" 'BEGIN { print n / 2 }')" ||
     fail "$pos mm is not half what the end points alone give"
-reported_within_2x wobble "$line"
 
 # Probe sets (and the 1D volumes sim-lookup also reads) from both
 # trackings; environment3D at points on and beside the path.

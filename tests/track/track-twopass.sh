@@ -48,12 +48,7 @@ by_length=$(echo "$anchors" | sed -n 1p); by_ends=$(echo "$anchors" | sed -n 2p)
 "$PSEQ" track $by_length "$tmp/serp.pseq" "$tmp/t.pseq" > "$tmp/out" || fail "track --length"
 cat "$tmp/out"
 grep -q "1 turn bridged" "$tmp/out" || fail "the pass change was not bridged as a turn"
-line=$("$py" "$top_srcdir/tests/track/track_errors.py" "$tmp/serp.pseq" "$tmp/t.pseq") || fail "comparing"
-echo "serpentine, --length: $line"
-pos=$(value pos_rms_mm "$line"); rot=$(value rot_rms_deg "$line")
-below "$pos" 18 || fail "position error $pos mm RMS (at most 18)"
-below "$rot" 1.2 || fail "orientation error $rot° RMS (at most 1.2)"
-reported_within_2x serpentine "$line"
+track_errors "serpentine, --length" "$tmp/serp.pseq" "$tmp/t.pseq" 18 1.2
 
 "$PSEQ" track -q $by_ends "$tmp/serp.pseq" "$tmp/e.pseq" 2> "$tmp/err" || fail "track --start --end"
 cat "$tmp/err"
@@ -82,21 +77,10 @@ lt=$(pooled "$tmp/l-s") && le=$(pooled "$tmp/l-t") || fail "lookups missing"
 echo "serpentine lightfield: relative RMSE against the scene's radiance, pooled over 4 points: true poses $lt, estimated $le"
 below "$le" "$(awk -v t="$lt" 'BEGIN { print 1.25 * t }')" || fail "lightfield error $le with estimated poses, over 1.25 × $lt"
 
-ends=$("$py" - "$tmp/raster.pseq" <<'PY'
-import sys
-import probeseq
-t = probeseq.open(sys.argv[1]).tracking
-print("--start %.6f,%.6f,%.6f --end %.6f,%.6f,%.6f" % (*t["position"][0], *t["position"][-1]))
-PY
-) || fail "reading the raster's end points"
+ends=$(true_ends "$tmp/raster.pseq") || fail "reading the raster's end points"
 "$PSEQ" track $ends "$tmp/raster.pseq" "$tmp/r.pseq" > "$tmp/out" 2> "$tmp/err" || { cat "$tmp/err"; fail "track the raster"; }
 cat "$tmp/out" "$tmp/err"
 grep -q "1 jump bridged" "$tmp/out" || fail "the raster's jump was not bridged"
 [ ! -s "$tmp/err" ] || fail "pseq track warned on the raster"
-line=$("$py" "$top_srcdir/tests/track/track_errors.py" "$tmp/raster.pseq" "$tmp/r.pseq") || fail "comparing"
-echo "raster: $line"
-pos=$(value pos_rms_mm "$line"); rot=$(value rot_rms_deg "$line")
-below "$pos" 15 || fail "raster: position error $pos mm RMS (at most 15)"
-below "$rot" 1.1 || fail "raster: orientation error $rot° RMS (at most 1.1)"
-reported_within_2x raster "$line"
+track_errors raster "$tmp/raster.pseq" "$tmp/r.pseq" 15 1.1
 exit 0

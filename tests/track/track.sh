@@ -22,16 +22,12 @@ fi
 # value KEY LINE: the number after KEY= in LINE
 # below A B: A < B (floating point)
 
-check() { # NAME TRUTH ESTIMATE MAX_POS_MM MAX_ROT_DEG
-    line=$("$py" "$top_srcdir/tests/track/track_errors.py" "$2" "$3") || fail "$1: comparing"
-    echo "$1: $line"
+check() { # NAME TRUTH ESTIMATE MAX_POS_MM MAX_ROT_DEG: track_errors, and better than the end points alone
+    track_errors "$@"
     pos=$(value pos_rms_mm "$line"); rot=$(value rot_rms_deg "$line")
     npos=$(value naive_pos_rms_mm "$line"); nrot=$(value naive_rot_rms_deg "$line")
-    below "$pos" "$4" || fail "$1: position error $pos mm RMS (at most $4)"
-    below "$rot" "$5" || fail "$1: orientation error $rot° RMS (at most $5)"
     below "$pos" "$(awk -v n="$npos" 'BEGIN { print n / 2 }')" || fail "$1: $pos mm is not half the end points' $npos mm"
     below "$rot" "$(awk -v n="$nrot" 'BEGIN { print n / 3 }')" || fail "$1: $rot° is not a third of the end points' $nrot°"
-    reported_within_2x "$1" "$line"
 }
 
 # 1. The paper's Fig. 9 scene: one lamp (behind a grating, seen in two
